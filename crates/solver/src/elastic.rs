@@ -1,0 +1,444 @@
+//! The incompressible elastic slab: Taylor–Hood Q2–Q1 finite elements, the factorised
+//! operator, and the dense surface compliance `K`.
+//!
+//! Weak form (stresses in units of `G b/d`, displacements of `b`, lengths of `d`): find
+//! `(u, p)` with
+//!
+//! ```text
+//!   int 2 eps(u):eps(v) m dV - int p div v m dV = int t.v m dS + int f.v m dV
+//!  -int q div u m dV                           = 0
+//! ```
+//!
+//! where `m = r` and `eps_thth = u_r/r`, `div u = d_r u_r + u_r/r + d_z u_z` in the
+//! axisymmetric case, and `m = 1` without the hoop terms in plane strain. Each element is a
+//! rectangle with biquadratic displacement (9 nodes) and bilinear pressure (4 vertices);
+//! the element integrals use a tensor Gauss rule (4 x 3 points axisymmetric, 3 x 3 plane),
+//! exact for the plane form on rectangles. Essential conditions are eliminated
+//! symmetrically, so the assembled matrix is symmetric indefinite; it is factorised once
+//! with faer's sparse LU (partial pivoting, fill-reducing ordering).
+//!
+//! Boundary conditions: `u = 0` at `z = 1` and at the wall `s = S`; at `s = 0`,
+//! `u_r = 0` on the axis (axisymmetric) or the prescribed far-field profile (plane);
+//! `z = 0` is a traction boundary (the fluid load).
+
+use crate::error::SolverError;
+use crate::mesh::Mesh;
+use crate::quadrature::GaussRule;
+use faer::Mat;
+use faer::linalg::solvers::Solve;
+use faer::sparse::linalg::solvers::Lu;
+use faer::sparse::{SparseColMat, Triplet};
+
+/// Quadratic Lagrange basis on [0, 1] with nodes 0, 1/2, 1: values.
+#[inline]
+pub fn quadratic_basis(t: f64) -> [f64; 3] {
+    [(2.0 * t - 1.0) * (t - 1.0), 4.0 * t * (1.0 - t), t * (2.0 * t - 1.0)]
+}
+
+/// Derivatives of [`quadratic_basis`] with respect to `t`.
+#[inline]
+pub fn quadratic_basis_derivative(t: f64) -> [f64; 3] {
+    [4.0 * t - 3.0, 4.0 - 8.0 * t, 4.0 * t - 1.0]
+}
+
+/// A displacement–pressure field on the mesh: `u` at the Q2 nodes (`2` components each,
+/// `u_s` then `u_z`, node `(i, j)` at index `j * n_qs + i`) and `p` at the Q1 vertices.
+#[derive(Debug, Clone)]
+pub struct SlabField {
+    pub n_qs: usize,
+    pub n_qz: usize,
+    pub displacement: Vec<f64>,
+    pub pressure: Vec<f64>,
+}
+
+impl SlabField {
+    /// Displacement `(u_s, u_z)` at Q2 node `(i, j)`.
+    pub fn node_displacement(&self, i: usize, j: usize) -> [f64; 2] {
+        let k = 2 * (j * self.n_qs + i);
+        [self.displacement[k], self.displacement[k + 1]]
+    }
+
+    /// Surface deflection `w = u_z(s, 0)` at every surface node.
+    pub fn surface_deflection(&self) -> Vec<f64> {
+        (0..self.n_qs).map(|i| self.node_displacement(i, 0)[1]).collect()
+    }
+}
+
+/// The assembled and factorised slab operator on one mesh.
+pub struct SlabOperator {
+    mesh: Mesh,
+    s_nodes: Vec<f64>,
+    z_nodes: Vec<f64>,
+    /// Free-unknown index of each global unknown (`None` for an essential condition).
+    free_index: Vec<Option<usize>>,
+    n_free: usize,
+    /// Entries of the matrix coupling free rows to constrained columns: `(row, global col, value)`.
+    constrained_coupling: Vec<(usize, usize, f64)>,
+    lu: Lu<usize, f64>,
+}
+
+impl std::fmt::Debug for SlabOperator {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SlabOperator").field("n_free", &self.n_free).finish_non_exhaustive()
+    }
+}
+
+impl SlabOperator {
+    /// Assembles the Taylor–Hood operator on `mesh` and factorises it.
+    ///
+    /// Cost: assembly `O(elements)`; the sparse LU is the expensive part (about
+    /// `O(n^1.5)` for these 2D meshes).
+    pub fn new(mesh: Mesh) -> Result<Self, SolverError> {
+        let s_nodes = mesh.s_nodes();
+        let z_nodes = mesh.z_nodes();
+        let (n_qs, n_qz) = (s_nodes.len(), z_nodes.len());
+        let (ns, nz) = (mesh.n_s(), mesh.n_z());
+        let n_u = 2 * n_qs * n_qz;
+        let n_total = n_u + (ns + 1) * (nz + 1);
+        let axisymmetric = mesh.geometry.is_axisymmetric();
+
+        // Essential conditions.
+        let mut constrained = vec![false; n_total];
+        for j in 0..n_qz {
+            for i in 0..n_qs {
+                let k = 2 * (j * n_qs + i);
+                if j == n_qz - 1 || i == n_qs - 1 {
+                    constrained[k] = true;
+                    constrained[k + 1] = true;
+                } else if i == 0 {
+                    constrained[k] = true; // u_r = 0 on the axis; far-field u_s in 2D
+                    if !axisymmetric {
+                        constrained[k + 1] = true; // far-field u_z = 0
+                    }
+                }
+            }
+        }
+        let mut free_index = vec![None; n_total];
+        let mut n_free = 0;
+        for (k, c) in constrained.iter().enumerate() {
+            if !c {
+                free_index[k] = Some(n_free);
+                n_free += 1;
+            }
+        }
+
+        let mut triplets: Vec<Triplet<usize, usize, f64>> = Vec::with_capacity(ns * nz * 22 * 22);
+        let mut constrained_coupling = Vec::new();
+        let kernel = ElementKernel::new(axisymmetric);
+        let mut local = [[0.0; 22]; 22];
+        for ez in 0..nz {
+            for es in 0..ns {
+                let dofs = element_dofs(es, ez, n_qs, ns, n_u);
+                kernel.stiffness(
+                    [mesh.s_vertices[es], mesh.s_vertices[es + 1]],
+                    [mesh.z_vertices[ez], mesh.z_vertices[ez + 1]],
+                    &mut local,
+                );
+                for (a, &ga) in dofs.iter().enumerate() {
+                    let Some(row) = free_index[ga] else { continue };
+                    for (b, &gb) in dofs.iter().enumerate() {
+                        let v = local[a][b];
+                        if v == 0.0 {
+                            continue;
+                        }
+                        match free_index[gb] {
+                            Some(col) => triplets.push(Triplet::new(row, col, v)),
+                            None => constrained_coupling.push((row, gb, v)),
+                        }
+                    }
+                }
+            }
+        }
+        let matrix = SparseColMat::<usize, f64>::try_new_from_triplets(n_free, n_free, &triplets)
+            .map_err(|e| SolverError::Factorisation(format!("{e:?}")))?;
+        let lu = matrix.sp_lu().map_err(|e| SolverError::Factorisation(format!("{e:?}")))?;
+        Ok(Self { mesh, s_nodes, z_nodes, free_index, n_free, constrained_coupling, lu })
+    }
+
+    pub fn mesh(&self) -> &Mesh {
+        &self.mesh
+    }
+
+    /// Positions of the surface nodes (the Q2 nodes along `s`).
+    pub fn surface_nodes(&self) -> &[f64] {
+        &self.s_nodes
+    }
+
+    /// Number of free unknowns of the factorised system.
+    pub fn n_free(&self) -> usize {
+        self.n_free
+    }
+
+    /// Number of global unknowns (displacement components and pressures) before the
+    /// essential conditions are eliminated: the length of load and essential vectors.
+    pub fn n_total(&self) -> usize {
+        self.free_index.len()
+    }
+
+    fn n_u(&self) -> usize {
+        2 * self.s_nodes.len() * self.z_nodes.len()
+    }
+
+    /// Consistent load vector (over all global unknowns) of a body force `f(s, z)` and a
+    /// surface traction `t(s)` on `z = 0`, both `(s, z)` components.
+    ///
+    /// Element integrals by the same tensor Gauss rule as the stiffness (plus 6 points
+    /// along the surface).
+    pub fn load_vector(
+        &self,
+        body: impl Fn(f64, f64) -> [f64; 2],
+        traction: impl Fn(f64) -> [f64; 2],
+    ) -> Vec<f64> {
+        let g = self.mesh.geometry;
+        let (n_qs, ns, nz) = (self.s_nodes.len(), self.mesh.n_s(), self.mesh.n_z());
+        let mut load = vec![0.0; self.n_u() + (ns + 1) * (nz + 1)];
+        let rule = GaussRule::new(4);
+        for ez in 0..nz {
+            let (z0, hz) = (self.mesh.z_vertices[ez], self.mesh.z_vertices[ez + 1] - self.mesh.z_vertices[ez]);
+            for es in 0..ns {
+                let (s0, hs) = (self.mesh.s_vertices[es], self.mesh.s_vertices[es + 1] - self.mesh.s_vertices[es]);
+                for (ts, ws) in rule.points.iter().zip(&rule.weights) {
+                    let ns_ = quadratic_basis(*ts);
+                    let s = s0 + hs * ts;
+                    for (tz, wz) in rule.points.iter().zip(&rule.weights) {
+                        let nz_ = quadratic_basis(*tz);
+                        let z = z0 + hz * tz;
+                        let f = body(s, z);
+                        let dv = ws * wz * hs * hz * g.measure(s);
+                        for bz in 0..3 {
+                            for bs in 0..3 {
+                                let k = 2 * ((2 * ez + bz) * n_qs + 2 * es + bs);
+                                let n = ns_[bs] * nz_[bz] * dv;
+                                load[k] += f[0] * n;
+                                load[k + 1] += f[1] * n;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        let surf = GaussRule::new(6);
+        for es in 0..ns {
+            let (s0, hs) = (self.mesh.s_vertices[es], self.mesh.s_vertices[es + 1] - self.mesh.s_vertices[es]);
+            for (t, w) in surf.points.iter().zip(&surf.weights) {
+                let s = s0 + hs * t;
+                let tr = traction(s);
+                let basis = quadratic_basis(*t);
+                for (b, phi) in basis.iter().enumerate() {
+                    let k = 2 * (2 * es + b);
+                    load[k] += tr[0] * phi * w * hs * g.measure(s);
+                    load[k + 1] += tr[1] * phi * w * hs * g.measure(s);
+                }
+            }
+        }
+        load
+    }
+
+    /// Values of the essential conditions (over all global unknowns) from a prescribed
+    /// displacement `u(s, z)`; only the constrained entries are used by [`Self::solve`].
+    pub fn essential_values(&self, u: impl Fn(f64, f64) -> [f64; 2]) -> Vec<f64> {
+        let n_qs = self.s_nodes.len();
+        let mut values = vec![0.0; self.free_index.len()];
+        for (j, z) in self.z_nodes.iter().enumerate() {
+            for (i, s) in self.s_nodes.iter().enumerate() {
+                let k = 2 * (j * n_qs + i);
+                let v = u(*s, *z);
+                values[k] = v[0];
+                values[k + 1] = v[1];
+            }
+        }
+        values
+    }
+
+    /// The far-field lubrication profile at unit rim flux, `u_s = (1 - z^2)/2, u_z = 0`
+    /// (`u_x = Lambda (z^2 - 1)/2` in the wall coordinate `x = L - s`), as essential values.
+    /// It is zero on every other constrained boundary of the boundary-layer geometry.
+    pub fn far_field_values(&self) -> Vec<f64> {
+        self.essential_values(|s, z| if s == 0.0 { [0.5 * (1.0 - z * z), 0.0] } else { [0.0, 0.0] })
+    }
+
+    /// Solves for the field under the load vector `load` with essential values
+    /// `essential` (both over all global unknowns).
+    pub fn solve(&self, load: &[f64], essential: Option<&[f64]>) -> SlabField {
+        let mut rhs = Mat::<f64>::zeros(self.n_free, 1);
+        for (k, fi) in self.free_index.iter().enumerate() {
+            if let Some(i) = fi {
+                rhs[(*i, 0)] = load[k];
+            }
+        }
+        if let Some(values) = essential {
+            for &(row, col, v) in &self.constrained_coupling {
+                rhs[(row, 0)] -= v * values[col];
+            }
+        }
+        self.lu.solve_in_place(rhs.as_mut());
+        let mut full = vec![0.0; self.free_index.len()];
+        for (k, fi) in self.free_index.iter().enumerate() {
+            full[k] = match fi {
+                Some(i) => rhs[(*i, 0)],
+                None => essential.map_or(0.0, |v| v[k]),
+            };
+        }
+        let n_u = self.n_u();
+        SlabField {
+            n_qs: self.s_nodes.len(),
+            n_qz: self.z_nodes.len(),
+            pressure: full.split_off(n_u),
+            displacement: full,
+        }
+    }
+
+    /// Consistent surface load of a surface pressure `P(s)` at each surface node:
+    /// `f_i = int P phi_i m ds` (6-point Gauss per element).
+    pub fn surface_load(&self, pressure: impl Fn(f64) -> f64) -> Vec<f64> {
+        let loads = self.load_vector(|_, _| [0.0, 0.0], |s| [0.0, pressure(s)]);
+        (0..self.s_nodes.len()).map(|i| loads[2 * i + 1]).collect()
+    }
+
+    /// The dense surface compliance `K`: `K[(i, j)]` is the deflection `w` at surface node
+    /// `i` under a unit load on surface node `j` (zero rows and columns at constrained
+    /// surface nodes). Symmetric by reciprocity.
+    ///
+    /// One pair of triangular solves per free surface node, batched as multi-right-hand
+    /// side solves over the available cores; this dominates the cost on fine meshes.
+    pub fn surface_compliance(&self) -> Mat<f64> {
+        let n = self.s_nodes.len();
+        let surface: Vec<(usize, usize)> =
+            (0..n).filter_map(|i| self.free_index[2 * i + 1].map(|f| (i, f))).collect();
+        let threads = std::thread::available_parallelism().map_or(1, |p| p.get()).clamp(1, 8);
+        // Keep each batch's right-hand sides under ~64 MiB.
+        let max_batch = (8 * 1024 * 1024 / self.n_free.max(1)).clamp(1, 256);
+        let per_thread = surface.len().div_ceil(threads).clamp(1, max_batch);
+        let chunks: Vec<&[(usize, usize)]> = surface.chunks(per_thread).collect();
+        let mut columns: Vec<Vec<(usize, Vec<f64>)>> = Vec::new();
+        for group in chunks.chunks(threads) {
+            let results: Vec<Vec<(usize, Vec<f64>)>> = std::thread::scope(|scope| {
+                let handles: Vec<_> = group
+                    .iter()
+                    .map(|chunk| scope.spawn(|| self.compliance_columns(chunk, &surface)))
+                    .collect();
+                handles.into_iter().map(|h| h.join().expect("compliance worker panicked")).collect()
+            });
+            columns.extend(results);
+        }
+        let mut k = Mat::<f64>::zeros(n, n);
+        for (j, col) in columns.into_iter().flatten() {
+            for (row, v) in col.into_iter().enumerate() {
+                k[(row, j)] = v;
+            }
+        }
+        k
+    }
+
+    /// Compliance columns for the surface nodes in `chunk`: `(node, w at every surface node)`.
+    fn compliance_columns(
+        &self,
+        chunk: &[(usize, usize)],
+        surface: &[(usize, usize)],
+    ) -> Vec<(usize, Vec<f64>)> {
+        let n = self.s_nodes.len();
+        let mut rhs = Mat::<f64>::zeros(self.n_free, chunk.len());
+        for (c, &(_, f)) in chunk.iter().enumerate() {
+            rhs[(f, c)] = 1.0;
+        }
+        self.lu.solve_in_place(rhs.as_mut());
+        chunk
+            .iter()
+            .enumerate()
+            .map(|(c, &(node, _))| {
+                let mut col = vec![0.0; n];
+                for &(i, f) in surface {
+                    col[i] = rhs[(f, c)];
+                }
+                (node, col)
+            })
+            .collect()
+    }
+}
+
+/// Global unknowns of element `(es, ez)`: 18 displacement (`u_s, u_z` at local node
+/// `bs + 3 bz`) then 4 pressure (`cs + 2 cz`).
+fn element_dofs(es: usize, ez: usize, n_qs: usize, ns: usize, n_u: usize) -> [usize; 22] {
+    let mut dofs = [0; 22];
+    for bz in 0..3 {
+        for bs in 0..3 {
+            let a = bs + 3 * bz;
+            let node = (2 * ez + bz) * n_qs + 2 * es + bs;
+            dofs[2 * a] = 2 * node;
+            dofs[2 * a + 1] = 2 * node + 1;
+        }
+    }
+    for cz in 0..2 {
+        for cs in 0..2 {
+            dofs[18 + cs + 2 * cz] = n_u + (ez + cz) * (ns + 1) + es + cs;
+        }
+    }
+    dofs
+}
+
+/// Element integrals of the Taylor–Hood Stokes-like form on one rectangle.
+struct ElementKernel {
+    axisymmetric: bool,
+    rule_s: GaussRule,
+    rule_z: GaussRule,
+}
+
+impl ElementKernel {
+    fn new(axisymmetric: bool) -> Self {
+        // The hoop term u_r v_r / r is not polynomial: one more point along r.
+        Self { axisymmetric, rule_s: GaussRule::new(if axisymmetric { 4 } else { 3 }), rule_z: GaussRule::new(3) }
+    }
+
+    /// Element matrix `[[A, B^T], [B, 0]]` in the order of [`element_dofs`].
+    fn stiffness(&self, s: [f64; 2], z: [f64; 2], out: &mut [[f64; 22]; 22]) {
+        for row in out.iter_mut() {
+            row.fill(0.0);
+        }
+        let (hs, hz) = (s[1] - s[0], z[1] - z[0]);
+        for (ts, ws) in self.rule_s.points.iter().zip(&self.rule_s.weights) {
+            let (ls, dls) = (quadratic_basis(*ts), quadratic_basis_derivative(*ts));
+            let r = s[0] + hs * ts;
+            let m = if self.axisymmetric { r } else { 1.0 };
+            for (tz, wz) in self.rule_z.points.iter().zip(&self.rule_z.weights) {
+                let (lz, dlz) = (quadratic_basis(*tz), quadratic_basis_derivative(*tz));
+                let dv = ws * wz * hs * hz * m;
+                let mut n = [0.0; 9];
+                let mut ns = [0.0; 9];
+                let mut nz = [0.0; 9];
+                for bz in 0..3 {
+                    for bs in 0..3 {
+                        let a = bs + 3 * bz;
+                        n[a] = ls[bs] * lz[bz];
+                        ns[a] = dls[bs] / hs * lz[bz];
+                        nz[a] = ls[bs] * dlz[bz] / hz;
+                    }
+                }
+                let pm = [(1.0 - ts) * (1.0 - tz), ts * (1.0 - tz), (1.0 - ts) * tz, ts * tz];
+                let hoop = if self.axisymmetric { 1.0 / r } else { 0.0 };
+                for a in 0..9 {
+                    for b in 0..9 {
+                        // 2 eps(u):eps(v) for u = N_a e_i, v = N_b e_j.
+                        let ss = 2.0 * ns[a] * ns[b] + nz[a] * nz[b] + 2.0 * hoop * hoop * n[a] * n[b];
+                        let zz = 2.0 * nz[a] * nz[b] + ns[a] * ns[b];
+                        let sz = nz[a] * ns[b]; // u_s of a against v_z of b
+                        out[2 * a][2 * b] += ss * dv;
+                        out[2 * a + 1][2 * b + 1] += zz * dv;
+                        out[2 * a][2 * b + 1] += sz * dv;
+                        out[2 * a + 1][2 * b] += ns[a] * nz[b] * dv;
+                    }
+                    // -q div v.
+                    let div_s = ns[a] + hoop * n[a];
+                    for (k, q) in pm.iter().enumerate() {
+                        let bs_ = -q * div_s * dv;
+                        let bz_ = -q * nz[a] * dv;
+                        out[18 + k][2 * a] += bs_;
+                        out[2 * a][18 + k] += bs_;
+                        out[18 + k][2 * a + 1] += bz_;
+                        out[2 * a + 1][18 + k] += bz_;
+                    }
+                }
+            }
+        }
+    }
+}
+

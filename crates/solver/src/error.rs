@@ -1,0 +1,28 @@
+//! Typed errors of the solver: bad parameters, failed factorisations, failed Newton
+//! iterations and branches that never fold. Every message names what went wrong and where.
+
+use thiserror::Error;
+
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum SolverError {
+    #[error("invalid {name} = {value}: expected {accepted}")]
+    InvalidParameter { name: &'static str, value: f64, accepted: String },
+
+    #[error("invalid mesh '{given}': expected {accepted}")]
+    InvalidMesh { given: String, accepted: String },
+
+    #[error("sparse LU factorisation of the slab operator failed: {0}")]
+    Factorisation(String),
+
+    #[error("Newton iteration did not converge {context}: residual {residual:.3e} after {iterations} iterations")]
+    NewtonFailed { context: String, residual: f64, iterations: usize },
+
+    #[error("continuation stalled at bulge height {bulge_height:.4} (F = {flux:.6}): step fell below {min_step:.1e}")]
+    ContinuationStalled { bulge_height: f64, flux: f64, min_step: f64 },
+
+    #[error("the steady branch did not fold before bulge height {bulge_height:.4} (F = {flux:.6}, still increasing)")]
+    NoFold { bulge_height: f64, flux: f64 },
+
+    #[error("the gap closed (minimum gap {min_gap:.3e}) {context}")]
+    GapClosed { context: String, min_gap: f64 },
+}

@@ -1,0 +1,26 @@
+//! softfuse-solver: the compliant Hele-Shaw cell from first principles.
+//!
+//! Pure numerics in the dimensionless scaling of design.md §3 (lengths by the slab depth
+//! `d`, displacements by the gap `b`, stresses by `G b/d`, flux parameter
+//! `F = 12 mu Q d/(2 pi G b^4)`); no units, no I/O beyond serde types.
+//!
+//! * [`mesh`]: geometry (axisymmetric cell or 2D rim boundary layer) and the graded mesh;
+//! * [`elastic`]: Taylor–Hood Q2–Q1 slab operator, sparse LU, surface compliance `K`;
+//! * [`lubrication`]: the lubrication load on the surface and its Jacobian;
+//! * [`steady`]: Newton on the surface unknowns, continuation of the steady branch, fold;
+//! * [`convergence`]: mesh-convergence studies with Richardson extrapolation.
+
+pub mod convergence;
+pub mod elastic;
+pub mod error;
+pub mod lubrication;
+pub mod mesh;
+pub mod quadrature;
+pub mod steady;
+
+pub use error::SolverError;
+pub use mesh::{Geometry, Grading, Mesh, MeshSpec};
+pub use steady::{BranchPoint, FoldResult, SteadyProblem, SteadyState};
+
+/// Version of the solver, recorded in generated tables.
+pub const SOLVER_VERSION: &str = env!("CARGO_PKG_VERSION");

@@ -1,0 +1,263 @@
+//! Lubrication flow in the gap and the load it puts on the slab surface.
+//!
+//! Owns the map from the surface deflection `w` (piecewise quadratic on the surface nodes)
+//! to the consistent nodal load `f_i = int_0^S P phi_i m ds`, for the steady pressure
+//! `dP/ds = -F omega(s) / g^3`, `P(S) = 0`, with gap `g = 1 + w` (units of `b`),
+//! `omega = 1/r`, `m = r` for the radial source and `omega = m = 1` for the 2D layer.
+//! The log singularity of `P` at the axis is removed by integrating by parts:
+//!
+//! ```text
+//!   f_i = F int_0^S omega(s) g(s)^-3 Phi_i(s) ds,   Phi_i(s) = int_0^s phi_i(t) m(t) dt,
+//! ```
+//!
+//! `Phi_i` is regular at `s = 0` and constant (`= M_i`) beyond the support of `phi_i`, so
+//! `f = F h(w)` with `h` evaluated in `O(n)` and its Jacobian `dh/dw` in `O(n^2)`, both by
+//! an `n_q`-point Gauss rule per surface element.
+
+use crate::elastic::quadratic_basis;
+use crate::mesh::Geometry;
+use crate::quadrature::GaussRule;
+use faer::Mat;
+
+/// Gauss points per surface element for the load integrals (the integrand `g^-3` is
+/// sharp under the bulge).
+const SURFACE_POINTS: usize = 8;
+
+/// Precomputed surface quadrature for the lubrication load.
+#[derive(Debug, Clone)]
+pub struct SurfaceCoupling {
+    geometry: Geometry,
+    nodes: Vec<f64>,
+    /// Per element, per point: `W_q * omega(s_q)` (weight, element length and flux weight).
+    weight: Vec<Vec<f64>>,
+    /// Basis values `phi_a(t_q)` per point.
+    basis: Vec<[f64; 3]>,
+    /// Per element, per point, per local node: `Phi` restricted to this element,
+    /// including the left-neighbour part for the element's first vertex.
+    partial: Vec<Vec<[f64; 3]>>,
+    /// `M_i = int phi_i m ds`, the full moment of each node's basis function.
+    moment: Vec<f64>,
+}
+
+impl SurfaceCoupling {
+    /// Builds the quadrature for the surface nodes `nodes` (Q2: vertices and midpoints).
+    pub fn new(geometry: Geometry, nodes: &[f64]) -> Self {
+        let n_el = (nodes.len() - 1) / 2;
+        let rule = GaussRule::new(SURFACE_POINTS);
+        let sub = GaussRule::new(4); // exact for the degree-3 integrands phi_a * m
+        let basis: Vec<[f64; 3]> = rule.points.iter().map(|t| quadratic_basis(*t)).collect();
+        let mut weight = Vec::with_capacity(n_el);
+        let mut partial = Vec::with_capacity(n_el);
+        let mut moment = vec![0.0; nodes.len()];
+        let mut left_part = 0.0; // moment of the current first vertex from the element before
+        for e in 0..n_el {
+            let (s0, s1) = (nodes[2 * e], nodes[2 * e + 2]);
+            let h = s1 - s0;
+            // int_{s0}^{s0 + h t} phi_a m ds, by a Gauss rule on [0, t].
+            let moments_to = |t: f64| -> [f64; 3] {
+                let mut out = [0.0; 3];
+                for (u, wu) in sub.points.iter().zip(&sub.weights) {
+                    let tt = t * u;
+                    let b = quadratic_basis(tt);
+                    let m = geometry.measure(s0 + h * tt);
+                    for a in 0..3 {
+                        out[a] += wu * t * h * b[a] * m;
+                    }
+                }
+                out
+            };
+            let whole = moments_to(1.0);
+            for a in 0..3 {
+                moment[2 * e + a] += whole[a];
+            }
+            weight.push(
+                rule.points
+                    .iter()
+                    .zip(&rule.weights)
+                    .map(|(t, w)| w * h * geometry.flux_weight(s0 + h * t))
+                    .collect(),
+            );
+            partial.push(
+                rule.points
+                    .iter()
+                    .map(|t| {
+                        let mut m = moments_to(*t);
+                        m[0] += left_part;
+                        m
+                    })
+                    .collect(),
+            );
+            left_part = whole[2];
+        }
+        Self { geometry, nodes: nodes.to_vec(), weight, basis, partial, moment }
+    }
+
+    pub fn geometry(&self) -> Geometry {
+        self.geometry
+    }
+
+    pub fn nodes(&self) -> &[f64] {
+        &self.nodes
+    }
+
+    fn n_elements(&self) -> usize {
+        self.weight.len()
+    }
+
+    /// Gap `g = 1 + w` at point `q` of element `e`.
+    #[inline]
+    fn gap_at(&self, w: &[f64], e: usize, q: usize) -> f64 {
+        let b = &self.basis[q];
+        1.0 + w[2 * e] * b[0] + w[2 * e + 1] * b[1] + w[2 * e + 2] * b[2]
+    }
+
+    /// Smallest gap over the quadrature points (`<= 0` means the surface touches the roof).
+    pub fn min_gap_at_points(&self, w: &[f64]) -> f64 {
+        let mut g_min = f64::INFINITY;
+        for e in 0..self.n_elements() {
+            for q in 0..self.basis.len() {
+                g_min = g_min.min(self.gap_at(w, e, q));
+            }
+        }
+        g_min
+    }
+
+    /// Load per unit flux, `h_i(w) = int omega g^-3 Phi_i ds` (so `f = F h`).
+    /// Returns `None` if the gap is not positive at some quadrature point.
+    pub fn load_per_flux(&self, w: &[f64]) -> Option<Vec<f64>> {
+        let n_el = self.n_elements();
+        let mut h = vec![0.0; self.nodes.len()];
+        // Element integrals of omega g^-3, then tail sums.
+        let mut elem = vec![0.0; n_el];
+        for e in 0..n_el {
+            for q in 0..self.basis.len() {
+                let g = self.gap_at(w, e, q);
+                if !(g > 0.0) {
+                    return None;
+                }
+                let c = self.weight[e][q] / (g * g * g);
+                elem[e] += c;
+                for a in 0..3 {
+                    h[2 * e + a] += c * self.partial[e][q][a];
+                }
+            }
+        }
+        let mut tail = vec![0.0; n_el + 1];
+        for e in (0..n_el).rev() {
+            tail[e] = tail[e + 1] + elem[e];
+        }
+        for (i, hi) in h.iter_mut().enumerate() {
+            // Elements entirely beyond the support of phi_i.
+            *hi += self.moment[i] * tail[(i / 2 + 1).min(n_el)];
+        }
+        Some(h)
+    }
+
+    /// Jacobian `H = dh/dw` (dense, `n x n`): `H_ij = -3 int omega g^-4 phi_j Phi_i ds`.
+    pub fn load_jacobian(&self, w: &[f64]) -> Mat<f64> {
+        let n = self.nodes.len();
+        let mut jac = Mat::<f64>::zeros(n, n);
+        for e in 0..self.n_elements() {
+            let mut total = [0.0; 3]; // int over element of -3 omega g^-4 phi_a
+            for q in 0..self.basis.len() {
+                let g = self.gap_at(w, e, q);
+                let c = -3.0 * self.weight[e][q] / (g * g * g * g);
+                for a in 0..3 {
+                    let d = c * self.basis[q][a];
+                    total[a] += d;
+                    for b in 0..3 {
+                        jac[(2 * e + b, 2 * e + a)] += d * self.partial[e][q][b];
+                    }
+                }
+            }
+            for a in 0..3 {
+                let j = 2 * e + a;
+                for i in 0..2 * e {
+                    jac[(i, j)] += self.moment[i] * total[a];
+                }
+            }
+        }
+        jac
+    }
+
+    /// Fluid pressure `P(s) = F int_s^S omega g^-3 ds` at each surface node (the axis
+    /// value is infinite for the radial source and is returned as `f64::INFINITY`).
+    pub fn pressure_at_nodes(&self, w: &[f64], flux: f64) -> Vec<f64> {
+        let n_el = self.n_elements();
+        let mut p = vec![0.0; self.nodes.len()];
+        let rule = GaussRule::new(SURFACE_POINTS);
+        let mut acc = 0.0;
+        for e in (0..n_el).rev() {
+            let (s0, s1) = (self.nodes[2 * e], self.nodes[2 * e + 2]);
+            // Integral over [s_mid, s1] and [s0, s_mid] separately for the midpoint value.
+            let half = |lo: f64, hi: f64| -> f64 {
+                rule.points
+                    .iter()
+                    .zip(&rule.weights)
+                    .map(|(t, wt)| {
+                        let s = lo + (hi - lo) * t;
+                        let tt = (s - s0) / (s1 - s0);
+                        let b = quadratic_basis(tt);
+                        let g = 1.0 + w[2 * e] * b[0] + w[2 * e + 1] * b[1] + w[2 * e + 2] * b[2];
+                        wt * (hi - lo) * self.geometry.flux_weight(s) / (g * g * g)
+                    })
+                    .sum()
+            };
+            let sm = 0.5 * (s0 + s1);
+            p[2 * e + 2] = flux * acc;
+            acc += half(sm, s1);
+            p[2 * e + 1] = flux * acc;
+            if e == 0 && self.geometry.is_axisymmetric() {
+                p[0] = f64::INFINITY;
+            } else {
+                acc += half(s0, sm);
+            }
+        }
+        if !self.geometry.is_axisymmetric() {
+            p[0] = flux * acc;
+        }
+        p
+    }
+}
+
+/// Value and position of the minimum of the piecewise-quadratic deflection `w` on `nodes`
+/// (the bulge: `beta = -min w`, `r_bulge`).
+pub fn deflection_minimum(nodes: &[f64], w: &[f64]) -> (f64, f64) {
+    let mut best = (w[0], nodes[0]);
+    for e in 0..(nodes.len() - 1) / 2 {
+        let (w0, w1, w2) = (w[2 * e], w[2 * e + 1], w[2 * e + 2]);
+        let (s0, s1) = (nodes[2 * e], nodes[2 * e + 2]);
+        let mut consider = |t: f64| {
+            let b = quadratic_basis(t);
+            let v = w0 * b[0] + w1 * b[1] + w2 * b[2];
+            if v < best.0 {
+                best = (v, s0 + (s1 - s0) * t);
+            }
+        };
+        consider(0.0);
+        consider(1.0);
+        let curvature = w0 - 2.0 * w1 + w2;
+        if curvature > 0.0 {
+            let t = (3.0 * w0 - 4.0 * w1 + w2) / (4.0 * curvature);
+            if (0.0..=1.0).contains(&t) {
+                consider(t);
+            }
+        }
+    }
+    best
+}
+
+/// `int_0^S w m ds` for the piecewise-quadratic `w` (exact: Gauss on each element).
+pub fn deflection_volume(geometry: &Geometry, nodes: &[f64], w: &[f64]) -> f64 {
+    let rule = GaussRule::new(3);
+    let mut v = 0.0;
+    for e in 0..(nodes.len() - 1) / 2 {
+        let (s0, s1) = (nodes[2 * e], nodes[2 * e + 2]);
+        for (t, wt) in rule.points.iter().zip(&rule.weights) {
+            let b = quadratic_basis(*t);
+            let val = w[2 * e] * b[0] + w[2 * e + 1] * b[1] + w[2 * e + 2] * b[2];
+            v += wt * (s1 - s0) * val * geometry.measure(s0 + (s1 - s0) * t);
+        }
+    }
+    v
+}

@@ -1,0 +1,417 @@
+//! Geometry of the slab and the graded tensor-product mesh on it.
+//!
+//! Owns where the nodes go. The slab occupies `0 <= s <= S`, `0 <= z <= 1` (lengths in units
+//! of the slab depth `d`), with `z = 0` the fluid-facing surface, `z = 1` bonded to the base
+//! and `s = S` the rigid side wall. For the axisymmetric cell `s = r` and `S = A`; for the
+//! two-dimensional rim boundary layer `s = L - x`, where `x` is the distance from the wall
+//! and `L` the truncation (far-field) length, so that in both cases the wall is at `s = S`.
+//!
+//! Nodes are uniform in a mapped coordinate `xi = int ds / phi(s)`, where `phi` is the
+//! relative element size: geometric (`phi ~ (dist + delta)/x_c`) into the rim corner and
+//! towards the loaded surface, one through the boundary layer, growing to three far from
+//! the wall, and mildly graded towards the axis (point source). Refinement halves the
+//! mapped spacing, which doubles the element count in each direction exactly.
+
+use crate::error::SolverError;
+use serde::{Deserialize, Serialize};
+
+/// Which slab is being solved.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum Geometry {
+    /// The axisymmetric cell of aspect ratio `A = R_o / d` (`s = r`, `S = A`).
+    Axisymmetric { aspect_ratio: f64 },
+    /// The plane-strain rim boundary layer (`A -> infinity`), truncated at distance
+    /// `L = far_field_length` from the wall where the lubrication profile is imposed.
+    BoundaryLayer { far_field_length: f64 },
+}
+
+/// Smallest and largest aspect ratio accepted (`A = R_o/d`).
+pub const ASPECT_RATIO_RANGE: (f64, f64) = (0.25, 1000.0);
+/// Accepted far-field truncation lengths for the boundary layer (slab depths).
+pub const FAR_FIELD_RANGE: (f64, f64) = (4.0, 200.0);
+/// Default far-field length (design.md §4: L = 10 is enough; L = 20 changes the fold ~1e-7).
+pub const DEFAULT_FAR_FIELD_LENGTH: f64 = 10.0;
+
+impl Geometry {
+    /// The axisymmetric cell, with the aspect ratio checked.
+    pub fn axisymmetric(aspect_ratio: f64) -> Result<Self, SolverError> {
+        let (lo, hi) = ASPECT_RATIO_RANGE;
+        if !(aspect_ratio.is_finite() && (lo..=hi).contains(&aspect_ratio)) {
+            return Err(SolverError::InvalidParameter {
+                name: "aspect",
+                value: aspect_ratio,
+                accepted: format!("a finite number in [{lo}, {hi}], or inf for the 2D limit"),
+            });
+        }
+        Ok(Self::Axisymmetric { aspect_ratio })
+    }
+
+    /// The 2D boundary layer, with the far-field length checked.
+    pub fn boundary_layer(far_field_length: f64) -> Result<Self, SolverError> {
+        let (lo, hi) = FAR_FIELD_RANGE;
+        if !(far_field_length.is_finite() && (lo..=hi).contains(&far_field_length)) {
+            return Err(SolverError::InvalidParameter {
+                name: "far-field",
+                value: far_field_length,
+                accepted: format!("a length in [{lo}, {hi}] slab depths"),
+            });
+        }
+        Ok(Self::BoundaryLayer { far_field_length })
+    }
+
+    /// Length `S` of the slab along `s` (position of the wall).
+    pub fn length(&self) -> f64 {
+        match *self {
+            Self::Axisymmetric { aspect_ratio } => aspect_ratio,
+            Self::BoundaryLayer { far_field_length } => far_field_length,
+        }
+    }
+
+    /// Whether the weak form carries the weight `r` and the hoop strain `u_r / r`.
+    pub fn is_axisymmetric(&self) -> bool {
+        matches!(self, Self::Axisymmetric { .. })
+    }
+
+    /// Aspect ratio `A` (infinite for the boundary layer).
+    pub fn aspect_ratio(&self) -> f64 {
+        match *self {
+            Self::Axisymmetric { aspect_ratio } => aspect_ratio,
+            Self::BoundaryLayer { .. } => f64::INFINITY,
+        }
+    }
+
+    /// Integration measure `m(s)` of the surface: `r` (axisymmetric) or 1 (plane).
+    pub fn measure(&self, s: f64) -> f64 {
+        if self.is_axisymmetric() { s } else { 1.0 }
+    }
+
+    /// Weight `omega(s)` in the steady lubrication law `dP/ds = -F omega(s) / g^3`:
+    /// `1/r` for the radial source, 1 for the uniform 2D flux.
+    pub fn flux_weight(&self, s: f64) -> f64 {
+        if self.is_axisymmetric() { 1.0 / s } else { 1.0 }
+    }
+}
+
+/// Relative element-size function `phi` (see module docs); the constants are those the
+/// design's prototype found to give observed order ~4 in the fold value.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Grading {
+    /// Offset `delta` of the geometric grading into the rim corner (slab depths).
+    pub corner_offset: f64,
+    /// Length `x_c` over which the corner grading reaches unit size.
+    pub corner_length: f64,
+    /// Offset of the geometric grading towards the surface `z = 0`.
+    pub surface_offset: f64,
+    /// Length over which the surface grading reaches unit size.
+    pub surface_length: f64,
+    /// Distance from the wall up to which the size stays one (the boundary layer).
+    pub layer_length: f64,
+    /// Distance over which the size grows from one to `far_size` beyond the layer.
+    pub growth_length: f64,
+    /// Relative element size far from the wall.
+    pub far_size: f64,
+    /// Offset of the mild grading towards the axis `r = 0` (axisymmetric only).
+    pub axis_offset: f64,
+    /// Length over which the axis grading reaches unit size.
+    pub axis_length: f64,
+}
+
+impl Default for Grading {
+    fn default() -> Self {
+        Self {
+            corner_offset: 1e-4,
+            corner_length: 0.5,
+            surface_offset: 1e-4,
+            surface_length: 0.3,
+            layer_length: 3.0,
+            growth_length: 4.0,
+            far_size: 3.0,
+            axis_offset: 2e-3,
+            axis_length: 0.5,
+        }
+    }
+}
+
+impl Grading {
+    /// Relative size along `s` at position `s` for the given geometry.
+    fn size_along_s(&self, geometry: &Geometry, s: f64) -> f64 {
+        let dist = (geometry.length() - s).max(0.0);
+        let corner = ((dist + self.corner_offset) / self.corner_length).min(1.0);
+        let far = (1.0 + (dist - self.layer_length).max(0.0) / self.growth_length).min(self.far_size);
+        let mut phi = corner.min(far);
+        if geometry.is_axisymmetric() {
+            phi = phi.min((s + self.axis_offset) / self.axis_length);
+        }
+        phi
+    }
+
+    /// Relative size along `z` at depth `z`.
+    fn size_along_z(&self, z: f64) -> f64 {
+        ((z + self.surface_offset) / self.surface_length).min(1.0)
+    }
+}
+
+/// Mesh resolution: mapped spacing `base_spacing / 2^level`; the element count in each
+/// direction is `ceil(xi_total / base_spacing) * 2^level`, so levels nest exactly.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MeshSpec {
+    pub base_spacing: f64,
+    pub level: u32,
+}
+
+/// Accepted mapped spacings (finer meshes are too large for a dense compliance; coarser
+/// ones do not resolve the boundary layer).
+pub const SPACING_RANGE: (f64, f64) = (0.02, 1.0);
+/// Largest number of unknowns accepted for one slab solve.
+pub const MAX_DOFS: usize = 400_000;
+/// Mapped spacing of the coarsest named mesh.
+const COARSE_SPACING: f64 = 0.5;
+
+impl MeshSpec {
+    /// The named meshes: coarse (level 0), default (1), fine (2), xfine (3).
+    pub const NAMES: [&'static str; 4] = ["coarse", "default", "fine", "xfine"];
+
+    pub fn coarse() -> Self {
+        Self { base_spacing: COARSE_SPACING, level: 0 }
+    }
+
+    /// The default mesh: chosen so that its error in C is below 0.05 % (see README).
+    pub fn default_mesh() -> Self {
+        Self { base_spacing: COARSE_SPACING, level: 1 }
+    }
+
+    /// A mesh by name (`coarse`, `default`, `fine`, `xfine`) or by mapped spacing.
+    pub fn parse(text: &str) -> Result<Self, SolverError> {
+        if let Some(level) = Self::NAMES.iter().position(|n| *n == text) {
+            return Ok(Self { base_spacing: COARSE_SPACING, level: level as u32 });
+        }
+        let bad = || SolverError::InvalidMesh {
+            given: text.to_string(),
+            accepted: format!(
+                "one of {} or a mapped spacing in [{}, {}]",
+                Self::NAMES.join(", "),
+                SPACING_RANGE.0,
+                SPACING_RANGE.1
+            ),
+        };
+        let spacing: f64 = text.trim().parse().map_err(|_| bad())?;
+        if !(spacing.is_finite() && (SPACING_RANGE.0..=SPACING_RANGE.1).contains(&spacing)) {
+            return Err(bad());
+        }
+        Ok(Self { base_spacing: spacing, level: 0 })
+    }
+
+    /// The same mesh refined `extra` more times (spacing halved each time).
+    pub fn refined(&self, extra: u32) -> Self {
+        Self { base_spacing: self.base_spacing, level: self.level + extra }
+    }
+
+    /// Mapped spacing `Delta xi` of this mesh.
+    pub fn spacing(&self) -> f64 {
+        self.base_spacing / f64::from(1u32 << self.level)
+    }
+
+    /// A human-readable label (`default`, or `spacing 0.3`).
+    pub fn label(&self) -> String {
+        if self.base_spacing == COARSE_SPACING && (self.level as usize) < Self::NAMES.len() {
+            Self::NAMES[self.level as usize].to_string()
+        } else {
+            format!("spacing {}", self.spacing())
+        }
+    }
+}
+
+/// A tensor-product mesh of rectangles: element vertices along `s` and along `z`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Mesh {
+    pub geometry: Geometry,
+    pub spec: MeshSpec,
+    /// Element vertices along `s`, from 0 to `S`.
+    pub s_vertices: Vec<f64>,
+    /// Element vertices along `z`, from 0 (surface) to 1 (bonded base).
+    pub z_vertices: Vec<f64>,
+}
+
+impl Mesh {
+    /// Builds the graded mesh for `geometry` at resolution `spec`.
+    pub fn new(geometry: Geometry, spec: MeshSpec, grading: &Grading) -> Result<Self, SolverError> {
+        let spacing = spec.spacing();
+        if !(spacing.is_finite() && spacing > 0.0 && spec.level <= 8) {
+            return Err(SolverError::InvalidMesh {
+                given: spec.label(),
+                accepted: "a positive spacing, at most 8 refinements".into(),
+            });
+        }
+        let s_len = geometry.length();
+        let phi_s = |s: f64| grading.size_along_s(&geometry, s);
+        let phi_z = |z: f64| grading.size_along_z(z);
+        let scale = 1usize << spec.level;
+        let n_s = (mapped_length(&phi_s, s_len) / spec.base_spacing).ceil().max(1.0) as usize * scale;
+        let n_z = (mapped_length(&phi_z, 1.0) / spec.base_spacing).ceil().max(1.0) as usize * scale;
+        let mesh = Self {
+            geometry,
+            spec,
+            s_vertices: mapped_nodes(&phi_s, s_len, n_s),
+            z_vertices: mapped_nodes(&phi_z, 1.0, n_z),
+        };
+        let dofs = mesh.dof_estimate();
+        if dofs > MAX_DOFS {
+            return Err(SolverError::InvalidMesh {
+                given: format!("{} ({} unknowns)", spec.label(), dofs),
+                accepted: format!("at most {MAX_DOFS} unknowns: choose a coarser mesh"),
+            });
+        }
+        Ok(mesh)
+    }
+
+    /// Number of elements along `s`.
+    pub fn n_s(&self) -> usize {
+        self.s_vertices.len() - 1
+    }
+
+    /// Number of elements along `z`.
+    pub fn n_z(&self) -> usize {
+        self.z_vertices.len() - 1
+    }
+
+    /// Positions of the Q2 nodes along `s` (vertices and element midpoints).
+    pub fn s_nodes(&self) -> Vec<f64> {
+        quadratic_nodes(&self.s_vertices)
+    }
+
+    /// Positions of the Q2 nodes along `z`.
+    pub fn z_nodes(&self) -> Vec<f64> {
+        quadratic_nodes(&self.z_vertices)
+    }
+
+    /// Total unknowns of the Taylor–Hood system before boundary conditions.
+    pub fn dof_estimate(&self) -> usize {
+        let (ns, nz) = (self.n_s(), self.n_z());
+        2 * (2 * ns + 1) * (2 * nz + 1) + (ns + 1) * (nz + 1)
+    }
+
+    /// Smallest element size along `s` (at the rim corner).
+    pub fn min_size_s(&self) -> f64 {
+        min_gap(&self.s_vertices)
+    }
+
+    /// Smallest element size along `z` (at the surface).
+    pub fn min_size_z(&self) -> f64 {
+        min_gap(&self.z_vertices)
+    }
+}
+
+fn min_gap(v: &[f64]) -> f64 {
+    v.windows(2).map(|w| w[1] - w[0]).fold(f64::INFINITY, f64::min)
+}
+
+fn quadratic_nodes(vertices: &[f64]) -> Vec<f64> {
+    let mut nodes = Vec::with_capacity(2 * vertices.len() - 1);
+    for w in vertices.windows(2) {
+        nodes.push(w[0]);
+        nodes.push(0.5 * (w[0] + w[1]));
+    }
+    nodes.push(*vertices.last().expect("a mesh has vertices"));
+    nodes
+}
+
+/// Step of the mapped-coordinate integration (in `xi`).
+const XI_STEP: f64 = 2e-3;
+
+/// One classical Runge–Kutta step of `dx/dxi = phi(x)`.
+fn rk4(phi: &impl Fn(f64) -> f64, x: f64, h: f64) -> f64 {
+    let k1 = phi(x);
+    let k2 = phi(x + 0.5 * h * k1);
+    let k3 = phi(x + 0.5 * h * k2);
+    let k4 = phi(x + h * k3);
+    x + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+}
+
+/// Total mapped length `xi(len) = int_0^len dx / phi(x)`, by integrating `dx/dxi = phi`.
+fn mapped_length(phi: &impl Fn(f64) -> f64, len: f64) -> f64 {
+    let mut x = 0.0;
+    let mut xi = 0.0;
+    loop {
+        let next = rk4(phi, x, XI_STEP);
+        if next >= len {
+            // Final fractional step, refined twice by the local slope.
+            let mut h = (len - x) / phi(x);
+            for _ in 0..2 {
+                let reached = rk4(phi, x, h);
+                h += (len - reached) / phi(reached);
+            }
+            return xi + h;
+        }
+        x = next;
+        xi += XI_STEP;
+    }
+}
+
+/// `n + 1` nodes from 0 to `len`, uniform in the mapped coordinate.
+fn mapped_nodes(phi: &impl Fn(f64) -> f64, len: f64, n: usize) -> Vec<f64> {
+    let total = mapped_length(phi, len);
+    let per_element = (total / n as f64 / XI_STEP).ceil().max(1.0) as usize;
+    let h = total / (n * per_element) as f64;
+    let mut nodes = Vec::with_capacity(n + 1);
+    let mut x = 0.0;
+    nodes.push(0.0);
+    for _ in 1..n {
+        for _ in 0..per_element {
+            x = rk4(phi, x, h);
+        }
+        nodes.push(x);
+    }
+    nodes.push(len);
+    nodes
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mesh_levels_nest_and_grade_into_the_corner() {
+        let g = Geometry::axisymmetric(8.57).unwrap();
+        let coarse = Mesh::new(g, MeshSpec::coarse(), &Grading::default()).unwrap();
+        let fine = Mesh::new(g, MeshSpec::coarse().refined(1), &Grading::default()).unwrap();
+        assert_eq!(fine.n_s(), 2 * coarse.n_s());
+        assert_eq!(fine.n_z(), 2 * coarse.n_z());
+        for (k, v) in coarse.s_vertices.iter().enumerate() {
+            assert!((fine.s_vertices[2 * k] - v).abs() < 1e-9, "s node {k} not nested");
+        }
+        // Strictly increasing, ending on the wall and the base.
+        assert!(fine.s_vertices.windows(2).all(|w| w[1] > w[0]));
+        assert_eq!(*fine.s_vertices.last().unwrap(), 8.57);
+        assert_eq!(*fine.z_vertices.last().unwrap(), 1.0);
+        // Corner element far smaller than the interior ones; the axis grading mild.
+        let sizes: Vec<f64> = fine.s_vertices.windows(2).map(|w| w[1] - w[0]).collect();
+        let last = *sizes.last().unwrap();
+        assert!(last < 1e-3, "corner element {last}");
+        assert!(sizes[0] > 1e-4 && sizes[0] < 5e-3, "axis element {}", sizes[0]);
+        assert!(sizes.iter().cloned().fold(0.0, f64::max) > 0.3);
+    }
+
+    #[test]
+    fn bad_meshes_are_refused_with_the_range() {
+        assert!(MeshSpec::parse("default").is_ok());
+        assert!(MeshSpec::parse("0.3").is_ok());
+        for bad in ["medium", "0", "-1", "5", "nan", ""] {
+            let e = MeshSpec::parse(bad).unwrap_err().to_string();
+            assert!(e.contains("mesh") && e.contains("coarse"), "{bad}: {e}");
+        }
+        let g = Geometry::axisymmetric(100.0).unwrap();
+        let spec = MeshSpec { base_spacing: 0.02, level: 3 };
+        let e = Mesh::new(g, spec, &Grading::default()).unwrap_err().to_string();
+        assert!(e.contains("unknowns"), "{e}");
+    }
+
+    #[test]
+    fn bad_geometry_is_refused_with_the_range() {
+        for a in [0.0, -1.0, f64::NAN, f64::INFINITY, 1e6] {
+            let e = Geometry::axisymmetric(a).unwrap_err().to_string();
+            assert!(e.contains("aspect") && e.contains("0.25"), "{a}: {e}");
+        }
+        assert!(Geometry::boundary_layer(2.0).is_err());
+        assert!(Geometry::boundary_layer(10.0).is_ok());
+    }
+}

@@ -1,0 +1,650 @@
+//! Steady states of the coupled slab–lubrication problem, their branch and its fold.
+//!
+//! Owns the nonlinear surface problem
+//!
+//! ```text
+//!   R(w, F) = w - F (K h(w) + w_D) = 0,
+//! ```
+//!
+//! with `K` the surface compliance, `F h(w)` the lubrication load
+//! ([`crate::lubrication`]) and `w_D` the deflection that the far-field profile imposes at
+//! unit rim flux (2D boundary layer only; zero for the confined cell). `F` is the FSI
+//! parameter `12 mu Q d/(2 pi G b^4)` for the cell and the rim flux `Lambda` for the layer.
+//!
+//! The branch is traced from `F = 0` with the deflection at the current minimum node as
+//! the continuation parameter (re-selected each step: the bulge moves towards the wall as
+//! it grows), each point solved by Newton on the bordered system
+//! `[[J, R_F], [e_m^T, 0]]` with the analytic Jacobian `J = I - F K dh/dw`. The fold (max
+//! F) is bracketed by the sign change of the tangent's `dF/dtau`, then located by an
+//! Illinois (modified false-position) iteration on `dF/dtau = 0` with the node fixed.
+//! [`Continuation`] is a state machine a caller steps, observes and may stop at any point.
+
+use crate::elastic::SlabOperator;
+use crate::error::SolverError;
+use crate::lubrication::{SurfaceCoupling, deflection_minimum, deflection_volume};
+use crate::mesh::{Geometry, Grading, Mesh, MeshSpec};
+use faer::Mat;
+use faer::linalg::solvers::Solve;
+use serde::{Deserialize, Serialize};
+use std::time::Instant;
+
+/// Wall-clock seconds spent in each phase of a solve.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct PhaseTiming {
+    pub mesh: f64,
+    pub factorisation: f64,
+    pub compliance: f64,
+    pub continuation: f64,
+}
+
+impl PhaseTiming {
+    pub fn total(&self) -> f64 {
+        self.mesh + self.factorisation + self.compliance + self.continuation
+    }
+}
+
+/// What a mesh is, for reports.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MeshSummary {
+    pub label: String,
+    pub spacing: f64,
+    pub elements_s: usize,
+    pub elements_z: usize,
+    pub unknowns: usize,
+    pub surface_nodes: usize,
+    pub min_element_s: f64,
+    pub min_element_z: f64,
+}
+
+impl MeshSummary {
+    fn of(mesh: &Mesh, unknowns: usize) -> Self {
+        Self {
+            label: mesh.spec.label(),
+            spacing: mesh.spec.spacing(),
+            elements_s: mesh.n_s(),
+            elements_z: mesh.n_z(),
+            unknowns,
+            surface_nodes: 2 * mesh.n_s() + 1,
+            min_element_s: mesh.min_size_s(),
+            min_element_z: mesh.min_size_z(),
+        }
+    }
+}
+
+/// Tolerances and step sizes of the steady solver.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SteadySettings {
+    /// Newton stops when `max|R| < newton_tolerance * max(1, max|w|)`.
+    pub newton_tolerance: f64,
+    pub max_newton_iterations: usize,
+    /// First continuation step in bulge height.
+    pub initial_step: f64,
+    /// Largest continuation step in bulge height (design.md §4: ~0.04 works).
+    pub max_step: f64,
+    /// Smallest step before the continuation gives up.
+    pub min_step: f64,
+    /// Relative width in `tau` to which the fold is bracketed.
+    pub fold_tolerance: f64,
+}
+
+impl Default for SteadySettings {
+    fn default() -> Self {
+        Self {
+            newton_tolerance: 1e-11,
+            max_newton_iterations: 30,
+            initial_step: 0.01,
+            max_step: 0.04,
+            min_step: 1e-5,
+            fold_tolerance: 1e-10,
+        }
+    }
+}
+
+/// One steady state: the surface deflection and what is reported about it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SteadyState {
+    /// FSI parameter `F` (the rim flux `Lambda` for the boundary layer).
+    pub flux: f64,
+    /// Surface deflection `w` at the surface nodes (units of `b`; positive widens the gap).
+    pub deflection: Vec<f64>,
+}
+
+/// A point of the steady branch.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct BranchPoint {
+    /// FSI parameter `F` (= `Lambda` for the boundary layer).
+    pub flux: f64,
+    /// Rim-local flux `Lambda = F / A = Q / Q_c*`.
+    pub rim_flux: f64,
+    /// Bulge height `beta = -min w` (units of `b`).
+    pub bulge_height: f64,
+    /// Minimum gap `1 - beta` (units of `b`).
+    pub min_gap: f64,
+    /// Boundary-layer width `L_BL = A - r_bulge` (slab depths).
+    pub boundary_layer_width: f64,
+    /// Central deflection `w(0)` (cell only).
+    pub central_deflection: Option<f64>,
+}
+
+/// The fold of the steady branch: the critical flux beyond which no steady state exists.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FoldResult {
+    pub geometry: Geometry,
+    pub mesh: MeshSummary,
+    /// Critical FSI parameter `F_c` (= `Lambda_c` in 2D).
+    pub f_crit: f64,
+    /// Critical constant `C = F_c / A` (= `Lambda_c` in 2D).
+    pub c_crit: f64,
+    /// Bulge height at the fold.
+    pub beta_crit: f64,
+    /// `L_BL = A - r_bulge` at the fold.
+    pub l_bl: f64,
+    /// Central deflection `w(0)` at the fold (cell only).
+    pub w0: Option<f64>,
+    /// `dF/dtau` at the located fold (zero at an exact fold).
+    pub fold_slope: f64,
+    /// Width in `tau` of the final fold bracket.
+    pub fold_bracket: f64,
+    /// Branch points traced up to the fold.
+    pub branch_points: usize,
+    pub timing: PhaseTiming,
+}
+
+/// The discretised steady problem on one mesh: compliance, coupling, far-field response.
+pub struct SteadyProblem {
+    geometry: Geometry,
+    mesh: MeshSummary,
+    coupling: SurfaceCoupling,
+    compliance: Mat<f64>,
+    /// Surface deflection of the far-field profile at unit rim flux (zero for the cell).
+    far_field: Vec<f64>,
+    settings: SteadySettings,
+    timing: PhaseTiming,
+}
+
+impl std::fmt::Debug for SteadyProblem {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SteadyProblem").field("geometry", &self.geometry).field("mesh", &self.mesh).finish()
+    }
+}
+
+/// A converged point with its tangent (with respect to the node it was solved at).
+#[derive(Debug, Clone)]
+struct Solved {
+    w: Vec<f64>,
+    flux: f64,
+    node: usize,
+    tangent_w: Vec<f64>,
+    /// `dF/dtau`, `tau = -w[node]`.
+    tangent_f: f64,
+}
+
+impl SteadyProblem {
+    /// Meshes, assembles and factorises the slab, and builds the compliance.
+    pub fn new(geometry: Geometry, spec: MeshSpec) -> Result<Self, SolverError> {
+        Self::with_settings(geometry, spec, &Grading::default(), SteadySettings::default())
+    }
+
+    pub fn with_settings(
+        geometry: Geometry,
+        spec: MeshSpec,
+        grading: &Grading,
+        settings: SteadySettings,
+    ) -> Result<Self, SolverError> {
+        let mut timing = PhaseTiming::default();
+        let t = Instant::now();
+        let mesh = Mesh::new(geometry, spec, grading)?;
+        timing.mesh = t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        let op = SlabOperator::new(mesh)?;
+        timing.factorisation = t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        let compliance = op.surface_compliance();
+        let far_field = if geometry.is_axisymmetric() {
+            vec![0.0; op.surface_nodes().len()]
+        } else {
+            op.solve(&vec![0.0; op.n_total()], Some(&op.far_field_values())).surface_deflection()
+        };
+        timing.compliance = t.elapsed().as_secs_f64();
+        let coupling = SurfaceCoupling::new(geometry, op.surface_nodes());
+        let mesh = MeshSummary::of(op.mesh(), op.n_free());
+        Ok(Self { geometry, mesh, coupling, compliance, far_field, settings, timing })
+    }
+
+    pub fn geometry(&self) -> Geometry {
+        self.geometry
+    }
+
+    pub fn mesh(&self) -> &MeshSummary {
+        &self.mesh
+    }
+
+    pub fn timing(&self) -> PhaseTiming {
+        self.timing
+    }
+
+    pub fn settings(&self) -> &SteadySettings {
+        &self.settings
+    }
+
+    /// Surface node positions `s_i`.
+    pub fn nodes(&self) -> &[f64] {
+        self.coupling.nodes()
+    }
+
+    /// The surface compliance `K`.
+    pub fn compliance(&self) -> &Mat<f64> {
+        &self.compliance
+    }
+
+    /// The lubrication coupling on the surface.
+    pub fn coupling(&self) -> &SurfaceCoupling {
+        &self.coupling
+    }
+
+    /// Deflection per unit flux, `K h(w) + w_D`, or `None` where the gap has closed.
+    pub fn response_per_flux(&self, w: &[f64]) -> Option<Vec<f64>> {
+        let h = self.coupling.load_per_flux(w)?;
+        let n = h.len();
+        let mut out = self.far_field.clone();
+        for j in 0..n {
+            if h[j] != 0.0 {
+                for (i, o) in out.iter_mut().enumerate() {
+                    *o += self.compliance[(i, j)] * h[j];
+                }
+            }
+        }
+        Some(out)
+    }
+
+    /// `J = I - F K dh/dw` (dense `n x n`).
+    fn jacobian(&self, w: &[f64], flux: f64) -> Mat<f64> {
+        let hjac = self.coupling.load_jacobian(w);
+        let kh = &self.compliance * &hjac;
+        let n = w.len();
+        Mat::from_fn(n, n, |i, j| if i == j { 1.0 } else { 0.0 } - flux * kh[(i, j)])
+    }
+
+    fn tolerance(&self, w: &[f64]) -> f64 {
+        self.settings.newton_tolerance * w.iter().fold(1.0_f64, |m, v| m.max(v.abs()))
+    }
+
+    /// The steady state at flux `flux`, by Newton from `guess` (or from the linear
+    /// response when `None`). Fails if Newton does not converge (e.g. beyond the fold).
+    pub fn solve_at_flux(&self, flux: f64, guess: Option<&[f64]>) -> Result<SteadyState, SolverError> {
+        if !(flux.is_finite() && flux >= 0.0) {
+            return Err(SolverError::InvalidParameter { name: "flux", value: flux, accepted: "a finite F >= 0".into() });
+        }
+        let n = self.nodes().len();
+        let mut w = match guess {
+            Some(g) => g.to_vec(),
+            None => {
+                let lin = self.response_per_flux(&vec![0.0; n]).expect("the undeformed gap is open");
+                lin.iter().map(|v| flux * v).collect()
+            }
+        };
+        let mut residual = f64::INFINITY;
+        for it in 0..self.settings.max_newton_iterations {
+            let Some(resp) = self.response_per_flux(&w) else {
+                return Err(SolverError::GapClosed { context: format!("in the steady solve at F = {flux}"), min_gap: self.coupling.min_gap_at_points(&w) });
+            };
+            let r: Vec<f64> = w.iter().zip(&resp).map(|(wi, ri)| wi - flux * ri).collect();
+            residual = r.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+            if residual < self.tolerance(&w) {
+                return Ok(SteadyState { flux, deflection: w });
+            }
+            let jac = self.jacobian(&w, flux);
+            let mut rhs = Mat::from_fn(n, 1, |i, _| -r[i]);
+            jac.partial_piv_lu().solve_in_place(rhs.as_mut());
+            let delta: Vec<f64> = (0..n).map(|i| rhs[(i, 0)]).collect();
+            w = self.damped_update(&w, &delta).ok_or_else(|| SolverError::NewtonFailed {
+                context: format!("at F = {flux} (iteration {it}: the update closes the gap)"),
+                residual,
+                iterations: it,
+            })?;
+        }
+        Err(SolverError::NewtonFailed {
+            context: format!("at F = {flux}"),
+            residual,
+            iterations: self.settings.max_newton_iterations,
+        })
+    }
+
+    /// `w + lambda delta` with `lambda` halved until the gap stays open.
+    fn damped_update(&self, w: &[f64], delta: &[f64]) -> Option<Vec<f64>> {
+        let mut lambda = 1.0;
+        for _ in 0..20 {
+            let next: Vec<f64> = w.iter().zip(delta).map(|(a, d)| a + lambda * d).collect();
+            if self.coupling.min_gap_at_points(&next) > 0.0 {
+                return Some(next);
+            }
+            lambda *= 0.5;
+        }
+        None
+    }
+
+    /// The bordered matrix `[[J, -(K h + w_D)], [e_m^T, 0]]` at `(w, F)`.
+    fn bordered(&self, w: &[f64], flux: f64, resp: &[f64], node: usize) -> Mat<f64> {
+        let n = w.len();
+        let jac = self.jacobian(w, flux);
+        Mat::from_fn(n + 1, n + 1, |i, j| match (i < n, j < n) {
+            (true, true) => jac[(i, j)],
+            (true, false) => -resp[i],
+            (false, true) => if j == node { 1.0 } else { 0.0 },
+            (false, false) => 0.0,
+        })
+    }
+
+    /// Solves `R(w, F) = 0, w[node] = -tau` by Newton on the bordered system from the
+    /// guess, and returns the point with its tangent `d(w, F)/dtau`.
+    fn solve_at_node(&self, node: usize, tau: f64, w0: &[f64], f0: f64) -> Result<Solved, SolverError> {
+        let n = w0.len();
+        let mut w = w0.to_vec();
+        let mut flux = f0;
+        let mut residual = f64::INFINITY;
+        for it in 0..self.settings.max_newton_iterations {
+            let resp = self.response_per_flux(&w).ok_or_else(|| SolverError::GapClosed {
+                context: format!("while continuing at bulge parameter {tau:.5}"),
+                min_gap: self.coupling.min_gap_at_points(&w),
+            })?;
+            let r: Vec<f64> = w.iter().zip(&resp).map(|(wi, ri)| wi - flux * ri).collect();
+            let c = w[node] + tau;
+            residual = r.iter().fold(c.abs(), |m, v| m.max(v.abs()));
+            let m = self.bordered(&w, flux, &resp, node);
+            let lu = m.partial_piv_lu();
+            if residual < self.tolerance(&w) {
+                let mut t = Mat::<f64>::zeros(n + 1, 1);
+                t[(n, 0)] = -1.0;
+                lu.solve_in_place(t.as_mut());
+                let tangent_w: Vec<f64> = (0..n).map(|i| t[(i, 0)]).collect();
+                let tangent_f = t[(n, 0)];
+                if !tangent_f.is_finite() {
+                    break;
+                }
+                return Ok(Solved { w, flux, node, tangent_w, tangent_f });
+            }
+            if !residual.is_finite() || residual > 1e6 {
+                break;
+            }
+            let mut rhs = Mat::from_fn(n + 1, 1, |i, _| if i < n { -r[i] } else { -c });
+            lu.solve_in_place(rhs.as_mut());
+            let delta: Vec<f64> = (0..n).map(|i| rhs[(i, 0)]).collect();
+            let df = rhs[(n, 0)];
+            let mut lambda = 1.0;
+            let mut accepted = false;
+            for _ in 0..20 {
+                let next: Vec<f64> = w.iter().zip(&delta).map(|(a, d)| a + lambda * d).collect();
+                if self.coupling.min_gap_at_points(&next) > 0.0 {
+                    w = next;
+                    flux += lambda * df;
+                    accepted = true;
+                    break;
+                }
+                lambda *= 0.5;
+            }
+            if !accepted {
+                return Err(SolverError::NewtonFailed {
+                    context: format!("at bulge parameter {tau:.5} (iteration {it}: the update closes the gap)"),
+                    residual,
+                    iterations: it,
+                });
+            }
+        }
+        Err(SolverError::NewtonFailed {
+            context: format!("at bulge parameter {tau:.5} near F = {flux:.6}"),
+            residual,
+            iterations: self.settings.max_newton_iterations,
+        })
+    }
+
+    /// What is reported about a state.
+    pub fn describe(&self, flux: f64, w: &[f64]) -> BranchPoint {
+        let nodes = self.nodes();
+        let (min_w, s_min) = deflection_minimum(nodes, w);
+        let length = self.geometry.length();
+        BranchPoint {
+            flux,
+            rim_flux: match self.geometry {
+                Geometry::Axisymmetric { aspect_ratio } => flux / aspect_ratio,
+                Geometry::BoundaryLayer { .. } => flux,
+            },
+            bulge_height: -min_w,
+            min_gap: 1.0 + min_w,
+            boundary_layer_width: length - s_min,
+            central_deflection: self.geometry.is_axisymmetric().then(|| w[0]),
+        }
+    }
+
+    /// `int w m ds` over the surface (zero for the confined cell; `-Lambda/3` in 2D).
+    pub fn deflection_volume(&self, w: &[f64]) -> f64 {
+        deflection_volume(&self.geometry, self.nodes(), w)
+    }
+
+    /// Starts a continuation of the steady branch from `F = 0`.
+    pub fn continuation(&self) -> Result<Continuation<'_>, SolverError> {
+        Continuation::new(self)
+    }
+
+    /// Traces the branch to the fold and locates it.
+    pub fn fold(&self) -> Result<FoldResult, SolverError> {
+        let t = Instant::now();
+        let mut cont = self.continuation()?;
+        let fold = loop {
+            match cont.step()? {
+                Step::Fold(state) => break state,
+                Step::Point(p) if p.bulge_height > 0.995 => {
+                    return Err(SolverError::NoFold { bulge_height: p.bulge_height, flux: p.flux });
+                }
+                Step::Point(_) => {}
+            }
+        };
+        let mut timing = self.timing;
+        timing.continuation = t.elapsed().as_secs_f64();
+        Ok(self.fold_result(&fold, cont.points.len(), timing))
+    }
+
+    fn fold_result(&self, fold: &FoldState, branch_points: usize, timing: PhaseTiming) -> FoldResult {
+        let p = self.describe(fold.state.flux, &fold.state.w);
+        FoldResult {
+            geometry: self.geometry,
+            mesh: self.mesh.clone(),
+            f_crit: p.flux,
+            c_crit: p.rim_flux,
+            beta_crit: p.bulge_height,
+            l_bl: p.boundary_layer_width,
+            w0: p.central_deflection,
+            fold_slope: fold.state.tangent_f,
+            fold_bracket: fold.bracket,
+            branch_points,
+            timing,
+        }
+    }
+
+    /// Traces the branch from `F = 0` until the bulge height reaches `max_bulge`,
+    /// locating the fold on the way. Returns every point (and the fold, if passed).
+    pub fn branch(&self, max_bulge: f64) -> Result<(Vec<BranchPoint>, Option<FoldResult>), SolverError> {
+        if !(max_bulge.is_finite() && max_bulge > 0.0 && max_bulge < 0.99) {
+            return Err(SolverError::InvalidParameter { name: "max-bulge", value: max_bulge, accepted: "a bulge height in (0, 0.99)".into() });
+        }
+        let t = Instant::now();
+        let mut cont = self.continuation()?;
+        let mut fold = None;
+        loop {
+            match cont.step()? {
+                Step::Fold(state) => fold = Some(state),
+                Step::Point(p) if p.bulge_height >= max_bulge => break,
+                Step::Point(_) => {}
+            }
+        }
+        let mut timing = self.timing;
+        timing.continuation = t.elapsed().as_secs_f64();
+        let fold = fold.map(|f| self.fold_result(&f, cont.points.len(), timing));
+        Ok((cont.points, fold))
+    }
+}
+
+/// The located fold: the state and the width of its final bracket.
+#[derive(Debug, Clone)]
+pub struct FoldState {
+    state: Solved,
+    bracket: f64,
+}
+
+impl FoldState {
+    pub fn flux(&self) -> f64 {
+        self.state.flux
+    }
+    pub fn deflection(&self) -> &[f64] {
+        &self.state.w
+    }
+}
+
+/// What one continuation step produced.
+#[derive(Debug, Clone)]
+pub enum Step {
+    /// A new branch point.
+    Point(BranchPoint),
+    /// The fold was passed and located (the next step continues beyond it).
+    Fold(FoldState),
+}
+
+/// Pseudo-arclength continuation in the bulge parameter, steppable by the caller.
+pub struct Continuation<'a> {
+    problem: &'a SteadyProblem,
+    current: Solved,
+    step: f64,
+    pending_fold: Option<FoldState>,
+    fold_found: bool,
+    /// Points accepted so far.
+    pub points: Vec<BranchPoint>,
+}
+
+impl<'a> Continuation<'a> {
+    fn new(problem: &'a SteadyProblem) -> Result<Self, SolverError> {
+        let n = problem.nodes().len();
+        let linear = problem.response_per_flux(&vec![0.0; n]).expect("the undeformed gap is open");
+        let (node, w_min) = argmin(&linear);
+        if !(w_min < 0.0) {
+            return Err(SolverError::NoFold { bulge_height: 0.0, flux: 0.0 });
+        }
+        let s = &problem.settings;
+        let tau = s.initial_step;
+        let f0 = tau / -w_min;
+        let guess: Vec<f64> = linear.iter().map(|v| f0 * v).collect();
+        let current = problem.solve_at_node(node, tau, &guess, f0)?;
+        let points = vec![problem.describe(current.flux, &current.w)];
+        Ok(Self { problem, current, step: s.max_step.min(2.0 * s.initial_step), pending_fold: None, fold_found: false, points })
+    }
+
+    /// The current (last accepted) point.
+    pub fn current(&self) -> BranchPoint {
+        self.problem.describe(self.current.flux, &self.current.w)
+    }
+
+    /// The current deflection.
+    pub fn deflection(&self) -> &[f64] {
+        &self.current.w
+    }
+
+    /// Advances by one accepted point (or reports the fold once, when it is passed).
+    pub fn step(&mut self) -> Result<Step, SolverError> {
+        if let Some(f) = self.pending_fold.take() {
+            return Ok(Step::Fold(f));
+        }
+        let p = self.problem;
+        let s = p.settings;
+        // Re-select the parameter node: the current minimum.
+        let (node, _) = argmin(&self.current.w);
+        let base = if node == self.current.node {
+            self.current.clone()
+        } else {
+            p.solve_at_node(node, -self.current.w[node], &self.current.w, self.current.flux)?
+        };
+        loop {
+            let tau = -base.w[node] + self.step;
+            let guess: Vec<f64> = base.w.iter().zip(&base.tangent_w).map(|(w, t)| w + self.step * t).collect();
+            let f_guess = base.flux + self.step * base.tangent_f;
+            match p.solve_at_node(node, tau, &guess, f_guess) {
+                Ok(next) => {
+                    if !self.fold_found && base.tangent_f > 0.0 && next.tangent_f <= 0.0 {
+                        self.pending_fold = Some(self.locate_fold(&base, &next)?);
+                        self.fold_found = true;
+                    }
+                    self.current = next;
+                    self.step = (self.step * 1.5).min(s.max_step);
+                    let point = p.describe(self.current.flux, &self.current.w);
+                    self.points.push(point);
+                    return Ok(Step::Point(point));
+                }
+                Err(e) => {
+                    self.step *= 0.5;
+                    if self.step < s.min_step {
+                        let point = self.current();
+                        let _ = e;
+                        return Err(SolverError::ContinuationStalled {
+                            bulge_height: point.bulge_height,
+                            flux: point.flux,
+                            min_step: s.min_step,
+                        });
+                    }
+                }
+            }
+        }
+    }
+
+    /// Locates the fold between `a` (rising) and `b` (falling), both solved at one node.
+    fn locate_fold(&self, a: &Solved, b: &Solved) -> Result<FoldState, SolverError> {
+        let p = self.problem;
+        let node = a.node;
+        let (mut ta, mut fa) = (-a.w[node], a.tangent_f);
+        let (mut tb, mut fb) = (-b.w[node], b.tangent_f);
+        let (wa, wb) = (a.w.clone(), b.w.clone());
+        let (flux_a, flux_b) = (a.flux, b.flux);
+        let (t0, t1) = (ta, tb);
+        let mut best = if fa.abs() < fb.abs() { a.clone() } else { b.clone() };
+        let mut side = 0i8;
+        for _ in 0..100 {
+            if (tb - ta).abs() < p.settings.fold_tolerance * tb.abs().max(1.0) {
+                break;
+            }
+            let mut t = (ta * fb - tb * fa) / (fb - fa);
+            if !(t > ta.min(tb) && t < ta.max(tb)) {
+                t = 0.5 * (ta + tb);
+            }
+            // Guess by interpolating the bracket's end states.
+            let x = (t - t0) / (t1 - t0);
+            let guess: Vec<f64> = wa.iter().zip(&wb).map(|(u, v)| u + x * (v - u)).collect();
+            let f_guess = flux_a + x * (flux_b - flux_a);
+            let mid = p.solve_at_node(node, t, &guess, f_guess)?;
+            let fm = mid.tangent_f;
+            if fm.abs() < best.tangent_f.abs() {
+                best = mid.clone();
+            }
+            if fm == 0.0 {
+                ta = t;
+                tb = t;
+                break;
+            }
+            if (fm > 0.0) == (fa > 0.0) {
+                ta = t;
+                fa = fm;
+                if side == -1 {
+                    fb *= 0.5; // Illinois: halve the retained end
+                }
+                side = -1;
+            } else {
+                tb = t;
+                fb = fm;
+                if side == 1 {
+                    fa *= 0.5;
+                }
+                side = 1;
+            }
+        }
+        Ok(FoldState { state: best, bracket: (tb - ta).abs() })
+    }
+}
+
+fn argmin(v: &[f64]) -> (usize, f64) {
+    v.iter().enumerate().fold((0, f64::INFINITY), |(bi, bv), (i, &x)| if x < bv { (i, x) } else { (bi, bv) })
+}
