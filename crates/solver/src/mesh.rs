@@ -121,7 +121,7 @@ impl Default for Grading {
         Self {
             corner_offset: 1e-4,
             corner_length: 0.5,
-            surface_offset: 1e-4,
+            surface_offset: 1e-3,
             surface_length: 0.3,
             layer_length: 3.0,
             growth_length: 4.0,
@@ -136,7 +136,9 @@ impl Grading {
     /// Relative size along `s` at position `s` for the given geometry.
     fn size_along_s(&self, geometry: &Geometry, s: f64) -> f64 {
         let dist = (geometry.length() - s).max(0.0);
-        let corner = ((dist + self.corner_offset) / self.corner_length).min(1.0);
+        // Geometric into the corner; beyond `corner_length` this exceeds one and the
+        // layer/far-field size below takes over.
+        let corner = (dist + self.corner_offset) / self.corner_length;
         let far = (1.0 + (dist - self.layer_length).max(0.0) / self.growth_length).min(self.far_size);
         let mut phi = corner.min(far);
         if geometry.is_axisymmetric() {

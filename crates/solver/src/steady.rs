@@ -148,6 +148,9 @@ pub struct FoldResult {
     /// Branch points traced up to the fold.
     pub branch_points: usize,
     pub timing: PhaseTiming,
+    /// Surface deflection at the fold (at the surface nodes).
+    #[serde(skip)]
+    pub deflection: Vec<f64>,
 }
 
 /// The discretised steady problem on one mesh: compliance, coupling, far-field response.
@@ -457,6 +460,7 @@ impl SteadyProblem {
             fold_bracket: fold.bracket,
             branch_points,
             timing,
+            deflection: fold.state.w.clone(),
         }
     }
 
