@@ -1,1 +1,266 @@
-fn main(){}
+//! `softfuse`: the command-line front end.
+//!
+//! Owns argument parsing, the one-line error contract (a message naming the argument and
+//! what it accepts, exit code 2) and the formatting of results as text, CSV or JSON. It
+//! computes no physics: every number comes from softfuse-solver.
+
+mod report;
+
+use clap::{Args, Parser, Subcommand};
+use softfuse_solver::mesh::{DEFAULT_FAR_FIELD_LENGTH, Geometry, MeshSpec};
+use softfuse_solver::{SolverError, SteadyProblem};
+use std::process::ExitCode;
+
+/// Design tool for soft fluidic fuses (compliant Hele-Shaw cells that choke above a
+/// critical flux).
+#[derive(Debug, Parser)]
+#[command(name = "softfuse", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Fold of the steady branch: the critical constant C(A) = F_c/A (Lambda_c for A = inf).
+    Fold(FoldArgs),
+    /// The steady branch from F = 0 through the fold (F, Lambda, bulge height, w(0), L_BL).
+    Branch(BranchArgs),
+    /// Mesh-convergence study of the fold: observed order, Richardson estimate, error bars.
+    Convergence(ConvergenceArgs),
+}
+
+/// What every solver command needs: the slab and the mesh.
+#[derive(Debug, Args)]
+struct SlabArgs {
+    /// Slab aspect ratio A = R_o/d, or `inf` for the 2D rim boundary layer.
+    #[arg(long, value_name = "A", allow_negative_numbers = true)]
+    aspect: String,
+    /// Mesh: coarse, default, fine, xfine, or a mapped spacing in [0.02, 1]
+    /// [default: default; for convergence, the first (coarsest) mesh: coarse].
+    #[arg(long)]
+    mesh: Option<String>,
+    /// Far-field truncation length of the 2D boundary layer (slab depths; A = inf only).
+    #[arg(long, value_name = "L", allow_negative_numbers = true)]
+    far_field: Option<f64>,
+}
+
+impl SlabArgs {
+    fn geometry(&self) -> Result<Geometry, SolverError> {
+        let text = self.aspect.trim().to_ascii_lowercase();
+        if matches!(text.as_str(), "inf" | "infinity" | "2d") {
+            return Geometry::boundary_layer(self.far_field.unwrap_or(DEFAULT_FAR_FIELD_LENGTH));
+        }
+        if self.far_field.is_some() {
+            return Err(SolverError::InvalidParameter {
+                name: "far-field",
+                value: self.far_field.unwrap_or(f64::NAN),
+                accepted: "no value unless --aspect inf (the cell is bounded by its wall)".into(),
+            });
+        }
+        let (lo, hi) = softfuse_solver::mesh::ASPECT_RATIO_RANGE;
+        let value: f64 = text.parse().map_err(|_| SolverError::Unparsable {
+            name: "aspect",
+            given: self.aspect.clone(),
+            accepted: format!("a number in [{lo}, {hi}] or inf"),
+        })?;
+        Geometry::axisymmetric(value)
+    }
+
+    fn mesh(&self, default: &str) -> Result<MeshSpec, SolverError> {
+        MeshSpec::parse(self.mesh.as_deref().unwrap_or(default).trim())
+    }
+}
+
+#[derive(Debug, Args)]
+struct FoldArgs {
+    #[command(flatten)]
+    slab: SlabArgs,
+    /// Print one JSON object instead of text.
+    #[arg(long)]
+    json: bool,
+    /// Report the wall time of each phase.
+    #[arg(long)]
+    timing: bool,
+    /// Skip the error estimate (the solve on the next finer mesh); c_err is then null.
+    #[arg(long)]
+    no_error: bool,
+}
+
+#[derive(Debug, Args)]
+struct BranchArgs {
+    #[command(flatten)]
+    slab: SlabArgs,
+    /// Trace until the bulge height (units of b) reaches this value.
+    #[arg(long, default_value_t = 0.85, allow_negative_numbers = true)]
+    max_bulge: f64,
+    /// Print CSV (header + one row per branch point).
+    #[arg(long, conflicts_with = "json")]
+    csv: bool,
+    /// Print one JSON object.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Debug, Args)]
+struct ConvergenceArgs {
+    #[command(flatten)]
+    slab: SlabArgs,
+    /// Number of nested meshes, each with half the spacing of the one before.
+    #[arg(long, default_value_t = 4)]
+    levels: usize,
+    /// Print one JSON object.
+    #[arg(long)]
+    json: bool,
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            if matches!(
+                e.kind(),
+                ErrorKind::DisplayHelp
+                    | ErrorKind::DisplayVersion
+                    | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+            ) {
+                let _ = e.print();
+                return if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+                    ExitCode::from(2)
+                } else {
+                    ExitCode::SUCCESS
+                };
+            }
+            // One line: clap's message up to its usage block, joined.
+            let text = e.render().to_string();
+            let line: Vec<&str> = text
+                .lines()
+                .map(str::trim)
+                .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("For more information"))
+                .filter(|l| !l.is_empty())
+                .collect();
+            eprintln!(
+                "{}",
+                if line.is_empty() {
+                    "error: invalid arguments".to_string()
+                } else {
+                    line.join(" ")
+                }
+            );
+            return ExitCode::from(2);
+        }
+    };
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure::Input(e)) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+        Err(Failure::Solver(e)) => {
+            eprintln!("error: {e}");
+            ExitCode::from(1)
+        }
+        Err(Failure::Output(e)) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+/// Why a command failed: bad input (exit 2), a solver that did not converge (exit 1), or
+/// output that could not be written (exit 1).
+enum Failure {
+    Input(SolverError),
+    Solver(SolverError),
+    Output(anyhow::Error),
+}
+
+impl From<SolverError> for Failure {
+    fn from(e: SolverError) -> Self {
+        match e {
+            SolverError::InvalidParameter { .. }
+            | SolverError::InvalidMesh { .. }
+            | SolverError::Unparsable { .. } => Self::Input(e),
+            other => Self::Solver(other),
+        }
+    }
+}
+
+impl From<std::io::Error> for Failure {
+    fn from(e: std::io::Error) -> Self {
+        Self::Output(e.into())
+    }
+}
+
+impl From<serde_json::Error> for Failure {
+    fn from(e: serde_json::Error) -> Self {
+        Self::Output(e.into())
+    }
+}
+
+fn run(cli: Cli) -> Result<(), Failure> {
+    match cli.command {
+        Command::Fold(args) => {
+            let geometry = args.slab.geometry()?;
+            let mesh = args.slab.mesh("default")?;
+            let result = if args.no_error {
+                report::FoldReport::without_error(SteadyProblem::new(geometry, mesh)?.fold()?)
+            } else {
+                report::FoldReport::with_error(softfuse_solver::convergence::fold_with_error(
+                    geometry, mesh,
+                )?)
+            };
+            if args.json {
+                report::print_json(&result.json(args.timing))?;
+            } else {
+                print!("{}", result.text(args.timing));
+            }
+        }
+        Command::Branch(args) => {
+            let geometry = args.slab.geometry()?;
+            let mesh = args.slab.mesh("default")?;
+            let problem = SteadyProblem::new(geometry, mesh)?;
+            let (points, fold) = problem.branch(args.max_bulge)?;
+            if args.csv {
+                print!("{}", report::branch_csv(&points));
+            } else if args.json {
+                report::print_json(&report::branch_json(geometry, &points, fold.as_ref()))?;
+            } else {
+                print!(
+                    "{}",
+                    report::branch_text(geometry, problem.mesh(), &points, fold.as_ref())
+                );
+            }
+        }
+        Command::Convergence(args) => {
+            let geometry = args.slab.geometry()?;
+            let mesh = args.slab.mesh("coarse")?;
+            let quiet = args.json;
+            let study = softfuse_solver::convergence::FoldStudy::run(
+                geometry,
+                mesh,
+                args.levels,
+                |k, f| {
+                    if !quiet {
+                        eprintln!(
+                            "  mesh {} of {}: {} ({} unknowns) C = {:.9} in {:.2} s",
+                            k + 1,
+                            args.levels,
+                            f.mesh.label,
+                            f.mesh.unknowns,
+                            f.c_crit,
+                            f.timing.total()
+                        );
+                    }
+                },
+            )?;
+            if args.json {
+                report::print_json(&serde_json::to_value(&study)?)?;
+            } else {
+                print!("{}", report::convergence_text(&study));
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,218 @@
+//! Mesh-convergence studies: the same quantity on nested meshes refined by a fixed ratio,
+//! its observed order and a Richardson estimate, with an error bar for each level.
+//!
+//! Owns the rule by which every tabulated error bar is made:
+//!
+//! * with the last three values `v0, v1, v2` (ratio `r` between meshes) and the changes
+//!   `d1 = v1 - v0`, `d2 = v2 - v1`: if they have one sign and shrink, the observed order
+//!   is `p = ln(d1/d2)/ln r`, the extrapolation `v* = v2 + d2/(r^p - 1)`, and the error of
+//!   `v*` is taken as the whole correction `|v* - v2|` (conservative: Richardson is usually
+//!   far better than its own correction);
+//! * otherwise (oscillating or stagnating, i.e. not yet asymptotic) there is no order, the
+//!   estimate is the finest value and its error the last change `|d2|`.
+//!
+//! The error of level `k` is then `|v_k - v*| + err(v*)`.
+
+use crate::error::SolverError;
+use crate::mesh::{Geometry, MeshSpec};
+use crate::steady::{FoldResult, MeshSummary, SteadyProblem};
+use serde::{Deserialize, Serialize};
+
+/// Richardson analysis of one quantity over refined meshes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Richardson {
+    pub values: Vec<f64>,
+    /// Refinement ratio between consecutive meshes.
+    pub ratio: f64,
+    /// Observed order from the last three values (None when not asymptotic).
+    pub observed_order: Option<f64>,
+    /// Extrapolated value `v*`.
+    pub extrapolated: f64,
+    /// Error estimate of `v*`.
+    pub extrapolation_error: f64,
+    /// Error estimate of each level's value.
+    pub level_errors: Vec<f64>,
+}
+
+impl Richardson {
+    /// Analyses `values` (coarse to fine, at least 3) refined by `ratio`.
+    pub fn new(values: &[f64], ratio: f64) -> Option<Self> {
+        let k = values.len();
+        if k < 3 || ratio.is_nan() || ratio <= 1.0 || values.iter().any(|v| !v.is_finite()) {
+            return None;
+        }
+        let (v0, v1, v2) = (values[k - 3], values[k - 2], values[k - 1]);
+        let (d1, d2) = (v1 - v0, v2 - v1);
+        let (observed_order, extrapolated, extrapolation_error) =
+            if d2 != 0.0 && d1 * d2 > 0.0 && d2.abs() < d1.abs() {
+                let p = (d1 / d2).ln() / ratio.ln();
+                let ext = v2 + d2 / (ratio.powf(p) - 1.0);
+                (Some(p), ext, (ext - v2).abs().max(d2.abs()))
+            } else {
+                (None, v2, d2.abs())
+            };
+        let level_errors = values
+            .iter()
+            .map(|v| (v - extrapolated).abs() + extrapolation_error)
+            .collect();
+        Some(Self {
+            values: values.to_vec(),
+            ratio,
+            observed_order,
+            extrapolated,
+            extrapolation_error,
+            level_errors,
+        })
+    }
+}
+
+/// The fold on one mesh of a study.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StudyLevel {
+    pub mesh: MeshSummary,
+    pub fold: FoldResult,
+}
+
+/// A convergence study of the fold over nested meshes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FoldStudy {
+    pub geometry: Geometry,
+    pub levels: Vec<StudyLevel>,
+    /// Critical constant `C` (or `Lambda_c`).
+    pub c_crit: Richardson,
+    pub beta_crit: Richardson,
+    pub l_bl: Richardson,
+    /// `w(0)/F` at the fold (cell only).
+    pub w0_over_f: Option<Richardson>,
+}
+
+impl FoldStudy {
+    /// Runs the fold on `count` meshes starting at `first`, each refined once more, calling
+    /// `progress(level, fold)` as each finishes.
+    pub fn run(
+        geometry: Geometry,
+        first: MeshSpec,
+        count: usize,
+        mut progress: impl FnMut(usize, &FoldResult),
+    ) -> Result<Self, SolverError> {
+        if !(3..=6).contains(&count) {
+            return Err(SolverError::InvalidParameter {
+                name: "levels",
+                value: count as f64,
+                accepted: "3 to 6 meshes".into(),
+            });
+        }
+        let mut levels = Vec::with_capacity(count);
+        for k in 0..count {
+            let fold = SteadyProblem::new(geometry, first.refined(k as u32))?.fold()?;
+            progress(k, &fold);
+            levels.push(StudyLevel {
+                mesh: fold.mesh.clone(),
+                fold,
+            });
+        }
+        let series = |f: &dyn Fn(&FoldResult) -> f64| -> Richardson {
+            let v: Vec<f64> = levels.iter().map(|l| f(&l.fold)).collect();
+            Richardson::new(&v, 2.0).expect("at least three finite values")
+        };
+        let c_crit = series(&|f| f.c_crit);
+        let beta_crit = series(&|f| f.beta_crit);
+        let l_bl = series(&|f| f.l_bl);
+        let w0_over_f = geometry
+            .is_axisymmetric()
+            .then(|| series(&|f| f.w0.unwrap_or(f64::NAN) / f.f_crit));
+        Ok(Self {
+            geometry,
+            levels,
+            c_crit,
+            beta_crit,
+            l_bl,
+            w0_over_f,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn richardson_recovers_a_known_order_and_limit() {
+        // v(h) = 2 + 3 h^4 at h = 1, 1/2, 1/4, 1/8.
+        let v: Vec<f64> = (0..4).map(|k| 2.0 + 3.0 * 0.5_f64.powi(4 * k)).collect();
+        let r = Richardson::new(&v, 2.0).unwrap();
+        assert!((r.observed_order.unwrap() - 4.0).abs() < 1e-9);
+        assert!((r.extrapolated - 2.0).abs() < 1e-12);
+        // Each level's error bar covers its true error.
+        for (val, err) in v.iter().zip(&r.level_errors) {
+            assert!((val - 2.0).abs() <= *err + 1e-15);
+        }
+    }
+
+    #[test]
+    fn oscillating_sequences_get_no_order_and_a_conservative_bar() {
+        let v = [1.0, 1.1, 1.05];
+        let r = Richardson::new(&v, 2.0).unwrap();
+        assert!(r.observed_order.is_none());
+        assert_eq!(r.extrapolated, 1.05);
+        assert!((r.extrapolation_error - 0.05).abs() < 1e-15);
+        assert!(Richardson::new(&[1.0, 2.0], 2.0).is_none());
+        assert!(Richardson::new(&[1.0, f64::NAN, 2.0], 2.0).is_none());
+    }
+}
+
+/// A fold with the error estimate of its critical constant.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FoldWithError {
+    pub fold: FoldResult,
+    /// Estimated error of `fold.c_crit`: `|C_h - C_ref|`.
+    pub c_err: f64,
+    /// The mesh the estimate was made against and its value.
+    pub reference_mesh: MeshSummary,
+    pub reference_c: f64,
+    /// How the estimate was made.
+    pub method: String,
+    /// Seconds spent on the reference solve.
+    pub reference_seconds: f64,
+}
+
+/// The fold on `spec` and its error estimate from the next finer mesh (`|C_h - C_h/2|`,
+/// which for the observed orders here, 4 and above, is within a few percent of the true
+/// error of `C_h`), or from the next coarser one when the finer mesh is too large
+/// (`|C_h - C_2h|`, an upper bound once the order exceeds one).
+pub fn fold_with_error(geometry: Geometry, spec: MeshSpec) -> Result<FoldWithError, SolverError> {
+    let fold = SteadyProblem::new(geometry, spec)?.fold()?;
+    let t = std::time::Instant::now();
+    let (reference, method) = match SteadyProblem::new(geometry, spec.refined(1)) {
+        Ok(p) => (
+            p.fold()?,
+            "difference to the next finer mesh, |C_h - C_h/2|",
+        ),
+        Err(SolverError::InvalidMesh { .. }) => {
+            let coarser = if spec.level > 0 {
+                MeshSpec {
+                    level: spec.level - 1,
+                    ..spec
+                }
+            } else {
+                MeshSpec {
+                    base_spacing: (2.0 * spec.base_spacing).min(crate::mesh::SPACING_RANGE.1),
+                    level: 0,
+                }
+            };
+            (
+                SteadyProblem::new(geometry, coarser)?.fold()?,
+                "difference to the next coarser mesh, |C_h - C_2h| (upper bound)",
+            )
+        }
+        Err(e) => return Err(e),
+    };
+    Ok(FoldWithError {
+        c_err: (fold.c_crit - reference.c_crit).abs(),
+        reference_mesh: reference.mesh.clone(),
+        reference_c: reference.c_crit,
+        method: method.to_string(),
+        reference_seconds: t.elapsed().as_secs_f64(),
+        fold,
+    })
+}

@@ -32,7 +32,11 @@ use faer::sparse::{SparseColMat, Triplet};
 /// Quadratic Lagrange basis on [0, 1] with nodes 0, 1/2, 1: values.
 #[inline]
 pub fn quadratic_basis(t: f64) -> [f64; 3] {
-    [(2.0 * t - 1.0) * (t - 1.0), 4.0 * t * (1.0 - t), t * (2.0 * t - 1.0)]
+    [
+        (2.0 * t - 1.0) * (t - 1.0),
+        4.0 * t * (1.0 - t),
+        t * (2.0 * t - 1.0),
+    ]
 }
 
 /// Derivatives of [`quadratic_basis`] with respect to `t`.
@@ -60,7 +64,9 @@ impl SlabField {
 
     /// Surface deflection `w = u_z(s, 0)` at every surface node.
     pub fn surface_deflection(&self) -> Vec<f64> {
-        (0..self.n_qs).map(|i| self.node_displacement(i, 0)[1]).collect()
+        (0..self.n_qs)
+            .map(|i| self.node_displacement(i, 0)[1])
+            .collect()
     }
 }
 
@@ -79,7 +85,9 @@ pub struct SlabOperator {
 
 impl std::fmt::Debug for SlabOperator {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("SlabOperator").field("n_free", &self.n_free).finish_non_exhaustive()
+        f.debug_struct("SlabOperator")
+            .field("n_free", &self.n_free)
+            .finish_non_exhaustive()
     }
 }
 
@@ -151,8 +159,18 @@ impl SlabOperator {
         }
         let matrix = SparseColMat::<usize, f64>::try_new_from_triplets(n_free, n_free, &triplets)
             .map_err(|e| SolverError::Factorisation(format!("{e:?}")))?;
-        let lu = matrix.sp_lu().map_err(|e| SolverError::Factorisation(format!("{e:?}")))?;
-        Ok(Self { mesh, s_nodes, z_nodes, free_index, n_free, constrained_coupling, lu })
+        let lu = matrix
+            .sp_lu()
+            .map_err(|e| SolverError::Factorisation(format!("{e:?}")))?;
+        Ok(Self {
+            mesh,
+            s_nodes,
+            z_nodes,
+            free_index,
+            n_free,
+            constrained_coupling,
+            lu,
+        })
     }
 
     pub fn mesh(&self) -> &Mesh {
@@ -194,9 +212,15 @@ impl SlabOperator {
         let mut load = vec![0.0; self.n_u() + (ns + 1) * (nz + 1)];
         let rule = GaussRule::new(4);
         for ez in 0..nz {
-            let (z0, hz) = (self.mesh.z_vertices[ez], self.mesh.z_vertices[ez + 1] - self.mesh.z_vertices[ez]);
+            let (z0, hz) = (
+                self.mesh.z_vertices[ez],
+                self.mesh.z_vertices[ez + 1] - self.mesh.z_vertices[ez],
+            );
             for es in 0..ns {
-                let (s0, hs) = (self.mesh.s_vertices[es], self.mesh.s_vertices[es + 1] - self.mesh.s_vertices[es]);
+                let (s0, hs) = (
+                    self.mesh.s_vertices[es],
+                    self.mesh.s_vertices[es + 1] - self.mesh.s_vertices[es],
+                );
                 for (ts, ws) in rule.points.iter().zip(&rule.weights) {
                     let ns_ = quadratic_basis(*ts);
                     let s = s0 + hs * ts;
@@ -219,7 +243,10 @@ impl SlabOperator {
         }
         let surf = GaussRule::new(6);
         for es in 0..ns {
-            let (s0, hs) = (self.mesh.s_vertices[es], self.mesh.s_vertices[es + 1] - self.mesh.s_vertices[es]);
+            let (s0, hs) = (
+                self.mesh.s_vertices[es],
+                self.mesh.s_vertices[es + 1] - self.mesh.s_vertices[es],
+            );
             for (t, w) in surf.points.iter().zip(&surf.weights) {
                 let s = s0 + hs * t;
                 let tr = traction(s);
@@ -254,7 +281,13 @@ impl SlabOperator {
     /// (`u_x = Lambda (z^2 - 1)/2` in the wall coordinate `x = L - s`), as essential values.
     /// It is zero on every other constrained boundary of the boundary-layer geometry.
     pub fn far_field_values(&self) -> Vec<f64> {
-        self.essential_values(|s, z| if s == 0.0 { [0.5 * (1.0 - z * z), 0.0] } else { [0.0, 0.0] })
+        self.essential_values(|s, z| {
+            if s == 0.0 {
+                [0.5 * (1.0 - z * z), 0.0]
+            } else {
+                [0.0, 0.0]
+            }
+        })
     }
 
     /// Solves for the field under the load vector `load` with essential values
@@ -303,9 +336,12 @@ impl SlabOperator {
     /// side solves over the available cores; this dominates the cost on fine meshes.
     pub fn surface_compliance(&self) -> Mat<f64> {
         let n = self.s_nodes.len();
-        let surface: Vec<(usize, usize)> =
-            (0..n).filter_map(|i| self.free_index[2 * i + 1].map(|f| (i, f))).collect();
-        let threads = std::thread::available_parallelism().map_or(1, |p| p.get()).clamp(1, 8);
+        let surface: Vec<(usize, usize)> = (0..n)
+            .filter_map(|i| self.free_index[2 * i + 1].map(|f| (i, f)))
+            .collect();
+        let threads = std::thread::available_parallelism()
+            .map_or(1, |p| p.get())
+            .clamp(1, 8);
         // Keep each batch's right-hand sides under ~64 MiB.
         let max_batch = (8 * 1024 * 1024 / self.n_free.max(1)).clamp(1, 256);
         let per_thread = surface.len().div_ceil(threads).clamp(1, max_batch);
@@ -317,7 +353,10 @@ impl SlabOperator {
                     .iter()
                     .map(|chunk| scope.spawn(|| self.compliance_columns(chunk, &surface)))
                     .collect();
-                handles.into_iter().map(|h| h.join().expect("compliance worker panicked")).collect()
+                handles
+                    .into_iter()
+                    .map(|h| h.join().expect("compliance worker panicked"))
+                    .collect()
             });
             columns.extend(results);
         }
@@ -386,7 +425,11 @@ struct ElementKernel {
 impl ElementKernel {
     fn new(axisymmetric: bool) -> Self {
         // The hoop term u_r v_r / r is not polynomial: one more point along r.
-        Self { axisymmetric, rule_s: GaussRule::new(if axisymmetric { 4 } else { 3 }), rule_z: GaussRule::new(3) }
+        Self {
+            axisymmetric,
+            rule_s: GaussRule::new(if axisymmetric { 4 } else { 3 }),
+            rule_z: GaussRule::new(3),
+        }
     }
 
     /// Element matrix `[[A, B^T], [B, 0]]` in the order of [`element_dofs`].
@@ -413,12 +456,18 @@ impl ElementKernel {
                         nz[a] = ls[bs] * dlz[bz] / hz;
                     }
                 }
-                let pm = [(1.0 - ts) * (1.0 - tz), ts * (1.0 - tz), (1.0 - ts) * tz, ts * tz];
+                let pm = [
+                    (1.0 - ts) * (1.0 - tz),
+                    ts * (1.0 - tz),
+                    (1.0 - ts) * tz,
+                    ts * tz,
+                ];
                 let hoop = if self.axisymmetric { 1.0 / r } else { 0.0 };
                 for a in 0..9 {
                     for b in 0..9 {
                         // 2 eps(u):eps(v) for u = N_a e_i, v = N_b e_j.
-                        let ss = 2.0 * ns[a] * ns[b] + nz[a] * nz[b] + 2.0 * hoop * hoop * n[a] * n[b];
+                        let ss =
+                            2.0 * ns[a] * ns[b] + nz[a] * nz[b] + 2.0 * hoop * hoop * n[a] * n[b];
                         let zz = 2.0 * nz[a] * nz[b] + ns[a] * ns[b];
                         let sz = nz[a] * ns[b]; // u_s of a against v_z of b
                         out[2 * a][2 * b] += ss * dv;
@@ -441,4 +490,3 @@ impl ElementKernel {
         }
     }
 }
-

@@ -6,7 +6,18 @@ use thiserror::Error;
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum SolverError {
     #[error("invalid {name} = {value}: expected {accepted}")]
-    InvalidParameter { name: &'static str, value: f64, accepted: String },
+    InvalidParameter {
+        name: &'static str,
+        value: f64,
+        accepted: String,
+    },
+
+    #[error("invalid {name} '{given}': expected {accepted}")]
+    Unparsable {
+        name: &'static str,
+        given: String,
+        accepted: String,
+    },
 
     #[error("invalid mesh '{given}': expected {accepted}")]
     InvalidMesh { given: String, accepted: String },
@@ -14,13 +25,27 @@ pub enum SolverError {
     #[error("sparse LU factorisation of the slab operator failed: {0}")]
     Factorisation(String),
 
-    #[error("Newton iteration did not converge {context}: residual {residual:.3e} after {iterations} iterations")]
-    NewtonFailed { context: String, residual: f64, iterations: usize },
+    #[error(
+        "Newton iteration did not converge {context}: residual {residual:.3e} after {iterations} iterations"
+    )]
+    NewtonFailed {
+        context: String,
+        residual: f64,
+        iterations: usize,
+    },
 
-    #[error("continuation stalled at bulge height {bulge_height:.4} (F = {flux:.6}): step fell below {min_step:.1e}")]
-    ContinuationStalled { bulge_height: f64, flux: f64, min_step: f64 },
+    #[error(
+        "continuation stalled at bulge height {bulge_height:.4} (F = {flux:.6}): step fell below {min_step:.1e}"
+    )]
+    ContinuationStalled {
+        bulge_height: f64,
+        flux: f64,
+        min_step: f64,
+    },
 
-    #[error("the steady branch did not fold before bulge height {bulge_height:.4} (F = {flux:.6}, still increasing)")]
+    #[error(
+        "the steady branch did not fold before bulge height {bulge_height:.4} (F = {flux:.6}, still increasing)"
+    )]
     NoFold { bulge_height: f64, flux: f64 },
 
     #[error("the gap closed (minimum gap {min_gap:.3e}) {context}")]

@@ -10,6 +10,10 @@
 //! * [`steady`]: Newton on the surface unknowns, continuation of the steady branch, fold;
 //! * [`convergence`]: mesh-convergence studies with Richardson extrapolation.
 
+// Element kernels index basis functions and local nodes as the formulas in their doc
+// comments do; iterator rewrites of those loops obscure the correspondence.
+#![allow(clippy::needless_range_loop)]
+
 pub mod convergence;
 pub mod elastic;
 pub mod error;

@@ -89,7 +89,14 @@ impl SurfaceCoupling {
             );
             left_part = whole[2];
         }
-        Self { geometry, nodes: nodes.to_vec(), weight, basis, partial, moment }
+        Self {
+            geometry,
+            nodes: nodes.to_vec(),
+            weight,
+            basis,
+            partial,
+            moment,
+        }
     }
 
     pub fn geometry(&self) -> Geometry {
@@ -132,7 +139,7 @@ impl SurfaceCoupling {
         for e in 0..n_el {
             for q in 0..self.basis.len() {
                 let g = self.gap_at(w, e, q);
-                if !(g > 0.0) {
+                if g.is_nan() || g <= 0.0 {
                     return None;
                 }
                 let c = self.weight[e][q] / (g * g * g);

@@ -139,7 +139,8 @@ impl Grading {
         // Geometric into the corner; beyond `corner_length` this exceeds one and the
         // layer/far-field size below takes over.
         let corner = (dist + self.corner_offset) / self.corner_length;
-        let far = (1.0 + (dist - self.layer_length).max(0.0) / self.growth_length).min(self.far_size);
+        let far =
+            (1.0 + (dist - self.layer_length).max(0.0) / self.growth_length).min(self.far_size);
         let mut phi = corner.min(far);
         if geometry.is_axisymmetric() {
             phi = phi.min((s + self.axis_offset) / self.axis_length);
@@ -153,8 +154,11 @@ impl Grading {
     }
 }
 
-/// Mesh resolution: mapped spacing `base_spacing / 2^level`; the element count in each
-/// direction is `ceil(xi_total / base_spacing) * 2^level`, so levels nest exactly.
+/// Mesh resolution: mapped spacing `base_spacing / 2^level`. Nodes lie at exact multiples
+/// of the spacing in the mapped coordinate measured from the wall (along `s`) and from the
+/// surface (along `z`); the element at the far end absorbs the remainder (between half and
+/// one and a half spacings). Halving the spacing therefore nests the meshes, and the mesh
+/// near the wall does not depend on the slab length.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct MeshSpec {
     pub base_spacing: f64,
@@ -174,18 +178,27 @@ impl MeshSpec {
     pub const NAMES: [&'static str; 4] = ["coarse", "default", "fine", "xfine"];
 
     pub fn coarse() -> Self {
-        Self { base_spacing: COARSE_SPACING, level: 0 }
+        Self {
+            base_spacing: COARSE_SPACING,
+            level: 0,
+        }
     }
 
     /// The default mesh: chosen so that its error in C is below 0.05 % (see README).
     pub fn default_mesh() -> Self {
-        Self { base_spacing: COARSE_SPACING, level: 1 }
+        Self {
+            base_spacing: COARSE_SPACING,
+            level: 1,
+        }
     }
 
     /// A mesh by name (`coarse`, `default`, `fine`, `xfine`) or by mapped spacing.
     pub fn parse(text: &str) -> Result<Self, SolverError> {
         if let Some(level) = Self::NAMES.iter().position(|n| *n == text) {
-            return Ok(Self { base_spacing: COARSE_SPACING, level: level as u32 });
+            return Ok(Self {
+                base_spacing: COARSE_SPACING,
+                level: level as u32,
+            });
         }
         let bad = || SolverError::InvalidMesh {
             given: text.to_string(),
@@ -200,12 +213,18 @@ impl MeshSpec {
         if !(spacing.is_finite() && (SPACING_RANGE.0..=SPACING_RANGE.1).contains(&spacing)) {
             return Err(bad());
         }
-        Ok(Self { base_spacing: spacing, level: 0 })
+        Ok(Self {
+            base_spacing: spacing,
+            level: 0,
+        })
     }
 
     /// The same mesh refined `extra` more times (spacing halved each time).
     pub fn refined(&self, extra: u32) -> Self {
-        Self { base_spacing: self.base_spacing, level: self.level + extra }
+        Self {
+            base_spacing: self.base_spacing,
+            level: self.level + extra,
+        }
     }
 
     /// Mapped spacing `Delta xi` of this mesh.
@@ -247,14 +266,19 @@ impl Mesh {
         let s_len = geometry.length();
         let phi_s = |s: f64| grading.size_along_s(&geometry, s);
         let phi_z = |z: f64| grading.size_along_z(z);
-        let scale = 1usize << spec.level;
-        let n_s = (mapped_length(&phi_s, s_len) / spec.base_spacing).ceil().max(1.0) as usize * scale;
-        let n_z = (mapped_length(&phi_z, 1.0) / spec.base_spacing).ceil().max(1.0) as usize * scale;
+        // Along s the mapping starts at the wall: integrate in the distance x = S - s.
+        let phi_x = |x: f64| phi_s(s_len - x);
+        let mut s_vertices: Vec<f64> = mapped_nodes(&phi_x, s_len, spacing)
+            .iter()
+            .rev()
+            .map(|x| s_len - x)
+            .collect();
+        s_vertices[0] = 0.0;
         let mesh = Self {
             geometry,
             spec,
-            s_vertices: mapped_nodes(&phi_s, s_len, n_s),
-            z_vertices: mapped_nodes(&phi_z, 1.0, n_z),
+            s_vertices,
+            z_vertices: mapped_nodes(&phi_z, 1.0, spacing),
         };
         let dofs = mesh.dof_estimate();
         if dofs > MAX_DOFS {
@@ -304,7 +328,9 @@ impl Mesh {
 }
 
 fn min_gap(v: &[f64]) -> f64 {
-    v.windows(2).map(|w| w[1] - w[0]).fold(f64::INFINITY, f64::min)
+    v.windows(2)
+        .map(|w| w[1] - w[0])
+        .fold(f64::INFINITY, f64::min)
 }
 
 fn quadratic_nodes(vertices: &[f64]) -> Vec<f64> {
@@ -349,11 +375,16 @@ fn mapped_length(phi: &impl Fn(f64) -> f64, len: f64) -> f64 {
     }
 }
 
-/// `n + 1` nodes from 0 to `len`, uniform in the mapped coordinate.
-fn mapped_nodes(phi: &impl Fn(f64) -> f64, len: f64, n: usize) -> Vec<f64> {
+/// Nodes from 0 to `len` at multiples of `spacing` in the mapped coordinate
+/// `xi = int dx / phi`, the last element absorbing the remainder (at least half a spacing,
+/// less than one and a half).
+fn mapped_nodes(phi: &impl Fn(f64) -> f64, len: f64, spacing: f64) -> Vec<f64> {
     let total = mapped_length(phi, len);
-    let per_element = (total / n as f64 / XI_STEP).ceil().max(1.0) as usize;
-    let h = total / (n * per_element) as f64;
+    let n = ((total / spacing - 0.5).ceil() as usize).max(1);
+    // Sub-steps per spacing: a divisor-friendly power of two keeps nested levels on the
+    // same integration points.
+    let per_element = (spacing / XI_STEP).ceil().max(1.0) as usize;
+    let h = spacing / per_element as f64;
     let mut nodes = Vec::with_capacity(n + 1);
     let mut x = 0.0;
     nodes.push(0.0);
@@ -376,10 +407,29 @@ mod tests {
         let g = Geometry::axisymmetric(8.57).unwrap();
         let coarse = Mesh::new(g, MeshSpec::coarse(), &Grading::default()).unwrap();
         let fine = Mesh::new(g, MeshSpec::coarse().refined(1), &Grading::default()).unwrap();
-        assert_eq!(fine.n_s(), 2 * coarse.n_s());
-        assert_eq!(fine.n_z(), 2 * coarse.n_z());
-        for (k, v) in coarse.s_vertices.iter().enumerate() {
-            assert!((fine.s_vertices[2 * k] - v).abs() < 1e-9, "s node {k} not nested");
+        // Nested: every coarse vertex is a fine vertex (counted from the wall).
+        let (nc, nf) = (coarse.n_s(), fine.n_s());
+        assert!(nf + 1 >= 2 * nc && nf <= 2 * nc + 1, "{nc} -> {nf}");
+        for k in 0..nc {
+            let (c, f) = (coarse.s_vertices[nc - k], fine.s_vertices[nf - 2 * k]);
+            assert!(
+                (c - f).abs() < 1e-9,
+                "s vertex {k} from the wall not nested: {c} vs {f}"
+            );
+        }
+        // The wall region does not depend on the slab length.
+        let longer = Mesh::new(
+            Geometry::axisymmetric(20.0).unwrap(),
+            MeshSpec::coarse().refined(1),
+            &Grading::default(),
+        )
+        .unwrap();
+        for k in 0..20 {
+            let (a, b) = (
+                8.57 - fine.s_vertices[nf - k],
+                20.0 - longer.s_vertices[longer.n_s() - k],
+            );
+            assert!((a - b).abs() < 1e-9, "wall vertex {k}: {a} vs {b}");
         }
         // Strictly increasing, ending on the wall and the base.
         assert!(fine.s_vertices.windows(2).all(|w| w[1] > w[0]));
@@ -389,7 +439,11 @@ mod tests {
         let sizes: Vec<f64> = fine.s_vertices.windows(2).map(|w| w[1] - w[0]).collect();
         let last = *sizes.last().unwrap();
         assert!(last < 1e-3, "corner element {last}");
-        assert!(sizes[0] > 1e-4 && sizes[0] < 5e-3, "axis element {}", sizes[0]);
+        assert!(
+            sizes[0] > 1e-4 && sizes[0] < 5e-3,
+            "axis element {}",
+            sizes[0]
+        );
         assert!(sizes.iter().cloned().fold(0.0, f64::max) > 0.3);
     }
 
@@ -402,8 +456,13 @@ mod tests {
             assert!(e.contains("mesh") && e.contains("coarse"), "{bad}: {e}");
         }
         let g = Geometry::axisymmetric(100.0).unwrap();
-        let spec = MeshSpec { base_spacing: 0.02, level: 3 };
-        let e = Mesh::new(g, spec, &Grading::default()).unwrap_err().to_string();
+        let spec = MeshSpec {
+            base_spacing: 0.02,
+            level: 3,
+        };
+        let e = Mesh::new(g, spec, &Grading::default())
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("unknowns"), "{e}");
     }
 

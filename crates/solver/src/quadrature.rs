@@ -76,7 +76,11 @@ mod tests {
                 let exact = 1.0 / (deg as f64 + 1.0);
                 assert!((q - exact).abs() < 1e-14, "n={n} deg={deg}: {q} vs {exact}");
             }
-            // And not exact one degree higher (the rule is Gauss, not something better).
+            // And not exact one degree higher (the rule is Gauss, not something better; the
+            // defect shrinks fast with n, so check where it is measurable).
+            if n > 4 {
+                continue;
+            }
             let deg = 2 * n;
             let q: f64 = rule
                 .points

@@ -167,7 +167,10 @@ pub struct SteadyProblem {
 
 impl std::fmt::Debug for SteadyProblem {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("SteadyProblem").field("geometry", &self.geometry).field("mesh", &self.mesh).finish()
+        f.debug_struct("SteadyProblem")
+            .field("geometry", &self.geometry)
+            .field("mesh", &self.mesh)
+            .finish()
     }
 }
 
@@ -185,7 +188,12 @@ struct Solved {
 impl SteadyProblem {
     /// Meshes, assembles and factorises the slab, and builds the compliance.
     pub fn new(geometry: Geometry, spec: MeshSpec) -> Result<Self, SolverError> {
-        Self::with_settings(geometry, spec, &Grading::default(), SteadySettings::default())
+        Self::with_settings(
+            geometry,
+            spec,
+            &Grading::default(),
+            SteadySettings::default(),
+        )
     }
 
     pub fn with_settings(
@@ -206,12 +214,21 @@ impl SteadyProblem {
         let far_field = if geometry.is_axisymmetric() {
             vec![0.0; op.surface_nodes().len()]
         } else {
-            op.solve(&vec![0.0; op.n_total()], Some(&op.far_field_values())).surface_deflection()
+            op.solve(&vec![0.0; op.n_total()], Some(&op.far_field_values()))
+                .surface_deflection()
         };
         timing.compliance = t.elapsed().as_secs_f64();
         let coupling = SurfaceCoupling::new(geometry, op.surface_nodes());
         let mesh = MeshSummary::of(op.mesh(), op.n_free());
-        Ok(Self { geometry, mesh, coupling, compliance, far_field, settings, timing })
+        Ok(Self {
+            geometry,
+            mesh,
+            coupling,
+            compliance,
+            far_field,
+            settings,
+            timing,
+        })
     }
 
     pub fn geometry(&self) -> Geometry {
@@ -265,7 +282,11 @@ impl SteadyProblem {
         let hjac = self.coupling.load_jacobian(w);
         let kh = &self.compliance * &hjac;
         let n = w.len();
-        Mat::from_fn(n, n, |i, j| if i == j { 1.0 } else { 0.0 } - flux * kh[(i, j)])
+        Mat::from_fn(
+            n,
+            n,
+            |i, j| if i == j { 1.0 } else { 0.0 } - flux * kh[(i, j)],
+        )
     }
 
     fn tolerance(&self, w: &[f64]) -> f64 {
@@ -274,37 +295,55 @@ impl SteadyProblem {
 
     /// The steady state at flux `flux`, by Newton from `guess` (or from the linear
     /// response when `None`). Fails if Newton does not converge (e.g. beyond the fold).
-    pub fn solve_at_flux(&self, flux: f64, guess: Option<&[f64]>) -> Result<SteadyState, SolverError> {
+    pub fn solve_at_flux(
+        &self,
+        flux: f64,
+        guess: Option<&[f64]>,
+    ) -> Result<SteadyState, SolverError> {
         if !(flux.is_finite() && flux >= 0.0) {
-            return Err(SolverError::InvalidParameter { name: "flux", value: flux, accepted: "a finite F >= 0".into() });
+            return Err(SolverError::InvalidParameter {
+                name: "flux",
+                value: flux,
+                accepted: "a finite F >= 0".into(),
+            });
         }
         let n = self.nodes().len();
         let mut w = match guess {
             Some(g) => g.to_vec(),
             None => {
-                let lin = self.response_per_flux(&vec![0.0; n]).expect("the undeformed gap is open");
+                let lin = self
+                    .response_per_flux(&vec![0.0; n])
+                    .expect("the undeformed gap is open");
                 lin.iter().map(|v| flux * v).collect()
             }
         };
         let mut residual = f64::INFINITY;
         for it in 0..self.settings.max_newton_iterations {
             let Some(resp) = self.response_per_flux(&w) else {
-                return Err(SolverError::GapClosed { context: format!("in the steady solve at F = {flux}"), min_gap: self.coupling.min_gap_at_points(&w) });
+                return Err(SolverError::GapClosed {
+                    context: format!("in the steady solve at F = {flux}"),
+                    min_gap: self.coupling.min_gap_at_points(&w),
+                });
             };
             let r: Vec<f64> = w.iter().zip(&resp).map(|(wi, ri)| wi - flux * ri).collect();
             residual = r.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
             if residual < self.tolerance(&w) {
-                return Ok(SteadyState { flux, deflection: w });
+                return Ok(SteadyState {
+                    flux,
+                    deflection: w,
+                });
             }
             let jac = self.jacobian(&w, flux);
             let mut rhs = Mat::from_fn(n, 1, |i, _| -r[i]);
             jac.partial_piv_lu().solve_in_place(rhs.as_mut());
             let delta: Vec<f64> = (0..n).map(|i| rhs[(i, 0)]).collect();
-            w = self.damped_update(&w, &delta).ok_or_else(|| SolverError::NewtonFailed {
-                context: format!("at F = {flux} (iteration {it}: the update closes the gap)"),
-                residual,
-                iterations: it,
-            })?;
+            w = self
+                .damped_update(&w, &delta)
+                .ok_or_else(|| SolverError::NewtonFailed {
+                    context: format!("at F = {flux} (iteration {it}: the update closes the gap)"),
+                    residual,
+                    iterations: it,
+                })?;
         }
         Err(SolverError::NewtonFailed {
             context: format!("at F = {flux}"),
@@ -333,23 +372,37 @@ impl SteadyProblem {
         Mat::from_fn(n + 1, n + 1, |i, j| match (i < n, j < n) {
             (true, true) => jac[(i, j)],
             (true, false) => -resp[i],
-            (false, true) => if j == node { 1.0 } else { 0.0 },
+            (false, true) => {
+                if j == node {
+                    1.0
+                } else {
+                    0.0
+                }
+            }
             (false, false) => 0.0,
         })
     }
 
     /// Solves `R(w, F) = 0, w[node] = -tau` by Newton on the bordered system from the
     /// guess, and returns the point with its tangent `d(w, F)/dtau`.
-    fn solve_at_node(&self, node: usize, tau: f64, w0: &[f64], f0: f64) -> Result<Solved, SolverError> {
+    fn solve_at_node(
+        &self,
+        node: usize,
+        tau: f64,
+        w0: &[f64],
+        f0: f64,
+    ) -> Result<Solved, SolverError> {
         let n = w0.len();
         let mut w = w0.to_vec();
         let mut flux = f0;
         let mut residual = f64::INFINITY;
         for it in 0..self.settings.max_newton_iterations {
-            let resp = self.response_per_flux(&w).ok_or_else(|| SolverError::GapClosed {
-                context: format!("while continuing at bulge parameter {tau:.5}"),
-                min_gap: self.coupling.min_gap_at_points(&w),
-            })?;
+            let resp = self
+                .response_per_flux(&w)
+                .ok_or_else(|| SolverError::GapClosed {
+                    context: format!("while continuing at bulge parameter {tau:.5}"),
+                    min_gap: self.coupling.min_gap_at_points(&w),
+                })?;
             let r: Vec<f64> = w.iter().zip(&resp).map(|(wi, ri)| wi - flux * ri).collect();
             let c = w[node] + tau;
             residual = r.iter().fold(c.abs(), |m, v| m.max(v.abs()));
@@ -364,7 +417,13 @@ impl SteadyProblem {
                 if !tangent_f.is_finite() {
                     break;
                 }
-                return Ok(Solved { w, flux, node, tangent_w, tangent_f });
+                return Ok(Solved {
+                    w,
+                    flux,
+                    node,
+                    tangent_w,
+                    tangent_f,
+                });
             }
             if !residual.is_finite() || residual > 1e6 {
                 break;
@@ -387,7 +446,9 @@ impl SteadyProblem {
             }
             if !accepted {
                 return Err(SolverError::NewtonFailed {
-                    context: format!("at bulge parameter {tau:.5} (iteration {it}: the update closes the gap)"),
+                    context: format!(
+                        "at bulge parameter {tau:.5} (iteration {it}: the update closes the gap)"
+                    ),
                     residual,
                     iterations: it,
                 });
@@ -436,7 +497,10 @@ impl SteadyProblem {
             match cont.step()? {
                 Step::Fold(state) => break state,
                 Step::Point(p) if p.bulge_height > 0.995 => {
-                    return Err(SolverError::NoFold { bulge_height: p.bulge_height, flux: p.flux });
+                    return Err(SolverError::NoFold {
+                        bulge_height: p.bulge_height,
+                        flux: p.flux,
+                    });
                 }
                 Step::Point(_) => {}
             }
@@ -446,7 +510,12 @@ impl SteadyProblem {
         Ok(self.fold_result(&fold, cont.points.len(), timing))
     }
 
-    fn fold_result(&self, fold: &FoldState, branch_points: usize, timing: PhaseTiming) -> FoldResult {
+    fn fold_result(
+        &self,
+        fold: &FoldState,
+        branch_points: usize,
+        timing: PhaseTiming,
+    ) -> FoldResult {
         let p = self.describe(fold.state.flux, &fold.state.w);
         FoldResult {
             geometry: self.geometry,
@@ -466,9 +535,16 @@ impl SteadyProblem {
 
     /// Traces the branch from `F = 0` until the bulge height reaches `max_bulge`,
     /// locating the fold on the way. Returns every point (and the fold, if passed).
-    pub fn branch(&self, max_bulge: f64) -> Result<(Vec<BranchPoint>, Option<FoldResult>), SolverError> {
+    pub fn branch(
+        &self,
+        max_bulge: f64,
+    ) -> Result<(Vec<BranchPoint>, Option<FoldResult>), SolverError> {
         if !(max_bulge.is_finite() && max_bulge > 0.0 && max_bulge < 0.99) {
-            return Err(SolverError::InvalidParameter { name: "max-bulge", value: max_bulge, accepted: "a bulge height in (0, 0.99)".into() });
+            return Err(SolverError::InvalidParameter {
+                name: "max-bulge",
+                value: max_bulge,
+                accepted: "a bulge height in (0, 0.99)".into(),
+            });
         }
         let t = Instant::now();
         let mut cont = self.continuation()?;
@@ -526,10 +602,15 @@ pub struct Continuation<'a> {
 impl<'a> Continuation<'a> {
     fn new(problem: &'a SteadyProblem) -> Result<Self, SolverError> {
         let n = problem.nodes().len();
-        let linear = problem.response_per_flux(&vec![0.0; n]).expect("the undeformed gap is open");
+        let linear = problem
+            .response_per_flux(&vec![0.0; n])
+            .expect("the undeformed gap is open");
         let (node, w_min) = argmin(&linear);
-        if !(w_min < 0.0) {
-            return Err(SolverError::NoFold { bulge_height: 0.0, flux: 0.0 });
+        if w_min.is_nan() || w_min >= 0.0 {
+            return Err(SolverError::NoFold {
+                bulge_height: 0.0,
+                flux: 0.0,
+            });
         }
         let s = &problem.settings;
         let tau = s.initial_step;
@@ -537,7 +618,14 @@ impl<'a> Continuation<'a> {
         let guess: Vec<f64> = linear.iter().map(|v| f0 * v).collect();
         let current = problem.solve_at_node(node, tau, &guess, f0)?;
         let points = vec![problem.describe(current.flux, &current.w)];
-        Ok(Self { problem, current, step: s.max_step.min(2.0 * s.initial_step), pending_fold: None, fold_found: false, points })
+        Ok(Self {
+            problem,
+            current,
+            step: s.max_step.min(2.0 * s.initial_step),
+            pending_fold: None,
+            fold_found: false,
+            points,
+        })
     }
 
     /// The current (last accepted) point.
@@ -562,11 +650,21 @@ impl<'a> Continuation<'a> {
         let base = if node == self.current.node {
             self.current.clone()
         } else {
-            p.solve_at_node(node, -self.current.w[node], &self.current.w, self.current.flux)?
+            p.solve_at_node(
+                node,
+                -self.current.w[node],
+                &self.current.w,
+                self.current.flux,
+            )?
         };
         loop {
             let tau = -base.w[node] + self.step;
-            let guess: Vec<f64> = base.w.iter().zip(&base.tangent_w).map(|(w, t)| w + self.step * t).collect();
+            let guess: Vec<f64> = base
+                .w
+                .iter()
+                .zip(&base.tangent_w)
+                .map(|(w, t)| w + self.step * t)
+                .collect();
             let f_guess = base.flux + self.step * base.tangent_f;
             match p.solve_at_node(node, tau, &guess, f_guess) {
                 Ok(next) => {
@@ -605,7 +703,11 @@ impl<'a> Continuation<'a> {
         let (wa, wb) = (a.w.clone(), b.w.clone());
         let (flux_a, flux_b) = (a.flux, b.flux);
         let (t0, t1) = (ta, tb);
-        let mut best = if fa.abs() < fb.abs() { a.clone() } else { b.clone() };
+        let mut best = if fa.abs() < fb.abs() {
+            a.clone()
+        } else {
+            b.clone()
+        };
         let mut side = 0i8;
         for _ in 0..100 {
             if (tb - ta).abs() < p.settings.fold_tolerance * tb.abs().max(1.0) {
@@ -645,10 +747,16 @@ impl<'a> Continuation<'a> {
                 side = 1;
             }
         }
-        Ok(FoldState { state: best, bracket: (tb - ta).abs() })
+        Ok(FoldState {
+            state: best,
+            bracket: (tb - ta).abs(),
+        })
     }
 }
 
 fn argmin(v: &[f64]) -> (usize, f64) {
-    v.iter().enumerate().fold((0, f64::INFINITY), |(bi, bv), (i, &x)| if x < bv { (i, x) } else { (bi, bv) })
+    v.iter().enumerate().fold(
+        (0, f64::INFINITY),
+        |(bi, bv), (i, &x)| if x < bv { (i, x) } else { (bi, bv) },
+    )
 }

@@ -1,6 +1,8 @@
 //! Verification of the elastic slab operator: manufactured solutions with observed order,
 //! a uniform load, the far-field lubrication profile and reciprocity of the compliance.
 
+#![allow(clippy::needless_range_loop)] // element loops index nodes as the formulas do
+
 use softfuse_solver::elastic::{SlabField, SlabOperator, quadratic_basis};
 use softfuse_solver::mesh::{Geometry, Grading, Mesh, MeshSpec};
 use softfuse_solver::quadrature::GaussRule;
@@ -14,7 +16,11 @@ struct Manufactured {
 impl Manufactured {
     fn a(s: f64) -> [f64; 3] {
         let (c, sn) = (s.cos(), s.sin());
-        [s * s * c, 2.0 * s * c - s * s * sn, 2.0 * c - 4.0 * s * sn - s * s * c]
+        [
+            s * s * c,
+            2.0 * s * c - s * s * sn,
+            2.0 * c - 4.0 * s * sn - s * s * c,
+        ]
     }
 
     fn pressure(&self, s: f64, z: f64) -> f64 {
@@ -44,8 +50,17 @@ impl Manufactured {
     fn stress(&self, s: f64, z: f64) -> [f64; 4] {
         let (u, g) = self.displacement(s, z);
         let p = self.pressure(s, z);
-        let hoop = if self.axisymmetric { -p + 2.0 * u[0] / s } else { 0.0 };
-        [-p + 2.0 * g[0][0], g[0][1] + g[1][0], -p + 2.0 * g[1][1], hoop]
+        let hoop = if self.axisymmetric {
+            -p + 2.0 * u[0] / s
+        } else {
+            0.0
+        };
+        [
+            -p + 2.0 * g[0][0],
+            g[0][1] + g[1][0],
+            -p + 2.0 * g[1][1],
+            hoop,
+        ]
     }
 
     /// Body force `-div sigma`, by fourth-order central differences of the exact stress.
@@ -60,7 +75,10 @@ impl Manufactured {
         let dzz = d(&|y| self.stress(s, y)[2], z);
         let st = self.stress(s, z);
         if self.axisymmetric {
-            [-(dss + dsz_dz + (st[0] - st[3]) / s), -(dsz_ds + dzz + st[1] / s)]
+            [
+                -(dss + dsz_dz + (st[0] - st[3]) / s),
+                -(dsz_ds + dzz + st[1] / s),
+            ]
         } else {
             [-(dss + dsz_dz), -(dsz_ds + dzz)]
         }
@@ -77,15 +95,25 @@ fn mms_errors(axisymmetric: bool, n_s: usize, n_z: usize) -> (f64, f64) {
     let geometry = if axisymmetric {
         Geometry::Axisymmetric { aspect_ratio: 2.0 }
     } else {
-        Geometry::BoundaryLayer { far_field_length: 2.0 }
+        Geometry::BoundaryLayer {
+            far_field_length: 2.0,
+        }
     };
-    let mesh = Mesh { geometry, spec: MeshSpec::coarse(), s_vertices: uniform(n_s, 2.0), z_vertices: uniform(n_z, 1.0) };
+    let mesh = Mesh {
+        geometry,
+        spec: MeshSpec::coarse(),
+        s_vertices: uniform(n_s, 2.0),
+        z_vertices: uniform(n_z, 1.0),
+    };
     let exact = Manufactured { axisymmetric };
     let op = SlabOperator::new(mesh.clone()).expect("factorises");
-    let load = op.load_vector(|s, z| exact.body_force(s, z), |s| {
-        let st = exact.stress(s, 0.0);
-        [-st[1], -st[2]] // t = sigma . n with n = -e_z
-    });
+    let load = op.load_vector(
+        |s, z| exact.body_force(s, z),
+        |s| {
+            let st = exact.stress(s, 0.0);
+            [-st[1], -st[2]] // t = sigma . n with n = -e_z
+        },
+    );
     // On the axis the exact field is the limit r -> 0 (u_r = 0, u_z = 2 e^z).
     let essential = op.essential_values(|s, z| exact.displacement(s.max(1e-12), z).0);
     let field = op.solve(&load, Some(&essential));
@@ -97,9 +125,15 @@ fn l2_errors(mesh: &Mesh, field: &SlabField, exact: &Manufactured) -> (f64, f64)
     let (mut eu, mut ep) = (0.0, 0.0);
     let n_ps = mesh.n_s() + 1;
     for ez in 0..mesh.n_z() {
-        let (z0, hz) = (mesh.z_vertices[ez], mesh.z_vertices[ez + 1] - mesh.z_vertices[ez]);
+        let (z0, hz) = (
+            mesh.z_vertices[ez],
+            mesh.z_vertices[ez + 1] - mesh.z_vertices[ez],
+        );
         for es in 0..mesh.n_s() {
-            let (s0, hs) = (mesh.s_vertices[es], mesh.s_vertices[es + 1] - mesh.s_vertices[es]);
+            let (s0, hs) = (
+                mesh.s_vertices[es],
+                mesh.s_vertices[es + 1] - mesh.s_vertices[es],
+            );
             for (ts, ws) in rule.points.iter().zip(&rule.weights) {
                 for (tz, wz) in rule.points.iter().zip(&rule.weights) {
                     let (s, z) = (s0 + hs * ts, z0 + hz * tz);
@@ -112,8 +146,18 @@ fn l2_errors(mesh: &Mesh, field: &SlabField, exact: &Manufactured) -> (f64, f64)
                             u[1] += bs[js] * bz[jz] * nd[1];
                         }
                     }
-                    let pv = [(1.0 - ts) * (1.0 - tz), ts * (1.0 - tz), (1.0 - ts) * tz, ts * tz];
-                    let idx = [ez * n_ps + es, ez * n_ps + es + 1, (ez + 1) * n_ps + es, (ez + 1) * n_ps + es + 1];
+                    let pv = [
+                        (1.0 - ts) * (1.0 - tz),
+                        ts * (1.0 - tz),
+                        (1.0 - ts) * tz,
+                        ts * tz,
+                    ];
+                    let idx = [
+                        ez * n_ps + es,
+                        ez * n_ps + es + 1,
+                        (ez + 1) * n_ps + es,
+                        (ez + 1) * n_ps + es + 1,
+                    ];
                     let p: f64 = pv.iter().zip(idx).map(|(c, k)| c * field.pressure[k]).sum();
                     let (ue, _) = exact.displacement(s, z);
                     let dv = ws * wz * hs * hz * mesh.geometry.measure(s);
@@ -127,14 +171,21 @@ fn l2_errors(mesh: &Mesh, field: &SlabField, exact: &Manufactured) -> (f64, f64)
 }
 
 fn assert_orders(axisymmetric: bool) {
-    let errors: Vec<(f64, f64)> = [(4, 2), (8, 4), (16, 8)].iter().map(|&(a, b)| mms_errors(axisymmetric, a, b)).collect();
+    let errors: Vec<(f64, f64)> = [(4, 2), (8, 4), (16, 8)]
+        .iter()
+        .map(|&(a, b)| mms_errors(axisymmetric, a, b))
+        .collect();
     let order = |k: usize, f: fn(&(f64, f64)) -> f64| (f(&errors[k - 1]) / f(&errors[k])).log2();
     let (pu, pp) = (order(2, |e| e.0), order(2, |e| e.1));
     eprintln!("axisymmetric={axisymmetric}: errors {errors:?}, order u {pu:.3}, p {pp:.3}");
     // Taylor–Hood Q2–Q1: displacement L2 error O(h^3), pressure O(h^2).
     assert!((2.7..3.6).contains(&pu), "displacement L2 order {pu}");
     assert!((1.7..3.0).contains(&pp), "pressure L2 order {pp}");
-    assert!(errors[2].0 < 1e-3, "finest displacement error {}", errors[2].0);
+    assert!(
+        errors[2].0 < 1e-3,
+        "finest displacement error {}",
+        errors[2].0
+    );
 }
 
 #[test]
@@ -154,7 +205,10 @@ fn default_operator(geometry: Geometry) -> SlabOperator {
 
 #[test]
 fn uniform_surface_pressure_gives_no_displacement() {
-    for geometry in [Geometry::axisymmetric(6.0).unwrap(), Geometry::boundary_layer(10.0).unwrap()] {
+    for geometry in [
+        Geometry::axisymmetric(6.0).unwrap(),
+        Geometry::boundary_layer(10.0).unwrap(),
+    ] {
         let op = default_operator(geometry);
         let nodes = op.surface_nodes().to_vec();
         let f = op.surface_load(|_| 1.0);
@@ -163,10 +217,16 @@ fn uniform_surface_pressure_gives_no_displacement() {
             load[2 * i + 1] = *fi;
         }
         let field = op.solve(&load, None);
-        let max_u = field.displacement.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        let max_u = field
+            .displacement
+            .iter()
+            .fold(0.0_f64, |m, v| m.max(v.abs()));
         assert!(max_u < 1e-10, "{geometry:?}: max |u| = {max_u}");
         // ... and the solid pressure equals the load (sigma = -P I).
-        let dp = field.pressure.iter().fold(0.0_f64, |m, p| m.max((p - 1.0).abs()));
+        let dp = field
+            .pressure
+            .iter()
+            .fold(0.0_f64, |m, p| m.max((p - 1.0).abs()));
         eprintln!("{geometry:?}: max |u| = {max_u:.2e}, max |p - 1| = {dp:.2e}");
         // Round-off through the small axis elements (K ~ 1e3 there) limits this to ~1e-8.
         assert!(dp < 1e-6, "{geometry:?}: pressure not uniform ({dp})");
@@ -177,7 +237,10 @@ fn uniform_surface_pressure_gives_no_displacement() {
             load[2 * i + 1] = *gi;
         }
         let moved = op.solve(&load, None).surface_deflection();
-        assert!(moved.iter().any(|w| w.abs() > 1e-3), "{geometry:?}: {nodes:?}");
+        assert!(
+            moved.iter().any(|w| w.abs() > 1e-3),
+            "{geometry:?}: {nodes:?}"
+        );
     }
 }
 
@@ -202,7 +265,8 @@ fn lubrication_deviation(length: f64, rim_flux: f64) -> Vec<(f64, f64)> {
             let err = z_nodes.iter().enumerate().fold(0.0_f64, |m, (j, z)| {
                 let u = field.node_displacement(i, j);
                 // u_x = Lambda (z^2 - 1)/2 and u_s = -u_x.
-                m.max((u[0] - rim_flux * (1.0 - z * z) / 2.0).abs()).max(u[1].abs())
+                m.max((u[0] - rim_flux * (1.0 - z * z) / 2.0).abs())
+                    .max(u[1].abs())
             });
             (length - s, err / rim_flux)
         })
@@ -222,24 +286,47 @@ fn uniform_gradient_gives_the_lubrication_profile() {
         k
     };
     let dev = lubrication_deviation(30.0, 1.7);
-    let near = dev.iter().filter(|(x, _)| *x < 0.5).fold(0.0_f64, |m, d| m.max(d.1));
-    let far = dev.iter().filter(|(x, _)| (14.0..=20.0).contains(x)).fold(0.0_f64, |m, d| m.max(d.1));
+    let near = dev
+        .iter()
+        .filter(|(x, _)| *x < 0.5)
+        .fold(0.0_f64, |m, d| m.max(d.1));
+    let far = dev
+        .iter()
+        .filter(|(x, _)| (14.0..=20.0).contains(x))
+        .fold(0.0_f64, |m, d| m.max(d.1));
     // Decay rate by a least-squares fit of ln(deviation) over 3 <= x <= 12.
-    let pts: Vec<(f64, f64)> = dev.iter().filter(|(x, _)| (3.0..=12.0).contains(x)).map(|(x, e)| (*x, e.ln())).collect();
+    let pts: Vec<(f64, f64)> = dev
+        .iter()
+        .filter(|(x, _)| (3.0..=12.0).contains(x))
+        .map(|(x, e)| (*x, e.ln()))
+        .collect();
     let n = pts.len() as f64;
     let (sx, sy) = pts.iter().fold((0.0, 0.0), |(a, b), (x, y)| (a + x, b + y));
-    let (sxx, sxy) = pts.iter().fold((0.0, 0.0), |(a, b), (x, y)| (a + x * x, b + x * y));
+    let (sxx, sxy) = pts
+        .iter()
+        .fold((0.0, 0.0), |(a, b), (x, y)| (a + x * x, b + x * y));
     let rate = -(n * sxy - sx * sy) / (n * sxx - sx * sx);
-    eprintln!("deviation: x < 0.5: {near:.2e}, 14 <= x <= 20: {far:.2e}; decay rate {rate:.5} vs kappa {kappa:.6}");
+    eprintln!(
+        "deviation: x < 0.5: {near:.2e}, 14 <= x <= 20: {far:.2e}; decay rate {rate:.5} vs kappa {kappa:.6}"
+    );
     assert!(pts.len() >= 5);
-    assert!(far < 1e-4, "away from the wall the profile is lubrication: {far}");
+    assert!(
+        far < 1e-4,
+        "away from the wall the profile is lubrication: {far}"
+    );
     assert!(near > 0.1, "the wall perturbs the profile: {near}");
-    assert!((rate - kappa).abs() < 0.01 * kappa, "decay rate {rate} vs {kappa}");
+    assert!(
+        (rate - kappa).abs() < 0.01 * kappa,
+        "decay rate {rate} vs {kappa}"
+    );
 }
 
 #[test]
 fn surface_compliance_is_symmetric() {
-    for geometry in [Geometry::axisymmetric(6.0).unwrap(), Geometry::boundary_layer(10.0).unwrap()] {
+    for geometry in [
+        Geometry::axisymmetric(6.0).unwrap(),
+        Geometry::boundary_layer(10.0).unwrap(),
+    ] {
         let op = default_operator(geometry);
         let k = op.surface_compliance();
         let n = k.nrows();
@@ -252,6 +339,9 @@ fn surface_compliance_is_symmetric() {
         }
         eprintln!("{geometry:?}: max |K - K^T| = {asym:.2e}, max |K| = {scale:.2e}");
         assert!(scale > 0.0);
-        assert!(asym < 1e-10 * scale, "{geometry:?}: asymmetry {asym} vs {scale}");
+        assert!(
+            asym < 1e-10 * scale,
+            "{geometry:?}: asymmetry {asym} vs {scale}"
+        );
     }
 }

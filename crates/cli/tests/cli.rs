@@ -1,0 +1,192 @@
+//! End-to-end runs of the `softfuse` binary: human and JSON output of each subcommand, and
+//! the one-line error contract for bad input.
+
+use serde_json::Value;
+use std::process::{Command, Output};
+
+fn softfuse(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_softfuse"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn fold_json_has_the_table_keys_and_consistent_values() {
+    let o = softfuse(&["fold", "--aspect", "6", "--mesh", "coarse", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_str(&stdout(&o)).expect("stdout is one JSON object");
+    for key in [
+        "aspect",
+        "f_crit",
+        "c_crit",
+        "c_err",
+        "beta_crit",
+        "l_bl",
+        "w0",
+    ] {
+        assert!(v.get(key).is_some(), "missing key {key}");
+    }
+    assert_eq!(v["aspect"], 6.0);
+    let (f, c) = (v["f_crit"].as_f64().unwrap(), v["c_crit"].as_f64().unwrap());
+    assert!((c - f / 6.0).abs() < 1e-12, "C = F_c/A");
+    let err = v["c_err"].as_f64().unwrap();
+    assert!(err > 0.0 && err < 0.01 * c, "error bar {err}");
+    assert!(v["w0"].as_f64().unwrap() > 0.0, "the centre is pushed down");
+    assert_eq!(v["mesh"]["label"], "coarse");
+}
+
+#[test]
+fn fold_of_the_boundary_layer_reports_inf_and_no_central_deflection() {
+    let o = softfuse(&[
+        "fold",
+        "--aspect",
+        "inf",
+        "--mesh",
+        "coarse",
+        "--json",
+        "--no-error",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["aspect"], "inf");
+    assert!(v["w0"].is_null() && v["c_err"].is_null());
+    let c = v["c_crit"].as_f64().unwrap();
+    assert!((c - 1.4).abs() < 0.05, "Lambda_c = {c}");
+    // The human output carries the same number and the timing phases.
+    let o = softfuse(&[
+        "fold",
+        "--aspect",
+        "inf",
+        "--mesh",
+        "coarse",
+        "--timing",
+        "--no-error",
+    ]);
+    let text = stdout(&o);
+    assert!(text.contains(&format!("{c:.7}")), "{text}");
+    for phase in ["factorisation", "compliance", "continuation", "total"] {
+        assert!(text.contains(phase), "timing lacks {phase}: {text}");
+    }
+}
+
+#[test]
+fn branch_csv_traces_through_the_fold() {
+    let o = softfuse(&["branch", "--aspect", "6", "--mesh", "coarse", "--csv"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("F,Lambda,beta,w0,L_BL,min_gap"));
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert!(rows.len() > 15);
+    // Lambda = F/A, bulge height increasing, F rising then falling (a fold), beta >= 0.85.
+    for r in &rows {
+        assert!((r[1] - r[0] / 6.0).abs() < 1e-9);
+        assert!((r[5] - (1.0 - r[2])).abs() < 1e-9);
+    }
+    assert!(rows.windows(2).all(|w| w[1][2] > w[0][2]));
+    let imax = rows
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1[0].total_cmp(&b.1[0]))
+        .unwrap()
+        .0;
+    assert!(
+        imax > 0 && imax < rows.len() - 1,
+        "F has an interior maximum"
+    );
+    assert!(rows.last().unwrap()[2] >= 0.85);
+    // The human table marks the fold.
+    let o = softfuse(&["branch", "--aspect", "6", "--mesh", "coarse"]);
+    assert!(stdout(&o).contains("<- fold"));
+}
+
+#[test]
+fn convergence_reports_order_and_error_bars() {
+    let o = softfuse(&[
+        "convergence",
+        "--aspect",
+        "inf",
+        "--mesh",
+        "coarse",
+        "--levels",
+        "3",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["levels"].as_array().unwrap().len(), 3);
+    let errs = v["c_crit"]["level_errors"].as_array().unwrap();
+    assert!(errs.iter().all(|e| e.as_f64().unwrap() >= 0.0));
+    let o = softfuse(&[
+        "convergence",
+        "--aspect",
+        "inf",
+        "--mesh",
+        "coarse",
+        "--levels",
+        "3",
+    ]);
+    let text = stdout(&o);
+    assert!(
+        text.contains("extrapolated") && text.contains("default mesh"),
+        "{text}"
+    );
+}
+
+#[test]
+fn bad_input_gets_one_line_naming_the_argument_and_exit_code_2() {
+    let cases: &[(&[&str], &str)] = &[
+        (&["fold", "--aspect", "0"], "aspect"),
+        (&["fold", "--aspect", "-3"], "aspect"),
+        (&["fold", "--aspect", "nan"], "aspect"),
+        (&["fold", "--aspect", "abc"], "aspect"),
+        (&["fold", "--aspect", "5000"], "aspect"),
+        (&["fold", "--aspect", "6", "--mesh", "medium"], "mesh"),
+        (&["fold", "--aspect", "6", "--mesh", "0.001"], "mesh"),
+        (&["fold", "--aspect", "300", "--mesh", "0.02"], "unknowns"),
+        (
+            &["fold", "--aspect", "inf", "--far-field", "1"],
+            "far-field",
+        ),
+        (&["fold", "--aspect", "6", "--far-field", "10"], "far-field"),
+        (&["fold"], "--aspect"),
+        (&["fold", "--aspect", "6", "--bogus"], "--bogus"),
+        (&["convergence", "--aspect", "6", "--levels", "2"], "levels"),
+        (
+            &[
+                "branch",
+                "--aspect",
+                "6",
+                "--mesh",
+                "coarse",
+                "--max-bulge",
+                "1.5",
+            ],
+            "max-bulge",
+        ),
+    ];
+    for (args, name) in cases {
+        let o = softfuse(args);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert_eq!(
+            err.trim_end().lines().count(),
+            1,
+            "{args:?}: not one line: {err}"
+        );
+        assert!(err.contains(name), "{args:?}: does not name {name}: {err}");
+        assert!(err.starts_with("error:"), "{err}");
+        assert!(stdout(&o).is_empty(), "{args:?} printed to stdout");
+    }
+}
