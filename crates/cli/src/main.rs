@@ -5,6 +5,8 @@
 //! computes no physics: every number comes from softfuse-solver.
 
 mod report;
+mod surrogate_report;
+mod table;
 
 use clap::{Args, Parser, Subcommand};
 use softfuse_solver::mesh::{DEFAULT_FAR_FIELD_LENGTH, Geometry, MeshSpec};
@@ -28,6 +30,33 @@ enum Command {
     Branch(BranchArgs),
     /// Mesh-convergence study of the fold: observed order, Richardson estimate, error bars.
     Convergence(ConvergenceArgs),
+    /// Regenerate data/: the critical-constant table C(A), its metadata and the branches.
+    Table(TableArgs),
+    /// The fitted surrogates: model, coefficients, cross-validated errors, table residuals.
+    Surrogate(SurrogateArgs),
+}
+
+#[derive(Debug, Args)]
+struct SurrogateArgs {
+    /// Print one JSON object.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Debug, Args)]
+struct TableArgs {
+    /// Directory the three files are written to.
+    #[arg(long, default_value = "data")]
+    out: std::path::PathBuf,
+    /// Mesh of every solve (the error estimate uses the next finer one).
+    #[arg(long, default_value = "default")]
+    mesh: String,
+    /// Worker threads [default: the number of cores].
+    #[arg(long)]
+    threads: Option<usize>,
+    /// No progress on stderr.
+    #[arg(long)]
+    quiet: bool,
 }
 
 /// What every solver command needs: the slab and the mesh.
@@ -259,6 +288,38 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 report::print_json(&serde_json::to_value(&study)?)?;
             } else {
                 print!("{}", report::convergence_text(&study));
+            }
+        }
+        Command::Surrogate(args) => {
+            let s = softfuse_surrogate::embedded();
+            if args.json {
+                report::print_json(&surrogate_report::json(s).map_err(Failure::Output)?)?;
+            } else {
+                print!("{}", surrogate_report::text(s).map_err(Failure::Output)?);
+            }
+        }
+        Command::Table(args) => {
+            let mesh = MeshSpec::parse(args.mesh.trim())?;
+            let cores = std::thread::available_parallelism().map_or(2, |n| n.get());
+            let threads = match args.threads {
+                Some(0) => {
+                    return Err(Failure::Input(SolverError::InvalidParameter {
+                        name: "threads",
+                        value: 0.0,
+                        accepted: "a whole number of at least 1".into(),
+                    }));
+                }
+                Some(n) => n,
+                None => cores,
+            };
+            let run = table::TableRun {
+                out_dir: args.out,
+                mesh,
+                threads,
+                quiet: args.quiet,
+            };
+            for path in run.run().map_err(Failure::Output)? {
+                println!("{}", path.display());
             }
         }
     }

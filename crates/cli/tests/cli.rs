@@ -190,3 +190,43 @@ fn bad_input_gets_one_line_naming_the_argument_and_exit_code_2() {
         assert!(stdout(&o).is_empty(), "{args:?} printed to stdout");
     }
 }
+
+#[test]
+fn surrogate_reports_model_errors_and_residuals() {
+    let o = softfuse(&["surrogate", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_str(&stdout(&o)).expect("one JSON object");
+    let loo = v["c_crit"]["loo_max_relative"].as_f64().unwrap();
+    assert!(loo > 0.0 && loo <= 1e-3, "{loo}");
+    let rows = v["rows"].as_array().unwrap();
+    assert!(rows.len() >= 40);
+    assert_eq!(rows.last().unwrap()["aspect"], "inf");
+    let worst = rows
+        .iter()
+        .map(|r| r["residual_relative"].as_f64().unwrap().abs())
+        .fold(0.0, f64::max);
+    assert!(worst <= 5e-4);
+    let per_row_loo = rows
+        .iter()
+        .map(|r| r["loo_relative"].as_f64().unwrap())
+        .fold(0.0, f64::max);
+    assert!((per_row_loo - loo).abs() < 1e-9);
+
+    let o = softfuse(&["surrogate"]);
+    assert!(o.status.success());
+    let text = stdout(&o);
+    assert!(text.contains("leave-one-out max") && text.contains("valid for A in [0.5, inf]"));
+    assert!(
+        text.lines().any(|l| l.trim_start().starts_with("8.57 ")),
+        "{text}"
+    );
+}
+
+#[test]
+fn table_refuses_zero_threads() {
+    let o = softfuse(&["table", "--threads", "0", "--out", "/nonexistent/never"]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert_eq!(e.lines().count(), 1, "{e}");
+    assert!(e.contains("threads"), "{e}");
+}

@@ -342,8 +342,10 @@ impl SlabOperator {
         let threads = std::thread::available_parallelism()
             .map_or(1, |p| p.get())
             .clamp(1, 8);
-        // Keep each batch's right-hand sides under ~64 MiB.
-        let max_batch = (8 * 1024 * 1024 / self.n_free.max(1)).clamp(1, 256);
+        // Keep each batch's right-hand sides under ~16 MiB (two batches are alive at once
+        // on two cores): the dense right-hand sides, not the factor, set the peak memory
+        // of long cells.
+        let max_batch = (2 * 1024 * 1024 / self.n_free.max(1)).clamp(1, 256);
         let per_thread = surface.len().div_ceil(threads).clamp(1, max_batch);
         let chunks: Vec<&[(usize, usize)]> = surface.chunks(per_thread).collect();
         let mut columns: Vec<Vec<(usize, Vec<f64>)>> = Vec::new();

@@ -1,0 +1,137 @@
+//! `softfuse surrogate`: the fitted models, their coefficients, cross-validated errors
+//! and the table rows with residuals. Presentation only.
+
+use serde_json::{Value, json};
+use softfuse_surrogate::Surrogate;
+use std::fmt::Write as _;
+
+fn aspect_text(a: f64) -> String {
+    if a.is_infinite() {
+        "inf".into()
+    } else {
+        format!("{a}")
+    }
+}
+
+fn aspect_json(a: f64) -> Value {
+    if a.is_infinite() {
+        json!("inf")
+    } else {
+        json!(a)
+    }
+}
+
+fn meta() -> Value {
+    serde_json::from_str(softfuse_surrogate::CRITICAL_TABLE_META).unwrap_or(Value::Null)
+}
+
+pub fn json(s: &Surrogate) -> anyhow::Result<Value> {
+    let loo = s.critical_leave_one_out()?;
+    let rows: Vec<Value> = s
+        .rows()
+        .iter()
+        .zip(s.residuals())
+        .zip(&loo)
+        .map(|((r, (_, _, fitted, res)), l)| {
+            json!({
+                "aspect": aspect_json(r.aspect), "c_crit": r.c_crit, "c_err": r.c_err,
+                "c_surrogate": fitted, "residual_relative": res, "loo_relative": l,
+            })
+        })
+        .collect();
+    let m = meta();
+    Ok(json!({
+        "model": "ln y = sum_k c_k T_k(x), x = 2 (t - t_min)/(t_max - t_min) - 1, t = 1/(A + shift)",
+        "fitted_with": "linfa-linear ordinary least squares; shift and degree chosen by leave-one-out",
+        "valid_aspect_min": s.min_aspect(),
+        "valid_aspect_max": "inf",
+        "table": {
+            "file": "data/critical_constant.csv",
+            "rows": s.rows().len(),
+            "solver_version": m.get("solver_version"),
+            "git_commit": m.get("git_commit"),
+            "mesh": m.get("mesh"),
+            "date_utc": m.get("date_utc"),
+        },
+        "c_crit": s.critical_quality(),
+        "beta_crit": s.bulge_quality(),
+        "l_bl": s.layer_quality(),
+        "operating_point": s.branch_quality(),
+        "rows": rows,
+    }))
+}
+
+fn quality_line(q: &softfuse_surrogate::SeriesQuality) -> String {
+    format!(
+        "  {:<9} shift k = {}, degree {:>2}: leave-one-out max {:.2e} (rms {:.2e}), residual max {:.2e}\n",
+        q.quantity,
+        q.shift,
+        q.degree,
+        q.loo_max_relative,
+        q.loo_rms_relative,
+        q.residual_max_relative
+    )
+}
+
+pub fn text(s: &Surrogate) -> anyhow::Result<String> {
+    let loo = s.critical_leave_one_out()?;
+    let m = meta();
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "surrogates fitted to data/critical_constant.csv ({} rows; solver {}, {} mesh, generated {})",
+        s.rows().len(),
+        m.get("solver_version")
+            .and_then(Value::as_str)
+            .unwrap_or("?"),
+        m.get("mesh").and_then(Value::as_str).unwrap_or("?"),
+        m.get("date_utc").and_then(Value::as_str).unwrap_or("?"),
+    );
+    let _ = writeln!(
+        out,
+        "model: ln y = sum_k c_k T_k(x), x = 2 (t - t_min)/(t_max - t_min) - 1, t = 1/(A + k)"
+    );
+    let _ = writeln!(
+        out,
+        "       (linfa least squares; k and the degree chosen by leave-one-out; errors relative)"
+    );
+    let _ = writeln!(out, "valid for A in [{}, inf]", s.min_aspect());
+    out.push_str(&quality_line(s.critical_quality()));
+    out.push_str(&quality_line(s.bulge_quality()));
+    out.push_str(&quality_line(s.layer_quality()));
+    let b = s.branch_quality();
+    let _ = writeln!(
+        out,
+        "  operating point beta/beta_c(u = sqrt(1 - Q/Q_c), t): degrees {} x {}, {} points on {} branches;\n    leave-one-branch-out max {:.2e} (interior branches; {:.2e} with the end ones), residual max {:.2e}",
+        b.degree_u,
+        b.degree_t,
+        b.points,
+        b.branches,
+        b.leave_one_branch_out_max_interior,
+        b.leave_one_branch_out_max_all,
+        b.residual_max
+    );
+    let q = s.critical_quality();
+    let _ = writeln!(out, "C(A) coefficients (k = {}):", q.shift);
+    for (k, c) in q.coefficients.iter().enumerate() {
+        let _ = writeln!(out, "  c_{k:<2} = {c:+.15e}");
+    }
+    let _ = writeln!(
+        out,
+        "{:>7} {:>14} {:>9} {:>14} {:>10} {:>10}",
+        "A", "C table", "c_err", "C surrogate", "residual", "LOO"
+    );
+    for ((r, (_, _, fitted, res)), l) in s.rows().iter().zip(s.residuals()).zip(&loo) {
+        let _ = writeln!(
+            out,
+            "{:>7} {:>14.9} {:>9.1e} {:>14.9} {:>10.2e} {:>10.2e}",
+            aspect_text(r.aspect),
+            r.c_crit,
+            r.c_err,
+            fitted,
+            res,
+            l
+        );
+    }
+    Ok(out)
+}

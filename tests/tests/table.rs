@@ -1,0 +1,101 @@
+//! The committed table against the solver: spot values re-solved on a coarse mesh (CI
+//! never regenerates the whole table), and the table's own default-mesh column
+//! reproduced exactly, so the table is what `softfuse table` writes today.
+
+use softfuse_solver::{Geometry, MeshSpec, SteadyProblem};
+use softfuse_surrogate::embedded;
+
+/// The coarse mesh's error is estimated from its difference to the default mesh: with the
+/// observed orders of the convergence studies (3 to 5), `|C_coarse - C_exact|` is at most
+/// `1/(1 - 2^-p) <= 1.15` times `|C_coarse - C_default|`; 1.25 leaves room. Measured
+/// coarse errors against the table: 4.4e-3 (A = 3), 2.0e-3 (A = 30).
+const COARSE_ERROR_FACTOR: f64 = 1.25;
+
+fn row(aspect: f64) -> softfuse_surrogate::table::CriticalRow {
+    *embedded()
+        .rows()
+        .iter()
+        .find(|r| r.aspect == aspect)
+        .expect("a tabulated aspect ratio")
+}
+
+#[test]
+fn coarse_spot_solves_agree_with_the_table_within_the_coarse_error() {
+    for aspect in [3.0, 30.0] {
+        let r = row(aspect);
+        let g = Geometry::axisymmetric(aspect).unwrap();
+        let coarse = SteadyProblem::new(g, MeshSpec::coarse())
+            .unwrap()
+            .fold()
+            .unwrap();
+        let default = SteadyProblem::new(g, MeshSpec::default_mesh())
+            .unwrap()
+            .fold()
+            .unwrap();
+        let known = COARSE_ERROR_FACTOR * (coarse.c_crit - default.c_crit).abs() + r.c_err;
+        let off = (coarse.c_crit - r.c_crit).abs();
+        assert!(
+            off <= known,
+            "A = {aspect}: coarse {} vs table {} (off {off:.2e}, known error {known:.2e})",
+            coarse.c_crit,
+            r.c_crit
+        );
+        // The check has teeth: the coarse mesh is visibly off, by more than the table's
+        // own error bar, and the error estimate is not inflated beyond it.
+        assert!(off > 4.0 * r.c_err, "A = {aspect}: coarse within {off:.2e}");
+        assert!(
+            known < 2.0 * off,
+            "A = {aspect}: estimate {known:.2e} vs {off:.2e}"
+        );
+    }
+}
+
+#[test]
+fn default_mesh_reproduces_the_tables_error_column() {
+    // c_err = |C_default - C_fine|; the default-mesh value is in the file as c_default.
+    let text = softfuse_surrogate::CRITICAL_TABLE_CSV;
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let col = header.iter().position(|h| *h == "c_default").unwrap();
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("4,"))
+        .expect("A = 4 is tabulated");
+    let c_default: f64 = line.split(',').nth(col).unwrap().parse().unwrap();
+    let fold = SteadyProblem::new(
+        Geometry::axisymmetric(4.0).unwrap(),
+        MeshSpec::default_mesh(),
+    )
+    .unwrap()
+    .fold()
+    .unwrap();
+    assert!(
+        (fold.c_crit - c_default).abs() < 1e-8 * c_default,
+        "solver {} vs table {c_default}",
+        fold.c_crit
+    );
+    let r = row(4.0);
+    assert!((r.c_err - (c_default - r.c_crit).abs()).abs() < 1e-3 * r.c_err);
+}
+
+#[test]
+fn the_surrogate_predicts_an_untabulated_aspect_ratio() {
+    // A = 11 lies between rows (10, 12): the surrogate against a default-mesh solve,
+    // within the surrogate's band plus the default mesh's own error.
+    let s = embedded();
+    let e = s.critical_constant(11.0).unwrap();
+    let fold = SteadyProblem::new(
+        Geometry::axisymmetric(11.0).unwrap(),
+        MeshSpec::default_mesh(),
+    )
+    .unwrap()
+    .fold()
+    .unwrap();
+    let default_err = 1e-4 * fold.c_crit; // measured: 4e-5 .. 8e-5 relative for A >= 4
+    assert!(
+        (e.value - fold.c_crit).abs() <= e.error + default_err,
+        "surrogate {} +/- {} vs solver {}",
+        e.value,
+        e.error,
+        fold.c_crit
+    );
+}
