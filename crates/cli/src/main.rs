@@ -4,11 +4,13 @@
 //! what it accepts, exit code 2) and the formatting of results as text, CSV or JSON. It
 //! computes no physics: every number comes from softfuse-solver.
 
+mod design_cli;
 mod report;
 mod surrogate_report;
 mod table;
 
 use clap::{Args, Parser, Subcommand};
+use softfuse_design::DesignError;
 use softfuse_solver::mesh::{DEFAULT_FAR_FIELD_LENGTH, Geometry, MeshSpec};
 use softfuse_solver::{SolverError, SteadyProblem};
 use std::process::ExitCode;
@@ -24,6 +26,14 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// Cutoff flux Q_c of a design (Eq. 5 with the surrogate's C(A)); --flux adds the
+    /// operating point, --tol the worst-case band.
+    Qc(QcArgs),
+    /// Size one parameter for a target cutoff flux: gap, modulus, viscosity (closed form),
+    /// depth or radius (root find, since A changes with them).
+    Size(SizeArgs),
+    /// Check a design with the full solver: solver C(A) against the surrogate's.
+    Verify(VerifyArgs),
     /// Fold of the steady branch: the critical constant C(A) = F_c/A (Lambda_c for A = inf).
     Fold(FoldArgs),
     /// The steady branch from F = 0 through the fold (F, Lambda, bulge height, w(0), L_BL).
@@ -41,6 +51,33 @@ struct SurrogateArgs {
     /// Print one JSON object.
     #[arg(long)]
     json: bool,
+}
+
+#[derive(Debug, Args)]
+struct QcArgs {
+    #[command(flatten)]
+    design: design_cli::DesignArgs,
+}
+
+#[derive(Debug, Args)]
+struct SizeArgs {
+    /// The parameter to solve for.
+    #[arg(value_enum)]
+    parameter: design_cli::ParamArg,
+    /// The cutoff flux Q_c the design must have (e.g. 25mL/min).
+    #[arg(long, allow_hyphen_values = true)]
+    target: String,
+    #[command(flatten)]
+    design: design_cli::DesignArgs,
+}
+
+#[derive(Debug, Args)]
+struct VerifyArgs {
+    #[command(flatten)]
+    design: design_cli::DesignArgs,
+    /// Mesh of the solve (the error estimate uses the next finer one).
+    #[arg(long, default_value = "default")]
+    mesh: String,
 }
 
 #[derive(Debug, Args)]
@@ -197,11 +234,11 @@ fn main() -> ExitCode {
     }
 }
 
-/// Why a command failed: bad input (exit 2), a solver that did not converge (exit 1), or
+/// Why a command failed: bad input (exit 2), a computation that failed (exit 1), or
 /// output that could not be written (exit 1).
 enum Failure {
-    Input(SolverError),
-    Solver(SolverError),
+    Input(String),
+    Solver(String),
     Output(anyhow::Error),
 }
 
@@ -210,8 +247,18 @@ impl From<SolverError> for Failure {
         match e {
             SolverError::InvalidParameter { .. }
             | SolverError::InvalidMesh { .. }
-            | SolverError::Unparsable { .. } => Self::Input(e),
-            other => Self::Solver(other),
+            | SolverError::Unparsable { .. } => Self::Input(e.to_string()),
+            other => Self::Solver(other.to_string()),
+        }
+    }
+}
+
+impl From<DesignError> for Failure {
+    fn from(e: DesignError) -> Self {
+        if e.is_input() {
+            Self::Input(e.to_string())
+        } else {
+            Self::Solver(e.to_string())
         }
     }
 }
@@ -228,8 +275,65 @@ impl From<serde_json::Error> for Failure {
     }
 }
 
+/// Evaluates a design query and prints it.
+fn design_query(
+    args: &design_cli::DesignArgs,
+    solve: Option<(softfuse_design::Param, &str)>,
+    verify_mesh: Option<&str>,
+    title: &str,
+) -> Result<(), Failure> {
+    let surrogate = softfuse_design::surrogate::embedded();
+    let query = args.query(solve)?;
+    let mut eval = softfuse_design::evaluate(&query, surrogate)?;
+    if let Some(mesh) = verify_mesh {
+        let spec = MeshSpec::parse(mesh.trim())?;
+        let quiet = args.json;
+        let v = softfuse_design::verify::verify(&eval.design, surrogate, spec, |p| {
+            if !quiet && let softfuse_design::verify::VerifyProgress::Factorising { stage } = p {
+                eprintln!("  verify: solving the fold on mesh {stage} of 2 ...");
+            }
+            true
+        })?;
+        eval.report.verification = Some(v);
+    }
+    if args.json {
+        report::print_json(&serde_json::to_value(&eval.report)?)?;
+    } else {
+        print!(
+            "{}",
+            design_cli::text(&eval.report, args.units.system(), title)
+        );
+    }
+    Ok(())
+}
+
 fn run(cli: Cli) -> Result<(), Failure> {
     match cli.command {
+        Command::Qc(args) => {
+            design_query(
+                &args.design,
+                None,
+                None,
+                "cutoff flux of the design (Eq. 5)",
+            )?;
+        }
+        Command::Size(args) => {
+            let p = args.parameter.param();
+            design_query(
+                &args.design,
+                Some((p, args.target.as_str())),
+                None,
+                &format!("sizing the {} for a target cutoff flux", p.name()),
+            )?;
+        }
+        Command::Verify(args) => {
+            design_query(
+                &args.design,
+                None,
+                Some(&args.mesh),
+                "verification of the design with the full solver",
+            )?;
+        }
         Command::Fold(args) => {
             let geometry = args.slab.geometry()?;
             let mesh = args.slab.mesh("default")?;
@@ -303,11 +407,9 @@ fn run(cli: Cli) -> Result<(), Failure> {
             let cores = std::thread::available_parallelism().map_or(2, |n| n.get());
             let threads = match args.threads {
                 Some(0) => {
-                    return Err(Failure::Input(SolverError::InvalidParameter {
-                        name: "threads",
-                        value: 0.0,
-                        accepted: "a whole number of at least 1".into(),
-                    }));
+                    return Err(Failure::Input(
+                        "invalid threads = 0: expected a whole number of at least 1".into(),
+                    ));
                 }
                 Some(n) => n,
                 None => cores,

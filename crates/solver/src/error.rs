@@ -50,4 +50,6 @@ pub enum SolverError {
 
     #[error("the gap closed (minimum gap {min_gap:.3e}) {context}")]
     GapClosed { context: String, min_gap: f64 },
+    #[error("cancelled by the caller")]
+    Cancelled,
 }

@@ -491,6 +491,16 @@ impl SteadyProblem {
 
     /// Traces the branch to the fold and locates it.
     pub fn fold(&self) -> Result<FoldResult, SolverError> {
+        self.fold_observed(|_| true)
+    }
+
+    /// [`fold`](Self::fold), showing each branch point to `observer` as it is accepted;
+    /// the observer returns `false` to cancel (then the result is
+    /// [`SolverError::Cancelled`]).
+    pub fn fold_observed(
+        &self,
+        mut observer: impl FnMut(&BranchPoint) -> bool,
+    ) -> Result<FoldResult, SolverError> {
         let t = Instant::now();
         let mut cont = self.continuation()?;
         let fold = loop {
@@ -502,7 +512,11 @@ impl SteadyProblem {
                         flux: p.flux,
                     });
                 }
-                Step::Point(_) => {}
+                Step::Point(p) => {
+                    if !observer(&p) {
+                        return Err(SolverError::Cancelled);
+                    }
+                }
             }
         };
         let mut timing = self.timing;

@@ -308,6 +308,25 @@ impl Surrogate {
         rows.last().map_or(0.0, |r| r.c_err)
     }
 
+    /// Central deflection per unit FSI parameter at the fold, `w(0)/F_c` (units of b),
+    /// interpolated linearly in `1/A` between table rows (it varies by a few per cent
+    /// between rows; used for the small-deflection check, not for Q_c). `None` in 2D.
+    pub fn central_deflection_per_flux(&self, aspect: f64) -> Option<f64> {
+        if !(aspect.is_finite() && aspect >= self.min_aspect()) {
+            return None;
+        }
+        let x = 1.0 / aspect;
+        let finite: Vec<&CriticalRow> = self.rows.iter().filter(|r| r.aspect.is_finite()).collect();
+        for w in finite.windows(2) {
+            let (x0, x1) = (1.0 / w[0].aspect, 1.0 / w[1].aspect);
+            if x <= x0 && x >= x1 {
+                let s = (x0 - x) / (x0 - x1);
+                return Some(w[0].w0_over_f? + s * (w[1].w0_over_f? - w[0].w0_over_f?));
+            }
+        }
+        finite.last().and_then(|r| r.w0_over_f)
+    }
+
     /// The critical constant `C(A)` of Eq. 5 with its error band.
     pub fn critical_constant(&self, aspect: f64) -> Result<Estimate, SurrogateError> {
         self.check(aspect)?;

@@ -1,0 +1,350 @@
+//! The design queries of `softfuse` (`qc`, `size`, `verify`): clap arguments turned into
+//! a [`Query`] for softfuse-design, and its report printed as text or JSON. No physics.
+
+use clap::{Args, ValueEnum};
+use softfuse_design::calc::{self, Param};
+use softfuse_design::query::{self, Query};
+use softfuse_design::units::{self, Kind, UnitSystem};
+use softfuse_design::{DesignError, DesignReport, materials};
+use std::fmt::Write as _;
+
+/// The inputs of a design, each with units (or a preset, or a named material).
+#[derive(Debug, Args)]
+pub struct DesignArgs {
+    /// Start from a named design: pnas-small, pnas-glycerol-a4, pnas-glycerol-a6,
+    /// pnas-glycerol-a8.57 (explicit values override it).
+    #[arg(long)]
+    pub preset: Option<String>,
+    /// Slab radius R_o (e.g. 30mm).
+    #[arg(long, allow_hyphen_values = true)]
+    pub radius: Option<String>,
+    /// Slab depth d (e.g. 2mm).
+    #[arg(long, allow_hyphen_values = true)]
+    pub depth: Option<String>,
+    /// Gap b between slab and roof (e.g. 100um).
+    #[arg(long, allow_hyphen_values = true)]
+    pub gap: Option<String>,
+    /// Shear modulus G of the slab (e.g. 880Pa, or sylgard527).
+    #[arg(long, allow_hyphen_values = true)]
+    pub modulus: Option<String>,
+    /// Fluid viscosity mu (e.g. 1mPa.s, or water, glycerol).
+    #[arg(long, allow_hyphen_values = true)]
+    pub viscosity: Option<String>,
+    /// Operating flux Q: adds the operating point (e.g. 20mL/min).
+    #[arg(long, allow_hyphen_values = true)]
+    pub flux: Option<String>,
+    /// Tolerance NAME=VALUE, repeatable (gap=5um, modulus=10%).
+    #[arg(long = "tol", value_name = "NAME=VALUE", allow_hyphen_values = true)]
+    pub tol: Vec<String>,
+    /// Inlet port radius for the pressure estimate [default: 1.5mm, the paper's port].
+    #[arg(long, allow_hyphen_values = true)]
+    pub inlet_radius: Option<String>,
+    /// Fluid density for the Reynolds-number check [default: the fluid's, else water].
+    #[arg(long, allow_hyphen_values = true)]
+    pub density: Option<String>,
+    /// Units of the human output (JSON is always SI).
+    #[arg(long, value_enum, default_value_t = UnitsArg::Eng)]
+    pub units: UnitsArg,
+    /// Print one JSON object (SI, units stated) and nothing else on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum UnitsArg {
+    /// Engineering units (µm, mm, mL/min, ...).
+    Eng,
+    /// SI units.
+    Si,
+}
+
+impl UnitsArg {
+    pub fn system(self) -> UnitSystem {
+        match self {
+            UnitsArg::Eng => UnitSystem::Engineering,
+            UnitsArg::Si => UnitSystem::Si,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ParamArg {
+    Gap,
+    Modulus,
+    Viscosity,
+    Depth,
+    Radius,
+}
+
+impl ParamArg {
+    pub fn param(self) -> Param {
+        match self {
+            ParamArg::Gap => Param::Gap,
+            ParamArg::Modulus => Param::Modulus,
+            ParamArg::Viscosity => Param::Viscosity,
+            ParamArg::Depth => Param::Depth,
+            ParamArg::Radius => Param::Radius,
+        }
+    }
+}
+
+impl DesignArgs {
+    fn text(&self, p: Param) -> Option<&str> {
+        match p {
+            Param::Radius => self.radius.as_deref(),
+            Param::Depth => self.depth.as_deref(),
+            Param::Gap => self.gap.as_deref(),
+            Param::Modulus => self.modulus.as_deref(),
+            Param::Viscosity => self.viscosity.as_deref(),
+        }
+    }
+
+    /// The query these arguments describe; `solve` is the parameter being sized.
+    pub fn query(&self, solve: Option<(Param, &str)>) -> Result<Query, DesignError> {
+        let mut q = Query::default();
+        for p in Param::ALL {
+            if let Some(t) = self.text(p) {
+                if solve.is_some_and(|(s, _)| s == p) {
+                    return Err(DesignError::Conflict {
+                        field: p.name(),
+                        reason: format!(
+                            "--{} conflicts with `size {}`: it is the value being solved for",
+                            p.name(),
+                            p.name()
+                        ),
+                    });
+                }
+                q.set(p, Some(query::parse_field(p, t)?));
+            }
+        }
+        if let Some(name) = &self.preset {
+            let preset = materials::preset(name).ok_or_else(|| DesignError::Input {
+                field: "preset",
+                given: units::clip(name),
+                reason: format!(
+                    "unknown preset; expected one of {}",
+                    materials::PRESETS
+                        .iter()
+                        .map(|p| p.name)
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            })?;
+            q.apply_preset(preset);
+        }
+        if let Some((p, target)) = solve {
+            q.set(p, None);
+            q.solve_for = Some(p);
+            q.target = Some(units::parse("target", Kind::Flux, target)?);
+        }
+        if let Some(f) = &self.flux {
+            q.flux = Some(units::parse("flux", Kind::Flux, f)?);
+        }
+        for t in &self.tol {
+            q.tolerances.push(calc::parse_tolerance(t)?);
+        }
+        if let Some(r) = &self.inlet_radius {
+            q.inlet_radius = Some(units::parse("inlet-radius", Kind::Length, r)?);
+        }
+        if let Some(d) = &self.density {
+            q.density = Some(units::parse("density", Kind::Density, d)?);
+        }
+        Ok(q)
+    }
+}
+
+fn f(kind: Kind, v: f64, sys: UnitSystem) -> String {
+    units::format(kind, v, sys)
+}
+
+/// `value ± error` with the error's unit matching the value's.
+fn with_error(kind: Kind, v: f64, e: f64, sys: UnitSystem) -> String {
+    let (x, unit) = units::display(kind, v, sys);
+    let scale = if v != 0.0 { x / v } else { 1.0 };
+    format!("{} ± {:.2e} {unit}", units::significant(x, 6), e * scale)
+}
+
+/// The human-readable report.
+pub fn text(r: &DesignReport, sys: UnitSystem, title: &str) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "{title}");
+    let inputs = [
+        (Param::Radius, &r.inputs.radius),
+        (Param::Depth, &r.inputs.depth),
+        (Param::Gap, &r.inputs.gap),
+        (Param::Modulus, &r.inputs.modulus),
+        (Param::Viscosity, &r.inputs.viscosity),
+    ];
+    for (p, i) in inputs {
+        let origin = match i.source {
+            query::Source::Given => String::new(),
+            query::Source::Preset => format!("  (preset {})", r.inputs.preset.unwrap_or("?")),
+            query::Source::Material => format!("  ({})", i.material.unwrap_or("material")),
+            query::Source::Solved => "  <- solved for".to_string(),
+        };
+        let _ = writeln!(
+            s,
+            "  {:<10} {:<3} = {}{origin}",
+            p.name(),
+            p.symbol(),
+            f(p.kind(), i.value, sys)
+        );
+    }
+    if let Some(z) = &r.solved_for {
+        let _ = writeln!(
+            s,
+            "solved {} for Q_c = {} ({})",
+            z.parameter.name(),
+            f(Kind::Flux, z.target_flux.value, sys),
+            z.method
+        );
+        for alt in &z.alternatives {
+            let _ = writeln!(
+                s,
+                "  another solution: {} = {} (Q_c is not monotone in it)",
+                z.parameter.name(),
+                f(z.parameter.kind(), *alt, sys)
+            );
+        }
+    }
+    let c = &r.critical_constant;
+    let _ = writeln!(
+        s,
+        "aspect ratio       A = R_o/d = {}",
+        units::significant(r.aspect_ratio, 5)
+    );
+    let _ = writeln!(
+        s,
+        "critical constant  C(A)      = {} ± {:.1e} (surrogate fit {:.1e} + solver table {:.1e})",
+        units::significant(c.value, 6),
+        c.error,
+        c.fit_error,
+        c.table_error
+    );
+    let _ = writeln!(
+        s,
+        "flux scale         Q_c*      = {}",
+        f(Kind::Flux, r.flux_scale.value, sys)
+    );
+    let _ = writeln!(
+        s,
+        "cutoff flux        Q_c       = {}",
+        with_error(
+            Kind::Flux,
+            r.critical_flux.value,
+            r.critical_flux_error.value,
+            sys
+        )
+    );
+    let z = &r.sensitivities;
+    let _ = writeln!(
+        s,
+        "sensitivity dln Q_c/dln x: gap {:+.2}, modulus {:+.2}, viscosity {:+.2}, depth {:+.3}, radius {:+.3} (dlnC/dlnA = {:+.3})",
+        z.gap, z.modulus, z.viscosity, z.depth, z.radius, r.dlnc_dlna
+    );
+    let _ = writeln!(
+        s,
+        "time unit          t* = 12 mu d^3/(G b^3) = {} s",
+        units::significant(r.time_scale.value, 4)
+    );
+    if let Some(o) = &r.operating_point {
+        let _ = writeln!(
+            s,
+            "operating point at Q = {}: F = {}, Q/Q_c* = {}, Q/Q_c = {}",
+            f(Kind::Flux, o.flux.value, sys),
+            units::significant(o.fsi_parameter, 5),
+            units::significant(o.rim_flux, 5),
+            units::significant(o.flux_ratio, 4)
+        );
+        match (&o.min_gap, &o.bulge_height) {
+            (Some(g), Some(b)) => {
+                let _ = writeln!(
+                    s,
+                    "  steady: minimum gap {} (bulge {}, ± {})",
+                    f(Kind::Length, g.value, sys),
+                    f(Kind::Length, b.value, sys),
+                    o.min_gap_error
+                        .map_or("-".into(), |e| f(Kind::Length, e.value, sys))
+                );
+            }
+            _ => {
+                let _ = writeln!(s, "  CHOKES: above the cutoff there is no steady state");
+            }
+        }
+        let _ = writeln!(
+            s,
+            "  inlet pressure (rigid-gap estimate, r_in = {}): {}",
+            f(Kind::Length, r.inputs.inlet_radius.value, sys),
+            f(Kind::Pressure, o.inlet_pressure_rigid.value, sys)
+        );
+    }
+    if let Some(t) = &r.tolerance {
+        let _ = writeln!(s, "tolerances (worst case over {} designs):", t.evaluations);
+        for e in &t.tolerances {
+            let k = e.parameter.kind();
+            let _ = writeln!(
+                s,
+                "  {:<10} {} .. {} ({})",
+                e.parameter.name(),
+                f(k, e.low, sys),
+                f(k, e.high, sys),
+                e.source
+            );
+        }
+        let _ = writeln!(
+            s,
+            "  Q_c from {} to {}",
+            f(Kind::Flux, t.critical_flux_min.value, sys),
+            f(Kind::Flux, t.critical_flux_max.value, sys)
+        );
+        let _ = writeln!(
+            s,
+            "  rated (never chokes below) {}; guaranteed choke above {}",
+            f(Kind::Flux, t.rated_flux.value, sys),
+            f(Kind::Flux, t.guaranteed_choke_flux.value, sys)
+        );
+    }
+    if let Some(v) = &r.verification {
+        let _ = writeln!(
+            s,
+            "verification with the full solver ({} and {} meshes, {:.2} s):",
+            v.mesh, v.reference_mesh, v.seconds
+        );
+        let _ = writeln!(
+            s,
+            "  solver    C(A) = {:.7} ± {:.1e}\n  surrogate C(A) = {:.7} ± {:.1e}\n  difference     = {:+.2e} ({:+.2e} relative): {}",
+            v.solver_c,
+            v.solver_c_error,
+            v.surrogate_c,
+            v.surrogate_c_error,
+            v.difference,
+            v.relative_difference,
+            if v.agrees {
+                "agree within the error bars"
+            } else {
+                "DISAGREE beyond the error bars"
+            }
+        );
+        let _ = writeln!(
+            s,
+            "  Q_c (solver) = {}",
+            with_error(
+                Kind::Flux,
+                v.solver_critical_flux,
+                v.solver_critical_flux_error,
+                sys
+            )
+        );
+    }
+    if !r.warnings.is_empty() {
+        let _ = writeln!(s, "warnings:");
+        for w in &r.warnings {
+            let _ = writeln!(s, "  ! {}", w.message);
+        }
+    }
+    let _ = writeln!(s, "notes:");
+    for n in &r.notes {
+        let _ = writeln!(s, "  - {n}");
+    }
+    s
+}

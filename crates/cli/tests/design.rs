@@ -1,0 +1,416 @@
+//! End-to-end runs of the design queries (`qc`, `size`, `verify`): the human output and
+//! the JSON (one object, SI with units stated), the paper's water device, and the
+//! one-line error contract with exit code 2. Also a fuzz of the argument handling.
+
+use serde_json::Value;
+use std::process::{Command, Output};
+
+fn softfuse(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_softfuse"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn out(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn err(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn json(args: &[&str]) -> Value {
+    let mut a = args.to_vec();
+    a.push("--json");
+    let o = softfuse(&a);
+    assert!(o.status.success(), "{args:?}: {}", err(&o));
+    serde_json::from_str(&out(&o)).expect("stdout is exactly one JSON object")
+}
+
+const WATER: &[&str] = &[
+    "--radius",
+    "30mm",
+    "--depth",
+    "2mm",
+    "--gap",
+    "100um",
+    "--modulus",
+    "880Pa",
+    "--viscosity",
+    "1mPa.s",
+];
+
+#[test]
+fn qc_of_the_papers_water_device_is_tens_of_ml_per_min() {
+    let mut args = vec!["qc"];
+    args.extend_from_slice(WATER);
+    let v = json(&args);
+    let qc = v["critical_flux"]["value"].as_f64().unwrap();
+    assert_eq!(v["critical_flux"]["unit"], "m^3/s");
+    let ml_min = qc * 60e6;
+    // Fig. 4: choking between 10 and 80 mL/min; the paper's own numerics put the dot
+    // near 28 mL/min.
+    assert!((20.0..40.0).contains(&ml_min), "{ml_min} mL/min");
+    assert!((v["aspect_ratio"].as_f64().unwrap() - 15.0).abs() < 1e-12);
+    let c = v["critical_constant"]["value"].as_f64().unwrap();
+    let q_star = v["flux_scale"]["value"].as_f64().unwrap();
+    assert!((c * q_star / qc - 1.0).abs() < 1e-12, "Q_c = C Q_c*");
+    assert!(v["critical_flux_error"]["value"].as_f64().unwrap() > 0.0);
+    assert_eq!(v["sensitivities"]["gap"], 4.0);
+    assert_eq!(v["inputs"]["gap"]["unit"], "m");
+    // The preset is the same device.
+    let p = json(&["qc", "--preset", "pnas-small"]);
+    let qp = p["critical_flux"]["value"].as_f64().unwrap();
+    assert!((qp / qc - 1.0).abs() < 1e-12, "{qp} vs {qc}");
+
+    let o = softfuse(&args);
+    assert!(o.status.success());
+    let text = out(&o);
+    assert!(text.contains("A = R_o/d = 15.000"), "{text}");
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("cutoff flux        Q_c"))
+        .unwrap();
+    assert!(line.contains("mL/min") && line.contains("±"), "{line}");
+    // SI on request.
+    let o = softfuse(&[&args[..], &["--units", "si"]].concat());
+    assert!(
+        out(&o)
+            .lines()
+            .any(|l| l.starts_with("cutoff flux") && l.contains("m^3/s"))
+    );
+}
+
+#[test]
+fn qc_with_flux_and_tolerances_reports_operating_point_and_band() {
+    let v = json(&[
+        "qc",
+        "--preset",
+        "pnas-small",
+        "--flux",
+        "20mL/min",
+        "--tol",
+        "gap=5um",
+        "--tol",
+        "modulus=10%",
+    ]);
+    let o = &v["operating_point"];
+    let ratio = o["flux_ratio"].as_f64().unwrap();
+    assert!(ratio > 0.6 && ratio < 0.8);
+    assert_eq!(o["chokes"], false);
+    let gap = o["min_gap"]["value"].as_f64().unwrap();
+    assert!(gap > 0.0 && gap < 100e-6);
+    assert!(o["inlet_pressure_rigid"]["value"].as_f64().unwrap() > 0.0);
+    let t = &v["tolerance"];
+    let (lo, hi) = (
+        t["critical_flux_min"]["value"].as_f64().unwrap(),
+        t["critical_flux_max"]["value"].as_f64().unwrap(),
+    );
+    let qc = v["critical_flux"]["value"].as_f64().unwrap();
+    // b within 5 % and G within 10 %: Q_c within (0.95^4 0.9, 1.05^4 1.1).
+    assert!(
+        (lo / qc - 0.95f64.powi(4) * 0.9).abs() < 1e-9
+            && (hi / qc - 1.05f64.powi(4) * 1.1).abs() < 1e-9
+    );
+    assert!(t["rated_flux"]["value"].as_f64().unwrap() < lo);
+    assert!(t["guaranteed_choke_flux"]["value"].as_f64().unwrap() > hi);
+    // Above the cutoff: chokes, with a warning.
+    let v = json(&["qc", "--preset", "pnas-small", "--flux", "40mL/min"]);
+    assert_eq!(v["operating_point"]["chokes"], true);
+    assert!(v["operating_point"]["min_gap"].is_null());
+    assert!(
+        v["warnings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|w| w["code"] == "chokes")
+    );
+    let text = out(&softfuse(&[
+        "qc",
+        "--preset",
+        "pnas-small",
+        "--flux",
+        "40mL/min",
+    ]));
+    assert!(text.contains("CHOKES"), "{text}");
+}
+
+#[test]
+fn every_size_target_round_trips() {
+    for p in ["gap", "modulus", "viscosity", "depth", "radius"] {
+        let v = json(&["size", p, "--target", "25mL/min", "--preset", "pnas-small"]);
+        let qc = v["critical_flux"]["value"].as_f64().unwrap();
+        assert!((qc * 60e6 / 25.0 - 1.0).abs() < 1e-9, "{p}: {qc}");
+        assert_eq!(v["solved_for"]["parameter"], p);
+        assert_eq!(v["inputs"][p]["source"], "solved");
+        let text = out(&softfuse(&[
+            "size",
+            p,
+            "--target",
+            "25mL/min",
+            "--preset",
+            "pnas-small",
+        ]));
+        assert!(
+            text.contains("<- solved for") && text.contains("25.0000"),
+            "{text}"
+        );
+    }
+    // The closed form for the gap: b = (Q_t/(C 2 pi G R_o/(12 mu d^2)))^(1/4) gives
+    // b/100um = (25/Q_c(100um))^(1/4).
+    let base = json(&["qc", "--preset", "pnas-small"])["critical_flux"]["value"]
+        .as_f64()
+        .unwrap();
+    let b = json(&[
+        "size",
+        "gap",
+        "--target",
+        "25mL/min",
+        "--preset",
+        "pnas-small",
+    ])["solved_for"]["value"]
+        .as_f64()
+        .unwrap();
+    assert!((b / 100e-6 - (25e-6 / 60.0 / base).powf(0.25)).abs() < 1e-12);
+}
+
+#[test]
+fn verify_runs_the_solver_and_agrees_with_the_surrogate() {
+    let v = json(&[
+        "verify",
+        "--preset",
+        "pnas-glycerol-a8.57",
+        "--mesh",
+        "coarse",
+    ]);
+    let ver = &v["verification"];
+    let solver = ver["solver_c"].as_f64().unwrap();
+    let sur = ver["surrogate_c"].as_f64().unwrap();
+    assert!(
+        (solver - sur).abs()
+            <= ver["solver_c_error"].as_f64().unwrap() + ver["surrogate_c_error"].as_f64().unwrap()
+    );
+    assert_eq!(ver["agrees"], true);
+    assert_eq!(ver["mesh"], "coarse");
+    let o = softfuse(&[
+        "verify",
+        "--preset",
+        "pnas-glycerol-a8.57",
+        "--mesh",
+        "coarse",
+    ]);
+    let text = out(&o);
+    assert!(
+        text.contains("solver    C(A)") && text.contains("agree within the error bars"),
+        "{text}"
+    );
+}
+
+#[test]
+fn bad_design_input_is_one_line_exit_2() {
+    let cases: &[(&[&str], &str)] = &[
+        (&["qc", "--preset", "pnas-small", "--gap", "5 Pa"], "gap"),
+        (&["qc", "--preset", "pnas-small", "--gap", "-5um"], "gap"),
+        (&["qc", "--preset", "pnas-small", "--gap", "NaN um"], "gap"),
+        (
+            &["qc", "--preset", "pnas-small", "--modulus", "squishy"],
+            "modulus",
+        ),
+        (&["qc", "--radius", "30mm"], "depth"),
+        (
+            &["qc", "--preset", "pnas-small", "--radius", "0.1mm"],
+            "aspect ratio",
+        ),
+        (&["qc", "--preset", "pnas-small", "--tol", "gap"], "tol"),
+        (
+            &["qc", "--preset", "pnas-small", "--tol", "weight=5%"],
+            "tol",
+        ),
+        (&["qc", "--preset", "pnas-small", "--tol", "gap=5Pa"], "tol"),
+        (
+            &["qc", "--preset", "pnas-small", "--tol", "gap=150%"],
+            "tol",
+        ),
+        (
+            &[
+                "qc",
+                "--preset",
+                "pnas-small",
+                "--tol",
+                "gap=1um",
+                "--tol",
+                "gap=2um",
+            ],
+            "tol",
+        ),
+        (
+            &["qc", "--preset", "pnas-small", "--flux", "0mL/min"],
+            "flux",
+        ),
+        (
+            &["qc", "--preset", "pnas-small", "--inlet-radius", "1m"],
+            "inlet-radius",
+        ),
+        (&["qc", "--preset", "nope"], "preset"),
+        (
+            &[
+                "size",
+                "gap",
+                "--target",
+                "25mL/min",
+                "--preset",
+                "pnas-small",
+                "--gap",
+                "1mm",
+            ],
+            "gap",
+        ),
+        (
+            &[
+                "size",
+                "depth",
+                "--target",
+                "1uL/min",
+                "--preset",
+                "pnas-small",
+            ],
+            "depth",
+        ),
+        (
+            &["size", "gap", "--target", "25 mm", "--preset", "pnas-small"],
+            "target",
+        ),
+        (&["size", "width", "--target", "25mL/min"], "width"),
+        (
+            &["verify", "--preset", "pnas-small", "--mesh", "superfine"],
+            "mesh",
+        ),
+    ];
+    for (args, field) in cases {
+        let o = softfuse(args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", err(&o));
+        let e = err(&o);
+        assert_eq!(e.trim_end().lines().count(), 1, "{args:?}: {e}");
+        assert!(e.contains(field), "{args:?} should name {field}: {e}");
+        assert!(out(&o).is_empty(), "{args:?}: nothing on stdout");
+    }
+}
+
+/// Random argument lists built from the real flags and a mix of good, bad and garbage
+/// values: the binary must answer with exit 0 (and output) or 2 (and one line), never
+/// crash. 300 runs (a few seconds).
+#[test]
+fn fuzzed_argument_lists_never_crash() {
+    let flags = [
+        "--radius",
+        "--depth",
+        "--gap",
+        "--modulus",
+        "--viscosity",
+        "--flux",
+        "--tol",
+        "--preset",
+        "--target",
+        "--units",
+        "--inlet-radius",
+        "--density",
+        "--json",
+    ];
+    let values = [
+        "30mm",
+        "2mm",
+        "100um",
+        "880Pa",
+        "1mPa.s",
+        "20mL/min",
+        "gap=5um",
+        "pnas-small",
+        "-1",
+        "0",
+        "NaN",
+        "inf mm",
+        "1e308m",
+        "",
+        " ",
+        "5 Pa",
+        "µm",
+        "10%",
+        "modulus=200%",
+        "water",
+        "sylgard527",
+        "si",
+        "eng",
+        "\u{1F600}",
+        "9999999999999999999999999mm",
+        "--",
+        "=",
+        "gap=",
+        "1e-300 m",
+        "3.3e-7 m^3/s",
+    ];
+    let subs = [
+        "qc",
+        "size gap",
+        "size depth",
+        "size radius",
+        "size viscosity",
+        "verify",
+    ];
+    let mut state: u64 = 0x0123_4567_89ab_cdef;
+    let mut next = |n: usize| {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state % n as u64) as usize
+    };
+    let mut seen = [0usize; 3];
+    for _ in 0..300 {
+        let mut args: Vec<String> = subs[next(subs.len())]
+            .split(' ')
+            .map(String::from)
+            .collect();
+        if args[0] == "verify" {
+            // Keep runs fast: verify only with a design that is out of range or bad.
+            args.extend(["--radius".into(), "0.1mm".into()]);
+        } else if next(3) > 0 {
+            // Mostly a valid design to start from, so the accepting paths are reached.
+            args.extend(["--preset".into(), "pnas-small".into()]);
+            if args[0] == "size" {
+                args.extend(["--target".into(), "25mL/min".into()]);
+            }
+        }
+        for _ in 0..next(4) {
+            args.push(flags[next(flags.len())].into());
+            if next(6) > 0 {
+                args.push(values[next(values.len())].into());
+            }
+        }
+        let refs: Vec<&str> = args.iter().map(String::as_str).collect();
+        let o = softfuse(&refs);
+        match o.status.code() {
+            Some(0) => {
+                assert!(!out(&o).is_empty(), "{args:?}");
+                seen[0] += 1;
+            }
+            Some(2) => {
+                let e = err(&o);
+                assert_eq!(e.trim_end().lines().count(), 1, "{args:?}: {e}");
+                assert!(e.starts_with("error"), "{args:?}: {e}");
+                seen[1] += 1;
+            }
+            other => panic!("{args:?}: exit {other:?}: {}", err(&o)),
+        }
+        if o.status.code() == Some(0) && args.iter().any(|a| a == "--json") {
+            let v: Value =
+                serde_json::from_str(&out(&o)).unwrap_or_else(|e| panic!("{args:?}: {e}"));
+            let q = v["critical_flux"]["value"].as_f64().unwrap();
+            assert!(q.is_finite() && q > 0.0);
+            seen[2] += 1;
+        }
+    }
+    eprintln!(
+        "fuzzed 300 argument lists: {} ok, {} refused, {} JSON checked",
+        seen[0], seen[1], seen[2]
+    );
+}

@@ -1,0 +1,597 @@
+//! Eq. 5 of the paper and everything derived from it: the cutoff flux of a design, the
+//! operating point at a flux, back-solves for any one parameter, sensitivities and the
+//! worst-case tolerance band. SI throughout.
+//!
+//! ```text
+//! Q_c = C(A) Q_c*,   Q_c* = 2 pi G b^4 R_o / (12 mu d^2),   A = R_o / d
+//! ```
+
+use crate::error::DesignError;
+use crate::units::{self, Kind, UnitSystem};
+use serde::Serialize;
+use softfuse_surrogate::{Estimate, Surrogate};
+use std::f64::consts::PI;
+
+/// A design parameter of Eq. 5.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Param {
+    /// Slab radius `R_o`.
+    Radius,
+    /// Slab depth `d`.
+    Depth,
+    /// Gap `b` between slab and roof.
+    Gap,
+    /// Shear modulus `G` of the slab.
+    Modulus,
+    /// Fluid viscosity `mu`.
+    Viscosity,
+}
+
+impl Param {
+    pub const ALL: [Param; 5] = [
+        Param::Radius,
+        Param::Depth,
+        Param::Gap,
+        Param::Modulus,
+        Param::Viscosity,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Param::Radius => "radius",
+            Param::Depth => "depth",
+            Param::Gap => "gap",
+            Param::Modulus => "modulus",
+            Param::Viscosity => "viscosity",
+        }
+    }
+
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Param::Radius => "R_o",
+            Param::Depth => "d",
+            Param::Gap => "b",
+            Param::Modulus => "G",
+            Param::Viscosity => "mu",
+        }
+    }
+
+    pub fn kind(self) -> Kind {
+        match self {
+            Param::Radius | Param::Depth | Param::Gap => Kind::Length,
+            Param::Modulus => Kind::Pressure,
+            Param::Viscosity => Kind::Viscosity,
+        }
+    }
+
+    pub fn parse(name: &str) -> Option<Param> {
+        let n = name.trim().to_ascii_lowercase();
+        Param::ALL
+            .into_iter()
+            .find(|p| p.name() == n || p.symbol().eq_ignore_ascii_case(&n))
+    }
+}
+
+/// The five inputs of Eq. 5, in SI.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Design {
+    /// `R_o` (m).
+    pub radius: f64,
+    /// `d` (m).
+    pub depth: f64,
+    /// `b` (m).
+    pub gap: f64,
+    /// `G` (Pa).
+    pub modulus: f64,
+    /// `mu` (Pa s).
+    pub viscosity: f64,
+}
+
+impl Design {
+    pub fn get(&self, p: Param) -> f64 {
+        match p {
+            Param::Radius => self.radius,
+            Param::Depth => self.depth,
+            Param::Gap => self.gap,
+            Param::Modulus => self.modulus,
+            Param::Viscosity => self.viscosity,
+        }
+    }
+
+    pub fn set(&mut self, p: Param, v: f64) {
+        match p {
+            Param::Radius => self.radius = v,
+            Param::Depth => self.depth = v,
+            Param::Gap => self.gap = v,
+            Param::Modulus => self.modulus = v,
+            Param::Viscosity => self.viscosity = v,
+        }
+    }
+
+    pub fn with(mut self, p: Param, v: f64) -> Self {
+        self.set(p, v);
+        self
+    }
+
+    /// `A = R_o/d`.
+    pub fn aspect_ratio(&self) -> f64 {
+        self.radius / self.depth
+    }
+
+    /// `Q_c* = 2 pi G b^4 R_o / (12 mu d^2)` (m^3/s).
+    pub fn flux_scale(&self) -> f64 {
+        2.0 * PI * self.modulus * self.gap.powi(4) * self.radius
+            / (12.0 * self.viscosity * self.depth * self.depth)
+    }
+
+    /// The FSI parameter `F = 12 mu Q d / (2 pi G b^4)` at flux `q`.
+    pub fn fsi_parameter(&self, q: f64) -> f64 {
+        12.0 * self.viscosity * q * self.depth / (2.0 * PI * self.modulus * self.gap.powi(4))
+    }
+
+    /// Time unit of the solver `t* = 12 mu d^3/(G b^3)` (s).
+    pub fn time_scale(&self) -> f64 {
+        12.0 * self.viscosity * self.depth.powi(3) / (self.modulus * self.gap.powi(3))
+    }
+
+    /// Every value positive and finite.
+    pub fn validate(&self) -> Result<(), DesignError> {
+        for p in Param::ALL {
+            let v = self.get(p);
+            if !(v.is_finite() && v > 0.0) {
+                return Err(DesignError::Input {
+                    field: p.name(),
+                    given: format!("{v}"),
+                    reason: "must be a finite value greater than zero".into(),
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The cutoff of a design: Eq. 5 evaluated with the surrogate.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Cutoff {
+    /// `A = R_o/d`.
+    pub aspect_ratio: f64,
+    /// `C(A)` with its band.
+    pub critical_constant: Estimate,
+    /// `Q_c*` (m^3/s).
+    pub flux_scale: f64,
+    /// `Q_c = C(A) Q_c*` (m^3/s).
+    pub critical_flux: f64,
+    /// Band of `Q_c` from the surrogate's band of `C` (m^3/s).
+    pub critical_flux_error: f64,
+    /// `dln C/dln A`.
+    pub log_slope: f64,
+    /// The critical FSI parameter `F_c = C A`.
+    pub critical_fsi: f64,
+}
+
+/// Q_c of a design (the design must be valid).
+pub fn cutoff(design: &Design, s: &Surrogate) -> Result<Cutoff, DesignError> {
+    design.validate()?;
+    let a = design.aspect_ratio();
+    let c = s.critical_constant(a)?;
+    let q_star = design.flux_scale();
+    Ok(Cutoff {
+        aspect_ratio: a,
+        critical_constant: c,
+        flux_scale: q_star,
+        critical_flux: c.value * q_star,
+        critical_flux_error: c.error * q_star,
+        log_slope: s.log_slope(a)?,
+        critical_fsi: c.value * a,
+    })
+}
+
+/// `dln Q_c/dln x` for each parameter (design.md §6).
+pub fn sensitivities(cut: &Cutoff) -> Vec<(Param, f64)> {
+    let s = cut.log_slope;
+    vec![
+        (Param::Radius, 1.0 + s),
+        (Param::Depth, -2.0 - s),
+        (Param::Gap, 4.0),
+        (Param::Modulus, 1.0),
+        (Param::Viscosity, -1.0),
+    ]
+}
+
+/// The steady state at an operating flux.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Operating {
+    /// Operating flux `Q` (m^3/s).
+    pub flux: f64,
+    /// FSI parameter `F`.
+    pub fsi_parameter: f64,
+    /// `Lambda = Q/Q_c*`.
+    pub rim_flux: f64,
+    /// `Q/Q_c`.
+    pub flux_ratio: f64,
+    /// Whether the cell chokes (`Q > Q_c`: no steady state).
+    pub chokes: bool,
+    /// Bulge height (m) and minimum gap (m) on the stable branch, when it exists.
+    pub bulge_height: Option<f64>,
+    pub min_gap: Option<f64>,
+    /// Band of the minimum gap (m).
+    pub min_gap_error: Option<f64>,
+    /// Pressure drop from the inlet port to the rim in the undeformed (rigid) gap,
+    /// `6 mu Q ln(R_o/r_in)/(pi b^3)` (Pa). An estimate: the deformed gap is wider near
+    /// the centre (lower) and narrower near the rim (higher).
+    pub inlet_pressure_rigid: f64,
+    pub inlet_radius: f64,
+}
+
+/// The operating point at flux `q` with an inlet port of radius `inlet_radius`.
+pub fn operating_point(
+    design: &Design,
+    cut: &Cutoff,
+    q: f64,
+    inlet_radius: f64,
+    s: &Surrogate,
+) -> Result<Operating, DesignError> {
+    if !(inlet_radius.is_finite() && inlet_radius > 0.0 && inlet_radius < design.radius) {
+        return Err(DesignError::Conflict {
+            field: "inlet-radius",
+            reason: format!(
+                "{} must be greater than zero and smaller than the radius ({})",
+                units::format(Kind::Length, inlet_radius, UnitSystem::Engineering),
+                units::format(Kind::Length, design.radius, UnitSystem::Engineering)
+            ),
+        });
+    }
+    let ratio = q / cut.critical_flux;
+    let chokes = ratio > 1.0;
+    let (bulge, gap, err) = if chokes {
+        (None, None, None)
+    } else {
+        let p = s.operating_point(cut.aspect_ratio, ratio)?;
+        (
+            Some(p.bulge_height * design.gap),
+            Some(p.min_gap * design.gap),
+            Some(p.error * design.gap),
+        )
+    };
+    Ok(Operating {
+        flux: q,
+        fsi_parameter: design.fsi_parameter(q),
+        rim_flux: q / cut.flux_scale,
+        flux_ratio: ratio,
+        chokes,
+        bulge_height: bulge,
+        min_gap: gap,
+        min_gap_error: err,
+        inlet_pressure_rigid: 6.0 * design.viscosity * q * (design.radius / inlet_radius).ln()
+            / (PI * design.gap.powi(3)),
+        inlet_radius,
+    })
+}
+
+/// Range of aspect ratios back-solves search (the surrogate's lower end; the solver's
+/// upper limit, so every answer can be verified).
+pub const SEARCH_ASPECT: (f64, f64) = (0.5, 1000.0);
+
+/// A back-solved parameter.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Sizing {
+    pub parameter: Param,
+    /// The value that gives the target (SI).
+    pub value: f64,
+    /// Other values that also give the target (Q_c is not monotone in R_o).
+    pub alternatives: Vec<f64>,
+    pub target: f64,
+    /// The completed design.
+    pub design: Design,
+    /// How it was found.
+    pub method: &'static str,
+}
+
+fn flux_text(q: f64) -> String {
+    units::format(Kind::Flux, q, UnitSystem::Engineering)
+}
+
+/// Solves for `p` so that `Q_c = target`, the other four parameters taken from `base`
+/// (its value of `p` is ignored).
+pub fn size(base: &Design, p: Param, target: f64, s: &Surrogate) -> Result<Sizing, DesignError> {
+    if !(target.is_finite() && target > 0.0) {
+        return Err(DesignError::Input {
+            field: "target",
+            given: format!("{target}"),
+            reason: "must be a flux greater than zero".into(),
+        });
+    }
+    // Any placeholder for p keeps validate() meaningful for the others.
+    let probe = base.with(p, 1.0);
+    for q in Param::ALL.into_iter().filter(|q| *q != p) {
+        let v = probe.get(q);
+        if !(v.is_finite() && v > 0.0) {
+            return Err(DesignError::Input {
+                field: q.name(),
+                given: format!("{v}"),
+                reason: "must be a finite value greater than zero".into(),
+            });
+        }
+    }
+    match p {
+        Param::Gap | Param::Modulus | Param::Viscosity => {
+            // A does not involve p: C is fixed and Eq. 5 inverts in closed form.
+            let a = base.radius / base.depth;
+            let c = s.critical_constant(a)?.value;
+            // Q_c at p = 1 (in SI) scales as p^n.
+            let unit = base.with(p, 1.0);
+            let q1 = c * unit.flux_scale();
+            let n = match p {
+                Param::Gap => 4.0,
+                Param::Modulus => 1.0,
+                _ => -1.0,
+            };
+            let value = (target / q1).powf(1.0 / n);
+            Ok(Sizing {
+                parameter: p,
+                value,
+                alternatives: vec![],
+                target,
+                design: base.with(p, value),
+                method: "closed form (A does not change)",
+            })
+        }
+        Param::Radius | Param::Depth => size_through_aspect(base, p, target, s),
+    }
+}
+
+/// Radius or depth: A changes with them, so `ln Q_c(A) - ln target` is scanned on a
+/// logarithmic grid of A for sign changes, each refined by bisection.
+fn size_through_aspect(
+    base: &Design,
+    p: Param,
+    target: f64,
+    s: &Surrogate,
+) -> Result<Sizing, DesignError> {
+    let (a_lo, a_hi) = (SEARCH_ASPECT.0.max(s.min_aspect()), SEARCH_ASPECT.1);
+    // The design at aspect ratio A with the other length held.
+    let at = |a: f64| -> Design {
+        match p {
+            Param::Radius => base.with(Param::Radius, a * base.depth),
+            _ => base.with(Param::Depth, base.radius / a),
+        }
+    };
+    let g = |a: f64| -> f64 {
+        let d = at(a);
+        (s.critical_constant_value(a) * d.flux_scale()).ln() - target.ln()
+    };
+    const N: usize = 600;
+    let grid: Vec<f64> = (0..=N)
+        .map(|k| (a_lo.ln() + (a_hi / a_lo).ln() * k as f64 / N as f64).exp())
+        .collect();
+    let values: Vec<f64> = grid.iter().map(|&a| g(a)).collect();
+    let mut roots = Vec::new();
+    for k in 0..N {
+        let (g0, g1) = (values[k], values[k + 1]);
+        if g0 == 0.0 {
+            roots.push(grid[k]);
+            continue;
+        }
+        if g0.signum() != g1.signum() && g1 != 0.0 {
+            let (mut lo, mut hi, mut glo) = (grid[k].ln(), grid[k + 1].ln(), g0);
+            for _ in 0..200 {
+                let mid = 0.5 * (lo + hi);
+                let gm = g(mid.exp());
+                if gm == 0.0 {
+                    lo = mid;
+                    hi = mid;
+                    break;
+                }
+                if gm.signum() == glo.signum() {
+                    lo = mid;
+                    glo = gm;
+                } else {
+                    hi = mid;
+                }
+                if hi - lo < 1e-15 {
+                    break;
+                }
+            }
+            roots.push((0.5 * (lo + hi)).exp());
+        }
+    }
+    if let Some(&last) = values.last()
+        && last == 0.0
+    {
+        roots.push(a_hi);
+    }
+    if roots.is_empty() {
+        // The nearest reachable Q_c in the search range.
+        let (k_min, _) = values
+            .iter()
+            .enumerate()
+            .fold((0, f64::INFINITY), |b, (i, v)| {
+                if v.abs() < b.1 { (i, v.abs()) } else { b }
+            });
+        let nearest = at(grid[k_min]);
+        let q_near = s.critical_constant_value(grid[k_min]) * nearest.flux_scale();
+        let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        return Err(DesignError::NoSolution {
+            field: p.name(),
+            target: flux_text(target),
+            reason: format!(
+                "with A = R_o/d in [{a_lo}, {a_hi}] the other inputs give Q_c from {} to {}; nearest reachable: {} = {} (A = {:.4}) with Q_c = {}",
+                flux_text(target * lo.exp()),
+                flux_text(target * hi.exp()),
+                p.name(),
+                units::format(Kind::Length, nearest.get(p), UnitSystem::Engineering),
+                grid[k_min],
+                flux_text(q_near)
+            ),
+        });
+    }
+    // The primary answer: the largest A (for the radius, the branch where Q_c grows with
+    // R_o, as in the paper's cells; for the depth, the thinnest slab).
+    roots.sort_by(f64::total_cmp);
+    let primary = *roots.last().unwrap_or(&a_hi);
+    let design = at(primary);
+    let alternatives = roots[..roots.len() - 1]
+        .iter()
+        .map(|&a| at(a).get(p))
+        .collect();
+    Ok(Sizing {
+        parameter: p,
+        value: design.get(p),
+        alternatives,
+        target,
+        design,
+        method: "bracketed root of ln Q_c(A) = ln target on A in [0.5, 1000], bisection",
+    })
+}
+
+/// Bounds of one input for the tolerance analysis (SI).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Tolerance {
+    pub parameter: Param,
+    pub low: f64,
+    pub high: f64,
+    /// Where it came from (`--tol`, or a named material's range).
+    pub source: &'static str,
+}
+
+/// How a tolerance was written.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ToleranceSpec {
+    /// `+/- x %` of the nominal value.
+    Relative(f64),
+    /// `+/- x` in SI.
+    Absolute(f64),
+}
+
+/// Parses `name=value` where value is `5%` or a quantity (`5um`).
+pub fn parse_tolerance(text: &str) -> Result<(Param, ToleranceSpec), DesignError> {
+    let bad = |reason: String| DesignError::Input {
+        field: "tol",
+        given: units::clip(text),
+        reason,
+    };
+    let (name, value) = text
+        .split_once('=')
+        .ok_or_else(|| bad("expected name=value, e.g. gap=5um or modulus=10%".into()))?;
+    let p = Param::parse(name).ok_or_else(|| {
+        bad(format!(
+            "unknown parameter `{}`; expected radius, depth, gap, modulus or viscosity",
+            units::clip(name.trim())
+        ))
+    })?;
+    let v = value.trim();
+    if let Some(pct) = v.strip_suffix('%') {
+        let x: f64 = pct
+            .trim()
+            .parse()
+            .map_err(|_| bad(format!("`{}` is not a percentage", units::clip(v))))?;
+        if !(0.0..100.0).contains(&x) {
+            return Err(bad("a relative tolerance must be in [0, 100) %".into()));
+        }
+        return Ok((p, ToleranceSpec::Relative(x / 100.0)));
+    }
+    let x = units::parse("tol", p.kind(), v).map_err(|e| match e {
+        DesignError::Input { reason, .. } => {
+            bad(format!("{} (or a percentage such as 10%)", reason))
+        }
+        other => other,
+    })?;
+    Ok((p, ToleranceSpec::Absolute(x)))
+}
+
+impl Tolerance {
+    pub fn from_spec(p: Param, spec: ToleranceSpec, nominal: f64) -> Result<Self, DesignError> {
+        let delta = match spec {
+            ToleranceSpec::Relative(r) => r * nominal,
+            ToleranceSpec::Absolute(x) => x,
+        };
+        if delta >= nominal {
+            return Err(DesignError::Input {
+                field: "tol",
+                given: format!(
+                    "{}={}",
+                    p.name(),
+                    units::format(p.kind(), delta, UnitSystem::Engineering)
+                ),
+                reason: format!(
+                    "the tolerance must be smaller than the nominal {} ({})",
+                    p.name(),
+                    units::format(p.kind(), nominal, UnitSystem::Engineering)
+                ),
+            });
+        }
+        Ok(Self {
+            parameter: p,
+            low: nominal - delta,
+            high: nominal + delta,
+            source: "--tol",
+        })
+    }
+}
+
+/// The worst case of Q_c over the tolerances.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ToleranceBand {
+    pub tolerances: Vec<Tolerance>,
+    /// Smallest and largest Q_c over the tolerance box (m^3/s).
+    pub critical_flux_min: f64,
+    pub critical_flux_max: f64,
+    /// The designs where they occur.
+    pub design_min: Design,
+    pub design_max: Design,
+    /// Below this flux no design in the box chokes, even at the low edge of the
+    /// surrogate's band (m^3/s).
+    pub rated_flux: f64,
+    /// Above this flux every design in the box chokes, even at the high edge (m^3/s).
+    pub guaranteed_choke_flux: f64,
+    /// Designs evaluated.
+    pub evaluations: usize,
+}
+
+/// Worst case over the box: every corner, plus the middle for radius and depth (Q_c can
+/// have an interior extremum in them through C(A)).
+pub fn tolerance_band(
+    design: &Design,
+    tolerances: &[Tolerance],
+    s: &Surrogate,
+) -> Result<ToleranceBand, DesignError> {
+    let levels: Vec<Vec<f64>> = tolerances
+        .iter()
+        .map(|t| match t.parameter {
+            Param::Radius | Param::Depth => vec![t.low, design.get(t.parameter), t.high],
+            _ => vec![t.low, t.high],
+        })
+        .collect();
+    let total: usize = levels.iter().map(Vec::len).product();
+    let mut best_min = (f64::INFINITY, *design, 0.0);
+    let mut best_max = (f64::NEG_INFINITY, *design, 0.0);
+    for k in 0..total {
+        let mut d = *design;
+        let mut idx = k;
+        for (t, l) in tolerances.iter().zip(&levels) {
+            d.set(t.parameter, l[idx % l.len()]);
+            idx /= l.len();
+        }
+        let cut = cutoff(&d, s)?;
+        let q = cut.critical_flux;
+        let rel = cut.critical_constant.relative_error();
+        if q < best_min.0 {
+            best_min = (q, d, rel);
+        }
+        if q > best_max.0 {
+            best_max = (q, d, rel);
+        }
+    }
+    Ok(ToleranceBand {
+        tolerances: tolerances.to_vec(),
+        critical_flux_min: best_min.0,
+        critical_flux_max: best_max.0,
+        design_min: best_min.1,
+        design_max: best_max.1,
+        rated_flux: best_min.0 * (1.0 - best_min.2),
+        guaranteed_choke_flux: best_max.0 * (1.0 + best_max.2),
+        evaluations: total,
+    })
+}

@@ -1,0 +1,121 @@
+//! Validity checks of a design against the assumptions behind Eq. 5: lubrication, small
+//! strain and small deflection, the tabulated aspect ratios, negligible inertia, and
+//! the supply type. Each check returns a warning with a stable code.
+
+use crate::calc::{Cutoff, Design, Operating};
+use crate::units::{self, Kind, UnitSystem};
+use serde::Serialize;
+use softfuse_surrogate::Surrogate;
+
+/// Something the user should know before trusting the number.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Warning {
+    /// Stable identifier (`lubrication`, `small_strain`, ...).
+    pub code: &'static str,
+    pub message: String,
+}
+
+/// Thresholds: beyond these the model's assumptions are visibly strained.
+pub const MAX_GAP_OVER_RADIUS: f64 = 0.01;
+pub const MAX_GAP_OVER_DEPTH: f64 = 0.1;
+pub const MAX_DEFLECTION_OVER_DEPTH: f64 = 0.1;
+pub const MAX_REDUCED_REYNOLDS: f64 = 0.5;
+
+/// The checks that apply to `design` at its cutoff (and at the operating flux if given).
+pub fn check(
+    design: &Design,
+    cut: &Cutoff,
+    operating: Option<&Operating>,
+    density: f64,
+    s: &Surrogate,
+) -> Vec<Warning> {
+    let mut w = Vec::new();
+    let b_over_r = design.gap / design.radius;
+    if b_over_r > MAX_GAP_OVER_RADIUS {
+        w.push(Warning {
+            code: "lubrication",
+            message: format!(
+                "gap/radius b/R_o = {:.3} > {MAX_GAP_OVER_RADIUS}: the lubrication approximation needs a gap much thinner than the cell",
+                b_over_r
+            ),
+        });
+    }
+    let b_over_d = design.gap / design.depth;
+    if b_over_d > MAX_GAP_OVER_DEPTH {
+        w.push(Warning {
+            code: "small_strain",
+            message: format!(
+                "gap/depth b/d = {:.3} > {MAX_GAP_OVER_DEPTH}: the bulge (about b high) strains the slab by ~b/d, beyond linear elasticity; the boundary layer (~d wide) is also no longer long against b",
+                b_over_d
+            ),
+        });
+    }
+    if let Some(per_f) = s.central_deflection_per_flux(cut.aspect_ratio) {
+        // w(0) at the cutoff, in metres: (w0/F) F_c b.
+        let w0 = (per_f * cut.critical_fsi).abs() * design.gap;
+        if w0 > MAX_DEFLECTION_OVER_DEPTH * design.depth {
+            w.push(Warning {
+                code: "small_deflection",
+                message: format!(
+                    "central deflection at cutoff w(0) = {} is {:.2} of the depth (> {MAX_DEFLECTION_OVER_DEPTH}): linear elasticity is strained at the centre",
+                    units::format(Kind::Length, w0, UnitSystem::Engineering),
+                    w0 / design.depth
+                ),
+            });
+        }
+    }
+    let a = cut.aspect_ratio;
+    let max_tab = s.max_finite_aspect();
+    if a > max_tab {
+        w.push(Warning {
+            code: "aspect_ratio",
+            message: format!(
+                "A = {a:.4} lies beyond the last tabulated finite A = {max_tab}: C(A) is interpolated towards the tabulated 2D limit (A = inf); `softfuse verify` checks it"
+            ),
+        });
+    }
+    if a > crate::calc::SEARCH_ASPECT.1 {
+        w.push(Warning {
+            code: "unverifiable",
+            message: format!(
+                "A = {a:.1} exceeds the full solver's range (A <= {}): verify cannot check this design",
+                crate::calc::SEARCH_ASPECT.1
+            ),
+        });
+    }
+    // Inertia over the boundary layer at the rim, at the cutoff flux (or the operating
+    // flux if larger): the reduced Reynolds number rho U b^2/(mu d) with the mean rim
+    // velocity U = Q/(2 pi R_o b).
+    let q = operating.map_or(cut.critical_flux, |o| o.flux.max(cut.critical_flux));
+    let re = density * q * design.gap
+        / (2.0 * std::f64::consts::PI * design.radius * design.viscosity * design.depth);
+    if re > MAX_REDUCED_REYNOLDS {
+        w.push(Warning {
+            code: "reynolds",
+            message: format!(
+                "reduced gap Reynolds number at the rim rho Q b/(2 pi R_o mu d) = {re:.2} > {MAX_REDUCED_REYNOLDS} (density {}): fluid inertia is not negligible and Eq. 5 assumes Stokes flow",
+                units::format(Kind::Density, density, UnitSystem::Engineering)
+            ),
+        });
+    }
+    if let Some(o) = operating
+        && o.chokes
+    {
+        w.push(Warning {
+            code: "chokes",
+            message: format!(
+                "the operating flux is {:.3} Q_c: no steady state exists, the cell chokes",
+                o.flux_ratio
+            ),
+        });
+    }
+    w
+}
+
+/// Notes that always apply.
+pub fn notes() -> Vec<String> {
+    vec![
+        "Eq. 5 is for a constant imposed flux (a syringe pump); with a pressure-driven supply the cell approaches a steady state for every pressure drop and does not choke in theory (the paper's conclusion)".into(),
+        "the inlet pressure is the rigid-gap estimate 6 mu Q ln(R_o/r_in)/(pi b^3)".into(),
+    ]
+}

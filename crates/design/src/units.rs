@@ -1,0 +1,421 @@
+//! Physical quantities and units: parsing what engineers type (`100um`, `0.1 mm`,
+//! `1.2 kPa`, `1 mPa.s`, `20 mL/min`, `3.3e-7 m^3/s`) into SI values, and formatting SI
+//! values in readable engineering units. Everything inside softfuse-design is SI.
+
+use crate::error::DesignError;
+use serde::Serialize;
+
+/// What kind of quantity a field holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Kind {
+    /// Metres.
+    Length,
+    /// Pascals (shear modulus, pressure).
+    Pressure,
+    /// Pascal seconds.
+    Viscosity,
+    /// Cubic metres per second.
+    Flux,
+    /// Kilograms per cubic metre.
+    Density,
+}
+
+impl Kind {
+    /// The SI unit symbol.
+    pub fn si_unit(self) -> &'static str {
+        match self {
+            Kind::Length => "m",
+            Kind::Pressure => "Pa",
+            Kind::Viscosity => "Pa.s",
+            Kind::Flux => "m^3/s",
+            Kind::Density => "kg/m^3",
+        }
+    }
+
+    /// What a user may type, for messages.
+    pub fn accepted(self) -> &'static str {
+        match self {
+            Kind::Length => "a length such as 100um, 0.1 mm, 2e-3 m (units m, cm, mm, um/µm, nm)",
+            Kind::Pressure => {
+                "a modulus or pressure such as 880Pa, 1.2 kPa (units Pa, kPa, MPa, bar, mbar, psi)"
+            }
+            Kind::Viscosity => {
+                "a viscosity such as 1mPa.s, 0.5 Pa*s, 1 cP (units Pa.s, Pa*s, mPa.s, cP, P)"
+            }
+            Kind::Flux => {
+                "a flux such as 20mL/min, 3.3e-7 m^3/s (units m^3/s, L/min, L/h, mL/min, mL/h, mL/s, uL/min, uL/s, uL/h)"
+            }
+            Kind::Density => {
+                "a density such as 1000kg/m^3, 1.26 g/cm^3 (units kg/m^3, g/cm^3, g/mL)"
+            }
+        }
+    }
+
+    fn noun(self) -> &'static str {
+        match self {
+            Kind::Length => "a length",
+            Kind::Pressure => "a modulus/pressure",
+            Kind::Viscosity => "a viscosity",
+            Kind::Flux => "a flux",
+            Kind::Density => "a density",
+        }
+    }
+}
+
+/// Every unit the parser knows: spelling, kind, factor to SI.
+const UNITS: &[(&str, Kind, f64)] = &[
+    ("m", Kind::Length, 1.0),
+    ("cm", Kind::Length, 1e-2),
+    ("mm", Kind::Length, 1e-3),
+    ("um", Kind::Length, 1e-6),
+    ("µm", Kind::Length, 1e-6),
+    ("μm", Kind::Length, 1e-6),
+    ("micron", Kind::Length, 1e-6),
+    ("microns", Kind::Length, 1e-6),
+    ("nm", Kind::Length, 1e-9),
+    ("Pa", Kind::Pressure, 1.0),
+    ("kPa", Kind::Pressure, 1e3),
+    ("MPa", Kind::Pressure, 1e6),
+    ("GPa", Kind::Pressure, 1e9),
+    ("bar", Kind::Pressure, 1e5),
+    ("mbar", Kind::Pressure, 1e2),
+    ("psi", Kind::Pressure, 6894.757293168361),
+    ("Pa.s", Kind::Viscosity, 1.0),
+    ("Pa*s", Kind::Viscosity, 1.0),
+    ("Pa·s", Kind::Viscosity, 1.0),
+    ("Pas", Kind::Viscosity, 1.0),
+    ("mPa.s", Kind::Viscosity, 1e-3),
+    ("mPa*s", Kind::Viscosity, 1e-3),
+    ("mPa·s", Kind::Viscosity, 1e-3),
+    ("mPas", Kind::Viscosity, 1e-3),
+    ("cP", Kind::Viscosity, 1e-3),
+    ("cp", Kind::Viscosity, 1e-3),
+    ("P", Kind::Viscosity, 0.1),
+    ("m^3/s", Kind::Flux, 1.0),
+    ("m3/s", Kind::Flux, 1.0),
+    ("m³/s", Kind::Flux, 1.0),
+    ("L/min", Kind::Flux, 1e-3 / 60.0),
+    ("L/h", Kind::Flux, 1e-3 / 3600.0),
+    ("L/s", Kind::Flux, 1e-3),
+    ("mL/min", Kind::Flux, 1e-6 / 60.0),
+    ("mL/h", Kind::Flux, 1e-6 / 3600.0),
+    ("mL/s", Kind::Flux, 1e-6),
+    ("uL/min", Kind::Flux, 1e-9 / 60.0),
+    ("uL/h", Kind::Flux, 1e-9 / 3600.0),
+    ("uL/s", Kind::Flux, 1e-9),
+    ("µL/min", Kind::Flux, 1e-9 / 60.0),
+    ("µL/h", Kind::Flux, 1e-9 / 3600.0),
+    ("µL/s", Kind::Flux, 1e-9),
+    ("μL/min", Kind::Flux, 1e-9 / 60.0),
+    ("μL/h", Kind::Flux, 1e-9 / 3600.0),
+    ("μL/s", Kind::Flux, 1e-9),
+    ("kg/m^3", Kind::Density, 1.0),
+    ("kg/m3", Kind::Density, 1.0),
+    ("kg/m³", Kind::Density, 1.0),
+    ("g/cm^3", Kind::Density, 1e3),
+    ("g/cm3", Kind::Density, 1e3),
+    ("g/mL", Kind::Density, 1e3),
+    ("g/ml", Kind::Density, 1e3),
+];
+
+/// Looks a unit up; `l`/`L` for litres are both accepted (`ml/min`, `uL/s`).
+fn unit(text: &str) -> Option<(Kind, f64)> {
+    UNITS
+        .iter()
+        .find(|(u, _, _)| *u == text)
+        .or_else(|| {
+            // Litre spelled with a lower-case l.
+            let litre = text.replace('l', "L");
+            UNITS
+                .iter()
+                .find(|(u, k, _)| *k == Kind::Flux && *u == litre)
+        })
+        .map(|(_, k, f)| (*k, *f))
+}
+
+/// Longest leading part of `s` that reads as a floating-point number.
+fn split_number(s: &str) -> (&str, &str) {
+    let bytes = s.as_bytes();
+    let mut end = 0;
+    let mut seen_digit = false;
+    let mut seen_dot = false;
+    let mut i = 0;
+    if i < bytes.len() && (bytes[i] == b'+' || bytes[i] == b'-') {
+        i += 1;
+    }
+    while i < bytes.len() {
+        match bytes[i] {
+            b'0'..=b'9' => {
+                seen_digit = true;
+                i += 1;
+                end = i;
+            }
+            b'.' if !seen_dot => {
+                seen_dot = true;
+                i += 1;
+                if seen_digit {
+                    end = i;
+                }
+            }
+            b'e' | b'E' if seen_digit => {
+                // An exponent only if digits follow (so `5 e` stays a unit error).
+                let mut j = i + 1;
+                if j < bytes.len() && (bytes[j] == b'+' || bytes[j] == b'-') {
+                    j += 1;
+                }
+                let start = j;
+                while j < bytes.len() && bytes[j].is_ascii_digit() {
+                    j += 1;
+                }
+                if j > start {
+                    end = j;
+                }
+                break;
+            }
+            _ => break,
+        }
+    }
+    s.split_at(end)
+}
+
+/// Parses `text` as a quantity of `kind` for the input `field`, returning SI. Refuses
+/// a missing or unknown unit, a unit of another kind, and non-positive or non-finite
+/// values, each with one line naming the field and what it accepts.
+pub fn parse(field: &'static str, kind: Kind, text: &str) -> Result<f64, DesignError> {
+    let t = text.trim();
+    let bad = |reason: String| DesignError::Input {
+        field,
+        given: clip(text),
+        reason,
+    };
+    if t.is_empty() {
+        return Err(bad(format!("empty; expected {}", kind.accepted())));
+    }
+    let (number, rest) = split_number(t);
+    if number.is_empty() {
+        return Err(bad(format!("no number; expected {}", kind.accepted())));
+    }
+    let value: f64 = number.parse().map_err(|_| {
+        bad(format!(
+            "`{number}` is not a number; expected {}",
+            kind.accepted()
+        ))
+    })?;
+    let symbol = rest.trim();
+    if symbol.is_empty() {
+        return Err(bad(format!(
+            "no unit; expected {} (softfuse never guesses units)",
+            kind.accepted()
+        )));
+    }
+    let (found, factor) = match unit(symbol) {
+        Some(u) => u,
+        None => {
+            return Err(bad(format!(
+                "unknown unit `{}`; expected {}",
+                clip(symbol),
+                kind.accepted()
+            )));
+        }
+    };
+    if found != kind {
+        return Err(bad(format!(
+            "`{symbol}` is {}, but {field} needs {}",
+            found.noun(),
+            kind.accepted()
+        )));
+    }
+    let si = value * factor;
+    if !si.is_finite() {
+        return Err(bad("not a finite value".into()));
+    }
+    if si <= 0.0 {
+        return Err(bad("must be greater than zero".into()));
+    }
+    Ok(si)
+}
+
+/// At most 40 characters of user input, for messages (pasted novels stay one line).
+pub fn clip(text: &str) -> String {
+    let one_line: String = text
+        .chars()
+        .map(|c| if c.is_control() { ' ' } else { c })
+        .collect();
+    if one_line.chars().count() > 40 {
+        let head: String = one_line.chars().take(37).collect();
+        format!("{head}...")
+    } else {
+        one_line
+    }
+}
+
+/// How results are shown.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum UnitSystem {
+    /// Readable engineering units (µm for gaps, mL/min for flux, ...).
+    #[default]
+    Engineering,
+    /// Plain SI.
+    Si,
+}
+
+/// `value` (SI) of `kind` as a number and a unit, for display.
+pub fn display(kind: Kind, value: f64, system: UnitSystem) -> (f64, &'static str) {
+    if system == UnitSystem::Si || !value.is_finite() {
+        return (value, kind.si_unit());
+    }
+    let a = value.abs();
+    match kind {
+        Kind::Length => {
+            if a < 1e-6 {
+                (value * 1e9, "nm")
+            } else if a < 1e-3 {
+                (value * 1e6, "µm")
+            } else if a < 1.0 {
+                (value * 1e3, "mm")
+            } else {
+                (value, "m")
+            }
+        }
+        Kind::Pressure => {
+            if a < 1e4 {
+                (value, "Pa")
+            } else if a < 1e7 {
+                (value * 1e-3, "kPa")
+            } else {
+                (value * 1e-6, "MPa")
+            }
+        }
+        Kind::Viscosity => {
+            if a < 0.1 {
+                (value * 1e3, "mPa.s")
+            } else {
+                (value, "Pa.s")
+            }
+        }
+        Kind::Flux => {
+            let ml_min = value * 60e6;
+            if ml_min.abs() < 0.1 {
+                (value * 60e9, "µL/min")
+            } else if ml_min.abs() < 1e4 {
+                (ml_min, "mL/min")
+            } else {
+                (value * 60e3, "L/min")
+            }
+        }
+        Kind::Density => (value, "kg/m^3"),
+    }
+}
+
+/// `value` (SI) formatted with five significant figures and its display unit.
+pub fn format(kind: Kind, value: f64, system: UnitSystem) -> String {
+    let (v, u) = display(kind, value, system);
+    format!("{} {u}", significant(v, 5))
+}
+
+/// `v` to `digits` significant figures, without exponent for moderate magnitudes.
+pub fn significant(v: f64, digits: usize) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let mag = v.abs().log10().floor() as i32;
+    if !(-4..6).contains(&mag) {
+        return format!("{:.*e}", digits.saturating_sub(1), v);
+    }
+    let decimals = (digits as i32 - 1 - mag).max(0) as usize;
+    format!("{v:.decimals$}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ok(kind: Kind, text: &str) -> f64 {
+        parse("x", kind, text).unwrap_or_else(|e| panic!("{text}: {e}"))
+    }
+
+    fn close(a: f64, b: f64) -> bool {
+        (a - b).abs() <= 1e-12 * b.abs()
+    }
+
+    #[test]
+    fn parses_what_engineers_type() {
+        assert!(close(ok(Kind::Length, "100um"), 1e-4));
+        assert!(close(ok(Kind::Length, "100 µm"), 1e-4));
+        assert!(close(ok(Kind::Length, "100μm"), 1e-4));
+        assert!(close(ok(Kind::Length, "0.1 mm"), 1e-4));
+        assert!(close(ok(Kind::Length, " 2e-3m "), 2e-3));
+        assert!(close(ok(Kind::Length, "30mm"), 0.03));
+        assert!(close(ok(Kind::Length, "500nm"), 5e-7));
+        assert!(close(ok(Kind::Pressure, "880Pa"), 880.0));
+        assert!(close(ok(Kind::Pressure, "1.2 kPa"), 1200.0));
+        assert!(close(ok(Kind::Pressure, "0.5MPa"), 5e5));
+        assert!(close(ok(Kind::Pressure, "1 bar"), 1e5));
+        assert!(close(ok(Kind::Pressure, "1psi"), 6894.757293168361));
+        assert!(close(ok(Kind::Viscosity, "1 mPa.s"), 1e-3));
+        assert!(close(ok(Kind::Viscosity, "0.5 Pa*s"), 0.5));
+        assert!(close(ok(Kind::Viscosity, "1cP"), 1e-3));
+        assert!(close(ok(Kind::Viscosity, "1.2Pa.s"), 1.2));
+        assert!(close(ok(Kind::Flux, "20 mL/min"), 20e-6 / 60.0));
+        assert!(close(ok(Kind::Flux, "20ml/min"), 20e-6 / 60.0));
+        assert!(close(ok(Kind::Flux, "3.3e-7 m^3/s"), 3.3e-7));
+        assert!(close(ok(Kind::Flux, "5 uL/s"), 5e-9));
+        assert!(close(ok(Kind::Flux, "60 mL/h"), 1e-6 / 60.0));
+        assert!(close(ok(Kind::Flux, "1 L/min"), 1e-3 / 60.0));
+        assert!(close(ok(Kind::Flux, "90uL/min"), 1.5e-9));
+        assert!(close(ok(Kind::Flux, ".5mL/min"), 0.5e-6 / 60.0));
+    }
+
+    #[test]
+    fn refuses_with_a_reason() {
+        let e = |kind, text| parse("gap", kind, text).unwrap_err().to_string();
+        assert!(e(Kind::Length, "5 Pa").contains("is a modulus/pressure, but gap needs a length"));
+        assert!(e(Kind::Length, "100").contains("no unit"));
+        assert!(e(Kind::Length, "100 furlongs").contains("unknown unit `furlongs`"));
+        assert!(e(Kind::Length, "-1mm").contains("greater than zero"));
+        assert!(e(Kind::Length, "0 mm").contains("greater than zero"));
+        assert!(e(Kind::Length, "NaN mm").contains("no number"));
+        assert!(e(Kind::Length, "inf mm").contains("no number"));
+        assert!(e(Kind::Length, "1e999 mm").contains("finite"));
+        assert!(e(Kind::Length, "").contains("empty"));
+        assert!(e(Kind::Length, "mm").contains("no number"));
+        // MPa is not mPa: case matters for prefixes.
+        assert!(e(Kind::Viscosity, "1 MPa.s").contains("unknown unit"));
+        let long = "9".repeat(500) + "mm";
+        let msg = e(Kind::Length, &long);
+        assert!(msg.len() < 300 && !msg.contains('\n'), "{msg}");
+    }
+
+    #[test]
+    fn displays_in_readable_units() {
+        assert_eq!(
+            format(Kind::Length, 1e-4, UnitSystem::Engineering),
+            "100.00 µm"
+        );
+        assert_eq!(
+            format(Kind::Length, 0.03, UnitSystem::Engineering),
+            "30.000 mm"
+        );
+        assert_eq!(
+            format(Kind::Flux, 25e-6 / 60.0, UnitSystem::Engineering),
+            "25.000 mL/min"
+        );
+        assert_eq!(format(Kind::Flux, 1e-6, UnitSystem::Si), "1.0000e-6 m^3/s");
+        assert_eq!(
+            format(Kind::Viscosity, 1e-3, UnitSystem::Engineering),
+            "1.0000 mPa.s"
+        );
+        // Round trip through the parser.
+        for (kind, v) in [
+            (Kind::Length, 1.234e-5),
+            (Kind::Flux, 7.7e-8),
+            (Kind::Pressure, 1.7e4),
+        ] {
+            let text = format(kind, v, UnitSystem::Engineering);
+            let back = parse("x", kind, &text).unwrap();
+            assert!((back / v - 1.0).abs() < 1e-4, "{text}");
+        }
+    }
+}
