@@ -11,6 +11,7 @@ pub mod calc;
 pub mod checks;
 pub mod error;
 pub mod materials;
+pub mod profile;
 pub mod query;
 pub mod units;
 pub mod verify;

@@ -311,8 +311,13 @@ pub fn display(kind: Kind, value: f64, system: UnitSystem) -> (f64, &'static str
 
 /// `value` (SI) formatted with five significant figures and its display unit.
 pub fn format(kind: Kind, value: f64, system: UnitSystem) -> String {
+    format_digits(kind, value, system, 5)
+}
+
+/// `value` (SI) with `digits` significant figures and its display unit.
+pub fn format_digits(kind: Kind, value: f64, system: UnitSystem, digits: usize) -> String {
     let (v, u) = display(kind, value, system);
-    format!("{} {u}", significant(v, 5))
+    format!("{} {u}", significant(v, digits))
 }
 
 /// `v` to `digits` significant figures, without exponent for moderate magnitudes.

@@ -4,7 +4,8 @@
 use crate::calc::{Design, cutoff};
 use crate::error::DesignError;
 use serde::Serialize;
-use softfuse_solver::{Geometry, MeshSpec, SolverError, SteadyProblem};
+pub use softfuse_solver::MeshSpec;
+use softfuse_solver::{Geometry, SolverError, SteadyProblem};
 use softfuse_surrogate::Surrogate;
 use std::time::Instant;
 

@@ -1,0 +1,617 @@
+//! The TUI's model and update (The Elm Architecture): the form's text, what is solved
+//! for, the latest evaluation from softfuse-design, the background jobs' state, and how
+//! each key changes them. Drawing is in `ui`; blocking work is in `worker`.
+
+use crate::worker::{ProfileRequest, ProfileWorker, VerifyJob, VerifyMessage};
+use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
+use softfuse_design::calc::{self, Param};
+use softfuse_design::profile::Profile;
+use softfuse_design::query::{self, Query};
+use softfuse_design::units::{self, Kind, UnitSystem};
+use softfuse_design::verify::{MeshSpec, Verification, VerifyProgress};
+use softfuse_design::{DesignError, Evaluation};
+use std::path::PathBuf;
+
+/// The form's input fields, in display order (row 0 of the form is the solve-for
+/// selector).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FieldId {
+    Radius,
+    Depth,
+    Gap,
+    Modulus,
+    Viscosity,
+    Target,
+    Flux,
+    Tolerances,
+}
+
+impl FieldId {
+    pub const ALL: [FieldId; 8] = [
+        FieldId::Radius,
+        FieldId::Depth,
+        FieldId::Gap,
+        FieldId::Modulus,
+        FieldId::Viscosity,
+        FieldId::Target,
+        FieldId::Flux,
+        FieldId::Tolerances,
+    ];
+
+    pub fn label(self) -> &'static str {
+        match self {
+            FieldId::Radius => "radius R_o",
+            FieldId::Depth => "depth d",
+            FieldId::Gap => "gap b",
+            FieldId::Modulus => "modulus G",
+            FieldId::Viscosity => "viscosity mu",
+            FieldId::Target => "target Q_c",
+            FieldId::Flux => "operating Q",
+            FieldId::Tolerances => "tolerances",
+        }
+    }
+
+    pub fn param(self) -> Option<Param> {
+        match self {
+            FieldId::Radius => Some(Param::Radius),
+            FieldId::Depth => Some(Param::Depth),
+            FieldId::Gap => Some(Param::Gap),
+            FieldId::Modulus => Some(Param::Modulus),
+            FieldId::Viscosity => Some(Param::Viscosity),
+            _ => None,
+        }
+    }
+
+    fn of(p: Param) -> FieldId {
+        match p {
+            Param::Radius => FieldId::Radius,
+            Param::Depth => FieldId::Depth,
+            Param::Gap => FieldId::Gap,
+            Param::Modulus => FieldId::Modulus,
+            Param::Viscosity => FieldId::Viscosity,
+        }
+    }
+
+    fn index(self) -> usize {
+        FieldId::ALL.iter().position(|f| *f == self).unwrap_or(0)
+    }
+}
+
+/// Longest text a field holds (pasting a novel stops here).
+pub const MAX_FIELD_CHARS: usize = 64;
+
+/// One editable line of text with a cursor (in characters).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Input {
+    pub text: String,
+    pub cursor: usize,
+}
+
+impl Input {
+    fn new(text: &str) -> Self {
+        Self {
+            text: text.to_string(),
+            cursor: text.chars().count(),
+        }
+    }
+
+    fn len(&self) -> usize {
+        self.text.chars().count()
+    }
+
+    fn byte_at(&self, char_index: usize) -> usize {
+        self.text
+            .char_indices()
+            .nth(char_index)
+            .map_or(self.text.len(), |(i, _)| i)
+    }
+
+    /// Inserts what fits; returns how many characters were dropped.
+    fn insert(&mut self, s: &str) -> usize {
+        let mut dropped = 0;
+        for c in s.chars() {
+            if c.is_control() {
+                continue;
+            }
+            if self.len() >= MAX_FIELD_CHARS {
+                dropped += 1;
+                continue;
+            }
+            let at = self.byte_at(self.cursor);
+            self.text.insert(at, c);
+            self.cursor += 1;
+        }
+        dropped
+    }
+
+    fn backspace(&mut self) {
+        if self.cursor > 0 {
+            let at = self.byte_at(self.cursor - 1);
+            self.text.remove(at);
+            self.cursor -= 1;
+        }
+    }
+
+    fn delete(&mut self) {
+        if self.cursor < self.len() {
+            let at = self.byte_at(self.cursor);
+            self.text.remove(at);
+        }
+    }
+}
+
+/// The solve-for choices, in the order the selector cycles through them.
+pub const SOLVE_CHOICES: [Option<Param>; 6] = [
+    None,
+    Some(Param::Gap),
+    Some(Param::Depth),
+    Some(Param::Modulus),
+    Some(Param::Viscosity),
+    Some(Param::Radius),
+];
+
+/// Which chart the narrow layout shows (the wide one shows all three).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ChartKind {
+    Profile,
+    Bulge,
+    Sweep,
+}
+
+impl ChartKind {
+    fn next(self) -> Self {
+        match self {
+            ChartKind::Profile => ChartKind::Bulge,
+            ChartKind::Bulge => ChartKind::Sweep,
+            ChartKind::Sweep => ChartKind::Profile,
+        }
+    }
+}
+
+/// The verification's state.
+#[derive(Debug)]
+pub enum VerifyState {
+    Idle,
+    Running {
+        job: VerifyJob,
+        progress: f64,
+        label: String,
+    },
+    Done(Box<Verification>),
+    Failed(String),
+}
+
+/// The deflection profile's state.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ProfileState {
+    /// Nothing asked for (no operating flux, or the design is invalid).
+    None,
+    Computing,
+    Ready(Box<Profile>),
+    /// The solver said no (e.g. the operating flux chokes).
+    Unavailable(String),
+}
+
+/// A message on the message line.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Notice {
+    Info(String),
+    Error(String),
+}
+
+/// The whole model.
+pub struct App {
+    pub inputs: [Input; 8],
+    /// 0: the solve-for selector; 1..=8: `FieldId::ALL[focus - 1]`.
+    pub focus: usize,
+    pub solve_for: Option<Param>,
+    pub field_errors: [Option<String>; 8],
+    pub evaluation: Result<Evaluation, String>,
+    pub notice: Option<Notice>,
+    pub show_help: bool,
+    pub chart: ChartKind,
+    pub verify: VerifyState,
+    /// The design's A when the shown verification was started.
+    pub verified_aspect: Option<f64>,
+    pub profile: ProfileState,
+    pub verify_mesh: MeshSpec,
+    pub export_path: PathBuf,
+    pub quit: bool,
+    profile_worker: ProfileWorker,
+    profile_generation: u64,
+}
+
+impl App {
+    /// The app on the paper's small water device (`pnas-small`), forward Q_c.
+    ///
+    /// Verification solves on the coarse and the default mesh and reports the default
+    /// mesh's C(A) with `|C_coarse - C_default|` as its error bar (a bound at the observed
+    /// orders). `softfuse verify` goes one mesh finer (default and fine), but the fine
+    /// mesh's sparse LU peaks near 300 MB at A = 15, three times the TUI's memory budget.
+    pub fn new() -> Self {
+        Self::with_meshes(MeshSpec::coarse(), MeshSpec::coarse())
+    }
+
+    /// As [`new`](Self::new), with the verification and profile meshes chosen (tests use
+    /// coarse meshes to stay fast).
+    pub fn with_meshes(verify_mesh: MeshSpec, profile_mesh: MeshSpec) -> Self {
+        // The paper's small water device as a designer would type it; a test checks it
+        // is the `pnas-small` preset.
+        let inputs = [
+            Input::new("30mm"),
+            Input::new("2mm"),
+            Input::new("100um"),
+            Input::new("880Pa"),
+            Input::new("1mPa.s"),
+            Input::new("25mL/min"),
+            Input::new("20mL/min"),
+            Input::new(""),
+        ];
+        let mut app = Self {
+            inputs,
+            focus: 3,
+            solve_for: None,
+            field_errors: Default::default(),
+            evaluation: Err("not evaluated".into()),
+            notice: None,
+            show_help: false,
+            chart: ChartKind::Profile,
+            verify: VerifyState::Idle,
+            verified_aspect: None,
+            profile: ProfileState::None,
+            verify_mesh,
+            export_path: PathBuf::from("softfuse-design.json"),
+            quit: false,
+            profile_worker: ProfileWorker::spawn(profile_mesh),
+            profile_generation: 0,
+        };
+        app.recompute();
+        app
+    }
+
+    pub fn input(&self, f: FieldId) -> &Input {
+        &self.inputs[f.index()]
+    }
+
+    pub fn field_error(&self, f: FieldId) -> Option<&str> {
+        self.field_errors[f.index()].as_deref()
+    }
+
+    pub fn focused_field(&self) -> Option<FieldId> {
+        self.focus.checked_sub(1).map(|i| FieldId::ALL[i])
+    }
+
+    /// Whether a field is the computed output (the solved-for parameter).
+    pub fn is_solved(&self, f: FieldId) -> bool {
+        f.param().is_some() && f.param() == self.solve_for
+    }
+
+    /// Parses the form into a query, recording each field's error.
+    fn query(&mut self) -> Option<Query> {
+        let mut q = Query::default();
+        let mut ok = true;
+        self.field_errors = Default::default();
+        for f in FieldId::ALL {
+            let text = self.inputs[f.index()].text.trim().to_string();
+            let result: Result<(), DesignError> = match f {
+                _ if self.is_solved(f) => Ok(()),
+                FieldId::Radius
+                | FieldId::Depth
+                | FieldId::Gap
+                | FieldId::Modulus
+                | FieldId::Viscosity => {
+                    let p = f.param().unwrap_or(Param::Gap);
+                    query::parse_field(p, &text).map(|v| q.set(p, Some(v)))
+                }
+                FieldId::Target => {
+                    if self.solve_for.is_none() && text.is_empty() {
+                        Ok(())
+                    } else {
+                        units::parse("target", Kind::Flux, &text).map(|v| {
+                            if self.solve_for.is_some() {
+                                q.target = Some(v);
+                            }
+                        })
+                    }
+                }
+                FieldId::Flux => {
+                    if text.is_empty() {
+                        Ok(())
+                    } else {
+                        units::parse("flux", Kind::Flux, &text).map(|v| q.flux = Some(v))
+                    }
+                }
+                FieldId::Tolerances => text
+                    .split([',', ';'])
+                    .map(str::trim)
+                    .filter(|t| !t.is_empty())
+                    .try_for_each(|t| calc::parse_tolerance(t).map(|spec| q.tolerances.push(spec))),
+            };
+            if let Err(e) = result {
+                self.field_errors[f.index()] = Some(e.to_string());
+                ok = false;
+            }
+        }
+        q.solve_for = self.solve_for;
+        ok.then_some(q)
+    }
+
+    /// Re-evaluates the design from the form (microseconds: the surrogate) and asks the
+    /// profile worker for the new deflection profile.
+    pub fn recompute(&mut self) {
+        let Some(q) = self.query() else {
+            self.evaluation = Err("fix the fields marked ✗".into());
+            self.profile = ProfileState::None;
+            return;
+        };
+        self.evaluation = softfuse_design::evaluate(&q, softfuse_design::surrogate::embedded())
+            .map_err(|e| e.to_string());
+        match &self.evaluation {
+            Ok(ev) => {
+                if let (Some(z), Some(p)) = (&ev.sizing, self.solve_for) {
+                    // Eight figures: the value stays an exact-enough input when the
+                    // user switches to solving for something else.
+                    let text = units::format_digits(p.kind(), z.value, UnitSystem::Engineering, 8);
+                    self.inputs[FieldId::of(p).index()] = Input::new(&text);
+                }
+                match ev.operating {
+                    Some(op) if !op.chokes => {
+                        self.profile_generation += 1;
+                        self.profile = ProfileState::Computing;
+                        self.profile_worker.request(ProfileRequest {
+                            generation: self.profile_generation,
+                            aspect: ev.cutoff.aspect_ratio,
+                            rim_flux: op.rim_flux,
+                        });
+                    }
+                    Some(_) => {
+                        self.profile = ProfileState::Unavailable(
+                            "the operating flux is above Q_c: no steady state (chokes)".into(),
+                        )
+                    }
+                    None => self.profile = ProfileState::None,
+                }
+            }
+            Err(_) => self.profile = ProfileState::None,
+        }
+    }
+
+    /// Takes in what the background jobs have sent since the last call.
+    pub fn poll_workers(&mut self) {
+        while let Some(r) = self.profile_worker.try_recv() {
+            if r.generation == self.profile_generation {
+                self.profile = match r.result {
+                    Ok(p) => ProfileState::Ready(Box::new(p)),
+                    Err(e) => ProfileState::Unavailable(e),
+                };
+            }
+        }
+        let mut finished = None;
+        if let VerifyState::Running {
+            job,
+            progress,
+            label,
+        } = &mut self.verify
+        {
+            while let Some(m) = job.try_recv() {
+                match m {
+                    VerifyMessage::Progress(p) => {
+                        let (frac, text) = progress_of(p);
+                        *progress = frac.max(*progress);
+                        *label = text;
+                    }
+                    VerifyMessage::Done(r) => finished = Some(r),
+                }
+            }
+        }
+        if let Some(r) = finished {
+            self.verify = match r {
+                Ok(v) => {
+                    self.notice = Some(Notice::Info(format!(
+                        "verified in {:.2} s: solver C(A) = {:.6} vs surrogate {:.6}",
+                        v.seconds, v.solver_c, v.surrogate_c
+                    )));
+                    VerifyState::Done(Box::new(v))
+                }
+                Err(e) => VerifyState::Failed(e),
+            };
+        }
+    }
+
+    /// Whether a background job is still working (tests wait on this).
+    pub fn busy(&self) -> bool {
+        matches!(self.verify, VerifyState::Running { .. })
+            || self.profile == ProfileState::Computing
+    }
+
+    fn start_verify(&mut self) {
+        if matches!(self.verify, VerifyState::Running { .. }) {
+            self.notice = Some(Notice::Info(
+                "verification already running (F8 cancels)".into(),
+            ));
+            return;
+        }
+        match &self.evaluation {
+            Ok(ev) => {
+                self.verified_aspect = Some(ev.cutoff.aspect_ratio);
+                self.verify = VerifyState::Running {
+                    job: VerifyJob::spawn(ev.design, self.verify_mesh),
+                    progress: 0.0,
+                    label: "starting".into(),
+                };
+                self.notice = Some(Notice::Info("verifying with the full solver...".into()));
+            }
+            Err(e) => {
+                self.notice = Some(Notice::Error(format!("cannot verify: {e}")));
+            }
+        }
+    }
+
+    fn cancel_verify(&mut self) {
+        if let VerifyState::Running { job, .. } = &self.verify {
+            job.cancel();
+            self.verify = VerifyState::Failed("cancelled".into());
+            self.notice = Some(Notice::Info("verification cancelled".into()));
+        } else {
+            self.notice = Some(Notice::Info("no verification is running".into()));
+        }
+    }
+
+    /// The report as the CLI's `--json` prints it, with the verification if it belongs
+    /// to the current design.
+    pub fn report_json(&self) -> Result<String, String> {
+        let ev = self.evaluation.as_ref().map_err(Clone::clone)?;
+        let mut report = ev.report.clone();
+        if let VerifyState::Done(v) = &self.verify
+            && self.verified_aspect == Some(ev.cutoff.aspect_ratio)
+        {
+            report.verification = Some((**v).clone());
+        }
+        serde_json::to_string_pretty(&report).map_err(|e| e.to_string())
+    }
+
+    fn export(&mut self) {
+        let result = self.report_json().and_then(|text| {
+            std::fs::write(&self.export_path, text + "\n").map_err(|e| e.to_string())
+        });
+        self.notice = Some(match result {
+            Ok(()) => Notice::Info(format!(
+                "exported the design to {}",
+                self.export_path.display()
+            )),
+            Err(e) => Notice::Error(format!("export failed: {e}")),
+        });
+    }
+
+    fn cycle_solve_for(&mut self, step: isize) {
+        let i = SOLVE_CHOICES
+            .iter()
+            .position(|c| *c == self.solve_for)
+            .unwrap_or(0) as isize;
+        let n = SOLVE_CHOICES.len() as isize;
+        self.solve_for = SOLVE_CHOICES[((i + step).rem_euclid(n)) as usize];
+        self.notice = Some(Notice::Info(match self.solve_for {
+            None => "computing Q_c from all five inputs".into(),
+            Some(p) => format!("solving for the {} that gives the target Q_c", p.name()),
+        }));
+        self.recompute();
+    }
+
+    fn edit(&mut self, f: impl FnOnce(&mut Input) -> usize) {
+        let Some(field) = self.focused_field() else {
+            self.notice = Some(Notice::Info(
+                "use ←/→ (or F2) to choose what to solve for".into(),
+            ));
+            return;
+        };
+        if self.is_solved(field) {
+            self.notice = Some(Notice::Info(format!(
+                "{} is solved for; press F2 to change what is solved for",
+                field.label()
+            )));
+            return;
+        }
+        let dropped = f(&mut self.inputs[field.index()]);
+        if dropped > 0 {
+            self.notice = Some(Notice::Error(format!(
+                "field is full ({MAX_FIELD_CHARS} characters): {dropped} dropped"
+            )));
+        } else {
+            self.notice = None;
+        }
+        self.recompute();
+    }
+
+    /// Pasted text goes into the focused field.
+    pub fn handle_paste(&mut self, text: &str) {
+        self.edit(|i| i.insert(text));
+    }
+
+    /// Updates the model for one key press.
+    pub fn handle_key(&mut self, key: KeyEvent) {
+        if key.kind == KeyEventKind::Release {
+            return;
+        }
+        let ctrl = key.modifiers.contains(KeyModifiers::CONTROL);
+        match key.code {
+            KeyCode::Char('c') if ctrl => self.quit = true,
+            KeyCode::Char('q') if !ctrl => self.quit = true,
+            KeyCode::Esc if self.show_help => self.show_help = false,
+            KeyCode::Esc => self.quit = true,
+            KeyCode::F(1) | KeyCode::Char('?') => self.show_help = !self.show_help,
+            _ if self.show_help => self.show_help = false,
+            KeyCode::F(2) => self.cycle_solve_for(1),
+            KeyCode::Char('n') if ctrl => self.cycle_solve_for(1),
+            KeyCode::F(4) => self.export(),
+            KeyCode::Char('e') if ctrl => self.export(),
+            KeyCode::F(5) => self.start_verify(),
+            KeyCode::Char('r') if ctrl => self.start_verify(),
+            KeyCode::F(7) => self.chart = self.chart.next(),
+            KeyCode::Char('g') if ctrl => self.chart = self.chart.next(),
+            KeyCode::F(8) => self.cancel_verify(),
+            KeyCode::Char('x') if ctrl => self.cancel_verify(),
+            KeyCode::Char('u') if ctrl => self.edit(|i| {
+                *i = Input::default();
+                0
+            }),
+            KeyCode::Up | KeyCode::BackTab => self.focus = (self.focus + 8) % 9,
+            KeyCode::Down | KeyCode::Tab | KeyCode::Enter => self.focus = (self.focus + 1) % 9,
+            KeyCode::Left if self.focus == 0 => self.cycle_solve_for(-1),
+            KeyCode::Right if self.focus == 0 => self.cycle_solve_for(1),
+            KeyCode::Left => self.move_cursor(|i| i.cursor.saturating_sub(1)),
+            KeyCode::Right => self.move_cursor(|i| (i.cursor + 1).min(i.len())),
+            KeyCode::Home => self.move_cursor(|_| 0),
+            KeyCode::End => self.move_cursor(Input::len),
+            KeyCode::Backspace => self.edit(|i| {
+                i.backspace();
+                0
+            }),
+            KeyCode::Delete => self.edit(|i| {
+                i.delete();
+                0
+            }),
+            KeyCode::Char(c) if !ctrl => {
+                let mut buf = [0u8; 4];
+                let s: &str = c.encode_utf8(&mut buf);
+                let s = s.to_string();
+                self.edit(move |i| i.insert(&s));
+            }
+            _ => {}
+        }
+    }
+
+    fn move_cursor(&mut self, f: impl FnOnce(&Input) -> usize) {
+        if let Some(field) = self.focused_field() {
+            let i = &mut self.inputs[field.index()];
+            i.cursor = f(i);
+        }
+    }
+}
+
+impl Default for App {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// Fraction done and a label for a verification progress message: stage 1 (default
+/// mesh) is about a fifth of the work, stage 2 (the finer mesh) the rest.
+fn progress_of(p: VerifyProgress) -> (f64, String) {
+    let (stage, within, what) = match p {
+        VerifyProgress::Factorising { stage } => (stage, 0.0, "factorising".to_string()),
+        VerifyProgress::Branch {
+            stage,
+            bulge_height,
+        } => (
+            stage,
+            // The fold lies near beta ~ 0.67 for every A.
+            0.3 + 0.7 * (bulge_height / 0.67).min(1.0),
+            format!("branch, bulge {bulge_height:.2} b"),
+        ),
+    };
+    let (start, width) = if stage == 1 { (0.0, 0.2) } else { (0.2, 0.8) };
+    (
+        start + width * within,
+        format!("verify mesh {stage}/2: {what}"),
+    )
+}

@@ -1,0 +1,119 @@
+//! Blocking work off the UI thread: the verification (full solver, cancellable, with
+//! progress) and the deflection profile (a persistent worker that always answers the
+//! latest request and keeps the last factorised slab). Both report through channels.
+
+use softfuse_design::DesignError;
+use softfuse_design::calc::Design;
+use softfuse_design::profile::{Profile, ProfileProblem};
+use softfuse_design::verify::{MeshSpec, Verification, VerifyProgress, verify};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{Receiver, Sender, channel};
+
+/// What a verification job sends.
+#[derive(Debug)]
+pub enum VerifyMessage {
+    Progress(VerifyProgress),
+    Done(Result<Verification, String>),
+}
+
+/// A running verification.
+#[derive(Debug)]
+pub struct VerifyJob {
+    rx: Receiver<VerifyMessage>,
+    cancel: Arc<AtomicBool>,
+}
+
+impl VerifyJob {
+    pub fn spawn(design: Design, mesh: MeshSpec) -> Self {
+        let (tx, rx) = channel();
+        let cancel = Arc::new(AtomicBool::new(false));
+        let flag = Arc::clone(&cancel);
+        std::thread::spawn(move || {
+            let s = softfuse_design::surrogate::embedded();
+            let result = verify(&design, s, mesh, |p| {
+                // A closed receiver (the UI went away) also stops the job.
+                tx.send(VerifyMessage::Progress(p)).is_ok() && !flag.load(Ordering::Relaxed)
+            });
+            let _ = tx.send(VerifyMessage::Done(result.map_err(|e| e.to_string())));
+        });
+        Self { rx, cancel }
+    }
+
+    pub fn cancel(&self) {
+        self.cancel.store(true, Ordering::Relaxed);
+    }
+
+    pub fn try_recv(&self) -> Option<VerifyMessage> {
+        self.rx.try_recv().ok()
+    }
+}
+
+impl Drop for VerifyJob {
+    fn drop(&mut self) {
+        self.cancel();
+    }
+}
+
+/// A profile to compute.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ProfileRequest {
+    pub generation: u64,
+    pub aspect: f64,
+    /// `Q/Q_c*`.
+    pub rim_flux: f64,
+}
+
+/// A computed profile (or why not).
+#[derive(Debug)]
+pub struct ProfileResponse {
+    pub generation: u64,
+    pub result: Result<Profile, String>,
+}
+
+/// The profile worker thread's handle.
+pub struct ProfileWorker {
+    tx: Sender<ProfileRequest>,
+    rx: Receiver<ProfileResponse>,
+}
+
+impl ProfileWorker {
+    pub fn spawn(mesh: MeshSpec) -> Self {
+        let (tx, requests) = channel::<ProfileRequest>();
+        let (answers, rx) = channel();
+        std::thread::spawn(move || {
+            let mut cached: Option<ProfileProblem> = None;
+            while let Ok(mut req) = requests.recv() {
+                // Only the latest request matters (the user kept typing).
+                while let Ok(newer) = requests.try_recv() {
+                    req = newer;
+                }
+                let result = (|| -> Result<Profile, DesignError> {
+                    let problem = match cached.take() {
+                        Some(p) if p.aspect_ratio() == req.aspect => p,
+                        _ => ProfileProblem::new(req.aspect, mesh)?,
+                    };
+                    let profile = problem.profile(req.rim_flux);
+                    cached = Some(problem);
+                    profile
+                })();
+                let answer = ProfileResponse {
+                    generation: req.generation,
+                    result: result.map_err(|e| e.to_string()),
+                };
+                if answers.send(answer).is_err() {
+                    break;
+                }
+            }
+        });
+        Self { tx, rx }
+    }
+
+    pub fn request(&self, r: ProfileRequest) {
+        let _ = self.tx.send(r);
+    }
+
+    pub fn try_recv(&self) -> Option<ProfileResponse> {
+        self.rx.try_recv().ok()
+    }
+}

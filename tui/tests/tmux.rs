@@ -1,0 +1,144 @@
+//! A scripted terminal session: the real `softfuse-tui` binary in a tmux pane, driven
+//! with send-keys and read with capture-pane: start, type a value, switch the solve-for
+//! target, verify, quit; then the terminal must be restored (alternate screen off, the
+//! shell's exit line visible). Needs tmux (`.ci/run` installs it when missing).
+
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+struct Session(String);
+
+impl Session {
+    fn tmux(&self, args: &[&str]) -> String {
+        let o = Command::new("tmux").args(args).output().expect("tmux runs");
+        String::from_utf8_lossy(&o.stdout).into_owned()
+    }
+    fn keys(&self, keys: &[&str]) {
+        let mut a = vec!["send-keys", "-t", &self.0];
+        a.extend_from_slice(keys);
+        self.tmux(&a);
+    }
+    fn literal(&self, text: &str) {
+        self.tmux(&["send-keys", "-t", &self.0, "-l", text]);
+    }
+    fn pane(&self) -> String {
+        self.tmux(&["capture-pane", "-t", &self.0, "-p"])
+    }
+    /// Waits until the pane shows `needle`.
+    fn expect(&self, needle: &str, timeout_s: u64) -> String {
+        let deadline = Instant::now() + Duration::from_secs(timeout_s);
+        loop {
+            let p = self.pane();
+            if p.contains(needle) {
+                return p;
+            }
+            assert!(Instant::now() < deadline, "`{needle}` never appeared:\n{p}");
+            std::thread::sleep(Duration::from_millis(50));
+        }
+    }
+}
+
+impl Drop for Session {
+    fn drop(&mut self) {
+        let _ = Command::new("tmux")
+            .args(["kill-session", "-t", &self.0])
+            .output();
+    }
+}
+
+#[test]
+fn scripted_session_start_edit_switch_verify_quit() {
+    if Command::new("tmux").arg("-V").output().is_err() {
+        eprintln!("tmux is not installed: skipping the scripted session (.ci/run installs it)");
+        return;
+    }
+    let name = format!("softfuse-tui-test-{}", std::process::id());
+    let bin = env!("CARGO_BIN_EXE_softfuse-tui");
+    let cmd = format!("'{bin}'; echo \"EXITED $?\"; sleep 60");
+    let status = Command::new("tmux")
+        .args([
+            "new-session",
+            "-d",
+            "-s",
+            &name,
+            "-x",
+            "100",
+            "-y",
+            "30",
+            &cmd,
+        ])
+        .status()
+        .expect("tmux starts");
+    assert!(status.success());
+    let s = Session(name);
+
+    // Start: the default design already shows its cutoff.
+    s.expect("cutoff Q_c = 28.3", 20);
+    s.expect("deflection -w/b", 10);
+    // Type a new gap (focus starts on it).
+    s.keys(&["C-u"]);
+    s.literal("120um");
+    s.expect("120um", 5);
+    let p = s.expect("cutoff Q_c = 58.6", 5);
+    assert!(!p.contains("✗"), "{p}");
+    // An invalid value, then fixed.
+    s.keys(&["C-u"]);
+    s.literal("5 Pa");
+    s.expect("gap needs a length", 5);
+    s.keys(&["C-u"]);
+    s.literal("100um");
+    s.expect("cutoff Q_c = 28.3", 5);
+    // Solve for the gap at the 25 mL/min target.
+    s.keys(&["F2"]);
+    s.expect("solving for the gap", 5);
+    s.expect("= 96.94", 5);
+    // Help and back.
+    s.keys(&["?"]);
+    s.expect("Help (? or Esc closes)", 5);
+    s.keys(&["Escape"]);
+    // Verify with the full solver.
+    s.keys(&["F5"]);
+    s.expect("solver C = 1.365", 60);
+    s.expect("✓", 5);
+    // Quit: the program exits 0 and the terminal is restored.
+    s.keys(&["q"]);
+    let p = s.expect("EXITED 0", 10);
+    assert!(
+        !p.contains("cutoff Q_c"),
+        "the TUI's screen is still up:\n{p}"
+    );
+    let alt = s.tmux(&["display-message", "-p", "-t", &s.0, "#{alternate_on}"]);
+    assert_eq!(alt.trim(), "0", "alternate screen left on");
+}
+
+#[test]
+fn a_panic_restores_the_terminal() {
+    if Command::new("tmux").arg("-V").output().is_err() {
+        eprintln!("tmux is not installed: skipping (.ci/run installs it)");
+        return;
+    }
+    let name = format!("softfuse-tui-panic-{}", std::process::id());
+    let bin = env!("CARGO_BIN_EXE_softfuse-tui");
+    let cmd =
+        format!("SOFTFUSE_TUI_TEST_PANIC=1 '{bin}' 2>/dev/null; echo \"EXITED $?\"; sleep 60");
+    let status = Command::new("tmux")
+        .args([
+            "new-session",
+            "-d",
+            "-s",
+            &name,
+            "-x",
+            "100",
+            "-y",
+            "30",
+            &cmd,
+        ])
+        .status()
+        .expect("tmux starts");
+    assert!(status.success());
+    let s = Session(name);
+    let p = s.expect("EXITED 101", 20);
+    assert!(!p.contains("cutoff Q_c"), "{p}");
+    let alt = s.tmux(&["display-message", "-p", "-t", &s.0, "#{alternate_on}"]);
+    assert_eq!(alt.trim(), "0", "alternate screen left on after a panic");
+}
