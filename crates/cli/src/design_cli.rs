@@ -336,6 +336,21 @@ pub fn text(r: &DesignReport, sys: UnitSystem, title: &str) -> String {
             )
         );
     }
+    if let Some(t) = &r.transient {
+        let _ = writeln!(
+            s,
+            "time run at {:.2} Q_c = {} ({} mesh, {} steps, {:.2} s): chokes (minimum gap {:.0e} b) after {} s = {} t*, t* = 12 mu d^3/(G b^3) = {} s",
+            t.flux_ratio,
+            f(Kind::Flux, t.flux, sys),
+            t.mesh,
+            t.steps,
+            t.seconds,
+            t.min_gap_threshold,
+            units::significant(t.choke_time, 4),
+            units::significant(t.choke_time_scaled, 4),
+            units::significant(t.time_scale, 4)
+        );
+    }
     if !r.warnings.is_empty() {
         let _ = writeln!(s, "warnings:");
         for w in &r.warnings {

@@ -8,6 +8,7 @@ mod design_cli;
 mod report;
 mod surrogate_report;
 mod table;
+mod transient_cli;
 
 use clap::{Args, Parser, Subcommand};
 use softfuse_design::DesignError;
@@ -40,6 +41,11 @@ enum Command {
     Branch(BranchArgs),
     /// Mesh-convergence study of the fold: observed order, Richardson estimate, error bars.
     Convergence(ConvergenceArgs),
+    /// Time evolution from the undeformed cell at a constant flux (or pressure drop):
+    /// w(0), minimum gap, front r_f and outflux against time; steady state or choke time.
+    Simulate(SimulateArgs),
+    /// Time to choke against the overload Q/Q_c (the fuse's time-flux curve).
+    Characteristic(CharacteristicArgs),
     /// Regenerate data/: the critical-constant table C(A), its metadata and the branches.
     Table(TableArgs),
     /// The fitted surrogates: model, coefficients, cross-validated errors, table residuals.
@@ -48,6 +54,55 @@ enum Command {
 
 #[derive(Debug, Args)]
 struct SurrogateArgs {
+    /// Print one JSON object.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Debug, Args)]
+struct SimulateArgs {
+    #[command(flatten)]
+    slab: SlabArgs,
+    /// Constant flux as a multiple of the critical flux, Q/Q_c (needs the fold first).
+    #[arg(long, allow_negative_numbers = true, conflicts_with_all = ["flux", "pressure_drop"])]
+    flux_ratio: Option<f64>,
+    /// Constant FSI parameter F (Lambda for A = inf).
+    #[arg(long, allow_negative_numbers = true, conflicts_with = "pressure_drop")]
+    flux: Option<f64>,
+    /// Constant pressure drop (units of G b/d) from the inlet radius to the rim instead of
+    /// a constant flux.
+    #[arg(long, allow_negative_numbers = true)]
+    pressure_drop: Option<f64>,
+    /// Inlet radius for --pressure-drop (slab depths; snapped to a mesh vertex).
+    #[arg(long, default_value_t = 0.1, allow_negative_numbers = true)]
+    inlet_radius: f64,
+    /// End time (units of t* = 12 mu d^3/(G b^3)).
+    #[arg(long, default_value_t = 1e6, allow_negative_numbers = true)]
+    end_time: f64,
+    /// Minimum gap (units of b) that counts as choked.
+    #[arg(long, default_value_t = 1e-3, allow_negative_numbers = true)]
+    choke_gap: f64,
+    /// Print every step as CSV.
+    #[arg(long, conflicts_with = "json")]
+    csv: bool,
+    /// Print one JSON object.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Debug, Args)]
+struct CharacteristicArgs {
+    #[command(flatten)]
+    slab: SlabArgs,
+    /// Overloads Q/Q_c (each > 1), comma-separated.
+    #[arg(long, value_delimiter = ',', default_values_t = [1.02, 1.05, 1.1, 1.2, 1.35, 1.5, 1.75, 2.0, 2.5, 3.0], allow_negative_numbers = true)]
+    ratios: Vec<f64>,
+    /// Minimum gap (units of b) that counts as choked.
+    #[arg(long, default_value_t = 1e-3, allow_negative_numbers = true)]
+    choke_gap: f64,
+    /// Print CSV.
+    #[arg(long, conflicts_with = "json")]
+    csv: bool,
     /// Print one JSON object.
     #[arg(long)]
     json: bool,
@@ -78,6 +133,9 @@ struct VerifyArgs {
     /// Mesh of the solve (the error estimate uses the next finer one).
     #[arg(long, default_value = "default")]
     mesh: String,
+    /// Also run the time evolution at 1.05 Q_c and report the choke time.
+    #[arg(long)]
+    transient: bool,
 }
 
 #[derive(Debug, Args)]
@@ -279,13 +337,13 @@ impl From<serde_json::Error> for Failure {
 fn design_query(
     args: &design_cli::DesignArgs,
     solve: Option<(softfuse_design::Param, &str)>,
-    verify_mesh: Option<&str>,
+    verify_mesh: Option<(&str, bool)>,
     title: &str,
 ) -> Result<(), Failure> {
     let surrogate = softfuse_design::surrogate::embedded();
     let query = args.query(solve)?;
     let mut eval = softfuse_design::evaluate(&query, surrogate)?;
-    if let Some(mesh) = verify_mesh {
+    if let Some((mesh, transient)) = verify_mesh {
         let spec = MeshSpec::parse(mesh.trim())?;
         let quiet = args.json;
         let v = softfuse_design::verify::verify(&eval.design, surrogate, spec, |p| {
@@ -295,6 +353,17 @@ fn design_query(
             true
         })?;
         eval.report.verification = Some(v);
+        if transient {
+            if !quiet {
+                eprintln!("  verify: time evolution at 1.05 Q_c ...");
+            }
+            eval.report.transient = Some(softfuse_design::verify::transient_check(
+                &eval.design,
+                surrogate,
+                spec,
+                1.05,
+            )?);
+        }
     }
     if args.json {
         report::print_json(&serde_json::to_value(&eval.report)?)?;
@@ -330,9 +399,84 @@ fn run(cli: Cli) -> Result<(), Failure> {
             design_query(
                 &args.design,
                 None,
-                Some(&args.mesh),
+                Some((&args.mesh, args.transient)),
                 "verification of the design with the full solver",
             )?;
+        }
+        Command::Simulate(args) => {
+            use softfuse_solver::transient::{Supply, TransientSettings, simulate};
+            let geometry = args.slab.geometry()?;
+            let mesh = args.slab.mesh("default")?;
+            let problem = SteadyProblem::new(geometry, mesh)?;
+            let settings = TransientSettings {
+                end_time: args.end_time,
+                choke_gap: args.choke_gap,
+                ..Default::default()
+            };
+            let mut critical = None;
+            let supply = match (args.flux_ratio, args.flux, args.pressure_drop) {
+                (Some(r), _, _) => {
+                    if !(r.is_finite() && r > 0.0) {
+                        return Err(Failure::Input(format!(
+                            "invalid flux-ratio = {r}: expected a ratio Q/Q_c > 0"
+                        )));
+                    }
+                    let fc = problem.fold()?.f_crit;
+                    critical = Some(fc);
+                    Supply::Flux(r * fc)
+                }
+                (None, Some(f), _) => Supply::Flux(f),
+                (None, None, Some(p)) => Supply::PressureDrop {
+                    drop: p,
+                    inlet_radius: args.inlet_radius,
+                },
+                (None, None, None) => {
+                    return Err(Failure::Input(
+                        "simulate: give --flux-ratio, --flux or --pressure-drop".into(),
+                    ));
+                }
+            };
+            let run = simulate(&problem, supply, settings)?;
+            let label = problem.mesh().label.clone();
+            if args.csv {
+                print!("{}", transient_cli::csv(&run));
+            } else if args.json {
+                report::print_json(&transient_cli::json(&run, critical, &label))?;
+            } else {
+                print!("{}", transient_cli::text(&run, critical, &label));
+            }
+        }
+        Command::Characteristic(args) => {
+            use softfuse_solver::transient::{TransientSettings, characteristic};
+            let geometry = args.slab.geometry()?;
+            let mesh = args.slab.mesh("default")?;
+            let problem = SteadyProblem::new(geometry, mesh)?;
+            let fc = problem.fold()?.f_crit;
+            let settings = TransientSettings {
+                choke_gap: args.choke_gap,
+                ..Default::default()
+            };
+            let points = characteristic(&problem, fc, &args.ratios, settings)?;
+            let label = problem.mesh().label.clone();
+            if args.csv {
+                print!("{}", transient_cli::characteristic_csv(&points));
+            } else if args.json {
+                report::print_json(&serde_json::json!({
+                    "aspect": args.slab.aspect, "mesh": label, "critical_fsi_parameter": fc,
+                    "min_gap_threshold": args.choke_gap, "time_unit": "12 mu d^3/(G b^3)",
+                    "points": points,
+                }))?;
+            } else {
+                print!(
+                    "{}",
+                    transient_cli::characteristic_text(
+                        &points,
+                        &args.slab.aspect,
+                        &label,
+                        args.choke_gap
+                    )
+                );
+            }
         }
         Command::Fold(args) => {
             let geometry = args.slab.geometry()?;

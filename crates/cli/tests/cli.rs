@@ -230,3 +230,130 @@ fn table_refuses_zero_threads() {
     assert_eq!(e.lines().count(), 1, "{e}");
     assert!(e.contains("threads"), "{e}");
 }
+
+#[test]
+fn simulate_reports_steady_state_below_and_choke_above_the_fold() {
+    let o = softfuse(&[
+        "simulate",
+        "--aspect",
+        "8.57",
+        "--flux-ratio",
+        "0.7",
+        "--mesh",
+        "coarse",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["outcome"]["kind"], "steady");
+    let samples = v["samples"].as_array().unwrap();
+    assert!(samples.len() > 50);
+    for key in ["t", "w0", "min_gap", "r_f", "outflux"] {
+        assert!(samples[10].get(key).is_some(), "{key}");
+    }
+    let o = softfuse(&[
+        "simulate",
+        "--aspect",
+        "8.57",
+        "--flux-ratio",
+        "1.2",
+        "--mesh",
+        "coarse",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(
+        text.contains("CHOKED") && text.contains("t_choke ="),
+        "{text}"
+    );
+    let o = softfuse(&[
+        "simulate",
+        "--aspect",
+        "8.57",
+        "--flux-ratio",
+        "1.2",
+        "--mesh",
+        "coarse",
+        "--csv",
+    ]);
+    let csv = stdout(&o);
+    assert!(csv.starts_with("t,w0,min_gap,"));
+    assert!(csv.lines().count() > 100);
+    // A pressure supply settles.
+    let o = softfuse(&[
+        "simulate",
+        "--aspect",
+        "8.57",
+        "--pressure-drop",
+        "50",
+        "--mesh",
+        "coarse",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["outcome"]["kind"], "steady");
+}
+
+#[test]
+fn characteristic_falls_with_the_overload() {
+    let o = softfuse(&[
+        "characteristic",
+        "--aspect",
+        "6",
+        "--mesh",
+        "coarse",
+        "--ratios",
+        "1.05,1.5,3",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let t: Vec<f64> = v["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["choke_time"].as_f64().unwrap())
+        .collect();
+    assert_eq!(t.len(), 3);
+    assert!(t[0] > t[1] && t[1] > t[2] && t[2] > 0.0, "{t:?}");
+}
+
+#[test]
+fn simulate_refuses_bad_input_in_one_line() {
+    for args in [
+        &["simulate", "--aspect", "6", "--flux-ratio", "0"][..],
+        &["simulate", "--aspect", "6", "--flux-ratio", "-1"],
+        &["simulate", "--aspect", "6", "--flux", "NaN"],
+        &["simulate", "--aspect", "6", "--pressure-drop", "-3"],
+        &[
+            "simulate",
+            "--aspect",
+            "6",
+            "--flux",
+            "3",
+            "--end-time",
+            "0",
+        ],
+        &[
+            "simulate",
+            "--aspect",
+            "6",
+            "--flux",
+            "3",
+            "--choke-gap",
+            "2",
+        ],
+        &["simulate", "--aspect", "6"],
+        &["characteristic", "--aspect", "6", "--ratios", "0.5"],
+    ] {
+        let o = softfuse(args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert_eq!(
+            stderr(&o).trim_end().lines().count(),
+            1,
+            "{args:?}: {}",
+            stderr(&o)
+        );
+    }
+}

@@ -208,6 +208,26 @@ fn verify_runs_the_solver_and_agrees_with_the_surrogate() {
 }
 
 #[test]
+fn verify_transient_reports_the_choke_time_in_seconds() {
+    let v = json(&[
+        "verify",
+        "--preset",
+        "pnas-glycerol-a8.57",
+        "--mesh",
+        "coarse",
+        "--transient",
+    ]);
+    let t = &v["transient"];
+    assert_eq!(t["flux_ratio"], 1.05);
+    let scaled = t["choke_time_scaled"].as_f64().unwrap();
+    let seconds = t["choke_time"].as_f64().unwrap();
+    let unit = t["time_scale"].as_f64().unwrap();
+    assert!(scaled > 0.0 && (seconds / (scaled * unit) - 1.0).abs() < 1e-12);
+    // t* = 12 mu d^3/(G b^3) for the preset: 12 * 1.0 * 0.007^3 / (1150 * 0.001^3).
+    assert!((unit / (12.0 * 0.007f64.powi(3) / (1150.0 * 1e-9)) - 1.0).abs() < 1e-9);
+}
+
+#[test]
 fn bad_design_input_is_one_line_exit_2() {
     let cases: &[(&[&str], &str)] = &[
         (&["qc", "--preset", "pnas-small", "--gap", "5 Pa"], "gap"),

@@ -9,7 +9,7 @@ use crate::checks::{self, Warning};
 use crate::error::DesignError;
 use crate::materials::{self, Material, Preset};
 use crate::units::{self, Kind};
-use crate::verify::Verification;
+use crate::verify::{TransientCheck, Verification};
 use serde::Serialize;
 use softfuse_surrogate::Surrogate;
 
@@ -261,6 +261,8 @@ pub struct DesignReport {
     pub operating_point: Option<OperatingReport>,
     pub tolerance: Option<ToleranceReport>,
     pub verification: Option<Verification>,
+    /// A time run at an overload (`softfuse verify --transient`).
+    pub transient: Option<TransientCheck>,
     pub warnings: Vec<Warning>,
     pub notes: Vec<String>,
 }
@@ -493,6 +495,7 @@ fn build_report(
             evaluations: b.evaluations,
         }),
         verification: None,
+        transient: None,
         warnings,
         notes: checks::notes(),
     }

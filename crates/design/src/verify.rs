@@ -88,3 +88,63 @@ pub fn verify(
         seconds: t.elapsed().as_secs_f64(),
     })
 }
+
+/// A time run of the design at a fixed overload: how fast it chokes.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TransientCheck {
+    /// `Q/Q_c` of the run (1.05 in `softfuse verify --transient`).
+    pub flux_ratio: f64,
+    /// The flux of the run (m^3/s): `flux_ratio` times the solver's Q_c on this mesh.
+    pub flux: f64,
+    /// Time to choke in the solver's unit `t* = 12 mu d^3/(G b^3)` and in seconds.
+    pub choke_time_scaled: f64,
+    pub choke_time: f64,
+    pub time_scale: f64,
+    /// The minimum gap (units of b) that counts as choked.
+    pub min_gap_threshold: f64,
+    pub steps: usize,
+    pub mesh: String,
+    pub seconds: f64,
+}
+
+/// Runs the time evolution of the design at `flux_ratio` times its critical flux (the
+/// solver's, on `mesh`) from the undeformed cell, and reports the choke time.
+pub fn transient_check(
+    design: &Design,
+    s: &Surrogate,
+    mesh: MeshSpec,
+    flux_ratio: f64,
+) -> Result<TransientCheck, DesignError> {
+    use softfuse_solver::transient::{Outcome, Supply, TransientSettings, simulate};
+    let cut = cutoff(design, s)?;
+    let t = Instant::now();
+    let problem = SteadyProblem::new(Geometry::axisymmetric(cut.aspect_ratio)?, mesh)?;
+    let fold = problem.fold()?;
+    let settings = TransientSettings::default();
+    let run = simulate(&problem, Supply::Flux(flux_ratio * fold.f_crit), settings)?;
+    let choke = match run.outcome {
+        Outcome::Choked { time, .. } => time,
+        other => {
+            return Err(SolverError::TimeStepFailed {
+                time: run.samples.last().map_or(0.0, |x| x.time),
+                step: run.steps,
+                min_gap: run.samples.last().map_or(1.0, |x| x.min_gap),
+                min_step: settings.min_step,
+                reason: format!("the overloaded run did not choke ({other:?})"),
+            }
+            .into());
+        }
+    };
+    let time_scale = design.time_scale();
+    Ok(TransientCheck {
+        flux_ratio,
+        flux: flux_ratio * fold.c_crit * cut.flux_scale,
+        choke_time_scaled: choke,
+        choke_time: choke * time_scale,
+        time_scale,
+        min_gap_threshold: settings.choke_gap,
+        steps: run.steps,
+        mesh: problem.mesh().label.clone(),
+        seconds: t.elapsed().as_secs_f64(),
+    })
+}

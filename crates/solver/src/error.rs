@@ -52,4 +52,14 @@ pub enum SolverError {
     GapClosed { context: String, min_gap: f64 },
     #[error("cancelled by the caller")]
     Cancelled,
+    #[error(
+        "time step failed at t = {time:.6e} (step {step}, minimum gap {min_gap:.3e}): {reason}; the step size fell below {min_step:.1e}"
+    )]
+    TimeStepFailed {
+        time: f64,
+        step: usize,
+        min_gap: f64,
+        min_step: f64,
+        reason: String,
+    },
 }

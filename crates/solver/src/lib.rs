@@ -8,7 +8,8 @@
 //! * [`elastic`]: Taylor–Hood Q2–Q1 slab operator, sparse LU, surface compliance `K`;
 //! * [`lubrication`]: the lubrication load on the surface and its Jacobian;
 //! * [`steady`]: Newton on the surface unknowns, continuation of the steady branch, fold;
-//! * [`convergence`]: mesh-convergence studies with Richardson extrapolation.
+//! * [`convergence`]: mesh-convergence studies with Richardson extrapolation;
+//! * [`transient`]: the time-dependent cell (spreading, steady state, choking).
 
 // Element kernels index basis functions and local nodes as the formulas in their doc
 // comments do; iterator rewrites of those loops obscure the correspondence.
@@ -21,6 +22,7 @@ pub mod lubrication;
 pub mod mesh;
 pub mod quadrature;
 pub mod steady;
+pub mod transient;
 
 pub use error::SolverError;
 pub use mesh::{Geometry, Grading, Mesh, MeshSpec};

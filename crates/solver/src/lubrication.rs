@@ -227,6 +227,59 @@ impl SurfaceCoupling {
     }
 }
 
+/// The surface quadrature spelled out point by point, for the time-dependent problem:
+/// `f_i = sum_p W_p q_p g_p^-3 Phi_i(s_p)` with `q_p` the local flux.
+#[derive(Debug, Clone)]
+pub struct PointQuadrature {
+    /// Position `s_p` of each point.
+    pub position: Vec<f64>,
+    /// `W_p`: Gauss weight times element length times the flux weight `omega(s_p)`.
+    pub weight: Vec<f64>,
+    /// Element of each point (its nodes are `2e, 2e + 1, 2e + 2`).
+    pub element: Vec<usize>,
+    /// The three basis values at each point.
+    pub basis: Vec<[f64; 3]>,
+    /// `Phi_j(s_p) = int_0^{s_p} phi_j m ds`, dense `n_points x n_nodes`.
+    pub cumulative: Mat<f64>,
+    /// `M_j = Phi_j(S)`, the moment of each basis function.
+    pub moment: Vec<f64>,
+}
+
+impl SurfaceCoupling {
+    /// The quadrature behind [`load_per_flux`](Self::load_per_flux), point by point.
+    pub fn point_quadrature(&self) -> PointQuadrature {
+        let n = self.nodes.len();
+        let n_el = self.n_elements();
+        let nq = self.basis.len();
+        let rule = GaussRule::new(SURFACE_POINTS);
+        let mut q = PointQuadrature {
+            position: Vec::with_capacity(n_el * nq),
+            weight: Vec::with_capacity(n_el * nq),
+            element: Vec::with_capacity(n_el * nq),
+            basis: Vec::with_capacity(n_el * nq),
+            cumulative: Mat::zeros(n_el * nq, n),
+            moment: self.moment.clone(),
+        };
+        for e in 0..n_el {
+            let (s0, s1) = (self.nodes[2 * e], self.nodes[2 * e + 2]);
+            for k in 0..nq {
+                let p = q.position.len();
+                q.position.push(s0 + (s1 - s0) * rule.points[k]);
+                q.weight.push(self.weight[e][k]);
+                q.element.push(e);
+                q.basis.push(self.basis[k]);
+                for j in 0..2 * e {
+                    q.cumulative[(p, j)] = self.moment[j];
+                }
+                for a in 0..3 {
+                    q.cumulative[(p, 2 * e + a)] = self.partial[e][k][a];
+                }
+            }
+        }
+        q
+    }
+}
+
 /// Value and position of the minimum of the piecewise-quadratic deflection `w` on `nodes`
 /// (the bulge: `beta = -min w`, `r_bulge`).
 pub fn deflection_minimum(nodes: &[f64], w: &[f64]) -> (f64, f64) {

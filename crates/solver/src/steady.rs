@@ -252,6 +252,11 @@ impl SteadyProblem {
         self.coupling.nodes()
     }
 
+    /// Surface deflection of the far-field profile per unit rim flux (zero for the cell).
+    pub fn far_field_response(&self) -> &[f64] {
+        &self.far_field
+    }
+
     /// The surface compliance `K`.
     pub fn compliance(&self) -> &Mat<f64> {
         &self.compliance

@@ -1,0 +1,276 @@
+//! The time-dependent cell: early similarity spreading, the rigid-cell front, the
+//! approach to the steady solver's state below the fold, choking above it, volume
+//! balance at every step, and the pressure-driven supply's steady state.
+
+use softfuse_solver::transient::{Outcome, Supply, Transient, TransientSettings, simulate};
+use softfuse_solver::{Geometry, MeshSpec, SteadyProblem};
+
+fn cell(a: f64, mesh: MeshSpec) -> SteadyProblem {
+    SteadyProblem::new(Geometry::axisymmetric(a).unwrap(), mesh).unwrap()
+}
+
+#[test]
+fn small_flux_front_follows_the_rigid_cell_law() {
+    let p = cell(8.57, MeshSpec::coarse());
+    let f = 1e-3; // F_c ~ 12: the slab barely moves
+    let run = simulate(
+        &p,
+        Supply::Flux(f),
+        TransientSettings {
+            end_time: 5e3,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let mut checked = 0;
+    for s in &run.samples {
+        if let Some(rf) = s.front
+            && s.time > 1e-2
+        {
+            let rigid = (2.0 * f * s.time).sqrt();
+            assert!(
+                (rf / rigid - 1.0).abs() < 2e-3,
+                "t = {}: r_f {rf} vs rigid {rigid}",
+                s.time
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked > 10, "{checked} samples checked");
+}
+
+#[test]
+fn early_deformation_spreads_like_the_cube_root_of_time() {
+    let p = cell(8.57, MeshSpec::default_mesh());
+    // Small F: the gap barely changes, the linear (half-space similarity) regime.
+    let f = 0.5;
+    let mut t = Transient::new(&p, Supply::Flux(f), TransientSettings::default()).unwrap();
+    let mut pts = Vec::new();
+    while t.time() < 1e-5 {
+        match t.step().unwrap() {
+            softfuse_solver::transient::TimeStep::Accepted(s) => {
+                // Deformed region ~ t^(1/3) slab depths: between ~20 axis elements and
+                // well below one depth.
+                if s.time >= 1e-8 {
+                    pts.push((s.time.ln(), s.central_deflection.unwrap().ln()));
+                }
+            }
+            softfuse_solver::transient::TimeStep::Finished(o) => panic!("{o:?}"),
+        }
+    }
+    let n = pts.len() as f64;
+    let (mx, my) = (
+        pts.iter().map(|p| p.0).sum::<f64>() / n,
+        pts.iter().map(|p| p.1).sum::<f64>() / n,
+    );
+    let slope = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum::<f64>()
+        / pts.iter().map(|p| (p.0 - mx).powi(2)).sum::<f64>();
+    eprintln!(
+        "w(0) ~ t^{slope:.4} over t in [1e-8, 1e-5] ({} samples)",
+        pts.len()
+    );
+    assert!((slope - 1.0 / 3.0).abs() < 0.005, "exponent {slope}");
+}
+
+#[test]
+fn below_the_fold_the_late_state_is_the_steady_solution() {
+    let p = cell(8.57, MeshSpec::coarse());
+    let fold = p.fold().unwrap();
+    let f = 0.8 * fold.f_crit;
+    let run = simulate(&p, Supply::Flux(f), TransientSettings::default()).unwrap();
+    assert!(
+        matches!(run.outcome, Outcome::Steady { .. }),
+        "{:?}",
+        run.outcome
+    );
+    let steady = p.solve_at_flux(f, Some(&run.deflection)).unwrap();
+    let scale = steady.deflection.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let diff = run
+        .deflection
+        .iter()
+        .zip(&steady.deflection)
+        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    eprintln!(
+        "late-time vs steady: max |dw| = {diff:.2e} (scale {scale:.3}), {} steps",
+        run.steps
+    );
+    assert!(diff <= 1e-6 * scale, "{diff}");
+}
+
+#[test]
+fn above_the_fold_the_cell_chokes_in_finite_time() {
+    let p = cell(8.57, MeshSpec::coarse());
+    let fc = p.fold().unwrap().f_crit;
+    let run = simulate(&p, Supply::Flux(1.05 * fc), TransientSettings::default()).unwrap();
+    let Outcome::Choked { time, threshold } = run.outcome else {
+        panic!("{:?}", run.outcome)
+    };
+    assert!(time > 0.0 && time.is_finite() && threshold == 1e-3);
+    // The gap closes into the rim corner.
+    let last = run.samples.last().unwrap();
+    assert!(last.min_gap <= 1e-3);
+    assert!(
+        last.min_gap_distance_from_rim < 0.05,
+        "{}",
+        last.min_gap_distance_from_rim
+    );
+    // And below the fold the same mesh does not choke (checked above); slightly above
+    // it does, later than a larger overload.
+    let faster = simulate(&p, Supply::Flux(1.5 * fc), TransientSettings::default()).unwrap();
+    let Outcome::Choked { time: t15, .. } = faster.outcome else {
+        panic!("{:?}", faster.outcome)
+    };
+    assert!(t15 < time, "t_choke(1.5) = {t15} vs t_choke(1.05) = {time}");
+}
+
+#[test]
+fn injected_volume_balances_at_every_step() {
+    let p = cell(6.0, MeshSpec::coarse());
+    let fc = p.fold().unwrap().f_crit;
+    for ratio in [0.6, 1.2] {
+        let run = simulate(&p, Supply::Flux(ratio * fc), TransientSettings::default()).unwrap();
+        for s in run.samples.iter().skip(1) {
+            // Global: injected = outflow + change of gap volume (zero: confined slab).
+            let global = s.injected - s.outflow - s.gap_volume_change;
+            // (Roundoff: the volume integral sums O(1) terms of both signs.)
+            let tol = 1e-13 + 1e-9 * s.injected;
+            assert!(
+                global.abs() <= tol,
+                "t = {}: {global:e} of {}",
+                s.time,
+                s.injected
+            );
+            assert!(
+                s.gap_volume_change.abs() <= tol,
+                "t = {}: {:e}",
+                s.time,
+                s.gap_volume_change
+            );
+            // Outflux = influx: exact up to the roundoff of d(volume)/dt ~ 1e-16/h, so
+            // checked once the steps are no longer tiny.
+            if s.time > 1e-3 {
+                assert!(
+                    (s.outflux / s.flux_in - 1.0).abs() < 1e-6,
+                    "t = {}: {}",
+                    s.time,
+                    s.outflux
+                );
+            }
+            // Local, at mid-radius: injected = V(S/2) + int q(S/2) dt (trapezoid in time).
+            let local = s.injected - s.inner_volume - s.inner_outflow;
+            assert!(
+                local.abs() <= 2e-3 * s.injected,
+                "t = {}: local {local:e} of {}",
+                s.time,
+                s.injected
+            );
+        }
+    }
+}
+
+#[test]
+fn a_pressure_driven_supply_reaches_a_steady_state_instead_of_choking() {
+    let p = cell(8.57, MeshSpec::coarse());
+    let fold = p.fold().unwrap();
+    // The pressure drop from r_in to the rim at the fold, from the steady profile.
+    let r_in = 0.1;
+    let run = simulate(
+        &p,
+        Supply::PressureDrop {
+            drop: 1.0,
+            inlet_radius: r_in,
+        },
+        TransientSettings::default(),
+    )
+    .unwrap();
+    assert!(
+        matches!(run.outcome, Outcome::Steady { .. }),
+        "{:?}",
+        run.outcome
+    );
+    let f1 = run.samples.last().unwrap().flux_in;
+    // Pressures far beyond the one that would push F_c through: still steady, below F_c.
+    for drop in [20.0, 100.0, 1000.0] {
+        let run = simulate(
+            &p,
+            Supply::PressureDrop {
+                drop,
+                inlet_radius: r_in,
+            },
+            TransientSettings::default(),
+        )
+        .unwrap();
+        let last = run.samples.last().unwrap();
+        eprintln!(
+            "drop {drop}: {:?}, F = {:.4} (F_c {:.4}), min gap {:.4}",
+            run.outcome, last.flux_in, fold.f_crit, last.min_gap
+        );
+        assert!(
+            matches!(run.outcome, Outcome::Steady { .. }),
+            "{drop}: {:?}",
+            run.outcome
+        );
+        assert!(last.flux_in < fold.f_crit && last.flux_in > f1);
+        assert!(last.min_gap > 0.0);
+    }
+}
+
+#[test]
+fn the_boundary_layer_chokes_above_and_settles_below_its_fold() {
+    let p =
+        SteadyProblem::new(Geometry::boundary_layer(10.0).unwrap(), MeshSpec::coarse()).unwrap();
+    let lc = p.fold().unwrap().f_crit;
+    let below = simulate(&p, Supply::Flux(0.8 * lc), TransientSettings::default()).unwrap();
+    assert!(
+        matches!(below.outcome, Outcome::Steady { .. }),
+        "{:?}",
+        below.outcome
+    );
+    let steady = p.solve_at_flux(0.8 * lc, Some(&below.deflection)).unwrap();
+    let diff = below
+        .deflection
+        .iter()
+        .zip(&steady.deflection)
+        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    assert!(diff < 1e-5, "{diff}");
+    let above = simulate(&p, Supply::Flux(1.1 * lc), TransientSettings::default()).unwrap();
+    assert!(
+        matches!(above.outcome, Outcome::Choked { .. }),
+        "{:?}",
+        above.outcome
+    );
+}
+
+#[test]
+fn bad_input_is_refused() {
+    let p = cell(4.0, MeshSpec::coarse());
+    for supply in [
+        Supply::Flux(0.0),
+        Supply::Flux(-1.0),
+        Supply::Flux(f64::NAN),
+    ] {
+        assert!(simulate(&p, supply, TransientSettings::default()).is_err());
+    }
+    let e = simulate(
+        &p,
+        Supply::PressureDrop {
+            drop: -1.0,
+            inlet_radius: 0.1,
+        },
+        TransientSettings::default(),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("pressure-drop"), "{e}");
+    let e = simulate(
+        &p,
+        Supply::Flux(1.0),
+        TransientSettings {
+            end_time: 0.0,
+            ..Default::default()
+        },
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("end-time"), "{e}");
+}
