@@ -38,6 +38,39 @@ impl Session {
     }
 }
 
+impl Session {
+    /// Starts `cmd` in a detached 100x30 tmux session, or `None` without tmux.
+    fn start(prefix: &str, cmd: &str) -> Option<Self> {
+        if Command::new("tmux").arg("-V").output().is_err() {
+            eprintln!("tmux is not installed: skipping the scripted session (.ci/run installs it)");
+            return None;
+        }
+        let name = format!("{prefix}-{}", std::process::id());
+        let status = Command::new("tmux")
+            .args([
+                "new-session",
+                "-d",
+                "-s",
+                &name,
+                "-x",
+                "100",
+                "-y",
+                "30",
+                cmd,
+            ])
+            .status()
+            .expect("tmux starts");
+        assert!(status.success());
+        Some(Session(name))
+    }
+
+    fn alternate_screen_off(&self) -> bool {
+        self.tmux(&["display-message", "-p", "-t", &self.0, "#{alternate_on}"])
+            .trim()
+            == "0"
+    }
+}
+
 impl Drop for Session {
     fn drop(&mut self) {
         let _ = Command::new("tmux")
@@ -48,29 +81,11 @@ impl Drop for Session {
 
 #[test]
 fn scripted_session_start_edit_switch_verify_quit() {
-    if Command::new("tmux").arg("-V").output().is_err() {
-        eprintln!("tmux is not installed: skipping the scripted session (.ci/run installs it)");
-        return;
-    }
-    let name = format!("softfuse-tui-test-{}", std::process::id());
     let bin = env!("CARGO_BIN_EXE_softfuse-tui");
     let cmd = format!("'{bin}'; echo \"EXITED $?\"; sleep 60");
-    let status = Command::new("tmux")
-        .args([
-            "new-session",
-            "-d",
-            "-s",
-            &name,
-            "-x",
-            "100",
-            "-y",
-            "30",
-            &cmd,
-        ])
-        .status()
-        .expect("tmux starts");
-    assert!(status.success());
-    let s = Session(name);
+    let Some(s) = Session::start("softfuse-tui-test", &cmd) else {
+        return;
+    };
 
     // Start: the default design already shows its cutoff.
     s.expect("cutoff Q_c = 28.3", 20);
@@ -107,38 +122,21 @@ fn scripted_session_start_edit_switch_verify_quit() {
         !p.contains("cutoff Q_c"),
         "the TUI's screen is still up:\n{p}"
     );
-    let alt = s.tmux(&["display-message", "-p", "-t", &s.0, "#{alternate_on}"]);
-    assert_eq!(alt.trim(), "0", "alternate screen left on");
+    assert!(s.alternate_screen_off(), "alternate screen left on");
 }
 
 #[test]
 fn a_panic_restores_the_terminal() {
-    if Command::new("tmux").arg("-V").output().is_err() {
-        eprintln!("tmux is not installed: skipping (.ci/run installs it)");
-        return;
-    }
-    let name = format!("softfuse-tui-panic-{}", std::process::id());
     let bin = env!("CARGO_BIN_EXE_softfuse-tui");
     let cmd =
         format!("SOFTFUSE_TUI_TEST_PANIC=1 '{bin}' 2>/dev/null; echo \"EXITED $?\"; sleep 60");
-    let status = Command::new("tmux")
-        .args([
-            "new-session",
-            "-d",
-            "-s",
-            &name,
-            "-x",
-            "100",
-            "-y",
-            "30",
-            &cmd,
-        ])
-        .status()
-        .expect("tmux starts");
-    assert!(status.success());
-    let s = Session(name);
+    let Some(s) = Session::start("softfuse-tui-panic", &cmd) else {
+        return;
+    };
     let p = s.expect("EXITED 101", 20);
     assert!(!p.contains("cutoff Q_c"), "{p}");
-    let alt = s.tmux(&["display-message", "-p", "-t", &s.0, "#{alternate_on}"]);
-    assert_eq!(alt.trim(), "0", "alternate screen left on after a panic");
+    assert!(
+        s.alternate_screen_off(),
+        "alternate screen left on after a panic"
+    );
 }

@@ -201,6 +201,20 @@ fn unit_interval(v: f64) -> bool {
     v > 0.0 && v < 1.0
 }
 
+/// Rows a table needs before anything is fitted to it.
+const MIN_ROWS: usize = 8;
+
+fn enough_rows<T>(file: &str, rows: Vec<T>) -> Result<Vec<T>, TableError> {
+    if rows.len() < MIN_ROWS {
+        return Err(TableError::TooFewRows {
+            file: file.to_string(),
+            rows: rows.len(),
+            needed: MIN_ROWS,
+        });
+    }
+    Ok(rows)
+}
+
 /// Parses and validates `critical_constant.csv` (rows sorted by A, at least 8 of them).
 pub fn parse_critical(file: &str, text: &str) -> Result<Vec<CriticalRow>, TableError> {
     let csv = Csv::parse(file, text)?;
@@ -238,14 +252,7 @@ pub fn parse_critical(file: &str, text: &str) -> Result<Vec<CriticalRow>, TableE
         }
         out.push(row);
     }
-    if out.len() < 8 {
-        return Err(TableError::TooFewRows {
-            file: file.to_string(),
-            rows: out.len(),
-            needed: 8,
-        });
-    }
-    Ok(out)
+    enough_rows(file, out)
 }
 
 /// Parses and validates `branches.csv`.
@@ -285,14 +292,7 @@ pub fn parse_branches(file: &str, text: &str) -> Result<Vec<BranchRow>, TableErr
             stable,
         });
     }
-    if out.len() < 8 {
-        return Err(TableError::TooFewRows {
-            file: file.to_string(),
-            rows: out.len(),
-            needed: 8,
-        });
-    }
-    Ok(out)
+    enough_rows(file, out)
 }
 
 #[cfg(test)]
