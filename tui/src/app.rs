@@ -2,13 +2,15 @@
 //! for, the latest evaluation from softfuse-design, the background jobs' state, and how
 //! each key changes them. Drawing is in `ui`; blocking work is in `worker`.
 
-use crate::worker::{ProfileRequest, ProfileWorker, VerifyJob, VerifyMessage};
+use crate::worker::{
+    ProfileRequest, ProfileWorker, TransientJob, TransientMessage, VerifyJob, VerifyMessage,
+};
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
 use softfuse_design::calc::{self, Param};
 use softfuse_design::profile::Profile;
 use softfuse_design::query::{self, Query};
 use softfuse_design::units::{self, Kind, UnitSystem};
-use softfuse_design::verify::{MeshSpec, Verification, VerifyProgress};
+use softfuse_design::verify::{MeshSpec, TransientCheck, Verification, VerifyProgress};
 use softfuse_design::{DesignError, Evaluation};
 use std::path::PathBuf;
 
@@ -181,6 +183,22 @@ pub enum VerifyState {
     Failed(String),
 }
 
+/// Overload of the TUI's time run (as `softfuse verify --transient`).
+pub const TRANSIENT_FLUX_RATIO: f64 = 1.05;
+
+/// The time run's state.
+#[derive(Debug)]
+pub enum TransientState {
+    Idle,
+    Running {
+        job: TransientJob,
+        time: f64,
+        min_gap: f64,
+    },
+    Done(Box<TransientCheck>),
+    Failed(String),
+}
+
 /// The deflection profile's state.
 #[derive(Debug, Clone, PartialEq)]
 pub enum ProfileState {
@@ -211,10 +229,15 @@ pub struct App {
     pub show_help: bool,
     pub chart: ChartKind,
     pub verify: VerifyState,
+    pub transient: TransientState,
+    /// The design's A when the shown time run was started.
+    pub transient_aspect: Option<f64>,
     /// The design's A when the shown verification was started.
     pub verified_aspect: Option<f64>,
     pub profile: ProfileState,
     pub verify_mesh: MeshSpec,
+    /// Mesh of the time run.
+    pub transient_mesh: MeshSpec,
     pub export_path: PathBuf,
     pub quit: bool,
     profile_worker: ProfileWorker,
@@ -257,9 +280,16 @@ impl App {
             show_help: false,
             chart: ChartKind::Profile,
             verify: VerifyState::Idle,
+            transient: TransientState::Idle,
+            transient_aspect: None,
             verified_aspect: None,
             profile: ProfileState::None,
             verify_mesh,
+            transient_mesh: if verify_mesh == MeshSpec::coarse() {
+                MeshSpec::default_mesh()
+            } else {
+                verify_mesh
+            },
             export_path: PathBuf::from("softfuse-design.json"),
             quit: false,
             profile_worker: ProfileWorker::spawn(profile_mesh),
@@ -378,6 +408,7 @@ impl App {
 
     /// Takes in what the background jobs have sent since the last call.
     pub fn poll_workers(&mut self) {
+        self.poll_transient();
         while let Some(r) = self.profile_worker.try_recv() {
             if r.generation == self.profile_generation {
                 self.profile = match r.result {
@@ -421,7 +452,59 @@ impl App {
     /// Whether a background job is still working (tests wait on this).
     pub fn busy(&self) -> bool {
         matches!(self.verify, VerifyState::Running { .. })
+            || matches!(self.transient, TransientState::Running { .. })
             || self.profile == ProfileState::Computing
+    }
+
+    fn poll_transient(&mut self) {
+        let mut finished = None;
+        if let TransientState::Running { job, time, min_gap } = &mut self.transient {
+            while let Some(m) = job.try_recv() {
+                match m {
+                    TransientMessage::Progress {
+                        time: t,
+                        min_gap: g,
+                    } => {
+                        *time = t;
+                        *min_gap = g;
+                    }
+                    TransientMessage::Done(r) => finished = Some(r),
+                }
+            }
+        }
+        if let Some(r) = finished {
+            self.transient = match r {
+                Ok(c) => {
+                    self.notice = Some(Notice::Info(format!(
+                        "time run: chokes after {:.4} s at {:.2} Q_c ({} steps, {:.2} s)",
+                        c.choke_time, c.flux_ratio, c.steps, c.seconds
+                    )));
+                    TransientState::Done(Box::new(c))
+                }
+                Err(e) => TransientState::Failed(e),
+            };
+        }
+    }
+
+    fn start_transient(&mut self) {
+        if matches!(self.transient, TransientState::Running { .. }) {
+            self.notice = Some(Notice::Info("time run already running (F8 cancels)".into()));
+            return;
+        }
+        match &self.evaluation {
+            Ok(ev) => {
+                self.transient_aspect = Some(ev.cutoff.aspect_ratio);
+                self.transient = TransientState::Running {
+                    job: TransientJob::spawn(ev.design, self.transient_mesh, TRANSIENT_FLUX_RATIO),
+                    time: 0.0,
+                    min_gap: 1.0,
+                };
+                self.notice = Some(Notice::Info(format!(
+                    "time run at {TRANSIENT_FLUX_RATIO} Q_c from the undeformed cell..."
+                )));
+            }
+            Err(e) => self.notice = Some(Notice::Error(format!("cannot run: {e}"))),
+        }
     }
 
     fn start_verify(&mut self) {
@@ -448,13 +531,22 @@ impl App {
     }
 
     fn cancel_verify(&mut self) {
+        let mut cancelled = false;
         if let VerifyState::Running { job, .. } = &self.verify {
             job.cancel();
             self.verify = VerifyState::Failed("cancelled".into());
-            self.notice = Some(Notice::Info("verification cancelled".into()));
-        } else {
-            self.notice = Some(Notice::Info("no verification is running".into()));
+            cancelled = true;
         }
+        if let TransientState::Running { job, .. } = &self.transient {
+            job.cancel();
+            self.transient = TransientState::Failed("cancelled".into());
+            cancelled = true;
+        }
+        self.notice = Some(Notice::Info(if cancelled {
+            "verification cancelled".into()
+        } else {
+            "no verification is running".into()
+        }));
     }
 
     /// The report as the CLI's `--json` prints it, with the verification if it belongs
@@ -466,6 +558,11 @@ impl App {
             && self.verified_aspect == Some(ev.cutoff.aspect_ratio)
         {
             report.verification = Some((**v).clone());
+        }
+        if let TransientState::Done(t) = &self.transient
+            && self.transient_aspect == Some(ev.cutoff.aspect_ratio)
+        {
+            report.transient = Some((**t).clone());
         }
         serde_json::to_string_pretty(&report).map_err(|e| e.to_string())
     }
@@ -545,6 +642,8 @@ impl App {
             KeyCode::F(4) => self.export(),
             KeyCode::Char('e') if ctrl => self.export(),
             KeyCode::F(5) => self.start_verify(),
+            KeyCode::F(6) => self.start_transient(),
+            KeyCode::Char('t') if ctrl => self.start_transient(),
             KeyCode::Char('r') if ctrl => self.start_verify(),
             KeyCode::F(7) => self.chart = self.chart.next(),
             KeyCode::Char('g') if ctrl => self.chart = self.chart.next(),

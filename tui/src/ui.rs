@@ -1,7 +1,9 @@
 //! The TUI's view: draws the model. Holds no state and computes no physics; the chart
 //! series come from softfuse-design (surrogate sweeps) and the profile worker.
 
-use crate::app::{App, ChartKind, FieldId, Notice, ProfileState, SOLVE_CHOICES, VerifyState};
+use crate::app::{
+    App, ChartKind, FieldId, Notice, ProfileState, SOLVE_CHOICES, TransientState, VerifyState,
+};
 use crate::keys::{HELP, STATUS};
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Position, Rect};
@@ -277,6 +279,25 @@ fn draw_results(frame: &mut Frame, app: &App, area: Rect) {
                 }
                 _ => {}
             }
+            match &app.transient {
+                TransientState::Done(t) => {
+                    let current = app.transient_aspect == Some(ev.cutoff.aspect_ratio);
+                    lines.push(Line::raw(format!(
+                        "at {:.2} Q_c chokes after {} s ({} t*){}",
+                        t.flux_ratio,
+                        units::significant(t.choke_time, 4),
+                        units::significant(t.choke_time_scaled, 4),
+                        if current { "" } else { " (earlier design)" }
+                    )));
+                }
+                TransientState::Failed(e) => {
+                    lines.push(Line::styled(
+                        format!("time run: {e}"),
+                        Style::default().fg(Color::Yellow),
+                    ));
+                }
+                _ => {}
+            }
             for w in &r.warnings {
                 lines.push(Line::styled(
                     format!("! {}", w.message),
@@ -286,6 +307,19 @@ fn draw_results(frame: &mut Frame, app: &App, area: Rect) {
         }
     }
     frame.render_widget(Paragraph::new(lines).wrap(Wrap { trim: true }), text_area);
+    if let TransientState::Running { time, min_gap, .. } = &app.transient {
+        let progress = ((1.0 - min_gap) / (1.0 - 1e-3)).clamp(0.0, 1.0);
+        frame.render_widget(
+            Gauge::default()
+                .gauge_style(Style::default().fg(Color::Magenta).bg(Color::DarkGray))
+                .ratio(progress)
+                .label(format!(
+                    "time run t = {time:.3} t*, min gap {min_gap:.4} b (F8 cancels)"
+                )),
+            gauge_area,
+        );
+        return;
+    }
     match &app.verify {
         VerifyState::Running {
             progress, label, ..
@@ -299,7 +333,7 @@ fn draw_results(frame: &mut Frame, app: &App, area: Rect) {
             );
         }
         _ => frame.render_widget(
-            Paragraph::new("F5 verify with the full solver")
+            Paragraph::new("F5 verify with the full solver, F6 time run at 1.05 Q_c")
                 .style(Style::default().fg(Color::DarkGray)),
             gauge_area,
         ),

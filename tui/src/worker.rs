@@ -5,7 +5,9 @@
 use softfuse_design::DesignError;
 use softfuse_design::calc::Design;
 use softfuse_design::profile::{Profile, ProfileProblem};
-use softfuse_design::verify::{MeshSpec, Verification, VerifyProgress, verify};
+use softfuse_design::verify::{
+    MeshSpec, TransientCheck, Verification, VerifyProgress, transient_check_observed, verify,
+};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{Receiver, Sender, channel};
@@ -50,6 +52,61 @@ impl VerifyJob {
 }
 
 impl Drop for VerifyJob {
+    fn drop(&mut self) {
+        self.cancel();
+    }
+}
+
+/// What a transient job sends: progress `(time in t*, minimum gap in b)`, then the end.
+#[derive(Debug)]
+pub enum TransientMessage {
+    Progress { time: f64, min_gap: f64 },
+    Done(Result<TransientCheck, String>),
+}
+
+/// A running time evolution at an overload (the choke time).
+#[derive(Debug)]
+pub struct TransientJob {
+    rx: Receiver<TransientMessage>,
+    cancel: Arc<AtomicBool>,
+}
+
+impl TransientJob {
+    pub fn spawn(design: Design, mesh: MeshSpec, flux_ratio: f64) -> Self {
+        let (tx, rx) = channel();
+        let cancel = Arc::new(AtomicBool::new(false));
+        let flag = Arc::clone(&cancel);
+        std::thread::spawn(move || {
+            let s = softfuse_design::surrogate::embedded();
+            let mut last_sent = std::time::Instant::now();
+            let result = transient_check_observed(&design, s, mesh, flux_ratio, |time, min_gap| {
+                // A thousand steps: report at most every 20 ms.
+                if last_sent.elapsed().as_millis() >= 20 {
+                    last_sent = std::time::Instant::now();
+                    if tx
+                        .send(TransientMessage::Progress { time, min_gap })
+                        .is_err()
+                    {
+                        return false;
+                    }
+                }
+                !flag.load(Ordering::Relaxed)
+            });
+            let _ = tx.send(TransientMessage::Done(result.map_err(|e| e.to_string())));
+        });
+        Self { rx, cancel }
+    }
+
+    pub fn cancel(&self) {
+        self.cancel.store(true, Ordering::Relaxed);
+    }
+
+    pub fn try_recv(&self) -> Option<TransientMessage> {
+        self.rx.try_recv().ok()
+    }
+}
+
+impl Drop for TransientJob {
     fn drop(&mut self) {
         self.cancel();
     }

@@ -328,3 +328,27 @@ fn quit_keys() {
     ctrl(&mut app, 'c');
     assert!(app.quit);
 }
+
+#[test]
+fn the_time_run_reports_the_choke_time() {
+    let mut app = test_app();
+    key(&mut app, KeyCode::F(6));
+    assert!(matches!(
+        app.transient,
+        softfuse_tui::app::TransientState::Running { .. }
+    ));
+    let _ = text(&app);
+    wait(&mut app);
+    let t = text(&app);
+    assert!(t.contains("at 1.05 Q_c chokes after"), "{t}");
+    let softfuse_tui::app::TransientState::Done(c) = &app.transient else {
+        panic!("{t}")
+    };
+    assert!(
+        c.choke_time > 0.0
+            && (c.choke_time / (c.choke_time_scaled * c.time_scale) - 1.0).abs() < 1e-12
+    );
+    // Exported with the design.
+    let v: serde_json::Value = serde_json::from_str(&app.report_json().unwrap()).unwrap();
+    assert_eq!(v["transient"]["flux_ratio"], 1.05);
+}

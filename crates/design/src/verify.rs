@@ -115,20 +115,49 @@ pub fn transient_check(
     mesh: MeshSpec,
     flux_ratio: f64,
 ) -> Result<TransientCheck, DesignError> {
-    use softfuse_solver::transient::{Outcome, Supply, TransientSettings, simulate};
+    transient_check_observed(design, s, mesh, flux_ratio, |_, _| true)
+}
+
+/// [`transient_check`], showing `(time in t*, minimum gap in b)` after every accepted
+/// step to `observer`, which returns `false` to cancel.
+pub fn transient_check_observed(
+    design: &Design,
+    s: &Surrogate,
+    mesh: MeshSpec,
+    flux_ratio: f64,
+    mut observer: impl FnMut(f64, f64) -> bool,
+) -> Result<TransientCheck, DesignError> {
+    use softfuse_solver::transient::{Outcome, Supply, TimeStep, Transient, TransientSettings};
     let cut = cutoff(design, s)?;
     let t = Instant::now();
     let problem = SteadyProblem::new(Geometry::axisymmetric(cut.aspect_ratio)?, mesh)?;
     let fold = problem.fold()?;
     let settings = TransientSettings::default();
-    let run = simulate(&problem, Supply::Flux(flux_ratio * fold.f_crit), settings)?;
-    let choke = match run.outcome {
+    let mut run = Transient::new(&problem, Supply::Flux(flux_ratio * fold.f_crit), settings)?;
+    let mut steps = 0;
+    let outcome = loop {
+        match run.step()? {
+            TimeStep::Accepted(sample) => {
+                steps += 1;
+                if !observer(sample.time, sample.min_gap) {
+                    return Err(SolverError::Cancelled.into());
+                }
+            }
+            TimeStep::Finished(o) => break o,
+        }
+    };
+    let choke = match outcome {
         Outcome::Choked { time, .. } => time,
         other => {
             return Err(SolverError::TimeStepFailed {
-                time: run.samples.last().map_or(0.0, |x| x.time),
-                step: run.steps,
-                min_gap: run.samples.last().map_or(1.0, |x| x.min_gap),
+                time: run.time(),
+                step: steps,
+                min_gap: 1.0
+                    + run
+                        .deflection()
+                        .iter()
+                        .copied()
+                        .fold(f64::INFINITY, f64::min),
                 min_step: settings.min_step,
                 reason: format!("the overloaded run did not choke ({other:?})"),
             }
@@ -143,7 +172,7 @@ pub fn transient_check(
         choke_time: choke * time_scale,
         time_scale,
         min_gap_threshold: settings.choke_gap,
-        steps: run.steps,
+        steps,
         mesh: problem.mesh().label.clone(),
         seconds: t.elapsed().as_secs_f64(),
     })
