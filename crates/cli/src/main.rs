@@ -497,6 +497,13 @@ fn run(cli: Cli) -> Result<(), Failure> {
         Command::Branch(args) => {
             let geometry = args.slab.geometry()?;
             let mesh = args.slab.mesh("default")?;
+            // Refuse a bad bulge height before paying for the factorisation.
+            if !(args.max_bulge.is_finite() && args.max_bulge > 0.0 && args.max_bulge < 0.99) {
+                return Err(Failure::Input(format!(
+                    "invalid max-bulge = {}: expected a bulge height in (0, 0.99)",
+                    args.max_bulge
+                )));
+            }
             let problem = SteadyProblem::new(geometry, mesh)?;
             let (points, fold) = problem.branch(args.max_bulge)?;
             if args.csv {
