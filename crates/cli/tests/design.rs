@@ -434,3 +434,41 @@ fn fuzzed_argument_lists_never_crash() {
         seen[0], seen[1], seen[2]
     );
 }
+
+#[test]
+fn an_ill_determined_back_solve_is_flagged() {
+    // Deep slabs (A < 1): C ~ A^-2 makes Q_c nearly independent of the depth.
+    let v = json(&[
+        "size",
+        "depth",
+        "--target",
+        "1.3mL/min",
+        "--preset",
+        "pnas-small",
+    ]);
+    assert!(v["aspect_ratio"].as_f64().unwrap() < 1.5);
+    assert!(
+        v["warnings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|w| w["code"] == "insensitive"),
+        "{v}"
+    );
+    // The paper's regime is well determined.
+    let v = json(&[
+        "size",
+        "depth",
+        "--target",
+        "25mL/min",
+        "--preset",
+        "pnas-small",
+    ]);
+    assert!(
+        !v["warnings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|w| w["code"] == "insensitive")
+    );
+}

@@ -20,6 +20,8 @@ pub const MAX_GAP_OVER_RADIUS: f64 = 0.01;
 pub const MAX_GAP_OVER_DEPTH: f64 = 0.1;
 pub const MAX_DEFLECTION_OVER_DEPTH: f64 = 0.1;
 pub const MAX_REDUCED_REYNOLDS: f64 = 0.5;
+/// A solved-for parameter whose `|dln Q_c/dln x|` is below this is ill-determined.
+pub const MIN_SOLVED_SENSITIVITY: f64 = 0.25;
 
 /// The checks that apply to `design` at its cutoff (and at the operating flux if given).
 pub fn check(

@@ -369,7 +369,23 @@ pub fn evaluate(q: &Query, s: &Surrogate) -> Result<Evaluation, DesignError> {
         Some(calc::tolerance_band(&design, &tols, s)?)
     };
     let density = q.density();
-    let warnings = checks::check(&design, &cut, operating.as_ref(), density, s);
+    let mut warnings = checks::check(&design, &cut, operating.as_ref(), density, s);
+    if let Some(z) = &sizing {
+        let sens = calc::sensitivities(&cut)
+            .into_iter()
+            .find(|(p, _)| *p == z.parameter)
+            .map_or(1.0, |(_, v)| v);
+        if sens.abs() < checks::MIN_SOLVED_SENSITIVITY {
+            warnings.push(Warning {
+                code: "insensitive",
+                message: format!(
+                    "Q_c hardly depends on the {} here (dln Q_c/dln {} = {sens:+.3}): a small error in the target or the other inputs moves the answer a lot",
+                    z.parameter.name(),
+                    z.parameter.symbol()
+                ),
+            });
+        }
+    }
     let report = build_report(
         q,
         s,
