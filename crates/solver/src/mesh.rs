@@ -68,6 +68,15 @@ impl Geometry {
     }
 
     /// Whether the weak form carries the weight `r` and the hoop strain `u_r / r`.
+    /// Factor applied to the mapped spacing of every mesh of this geometry: `A` for cells
+    /// with `0.5 <= A < 1`, 0.5 below, 1 otherwise.
+    pub fn resolution_factor(&self) -> f64 {
+        match self {
+            Geometry::Axisymmetric { aspect_ratio } => aspect_ratio.clamp(0.5, 1.0),
+            Geometry::BoundaryLayer { .. } => 1.0,
+        }
+    }
+
     pub fn is_axisymmetric(&self) -> bool {
         matches!(self, Self::Axisymmetric { .. })
     }
@@ -256,7 +265,12 @@ pub struct Mesh {
 impl Mesh {
     /// Builds the graded mesh for `geometry` at resolution `spec`.
     pub fn new(geometry: Geometry, spec: MeshSpec, grading: &Grading) -> Result<Self, SolverError> {
-        let spacing = spec.spacing();
+        // Shallow-walled cells (A < 1) lie wholly inside the rim-corner and axis gradings,
+        // which then overlap; the fold converged there at 5.5e-4 relative on the default
+        // mesh (A = 0.5) against 4e-5 at A >= 4. Every mesh is refined by the factor A
+        // (at most 2) so the default mesh meets the 0.05 % target for all A; nesting and
+        // the refinement ratio between levels are unchanged.
+        let spacing = spec.spacing() * geometry.resolution_factor();
         if !(spacing.is_finite() && spacing > 0.0 && spec.level <= 8) {
             return Err(SolverError::InvalidMesh {
                 given: spec.label(),
