@@ -124,6 +124,9 @@ impl TableRun {
         }
         jobs.push(Job::Branch(bl));
 
+        // The source state, read before the run writes into data/ (which would make the
+        // checkout look dirty).
+        let commit = git_commit();
         let start = Instant::now();
         let next = AtomicUsize::new(0);
         let done = AtomicUsize::new(0);
@@ -209,7 +212,7 @@ impl TableRun {
         write(&branch_path, &branches_csv(&branches))?;
         write(
             &meta_path,
-            &(serde_json::to_string_pretty(&self.meta(&folds, seconds))? + "\n"),
+            &(serde_json::to_string_pretty(&self.meta(&folds, seconds, commit))? + "\n"),
         )?;
         if !self.quiet {
             eprintln!(
@@ -222,7 +225,7 @@ impl TableRun {
         Ok(vec![table_path, meta_path, branch_path])
     }
 
-    fn meta(&self, folds: &[Row], seconds: f64) -> serde_json::Value {
+    fn meta(&self, folds: &[Row], seconds: f64, commit: Option<String>) -> serde_json::Value {
         let settings = softfuse_solver::steady::SteadySettings::default();
         let grading = softfuse_solver::Grading::default();
         let max_rel = folds
@@ -233,7 +236,7 @@ impl TableRun {
             "generated_by": "softfuse table",
             "command": format!("softfuse table --mesh {} --threads {}", self.mesh.label(), self.threads),
             "solver_version": SOLVER_VERSION,
-            "git_commit": git_commit(),
+            "git_commit": commit,
             "date_utc": utc_now(),
             "run_time_s": seconds,
             "threads": self.threads,
