@@ -8,7 +8,17 @@ use ratatui::crossterm::execute;
 use softfuse_tui::app::App;
 use std::time::Duration;
 
-fn main() -> anyhow::Result<()> {
+fn main() -> std::process::ExitCode {
+    match start() {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            std::process::ExitCode::from(1)
+        }
+    }
+}
+
+fn start() -> anyhow::Result<()> {
     if std::env::args().any(|a| a == "--help" || a == "-h") {
         println!(
             "softfuse-tui: interactive sizing of soft fluidic fuses. Run it and press ? for the keys."
@@ -19,7 +29,13 @@ fn main() -> anyhow::Result<()> {
         println!("softfuse-tui {}", env!("CARGO_PKG_VERSION"));
         return Ok(());
     }
-    let mut terminal = ratatui::init();
+    use std::io::IsTerminal;
+    if !std::io::stdout().is_terminal() || !std::io::stdin().is_terminal() {
+        anyhow::bail!(
+            "softfuse-tui needs an interactive terminal (stdin and stdout must be a TTY); for scripted use run `softfuse` (the CLI)"
+        );
+    }
+    let mut terminal = ratatui::try_init()?;
     let _ = execute!(std::io::stdout(), EnableBracketedPaste);
     let result = run(&mut terminal);
     let _ = execute!(std::io::stdout(), DisableBracketedPaste);
