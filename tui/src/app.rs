@@ -79,6 +79,20 @@ impl FieldId {
     }
 }
 
+/// Largest A for which the TUI runs the full solver (profile, verify, time run): the
+/// table's last finite row. Beyond it the solves take seconds and hundreds of MB (A = 1000
+/// on the coarse mesh: 9.5 s, 190 MB), past the UI's memory budget; `softfuse verify`
+/// does them from the command line.
+pub const MAX_SOLVE_ASPECT: f64 = 200.0;
+
+fn too_long_for_the_ui(aspect: f64) -> Option<String> {
+    (aspect > MAX_SOLVE_ASPECT).then(|| {
+        format!(
+            "A = {aspect:.0} > {MAX_SOLVE_ASPECT:.0}: full solves are left to `softfuse verify` (seconds, hundreds of MB)"
+        )
+    })
+}
+
 /// Longest text a field holds (pasting a novel stops here).
 pub const MAX_FIELD_CHARS: usize = 64;
 
@@ -385,6 +399,11 @@ impl App {
                     self.inputs[FieldId::of(p).index()] = Input::new(&text);
                 }
                 match ev.operating {
+                    _ if too_long_for_the_ui(ev.cutoff.aspect_ratio).is_some() => {
+                        self.profile = ProfileState::Unavailable(
+                            too_long_for_the_ui(ev.cutoff.aspect_ratio).unwrap_or_default(),
+                        );
+                    }
                     Some(op) if !op.chokes => {
                         self.profile_generation += 1;
                         self.profile = ProfileState::Computing;
@@ -492,6 +511,9 @@ impl App {
             return;
         }
         match &self.evaluation {
+            Ok(ev) if too_long_for_the_ui(ev.cutoff.aspect_ratio).is_some() => {
+                self.notice = too_long_for_the_ui(ev.cutoff.aspect_ratio).map(Notice::Error);
+            }
             Ok(ev) => {
                 self.transient_aspect = Some(ev.cutoff.aspect_ratio);
                 self.transient = TransientState::Running {
@@ -515,6 +537,9 @@ impl App {
             return;
         }
         match &self.evaluation {
+            Ok(ev) if too_long_for_the_ui(ev.cutoff.aspect_ratio).is_some() => {
+                self.notice = too_long_for_the_ui(ev.cutoff.aspect_ratio).map(Notice::Error);
+            }
             Ok(ev) => {
                 self.verified_aspect = Some(ev.cutoff.aspect_ratio);
                 self.verify = VerifyState::Running {

@@ -352,3 +352,22 @@ fn the_time_run_reports_the_choke_time() {
     let v: serde_json::Value = serde_json::from_str(&app.report_json().unwrap()).unwrap();
     assert_eq!(v["transient"]["flux_ratio"], 1.05);
 }
+
+#[test]
+fn very_long_cells_are_sized_but_not_solved_in_the_ui() {
+    let mut app = test_app();
+    app.focus = 1; // radius
+    clear_field(&mut app);
+    type_str(&mut app, "2m"); // A = 1000
+    let t = text(&app);
+    assert!(t.contains("cutoff Q_c ="), "{t}");
+    assert!(t.contains("full solves are left to"), "{t}");
+    key(&mut app, KeyCode::F(5));
+    assert!(matches!(app.verify, VerifyState::Idle));
+    key(&mut app, KeyCode::F(6));
+    assert!(matches!(
+        app.transient,
+        softfuse_tui::app::TransientState::Idle
+    ));
+    assert!(!app.busy());
+}
