@@ -297,7 +297,7 @@ impl<'a> Transient<'a> {
                     .total_cmp(&(b.1 - 0.5 * length).abs())
             })
             .map_or(0, |(i, _)| i);
-        let mut t = Self {
+        Ok(Self {
             problem,
             quad,
             settings,
@@ -333,9 +333,7 @@ impl<'a> Transient<'a> {
             finished: None,
             mid_index: mid,
             last_inner_flux: flux,
-        };
-        t.last.min_gap = 1.0;
-        Ok(t)
+        })
     }
 
     pub fn time(&self) -> f64 {
