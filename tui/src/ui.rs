@@ -450,7 +450,41 @@ fn draw_chart(frame: &mut Frame, app: &App, kind: ChartKind, area: Rect) {
             .block(Block::bordered().title(title))
             .x_axis(Axis::default().bounds(xb).labels(labels(xb)))
             .y_axis(Axis::default().bounds(yb).labels(labels(yb)));
-            frame.render_widget(chart, area);
+            // The bulge sits within ~0.2 slab depths of the wall, a sliver of r/R_o: a
+            // second panel shows the last two depths against the roof (-w/b = 1).
+            let [whole, rim] =
+                Layout::horizontal([Constraint::Percentage(60), Constraint::Percentage(40)])
+                    .areas(area);
+            frame.render_widget(chart, whole);
+            let a = p.aspect_ratio;
+            let window = 2.0f64.min(a);
+            let near: Vec<(f64, f64)> = p
+                .radius
+                .iter()
+                .zip(&p.deflection)
+                .map(|(r, w)| (r * a - a, -w))
+                .filter(|(x, _)| *x >= -window)
+                .collect();
+            let roof = [(-window, 1.0), (0.0, 1.0)];
+            let (xr, mut yr) = bounds(&near);
+            yr[1] = yr[1].max(1.05);
+            let rim_chart = Chart::new(vec![
+                Dataset::default()
+                    .name("roof")
+                    .marker(Marker::Braille)
+                    .graph_type(GraphType::Line)
+                    .style(Style::default().fg(Color::Red))
+                    .data(&roof),
+                Dataset::default()
+                    .marker(Marker::Braille)
+                    .graph_type(GraphType::Line)
+                    .style(Style::default().fg(Color::Cyan))
+                    .data(&near),
+            ])
+            .block(Block::bordered().title(format!(" rim, (r-R_o)/d: min gap {:.3} b ", p.min_gap)))
+            .x_axis(Axis::default().bounds(xr).labels(labels(xr)))
+            .y_axis(Axis::default().bounds(yr).labels(labels(yr)));
+            frame.render_widget(rim_chart, rim);
         }
         ChartKind::Bulge => {
             let c = ev.cutoff.critical_constant.value;
