@@ -302,11 +302,10 @@ enum Failure {
 
 impl From<SolverError> for Failure {
     fn from(e: SolverError) -> Self {
-        match e {
-            SolverError::InvalidParameter { .. }
-            | SolverError::InvalidMesh { .. }
-            | SolverError::Unparsable { .. } => Self::Input(e.to_string()),
-            other => Self::Solver(other.to_string()),
+        if e.is_input() {
+            Self::Input(e.to_string())
+        } else {
+            Self::Solver(e.to_string())
         }
     }
 }

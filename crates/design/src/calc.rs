@@ -302,18 +302,8 @@ pub fn size(base: &Design, p: Param, target: f64, s: &Surrogate) -> Result<Sizin
             reason: "must be a flux greater than zero".into(),
         });
     }
-    // Any placeholder for p keeps validate() meaningful for the others.
-    let probe = base.with(p, 1.0);
-    for q in Param::ALL.into_iter().filter(|q| *q != p) {
-        let v = probe.get(q);
-        if !(v.is_finite() && v > 0.0) {
-            return Err(DesignError::Input {
-                field: q.name(),
-                given: format!("{v}"),
-                reason: "must be a finite value greater than zero".into(),
-            });
-        }
-    }
+    // Any valid placeholder for p leaves validate() checking exactly the other four.
+    base.with(p, 1.0).validate()?;
     match p {
         Param::Gap | Param::Modulus | Param::Viscosity => {
             // A does not involve p: C is fixed and Eq. 5 inverts in closed form.

@@ -38,12 +38,7 @@ impl DesignError {
     /// Whether the fault is in the input (exit code 2) rather than in a computation.
     pub fn is_input(&self) -> bool {
         match self {
-            DesignError::Solver(e) => matches!(
-                e,
-                SolverError::InvalidParameter { .. }
-                    | SolverError::InvalidMesh { .. }
-                    | SolverError::Unparsable { .. }
-            ),
+            DesignError::Solver(e) => e.is_input(),
             _ => true,
         }
     }

@@ -63,3 +63,16 @@ pub enum SolverError {
         reason: String,
     },
 }
+
+impl SolverError {
+    /// Whether the fault lies in what the caller asked for (a parameter out of range, an
+    /// unparsable value, a mesh too coarse or too large) rather than in a computation.
+    pub fn is_input(&self) -> bool {
+        matches!(
+            self,
+            SolverError::InvalidParameter { .. }
+                | SolverError::InvalidMesh { .. }
+                | SolverError::Unparsable { .. }
+        )
+    }
+}
