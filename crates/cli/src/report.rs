@@ -18,7 +18,7 @@ pub fn print_json(value: &Value) -> std::io::Result<()> {
 }
 
 /// `A` as JSON: a number, or the string "inf" for the boundary layer.
-fn aspect_json(g: Geometry) -> Value {
+pub fn aspect_json(g: Geometry) -> Value {
     match g {
         Geometry::Axisymmetric { aspect_ratio } => json!(aspect_ratio),
         Geometry::BoundaryLayer { .. } => json!("inf"),

@@ -51,10 +51,7 @@ pub fn csv(run: &TransientRun) -> String {
 
 pub fn json(run: &TransientRun, critical_flux: Option<f64>, mesh: &str) -> Value {
     json!({
-        "aspect": match run.geometry {
-            softfuse_solver::Geometry::Axisymmetric { aspect_ratio } => json!(aspect_ratio),
-            softfuse_solver::Geometry::BoundaryLayer { .. } => json!("inf"),
-        },
+        "aspect": crate::report::aspect_json(run.geometry),
         "supply": match run.supply {
             Supply::Flux(f) => json!({"kind": "flux", "fsi_parameter": f, "flux_ratio": critical_flux.map(|c| f / c)}),
             Supply::PressureDrop { drop, .. } => json!({"kind": "pressure_drop", "drop": drop, "inlet_radius": run.inlet_radius}),

@@ -591,7 +591,8 @@ impl<'a> Transient<'a> {
         None
     }
 
-    fn sample(&self, solved: &Solved, h: f64) -> Sample {
+    /// The sample after a step of size `h` to `solved`, and the flux `q(S/2)` there.
+    fn sample(&self, solved: &Solved, h: f64) -> (Sample, f64) {
         let nodes = self.problem.nodes();
         let g = self.problem.geometry();
         let (w_min, s_min) = deflection_minimum(nodes, &solved.w);
@@ -603,7 +604,7 @@ impl<'a> Transient<'a> {
                 .zip(&solved.rate)
                 .map(|(m, r)| m * r)
                 .sum::<f64>();
-        // V(S/2) and its rate, from the cumulative moments at the mid vertex.
+        // V(S/2) and its rate, integrated up to the mid vertex.
         let mid = self.mid_index;
         let inner = |v: &[f64]| -> f64 { deflection_volume(&g, &nodes[..=mid], &v[..=mid]) };
         let inner_volume = inner(&solved.w);
@@ -616,7 +617,7 @@ impl<'a> Transient<'a> {
         } else {
             self.last_inner_flux
         };
-        Sample {
+        let sample = Sample {
             time: t_new,
             flux_in: solved.flux,
             outflux,
@@ -638,7 +639,8 @@ impl<'a> Transient<'a> {
             inner_outflow: self.last.inner_outflow + 0.5 * h * (prev_inner_q + inner_q),
             rate: solved.rate.iter().fold(0.0, |m, v| m.max(v.abs())),
             step_size: h,
-        }
+        };
+        (sample, inner_q)
     }
 
     /// Advances by one accepted step, or reports how the run ended.
@@ -691,13 +693,7 @@ impl<'a> Transient<'a> {
                         self.step_size = h * grow;
                         continue;
                     }
-                    let sample = self.sample(&solved, h);
-                    let inner_rate_q = sample.flux_in
-                        - deflection_volume(
-                            &self.problem.geometry(),
-                            &self.problem.nodes()[..=self.mid_index],
-                            &solved.rate[..=self.mid_index],
-                        );
+                    let (sample, inner_flux) = self.sample(&solved, h);
                     let previous_gap = self.last.min_gap;
                     let previous_time = self.time;
                     self.w_prev = Some(std::mem::replace(&mut self.w, solved.w));
@@ -707,7 +703,7 @@ impl<'a> Transient<'a> {
                     self.steps += 1;
                     self.step_size = h * grow;
                     self.last = sample;
-                    self.last_inner_flux = inner_rate_q;
+                    self.last_inner_flux = inner_flux;
                     if sample.min_gap <= s.choke_gap {
                         // Linear interpolation of the gap between the two steps.
                         let frac = (previous_gap - s.choke_gap) / (previous_gap - sample.min_gap);
