@@ -28,6 +28,8 @@ pub enum FitError {
         quantity: &'static str,
         reason: String,
     },
+    #[error("{reason}")]
+    Branches { reason: String },
     #[error("{quantity}: value {value} at A = {aspect} is not positive (fits are in logarithm)")]
     NotPositive {
         quantity: &'static str,
@@ -484,7 +486,8 @@ pub fn fit_branches(samples: &[BranchSample], shift: f64) -> Result<BranchFit, F
 }
 
 /// The stable part of each branch as `beta/beta_c` against `Q/Q_c`, with the origin.
-pub fn branch_samples(rows: &[crate::table::BranchRow]) -> Result<Vec<BranchSample>, String> {
+pub fn branch_samples(rows: &[crate::table::BranchRow]) -> Result<Vec<BranchSample>, FitError> {
+    let fail = |reason: String| FitError::Branches { reason };
     let mut aspects: Vec<f64> = rows.iter().map(|r| r.aspect).collect();
     aspects.dedup();
     let mut out = Vec::new();
@@ -494,12 +497,12 @@ pub fn branch_samples(rows: &[crate::table::BranchRow]) -> Result<Vec<BranchSamp
         let fold = branch
             .iter()
             .max_by(|x, y| x.flux_ratio.total_cmp(&y.flux_ratio))
-            .ok_or_else(|| format!("branches: no stable points for A = {a}"))?;
+            .ok_or_else(|| fail(format!("branches: no stable points for A = {a}")))?;
         if (fold.flux_ratio - 1.0).abs() > 1e-9 {
-            return Err(format!(
+            return Err(fail(format!(
                 "branches: the stable branch at A = {a} ends at Q/Q_c = {} instead of at its fold (1)",
                 fold.flux_ratio
-            ));
+            )));
         }
         out.push(BranchSample {
             aspect: a,
@@ -515,6 +518,36 @@ pub fn branch_samples(rows: &[crate::table::BranchRow]) -> Result<Vec<BranchSamp
         }
     }
     Ok(out)
+}
+
+/// Every surrogate fitted to one pair of tables.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TableFits {
+    pub critical: SeriesFit,
+    pub bulge: SeriesFit,
+    pub layer: SeriesFit,
+    pub operating: BranchFit,
+}
+
+/// Fits `C(A)`, `beta_c(A)`, `L_BL(A)` and the operating point: the one recipe behind
+/// both the embedded models (build script) and run-time refits.
+pub fn fit_tables(
+    critical: &[crate::table::CriticalRow],
+    branches: &[crate::table::BranchRow],
+) -> Result<TableFits, FitError> {
+    let aspects: Vec<f64> = critical.iter().map(|r| r.aspect).collect();
+    let column =
+        |f: fn(&crate::table::CriticalRow) -> f64| critical.iter().map(f).collect::<Vec<_>>();
+    let critical_fit = fit_series("c_crit", &aspects, &column(|r| r.c_crit), SHIFTS, 24)?;
+    let bulge = fit_series("beta_crit", &aspects, &column(|r| r.beta_crit), SHIFTS, 16)?;
+    let layer = fit_series("l_bl", &aspects, &column(|r| r.l_bl), SHIFTS, 16)?;
+    let operating = fit_branches(&branch_samples(branches)?, critical_fit.model.shift)?;
+    Ok(TableFits {
+        critical: critical_fit,
+        bulge,
+        layer,
+        operating,
+    })
 }
 
 #[cfg(test)]

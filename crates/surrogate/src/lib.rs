@@ -214,19 +214,12 @@ impl Surrogate {
     ) -> Result<Self, FitFailure> {
         let rows = table::parse_critical(critical_file, critical_csv)?;
         let branch_rows = table::parse_branches(branches_file, branches_csv)?;
-        let aspects: Vec<f64> = rows.iter().map(|r| r.aspect).collect();
-        let col = |f: fn(&CriticalRow) -> f64| rows.iter().map(f).collect::<Vec<_>>();
-        let c = fit::fit_series("c_crit", &aspects, &col(|r| r.c_crit), fit::SHIFTS, 24)?;
-        let beta = fit::fit_series(
-            "beta_crit",
-            &aspects,
-            &col(|r| r.beta_crit),
-            fit::SHIFTS,
-            16,
-        )?;
-        let layer = fit::fit_series("l_bl", &aspects, &col(|r| r.l_bl), fit::SHIFTS, 16)?;
-        let samples = fit::branch_samples(&branch_rows).map_err(FitFailure::Branches)?;
-        let op = fit::fit_branches(&samples, c.model.shift)?;
+        let fit::TableFits {
+            critical: c,
+            bulge: beta,
+            layer,
+            operating: op,
+        } = fit::fit_tables(&rows, &branch_rows)?;
         let quality = |f: &fit::SeriesFit| SeriesQuality {
             quantity: f.quantity,
             shift: f.model.shift,
@@ -296,16 +289,13 @@ impl Surrogate {
 
     /// The solver's error estimate of `C` interpolated linearly in `1/A` between rows.
     fn table_error(&self, aspect: f64) -> f64 {
-        let x = 1.0 / aspect;
-        let rows = &self.rows;
-        for w in rows.windows(2) {
-            let (x0, x1) = (1.0 / w[0].aspect, 1.0 / w[1].aspect);
-            if x <= x0 && x >= x1 {
-                let s = if x0 > x1 { (x0 - x) / (x0 - x1) } else { 0.0 };
-                return w[0].c_err + s * (w[1].c_err - w[0].c_err);
+        match bracket(&self.rows, aspect) {
+            Some((k, s)) => {
+                let (a, b) = (self.rows[k].c_err, self.rows[k + 1].c_err);
+                a + s * (b - a)
             }
+            None => self.rows.last().map_or(0.0, |r| r.c_err),
         }
-        rows.last().map_or(0.0, |r| r.c_err)
     }
 
     /// Central deflection per unit FSI parameter at the fold, `w(0)/F_c` (units of b),
@@ -315,16 +305,19 @@ impl Surrogate {
         if !(aspect.is_finite() && aspect >= self.min_aspect()) {
             return None;
         }
-        let x = 1.0 / aspect;
-        let finite: Vec<&CriticalRow> = self.rows.iter().filter(|r| r.aspect.is_finite()).collect();
-        for w in finite.windows(2) {
-            let (x0, x1) = (1.0 / w[0].aspect, 1.0 / w[1].aspect);
-            if x <= x0 && x >= x1 {
-                let s = (x0 - x) / (x0 - x1);
-                return Some(w[0].w0_over_f? + s * (w[1].w0_over_f? - w[0].w0_over_f?));
+        // The rows are sorted, so the finite ones come first.
+        let finite = &self.rows[..self
+            .rows
+            .iter()
+            .take_while(|r| r.aspect.is_finite())
+            .count()];
+        match bracket(finite, aspect) {
+            Some((k, s)) => {
+                let (a, b) = (finite[k].w0_over_f?, finite[k + 1].w0_over_f?);
+                Some(a + s * (b - a))
             }
+            None => finite.last().and_then(|r| r.w0_over_f),
         }
-        finite.last().and_then(|r| r.w0_over_f)
     }
 
     /// The critical constant `C(A)` of Eq. 5 with its error band.
@@ -425,6 +418,16 @@ impl Surrogate {
     }
 }
 
+/// The consecutive rows `k, k + 1` whose `1/A` brackets `1/aspect`, and how far along
+/// from row `k` (linearly in `1/A`) it lies; `None` outside the rows.
+fn bracket(rows: &[CriticalRow], aspect: f64) -> Option<(usize, f64)> {
+    let x = 1.0 / aspect;
+    rows.windows(2).enumerate().find_map(|(k, w)| {
+        let (x0, x1) = (1.0 / w[0].aspect, 1.0 / w[1].aspect);
+        (x <= x0 && x >= x1).then(|| (k, if x0 > x1 { (x0 - x) / (x0 - x1) } else { 0.0 }))
+    })
+}
+
 /// Why a run-time fit failed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum FitFailure {
@@ -432,6 +435,4 @@ pub enum FitFailure {
     Table(#[from] table::TableError),
     #[error(transparent)]
     Fit(#[from] fit::FitError),
-    #[error("{0}")]
-    Branches(String),
 }
