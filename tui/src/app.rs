@@ -6,7 +6,7 @@ use crate::worker::{
     ProfileRequest, ProfileWorker, TransientJob, TransientMessage, VerifyJob, VerifyMessage,
 };
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
-use softfuse_design::calc::{self, Param};
+use softfuse_design::calc::{self, Design, Param};
 use softfuse_design::profile::Profile;
 use softfuse_design::query::{self, Query};
 use softfuse_design::units::{self, Kind, UnitSystem};
@@ -398,11 +398,10 @@ impl App {
                     let text = units::format_digits(p.kind(), z.value, UnitSystem::Engineering, 8);
                     self.inputs[FieldId::of(p).index()] = Input::new(&text);
                 }
+                let too_long = too_long_for_the_ui(ev.cutoff.aspect_ratio);
                 match ev.operating {
-                    _ if too_long_for_the_ui(ev.cutoff.aspect_ratio).is_some() => {
-                        self.profile = ProfileState::Unavailable(
-                            too_long_for_the_ui(ev.cutoff.aspect_ratio).unwrap_or_default(),
-                        );
+                    _ if too_long.is_some() => {
+                        self.profile = ProfileState::Unavailable(too_long.unwrap_or_default());
                     }
                     Some(op) if !op.chokes => {
                         self.profile_generation += 1;
@@ -510,23 +509,31 @@ impl App {
             self.notice = Some(Notice::Info("time run already running (F8 cancels)".into()));
             return;
         }
-        match &self.evaluation {
-            Ok(ev) if too_long_for_the_ui(ev.cutoff.aspect_ratio).is_some() => {
-                self.notice = too_long_for_the_ui(ev.cutoff.aspect_ratio).map(Notice::Error);
-            }
-            Ok(ev) => {
-                self.transient_aspect = Some(ev.cutoff.aspect_ratio);
-                self.transient = TransientState::Running {
-                    job: TransientJob::spawn(ev.design, self.transient_mesh, TRANSIENT_FLUX_RATIO),
-                    time: 0.0,
-                    min_gap: 1.0,
-                };
-                self.notice = Some(Notice::Info(format!(
-                    "time run at {TRANSIENT_FLUX_RATIO} Q_c from the undeformed cell..."
-                )));
-            }
-            Err(e) => self.notice = Some(Notice::Error(format!("cannot run: {e}"))),
+        if let Some((design, aspect)) = self.solvable("cannot run") {
+            self.transient_aspect = Some(aspect);
+            self.transient = TransientState::Running {
+                job: TransientJob::spawn(design, self.transient_mesh, TRANSIENT_FLUX_RATIO),
+                time: 0.0,
+                min_gap: 1.0,
+            };
+            self.notice = Some(Notice::Info(format!(
+                "time run at {TRANSIENT_FLUX_RATIO} Q_c from the undeformed cell..."
+            )));
         }
+    }
+
+    /// The current design and its A if the full solver may run on it; otherwise the
+    /// message line says why (`refusal` prefixes an evaluation error).
+    fn solvable(&mut self, refusal: &str) -> Option<(Design, f64)> {
+        let problem = match &self.evaluation {
+            Ok(ev) => match too_long_for_the_ui(ev.cutoff.aspect_ratio) {
+                None => return Some((ev.design, ev.cutoff.aspect_ratio)),
+                Some(why) => why,
+            },
+            Err(e) => format!("{refusal}: {e}"),
+        };
+        self.notice = Some(Notice::Error(problem));
+        None
     }
 
     fn start_verify(&mut self) {
@@ -536,22 +543,14 @@ impl App {
             ));
             return;
         }
-        match &self.evaluation {
-            Ok(ev) if too_long_for_the_ui(ev.cutoff.aspect_ratio).is_some() => {
-                self.notice = too_long_for_the_ui(ev.cutoff.aspect_ratio).map(Notice::Error);
-            }
-            Ok(ev) => {
-                self.verified_aspect = Some(ev.cutoff.aspect_ratio);
-                self.verify = VerifyState::Running {
-                    job: VerifyJob::spawn(ev.design, self.verify_mesh),
-                    progress: 0.0,
-                    label: "starting".into(),
-                };
-                self.notice = Some(Notice::Info("verifying with the full solver...".into()));
-            }
-            Err(e) => {
-                self.notice = Some(Notice::Error(format!("cannot verify: {e}")));
-            }
+        if let Some((design, aspect)) = self.solvable("cannot verify") {
+            self.verified_aspect = Some(aspect);
+            self.verify = VerifyState::Running {
+                job: VerifyJob::spawn(design, self.verify_mesh),
+                progress: 0.0,
+                label: "starting".into(),
+            };
+            self.notice = Some(Notice::Info("verifying with the full solver...".into()));
         }
     }
 

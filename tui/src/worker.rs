@@ -19,44 +19,6 @@ pub enum VerifyMessage {
     Done(Result<Verification, String>),
 }
 
-/// A running verification.
-#[derive(Debug)]
-pub struct VerifyJob {
-    rx: Receiver<VerifyMessage>,
-    cancel: Arc<AtomicBool>,
-}
-
-impl VerifyJob {
-    pub fn spawn(design: Design, mesh: MeshSpec) -> Self {
-        let (tx, rx) = channel();
-        let cancel = Arc::new(AtomicBool::new(false));
-        let flag = Arc::clone(&cancel);
-        std::thread::spawn(move || {
-            let s = softfuse_design::surrogate::embedded();
-            let result = verify(&design, s, mesh, |p| {
-                // A closed receiver (the UI went away) also stops the job.
-                tx.send(VerifyMessage::Progress(p)).is_ok() && !flag.load(Ordering::Relaxed)
-            });
-            let _ = tx.send(VerifyMessage::Done(result.map_err(|e| e.to_string())));
-        });
-        Self { rx, cancel }
-    }
-
-    pub fn cancel(&self) {
-        self.cancel.store(true, Ordering::Relaxed);
-    }
-
-    pub fn try_recv(&self) -> Option<VerifyMessage> {
-        self.rx.try_recv().ok()
-    }
-}
-
-impl Drop for VerifyJob {
-    fn drop(&mut self) {
-        self.cancel();
-    }
-}
-
 /// What a transient job sends: progress `(time in t*, minimum gap in b)`, then the end.
 #[derive(Debug)]
 pub enum TransientMessage {
@@ -64,19 +26,60 @@ pub enum TransientMessage {
     Done(Result<TransientCheck, String>),
 }
 
-/// A running time evolution at an overload (the choke time).
+/// A cancellable background job reporting messages `M` through a channel; dropping it
+/// cancels it.
 #[derive(Debug)]
-pub struct TransientJob {
-    rx: Receiver<TransientMessage>,
+pub struct Job<M> {
+    rx: Receiver<M>,
     cancel: Arc<AtomicBool>,
 }
 
-impl TransientJob {
-    pub fn spawn(design: Design, mesh: MeshSpec, flux_ratio: f64) -> Self {
+/// A running verification.
+pub type VerifyJob = Job<VerifyMessage>;
+/// A running time evolution at an overload (the choke time).
+pub type TransientJob = Job<TransientMessage>;
+
+impl<M: Send + 'static> Job<M> {
+    /// Runs `work` on its own thread with the sending end and the cancel flag.
+    fn start(work: impl FnOnce(Sender<M>, Arc<AtomicBool>) + Send + 'static) -> Self {
         let (tx, rx) = channel();
         let cancel = Arc::new(AtomicBool::new(false));
         let flag = Arc::clone(&cancel);
-        std::thread::spawn(move || {
+        std::thread::spawn(move || work(tx, flag));
+        Self { rx, cancel }
+    }
+
+    pub fn cancel(&self) {
+        self.cancel.store(true, Ordering::Relaxed);
+    }
+
+    pub fn try_recv(&self) -> Option<M> {
+        self.rx.try_recv().ok()
+    }
+}
+
+impl<M> Drop for Job<M> {
+    fn drop(&mut self) {
+        self.cancel.store(true, Ordering::Relaxed);
+    }
+}
+
+impl Job<VerifyMessage> {
+    pub fn spawn(design: Design, mesh: MeshSpec) -> Self {
+        Self::start(move |tx, flag| {
+            let s = softfuse_design::surrogate::embedded();
+            let result = verify(&design, s, mesh, |p| {
+                // A closed receiver (the UI went away) also stops the job.
+                tx.send(VerifyMessage::Progress(p)).is_ok() && !flag.load(Ordering::Relaxed)
+            });
+            let _ = tx.send(VerifyMessage::Done(result.map_err(|e| e.to_string())));
+        })
+    }
+}
+
+impl Job<TransientMessage> {
+    pub fn spawn(design: Design, mesh: MeshSpec, flux_ratio: f64) -> Self {
+        Self::start(move |tx, flag| {
             let s = softfuse_design::surrogate::embedded();
             let mut last_sent = std::time::Instant::now();
             let result = transient_check_observed(&design, s, mesh, flux_ratio, |time, min_gap| {
@@ -93,22 +96,7 @@ impl TransientJob {
                 !flag.load(Ordering::Relaxed)
             });
             let _ = tx.send(TransientMessage::Done(result.map_err(|e| e.to_string())));
-        });
-        Self { rx, cancel }
-    }
-
-    pub fn cancel(&self) {
-        self.cancel.store(true, Ordering::Relaxed);
-    }
-
-    pub fn try_recv(&self) -> Option<TransientMessage> {
-        self.rx.try_recv().ok()
-    }
-}
-
-impl Drop for TransientJob {
-    fn drop(&mut self) {
-        self.cancel();
+        })
     }
 }
 
