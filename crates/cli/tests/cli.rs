@@ -1,23 +1,10 @@
 //! End-to-end runs of the `softfuse` binary: human and JSON output of each subcommand, and
 //! the one-line error contract for bad input.
 
+mod common;
+
+use common::{softfuse, stderr, stdout};
 use serde_json::Value;
-use std::process::{Command, Output};
-
-fn softfuse(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_softfuse"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
 
 #[test]
 fn fold_json_has_the_table_keys_and_consistent_values() {

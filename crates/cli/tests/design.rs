@@ -2,23 +2,10 @@
 //! the JSON (one object, SI with units stated), the paper's water device, and the
 //! one-line error contract with exit code 2. Also a fuzz of the argument handling.
 
+mod common;
+
+use common::{softfuse, stderr as err, stdout as out};
 use serde_json::Value;
-use std::process::{Command, Output};
-
-fn softfuse(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_softfuse"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn out(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn err(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
 
 fn json(args: &[&str]) -> Value {
     let mut a = args.to_vec();
