@@ -395,6 +395,37 @@ fn labels(b: [f64; 2]) -> Vec<Line<'static>> {
         .collect()
 }
 
+/// A curve through `data`.
+fn line(data: &[(f64, f64)], color: Color) -> Dataset<'_> {
+    Dataset::default()
+        .marker(Marker::Braille)
+        .graph_type(GraphType::Line)
+        .style(Style::default().fg(color))
+        .data(data)
+}
+
+/// Marked points (the design, the operating point).
+fn points(data: &[(f64, f64)], color: Color) -> Dataset<'_> {
+    Dataset::default()
+        .marker(Marker::Block)
+        .graph_type(GraphType::Scatter)
+        .style(Style::default().fg(color))
+        .data(data)
+}
+
+/// A bordered chart of `datasets` with three labelled ticks on each axis.
+fn framed<'a>(
+    datasets: Vec<Dataset<'a>>,
+    title: impl Into<Line<'a>>,
+    xb: [f64; 2],
+    yb: [f64; 2],
+) -> Chart<'a> {
+    Chart::new(datasets)
+        .block(Block::bordered().title(title))
+        .x_axis(Axis::default().bounds(xb).labels(labels(xb)))
+        .y_axis(Axis::default().bounds(yb).labels(labels(yb)))
+}
+
 fn draw_chart(frame: &mut Frame, app: &App, kind: ChartKind, area: Rect) {
     let Ok(ev) = &app.evaluation else {
         empty_chart(frame, " chart ".into(), "no valid design".into(), area);
@@ -434,22 +465,15 @@ fn draw_chart(frame: &mut Frame, app: &App, kind: ChartKind, area: Rect) {
                 .collect();
             let zero = [(0.0, 0.0), (1.0, 0.0)];
             let (xb, yb) = bounds(&pts);
-            let chart = Chart::new(vec![
-                Dataset::default()
-                    .marker(Marker::Braille)
-                    .graph_type(GraphType::Line)
-                    .style(Style::default().fg(Color::DarkGray))
-                    .data(&zero),
-                Dataset::default()
-                    .name(format!("min gap {:.3} b", p.min_gap))
-                    .marker(Marker::Braille)
-                    .graph_type(GraphType::Line)
-                    .style(Style::default().fg(Color::Cyan))
-                    .data(&pts),
-            ])
-            .block(Block::bordered().title(title))
-            .x_axis(Axis::default().bounds(xb).labels(labels(xb)))
-            .y_axis(Axis::default().bounds(yb).labels(labels(yb)));
+            let chart = framed(
+                vec![
+                    line(&zero, Color::DarkGray),
+                    line(&pts, Color::Cyan).name(format!("min gap {:.3} b", p.min_gap)),
+                ],
+                title,
+                xb,
+                yb,
+            );
             // The bulge sits within ~0.2 slab depths of the wall, a sliver of r/R_o: a
             // second panel shows the last two depths against the roof (-w/b = 1).
             let [whole, rim] =
@@ -468,22 +492,15 @@ fn draw_chart(frame: &mut Frame, app: &App, kind: ChartKind, area: Rect) {
             let roof = [(-window, 1.0), (0.0, 1.0)];
             let (xr, mut yr) = bounds(&near);
             yr[1] = yr[1].max(1.05);
-            let rim_chart = Chart::new(vec![
-                Dataset::default()
-                    .name("roof")
-                    .marker(Marker::Braille)
-                    .graph_type(GraphType::Line)
-                    .style(Style::default().fg(Color::Red))
-                    .data(&roof),
-                Dataset::default()
-                    .marker(Marker::Braille)
-                    .graph_type(GraphType::Line)
-                    .style(Style::default().fg(Color::Cyan))
-                    .data(&near),
-            ])
-            .block(Block::bordered().title(format!(" rim, (r-R_o)/d: min gap {:.3} b ", p.min_gap)))
-            .x_axis(Axis::default().bounds(xr).labels(labels(xr)))
-            .y_axis(Axis::default().bounds(yr).labels(labels(yr)));
+            let rim_chart = framed(
+                vec![
+                    line(&roof, Color::Red).name("roof"),
+                    line(&near, Color::Cyan),
+                ],
+                format!(" rim, (r-R_o)/d: min gap {:.3} b ", p.min_gap),
+                xr,
+                yr,
+            );
             frame.render_widget(rim_chart, rim);
         }
         ChartKind::Bulge => {
@@ -508,25 +525,15 @@ fn draw_chart(frame: &mut Frame, app: &App, kind: ChartKind, area: Rect) {
                 .collect();
             let (xb, mut yb) = bounds(&pts);
             yb[0] = 0.0;
-            let chart = Chart::new(vec![
-                Dataset::default()
-                    .name("steady branch")
-                    .marker(Marker::Braille)
-                    .graph_type(GraphType::Line)
-                    .style(Style::default().fg(Color::Cyan))
-                    .data(&pts),
-                Dataset::default()
-                    .name("operating point")
-                    .marker(Marker::Block)
-                    .graph_type(GraphType::Scatter)
-                    .style(Style::default().fg(Color::Yellow))
-                    .data(&op),
-            ])
-            .block(
-                Block::bordered().title(format!(" bulge height/b vs Q/Q_c* (fold at C = {c:.4}) ")),
-            )
-            .x_axis(Axis::default().bounds(xb).labels(labels(xb)))
-            .y_axis(Axis::default().bounds(yb).labels(labels(yb)));
+            let chart = framed(
+                vec![
+                    line(&pts, Color::Cyan).name("steady branch"),
+                    points(&op, Color::Yellow).name("operating point"),
+                ],
+                format!(" bulge height/b vs Q/Q_c* (fold at C = {c:.4}) "),
+                xb,
+                yb,
+            );
             frame.render_widget(chart, area);
         }
         ChartKind::Sweep => {
@@ -555,23 +562,15 @@ fn draw_chart(frame: &mut Frame, app: &App, kind: ChartKind, area: Rect) {
                 .collect();
             let here = [(xs(x0), qs(ev.cutoff.critical_flux))];
             let (xb, yb) = bounds(&pts);
-            let chart = Chart::new(vec![
-                Dataset::default()
-                    .name("Q_c")
-                    .marker(Marker::Braille)
-                    .graph_type(GraphType::Line)
-                    .style(Style::default().fg(Color::Green))
-                    .data(&pts),
-                Dataset::default()
-                    .name("design")
-                    .marker(Marker::Block)
-                    .graph_type(GraphType::Scatter)
-                    .style(Style::default().fg(Color::Yellow))
-                    .data(&here),
-            ])
-            .block(Block::bordered().title(format!(" Q_c [{qunit}] vs {} [{xunit}] ", p.name())))
-            .x_axis(Axis::default().bounds(xb).labels(labels(xb)))
-            .y_axis(Axis::default().bounds(yb).labels(labels(yb)));
+            let chart = framed(
+                vec![
+                    line(&pts, Color::Green).name("Q_c"),
+                    points(&here, Color::Yellow).name("design"),
+                ],
+                format!(" Q_c [{qunit}] vs {} [{xunit}] ", p.name()),
+                xb,
+                yb,
+            );
             frame.render_widget(chart, area);
         }
     }
