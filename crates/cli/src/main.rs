@@ -13,7 +13,7 @@ mod transient_cli;
 use clap::{Args, Parser, Subcommand};
 use softfuse_design::DesignError;
 use softfuse_solver::mesh::{DEFAULT_FAR_FIELD_LENGTH, Geometry, MeshSpec};
-use softfuse_solver::{SolverError, SteadyProblem};
+use softfuse_solver::{Slab, SolverError, SteadyProblem};
 use std::process::ExitCode;
 
 /// Design tool for soft fluidic fuses (compliant Hele-Shaw cells that choke above a
@@ -167,6 +167,18 @@ struct SlabArgs {
     /// Far-field truncation length of the 2D boundary layer (slab depths; A = inf only).
     #[arg(long, value_name = "L", allow_negative_numbers = true)]
     far_field: Option<f64>,
+    /// Slab compressibility kappa = G/K (shear over bulk modulus) in [0, 0.1]
+    /// [default: 0, incompressible]. Finite A only.
+    #[arg(
+        long,
+        value_name = "KAPPA",
+        allow_negative_numbers = true,
+        conflicts_with = "poisson"
+    )]
+    compressibility: Option<f64>,
+    /// Poisson ratio of the slab in [0.4516, 0.5], instead of --compressibility.
+    #[arg(long, value_name = "NU", allow_negative_numbers = true)]
+    poisson: Option<f64>,
 }
 
 impl SlabArgs {
@@ -193,6 +205,21 @@ impl SlabArgs {
 
     fn mesh(&self, default: &str) -> Result<MeshSpec, SolverError> {
         MeshSpec::parse(self.mesh.as_deref().unwrap_or(default).trim())
+    }
+
+    fn slab(&self) -> Result<Slab, SolverError> {
+        match (self.compressibility, self.poisson) {
+            (Some(kappa), _) => Slab::compressible(kappa),
+            (None, Some(nu)) => Slab::from_poisson(nu),
+            (None, None) => Ok(Slab::INCOMPRESSIBLE),
+        }
+    }
+
+    /// The steady problem these arguments describe, on `default` unless `--mesh` is given.
+    fn problem(&self, default: &str) -> Result<SteadyProblem, SolverError> {
+        // Check every argument before paying for the factorisation.
+        let (geometry, slab, mesh) = (self.geometry()?, self.slab()?, self.mesh(default)?);
+        SteadyProblem::compressible(geometry, slab, mesh)
     }
 }
 
@@ -404,9 +431,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
         }
         Command::Simulate(args) => {
             use softfuse_solver::transient::{Supply, TransientSettings, simulate};
-            let geometry = args.slab.geometry()?;
-            let mesh = args.slab.mesh("default")?;
-            let problem = SteadyProblem::new(geometry, mesh)?;
+            let problem = args.slab.problem("default")?;
             let settings = TransientSettings {
                 end_time: args.end_time,
                 choke_gap: args.choke_gap,
@@ -447,9 +472,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
         }
         Command::Characteristic(args) => {
             use softfuse_solver::transient::{TransientSettings, characteristic};
-            let geometry = args.slab.geometry()?;
-            let mesh = args.slab.mesh("default")?;
-            let problem = SteadyProblem::new(geometry, mesh)?;
+            let problem = args.slab.problem("default")?;
             let fc = problem.fold()?.f_crit;
             let settings = TransientSettings {
                 choke_gap: args.choke_gap,
@@ -478,13 +501,13 @@ fn run(cli: Cli) -> Result<(), Failure> {
             }
         }
         Command::Fold(args) => {
-            let geometry = args.slab.geometry()?;
-            let mesh = args.slab.mesh("default")?;
             let result = if args.no_error {
-                report::FoldReport::without_error(SteadyProblem::new(geometry, mesh)?.fold()?)
+                report::FoldReport::without_error(args.slab.problem("default")?.fold()?)
             } else {
-                report::FoldReport::with_error(softfuse_solver::convergence::fold_with_error(
-                    geometry, mesh,
+                let (geometry, slab) = (args.slab.geometry()?, args.slab.slab()?);
+                let mesh = args.slab.mesh("default")?;
+                report::FoldReport::with_error(softfuse_solver::convergence::fold_with_error_for(
+                    geometry, slab, mesh,
                 )?)
             };
             if args.json {
@@ -495,7 +518,6 @@ fn run(cli: Cli) -> Result<(), Failure> {
         }
         Command::Branch(args) => {
             let geometry = args.slab.geometry()?;
-            let mesh = args.slab.mesh("default")?;
             // Refuse a bad bulge height before paying for the factorisation.
             if !(args.max_bulge.is_finite() && args.max_bulge > 0.0 && args.max_bulge < 0.99) {
                 return Err(Failure::Input(format!(
@@ -503,7 +525,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
                     args.max_bulge
                 )));
             }
-            let problem = SteadyProblem::new(geometry, mesh)?;
+            let problem = args.slab.problem("default")?;
             let (points, fold) = problem.branch(args.max_bulge)?;
             if args.csv {
                 print!("{}", report::branch_csv(&points));
@@ -520,8 +542,9 @@ fn run(cli: Cli) -> Result<(), Failure> {
             let geometry = args.slab.geometry()?;
             let mesh = args.slab.mesh("coarse")?;
             let quiet = args.json;
-            let study = softfuse_solver::convergence::FoldStudy::run(
+            let study = softfuse_solver::convergence::FoldStudy::run_for(
                 geometry,
+                args.slab.slab()?,
                 mesh,
                 args.levels,
                 |k, f| {

@@ -84,6 +84,7 @@ impl FoldReport {
             "w0_over_f": f.w0.map(|w| w / f.f_crit),
             "min_gap": 1.0 - f.beta_crit,
             "fold_slope": f.fold_slope,
+            "compressibility": f.compressibility,
             "mesh": serde_json::to_value(&f.mesh).unwrap_or(Value::Null),
             "solver_version": SOLVER_VERSION,
         });
@@ -114,6 +115,17 @@ impl FoldReport {
             geometry_label(f.geometry)
         );
         let _ = writeln!(s, "mesh {}", mesh_label(&f.mesh));
+        if f.compressibility > 0.0 {
+            let _ = writeln!(
+                s,
+                "slab compressibility kappa = G/K = {:.3e} (Poisson ratio {:.6})",
+                f.compressibility,
+                softfuse_solver::Slab {
+                    compressibility: f.compressibility
+                }
+                .poisson()
+            );
+        }
         let symbol = if f.geometry.is_axisymmetric() {
             "C = F_c/A"
         } else {

@@ -14,6 +14,7 @@
 //! The error of level `k` is then `|v_k - v*| + err(v*)`.
 
 use crate::error::SolverError;
+use crate::material::Slab;
 use crate::mesh::{Geometry, MeshSpec};
 use crate::steady::{FoldResult, MeshSummary, SteadyProblem};
 use serde::{Deserialize, Serialize};
@@ -93,6 +94,17 @@ impl FoldStudy {
         geometry: Geometry,
         first: MeshSpec,
         count: usize,
+        progress: impl FnMut(usize, &FoldResult),
+    ) -> Result<Self, SolverError> {
+        Self::run_for(geometry, Slab::INCOMPRESSIBLE, first, count, progress)
+    }
+
+    /// [`run`](Self::run) for a slab of compressibility `slab`.
+    pub fn run_for(
+        geometry: Geometry,
+        slab: Slab,
+        first: MeshSpec,
+        count: usize,
         mut progress: impl FnMut(usize, &FoldResult),
     ) -> Result<Self, SolverError> {
         if !(3..=6).contains(&count) {
@@ -104,7 +116,8 @@ impl FoldStudy {
         }
         let mut levels = Vec::with_capacity(count);
         for k in 0..count {
-            let fold = SteadyProblem::new(geometry, first.refined(k as u32))?.fold()?;
+            let fold =
+                SteadyProblem::compressible(geometry, slab, first.refined(k as u32))?.fold()?;
             progress(k, &fold);
             levels.push(StudyLevel {
                 mesh: fold.mesh.clone(),
@@ -181,9 +194,18 @@ pub struct FoldWithError {
 /// error of `C_h`), or from the next coarser one when the finer mesh is too large
 /// (`|C_h - C_2h|`, an upper bound once the order exceeds one).
 pub fn fold_with_error(geometry: Geometry, spec: MeshSpec) -> Result<FoldWithError, SolverError> {
-    let fold = SteadyProblem::new(geometry, spec)?.fold()?;
+    fold_with_error_for(geometry, Slab::INCOMPRESSIBLE, spec)
+}
+
+/// [`fold_with_error`] for a slab of compressibility `slab`.
+pub fn fold_with_error_for(
+    geometry: Geometry,
+    slab: Slab,
+    spec: MeshSpec,
+) -> Result<FoldWithError, SolverError> {
+    let fold = SteadyProblem::compressible(geometry, slab, spec)?.fold()?;
     let t = std::time::Instant::now();
-    let (reference, method) = match SteadyProblem::new(geometry, spec.refined(1)) {
+    let (reference, method) = match SteadyProblem::compressible(geometry, slab, spec.refined(1)) {
         Ok(p) => (
             p.fold()?,
             "difference to the next finer mesh, |C_h - C_h/2|",
@@ -201,7 +223,7 @@ pub fn fold_with_error(geometry: Geometry, spec: MeshSpec) -> Result<FoldWithErr
                 }
             };
             (
-                SteadyProblem::new(geometry, coarser)?.fold()?,
+                SteadyProblem::compressible(geometry, slab, coarser)?.fold()?,
                 "difference to the next coarser mesh, |C_h - C_2h| (upper bound)",
             )
         }

@@ -17,11 +17,17 @@
 //! symmetrically, so the assembled matrix is symmetric indefinite; it is factorised once
 //! with faer's sparse LU (partial pivoting, fill-reducing ordering).
 //!
+//! Compressible slab ([`crate::material`]): the second row becomes
+//! `-int q (div u + (G/lambda) p) m dV = 0`, i.e. the element matrix gains the pressure
+//! block `C = -(G/lambda) int q_k q_l m dV` (bilinear pressure mass, same Gauss rule). It
+//! is added only when `kappa > 0`, so the incompressible operator is unchanged bit for bit.
+//!
 //! Boundary conditions: `u = 0` at `z = 1` and at the wall `s = S`; at `s = 0`,
 //! `u_r = 0` on the axis (axisymmetric) or the prescribed far-field profile (plane);
 //! `z = 0` is a traction boundary (the fluid load).
 
 use crate::error::SolverError;
+use crate::material::Slab;
 use crate::mesh::Mesh;
 use crate::quadrature::GaussRule;
 use faer::Mat;
@@ -81,6 +87,7 @@ pub struct SlabOperator {
     /// Entries of the matrix coupling free rows to constrained columns: `(row, global col, value)`.
     constrained_coupling: Vec<(usize, usize, f64)>,
     lu: Lu<usize, f64>,
+    slab: Slab,
 }
 
 impl std::fmt::Debug for SlabOperator {
@@ -92,11 +99,29 @@ impl std::fmt::Debug for SlabOperator {
 }
 
 impl SlabOperator {
-    /// Assembles the Taylor–Hood operator on `mesh` and factorises it.
+    /// Assembles the incompressible Taylor–Hood operator on `mesh` and factorises it.
+    pub fn new(mesh: Mesh) -> Result<Self, SolverError> {
+        Self::with_slab(mesh, Slab::INCOMPRESSIBLE)
+    }
+
+    /// Assembles the Taylor–Hood operator of the slab `slab` on `mesh` and factorises it.
     ///
     /// Cost: assembly `O(elements)`; the sparse LU is the expensive part (about
     /// `O(n^1.5)` for these 2D meshes).
-    pub fn new(mesh: Mesh) -> Result<Self, SolverError> {
+    pub fn with_slab(mesh: Mesh, slab: Slab) -> Result<Self, SolverError> {
+        if !mesh.geometry.is_axisymmetric() && !slab.is_incompressible() {
+            // The 2D layer's far field is the incompressible lubrication profile; a
+            // compressible layer also compresses there by P(L)/(lambda + 2G), with P(L)
+            // growing with the truncation length, so the truncated problem is not the
+            // boundary layer any more.
+            return Err(SolverError::InvalidParameter {
+                name: "compressibility",
+                value: slab.compressibility,
+                accepted: "0 for the 2D boundary layer (aspect inf): its far field is the \
+                           incompressible lubrication profile; give a finite aspect ratio"
+                    .into(),
+            });
+        }
         let s_nodes = mesh.s_nodes();
         let z_nodes = mesh.z_nodes();
         let (n_qs, n_qz) = (s_nodes.len(), z_nodes.len());
@@ -132,7 +157,7 @@ impl SlabOperator {
 
         let mut triplets: Vec<Triplet<usize, usize, f64>> = Vec::with_capacity(ns * nz * 22 * 22);
         let mut constrained_coupling = Vec::new();
-        let kernel = ElementKernel::new(axisymmetric);
+        let kernel = ElementKernel::new(axisymmetric, slab.inverse_lame_ratio());
         let mut local = [[0.0; 22]; 22];
         for ez in 0..nz {
             for es in 0..ns {
@@ -170,11 +195,17 @@ impl SlabOperator {
             n_free,
             constrained_coupling,
             lu,
+            slab,
         })
     }
 
     pub fn mesh(&self) -> &Mesh {
         &self.mesh
+    }
+
+    /// The slab's material.
+    pub fn slab(&self) -> Slab {
+        self.slab
     }
 
     /// Positions of the surface nodes (the Q2 nodes along `s`).
@@ -420,21 +451,25 @@ fn element_dofs(es: usize, ez: usize, n_qs: usize, ns: usize, n_u: usize) -> [us
 /// Element integrals of the Taylor–Hood Stokes-like form on one rectangle.
 struct ElementKernel {
     axisymmetric: bool,
+    /// `G/lambda` (0: incompressible, no pressure block).
+    inverse_lame: f64,
     rule_s: GaussRule,
     rule_z: GaussRule,
 }
 
 impl ElementKernel {
-    fn new(axisymmetric: bool) -> Self {
+    fn new(axisymmetric: bool, inverse_lame: f64) -> Self {
         // The hoop term u_r v_r / r is not polynomial: one more point along r.
         Self {
             axisymmetric,
+            inverse_lame,
             rule_s: GaussRule::new(if axisymmetric { 4 } else { 3 }),
             rule_z: GaussRule::new(3),
         }
     }
 
-    /// Element matrix `[[A, B^T], [B, 0]]` in the order of [`element_dofs`].
+    /// Element matrix `[[A, B^T], [B, C]]` in the order of [`element_dofs`] (`C` is the
+    /// compressible pressure block, zero for the incompressible slab).
     fn stiffness(&self, s: [f64; 2], z: [f64; 2], out: &mut [[f64; 22]; 22]) {
         for row in out.iter_mut() {
             row.fill(0.0);
@@ -486,6 +521,14 @@ impl ElementKernel {
                         out[2 * a][18 + k] += bs_;
                         out[18 + k][2 * a + 1] += bz_;
                         out[2 * a + 1][18 + k] += bz_;
+                    }
+                }
+                if self.inverse_lame != 0.0 {
+                    // -(G/lambda) q p: the relaxed constraint div u + p/lambda = 0.
+                    for k in 0..4 {
+                        for l in 0..4 {
+                            out[18 + k][18 + l] -= self.inverse_lame * pm[k] * pm[l] * dv;
+                        }
                     }
                 }
             }

@@ -5,6 +5,7 @@
 //! `F = 12 mu Q d/(2 pi G b^4)`); no units, no I/O beyond serde types.
 //!
 //! * [`mesh`]: geometry (axisymmetric cell or 2D rim boundary layer) and the graded mesh;
+//! * [`material`]: the slab's compressibility `kappa = G/K` (0: incompressible);
 //! * [`elastic`]: Taylor–Hood Q2–Q1 slab operator, sparse LU, surface compliance `K`;
 //! * [`lubrication`]: the lubrication load on the surface and its Jacobian;
 //! * [`steady`]: Newton on the surface unknowns, continuation of the steady branch, fold;
@@ -19,12 +20,14 @@ pub mod convergence;
 pub mod elastic;
 pub mod error;
 pub mod lubrication;
+pub mod material;
 pub mod mesh;
 pub mod quadrature;
 pub mod steady;
 pub mod transient;
 
 pub use error::SolverError;
+pub use material::Slab;
 pub use mesh::{Geometry, Grading, Mesh, MeshSpec};
 pub use steady::{BranchPoint, FoldResult, SteadyProblem, SteadyState};
 

@@ -22,6 +22,7 @@
 use crate::elastic::SlabOperator;
 use crate::error::SolverError;
 use crate::lubrication::{SurfaceCoupling, deflection_minimum, deflection_volume};
+use crate::material::Slab;
 use crate::mesh::{Geometry, Grading, Mesh, MeshSpec};
 use faer::Mat;
 use faer::linalg::solvers::Solve;
@@ -130,6 +131,9 @@ pub struct BranchPoint {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FoldResult {
     pub geometry: Geometry,
+    /// Compressibility `kappa = G/K` of the slab (0: incompressible).
+    #[serde(default)]
+    pub compressibility: f64,
     pub mesh: MeshSummary,
     /// Critical FSI parameter `F_c` (= `Lambda_c` in 2D).
     pub f_crit: f64,
@@ -156,6 +160,7 @@ pub struct FoldResult {
 /// The discretised steady problem on one mesh: compliance, coupling, far-field response.
 pub struct SteadyProblem {
     geometry: Geometry,
+    slab: Slab,
     mesh: MeshSummary,
     coupling: SurfaceCoupling,
     compliance: Mat<f64>,
@@ -202,12 +207,39 @@ impl SteadyProblem {
         grading: &Grading,
         settings: SteadySettings,
     ) -> Result<Self, SolverError> {
+        Self::with_slab(geometry, Slab::INCOMPRESSIBLE, spec, grading, settings)
+    }
+
+    /// The problem for a slab of compressibility `slab` with default grading and settings.
+    pub fn compressible(
+        geometry: Geometry,
+        slab: Slab,
+        spec: MeshSpec,
+    ) -> Result<Self, SolverError> {
+        Self::with_slab(
+            geometry,
+            slab,
+            spec,
+            &Grading::default(),
+            SteadySettings::default(),
+        )
+    }
+
+    /// Meshes, assembles and factorises the slab of material `slab`, and builds the
+    /// compliance.
+    pub fn with_slab(
+        geometry: Geometry,
+        slab: Slab,
+        spec: MeshSpec,
+        grading: &Grading,
+        settings: SteadySettings,
+    ) -> Result<Self, SolverError> {
         let mut timing = PhaseTiming::default();
         let t = Instant::now();
         let mesh = Mesh::new(geometry, spec, grading)?;
         timing.mesh = t.elapsed().as_secs_f64();
         let t = Instant::now();
-        let op = SlabOperator::new(mesh)?;
+        let op = SlabOperator::with_slab(mesh, slab)?;
         timing.factorisation = t.elapsed().as_secs_f64();
         let t = Instant::now();
         let compliance = op.surface_compliance();
@@ -222,6 +254,7 @@ impl SteadyProblem {
         let mesh = MeshSummary::of(op.mesh(), op.n_free());
         Ok(Self {
             geometry,
+            slab,
             mesh,
             coupling,
             compliance,
@@ -233,6 +266,11 @@ impl SteadyProblem {
 
     pub fn geometry(&self) -> Geometry {
         self.geometry
+    }
+
+    /// The slab's material (its compressibility).
+    pub fn slab(&self) -> Slab {
+        self.slab
     }
 
     pub fn mesh(&self) -> &MeshSummary {
@@ -484,7 +522,8 @@ impl SteadyProblem {
         }
     }
 
-    /// `int w m ds` over the surface (zero for the confined cell; `-Lambda/3` in 2D).
+    /// `int w m ds` over the surface (zero for the confined incompressible cell;
+    /// `-Lambda/3` in 2D; for a compressible slab the volume the solid lost).
     pub fn deflection_volume(&self, w: &[f64]) -> f64 {
         deflection_volume(&self.geometry, self.nodes(), w)
     }
@@ -538,6 +577,7 @@ impl SteadyProblem {
         let p = self.describe(fold.state.flux, &fold.state.w);
         FoldResult {
             geometry: self.geometry,
+            compressibility: self.slab.compressibility,
             mesh: self.mesh.clone(),
             f_crit: p.flux,
             c_crit: p.rim_flux,
