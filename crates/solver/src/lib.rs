@@ -9,6 +9,8 @@
 //! * [`elastic`]: Taylor–Hood Q2–Q1 slab operator, sparse LU, surface compliance `K`;
 //! * [`lubrication`]: the lubrication load on the surface and its Jacobian;
 //! * [`steady`]: Newton on the surface unknowns, continuation of the steady branch, fold;
+//! * [`compressibility`]: the branch to near contact, its flattest point, and the
+//!   compressibility `kappa*` at which the fold disappears;
 //! * [`convergence`]: mesh-convergence studies with Richardson extrapolation;
 //! * [`transient`]: the time-dependent cell (spreading, steady state, choking).
 
@@ -16,6 +18,7 @@
 // comments do; iterator rewrites of those loops obscure the correspondence.
 #![allow(clippy::needless_range_loop)]
 
+pub mod compressibility;
 pub mod convergence;
 pub mod elastic;
 pub mod error;

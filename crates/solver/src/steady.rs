@@ -697,6 +697,13 @@ impl<'a> Continuation<'a> {
         &self.current.w
     }
 
+    /// Slope `dF/dtau` of the branch at the current point, `tau` the bulge parameter
+    /// (the deflection at the current minimum node): positive while the flux rises with
+    /// the bulge, zero at a turning point.
+    pub fn slope(&self) -> f64 {
+        self.current.tangent_f
+    }
+
     /// Advances by one accepted point (or reports the fold once, when it is passed).
     pub fn step(&mut self) -> Result<Step, SolverError> {
         if let Some(f) = self.pending_fold.take() {
