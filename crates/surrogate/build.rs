@@ -4,6 +4,9 @@
 // coefficients and their cross-validation figures are written to $OUT_DIR/fitted.rs, so
 // the library answers without fitting at run time.
 
+#[path = "src/compressibility.rs"]
+#[allow(dead_code)]
+mod compressibility;
 #[path = "src/fit.rs"]
 #[allow(dead_code)]
 mod fit;
@@ -24,7 +27,21 @@ fn main() {
     }
     println!("cargo:rerun-if-changed=src/fit.rs");
     println!("cargo:rerun-if-changed=src/table.rs");
-    if let Err(e) = run(&critical_path, &branches_path) {
+    println!("cargo:rerun-if-changed=src/compressibility.rs");
+    for f in [
+        "compressibility.csv",
+        "critical_compressibility.csv",
+        "compressibility.meta.json",
+    ] {
+        println!("cargo:rerun-if-changed={}", data.join(f).display());
+    }
+    // The compressible-slab tables: parsed (and cross-validated) exactly as at run time.
+    let compressible = compressibility::Compressibility::from_tables(
+        compressibility::SHIFT_CSV,
+        compressibility::CRITICAL_CSV,
+    )
+    .map_err(|e| e.to_string());
+    if let Err(e) = compressible.and_then(|_| run(&critical_path, &branches_path)) {
         eprintln!("error: {e}");
         // Cargo shows the script's stderr when it fails; this line is the reason.
         println!("cargo::error={e}");

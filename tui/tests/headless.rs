@@ -69,6 +69,7 @@ fn preset_qc(gap_factor: f64) -> f64 {
         gap: p.gap * gap_factor,
         modulus: p.modulus,
         viscosity: p.viscosity,
+        slab: Default::default(),
     };
     calc::cutoff(&d, s).unwrap().critical_flux
 }

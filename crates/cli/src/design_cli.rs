@@ -2,7 +2,7 @@
 //! a [`Query`] for softfuse-design, and its report printed as text or JSON. No physics.
 
 use clap::{Args, ValueEnum};
-use softfuse_design::calc::{self, Param};
+use softfuse_design::calc::{self, Param, SlabMaterial};
 use softfuse_design::query::{self, Query};
 use softfuse_design::units::{self, Kind, UnitSystem};
 use softfuse_design::{DesignError, DesignReport, materials};
@@ -27,7 +27,8 @@ pub struct DesignArgs {
     /// Shear modulus G of the slab (e.g. 880Pa, or sylgard527).
     #[arg(long, allow_hyphen_values = true)]
     pub modulus: Option<String>,
-    /// Fluid viscosity mu (e.g. 1mPa.s, or water, glycerol).
+    /// Fluid viscosity mu (e.g. 1mPa.s, or water, glycerol, or a mixture by composition and
+    /// temperature: glycerol:85%@22C, glycerol:0.85@22C+-2C, water@25C; Cheng 2008).
     #[arg(long, allow_hyphen_values = true)]
     pub viscosity: Option<String>,
     /// Operating flux Q: adds the operating point (e.g. 20mL/min).
@@ -42,6 +43,13 @@ pub struct DesignArgs {
     /// Fluid density for the Reynolds-number check [default: the fluid's, else water].
     #[arg(long, allow_hyphen_values = true)]
     pub density: Option<String>,
+    /// Bulk modulus K of the slab (e.g. 1.5GPa): C(A, kappa) with kappa = G/K replaces the
+    /// incompressible C(A) [default: incompressible assumed].
+    #[arg(long, allow_hyphen_values = true, conflicts_with = "poisson")]
+    pub bulk_modulus: Option<String>,
+    /// Poisson ratio of the slab in [0.4516, 0.5] (e.g. 0.4999), instead of --bulk-modulus.
+    #[arg(long, allow_hyphen_values = true)]
+    pub poisson: Option<String>,
     /// Units of the human output (JSON is always SI).
     #[arg(long, value_enum, default_value_t = UnitsArg::Eng)]
     pub units: UnitsArg,
@@ -146,6 +154,17 @@ impl DesignArgs {
         if let Some(r) = &self.inlet_radius {
             q.inlet_radius = Some(units::parse("inlet-radius", Kind::Length, r)?);
         }
+        if let Some(k) = &self.bulk_modulus {
+            q.slab = SlabMaterial::BulkModulus(units::parse("bulk-modulus", Kind::Pressure, k)?);
+        }
+        if let Some(nu) = &self.poisson {
+            let v: f64 = nu.trim().parse().map_err(|_| DesignError::Input {
+                field: "poisson",
+                given: nu.chars().take(40).collect(),
+                reason: "expected a Poisson ratio in [0.4516, 0.5], e.g. 0.4999".into(),
+            })?;
+            q.slab = SlabMaterial::Poisson(v);
+        }
         if let Some(d) = &self.density {
             q.density = Some(units::parse("density", Kind::Density, d)?);
         }
@@ -179,7 +198,10 @@ pub fn text(r: &DesignReport, sys: UnitSystem, title: &str) -> String {
         let origin = match i.source {
             query::Source::Given => String::new(),
             query::Source::Preset => format!("  (preset {})", r.inputs.preset.unwrap_or("?")),
-            query::Source::Material => format!("  ({})", i.material.unwrap_or("material")),
+            query::Source::Material => format!(
+                "  ({})",
+                i.fluid.as_deref().or(i.material).unwrap_or("material")
+            ),
             query::Source::Solved => "  <- solved for".to_string(),
         };
         let _ = writeln!(

@@ -4,6 +4,7 @@
 //! what it accepts, exit code 2) and the formatting of results as text, CSV or JSON. It
 //! computes no physics: every number comes from softfuse-solver.
 
+mod compressible_table;
 mod design_cli;
 mod report;
 mod surrogate_report;
@@ -152,6 +153,10 @@ struct TableArgs {
     /// No progress on stderr.
     #[arg(long)]
     quiet: bool,
+    /// Generate the compressible-slab tables instead (shift of C with kappa = G/K and
+    /// the critical compressibility kappa*(A)); a few minutes on 2 cores.
+    #[arg(long)]
+    compressible: bool,
 }
 
 /// What every solver command needs: the slab and the mesh.
@@ -587,6 +592,14 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 Some(n) => n,
                 None => cores,
             };
+            if args.compressible {
+                for path in compressible_table::run(&args.out, mesh, threads, args.quiet)
+                    .map_err(Failure::Output)?
+                {
+                    println!("{}", path.display());
+                }
+                return Ok(());
+            }
             let run = table::TableRun {
                 out_dir: args.out,
                 mesh,

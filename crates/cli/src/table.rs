@@ -339,7 +339,7 @@ fn branches_csv(branches: &[(Geometry, Vec<BranchPoint>, f64)]) -> String {
     s
 }
 
-fn git_commit() -> Option<String> {
+pub(crate) fn git_commit() -> Option<String> {
     let out = std::process::Command::new("git")
         .args(["rev-parse", "HEAD"])
         .output()
@@ -360,7 +360,7 @@ fn git_commit() -> Option<String> {
 }
 
 /// The current UTC time as ISO 8601, from the system clock (no date crate needed).
-fn utc_now() -> String {
+pub(crate) fn utc_now() -> String {
     let secs = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
         .map_or(0, |d| d.as_secs());

@@ -73,7 +73,32 @@ impl Param {
     }
 }
 
-/// The five inputs of Eq. 5, in SI.
+/// How compressible the slab is: not given (incompressible assumed, as in the paper),
+/// or its bulk modulus or Poisson ratio.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+#[serde(rename_all = "snake_case", tag = "given", content = "value")]
+pub enum SlabMaterial {
+    /// Not given: incompressible (`nu = 1/2`) assumed.
+    #[default]
+    Incompressible,
+    /// Bulk modulus `K` (Pa); `kappa = G/K` follows the shear modulus.
+    BulkModulus(f64),
+    /// Poisson ratio `nu`; `kappa = 3 (1 - 2 nu)/(2 (1 + nu))`, whatever `G`.
+    Poisson(f64),
+}
+
+impl SlabMaterial {
+    /// The compressibility `kappa = G/K` for shear modulus `modulus`.
+    pub fn compressibility(&self, modulus: f64) -> f64 {
+        match *self {
+            SlabMaterial::Incompressible => 0.0,
+            SlabMaterial::BulkModulus(k) => modulus / k,
+            SlabMaterial::Poisson(nu) => 3.0 * (1.0 - 2.0 * nu) / (2.0 * (1.0 + nu)),
+        }
+    }
+}
+
+/// The five inputs of Eq. 5, in SI, and the slab's compressibility.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Design {
     /// `R_o` (m).
@@ -86,9 +111,16 @@ pub struct Design {
     pub modulus: f64,
     /// `mu` (Pa s).
     pub viscosity: f64,
+    /// Bulk modulus or Poisson ratio of the slab, if given.
+    pub slab: SlabMaterial,
 }
 
 impl Design {
+    /// `kappa = G/K` of the slab (0 when incompressibility is assumed).
+    pub fn compressibility(&self) -> f64 {
+        self.slab.compressibility(self.modulus)
+    }
+
     pub fn get(&self, p: Param) -> f64 {
         match p {
             Param::Radius => self.radius,
@@ -147,6 +179,29 @@ impl Design {
                 });
             }
         }
+        let kappa = self.compressibility();
+        let max = softfuse_solver::material::MAX_COMPRESSIBILITY;
+        match self.slab {
+            SlabMaterial::BulkModulus(k) if !(k.is_finite() && kappa <= max) => {
+                return Err(DesignError::Input {
+                    field: "bulk-modulus",
+                    given: units::format(Kind::Pressure, k, UnitSystem::Engineering),
+                    reason: format!(
+                        "must be at least {max_inv} times the shear modulus ({}), i.e. G/K <= {max}",
+                        units::format(Kind::Pressure, self.modulus * 10.0, UnitSystem::Engineering),
+                        max_inv = 1.0 / max
+                    ),
+                });
+            }
+            SlabMaterial::Poisson(nu) if !(nu.is_finite() && nu <= 0.5 && kappa <= max) => {
+                return Err(DesignError::Input {
+                    field: "poisson",
+                    given: format!("{nu}"),
+                    reason: "must lie in [0.4516, 0.5] (G/K <= 0.1; 0.5 = incompressible)".into(),
+                });
+            }
+            _ => {}
+        }
         Ok(())
     }
 }
@@ -168,13 +223,35 @@ pub struct Cutoff {
     pub log_slope: f64,
     /// The critical FSI parameter `F_c = C A`.
     pub critical_fsi: f64,
+    /// Compressibility `kappa = G/K` used (0: incompressible).
+    pub compressibility: f64,
+    /// The shift of `C` by compressibility, `C = C(A, 0) (1 + delta)` (None when
+    /// incompressibility is assumed).
+    pub compressibility_shift: Option<softfuse_surrogate::compressibility::Shift>,
 }
 
 /// Q_c of a design (the design must be valid).
 pub fn cutoff(design: &Design, s: &Surrogate) -> Result<Cutoff, DesignError> {
     design.validate()?;
     let a = design.aspect_ratio();
-    let c = s.critical_constant(a)?;
+    let c0 = s.critical_constant(a)?;
+    let kappa = design.compressibility();
+    let (c, shift) = match design.slab {
+        SlabMaterial::Incompressible => (c0, None),
+        _ => {
+            let sh = softfuse_surrogate::compressibility::embedded().shift(a, kappa)?;
+            // C = C0 (1 + delta): the band carries both C0's and delta's.
+            let table_error = c0.table_error * (1.0 + sh.delta) + c0.value * sh.error;
+            let fit_error = c0.fit_error * (1.0 + sh.delta);
+            let c = Estimate {
+                value: c0.value * (1.0 + sh.delta),
+                error: fit_error + table_error,
+                fit_error,
+                table_error,
+            };
+            (c, Some(sh))
+        }
+    };
     let q_star = design.flux_scale();
     Ok(Cutoff {
         aspect_ratio: a,
@@ -184,6 +261,8 @@ pub fn cutoff(design: &Design, s: &Surrogate) -> Result<Cutoff, DesignError> {
         critical_flux_error: c.error * q_star,
         log_slope: s.log_slope(a)?,
         critical_fsi: c.value * a,
+        compressibility: kappa,
+        compressibility_shift: shift,
     })
 }
 
@@ -292,6 +371,20 @@ fn flux_text(q: f64) -> String {
     units::format(Kind::Flux, q, UnitSystem::Engineering)
 }
 
+/// `C(A, kappa)` of `design` at aspect ratio `a` without the band: the incompressible
+/// surrogate's value times `1 + delta` for a compressible slab.
+fn shifted_constant(design: &Design, a: f64, s: &Surrogate) -> Result<f64, DesignError> {
+    let c0 = s.critical_constant_value(a);
+    Ok(match design.slab {
+        SlabMaterial::Incompressible => c0,
+        _ => {
+            let sh = softfuse_surrogate::compressibility::embedded()
+                .shift(a, design.compressibility())?;
+            c0 * (1.0 + sh.delta)
+        }
+    })
+}
+
 /// Solves for `p` so that `Q_c = target`, the other four parameters taken from `base`
 /// (its value of `p` is ignored).
 pub fn size(base: &Design, p: Param, target: f64, s: &Surrogate) -> Result<Sizing, DesignError> {
@@ -306,24 +399,36 @@ pub fn size(base: &Design, p: Param, target: f64, s: &Surrogate) -> Result<Sizin
     base.with(p, 1.0).validate()?;
     match p {
         Param::Gap | Param::Modulus | Param::Viscosity => {
-            // A does not involve p: C is fixed and Eq. 5 inverts in closed form.
+            // A does not involve p: Eq. 5 inverts in closed form, Q_c ~ p^n. With a given
+            // bulk modulus, kappa = G/K moves with the modulus, so C(A, kappa) is updated
+            // by fixed-point iteration (the shift is a few per cent at most: it converges
+            // in a handful of steps); otherwise one step is exact.
             let a = base.radius / base.depth;
-            let c = s.critical_constant(a)?.value;
-            // Q_c at p = 1 (in SI) scales as p^n.
-            let unit = base.with(p, 1.0);
-            let q1 = c * unit.flux_scale();
             let n = match p {
                 Param::Gap => 4.0,
                 Param::Modulus => 1.0,
                 _ => -1.0,
             };
-            let value = (target / q1).powf(1.0 / n);
+            let mut value = 1.0;
+            let mut design = base.with(p, value);
+            for _ in 0..50 {
+                let c = shifted_constant(&design, a, s)?;
+                let q1 = c * base.with(p, 1.0).flux_scale();
+                let next = (target / q1).powf(1.0 / n);
+                let done = (next - value).abs() <= 1e-14 * next;
+                value = next;
+                design = base.with(p, value);
+                if done {
+                    break;
+                }
+            }
+            design.validate()?;
             Ok(Sizing {
                 parameter: p,
                 value,
                 alternatives: vec![],
                 target,
-                design: base.with(p, value),
+                design,
                 method: "closed form (A does not change)",
             })
         }
@@ -347,9 +452,11 @@ fn size_through_aspect(
             _ => base.with(Param::Depth, base.radius / a),
         }
     };
+    // NaN where the design has no cutoff at this A (compressible slab beyond kappa*).
     let g = |a: f64| -> f64 {
         let d = at(a);
-        (s.critical_constant_value(a) * d.flux_scale()).ln() - target.ln()
+        let c = shifted_constant(&d, a, s).unwrap_or(f64::NAN);
+        (c * d.flux_scale()).ln() - target.ln()
     };
     const N: usize = 600;
     let grid: Vec<f64> = (0..=N)
@@ -363,7 +470,7 @@ fn size_through_aspect(
             roots.push(grid[k]);
             continue;
         }
-        if g0.signum() != g1.signum() && g1 != 0.0 {
+        if g0.is_finite() && g1.is_finite() && g0.signum() != g1.signum() && g1 != 0.0 {
             let (mut lo, mut hi, mut glo) = (grid[k].ln(), grid[k + 1].ln(), g0);
             for _ in 0..200 {
                 let mid = 0.5 * (lo + hi);

@@ -100,6 +100,7 @@ pub fn check(
             ),
         });
     }
+    w.extend(compressibility(design, cut));
     if let Some(o) = operating
         && o.chokes
     {
@@ -110,6 +111,72 @@ pub fn check(
                 o.flux_ratio
             ),
         });
+    }
+    w
+}
+
+/// The slab's compressibility: what assuming incompressibility hides, or what the given
+/// bulk modulus does to the cutoff. Every number comes from the compressible-slab tables
+/// (`data/compressibility.csv`, `data/critical_compressibility.csv`); none is a material
+/// property.
+pub fn compressibility(design: &Design, cut: &Cutoff) -> Vec<Warning> {
+    let table = softfuse_surrogate::compressibility::embedded();
+    let a = cut.aspect_ratio;
+    let (kappa_star, _) = table.critical(a);
+    let pa = |v: f64| units::format(Kind::Pressure, v, UnitSystem::Engineering);
+    let mut w = Vec::new();
+    match (design.slab, cut.compressibility_shift) {
+        (crate::calc::SlabMaterial::Incompressible, _) => {
+            // d(delta)/d(kappa) near 0 from the table: the cost of the assumption.
+            let per = table
+                .shift(a, 1e-5)
+                .map(|s| s.delta / 1e-5)
+                .unwrap_or(f64::NAN);
+            w.push(Warning {
+                code: "compressibility_assumed",
+                message: format!(
+                    "the slab is assumed incompressible (nu = 1/2); a finite bulk modulus K raises Q_c by about {:.2} % per 1e-4 of G/K here, and leaves no cutoff at all once G/K exceeds kappa* = {kappa_star:.2e} (for G = {}: K below {}); give --bulk-modulus or --poisson",
+                    per * 1e-4 * 100.0,
+                    pa(design.modulus),
+                    pa(design.modulus / kappa_star)
+                ),
+            });
+        }
+        (_, Some(shift)) => {
+            let band = cut.critical_constant.error / cut.critical_constant.value;
+            if shift.delta > band {
+                w.push(Warning {
+                    code: "compressibility",
+                    message: format!(
+                        "the slab's compressibility G/K = {:.2e} raises Q_c by {:.3} % (+/- {:.3} %), more than the surrogate band of the incompressible value; the fold disappears at G/K = {kappa_star:.2e}; above Q_c a compressible slab does not seal completely but jumps to a nearly closed, throttling steady state (README, compressible slab)",
+                        cut.compressibility,
+                        100.0 * shift.delta,
+                        100.0 * shift.error,
+                    ),
+                });
+            }
+            if cut.compressibility > 0.5 * kappa_star {
+                w.push(Warning {
+                    code: "near_no_cutoff",
+                    message: format!(
+                        "G/K = {:.2e} is {:.0} % of kappa* = {kappa_star:.2e}, where the cutoff disappears: a softer bulk response (K below {}) leaves a cell that throttles instead of choking",
+                        cut.compressibility,
+                        100.0 * cut.compressibility / kappa_star,
+                        pa(design.modulus / kappa_star)
+                    ),
+                });
+            }
+            if shift.extrapolated_in_aspect {
+                w.push(Warning {
+                    code: "compressibility_aspect",
+                    message: format!(
+                        "A = {a:.4} lies outside the compressible table's aspect ratios {:?}: the shift of the nearest tabulated A is used",
+                        table.aspect_range()
+                    ),
+                });
+            }
+        }
+        _ => {}
     }
     w
 }

@@ -22,6 +22,9 @@ pub enum DesignError {
     /// The design lies outside what the surrogate covers.
     #[error("{0}")]
     Surrogate(#[from] SurrogateError),
+    /// The slab's compressibility leaves no cutoff, or one too close to vanishing.
+    #[error("bulk-modulus: {0}")]
+    Compressibility(#[from] softfuse_surrogate::compressibility::CompressibilityError),
     /// No design in the valid range reaches the target.
     #[error("{field}: no value gives Q_c = {target}: {reason}")]
     NoSolution {

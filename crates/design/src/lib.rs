@@ -10,6 +10,7 @@
 pub mod calc;
 pub mod checks;
 pub mod error;
+pub mod fluids;
 pub mod materials;
 pub mod profile;
 pub mod query;

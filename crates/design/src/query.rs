@@ -7,6 +7,7 @@ use crate::calc::{
 };
 use crate::checks::{self, Warning};
 use crate::error::DesignError;
+use crate::fluids::{self, Mixture};
 use crate::materials::{self, Material, Preset};
 use crate::units::{self, Kind};
 use crate::verify::{TransientCheck, Verification};
@@ -35,6 +36,18 @@ pub struct Field {
     pub source: Source,
     /// A named material's range (the tolerance unless `--tol` sets one).
     pub material: Option<&'static Material>,
+    /// A fluid given by composition and temperature (viscosity only).
+    pub mixture: Option<Mixture>,
+}
+
+impl Field {
+    /// The range the value is known to lie in (a named material's, or a mixture's over
+    /// its temperature tolerance): the tolerance unless `--tol` sets one.
+    pub fn range(&self) -> Option<(f64, f64)> {
+        self.material
+            .and_then(|m| m.range)
+            .or_else(|| self.mixture.and_then(|m| m.viscosity_range()))
+    }
 }
 
 /// Parses a field typed by the user: a quantity with units, or a material name for the
@@ -45,6 +58,17 @@ pub fn parse_field(p: Param, text: &str) -> Result<Field, DesignError> {
             value: m.nominal,
             source: Source::Material,
             material: Some(m),
+            mixture: None,
+        });
+    }
+    if p == Param::Viscosity
+        && let Some(m) = fluids::parse_fluid(text)?
+    {
+        return Ok(Field {
+            value: m.viscosity(),
+            source: Source::Material,
+            material: None,
+            mixture: Some(m),
         });
     }
     let value = units::parse(p.name(), p.kind(), text).map_err(|e| match (e, p) {
@@ -73,6 +97,7 @@ pub fn parse_field(p: Param, text: &str) -> Result<Field, DesignError> {
         value,
         source: Source::Given,
         material: None,
+        mixture: None,
     })
 }
 
@@ -90,6 +115,8 @@ pub struct Query {
     pub inlet_radius: Option<f64>,
     pub density: Option<f64>,
     pub preset: Option<&'static Preset>,
+    /// The slab's bulk modulus or Poisson ratio, if given.
+    pub slab: crate::calc::SlabMaterial,
 }
 
 fn index(p: Param) -> usize {
@@ -113,6 +140,7 @@ impl Query {
             gap: preset.gap,
             modulus: preset.modulus,
             viscosity: preset.viscosity,
+            slab: Default::default(),
         };
         for p in Param::ALL {
             if self.field(p).is_none() {
@@ -122,6 +150,7 @@ impl Query {
                         value: d.get(p),
                         source: Source::Preset,
                         material: None,
+                        mixture: None,
                     }),
                 );
             }
@@ -132,9 +161,11 @@ impl Query {
     fn density(&self) -> f64 {
         self.density
             .or_else(|| {
-                self.field(Param::Viscosity)
-                    .and_then(|f| f.material)
-                    .and_then(|m| m.density)
+                self.field(Param::Viscosity).and_then(|f| {
+                    f.material
+                        .and_then(|m| m.density)
+                        .or(f.mixture.map(|m| m.density()))
+                })
             })
             .or(self.preset.map(|p| p.density))
             .unwrap_or(DEFAULT_DENSITY)
@@ -162,6 +193,9 @@ pub struct InputReport {
     pub source: Source,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub material: Option<&'static str>,
+    /// A fluid by composition and temperature, described with its sources.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fluid: Option<String>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -306,6 +340,7 @@ pub fn evaluate(q: &Query, s: &Surrogate) -> Result<Evaluation, DesignError> {
         gap: f64::NAN,
         modulus: f64::NAN,
         viscosity: f64::NAN,
+        slab: q.slab,
     };
     for p in Param::ALL {
         match q.field(p) {
@@ -350,11 +385,7 @@ pub fn evaluate(q: &Query, s: &Surrogate) -> Result<Evaluation, DesignError> {
         if tols.iter().any(|t| t.parameter == p) || Some(p) == q.solve_for {
             continue;
         }
-        if let Some(Field {
-            material: Some(m), ..
-        }) = q.field(p)
-            && let Some((lo, hi)) = m.range
-        {
+        if let Some((lo, hi)) = q.field(p).and_then(|f| f.range()) {
             tols.push(Tolerance {
                 parameter: p,
                 low: lo,
@@ -432,6 +463,7 @@ fn build_report(
                 f.map_or(Source::Given, |f| f.source)
             },
             material: f.and_then(|f| f.material).map(|m| m.name),
+            fluid: f.and_then(|f| f.mixture).map(|m| m.describe()),
         }
     };
     let sens = calc::sensitivities(cut);

@@ -31,6 +31,7 @@ fn random_design(rng: &mut Rng) -> Design {
         gap: rng.log_uniform(10e-6, 2e-3),
         modulus: rng.log_uniform(100.0, 1e6),
         viscosity: rng.log_uniform(1e-4, 10.0),
+        slab: Default::default(),
     }
 }
 

@@ -72,6 +72,9 @@ impl MeshSummary {
     }
 }
 
+/// Largest continuation step for a compressible slab (see [`SteadyProblem::compressible`]).
+pub const COMPRESSIBLE_MAX_STEP: f64 = 0.01;
+
 /// Tolerances and step sizes of the steady solver.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SteadySettings {
@@ -210,19 +213,20 @@ impl SteadyProblem {
         Self::with_slab(geometry, Slab::INCOMPRESSIBLE, spec, grading, settings)
     }
 
-    /// The problem for a slab of compressibility `slab` with default grading and settings.
+    /// The problem for a slab of compressibility `slab` with default grading and settings,
+    /// except that a compressible slab continues in steps of at most
+    /// [`COMPRESSIBLE_MAX_STEP`]: near `kappa*` the fold and the minimum after it lie
+    /// closer together than the default step, which could step over both.
     pub fn compressible(
         geometry: Geometry,
         slab: Slab,
         spec: MeshSpec,
     ) -> Result<Self, SolverError> {
-        Self::with_slab(
-            geometry,
-            slab,
-            spec,
-            &Grading::default(),
-            SteadySettings::default(),
-        )
+        let mut settings = SteadySettings::default();
+        if !slab.is_incompressible() {
+            settings.max_step = COMPRESSIBLE_MAX_STEP;
+        }
+        Self::with_slab(geometry, slab, spec, &Grading::default(), settings)
     }
 
     /// Meshes, assembles and factorises the slab of material `slab`, and builds the
@@ -548,7 +552,19 @@ impl SteadyProblem {
         let t = Instant::now();
         let mut cont = self.continuation()?;
         let fold = loop {
-            match cont.step()? {
+            let step = match cont.step() {
+                // The bulge parameter degenerates as the bulge slides into the rim corner;
+                // if the flux is still rising there the branch has not folded.
+                Err(SolverError::ContinuationStalled { .. }) if cont.slope() > 0.0 => {
+                    let p = cont.current();
+                    return Err(SolverError::NoFold {
+                        bulge_height: p.bulge_height,
+                        flux: p.flux,
+                    });
+                }
+                other => other?,
+            };
+            match step {
                 Step::Fold(state) => break state,
                 Step::Point(p) if p.bulge_height > 0.995 => {
                     return Err(SolverError::NoFold {

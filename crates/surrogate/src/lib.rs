@@ -11,6 +11,7 @@
 //! * [`fit`]: Chebyshev series in `t = 1/(A + k)`, least squares by linfa, selection by
 //!   leave-one-out error.
 
+pub mod compressibility;
 pub mod fit;
 pub mod table;
 

@@ -1,0 +1,131 @@
+//! The compressible slab in the calculator: incompressibility reproduces today's numbers
+//! exactly, a bulk modulus shifts C by the tabulated amount, beyond kappa* the design is
+//! refused with what the cell does instead, back-solves honour the shift, and fluids by
+//! composition carry their viscosity band.
+
+use softfuse_design::calc::{self, Param, SlabMaterial};
+use softfuse_design::query::{self, Query};
+use softfuse_design::{Design, DesignError, materials};
+use softfuse_surrogate::compressibility;
+
+fn water_cell(slab: SlabMaterial) -> Design {
+    let p = materials::preset("pnas-small").unwrap();
+    Design {
+        radius: p.radius,
+        depth: p.depth,
+        gap: p.gap,
+        modulus: p.modulus,
+        viscosity: p.viscosity,
+        slab,
+    }
+}
+
+#[test]
+fn incompressible_or_zero_kappa_is_todays_cutoff_exactly() {
+    let s = softfuse_design::surrogate::embedded();
+    let plain = calc::cutoff(&water_cell(SlabMaterial::Incompressible), s).unwrap();
+    let c0 = s.critical_constant(plain.aspect_ratio).unwrap();
+    assert_eq!(plain.critical_constant, c0);
+    let nu_half = calc::cutoff(&water_cell(SlabMaterial::Poisson(0.5)), s).unwrap();
+    assert_eq!(
+        nu_half.critical_constant.value.to_bits(),
+        c0.value.to_bits()
+    );
+}
+
+#[test]
+fn a_bulk_modulus_shifts_c_by_the_tabulated_amount() {
+    let s = softfuse_design::surrogate::embedded();
+    let table = compressibility::embedded();
+    // A = 15 is tabulated: the shift at a tabulated kappa equals the table's delta.
+    let rows = table.shift_rows(15.0).unwrap();
+    let (kappa, delta, _) = rows[rows.len() / 2];
+    let design = water_cell(SlabMaterial::BulkModulus(880.0 / kappa));
+    let cut = calc::cutoff(&design, s).unwrap();
+    let c0 = s.critical_constant(15.0).unwrap().value;
+    let got = cut.critical_constant.value / c0 - 1.0;
+    eprintln!("kappa {kappa:e}: delta {got:.6e} vs table {delta:.6e}");
+    assert!((got - delta).abs() < 1e-9 * delta.abs().max(1e-12) + 1e-14);
+    assert!(
+        cut.critical_constant.value > c0,
+        "compressibility raises the cutoff"
+    );
+    // Q_c grows with kappa (a softer bulk response), up to kappa*.
+    let (star, _) = table.critical(15.0);
+    let mut last = c0;
+    for f in [0.1, 0.3, 0.6, 0.9] {
+        let d = water_cell(SlabMaterial::BulkModulus(880.0 / (f * star)));
+        let c = calc::cutoff(&d, s).unwrap().critical_constant.value;
+        assert!(c > last, "{f}: {c} <= {last}");
+        last = c;
+    }
+}
+
+#[test]
+fn beyond_kappa_star_the_design_is_refused_with_what_happens_instead() {
+    let s = softfuse_design::surrogate::embedded();
+    let (star, _) = compressibility::embedded().critical(15.0);
+    let design = water_cell(SlabMaterial::BulkModulus(880.0 / (1.5 * star)));
+    let e = calc::cutoff(&design, s).unwrap_err();
+    let msg = e.to_string();
+    assert!(matches!(e, DesignError::Compressibility(_)), "{e:?}");
+    assert!(e.is_input());
+    assert!(
+        msg.contains("no cutoff") && msg.contains("throttles") && !msg.contains('\n'),
+        "{msg}"
+    );
+    // A bulk modulus below 10 G is refused as an input with the range.
+    let e = calc::cutoff(&water_cell(SlabMaterial::BulkModulus(5000.0)), s).unwrap_err();
+    assert!(e.to_string().contains("bulk-modulus"), "{e}");
+    let e = calc::cutoff(&water_cell(SlabMaterial::Poisson(0.6)), s).unwrap_err();
+    assert!(e.to_string().contains("poisson"), "{e}");
+}
+
+#[test]
+fn back_solves_honour_the_shift() {
+    let s = softfuse_design::surrogate::embedded();
+    let (star, _) = compressibility::embedded().critical(15.0);
+    let k = 880.0 / (0.5 * star);
+    let base = water_cell(SlabMaterial::BulkModulus(k));
+    let target = 30e-6 / 60.0; // 30 mL/min
+    for p in Param::ALL {
+        let z = match calc::size(&base, p, target, s) {
+            Ok(z) => z,
+            Err(e) => panic!("{}: {e}", p.name()),
+        };
+        let q = calc::cutoff(&z.design, s).unwrap().critical_flux;
+        eprintln!(
+            "{}: {} -> Q_c {q:.6e} (target {target:.6e})",
+            p.name(),
+            z.value
+        );
+        assert!(
+            (q - target).abs() < 1e-9 * target,
+            "{}: {q} vs {target}",
+            p.name()
+        );
+    }
+}
+
+#[test]
+fn a_fluid_by_composition_carries_its_viscosity_and_band() {
+    let s = softfuse_design::surrogate::embedded();
+    let mut q = Query::default();
+    q.apply_preset(materials::preset("pnas-small").unwrap());
+    q.set(
+        Param::Viscosity,
+        Some(query::parse_field(Param::Viscosity, "glycerol:85%@22C+-2C").unwrap()),
+    );
+    let ev = query::evaluate(&q, s).unwrap();
+    let mu = softfuse_design::fluids::viscosity(0.85, 22.0);
+    assert_eq!(ev.design.viscosity, mu);
+    let band = ev
+        .band
+        .expect("the temperature tolerance becomes a viscosity tolerance");
+    assert!(
+        band.critical_flux_min < ev.cutoff.critical_flux
+            && ev.cutoff.critical_flux < band.critical_flux_max
+    );
+    let e = query::parse_field(Param::Viscosity, "glycerol:85%@150C").unwrap_err();
+    assert!(e.to_string().starts_with("viscosity"), "{e}");
+}
