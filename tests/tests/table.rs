@@ -50,6 +50,41 @@ fn coarse_spot_solves_agree_with_the_table_within_the_coarse_error() {
     }
 }
 
+/// Below the table the surrogate serves the deep-slab limit `C = K/A^2`: a coarse solve at
+/// A = 0.3 (inside the solver's range, below the table) agrees with it within the coarse
+/// error, like the spot values above.
+#[test]
+fn the_deep_slab_limit_matches_a_solve_below_the_table() {
+    let s = embedded();
+    let aspect = 0.3;
+    let g = Geometry::axisymmetric(aspect).unwrap();
+    let coarse = SteadyProblem::new(g, MeshSpec::coarse())
+        .unwrap()
+        .fold()
+        .unwrap();
+    let default = SteadyProblem::new(g, MeshSpec::default_mesh())
+        .unwrap()
+        .fold()
+        .unwrap();
+    let limit = s.critical_constant(aspect).unwrap();
+    let known = COARSE_ERROR_FACTOR * (coarse.c_crit - default.c_crit).abs() + limit.error;
+    let off = (coarse.c_crit - limit.value).abs();
+    eprintln!(
+        "A = 0.3: coarse {:.6}, default {:.6}, limit {:.6} +/- {:.1e} (C A^2 = {:.6})",
+        coarse.c_crit,
+        default.c_crit,
+        limit.value,
+        limit.error,
+        limit.value * aspect * aspect
+    );
+    assert!(off <= known, "off {off:.2e}, known {known:.2e}");
+    // And the default mesh, far closer, lies inside the limit's own band plus its error.
+    assert!(
+        (default.c_crit - limit.value).abs()
+            <= limit.error + (coarse.c_crit - default.c_crit).abs() / 8.0
+    );
+}
+
 #[test]
 fn default_mesh_reproduces_the_tables_error_column() {
     // c_err = |C_default - C_fine|; the default-mesh value is in the file as c_default.

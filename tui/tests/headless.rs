@@ -184,14 +184,15 @@ fn an_invalid_entry_is_marked_and_explained_inline() {
     clear_field(&mut app);
     type_str(&mut app, "100um");
     assert!(text(&app).contains(&format!("cutoff Q_c = {}", flux(preset_qc(1.0)))));
-    // Out of the surrogate's range: the reason, not a number.
+    // A design that cannot be evaluated (a 0.5 mm cell, a valid deep slab, cannot hold the
+    // 1.5 mm inlet): the reason, not a number.
     key(&mut app, KeyCode::Up);
     key(&mut app, KeyCode::Up); // radius
     clear_field(&mut app);
     type_str(&mut app, "0.5mm");
     let t = text(&app);
     assert!(
-        t.contains("outside the") && t.contains("valid range [0.5, inf]"),
+        t.contains("inlet-radius") && t.contains("must be smaller than the radius"),
         "{t}"
     );
     assert!(!t.contains("cutoff Q_c ="));

@@ -43,7 +43,13 @@ pub fn json(s: &Surrogate) -> anyhow::Result<Value> {
     Ok(json!({
         "model": "ln y = sum_k c_k T_k(x), x = 2 (t - t_min)/(t_max - t_min) - 1, t = 1/(A + shift)",
         "fitted_with": "linfa-linear ordinary least squares; shift and degree chosen by leave-one-out",
-        "valid_aspect_min": s.min_aspect(),
+        "valid_aspect_min": 0.0,
+        "tabulated_aspect_min": s.min_aspect(),
+        "deep_slab_limit": {
+            "c_times_a_squared": s.deep_slab_constant().value,
+            "error": s.deep_slab_constant().error,
+            "used_below": s.min_aspect(),
+        },
         "valid_aspect_max": "inf",
         "table": {
             "file": "data/critical_constant.csv",
@@ -95,7 +101,14 @@ pub fn text(s: &Surrogate) -> anyhow::Result<String> {
         out,
         "       (linfa least squares; k and the degree chosen by leave-one-out; errors relative)"
     );
-    let _ = writeln!(out, "valid for A in [{}, inf]", s.min_aspect());
+    let k = s.deep_slab_constant();
+    let _ = writeln!(
+        out,
+        "valid for every A > 0: tabulated for A in [{}, inf]; below, the deep-slab limit C = {:.6}/A^2 (+/- {:.1e})",
+        s.min_aspect(),
+        k.value,
+        k.error
+    );
     out.push_str(&quality_line(s.critical_quality()));
     out.push_str(&quality_line(s.bulge_quality()));
     out.push_str(&quality_line(s.layer_quality()));

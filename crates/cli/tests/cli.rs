@@ -202,7 +202,12 @@ fn surrogate_reports_model_errors_and_residuals() {
     let o = softfuse(&["surrogate"]);
     assert!(o.status.success());
     let text = stdout(&o);
-    assert!(text.contains("leave-one-out max") && text.contains("valid for A in [0.5, inf]"));
+    assert!(
+        text.contains("leave-one-out max")
+            && text.contains("tabulated for A in [0.5, inf]")
+            && text.contains("deep-slab limit C = 13.86"),
+        "{text}"
+    );
     assert!(
         text.lines().any(|l| l.trim_start().starts_with("8.57 ")),
         "{text}"

@@ -225,9 +225,29 @@ fn bad_design_input_is_one_line_exit_2() {
             "modulus",
         ),
         (&["qc", "--radius", "30mm"], "depth"),
+        // A = 0.05 is a valid deep slab (the deep-slab limit), but the default 1.5 mm
+        // inlet does not fit inside a 0.1 mm cell.
         (
             &["qc", "--preset", "pnas-small", "--radius", "0.1mm"],
-            "aspect ratio",
+            "inlet-radius",
+        ),
+        (
+            &["qc", "--preset", "pnas-small", "--bulk-modulus", "2MPa"],
+            "bulk-modulus",
+        ),
+        (
+            &["qc", "--preset", "pnas-small", "--poisson", "0.3"],
+            "poisson",
+        ),
+        (
+            &[
+                "qc",
+                "--preset",
+                "pnas-small",
+                "--viscosity",
+                "glycerol:85%@150C",
+            ],
+            "viscosity",
         ),
         (&["qc", "--preset", "pnas-small", "--tol", "gap"], "tol"),
         (

@@ -348,9 +348,10 @@ pub fn operating_point(
     })
 }
 
-/// Range of aspect ratios back-solves search (the surrogate's lower end; the solver's
-/// upper limit, so every answer can be verified).
-pub const SEARCH_ASPECT: (f64, f64) = (0.5, 1000.0);
+/// Range of aspect ratios back-solves search: down to deep slabs (below the table the
+/// deep-slab limit `C = K/A^2` holds, and `Q_c` no longer depends on the depth), up to the
+/// solver's limit, so every answer can be verified.
+pub const SEARCH_ASPECT: (f64, f64) = (0.01, 1000.0);
 
 /// A back-solved parameter.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -444,7 +445,7 @@ fn size_through_aspect(
     target: f64,
     s: &Surrogate,
 ) -> Result<Sizing, DesignError> {
-    let (a_lo, a_hi) = (SEARCH_ASPECT.0.max(s.min_aspect()), SEARCH_ASPECT.1);
+    let (a_lo, a_hi) = SEARCH_ASPECT;
     // The design at aspect ratio A with the other length held.
     let at = |a: f64| -> Design {
         match p {

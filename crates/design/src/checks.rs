@@ -67,6 +67,16 @@ pub fn check(
         }
     }
     let a = cut.aspect_ratio;
+    if a < s.min_aspect() {
+        w.push(Warning {
+            code: "deep_slab",
+            message: format!(
+                "A = {a:.4} lies below the table (A >= {}): the deep-slab limit C = {:.5}/A^2 is used, where Q_c = C A^2 2 pi G b^4/(12 mu R_o) no longer depends on the depth",
+                s.min_aspect(),
+                s.deep_slab_constant().value
+            ),
+        });
+    }
     let max_tab = s.max_finite_aspect();
     if a > max_tab {
         w.push(Warning {
@@ -126,6 +136,16 @@ pub fn compressibility(design: &Design, cut: &Cutoff) -> Vec<Warning> {
     let pa = |v: f64| units::format(Kind::Pressure, v, UnitSystem::Engineering);
     let mut w = Vec::new();
     match (design.slab, cut.compressibility_shift) {
+        (crate::calc::SlabMaterial::Incompressible, _) if a < table.aspect_range().0 => {
+            w.push(Warning {
+                code: "compressibility_assumed",
+                message: format!(
+                    "the slab is assumed incompressible (nu = 1/2); this deep cell (A = {a:.3}) is more sensitive to compressibility than the tabulated ones: the cutoff disappears below G/K = {:.2e} already at A = {} and at a smaller G/K here",
+                    table.critical_rows()[0].1,
+                    table.aspect_range().0
+                ),
+            });
+        }
         (crate::calc::SlabMaterial::Incompressible, _) => {
             // d(delta)/d(kappa) near 0 from the table: the cost of the assumption.
             let per = table

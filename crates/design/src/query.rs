@@ -229,6 +229,8 @@ pub struct CriticalConstantReport {
     pub fit_error: f64,
     pub table_error: f64,
     pub valid_aspect_min: f64,
+    /// Below this A the deep-slab limit `C = K/A^2` is used.
+    pub tabulated_aspect_min: f64,
     pub valid_aspect_max: &'static str,
 }
 
@@ -495,7 +497,8 @@ fn build_report(
             error: cut.critical_constant.error,
             fit_error: cut.critical_constant.fit_error,
             table_error: cut.critical_constant.table_error,
-            valid_aspect_min: s.min_aspect(),
+            valid_aspect_min: 0.0,
+            tabulated_aspect_min: s.min_aspect(),
             valid_aspect_max: "inf",
         },
         flux_scale: si(Kind::Flux, cut.flux_scale),

@@ -416,3 +416,153 @@ fn the_2d_layer_refuses_compressibility_with_the_reason() {
     assert!(e.is_input());
     assert!(e.to_string().contains("finite aspect ratio"), "{e}");
 }
+
+/// Where compressibility acts: at the same flux (0.95 F_c of the incompressible cell), the
+/// compressible slab's surface differs from the incompressible one mostly under the bulge,
+/// within half a depth of the wall, by a profile that does not depend on A (the rim
+/// boundary layer), and by far more than the local column compression there: the bulge
+/// loses the material that the high solid pressure of the rim layer compresses.
+#[test]
+fn compressibility_acts_in_the_rim_layer_independently_of_a() {
+    let kappa = 2e-4;
+    let profile = |a: f64| -> (Vec<(f64, f64)>, f64) {
+        let g = Geometry::axisymmetric(a).unwrap();
+        let p0 = SteadyProblem::new(g, MeshSpec::coarse()).unwrap();
+        let f = 0.95 * p0.fold().unwrap().f_crit;
+        let s0 = p0.solve_at_flux(f, None).unwrap();
+        let slab = Slab::compressible(kappa).unwrap();
+        let p1 = SteadyProblem::compressible(g, slab, MeshSpec::coarse()).unwrap();
+        let s1 = p1.solve_at_flux(f, Some(&s0.deflection)).unwrap();
+        let dw: Vec<(f64, f64)> = p0
+            .nodes()
+            .iter()
+            .zip(s1.deflection.iter().zip(&s0.deflection))
+            .map(|(r, (a1, a0))| (a - r, a1 - a0))
+            .collect();
+        // The local column compression at the bulge: (G/lambda) int p dz under it.
+        let mesh = Mesh::new(g, MeshSpec::coarse(), &Grading::default()).unwrap();
+        let op = SlabOperator::with_slab(mesh.clone(), slab).unwrap();
+        let h = p1.coupling().load_per_flux(&s1.deflection).unwrap();
+        let mut load = vec![0.0; op.n_total()];
+        for (i, hi) in h.iter().enumerate() {
+            load[2 * i + 1] = f * hi;
+        }
+        let field = op.solve(&load, None);
+        let n_ps = mesh.n_s() + 1;
+        let (x_peak, _) =
+            dw.iter().fold(
+                (0.0, 0.0_f64),
+                |b, &(x, d)| if d.abs() > b.1 { (x, d.abs()) } else { b },
+            );
+        let i = (0..n_ps)
+            .min_by(|p, q| {
+                (a - mesh.s_vertices[*p] - x_peak)
+                    .abs()
+                    .total_cmp(&(a - mesh.s_vertices[*q] - x_peak).abs())
+            })
+            .unwrap();
+        let column: f64 = (0..mesh.n_z())
+            .map(|j| {
+                let dz = mesh.z_vertices[j + 1] - mesh.z_vertices[j];
+                0.5 * dz * (field.pressure[j * n_ps + i] + field.pressure[(j + 1) * n_ps + i])
+            })
+            .sum();
+        (dw, slab.inverse_lame_ratio() * column)
+    };
+    let (near, col_near) = profile(8.57);
+    let (wide, col_wide) = profile(30.0);
+    let peak = |d: &[(f64, f64)]| {
+        d.iter().fold(
+            (0.0, 0.0_f64),
+            |b, &(x, v)| if v.abs() > b.1 { (x, v.abs()) } else { b },
+        )
+    };
+    let (x8, d8) = peak(&near);
+    let (x30, d30) = peak(&wide);
+    eprintln!(
+        "dw peak {d8:.3e} at A - r = {x8:.3} (A = 8.57), {d30:.3e} at {x30:.3} (A = 30); column compression {col_near:.2e}, {col_wide:.2e}"
+    );
+    assert!(
+        x8 < 0.5 && x30 < 0.5,
+        "the change sits under the bulge: {x8}, {x30}"
+    );
+    assert!(
+        (d8 - d30).abs() < 0.1 * d8,
+        "the same in both cells: {d8} vs {d30}"
+    );
+    assert!(
+        d8 > 3.0 * col_near.abs(),
+        "more than local compression: {d8} vs {col_near}"
+    );
+    // Compressibility lowers the bulge (positive dw = surface pushed into the slab).
+    let at = |d: &[(f64, f64)], x: f64| {
+        d.iter()
+            .min_by(|p, q| (p.0 - x).abs().total_cmp(&(q.0 - x).abs()))
+            .unwrap()
+            .1
+    };
+    assert!(at(&near, x8) > 0.0);
+    for x in [0.1, 0.2, 0.4] {
+        let (u, v) = (at(&near, x), at(&wide, x));
+        assert!(
+            (u - v).abs() < 0.15 * u.abs().max(v.abs()),
+            "A - r = {x}: {u} vs {v}"
+        );
+    }
+}
+
+/// Above its cutoff a compressible slab (kappa < kappa*) does not choke: the time run
+/// leaves the ghost of the fold and settles on the upper branch, a nearly closed,
+/// throttling steady state that the steady solver confirms; the incompressible slab at the
+/// same overload chokes.
+#[test]
+fn above_the_cutoff_a_compressible_slab_settles_in_a_throttled_state() {
+    use softfuse_solver::transient::{Outcome, Supply, TransientSettings, simulate};
+    let g = Geometry::axisymmetric(8.57).unwrap();
+    let slab = Slab::compressible(2e-4).unwrap();
+    let problem = SteadyProblem::compressible(g, slab, MeshSpec::coarse()).unwrap();
+    let fc = problem.fold().unwrap().f_crit;
+    let run = simulate(
+        &problem,
+        Supply::Flux(1.05 * fc),
+        TransientSettings::default(),
+    )
+    .unwrap();
+    let last = run.samples.last().unwrap();
+    eprintln!(
+        "kappa 2e-4, 1.05 F_c: {:?}, final min gap {:.4}, outflux {:.6} vs {:.6}",
+        run.outcome,
+        last.min_gap,
+        last.outflux,
+        1.05 * fc
+    );
+    assert!(
+        matches!(run.outcome, Outcome::Steady { .. }),
+        "{:?}",
+        run.outcome
+    );
+    assert!(last.min_gap < 0.2, "nearly closed: {}", last.min_gap);
+    assert!(
+        (last.outflux - 1.05 * fc).abs() < 1e-6 * fc,
+        "the flux still passes"
+    );
+    // The steady solver, started from the final state, converges to it (a true steady state).
+    let steady = problem
+        .solve_at_flux(1.05 * fc, Some(&run.deflection))
+        .unwrap();
+    let diff = steady
+        .deflection
+        .iter()
+        .zip(&run.deflection)
+        .fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
+    assert!(diff < 1e-4, "late-time state vs steady solver: {diff}");
+    // The incompressible cell at the same overload of its own cutoff chokes.
+    let p0 = SteadyProblem::new(g, MeshSpec::coarse()).unwrap();
+    let f0 = p0.fold().unwrap().f_crit;
+    let choke = simulate(&p0, Supply::Flux(1.05 * f0), TransientSettings::default()).unwrap();
+    assert!(
+        matches!(choke.outcome, Outcome::Choked { .. }),
+        "{:?}",
+        choke.outcome
+    );
+}

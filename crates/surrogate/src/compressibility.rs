@@ -13,7 +13,8 @@
 //! in `kappa`; between tabulated A, the two neighbours are evaluated at the same
 //! `kappa/kappa*(A)` and interpolated linearly in `ln A`, as is `kappa*(A)`. Outside the
 //! tabulated A the nearest row is used and the result says so (`delta` varies by a few per
-//! cent of itself over the largest tabulated A). The band is the table's error plus the
+//! cent of itself over the largest tabulated A). Below the smallest tabulated A, where
+//! `kappa*` keeps falling, a compressible slab is refused. The band is the table's error plus the
 //! interpolation's largest leave-one-out error (measured, see [`leave_one_out`]).
 
 use std::sync::OnceLock;
@@ -50,6 +51,14 @@ pub enum CompressibilityError {
         aspect: f64,
         kappa_star: f64,
         pct: f64,
+    },
+    #[error(
+        "the compressible slab is tabulated for A >= {min} and its cutoff disappears at a compressibility that falls with A (kappa* = {kappa_star_min:.2e} at A = {min}); A = {aspect:.4} is below: run `softfuse fold --aspect {aspect:.4} --compressibility <G/K>`"
+    )]
+    BelowTable {
+        aspect: f64,
+        min: f64,
+        kappa_star_min: f64,
     },
     #[error("{file}, line {line}: {reason}")]
     Table {
@@ -241,6 +250,16 @@ impl Compressibility {
         }
         let (kappa_star, kappa_star_err) = self.critical(aspect);
         let (i, j, x, extrapolated) = self.bracket(aspect);
+        let (min, _) = self.aspect_range();
+        // Below the table kappa* keeps falling (roughly like A): the nearest row would not
+        // be conservative. Above it kappa* rises slowly, so the last row is.
+        if kappa > 0.0 && aspect < min {
+            return Err(CompressibilityError::BelowTable {
+                aspect,
+                min,
+                kappa_star_min: self.rows[0].kappa_star,
+            });
+        }
         if kappa == 0.0 {
             return Ok(Shift {
                 delta: 0.0,

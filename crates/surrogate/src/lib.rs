@@ -59,10 +59,6 @@ include!(concat!(env!("OUT_DIR"), "/fitted.rs"));
 pub enum SurrogateError {
     #[error("aspect ratio A = R_o/d = {value} is not a number > 0")]
     InvalidAspect { value: f64 },
-    #[error(
-        "aspect ratio A = R_o/d = {value:.4} is outside the surrogate's valid range [{min}, inf] (the tabulated range; re-tabulate or run `softfuse fold --aspect {value:.4}`)"
-    )]
-    OutOfRange { value: f64, min: f64 },
     #[error("flux ratio Q/Q_c = {value} is not in [0, 1]: no steady state exists above the fold")]
     FluxRatio { value: f64 },
     #[error(transparent)]
@@ -278,14 +274,40 @@ impl Surrogate {
         if aspect.is_nan() || aspect <= 0.0 {
             return Err(SurrogateError::InvalidAspect { value: aspect });
         }
-        // Rows are written to 10 significant figures; allow that rounding at the ends.
-        if aspect < self.min_aspect() * (1.0 - 1e-12) {
-            return Err(SurrogateError::OutOfRange {
-                value: aspect,
-                min: self.min_aspect(),
-            });
-        }
         Ok(())
+    }
+
+    /// Below the table (deep slab, `A < min_aspect`), the scale `m = min_aspect / A` by
+    /// which lengths in slab depths grow; `None` inside the table.
+    ///
+    /// For a slab deeper than about its radius the depth drops out: every length scales
+    /// with `R_o`, so `C A^2` tends to a constant (the table gives `C A^2 = 13.86080` at
+    /// A = 0.5, 0.55 and 0.6 within 4e-6 relative, and solver folds at A = 0.25, 0.3, 0.4
+    /// agree within 1e-6), the bulge height and the relative operating point stop changing,
+    /// and `L_BL/d` and `w(0)/F` (both measured in slab depths) shrink in proportion to `A`
+    /// (the table shows both proportional to A from 0.5 to 0.6). Everything is scaled from
+    /// the first row's series values, so the limit joins the table continuously.
+    fn deep(&self, aspect: f64) -> Option<f64> {
+        // Rows are written to 10 significant figures; allow that rounding at the ends.
+        (aspect < self.min_aspect() * (1.0 - 1e-12)).then(|| self.min_aspect() / aspect)
+    }
+
+    /// The deep-slab limit constant `lim_{A -> 0} C A^2`, with its band: the first row's
+    /// (fit + table error) and the remaining A-dependence of `C A^2` between the first two
+    /// rows as a bound on how far the limit still is.
+    pub fn deep_slab_constant(&self) -> Estimate {
+        let a0 = self.min_aspect();
+        let c = self.critical.value(a0);
+        let fit_error = self.critical_quality.loo_max_relative * c * a0 * a0;
+        let next = self.rows.get(1).map_or(a0, |r| r.aspect);
+        let drift = (self.critical.value(next) * next * next - c * a0 * a0).abs();
+        let table_error = self.table_error(a0) * a0 * a0 + drift;
+        Estimate {
+            value: c * a0 * a0,
+            error: fit_error + table_error,
+            fit_error,
+            table_error,
+        }
     }
 
     /// The solver's error estimate of `C` interpolated linearly in `1/A` between rows.
@@ -303,8 +325,12 @@ impl Surrogate {
     /// interpolated linearly in `1/A` between table rows (it varies by a few per cent
     /// between rows; used for the small-deflection check, not for Q_c). `None` in 2D.
     pub fn central_deflection_per_flux(&self, aspect: f64) -> Option<f64> {
-        if !(aspect.is_finite() && aspect >= self.min_aspect()) {
+        if !(aspect.is_finite() && aspect > 0.0) {
             return None;
+        }
+        if let Some(m) = self.deep(aspect) {
+            // w(0)/F shrinks in proportion to A below the table.
+            return self.rows.first().and_then(|r| r.w0_over_f).map(|w| w / m);
         }
         // The rows are sorted, so the finite ones come first.
         let finite = &self.rows[..self
@@ -324,6 +350,16 @@ impl Surrogate {
     /// The critical constant `C(A)` of Eq. 5 with its error band.
     pub fn critical_constant(&self, aspect: f64) -> Result<Estimate, SurrogateError> {
         self.check(aspect)?;
+        if self.deep(aspect).is_some() {
+            let k = self.deep_slab_constant();
+            let scale = 1.0 / (aspect * aspect);
+            return Ok(Estimate {
+                value: k.value * scale,
+                error: k.error * scale,
+                fit_error: k.fit_error * scale,
+                table_error: k.table_error * scale,
+            });
+        }
         let value = self.critical.value(aspect);
         let fit_error = self.critical_quality.loo_max_relative * value;
         let table_error = self.table_error(aspect);
@@ -339,26 +375,33 @@ impl Surrogate {
     /// checked the range.
     #[inline]
     pub fn critical_constant_value(&self, aspect: f64) -> f64 {
-        self.critical.value(aspect)
+        match self.deep(aspect) {
+            Some(m) => self.critical.value(self.min_aspect()) * m * m,
+            None => self.critical.value(aspect),
+        }
     }
 
     /// `dln C/dln A`, for the design sensitivities (`dln Q_c/dln R_o = 1 + dlnC/dlnA`).
     pub fn log_slope(&self, aspect: f64) -> Result<f64, SurrogateError> {
         self.check(aspect)?;
-        Ok(self.critical.log_slope(aspect))
+        Ok(match self.deep(aspect) {
+            Some(_) => -2.0,
+            None => self.critical.log_slope(aspect),
+        })
     }
 
     /// Bulge height at the fold `beta_c(A)` (units of b), with its relative LOO error.
     pub fn bulge_at_fold(&self, aspect: f64) -> Result<(f64, f64), SurrogateError> {
         self.check(aspect)?;
-        let v = self.bulge.value(aspect);
+        let v = self.bulge.value(aspect.max(self.min_aspect()));
         Ok((v, self.bulge_quality.loo_max_relative * v))
     }
 
     /// Boundary-layer width at the fold `L_BL(A)` (slab depths), with its LOO error.
     pub fn layer_width_at_fold(&self, aspect: f64) -> Result<(f64, f64), SurrogateError> {
         self.check(aspect)?;
-        let v = self.layer.value(aspect);
+        let m = self.deep(aspect).unwrap_or(1.0);
+        let v = self.layer.value(aspect.max(self.min_aspect())) / m;
         Ok((v, self.layer_quality.loo_max_relative * v))
     }
 
@@ -372,11 +415,9 @@ impl Surrogate {
         if !(0.0..=1.0).contains(&flux_ratio) {
             return Err(SurrogateError::FluxRatio { value: flux_ratio });
         }
-        let beta_c = self.bulge.value(aspect);
-        let relative = self
-            .branch
-            .relative_bulge(aspect, flux_ratio)
-            .clamp(0.0, 1.0);
+        let at = aspect.max(self.min_aspect());
+        let beta_c = self.bulge.value(at);
+        let relative = self.branch.relative_bulge(at, flux_ratio).clamp(0.0, 1.0);
         let bulge_height = relative * beta_c;
         Ok(OperatingPoint {
             flux_ratio,

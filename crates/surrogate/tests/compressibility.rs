@@ -54,4 +54,11 @@ fn beyond_kappa_star_there_is_no_cutoff() {
     let rows = c.critical_rows();
     assert!(rows.first().unwrap().1 < 0.5 * rows.last().unwrap().1);
     assert!(c.shift(8.57, -1e-6).is_err() && c.shift(8.57, f64::NAN).is_err());
+    // Below the table kappa* keeps falling: a compressible slab is refused there, an
+    // incompressible one is not.
+    assert!(matches!(
+        c.shift(0.5, 1e-5),
+        Err(CompressibilityError::BelowTable { .. })
+    ));
+    assert_eq!(c.shift(0.5, 0.0).unwrap().delta, 0.0);
 }

@@ -73,12 +73,32 @@ fn log_slope_matches_finite_differences_of_the_table() {
 }
 
 #[test]
-fn refuses_aspect_ratios_outside_the_table() {
+fn below_the_table_the_deep_slab_limit_holds_and_bad_aspects_are_refused() {
     let s = embedded();
-    assert!(matches!(
-        s.critical_constant(0.3),
-        Err(SurrogateError::OutOfRange { .. })
-    ));
+    let k = s.deep_slab_constant();
+    let first = s.rows().first().unwrap();
+    // C A^2 is constant below the table, continuous with it at the first row.
+    for a in [0.01, 0.1, 0.3, 0.49] {
+        let c = s.critical_constant(a).unwrap();
+        assert!(
+            (c.value * a * a - k.value).abs() < 1e-12 * k.value,
+            "A = {a}"
+        );
+        assert!((c.error * a * a - k.error).abs() < 1e-12 * k.error);
+        assert_eq!(s.log_slope(a).unwrap(), -2.0);
+    }
+    let at_row = s.critical_constant(first.aspect).unwrap().value * first.aspect.powi(2);
+    assert!((at_row - k.value).abs() < 1e-12 * k.value);
+    // The band covers the spread of C A^2 over the first tabulated rows (the A-dependence
+    // that is left), and the first row's own error bar.
+    for r in s.rows().iter().take(3) {
+        assert!(
+            (r.c_crit * r.aspect * r.aspect - k.value).abs() <= k.error,
+            "{r:?}"
+        );
+    }
+    assert!(k.error >= first.c_err * first.aspect.powi(2));
+    eprintln!("deep-slab limit C A^2 = {:.7} +/- {:.1e}", k.value, k.error);
     assert!(matches!(
         s.critical_constant(f64::NAN),
         Err(SurrogateError::InvalidAspect { .. })
@@ -87,8 +107,7 @@ fn refuses_aspect_ratios_outside_the_table() {
         s.critical_constant(-2.0),
         Err(SurrogateError::InvalidAspect { .. })
     ));
-    let msg = s.critical_constant(0.3).unwrap_err().to_string();
-    assert!(msg.contains("0.3") && msg.contains("valid range"), "{msg}");
+    assert!(s.critical_constant(0.0).is_err());
     let inf = s.critical_constant(f64::INFINITY).unwrap();
     let row = s.rows().last().unwrap();
     assert!((inf.value / row.c_crit - 1.0).abs() < 5e-4);
