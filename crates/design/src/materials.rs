@@ -71,54 +71,128 @@ pub fn preset(name: &str) -> Option<&'static Preset> {
         .find(|p| p.name.eq_ignore_ascii_case(name.trim()))
 }
 
-/// A named material: a nominal value and, where the source gives one, a range.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+/// A named material: a nominal value and, where the source gives one, a range; read from
+/// `data/materials.json`, where each entry carries the source of its numbers.
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct Material {
-    pub name: &'static str,
-    pub kind: Kind,
+    pub name: String,
+    /// `modulus` (shear modulus G, Pa) or `viscosity` (Pa s).
+    #[serde(rename = "kind")]
+    pub parameter: String,
     pub nominal: f64,
     /// The range the value is known to lie in; used as the tolerance unless one is given.
     pub range: Option<(f64, f64)>,
+    /// Bulk modulus of a slab material (Pa), where a source gives one.
+    pub bulk_modulus: Option<f64>,
     /// Density of a fluid (kg/m^3).
     pub density: Option<f64>,
-    pub source: &'static str,
+    /// Where every number of the entry comes from.
+    pub source: String,
 }
 
-pub const MATERIALS: &[Material] = &[
-    Material {
-        name: "sylgard527",
-        kind: Kind::Pressure,
-        nominal: 1150.0,
-        range: Some((770.0, 1720.0)),
-        density: None,
-        source: "Sylgard 527 PDMS gel, 1:1, cured 1 week at room temperature: the paper measured 770 <= G <= 1720 Pa; nominal is the geometric mean",
-    },
-    Material {
-        name: "water",
-        kind: Kind::Viscosity,
-        nominal: 1.0e-3,
-        range: Some((0.89e-3, 1.0e-3)),
-        density: Some(998.0),
-        source: "water, 20 to 25 C (the paper's Fig. 4 uses 1 mPa.s)",
-    },
-    Material {
-        name: "glycerol",
-        kind: Kind::Viscosity,
-        nominal: 1.0,
-        range: Some((0.33, 1.20)),
-        density: Some(1260.0),
-        source: "glycerol as measured in the paper (0.33 to 1.20 Pa.s, lowered by absorbed water; pure glycerol is 1.41 Pa.s at 20 C)",
-    },
-];
+impl Material {
+    /// The kind of quantity the material gives a value of.
+    pub fn kind(&self) -> Kind {
+        if self.parameter == "viscosity" {
+            Kind::Viscosity
+        } else {
+            Kind::Pressure
+        }
+    }
+}
+
+#[derive(serde::Deserialize)]
+struct MaterialFile {
+    materials: Vec<Material>,
+}
+
+/// The material data file, embedded at compile time.
+pub const MATERIALS_JSON: &str = include_str!("../../../data/materials.json");
+
+/// Parses a material data file, checking every entry (positive finite numbers, an
+/// ordered range containing the nominal value, a known kind, a source).
+pub fn parse_materials(text: &str) -> Result<Vec<Material>, String> {
+    let file: MaterialFile =
+        serde_json::from_str(text).map_err(|e| format!("data/materials.json: {e}"))?;
+    for m in &file.materials {
+        let bad = |why: &str| Err(format!("data/materials.json, material `{}`: {why}", m.name));
+        let positive = |v: f64| v.is_finite() && v > 0.0;
+        if !matches!(m.parameter.as_str(), "modulus" | "viscosity") {
+            return bad("kind must be modulus or viscosity");
+        }
+        if !positive(m.nominal) {
+            return bad("nominal must be a positive number");
+        }
+        if let Some((lo, hi)) = m.range
+            && !(positive(lo) && positive(hi) && lo <= m.nominal && m.nominal <= hi)
+        {
+            return bad("range must be positive and contain the nominal value");
+        }
+        if m.bulk_modulus.is_some_and(|k| !positive(k)) || m.density.is_some_and(|d| !positive(d)) {
+            return bad("bulk_modulus and density must be positive where given");
+        }
+        if m.source.trim().len() < 20 {
+            return bad("every entry needs its source");
+        }
+    }
+    Ok(file.materials)
+}
+
+/// The named materials (from [`MATERIALS_JSON`], embedded at compile time; no input
+/// reaches it, and the crate's tests parse this very text, so CI fails on a bad file
+/// before it can ship; it is never silently emptied).
+pub fn materials() -> &'static [Material] {
+    static M: std::sync::OnceLock<Vec<Material>> = std::sync::OnceLock::new();
+    M.get_or_init(|| {
+        parse_materials(MATERIALS_JSON).unwrap_or_else(|e| panic!("embedded material file: {e}"))
+    })
+}
 
 /// Finds a material of `kind` by name (case-insensitive; `sylgard 527` and `sylgard-527`
 /// also match).
 pub fn material(kind: Kind, name: &str) -> Option<&'static Material> {
-    let key: String = name
-        .trim()
-        .chars()
-        .filter(|c| !matches!(c, ' ' | '-' | '_'))
-        .collect::<String>()
-        .to_ascii_lowercase();
-    MATERIALS.iter().find(|m| m.kind == kind && m.name == key)
+    let key = |s: &str| -> String {
+        s.trim()
+            .chars()
+            .filter(|c| !matches!(c, ' ' | '-' | '_'))
+            .collect::<String>()
+            .to_ascii_lowercase()
+    };
+    let wanted = key(name);
+    materials()
+        .iter()
+        .find(|m| m.kind() == kind && key(&m.name) == wanted)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_material_file_is_valid_and_every_entry_has_its_source() {
+        let all = parse_materials(MATERIALS_JSON).unwrap();
+        assert!(all.len() >= 6);
+        for m in &all {
+            assert!(
+                m.source.contains("(") && m.source.contains("20"),
+                "{}: {}",
+                m.name,
+                m.source
+            );
+        }
+        assert_eq!(materials().len(), all.len());
+        let g = material(Kind::Pressure, "Sylgard 184").unwrap();
+        assert_eq!(g.range, Some((440e3, 990e3)));
+        assert!(material(Kind::Viscosity, "sylgard184").is_none());
+        assert!(material(Kind::Pressure, "sylgard-527").is_some());
+    }
+
+    #[test]
+    fn bad_entries_are_refused_with_the_material_named() {
+        let bad = MATERIALS_JSON.replacen("\"nominal\": 1150.0", "\"nominal\": 5000.0", 1);
+        let e = parse_materials(&bad).unwrap_err();
+        assert!(e.contains("sylgard527") && e.contains("range"), "{e}");
+        let no_source = r#"{"materials":[{"name":"x","kind":"modulus","nominal":1.0,"range":null,"bulk_modulus":null,"density":null,"source":""}]}"#;
+        assert!(parse_materials(no_source).unwrap_err().contains("source"));
+    }
 }

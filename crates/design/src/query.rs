@@ -80,10 +80,10 @@ pub fn parse_field(p: Param, text: &str) -> Result<Field, DesignError> {
             },
             Param::Modulus | Param::Viscosity,
         ) => {
-            let names: Vec<&str> = materials::MATERIALS
+            let names: Vec<&str> = materials::materials()
                 .iter()
-                .filter(|m| m.kind == p.kind())
-                .map(|m| m.name)
+                .filter(|m| m.kind() == p.kind())
+                .map(|m| m.name.as_str())
                 .collect();
             DesignError::Input {
                 field,
@@ -464,7 +464,7 @@ fn build_report(
             } else {
                 f.map_or(Source::Given, |f| f.source)
             },
-            material: f.and_then(|f| f.material).map(|m| m.name),
+            material: f.and_then(|f| f.material).map(|m| m.name.as_str()),
             fluid: f.and_then(|f| f.mixture).map(|m| m.describe()),
         }
     };
