@@ -149,7 +149,10 @@ impl DesignArgs {
             q.flux = Some(units::parse("flux", Kind::Flux, f)?);
         }
         for t in &self.tol {
-            q.tolerances.push(calc::parse_tolerance(t)?);
+            match calc::parse_slab_tolerance(t) {
+                Some(spec) => q.slab_tolerance = Some(spec?),
+                None => q.tolerances.push(calc::parse_tolerance(t)?),
+            }
         }
         if let Some(r) = &self.inlet_radius {
             q.inlet_radius = Some(units::parse("inlet-radius", Kind::Length, r)?);
@@ -312,6 +315,18 @@ pub fn text(r: &DesignReport, sys: UnitSystem, title: &str) -> String {
                 f(k, e.high, sys),
                 e.source
             );
+        }
+        if let Some((stiff, soft)) = t.slab {
+            let show = |m: SlabMaterial| match m {
+                SlabMaterial::BulkModulus(k) => f(Kind::Pressure, k, sys),
+                SlabMaterial::Poisson(nu) => format!("nu = {nu}"),
+                SlabMaterial::Incompressible => "incompressible".into(),
+            };
+            let name = match stiff {
+                SlabMaterial::Poisson(_) => "poisson",
+                _ => "bulk K",
+            };
+            let _ = writeln!(s, "  {name:<10} {} .. {} (--tol)", show(soft), show(stiff));
         }
         let _ = writeln!(
             s,

@@ -563,6 +563,85 @@ pub enum ToleranceSpec {
     Absolute(f64),
 }
 
+/// A tolerance on the slab's bulk modulus or Poisson ratio: `bulk-modulus=20%`,
+/// `bulk-modulus=0.2GPa`, `poisson=0.00005`. `None` if `text` names another parameter.
+pub fn parse_slab_tolerance(text: &str) -> Option<Result<ToleranceSpec, DesignError>> {
+    let (name, value) = text.split_once('=')?;
+    let name = name.trim().to_ascii_lowercase().replace('_', "-");
+    let bad = |reason: String| DesignError::Input {
+        field: "tol",
+        given: units::clip(text),
+        reason,
+    };
+    let v = value.trim();
+    let spec = match name.as_str() {
+        "bulk-modulus" | "k" => match v.strip_suffix('%') {
+            Some(p) => p
+                .trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|x| (0.0..100.0).contains(x))
+                .map(|x| ToleranceSpec::Relative(x / 100.0))
+                .ok_or_else(|| bad("a relative tolerance must be in [0, 100) %".into())),
+            None => units::parse("tol", Kind::Pressure, v).map(ToleranceSpec::Absolute),
+        },
+        "poisson" | "nu" => v
+            .parse::<f64>()
+            .ok()
+            .filter(|x| x.is_finite() && (0.0..0.05).contains(x))
+            .map(ToleranceSpec::Absolute)
+            .ok_or_else(|| {
+                bad("a Poisson-ratio tolerance is a number in [0, 0.05), e.g. 0.00005".into())
+            }),
+        _ => return None,
+    };
+    Some(spec)
+}
+
+/// The range of the slab's material under a tolerance: `(stiffest, softest)` bulk response.
+pub fn slab_range(
+    design: &Design,
+    spec: ToleranceSpec,
+) -> Result<(SlabMaterial, SlabMaterial), DesignError> {
+    let given = |what: &str| DesignError::Conflict {
+        field: "tol",
+        reason: format!("a {what} tolerance needs --{what} (the nominal value)"),
+    };
+    match (design.slab, spec) {
+        (SlabMaterial::BulkModulus(k), s) => {
+            let d = match s {
+                ToleranceSpec::Relative(r) => r * k,
+                ToleranceSpec::Absolute(x) => x,
+            };
+            if d >= k {
+                return Err(DesignError::Input {
+                    field: "tol",
+                    given: units::format(Kind::Pressure, d, UnitSystem::Engineering),
+                    reason: "the bulk-modulus tolerance must be smaller than the bulk modulus"
+                        .into(),
+                });
+            }
+            Ok((
+                SlabMaterial::BulkModulus(k + d),
+                SlabMaterial::BulkModulus(k - d),
+            ))
+        }
+        (SlabMaterial::Poisson(nu), ToleranceSpec::Absolute(d)) => Ok((
+            SlabMaterial::Poisson((nu + d).min(0.5)),
+            SlabMaterial::Poisson(nu - d),
+        )),
+        (SlabMaterial::Poisson(_), ToleranceSpec::Relative(_)) => Err(DesignError::Input {
+            field: "tol",
+            given: "poisson=%".into(),
+            reason: "a Poisson-ratio tolerance is absolute (e.g. poisson=0.00005)".into(),
+        }),
+        (SlabMaterial::Incompressible, ToleranceSpec::Absolute(x)) if x < 0.05 => {
+            Err(given("poisson"))
+        }
+        (SlabMaterial::Incompressible, _) => Err(given("bulk-modulus")),
+    }
+}
+
 /// Parses `name=value` where value is `5%` or a quantity (`5um`).
 pub fn parse_tolerance(text: &str) -> Result<(Param, ToleranceSpec), DesignError> {
     let bad = |reason: String| DesignError::Input {
@@ -633,6 +712,8 @@ impl Tolerance {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ToleranceBand {
     pub tolerances: Vec<Tolerance>,
+    /// The slab's bulk response varied over `(stiffest, softest)`, if a tolerance was given.
+    pub slab: Option<(SlabMaterial, SlabMaterial)>,
     /// Smallest and largest Q_c over the tolerance box (m^3/s).
     pub critical_flux_min: f64,
     pub critical_flux_max: f64,
@@ -655,6 +736,22 @@ pub fn tolerance_band(
     tolerances: &[Tolerance],
     s: &Surrogate,
 ) -> Result<ToleranceBand, DesignError> {
+    tolerance_band_with_slab(design, tolerances, None, s)
+}
+
+/// [`tolerance_band`] with the slab's bulk response also varied over `slab` (its two
+/// ends: `C(A, kappa)` is monotone in `kappa`). Beyond `kappa*` anywhere in the box the
+/// design is refused: some device within the tolerances would not cut off.
+pub fn tolerance_band_with_slab(
+    design: &Design,
+    tolerances: &[Tolerance],
+    slab: Option<(SlabMaterial, SlabMaterial)>,
+    s: &Surrogate,
+) -> Result<ToleranceBand, DesignError> {
+    let slabs: Vec<SlabMaterial> = match slab {
+        Some((a, b)) => vec![a, b],
+        None => vec![design.slab],
+    };
     let levels: Vec<Vec<f64>> = tolerances
         .iter()
         .map(|t| match t.parameter {
@@ -662,17 +759,26 @@ pub fn tolerance_band(
             _ => vec![t.low, t.high],
         })
         .collect();
-    let total: usize = levels.iter().map(Vec::len).product();
+    let corners: usize = levels.iter().map(Vec::len).product();
+    let total = corners * slabs.len();
     let mut best_min = (f64::INFINITY, *design, 0.0);
     let mut best_max = (f64::NEG_INFINITY, *design, 0.0);
     for k in 0..total {
         let mut d = *design;
-        let mut idx = k;
+        d.slab = slabs[k / corners];
+        d.validate()?;
+        let mut idx = k % corners;
         for (t, l) in tolerances.iter().zip(&levels) {
             d.set(t.parameter, l[idx % l.len()]);
             idx /= l.len();
         }
-        let cut = cutoff(&d, s)?;
+        let cut = cutoff(&d, s).map_err(|e| match e {
+            DesignError::Compressibility(c) => DesignError::Conflict {
+                field: "tol",
+                reason: format!("a device within the tolerances has {c}"),
+            },
+            e => e,
+        })?;
         let q = cut.critical_flux;
         let rel = cut.critical_constant.relative_error();
         if q < best_min.0 {
@@ -683,6 +789,7 @@ pub fn tolerance_band(
         }
     }
     Ok(ToleranceBand {
+        slab,
         tolerances: tolerances.to_vec(),
         critical_flux_min: best_min.0,
         critical_flux_max: best_max.0,

@@ -117,6 +117,8 @@ pub struct Query {
     pub preset: Option<&'static Preset>,
     /// The slab's bulk modulus or Poisson ratio, if given.
     pub slab: crate::calc::SlabMaterial,
+    /// A tolerance on it (`--tol bulk-modulus=20%`, `--tol poisson=0.00005`).
+    pub slab_tolerance: Option<ToleranceSpec>,
 }
 
 fn index(p: Param) -> usize {
@@ -268,6 +270,9 @@ pub struct ToleranceEntry {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ToleranceReport {
     pub tolerances: Vec<ToleranceEntry>,
+    /// The slab's bulk response over its tolerance: `(stiffest, softest)`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub slab: Option<(crate::calc::SlabMaterial, crate::calc::SlabMaterial)>,
     pub critical_flux_min: Valued,
     pub critical_flux_max: Valued,
     pub rated_flux: Valued,
@@ -396,10 +401,16 @@ pub fn evaluate(q: &Query, s: &Surrogate) -> Result<Evaluation, DesignError> {
             });
         }
     }
-    let band = if tols.is_empty() {
+    let slab_range = match q.slab_tolerance {
+        Some(spec) => Some(calc::slab_range(&design, spec)?),
+        None => None,
+    };
+    let band = if tols.is_empty() && slab_range.is_none() {
         None
     } else {
-        Some(calc::tolerance_band(&design, &tols, s)?)
+        Some(calc::tolerance_band_with_slab(
+            &design, &tols, slab_range, s,
+        )?)
     };
     let density = q.density();
     let mut warnings = checks::check(&design, &cut, operating.as_ref(), density, s);
@@ -528,6 +539,7 @@ fn build_report(
             inlet_pressure_rigid: si(Kind::Pressure, o.inlet_pressure_rigid),
         }),
         tolerance: band.map(|b| ToleranceReport {
+            slab: b.slab,
             tolerances: b
                 .tolerances
                 .iter()

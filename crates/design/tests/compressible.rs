@@ -129,3 +129,40 @@ fn a_fluid_by_composition_carries_its_viscosity_and_band() {
     let e = query::parse_field(Param::Viscosity, "glycerol:85%@150C").unwrap_err();
     assert!(e.to_string().starts_with("viscosity"), "{e}");
 }
+
+#[test]
+fn a_bulk_modulus_tolerance_widens_the_band_and_refuses_a_box_that_reaches_kappa_star() {
+    let s = softfuse_design::surrogate::embedded();
+    let (star, _) = compressibility::embedded().critical(15.0);
+    let k = 880.0 / (0.3 * star);
+    let design = water_cell(SlabMaterial::BulkModulus(k));
+    let spec = calc::parse_slab_tolerance("bulk-modulus=20%")
+        .unwrap()
+        .unwrap();
+    let range = calc::slab_range(&design, spec).unwrap();
+    let band = calc::tolerance_band_with_slab(&design, &[], Some(range), s).unwrap();
+    let nominal = calc::cutoff(&design, s).unwrap().critical_flux;
+    // C rises with G/K: the stiff end (K + 20 %) gives the smallest Q_c.
+    let stiff = calc::cutoff(&water_cell(SlabMaterial::BulkModulus(1.2 * k)), s)
+        .unwrap()
+        .critical_flux;
+    let soft = calc::cutoff(&water_cell(SlabMaterial::BulkModulus(0.8 * k)), s)
+        .unwrap()
+        .critical_flux;
+    assert!(band.critical_flux_min < nominal && nominal < band.critical_flux_max);
+    assert_eq!(band.critical_flux_min, stiff);
+    assert_eq!(band.critical_flux_max, soft);
+    // A box whose soft end passes kappa* is refused, naming the tolerance.
+    let near = water_cell(SlabMaterial::BulkModulus(880.0 / (0.9 * star)));
+    let range = calc::slab_range(&near, spec).unwrap();
+    let e = calc::tolerance_band_with_slab(&near, &[], Some(range), s).unwrap_err();
+    assert!(
+        e.to_string().starts_with("tol:") && e.to_string().contains("no cutoff"),
+        "{e}"
+    );
+    // A tolerance with no nominal value is refused.
+    let e = calc::slab_range(&water_cell(SlabMaterial::Incompressible), spec).unwrap_err();
+    assert!(e.to_string().contains("--bulk-modulus"), "{e}");
+    assert!(calc::parse_slab_tolerance("gap=5um").is_none());
+    assert!(calc::parse_slab_tolerance("poisson=0.2").unwrap().is_err());
+}
