@@ -5,7 +5,7 @@ use crate::calc::{Design, cutoff};
 use crate::error::DesignError;
 use serde::Serialize;
 pub use softfuse_solver::MeshSpec;
-use softfuse_solver::{Geometry, SolverError, SteadyProblem};
+use softfuse_solver::{Geometry, Slab, SolverError, SteadyProblem};
 use softfuse_surrogate::Surrogate;
 use std::time::Instant;
 
@@ -13,6 +13,8 @@ use std::time::Instant;
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Verification {
     pub aspect_ratio: f64,
+    /// The slab's compressibility `G/K` the solver ran with (0: incompressible).
+    pub compressibility: f64,
     /// C(A) from the solver on the reference (finer) mesh and its error estimate
     /// `|C_h - C_h/2|` (as in the table).
     pub solver_c: f64,
@@ -53,12 +55,13 @@ pub fn verify(
     let cut = cutoff(design, s)?;
     let t = Instant::now();
     let geometry = Geometry::axisymmetric(cut.aspect_ratio)?;
+    let slab = Slab::compressible(cut.compressibility)?;
     let mut folds = Vec::new();
     for (stage, spec) in [(1, mesh), (2, mesh.refined(1))] {
         if !observer(VerifyProgress::Factorising { stage }) {
             return Err(SolverError::Cancelled.into());
         }
-        let problem = SteadyProblem::new(geometry, spec)?;
+        let problem = SteadyProblem::compressible(geometry, slab, spec)?;
         let fold = problem.fold_observed(|p| {
             observer(VerifyProgress::Branch {
                 stage,
@@ -74,6 +77,7 @@ pub fn verify(
     let difference = sur.value - solver_c;
     Ok(Verification {
         aspect_ratio: cut.aspect_ratio,
+        compressibility: cut.compressibility,
         solver_c,
         solver_c_error,
         surrogate_c: sur.value,
@@ -130,7 +134,11 @@ pub fn transient_check_observed(
     use softfuse_solver::transient::{Outcome, Supply, TimeStep, Transient, TransientSettings};
     let cut = cutoff(design, s)?;
     let t = Instant::now();
-    let problem = SteadyProblem::new(Geometry::axisymmetric(cut.aspect_ratio)?, mesh)?;
+    let problem = SteadyProblem::compressible(
+        Geometry::axisymmetric(cut.aspect_ratio)?,
+        Slab::compressible(cut.compressibility)?,
+        mesh,
+    )?;
     let fold = problem.fold()?;
     let settings = TransientSettings::default();
     let mut run = Transient::new(&problem, Supply::Flux(flux_ratio * fold.f_crit), settings)?;
@@ -146,20 +154,32 @@ pub fn transient_check_observed(
             TimeStep::Finished(o) => break o,
         }
     };
+    let min_gap = 1.0
+        + run
+            .deflection()
+            .iter()
+            .copied()
+            .fold(f64::INFINITY, f64::min);
     let choke = match outcome {
         Outcome::Choked { time, .. } => time,
-        other => {
-            return Err(SolverError::TimeStepFailed {
-                time: run.time(),
-                step: steps,
-                min_gap: 1.0
-                    + run
-                        .deflection()
-                        .iter()
-                        .copied()
-                        .fold(f64::INFINITY, f64::min),
-                min_step: settings.min_step,
-                reason: format!("the overloaded run did not choke ({other:?})"),
+        Outcome::Steady { time } => {
+            return Err(SolverError::NotChoked {
+                reason: format!(
+                    "it settled at t = {time:.4} t* in a steady state with minimum gap {min_gap:.4} b{}",
+                    if cut.compressibility > 0.0 {
+                        " (a compressible slab throttles above its cutoff instead of sealing)"
+                    } else {
+                        ""
+                    }
+                ),
+            }
+            .into());
+        }
+        Outcome::EndTime { time } => {
+            return Err(SolverError::NotChoked {
+                reason: format!(
+                    "the end time t = {time:.4} t* came first (minimum gap {min_gap:.4} b)"
+                ),
             }
             .into());
         }

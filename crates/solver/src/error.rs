@@ -52,6 +52,8 @@ pub enum SolverError {
     GapClosed { context: String, min_gap: f64 },
     #[error("cancelled by the caller")]
     Cancelled,
+    #[error("the run above the cutoff did not choke: {reason}")]
+    NotChoked { reason: String },
     #[error(
         "time step failed at t = {time:.6e} (step {step}, minimum gap {min_gap:.3e}): {reason}; the step size fell below {min_step:.1e}"
     )]
