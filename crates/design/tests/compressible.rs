@@ -166,3 +166,32 @@ fn a_bulk_modulus_tolerance_widens_the_band_and_refuses_a_box_that_reaches_kappa
     assert!(calc::parse_slab_tolerance("gap=5um").is_none());
     assert!(calc::parse_slab_tolerance("poisson=0.2").unwrap().is_err());
 }
+
+#[test]
+fn verify_solves_the_compressible_slab_and_agrees_with_the_surrogate() {
+    let s = softfuse_design::surrogate::embedded();
+    // An untabulated G/K (between table rows) at a tabulated A.
+    let design = water_cell(SlabMaterial::BulkModulus(5e6));
+    let v = softfuse_design::verify::verify(
+        &design,
+        s,
+        softfuse_design::verify::MeshSpec::coarse(),
+        |_| true,
+    )
+    .unwrap();
+    eprintln!(
+        "kappa {:.3e}: solver {:.7} +/- {:.1e}, surrogate {:.7} +/- {:.1e}",
+        v.compressibility, v.solver_c, v.solver_c_error, v.surrogate_c, v.surrogate_c_error
+    );
+    assert_eq!(v.compressibility, 880.0 / 5e6);
+    assert!(v.agrees, "{v:?}");
+    // It is not the incompressible solve: the shift (~1 %) exceeds twice the coarse pair's
+    // error bar (4.7e-3) and far exceeds the surrogate-solver difference.
+    let c0 = s.critical_constant(15.0).unwrap().value;
+    assert!(
+        v.solver_c - c0 > 2.0 * v.solver_c_error,
+        "{} vs {c0}",
+        v.solver_c
+    );
+    assert!(v.solver_c - c0 > 10.0 * v.difference.abs());
+}
