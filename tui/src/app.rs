@@ -26,10 +26,15 @@ pub enum FieldId {
     Target,
     Flux,
     Tolerances,
+    /// The slab's bulk modulus `K` (or `nu=...`); empty: incompressible assumed.
+    Bulk,
 }
 
+/// Rows of the form: the solve-for selector, then every field.
+pub const FORM_ROWS: usize = FieldId::ALL.len() + 1;
+
 impl FieldId {
-    pub const ALL: [FieldId; 8] = [
+    pub const ALL: [FieldId; 9] = [
         FieldId::Radius,
         FieldId::Depth,
         FieldId::Gap,
@@ -38,6 +43,7 @@ impl FieldId {
         FieldId::Target,
         FieldId::Flux,
         FieldId::Tolerances,
+        FieldId::Bulk,
     ];
 
     pub fn label(self) -> &'static str {
@@ -50,6 +56,7 @@ impl FieldId {
             FieldId::Target => "target Q_c",
             FieldId::Flux => "operating Q",
             FieldId::Tolerances => "tolerances",
+            FieldId::Bulk => "bulk modulus",
         }
     }
 
@@ -233,11 +240,11 @@ pub enum Notice {
 
 /// The whole model.
 pub struct App {
-    pub inputs: [Input; 8],
-    /// 0: the solve-for selector; 1..=8: `FieldId::ALL[focus - 1]`.
+    pub inputs: [Input; 9],
+    /// 0: the solve-for selector; 1..FORM_ROWS: `FieldId::ALL[focus - 1]`.
     pub focus: usize,
     pub solve_for: Option<Param>,
-    pub field_errors: [Option<String>; 8],
+    pub field_errors: [Option<String>; 9],
     pub evaluation: Result<Evaluation, String>,
     pub notice: Option<Notice>,
     pub show_help: bool,
@@ -282,6 +289,7 @@ impl App {
             Input::new("1mPa.s"),
             Input::new("25mL/min"),
             Input::new("20mL/min"),
+            Input::new(""),
             Input::new(""),
         ];
         let mut app = Self {
@@ -369,7 +377,11 @@ impl App {
                     .split([',', ';'])
                     .map(str::trim)
                     .filter(|t| !t.is_empty())
-                    .try_for_each(|t| calc::parse_tolerance(t).map(|spec| q.tolerances.push(spec))),
+                    .try_for_each(|t| match calc::parse_slab_tolerance(t) {
+                        Some(spec) => spec.map(|s| q.slab_tolerance = Some(s)),
+                        None => calc::parse_tolerance(t).map(|spec| q.tolerances.push(spec)),
+                    }),
+                FieldId::Bulk => query::parse_slab(&text).map(|s| q.slab = s),
             };
             if let Err(e) = result {
                 self.field_errors[f.index()] = Some(e.to_string());
@@ -677,8 +689,10 @@ impl App {
                 *i = Input::default();
                 0
             }),
-            KeyCode::Up | KeyCode::BackTab => self.focus = (self.focus + 8) % 9,
-            KeyCode::Down | KeyCode::Tab | KeyCode::Enter => self.focus = (self.focus + 1) % 9,
+            KeyCode::Up | KeyCode::BackTab => self.focus = (self.focus + FORM_ROWS - 1) % FORM_ROWS,
+            KeyCode::Down | KeyCode::Tab | KeyCode::Enter => {
+                self.focus = (self.focus + 1) % FORM_ROWS
+            }
             KeyCode::Left if self.focus == 0 => self.cycle_solve_for(-1),
             KeyCode::Right if self.focus == 0 => self.cycle_solve_for(1),
             KeyCode::Left => self.move_cursor(|i| i.cursor.saturating_sub(1)),

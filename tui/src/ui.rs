@@ -50,7 +50,11 @@ pub fn draw(frame: &mut Frame, app: &App) {
     ])
     .areas(area);
     draw_title(frame, app, title);
-    let [top, charts] = Layout::vertical([Constraint::Length(12), Constraint::Min(8)]).areas(body);
+    let [top, charts] = Layout::vertical([
+        Constraint::Length(crate::app::FORM_ROWS as u16 + 3),
+        Constraint::Min(8),
+    ])
+    .areas(body);
     let [form, results] =
         Layout::horizontal([Constraint::Length(40), Constraint::Min(0)]).areas(top);
     draw_form(frame, app, form);
@@ -140,10 +144,11 @@ fn draw_form(frame: &mut Frame, app: &App, area: Rect) {
         let chars: Vec<char> = input.text.chars().collect();
         let start = input.cursor.saturating_sub(width.saturating_sub(1));
         let shown: String = chars.iter().skip(start).take(width).collect();
-        let shown = if shown.is_empty() && !focused && f == FieldId::Tolerances {
-            "e.g. gap=5um, modulus=10%".to_string()
-        } else {
-            shown
+        let shown = match f {
+            _ if !shown.is_empty() || focused => shown,
+            FieldId::Tolerances => "e.g. gap=5um, modulus=10%".to_string(),
+            FieldId::Bulk => "incompressible (or 2GPa, nu=0.4999)".to_string(),
+            _ => shown,
         };
         let shown_style = if input.text.is_empty() && !focused {
             Style::default().fg(Color::DarkGray)

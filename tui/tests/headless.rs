@@ -8,7 +8,7 @@ use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 use softfuse_design::calc::{self, Param};
 use softfuse_design::units::{self, Kind, UnitSystem};
 use softfuse_design::verify::MeshSpec;
-use softfuse_tui::app::{App, VerifyState};
+use softfuse_tui::app::{App, FieldId, VerifyState};
 use std::time::{Duration, Instant};
 
 fn screen(app: &App, w: u16, h: u16) -> Vec<String> {
@@ -372,4 +372,33 @@ fn very_long_cells_are_sized_but_not_solved_in_the_ui() {
         softfuse_tui::app::TransientState::Idle
     ));
     assert!(!app.busy());
+}
+
+#[test]
+fn the_bulk_modulus_field_shifts_the_cutoff_or_explains_why_there_is_none() {
+    let mut app = test_app();
+    let before = preset_qc(1.0);
+    // From the gap (the first focus) down to the last field, the bulk modulus.
+    for _ in 0..6 {
+        key(&mut app, KeyCode::Down);
+    }
+    assert_eq!(app.focused_field(), Some(FieldId::Bulk));
+    assert!(text(&app).contains("incompressible slab assumed"));
+    type_str(&mut app, "2MPa");
+    let t = text(&app);
+    assert!(t.contains("no cutoff") && t.contains("throttles"), "{t}");
+    assert!(!t.contains("cutoff Q_c ="));
+    clear_field(&mut app);
+    type_str(&mut app, "20MPa");
+    let t = text(&app);
+    let ev = app.evaluation.as_ref().unwrap();
+    assert!(
+        ev.cutoff.critical_flux > before,
+        "compressibility raises Q_c"
+    );
+    assert!(
+        t.contains(&format!("cutoff Q_c = {}", flux(ev.cutoff.critical_flux))),
+        "{t}"
+    );
+    assert!(app.input(FieldId::Bulk).text == "20MPa");
 }

@@ -161,12 +161,7 @@ impl DesignArgs {
             q.slab = SlabMaterial::BulkModulus(units::parse("bulk-modulus", Kind::Pressure, k)?);
         }
         if let Some(nu) = &self.poisson {
-            let v: f64 = nu.trim().parse().map_err(|_| DesignError::Input {
-                field: "poisson",
-                given: nu.chars().take(40).collect(),
-                reason: "expected a Poisson ratio in [0.4516, 0.5], e.g. 0.4999".into(),
-            })?;
-            q.slab = SlabMaterial::Poisson(v);
+            q.slab = query::parse_slab(&format!("nu={nu}"))?;
         }
         if let Some(d) = &self.density {
             q.density = Some(units::parse("density", Kind::Density, d)?);

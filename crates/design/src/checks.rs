@@ -155,7 +155,7 @@ pub fn compressibility(design: &Design, cut: &Cutoff) -> Vec<Warning> {
             w.push(Warning {
                 code: "compressibility_assumed",
                 message: format!(
-                    "the slab is assumed incompressible (nu = 1/2); a finite bulk modulus K raises Q_c by about {:.2} % per 1e-4 of G/K here, and leaves no cutoff at all once G/K exceeds kappa* = {kappa_star:.2e} (for G = {}: K below {}); give --bulk-modulus or --poisson",
+                    "incompressible slab assumed: a bulk modulus K raises Q_c by {:.2} % per 1e-4 of G/K, and there is no cutoff once G/K > {kappa_star:.2e} (G = {}: K < {}); give the slab's bulk modulus or Poisson ratio",
                     per * 1e-4 * 100.0,
                     pa(design.modulus),
                     pa(design.modulus / kappa_star)
@@ -168,7 +168,7 @@ pub fn compressibility(design: &Design, cut: &Cutoff) -> Vec<Warning> {
                 w.push(Warning {
                     code: "compressibility",
                     message: format!(
-                        "the slab's compressibility G/K = {:.2e} raises Q_c by {:.3} % (+/- {:.3} %), more than the surrogate band of the incompressible value; the fold disappears at G/K = {kappa_star:.2e}; above Q_c a compressible slab does not seal completely but jumps to a nearly closed, throttling steady state (README, compressible slab)",
+                        "compressibility G/K = {:.2e} raises Q_c by {:.3} % (+/- {:.3} %), beyond the surrogate band; no cutoff past G/K = {kappa_star:.2e}; above Q_c this slab does not seal but throttles in a nearly closed steady state (README: compressible slab)",
                         cut.compressibility,
                         100.0 * shift.delta,
                         100.0 * shift.error,

@@ -50,6 +50,32 @@ impl Field {
     }
 }
 
+/// Parses the slab's bulk response as typed: empty (incompressible assumed), a bulk
+/// modulus with units (`2GPa`), or a Poisson ratio (`nu=0.4999`, `poisson=0.4999`).
+pub fn parse_slab(text: &str) -> Result<crate::calc::SlabMaterial, DesignError> {
+    use crate::calc::SlabMaterial;
+    let t = text.trim();
+    if t.is_empty() {
+        return Ok(SlabMaterial::Incompressible);
+    }
+    let lower = t.to_ascii_lowercase();
+    if let Some(v) = lower
+        .strip_prefix("nu=")
+        .or_else(|| lower.strip_prefix("poisson="))
+    {
+        return v
+            .trim()
+            .parse::<f64>()
+            .map(SlabMaterial::Poisson)
+            .map_err(|_| DesignError::Input {
+                field: "poisson",
+                given: units::clip(t),
+                reason: "expected a Poisson ratio in [0.4516, 0.5], e.g. nu=0.4999".into(),
+            });
+    }
+    units::parse("bulk-modulus", Kind::Pressure, t).map(SlabMaterial::BulkModulus)
+}
+
 /// Parses a field typed by the user: a quantity with units, or a material name for the
 /// modulus and the viscosity.
 pub fn parse_field(p: Param, text: &str) -> Result<Field, DesignError> {
@@ -304,8 +330,25 @@ pub struct DesignReport {
     pub verification: Option<Verification>,
     /// A time run at an overload (`softfuse verify --transient`).
     pub transient: Option<TransientCheck>,
+    /// The slab's bulk response and what it does to C.
+    pub compressibility: CompressibilityReport,
     pub warnings: Vec<Warning>,
     pub notes: Vec<String>,
+}
+
+/// What the cutoff assumed about the slab's bulk response.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CompressibilityReport {
+    /// As given (`incompressible` when nothing was given).
+    pub slab: crate::calc::SlabMaterial,
+    /// `kappa = G/K` used.
+    pub kappa: f64,
+    /// `delta = C(A, kappa)/C(A, 0) - 1` and its band (0 when incompressible).
+    pub shift: f64,
+    pub shift_error: f64,
+    /// `kappa*(A)`: the compressibility beyond which there is no cutoff (null below the
+    /// compressible table's aspect ratios).
+    pub kappa_star: Option<f64>,
 }
 
 /// The evaluated query with the typed results kept for front ends.
@@ -559,6 +602,16 @@ fn build_report(
         }),
         verification: None,
         transient: None,
+        compressibility: CompressibilityReport {
+            slab: design.slab,
+            kappa: cut.compressibility,
+            shift: cut.compressibility_shift.map_or(0.0, |s| s.delta),
+            shift_error: cut.compressibility_shift.map_or(0.0, |s| s.error),
+            kappa_star: {
+                let t = softfuse_surrogate::compressibility::embedded();
+                (cut.aspect_ratio >= t.aspect_range().0).then(|| t.critical(cut.aspect_ratio).0)
+            },
+        },
         warnings,
         notes: checks::notes(),
     }
