@@ -349,3 +349,101 @@ fn simulate_refuses_bad_input_in_one_line() {
         );
     }
 }
+
+#[test]
+fn solver_commands_take_the_slab_compressibility() {
+    // A compressible fold is higher than the incompressible one on the same mesh.
+    let fold = |extra: &[&str]| -> f64 {
+        let mut args = vec![
+            "fold",
+            "--aspect",
+            "8.57",
+            "--mesh",
+            "coarse",
+            "--no-error",
+            "--json",
+        ];
+        args.extend_from_slice(extra);
+        let o = softfuse(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+        v["c_crit"].as_f64().unwrap()
+    };
+    let (c0, c1) = (fold(&[]), fold(&["--compressibility", "1e-4"]));
+    let c_nu = fold(&["--poisson", "0.49995"]);
+    assert!(c1 > c0 && (c1 / c0 - 1.0) > 1e-3, "{c0} {c1}");
+    assert!(
+        (c_nu / c1 - 1.0).abs() < 1e-3,
+        "nu = 0.49995 is kappa ~ 1e-4: {c_nu} vs {c1}"
+    );
+    // Beyond kappa* there is no fold: a one-line solver answer, exit 1.
+    let o = softfuse(&[
+        "fold",
+        "--aspect",
+        "8.57",
+        "--mesh",
+        "coarse",
+        "--no-error",
+        "--compressibility",
+        "1e-3",
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("did not fold"));
+    // The branch there rises monotonically to near contact (traced past the stall in F).
+    let o = softfuse(&[
+        "branch",
+        "--aspect",
+        "8.57",
+        "--mesh",
+        "coarse",
+        "--compressibility",
+        "1e-3",
+        "--max-bulge",
+        "0.95",
+        "--csv",
+    ]);
+    assert!(o.status.success());
+    let flux: Vec<f64> = stdout(&o)
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap().parse().unwrap())
+        .collect();
+    assert!(flux.windows(2).all(|w| w[1] >= w[0]) && flux.len() > 20);
+    // The 2D layer and out-of-range values are refused as input errors.
+    for bad in [
+        &["fold", "--aspect", "inf", "--compressibility", "1e-4"][..],
+        &["fold", "--aspect", "8.57", "--compressibility", "0.5"][..],
+        &["fold", "--aspect", "8.57", "--poisson", "0.6"][..],
+    ] {
+        let o = softfuse(bad);
+        assert_eq!(o.status.code(), Some(2), "{bad:?}");
+        assert_eq!(
+            String::from_utf8_lossy(&o.stderr)
+                .trim_end()
+                .lines()
+                .count(),
+            1
+        );
+    }
+}
+
+#[test]
+fn critical_compressibility_reports_kappa_star_with_an_error_bar() {
+    let o = softfuse(&[
+        "critical-compressibility",
+        "--aspect",
+        "8.57",
+        "--mesh",
+        "coarse",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let (k, e) = (
+        v["kappa_star"].as_f64().unwrap(),
+        v["kappa_star_err"].as_f64().unwrap(),
+    );
+    assert!(k > 1e-4 && k < 1e-3 && e > 0.0 && e < 0.5 * k, "{k} {e}");
+    let o = softfuse(&["critical-compressibility", "--aspect", "inf"]);
+    assert_eq!(o.status.code(), Some(2));
+}
