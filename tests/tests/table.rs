@@ -2,7 +2,7 @@
 //! never regenerates the whole table), and the table's own default-mesh column
 //! reproduced exactly, so the table is what `softfuse table` writes today.
 
-use softfuse_solver::{Geometry, MeshSpec, SteadyProblem};
+use softfuse_solver::{FoldResult, Geometry, MeshSpec, SteadyProblem};
 use softfuse_surrogate::embedded;
 
 /// The coarse mesh's error is estimated from its difference to the default mesh: with the
@@ -19,19 +19,18 @@ fn row(aspect: f64) -> softfuse_surrogate::table::CriticalRow {
         .expect("a tabulated aspect ratio")
 }
 
+/// The fold at `aspect` on the coarse and the default mesh.
+fn coarse_and_default(aspect: f64) -> (FoldResult, FoldResult) {
+    let g = Geometry::axisymmetric(aspect).unwrap();
+    let fold = |spec| SteadyProblem::new(g, spec).unwrap().fold().unwrap();
+    (fold(MeshSpec::coarse()), fold(MeshSpec::default_mesh()))
+}
+
 #[test]
 fn coarse_spot_solves_agree_with_the_table_within_the_coarse_error() {
     for aspect in [3.0, 30.0] {
         let r = row(aspect);
-        let g = Geometry::axisymmetric(aspect).unwrap();
-        let coarse = SteadyProblem::new(g, MeshSpec::coarse())
-            .unwrap()
-            .fold()
-            .unwrap();
-        let default = SteadyProblem::new(g, MeshSpec::default_mesh())
-            .unwrap()
-            .fold()
-            .unwrap();
+        let (coarse, default) = coarse_and_default(aspect);
         let known = COARSE_ERROR_FACTOR * (coarse.c_crit - default.c_crit).abs() + r.c_err;
         let off = (coarse.c_crit - r.c_crit).abs();
         assert!(
@@ -57,15 +56,7 @@ fn coarse_spot_solves_agree_with_the_table_within_the_coarse_error() {
 fn the_deep_slab_limit_matches_a_solve_below_the_table() {
     let s = embedded();
     let aspect = 0.3;
-    let g = Geometry::axisymmetric(aspect).unwrap();
-    let coarse = SteadyProblem::new(g, MeshSpec::coarse())
-        .unwrap()
-        .fold()
-        .unwrap();
-    let default = SteadyProblem::new(g, MeshSpec::default_mesh())
-        .unwrap()
-        .fold()
-        .unwrap();
+    let (coarse, default) = coarse_and_default(aspect);
     let limit = s.critical_constant(aspect).unwrap();
     let known = COARSE_ERROR_FACTOR * (coarse.c_crit - default.c_crit).abs() + limit.error;
     let off = (coarse.c_crit - limit.value).abs();

@@ -353,16 +353,10 @@ fn simulate_refuses_bad_input_in_one_line() {
 #[test]
 fn solver_commands_take_the_slab_compressibility() {
     // A compressible fold is higher than the incompressible one on the same mesh.
+    const COARSE_FOLD: [&str; 6] = ["fold", "--aspect", "8.57", "--mesh", "coarse", "--no-error"];
     let fold = |extra: &[&str]| -> f64 {
-        let mut args = vec![
-            "fold",
-            "--aspect",
-            "8.57",
-            "--mesh",
-            "coarse",
-            "--no-error",
-            "--json",
-        ];
+        let mut args = COARSE_FOLD.to_vec();
+        args.push("--json");
         args.extend_from_slice(extra);
         let o = softfuse(&args);
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -377,16 +371,7 @@ fn solver_commands_take_the_slab_compressibility() {
         "nu = 0.49995 is kappa ~ 1e-4: {c_nu} vs {c1}"
     );
     // Beyond kappa* there is no fold: a one-line solver answer, exit 1.
-    let o = softfuse(&[
-        "fold",
-        "--aspect",
-        "8.57",
-        "--mesh",
-        "coarse",
-        "--no-error",
-        "--compressibility",
-        "1e-3",
-    ]);
+    let o = softfuse(&[&COARSE_FOLD[..], &["--compressibility", "1e-3"]].concat());
     assert_eq!(o.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&o.stderr).contains("did not fold"));
     // The branch there rises monotonically to near contact (traced past the stall in F).

@@ -5,6 +5,8 @@
 
 #![allow(clippy::needless_range_loop)]
 
+mod common;
+
 use softfuse_solver::compressibility::{critical_compressibility, flattest_at, trace_branch};
 use softfuse_solver::elastic::{SlabOperator, quadratic_basis};
 use softfuse_solver::mesh::{Geometry, Grading, Mesh, MeshSpec};
@@ -103,7 +105,6 @@ fn the_gap_gains_exactly_the_volume_the_solid_loses() {
                 surface += wt * (s1 - s0) * v * s;
             }
         }
-        let n_ps = mesh.n_s() + 1;
         let mut solid = 0.0;
         for ez in 0..mesh.n_z() {
             let (z0, hz) = (
@@ -118,19 +119,7 @@ fn the_gap_gains_exactly_the_volume_the_solid_loses() {
                 );
                 for (ts, ws) in gauss.points.iter().zip(&gauss.weights) {
                     for (tz, wz) in gauss.points.iter().zip(&gauss.weights) {
-                        let pv = [
-                            (1.0 - ts) * (1.0 - tz),
-                            ts * (1.0 - tz),
-                            (1.0 - ts) * tz,
-                            ts * tz,
-                        ];
-                        let idx = [
-                            ez * n_ps + es,
-                            ez * n_ps + es + 1,
-                            (ez + 1) * n_ps + es,
-                            (ez + 1) * n_ps + es + 1,
-                        ];
-                        let p: f64 = pv.iter().zip(idx).map(|(c, k)| c * field.pressure[k]).sum();
+                        let (_, p) = common::field_at(mesh, &field, (es, ez), (*ts, *tz));
                         solid += ws * wz * hs * hz * (s0 + hs * ts) * p;
                     }
                 }
@@ -233,7 +222,6 @@ fn mms_errors(kappa: f64, n_s: usize, n_z: usize) -> (f64, f64) {
     let field = op.solve(&load, Some(&essential));
     let rule = GaussRule::new(5);
     let (mut eu, mut ep, mut nu, mut np) = (0.0, 0.0, 0.0, 0.0);
-    let n_ps = mesh.n_s() + 1;
     for ez in 0..mesh.n_z() {
         let (z0, hz) = (
             mesh.z_vertices[ez],
@@ -247,28 +235,7 @@ fn mms_errors(kappa: f64, n_s: usize, n_z: usize) -> (f64, f64) {
             for (ts, ws) in rule.points.iter().zip(&rule.weights) {
                 for (tz, wz) in rule.points.iter().zip(&rule.weights) {
                     let (s, z) = (s0 + hs * ts, z0 + hz * tz);
-                    let (bs, bz) = (quadratic_basis(*ts), quadratic_basis(*tz));
-                    let mut u = [0.0; 2];
-                    for jz in 0..3 {
-                        for js in 0..3 {
-                            let nd = field.node_displacement(2 * es + js, 2 * ez + jz);
-                            u[0] += bs[js] * bz[jz] * nd[0];
-                            u[1] += bs[js] * bz[jz] * nd[1];
-                        }
-                    }
-                    let pv = [
-                        (1.0 - ts) * (1.0 - tz),
-                        ts * (1.0 - tz),
-                        (1.0 - ts) * tz,
-                        ts * tz,
-                    ];
-                    let idx = [
-                        ez * n_ps + es,
-                        ez * n_ps + es + 1,
-                        (ez + 1) * n_ps + es,
-                        (ez + 1) * n_ps + es + 1,
-                    ];
-                    let p: f64 = pv.iter().zip(idx).map(|(c, k)| c * field.pressure[k]).sum();
+                    let (u, p) = common::field_at(&mesh, &field, (es, ez), (*ts, *tz));
                     let ue = exact.u(s, z);
                     let pe = exact.pressure(s, z);
                     let dv = ws * wz * hs * hz * s;

@@ -3,7 +3,9 @@
 
 #![allow(clippy::needless_range_loop)] // element loops index nodes as the formulas do
 
-use softfuse_solver::elastic::{SlabField, SlabOperator, quadratic_basis};
+mod common;
+
+use softfuse_solver::elastic::{SlabField, SlabOperator};
 use softfuse_solver::mesh::{Geometry, Grading, Mesh, MeshSpec};
 use softfuse_solver::quadrature::GaussRule;
 
@@ -123,7 +125,6 @@ fn mms_errors(axisymmetric: bool, n_s: usize, n_z: usize) -> (f64, f64) {
 fn l2_errors(mesh: &Mesh, field: &SlabField, exact: &Manufactured) -> (f64, f64) {
     let rule = GaussRule::new(5);
     let (mut eu, mut ep) = (0.0, 0.0);
-    let n_ps = mesh.n_s() + 1;
     for ez in 0..mesh.n_z() {
         let (z0, hz) = (
             mesh.z_vertices[ez],
@@ -137,28 +138,7 @@ fn l2_errors(mesh: &Mesh, field: &SlabField, exact: &Manufactured) -> (f64, f64)
             for (ts, ws) in rule.points.iter().zip(&rule.weights) {
                 for (tz, wz) in rule.points.iter().zip(&rule.weights) {
                     let (s, z) = (s0 + hs * ts, z0 + hz * tz);
-                    let (bs, bz) = (quadratic_basis(*ts), quadratic_basis(*tz));
-                    let mut u = [0.0; 2];
-                    for jz in 0..3 {
-                        for js in 0..3 {
-                            let nd = field.node_displacement(2 * es + js, 2 * ez + jz);
-                            u[0] += bs[js] * bz[jz] * nd[0];
-                            u[1] += bs[js] * bz[jz] * nd[1];
-                        }
-                    }
-                    let pv = [
-                        (1.0 - ts) * (1.0 - tz),
-                        ts * (1.0 - tz),
-                        (1.0 - ts) * tz,
-                        ts * tz,
-                    ];
-                    let idx = [
-                        ez * n_ps + es,
-                        ez * n_ps + es + 1,
-                        (ez + 1) * n_ps + es,
-                        (ez + 1) * n_ps + es + 1,
-                    ];
-                    let p: f64 = pv.iter().zip(idx).map(|(c, k)| c * field.pressure[k]).sum();
+                    let (u, p) = common::field_at(mesh, field, (es, ez), (*ts, *tz));
                     let (ue, _) = exact.displacement(s, z);
                     let dv = ws * wz * hs * hz * mesh.geometry.measure(s);
                     eu += dv * ((u[0] - ue[0]).powi(2) + (u[1] - ue[1]).powi(2));
