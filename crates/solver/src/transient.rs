@@ -797,6 +797,12 @@ pub fn characteristic(
                 });
             }
             let run = simulate(problem, Supply::Flux(ratio * critical_flux), settings)?;
+            let min_gap = run.samples.last().map_or(1.0, |s| s.min_gap);
+            let throttles = if problem.slab().is_incompressible() {
+                ""
+            } else {
+                " (a compressible slab throttles above its cutoff instead of sealing)"
+            };
             match run.outcome {
                 Outcome::Choked { time, .. } => Ok(CharacteristicPoint {
                     flux_ratio: ratio,
@@ -804,12 +810,15 @@ pub fn characteristic(
                     steps: run.steps,
                     seconds: run.seconds,
                 }),
-                other => Err(SolverError::TimeStepFailed {
-                    time: run.samples.last().map_or(0.0, |s| s.time),
-                    step: run.steps,
-                    min_gap: run.samples.last().map_or(1.0, |s| s.min_gap),
-                    min_step: settings.min_step,
-                    reason: format!("the run above the fold ended without choking ({other:?})"),
+                Outcome::Steady { time } => Err(SolverError::NotChoked {
+                    reason: format!(
+                        "at Q/Q_c = {ratio} it settled at t = {time:.4} t* in a steady state with minimum gap {min_gap:.4} b{throttles}"
+                    ),
+                }),
+                Outcome::EndTime { time } => Err(SolverError::NotChoked {
+                    reason: format!(
+                        "at Q/Q_c = {ratio} the end time t = {time:.4} t* came first (minimum gap {min_gap:.4} b)"
+                    ),
                 }),
             }
         })
