@@ -42,7 +42,14 @@ impl Session {
     /// Starts `cmd` in a detached 100x30 tmux session, or `None` without tmux.
     fn start(prefix: &str, cmd: &str) -> Option<Self> {
         if Command::new("tmux").arg("-V").output().is_err() {
-            eprintln!("tmux is not installed: skipping the scripted session (.ci/run installs it)");
+            // In CI a missing tmux is a broken set-up, not a reason to pass silently.
+            assert!(
+                std::env::var_os("CI").is_none(),
+                "tmux is not installed but CI is set: .ci/run must install it"
+            );
+            eprintln!(
+                "\n*** SKIPPED: tmux is not installed, so the scripted terminal session did not run (.ci/run installs it) ***\n"
+            );
             return None;
         }
         let name = format!("{prefix}-{}", std::process::id());
