@@ -20,7 +20,8 @@ use crate::table::{git_commit, utc_now};
 use rayon::prelude::*;
 use serde_json::json;
 use softfuse_solver::compressibility::critical_compressibility;
-use softfuse_solver::{Geometry, MeshSpec, SOLVER_VERSION, Slab, SolverError, SteadyProblem};
+use softfuse_solver::convergence::fold_with_error_for;
+use softfuse_solver::{Geometry, MeshSpec, SOLVER_VERSION, Slab};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -63,11 +64,6 @@ impl ShiftRow {
     fn delta_err(&self) -> f64 {
         (self.delta() - (self.c_requested / self.c0_requested - 1.0)).abs()
     }
-}
-
-fn fold_c(a: f64, kappa: f64, mesh: MeshSpec) -> Result<softfuse_solver::FoldResult, SolverError> {
-    SteadyProblem::compressible(Geometry::axisymmetric(a)?, Slab::compressible(kappa)?, mesh)?
-        .fold()
 }
 
 /// Runs the compressible table on `threads` workers and writes the three files.
@@ -133,11 +129,11 @@ pub fn run(
     )> = pool.install(|| {
         jobs.par_iter()
             .map(|&(a, k)| -> anyhow::Result<_> {
-                let r = fold_c(a, k, reference)
-                    .map_err(|e| anyhow::anyhow!("fold at A = {a}, kappa = {k:e}: {e}"))?;
-                let q = fold_c(a, k, mesh)
-                    .map_err(|e| anyhow::anyhow!("fold at A = {a}, kappa = {k:e}: {e}"))?;
-                Ok((a, k, r, q))
+                // The one error-bar rule (softfuse_solver::convergence::FoldWithError).
+                let pair =
+                    fold_with_error_for(Geometry::axisymmetric(a)?, Slab::compressible(k)?, mesh)
+                        .map_err(|e| anyhow::anyhow!("fold at A = {a}, kappa = {k:e}: {e}"))?;
+                Ok((a, k, pair.reference, pair.fold))
             })
             .collect::<anyhow::Result<Vec<_>>>()
     })?;

@@ -93,8 +93,8 @@ impl FoldReport {
         }
         if let Some(e) = &self.error {
             v["c_err_method"] = json!(e.method);
-            v["reference_mesh"] = json!(e.reference_mesh.label);
-            v["reference_c_crit"] = json!(e.reference_c);
+            v["reference_mesh"] = json!(e.reference.mesh.label);
+            v["reference_c_crit"] = json!(e.reference.c_crit);
         }
         if timing {
             let mut t = timing_json(&f.timing);
@@ -169,7 +169,7 @@ impl FoldReport {
             let _ = writeln!(
                 s,
                 "  error estimate: {} against the {} mesh (C = {:.9})",
-                e.method, e.reference_mesh.label, e.reference_c
+                e.method, e.reference.mesh.label, e.reference.c_crit
             );
         }
         if timing {
@@ -188,7 +188,7 @@ impl FoldReport {
                 let _ = writeln!(
                     s,
                     "        error estimate (fold on the {} mesh) {:.1} ms",
-                    e.reference_mesh.label,
+                    e.reference.mesh.label,
                     1e3 * e.reference_seconds
                 );
             }

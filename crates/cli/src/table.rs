@@ -82,11 +82,12 @@ fn sort_key(g: Geometry) -> f64 {
 fn run_job(job: Job, mesh: MeshSpec) -> Result<Output, SolverError> {
     match job {
         Job::Fold(g) => {
-            let requested = SteadyProblem::new(g, mesh)?.fold()?;
-            let reference = SteadyProblem::new(g, mesh.refined(1))?.fold()?;
+            // The one error-bar rule (softfuse_solver::convergence::FoldWithError): the
+            // table quotes the reference (finer) mesh's value.
+            let e = softfuse_solver::convergence::fold_with_error(g, mesh)?;
             Ok(Output::Fold(Box::new(Row {
-                reference,
-                requested,
+                reference: e.reference,
+                requested: e.fold,
             })))
         }
         Job::Branch(g) => {

@@ -5,6 +5,7 @@ use crate::calc::{Design, cutoff};
 use crate::error::DesignError;
 use serde::Serialize;
 pub use softfuse_solver::MeshSpec;
+use softfuse_solver::convergence::{PairProgress, fold_with_error_observed};
 use softfuse_solver::{Geometry, Slab, SolverError, SteadyProblem};
 use softfuse_surrogate::Surrogate;
 use std::time::Instant;
@@ -56,23 +57,20 @@ pub fn verify(
     let t = Instant::now();
     let geometry = Geometry::axisymmetric(cut.aspect_ratio)?;
     let slab = Slab::compressible(cut.compressibility)?;
-    let mut folds = Vec::new();
-    for (stage, spec) in [(1, mesh), (2, mesh.refined(1))] {
-        if !observer(VerifyProgress::Factorising { stage }) {
-            return Err(SolverError::Cancelled.into());
-        }
-        let problem = SteadyProblem::compressible(geometry, slab, spec)?;
-        let fold = problem.fold_observed(|p| {
-            observer(VerifyProgress::Branch {
+    // The one error-bar rule (softfuse_solver::convergence::FoldWithError): verify quotes
+    // the reference (finer) mesh's value with |C_h - C_h/2|.
+    let pair = fold_with_error_observed(geometry, slab, mesh, |p| {
+        observer(match p {
+            PairProgress::Factorising { stage } => VerifyProgress::Factorising { stage },
+            PairProgress::Branch { stage, point } => VerifyProgress::Branch {
                 stage,
-                bulge_height: p.bulge_height,
-            })
-        })?;
-        folds.push(fold);
-    }
-    let (coarse, fine) = (&folds[0], &folds[1]);
+                bulge_height: point.bulge_height,
+            },
+        })
+    })?;
+    let (coarse, fine) = (&pair.fold, &pair.reference);
     let solver_c = fine.c_crit;
-    let solver_c_error = (coarse.c_crit - fine.c_crit).abs();
+    let solver_c_error = pair.c_err;
     let sur = cut.critical_constant;
     let difference = sur.value - solver_c;
     Ok(Verification {

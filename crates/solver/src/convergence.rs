@@ -16,7 +16,7 @@
 use crate::error::SolverError;
 use crate::material::Slab;
 use crate::mesh::{Geometry, MeshSpec};
-use crate::steady::{FoldResult, MeshSummary, SteadyProblem};
+use crate::steady::{BranchPoint, FoldResult, MeshSummary, SteadyProblem};
 use serde::{Deserialize, Serialize};
 
 /// Richardson analysis of one quantity over refined meshes.
@@ -174,42 +174,81 @@ mod tests {
     }
 }
 
-/// A fold with the error estimate of its critical constant.
+/// A fold with the error estimate of its critical constant: **the one error-bar rule** of
+/// softfuse.
+///
+/// The fold is solved on the requested mesh `h` and on the next finer one `h/2`; the error
+/// bar is `c_err = |C_h - C_h/2|`. Both values are kept:
+///
+/// * `fold` (`C_h`, the requested mesh) is what `softfuse fold` prints: `c_err` estimates its
+///   error (at the observed orders, 3 to 5, the true error of `C_h` is within a few per cent
+///   of `|C_h - C_h/2|`; checked against Richardson values on finer meshes);
+/// * `reference` (`C_h/2`) is what the table and `verify` quote, with the same `c_err`: there
+///   it is an upper bound on the error by a factor `2^p - 1 >= 7`, and it stays an upper
+///   bound for any order of at least 1. They quote the finer value because they pay for it
+///   anyway and want the most accurate number.
+///
+/// When the finer mesh is too large, the next coarser one is the reference instead
+/// (`|C_h - C_2h|`, an upper bound on `C_h`'s error once the order exceeds one).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FoldWithError {
+    /// The fold on the requested mesh (`C_h`).
     pub fold: FoldResult,
-    /// Estimated error of `fold.c_crit`: `|C_h - C_ref|`.
+    /// The fold on the reference mesh (`C_h/2`, or `C_2h` when `h/2` is too large).
+    pub reference: FoldResult,
+    /// `|C_h - C_ref|`.
     pub c_err: f64,
-    /// The mesh the estimate was made against and its value.
-    pub reference_mesh: MeshSummary,
-    pub reference_c: f64,
     /// How the estimate was made.
     pub method: String,
     /// Seconds spent on the reference solve.
     pub reference_seconds: f64,
 }
 
-/// The fold on `spec` and its error estimate from the next finer mesh (`|C_h - C_h/2|`,
-/// which for the observed orders here, 4 and above, is within a few percent of the true
-/// error of `C_h`), or from the next coarser one when the finer mesh is too large
-/// (`|C_h - C_2h|`, an upper bound once the order exceeds one).
+/// What a [`fold_with_error_observed`] run is doing, for a progress bar.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PairProgress<'a> {
+    /// Assembling and factorising the slab for solve `stage` (1: requested, 2: reference).
+    Factorising { stage: usize },
+    /// A branch point of solve `stage` on the way to its fold.
+    Branch {
+        stage: usize,
+        point: &'a BranchPoint,
+    },
+}
+
+/// [`fold_with_error_for`] for the incompressible slab.
 pub fn fold_with_error(geometry: Geometry, spec: MeshSpec) -> Result<FoldWithError, SolverError> {
     fold_with_error_for(geometry, Slab::INCOMPRESSIBLE, spec)
 }
 
-/// [`fold_with_error`] for a slab of compressibility `slab`.
+/// The fold on `spec` and on the next finer mesh, by the rule of [`FoldWithError`].
 pub fn fold_with_error_for(
     geometry: Geometry,
     slab: Slab,
     spec: MeshSpec,
 ) -> Result<FoldWithError, SolverError> {
-    let fold = SteadyProblem::compressible(geometry, slab, spec)?.fold()?;
+    fold_with_error_observed(geometry, slab, spec, |_| true)
+}
+
+/// [`fold_with_error_for`], showing its progress to `observer`, which returns `false` to
+/// cancel (then the result is [`SolverError::Cancelled`]).
+pub fn fold_with_error_observed(
+    geometry: Geometry,
+    slab: Slab,
+    spec: MeshSpec,
+    mut observer: impl FnMut(PairProgress<'_>) -> bool,
+) -> Result<FoldWithError, SolverError> {
+    let mut solve = |stage: usize, spec: MeshSpec| -> Result<FoldResult, SolverError> {
+        if !observer(PairProgress::Factorising { stage }) {
+            return Err(SolverError::Cancelled);
+        }
+        SteadyProblem::compressible(geometry, slab, spec)?
+            .fold_observed(|point| observer(PairProgress::Branch { stage, point }))
+    };
+    let fold = solve(1, spec)?;
     let t = std::time::Instant::now();
-    let (reference, method) = match SteadyProblem::compressible(geometry, slab, spec.refined(1)) {
-        Ok(p) => (
-            p.fold()?,
-            "difference to the next finer mesh, |C_h - C_h/2|",
-        ),
+    let (reference, method) = match solve(2, spec.refined(1)) {
+        Ok(f) => (f, "difference to the next finer mesh, |C_h - C_h/2|"),
         Err(SolverError::InvalidMesh { .. }) => {
             let coarser = if spec.level > 0 {
                 MeshSpec {
@@ -223,7 +262,7 @@ pub fn fold_with_error_for(
                 }
             };
             (
-                SteadyProblem::compressible(geometry, slab, coarser)?.fold()?,
+                solve(2, coarser)?,
                 "difference to the next coarser mesh, |C_h - C_2h| (upper bound)",
             )
         }
@@ -231,10 +270,9 @@ pub fn fold_with_error_for(
     };
     Ok(FoldWithError {
         c_err: (fold.c_crit - reference.c_crit).abs(),
-        reference_mesh: reference.mesh.clone(),
-        reference_c: reference.c_crit,
         method: method.to_string(),
         reference_seconds: t.elapsed().as_secs_f64(),
         fold,
+        reference,
     })
 }
