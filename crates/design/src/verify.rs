@@ -6,7 +6,7 @@ use crate::error::DesignError;
 use serde::Serialize;
 pub use softfuse_solver::MeshSpec;
 use softfuse_solver::convergence::{PairProgress, fold_with_error_observed};
-use softfuse_solver::{Geometry, Slab, SolverError, SteadyProblem};
+use softfuse_solver::{Geometry, Slab, SteadyProblem};
 use softfuse_surrogate::Surrogate;
 use std::time::Instant;
 
@@ -129,7 +129,7 @@ pub fn transient_check_observed(
     flux_ratio: f64,
     mut observer: impl FnMut(f64, f64) -> bool,
 ) -> Result<TransientCheck, DesignError> {
-    use softfuse_solver::transient::{Outcome, Supply, TimeStep, Transient, TransientSettings};
+    use softfuse_solver::transient::{TransientSettings, choke_time_observed};
     let cut = cutoff(design, s)?;
     let t = Instant::now();
     let problem = SteadyProblem::compressible(
@@ -139,49 +139,10 @@ pub fn transient_check_observed(
     )?;
     let fold = problem.fold()?;
     let settings = TransientSettings::default();
-    let mut run = Transient::new(&problem, Supply::Flux(flux_ratio * fold.f_crit), settings)?;
-    let mut steps = 0;
-    let outcome = loop {
-        match run.step()? {
-            TimeStep::Accepted(sample) => {
-                steps += 1;
-                if !observer(sample.time, sample.min_gap) {
-                    return Err(SolverError::Cancelled.into());
-                }
-            }
-            TimeStep::Finished(o) => break o,
-        }
-    };
-    let min_gap = 1.0
-        + run
-            .deflection()
-            .iter()
-            .copied()
-            .fold(f64::INFINITY, f64::min);
-    let choke = match outcome {
-        Outcome::Choked { time, .. } => time,
-        Outcome::Steady { time } => {
-            return Err(SolverError::NotChoked {
-                reason: format!(
-                    "it settled at t = {time:.4} t* in a steady state with minimum gap {min_gap:.4} b{}",
-                    if cut.compressibility > 0.0 {
-                        " (a compressible slab throttles above its cutoff instead of sealing)"
-                    } else {
-                        ""
-                    }
-                ),
-            }
-            .into());
-        }
-        Outcome::EndTime { time } => {
-            return Err(SolverError::NotChoked {
-                reason: format!(
-                    "the end time t = {time:.4} t* came first (minimum gap {min_gap:.4} b)"
-                ),
-            }
-            .into());
-        }
-    };
+    let point = choke_time_observed(&problem, fold.f_crit, flux_ratio, settings, |sample| {
+        observer(sample.time, sample.min_gap)
+    })?;
+    let (choke, steps) = (point.choke_time, point.steps);
     let time_scale = design.time_scale();
     Ok(TransientCheck {
         flux_ratio,
