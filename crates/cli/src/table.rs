@@ -1,5 +1,5 @@
 //! `softfuse table`: offline generation of the critical-constant table, its metadata and
-//! the steady branches, for the surrogate (design.md §5).
+//! the steady branches, for the surrogate (docs/calculator.md).
 //!
 //! Owns the choice of tabulated aspect ratios, the work split over the cores, progress
 //! on stderr and the file formats. Every number is a solver result. Each row holds the

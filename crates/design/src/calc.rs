@@ -266,7 +266,7 @@ pub fn cutoff(design: &Design, s: &Surrogate) -> Result<Cutoff, DesignError> {
     })
 }
 
-/// `dln Q_c/dln x` for each parameter (design.md §6).
+/// `dln Q_c/dln x` for each parameter (docs/calculator.md).
 pub fn sensitivities(cut: &Cutoff) -> Vec<(Param, f64)> {
     let s = cut.log_slope;
     vec![

@@ -1,6 +1,6 @@
 //! softfuse-solver: the compliant Hele-Shaw cell from first principles.
 //!
-//! Pure numerics in the dimensionless scaling of design.md §3 (lengths by the slab depth
+//! Pure numerics in the dimensionless scaling of docs/solver.md (lengths by the slab depth
 //! `d`, displacements by the gap `b`, stresses by `G b/d`, flux parameter
 //! `F = 12 mu Q d/(2 pi G b^4)`); no units, no I/O beyond serde types.
 //!

@@ -29,7 +29,7 @@ pub enum Geometry {
 pub const ASPECT_RATIO_RANGE: (f64, f64) = (0.25, 1000.0);
 /// Accepted far-field truncation lengths for the boundary layer (slab depths).
 pub const FAR_FIELD_RANGE: (f64, f64) = (4.0, 200.0);
-/// Default far-field length (design.md §4: L = 10 is enough; L = 20 changes the fold ~1e-7).
+/// Default far-field length (docs/solver.md, Equations: L = 10 is enough; L = 20 changes the fold ~1e-7).
 pub const DEFAULT_FAR_FIELD_LENGTH: f64 = 10.0;
 
 impl Geometry {

@@ -83,7 +83,7 @@ pub struct SteadySettings {
     pub max_newton_iterations: usize,
     /// First continuation step in bulge height.
     pub initial_step: f64,
-    /// Largest continuation step in bulge height (design.md §4: ~0.04 works).
+    /// Largest continuation step in bulge height (docs/solver.md, Method: ~0.04 works).
     pub max_step: f64,
     /// Smallest step before the continuation gives up.
     pub min_step: f64,

@@ -3,7 +3,7 @@
 //!
 //! Owns the method of lines on the surface grid of a [`SteadyProblem`] (its factorised
 //! slab and compliance `K` are reused). The slab is quasi-static, `w = K f`, and the
-//! fluid obeys `dw/dt = (1/m) d/ds (m g^3 dP/ds)` (design.md §3). Integrating the
+//! fluid obeys `dw/dt = (1/m) d/ds (m g^3 dP/ds)` (docs/solver.md, Equations). Integrating the
 //! lubrication equation from the axis gives the local flux
 //!
 //! ```text

@@ -150,7 +150,7 @@ fn radial_folds_approach_the_two_dimensional_constant_at_large_aspect_ratio() {
     let gap = |a: f64| (problem(axi(a), mesh).fold().unwrap().c_crit - lambda_c).abs() / lambda_c;
     let (g4, g30, g100) = (gap(4.0), gap(30.0), gap(100.0));
     eprintln!("|C(A) - Lambda_c| / Lambda_c: A = 4: {g4:.3e}, 30: {g30:.3e}, 100: {g100:.3e}");
-    // Not necessarily monotonic in A (design.md §8), but the large-A limit is the 2D layer.
+    // Not necessarily monotonic in A (docs/solver.md, last paragraph), but the large-A limit is the 2D layer.
     assert!(
         g4 > 0.1,
         "at A = 4 the central deflection reaches the rim: {g4}"

@@ -3,7 +3,7 @@
 //! Owns the critical-constant surrogate `C(A)` (and `beta_c(A)`, `L_BL(A)`), the
 //! operating-point surrogate (steady bulge height at a flux below the fold), their
 //! cross-validated errors and the range they are valid in. The tables in `data/` are the
-//! only thing it shares with the solver (design.md §2): the build script validates them
+//! only thing it shares with the solver (docs/calculator.md): the build script validates them
 //! and fits them with linfa ([`fit`]); this crate embeds the tables and the fitted
 //! coefficients, so an evaluation is a few dozen floating-point operations.
 //!
