@@ -24,6 +24,10 @@ use std::process::ExitCode;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Worker threads for the parallel work (compliance solves, table runs)
+    /// [default: the number of cores].
+    #[arg(long, global = true, value_name = "N")]
+    threads: Option<usize>,
 }
 
 #[derive(Debug, Subcommand)]
@@ -150,9 +154,6 @@ struct TableArgs {
     /// Mesh of every solve (the error estimate uses the next finer one).
     #[arg(long, default_value = "default")]
     mesh: String,
-    /// Worker threads [default: the number of cores].
-    #[arg(long)]
-    threads: Option<usize>,
     /// No progress on stderr.
     #[arg(long)]
     quiet: bool,
@@ -424,6 +425,18 @@ fn design_query(
 }
 
 fn run(cli: Cli) -> Result<(), Failure> {
+    if let Some(n) = cli.threads {
+        if n == 0 {
+            return Err(Failure::Input(
+                "invalid threads = 0: expected a whole number of at least 1".into(),
+            ));
+        }
+        // The one pool every parallel part of the run shares.
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+            .map_err(|e| Failure::Output(anyhow::anyhow!("thread pool: {e}")))?;
+    }
     match cli.command {
         Command::Qc(args) => {
             design_query(
@@ -709,16 +722,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
         }
         Command::Table(args) => {
             let mesh = MeshSpec::parse(args.mesh.trim())?;
-            let cores = std::thread::available_parallelism().map_or(2, |n| n.get());
-            let threads = match args.threads {
-                Some(0) => {
-                    return Err(Failure::Input(
-                        "invalid threads = 0: expected a whole number of at least 1".into(),
-                    ));
-                }
-                Some(n) => n,
-                None => cores,
-            };
+            let threads = rayon::current_num_threads();
             if args.compressible {
                 for path in compressible_table::run(&args.out, mesh, threads, args.quiet)
                     .map_err(Failure::Output)?

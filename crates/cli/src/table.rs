@@ -9,12 +9,12 @@
 //! value's error by a factor of 8 or more, and it stays an upper bound at order 1. The
 //! requested mesh's value is kept as `c_default` (what `softfuse fold --aspect A` prints).
 
+use rayon::prelude::*;
 use serde_json::json;
 use softfuse_solver::steady::{BranchPoint, FoldResult};
 use softfuse_solver::{Geometry, MeshSpec, SOLVER_VERSION, SolverError, SteadyProblem};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
@@ -129,68 +129,50 @@ impl TableRun {
         // checkout look dirty).
         let commit = git_commit();
         let start = Instant::now();
-        let next = AtomicUsize::new(0);
         let done = AtomicUsize::new(0);
-        let results: Mutex<Vec<Output>> = Mutex::new(Vec::new());
-        let failure: Mutex<Option<anyhow::Error>> = Mutex::new(None);
         let total = jobs.len();
-        std::thread::scope(|scope| {
-            for _ in 0..self.threads.max(1) {
-                scope.spawn(|| {
-                    loop {
-                        let i = next.fetch_add(1, Ordering::SeqCst);
-                        if i >= total || failure.lock().map(|f| f.is_some()).unwrap_or(true) {
-                            break;
-                        }
-                        let job = jobs[i];
-                        let t = Instant::now();
-                        match run_job(job, self.mesh) {
-                            Ok(out) => {
-                                let k = done.fetch_add(1, Ordering::SeqCst) + 1;
-                                if !self.quiet {
-                                    let what = match &out {
-                                        Output::Fold(f) => format!(
-                                            "fold   A = {:<6} C = {:.7} +/- {:.1e}",
-                                            aspect_cell(f.reference.geometry),
-                                            f.reference.c_crit,
-                                            f.c_err()
-                                        ),
-                                        Output::Branch(g, p, _) => format!(
-                                            "branch A = {:<6} {} points",
-                                            aspect_cell(*g),
-                                            p.len()
-                                        ),
-                                    };
-                                    eprintln!(
-                                        "[{k:>2}/{total}] {what} ({:.2} s, {:.1} s elapsed)",
-                                        t.elapsed().as_secs_f64(),
-                                        start.elapsed().as_secs_f64()
-                                    );
-                                }
-                                if let Ok(mut r) = results.lock() {
-                                    r.push(out);
-                                }
+        // One rayon pool of `threads` workers: the jobs and the compliance solves inside
+        // them share it (no nested oversubscription). Work stealing starts one worker at
+        // the largest job and the other in the middle of the list, so the two largest
+        // cells (and their memory) are not solved at once.
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(self.threads.max(1))
+            .build()?;
+        let results: Vec<Output> = pool.install(|| {
+            jobs.par_iter()
+                .with_max_len(1)
+                .map(|&job| -> anyhow::Result<Output> {
+                    let t = Instant::now();
+                    let out = run_job(job, self.mesh).map_err(|e| {
+                        let label = match job {
+                            Job::Fold(g) => format!("fold at A = {}", aspect_cell(g)),
+                            Job::Branch(g) => format!("branch at A = {}", aspect_cell(g)),
+                        };
+                        anyhow::anyhow!("{label}: {e}")
+                    })?;
+                    let k = done.fetch_add(1, Ordering::SeqCst) + 1;
+                    if !self.quiet {
+                        let what = match &out {
+                            Output::Fold(f) => format!(
+                                "fold   A = {:<6} C = {:.7} +/- {:.1e}",
+                                aspect_cell(f.reference.geometry),
+                                f.reference.c_crit,
+                                f.c_err()
+                            ),
+                            Output::Branch(g, p, _) => {
+                                format!("branch A = {:<6} {} points", aspect_cell(*g), p.len())
                             }
-                            Err(e) => {
-                                let label = match job {
-                                    Job::Fold(g) => format!("fold at A = {}", aspect_cell(g)),
-                                    Job::Branch(g) => format!("branch at A = {}", aspect_cell(g)),
-                                };
-                                if let Ok(mut f) = failure.lock() {
-                                    *f = Some(anyhow::anyhow!("{label}: {e}"));
-                                }
-                            }
-                        }
+                        };
+                        eprintln!(
+                            "[{k:>2}/{total}] {what} ({:.2} s, {:.1} s elapsed)",
+                            t.elapsed().as_secs_f64(),
+                            start.elapsed().as_secs_f64()
+                        );
                     }
-                });
-            }
-        });
-        if let Some(e) = failure.into_inner().ok().flatten() {
-            return Err(e);
-        }
-        let results = results
-            .into_inner()
-            .map_err(|_| anyhow::anyhow!("a table worker panicked"))?;
+                    Ok(out)
+                })
+                .collect::<anyhow::Result<Vec<_>>>()
+        })?;
         let mut folds: Vec<Row> = Vec::new();
         let mut branches: Vec<(Geometry, Vec<BranchPoint>, f64)> = Vec::new();
         for r in results {

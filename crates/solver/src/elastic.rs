@@ -364,35 +364,24 @@ impl SlabOperator {
     /// surface nodes). Symmetric by reciprocity.
     ///
     /// One pair of triangular solves per free surface node, batched as multi-right-hand
-    /// side solves over the available cores; this dominates the cost on fine meshes.
+    /// side solves on rayon's pool (the caller's: a table run's workers share it, so
+    /// nothing is oversubscribed); this dominates the cost on fine meshes.
     pub fn surface_compliance(&self) -> Mat<f64> {
+        use rayon::prelude::*;
         let n = self.s_nodes.len();
         let surface: Vec<(usize, usize)> = (0..n)
             .filter_map(|i| self.free_index[2 * i + 1].map(|f| (i, f)))
             .collect();
-        let threads = std::thread::available_parallelism()
-            .map_or(1, |p| p.get())
-            .clamp(1, 8);
-        // Keep each batch's right-hand sides under ~16 MiB (two batches are alive at once
-        // on two cores): the dense right-hand sides, not the factor, set the peak memory
-        // of long cells.
+        let threads = rayon::current_num_threads().clamp(1, 8);
+        // Keep each batch's right-hand sides under ~16 MiB (one batch per worker is alive
+        // at once): the dense right-hand sides, not the factor, set the peak memory of
+        // long cells.
         let max_batch = (2 * 1024 * 1024 / self.n_free.max(1)).clamp(1, 256);
         let per_thread = surface.len().div_ceil(threads).clamp(1, max_batch);
-        let chunks: Vec<&[(usize, usize)]> = surface.chunks(per_thread).collect();
-        let mut columns: Vec<Vec<(usize, Vec<f64>)>> = Vec::new();
-        for group in chunks.chunks(threads) {
-            let results: Vec<Vec<(usize, Vec<f64>)>> = std::thread::scope(|scope| {
-                let handles: Vec<_> = group
-                    .iter()
-                    .map(|chunk| scope.spawn(|| self.compliance_columns(chunk, &surface)))
-                    .collect();
-                handles
-                    .into_iter()
-                    .map(|h| h.join().expect("compliance worker panicked"))
-                    .collect()
-            });
-            columns.extend(results);
-        }
+        let columns: Vec<Vec<(usize, Vec<f64>)>> = surface
+            .par_chunks(per_thread)
+            .map(|chunk| self.compliance_columns(chunk, &surface))
+            .collect();
         let mut k = Mat::<f64>::zeros(n, n);
         for (j, col) in columns.into_iter().flatten() {
             for (row, v) in col.into_iter().enumerate() {
