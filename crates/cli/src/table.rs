@@ -132,15 +132,14 @@ impl TableRun {
         let done = AtomicUsize::new(0);
         let total = jobs.len();
         // One rayon pool of `threads` workers: the jobs and the compliance solves inside
-        // them share it (no nested oversubscription). Work stealing starts one worker at
-        // the largest job and the other in the middle of the list, so the two largest
-        // cells (and their memory) are not solved at once.
+        // them share it (no nested oversubscription). `par_bridge` hands the jobs out in
+        // order, largest first, so the workers finish together.
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(self.threads.max(1))
             .build()?;
         let results: Vec<Output> = pool.install(|| {
-            jobs.par_iter()
-                .with_max_len(1)
+            jobs.iter()
+                .par_bridge()
                 .map(|&job| -> anyhow::Result<Output> {
                     let t = Instant::now();
                     let out = run_job(job, self.mesh).map_err(|e| {
