@@ -421,6 +421,7 @@ impl App {
                         self.profile_worker.request(ProfileRequest {
                             generation: self.profile_generation,
                             aspect: ev.cutoff.aspect_ratio,
+                            compressibility: ev.cutoff.compressibility,
                             rim_flux: op.rim_flux,
                         });
                     }

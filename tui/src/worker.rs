@@ -105,6 +105,8 @@ impl Job<TransientMessage> {
 pub struct ProfileRequest {
     pub generation: u64,
     pub aspect: f64,
+    /// The slab's compressibility `G/K` (0: incompressible).
+    pub compressibility: f64,
     /// `Q/Q_c*`.
     pub rim_flux: f64,
 }
@@ -135,8 +137,13 @@ impl ProfileWorker {
                 }
                 let result = (|| -> Result<Profile, DesignError> {
                     let problem = match cached.take() {
-                        Some(p) if p.aspect_ratio() == req.aspect => p,
-                        _ => ProfileProblem::new(req.aspect, mesh)?,
+                        Some(p)
+                            if p.aspect_ratio() == req.aspect
+                                && p.compressibility() == req.compressibility =>
+                        {
+                            p
+                        }
+                        _ => ProfileProblem::new(req.aspect, req.compressibility, mesh)?,
                     };
                     let profile = problem.profile(req.rim_flux);
                     cached = Some(problem);

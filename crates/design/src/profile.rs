@@ -5,7 +5,7 @@
 
 use crate::error::DesignError;
 use softfuse_solver::steady::Step;
-use softfuse_solver::{Geometry, MeshSpec, SolverError, SteadyProblem};
+use softfuse_solver::{Geometry, MeshSpec, Slab, SolverError, SteadyProblem};
 
 /// The surface deflection at one flux.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -25,27 +25,36 @@ pub struct Profile {
 /// Solves the steady state at `rim_flux = Q/Q_c*` for aspect ratio `aspect`. Above the
 /// fold the error says the cell chokes.
 pub fn steady_profile(aspect: f64, rim_flux: f64, mesh: MeshSpec) -> Result<Profile, DesignError> {
-    let problem = SteadyProblem::new(Geometry::axisymmetric(aspect)?, mesh)?;
-    profile_on(&problem, aspect, rim_flux)
+    ProfileProblem::new(aspect, 0.0, mesh)?.profile(rim_flux)
 }
 
 /// A factorised slab for repeated profiles at one aspect ratio (front ends keep one and
 /// reuse it while only the flux changes).
 pub struct ProfileProblem {
     aspect: f64,
+    compressibility: f64,
     problem: SteadyProblem,
 }
 
 impl ProfileProblem {
-    pub fn new(aspect: f64, mesh: MeshSpec) -> Result<Self, DesignError> {
+    /// The slab of aspect ratio `aspect` and compressibility `G/K` (0: incompressible).
+    pub fn new(aspect: f64, compressibility: f64, mesh: MeshSpec) -> Result<Self, DesignError> {
+        let geometry = Geometry::axisymmetric(aspect)?;
+        let slab = Slab::compressible(compressibility)?;
         Ok(Self {
             aspect,
-            problem: SteadyProblem::new(Geometry::axisymmetric(aspect)?, mesh)?,
+            compressibility,
+            problem: SteadyProblem::compressible(geometry, slab, mesh)?,
         })
     }
 
     pub fn aspect_ratio(&self) -> f64 {
         self.aspect
+    }
+
+    /// The slab's compressibility `G/K` the problem was built for.
+    pub fn compressibility(&self) -> f64 {
+        self.compressibility
     }
 
     /// The profile at `rim_flux = Q/Q_c*`.
