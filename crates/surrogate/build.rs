@@ -4,14 +4,16 @@
 // coefficients and their cross-validation figures are written to $OUT_DIR/fitted.rs, so
 // the library answers without fitting at run time.
 
+// The library's own modules, compiled into the script: their `pub` items are public in
+// the library and private here.
 #[path = "src/compressibility.rs"]
-#[allow(dead_code)]
+#[allow(dead_code, unreachable_pub)]
 mod compressibility;
 #[path = "src/fit.rs"]
-#[allow(dead_code)]
+#[allow(dead_code, unreachable_pub)]
 mod fit;
 #[path = "src/table.rs"]
-#[allow(dead_code)]
+#[allow(dead_code, unreachable_pub)]
 mod table;
 
 use std::fmt::Write as _;

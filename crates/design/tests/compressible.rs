@@ -3,6 +3,9 @@
 //! refused with what the cell does instead, back-solves honour the shift, and fluids by
 //! composition carry their viscosity band.
 
+// A test or benchmark that unwraps fails on the spot, which is what it should do.
+#![allow(clippy::unwrap_used)]
+
 use softfuse_design::calc::{self, Param, SlabMaterial};
 use softfuse_design::query::{self, Query};
 use softfuse_design::{Design, DesignError, materials};

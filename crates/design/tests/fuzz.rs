@@ -3,6 +3,9 @@
 //! input must give a positive finite SI value or a one-line error naming the field;
 //! never a panic, never NaN.
 
+// A test or benchmark that unwraps fails on the spot, which is what it should do.
+#![allow(clippy::unwrap_used)]
+
 use softfuse_design::Param;
 use softfuse_design::calc::parse_tolerance;
 use softfuse_design::query::parse_field;

@@ -2,6 +2,9 @@
 //! every back-solve fed into the forward calculation returns its target, and Q_c moves
 //! the right way with each input.
 
+// A test or benchmark that unwraps fails on the spot, which is what it should do.
+#![allow(clippy::unwrap_used)]
+
 use softfuse_design::calc::{self, Design, Param};
 use softfuse_design::surrogate::embedded;
 

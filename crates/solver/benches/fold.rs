@@ -5,6 +5,9 @@
 //! Plain `std::time` over `SOFTFUSE_BENCH_RUNS` runs (default 15): the phases are reported
 //! by the solver itself, so no harness is needed.
 
+// A test or benchmark that unwraps fails on the spot, which is what it should do.
+#![allow(clippy::unwrap_used)]
+
 use softfuse_solver::steady::PhaseTiming;
 use softfuse_solver::{Geometry, MeshSpec, SteadyProblem};
 

@@ -3,6 +3,9 @@
 //! time and step count over `SOFTFUSE_BENCH_RUNS` runs (default 7).
 //! `cargo bench -p softfuse-solver --bench transient`
 
+// A test or benchmark that unwraps fails on the spot, which is what it should do.
+#![allow(clippy::unwrap_used)]
+
 use softfuse_solver::transient::{Supply, TransientSettings, simulate};
 use softfuse_solver::{Geometry, MeshSpec, SteadyProblem};
 use std::time::Instant;

@@ -3,6 +3,8 @@
 //! `kappa`, continuity of the fold as `kappa -> 0`, its linear response at small `kappa`,
 //! and the cusp where the fold disappears.
 
+// A test or benchmark that unwraps fails on the spot, which is what it should do.
+#![allow(clippy::unwrap_used)]
 #![allow(clippy::needless_range_loop)]
 
 mod common;

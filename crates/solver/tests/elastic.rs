@@ -1,6 +1,8 @@
 //! Verification of the elastic slab operator: manufactured solutions with observed order,
 //! a uniform load, the far-field lubrication profile and reciprocity of the compliance.
 
+// A test or benchmark that unwraps fails on the spot, which is what it should do.
+#![allow(clippy::unwrap_used)]
 #![allow(clippy::needless_range_loop)] // element loops index nodes as the formulas do
 
 mod common;

@@ -2,6 +2,9 @@
 //! against the published constant, far-field independence, mesh convergence of radial
 //! folds and their large-A limit.
 
+// A test or benchmark that unwraps fails on the spot, which is what it should do.
+#![allow(clippy::unwrap_used)]
+
 use softfuse_solver::mesh::{Geometry, MeshSpec};
 use softfuse_solver::steady::{SteadyProblem, Step};
 

@@ -2,6 +2,9 @@
 //! approach to the steady solver's state below the fold, choking above it, volume
 //! balance at every step, and the pressure-driven supply's steady state.
 
+// A test or benchmark that unwraps fails on the spot, which is what it should do.
+#![allow(clippy::unwrap_used)]
+
 use softfuse_solver::transient::{Outcome, Supply, Transient, TransientSettings, simulate};
 use softfuse_solver::{Geometry, MeshSpec, SteadyProblem};
 

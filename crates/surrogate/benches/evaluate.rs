@@ -2,6 +2,9 @@
 //! median over runs of the mean time per call in a tight loop.
 //! `cargo bench -p softfuse-surrogate --bench evaluate`
 
+// A test or benchmark that unwraps fails on the spot, which is what it should do.
+#![allow(clippy::unwrap_used)]
+
 use std::hint::black_box;
 use std::time::Instant;
 

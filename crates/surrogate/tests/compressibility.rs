@@ -1,6 +1,9 @@
 //! The compressible-slab surrogate against its own table: exact at kappa = 0 and at the
 //! tabulated points, cross-validated, refusing beyond kappa*.
 
+// A test or benchmark that unwraps fails on the spot, which is what it should do.
+#![allow(clippy::unwrap_used)]
+
 use softfuse_surrogate::compressibility::{self, CompressibilityError, leave_one_out};
 
 #[test]

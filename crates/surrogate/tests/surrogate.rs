@@ -1,6 +1,9 @@
 //! The embedded surrogates against the table they were fitted to: residuals, cross-
 //! validation, derivative, range checks, the operating point, and bad tables.
 
+// A test or benchmark that unwraps fails on the spot, which is what it should do.
+#![allow(clippy::unwrap_used)]
+
 use softfuse_surrogate::{SurrogateError, embedded, table};
 
 #[test]

@@ -5,7 +5,7 @@ use softfuse_solver::mesh::Mesh;
 
 /// Displacement `(u_s, u_z)` (biquadratic) and pressure (bilinear) of `field` at the
 /// reference point `(ts, tz)` of element `(es, ez)`.
-pub fn field_at(
+pub(crate) fn field_at(
     mesh: &Mesh,
     field: &SlabField,
     (es, ez): (usize, usize),
