@@ -479,3 +479,49 @@ fn an_ill_determined_back_solve_is_flagged() {
             .any(|w| w["code"] == "insensitive")
     );
 }
+
+/// The slab's and the fluid's new inputs at their edges: every run is either a finite,
+/// positive Q_c (exit 0) or one line naming the argument (exit 2).
+#[test]
+fn compressibility_and_fluid_inputs_at_their_edges_keep_the_contract() {
+    let cases: &[(&[&str], Option<&str>)] = &[
+        (&["--bulk-modulus", "1e-300Pa"], Some("bulk-modulus")),
+        (&["--bulk-modulus", "inf"], Some("bulk-modulus")),
+        (&["--bulk-modulus", "NaN"], Some("bulk-modulus")),
+        (&["--bulk-modulus", "1.7976931348623157e308Pa"], None),
+        (&["--bulk-modulus", "5kPa"], Some("bulk-modulus")),
+        (&["--poisson", "nan"], Some("poisson")),
+        (&["--poisson", "0.5000001"], Some("poisson")),
+        (&["--poisson", "0.4999999999999"], None),
+        (&["--viscosity", "glycerol:nan%@20C"], Some("viscosity")),
+        (&["--viscosity", "glycerol:85%@nanC"], Some("viscosity")),
+        (&["--viscosity", "water@-5C"], Some("viscosity")),
+        (&["--viscosity", "glycerol:85%@22C+-51C"], Some("viscosity")),
+        (&["--viscosity", "glycerol:100%@0C"], None),
+        (
+            &["--bulk-modulus", "1GPa", "--tol", "bulk-modulus=100%"],
+            Some("tol"),
+        ),
+        (&["--bulk-modulus", "1GPa", "--tol", "poisson=0.0001"], None),
+        (&["--tol", "bulk-modulus=10%"], Some("tol")),
+    ];
+    for (extra, field) in cases {
+        let mut args = vec!["qc", "--preset", "pnas-small", "--json"];
+        args.extend_from_slice(extra);
+        let o = softfuse(&args);
+        match field {
+            Some(f) => {
+                assert_eq!(o.status.code(), Some(2), "{extra:?}: {}", err(&o));
+                let e = err(&o);
+                assert_eq!(e.trim_end().lines().count(), 1, "{extra:?}: {e}");
+                assert!(e.contains(f), "{extra:?} should name {f}: {e}");
+            }
+            None => {
+                assert!(o.status.success(), "{extra:?}: {}", err(&o));
+                let v: serde_json::Value = serde_json::from_str(&out(&o)).unwrap();
+                let q = v["critical_flux"]["value"].as_f64().unwrap();
+                assert!(q.is_finite() && q > 0.0, "{extra:?}: {q}");
+            }
+        }
+    }
+}
