@@ -1,4 +1,5 @@
-//! Benchmark of one surrogate evaluation (`C(A)`, `dlnC/dlnA`, the operating point):
+//! Benchmark of one surrogate evaluation (`C(A)`, `dlnC/dlnA`, the operating point, the
+//! compressible shift):
 //! median over runs of the mean time per call in a tight loop.
 //! `cargo bench -p softfuse-surrogate --bench evaluate`
 
@@ -37,9 +38,16 @@ fn main() {
     let checked = median_ns(|a| s.critical_constant(a).map_or(0.0, |e| e.value + e.error));
     let slope = median_ns(|a| s.log_slope(a).unwrap_or(0.0));
     let op = median_ns(|a| s.operating_point(a, 0.7).map_or(0.0, |p| p.min_gap));
+    // The compressible shift over A in [1, 50] at kappa = 1e-4 (between rows in both).
+    let comp = softfuse_surrogate::compressibility::embedded();
+    let shift = median_ns(|a| {
+        comp.shift(1.0 + (a - 0.5) * 0.245, 1e-4)
+            .map_or(0.0, |x| x.delta)
+    });
     println!("surrogate evaluation, median of runs (ns per call):");
     println!("  C(A) value                   {c:8.1} ns");
     println!("  C(A) with checks and band    {checked:8.1} ns");
     println!("  dlnC/dlnA                    {slope:8.1} ns");
     println!("  operating point (beta, gap)  {op:8.1} ns");
+    println!("  compressible shift delta     {shift:8.1} ns");
 }
