@@ -6,7 +6,8 @@ use softfuse_design::DesignError;
 use softfuse_design::calc::Design;
 use softfuse_design::profile::{Profile, ProfileProblem};
 use softfuse_design::verify::{
-    MeshSpec, TransientCheck, Verification, VerifyProgress, transient_check_observed, verify,
+    MeshSpec, Sample, TransientCheck, Verification, VerifyProgress, transient_check_observed,
+    verify,
 };
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -68,9 +69,9 @@ impl Job<VerifyMessage> {
     pub fn spawn(design: Design, mesh: MeshSpec) -> Self {
         Self::start(move |tx, flag| {
             let s = softfuse_design::surrogate::embedded();
-            let result = verify(&design, s, mesh, |p| {
+            let result = verify(&design, s, mesh, |p: &VerifyProgress| {
                 // A closed receiver (the UI went away) also stops the job.
-                tx.send(VerifyMessage::Progress(p)).is_ok() && !flag.load(Ordering::Relaxed)
+                tx.send(VerifyMessage::Progress(*p)).is_ok() && !flag.load(Ordering::Relaxed)
             });
             let _ = tx.send(VerifyMessage::Done(result.map_err(|e| e.to_string())));
         })
@@ -82,19 +83,21 @@ impl Job<TransientMessage> {
         Self::start(move |tx, flag| {
             let s = softfuse_design::surrogate::embedded();
             let mut last_sent = std::time::Instant::now();
-            let result = transient_check_observed(&design, s, mesh, flux_ratio, |time, min_gap| {
-                // A thousand steps: report at most every 20 ms.
-                if last_sent.elapsed().as_millis() >= 20 {
-                    last_sent = std::time::Instant::now();
-                    if tx
-                        .send(TransientMessage::Progress { time, min_gap })
-                        .is_err()
-                    {
-                        return false;
+            let result =
+                transient_check_observed(&design, s, mesh, flux_ratio, |sample: &Sample| {
+                    let (time, min_gap) = (sample.time, sample.min_gap);
+                    // A thousand steps: report at most every 20 ms.
+                    if last_sent.elapsed().as_millis() >= 20 {
+                        last_sent = std::time::Instant::now();
+                        if tx
+                            .send(TransientMessage::Progress { time, min_gap })
+                            .is_err()
+                        {
+                            return false;
+                        }
                     }
-                }
-                !flag.load(Ordering::Relaxed)
-            });
+                    !flag.load(Ordering::Relaxed)
+                });
             let _ = tx.send(TransientMessage::Done(result.map_err(|e| e.to_string())));
         })
     }

@@ -394,8 +394,8 @@ fn design_query(
     if let Some((mesh, transient)) = verify_mesh {
         let spec = MeshSpec::parse(mesh.trim())?;
         let quiet = args.json;
-        let v = softfuse_design::verify::verify(&eval.design, surrogate, spec, |p| {
-            if !quiet && let softfuse_design::verify::VerifyProgress::Factorising { stage } = p {
+        let v = softfuse_design::verify::verify(&eval.design, surrogate, spec, |p: &_| {
+            if !quiet && let softfuse_design::verify::VerifyProgress::Factorising { stage } = *p {
                 eprintln!("  verify: solving the fold on mesh {stage} of 2 ...");
             }
             true
@@ -630,17 +630,21 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 args.slab.slab()?,
                 mesh,
                 args.levels,
-                |k, f| {
-                    if !quiet {
-                        eprintln!(
-                            "  mesh {} of {}: {} ({} unknowns) C = {:.9} in {:.2} s",
-                            k + 1,
-                            args.levels,
-                            f.mesh.label,
-                            f.mesh.unknowns,
-                            f.c_crit,
-                            f.timing.total()
-                        );
+                {
+                    let mut k = 0;
+                    move |l: &softfuse_solver::convergence::StudyLevel| {
+                        k += 1;
+                        if !quiet {
+                            eprintln!(
+                                "  mesh {k} of {}: {} ({} unknowns) C = {:.9} in {:.2} s",
+                                args.levels,
+                                l.mesh.label,
+                                l.mesh.unknowns,
+                                l.fold.c_crit,
+                                l.fold.timing.total()
+                            );
+                        }
+                        true
                     }
                 },
             )?;

@@ -6,7 +6,8 @@ use crate::error::DesignError;
 use serde::Serialize;
 pub use softfuse_solver::MeshSpec;
 use softfuse_solver::convergence::{PairProgress, fold_with_error_observed};
-use softfuse_solver::{Geometry, Slab, SteadyProblem};
+pub use softfuse_solver::transient::Sample;
+use softfuse_solver::{Geometry, Observe, Slab, SteadyProblem};
 use softfuse_surrogate::Surrogate;
 use std::time::Instant;
 
@@ -51,7 +52,7 @@ pub fn verify(
     design: &Design,
     s: &Surrogate,
     mesh: MeshSpec,
-    mut observer: impl FnMut(VerifyProgress) -> bool,
+    mut observer: impl Observe<VerifyProgress>,
 ) -> Result<Verification, DesignError> {
     let cut = cutoff(design, s)?;
     let t = Instant::now();
@@ -59,8 +60,8 @@ pub fn verify(
     let slab = Slab::compressible(cut.compressibility)?;
     // The one error-bar rule (softfuse_solver::convergence::FoldWithError): verify quotes
     // the reference (finer) mesh's value with |C_h - C_h/2|.
-    let pair = fold_with_error_observed(geometry, slab, mesh, |p| {
-        observer(match p {
+    let pair = fold_with_error_observed(geometry, slab, mesh, |p: &PairProgress<'_>| {
+        observer.observe(&match *p {
             PairProgress::Factorising { stage } => VerifyProgress::Factorising { stage },
             PairProgress::Branch { stage, point } => VerifyProgress::Branch {
                 stage,
@@ -117,17 +118,23 @@ pub fn transient_check(
     mesh: MeshSpec,
     flux_ratio: f64,
 ) -> Result<TransientCheck, DesignError> {
-    transient_check_observed(design, s, mesh, flux_ratio, |_, _| true)
+    transient_check_observed(
+        design,
+        s,
+        mesh,
+        flux_ratio,
+        softfuse_solver::observe::unobserved,
+    )
 }
 
-/// [`transient_check`], showing `(time in t*, minimum gap in b)` after every accepted
-/// step to `observer`, which returns `false` to cancel.
+/// [`transient_check`], showing every accepted step (time in t*, minimum gap in b, ...)
+/// to `observer`, which returns `false` to cancel.
 pub fn transient_check_observed(
     design: &Design,
     s: &Surrogate,
     mesh: MeshSpec,
     flux_ratio: f64,
-    mut observer: impl FnMut(f64, f64) -> bool,
+    observer: impl Observe<Sample>,
 ) -> Result<TransientCheck, DesignError> {
     use softfuse_solver::transient::{TransientSettings, choke_time_observed};
     let cut = cutoff(design, s)?;
@@ -139,9 +146,7 @@ pub fn transient_check_observed(
     )?;
     let fold = problem.fold()?;
     let settings = TransientSettings::default();
-    let point = choke_time_observed(&problem, fold.f_crit, flux_ratio, settings, |sample| {
-        observer(sample.time, sample.min_gap)
-    })?;
+    let point = choke_time_observed(&problem, fold.f_crit, flux_ratio, settings, observer)?;
     let (choke, steps) = (point.choke_time, point.steps);
     let time_scale = design.time_scale();
     Ok(TransientCheck {

@@ -179,7 +179,7 @@ fn verify_solves_the_compressible_slab_and_agrees_with_the_surrogate() {
         &design,
         s,
         softfuse_design::verify::MeshSpec::coarse(),
-        |_| true,
+        softfuse_solver::observe::unobserved,
     )
     .unwrap();
     eprintln!(

@@ -16,6 +16,7 @@
 use crate::error::SolverError;
 use crate::material::Slab;
 use crate::mesh::{Geometry, MeshSpec};
+use crate::observe::Observe;
 use crate::steady::{BranchPoint, FoldResult, MeshSummary, SteadyProblem};
 use serde::{Deserialize, Serialize};
 
@@ -88,13 +89,13 @@ pub struct FoldStudy {
 }
 
 impl FoldStudy {
-    /// Runs the fold on `count` meshes starting at `first`, each refined once more, calling
-    /// `progress(level, fold)` as each finishes.
+    /// Runs the fold on `count` meshes starting at `first`, each refined once more, showing
+    /// each finished level to `progress`, which returns `false` to cancel.
     pub fn run(
         geometry: Geometry,
         first: MeshSpec,
         count: usize,
-        progress: impl FnMut(usize, &FoldResult),
+        progress: impl Observe<StudyLevel>,
     ) -> Result<Self, SolverError> {
         Self::run_for(geometry, Slab::INCOMPRESSIBLE, first, count, progress)
     }
@@ -105,7 +106,7 @@ impl FoldStudy {
         slab: Slab,
         first: MeshSpec,
         count: usize,
-        mut progress: impl FnMut(usize, &FoldResult),
+        mut progress: impl Observe<StudyLevel>,
     ) -> Result<Self, SolverError> {
         if !(3..=6).contains(&count) {
             return Err(SolverError::InvalidParameter {
@@ -118,11 +119,14 @@ impl FoldStudy {
         for k in 0..count {
             let fold =
                 SteadyProblem::compressible(geometry, slab, first.refined(k as u32))?.fold()?;
-            progress(k, &fold);
-            levels.push(StudyLevel {
+            let level = StudyLevel {
                 mesh: fold.mesh.clone(),
                 fold,
-            });
+            };
+            if !progress.observe(&level) {
+                return Err(SolverError::Cancelled);
+            }
+            levels.push(level);
         }
         let series = |f: &dyn Fn(&FoldResult) -> f64| -> Richardson {
             let v: Vec<f64> = levels.iter().map(|l| f(&l.fold)).collect();
@@ -227,7 +231,7 @@ pub fn fold_with_error_for(
     slab: Slab,
     spec: MeshSpec,
 ) -> Result<FoldWithError, SolverError> {
-    fold_with_error_observed(geometry, slab, spec, |_| true)
+    fold_with_error_observed(geometry, slab, spec, |_: &PairProgress<'_>| true)
 }
 
 /// [`fold_with_error_for`], showing its progress to `observer`, which returns `false` to
@@ -236,14 +240,15 @@ pub fn fold_with_error_observed(
     geometry: Geometry,
     slab: Slab,
     spec: MeshSpec,
-    mut observer: impl FnMut(PairProgress<'_>) -> bool,
+    mut observer: impl for<'a> Observe<PairProgress<'a>>,
 ) -> Result<FoldWithError, SolverError> {
     let mut solve = |stage: usize, spec: MeshSpec| -> Result<FoldResult, SolverError> {
-        if !observer(PairProgress::Factorising { stage }) {
+        if !observer.observe(&PairProgress::Factorising { stage }) {
             return Err(SolverError::Cancelled);
         }
-        SteadyProblem::compressible(geometry, slab, spec)?
-            .fold_observed(|point| observer(PairProgress::Branch { stage, point }))
+        SteadyProblem::compressible(geometry, slab, spec)?.fold_observed(|point: &BranchPoint| {
+            observer.observe(&PairProgress::Branch { stage, point })
+        })
     };
     let fold = solve(1, spec)?;
     let t = std::time::Instant::now();

@@ -11,6 +11,7 @@
 //! * [`steady`]: Newton on the surface unknowns, continuation of the steady branch, fold;
 //! * [`compressibility`]: the branch to near contact, its flattest point, and the
 //!   compressibility `kappa*` at which the fold disappears;
+//! * [`observe`]: the one observer shape (progress and cancellation) of long computations;
 //! * [`convergence`]: mesh-convergence studies with Richardson extrapolation;
 //! * [`transient`]: the time-dependent cell (spreading, steady state, choking).
 
@@ -25,6 +26,7 @@ pub mod error;
 pub mod lubrication;
 pub mod material;
 pub mod mesh;
+pub mod observe;
 pub mod quadrature;
 pub mod steady;
 pub mod transient;
@@ -32,6 +34,7 @@ pub mod transient;
 pub use error::SolverError;
 pub use material::Slab;
 pub use mesh::{Geometry, Grading, Mesh, MeshSpec};
+pub use observe::Observe;
 pub use steady::{BranchPoint, FoldResult, SteadyProblem, SteadyState};
 
 /// Version of the solver, recorded in generated tables.

@@ -24,6 +24,7 @@ use crate::error::SolverError;
 use crate::lubrication::{SurfaceCoupling, deflection_minimum, deflection_volume};
 use crate::material::Slab;
 use crate::mesh::{Geometry, Grading, Mesh, MeshSpec};
+use crate::observe::Observe;
 use faer::Mat;
 use faer::linalg::solvers::Solve;
 use serde::{Deserialize, Serialize};
@@ -539,7 +540,7 @@ impl SteadyProblem {
 
     /// Traces the branch to the fold and locates it.
     pub fn fold(&self) -> Result<FoldResult, SolverError> {
-        self.fold_observed(|_| true)
+        self.fold_observed(crate::observe::unobserved)
     }
 
     /// [`fold`](Self::fold), showing each branch point to `observer` as it is accepted;
@@ -547,7 +548,7 @@ impl SteadyProblem {
     /// [`SolverError::Cancelled`]).
     pub fn fold_observed(
         &self,
-        mut observer: impl FnMut(&BranchPoint) -> bool,
+        mut observer: impl Observe<BranchPoint>,
     ) -> Result<FoldResult, SolverError> {
         let t = Instant::now();
         let mut cont = self.continuation()?;
@@ -573,7 +574,7 @@ impl SteadyProblem {
                     });
                 }
                 Step::Point(p) => {
-                    if !observer(&p) {
+                    if !observer.observe(&p) {
                         return Err(SolverError::Cancelled);
                     }
                 }

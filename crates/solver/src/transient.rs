@@ -25,6 +25,7 @@
 use crate::error::SolverError;
 use crate::lubrication::{PointQuadrature, deflection_minimum, deflection_volume};
 use crate::mesh::Geometry;
+use crate::observe::Observe;
 use crate::steady::SteadyProblem;
 use faer::linalg::solvers::Solve;
 use faer::{Mat, MatRef};
@@ -789,7 +790,7 @@ pub fn choke_time_observed(
     critical_flux: f64,
     ratio: f64,
     settings: TransientSettings,
-    mut observer: impl FnMut(&Sample) -> bool,
+    mut observer: impl Observe<Sample>,
 ) -> Result<CharacteristicPoint, SolverError> {
     if !(ratio.is_finite() && ratio > 1.0) {
         return Err(SolverError::InvalidParameter {
@@ -806,7 +807,7 @@ pub fn choke_time_observed(
             TimeStep::Accepted(sample) => {
                 steps += 1;
                 min_gap = sample.min_gap;
-                if !observer(&sample) {
+                if !observer.observe(&sample) {
                     return Err(SolverError::Cancelled);
                 }
             }
@@ -847,6 +848,14 @@ pub fn characteristic(
 ) -> Result<Vec<CharacteristicPoint>, SolverError> {
     ratios
         .iter()
-        .map(|&ratio| choke_time_observed(problem, critical_flux, ratio, settings, |_| true))
+        .map(|&ratio| {
+            choke_time_observed(
+                problem,
+                critical_flux,
+                ratio,
+                settings,
+                crate::observe::unobserved,
+            )
+        })
         .collect()
 }
