@@ -63,6 +63,7 @@ pub fn json(run: &TransientRun, critical_flux: Option<f64>, mesh: &str) -> Value
         "steps": run.steps,
         "rejected_steps": run.rejected_steps,
         "newton_iterations": run.newton_iterations,
+        "stagnant_steps": run.stagnant_steps,
         "seconds": run.seconds,
         "samples": run.samples.iter().map(|p| json!({
             "t": p.time, "w0": p.central_deflection, "min_gap": p.min_gap, "r_f": p.front,
@@ -94,8 +95,19 @@ pub fn text(run: &TransientRun, critical_flux: Option<f64>, mesh: &str) -> Strin
     let _ = writeln!(s, "{}", outcome_text(&run.outcome));
     let _ = writeln!(
         s,
-        "{} steps ({} rejected), {} Newton iterations, {:.3} s",
-        run.steps, run.rejected_steps, run.newton_iterations, run.seconds
+        "{} steps ({} rejected), {} Newton iterations, {:.3} s{}",
+        run.steps,
+        run.rejected_steps,
+        run.newton_iterations,
+        run.seconds,
+        if run.stagnant_steps > 0 {
+            format!(
+                "; {} steps accepted with Newton stagnating at roundoff within 1000x its tolerance",
+                run.stagnant_steps
+            )
+        } else {
+            String::new()
+        }
     );
     let _ = writeln!(
         s,

@@ -26,6 +26,7 @@ pub mod error;
 pub mod lubrication;
 pub mod material;
 pub mod mesh;
+mod newton;
 pub mod observe;
 pub mod quadrature;
 pub mod steady;

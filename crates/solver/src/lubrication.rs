@@ -23,6 +23,20 @@ use faer::Mat;
 /// sharp under the bulge).
 const SURFACE_POINTS: usize = 8;
 
+/// The piecewise-quadratic surface deflection `w` at a point of surface element `e` whose
+/// quadratic basis values there are `b` (the one place the surface is interpolated).
+#[inline]
+pub(crate) fn deflection_on_element(w: &[f64], e: usize, b: &[f64; 3]) -> f64 {
+    w[2 * e] * b[0] + w[2 * e + 1] * b[1] + w[2 * e + 2] * b[2]
+}
+
+/// The gap `g = 1 + w` there (written out, not as `1 + deflection_on_element`, to keep
+/// the rounding of every earlier result).
+#[inline]
+pub(crate) fn gap_on_element(w: &[f64], e: usize, b: &[f64; 3]) -> f64 {
+    1.0 + w[2 * e] * b[0] + w[2 * e + 1] * b[1] + w[2 * e + 2] * b[2]
+}
+
 /// Precomputed surface quadrature for the lubrication load.
 #[derive(Debug, Clone)]
 pub struct SurfaceCoupling {
@@ -114,8 +128,7 @@ impl SurfaceCoupling {
     /// Gap `g = 1 + w` at point `q` of element `e`.
     #[inline]
     fn gap_at(&self, w: &[f64], e: usize, q: usize) -> f64 {
-        let b = &self.basis[q];
-        1.0 + w[2 * e] * b[0] + w[2 * e + 1] * b[1] + w[2 * e + 2] * b[2]
+        gap_on_element(w, e, &self.basis[q])
     }
 
     /// Smallest gap over the quadrature points (`<= 0` means the surface touches the roof).
@@ -205,7 +218,7 @@ impl SurfaceCoupling {
                         let s = lo + (hi - lo) * t;
                         let tt = (s - s0) / (s1 - s0);
                         let b = quadratic_basis(tt);
-                        let g = 1.0 + w[2 * e] * b[0] + w[2 * e + 1] * b[1] + w[2 * e + 2] * b[2];
+                        let g = gap_on_element(w, e, &b);
                         wt * (hi - lo) * self.geometry.flux_weight(s) / (g * g * g)
                     })
                     .sum()
@@ -315,7 +328,7 @@ pub fn deflection_volume(geometry: &Geometry, nodes: &[f64], w: &[f64]) -> f64 {
         let (s0, s1) = (nodes[2 * e], nodes[2 * e + 2]);
         for (t, wt) in rule.points.iter().zip(&rule.weights) {
             let b = quadratic_basis(*t);
-            let val = w[2 * e] * b[0] + w[2 * e + 1] * b[1] + w[2 * e + 2] * b[2];
+            let val = deflection_on_element(w, e, &b);
             v += wt * (s1 - s0) * val * geometry.measure(s0 + (s1 - s0) * t);
         }
     }

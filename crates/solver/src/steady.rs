@@ -387,6 +387,7 @@ impl SteadyProblem {
             let delta: Vec<f64> = (0..n).map(|i| rhs[(i, 0)]).collect();
             w = self
                 .damped_update(&w, &delta)
+                .map(|(next, _)| next)
                 .ok_or_else(|| SolverError::NewtonFailed {
                     context: format!("at F = {flux} (iteration {it}: the update closes the gap)"),
                     residual,
@@ -400,17 +401,10 @@ impl SteadyProblem {
         })
     }
 
-    /// `w + lambda delta` with `lambda` halved until the gap stays open.
-    fn damped_update(&self, w: &[f64], delta: &[f64]) -> Option<Vec<f64>> {
-        let mut lambda = 1.0;
-        for _ in 0..20 {
-            let next: Vec<f64> = w.iter().zip(delta).map(|(a, d)| a + lambda * d).collect();
-            if self.coupling.min_gap_at_points(&next) > 0.0 {
-                return Some(next);
-            }
-            lambda *= 0.5;
-        }
-        None
+    /// `w + lambda delta` with `lambda` halved (at most 20 times) until the gap stays open
+    /// at every quadrature point, with that `lambda`.
+    fn damped_update(&self, w: &[f64], delta: &[f64]) -> Option<(Vec<f64>, f64)> {
+        crate::newton::damped_update(w, delta, 20, |x| self.coupling.min_gap_at_points(x) > 0.0)
     }
 
     /// The bordered matrix `[[J, -(K h + w_D)], [e_m^T, 0]]` at `(w, F)`.
@@ -480,19 +474,7 @@ impl SteadyProblem {
             lu.solve_in_place(rhs.as_mut());
             let delta: Vec<f64> = (0..n).map(|i| rhs[(i, 0)]).collect();
             let df = rhs[(n, 0)];
-            let mut lambda = 1.0;
-            let mut accepted = false;
-            for _ in 0..20 {
-                let next: Vec<f64> = w.iter().zip(&delta).map(|(a, d)| a + lambda * d).collect();
-                if self.coupling.min_gap_at_points(&next) > 0.0 {
-                    w = next;
-                    flux += lambda * df;
-                    accepted = true;
-                    break;
-                }
-                lambda *= 0.5;
-            }
-            if !accepted {
+            let Some((next, lambda)) = self.damped_update(&w, &delta) else {
                 return Err(SolverError::NewtonFailed {
                     context: format!(
                         "at bulge parameter {tau:.5} (iteration {it}: the update closes the gap)"
@@ -500,7 +482,9 @@ impl SteadyProblem {
                     residual,
                     iterations: it,
                 });
-            }
+            };
+            w = next;
+            flux += lambda * df;
         }
         Err(SolverError::NewtonFailed {
             context: format!("at bulge parameter {tau:.5} near F = {flux:.6}"),

@@ -23,7 +23,7 @@
 //! radius and the rim instead of a fixed flux, `F(t)` joins the unknowns.
 
 use crate::error::SolverError;
-use crate::lubrication::{PointQuadrature, deflection_minimum, deflection_volume};
+use crate::lubrication::{PointQuadrature, deflection_minimum, deflection_volume, gap_on_element};
 use crate::mesh::Geometry;
 use crate::observe::Observe;
 use crate::steady::SteadyProblem;
@@ -144,6 +144,9 @@ pub struct TransientRun {
     pub steps: usize,
     pub rejected_steps: usize,
     pub newton_iterations: usize,
+    /// Steps whose Newton iteration was accepted on stagnation at roundoff (residual
+    /// below 1000x the tolerance and no longer falling) rather than at the tolerance.
+    pub stagnant_steps: usize,
     pub seconds: f64,
     /// Final surface deflection.
     #[serde(skip)]
@@ -176,6 +179,7 @@ pub struct Transient<'a> {
     steps: usize,
     rejected: usize,
     newton_iterations: usize,
+    stagnant_steps: usize,
     last: Sample,
     finished: Option<Outcome>,
     mid_index: usize,
@@ -189,6 +193,9 @@ struct Solved {
     flux: f64,
     rate: Vec<f64>,
     iterations: usize,
+    /// Accepted on stagnation (residual within 1000x the tolerance, no longer falling)
+    /// rather than at the tolerance itself.
+    stagnant: bool,
 }
 
 impl<'a> Transient<'a> {
@@ -315,6 +322,7 @@ impl<'a> Transient<'a> {
             steps: 0,
             rejected: 0,
             newton_iterations: 0,
+            stagnant_steps: 0,
             last: Sample {
                 time: 0.0,
                 flux_in: flux,
@@ -414,8 +422,7 @@ impl<'a> Transient<'a> {
             let mut q = vec![0.0; np];
             for p in 0..np {
                 let e = self.quad.element[p];
-                let b = self.quad.basis[p];
-                let g = 1.0 + w[2 * e] * b[0] + w[2 * e + 1] * b[1] + w[2 * e + 2] * b[2];
+                let g = gap_on_element(&w, e, &self.quad.basis[p]);
                 if g.is_nan() || g <= 0.0 {
                     return Err(format!("the gap closed in a Newton iterate (g = {g:.2e})"));
                 }
@@ -465,11 +472,13 @@ impl<'a> Transient<'a> {
                 && drop_res.abs() <= 1e3 * tol * drop_scale
                 && (drop_res.abs() <= tol * drop_scale || stagnant)
             {
+                let converged = norm <= tol * scale && drop_res.abs() <= tol * drop_scale;
                 return Ok(Solved {
                     w,
                     flux,
                     rate,
                     iterations,
+                    stagnant: !converged,
                 });
             }
             if iterations > self.settings.max_newton_iterations {
@@ -527,20 +536,18 @@ impl<'a> Transient<'a> {
                 rhs[(n, 0)] = -drop_res;
             }
             let delta = jac.partial_piv_lu().solve(&rhs);
-            // Damped update: halve the Newton step until the gap stays open at every
-            // node (a full step can overshoot through the roof near choking or after
-            // the 2D far field is switched on).
-            let mut lambda = 1.0;
-            for _ in 0..30 {
-                let open = (0..n).all(|i| 1.0 + w[i] + lambda * delta[(i, 0)] > 0.0);
-                if open {
-                    break;
-                }
-                lambda *= 0.5;
-            }
-            for i in 0..n {
-                w[i] += lambda * delta[(i, 0)];
-            }
+            // Damped update: the step halved (at most 30 times) until the gap stays open
+            // at every node; if it never does, the smallest step is taken anyway and the
+            // next iterate's gap check reports the failure.
+            let dw: Vec<f64> = (0..n).map(|i| delta[(i, 0)]).collect();
+            let smallest = 0.5_f64.powi(30);
+            let (next, lambda) =
+                crate::newton::damped_update(&w, &dw, 30, |x| x.iter().all(|v| 1.0 + v > 0.0))
+                    .unwrap_or_else(|| {
+                        let last = w.iter().zip(&dw).map(|(a, d)| a + smallest * d).collect();
+                        (last, smallest)
+                    });
+            w = next;
             if pressure_mode {
                 flux += lambda * delta[(n, 0)];
             }
@@ -568,7 +575,7 @@ impl<'a> Transient<'a> {
                     .map(|(t, wt)| {
                         let tt = t * t_end;
                         let b = crate::elastic::quadratic_basis(tt);
-                        let gap = 1.0 + w[2 * e] * b[0] + w[2 * e + 1] * b[1] + w[2 * e + 2] * b[2];
+                        let gap = gap_on_element(w, e, &b);
                         wt * t_end * (s1 - s0) * gap * g.measure(s0 + (s1 - s0) * tt)
                     })
                     .sum()
@@ -661,8 +668,22 @@ impl<'a> Transient<'a> {
             match self.solve_step(h, &predicted) {
                 Ok(solved) => {
                     self.newton_iterations += solved.iterations;
-                    // Local error: corrector against predictor, relative to the smaller
+                    self.stagnant_steps += usize::from(solved.stagnant);
+                    // Local error estimate (Milne's device, as used here): the difference
+                    // between the BDF2 corrector and the predictor, relative to the smaller
                     // of the deflection scale and the minimum gap.
+                    //
+                    // Derivation and its limits. For a constant step, BDF2's local error is
+                    // -(2/9) h^3 w''' and a *quadratic* extrapolation predictor's is
+                    // +h^3 w''', so the corrector's error is (2/9)/(1 + 2/9) = 2/11 ~ 0.2
+                    // times |corrector - predictor|: the factor 0.2 (0.5 for the first,
+                    // BDF1 step), and the error then scales like h^3, hence the step factor
+                    // 0.9 err^(-1/3) clamped to [0.2, 2]. The predictor here is *linear*
+                    // extrapolation (`predict`), whose own error is O(h^2) w''; so `err`
+                    // overestimates the BDF2 error where w'' dominates and the steps are
+                    // smaller than the tolerance needs. It is conservative, not exact: the
+                    // choke time's time-step error is measured by halving the tolerance,
+                    // not inferred from this estimate (issue 13 replaces the controller).
                     let wmax = solved.w.iter().fold(0.0f64, |m, v| m.max(v.abs()));
                     let gap = 1.0
                         + solved
@@ -754,6 +775,7 @@ impl<'a> Transient<'a> {
             steps: self.steps,
             rejected_steps: self.rejected,
             newton_iterations: self.newton_iterations,
+            stagnant_steps: self.stagnant_steps,
             seconds: start.elapsed().as_secs_f64(),
             deflection: self.w,
         })
