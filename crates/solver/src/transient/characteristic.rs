@@ -1,0 +1,94 @@
+//! The run to choke at an overload and the fuse's time-flux curve built from it.
+
+use super::*;
+
+/// One point of the time-flux characteristic.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct CharacteristicPoint {
+    /// `Q/Q_c = F/F_c`.
+    pub flux_ratio: f64,
+    /// Time to choke (units of `t*`) at the stated minimum-gap threshold.
+    pub choke_time: f64,
+    pub steps: usize,
+    pub seconds: f64,
+}
+
+/// The time to choke at `Q/Q_c = ratio` (> 1) from the undeformed cell: the run at
+/// `ratio * critical_flux` until the minimum gap reaches `settings.choke_gap`. `observer`
+/// sees every accepted step and returns `false` to cancel ([`SolverError::Cancelled`]).
+/// A run that does not choke (a steady state, as a compressible slab reaches above its
+/// cutoff, or the end time) is [`SolverError::NotChoked`] with what it did.
+pub fn choke_time_observed(
+    problem: &SteadyProblem,
+    critical_flux: f64,
+    ratio: f64,
+    settings: TransientSettings,
+    mut observer: impl Observe<Sample>,
+) -> Result<CharacteristicPoint, SolverError> {
+    if !(ratio.is_finite() && ratio > 1.0) {
+        return Err(SolverError::InvalidParameter {
+            name: "flux-ratio",
+            value: ratio,
+            accepted: "Q/Q_c > 1 (below the fold the cell reaches a steady state)".into(),
+        });
+    }
+    let start = Instant::now();
+    let mut run = Transient::new(problem, Supply::Flux(ratio * critical_flux), settings)?;
+    let (mut steps, mut min_gap) = (0, 1.0);
+    let outcome = loop {
+        match run.step()? {
+            TimeStep::Accepted(sample) => {
+                steps += 1;
+                min_gap = sample.min_gap;
+                if !observer.observe(&sample) {
+                    return Err(SolverError::Cancelled);
+                }
+            }
+            TimeStep::Finished(o) => break o,
+        }
+    };
+    let throttles = if problem.slab().is_incompressible() {
+        ""
+    } else {
+        " (a compressible slab throttles above its cutoff instead of sealing)"
+    };
+    match outcome {
+        Outcome::Choked { time, .. } => Ok(CharacteristicPoint {
+            flux_ratio: ratio,
+            choke_time: time,
+            steps,
+            seconds: start.elapsed().as_secs_f64(),
+        }),
+        Outcome::Steady { time } => Err(SolverError::NotChoked {
+            reason: format!(
+                "at Q/Q_c = {ratio} it settled at t = {time:.4} t* in a steady state with minimum gap {min_gap:.4} b{throttles}"
+            ),
+        }),
+        Outcome::EndTime { time } => Err(SolverError::NotChoked {
+            reason: format!(
+                "at Q/Q_c = {ratio} the end time t = {time:.4} t* came first (minimum gap {min_gap:.4} b)"
+            ),
+        }),
+    }
+}
+
+/// `t_choke` against `Q/Q_c` for each ratio (all above 1), on the problem's mesh.
+pub fn characteristic(
+    problem: &SteadyProblem,
+    critical_flux: f64,
+    ratios: &[f64],
+    settings: TransientSettings,
+) -> Result<Vec<CharacteristicPoint>, SolverError> {
+    ratios
+        .iter()
+        .map(|&ratio| {
+            choke_time_observed(
+                problem,
+                critical_flux,
+                ratio,
+                settings,
+                crate::observe::unobserved,
+            )
+        })
+        .collect()
+}

@@ -1,0 +1,471 @@
+//! The time-dependent cell (Eq. 3 of the paper): spreading, approach to a steady state,
+//! and choking.
+//!
+//! Owns the method of lines on the surface grid of a [`SteadyProblem`] (its factorised
+//! slab and compliance `K` are reused). The slab is quasi-static, `w = K f`, and the
+//! fluid obeys `dw/dt = (1/m) d/ds (m g^3 dP/ds)` (docs/solver.md, Equations). Integrating the
+//! lubrication equation from the axis gives the local flux
+//!
+//! ```text
+//!   q(s, t) = F - dV/dt (s, t),   V(s, t) = int_0^s w m ds,
+//! ```
+//!
+//! and the load on surface node `i`, by parts as in the steady problem,
+//! `f_i = int_0^S omega q g^-3 Phi_i ds` with `Phi_i(s) = int_0^s phi_i m ds`, so that
+//! `dV/dt` at a quadrature point is `sum_j Phi_j(s_p) dw_j/dt`. Each implicit step solves
+//! `w - K f(w, dw/dt) = 0` by Newton with the analytic Jacobian; `dw/dt` is the
+//! variable-step BDF2 formula (BDF1 for the first step), the step size is chosen from a
+//! predictor-corrector estimate of the local error, and Newton failures halve it.
+//!
+//! A run stops at a steady state (`max |dw/dt| <= steady_rate * max |w|`), at choking
+//! (the minimum gap below `choke_gap`: `t_choke` is interpolated between the two steps
+//! around the crossing), or at `end_time`. With a fixed pressure drop between an inlet
+//! radius and the rim instead of a fixed flux, `F(t)` joins the unknowns.
+//!
+//! Layout: this file holds the types, the state machine (`Transient::new`, `step` with
+//! the step-size control, `run`) and `simulate`; [`step`] the implicit step and its
+//! Newton; [`control`] the local error estimate and the step-size factor;
+//! [`diagnostics`] the fluid front and the volume bookkeeping of a sample;
+//! [`characteristic`] the run to choke and the time-flux curve.
+
+use crate::error::SolverError;
+use crate::lubrication::{PointQuadrature, deflection_minimum, deflection_volume, gap_on_element};
+use crate::mesh::Geometry;
+use crate::observe::Observe;
+use crate::steady::SteadyProblem;
+use faer::linalg::solvers::Solve;
+use faer::{Mat, MatRef};
+use serde::{Deserialize, Serialize};
+use std::time::Instant;
+
+mod characteristic;
+mod control;
+mod diagnostics;
+mod step;
+
+pub use characteristic::{CharacteristicPoint, characteristic, choke_time_observed};
+
+/// How fluid is supplied.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum Supply {
+    /// A constant flux `F` (the rim flux `Lambda` for the boundary layer) from `t = 0`.
+    Flux(f64),
+    /// A constant pressure drop (units of `G b/d`) between the inlet radius (slab depths;
+    /// snapped to the nearest surface vertex) and the rim.
+    PressureDrop { drop: f64, inlet_radius: f64 },
+}
+
+/// Tolerances and limits of a time run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct TransientSettings {
+    /// First step (time unit `t* = 12 mu d^3/(G b^3)`): tiny, to resolve the early
+    /// `t^(1/3)` spreading.
+    pub first_step: f64,
+    /// A step that fails below this size ends the run with an error.
+    pub min_step: f64,
+    pub max_step: f64,
+    /// Local error per step, relative to `min(max|w|, min gap)`.
+    pub tolerance: f64,
+    pub end_time: f64,
+    /// Steady when `max|dw/dt| <= steady_rate * max|w|`.
+    pub steady_rate: f64,
+    /// Choked when the minimum gap (units of b) falls below this.
+    pub choke_gap: f64,
+    pub max_steps: usize,
+    pub newton_tolerance: f64,
+    pub max_newton_iterations: usize,
+    /// The imposed flux ramps linearly from 0 over this time (0: switched on at once).
+    /// The 2D layer needs a ramp: its far-field displacement profile is proportional to
+    /// the flux, and switching it on instantly makes the initial `dw/dt` singular; when
+    /// this is 0 there, [`BOUNDARY_LAYER_RAMP`] is used.
+    pub ramp_time: f64,
+}
+
+/// Default flux ramp of the 2D boundary layer (units of t*). A ramp of 0.1 t* chokes the
+/// layer during the ramp below its fold (the far field displaces the solid faster than the
+/// fluid relaxes); 1 t* and 10 t* both settle below the fold and choke above it (steady states and choke
+/// times lie at t ~ 1 to 100).
+pub const BOUNDARY_LAYER_RAMP: f64 = 1.0;
+
+impl Default for TransientSettings {
+    fn default() -> Self {
+        Self {
+            first_step: 1e-10,
+            min_step: 1e-16,
+            max_step: 1e4,
+            tolerance: 1e-3,
+            end_time: 1e6,
+            steady_rate: 1e-9,
+            choke_gap: 1e-3,
+            max_steps: 200_000,
+            newton_tolerance: 1e-9,
+            max_newton_iterations: 12,
+            ramp_time: 0.0,
+        }
+    }
+}
+
+/// The state after an accepted step.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Sample {
+    pub time: f64,
+    /// Flux in at the axis (`F`, or `Lambda` in 2D; varies for a pressure supply).
+    pub flux_in: f64,
+    /// Flux out at the rim `q(S)`.
+    pub outflux: f64,
+    /// Central deflection `w(0)` (cell only).
+    pub central_deflection: Option<f64>,
+    /// Minimum gap `1 + min w` (units of b) and where it is (`A - r`, slab depths).
+    pub min_gap: f64,
+    pub min_gap_distance_from_rim: f64,
+    /// Front of the injected fluid `r_f` from `int_0^{r_f} r g dr = int F dt` (cell only;
+    /// `None` once the front has reached the rim).
+    pub front: Option<f64>,
+    /// `int F dt`, `int q(S) dt` (trapezoid) and `int w m ds`: the global balance is
+    /// `injected = outflow + gap volume change`.
+    pub injected: f64,
+    pub outflow: f64,
+    pub gap_volume_change: f64,
+    /// The same balance at mid-radius `s = S/2`: `V(S/2)` and `int q(S/2) dt`.
+    pub inner_volume: f64,
+    pub inner_outflow: f64,
+    /// `max |dw/dt|`.
+    pub rate: f64,
+    pub step_size: f64,
+}
+
+/// How a run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum Outcome {
+    /// The deflection stopped changing.
+    Steady { time: f64 },
+    /// The minimum gap crossed `threshold` at `time`.
+    Choked { time: f64, threshold: f64 },
+    /// `end_time` was reached first.
+    EndTime { time: f64 },
+}
+
+/// A whole run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TransientRun {
+    pub geometry: Geometry,
+    pub supply: Supply,
+    /// The inlet radius actually used (snapped to a vertex), for a pressure supply.
+    pub inlet_radius: Option<f64>,
+    pub outcome: Outcome,
+    pub samples: Vec<Sample>,
+    pub steps: usize,
+    pub rejected_steps: usize,
+    pub newton_iterations: usize,
+    /// Steps whose Newton iteration was accepted on stagnation at roundoff (residual
+    /// below 1000x the tolerance and no longer falling) rather than at the tolerance.
+    pub stagnant_steps: usize,
+    pub seconds: f64,
+    /// Final surface deflection.
+    #[serde(skip)]
+    pub deflection: Vec<f64>,
+}
+
+/// What one call of [`Transient::step`] produced.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TimeStep {
+    Accepted(Sample),
+    Finished(Outcome),
+}
+
+/// The time-stepping state machine (callers may observe and stop it between steps).
+pub struct Transient<'a> {
+    problem: &'a SteadyProblem,
+    quad: PointQuadrature,
+    settings: TransientSettings,
+    supply: Supply,
+    /// Point mask for the pressure supply (1 outside the inlet, 0 inside).
+    active: Vec<f64>,
+    inlet_radius: Option<f64>,
+    far_field: Vec<f64>,
+    time: f64,
+    w: Vec<f64>,
+    w_prev: Option<Vec<f64>>,
+    h_prev: f64,
+    flux: f64,
+    step_size: f64,
+    steps: usize,
+    rejected: usize,
+    newton_iterations: usize,
+    stagnant_steps: usize,
+    last: Sample,
+    finished: Option<Outcome>,
+    mid_index: usize,
+    /// `q(S/2)` at the last accepted step.
+    last_inner_flux: f64,
+}
+
+/// One converged implicit step.
+struct Solved {
+    w: Vec<f64>,
+    flux: f64,
+    rate: Vec<f64>,
+    iterations: usize,
+    /// Accepted on stagnation (residual within 1000x the tolerance, no longer falling)
+    /// rather than at the tolerance itself.
+    stagnant: bool,
+}
+
+impl<'a> Transient<'a> {
+    /// Starts from the undeformed, fluid-filled cell at `t = 0`.
+    pub fn new(
+        problem: &'a SteadyProblem,
+        supply: Supply,
+        settings: TransientSettings,
+    ) -> Result<Self, SolverError> {
+        let check = |name: &'static str, v: f64, accepted: &str| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(SolverError::InvalidParameter {
+                    name,
+                    value: v,
+                    accepted: accepted.into(),
+                })
+            }
+        };
+        check(
+            "end-time",
+            settings.end_time,
+            "a time > 0 (units of 12 mu d^3/(G b^3))",
+        )?;
+        check(
+            "choke-gap",
+            settings.choke_gap,
+            "a gap in (0, 1) (units of b)",
+        )?;
+        if settings.choke_gap >= 1.0 {
+            return Err(SolverError::InvalidParameter {
+                name: "choke-gap",
+                value: settings.choke_gap,
+                accepted: "a gap in (0, 1) (units of b)".into(),
+            });
+        }
+        let mut settings = settings;
+        if !problem.geometry().is_axisymmetric() && settings.ramp_time == 0.0 {
+            settings.ramp_time = BOUNDARY_LAYER_RAMP;
+        }
+        if !(settings.ramp_time.is_finite() && settings.ramp_time >= 0.0) {
+            return Err(SolverError::InvalidParameter {
+                name: "ramp-time",
+                value: settings.ramp_time,
+                accepted: "a time >= 0".into(),
+            });
+        }
+        let quad = problem.coupling().point_quadrature();
+        let nodes = problem.nodes();
+        let length = problem.geometry().length();
+        let (flux, active, inlet_radius) = match supply {
+            Supply::Flux(f) => {
+                check("flux", f, "a flux F > 0")?;
+                let initial = if settings.ramp_time > 0.0 { 0.0 } else { f };
+                (initial, vec![1.0; quad.position.len()], None)
+            }
+            Supply::PressureDrop { drop, inlet_radius } => {
+                check(
+                    "pressure-drop",
+                    drop,
+                    "a pressure drop > 0 (units of G b/d)",
+                )?;
+                if !problem.geometry().is_axisymmetric() {
+                    return Err(SolverError::InvalidParameter {
+                        name: "pressure-drop",
+                        value: drop,
+                        accepted: "a pressure supply for the axisymmetric cell only".into(),
+                    });
+                }
+                if !(inlet_radius.is_finite() && inlet_radius > 0.0 && inlet_radius < 0.5 * length)
+                {
+                    return Err(SolverError::InvalidParameter {
+                        name: "inlet-radius",
+                        value: inlet_radius,
+                        accepted: format!("a radius in (0, {}) slab depths", 0.5 * length),
+                    });
+                }
+                // Snap to the nearest element vertex.
+                let r_in = nodes
+                    .iter()
+                    .step_by(2)
+                    .copied()
+                    .filter(|s| *s > 0.0)
+                    .min_by(|a, b| {
+                        (a - inlet_radius)
+                            .abs()
+                            .total_cmp(&(b - inlet_radius).abs())
+                    })
+                    .unwrap_or(inlet_radius);
+                let active = quad
+                    .position
+                    .iter()
+                    .map(|s| if *s > r_in { 1.0 } else { 0.0 })
+                    .collect();
+                (0.0, active, Some(r_in))
+            }
+        };
+        let n = nodes.len();
+        let mid = nodes
+            .iter()
+            .enumerate()
+            .step_by(2)
+            .min_by(|a, b| {
+                (a.1 - 0.5 * length)
+                    .abs()
+                    .total_cmp(&(b.1 - 0.5 * length).abs())
+            })
+            .map_or(0, |(i, _)| i);
+        Ok(Self {
+            problem,
+            quad,
+            settings,
+            supply,
+            active,
+            inlet_radius,
+            far_field: problem.far_field_response().to_vec(),
+            time: 0.0,
+            w: vec![0.0; n],
+            w_prev: None,
+            h_prev: 0.0,
+            flux,
+            step_size: settings.first_step,
+            steps: 0,
+            rejected: 0,
+            newton_iterations: 0,
+            stagnant_steps: 0,
+            last: Sample {
+                time: 0.0,
+                flux_in: flux,
+                outflux: 0.0,
+                central_deflection: problem.geometry().is_axisymmetric().then_some(0.0),
+                min_gap: 1.0,
+                min_gap_distance_from_rim: 0.0,
+                front: problem.geometry().is_axisymmetric().then_some(0.0),
+                injected: 0.0,
+                outflow: 0.0,
+                gap_volume_change: 0.0,
+                inner_volume: 0.0,
+                inner_outflow: 0.0,
+                rate: 0.0,
+                step_size: 0.0,
+            },
+            finished: None,
+            mid_index: mid,
+            last_inner_flux: flux,
+        })
+    }
+
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    pub fn deflection(&self) -> &[f64] {
+        &self.w
+    }
+
+    pub fn inlet_radius(&self) -> Option<f64> {
+        self.inlet_radius
+    }
+
+    /// Advances by one accepted step, or reports how the run ended.
+    pub fn step(&mut self) -> Result<TimeStep, SolverError> {
+        if let Some(o) = self.finished {
+            return Ok(TimeStep::Finished(o));
+        }
+        let s = self.settings;
+        if self.time >= s.end_time || self.steps >= s.max_steps {
+            let o = Outcome::EndTime { time: self.time };
+            self.finished = Some(o);
+            return Ok(TimeStep::Finished(o));
+        }
+        loop {
+            let h = self.step_size.min(s.max_step).min(s.end_time - self.time);
+            let predicted = self.predict(h);
+            match self.solve_step(h, &predicted) {
+                Ok(solved) => {
+                    self.newton_iterations += solved.iterations;
+                    self.stagnant_steps += usize::from(solved.stagnant);
+                    let (err, grow, wmax) = self.local_error(&solved, &predicted);
+                    if err > 1.0 && h > s.min_step {
+                        self.rejected += 1;
+                        self.step_size = h * grow;
+                        continue;
+                    }
+                    let (sample, inner_flux) = self.sample(&solved, h);
+                    let previous_gap = self.last.min_gap;
+                    let previous_time = self.time;
+                    self.w_prev = Some(std::mem::replace(&mut self.w, solved.w));
+                    self.h_prev = h;
+                    self.flux = solved.flux;
+                    self.time += h;
+                    self.steps += 1;
+                    self.step_size = h * grow;
+                    self.last = sample;
+                    self.last_inner_flux = inner_flux;
+                    if sample.min_gap <= s.choke_gap {
+                        // Linear interpolation of the gap between the two steps.
+                        let frac = (previous_gap - s.choke_gap) / (previous_gap - sample.min_gap);
+                        let t = previous_time + frac.clamp(0.0, 1.0) * h;
+                        self.finished = Some(Outcome::Choked {
+                            time: t,
+                            threshold: s.choke_gap,
+                        });
+                    } else if sample.rate <= s.steady_rate * wmax {
+                        self.finished = Some(Outcome::Steady { time: self.time });
+                    }
+                    return Ok(TimeStep::Accepted(sample));
+                }
+                Err(reason) => {
+                    self.rejected += 1;
+                    self.step_size = 0.25 * h;
+                    if self.step_size < s.min_step {
+                        return Err(SolverError::TimeStepFailed {
+                            time: self.time,
+                            step: self.steps,
+                            min_gap: self.last.min_gap,
+                            min_step: s.min_step,
+                            reason,
+                        });
+                    }
+                }
+            }
+        }
+    }
+
+    /// Runs to the end, keeping every accepted sample.
+    pub fn run(mut self) -> Result<TransientRun, SolverError> {
+        let start = Instant::now();
+        let mut samples = vec![self.last];
+        let outcome = loop {
+            match self.step()? {
+                TimeStep::Accepted(s) => samples.push(s),
+                TimeStep::Finished(o) => break o,
+            }
+        };
+        Ok(TransientRun {
+            geometry: self.problem.geometry(),
+            supply: self.supply,
+            inlet_radius: self.inlet_radius,
+            outcome,
+            samples,
+            steps: self.steps,
+            rejected_steps: self.rejected,
+            newton_iterations: self.newton_iterations,
+            stagnant_steps: self.stagnant_steps,
+            seconds: start.elapsed().as_secs_f64(),
+            deflection: self.w,
+        })
+    }
+}
+
+/// Runs the transient for `supply` with default settings.
+pub fn simulate(
+    problem: &SteadyProblem,
+    supply: Supply,
+    settings: TransientSettings,
+) -> Result<TransientRun, SolverError> {
+    Transient::new(problem, supply, settings)?.run()
+}
