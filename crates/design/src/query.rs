@@ -474,15 +474,17 @@ pub fn evaluate(q: &Query, s: &Surrogate) -> Result<Evaluation, DesignError> {
         }
     }
     let report = build_report(
-        q,
+        ReportInputs {
+            q,
+            design: &design,
+            cut: &cut,
+            sizing: sizing.as_ref(),
+            operating: operating.as_ref(),
+            band: band.as_ref(),
+            density,
+            inlet,
+        },
         s,
-        &design,
-        &cut,
-        sizing.as_ref(),
-        operating.as_ref(),
-        band.as_ref(),
-        density,
-        inlet,
         warnings,
     );
     Ok(Evaluation {
@@ -495,19 +497,29 @@ pub fn evaluate(q: &Query, s: &Surrogate) -> Result<Evaluation, DesignError> {
     })
 }
 
-#[allow(clippy::too_many_arguments)]
-fn build_report(
-    q: &Query,
-    s: &Surrogate,
-    design: &Design,
-    cut: &Cutoff,
-    sizing: Option<&Sizing>,
-    operating: Option<&Operating>,
-    band: Option<&ToleranceBand>,
+/// What a report is made from: the query and everything evaluated for it.
+struct ReportInputs<'a> {
+    q: &'a Query,
+    design: &'a Design,
+    cut: &'a Cutoff,
+    sizing: Option<&'a Sizing>,
+    operating: Option<&'a Operating>,
+    band: Option<&'a ToleranceBand>,
     density: f64,
     inlet: f64,
-    warnings: Vec<Warning>,
-) -> DesignReport {
+}
+
+fn build_report(r: ReportInputs<'_>, s: &Surrogate, warnings: Vec<Warning>) -> DesignReport {
+    let ReportInputs {
+        q,
+        design,
+        cut,
+        sizing,
+        operating,
+        band,
+        density,
+        inlet,
+    } = r;
     let input = |p: Param| {
         let f = q.field(p);
         InputReport {
