@@ -4,18 +4,14 @@
 // coefficients and their cross-validation figures are written to $OUT_DIR/fitted.rs, so
 // the library answers without fitting at run time.
 
-// The library's own modules, compiled into the script: their `pub` items are public in
-// the library and private here.
+// The library's compressibility module, compiled into the script (its `pub` items are
+// public in the library and private here); the fit and the table parser come from
+// softfuse-fit, a build-dependency with its `fit` feature.
 #[path = "src/compressibility.rs"]
 #[allow(dead_code, unreachable_pub)]
 mod compressibility;
-#[path = "src/fit.rs"]
-#[allow(dead_code, unreachable_pub)]
-mod fit;
-#[path = "src/table.rs"]
-#[allow(dead_code, unreachable_pub)]
-mod table;
 
+use softfuse_fit::{fit, table};
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
@@ -27,8 +23,6 @@ fn main() {
     for p in [&critical_path, &branches_path] {
         println!("cargo:rerun-if-changed={}", p.display());
     }
-    println!("cargo:rerun-if-changed=src/fit.rs");
-    println!("cargo:rerun-if-changed=src/table.rs");
     println!("cargo:rerun-if-changed=src/compressibility.rs");
     for f in [
         "compressibility.csv",

@@ -12,8 +12,7 @@
 //!   leave-one-out error.
 
 pub mod compressibility;
-pub mod fit;
-pub mod table;
+pub use softfuse_fit::{fit, table};
 
 use fit::{BranchModel, SeriesModel};
 use std::sync::OnceLock;
@@ -162,9 +161,10 @@ fn series_from(e: &EmbeddedSeries, quantity: &'static str) -> (SeriesModel, Seri
 pub fn embedded() -> &'static Surrogate {
     static CELL: OnceLock<Surrogate> = OnceLock::new();
     CELL.get_or_init(|| {
-        // The build script parsed this very text and failed the build if it was bad.
+        // The build script parses this very text with this very parser and fails the
+        // build if it is bad, so this cannot fail here; it never yields an empty table.
         let rows = table::parse_critical("data/critical_constant.csv", CRITICAL_TABLE_CSV)
-            .unwrap_or_default();
+            .unwrap_or_else(|e| panic!("embedded critical-constant table: {e}"));
         let (critical, critical_quality) = series_from(&CRITICAL_CONSTANT, "c_crit");
         let (bulge, bulge_quality) = series_from(&BULGE_AT_FOLD, "beta_crit");
         let (layer, layer_quality) = series_from(&LAYER_WIDTH, "l_bl");
@@ -202,7 +202,8 @@ pub fn embedded() -> &'static Surrogate {
 
 impl Surrogate {
     /// Fits every surrogate at run time to tables given as text (e.g. a re-tabulation);
-    /// `file` names them in messages.
+    /// `file` names them in messages. Needs the `refit` feature (linfa).
+    #[cfg(feature = "refit")]
     pub fn fit(
         critical_file: &str,
         critical_csv: &str,
@@ -428,7 +429,8 @@ impl Surrogate {
     }
 
     /// Per table row, the relative error of `C` predicted without that row (refits the
-    /// selected series once per row: milliseconds).
+    /// selected series once per row: milliseconds). Needs the `refit` feature (linfa).
+    #[cfg(feature = "refit")]
     pub fn critical_leave_one_out(&self) -> Result<Vec<f64>, fit::FitError> {
         let aspects: Vec<f64> = self.rows.iter().map(|r| r.aspect).collect();
         let values: Vec<f64> = self.rows.iter().map(|r| r.c_crit).collect();

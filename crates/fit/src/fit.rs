@@ -10,9 +10,13 @@
 // Values are fitted in logarithm (all tabulated quantities are positive), so errors are
 // relative errors.
 
+#[cfg(feature = "fit")]
 use linfa::Dataset;
+#[cfg(feature = "fit")]
 use linfa::traits::Fit;
+#[cfg(feature = "fit")]
 use linfa_linear::LinearRegression;
+#[cfg(feature = "fit")]
 use ndarray::{Array1, Array2};
 
 /// Why a fit could not be made.
@@ -144,6 +148,7 @@ pub struct SeriesFit {
     pub candidates: Vec<Candidate>,
 }
 
+#[cfg(feature = "fit")]
 /// Least squares by linfa (no intercept: `T_0` is a feature).
 fn least_squares(
     quantity: &'static str,
@@ -168,6 +173,7 @@ fn least_squares(
     Ok(params)
 }
 
+#[cfg(feature = "fit")]
 fn design_matrix(xs: &[f64], degree: usize, skip: Option<usize>) -> Array2<f64> {
     let n = xs.len() - usize::from(skip.is_some());
     let mut m = Array2::zeros((n, degree + 1));
@@ -186,6 +192,7 @@ fn design_matrix(xs: &[f64], degree: usize, skip: Option<usize>) -> Array2<f64> 
     m
 }
 
+#[cfg(feature = "fit")]
 fn targets(ys: &[f64], skip: Option<usize>) -> Array1<f64> {
     ys.iter()
         .enumerate()
@@ -194,6 +201,7 @@ fn targets(ys: &[f64], skip: Option<usize>) -> Array1<f64> {
         .collect()
 }
 
+#[cfg(feature = "fit")]
 /// The rows' feature values mapped onto [-1, 1], and the range of `t` that maps there.
 fn mapped(aspects: &[f64], shift: f64) -> (Vec<f64>, f64, f64) {
     let ts: Vec<f64> = aspects.iter().map(|&a| inverse_shifted(a, shift)).collect();
@@ -206,6 +214,7 @@ fn mapped(aspects: &[f64], shift: f64) -> (Vec<f64>, f64, f64) {
     (xs, t_min, t_max)
 }
 
+#[cfg(feature = "fit")]
 /// Relative error of each row predicted by the fit to all the other rows.
 fn leave_one_out(
     quantity: &'static str,
@@ -225,6 +234,7 @@ fn leave_one_out(
         .collect()
 }
 
+#[cfg(feature = "fit")]
 /// Per-row leave-one-out relative errors of a given series (its shift and degree), for
 /// reports of an already selected model.
 pub fn leave_one_out_errors(
@@ -246,6 +256,7 @@ pub fn leave_one_out_errors(
 /// The shifts `k` tried for `t = 1/(A + k)`.
 pub const SHIFTS: &[f64] = &[1.0, 1.5, 2.0, 2.5, 3.0, 4.0];
 
+#[cfg(feature = "fit")]
 /// Fits `ln y(A)` for every shift in `shifts` and degree up to `max_degree` (and at most
 /// `n - 8`, so each leave-one-out fit stays overdetermined), keeping the candidate with
 /// the smallest maximum leave-one-out error.
@@ -386,6 +397,7 @@ pub struct BranchFit {
     pub branches: usize,
 }
 
+#[cfg(feature = "fit")]
 fn branch_features(
     samples: &[&BranchSample],
     shift: f64,
@@ -411,6 +423,7 @@ fn branch_features(
     m
 }
 
+#[cfg(feature = "fit")]
 /// Fits the branch model with degrees chosen by leave-one-branch-out error over the
 /// interior branches.
 pub fn fit_branches(samples: &[BranchSample], shift: f64) -> Result<BranchFit, FitError> {
@@ -485,6 +498,7 @@ pub fn fit_branches(samples: &[BranchSample], shift: f64) -> Result<BranchFit, F
     })
 }
 
+#[cfg(feature = "fit")]
 /// The stable part of each branch as `beta/beta_c` against `Q/Q_c`, with the origin.
 pub fn branch_samples(rows: &[crate::table::BranchRow]) -> Result<Vec<BranchSample>, FitError> {
     let fail = |reason: String| FitError::Branches { reason };
@@ -529,6 +543,7 @@ pub struct TableFits {
     pub operating: BranchFit,
 }
 
+#[cfg(feature = "fit")]
 /// Fits `C(A)`, `beta_c(A)`, `L_BL(A)` and the operating point: the one recipe behind
 /// both the embedded models (build script) and run-time refits.
 pub fn fit_tables(
@@ -550,7 +565,7 @@ pub fn fit_tables(
     })
 }
 
-#[cfg(test)]
+#[cfg(all(test, feature = "fit"))]
 mod tests {
     use super::*;
 
