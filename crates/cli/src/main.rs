@@ -54,7 +54,8 @@ enum Command {
     Simulate(SimulateArgs),
     /// Time to choke against the overload Q/Q_c (the fuse's time-flux curve).
     Characteristic(CharacteristicArgs),
-    /// Regenerate data/: the critical-constant table C(A), its metadata and the branches.
+    /// Regenerate data/: the critical-constant table C(A), its metadata and the branches
+    /// (--compressible: the shift of C with the slab compressibility and kappa*(A)).
     Table(TableArgs),
     /// The fitted surrogates: model, coefficients, cross-validated errors, table residuals.
     Surrogate(SurrogateArgs),
