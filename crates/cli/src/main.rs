@@ -565,10 +565,12 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 // A compressible slab's branch goes on rising (or rises again) to near
                 // contact: trace it by the study's continuation, in F once the bulge
                 // parameter stalls in the rim corner.
+                // Up to Lambda = 1000 (a thousand times the rim-flux scale): beyond any
+                // design, and far past where a compressible branch has shown what it does.
                 let trace = softfuse_solver::compressibility::trace_branch(
                     &problem,
                     args.max_bulge,
-                    f64::INFINITY,
+                    1000.0,
                 )?;
                 let fold = match problem.fold() {
                     Ok(f) => Some(f),

@@ -29,6 +29,9 @@ pub const STUDY_MAX_STEP: f64 = 0.01;
 /// Bulge heights over which the flattest point is sought: above the linear start, below
 /// the corner-squeezed end where the bulge sits within the corner grading.
 pub const FLAT_RANGE: (f64, f64) = (0.5, 0.9);
+/// Most natural-continuation steps of a trace (the flux grows by up to 25 % a step, so
+/// this spans any flux a design can ask for).
+const MAX_FLUX_STEPS: usize = 5000;
 /// Smallest bulge-height spacing of the points whose differences give `dF/dbeta`.
 const MIN_SPACING: f64 = 0.003;
 
@@ -100,7 +103,15 @@ pub fn trace_branch(
     let (mut f, mut w) = (points.last().map_or(0.0, |p| p.flux), last_w);
     let (mut f_prev, mut w_prev) = prev.unwrap_or((f, w.clone()));
     let mut df = 0.005 * f.max(1e-3);
+    let mut steps = 0;
     let stopped = loop {
+        steps += 1;
+        if steps > MAX_FLUX_STEPS || !(f + df).is_finite() {
+            break format!(
+                "stopped after {MAX_FLUX_STEPS} flux steps at F = {f:.6e} (bulge {:.4} b)",
+                points.last().map_or(0.0, |p| p.bulge_height)
+            );
+        }
         let next = f + df;
         let guess: Vec<f64> = if f > f_prev {
             let x = df / (f - f_prev);
@@ -117,15 +128,25 @@ pub fn trace_branch(
                 (f_prev, w_prev) = (f, std::mem::replace(&mut w, state.deflection));
                 f = next;
                 points.push(p);
-                if p.bulge_height >= max_bulge || rim(p.flux) >= max_rim_flux {
-                    break "reached the requested bulge height or flux".to_string();
+                if p.bulge_height >= max_bulge {
+                    break "reached the requested bulge height".to_string();
+                }
+                if rim(p.flux) >= max_rim_flux {
+                    let bulge = if p.bulge_height > 0.0 {
+                        format!("the bulge at {:.4} b (< {max_bulge})", p.bulge_height)
+                    } else {
+                        "no bulge left (the surface is pushed down everywhere)".to_string()
+                    };
+                    break format!(
+                        "reached Lambda = F/A = {max_rim_flux} with {bulge}: the flux rises without the gap closing"
+                    );
                 }
                 df *= 1.25;
             }
             Err(_) if df > 1e-7 * f => df *= 0.5,
             Err(e) => {
                 break format!(
-                    "no steady state beyond F = {f:.6} (the flux step fell below 1e-7 F): {e}"
+                    "no steady state beyond F = {f:.6e} (the flux step fell below 1e-7 F): {e}"
                 );
             }
         }
