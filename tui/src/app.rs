@@ -87,15 +87,18 @@ impl FieldId {
 }
 
 /// Largest A for which the TUI runs the full solver (profile, verify, time run): the
-/// table's last finite row. Beyond it the solves take seconds and hundreds of MB (A = 1000
-/// on the coarse mesh: 9.5 s, 190 MB), past the UI's memory budget; `softfuse verify`
-/// does them from the command line.
-pub const MAX_SOLVE_ASPECT: f64 = 200.0;
+/// surrogate table's last finite row (derived from it, not copied). Beyond it the solves
+/// take seconds and hundreds of MB (A = 1000 on the coarse mesh: 9.5 s, 190 MB), past the
+/// UI's memory budget; `softfuse verify` does them from the command line.
+pub fn max_solve_aspect() -> f64 {
+    softfuse_design::surrogate::embedded().max_finite_aspect()
+}
 
 fn too_long_for_the_ui(aspect: f64) -> Option<String> {
-    (aspect > MAX_SOLVE_ASPECT).then(|| {
+    let max = max_solve_aspect();
+    (aspect > max).then(|| {
         format!(
-            "A = {aspect:.0} > {MAX_SOLVE_ASPECT:.0}: full solves are left to `softfuse verify` (seconds, hundreds of MB)"
+            "A = {aspect:.0} > {max:.0}: full solves are left to `softfuse verify` (seconds, hundreds of MB)"
         )
     })
 }

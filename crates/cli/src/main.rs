@@ -13,8 +13,9 @@ mod transient_cli;
 
 use clap::{Args, Parser, Subcommand};
 use softfuse_design::DesignError;
+use softfuse_solver::aspect::AspectParseError;
 use softfuse_solver::mesh::{DEFAULT_FAR_FIELD_LENGTH, Geometry, MeshSpec};
-use softfuse_solver::{Slab, SolverError, SteadyProblem};
+use softfuse_solver::{AspectRatio, Slab, SolverError, SteadyProblem};
 use std::process::ExitCode;
 
 /// Design tool for soft fluidic fuses (compliant Hele-Shaw cells that choke above a
@@ -193,10 +194,18 @@ struct SlabArgs {
 
 impl SlabArgs {
     fn geometry(&self) -> Result<Geometry, SolverError> {
-        let text = self.aspect.trim().to_ascii_lowercase();
-        if matches!(text.as_str(), "inf" | "infinity" | "2d") {
+        let (lo, hi) = softfuse_solver::mesh::ASPECT_RATIO_RANGE;
+        let aspect: AspectRatio =
+            self.aspect
+                .parse()
+                .map_err(|e: AspectParseError| SolverError::Unparsable {
+                    name: "aspect",
+                    given: e.given,
+                    accepted: format!("a number in [{lo}, {hi}] or inf"),
+                })?;
+        let AspectRatio::Finite(value) = aspect else {
             return Geometry::boundary_layer(self.far_field.unwrap_or(DEFAULT_FAR_FIELD_LENGTH));
-        }
+        };
         if self.far_field.is_some() {
             return Err(SolverError::InvalidParameter {
                 name: "far-field",
@@ -204,12 +213,6 @@ impl SlabArgs {
                 accepted: "no value unless --aspect inf (the cell is bounded by its wall)".into(),
             });
         }
-        let (lo, hi) = softfuse_solver::mesh::ASPECT_RATIO_RANGE;
-        let value: f64 = text.parse().map_err(|_| SolverError::Unparsable {
-            name: "aspect",
-            given: self.aspect.clone(),
-            accepted: format!("a number in [{lo}, {hi}] or inf"),
-        })?;
         Geometry::axisymmetric(value)
     }
 

@@ -17,12 +17,10 @@ pub fn print_json(value: &Value) -> std::io::Result<()> {
     writeln!(out)
 }
 
-/// `A` as JSON: a number, or the string "inf" for the boundary layer.
+/// `A` as JSON, in the one form `AspectRatio` serialises to: a number, or the string
+/// "inf" for the boundary layer.
 pub fn aspect_json(g: Geometry) -> Value {
-    match g {
-        Geometry::Axisymmetric { aspect_ratio } => json!(aspect_ratio),
-        Geometry::BoundaryLayer { .. } => json!("inf"),
-    }
+    json!(g.aspect())
 }
 
 fn geometry_label(g: Geometry) -> String {

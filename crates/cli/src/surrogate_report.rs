@@ -2,23 +2,16 @@
 //! and the table rows with residuals. Presentation only.
 
 use serde_json::{Value, json};
+use softfuse_solver::AspectRatio;
 use softfuse_surrogate::Surrogate;
 use std::fmt::Write as _;
 
 fn aspect_text(a: f64) -> String {
-    if a.is_infinite() {
-        "inf".into()
-    } else {
-        format!("{a}")
-    }
+    AspectRatio::from_value(a).to_string()
 }
 
 fn aspect_json(a: f64) -> Value {
-    if a.is_infinite() {
-        json!("inf")
-    } else {
-        json!(a)
-    }
+    json!(AspectRatio::from_value(a))
 }
 
 fn meta() -> Value {
@@ -50,7 +43,7 @@ pub fn json(s: &Surrogate) -> anyhow::Result<Value> {
             "error": s.deep_slab_constant().error,
             "used_below": s.min_aspect(),
         },
-        "valid_aspect_max": "inf",
+        "valid_aspect_max": AspectRatio::TwoDimensional,
         "table": {
             "file": "data/critical_constant.csv",
             "rows": s.rows().len(),

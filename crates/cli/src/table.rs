@@ -66,10 +66,7 @@ pub struct TableRun {
 }
 
 fn aspect_cell(g: Geometry) -> String {
-    match g {
-        Geometry::Axisymmetric { aspect_ratio } => format!("{aspect_ratio}"),
-        Geometry::BoundaryLayer { .. } => "inf".into(),
-    }
+    g.aspect().to_string()
 }
 
 fn sort_key(g: Geometry) -> f64 {

@@ -432,3 +432,33 @@ fn critical_compressibility_reports_kappa_star_with_an_error_bar() {
     let o = softfuse(&["critical-compressibility", "--aspect", "inf"]);
     assert_eq!(o.status.code(), Some(2));
 }
+
+#[test]
+fn aspect_arguments_are_one_line_sanitised_and_short() {
+    for (given, shown) in [
+        ("1e309", "'1e309'"),
+        ("abc\ndef", "'abcdef'"),
+        ("\u{1b}[2J", "'[2J'"),
+        ("1e300", "1.0000e300"),
+        ("-3", "'-3'"),
+    ] {
+        let o = softfuse(&["fold", "--aspect", given, "--no-error", "--mesh", "coarse"]);
+        assert_eq!(o.status.code(), Some(2), "{given:?}");
+        let e = stderr(&o);
+        assert_eq!(e.trim_end().lines().count(), 1, "{given:?}: {e}");
+        assert!(e.contains("aspect") && e.contains(shown), "{given:?}: {e}");
+        assert!(!e.contains('\u{1b}') && e.len() < 200, "{given:?}: {e}");
+    }
+    // The 2D limit is written one way in JSON: the string "inf".
+    let o = softfuse(&[
+        "fold",
+        "--aspect",
+        "2D",
+        "--no-error",
+        "--mesh",
+        "coarse",
+        "--json",
+    ]);
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["aspect"], "inf");
+}

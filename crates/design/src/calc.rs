@@ -351,7 +351,7 @@ pub fn operating_point(
 /// Range of aspect ratios back-solves search: down to deep slabs (below the table the
 /// deep-slab limit `C = K/A^2` holds, and `Q_c` no longer depends on the depth), up to the
 /// solver's limit, so every answer can be verified.
-pub const SEARCH_ASPECT: (f64, f64) = (0.01, 1000.0);
+pub const SEARCH_ASPECT: (f64, f64) = (0.01, softfuse_solver::mesh::ASPECT_RATIO_RANGE.1);
 
 /// A back-solved parameter.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -540,7 +540,7 @@ fn size_through_aspect(
         alternatives,
         target,
         design,
-        method: "bracketed root of ln Q_c(A) = ln target on A in [0.5, 1000], bisection",
+        method: "bracketed root of ln Q_c(A) = ln target over the searched A (calc::SEARCH_ASPECT), bisection",
     })
 }
 

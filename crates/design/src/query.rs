@@ -259,7 +259,7 @@ pub struct CriticalConstantReport {
     pub valid_aspect_min: f64,
     /// Below this A the deep-slab limit `C = K/A^2` is used.
     pub tabulated_aspect_min: f64,
-    pub valid_aspect_max: &'static str,
+    pub valid_aspect_max: softfuse_solver::AspectRatio,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -565,7 +565,7 @@ fn build_report(r: ReportInputs<'_>, s: &Surrogate, warnings: Vec<Warning>) -> D
             table_error: cut.critical_constant.table_error,
             valid_aspect_min: 0.0,
             tabulated_aspect_min: s.min_aspect(),
-            valid_aspect_max: "inf",
+            valid_aspect_max: softfuse_solver::AspectRatio::TwoDimensional,
         },
         flux_scale: si(Kind::Flux, cut.flux_scale),
         critical_flux: si(Kind::Flux, cut.critical_flux),

@@ -5,7 +5,7 @@ use thiserror::Error;
 
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum SolverError {
-    #[error("invalid {name} = {value}: expected {accepted}")]
+    #[error("invalid {name} = {}: expected {accepted}", short(*value))]
     InvalidParameter {
         name: &'static str,
         value: f64,
@@ -64,6 +64,16 @@ pub enum SolverError {
         min_step: f64,
         reason: String,
     },
+}
+
+/// A value for a one-line message: as written when it is of ordinary size, in scientific
+/// notation with five figures when it is huge or tiny (no 300-digit numbers).
+fn short(v: f64) -> String {
+    if v.is_finite() && v != 0.0 && !(1e-4..1e6).contains(&v.abs()) {
+        format!("{v:.4e}")
+    } else {
+        format!("{v}")
+    }
 }
 
 impl SolverError {

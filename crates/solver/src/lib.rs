@@ -4,6 +4,7 @@
 //! `d`, displacements by the gap `b`, stresses by `G b/d`, flux parameter
 //! `F = 12 mu Q d/(2 pi G b^4)`); no units, no I/O beyond serde types.
 //!
+//! * [`aspect`]: `AspectRatio`, the one type for `A` (finite, or the 2D limit `inf`);
 //! * [`mesh`]: geometry (axisymmetric cell or 2D rim boundary layer) and the graded mesh;
 //! * [`material`]: the slab's compressibility `kappa = G/K` (0: incompressible);
 //! * [`elastic`]: Taylor–Hood Q2–Q1 slab operator, sparse LU, surface compliance `K`;
@@ -19,6 +20,7 @@
 // comments do; iterator rewrites of those loops obscure the correspondence.
 #![allow(clippy::needless_range_loop)]
 
+pub mod aspect;
 pub mod compressibility;
 pub mod convergence;
 pub mod elastic;
@@ -32,6 +34,7 @@ pub mod quadrature;
 pub mod steady;
 pub mod transient;
 
+pub use aspect::AspectRatio;
 pub use error::SolverError;
 pub use material::Slab;
 pub use mesh::{Geometry, Grading, Mesh, MeshSpec};

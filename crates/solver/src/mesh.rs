@@ -81,6 +81,11 @@ impl Geometry {
         matches!(self, Self::Axisymmetric { .. })
     }
 
+    /// `A` as the one aspect-ratio type (the 2D limit for the boundary layer).
+    pub fn aspect(&self) -> crate::aspect::AspectRatio {
+        crate::aspect::AspectRatio::from_value(self.aspect_ratio())
+    }
+
     /// Aspect ratio `A` (infinite for the boundary layer).
     pub fn aspect_ratio(&self) -> f64 {
         match *self {
