@@ -1,7 +1,7 @@
 //! softfuse-design: sizing a soft fluidic fuse.
 //!
 //! Owns SI quantities and unit parsing ([`units`]), Eq. 5 of the paper forward and
-//! backward with sensitivities and worst-case tolerances ([`calc`]), the validity checks
+//! backward with sensitivities ([`calc`]), worst-case tolerances ([`tolerance`]), the validity checks
 //! of its assumptions ([`checks`]), the paper's devices and named materials
 //! ([`materials`]), the query both front ends evaluate and its report schema
 //! ([`query`]), and verification with the full solver ([`verify`]). No terminal code:
@@ -14,6 +14,7 @@ pub mod fluids;
 pub mod materials;
 pub mod profile;
 pub mod query;
+pub mod tolerance;
 pub mod units;
 pub mod verify;
 

@@ -51,6 +51,7 @@ pub fn inverse_shifted(aspect: f64, shift: f64) -> f64 {
     }
 }
 
+#[cfg(feature = "fit")]
 /// Chebyshev polynomials `T_0..T_degree` at `x` in [-1, 1], into `out`.
 fn chebyshev_row(x: f64, degree: usize, out: &mut [f64]) {
     out[0] = 1.0;

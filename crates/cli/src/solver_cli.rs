@@ -1,0 +1,192 @@
+//! The raw solver commands of `softfuse` (`fold`, `branch`, `convergence`,
+//! `critical-compressibility`): their arguments turned into solver calls, the results
+//! formatted by `report`. No physics.
+
+use super::*;
+
+pub(super) fn fold(args: FoldArgs) -> Result<(), Failure> {
+    let result = if args.no_error {
+        report::FoldReport::without_error(args.slab.problem("default")?.fold()?)
+    } else {
+        let (geometry, slab) = (args.slab.geometry()?, args.slab.slab()?);
+        let mesh = args.slab.mesh("default")?;
+        report::FoldReport::with_error(softfuse_solver::convergence::fold_with_error_for(
+            geometry, slab, mesh,
+        )?)
+    };
+    if args.json {
+        report::print_json(&result.json(args.timing))?;
+    } else {
+        print!("{}", result.text(args.timing));
+    }
+    Ok(())
+}
+
+pub(super) fn branch(args: BranchArgs) -> Result<(), Failure> {
+    let geometry = args.slab.geometry()?;
+    // Refuse a bad bulge height before paying for the factorisation.
+    if !(args.max_bulge.is_finite() && args.max_bulge > 0.0 && args.max_bulge < 0.99) {
+        return Err(Failure::Input(format!(
+            "invalid max-bulge = {}: expected a bulge height in (0, 0.99)",
+            args.max_bulge
+        )));
+    }
+    let problem = args.slab.problem("default")?;
+    if !problem.slab().is_incompressible() {
+        // A compressible slab's branch goes on rising (or rises again) to near
+        // contact: trace it by the study's continuation, in F once the bulge
+        // parameter stalls in the rim corner.
+        // Up to Lambda = 1000 (a thousand times the rim-flux scale): beyond any
+        // design, and far past where a compressible branch has shown what it does.
+        let trace =
+            softfuse_solver::compressibility::trace_branch(&problem, args.max_bulge, 1000.0)?;
+        let fold = match problem.fold() {
+            Ok(f) => Some(f),
+            Err(SolverError::NoFold { .. }) => None,
+            Err(e) => return Err(e.into()),
+        };
+        if args.csv {
+            print!("{}", report::branch_csv(&trace.points));
+        } else if args.json {
+            let mut v = report::branch_json(geometry, &trace.points, fold.as_ref());
+            v["compressibility"] = serde_json::json!(problem.slab().compressibility);
+            v["continued_in_flux_from_bulge"] = serde_json::json!(trace.switched_to_flux_at);
+            v["stopped"] = serde_json::json!(trace.stopped);
+            report::print_json(&v)?;
+        } else {
+            // The generic "did not reach its fold" line is replaced by the verdict below.
+            let text = report::branch_text(geometry, problem.mesh(), &trace.points, fold.as_ref());
+            for line in text
+                .lines()
+                .filter(|l| !l.contains("did not reach its fold"))
+            {
+                println!("{line}");
+            }
+            println!(
+                "compressibility G/K = {:.3e}: {}",
+                problem.slab().compressibility,
+                if fold.is_some() {
+                    "the branch folds, then rises again to near contact (above Q_c the cell throttles)"
+                } else {
+                    "no fold: the flux rises monotonically with the bulge (no cutoff)"
+                }
+            );
+            if let Some(b) = trace.switched_to_flux_at {
+                println!("continued with the flux as parameter from bulge height {b:.4}");
+            }
+            println!("stopped: {}", trace.stopped);
+        }
+        return Ok(());
+    }
+    let (points, fold) = problem.branch(args.max_bulge)?;
+    if args.csv {
+        print!("{}", report::branch_csv(&points));
+    } else if args.json {
+        report::print_json(&report::branch_json(geometry, &points, fold.as_ref()))?;
+    } else {
+        print!(
+            "{}",
+            report::branch_text(geometry, problem.mesh(), &points, fold.as_ref())
+        );
+    }
+    Ok(())
+}
+
+pub(super) fn convergence(args: ConvergenceArgs) -> Result<(), Failure> {
+    let geometry = args.slab.geometry()?;
+    let mesh = args.slab.mesh("coarse")?;
+    let quiet = args.json;
+    let study = softfuse_solver::convergence::FoldStudy::run_for(
+        geometry,
+        args.slab.slab()?,
+        mesh,
+        args.levels,
+        {
+            let mut k = 0;
+            move |l: &softfuse_solver::convergence::StudyLevel| {
+                k += 1;
+                if !quiet {
+                    eprintln!(
+                        "  mesh {k} of {}: {} ({} unknowns) C = {:.9} in {:.2} s",
+                        args.levels,
+                        l.mesh.label,
+                        l.mesh.unknowns,
+                        l.fold.c_crit,
+                        l.fold.timing.total()
+                    );
+                }
+                true
+            }
+        },
+    )?;
+    if args.json {
+        report::print_json(&serde_json::to_value(&study)?)?;
+    } else {
+        print!("{}", report::convergence_text(&study));
+    }
+    Ok(())
+}
+
+pub(super) fn critical_compressibility(args: CriticalCompressibilityArgs) -> Result<(), Failure> {
+    let slab = SlabArgs {
+        aspect: args.aspect.clone(),
+        mesh: args.mesh.clone(),
+        far_field: None,
+        compressibility: None,
+        poisson: None,
+    };
+    let geometry = slab.geometry()?;
+    if !geometry.is_axisymmetric() {
+        return Err(Failure::Input(
+                "invalid aspect = inf: expected a finite aspect ratio (the 2D layer is incompressible only)".into(),
+            ));
+    }
+    let mesh = slab.mesh("default")?;
+    use softfuse_solver::compressibility::critical_compressibility;
+    if !args.json {
+        eprintln!(
+            "  tracing branches on the {} and {} meshes (about 10 s at A = 8.57) ...",
+            mesh.refined(1).label(),
+            mesh.label()
+        );
+    }
+    let fine = critical_compressibility(geometry, mesh.refined(1), 1e-5)?;
+    let here = critical_compressibility(geometry, mesh, 1e-5)?;
+    let err = (fine.kappa_star - here.kappa_star).abs();
+    let nu = Slab {
+        compressibility: fine.kappa_star,
+    }
+    .poisson();
+    if args.json {
+        report::print_json(&serde_json::json!({
+            "aspect": geometry.aspect_ratio(),
+            "kappa_star": fine.kappa_star,
+            "kappa_star_err": err,
+            "kappa_star_err_method": "|kappa*_h/2 - kappa*_h| (next finer mesh)",
+            "poisson_at_kappa_star": nu,
+            "mesh": fine.mesh,
+            "error_mesh": here.mesh,
+            "bulge_at_cusp": fine.bulge_height,
+            "rim_flux_at_cusp": fine.rim_flux,
+            "samples": fine.samples,
+        }))?;
+    } else {
+        println!(
+            "critical compressibility, A = {}: the fold (cutoff) disappears at",
+            geometry.aspect_ratio()
+        );
+        println!(
+            "  kappa* = G/K = {:.5e} +/- {err:.1e}   (Poisson ratio {nu:.7}; {} mesh, error from {})",
+            fine.kappa_star, fine.mesh, here.mesh
+        );
+        println!(
+            "  at the cusp: bulge {:.4} b, Lambda = F/A = {:.5}",
+            fine.bulge_height, fine.rim_flux
+        );
+        println!(
+            "  a slab of shear modulus G has no cutoff if its bulk modulus is below G/kappa* = {:.1} G",
+            1.0 / fine.kappa_star
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,266 @@
+//! The tolerance analysis: tolerances as typed (`gap=5um`, `modulus=10%`, and the slab's
+//! `bulk-modulus=20%` / `poisson=0.00005`), their bounds, and the worst-case band of Q_c
+//! over the tolerance box (every corner, the middle too for radius and depth).
+
+use crate::calc::{Design, Param, SlabMaterial, cutoff};
+use crate::error::DesignError;
+use crate::units::{self, Kind, UnitSystem};
+use serde::Serialize;
+use softfuse_surrogate::Surrogate;
+
+/// Bounds of one input for the tolerance analysis (SI).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Tolerance {
+    pub parameter: Param,
+    pub low: f64,
+    pub high: f64,
+    /// Where it came from (`--tol`, or a named material's range).
+    pub source: &'static str,
+}
+
+/// How a tolerance was written.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ToleranceSpec {
+    /// `+/- x %` of the nominal value.
+    Relative(f64),
+    /// `+/- x` in SI.
+    Absolute(f64),
+}
+
+/// A tolerance on the slab's bulk modulus or Poisson ratio: `bulk-modulus=20%`,
+/// `bulk-modulus=0.2GPa`, `poisson=0.00005`. `None` if `text` names another parameter.
+pub fn parse_slab_tolerance(text: &str) -> Option<Result<ToleranceSpec, DesignError>> {
+    let (name, value) = text.split_once('=')?;
+    let name = name.trim().to_ascii_lowercase().replace('_', "-");
+    let bad = |reason: String| DesignError::Input {
+        field: "tol",
+        given: units::clip(text),
+        reason,
+    };
+    let v = value.trim();
+    let spec = match name.as_str() {
+        "bulk-modulus" | "k" => match v.strip_suffix('%') {
+            Some(p) => p
+                .trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|x| (0.0..100.0).contains(x))
+                .map(|x| ToleranceSpec::Relative(x / 100.0))
+                .ok_or_else(|| bad("a relative tolerance must be in [0, 100) %".into())),
+            None => units::parse("tol", Kind::Pressure, v).map(ToleranceSpec::Absolute),
+        },
+        "poisson" | "nu" => v
+            .parse::<f64>()
+            .ok()
+            .filter(|x| x.is_finite() && (0.0..0.05).contains(x))
+            .map(ToleranceSpec::Absolute)
+            .ok_or_else(|| {
+                bad("a Poisson-ratio tolerance is a number in [0, 0.05), e.g. 0.00005".into())
+            }),
+        _ => return None,
+    };
+    Some(spec)
+}
+
+/// The range of the slab's material under a tolerance: `(stiffest, softest)` bulk response.
+pub fn slab_range(
+    design: &Design,
+    spec: ToleranceSpec,
+) -> Result<(SlabMaterial, SlabMaterial), DesignError> {
+    let given = |what: &str| DesignError::Conflict {
+        field: "tol",
+        reason: format!("a {what} tolerance needs --{what} (the nominal value)"),
+    };
+    match (design.slab, spec) {
+        (SlabMaterial::BulkModulus(k), s) => {
+            let d = match s {
+                ToleranceSpec::Relative(r) => r * k,
+                ToleranceSpec::Absolute(x) => x,
+            };
+            if d >= k {
+                return Err(DesignError::Input {
+                    field: "tol",
+                    given: units::format(Kind::Pressure, d, UnitSystem::Engineering),
+                    reason: "the bulk-modulus tolerance must be smaller than the bulk modulus"
+                        .into(),
+                });
+            }
+            Ok((
+                SlabMaterial::BulkModulus(k + d),
+                SlabMaterial::BulkModulus(k - d),
+            ))
+        }
+        (SlabMaterial::Poisson(nu), ToleranceSpec::Absolute(d)) => Ok((
+            SlabMaterial::Poisson((nu + d).min(0.5)),
+            SlabMaterial::Poisson(nu - d),
+        )),
+        (SlabMaterial::Poisson(_), ToleranceSpec::Relative(_)) => Err(DesignError::Input {
+            field: "tol",
+            given: "poisson=%".into(),
+            reason: "a Poisson-ratio tolerance is absolute (e.g. poisson=0.00005)".into(),
+        }),
+        (SlabMaterial::Incompressible, ToleranceSpec::Absolute(x)) if x < 0.05 => {
+            Err(given("poisson"))
+        }
+        (SlabMaterial::Incompressible, _) => Err(given("bulk-modulus")),
+    }
+}
+
+/// Parses `name=value` where value is `5%` or a quantity (`5um`).
+pub fn parse_tolerance(text: &str) -> Result<(Param, ToleranceSpec), DesignError> {
+    let bad = |reason: String| DesignError::Input {
+        field: "tol",
+        given: units::clip(text),
+        reason,
+    };
+    let (name, value) = text
+        .split_once('=')
+        .ok_or_else(|| bad("expected name=value, e.g. gap=5um or modulus=10%".into()))?;
+    let p = Param::parse(name).ok_or_else(|| {
+        bad(format!(
+            "unknown parameter `{}`; expected radius, depth, gap, modulus or viscosity",
+            units::clip(name.trim())
+        ))
+    })?;
+    let v = value.trim();
+    if let Some(pct) = v.strip_suffix('%') {
+        let x: f64 = pct
+            .trim()
+            .parse()
+            .map_err(|_| bad(format!("`{}` is not a percentage", units::clip(v))))?;
+        if !(0.0..100.0).contains(&x) {
+            return Err(bad("a relative tolerance must be in [0, 100) %".into()));
+        }
+        return Ok((p, ToleranceSpec::Relative(x / 100.0)));
+    }
+    let x = units::parse("tol", p.kind(), v).map_err(|e| match e {
+        DesignError::Input { reason, .. } => {
+            bad(format!("{} (or a percentage such as 10%)", reason))
+        }
+        other => other,
+    })?;
+    Ok((p, ToleranceSpec::Absolute(x)))
+}
+
+impl Tolerance {
+    pub fn from_spec(p: Param, spec: ToleranceSpec, nominal: f64) -> Result<Self, DesignError> {
+        let delta = match spec {
+            ToleranceSpec::Relative(r) => r * nominal,
+            ToleranceSpec::Absolute(x) => x,
+        };
+        if delta >= nominal {
+            return Err(DesignError::Input {
+                field: "tol",
+                given: format!(
+                    "{}={}",
+                    p.name(),
+                    units::format(p.kind(), delta, UnitSystem::Engineering)
+                ),
+                reason: format!(
+                    "the tolerance must be smaller than the nominal {} ({})",
+                    p.name(),
+                    units::format(p.kind(), nominal, UnitSystem::Engineering)
+                ),
+            });
+        }
+        Ok(Self {
+            parameter: p,
+            low: nominal - delta,
+            high: nominal + delta,
+            source: "--tol",
+        })
+    }
+}
+
+/// The worst case of Q_c over the tolerances.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ToleranceBand {
+    pub tolerances: Vec<Tolerance>,
+    /// The slab's bulk response varied over `(stiffest, softest)`, if a tolerance was given.
+    pub slab: Option<(SlabMaterial, SlabMaterial)>,
+    /// Smallest and largest Q_c over the tolerance box (m^3/s).
+    pub critical_flux_min: f64,
+    pub critical_flux_max: f64,
+    /// The designs where they occur.
+    pub design_min: Design,
+    pub design_max: Design,
+    /// Below this flux no design in the box chokes, even at the low edge of the
+    /// surrogate's band (m^3/s).
+    pub rated_flux: f64,
+    /// Above this flux every design in the box chokes, even at the high edge (m^3/s).
+    pub guaranteed_choke_flux: f64,
+    /// Designs evaluated.
+    pub evaluations: usize,
+}
+
+/// Worst case over the box: every corner, plus the middle for radius and depth (Q_c can
+/// have an interior extremum in them through C(A)).
+pub fn tolerance_band(
+    design: &Design,
+    tolerances: &[Tolerance],
+    s: &Surrogate,
+) -> Result<ToleranceBand, DesignError> {
+    tolerance_band_with_slab(design, tolerances, None, s)
+}
+
+/// [`tolerance_band`] with the slab's bulk response also varied over `slab` (its two
+/// ends: `C(A, kappa)` is monotone in `kappa`). Beyond `kappa*` anywhere in the box the
+/// design is refused: some device within the tolerances would not cut off.
+pub fn tolerance_band_with_slab(
+    design: &Design,
+    tolerances: &[Tolerance],
+    slab: Option<(SlabMaterial, SlabMaterial)>,
+    s: &Surrogate,
+) -> Result<ToleranceBand, DesignError> {
+    let slabs: Vec<SlabMaterial> = match slab {
+        Some((a, b)) => vec![a, b],
+        None => vec![design.slab],
+    };
+    let levels: Vec<Vec<f64>> = tolerances
+        .iter()
+        .map(|t| match t.parameter {
+            Param::Radius | Param::Depth => vec![t.low, design.get(t.parameter), t.high],
+            _ => vec![t.low, t.high],
+        })
+        .collect();
+    let corners: usize = levels.iter().map(Vec::len).product();
+    let total = corners * slabs.len();
+    let mut best_min = (f64::INFINITY, *design, 0.0);
+    let mut best_max = (f64::NEG_INFINITY, *design, 0.0);
+    for k in 0..total {
+        let mut d = *design;
+        d.slab = slabs[k / corners];
+        d.validate()?;
+        let mut idx = k % corners;
+        for (t, l) in tolerances.iter().zip(&levels) {
+            d.set(t.parameter, l[idx % l.len()]);
+            idx /= l.len();
+        }
+        let cut = cutoff(&d, s).map_err(|e| match e {
+            DesignError::Compressibility(c) => DesignError::Conflict {
+                field: "tol",
+                reason: format!("a device within the tolerances has {c}"),
+            },
+            e => e,
+        })?;
+        let q = cut.critical_flux;
+        let rel = cut.critical_constant.relative_error();
+        if q < best_min.0 {
+            best_min = (q, d, rel);
+        }
+        if q > best_max.0 {
+            best_max = (q, d, rel);
+        }
+    }
+    Ok(ToleranceBand {
+        slab,
+        tolerances: tolerances.to_vec(),
+        critical_flux_min: best_min.0,
+        critical_flux_max: best_max.0,
+        design_min: best_min.1,
+        design_max: best_max.1,
+        rated_flux: best_min.0 * (1.0 - best_min.2),
+        guaranteed_choke_flux: best_max.0 * (1.0 + best_max.2),
+        evaluations: total,
+    })
+}

@@ -1,0 +1,185 @@
+//! The continuation of the steady branch: a state machine a caller steps, observes and may
+//! stop at any point (`Continuation::step -> Step::{Point, Fold}`), with the bulge
+//! parameter re-selected every step and the fold located by false position on `dF/dtau`.
+
+use super::*;
+
+/// Pseudo-arclength continuation in the bulge parameter, steppable by the caller.
+pub struct Continuation<'a> {
+    problem: &'a SteadyProblem,
+    current: Solved,
+    step: f64,
+    pending_fold: Option<FoldState>,
+    fold_found: bool,
+    /// Points accepted so far.
+    pub points: Vec<BranchPoint>,
+}
+
+impl<'a> Continuation<'a> {
+    pub(super) fn new(problem: &'a SteadyProblem) -> Result<Self, SolverError> {
+        let n = problem.nodes().len();
+        let linear = problem
+            .response_per_flux(&vec![0.0; n])
+            .expect("the undeformed gap is open");
+        let (node, w_min) = argmin(&linear);
+        if w_min.is_nan() || w_min >= 0.0 {
+            return Err(SolverError::NoFold {
+                bulge_height: 0.0,
+                flux: 0.0,
+            });
+        }
+        let s = &problem.settings;
+        let tau = s.initial_step;
+        let f0 = tau / -w_min;
+        let guess: Vec<f64> = linear.iter().map(|v| f0 * v).collect();
+        let current = problem.solve_at_node(node, tau, &guess, f0)?;
+        let points = vec![problem.describe(current.flux, &current.w)];
+        Ok(Self {
+            problem,
+            current,
+            step: s.max_step.min(2.0 * s.initial_step),
+            pending_fold: None,
+            fold_found: false,
+            points,
+        })
+    }
+
+    /// The current (last accepted) point.
+    pub fn current(&self) -> BranchPoint {
+        self.problem.describe(self.current.flux, &self.current.w)
+    }
+
+    /// The current deflection.
+    pub fn deflection(&self) -> &[f64] {
+        &self.current.w
+    }
+
+    /// Slope `dF/dtau` of the branch at the current point, `tau` the bulge parameter
+    /// (the deflection at the current minimum node): positive while the flux rises with
+    /// the bulge, zero at a turning point.
+    pub fn slope(&self) -> f64 {
+        self.current.tangent_f
+    }
+
+    /// Advances by one accepted point (or reports the fold once, when it is passed).
+    pub fn step(&mut self) -> Result<Step, SolverError> {
+        if let Some(f) = self.pending_fold.take() {
+            return Ok(Step::Fold(f));
+        }
+        let p = self.problem;
+        let s = p.settings;
+        // Re-select the parameter node: the current minimum.
+        let (node, _) = argmin(&self.current.w);
+        let base = if node == self.current.node {
+            self.current.clone()
+        } else {
+            p.solve_at_node(
+                node,
+                -self.current.w[node],
+                &self.current.w,
+                self.current.flux,
+            )?
+        };
+        loop {
+            let tau = -base.w[node] + self.step;
+            let guess: Vec<f64> = base
+                .w
+                .iter()
+                .zip(&base.tangent_w)
+                .map(|(w, t)| w + self.step * t)
+                .collect();
+            let f_guess = base.flux + self.step * base.tangent_f;
+            match p.solve_at_node(node, tau, &guess, f_guess) {
+                Ok(next) => {
+                    if !self.fold_found && base.tangent_f > 0.0 && next.tangent_f <= 0.0 {
+                        self.pending_fold = Some(self.locate_fold(&base, &next)?);
+                        self.fold_found = true;
+                    }
+                    self.current = next;
+                    self.step = (self.step * 1.5).min(s.max_step);
+                    let point = p.describe(self.current.flux, &self.current.w);
+                    self.points.push(point);
+                    return Ok(Step::Point(point));
+                }
+                Err(e) => {
+                    self.step *= 0.5;
+                    if self.step < s.min_step {
+                        let point = self.current();
+                        let _ = e;
+                        return Err(SolverError::ContinuationStalled {
+                            bulge_height: point.bulge_height,
+                            flux: point.flux,
+                            min_step: s.min_step,
+                        });
+                    }
+                }
+            }
+        }
+    }
+
+    /// Locates the fold between `a` (rising) and `b` (falling), both solved at one node.
+    fn locate_fold(&self, a: &Solved, b: &Solved) -> Result<FoldState, SolverError> {
+        let p = self.problem;
+        let node = a.node;
+        let (mut ta, mut fa) = (-a.w[node], a.tangent_f);
+        let (mut tb, mut fb) = (-b.w[node], b.tangent_f);
+        let (wa, wb) = (a.w.clone(), b.w.clone());
+        let (flux_a, flux_b) = (a.flux, b.flux);
+        let (t0, t1) = (ta, tb);
+        let mut best = if fa.abs() < fb.abs() {
+            a.clone()
+        } else {
+            b.clone()
+        };
+        let mut side = 0i8;
+        for _ in 0..100 {
+            if (tb - ta).abs() < p.settings.fold_tolerance * tb.abs().max(1.0) {
+                break;
+            }
+            let mut t = (ta * fb - tb * fa) / (fb - fa);
+            if !(t > ta.min(tb) && t < ta.max(tb)) {
+                t = 0.5 * (ta + tb);
+            }
+            // Guess by interpolating the bracket's end states.
+            let x = (t - t0) / (t1 - t0);
+            let guess: Vec<f64> = wa.iter().zip(&wb).map(|(u, v)| u + x * (v - u)).collect();
+            let f_guess = flux_a + x * (flux_b - flux_a);
+            let mid = p.solve_at_node(node, t, &guess, f_guess)?;
+            let fm = mid.tangent_f;
+            if fm.abs() < best.tangent_f.abs() {
+                best = mid.clone();
+            }
+            if fm == 0.0 {
+                ta = t;
+                tb = t;
+                break;
+            }
+            if (fm > 0.0) == (fa > 0.0) {
+                ta = t;
+                fa = fm;
+                if side == -1 {
+                    fb *= 0.5; // Illinois: halve the retained end
+                }
+                side = -1;
+            } else {
+                tb = t;
+                fb = fm;
+                if side == 1 {
+                    fa *= 0.5;
+                }
+                side = 1;
+            }
+        }
+        Ok(FoldState {
+            state: best,
+            bracket: (tb - ta).abs(),
+        })
+    }
+}
+
+fn argmin(v: &[f64]) -> (usize, f64) {
+    v.iter().enumerate().fold(
+        (0, f64::INFINITY),
+        |(bi, bv), (i, &x)| if x < bv { (i, x) } else { (bi, bv) },
+    )
+}
