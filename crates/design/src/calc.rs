@@ -93,7 +93,7 @@ impl SlabMaterial {
         match *self {
             SlabMaterial::Incompressible => 0.0,
             SlabMaterial::BulkModulus(k) => modulus / k,
-            SlabMaterial::Poisson(nu) => 3.0 * (1.0 - 2.0 * nu) / (2.0 * (1.0 + nu)),
+            SlabMaterial::Poisson(nu) => softfuse_solver::material::compressibility_of_poisson(nu),
         }
     }
 }
@@ -197,7 +197,10 @@ impl Design {
                 return Err(DesignError::Input {
                     field: "poisson",
                     given: format!("{nu}"),
-                    reason: "must lie in [0.4516, 0.5] (G/K <= 0.1; 0.5 = incompressible)".into(),
+                    reason: format!(
+                        "must lie in [{:.4}, 0.5] (G/K <= {max}; 0.5 = incompressible)",
+                        softfuse_solver::material::min_poisson()
+                    ),
                 });
             }
             _ => {}
@@ -235,21 +238,19 @@ pub fn cutoff(design: &Design, s: &Surrogate) -> Result<Cutoff, DesignError> {
     design.validate()?;
     let a = design.aspect_ratio();
     let c0 = s.critical_constant(a)?;
-    let kappa = design.compressibility();
-    let (c, shift) = match design.slab {
-        SlabMaterial::Incompressible => (c0, None),
-        _ => {
-            let sh = softfuse_surrogate::compressibility::embedded().shift(a, kappa)?;
+    let shift = compressibility_shift(design, a)?;
+    let c = match shift {
+        None => c0,
+        Some(sh) => {
             // C = C0 (1 + delta): the band carries both C0's and delta's.
             let table_error = c0.table_error * (1.0 + sh.delta) + c0.value * sh.error;
             let fit_error = c0.fit_error * (1.0 + sh.delta);
-            let c = Estimate {
+            Estimate {
                 value: c0.value * (1.0 + sh.delta),
                 error: fit_error + table_error,
                 fit_error,
                 table_error,
-            };
-            (c, Some(sh))
+            }
         }
     };
     let q_star = design.flux_scale();
@@ -261,7 +262,7 @@ pub fn cutoff(design: &Design, s: &Surrogate) -> Result<Cutoff, DesignError> {
         critical_flux_error: c.error * q_star,
         log_slope: s.log_slope(a)?,
         critical_fsi: c.value * a,
-        compressibility: kappa,
+        compressibility: design.compressibility(),
         compressibility_shift: shift,
     })
 }
@@ -372,17 +373,26 @@ fn flux_text(q: f64) -> String {
     units::format(Kind::Flux, q, UnitSystem::Engineering)
 }
 
-/// `C(A, kappa)` of `design` at aspect ratio `a` without the band: the incompressible
-/// surrogate's value times `1 + delta` for a compressible slab.
+/// The shift of `C` by the slab's compressibility at aspect ratio `a`, `C = C(A, 0)
+/// (1 + delta)`; `None` when incompressibility is assumed (nothing given).
+fn compressibility_shift(
+    design: &Design,
+    a: f64,
+) -> Result<Option<softfuse_surrogate::compressibility::Shift>, DesignError> {
+    Ok(match design.slab {
+        SlabMaterial::Incompressible => None,
+        _ => Some(
+            softfuse_surrogate::compressibility::embedded().shift(a, design.compressibility())?,
+        ),
+    })
+}
+
+/// `C(A, kappa)` of `design` at aspect ratio `a` without the band.
 fn shifted_constant(design: &Design, a: f64, s: &Surrogate) -> Result<f64, DesignError> {
     let c0 = s.critical_constant_value(a);
-    Ok(match design.slab {
-        SlabMaterial::Incompressible => c0,
-        _ => {
-            let sh = softfuse_surrogate::compressibility::embedded()
-                .shift(a, design.compressibility())?;
-            c0 * (1.0 + sh.delta)
-        }
+    Ok(match compressibility_shift(design, a)? {
+        None => c0,
+        Some(sh) => c0 * (1.0 + sh.delta),
     })
 }
 
@@ -410,11 +420,11 @@ pub fn size(base: &Design, p: Param, target: f64, s: &Surrogate) -> Result<Sizin
                 Param::Modulus => 1.0,
                 _ => -1.0,
             };
+            let unit_scale = base.with(p, 1.0).flux_scale();
             let mut value = 1.0;
             let mut design = base.with(p, value);
             for _ in 0..50 {
-                let c = shifted_constant(&design, a, s)?;
-                let q1 = c * base.with(p, 1.0).flux_scale();
+                let q1 = shifted_constant(&design, a, s)? * unit_scale;
                 let next = (target / q1).powf(1.0 / n);
                 let done = (next - value).abs() <= 1e-14 * next;
                 value = next;

@@ -15,17 +15,14 @@
 //!   slope `m(kappa) = min dF/dbeta` over the branch (by differences of the traced points,
 //!   refined by a parabola through the three around the minimum) is negative below
 //!   `kappa*`, zero at it and positive above; `kappa*` is its root, found by a sign scan
-//!   in `log kappa` and secant–bisection.
+//!   in `log kappa` and Illinois (modified false position).
 
 use crate::error::SolverError;
 use crate::material::Slab;
 use crate::mesh::{Geometry, Grading, MeshSpec};
-use crate::steady::{BranchPoint, SteadyProblem, SteadySettings, Step};
+use crate::steady::{BranchPoint, COMPRESSIBLE_MAX_STEP, SteadyProblem, SteadySettings, Step};
 use serde::{Deserialize, Serialize};
 
-/// Continuation steps of the branch study (a finer step than the fold's, so that the
-/// differences `dF/dbeta` resolve the flattest stretch).
-pub const STUDY_MAX_STEP: f64 = 0.01;
 /// Bulge heights over which the flattest point is sought: above the linear start, below
 /// the corner-squeezed end where the bulge sits within the corner grading.
 pub const FLAT_RANGE: (f64, f64) = (0.5, 0.9);
@@ -46,14 +43,16 @@ pub struct BranchTrace {
     pub stopped: String,
 }
 
-/// The problem for the study: the given slab, default grading, the study's step.
+/// The problem for the study: the given slab, default grading, and the compressible
+/// slab's continuation step ([`COMPRESSIBLE_MAX_STEP`], finer than the fold's default) for
+/// every `kappa`, so that the differences `dF/dbeta` resolve the flattest stretch.
 pub fn study_problem(
     geometry: Geometry,
     slab: Slab,
     spec: MeshSpec,
 ) -> Result<SteadyProblem, SolverError> {
     let settings = SteadySettings {
-        max_step: STUDY_MAX_STEP,
+        max_step: COMPRESSIBLE_MAX_STEP,
         ..SteadySettings::default()
     };
     SteadyProblem::with_slab(geometry, slab, spec, &Grading::default(), settings)
@@ -73,8 +72,6 @@ pub fn trace_branch(
             accepted: "a bulge height in (0, 1)".into(),
         });
     }
-    let aspect = problem.geometry().aspect_ratio();
-    let rim = |f: f64| if aspect.is_finite() { f / aspect } else { f };
     let mut cont = problem.continuation()?;
     let mut points = vec![cont.current()];
     let mut last_w = cont.deflection().to_vec();
@@ -86,7 +83,7 @@ pub fn trace_branch(
                 prev = Some((points.last().map_or(0.0, |q| q.flux), last_w));
                 last_w = cont.deflection().to_vec();
                 points.push(p);
-                if p.bulge_height >= max_bulge || rim(p.flux) >= max_rim_flux {
+                if p.bulge_height >= max_bulge || p.rim_flux >= max_rim_flux {
                     return Ok(BranchTrace {
                         points,
                         switched_to_flux_at: None,
@@ -131,7 +128,7 @@ pub fn trace_branch(
                 if p.bulge_height >= max_bulge {
                     break "reached the requested bulge height".to_string();
                 }
-                if rim(p.flux) >= max_rim_flux {
+                if p.rim_flux >= max_rim_flux {
                     let bulge = if p.bulge_height > 0.0 {
                         format!("the bulge at {:.4} b (< {max_bulge})", p.bulge_height)
                     } else {
@@ -190,7 +187,7 @@ pub fn flattest_point(points: &[BranchPoint]) -> Option<FlattestPoint> {
         .filter_map(|p| {
             let db = p[1].bulge_height - p[0].bulge_height;
             let mid = 0.5 * (p[1].bulge_height + p[0].bulge_height);
-            (db > 1e-9 && (lo..=hi).contains(&mid)).then(|| {
+            (lo..=hi).contains(&mid).then(|| {
                 (
                     mid,
                     (p[1].rim_flux - p[0].rim_flux) / db,

@@ -44,7 +44,7 @@ impl Slab {
                 value: kappa,
                 accepted: format!(
                     "G/K in [0, {MAX_COMPRESSIBILITY}] (0 = incompressible; Poisson ratio 0.5 down to {:.4})",
-                    poisson_of(MAX_COMPRESSIBILITY)
+                    min_poisson()
                 ),
             });
         }
@@ -56,7 +56,7 @@ impl Slab {
     /// The slab of Poisson ratio `nu` (`kappa = 3(1 - 2 nu)/(2(1 + nu))`), `nu` in
     /// `[0.4516, 0.5]`.
     pub fn from_poisson(nu: f64) -> Result<Self, SolverError> {
-        let lo = poisson_of(MAX_COMPRESSIBILITY);
+        let lo = min_poisson();
         if !(nu.is_finite() && nu <= 0.5 && nu >= lo - 1e-12) {
             return Err(SolverError::InvalidParameter {
                 name: "poisson",
@@ -64,9 +64,7 @@ impl Slab {
                 accepted: format!("a Poisson ratio in [{lo:.4}, 0.5]"),
             });
         }
-        Self::compressible(
-            (3.0 * (1.0 - 2.0 * nu) / (2.0 * (1.0 + nu))).clamp(0.0, MAX_COMPRESSIBILITY),
-        )
+        Self::compressible(compressibility_of_poisson(nu).clamp(0.0, MAX_COMPRESSIBILITY))
     }
 
     pub fn is_incompressible(&self) -> bool {
@@ -93,6 +91,16 @@ impl Slab {
 
 fn poisson_of(kappa: f64) -> f64 {
     (3.0 - 2.0 * kappa) / (2.0 * (3.0 + kappa))
+}
+
+/// `kappa = G/K = 3 (1 - 2 nu)/(2 (1 + nu))` of a Poisson ratio `nu` (unchecked).
+pub fn compressibility_of_poisson(nu: f64) -> f64 {
+    3.0 * (1.0 - 2.0 * nu) / (2.0 * (1.0 + nu))
+}
+
+/// The smallest accepted Poisson ratio, that of [`MAX_COMPRESSIBILITY`] (about 0.4516).
+pub fn min_poisson() -> f64 {
+    poisson_of(MAX_COMPRESSIBILITY)
 }
 
 #[cfg(test)]
