@@ -502,7 +502,17 @@ fn compressibility_and_fluid_inputs_at_their_edges_keep_the_contract() {
             &["--bulk-modulus", "1GPa", "--tol", "bulk-modulus=100%"],
             Some("tol"),
         ),
-        (&["--bulk-modulus", "1GPa", "--tol", "poisson=0.0001"], None),
+        // A tolerance on the quantity the slab was not given by is refused (it used to be
+        // read as +/- 0.0001 Pa on K).
+        (
+            &["--bulk-modulus", "1GPa", "--tol", "poisson=0.0001"],
+            Some("tol"),
+        ),
+        (
+            &["--poisson", "0.4999", "--tol", "bulk-modulus=10%"],
+            Some("tol"),
+        ),
+        (&["--poisson", "0.4999", "--tol", "poisson=0.00001"], None),
         (&["--tol", "bulk-modulus=10%"], Some("tol")),
     ];
     for (extra, field) in cases {

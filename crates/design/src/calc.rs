@@ -555,6 +555,6 @@ fn size_through_aspect(
 }
 
 pub use crate::tolerance::{
-    Tolerance, ToleranceBand, ToleranceSpec, parse_slab_tolerance, parse_tolerance, slab_range,
-    tolerance_band, tolerance_band_with_slab,
+    SlabTolerance, Tolerance, ToleranceBand, ToleranceSpec, parse_slab_tolerance, parse_tolerance,
+    slab_range, tolerance_band, tolerance_band_with_slab,
 };

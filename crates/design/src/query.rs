@@ -144,7 +144,7 @@ pub struct Query {
     /// The slab's bulk modulus or Poisson ratio, if given.
     pub slab: crate::calc::SlabMaterial,
     /// A tolerance on it (`--tol bulk-modulus=20%`, `--tol poisson=0.00005`).
-    pub slab_tolerance: Option<ToleranceSpec>,
+    pub slab_tolerance: Option<crate::tolerance::SlabTolerance>,
 }
 
 fn index(p: Param) -> usize {

@@ -27,9 +27,17 @@ pub enum ToleranceSpec {
     Absolute(f64),
 }
 
+/// A tolerance on the slab's bulk response, as typed: on the bulk modulus (relative or in
+/// pascals) or on the Poisson ratio (absolute).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SlabTolerance {
+    BulkModulus(ToleranceSpec),
+    Poisson(f64),
+}
+
 /// A tolerance on the slab's bulk modulus or Poisson ratio: `bulk-modulus=20%`,
 /// `bulk-modulus=0.2GPa`, `poisson=0.00005`. `None` if `text` names another parameter.
-pub fn parse_slab_tolerance(text: &str) -> Option<Result<ToleranceSpec, DesignError>> {
+pub fn parse_slab_tolerance(text: &str) -> Option<Result<SlabTolerance, DesignError>> {
     let (name, value) = text.split_once('=')?;
     let name = name.trim().to_ascii_lowercase().replace('_', "-");
     let bad = |reason: String| DesignError::Input {
@@ -45,15 +53,16 @@ pub fn parse_slab_tolerance(text: &str) -> Option<Result<ToleranceSpec, DesignEr
                 .parse::<f64>()
                 .ok()
                 .filter(|x| (0.0..100.0).contains(x))
-                .map(|x| ToleranceSpec::Relative(x / 100.0))
+                .map(|x| SlabTolerance::BulkModulus(ToleranceSpec::Relative(x / 100.0)))
                 .ok_or_else(|| bad("a relative tolerance must be in [0, 100) %".into())),
-            None => units::parse("tol", Kind::Pressure, v).map(ToleranceSpec::Absolute),
+            None => units::parse("tol", Kind::Pressure, v)
+                .map(|x| SlabTolerance::BulkModulus(ToleranceSpec::Absolute(x))),
         },
         "poisson" | "nu" => v
             .parse::<f64>()
             .ok()
             .filter(|x| x.is_finite() && (0.0..0.05).contains(x))
-            .map(ToleranceSpec::Absolute)
+            .map(SlabTolerance::Poisson)
             .ok_or_else(|| {
                 bad("a Poisson-ratio tolerance is a number in [0, 0.05), e.g. 0.00005".into())
             }),
@@ -63,16 +72,24 @@ pub fn parse_slab_tolerance(text: &str) -> Option<Result<ToleranceSpec, DesignEr
 }
 
 /// The range of the slab's material under a tolerance: `(stiffest, softest)` bulk response.
+/// The tolerance must be on the quantity the slab was given by.
 pub fn slab_range(
     design: &Design,
-    spec: ToleranceSpec,
+    tolerance: SlabTolerance,
 ) -> Result<(SlabMaterial, SlabMaterial), DesignError> {
-    let given = |what: &str| DesignError::Conflict {
+    let needs = |what: &str| DesignError::Conflict {
         field: "tol",
-        reason: format!("a {what} tolerance needs --{what} (the nominal value)"),
+        reason: match design.slab {
+            SlabMaterial::Incompressible => {
+                format!("a {what} tolerance needs --{what} (the nominal value)")
+            }
+            _ => format!(
+                "a {what} tolerance needs the slab given by --{what}, not by the other of --bulk-modulus and --poisson"
+            ),
+        },
     };
-    match (design.slab, spec) {
-        (SlabMaterial::BulkModulus(k), s) => {
+    match (design.slab, tolerance) {
+        (SlabMaterial::BulkModulus(k), SlabTolerance::BulkModulus(s)) => {
             let d = match s {
                 ToleranceSpec::Relative(r) => r * k,
                 ToleranceSpec::Absolute(x) => x,
@@ -90,19 +107,12 @@ pub fn slab_range(
                 SlabMaterial::BulkModulus(k - d),
             ))
         }
-        (SlabMaterial::Poisson(nu), ToleranceSpec::Absolute(d)) => Ok((
+        (SlabMaterial::Poisson(nu), SlabTolerance::Poisson(d)) => Ok((
             SlabMaterial::Poisson((nu + d).min(0.5)),
             SlabMaterial::Poisson(nu - d),
         )),
-        (SlabMaterial::Poisson(_), ToleranceSpec::Relative(_)) => Err(DesignError::Input {
-            field: "tol",
-            given: "poisson=%".into(),
-            reason: "a Poisson-ratio tolerance is absolute (e.g. poisson=0.00005)".into(),
-        }),
-        (SlabMaterial::Incompressible, ToleranceSpec::Absolute(x)) if x < 0.05 => {
-            Err(given("poisson"))
-        }
-        (SlabMaterial::Incompressible, _) => Err(given("bulk-modulus")),
+        (_, SlabTolerance::BulkModulus(_)) => Err(needs("bulk-modulus")),
+        (_, SlabTolerance::Poisson(_)) => Err(needs("poisson")),
     }
 }
 

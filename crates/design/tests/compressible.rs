@@ -167,6 +167,27 @@ fn a_bulk_modulus_tolerance_widens_the_band_and_refuses_a_box_that_reaches_kappa
     let e = calc::slab_range(&water_cell(SlabMaterial::Incompressible), spec).unwrap_err();
     assert!(e.to_string().contains("--bulk-modulus"), "{e}");
     assert!(calc::parse_slab_tolerance("gap=5um").is_none());
+    // The tolerance must be on the quantity the slab was given by.
+    let nu_tol = calc::parse_slab_tolerance("poisson=0.0001")
+        .unwrap()
+        .unwrap();
+    let e = calc::slab_range(&design, nu_tol).unwrap_err();
+    assert!(e.to_string().contains("--poisson"), "{e}");
+    let by_nu = water_cell(SlabMaterial::Poisson(0.4999));
+    assert!(
+        calc::slab_range(&by_nu, spec)
+            .unwrap_err()
+            .to_string()
+            .contains("--bulk-modulus")
+    );
+    let (stiff, soft) = calc::slab_range(&by_nu, nu_tol).unwrap();
+    assert_eq!(
+        (stiff, soft),
+        (
+            SlabMaterial::Poisson(0.5),
+            SlabMaterial::Poisson(0.4999 - 0.0001)
+        )
+    );
     assert!(calc::parse_slab_tolerance("poisson=0.2").unwrap().is_err());
 }
 
