@@ -4,12 +4,10 @@
 //! what it accepts, exit code 2) and the formatting of results as text, CSV or JSON. It
 //! computes no physics: every number comes from softfuse-solver.
 
-mod compressible_table;
 mod design_cli;
 mod report;
 mod solver_cli;
 mod surrogate_report;
-mod table;
 mod transient_cli;
 
 use clap::{Args, Parser, Subcommand};
@@ -419,7 +417,7 @@ fn design_query(
         }
     }
     if args.json {
-        report::print_json(&serde_json::to_value(&eval.report)?)?;
+        report::print_json(&eval.report)?;
     } else {
         print!(
             "{}",
@@ -522,11 +520,14 @@ fn run(cli: Cli) -> Result<(), Failure> {
             if args.csv {
                 print!("{}", transient_cli::characteristic_csv(&points));
             } else if args.json {
-                report::print_json(&serde_json::json!({
-                    "aspect": args.slab.aspect, "mesh": label, "critical_fsi_parameter": fc,
-                    "min_gap_threshold": args.choke_gap, "time_unit": "12 mu d^3/(G b^3)",
-                    "points": points,
-                }))?;
+                report::print_json(&transient_cli::CharacteristicJson {
+                    aspect: problem.geometry().aspect(),
+                    mesh: &label,
+                    critical_fsi_parameter: fc,
+                    min_gap_threshold: args.choke_gap,
+                    time_unit: transient_cli::TIME_UNIT,
+                    points: &points,
+                })?;
             } else {
                 print!(
                     "{}",
@@ -551,27 +552,57 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 print!("{}", surrogate_report::text(s).map_err(Failure::Output)?);
             }
         }
-        Command::Table(args) => {
-            let mesh = MeshSpec::parse(args.mesh.trim())?;
-            let threads = rayon::current_num_threads();
-            if args.compressible {
-                for path in compressible_table::run(&args.out, mesh, threads, args.quiet)
-                    .map_err(Failure::Output)?
-                {
-                    println!("{}", path.display());
-                }
-                return Ok(());
-            }
-            let run = table::TableRun {
-                out_dir: args.out,
-                mesh,
-                threads,
-                quiet: args.quiet,
-            };
-            for path in run.run().map_err(Failure::Output)? {
-                println!("{}", path.display());
-            }
+        Command::Table(args) => table(args)?,
+    }
+    Ok(())
+}
+
+/// `softfuse table`: runs the pipeline of softfuse-table on the global pool (`--threads`),
+/// progress on stderr, the paths written on stdout.
+fn table(args: TableArgs) -> Result<(), Failure> {
+    let mesh = MeshSpec::parse(args.mesh.trim())?;
+    let quiet = args.quiet;
+    let progress = |p: &softfuse_table::Progress| {
+        if !quiet {
+            eprintln!(
+                "[{:>3}/{}] {} ({:.2} s, {:.1} s elapsed)",
+                p.done, p.total, p.summary, p.seconds, p.elapsed
+            );
         }
+        true
+    };
+    let failed = |e: softfuse_table::TableRunError| Failure::Output(e.into());
+    let paths = if args.compressible {
+        let tables = softfuse_table::compressible::CompressibleRun { mesh }
+            .run(progress)
+            .map_err(failed)?;
+        if !quiet {
+            eprintln!(
+                "{} shift rows and {} kappa* rows in {:.1} s on {} threads",
+                tables.shifts.len(),
+                tables.cusps.len(),
+                tables.meta.provenance.run_time_s,
+                tables.meta.provenance.threads
+            );
+        }
+        tables.write(&args.out).map_err(failed)?
+    } else {
+        let tables = softfuse_table::critical::CriticalRun { mesh }
+            .run(progress)
+            .map_err(failed)?;
+        if !quiet {
+            eprintln!(
+                "{} rows and {} branches in {:.1} s on {} threads",
+                tables.critical.len(),
+                tables.branch_count(),
+                tables.meta.provenance.run_time_s,
+                tables.meta.provenance.threads
+            );
+        }
+        tables.write(&args.out).map_err(failed)?
+    };
+    for path in paths {
+        println!("{}", path.display());
     }
     Ok(())
 }

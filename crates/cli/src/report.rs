@@ -1,26 +1,22 @@
 //! Formatting of solver results for the terminal: text tables, CSV and JSON.
 //!
-//! Owns presentation only; the JSON keys of `fold` are the column names of the
-//! critical-constant table (`aspect, f_crit, c_crit, c_err, beta_crit, l_bl, w0`).
+//! Owns presentation only. Every JSON document is a typed `Serialize` struct; the keys of
+//! `fold` are the column names of the critical-constant table (`aspect, f_crit, c_crit,
+//! c_err, beta_crit, l_bl, w0`), and `A` is written the one way `AspectRatio` serialises
+//! (a number, or the string "inf" for the boundary layer).
 
-use serde_json::{Value, json};
+use serde::Serialize;
 use softfuse_solver::convergence::{FoldStudy, FoldWithError, Richardson};
 use softfuse_solver::steady::{BranchPoint, FoldResult, MeshSummary, PhaseTiming};
-use softfuse_solver::{Geometry, SOLVER_VERSION};
+use softfuse_solver::{AspectRatio, Geometry, SOLVER_VERSION};
 use std::fmt::Write as _;
 use std::io::Write as _;
 
-/// Writes one JSON value and a newline to stdout.
-pub fn print_json(value: &Value) -> std::io::Result<()> {
+/// Writes one JSON document and a newline to stdout.
+pub fn print_json<T: Serialize + ?Sized>(value: &T) -> std::io::Result<()> {
     let mut out = std::io::stdout().lock();
     serde_json::to_writer_pretty(&mut out, value)?;
     writeln!(out)
-}
-
-/// `A` as JSON, in the one form `AspectRatio` serialises to: a number, or the string
-/// "inf" for the boundary layer.
-pub fn aspect_json(g: Geometry) -> Value {
-    json!(g.aspect())
 }
 
 fn geometry_label(g: Geometry) -> String {
@@ -41,14 +37,59 @@ fn mesh_label(m: &MeshSummary) -> String {
     )
 }
 
-fn timing_json(t: &PhaseTiming) -> Value {
-    json!({
-        "mesh_s": t.mesh,
-        "factorisation_s": t.factorisation,
-        "compliance_s": t.compliance,
-        "continuation_s": t.continuation,
-        "total_s": t.total(),
-    })
+/// Seconds per phase of a solve.
+#[derive(Debug, Serialize)]
+pub struct TimingJson {
+    mesh_s: f64,
+    factorisation_s: f64,
+    compliance_s: f64,
+    continuation_s: f64,
+    total_s: f64,
+    /// The reference solve of the error bar, when there is one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    error_estimate_s: Option<f64>,
+}
+
+impl TimingJson {
+    fn new(t: &PhaseTiming, error_estimate_s: Option<f64>) -> Self {
+        Self {
+            mesh_s: t.mesh,
+            factorisation_s: t.factorisation,
+            compliance_s: t.compliance,
+            continuation_s: t.continuation,
+            total_s: t.total(),
+            error_estimate_s,
+        }
+    }
+}
+
+/// `softfuse fold --json`.
+#[derive(Debug, Serialize)]
+pub struct FoldJson<'a> {
+    aspect: AspectRatio,
+    f_crit: f64,
+    c_crit: f64,
+    /// `|C_h - C_h/2|` (null without an error estimate).
+    c_err: Option<f64>,
+    beta_crit: f64,
+    l_bl: f64,
+    w0: Option<f64>,
+    w0_over_f: Option<f64>,
+    min_gap: f64,
+    fold_slope: f64,
+    compressibility: f64,
+    mesh: &'a MeshSummary,
+    solver_version: &'static str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    far_field_length: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    c_err_method: Option<&'a str>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    reference_mesh: Option<&'a str>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    reference_c_crit: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    timing: Option<TimingJson>,
 }
 
 /// A fold and, when computed, its error estimate.
@@ -69,39 +110,32 @@ impl FoldReport {
         }
     }
 
-    pub fn json(&self, timing: bool) -> Value {
+    pub fn json(&self, timing: bool) -> FoldJson<'_> {
         let f = &self.fold;
-        let mut v = json!({
-            "aspect": aspect_json(f.geometry),
-            "f_crit": f.f_crit,
-            "c_crit": f.c_crit,
-            "c_err": self.error.as_ref().map(|e| e.c_err),
-            "beta_crit": f.beta_crit,
-            "l_bl": f.l_bl,
-            "w0": f.w0,
-            "w0_over_f": f.w0.map(|w| w / f.f_crit),
-            "min_gap": 1.0 - f.beta_crit,
-            "fold_slope": f.fold_slope,
-            "compressibility": f.compressibility,
-            "mesh": serde_json::to_value(&f.mesh).unwrap_or(Value::Null),
-            "solver_version": SOLVER_VERSION,
-        });
-        if let Geometry::BoundaryLayer { far_field_length } = f.geometry {
-            v["far_field_length"] = json!(far_field_length);
+        let e = self.error.as_ref();
+        FoldJson {
+            aspect: f.geometry.aspect(),
+            f_crit: f.f_crit,
+            c_crit: f.c_crit,
+            c_err: e.map(|e| e.c_err),
+            beta_crit: f.beta_crit,
+            l_bl: f.l_bl,
+            w0: f.w0,
+            w0_over_f: f.w0.map(|w| w / f.f_crit),
+            min_gap: 1.0 - f.beta_crit,
+            fold_slope: f.fold_slope,
+            compressibility: f.compressibility,
+            mesh: &f.mesh,
+            solver_version: SOLVER_VERSION,
+            far_field_length: match f.geometry {
+                Geometry::BoundaryLayer { far_field_length } => Some(far_field_length),
+                Geometry::Axisymmetric { .. } => None,
+            },
+            c_err_method: e.map(|e| e.method.as_str()),
+            reference_mesh: e.map(|e| e.reference.mesh.label.as_str()),
+            reference_c_crit: e.map(|e| e.reference.c_crit),
+            timing: timing.then(|| TimingJson::new(&f.timing, e.map(|e| e.reference_seconds))),
         }
-        if let Some(e) = &self.error {
-            v["c_err_method"] = json!(e.method);
-            v["reference_mesh"] = json!(e.reference.mesh.label);
-            v["reference_c_crit"] = json!(e.reference.c_crit);
-        }
-        if timing {
-            let mut t = timing_json(&f.timing);
-            if let Some(e) = &self.error {
-                t["error_estimate_s"] = json!(e.reference_seconds);
-            }
-            v["timing"] = t;
-        }
-        v
     }
 
     pub fn text(&self, timing: bool) -> String {
@@ -216,17 +250,75 @@ pub fn branch_csv(points: &[BranchPoint]) -> String {
     s
 }
 
-pub fn branch_json(g: Geometry, points: &[BranchPoint], fold: Option<&FoldResult>) -> Value {
-    json!({
-        "aspect": aspect_json(g),
-        "points": points.iter().map(|p| json!({
-            "F": p.flux, "Lambda": p.rim_flux, "beta": p.bulge_height,
-            "w0": p.central_deflection, "L_BL": p.boundary_layer_width, "min_gap": p.min_gap,
-        })).collect::<Vec<_>>(),
-        "fold": fold.map(|f| json!({
-            "f_crit": f.f_crit, "c_crit": f.c_crit, "beta_crit": f.beta_crit, "l_bl": f.l_bl, "w0": f.w0,
-        })),
-    })
+/// One point of a steady branch in `softfuse branch --json`.
+#[derive(Debug, Serialize)]
+#[allow(non_snake_case)] // the keys are the paper's symbols
+pub struct BranchPointJson {
+    F: f64,
+    Lambda: f64,
+    beta: f64,
+    w0: Option<f64>,
+    L_BL: f64,
+    min_gap: f64,
+}
+
+/// The fold of a branch in `softfuse branch --json`.
+#[derive(Debug, Serialize)]
+pub struct BranchFoldJson {
+    f_crit: f64,
+    c_crit: f64,
+    beta_crit: f64,
+    l_bl: f64,
+    w0: Option<f64>,
+}
+
+/// How a compressible slab's branch was traced (`softfuse branch --compressibility`).
+#[derive(Debug, Serialize)]
+pub struct CompressibleTraceJson {
+    pub compressibility: f64,
+    /// Bulge height at which the trace switched to the flux as parameter.
+    pub continued_in_flux_from_bulge: Option<f64>,
+    pub stopped: String,
+}
+
+/// `softfuse branch --json`.
+#[derive(Debug, Serialize)]
+pub struct BranchJson {
+    aspect: AspectRatio,
+    points: Vec<BranchPointJson>,
+    fold: Option<BranchFoldJson>,
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    trace: Option<CompressibleTraceJson>,
+}
+
+pub fn branch_json(
+    g: Geometry,
+    points: &[BranchPoint],
+    fold: Option<&FoldResult>,
+    trace: Option<CompressibleTraceJson>,
+) -> BranchJson {
+    BranchJson {
+        aspect: g.aspect(),
+        points: points
+            .iter()
+            .map(|p| BranchPointJson {
+                F: p.flux,
+                Lambda: p.rim_flux,
+                beta: p.bulge_height,
+                w0: p.central_deflection,
+                L_BL: p.boundary_layer_width,
+                min_gap: p.min_gap,
+            })
+            .collect(),
+        fold: fold.map(|f| BranchFoldJson {
+            f_crit: f.f_crit,
+            c_crit: f.c_crit,
+            beta_crit: f.beta_crit,
+            l_bl: f.l_bl,
+            w0: f.w0,
+        }),
+        trace,
+    }
 }
 
 pub fn branch_text(

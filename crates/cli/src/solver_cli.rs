@@ -48,11 +48,16 @@ pub(super) fn branch(args: BranchArgs) -> Result<(), Failure> {
         if args.csv {
             print!("{}", report::branch_csv(&trace.points));
         } else if args.json {
-            let mut v = report::branch_json(geometry, &trace.points, fold.as_ref());
-            v["compressibility"] = serde_json::json!(problem.slab().compressibility);
-            v["continued_in_flux_from_bulge"] = serde_json::json!(trace.switched_to_flux_at);
-            v["stopped"] = serde_json::json!(trace.stopped);
-            report::print_json(&v)?;
+            report::print_json(&report::branch_json(
+                geometry,
+                &trace.points,
+                fold.as_ref(),
+                Some(report::CompressibleTraceJson {
+                    compressibility: problem.slab().compressibility,
+                    continued_in_flux_from_bulge: trace.switched_to_flux_at,
+                    stopped: trace.stopped.to_string(),
+                }),
+            ))?;
         } else {
             // The generic "did not reach its fold" line is replaced by the verdict below.
             let text = report::branch_text(geometry, problem.mesh(), &trace.points, fold.as_ref());
@@ -82,7 +87,7 @@ pub(super) fn branch(args: BranchArgs) -> Result<(), Failure> {
     if args.csv {
         print!("{}", report::branch_csv(&points));
     } else if args.json {
-        report::print_json(&report::branch_json(geometry, &points, fold.as_ref()))?;
+        report::print_json(&report::branch_json(geometry, &points, fold.as_ref(), None))?;
     } else {
         print!(
             "{}",
@@ -120,7 +125,7 @@ pub(super) fn convergence(args: ConvergenceArgs) -> Result<(), Failure> {
         },
     )?;
     if args.json {
-        report::print_json(&serde_json::to_value(&study)?)?;
+        report::print_json(&study)?;
     } else {
         print!("{}", report::convergence_text(&study));
     }
@@ -158,18 +163,33 @@ pub(super) fn critical_compressibility(args: CriticalCompressibilityArgs) -> Res
     }
     .poisson();
     if args.json {
-        report::print_json(&serde_json::json!({
-            "aspect": geometry.aspect_ratio(),
-            "kappa_star": fine.kappa_star,
-            "kappa_star_err": err,
-            "kappa_star_err_method": "|kappa*_h/2 - kappa*_h| (next finer mesh)",
-            "poisson_at_kappa_star": nu,
-            "mesh": fine.mesh,
-            "error_mesh": here.mesh,
-            "bulge_at_cusp": fine.bulge_height,
-            "rim_flux_at_cusp": fine.rim_flux,
-            "samples": fine.samples,
-        }))?;
+        /// `softfuse critical-compressibility --json`.
+        #[derive(serde::Serialize)]
+        struct CriticalCompressibilityJson<'a> {
+            aspect: softfuse_solver::AspectRatio,
+            kappa_star: f64,
+            kappa_star_err: f64,
+            kappa_star_err_method: &'static str,
+            poisson_at_kappa_star: f64,
+            mesh: &'a str,
+            error_mesh: &'a str,
+            bulge_at_cusp: f64,
+            rim_flux_at_cusp: f64,
+            /// `(kappa, min dLambda/dbeta)` of every branch traced.
+            samples: &'a [(f64, f64)],
+        }
+        report::print_json(&CriticalCompressibilityJson {
+            aspect: geometry.aspect(),
+            kappa_star: fine.kappa_star,
+            kappa_star_err: err,
+            kappa_star_err_method: "|kappa*_h/2 - kappa*_h| (next finer mesh)",
+            poisson_at_kappa_star: nu,
+            mesh: &fine.mesh,
+            error_mesh: &here.mesh,
+            bulge_at_cusp: fine.bulge_height,
+            rim_flux_at_cusp: fine.rim_flux,
+            samples: &fine.samples,
+        })?;
     } else {
         println!(
             "critical compressibility, A = {}: the fold (cutoff) disappears at",

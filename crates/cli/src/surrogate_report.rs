@@ -1,66 +1,115 @@
 //! `softfuse surrogate`: the fitted models, their coefficients, cross-validated errors
 //! and the table rows with residuals. Presentation only.
 
-use serde_json::{Value, json};
+use serde::{Deserialize, Serialize};
 use softfuse_solver::AspectRatio;
-use softfuse_surrogate::Surrogate;
+use softfuse_surrogate::{BranchQuality, SeriesQuality, Surrogate};
 use std::fmt::Write as _;
 
 fn aspect_text(a: f64) -> String {
     AspectRatio::from_value(a).to_string()
 }
 
-fn aspect_json(a: f64) -> Value {
-    json!(AspectRatio::from_value(a))
+/// What the report quotes of `critical_constant.meta.json` (the provenance the table
+/// pipeline writes, `softfuse_fit::table::Provenance`).
+#[derive(Debug, Default, Deserialize, Serialize)]
+struct TableProvenance {
+    solver_version: Option<String>,
+    git_commit: Option<String>,
+    mesh: Option<String>,
+    date_utc: Option<String>,
 }
 
-fn meta() -> Value {
-    serde_json::from_str(softfuse_surrogate::CRITICAL_TABLE_META).unwrap_or(Value::Null)
+fn meta() -> TableProvenance {
+    // The file is embedded at build time and checked by the surrogate's tests; a bad one
+    // shows as unknown fields here rather than failing the report.
+    serde_json::from_str(softfuse_surrogate::CRITICAL_TABLE_META).unwrap_or_default()
 }
 
-pub fn json(s: &Surrogate) -> anyhow::Result<Value> {
+/// One table row against the fit.
+#[derive(Debug, Serialize)]
+struct RowJson {
+    aspect: AspectRatio,
+    c_crit: f64,
+    c_err: f64,
+    c_surrogate: f64,
+    residual_relative: f64,
+    loo_relative: f64,
+}
+
+#[derive(Debug, Serialize)]
+struct DeepSlabJson {
+    c_times_a_squared: f64,
+    error: f64,
+    used_below: f64,
+}
+
+#[derive(Debug, Serialize)]
+struct TableJson {
+    file: &'static str,
+    rows: usize,
+    #[serde(flatten)]
+    provenance: TableProvenance,
+}
+
+/// `softfuse surrogate --json`.
+#[derive(Debug, Serialize)]
+pub struct SurrogateJson<'a> {
+    model: &'static str,
+    fitted_with: &'static str,
+    valid_aspect_min: f64,
+    tabulated_aspect_min: f64,
+    deep_slab_limit: DeepSlabJson,
+    valid_aspect_max: AspectRatio,
+    table: TableJson,
+    c_crit: &'a SeriesQuality,
+    beta_crit: &'a SeriesQuality,
+    l_bl: &'a SeriesQuality,
+    operating_point: &'a BranchQuality,
+    rows: Vec<RowJson>,
+}
+
+pub fn json(s: &Surrogate) -> anyhow::Result<SurrogateJson<'_>> {
     let loo = s.critical_leave_one_out()?;
-    let rows: Vec<Value> = s
+    let rows = s
         .rows()
         .iter()
         .zip(s.residuals())
         .zip(&loo)
-        .map(|((r, (_, _, fitted, res)), l)| {
-            json!({
-                "aspect": aspect_json(r.aspect), "c_crit": r.c_crit, "c_err": r.c_err,
-                "c_surrogate": fitted, "residual_relative": res, "loo_relative": l,
-            })
+        .map(|((r, (_, _, fitted, res)), l)| RowJson {
+            aspect: AspectRatio::from_value(r.aspect),
+            c_crit: r.c_crit,
+            c_err: r.c_err,
+            c_surrogate: fitted,
+            residual_relative: res,
+            loo_relative: *l,
         })
         .collect();
-    let m = meta();
-    Ok(json!({
-        "model": "ln y = sum_k c_k T_k(x), x = 2 (t - t_min)/(t_max - t_min) - 1, t = 1/(A + shift)",
-        "fitted_with": "linfa-linear ordinary least squares; shift and degree chosen by leave-one-out",
-        "valid_aspect_min": 0.0,
-        "tabulated_aspect_min": s.min_aspect(),
-        "deep_slab_limit": {
-            "c_times_a_squared": s.deep_slab_constant().value,
-            "error": s.deep_slab_constant().error,
-            "used_below": s.min_aspect(),
+    Ok(SurrogateJson {
+        model: "ln y = sum_k c_k T_k(x), x = 2 (t - t_min)/(t_max - t_min) - 1, t = 1/(A + shift)",
+        fitted_with: "linfa-linear ordinary least squares; shift and degree chosen by leave-one-out",
+        valid_aspect_min: 0.0,
+        tabulated_aspect_min: s.min_aspect(),
+        deep_slab_limit: DeepSlabJson {
+            c_times_a_squared: s.deep_slab_constant().value,
+            error: s.deep_slab_constant().error,
+            used_below: s.min_aspect(),
         },
-        "valid_aspect_max": AspectRatio::TwoDimensional,
-        "table": {
-            "file": "data/critical_constant.csv",
-            "rows": s.rows().len(),
-            "solver_version": m.get("solver_version"),
-            "git_commit": m.get("git_commit"),
-            "mesh": m.get("mesh"),
-            "date_utc": m.get("date_utc"),
+        valid_aspect_max: AspectRatio::TwoDimensional,
+        table: TableJson {
+            file: "data/critical_constant.csv",
+            rows: s.rows().len(),
+            provenance: meta(),
         },
-        "c_crit": s.critical_quality(),
-        "beta_crit": s.bulge_quality(),
-        "l_bl": s.layer_quality(),
-        "operating_point": s.branch_quality(),
-        "rows": rows,
-    }))
+        c_crit: s.critical_quality(),
+        beta_crit: s.bulge_quality(),
+        l_bl: s.layer_quality(),
+        operating_point: s.branch_quality(),
+        rows,
+    })
 }
 
-fn quality_line(q: &softfuse_surrogate::SeriesQuality) -> String {
+fn quality_line(q: &SeriesQuality) -> String {
     format!(
         "  {:<9} shift k = {}, degree {:>2}: leave-one-out max {:.2e} (rms {:.2e}), residual max {:.2e}\n",
         q.quantity,
@@ -80,11 +129,9 @@ pub fn text(s: &Surrogate) -> anyhow::Result<String> {
         out,
         "surrogates fitted to data/critical_constant.csv ({} rows; solver {}, {} mesh, generated {})",
         s.rows().len(),
-        m.get("solver_version")
-            .and_then(Value::as_str)
-            .unwrap_or("?"),
-        m.get("mesh").and_then(Value::as_str).unwrap_or("?"),
-        m.get("date_utc").and_then(Value::as_str).unwrap_or("?"),
+        m.solver_version.as_deref().unwrap_or("?"),
+        m.mesh.as_deref().unwrap_or("?"),
+        m.date_utc.as_deref().unwrap_or("?"),
     );
     let _ = writeln!(
         out,
@@ -140,4 +187,15 @@ pub fn text(s: &Surrogate) -> anyhow::Result<String> {
         );
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_embedded_table_metadata_names_its_provenance() {
+        let m: super::TableProvenance =
+            serde_json::from_str(softfuse_surrogate::CRITICAL_TABLE_META).unwrap();
+        assert!(m.solver_version.is_some() && m.mesh.is_some() && m.date_utc.is_some());
+        assert!(m.git_commit.is_some_and(|c| c.len() >= 40), "no commit");
+    }
 }

@@ -1,7 +1,8 @@
 //! `softfuse simulate` and `softfuse characteristic`: the time-dependent runs of the
 //! solver and their presentation (text, CSV, JSON). No physics here.
 
-use serde_json::{Value, json};
+use serde::Serialize;
+use softfuse_solver::AspectRatio;
 use softfuse_solver::transient::{CharacteristicPoint, Outcome, Supply, TransientRun};
 use std::fmt::Write as _;
 
@@ -15,15 +16,82 @@ fn outcome_text(o: &Outcome) -> String {
     }
 }
 
-pub fn outcome_json(o: &Outcome) -> Value {
-    match o {
-        Outcome::Steady { time } => json!({"kind": "steady", "time": time}),
-        Outcome::Choked { time, threshold } => {
-            json!({"kind": "choked", "choke_time": time, "min_gap_threshold": threshold})
+/// How a run ended, in the JSON of `simulate` and `verify --transient`.
+#[derive(Debug, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum OutcomeJson {
+    Steady {
+        time: f64,
+    },
+    Choked {
+        choke_time: f64,
+        min_gap_threshold: f64,
+    },
+    EndTime {
+        time: f64,
+    },
+}
+
+impl From<&Outcome> for OutcomeJson {
+    fn from(o: &Outcome) -> Self {
+        match *o {
+            Outcome::Steady { time } => Self::Steady { time },
+            Outcome::Choked { time, threshold } => Self::Choked {
+                choke_time: time,
+                min_gap_threshold: threshold,
+            },
+            Outcome::EndTime { time } => Self::EndTime { time },
         }
-        Outcome::EndTime { time } => json!({"kind": "end_time", "time": time}),
     }
 }
+
+/// How the fluid was supplied.
+#[derive(Debug, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+enum SupplyJson {
+    Flux {
+        fsi_parameter: f64,
+        flux_ratio: Option<f64>,
+    },
+    PressureDrop {
+        drop: f64,
+        inlet_radius: Option<f64>,
+    },
+}
+
+/// One accepted step.
+#[derive(Debug, Serialize)]
+struct SampleJson {
+    t: f64,
+    w0: Option<f64>,
+    min_gap: f64,
+    r_f: Option<f64>,
+    flux_in: f64,
+    outflux: f64,
+    injected: f64,
+    outflow: f64,
+    gap_volume_change: f64,
+}
+
+/// `softfuse simulate --json`.
+#[derive(Debug, Serialize)]
+pub struct SimulateJson<'a> {
+    aspect: AspectRatio,
+    supply: SupplyJson,
+    critical_fsi_parameter: Option<f64>,
+    mesh: &'a str,
+    time_unit: &'static str,
+    outcome: OutcomeJson,
+    steps: usize,
+    rejected_steps: usize,
+    newton_iterations: usize,
+    stagnant_steps: usize,
+    seconds: f64,
+    samples: Vec<SampleJson>,
+}
+
+/// The unit of every time the transient commands print.
+pub const TIME_UNIT: &str = "12 mu d^3/(G b^3)";
 
 pub fn csv(run: &TransientRun) -> String {
     let mut s = String::from(
@@ -49,28 +117,55 @@ pub fn csv(run: &TransientRun) -> String {
     s
 }
 
-pub fn json(run: &TransientRun, critical_flux: Option<f64>, mesh: &str) -> Value {
-    json!({
-        "aspect": crate::report::aspect_json(run.geometry),
-        "supply": match run.supply {
-            Supply::Flux(f) => json!({"kind": "flux", "fsi_parameter": f, "flux_ratio": critical_flux.map(|c| f / c)}),
-            Supply::PressureDrop { drop, .. } => json!({"kind": "pressure_drop", "drop": drop, "inlet_radius": run.inlet_radius}),
+pub fn json<'a>(run: &TransientRun, critical_flux: Option<f64>, mesh: &'a str) -> SimulateJson<'a> {
+    SimulateJson {
+        aspect: run.geometry.aspect(),
+        supply: match run.supply {
+            Supply::Flux(f) => SupplyJson::Flux {
+                fsi_parameter: f,
+                flux_ratio: critical_flux.map(|c| f / c),
+            },
+            Supply::PressureDrop { drop, .. } => SupplyJson::PressureDrop {
+                drop,
+                inlet_radius: run.inlet_radius,
+            },
         },
-        "critical_fsi_parameter": critical_flux,
-        "mesh": mesh,
-        "time_unit": "12 mu d^3/(G b^3)",
-        "outcome": outcome_json(&run.outcome),
-        "steps": run.steps,
-        "rejected_steps": run.rejected_steps,
-        "newton_iterations": run.newton_iterations,
-        "stagnant_steps": run.stagnant_steps,
-        "seconds": run.seconds,
-        "samples": run.samples.iter().map(|p| json!({
-            "t": p.time, "w0": p.central_deflection, "min_gap": p.min_gap, "r_f": p.front,
-            "flux_in": p.flux_in, "outflux": p.outflux, "injected": p.injected, "outflow": p.outflow,
-            "gap_volume_change": p.gap_volume_change,
-        })).collect::<Vec<_>>(),
-    })
+        critical_fsi_parameter: critical_flux,
+        mesh,
+        time_unit: TIME_UNIT,
+        outcome: OutcomeJson::from(&run.outcome),
+        steps: run.steps,
+        rejected_steps: run.rejected_steps,
+        newton_iterations: run.newton_iterations,
+        stagnant_steps: run.stagnant_steps,
+        seconds: run.seconds,
+        samples: run
+            .samples
+            .iter()
+            .map(|p| SampleJson {
+                t: p.time,
+                w0: p.central_deflection,
+                min_gap: p.min_gap,
+                r_f: p.front,
+                flux_in: p.flux_in,
+                outflux: p.outflux,
+                injected: p.injected,
+                outflow: p.outflow,
+                gap_volume_change: p.gap_volume_change,
+            })
+            .collect(),
+    }
+}
+
+/// `softfuse characteristic --json`.
+#[derive(Debug, Serialize)]
+pub struct CharacteristicJson<'a> {
+    pub aspect: AspectRatio,
+    pub mesh: &'a str,
+    pub critical_fsi_parameter: f64,
+    pub min_gap_threshold: f64,
+    pub time_unit: &'static str,
+    pub points: &'a [CharacteristicPoint],
 }
 
 pub fn text(run: &TransientRun, critical_flux: Option<f64>, mesh: &str) -> String {

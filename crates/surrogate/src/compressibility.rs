@@ -17,6 +17,7 @@
 //! `kappa*` keeps falling, a compressible slab is refused. The band is the table's error plus the
 //! interpolation's largest leave-one-out error (measured, see [`leave_one_out`]).
 
+use softfuse_fit::table::{self, CuspRow, ShiftRow, TableError};
 use std::sync::OnceLock;
 
 /// The embedded shift table.
@@ -60,12 +61,10 @@ pub enum CompressibilityError {
         min: f64,
         kappa_star_min: f64,
     },
-    #[error("{file}, line {line}: {reason}")]
-    Table {
-        file: &'static str,
-        line: usize,
-        reason: String,
-    },
+    #[error(transparent)]
+    Table(#[from] TableError),
+    #[error("{file}: {reason}")]
+    Incomplete { file: &'static str, reason: String },
 }
 
 /// One tabulated aspect ratio.
@@ -100,60 +99,21 @@ pub struct Compressibility {
     loo_relative: f64,
 }
 
-fn parse_fields(
-    file: &'static str,
-    text: &str,
-    columns: usize,
-) -> Result<Vec<Vec<f64>>, CompressibilityError> {
-    let mut out = Vec::new();
-    for (k, line) in text.lines().enumerate().skip(1) {
-        if line.trim().is_empty() {
-            continue;
-        }
-        let fields: Vec<&str> = line.split(',').collect();
-        if fields.len() != columns {
-            return Err(CompressibilityError::Table {
-                file,
-                line: k + 1,
-                reason: format!("{} fields where the header has {columns}", fields.len()),
-            });
-        }
-        let mut row = Vec::with_capacity(columns);
-        for f in fields {
-            let v: f64 = f.trim().parse().map_err(|_| CompressibilityError::Table {
-                file,
-                line: k + 1,
-                reason: format!("`{f}` is not a number"),
-            })?;
-            if !v.is_finite() || v < 0.0 && row.len() != 2 {
-                return Err(CompressibilityError::Table {
-                    file,
-                    line: k + 1,
-                    reason: format!("`{f}` is not a finite non-negative number"),
-                });
-            }
-            row.push(v);
-        }
-        out.push(row);
-    }
-    Ok(out)
-}
-
 impl Compressibility {
     /// Reads the two tables (as `softfuse table --compressible` writes them).
     pub fn from_tables(shift_csv: &str, critical_csv: &str) -> Result<Self, CompressibilityError> {
-        let stars = parse_fields("data/critical_compressibility.csv", critical_csv, 5)?;
-        let shifts = parse_fields("data/compressibility.csv", shift_csv, 7)?;
+        let stars: Vec<CuspRow> = table::read("data/critical_compressibility.csv", critical_csv)?;
+        let shifts: Vec<ShiftRow> = table::read("data/compressibility.csv", shift_csv)?;
         let mut rows: Vec<AspectRow> = stars
             .iter()
             .map(|r| AspectRow {
-                aspect: r[0],
-                kappa_star: r[1],
-                kappa_star_err: r[2],
+                aspect: r.aspect,
+                kappa_star: r.kappa_star,
+                kappa_star_err: r.kappa_star_err,
                 shifts: shifts
                     .iter()
-                    .filter(|s| s[0] == r[0])
-                    .map(|s| (s[1], s[2], s[3]))
+                    .filter(|s| s.aspect == r.aspect)
+                    .map(|s| (s.kappa, s.delta, s.delta_err))
                     .collect(),
             })
             .collect();
@@ -165,9 +125,8 @@ impl Compressibility {
                 && r.shifts[0].1 == 0.0
                 && r.kappa_star > 0.0;
             if !ok {
-                return Err(CompressibilityError::Table {
+                return Err(CompressibilityError::Incomplete {
                     file: "data/compressibility.csv",
-                    line: 0,
                     reason: format!(
                         "A = {}: needs kappa = 0 (delta = 0) and at least two more rows, and kappa* > 0",
                         r.aspect
@@ -176,9 +135,8 @@ impl Compressibility {
             }
         }
         if rows.len() < 2 {
-            return Err(CompressibilityError::Table {
+            return Err(CompressibilityError::Incomplete {
                 file: "data/critical_compressibility.csv",
-                line: 0,
                 reason: "fewer than two aspect ratios".into(),
             });
         }
