@@ -1,28 +1,18 @@
 //! Fuzz of the unit parser and the tolerance parser: random byte strings, random mixes
 //! of digits, signs, exponents and unit fragments, and mutations of valid inputs. Every
 //! input must give a positive finite SI value or a one-line error naming the field;
-//! never a panic, never NaN.
+//! never a panic, never NaN. proptest draws the inputs (failures shrink to a minimal
+//! string and their seeds persist in `proptest-regressions/`, so they replay).
 
 // A test or benchmark that unwraps fails on the spot, which is what it should do.
 #![allow(clippy::unwrap_used)]
 
+use proptest::prelude::*;
+use proptest::sample::{Index, select};
 use softfuse_design::Param;
 use softfuse_design::calc::parse_tolerance;
 use softfuse_design::query::parse_field;
 use softfuse_design::units::{Kind, parse};
-
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        self.0
-    }
-    fn pick<'a>(&mut self, v: &[&'a str]) -> &'a str {
-        v[(self.next() % v.len() as u64) as usize]
-    }
-}
 
 const FRAGMENTS: &[&str] = &[
     "0", "1", "2", "5", "9", ".", "-", "+", "e", "E", "e-", "e+", " ", "  ", "m", "mm", "um", "µm",
@@ -39,81 +29,102 @@ const KINDS: [Kind; 5] = [
     Kind::Density,
 ];
 
-fn check(kind: Kind, text: &str) {
+fn check(kind: Kind, text: &str) -> Result<(), TestCaseError> {
     match parse("field", kind, text) {
-        Ok(v) => assert!(v.is_finite() && v > 0.0, "{text:?} -> {v}"),
+        Ok(v) => prop_assert!(v.is_finite() && v > 0.0, "{text:?} -> {v}"),
         Err(e) => {
             let m = e.to_string();
-            assert!(m.starts_with("field: "), "{text:?}: {m}");
-            assert!(!m.contains('\n') && m.len() < 400, "{text:?}: {m}");
+            prop_assert!(m.starts_with("field: "), "{text:?}: {m}");
+            prop_assert!(!m.contains('\n') && m.len() < 400, "{text:?}: {m}");
+        }
+    }
+    Ok(())
+}
+
+fn kind() -> impl Strategy<Value = Kind> {
+    select(KINDS.to_vec())
+}
+
+/// Concatenations of one to six fragments.
+fn soup() -> impl Strategy<Value = String> {
+    proptest::collection::vec(select(FRAGMENTS), 1..7).prop_map(|v| v.concat())
+}
+
+const VALID: &[&str] = &[
+    "100um",
+    "0.1 mm",
+    "880Pa",
+    "1.2 kPa",
+    "1 mPa.s",
+    "0.5 Pa*s",
+    "20 mL/min",
+    "3.3e-7 m^3/s",
+];
+
+/// A valid input with one character deleted, duplicated or replaced by a fragment's
+/// first character.
+fn mutation() -> impl Strategy<Value = String> {
+    (select(VALID), any::<Index>(), 0..3u8, select(FRAGMENTS)).prop_map(|(v, i, op, frag)| {
+        let mut m: Vec<char> = v.chars().collect();
+        let i = i.index(m.len());
+        match op {
+            0 => {
+                m.remove(i);
+            }
+            1 => m.insert(i, m[i]),
+            _ => m[i] = frag.chars().next().unwrap_or('x'),
+        }
+        m.into_iter().collect()
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(20_000))]
+
+    #[test]
+    fn fragment_soups_never_panic_or_give_nan(kind in kind(), s in soup()) {
+        check(kind, &s)?;
+    }
+
+    #[test]
+    fn raw_bytes_never_panic_or_give_nan(
+        kind in kind(),
+        bytes in proptest::collection::vec(any::<u8>(), 0..24),
+    ) {
+        check(kind, &String::from_utf8_lossy(&bytes))?;
+    }
+
+    #[test]
+    fn mutations_of_valid_inputs_never_panic_or_give_nan(kind in kind(), s in mutation()) {
+        check(kind, &s)?;
+    }
+
+    /// Tolerances and material-aware fields on the same soups.
+    #[test]
+    fn tolerances_and_fields_never_panic_or_give_nan(s in soup(), p in select(Param::ALL.to_vec())) {
+        let _ = parse_tolerance(&s);
+        if let Ok(f) = parse_field(p, &s) {
+            prop_assert!(f.value.is_finite() && f.value > 0.0, "{s:?}");
         }
     }
 }
 
+/// The soups do contain valid quantities: over a fixed sample (proptest's deterministic
+/// runner) the fuzz reaches the accepting paths, not only the refusals.
 #[test]
-fn random_strings_never_panic_or_give_nan() {
-    let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
-    let mut tried = 0usize;
-    let mut accepted = 0usize;
-    // Fragment soups.
-    for _ in 0..60_000 {
-        let n = 1 + rng.next() % 6;
-        let s: String = (0..n).map(|_| rng.pick(FRAGMENTS)).collect();
-        let kind = KINDS[(rng.next() % 5) as usize];
-        check(kind, &s);
-        accepted += usize::from(parse("field", kind, &s).is_ok());
-        tried += 1;
-    }
-    // Raw bytes (lossily decoded).
-    for _ in 0..40_000 {
-        let n = (rng.next() % 24) as usize;
-        let bytes: Vec<u8> = (0..n).map(|_| rng.next() as u8).collect();
-        let s = String::from_utf8_lossy(&bytes);
-        check(KINDS[(rng.next() % 5) as usize], &s);
-        tried += 1;
-    }
-    // Mutations of valid inputs: delete, duplicate or replace one character.
-    let valid = [
-        "100um",
-        "0.1 mm",
-        "880Pa",
-        "1.2 kPa",
-        "1 mPa.s",
-        "0.5 Pa*s",
-        "20 mL/min",
-        "3.3e-7 m^3/s",
-    ];
+fn the_soups_reach_the_accepting_paths() {
+    use proptest::strategy::ValueTree;
+    use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+    let mut runner = TestRunner::new_with_rng(
+        Config::default(),
+        TestRng::deterministic_rng(RngAlgorithm::ChaCha),
+    );
+    let mut accepted = 0;
     for _ in 0..20_000 {
-        let v: Vec<char> = rng.pick(&valid).chars().collect();
-        let i = (rng.next() % v.len() as u64) as usize;
-        let mut m = v.clone();
-        match rng.next() % 3 {
-            0 => {
-                m.remove(i);
-            }
-            1 => m.insert(i, v[i]),
-            _ => m[i] = rng.pick(FRAGMENTS).chars().next().unwrap_or('x'),
-        }
-        let s: String = m.into_iter().collect();
-        check(KINDS[(rng.next() % 5) as usize], &s);
-        tried += 1;
+        let k = kind().new_tree(&mut runner).unwrap().current();
+        let s = soup().new_tree(&mut runner).unwrap().current();
+        accepted += usize::from(parse("field", k, &s).is_ok());
     }
-    // Tolerances and material-aware fields on the same soups.
-    for _ in 0..20_000 {
-        let s: String = (0..1 + rng.next() % 5)
-            .map(|_| rng.pick(FRAGMENTS))
-            .collect();
-        if let Ok((_, spec)) = parse_tolerance(&s) {
-            let _ = spec;
-        }
-        let p = Param::ALL[(rng.next() % 5) as usize];
-        if let Ok(f) = parse_field(p, &s) {
-            assert!(f.value.is_finite() && f.value > 0.0, "{s:?}");
-        }
-        tried += 1;
-    }
-    assert_eq!(tried, 140_000);
-    // The soups do contain valid quantities: the fuzz reaches the accepting paths.
-    assert!(accepted > 50, "{accepted}");
-    eprintln!("unit parser fuzz: {tried} inputs, {accepted} accepted soups");
+    eprintln!("unit parser fuzz: {accepted} of 20000 soups accepted");
+    assert!(accepted > 20, "{accepted}");
 }

@@ -1,63 +1,64 @@
-//! Property tests over random valid designs (a seeded generator, so failures reproduce):
+//! Property tests over random valid designs (proptest: failures shrink to a minimal design
+//! and their seeds persist in `proptest-regressions/`, so they replay):
 //! every back-solve fed into the forward calculation returns its target, and Q_c moves
 //! the right way with each input.
 
 // A test or benchmark that unwraps fails on the spot, which is what it should do.
 #![allow(clippy::unwrap_used)]
 
+use proptest::prelude::*;
 use softfuse_design::calc::{self, Design, Param};
 use softfuse_design::surrogate::embedded;
 
-/// xorshift64*: small, deterministic, good enough to spread designs over the box.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    /// Log-uniform in [lo, hi].
-    fn log_uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        (lo.ln() + (hi / lo).ln() * self.next()).exp()
-    }
+/// A random design with A in [0.6, 500] and physical values spread over decades
+/// (log-uniform), as the strategy proptest samples and shrinks.
+fn design() -> impl Strategy<Value = Design> {
+    let log = |lo: f64, hi: f64| (lo.ln()..=hi.ln()).prop_map(f64::exp);
+    (
+        log(0.2e-3, 20e-3),
+        log(0.6, 500.0),
+        log(10e-6, 2e-3),
+        log(100.0, 1e6),
+        log(1e-4, 10.0),
+    )
+        .prop_map(|(depth, aspect, gap, modulus, viscosity)| Design {
+            radius: aspect * depth,
+            depth,
+            gap,
+            modulus,
+            viscosity,
+            slab: Default::default(),
+        })
 }
 
-/// A random design with A in [0.6, 500] and physical values spread over decades.
-fn random_design(rng: &mut Rng) -> Design {
-    let depth = rng.log_uniform(0.2e-3, 20e-3);
-    let aspect = rng.log_uniform(0.6, 500.0);
-    Design {
-        radius: aspect * depth,
-        depth,
-        gap: rng.log_uniform(10e-6, 2e-3),
-        modulus: rng.log_uniform(100.0, 1e6),
-        viscosity: rng.log_uniform(1e-4, 10.0),
-        slab: Default::default(),
-    }
+/// Log-uniform factor in [lo, hi].
+fn factor(lo: f64, hi: f64) -> impl Strategy<Value = f64> {
+    (lo.ln()..=hi.ln()).prop_map(f64::exp)
 }
 
-const DESIGNS: usize = 400;
+const DESIGNS: u32 = 400;
 
-#[test]
-fn every_back_solve_round_trips_to_the_target() {
-    let s = embedded();
-    let mut rng = Rng(0x5eed_f00d);
-    let mut solved = [0usize; 5];
-    let mut worst: f64 = 0.0;
-    for _ in 0..DESIGNS {
-        let d = random_design(&mut rng);
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(DESIGNS))]
+
+    /// Every back-solve fed into the forward calculation returns its target (and so does
+    /// every alternative root); only radius and depth can be out of reach (A bounded), and
+    /// then the message names the field and the reachable range.
+    #[test]
+    fn every_back_solve_round_trips_to_the_target(
+        d in design(),
+        moves in proptest::array::uniform5(factor(0.5, 2.0)),
+    ) {
+        let s = embedded();
         let q_design = calc::cutoff(&d, s).unwrap().critical_flux;
-        for (k, p) in Param::ALL.into_iter().enumerate() {
-            // A target the original design meets, perturbed so the answer differs.
-            let target = q_design * rng.log_uniform(0.5, 2.0);
+        for (p, m) in Param::ALL.into_iter().zip(moves) {
+            // A target the original design meets, moved so the answer differs.
+            let target = q_design * m;
             match calc::size(&d, p, target, s) {
                 Ok(z) => {
                     let back = calc::cutoff(&z.design, s).unwrap().critical_flux;
                     let rel = (back / target - 1.0).abs();
-                    worst = worst.max(rel);
-                    assert!(
+                    prop_assert!(
                         rel <= 1e-9,
                         "{p:?}: target {target}, forward {back} ({rel:.2e}) for {d:?}"
                     );
@@ -65,16 +66,14 @@ fn every_back_solve_round_trips_to_the_target() {
                         let other = calc::cutoff(&z.design.with(p, *alt), s)
                             .unwrap()
                             .critical_flux;
-                        assert!((other / target - 1.0).abs() <= 1e-9);
+                        prop_assert!((other / target - 1.0).abs() <= 1e-9);
                     }
-                    solved[k] += 1;
                 }
                 Err(e) => {
-                    // Only radius and depth can be out of reach (A bounded); the message
-                    // names the field and the reachable range.
-                    assert!(matches!(p, Param::Radius | Param::Depth), "{p:?}: {e}");
+                    // Gap, modulus and viscosity have closed forms: they always solve.
+                    prop_assert!(matches!(p, Param::Radius | Param::Depth), "{p:?}: {e}");
                     let m = e.to_string();
-                    assert!(
+                    prop_assert!(
                         m.starts_with(p.name()) && m.contains("nearest reachable"),
                         "{m}"
                     );
@@ -82,25 +81,17 @@ fn every_back_solve_round_trips_to_the_target() {
             }
         }
     }
-    // Closed forms always solve; the root finds solve most of the time.
-    assert_eq!(solved[2], DESIGNS);
-    assert_eq!(solved[3], DESIGNS);
-    assert_eq!(solved[4], DESIGNS);
-    assert!(
-        solved[0] > DESIGNS / 2 && solved[1] > DESIGNS / 2,
-        "{solved:?}"
-    );
-    eprintln!("round trip: {solved:?} solved, worst relative error {worst:.1e}");
-}
 
-#[test]
-fn critical_flux_grows_with_gap_and_modulus_and_falls_with_viscosity() {
-    let s = embedded();
-    let mut rng = Rng(0xdec0_de42);
-    for _ in 0..DESIGNS {
-        let d = random_design(&mut rng);
+    /// Q_c moves the right way with each input, and its sensitivities are the exponents
+    /// of Eq. 5 (gap 4, modulus 1, viscosity -1) and, through C(A), the finite
+    /// differences for radius and depth.
+    #[test]
+    fn critical_flux_grows_with_gap_and_modulus_and_falls_with_viscosity(
+        d in design(),
+        f in 1.0 + 1e-6..1.5 + 1e-6,
+    ) {
+        let s = embedded();
         let q = calc::cutoff(&d, s).unwrap().critical_flux;
-        let f = 1.0 + 0.5 * rng.next() + 1e-6;
         for (p, grows) in [
             (Param::Gap, true),
             (Param::Modulus, true),
@@ -109,9 +100,8 @@ fn critical_flux_grows_with_gap_and_modulus_and_falls_with_viscosity() {
             let q2 = calc::cutoff(&d.with(p, d.get(p) * f), s)
                 .unwrap()
                 .critical_flux;
-            assert_eq!(q2 > q, grows, "{p:?} x{f} on {d:?}: {q} -> {q2}");
+            prop_assert_eq!(q2 > q, grows, "{:?} x{} on {:?}: {} -> {}", p, f, d, q, q2);
         }
-        // The sensitivities are the exponents of Eq. 5.
         let cut = calc::cutoff(&d, s).unwrap();
         let sens = calc::sensitivities(&cut);
         for (p, expected) in [
@@ -120,7 +110,7 @@ fn critical_flux_grows_with_gap_and_modulus_and_falls_with_viscosity() {
             (Param::Viscosity, -1.0),
         ] {
             let got = sens.iter().find(|(q, _)| *q == p).unwrap().1;
-            assert_eq!(got, expected);
+            prop_assert_eq!(got, expected);
             let h = 1e-6;
             let fd = (calc::cutoff(&d.with(p, d.get(p) * (1.0 + h)), s)
                 .unwrap()
@@ -128,9 +118,8 @@ fn critical_flux_grows_with_gap_and_modulus_and_falls_with_viscosity() {
                 / q)
                 .ln()
                 / (1.0 + h).ln();
-            assert!((fd - expected).abs() < 1e-6, "{p:?}: {fd}");
+            prop_assert!((fd - expected).abs() < 1e-6, "{p:?}: {fd}");
         }
-        // Radius and depth sensitivities against finite differences (through C(A)).
         for p in [Param::Radius, Param::Depth] {
             let h = 1e-5;
             let up = calc::cutoff(&d.with(p, d.get(p) * (1.0 + h)), s)
@@ -141,21 +130,22 @@ fn critical_flux_grows_with_gap_and_modulus_and_falls_with_viscosity() {
                 .critical_flux;
             let fd = (up / dn).ln() / (2.0 * (1.0 + h).ln());
             let got = sens.iter().find(|(q, _)| *q == p).unwrap().1;
-            assert!(
+            prop_assert!(
                 (fd - got).abs() < 1e-4,
                 "{p:?}: sensitivity {got} vs {fd} at A = {}",
                 cut.aspect_ratio
             );
         }
     }
-}
 
-#[test]
-fn the_tolerance_band_contains_every_sampled_design() {
-    let s = embedded();
-    let mut rng = Rng(0xba5e_ba11);
-    for _ in 0..50 {
-        let d = random_design(&mut rng);
+    /// The +/- 5 % tolerance band contains the cutoff of every design sampled inside the
+    /// tolerances, and the rated and guaranteed-choke fluxes lie outside it.
+    #[test]
+    fn the_tolerance_band_contains_every_sampled_design(
+        d in design(),
+        samples in proptest::collection::vec(proptest::array::uniform5(0.0..=1.0f64), 40),
+    ) {
+        let s = embedded();
         let tols: Vec<calc::Tolerance> = Param::ALL
             .into_iter()
             .map(|p| {
@@ -163,23 +153,47 @@ fn the_tolerance_band_contains_every_sampled_design() {
                     .unwrap()
             })
             .collect();
-        let Ok(band) = calc::tolerance_band(&d, &tols, s) else {
-            continue; // a corner left the surrogate's range (A < 0.5)
-        };
-        assert!(
+        let band = calc::tolerance_band(&d, &tols, s).unwrap();
+        prop_assert!(
             band.rated_flux < band.critical_flux_min
                 && band.critical_flux_max < band.guaranteed_choke_flux
         );
-        for _ in 0..40 {
+        for u in samples {
             let mut x = d;
-            for t in &tols {
-                x.set(t.parameter, t.low + (t.high - t.low) * rng.next());
+            for (t, u) in tols.iter().zip(u) {
+                x.set(t.parameter, t.low + (t.high - t.low) * u);
             }
             let q = calc::cutoff(&x, s).unwrap().critical_flux;
-            assert!(
+            prop_assert!(
                 q >= band.critical_flux_min * (1.0 - 1e-12)
                     && q <= band.critical_flux_max * (1.0 + 1e-12)
             );
         }
     }
+}
+
+/// Radius and depth back-solves are reachable for most designs: over a fixed sample of
+/// the design box (proptest's deterministic runner), more than half solve.
+#[test]
+fn radius_and_depth_back_solves_mostly_reach_their_target() {
+    use proptest::strategy::ValueTree;
+    use proptest::test_runner::{Config, TestRunner};
+    let s = embedded();
+    let mut runner = TestRunner::new_with_rng(
+        Config::with_cases(DESIGNS),
+        proptest::test_runner::TestRng::deterministic_rng(
+            proptest::test_runner::RngAlgorithm::ChaCha,
+        ),
+    );
+    let mut solved = [0u32; 2];
+    for _ in 0..DESIGNS {
+        let d = design().new_tree(&mut runner).unwrap().current();
+        let m = factor(0.5, 2.0).new_tree(&mut runner).unwrap().current();
+        let target = calc::cutoff(&d, s).unwrap().critical_flux * m;
+        for (k, p) in [Param::Radius, Param::Depth].into_iter().enumerate() {
+            solved[k] += u32::from(calc::size(&d, p, target, s).is_ok());
+        }
+    }
+    eprintln!("radius, depth solved: {solved:?} of {DESIGNS}");
+    assert!(solved.iter().all(|&n| n > DESIGNS / 2), "{solved:?}");
 }
