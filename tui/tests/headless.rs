@@ -402,3 +402,26 @@ fn the_bulk_modulus_field_shifts_the_cutoff_or_explains_why_there_is_none() {
     );
     assert!(app.input(FieldId::Bulk).text == "20MPa");
 }
+
+/// The screens as insta snapshots at the two sizes the README promises: a layout or text
+/// change shows as a reviewed diff (`INSTA_UPDATE=always cargo test -p softfuse-tui --test
+/// headless snapshot` accepts it). The default design with its profile delivered (the
+/// profile solve is deterministic), the help, and an inline input error.
+#[test]
+fn screens_snapshot_at_80x24_and_100x30() {
+    let mut app = App::new();
+    wait(&mut app);
+    for (w, h) in [(80, 24), (100, 30)] {
+        insta::assert_snapshot!(
+            format!("first_screen_{w}x{h}"),
+            screen(&app, w, h).join("\n")
+        );
+    }
+    key(&mut app, KeyCode::F(1));
+    insta::assert_snapshot!("help_80x24", screen(&app, 80, 24).join("\n"));
+    key(&mut app, KeyCode::Esc);
+    clear_field(&mut app);
+    type_str(&mut app, "-3 mm");
+    key(&mut app, KeyCode::Enter);
+    insta::assert_snapshot!("input_error_100x30", screen(&app, 100, 30).join("\n"));
+}

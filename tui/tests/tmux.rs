@@ -150,12 +150,11 @@ fn a_panic_restores_the_terminal() {
 
 #[test]
 fn without_a_terminal_it_says_so_in_one_line() {
-    let o = Command::new(env!("CARGO_BIN_EXE_softfuse-tui"))
-        .stdin(std::process::Stdio::null())
-        .output()
-        .expect("runs");
-    assert_eq!(o.status.code(), Some(1));
-    let e = String::from_utf8_lossy(&o.stderr);
+    let assert = assert_cmd::Command::new(assert_cmd::cargo::cargo_bin!("softfuse-tui"))
+        .write_stdin("") // not a terminal
+        .assert()
+        .code(1);
+    let e = String::from_utf8_lossy(&assert.get_output().stderr);
     assert_eq!(e.trim_end().lines().count(), 1, "{e}");
     assert!(e.contains("needs an interactive terminal"), "{e}");
 }

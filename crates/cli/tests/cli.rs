@@ -3,13 +3,12 @@
 
 mod common;
 
-use common::{softfuse, stderr, stdout};
+use common::{exits, softfuse, stderr, stdout, succeeds};
 use serde_json::Value;
 
 #[test]
 fn fold_json_has_the_table_keys_and_consistent_values() {
-    let o = softfuse(&["fold", "--aspect", "6", "--mesh", "coarse", "--json"]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    let o = succeeds(&["fold", "--aspect", "6", "--mesh", "coarse", "--json"]);
     let v: Value = serde_json::from_str(&stdout(&o)).expect("stdout is one JSON object");
     for key in [
         "aspect",
@@ -33,7 +32,7 @@ fn fold_json_has_the_table_keys_and_consistent_values() {
 
 #[test]
 fn fold_of_the_boundary_layer_reports_inf_and_no_central_deflection() {
-    let o = softfuse(&[
+    let o = succeeds(&[
         "fold",
         "--aspect",
         "inf",
@@ -42,7 +41,6 @@ fn fold_of_the_boundary_layer_reports_inf_and_no_central_deflection() {
         "--json",
         "--no-error",
     ]);
-    assert!(o.status.success(), "{}", stderr(&o));
     let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
     assert_eq!(v["aspect"], "inf");
     assert!(v["w0"].is_null() && v["c_err"].is_null());
@@ -67,8 +65,7 @@ fn fold_of_the_boundary_layer_reports_inf_and_no_central_deflection() {
 
 #[test]
 fn branch_csv_traces_through_the_fold() {
-    let o = softfuse(&["branch", "--aspect", "6", "--mesh", "coarse", "--csv"]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    let o = succeeds(&["branch", "--aspect", "6", "--mesh", "coarse", "--csv"]);
     let text = stdout(&o);
     let mut lines = text.lines();
     assert_eq!(lines.next(), Some("F,Lambda,beta,w0,L_BL,min_gap"));
@@ -100,7 +97,7 @@ fn branch_csv_traces_through_the_fold() {
 
 #[test]
 fn convergence_reports_order_and_error_bars() {
-    let o = softfuse(&[
+    let o = succeeds(&[
         "convergence",
         "--aspect",
         "inf",
@@ -110,7 +107,6 @@ fn convergence_reports_order_and_error_bars() {
         "3",
         "--json",
     ]);
-    assert!(o.status.success(), "{}", stderr(&o));
     let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
     assert_eq!(v["levels"].as_array().unwrap().len(), 3);
     let errs = v["c_crit"]["level_errors"].as_array().unwrap();
@@ -180,8 +176,7 @@ fn bad_input_gets_one_line_naming_the_argument_and_exit_code_2() {
 
 #[test]
 fn surrogate_reports_model_errors_and_residuals() {
-    let o = softfuse(&["surrogate", "--json"]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    let o = succeeds(&["surrogate", "--json"]);
     let v: Value = serde_json::from_str(&stdout(&o)).expect("one JSON object");
     let loo = v["c_crit"]["loo_max_relative"].as_f64().unwrap();
     assert!(loo > 0.0 && loo <= 1e-3, "{loo}");
@@ -199,8 +194,7 @@ fn surrogate_reports_model_errors_and_residuals() {
         .fold(0.0, f64::max);
     assert!((per_row_loo - loo).abs() < 1e-9);
 
-    let o = softfuse(&["surrogate"]);
-    assert!(o.status.success());
+    let o = succeeds(&["surrogate"]);
     let text = stdout(&o);
     assert!(
         text.contains("leave-one-out max")
@@ -216,8 +210,10 @@ fn surrogate_reports_model_errors_and_residuals() {
 
 #[test]
 fn table_refuses_zero_threads() {
-    let o = softfuse(&["table", "--threads", "0", "--out", "/nonexistent/never"]);
-    assert_eq!(o.status.code(), Some(2));
+    let o = exits(
+        &["table", "--threads", "0", "--out", "/nonexistent/never"],
+        2,
+    );
     let e = stderr(&o);
     assert_eq!(e.lines().count(), 1, "{e}");
     assert!(e.contains("threads"), "{e}");
@@ -225,7 +221,7 @@ fn table_refuses_zero_threads() {
 
 #[test]
 fn simulate_reports_steady_state_below_and_choke_above_the_fold() {
-    let o = softfuse(&[
+    let o = succeeds(&[
         "simulate",
         "--aspect",
         "8.57",
@@ -235,7 +231,6 @@ fn simulate_reports_steady_state_below_and_choke_above_the_fold() {
         "coarse",
         "--json",
     ]);
-    assert!(o.status.success(), "{}", stderr(&o));
     let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
     assert_eq!(v["outcome"]["kind"], "steady");
     let samples = v["samples"].as_array().unwrap();
@@ -243,7 +238,7 @@ fn simulate_reports_steady_state_below_and_choke_above_the_fold() {
     for key in ["t", "w0", "min_gap", "r_f", "outflux"] {
         assert!(samples[10].get(key).is_some(), "{key}");
     }
-    let o = softfuse(&[
+    let o = succeeds(&[
         "simulate",
         "--aspect",
         "8.57",
@@ -252,7 +247,6 @@ fn simulate_reports_steady_state_below_and_choke_above_the_fold() {
         "--mesh",
         "coarse",
     ]);
-    assert!(o.status.success(), "{}", stderr(&o));
     let text = stdout(&o);
     assert!(
         text.contains("CHOKED") && text.contains("t_choke ="),
@@ -272,7 +266,7 @@ fn simulate_reports_steady_state_below_and_choke_above_the_fold() {
     assert!(csv.starts_with("t,w0,min_gap,"));
     assert!(csv.lines().count() > 100);
     // A pressure supply settles.
-    let o = softfuse(&[
+    let o = succeeds(&[
         "simulate",
         "--aspect",
         "8.57",
@@ -282,14 +276,13 @@ fn simulate_reports_steady_state_below_and_choke_above_the_fold() {
         "coarse",
         "--json",
     ]);
-    assert!(o.status.success(), "{}", stderr(&o));
     let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
     assert_eq!(v["outcome"]["kind"], "steady");
 }
 
 #[test]
 fn characteristic_falls_with_the_overload() {
-    let o = softfuse(&[
+    let o = succeeds(&[
         "characteristic",
         "--aspect",
         "6",
@@ -299,7 +292,6 @@ fn characteristic_falls_with_the_overload() {
         "1.05,1.5,3",
         "--json",
     ]);
-    assert!(o.status.success(), "{}", stderr(&o));
     let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
     let t: Vec<f64> = v["points"]
         .as_array()
@@ -339,8 +331,7 @@ fn simulate_refuses_bad_input_in_one_line() {
         &["simulate", "--aspect", "6"],
         &["characteristic", "--aspect", "6", "--ratios", "0.5"],
     ] {
-        let o = softfuse(args);
-        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        let o = exits(args, 2);
         assert_eq!(
             stderr(&o).trim_end().lines().count(),
             1,
@@ -358,8 +349,7 @@ fn solver_commands_take_the_slab_compressibility() {
         let mut args = COARSE_FOLD.to_vec();
         args.push("--json");
         args.extend_from_slice(extra);
-        let o = softfuse(&args);
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let o = succeeds(&args);
         let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
         v["c_crit"].as_f64().unwrap()
     };
@@ -371,11 +361,13 @@ fn solver_commands_take_the_slab_compressibility() {
         "nu = 0.49995 is kappa ~ 1e-4: {c_nu} vs {c1}"
     );
     // Beyond kappa* there is no fold: a one-line solver answer, exit 1.
-    let o = softfuse(&[&COARSE_FOLD[..], &["--compressibility", "1e-3"]].concat());
-    assert_eq!(o.status.code(), Some(1));
+    let o = exits(
+        &[&COARSE_FOLD[..], &["--compressibility", "1e-3"]].concat(),
+        1,
+    );
     assert!(String::from_utf8_lossy(&o.stderr).contains("did not fold"));
     // The branch there rises monotonically to near contact (traced past the stall in F).
-    let o = softfuse(&[
+    let o = succeeds(&[
         "branch",
         "--aspect",
         "8.57",
@@ -387,7 +379,6 @@ fn solver_commands_take_the_slab_compressibility() {
         "0.95",
         "--csv",
     ]);
-    assert!(o.status.success());
     let flux: Vec<f64> = stdout(&o)
         .lines()
         .skip(1)
@@ -400,8 +391,7 @@ fn solver_commands_take_the_slab_compressibility() {
         &["fold", "--aspect", "8.57", "--compressibility", "0.5"][..],
         &["fold", "--aspect", "8.57", "--poisson", "0.6"][..],
     ] {
-        let o = softfuse(bad);
-        assert_eq!(o.status.code(), Some(2), "{bad:?}");
+        let o = exits(bad, 2);
         assert_eq!(
             String::from_utf8_lossy(&o.stderr)
                 .trim_end()
@@ -414,7 +404,7 @@ fn solver_commands_take_the_slab_compressibility() {
 
 #[test]
 fn critical_compressibility_reports_kappa_star_with_an_error_bar() {
-    let o = softfuse(&[
+    let o = succeeds(&[
         "critical-compressibility",
         "--aspect",
         "8.57",
@@ -422,15 +412,13 @@ fn critical_compressibility_reports_kappa_star_with_an_error_bar() {
         "coarse",
         "--json",
     ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
     let (k, e) = (
         v["kappa_star"].as_f64().unwrap(),
         v["kappa_star_err"].as_f64().unwrap(),
     );
     assert!(k > 1e-4 && k < 1e-3 && e > 0.0 && e < 0.5 * k, "{k} {e}");
-    let o = softfuse(&["critical-compressibility", "--aspect", "inf"]);
-    assert_eq!(o.status.code(), Some(2));
+    exits(&["critical-compressibility", "--aspect", "inf"], 2);
 }
 
 #[test]
@@ -442,8 +430,10 @@ fn aspect_arguments_are_one_line_sanitised_and_short() {
         ("1e300", "1.0000e300"),
         ("-3", "'-3'"),
     ] {
-        let o = softfuse(&["fold", "--aspect", given, "--no-error", "--mesh", "coarse"]);
-        assert_eq!(o.status.code(), Some(2), "{given:?}");
+        let o = exits(
+            &["fold", "--aspect", given, "--no-error", "--mesh", "coarse"],
+            2,
+        );
         let e = stderr(&o);
         assert_eq!(e.trim_end().lines().count(), 1, "{given:?}: {e}");
         assert!(e.contains("aspect") && e.contains(shown), "{given:?}: {e}");

@@ -4,14 +4,13 @@
 
 mod common;
 
-use common::{softfuse, stderr as err, stdout as out};
+use common::{exits, softfuse, stderr as err, stdout as out, succeeds};
 use serde_json::Value;
 
 fn json(args: &[&str]) -> Value {
     let mut a = args.to_vec();
     a.push("--json");
-    let o = softfuse(&a);
-    assert!(o.status.success(), "{args:?}: {}", err(&o));
+    let o = succeeds(&a);
     serde_json::from_str(&out(&o)).expect("stdout is exactly one JSON object")
 }
 
@@ -51,8 +50,7 @@ fn qc_of_the_papers_water_device_is_tens_of_ml_per_min() {
     let qp = p["critical_flux"]["value"].as_f64().unwrap();
     assert!((qp / qc - 1.0).abs() < 1e-12, "{qp} vs {qc}");
 
-    let o = softfuse(&args);
-    assert!(o.status.success());
+    let o = succeeds(&args);
     let text = out(&o);
     assert!(text.contains("A = R_o/d = 15.000"), "{text}");
     let line = text
@@ -315,8 +313,7 @@ fn bad_design_input_is_one_line_exit_2() {
         ),
     ];
     for (args, field) in cases {
-        let o = softfuse(args);
-        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", err(&o));
+        let o = exits(args, 2);
         let e = err(&o);
         assert_eq!(e.trim_end().lines().count(), 1, "{args:?}: {e}");
         assert!(e.contains(field), "{args:?} should name {field}: {e}");

@@ -1,12 +1,31 @@
-//! Running the real `softfuse` binary, for the end-to-end tests of this package.
+//! Running the real `softfuse` binary (assert_cmd), for the end-to-end tests of this
+//! package. A failed expectation prints the command line, its exit status, stdout and
+//! stderr.
 
-use std::process::{Command, Output};
+#![allow(dead_code)] // each test binary uses its own subset
 
+use assert_cmd::Command;
+use std::process::Output;
+
+fn command(args: &[&str]) -> Command {
+    let mut c = Command::new(assert_cmd::cargo::cargo_bin!("softfuse"));
+    c.args(args);
+    c
+}
+
+/// Runs `softfuse args` whatever its exit status.
 pub fn softfuse(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_softfuse"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
+    command(args).output().expect("the binary runs")
+}
+
+/// Runs `softfuse args` and asserts that it succeeds.
+pub fn succeeds(args: &[&str]) -> Output {
+    command(args).assert().success().get_output().clone()
+}
+
+/// Runs `softfuse args` and asserts that it exits with `code`.
+pub fn exits(args: &[&str], code: i32) -> Output {
+    command(args).assert().code(code).get_output().clone()
 }
 
 pub fn stdout(o: &Output) -> String {
