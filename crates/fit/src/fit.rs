@@ -43,7 +43,7 @@ pub enum FitError {
 }
 
 /// The mapped feature variable `t = 1/(A + k)` (`0` for the 2D limit).
-pub fn inverse_shifted(aspect: f64, shift: f64) -> f64 {
+pub(crate) fn inverse_shifted(aspect: f64, shift: f64) -> f64 {
     if aspect.is_infinite() {
         0.0
     } else {
@@ -64,7 +64,7 @@ fn chebyshev_row(x: f64, degree: usize, out: &mut [f64]) {
 }
 
 /// `sum c_k T_k(x)` by Clenshaw's recurrence.
-pub fn clenshaw(c: &[f64], x: f64) -> f64 {
+pub(crate) fn clenshaw(c: &[f64], x: f64) -> f64 {
     let (mut b1, mut b2) = (0.0, 0.0);
     for &ck in c.iter().skip(1).rev() {
         let b0 = 2.0 * x * b1 - b2 + ck;
@@ -75,7 +75,7 @@ pub fn clenshaw(c: &[f64], x: f64) -> f64 {
 }
 
 /// `d/dx sum c_k T_k(x) = sum k c_k U_{k-1}(x)`.
-pub fn clenshaw_derivative(c: &[f64], x: f64) -> f64 {
+pub(crate) fn clenshaw_derivative(c: &[f64], x: f64) -> f64 {
     let (mut u_prev, mut u) = (0.0, 1.0); // U_{-1}, U_0
     let mut sum = 0.0;
     for (k, &ck) in c.iter().enumerate().skip(1) {
@@ -255,13 +255,13 @@ pub fn leave_one_out_errors(
 }
 
 /// The shifts `k` tried for `t = 1/(A + k)`.
-pub const SHIFTS: &[f64] = &[1.0, 1.5, 2.0, 2.5, 3.0, 4.0];
+pub(crate) const SHIFTS: &[f64] = &[1.0, 1.5, 2.0, 2.5, 3.0, 4.0];
 
 #[cfg(feature = "fit")]
 /// Fits `ln y(A)` for every shift in `shifts` and degree up to `max_degree` (and at most
 /// `n - 8`, so each leave-one-out fit stays overdetermined), keeping the candidate with
 /// the smallest maximum leave-one-out error.
-pub fn fit_series(
+pub(crate) fn fit_series(
     quantity: &'static str,
     aspects: &[f64],
     values: &[f64],
@@ -376,7 +376,7 @@ impl BranchModel {
 
 /// One point of branch data for the fit.
 #[derive(Debug, Clone, Copy)]
-pub struct BranchSample {
+pub(crate) struct BranchSample {
     pub aspect: f64,
     pub flux_ratio: f64,
     /// `beta/beta_c` of the branch.
@@ -427,7 +427,7 @@ fn branch_features(
 #[cfg(feature = "fit")]
 /// Fits the branch model with degrees chosen by leave-one-branch-out error over the
 /// interior branches.
-pub fn fit_branches(samples: &[BranchSample], shift: f64) -> Result<BranchFit, FitError> {
+pub(crate) fn fit_branches(samples: &[BranchSample], shift: f64) -> Result<BranchFit, FitError> {
     const QUANTITY: &str = "operating point";
     let mut aspects: Vec<f64> = samples.iter().map(|s| s.aspect).collect();
     aspects.sort_by(f64::total_cmp);
@@ -501,7 +501,9 @@ pub fn fit_branches(samples: &[BranchSample], shift: f64) -> Result<BranchFit, F
 
 #[cfg(feature = "fit")]
 /// The stable part of each branch as `beta/beta_c` against `Q/Q_c`, with the origin.
-pub fn branch_samples(rows: &[crate::table::BranchRow]) -> Result<Vec<BranchSample>, FitError> {
+pub(crate) fn branch_samples(
+    rows: &[crate::table::BranchRow],
+) -> Result<Vec<BranchSample>, FitError> {
     let fail = |reason: String| FitError::Branches { reason };
     let mut aspects: Vec<f64> = rows.iter().map(|r| r.aspect).collect();
     aspects.dedup();

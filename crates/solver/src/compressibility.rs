@@ -46,7 +46,7 @@ pub struct BranchTrace {
 /// The problem for the study: the given slab, default grading, and the compressible
 /// slab's continuation step ([`COMPRESSIBLE_MAX_STEP`], finer than the fold's default) for
 /// every `kappa`, so that the differences `dF/dbeta` resolve the flattest stretch.
-pub fn study_problem(
+pub(crate) fn study_problem(
     geometry: Geometry,
     slab: Slab,
     spec: MeshSpec,
@@ -169,7 +169,7 @@ pub struct FlattestPoint {
 /// Smallest `d Lambda/d beta` along `points` within [`FLAT_RANGE`] (`Lambda = F/A`, or
 /// `F` in 2D), by differences refined by a parabola through the three differences around
 /// the minimum.
-pub fn flattest_point(points: &[BranchPoint]) -> Option<FlattestPoint> {
+pub(crate) fn flattest_point(points: &[BranchPoint]) -> Option<FlattestPoint> {
     let (lo, hi) = FLAT_RANGE;
     // Differences over nearly coincident points (a re-solve at a new parameter node) are
     // round-off: keep points at least MIN_SPACING apart in bulge height.

@@ -25,12 +25,12 @@ pub mod compressibility;
 pub mod convergence;
 pub mod elastic;
 pub mod error;
-pub mod lubrication;
+mod lubrication;
 pub mod material;
 pub mod mesh;
 mod newton;
 pub mod observe;
-pub mod quadrature;
+mod quadrature;
 pub mod steady;
 pub mod transient;
 

@@ -39,8 +39,7 @@ pub(crate) fn gap_on_element(w: &[f64], e: usize, b: &[f64; 3]) -> f64 {
 
 /// Precomputed surface quadrature for the lubrication load.
 #[derive(Debug, Clone)]
-pub struct SurfaceCoupling {
-    geometry: Geometry,
+pub(crate) struct SurfaceCoupling {
     nodes: Vec<f64>,
     /// Per element, per point: `W_q * omega(s_q)` (weight, element length and flux weight).
     weight: Vec<Vec<f64>>,
@@ -55,7 +54,7 @@ pub struct SurfaceCoupling {
 
 impl SurfaceCoupling {
     /// Builds the quadrature for the surface nodes `nodes` (Q2: vertices and midpoints).
-    pub fn new(geometry: Geometry, nodes: &[f64]) -> Self {
+    pub(crate) fn new(geometry: Geometry, nodes: &[f64]) -> Self {
         let n_el = (nodes.len() - 1) / 2;
         let rule = GaussRule::new(SURFACE_POINTS);
         let sub = GaussRule::new(4); // exact for the degree-3 integrands phi_a * m
@@ -104,7 +103,6 @@ impl SurfaceCoupling {
             left_part = whole[2];
         }
         Self {
-            geometry,
             nodes: nodes.to_vec(),
             weight,
             basis,
@@ -113,11 +111,7 @@ impl SurfaceCoupling {
         }
     }
 
-    pub fn geometry(&self) -> Geometry {
-        self.geometry
-    }
-
-    pub fn nodes(&self) -> &[f64] {
+    pub(crate) fn nodes(&self) -> &[f64] {
         &self.nodes
     }
 
@@ -132,7 +126,7 @@ impl SurfaceCoupling {
     }
 
     /// Smallest gap over the quadrature points (`<= 0` means the surface touches the roof).
-    pub fn min_gap_at_points(&self, w: &[f64]) -> f64 {
+    pub(crate) fn min_gap_at_points(&self, w: &[f64]) -> f64 {
         let mut g_min = f64::INFINITY;
         for e in 0..self.n_elements() {
             for q in 0..self.basis.len() {
@@ -144,7 +138,7 @@ impl SurfaceCoupling {
 
     /// Load per unit flux, `h_i(w) = int omega g^-3 Phi_i ds` (so `f = F h`).
     /// Returns `None` if the gap is not positive at some quadrature point.
-    pub fn load_per_flux(&self, w: &[f64]) -> Option<Vec<f64>> {
+    pub(crate) fn load_per_flux(&self, w: &[f64]) -> Option<Vec<f64>> {
         let n_el = self.n_elements();
         let mut h = vec![0.0; self.nodes.len()];
         // Element integrals of omega g^-3, then tail sums.
@@ -174,7 +168,7 @@ impl SurfaceCoupling {
     }
 
     /// Jacobian `H = dh/dw` (dense, `n x n`): `H_ij = -3 int omega g^-4 phi_j Phi_i ds`.
-    pub fn load_jacobian(&self, w: &[f64]) -> Mat<f64> {
+    pub(crate) fn load_jacobian(&self, w: &[f64]) -> Mat<f64> {
         let n = self.nodes.len();
         let mut jac = Mat::<f64>::zeros(n, n);
         for e in 0..self.n_elements() {
@@ -199,51 +193,12 @@ impl SurfaceCoupling {
         }
         jac
     }
-
-    /// Fluid pressure `P(s) = F int_s^S omega g^-3 ds` at each surface node (the axis
-    /// value is infinite for the radial source and is returned as `f64::INFINITY`).
-    pub fn pressure_at_nodes(&self, w: &[f64], flux: f64) -> Vec<f64> {
-        let n_el = self.n_elements();
-        let mut p = vec![0.0; self.nodes.len()];
-        let rule = GaussRule::new(SURFACE_POINTS);
-        let mut acc = 0.0;
-        for e in (0..n_el).rev() {
-            let (s0, s1) = (self.nodes[2 * e], self.nodes[2 * e + 2]);
-            // Integral over [s_mid, s1] and [s0, s_mid] separately for the midpoint value.
-            let half = |lo: f64, hi: f64| -> f64 {
-                rule.points
-                    .iter()
-                    .zip(&rule.weights)
-                    .map(|(t, wt)| {
-                        let s = lo + (hi - lo) * t;
-                        let tt = (s - s0) / (s1 - s0);
-                        let b = quadratic_basis(tt);
-                        let g = gap_on_element(w, e, &b);
-                        wt * (hi - lo) * self.geometry.flux_weight(s) / (g * g * g)
-                    })
-                    .sum()
-            };
-            let sm = 0.5 * (s0 + s1);
-            p[2 * e + 2] = flux * acc;
-            acc += half(sm, s1);
-            p[2 * e + 1] = flux * acc;
-            if e == 0 && self.geometry.is_axisymmetric() {
-                p[0] = f64::INFINITY;
-            } else {
-                acc += half(s0, sm);
-            }
-        }
-        if !self.geometry.is_axisymmetric() {
-            p[0] = flux * acc;
-        }
-        p
-    }
 }
 
 /// The surface quadrature spelled out point by point, for the time-dependent problem:
 /// `f_i = sum_p W_p q_p g_p^-3 Phi_i(s_p)` with `q_p` the local flux.
 #[derive(Debug, Clone)]
-pub struct PointQuadrature {
+pub(crate) struct PointQuadrature {
     /// Position `s_p` of each point.
     pub position: Vec<f64>,
     /// `W_p`: Gauss weight times element length times the flux weight `omega(s_p)`.
@@ -260,7 +215,7 @@ pub struct PointQuadrature {
 
 impl SurfaceCoupling {
     /// The quadrature behind [`load_per_flux`](Self::load_per_flux), point by point.
-    pub fn point_quadrature(&self) -> PointQuadrature {
+    pub(crate) fn point_quadrature(&self) -> PointQuadrature {
         let n = self.nodes.len();
         let n_el = self.n_elements();
         let nq = self.basis.len();
@@ -295,7 +250,7 @@ impl SurfaceCoupling {
 
 /// Value and position of the minimum of the piecewise-quadratic deflection `w` on `nodes`
 /// (the bulge: `beta = -min w`, `r_bulge`).
-pub fn deflection_minimum(nodes: &[f64], w: &[f64]) -> (f64, f64) {
+pub(crate) fn deflection_minimum(nodes: &[f64], w: &[f64]) -> (f64, f64) {
     let mut best = (w[0], nodes[0]);
     for e in 0..(nodes.len() - 1) / 2 {
         let (w0, w1, w2) = (w[2 * e], w[2 * e + 1], w[2 * e + 2]);
@@ -321,7 +276,7 @@ pub fn deflection_minimum(nodes: &[f64], w: &[f64]) -> (f64, f64) {
 }
 
 /// `int_0^S w m ds` for the piecewise-quadratic `w` (exact: Gauss on each element).
-pub fn deflection_volume(geometry: &Geometry, nodes: &[f64], w: &[f64]) -> f64 {
+pub(crate) fn deflection_volume(geometry: &Geometry, nodes: &[f64], w: &[f64]) -> f64 {
     let rule = GaussRule::new(3);
     let mut v = 0.0;
     for e in 0..(nodes.len() - 1) / 2 {

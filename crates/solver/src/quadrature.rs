@@ -5,9 +5,9 @@
 
 /// A quadrature rule on [0, 1]: `points[k]` with weights `weights[k]` (summing to 1).
 #[derive(Debug, Clone)]
-pub struct GaussRule {
-    pub points: Vec<f64>,
-    pub weights: Vec<f64>,
+pub(crate) struct GaussRule {
+    pub(crate) points: Vec<f64>,
+    pub(crate) weights: Vec<f64>,
 }
 
 impl GaussRule {
@@ -15,7 +15,7 @@ impl GaussRule {
     ///
     /// Nodes are found by Newton's method on the Legendre polynomial `P_n` from the
     /// Chebyshev-like initial guesses `cos(pi (k + 3/4) / (n + 1/2))`; cost `O(n^2)`.
-    pub fn new(n: usize) -> Self {
+    pub(crate) fn new(n: usize) -> Self {
         assert!(n >= 1, "a quadrature rule needs at least one point");
         let mut points = vec![0.0; n];
         let mut weights = vec![0.0; n];
@@ -44,16 +44,6 @@ impl GaussRule {
             weights[n - 1 - k] = 1.0 / ((1.0 - x * x) * dp * dp);
         }
         Self { points, weights }
-    }
-
-    /// Number of points.
-    pub fn len(&self) -> usize {
-        self.points.len()
-    }
-
-    /// Whether the rule has no points (never true for a constructed rule).
-    pub fn is_empty(&self) -> bool {
-        self.points.is_empty()
     }
 }
 

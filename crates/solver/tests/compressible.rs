@@ -12,7 +12,6 @@ mod common;
 use softfuse_solver::compressibility::{critical_compressibility, flattest_at, trace_branch};
 use softfuse_solver::elastic::{SlabOperator, quadratic_basis};
 use softfuse_solver::mesh::{Geometry, Grading, Mesh, MeshSpec};
-use softfuse_solver::quadrature::GaussRule;
 use softfuse_solver::{Slab, SolverError, SteadyProblem};
 
 fn operator(aspect: f64, kappa: f64) -> SlabOperator {
@@ -96,7 +95,7 @@ fn the_gap_gains_exactly_the_volume_the_solid_loses() {
         let mesh = op.mesh();
         let nodes = op.surface_nodes();
         let w = field.surface_deflection();
-        let gauss = GaussRule::new(5);
+        let gauss = common::gauss_legendre_5();
         let mut surface = 0.0;
         for e in 0..mesh.n_s() {
             let (s0, s1) = (nodes[2 * e], nodes[2 * e + 2]);
@@ -222,7 +221,7 @@ fn mms_errors(kappa: f64, n_s: usize, n_z: usize) -> (f64, f64) {
     );
     let essential = op.essential_values(|s, z| exact.u(s, z));
     let field = op.solve(&load, Some(&essential));
-    let rule = GaussRule::new(5);
+    let rule = common::gauss_legendre_5();
     let (mut eu, mut ep, mut nu, mut np) = (0.0, 0.0, 0.0, 0.0);
     for ez in 0..mesh.n_z() {
         let (z0, hz) = (
@@ -411,7 +410,7 @@ fn compressibility_acts_in_the_rim_layer_independently_of_a() {
         // The local column compression at the bulge: (G/lambda) int p dz under it.
         let mesh = Mesh::new(g, MeshSpec::coarse(), &Grading::default()).unwrap();
         let op = SlabOperator::with_slab(mesh.clone(), slab).unwrap();
-        let h = p1.coupling().load_per_flux(&s1.deflection).unwrap();
+        let h = p1.surface_load_per_flux(&s1.deflection).unwrap();
         let mut load = vec![0.0; op.n_total()];
         for (i, hi) in h.iter().enumerate() {
             load[2 * i + 1] = f * hi;

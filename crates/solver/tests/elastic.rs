@@ -9,7 +9,6 @@ mod common;
 
 use softfuse_solver::elastic::{SlabField, SlabOperator};
 use softfuse_solver::mesh::{Geometry, Grading, Mesh, MeshSpec};
-use softfuse_solver::quadrature::GaussRule;
 
 /// A manufactured displacement from a stream function `psi = a(s) b(z)` (divergence-free
 /// in either geometry) with `a = s^2 cos s`, `b = e^z`, and pressure `p = sin(s) cos(z)`.
@@ -125,7 +124,7 @@ fn mms_errors(axisymmetric: bool, n_s: usize, n_z: usize) -> (f64, f64) {
 }
 
 fn l2_errors(mesh: &Mesh, field: &SlabField, exact: &Manufactured) -> (f64, f64) {
-    let rule = GaussRule::new(5);
+    let rule = common::gauss_legendre_5();
     let (mut eu, mut ep) = (0.0, 0.0);
     for ez in 0..mesh.n_z() {
         let (z0, hz) = (

@@ -300,7 +300,7 @@ impl SteadyProblem {
     }
 
     /// Surface deflection of the far-field profile per unit rim flux (zero for the cell).
-    pub fn far_field_response(&self) -> &[f64] {
+    pub(crate) fn far_field_response(&self) -> &[f64] {
         &self.far_field
     }
 
@@ -310,8 +310,15 @@ impl SteadyProblem {
     }
 
     /// The lubrication coupling on the surface.
-    pub fn coupling(&self) -> &SurfaceCoupling {
+    pub(crate) fn coupling(&self) -> &SurfaceCoupling {
         &self.coupling
+    }
+
+    /// The lubrication load on the slab surface per unit flux, `h_i(w) = int omega g^-3
+    /// Phi_i ds` at the surface nodes (the load is `F h`), or `None` where the gap `g = 1 +
+    /// w` has closed.
+    pub fn surface_load_per_flux(&self, w: &[f64]) -> Option<Vec<f64>> {
+        self.coupling.load_per_flux(w)
     }
 
     /// Deflection per unit flux, `K h(w) + w_D`, or `None` where the gap has closed.

@@ -40,3 +40,25 @@ pub(crate) fn field_at(
         .sum();
     (u, p)
 }
+
+/// A tabulated quadrature rule on [0, 1] for the tests' error norms.
+pub(crate) struct Rule {
+    pub(crate) points: [f64; 5],
+    pub(crate) weights: [f64; 5],
+}
+
+/// The 5-point Gauss–Legendre rule mapped to [0, 1] (exact to degree 9), from the
+/// tabulated nodes `0, +/- sqrt(5 -+ 2 sqrt(10/7))/3` and weights `128/225, (322 +/- 13
+/// sqrt 70)/900` on [-1, 1]: independent of the solver's own quadrature.
+pub(crate) fn gauss_legendre_5() -> Rule {
+    let a = (5.0 - 2.0 * (10.0_f64 / 7.0).sqrt()).sqrt() / 3.0;
+    let b = (5.0 + 2.0 * (10.0_f64 / 7.0).sqrt()).sqrt() / 3.0;
+    let wa = (322.0 + 13.0 * 70.0_f64.sqrt()) / 900.0;
+    let wb = (322.0 - 13.0 * 70.0_f64.sqrt()) / 900.0;
+    let x = [-b, -a, 0.0, a, b];
+    let w = [wb, wa, 128.0 / 225.0, wa, wb];
+    Rule {
+        points: x.map(|x| 0.5 * (x + 1.0)),
+        weights: w.map(|w| 0.5 * w),
+    }
+}
