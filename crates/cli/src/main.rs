@@ -587,7 +587,7 @@ fn table(args: TableArgs) -> Result<(), Failure> {
         }
         tables.write(&args.out).map_err(failed)?
     } else {
-        let tables = softfuse_table::critical::CriticalRun { mesh }
+        let tables = softfuse_table::critical::CriticalRun::new(mesh)
             .run(progress)
             .map_err(failed)?;
         if !quiet {

@@ -255,6 +255,7 @@ pub fn leave_one_out_errors(
 }
 
 /// The shifts `k` tried for `t = 1/(A + k)`.
+#[cfg(feature = "fit")]
 pub(crate) const SHIFTS: &[f64] = &[1.0, 1.5, 2.0, 2.5, 3.0, 4.0];
 
 #[cfg(feature = "fit")]
@@ -375,6 +376,7 @@ impl BranchModel {
 }
 
 /// One point of branch data for the fit.
+#[cfg(feature = "fit")]
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct BranchSample {
     pub aspect: f64,

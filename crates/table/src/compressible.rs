@@ -14,15 +14,14 @@
 //! The kappa grid stops below `0.97 kappa*` of either mesh: closer to the cusp the fold
 //! and the minimum after it merge and the fold is no longer a robust number.
 
-use crate::{Progress, TableRunError, json_text, write_file};
+use crate::{Progress, Reporter, TableRunError, json_text, provenance, write_file};
 use rayon::prelude::*;
 use serde::Serialize;
 use softfuse_fit::table::{self, ColumnDocs, CuspRow, Provenance, ShiftRow, TableRow};
 use softfuse_solver::compressibility::critical_compressibility;
 use softfuse_solver::convergence::fold_with_error_for;
-use softfuse_solver::{FoldResult, Geometry, MeshSpec, Observe, SOLVER_VERSION, Slab};
+use softfuse_solver::{FoldResult, Geometry, MeshSpec, Observe, Slab};
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
 use std::time::Instant;
 
 /// Aspect ratios of the compressible table (the shift hardly depends on A above ~4).
@@ -85,32 +84,6 @@ pub struct CuspMeta {
     pub method: &'static str,
 }
 
-/// Shows `summary` to the shared observer; `false` cancels.
-fn report(
-    observer: &Mutex<impl Observe<Progress>>,
-    done: &std::sync::atomic::AtomicUsize,
-    total: usize,
-    summary: String,
-    (job_start, start): (Instant, Instant),
-) -> Result<(), TableRunError> {
-    let progress = Progress {
-        done: done.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1,
-        total,
-        summary,
-        seconds: job_start.elapsed().as_secs_f64(),
-        elapsed: start.elapsed().as_secs_f64(),
-    };
-    let go_on = observer
-        .lock()
-        .map(|mut o| o.observe(&progress))
-        .unwrap_or(false);
-    if go_on {
-        Ok(())
-    } else {
-        Err(TableRunError::Cancelled)
-    }
-}
-
 impl CompressibleRun {
     /// Runs both tables on the current rayon pool: first kappa*(A) on both meshes, then
     /// the folds of the (A, kappa) grid below it.
@@ -120,12 +93,9 @@ impl CompressibleRun {
     ) -> Result<CompressibleTables, TableRunError> {
         let commit = crate::git_commit();
         let start = Instant::now();
-        let observer = Mutex::new(observer);
         let reference = self.mesh.refined(1);
-        let done = std::sync::atomic::AtomicUsize::new(0);
-
         // 1. kappa*(A) on both meshes.
-        let total = COMPRESSIBLE_ASPECTS.len();
+        let mut reporter = Reporter::new(observer, COMPRESSIBLE_ASPECTS.len(), start);
         let mut cusps: Vec<(CuspRow, f64)> = COMPRESSIBLE_ASPECTS
             .par_iter()
             .rev()
@@ -147,15 +117,12 @@ impl CompressibleRun {
                     beta_cusp: fine.bulge_height,
                     lambda_cusp: fine.rim_flux,
                 };
-                report(
-                    &observer,
-                    &done,
-                    total,
+                reporter.finished(
                     format!(
                         "kappa*  A = {a:<5} {:.5e} +/- {:.1e}",
                         row.kappa_star, row.kappa_star_err
                     ),
-                    (t, start),
+                    t,
                 )?;
                 Ok((row, coarse.kappa_star))
             })
@@ -175,8 +142,7 @@ impl CompressibleRun {
             );
         }
         jobs.sort_by(|a, b| b.0.total_cmp(&a.0));
-        done.store(0, std::sync::atomic::Ordering::SeqCst);
-        let total = jobs.len();
+        reporter.stage(jobs.len());
         let folds: Vec<(f64, f64, FoldResult, FoldResult)> = jobs
             .par_iter()
             .map(|&(a, k)| -> Result<_, TableRunError> {
@@ -191,15 +157,12 @@ impl CompressibleRun {
                     job: format!("fold at A = {a}, kappa = {k:e}"),
                     source,
                 })?;
-                report(
-                    &observer,
-                    &done,
-                    total,
+                reporter.finished(
                     format!(
                         "fold    A = {a:<5} kappa = {k:.2e} C = {:.7}",
                         pair.reference.c_crit
                     ),
-                    (t, start),
+                    t,
                 )?;
                 Ok((a, k, pair.reference, pair.fold))
             })
@@ -228,22 +191,9 @@ impl CompressibleRun {
                 .total_cmp(&b.aspect)
                 .then(a.kappa.total_cmp(&b.kappa))
         });
-        let threads = rayon::current_num_threads();
         let meta = CompressibleMeta {
             generated_by: "softfuse table --compressible",
-            provenance: Provenance {
-                command: format!(
-                    "softfuse table --compressible --mesh {} --threads {threads}",
-                    self.mesh.label()
-                ),
-                solver_version: SOLVER_VERSION.to_string(),
-                git_commit: commit,
-                date_utc: crate::utc_now(),
-                run_time_s: start.elapsed().as_secs_f64(),
-                threads,
-                mesh: reference.label(),
-                error_mesh: self.mesh.label(),
-            },
+            provenance: provenance("--compressible ", commit, start, self.mesh),
             kappa: "compressibility G/K of the slab (1 - 2 nu = 3 kappa/(3 + kappa))",
             shift: ShiftMeta {
                 file: "compressibility.csv",

@@ -10,17 +10,14 @@
 //! bound at order 1. The requested mesh's value is kept as `c_default` (what
 //! `softfuse fold --aspect A` prints).
 
-use crate::{Progress, TableRunError, json_text, write_file};
+use crate::{Progress, Reporter, TableRunError, json_text, provenance, write_file};
 use rayon::prelude::*;
 use serde::Serialize;
 use softfuse_fit::table::{self, BranchRow, ColumnDocs, CriticalRow, Provenance, TableRow};
+use softfuse_solver::AspectRatio;
 use softfuse_solver::steady::{BranchPoint, SteadySettings};
-use softfuse_solver::{
-    Geometry, Grading, MeshSpec, Observe, SOLVER_VERSION, SolverError, SteadyProblem,
-};
+use softfuse_solver::{Geometry, Grading, MeshSpec, Observe, SolverError, SteadyProblem};
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::Instant;
 
 /// Tabulated aspect ratios: dense at small A, where C(A) falls like A^-2 and changes
@@ -59,10 +56,26 @@ enum Output {
     Branch(Vec<BranchRow>),
 }
 
-/// The critical-constant run: the requested mesh (the table holds one refinement beyond).
-#[derive(Debug, Clone, Copy)]
+/// The critical-constant run: the requested mesh (the table holds one refinement beyond)
+/// and the aspect ratios solved (the 2D limit is always added to both lists).
+#[derive(Debug, Clone)]
 pub struct CriticalRun {
     pub mesh: MeshSpec,
+    /// Aspect ratios of `critical_constant.csv` (ascending).
+    pub aspects: Vec<f64>,
+    /// Aspect ratios whose branches go to `branches.csv` (ascending).
+    pub branch_aspects: Vec<f64>,
+}
+
+impl CriticalRun {
+    /// The table `data/` holds: [`TABLE_ASPECTS`] and [`BRANCH_ASPECTS`] on `mesh`.
+    pub fn new(mesh: MeshSpec) -> Self {
+        Self {
+            mesh,
+            aspects: TABLE_ASPECTS.to_vec(),
+            branch_aspects: BRANCH_ASPECTS.to_vec(),
+        }
+    }
 }
 
 /// What a run produced: the rows of both files and the metadata.
@@ -98,7 +111,7 @@ pub struct CriticalMeta {
 pub struct BranchesMeta {
     pub file: &'static str,
     pub mesh: String,
-    pub aspects: &'static [f64],
+    pub aspects: Vec<f64>,
     pub includes_inf: bool,
     pub max_bulge: f64,
     pub columns: ColumnDocs,
@@ -170,14 +183,14 @@ fn run_job(job: Job, mesh: MeshSpec) -> Result<Output, SolverError> {
 
 impl CriticalRun {
     /// Every job, largest first so that the workers finish together.
-    fn jobs() -> Result<Vec<Job>, SolverError> {
+    fn jobs(&self) -> Result<Vec<Job>, SolverError> {
         let layer = Geometry::boundary_layer(softfuse_solver::mesh::DEFAULT_FAR_FIELD_LENGTH)?;
         let mut jobs = Vec::new();
-        for &a in TABLE_ASPECTS.iter().rev() {
+        for &a in self.aspects.iter().rev() {
             jobs.push(Job::Fold(Geometry::axisymmetric(a)?));
         }
         jobs.push(Job::Fold(layer));
-        for &a in BRANCH_ASPECTS.iter().rev() {
+        for &a in self.branch_aspects.iter().rev() {
             jobs.push(Job::Branch(Geometry::axisymmetric(a)?));
         }
         jobs.push(Job::Branch(layer));
@@ -190,22 +203,16 @@ impl CriticalRun {
         &self,
         observer: impl Observe<Progress> + Send,
     ) -> Result<CriticalTables, TableRunError> {
-        let jobs = Self::jobs()?;
+        let jobs = self.jobs()?;
         // The source state, read before anything is written.
         let commit = crate::git_commit();
         let start = Instant::now();
-        let done = AtomicUsize::new(0);
-        let cancelled = AtomicBool::new(false);
-        let observer = Mutex::new(observer);
-        let total = jobs.len();
+        let reporter = Reporter::new(observer, jobs.len(), start);
         // `par_bridge` hands the jobs out in order, largest first.
         let outputs: Vec<Output> = jobs
             .iter()
             .par_bridge()
             .map(|&job| -> Result<Output, TableRunError> {
-                if cancelled.load(Ordering::SeqCst) {
-                    return Err(TableRunError::Cancelled);
-                }
                 let t = Instant::now();
                 let out = run_job(job, self.mesh).map_err(|source| TableRunError::Solver {
                     job: job.label(),
@@ -214,34 +221,17 @@ impl CriticalRun {
                 let summary = match &out {
                     Output::Fold(r) => format!(
                         "fold   A = {:<6} C = {:.7} +/- {:.1e}",
-                        softfuse_solver::AspectRatio::from_value(r.aspect).to_string(),
+                        AspectRatio::from_value(r.aspect).to_string(),
                         r.c_crit,
                         r.c_err
                     ),
                     Output::Branch(rows) => format!(
                         "branch A = {:<6} {} points",
-                        softfuse_solver::AspectRatio::from_value(
-                            rows.first().map_or(0.0, |r| r.aspect)
-                        )
-                        .to_string(),
+                        AspectRatio::from_value(rows.first().map_or(0.0, |r| r.aspect)).to_string(),
                         rows.len()
                     ),
                 };
-                let progress = Progress {
-                    done: done.fetch_add(1, Ordering::SeqCst) + 1,
-                    total,
-                    summary,
-                    seconds: t.elapsed().as_secs_f64(),
-                    elapsed: start.elapsed().as_secs_f64(),
-                };
-                let go_on = observer
-                    .lock()
-                    .map(|mut o| o.observe(&progress))
-                    .unwrap_or(false);
-                if !go_on {
-                    cancelled.store(true, Ordering::SeqCst);
-                    return Err(TableRunError::Cancelled);
-                }
+                reporter.finished(summary, t)?;
                 Ok(out)
             })
             .collect::<Result<_, _>>()?;
@@ -258,24 +248,10 @@ impl CriticalRun {
             let key = |rows: &[BranchRow]| rows.first().map_or(0.0, |r| r.aspect);
             key(a).total_cmp(&key(b))
         });
-        let reference = self.mesh.refined(1);
-        let threads = rayon::current_num_threads();
         let meta = CriticalMeta {
             generated_by: "softfuse table",
-            provenance: Provenance {
-                command: format!(
-                    "softfuse table --mesh {} --threads {threads}",
-                    self.mesh.label()
-                ),
-                solver_version: SOLVER_VERSION.to_string(),
-                git_commit: commit,
-                date_utc: crate::utc_now(),
-                run_time_s: start.elapsed().as_secs_f64(),
-                threads,
-                mesh: reference.label(),
-                error_mesh: self.mesh.label(),
-            },
-            mesh_spacing: reference.spacing(),
+            provenance: provenance("", commit, start, self.mesh),
+            mesh_spacing: self.mesh.refined(1).spacing(),
             grading: Grading::default(),
             steady_settings: SteadySettings::default(),
             far_field_length_2d: softfuse_solver::mesh::DEFAULT_FAR_FIELD_LENGTH,
@@ -289,7 +265,7 @@ impl CriticalRun {
             branches: BranchesMeta {
                 file: "branches.csv",
                 mesh: self.mesh.label(),
-                aspects: BRANCH_ASPECTS,
+                aspects: self.branch_aspects.clone(),
                 includes_inf: true,
                 max_bulge: BRANCH_MAX_BULGE,
                 columns: ColumnDocs(BranchRow::COLUMNS),
@@ -324,5 +300,97 @@ impl CriticalTables {
             }
         }
         n
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use softfuse_solver::convergence::fold_with_error;
+
+    /// A small run on the coarse mesh: every row is the one error-bar rule's result for its
+    /// geometry, the branch carries its fold with flux ratio 1 and the stable flag, the
+    /// files read back through the schema, and an observer that says stop cancels.
+    #[test]
+    fn a_small_run_gives_the_rules_rows_and_files_that_read_back() {
+        let run = CriticalRun {
+            mesh: MeshSpec::coarse(),
+            aspects: vec![2.0, 8.57],
+            branch_aspects: vec![4.0],
+        };
+        let mut seen = Vec::new();
+        let tables = run
+            .run(|p: &Progress| {
+                seen.push((p.done, p.total));
+                true
+            })
+            .unwrap();
+        assert_eq!(seen.len(), 5);
+        assert!(seen.iter().all(|&(_, total)| total == 5));
+        let aspects: Vec<f64> = tables.critical.iter().map(|r| r.aspect).collect();
+        assert_eq!(aspects, vec![2.0, 8.57, f64::INFINITY]);
+        for r in &tables.critical {
+            let g = if r.aspect.is_finite() {
+                Geometry::axisymmetric(r.aspect).unwrap()
+            } else {
+                Geometry::boundary_layer(softfuse_solver::mesh::DEFAULT_FAR_FIELD_LENGTH).unwrap()
+            };
+            let e = fold_with_error(g, MeshSpec::coarse()).unwrap();
+            assert_eq!(r.c_crit, e.reference.c_crit);
+            assert_eq!(r.c_default, e.fold.c_crit);
+            assert_eq!(r.c_err, (e.reference.c_crit - e.fold.c_crit).abs());
+        }
+        assert_eq!(tables.branch_count(), 2);
+        let fold_rows: Vec<&BranchRow> = tables
+            .branches
+            .iter()
+            .filter(|r| r.flux_ratio == 1.0)
+            .collect();
+        assert_eq!(fold_rows.len(), 2, "one fold row per branch");
+        assert!(fold_rows.iter().all(|r| r.stable));
+        for branch in [4.0, f64::INFINITY] {
+            let rows: Vec<&BranchRow> = tables
+                .branches
+                .iter()
+                .filter(|r| r.aspect == branch)
+                .collect();
+            // Stable up to the fold, unstable after it, nothing stable again.
+            let first_unstable = rows.iter().position(|r| !r.stable).unwrap();
+            assert!(rows[first_unstable..].iter().all(|r| !r.stable));
+            assert_eq!(rows[first_unstable - 1].flux_ratio, 1.0);
+        }
+
+        let dir = std::env::temp_dir().join(format!("softfuse-table-test-{}", std::process::id()));
+        let paths = tables.write(&dir).unwrap();
+        // The files hold the digits of the schema: what is read back is the run's rows to
+        // those digits, and writes again to the same text.
+        let text = std::fs::read_to_string(&paths[0]).unwrap();
+        let back: Vec<CriticalRow> = table::read("t", &text).unwrap();
+        assert_eq!(back.len(), tables.critical.len());
+        for (b, r) in back.iter().zip(&tables.critical) {
+            assert_eq!(b.aspect, r.aspect);
+            assert!(
+                (b.c_crit - r.c_crit).abs() <= 5e-11 && (b.c_default - r.c_default).abs() <= 5e-11
+            );
+            assert!((b.c_err / r.c_err - 1.0).abs() <= 1e-3);
+        }
+        assert_eq!(table::write(&back).unwrap(), text);
+        let text = std::fs::read_to_string(&paths[2]).unwrap();
+        let back: Vec<BranchRow> = table::read("b", &text).unwrap();
+        assert_eq!(back.len(), tables.branches.len());
+        assert_eq!(table::write(&back).unwrap(), text);
+        let meta: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&paths[1]).unwrap()).unwrap();
+        assert_eq!(meta["rows"], 3);
+        assert_eq!(meta["mesh"], "default");
+        assert_eq!(meta["error_mesh"], "coarse");
+        assert_eq!(meta["columns"]["c_err"], CriticalRow::COLUMNS[2].1);
+        let _ = std::fs::remove_dir_all(&dir);
+
+        let stopped = run.run(|_: &Progress| false);
+        assert!(
+            matches!(stopped, Err(TableRunError::Cancelled)),
+            "{stopped:?}"
+        );
     }
 }
