@@ -1,10 +1,12 @@
 //! softfuse-tui: the terminal front end over softfuse-design.
 //!
-//! Model / update / view: [`app`] owns the state and how keys change it, [`ui`] draws
+//! Model / update / view: [`app`] owns the state and how keys change it ([`form`] the
+//! fields and their text), [`ui`] draws
 //! it, [`worker`] runs the full solver (verification, deflection profile) off the UI
 //! thread, [`keys`] holds the bindings and their help text. No physics here.
 
 pub mod app;
+pub mod form;
 pub mod keys;
 pub mod ui;
 pub mod worker;

@@ -14,6 +14,7 @@ pub mod fluids;
 pub mod materials;
 pub mod profile;
 pub mod query;
+pub mod report;
 pub mod tolerance;
 pub mod units;
 pub mod verify;

@@ -1,57 +1,13 @@
-// The regression models: Chebyshev series in a mapped inverse aspect ratio, fitted by
-// linfa's ordinary least squares, with the basis chosen by cross-validation. Shared by
-// the build script (which fits the embedded tables) and the library (run-time fits).
-//
-// Feature variable. C(A) runs from ~55 at A = 0.5 (C ~ A^-2 for shallow-walled cells)
-// to ~1.40 at A = inf (C ~ Lambda_c - 0.84/A), with a shallow minimum near A = 17. A
-// polynomial in `1/A` alone packs all of A > 5 into the last tenth of its interval; the
-// variable `t = 1/(A + k)` keeps the `1/A` behaviour at large A but spreads the small-A
-// rows out. The shift `k` and the degree are chosen together by leave-one-out error.
-// Values are fitted in logarithm (all tabulated quantities are positive), so errors are
-// relative errors.
+// The fits themselves (feature `fit`): least squares by linfa on a Chebyshev basis,
+// leave-one-out selection of the shift and the degree, and the operating-point tensor fit
+// with leave-one-branch-out. Evaluating the fitted models (`super`) does not need them.
 
-#[cfg(feature = "fit")]
+use super::*;
 use linfa::Dataset;
-#[cfg(feature = "fit")]
 use linfa::traits::Fit;
-#[cfg(feature = "fit")]
 use linfa_linear::LinearRegression;
-#[cfg(feature = "fit")]
 use ndarray::{Array1, Array2};
 
-/// Why a fit could not be made.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum FitError {
-    #[error("{quantity}: {points} points are too few for any candidate basis")]
-    TooFewPoints {
-        quantity: &'static str,
-        points: usize,
-    },
-    #[error("{quantity}: least squares failed ({reason})")]
-    LeastSquares {
-        quantity: &'static str,
-        reason: String,
-    },
-    #[error("{reason}")]
-    Branches { reason: String },
-    #[error("{quantity}: value {value} at A = {aspect} is not positive (fits are in logarithm)")]
-    NotPositive {
-        quantity: &'static str,
-        aspect: f64,
-        value: f64,
-    },
-}
-
-/// The mapped feature variable `t = 1/(A + k)` (`0` for the 2D limit).
-pub(crate) fn inverse_shifted(aspect: f64, shift: f64) -> f64 {
-    if aspect.is_infinite() {
-        0.0
-    } else {
-        1.0 / (aspect + shift)
-    }
-}
-
-#[cfg(feature = "fit")]
 /// Chebyshev polynomials `T_0..T_degree` at `x` in [-1, 1], into `out`.
 fn chebyshev_row(x: f64, degree: usize, out: &mut [f64]) {
     out[0] = 1.0;
@@ -63,93 +19,6 @@ fn chebyshev_row(x: f64, degree: usize, out: &mut [f64]) {
     }
 }
 
-/// `sum c_k T_k(x)` by Clenshaw's recurrence.
-pub(crate) fn clenshaw(c: &[f64], x: f64) -> f64 {
-    let (mut b1, mut b2) = (0.0, 0.0);
-    for &ck in c.iter().skip(1).rev() {
-        let b0 = 2.0 * x * b1 - b2 + ck;
-        b2 = b1;
-        b1 = b0;
-    }
-    c.first().copied().unwrap_or(0.0) + x * b1 - b2
-}
-
-/// `d/dx sum c_k T_k(x) = sum k c_k U_{k-1}(x)`.
-pub(crate) fn clenshaw_derivative(c: &[f64], x: f64) -> f64 {
-    let (mut u_prev, mut u) = (0.0, 1.0); // U_{-1}, U_0
-    let mut sum = 0.0;
-    for (k, &ck) in c.iter().enumerate().skip(1) {
-        sum += k as f64 * ck * u;
-        let next = 2.0 * x * u - u_prev;
-        u_prev = u;
-        u = next;
-    }
-    sum
-}
-
-/// A fitted one-dimensional model `ln y(A) = sum c_k T_k(map(t(A)))`.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct SeriesModel {
-    /// Shift `k` of `t = 1/(A + k)`.
-    pub shift: f64,
-    /// The fitted rows' range of `t`, mapped onto [-1, 1].
-    pub t_min: f64,
-    pub t_max: f64,
-    /// Chebyshev coefficients of `ln y`.
-    pub coefficients: Vec<f64>,
-}
-
-impl SeriesModel {
-    fn x(&self, aspect: f64) -> f64 {
-        let t = inverse_shifted(aspect, self.shift);
-        2.0 * (t - self.t_min) / (self.t_max - self.t_min) - 1.0
-    }
-
-    /// `y(A)`.
-    #[inline]
-    pub fn value(&self, aspect: f64) -> f64 {
-        clenshaw(&self.coefficients, self.x(aspect)).exp()
-    }
-
-    /// `dln y/dln A` (zero in the 2D limit, where `y` tends to a constant like `1/A`).
-    pub fn log_slope(&self, aspect: f64) -> f64 {
-        if aspect.is_infinite() {
-            return 0.0;
-        }
-        let t = inverse_shifted(aspect, self.shift);
-        let dx_dt = 2.0 / (self.t_max - self.t_min);
-        let dt_da = -t * t;
-        clenshaw_derivative(&self.coefficients, self.x(aspect)) * dx_dt * dt_da * aspect
-    }
-}
-
-/// What was tried and what it gave, for reports.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct Candidate {
-    pub shift: f64,
-    pub degree: usize,
-    pub loo_max_relative: f64,
-}
-
-/// A fitted series and how well it fits.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct SeriesFit {
-    pub quantity: &'static str,
-    pub model: SeriesModel,
-    pub degree: usize,
-    /// Largest and root-mean-square relative leave-one-out error (each row predicted by
-    /// the fit to all the others).
-    pub loo_max_relative: f64,
-    pub loo_rms_relative: f64,
-    /// Largest relative residual of the fit on its own rows.
-    pub residual_max_relative: f64,
-    /// Per row: aspect, value, fitted value, relative residual, relative LOO error.
-    pub rows: Vec<[f64; 5]>,
-    /// The best few candidates, by leave-one-out error.
-    pub candidates: Vec<Candidate>,
-}
-
-#[cfg(feature = "fit")]
 /// Least squares by linfa (no intercept: `T_0` is a feature).
 fn least_squares(
     quantity: &'static str,
@@ -174,7 +43,6 @@ fn least_squares(
     Ok(params)
 }
 
-#[cfg(feature = "fit")]
 fn design_matrix(xs: &[f64], degree: usize, skip: Option<usize>) -> Array2<f64> {
     let n = xs.len() - usize::from(skip.is_some());
     let mut m = Array2::zeros((n, degree + 1));
@@ -193,7 +61,6 @@ fn design_matrix(xs: &[f64], degree: usize, skip: Option<usize>) -> Array2<f64> 
     m
 }
 
-#[cfg(feature = "fit")]
 fn targets(ys: &[f64], skip: Option<usize>) -> Array1<f64> {
     ys.iter()
         .enumerate()
@@ -202,7 +69,6 @@ fn targets(ys: &[f64], skip: Option<usize>) -> Array1<f64> {
         .collect()
 }
 
-#[cfg(feature = "fit")]
 /// The rows' feature values mapped onto [-1, 1], and the range of `t` that maps there.
 fn mapped(aspects: &[f64], shift: f64) -> (Vec<f64>, f64, f64) {
     let ts: Vec<f64> = aspects.iter().map(|&a| inverse_shifted(a, shift)).collect();
@@ -215,7 +81,6 @@ fn mapped(aspects: &[f64], shift: f64) -> (Vec<f64>, f64, f64) {
     (xs, t_min, t_max)
 }
 
-#[cfg(feature = "fit")]
 /// Relative error of each row predicted by the fit to all the other rows.
 fn leave_one_out(
     quantity: &'static str,
@@ -235,7 +100,6 @@ fn leave_one_out(
         .collect()
 }
 
-#[cfg(feature = "fit")]
 /// Per-row leave-one-out relative errors of a given series (its shift and degree), for
 /// reports of an already selected model.
 pub fn leave_one_out_errors(
@@ -255,10 +119,8 @@ pub fn leave_one_out_errors(
 }
 
 /// The shifts `k` tried for `t = 1/(A + k)`.
-#[cfg(feature = "fit")]
 pub(crate) const SHIFTS: &[f64] = &[1.0, 1.5, 2.0, 2.5, 3.0, 4.0];
 
-#[cfg(feature = "fit")]
 /// Fits `ln y(A)` for every shift in `shifts` and degree up to `max_degree` (and at most
 /// `n - 8`, so each leave-one-out fit stays overdetermined), keeping the candidate with
 /// the smallest maximum leave-one-out error.
@@ -342,41 +204,7 @@ pub(crate) fn fit_series(
     })
 }
 
-/// A fitted two-dimensional model of the stable branch:
-/// `beta/beta_c = sum c_ij T_i(2u - 1) T_j(map(t(A)))`, `u = sqrt(1 - Q/Q_c)`.
-///
-/// On the stable branch `1 - Q/Q_c` vanishes quadratically at the fold, so `beta` is a
-/// smooth function of `u`, while it has a square-root singularity in `Q/Q_c` itself.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct BranchModel {
-    pub shift: f64,
-    pub t_min: f64,
-    pub t_max: f64,
-    pub degree_u: usize,
-    pub degree_t: usize,
-    /// Row-major: `coefficients[i * (degree_t + 1) + j]`.
-    pub coefficients: Vec<f64>,
-}
-
-impl BranchModel {
-    /// `beta/beta_c` at `Q/Q_c = flux_ratio` in [0, 1].
-    pub fn relative_bulge(&self, aspect: f64, flux_ratio: f64) -> f64 {
-        let u = (1.0 - flux_ratio).max(0.0).sqrt();
-        let xu = 2.0 * u - 1.0;
-        let t = inverse_shifted(aspect, self.shift);
-        let xt = 2.0 * (t - self.t_min) / (self.t_max - self.t_min) - 1.0;
-        // Clenshaw in t for each u-coefficient, then in u.
-        let mut cu = [0.0; 24];
-        let m = self.degree_t + 1;
-        for (i, c) in cu.iter_mut().enumerate().take(self.degree_u + 1) {
-            *c = clenshaw(&self.coefficients[i * m..(i + 1) * m], xt);
-        }
-        clenshaw(&cu[..=self.degree_u], xu)
-    }
-}
-
 /// One point of branch data for the fit.
-#[cfg(feature = "fit")]
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct BranchSample {
     pub aspect: f64,
@@ -385,22 +213,6 @@ pub(crate) struct BranchSample {
     pub relative_bulge: f64,
 }
 
-/// The branch fit and its cross-validated error.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct BranchFit {
-    pub model: BranchModel,
-    /// Leave-one-branch-out: each branch (one A) predicted by the fit to the others; the
-    /// largest error in `beta/beta_c`, over the interior branches (the end branches
-    /// would be extrapolations) and over all.
-    pub lobo_max_interior: f64,
-    pub lobo_max_all: f64,
-    /// Largest residual in `beta/beta_c` of the fit on its own points.
-    pub residual_max: f64,
-    pub points: usize,
-    pub branches: usize,
-}
-
-#[cfg(feature = "fit")]
 fn branch_features(
     samples: &[&BranchSample],
     shift: f64,
@@ -426,7 +238,6 @@ fn branch_features(
     m
 }
 
-#[cfg(feature = "fit")]
 /// Fits the branch model with degrees chosen by leave-one-branch-out error over the
 /// interior branches.
 pub(crate) fn fit_branches(samples: &[BranchSample], shift: f64) -> Result<BranchFit, FitError> {
@@ -501,7 +312,6 @@ pub(crate) fn fit_branches(samples: &[BranchSample], shift: f64) -> Result<Branc
     })
 }
 
-#[cfg(feature = "fit")]
 /// The stable part of each branch as `beta/beta_c` against `Q/Q_c`, with the origin.
 pub(crate) fn branch_samples(
     rows: &[crate::table::BranchRow],
@@ -539,16 +349,6 @@ pub(crate) fn branch_samples(
     Ok(out)
 }
 
-/// Every surrogate fitted to one pair of tables.
-#[derive(Debug, Clone, PartialEq)]
-pub struct TableFits {
-    pub critical: SeriesFit,
-    pub bulge: SeriesFit,
-    pub layer: SeriesFit,
-    pub operating: BranchFit,
-}
-
-#[cfg(feature = "fit")]
 /// Fits `C(A)`, `beta_c(A)`, `L_BL(A)` and the operating point: the one recipe behind
 /// both the embedded models (build script) and run-time refits.
 pub fn fit_tables(
@@ -570,7 +370,7 @@ pub fn fit_tables(
     })
 }
 
-#[cfg(all(test, feature = "fit"))]
+#[cfg(test)]
 mod tests {
     use super::*;
 

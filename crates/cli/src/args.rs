@@ -1,0 +1,278 @@
+//! The command line as clap sees it: every command, its arguments and their help, and
+//! the solver arguments' conversion to a problem (`SlabArgs`). What each command does is
+//! in `main` and the `*_cli` modules.
+
+use super::*;
+
+/// Design tool for soft fluidic fuses (compliant Hele-Shaw cells that choke above a
+/// critical flux).
+#[derive(Debug, Parser)]
+#[command(name = "softfuse", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+    /// Worker threads for the parallel work (compliance solves, table runs)
+    /// [default: the number of cores].
+    #[arg(long, global = true, value_name = "N")]
+    pub threads: Option<usize>,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Cutoff flux Q_c of a design (Eq. 5 with the surrogate's C(A)); --flux adds the
+    /// operating point, --tol the worst-case band.
+    Qc(QcArgs),
+    /// Size one parameter for a target cutoff flux: gap, modulus, viscosity (closed form),
+    /// depth or radius (root find, since A changes with them).
+    Size(SizeArgs),
+    /// Check a design with the full solver: solver C(A) against the surrogate's.
+    Verify(VerifyArgs),
+    /// Fold of the steady branch: the critical constant C(A) = F_c/A (Lambda_c for A = inf).
+    Fold(FoldArgs),
+    /// The steady branch from F = 0 through the fold (F, Lambda, bulge height, w(0), L_BL).
+    Branch(BranchArgs),
+    /// Mesh-convergence study of the fold: observed order, Richardson estimate, error bars.
+    Convergence(ConvergenceArgs),
+    /// The slab compressibility kappa* = G/K at which the fold (the cutoff) disappears, with
+    /// its error bar from the next finer mesh.
+    CriticalCompressibility(CriticalCompressibilityArgs),
+    /// Time evolution from the undeformed cell at a constant flux (or pressure drop):
+    /// w(0), minimum gap, front r_f and outflux against time; steady state or choke time.
+    Simulate(SimulateArgs),
+    /// Time to choke against the overload Q/Q_c (the fuse's time-flux curve).
+    Characteristic(CharacteristicArgs),
+    /// Regenerate data/: the critical-constant table C(A), its metadata and the branches
+    /// (--compressible: the shift of C with the slab compressibility and kappa*(A)).
+    Table(TableArgs),
+    /// The fitted surrogates: model, coefficients, cross-validated errors, table residuals.
+    Surrogate(SurrogateArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct SurrogateArgs {
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    #[command(flatten)]
+    pub slab: SlabArgs,
+    /// Constant flux as a multiple of the critical flux, Q/Q_c (needs the fold first).
+    #[arg(long, allow_negative_numbers = true, conflicts_with_all = ["flux", "pressure_drop"])]
+    pub flux_ratio: Option<f64>,
+    /// Constant FSI parameter F (Lambda for A = inf).
+    #[arg(long, allow_negative_numbers = true, conflicts_with = "pressure_drop")]
+    pub flux: Option<f64>,
+    /// Constant pressure drop (units of G b/d) from the inlet radius to the rim instead of
+    /// a constant flux.
+    #[arg(long, allow_negative_numbers = true)]
+    pub pressure_drop: Option<f64>,
+    /// Inlet radius for --pressure-drop (slab depths; snapped to a mesh vertex).
+    #[arg(long, default_value_t = 0.1, allow_negative_numbers = true)]
+    pub inlet_radius: f64,
+    /// End time (units of t* = 12 mu d^3/(G b^3)).
+    #[arg(long, default_value_t = 1e6, allow_negative_numbers = true)]
+    pub end_time: f64,
+    /// Minimum gap (units of b) that counts as choked.
+    #[arg(long, default_value_t = 1e-3, allow_negative_numbers = true)]
+    pub choke_gap: f64,
+    /// Print every step as CSV.
+    #[arg(long, conflicts_with = "json")]
+    pub csv: bool,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct CharacteristicArgs {
+    #[command(flatten)]
+    pub slab: SlabArgs,
+    /// Overloads Q/Q_c (each > 1), comma-separated.
+    #[arg(long, value_delimiter = ',', default_values_t = [1.02, 1.05, 1.1, 1.2, 1.35, 1.5, 1.75, 2.0, 2.5, 3.0], allow_negative_numbers = true)]
+    pub ratios: Vec<f64>,
+    /// Minimum gap (units of b) that counts as choked.
+    #[arg(long, default_value_t = 1e-3, allow_negative_numbers = true)]
+    pub choke_gap: f64,
+    /// Print CSV.
+    #[arg(long, conflicts_with = "json")]
+    pub csv: bool,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct QcArgs {
+    #[command(flatten)]
+    pub design: design_cli::DesignArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct SizeArgs {
+    /// The parameter to solve for.
+    #[arg(value_enum)]
+    pub parameter: design_cli::ParamArg,
+    /// The cutoff flux Q_c the design must have (e.g. 25mL/min).
+    #[arg(long, allow_hyphen_values = true)]
+    pub target: String,
+    #[command(flatten)]
+    pub design: design_cli::DesignArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct VerifyArgs {
+    #[command(flatten)]
+    pub design: design_cli::DesignArgs,
+    /// Mesh of the solve (the error estimate uses the next finer one).
+    #[arg(long, default_value = "default")]
+    pub mesh: String,
+    /// Also run the time evolution at 1.05 Q_c and report the choke time.
+    #[arg(long)]
+    pub transient: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct TableArgs {
+    /// Directory the three files are written to.
+    #[arg(long, default_value = "data")]
+    pub out: std::path::PathBuf,
+    /// Mesh of every solve (the error estimate uses the next finer one).
+    #[arg(long, default_value = "default")]
+    pub mesh: String,
+    /// No progress on stderr.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Generate the compressible-slab tables instead (shift of C with kappa = G/K and
+    /// the critical compressibility kappa*(A)); a few minutes on 2 cores.
+    #[arg(long)]
+    pub compressible: bool,
+}
+
+/// What every solver command needs: the slab and the mesh.
+#[derive(Debug, Args)]
+pub struct SlabArgs {
+    /// Slab aspect ratio A = R_o/d, or `inf` for the 2D rim boundary layer.
+    #[arg(long, value_name = "A", allow_negative_numbers = true)]
+    pub aspect: String,
+    /// Mesh: coarse, default, fine, xfine, or a mapped spacing in [0.02, 1]
+    /// [default: default; for convergence, the first (coarsest) mesh: coarse].
+    #[arg(long)]
+    pub mesh: Option<String>,
+    /// Far-field truncation length of the 2D boundary layer (slab depths; A = inf only).
+    #[arg(long, value_name = "L", allow_negative_numbers = true)]
+    pub far_field: Option<f64>,
+    /// Slab compressibility kappa = G/K (shear over bulk modulus) in [0, 0.1]
+    /// [default: 0, incompressible]. Finite A only.
+    #[arg(
+        long,
+        value_name = "KAPPA",
+        allow_negative_numbers = true,
+        conflicts_with = "poisson"
+    )]
+    pub compressibility: Option<f64>,
+    /// Poisson ratio of the slab in [0.4516, 0.5], instead of --compressibility.
+    #[arg(long, value_name = "NU", allow_negative_numbers = true)]
+    pub poisson: Option<f64>,
+}
+
+impl SlabArgs {
+    pub fn geometry(&self) -> Result<Geometry, SolverError> {
+        let (lo, hi) = softfuse_solver::mesh::ASPECT_RATIO_RANGE;
+        let aspect: AspectRatio =
+            self.aspect
+                .parse()
+                .map_err(|e: AspectParseError| SolverError::Unparsable {
+                    name: "aspect",
+                    given: e.given,
+                    accepted: format!("a number in [{lo}, {hi}] or inf"),
+                })?;
+        let AspectRatio::Finite(value) = aspect else {
+            return Geometry::boundary_layer(self.far_field.unwrap_or(DEFAULT_FAR_FIELD_LENGTH));
+        };
+        if self.far_field.is_some() {
+            return Err(SolverError::InvalidParameter {
+                name: "far-field",
+                value: self.far_field.unwrap_or(f64::NAN),
+                accepted: "no value unless --aspect inf (the cell is bounded by its wall)".into(),
+            });
+        }
+        Geometry::axisymmetric(value)
+    }
+
+    pub fn mesh(&self, default: &str) -> Result<MeshSpec, SolverError> {
+        MeshSpec::parse(self.mesh.as_deref().unwrap_or(default).trim())
+    }
+
+    pub fn slab(&self) -> Result<Slab, SolverError> {
+        match (self.compressibility, self.poisson) {
+            (Some(kappa), _) => Slab::compressible(kappa),
+            (None, Some(nu)) => Slab::from_poisson(nu),
+            (None, None) => Ok(Slab::INCOMPRESSIBLE),
+        }
+    }
+
+    /// The steady problem these arguments describe, on `default` unless `--mesh` is given.
+    pub fn problem(&self, default: &str) -> Result<SteadyProblem, SolverError> {
+        // Check every argument before paying for the factorisation.
+        let (geometry, slab, mesh) = (self.geometry()?, self.slab()?, self.mesh(default)?);
+        SteadyProblem::compressible(geometry, slab, mesh)
+    }
+}
+
+#[derive(Debug, Args)]
+pub struct FoldArgs {
+    #[command(flatten)]
+    pub slab: SlabArgs,
+    /// Print one JSON object instead of text.
+    #[arg(long)]
+    pub json: bool,
+    /// Report the wall time of each phase.
+    #[arg(long)]
+    pub timing: bool,
+    /// Skip the error estimate (the solve on the next finer mesh); c_err is then null.
+    #[arg(long)]
+    pub no_error: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct BranchArgs {
+    #[command(flatten)]
+    pub slab: SlabArgs,
+    /// Trace until the bulge height (units of b) reaches this value.
+    #[arg(long, default_value_t = 0.85, allow_negative_numbers = true)]
+    pub max_bulge: f64,
+    /// Print CSV (header + one row per branch point).
+    #[arg(long, conflicts_with = "json")]
+    pub csv: bool,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct CriticalCompressibilityArgs {
+    /// Slab aspect ratio A = R_o/d (finite).
+    #[arg(long, value_name = "A", allow_negative_numbers = true)]
+    pub aspect: String,
+    /// Mesh (the error bar uses the next finer one) [default: default].
+    #[arg(long)]
+    pub mesh: Option<String>,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct ConvergenceArgs {
+    #[command(flatten)]
+    pub slab: SlabArgs,
+    /// Number of nested meshes, each with half the spacing of the one before.
+    #[arg(long, default_value_t = 4)]
+    pub levels: usize,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}

@@ -1,0 +1,297 @@
+//! The `DesignReport`: the one JSON schema of a design's result (what `softfuse --json`
+//! prints and the TUI exports), and how it is built from an evaluated query.
+
+use crate::calc::{self, Cutoff, Design, Operating, Param, Sizing, ToleranceBand};
+use crate::checks::{self, Warning};
+use crate::query::{Query, Source};
+use crate::units::Kind;
+use crate::verify::{TransientCheck, Verification};
+use serde::Serialize;
+use softfuse_surrogate::Surrogate;
+
+/// A value with its unit, as reported.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Valued {
+    pub value: f64,
+    pub unit: &'static str,
+}
+
+fn si(kind: Kind, value: f64) -> Valued {
+    Valued {
+        value,
+        unit: kind.si_unit(),
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct InputReport {
+    pub value: f64,
+    pub unit: &'static str,
+    pub source: Source,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub material: Option<&'static str>,
+    /// A fluid by composition and temperature, described with its sources.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fluid: Option<String>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Inputs {
+    pub radius: InputReport,
+    pub depth: InputReport,
+    pub gap: InputReport,
+    pub modulus: InputReport,
+    pub viscosity: InputReport,
+    pub density: Valued,
+    pub inlet_radius: Valued,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub preset: Option<&'static str>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SolvedReport {
+    pub parameter: Param,
+    pub value: f64,
+    pub unit: &'static str,
+    pub target_flux: Valued,
+    /// Other values giving the same target (radius: Q_c is not monotone in R_o).
+    pub alternatives: Vec<f64>,
+    pub method: &'static str,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CriticalConstantReport {
+    pub value: f64,
+    pub error: f64,
+    pub fit_error: f64,
+    pub table_error: f64,
+    pub valid_aspect_min: f64,
+    /// Below this A the deep-slab limit `C = K/A^2` is used.
+    pub tabulated_aspect_min: f64,
+    pub valid_aspect_max: softfuse_solver::AspectRatio,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Sensitivities {
+    pub radius: f64,
+    pub depth: f64,
+    pub gap: f64,
+    pub modulus: f64,
+    pub viscosity: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct OperatingReport {
+    pub flux: Valued,
+    pub fsi_parameter: f64,
+    pub rim_flux: f64,
+    pub flux_ratio: f64,
+    pub chokes: bool,
+    pub bulge_height: Option<Valued>,
+    pub min_gap: Option<Valued>,
+    pub min_gap_error: Option<Valued>,
+    pub inlet_pressure_rigid: Valued,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ToleranceEntry {
+    pub parameter: Param,
+    pub low: f64,
+    pub high: f64,
+    pub unit: &'static str,
+    pub source: &'static str,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ToleranceReport {
+    pub tolerances: Vec<ToleranceEntry>,
+    /// The slab's bulk response over its tolerance: `(stiffest, softest)`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub slab: Option<(crate::calc::SlabMaterial, crate::calc::SlabMaterial)>,
+    pub critical_flux_min: Valued,
+    pub critical_flux_max: Valued,
+    pub rated_flux: Valued,
+    pub guaranteed_choke_flux: Valued,
+    pub evaluations: usize,
+}
+
+/// The full result of a query: what `--json` prints and the TUI exports.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DesignReport {
+    pub softfuse_version: &'static str,
+    pub units: &'static str,
+    pub inputs: Inputs,
+    pub solved_for: Option<SolvedReport>,
+    pub aspect_ratio: f64,
+    pub critical_constant: CriticalConstantReport,
+    /// `Q_c*`.
+    pub flux_scale: Valued,
+    /// `Q_c` and its band from the surrogate.
+    pub critical_flux: Valued,
+    pub critical_flux_error: Valued,
+    pub dlnc_dlna: f64,
+    /// `dln Q_c/dln x`.
+    pub sensitivities: Sensitivities,
+    /// The solver's time unit `12 mu d^3/(G b^3)`.
+    pub time_scale: Valued,
+    pub operating_point: Option<OperatingReport>,
+    pub tolerance: Option<ToleranceReport>,
+    pub verification: Option<Verification>,
+    /// A time run at an overload (`softfuse verify --transient`).
+    pub transient: Option<TransientCheck>,
+    /// The slab's bulk response and what it does to C.
+    pub compressibility: CompressibilityReport,
+    pub warnings: Vec<Warning>,
+    pub notes: Vec<String>,
+}
+
+/// What the cutoff assumed about the slab's bulk response.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CompressibilityReport {
+    /// As given (`incompressible` when nothing was given).
+    pub slab: crate::calc::SlabMaterial,
+    /// `kappa = G/K` used.
+    pub kappa: f64,
+    /// `delta = C(A, kappa)/C(A, 0) - 1` and its band (0 when incompressible).
+    pub shift: f64,
+    pub shift_error: f64,
+    /// `kappa*(A)`: the compressibility beyond which there is no cutoff (null below the
+    /// compressible table's aspect ratios).
+    pub kappa_star: Option<f64>,
+}
+
+/// What a report is made from: the query and everything evaluated for it.
+pub(crate) struct ReportInputs<'a> {
+    pub(crate) q: &'a Query,
+    pub(crate) design: &'a Design,
+    pub(crate) cut: &'a Cutoff,
+    pub(crate) sizing: Option<&'a Sizing>,
+    pub(crate) operating: Option<&'a Operating>,
+    pub(crate) band: Option<&'a ToleranceBand>,
+    pub(crate) density: f64,
+    pub(crate) inlet: f64,
+}
+
+pub(crate) fn build_report(
+    r: ReportInputs<'_>,
+    s: &Surrogate,
+    warnings: Vec<Warning>,
+) -> DesignReport {
+    let ReportInputs {
+        q,
+        design,
+        cut,
+        sizing,
+        operating,
+        band,
+        density,
+        inlet,
+    } = r;
+    let input = |p: Param| {
+        let f = q.field(p);
+        InputReport {
+            value: design.get(p),
+            unit: p.kind().si_unit(),
+            source: if Some(p) == q.solve_for {
+                Source::Solved
+            } else {
+                f.map_or(Source::Given, |f| f.source)
+            },
+            material: f.and_then(|f| f.material).map(|m| m.name.as_str()),
+            fluid: f.and_then(|f| f.mixture).map(|m| m.describe()),
+        }
+    };
+    let sens = calc::sensitivities(cut);
+    let sv = |p: Param| sens.iter().find(|(q, _)| *q == p).map_or(0.0, |x| x.1);
+    DesignReport {
+        softfuse_version: env!("CARGO_PKG_VERSION"),
+        units: "SI: m, Pa, Pa.s, m^3/s, s, kg/m^3",
+        inputs: Inputs {
+            radius: input(Param::Radius),
+            depth: input(Param::Depth),
+            gap: input(Param::Gap),
+            modulus: input(Param::Modulus),
+            viscosity: input(Param::Viscosity),
+            density: si(Kind::Density, density),
+            inlet_radius: si(Kind::Length, inlet),
+            preset: q.preset.map(|p| p.name),
+        },
+        solved_for: sizing.map(|z| SolvedReport {
+            parameter: z.parameter,
+            value: z.value,
+            unit: z.parameter.kind().si_unit(),
+            target_flux: si(Kind::Flux, z.target),
+            alternatives: z.alternatives.clone(),
+            method: z.method,
+        }),
+        aspect_ratio: cut.aspect_ratio,
+        critical_constant: CriticalConstantReport {
+            value: cut.critical_constant.value,
+            error: cut.critical_constant.error,
+            fit_error: cut.critical_constant.fit_error,
+            table_error: cut.critical_constant.table_error,
+            valid_aspect_min: 0.0,
+            tabulated_aspect_min: s.min_aspect(),
+            valid_aspect_max: softfuse_solver::AspectRatio::TwoDimensional,
+        },
+        flux_scale: si(Kind::Flux, cut.flux_scale),
+        critical_flux: si(Kind::Flux, cut.critical_flux),
+        critical_flux_error: si(Kind::Flux, cut.critical_flux_error),
+        dlnc_dlna: cut.log_slope,
+        sensitivities: Sensitivities {
+            radius: sv(Param::Radius),
+            depth: sv(Param::Depth),
+            gap: sv(Param::Gap),
+            modulus: sv(Param::Modulus),
+            viscosity: sv(Param::Viscosity),
+        },
+        time_scale: Valued {
+            value: design.time_scale(),
+            unit: "s",
+        },
+        operating_point: operating.map(|o| OperatingReport {
+            flux: si(Kind::Flux, o.flux),
+            fsi_parameter: o.fsi_parameter,
+            rim_flux: o.rim_flux,
+            flux_ratio: o.flux_ratio,
+            chokes: o.chokes,
+            bulge_height: o.bulge_height.map(|v| si(Kind::Length, v)),
+            min_gap: o.min_gap.map(|v| si(Kind::Length, v)),
+            min_gap_error: o.min_gap_error.map(|v| si(Kind::Length, v)),
+            inlet_pressure_rigid: si(Kind::Pressure, o.inlet_pressure_rigid),
+        }),
+        tolerance: band.map(|b| ToleranceReport {
+            slab: b.slab,
+            tolerances: b
+                .tolerances
+                .iter()
+                .map(|t| ToleranceEntry {
+                    parameter: t.parameter,
+                    low: t.low,
+                    high: t.high,
+                    unit: t.parameter.kind().si_unit(),
+                    source: t.source,
+                })
+                .collect(),
+            critical_flux_min: si(Kind::Flux, b.critical_flux_min),
+            critical_flux_max: si(Kind::Flux, b.critical_flux_max),
+            rated_flux: si(Kind::Flux, b.rated_flux),
+            guaranteed_choke_flux: si(Kind::Flux, b.guaranteed_choke_flux),
+            evaluations: b.evaluations,
+        }),
+        verification: None,
+        transient: None,
+        compressibility: CompressibilityReport {
+            slab: design.slab,
+            kappa: cut.compressibility,
+            shift: cut.compressibility_shift.map_or(0.0, |s| s.delta),
+            shift_error: cut.compressibility_shift.map_or(0.0, |s| s.error),
+            kappa_star: {
+                let t = softfuse_surrogate::compressibility::embedded();
+                (cut.aspect_ratio >= t.aspect_range().0).then(|| t.critical(cut.aspect_ratio).0)
+            },
+        },
+        warnings,
+        notes: checks::notes(),
+    }
+}

@@ -1,0 +1,178 @@
+//! The background jobs of the TUI as the app sees them: starting, polling and cancelling
+//! the verification, the time run and the profile solve (the threads themselves are in
+//! `worker`), and what each job's messages do to the state.
+
+use super::*;
+
+impl App {
+    /// Takes in what the background jobs have sent since the last call.
+    pub fn poll_workers(&mut self) {
+        self.poll_transient();
+        while let Some(r) = self.profile_worker.try_recv() {
+            if r.generation == self.profile_generation {
+                self.profile = match r.result {
+                    Ok(p) => ProfileState::Ready(Box::new(p)),
+                    Err(e) => ProfileState::Unavailable(e),
+                };
+            }
+        }
+        let mut finished = None;
+        if let VerifyState::Running {
+            job,
+            progress,
+            label,
+        } = &mut self.verify
+        {
+            while let Some(m) = job.try_recv() {
+                match m {
+                    VerifyMessage::Progress(p) => {
+                        let (frac, text) = progress_of(p);
+                        *progress = frac.max(*progress);
+                        *label = text;
+                    }
+                    VerifyMessage::Done(r) => finished = Some(r),
+                }
+            }
+        }
+        if let Some(r) = finished {
+            self.verify = match r {
+                Ok(v) => {
+                    self.notice = Some(Notice::Info(format!(
+                        "verified in {:.2} s: solver C(A) = {:.6} vs surrogate {:.6}",
+                        v.seconds, v.solver_c, v.surrogate_c
+                    )));
+                    VerifyState::Done(Box::new(v))
+                }
+                Err(e) => VerifyState::Failed(e),
+            };
+        }
+    }
+
+    /// Whether a background job is still working (tests wait on this).
+    pub fn busy(&self) -> bool {
+        matches!(self.verify, VerifyState::Running { .. })
+            || matches!(self.transient, TransientState::Running { .. })
+            || self.profile == ProfileState::Computing
+    }
+
+    pub(super) fn poll_transient(&mut self) {
+        let mut finished = None;
+        if let TransientState::Running { job, time, min_gap } = &mut self.transient {
+            while let Some(m) = job.try_recv() {
+                match m {
+                    TransientMessage::Progress {
+                        time: t,
+                        min_gap: g,
+                    } => {
+                        *time = t;
+                        *min_gap = g;
+                    }
+                    TransientMessage::Done(r) => finished = Some(r),
+                }
+            }
+        }
+        if let Some(r) = finished {
+            self.transient = match r {
+                Ok(c) => {
+                    self.notice = Some(Notice::Info(format!(
+                        "time run: chokes after {:.4} s at {:.2} Q_c ({} steps, {:.2} s)",
+                        c.choke_time, c.flux_ratio, c.steps, c.seconds
+                    )));
+                    TransientState::Done(Box::new(c))
+                }
+                Err(e) => TransientState::Failed(e),
+            };
+        }
+    }
+
+    pub(super) fn start_transient(&mut self) {
+        if matches!(self.transient, TransientState::Running { .. }) {
+            self.notice = Some(Notice::Info("time run already running (F8 cancels)".into()));
+            return;
+        }
+        if let Some((design, aspect)) = self.solvable("cannot run") {
+            self.transient_aspect = Some(aspect);
+            self.transient = TransientState::Running {
+                job: TransientJob::spawn(design, self.transient_mesh, TRANSIENT_FLUX_RATIO),
+                time: 0.0,
+                min_gap: 1.0,
+            };
+            self.notice = Some(Notice::Info(format!(
+                "time run at {TRANSIENT_FLUX_RATIO} Q_c from the undeformed cell..."
+            )));
+        }
+    }
+
+    /// The current design and its A if the full solver may run on it; otherwise the
+    /// message line says why (`refusal` prefixes an evaluation error).
+    pub(super) fn solvable(&mut self, refusal: &str) -> Option<(Design, f64)> {
+        let problem = match &self.evaluation {
+            Ok(ev) => match too_long_for_the_ui(ev.cutoff.aspect_ratio) {
+                None => return Some((ev.design, ev.cutoff.aspect_ratio)),
+                Some(why) => why,
+            },
+            Err(e) => format!("{refusal}: {e}"),
+        };
+        self.notice = Some(Notice::Error(problem));
+        None
+    }
+
+    pub(super) fn start_verify(&mut self) {
+        if matches!(self.verify, VerifyState::Running { .. }) {
+            self.notice = Some(Notice::Info(
+                "verification already running (F8 cancels)".into(),
+            ));
+            return;
+        }
+        if let Some((design, aspect)) = self.solvable("cannot verify") {
+            self.verified_aspect = Some(aspect);
+            self.verify = VerifyState::Running {
+                job: VerifyJob::spawn(design, self.verify_mesh),
+                progress: 0.0,
+                label: "starting".into(),
+            };
+            self.notice = Some(Notice::Info("verifying with the full solver...".into()));
+        }
+    }
+
+    pub(super) fn cancel_verify(&mut self) {
+        let mut cancelled = false;
+        if let VerifyState::Running { job, .. } = &self.verify {
+            job.cancel();
+            self.verify = VerifyState::Failed("cancelled".into());
+            cancelled = true;
+        }
+        if let TransientState::Running { job, .. } = &self.transient {
+            job.cancel();
+            self.transient = TransientState::Failed("cancelled".into());
+            cancelled = true;
+        }
+        self.notice = Some(Notice::Info(if cancelled {
+            "verification cancelled".into()
+        } else {
+            "no verification is running".into()
+        }));
+    }
+}
+
+/// Fraction done and a label for a verification progress message: stage 1 (default
+/// mesh) is about a fifth of the work, stage 2 (the finer mesh) the rest.
+pub(super) fn progress_of(p: VerifyProgress) -> (f64, String) {
+    let (stage, within, what) = match p {
+        VerifyProgress::Factorising { stage } => (stage, 0.0, "factorising".to_string()),
+        VerifyProgress::Branch {
+            stage,
+            bulge_height,
+        } => (
+            stage,
+            // The fold lies near beta ~ 0.67 for every A.
+            0.3 + 0.7 * (bulge_height / 0.67).min(1.0),
+            format!("branch, bulge {bulge_height:.2} b"),
+        ),
+    };
+    let (start, width) = if stage == 1 { (0.0, 0.2) } else { (0.2, 0.8) };
+    (
+        start + width * within,
+        format!("verify mesh {stage}/2: {what}"),
+    )
+}
