@@ -1,7 +1,7 @@
 //! Every key binding and the texts that describe them, in one place.
 
 /// The status line (fits 80 columns).
-pub const STATUS: &str = " ↑↓ field  F2 solve-for  F5 verify  F4 export  F7 chart  ? help  q quit";
+pub const STATUS: &str = " ↑↓ field  F2 solve-for  F5 verify  F4 export  F7 chart  F1 help  Esc,q quit";
 
 /// The help screen.
 pub const HELP: &[&str] = &[
@@ -18,11 +18,12 @@ pub const HELP: &[&str] = &[
     "  F8  or Ctrl-X                cancel the verification or time run",
     "  F7  or Ctrl-G                next chart (narrow terminals)",
     "  F4  or Ctrl-E                export design + results as JSON",
-    "                               (softfuse-design.json, as softfuse --json)",
-    "  ?  or F1                     this help (Esc closes it)",
-    "  q  Esc  Ctrl-C               quit",
+    "                               (softfuse-design.json; never overwrites)",
+    "  F1  (? on 'solve for')       this help (Esc closes it)",
+    "  Esc                          leave the field (typed keys are text)",
+    "  q on 'solve for', Ctrl-C     quit (asks once if not exported)",
     "",
     "Values take units: 30mm, 100um, 880Pa, 1.2kPa, 1mPa.s, 20mL/min;",
     "modulus may be sylgard527, viscosity water or glycerol (their ranges",
-    "become tolerances). Tolerances: gap=5um, modulus=10%.",
+    "become tolerances). Tolerances: gap=5um, modulus=10%, gap=±5um.",
 ];

@@ -201,6 +201,15 @@ fn draw_results(frame: &mut Frame, app: &App, area: Rect) {
         }
         Ok(ev) => {
             let r = &ev.report;
+            // A field the design does without (a bad tolerance) is shown first.
+            for f in FieldId::ALL {
+                if let Some(err) = app.field_error(f) {
+                    lines.push(Line::styled(
+                        format!("✗ {err} (evaluated without it)"),
+                        Style::default().fg(Color::Red),
+                    ));
+                }
+            }
             if let Some(z) = &ev.sizing {
                 lines.push(Line::from(vec![
                     Span::raw(format!(
@@ -262,16 +271,21 @@ fn draw_results(frame: &mut Frame, app: &App, area: Rect) {
             }
             match &app.verify {
                 VerifyState::Done(v) => {
-                    let current = app.verified_aspect == Some(ev.cutoff.aspect_ratio);
+                    let current = app.verification_is_current();
                     lines.push(Line::styled(
                         format!(
-                            "solver C = {:.6} ± {:.1e} ({} mesh), surrogate − solver = {:+.1e} {}{}",
+                            "solver C = {:.6} ± {:.1e} ({} mesh, error bar from the {} mesh), surrogate − solver = {:+.1e} {}{}",
                             v.solver_c,
                             v.solver_c_error,
                             v.reference_mesh,
+                            v.mesh,
                             v.difference,
                             if v.agrees { "✓" } else { "✗ DISAGREE" },
-                            if current { "" } else { " (earlier design)" }
+                            if current {
+                                ""
+                            } else {
+                                " — STALE: for an earlier A or slab (F5 reruns)"
+                            }
                         ),
                         Style::default().fg(if v.agrees { Color::Green } else { Color::Red }),
                     ));
@@ -286,13 +300,17 @@ fn draw_results(frame: &mut Frame, app: &App, area: Rect) {
             }
             match &app.transient {
                 TransientState::Done(t) => {
-                    let current = app.transient_aspect == Some(ev.cutoff.aspect_ratio);
+                    let current = app.transient_is_current();
                     lines.push(Line::raw(format!(
                         "at {:.2} Q_c chokes after {} s ({} t*){}",
                         t.flux_ratio,
                         units::significant(t.choke_time, 4),
                         units::significant(t.choke_time_scaled, 4),
-                        if current { "" } else { " (earlier design)" }
+                        if current {
+                            ""
+                        } else {
+                            " — STALE: for an earlier design (F6 reruns)"
+                        }
                     )));
                 }
                 TransientState::Failed(e) => {
@@ -605,7 +623,7 @@ fn draw_help(frame: &mut Frame, area: Rect) {
     frame.render_widget(Clear, popup);
     let lines: Vec<Line> = HELP.iter().map(|l| Line::raw(*l)).collect();
     frame.render_widget(
-        Paragraph::new(lines).block(Block::bordered().title(" Help (? or Esc closes) ")),
+        Paragraph::new(lines).block(Block::bordered().title(" Help (F1 or Esc closes) ")),
         popup,
     );
 }

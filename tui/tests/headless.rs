@@ -90,7 +90,7 @@ fn first_screen_shows_the_default_design_and_its_cutoff() {
     assert!(t.contains("A = 15.000"), "{t}");
     assert!(t.contains("min gap"), "{t}");
     assert!(t.contains("deflection -w/b vs r/R_o"), "{t}");
-    assert!(t.contains("? help") && t.contains("q quit"), "{t}");
+    assert!(t.contains("F1 help") && t.contains("Esc,q quit"), "{t}");
     // The profile arrived: its legend names the minimum gap.
     assert!(t.contains("min gap 0.7"), "{t}");
 }
@@ -121,7 +121,8 @@ fn switching_the_solve_for_target_turns_the_field_into_an_output() {
     let mut app = test_app();
     let s = softfuse_design::surrogate::embedded();
     // Each step solves for the next parameter at a new target; the previously solved
-    // value stays in its field as an input.
+    // field gets the user's own text back (see
+    // `cycling_solve_for_keeps_what_the_user_typed`).
     for (k, (expected, param)) in [
         ("gap", Param::Gap),
         ("depth", Param::Depth),
@@ -159,7 +160,7 @@ fn switching_the_solve_for_target_turns_the_field_into_an_output() {
             "{t}"
         );
     }
-    // Back to the forward calculation: the last solved radius stays as an input.
+    // Back to the forward calculation.
     key(&mut app, KeyCode::F(2));
     assert_eq!(app.solve_for, None);
     assert!(text(&app).contains("computing Q_c"));
@@ -231,7 +232,7 @@ fn garbage_pastes_and_held_keys_keep_the_ui_working() {
 #[test]
 fn help_lists_every_key_and_closes() {
     let mut app = test_app();
-    key(&mut app, KeyCode::Char('?'));
+    key(&mut app, KeyCode::F(1));
     let t = text(&app);
     for k in [
         "F2",
@@ -240,14 +241,15 @@ fn help_lists_every_key_and_closes() {
         "F7",
         "F4",
         "Ctrl-U",
-        "q  Esc  Ctrl-C",
+        "q on 'solve for', Ctrl-C",
+        "leave the field",
         "Help",
     ] {
         assert!(t.contains(k), "{k} not in help:\n{t}");
     }
     key(&mut app, KeyCode::Esc);
     assert!(!app.quit && !app.show_help);
-    assert!(!text(&app).contains("Help (? or Esc closes)"));
+    assert!(!text(&app).contains("Help (F1 or Esc closes)"));
 }
 
 #[test]
@@ -319,16 +321,228 @@ fn export_writes_the_clis_json_schema() {
     assert!(text(&app).contains("exported the design to"));
 }
 
+/// Issue 10, item 9: an export never overwrites a file; it goes to a numbered name beside
+/// it and the message gives the full path.
+#[test]
+fn export_never_overwrites() {
+    let dir = std::env::temp_dir().join(format!("softfuse-export-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("design.json");
+    std::fs::write(&path, "keep me").unwrap();
+    let mut app = test_app();
+    app.export_path = path.clone();
+    key(&mut app, KeyCode::F(4));
+    assert_eq!(std::fs::read_to_string(&path).unwrap(), "keep me");
+    let second = dir.join("design-2.json");
+    assert_eq!(app.last_export.as_deref(), Some(second.as_path()));
+    assert!(
+        std::fs::read_to_string(&second)
+            .unwrap()
+            .contains("critical_flux")
+    );
+    let t = screen(&app, 200, 30).join("\n");
+    assert!(t.contains(&second.display().to_string()), "{t}");
+    key(&mut app, KeyCode::F(4));
+    assert!(dir.join("design-3.json").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn quit_keys() {
-    for k in [KeyCode::Char('q'), KeyCode::Esc] {
-        let mut app = test_app();
-        key(&mut app, k);
-        assert!(app.quit);
-    }
+    // On the solve-for row (no field being edited) q quits; Ctrl-C quits from anywhere;
+    // Esc never quits. With the design as started there is nothing to lose.
+    let mut app = test_app();
+    app.focus = 0;
+    key(&mut app, KeyCode::Char('q'));
+    assert!(app.quit);
     let mut app = test_app();
     ctrl(&mut app, 'c');
     assert!(app.quit);
+    let mut app = test_app();
+    key(&mut app, KeyCode::Esc);
+    key(&mut app, KeyCode::Esc);
+    assert!(!app.quit);
+    assert_eq!(app.focus, 0, "Esc leaves the field");
+}
+
+/// Issue 10, item 2: keys typed into a field are text, Esc leaves editing or closes the
+/// help and never quits, and quitting with unexported changes asks once.
+#[test]
+fn q_in_a_field_is_text_and_quitting_never_loses_work_silently() {
+    let mut app = test_app();
+    app.focus = 8; // tolerances
+    assert_eq!(app.focused_field(), Some(FieldId::Tolerances));
+    type_str(&mut app, "viscosity=q?");
+    assert!(!app.quit, "typing q quit the program");
+    assert!(!app.show_help, "typing ? opened the help");
+    assert_eq!(app.input(FieldId::Tolerances).text, "viscosity=q?");
+    // Help opens with F1 and Esc closes it; a second Esc only leaves the field.
+    key(&mut app, KeyCode::F(1));
+    assert!(app.show_help);
+    key(&mut app, KeyCode::Esc);
+    assert!(!app.show_help && !app.quit);
+    key(&mut app, KeyCode::Esc);
+    assert!(!app.quit);
+    assert_eq!(app.focus, 0);
+    // The form changed since it was started: q asks once, then quits.
+    key(&mut app, KeyCode::Char('q'));
+    assert!(!app.quit);
+    assert!(
+        text(&app).contains("changed since the last export"),
+        "{}",
+        text(&app)
+    );
+    key(&mut app, KeyCode::Char('q'));
+    assert!(app.quit);
+    // After an export nothing is lost: q quits at once.
+    let mut app = test_app();
+    app.export_path =
+        std::env::temp_dir().join(format!("softfuse-quit-{}.json", std::process::id()));
+    app.focus = 3;
+    clear_field(&mut app);
+    type_str(&mut app, "120um");
+    key(&mut app, KeyCode::F(4));
+    app.focus = 0;
+    key(&mut app, KeyCode::Char('q'));
+    assert!(app.quit);
+    let _ = std::fs::remove_file(&app.export_path);
+}
+
+/// Issue 10, item 3: a field the user typed keeps the user's text through solve-for
+/// cycling; the solved value is shown as solved and never becomes an input.
+#[test]
+fn cycling_solve_for_keeps_what_the_user_typed() {
+    let mut app = test_app();
+    let typed: Vec<String> = FieldId::ALL
+        .iter()
+        .map(|f| app.input(*f).text.clone())
+        .collect();
+    app.focus = 0;
+    // Round the whole cycle of solve-for targets both ways.
+    for _ in 0..6 {
+        key(&mut app, KeyCode::Right);
+    }
+    for _ in 0..9 {
+        key(&mut app, KeyCode::Left);
+    }
+    assert_eq!(
+        app.solve_for,
+        Some(Param::Modulus),
+        "three to the left of Q_c"
+    );
+    for (f, t) in FieldId::ALL.iter().zip(&typed) {
+        if app.is_solved(*f) {
+            assert_ne!(
+                &app.input(*f).text,
+                t,
+                "the solved field shows the solved value"
+            );
+        } else {
+            assert_eq!(&app.input(*f).text, t, "{f:?} lost what the user typed");
+        }
+    }
+    // Back to Q_c: every field is exactly as typed, and the export says so.
+    for _ in 0..3 {
+        key(&mut app, KeyCode::Right);
+    }
+    assert_eq!(app.solve_for, None);
+    for (f, t) in FieldId::ALL.iter().zip(&typed) {
+        assert_eq!(&app.input(*f).text, t, "{f:?}");
+    }
+    let v: serde_json::Value = serde_json::from_str(&app.report_json().unwrap()).unwrap();
+    assert_eq!(v["inputs"]["depth"]["value"], 0.002);
+    assert_eq!(v["inputs"]["depth"]["source"], "given");
+}
+
+/// Issue 10, item 1: a result of the full solver belongs to the design it was computed
+/// for. The time run's seconds depend on every input; the verification of C on A and the
+/// slab only. A stale result is marked on screen and left out of the export.
+#[test]
+fn full_solver_results_are_marked_stale_when_their_design_changes() {
+    let mut app = test_app();
+    key(&mut app, KeyCode::F(6));
+    key(&mut app, KeyCode::F(5));
+    wait(&mut app);
+    let t = text(&app);
+    assert!(t.contains("chokes after") && !t.contains("STALE"), "{t}");
+    let v: serde_json::Value = serde_json::from_str(&app.report_json().unwrap()).unwrap();
+    assert!(v["transient"].is_object() && v["verification"].is_object());
+    assert_eq!(v["transient"]["time_scale"], v["time_scale"]["value"]);
+    // A new gap: the choke time (in seconds) is stale, the verification of C(A) is not.
+    app.focus = 3;
+    clear_field(&mut app);
+    type_str(&mut app, "50um");
+    let t = screen(&app, 250, 40).join("\n");
+    assert!(t.contains("STALE: for an earlier design"), "{t}");
+    assert!(!t.contains("STALE: for an earlier A"), "{t}");
+    let v: serde_json::Value = serde_json::from_str(&app.report_json().unwrap()).unwrap();
+    assert!(
+        v["transient"].is_null(),
+        "the export mixed designs: {}",
+        v["transient"]
+    );
+    assert!(v["verification"].is_object());
+    // A new radius changes A: the verification is stale too.
+    app.focus = 1;
+    clear_field(&mut app);
+    type_str(&mut app, "25mm");
+    let t = screen(&app, 250, 40).join("\n");
+    assert!(t.contains("STALE: for an earlier A"), "{t}");
+    let v: serde_json::Value = serde_json::from_str(&app.report_json().unwrap()).unwrap();
+    assert!(v["verification"].is_null() && v["transient"].is_null());
+}
+
+/// Issue 10, item 4: the screen says exactly what the verification ran, and the export
+/// agrees with it.
+#[test]
+fn verify_says_which_meshes_it_ran() {
+    let mut app = test_app();
+    key(&mut app, KeyCode::F(5));
+    wait(&mut app);
+    let t = screen(&app, 250, 40).join("\n");
+    let v: serde_json::Value = serde_json::from_str(&app.report_json().unwrap()).unwrap();
+    let (mesh, reference) = (
+        v["verification"]["mesh"].as_str().unwrap().to_string(),
+        v["verification"]["reference_mesh"]
+            .as_str()
+            .unwrap()
+            .to_string(),
+    );
+    assert!(
+        t.contains(&format!(
+            "({reference} mesh, error bar from the {mesh} mesh)"
+        )),
+        "{t}"
+    );
+}
+
+/// Issue 10, item 6 (TUI): a tolerance on the solved parameter applies around the solved
+/// value, and a bad tolerance marks its field without blanking the results.
+#[test]
+fn tolerances_on_the_solved_parameter_and_bad_tolerances() {
+    let mut app = test_app();
+    key(&mut app, KeyCode::F(2)); // solve for the gap
+    assert_eq!(app.solve_for, Some(Param::Gap));
+    app.focus = 8;
+    type_str(&mut app, "gap=5um, modulus=10%");
+    let ev = app.evaluation.as_ref().expect("evaluates");
+    let band = ev.band.as_ref().expect("a tolerance band");
+    assert!(band.critical_flux_min < ev.cutoff.critical_flux);
+    let v: serde_json::Value = serde_json::from_str(&app.report_json().unwrap()).unwrap();
+    let gap_tol = &v["tolerance"]["tolerances"][0];
+    assert_eq!(gap_tol["parameter"], "gap", "{v}");
+    clear_field(&mut app);
+    type_str(&mut app, "gap=5um, modulus=lots");
+    assert!(app.field_error(FieldId::Tolerances).is_some());
+    assert!(
+        app.evaluation.is_ok(),
+        "one bad tolerance blanked the results"
+    );
+    let t = screen(&app, 250, 40).join("\n");
+    assert!(
+        t.contains("cutoff Q_c") && t.contains("evaluated without it"),
+        "{t}"
+    );
 }
 
 #[test]

@@ -115,14 +115,26 @@ fn scripted_session_start_edit_switch_verify_quit() {
     s.expect("solving for the gap", 5);
     s.expect("= 96.94", 5);
     // Help and back.
-    s.keys(&["?"]);
-    s.expect("Help (? or Esc closes)", 5);
+    s.keys(&["F1"]);
+    s.expect("Help (F1 or Esc closes)", 5);
     s.keys(&["Escape"]);
+    // A value containing q typed into a field is text: the program keeps running.
+    for _ in 0..5 {
+        s.keys(&["Down"]);
+    }
+    s.literal("viscosity=q");
+    let p = s.expect("viscosity=q", 5);
+    assert!(!p.contains("EXITED"), "typing q quit the program:\n{p}");
+    s.keys(&["C-u"]);
     // Verify with the full solver.
     s.keys(&["F5"]);
     s.expect("solver C = 1.365", 60);
     s.expect("✓", 5);
-    // Quit: the program exits 0 and the terminal is restored.
+    // Quit: Esc leaves the field, q asks once (the design changed and was not
+    // exported), q again exits 0 and the terminal is restored.
+    s.keys(&["Escape"]);
+    s.keys(&["q"]);
+    s.expect("changed since the last export", 5);
     s.keys(&["q"]);
     let p = s.expect("EXITED 0", 10);
     assert!(

@@ -2,7 +2,7 @@
 //! a [`Query`] for softfuse-design, and its report printed as text or JSON. No physics.
 
 use clap::{Args, ValueEnum};
-use softfuse_design::calc::{self, Param, SlabMaterial};
+use softfuse_design::calc::{Param, SlabMaterial};
 use softfuse_design::query::{self, Query};
 use softfuse_design::units::{self, Kind, UnitSystem};
 use softfuse_design::{DesignError, DesignReport, materials};
@@ -149,10 +149,7 @@ impl DesignArgs {
             q.flux = Some(units::parse("flux", Kind::Flux, f)?);
         }
         for t in &self.tol {
-            match calc::parse_slab_tolerance(t) {
-                Some(spec) => q.slab_tolerance = Some(spec?),
-                None => q.tolerances.push(calc::parse_tolerance(t)?),
-            }
+            query::add_tolerances(&mut q, t)?;
         }
         if let Some(r) = &self.inlet_radius {
             q.inlet_radius = Some(units::parse("inlet-radius", Kind::Length, r)?);

@@ -532,3 +532,86 @@ fn compressibility_and_fluid_inputs_at_their_edges_keep_the_contract() {
         }
     }
 }
+
+/// Issue 10, item 5: an operating flux above the rated flux (but below Q_c) is the
+/// warning a fuse designer needs most; above Q_c the cell chokes.
+#[test]
+fn operating_above_the_rated_flux_is_warned() {
+    let base = [
+        "qc",
+        "--radius",
+        "20mm",
+        "--depth",
+        "5mm",
+        "--gap",
+        "149.09um",
+        "--modulus",
+        "40kPa",
+        "--viscosity",
+        "1Pa.s",
+        "--tol",
+        "gap=5um",
+        "--tol",
+        "modulus=10%",
+        "--json",
+    ];
+    let warnings = |flux: &str| -> Vec<String> {
+        let o = succeeds(&[&base[..], &["--flux", flux]].concat());
+        let v: serde_json::Value = serde_json::from_str(&out(&o)).unwrap();
+        v["warnings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|w| w["code"].as_str().unwrap().to_string())
+            .collect()
+    };
+    let w = warnings("0.8mL/min");
+    assert!(w.contains(&"above_rated".to_string()), "{w:?}");
+    assert!(!w.contains(&"chokes".to_string()), "{w:?}");
+    let w = warnings("0.5mL/min");
+    assert!(!w.contains(&"above_rated".to_string()), "{w:?}");
+    let w = warnings("5mL/min");
+    assert!(w.contains(&"chokes".to_string()), "{w:?}");
+    // The text output says it too.
+    let o = succeeds(&[&base[..base.len() - 1], &["--flux", "0.8mL/min"]].concat());
+    assert!(out(&o).contains("above the rated flux"), "{}", out(&o));
+}
+
+/// Issue 10, item 6: a tolerance on the solved parameter applies around the solved
+/// value; `--tol` takes a comma list and `±`.
+#[test]
+fn a_tolerance_on_the_solved_parameter_applies_around_the_solved_value() {
+    let size = |tols: &[&str]| -> serde_json::Value {
+        let mut args = vec![
+            "size",
+            "gap",
+            "--target",
+            "25mL/min",
+            "--preset",
+            "pnas-small",
+            "--json",
+        ];
+        args.extend_from_slice(tols);
+        serde_json::from_str(&out(&succeeds(&args))).unwrap()
+    };
+    let v = size(&["--tol", "gap=5um", "--tol", "modulus=10%"]);
+    let gap = v["solved_for"]["value"].as_f64().unwrap();
+    let t = &v["tolerance"]["tolerances"];
+    let row = t
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["parameter"] == "gap")
+        .expect("the gap's tolerance is applied");
+    assert!(
+        (row["low"].as_f64().unwrap() - (gap - 5e-6)).abs() < 1e-12,
+        "{row}"
+    );
+    assert!(
+        (row["high"].as_f64().unwrap() - (gap + 5e-6)).abs() < 1e-12,
+        "{row}"
+    );
+    // One flag with a comma list, and `±`, give the same band.
+    let w = size(&["--tol", "gap=±5um,modulus=10%"]);
+    assert_eq!(w["tolerance"], v["tolerance"]);
+}

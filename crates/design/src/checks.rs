@@ -2,7 +2,7 @@
 //! strain and small deflection, the tabulated aspect ratios, negligible inertia, and
 //! the supply type. Each check returns a warning with a stable code.
 
-use crate::calc::{Cutoff, Design, Operating};
+use crate::calc::{Cutoff, Design, Operating, ToleranceBand};
 use crate::units::{self, Kind, UnitSystem};
 use serde::Serialize;
 use softfuse_surrogate::Surrogate;
@@ -117,12 +117,27 @@ pub fn check(
         w.push(Warning {
             code: "chokes",
             message: format!(
-                "the operating flux is {:.3} Q_c: no steady state exists, the cell chokes",
+                "the operating flux is {:.3} Q_c: no steady state exists, the cell chokes (the time to choke: `softfuse verify --transient`, or F6 in the TUI)",
                 o.flux_ratio
             ),
         });
     }
     w
+}
+
+/// An operating flux above the rated flux (the lowest cutoff the tolerances allow, less
+/// its band) but below Q_c: the nominal design holds, but within the tolerances the fuse
+/// may choke at its operating point. Above Q_c the `chokes` warning says more.
+pub fn above_rated(operating: Option<&Operating>, band: Option<&ToleranceBand>) -> Option<Warning> {
+    let (o, b) = (operating?, band?);
+    (!o.chokes && o.flux > b.rated_flux).then(|| Warning {
+        code: "above_rated",
+        message: format!(
+            "the operating flux {} is above the rated flux {} (the lowest cutoff within the tolerances, less its band): within the tolerances the fuse may choke at its operating point",
+            units::format(Kind::Flux, o.flux, UnitSystem::Engineering),
+            units::format(Kind::Flux, b.rated_flux, UnitSystem::Engineering),
+        ),
+    })
 }
 
 /// The slab's compressibility: what assuming incompressibility hides, or what the given

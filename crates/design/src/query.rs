@@ -132,6 +132,24 @@ pub fn parse_field(p: Param, text: &str) -> Result<Field, DesignError> {
     })
 }
 
+/// Adds the tolerances of `text` to `q`: one or a comma- (or semicolon-) separated list of
+/// `name=value` (`gap=5um, modulus=10%`, `gap=±5um`, `bulk-modulus=20%`,
+/// `poisson=0.00005`). The CLI's `--tol` flags and the TUI's tolerance field both come
+/// here.
+pub fn add_tolerances(q: &mut Query, text: &str) -> Result<(), DesignError> {
+    for t in text
+        .split([',', ';'])
+        .map(str::trim)
+        .filter(|t| !t.is_empty())
+    {
+        match crate::tolerance::parse_slab_tolerance(t) {
+            Some(spec) => q.slab_tolerance = Some(spec?),
+            None => q.tolerances.push(crate::tolerance::parse_tolerance(t)?),
+        }
+    }
+    Ok(())
+}
+
 /// Everything a query can say.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Query {
@@ -218,18 +236,11 @@ pub struct Evaluation {
 
 /// Evaluates a query: back-solve if asked, Q_c, operating point, tolerances, checks.
 pub fn evaluate(q: &Query, s: &Surrogate) -> Result<Evaluation, DesignError> {
-    if let Some(p) = q.solve_for {
+    // A tolerance on the solved parameter applies around the solved value (the machining
+    // tolerance of a back-solved gap is what a designer wants to see).
+    if q.solve_for.is_some() {
         if q.target.is_none() {
             return Err(DesignError::Missing { field: "target" });
-        }
-        if q.tolerances.iter().any(|(t, _)| *t == p) {
-            return Err(DesignError::Conflict {
-                field: "tol",
-                reason: format!(
-                    "{} is being solved for; it cannot also carry a tolerance",
-                    p.name()
-                ),
-            });
         }
     } else if q.target.is_some() {
         return Err(DesignError::Conflict {
@@ -311,6 +322,7 @@ pub fn evaluate(q: &Query, s: &Surrogate) -> Result<Evaluation, DesignError> {
     };
     let density = q.density();
     let mut warnings = checks::check(&design, &cut, operating.as_ref(), density, s);
+    warnings.extend(checks::above_rated(operating.as_ref(), band.as_ref()));
     if let Some(z) = &sizing {
         let sens = calc::sensitivities(&cut)
             .into_iter()

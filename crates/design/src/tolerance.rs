@@ -132,7 +132,13 @@ pub fn parse_tolerance(text: &str) -> Result<(Param, ToleranceSpec), DesignError
             units::clip(name.trim())
         ))
     })?;
+    // `gap=5um`, `gap=±5um`, `gap=+-5um` and `gap=+/-5um` all mean plus or minus 5 µm.
     let v = value.trim();
+    let v = ["±", "+/-", "+-"]
+        .iter()
+        .find_map(|sign| v.strip_prefix(sign))
+        .unwrap_or(v)
+        .trim();
     if let Some(pct) = v.strip_suffix('%') {
         let x: f64 = pct
             .trim()

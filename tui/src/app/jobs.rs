@@ -90,8 +90,10 @@ impl App {
             self.notice = Some(Notice::Info("time run already running (F8 cancels)".into()));
             return;
         }
-        if let Some((design, aspect)) = self.solvable("cannot run") {
-            self.transient_aspect = Some(aspect);
+        if let Some((design, _)) = self.solvable("cannot run") {
+            // The run's seconds depend on every input (through t* and Q_c): it belongs
+            // to exactly this design.
+            self.transient_design = Some(design);
             self.transient = TransientState::Running {
                 job: TransientJob::spawn(design, self.transient_mesh, TRANSIENT_FLUX_RATIO),
                 time: 0.0,
@@ -125,7 +127,8 @@ impl App {
             return;
         }
         if let Some((design, aspect)) = self.solvable("cannot verify") {
-            self.verified_aspect = Some(aspect);
+            // The solver's C depends on A and the slab's compressibility only.
+            self.verified_for = Some((aspect, design.slab.compressibility(design.modulus)));
             self.verify = VerifyState::Running {
                 job: VerifyJob::spawn(design, self.verify_mesh),
                 progress: 0.0,
@@ -136,21 +139,21 @@ impl App {
     }
 
     pub(super) fn cancel_verify(&mut self) {
-        let mut cancelled = false;
+        let mut cancelled = Vec::new();
         if let VerifyState::Running { job, .. } = &self.verify {
             job.cancel();
             self.verify = VerifyState::Failed("cancelled".into());
-            cancelled = true;
+            cancelled.push("verification");
         }
         if let TransientState::Running { job, .. } = &self.transient {
             job.cancel();
             self.transient = TransientState::Failed("cancelled".into());
-            cancelled = true;
+            cancelled.push("time run");
         }
-        self.notice = Some(Notice::Info(if cancelled {
-            "verification cancelled".into()
+        self.notice = Some(Notice::Info(if cancelled.is_empty() {
+            "no verification or time run is running".into()
         } else {
-            "no verification is running".into()
+            format!("{} cancelled", cancelled.join(" and "))
         }));
     }
 }

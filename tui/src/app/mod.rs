@@ -6,7 +6,7 @@ use crate::worker::{
     ProfileRequest, ProfileWorker, TransientJob, TransientMessage, VerifyJob, VerifyMessage,
 };
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
-use softfuse_design::calc::{self, Design, Param};
+use softfuse_design::calc::{Design, Param};
 use softfuse_design::profile::Profile;
 use softfuse_design::query::{self, Query};
 use softfuse_design::units::{self, Kind, UnitSystem};
@@ -121,10 +121,19 @@ pub struct App {
     pub chart: ChartKind,
     pub verify: VerifyState,
     pub transient: TransientState,
-    /// The design's A when the shown time run was started.
-    pub transient_aspect: Option<f64>,
-    /// The design's A when the shown verification was started.
-    pub verified_aspect: Option<f64>,
+    /// The design the shown time run belongs to (its seconds depend on every input).
+    pub transient_design: Option<Design>,
+    /// `(A, G/K)` of the shown verification (the solver's C depends on nothing else).
+    pub verified_for: Option<(f64, f64)>,
+    /// What the user typed into each field (`inputs` shows the solved value in the solved
+    /// field; the typed text comes back when something else is solved for).
+    typed: [Option<String>; 9],
+    /// The form as last exported (or as started): quitting with other text asks once.
+    saved: (Vec<String>, Option<Param>),
+    /// A quit was asked for with unexported changes; the next quit key quits.
+    quit_pending: bool,
+    /// Where the last export went (`export_path` or a numbered name beside it).
+    pub last_export: Option<PathBuf>,
     pub profile: ProfileState,
     pub verify_mesh: MeshSpec,
     /// Mesh of the time run.
@@ -173,8 +182,12 @@ impl App {
             chart: ChartKind::Profile,
             verify: VerifyState::Idle,
             transient: TransientState::Idle,
-            transient_aspect: None,
-            verified_aspect: None,
+            transient_design: None,
+            verified_for: None,
+            typed: Default::default(),
+            saved: (Vec::new(), None),
+            quit_pending: false,
+            last_export: None,
             profile: ProfileState::None,
             verify_mesh,
             transient_mesh: if verify_mesh == MeshSpec::coarse() {
@@ -188,7 +201,49 @@ impl App {
             profile_generation: 0,
         };
         app.recompute();
+        app.saved = app.form_state();
         app
+    }
+
+    /// The form's text and what is solved for, as a quit check compares them.
+    fn form_state(&self) -> (Vec<String>, Option<Param>) {
+        let text = FieldId::ALL
+            .iter()
+            .map(|f| {
+                self.typed[f.index()]
+                    .clone()
+                    .unwrap_or_else(|| self.inputs[f.index()].text.clone())
+            })
+            .collect();
+        (text, self.solve_for)
+    }
+
+    /// Whether the form differs from what was last exported (or started with).
+    pub fn has_unexported_changes(&self) -> bool {
+        self.form_state() != self.saved
+    }
+
+    /// Whether the shown verification belongs to the current design.
+    pub fn verification_is_current(&self) -> bool {
+        matches!(&self.evaluation, Ok(ev)
+            if self.verified_for == Some((ev.cutoff.aspect_ratio, ev.cutoff.compressibility)))
+    }
+
+    /// Whether the shown time run belongs to the current design.
+    pub fn transient_is_current(&self) -> bool {
+        matches!(&self.evaluation, Ok(ev) if self.transient_design == Some(ev.design))
+    }
+
+    /// Quits, or with unexported changes says so once and quits on the next request.
+    fn request_quit(&mut self) {
+        if self.quit_pending || !self.has_unexported_changes() {
+            self.quit = true;
+        } else {
+            self.quit_pending = true;
+            self.notice = Some(Notice::Error(
+                "the design has changed since the last export: F4 exports it; q or Ctrl-C again quits without saving".into(),
+            ));
+        }
     }
 
     pub fn input(&self, f: FieldId) -> &Input {
@@ -243,14 +298,19 @@ impl App {
                         units::parse("flux", Kind::Flux, &text).map(|v| q.flux = Some(v))
                     }
                 }
-                FieldId::Tolerances => text
-                    .split([',', ';'])
-                    .map(str::trim)
-                    .filter(|t| !t.is_empty())
-                    .try_for_each(|t| match calc::parse_slab_tolerance(t) {
-                        Some(spec) => spec.map(|s| q.slab_tolerance = Some(s)),
-                        None => calc::parse_tolerance(t).map(|spec| q.tolerances.push(spec)),
-                    }),
+                FieldId::Tolerances => {
+                    // A bad tolerance marks its field; the design is evaluated without
+                    // the tolerances meanwhile (one typo does not blank the screen).
+                    let mut t = Query::default();
+                    match query::add_tolerances(&mut t, &text) {
+                        Ok(()) => {
+                            q.tolerances = t.tolerances;
+                            q.slab_tolerance = t.slab_tolerance;
+                        }
+                        Err(e) => self.field_errors[f.index()] = Some(e.to_string()),
+                    }
+                    Ok(())
+                }
                 FieldId::Bulk => query::parse_slab(&text).map(|s| q.slab = s),
             };
             if let Err(e) = result {
@@ -270,8 +330,21 @@ impl App {
             self.profile = ProfileState::None;
             return;
         };
-        self.evaluation = softfuse_design::evaluate(&q, softfuse_design::surrogate::embedded())
-            .map_err(|e| e.to_string());
+        let s = softfuse_design::surrogate::embedded();
+        self.evaluation = softfuse_design::evaluate(&q, s).map_err(|e| e.to_string());
+        if let Err(e) = &self.evaluation
+            && (!q.tolerances.is_empty() || q.slab_tolerance.is_some())
+        {
+            // If the design stands without its tolerances, they are what failed: mark
+            // their field and show the design.
+            let mut plain = q.clone();
+            plain.tolerances.clear();
+            plain.slab_tolerance = None;
+            if let Ok(ev) = softfuse_design::evaluate(&plain, s) {
+                self.field_errors[FieldId::Tolerances.index()] = Some(e.clone());
+                self.evaluation = Ok(ev);
+            }
+        }
         match &self.evaluation {
             Ok(ev) => {
                 if let (Some(z), Some(p)) = (&ev.sizing, self.solve_for) {
@@ -313,27 +386,34 @@ impl App {
         let ev = self.evaluation.as_ref().map_err(Clone::clone)?;
         let mut report = ev.report.clone();
         if let VerifyState::Done(v) = &self.verify
-            && self.verified_aspect == Some(ev.cutoff.aspect_ratio)
+            && self.verification_is_current()
         {
             report.verification = Some((**v).clone());
         }
         if let TransientState::Done(t) = &self.transient
-            && self.transient_aspect == Some(ev.cutoff.aspect_ratio)
+            && self.transient_is_current()
         {
             report.transient = Some((**t).clone());
         }
         serde_json::to_string_pretty(&report).map_err(|e| e.to_string())
     }
 
+    /// Writes the report to `export_path`, or when that file exists to the first free
+    /// `name-2.json`, `name-3.json`, ... (never overwriting), and says where in full.
     fn export(&mut self) {
         let result = self.report_json().and_then(|text| {
-            std::fs::write(&self.export_path, text + "\n").map_err(|e| e.to_string())
+            let path = free_path(&self.export_path);
+            std::fs::write(&path, text + "\n")
+                .map(|()| path.clone())
+                .map_err(|e| format!("{}: {e}", path.display()))
         });
         self.notice = Some(match result {
-            Ok(()) => Notice::Info(format!(
-                "exported the design to {}",
-                self.export_path.display()
-            )),
+            Ok(path) => {
+                self.saved = self.form_state();
+                self.last_export = Some(path.clone());
+                let full = std::path::absolute(&path).unwrap_or(path);
+                Notice::Info(format!("exported the design to {}", full.display()))
+            }
             Err(e) => Notice::Error(format!("export failed: {e}")),
         });
     }
@@ -344,7 +424,18 @@ impl App {
             .position(|c| *c == self.solve_for)
             .unwrap_or(0) as isize;
         let n = SOLVE_CHOICES.len() as isize;
+        // The field that was solved gets the user's own text back; the one now solved
+        // keeps it aside while it shows the solved value.
+        if let Some(p) = self.solve_for
+            && let Some(text) = self.typed[FieldId::of(p).index()].take()
+        {
+            self.inputs[FieldId::of(p).index()] = Input::new(&text);
+        }
         self.solve_for = SOLVE_CHOICES[((i + step).rem_euclid(n)) as usize];
+        if let Some(p) = self.solve_for {
+            self.typed[FieldId::of(p).index()] =
+                Some(self.inputs[FieldId::of(p).index()].text.clone());
+        }
         self.notice = Some(Notice::Info(match self.solve_for {
             None => "computing Q_c from all five inputs".into(),
             Some(p) => format!("solving for the {} that gives the target Q_c", p.name()),
@@ -388,12 +479,27 @@ impl App {
             return;
         }
         let ctrl = key.modifiers.contains(KeyModifiers::CONTROL);
+        // In a text field every printable key is text; `q` and `?` act only on the
+        // solve-for row (no field being edited). Esc leaves the field or closes the help
+        // and never quits.
+        let editing = self.focused_field().is_some();
+        let quit_key = matches!(key.code, KeyCode::Char('c') if ctrl)
+            || matches!(key.code, KeyCode::Char('q') if !ctrl && !editing && !self.show_help);
+        if !quit_key {
+            self.quit_pending = false;
+        }
         match key.code {
-            KeyCode::Char('c') if ctrl => self.quit = true,
-            KeyCode::Char('q') if !ctrl => self.quit = true,
+            _ if quit_key => self.request_quit(),
             KeyCode::Esc if self.show_help => self.show_help = false,
-            KeyCode::Esc => self.quit = true,
-            KeyCode::F(1) | KeyCode::Char('?') => self.show_help = !self.show_help,
+            KeyCode::Esc if editing => {
+                self.focus = 0;
+                self.notice = Some(Notice::Info(
+                    "left the field: ←/→ choose what to solve for, q quits, ↓ edits again".into(),
+                ));
+            }
+            KeyCode::Esc => {}
+            KeyCode::F(1) => self.show_help = !self.show_help,
+            KeyCode::Char('?') if !editing || self.show_help => self.show_help = !self.show_help,
             _ if self.show_help => self.show_help = false,
             KeyCode::F(2) => self.cycle_solve_for(1),
             KeyCode::Char('n') if ctrl => self.cycle_solve_for(1),
@@ -454,3 +560,24 @@ impl Default for App {
 }
 
 mod jobs;
+
+/// `path` if nothing is there yet, otherwise the first free `stem-N.ext` beside it.
+fn free_path(path: &std::path::Path) -> PathBuf {
+    if !path.exists() {
+        return path.to_path_buf();
+    }
+    let stem = path
+        .file_stem()
+        .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
+    let ext = path.extension().map(|e| e.to_string_lossy().into_owned());
+    (2..)
+        .map(|n| {
+            let name = match &ext {
+                Some(e) => format!("{stem}-{n}.{e}"),
+                None => format!("{stem}-{n}"),
+            };
+            path.with_file_name(name)
+        })
+        .find(|p| !p.exists())
+        .unwrap_or_else(|| path.to_path_buf())
+}
