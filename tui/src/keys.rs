@@ -1,7 +1,8 @@
 //! Every key binding and the texts that describe them, in one place.
 
 /// The status line (fits 80 columns).
-pub const STATUS: &str = " ↑↓ field  F2 solve-for  F5 verify  F4 export  F7 chart  F1 help  Esc,q quit";
+pub const STATUS: &str =
+    " ↑↓ field  F2 solve-for  F5 verify  F4 export  F7 chart  F1 help  Esc,q quit";
 
 /// The help screen.
 pub const HELP: &[&str] = &[
