@@ -26,8 +26,18 @@ fn fmt(kind: Kind, v: f64) -> String {
     units::format(kind, v, ENG)
 }
 
-/// Draws one frame.
+/// Draws one frame; without colours when `NO_COLOR` is set (https://no-color.org), the
+/// bold and reversed marks kept.
 pub fn draw(frame: &mut Frame, app: &App) {
+    draw_view(frame, app);
+    if app.no_color {
+        for cell in frame.buffer_mut().content.iter_mut() {
+            cell.set_fg(Color::Reset).set_bg(Color::Reset);
+        }
+    }
+}
+
+fn draw_view(frame: &mut Frame, app: &App) {
     let area = frame.area();
     if area.width < MIN_WIDTH || area.height < MIN_HEIGHT {
         let msg = format!(

@@ -639,3 +639,24 @@ fn screens_snapshot_at_80x24_and_100x30() {
     key(&mut app, KeyCode::Enter);
     insta::assert_snapshot!("input_error_100x30", screen(&app, 100, 30).join("\n"));
 }
+
+/// Issue 10, item 10: `NO_COLOR` draws without colours (modifiers such as bold stay).
+#[test]
+fn no_color_draws_without_colours() {
+    let mut app = test_app();
+    let coloured = |app: &App| {
+        let mut t = Terminal::new(TestBackend::new(100, 30)).unwrap();
+        t.draw(|f| softfuse_tui::ui::draw(f, app)).unwrap();
+        t.backend()
+            .buffer()
+            .content
+            .iter()
+            .filter(|c| {
+                c.fg != ratatui::style::Color::Reset || c.bg != ratatui::style::Color::Reset
+            })
+            .count()
+    };
+    assert!(coloured(&app) > 0, "the default view has colours");
+    app.no_color = true;
+    assert_eq!(coloured(&app), 0);
+}

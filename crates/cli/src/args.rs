@@ -158,7 +158,7 @@ pub struct SlabArgs {
     #[arg(long, value_name = "A", allow_negative_numbers = true)]
     pub aspect: String,
     /// Mesh: coarse, default, fine, xfine, or a mapped spacing in [0.02, 1]
-    /// [default: default; for convergence, the first (coarsest) mesh: coarse].
+    /// [default: default].
     #[arg(long)]
     pub mesh: Option<String>,
     /// Far-field truncation length of the 2D boundary layer (slab depths; A = inf only).
@@ -266,6 +266,9 @@ pub struct CriticalCompressibilityArgs {
 }
 
 #[derive(Debug, Args)]
+#[command(mut_arg("mesh", |a| a.help(
+    "The first (coarsest) of the nested meshes: coarse, default, fine, xfine, or a mapped spacing in [0.02, 1] [default: coarse]"
+)))]
 pub struct ConvergenceArgs {
     #[command(flatten)]
     pub slab: SlabArgs,

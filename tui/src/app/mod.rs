@@ -134,6 +134,8 @@ pub struct App {
     quit_pending: bool,
     /// Where the last export went (`export_path` or a numbered name beside it).
     pub last_export: Option<PathBuf>,
+    /// Draw without colours (`NO_COLOR` set and not empty).
+    pub no_color: bool,
     pub profile: ProfileState,
     pub verify_mesh: MeshSpec,
     /// Mesh of the time run.
@@ -188,6 +190,7 @@ impl App {
             saved: (Vec::new(), None),
             quit_pending: false,
             last_export: None,
+            no_color: std::env::var_os("NO_COLOR").is_some_and(|v| !v.is_empty()),
             profile: ProfileState::None,
             verify_mesh,
             transient_mesh: if verify_mesh == MeshSpec::coarse() {
