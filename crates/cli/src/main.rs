@@ -6,6 +6,7 @@
 
 mod args;
 mod design_cli;
+mod progress;
 mod report;
 mod solver_cli;
 mod surrogate_report;
@@ -126,25 +127,36 @@ fn design_query(
     let mut eval = softfuse_design::evaluate(&query, surrogate)?;
     if let Some((mesh, transient)) = verify_mesh {
         let spec = MeshSpec::parse(mesh.trim())?;
-        let quiet = args.json;
+        use softfuse_design::verify::VerifyProgress;
+        let progress = progress::Progress::start("verify", args.json);
         let v = softfuse_design::verify::verify(&eval.design, surrogate, spec, |p: &_| {
-            if !quiet && let softfuse_design::verify::VerifyProgress::Factorising { stage } = *p {
-                eprintln!("  verify: solving the fold on mesh {stage} of 2 ...");
-            }
+            progress.say(match *p {
+                VerifyProgress::Factorising { stage } => progress::fold_message(stage, 2, None),
+                VerifyProgress::Branch {
+                    stage,
+                    bulge_height,
+                } => format!("mesh {stage}/2: branch at bulge {bulge_height:.3} b"),
+            });
             true
         })?;
         eval.report.verification = Some(v);
         if transient {
-            if !quiet {
-                eprintln!("  verify: time evolution at 1.05 Q_c ...");
-            }
-            eval.report.transient = Some(softfuse_design::verify::transient_check(
+            progress.say("time evolution at 1.05 Q_c from the undeformed cell");
+            eval.report.transient = Some(softfuse_design::verify::transient_check_observed(
                 &eval.design,
                 surrogate,
                 spec,
                 1.05,
+                |p: &softfuse_solver::transient::Sample| {
+                    progress.say(format!(
+                        "time run at 1.05 Q_c: t = {:.4e} t*, min gap {:.4} b",
+                        p.time, p.min_gap
+                    ));
+                    true
+                },
             )?);
         }
+        drop(progress);
     }
     if args.json {
         report::print_json(&eval.report)?;
@@ -238,14 +250,34 @@ fn run(cli: Cli) -> Result<(), Failure> {
             }
         }
         Command::Characteristic(args) => {
-            use softfuse_solver::transient::{TransientSettings, characteristic};
+            use softfuse_solver::transient::{Sample, TransientSettings, choke_time_observed};
             let problem = args.slab.problem("default")?;
             let fc = problem.fold()?.f_crit;
             let settings = TransientSettings {
                 choke_gap: args.choke_gap,
                 ..Default::default()
             };
-            let points = characteristic(&problem, fc, &args.ratios, settings)?;
+            // One run per ratio, each row shown as it finishes (on a terminal).
+            let progress = progress::Progress::start("characteristic", args.json || args.csv);
+            let mut points = Vec::with_capacity(args.ratios.len());
+            for (k, &ratio) in args.ratios.iter().enumerate() {
+                let point = choke_time_observed(&problem, fc, ratio, settings, |p: &Sample| {
+                    progress.say(format!(
+                        "run {} of {} at Q/Q_c = {ratio}: t = {:.4e} t*, min gap {:.4} b",
+                        k + 1,
+                        args.ratios.len(),
+                        p.time,
+                        p.min_gap
+                    ));
+                    true
+                })?;
+                progress.row(&format!(
+                    "  Q/Q_c = {ratio}: chokes at t = {:.7} t*",
+                    point.choke_time
+                ));
+                points.push(point);
+            }
+            drop(progress);
             let label = problem.mesh().label.clone();
             if args.csv {
                 print!("{}", transient_cli::characteristic_csv(&points));

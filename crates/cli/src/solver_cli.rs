@@ -5,15 +5,38 @@
 use super::*;
 
 pub(super) fn fold(args: FoldArgs) -> Result<(), Failure> {
+    use softfuse_solver::convergence::PairProgress;
+    let progress = crate::progress::Progress::start("fold", args.json);
     let result = if args.no_error {
-        report::FoldReport::without_error(args.slab.problem("default")?.fold()?)
+        progress.say(crate::progress::fold_message(1, 1, None));
+        let problem = args.slab.problem("default")?;
+        report::FoldReport::without_error(problem.fold_observed(
+            |p: &softfuse_solver::BranchPoint| {
+                progress.say(crate::progress::fold_message(1, 1, Some(p)));
+                true
+            },
+        )?)
     } else {
         let (geometry, slab) = (args.slab.geometry()?, args.slab.slab()?);
         let mesh = args.slab.mesh("default")?;
-        report::FoldReport::with_error(softfuse_solver::convergence::fold_with_error_for(
-            geometry, slab, mesh,
+        report::FoldReport::with_error(softfuse_solver::convergence::fold_with_error_observed(
+            geometry,
+            slab,
+            mesh,
+            |e: &PairProgress<'_>| {
+                progress.say(match e {
+                    PairProgress::Factorising { stage } => {
+                        crate::progress::fold_message(*stage, 2, None)
+                    }
+                    PairProgress::Branch { stage, point } => {
+                        crate::progress::fold_message(*stage, 2, Some(point))
+                    }
+                });
+                true
+            },
         )?)
     };
+    drop(progress);
     if args.json {
         report::print_json(&result.json(args.timing))?;
     } else {
@@ -100,26 +123,27 @@ pub(super) fn branch(args: BranchArgs) -> Result<(), Failure> {
 pub(super) fn convergence(args: ConvergenceArgs) -> Result<(), Failure> {
     let geometry = args.slab.geometry()?;
     let mesh = args.slab.mesh("coarse")?;
-    let quiet = args.json;
+    let progress = crate::progress::Progress::start("convergence", args.json);
+    progress.say(format!("mesh 1 of {}", args.levels));
     let study = softfuse_solver::convergence::FoldStudy::run_for(
         geometry,
         args.slab.slab()?,
         mesh,
         args.levels,
         {
+            let progress = &progress;
             let mut k = 0;
             move |l: &softfuse_solver::convergence::StudyLevel| {
                 k += 1;
-                if !quiet {
-                    eprintln!(
-                        "  mesh {k} of {}: {} ({} unknowns) C = {:.9} in {:.2} s",
-                        args.levels,
-                        l.mesh.label,
-                        l.mesh.unknowns,
-                        l.fold.c_crit,
-                        l.fold.timing.total()
-                    );
-                }
+                progress.row(&format!(
+                    "  mesh {k} of {}: {} ({} unknowns) C = {:.9} in {:.2} s",
+                    args.levels,
+                    l.mesh.label,
+                    l.mesh.unknowns,
+                    l.fold.c_crit,
+                    l.fold.timing.total()
+                ));
+                progress.say(format!("mesh {} of {}", k + 1, args.levels));
                 true
             }
         },

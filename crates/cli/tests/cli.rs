@@ -452,3 +452,34 @@ fn aspect_arguments_are_one_line_sanitised_and_short() {
     let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
     assert_eq!(v["aspect"], "inf");
 }
+
+/// Issue 10, item 8: progress goes to stderr only on a terminal; piped (as here) the long
+/// commands print nothing there, so logs and pipes stay clean.
+#[test]
+fn long_commands_show_no_progress_in_pipes() {
+    for args in [
+        &["fold", "--aspect", "6", "--mesh", "coarse"][..],
+        &[
+            "convergence",
+            "--aspect",
+            "inf",
+            "--mesh",
+            "coarse",
+            "--levels",
+            "3",
+        ][..],
+        &[
+            "characteristic",
+            "--aspect",
+            "6",
+            "--mesh",
+            "coarse",
+            "--ratios",
+            "1.5",
+        ][..],
+    ] {
+        let o = succeeds(args);
+        assert!(o.stderr.is_empty(), "{args:?}: {}", stderr(&o));
+        assert!(!o.stdout.is_empty());
+    }
+}
