@@ -631,7 +631,7 @@ fn draw_help(frame: &mut Frame, area: Rect) {
         height: h,
     };
     frame.render_widget(Clear, popup);
-    let lines: Vec<Line> = HELP.iter().map(|l| Line::raw(*l)).collect();
+    let lines: Vec<Line> = HELP.iter().map(|l| Line::raw(l.as_str())).collect();
     frame.render_widget(
         Paragraph::new(lines).block(Block::bordered().title(" Help (F1 or Esc closes) ")),
         popup,

@@ -476,75 +476,71 @@ impl App {
         self.edit(|i| i.insert(text));
     }
 
-    /// Updates the model for one key press.
+    /// Updates the model for one key press: the help closes on any key; otherwise the
+    /// action comes from the one key map (`keys::BINDINGS`), and a printable key with no
+    /// action in a field is text.
     pub fn handle_key(&mut self, key: KeyEvent) {
+        use crate::keys::{Action, Scope, action_for};
         if key.kind == KeyEventKind::Release {
             return;
         }
-        let ctrl = key.modifiers.contains(KeyModifiers::CONTROL);
-        // In a text field every printable key is text; `q` and `?` act only on the
-        // solve-for row (no field being edited). Esc leaves the field or closes the help
-        // and never quits.
-        let editing = self.focused_field().is_some();
-        let quit_key = matches!(key.code, KeyCode::Char('c') if ctrl)
-            || matches!(key.code, KeyCode::Char('q') if !ctrl && !editing && !self.show_help);
-        if !quit_key {
+        let scope = if self.focused_field().is_some() {
+            Scope::InField
+        } else {
+            Scope::SolveForRow
+        };
+        let action = action_for(key, scope);
+        if action != Some(Action::Quit) {
             self.quit_pending = false;
         }
-        match key.code {
-            _ if quit_key => self.request_quit(),
-            KeyCode::Esc if self.show_help => self.show_help = false,
-            KeyCode::Esc if editing => {
+        if self.show_help && !matches!(action, Some(Action::Quit)) {
+            self.show_help = false;
+            return;
+        }
+        let Some(action) = action else {
+            if let KeyCode::Char(c) = key.code
+                && !key.modifiers.contains(KeyModifiers::CONTROL)
+            {
+                let mut buf = [0u8; 4];
+                let s = c.encode_utf8(&mut buf).to_string();
+                self.edit(move |i| i.insert(&s));
+            }
+            return;
+        };
+        match action {
+            Action::Quit => self.request_quit(),
+            Action::ToggleHelp => self.show_help = !self.show_help,
+            Action::LeaveField => {
                 self.focus = 0;
                 self.notice = Some(Notice::Info(
                     "left the field: ←/→ choose what to solve for, q quits, ↓ edits again".into(),
                 ));
             }
-            KeyCode::Esc => {}
-            KeyCode::F(1) => self.show_help = !self.show_help,
-            KeyCode::Char('?') if !editing || self.show_help => self.show_help = !self.show_help,
-            _ if self.show_help => self.show_help = false,
-            KeyCode::F(2) => self.cycle_solve_for(1),
-            KeyCode::Char('n') if ctrl => self.cycle_solve_for(1),
-            KeyCode::F(4) => self.export(),
-            KeyCode::Char('e') if ctrl => self.export(),
-            KeyCode::F(5) => self.start_verify(),
-            KeyCode::F(6) => self.start_transient(),
-            KeyCode::Char('t') if ctrl => self.start_transient(),
-            KeyCode::Char('r') if ctrl => self.start_verify(),
-            KeyCode::F(7) => self.chart = self.chart.next(),
-            KeyCode::Char('g') if ctrl => self.chart = self.chart.next(),
-            KeyCode::F(8) => self.cancel_verify(),
-            KeyCode::Char('x') if ctrl => self.cancel_verify(),
-            KeyCode::Char('u') if ctrl => self.edit(|i| {
+            Action::NextSolveFor => self.cycle_solve_for(1),
+            Action::PreviousSolveFor => self.cycle_solve_for(-1),
+            Action::Export => self.export(),
+            Action::Verify => self.start_verify(),
+            Action::TimeRun => self.start_transient(),
+            Action::Cancel => self.cancel_verify(),
+            Action::NextChart => self.chart = self.chart.next(),
+            Action::ClearField => self.edit(|i| {
                 *i = Input::default();
                 0
             }),
-            KeyCode::Up | KeyCode::BackTab => self.focus = (self.focus + FORM_ROWS - 1) % FORM_ROWS,
-            KeyCode::Down | KeyCode::Tab | KeyCode::Enter => {
-                self.focus = (self.focus + 1) % FORM_ROWS
-            }
-            KeyCode::Left if self.focus == 0 => self.cycle_solve_for(-1),
-            KeyCode::Right if self.focus == 0 => self.cycle_solve_for(1),
-            KeyCode::Left => self.move_cursor(|i| i.cursor.saturating_sub(1)),
-            KeyCode::Right => self.move_cursor(|i| (i.cursor + 1).min(i.len())),
-            KeyCode::Home => self.move_cursor(|_| 0),
-            KeyCode::End => self.move_cursor(Input::len),
-            KeyCode::Backspace => self.edit(|i| {
+            Action::PreviousField => self.focus = (self.focus + FORM_ROWS - 1) % FORM_ROWS,
+            Action::NextField => self.focus = (self.focus + 1) % FORM_ROWS,
+            Action::CursorLeft => self.move_cursor(|i| i.cursor.saturating_sub(1)),
+            Action::CursorRight => self.move_cursor(|i| (i.cursor + 1).min(i.len())),
+            Action::CursorHome => self.move_cursor(|_| 0),
+            Action::CursorEnd => self.move_cursor(Input::len),
+            Action::Backspace => self.edit(|i| {
                 i.backspace();
                 0
             }),
-            KeyCode::Delete => self.edit(|i| {
+            Action::Delete => self.edit(|i| {
                 i.delete();
                 0
             }),
-            KeyCode::Char(c) if !ctrl => {
-                let mut buf = [0u8; 4];
-                let s: &str = c.encode_utf8(&mut buf);
-                let s = s.to_string();
-                self.edit(move |i| i.insert(&s));
-            }
-            _ => {}
         }
     }
 
