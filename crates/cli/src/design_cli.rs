@@ -5,7 +5,7 @@ use clap::{Args, ValueEnum};
 use softfuse_design::calc::{Param, SlabMaterial};
 use softfuse_design::query::{self, Query};
 use softfuse_design::units::{self, Kind, UnitSystem};
-use softfuse_design::{DesignError, DesignReport, materials};
+use softfuse_design::{DesignError, DesignReport};
 use std::fmt::Write as _;
 
 /// The inputs of a design, each with units (or a preset, or a named material).
@@ -107,63 +107,26 @@ impl DesignArgs {
         }
     }
 
-    /// The query these arguments describe; `solve` is the parameter being sized.
+    /// The query these arguments describe; `solve` is the parameter being sized. The
+    /// first input error is the answer (one line, exit 2).
     pub fn query(&self, solve: Option<(Param, &str)>) -> Result<Query, DesignError> {
-        let mut q = Query::default();
-        for p in Param::ALL {
-            if let Some(t) = self.text(p) {
-                if solve.is_some_and(|(s, _)| s == p) {
-                    return Err(DesignError::Conflict {
-                        field: p.name(),
-                        reason: format!(
-                            "--{} conflicts with `size {}`: it is the value being solved for",
-                            p.name(),
-                            p.name()
-                        ),
-                    });
-                }
-                q.set(p, Some(query::parse_field(p, t)?));
-            }
+        let poisson = self.poisson.as_ref().map(|nu| format!("nu={nu}"));
+        let text = query::InputText {
+            fields: Param::ALL.map(|p| self.text(p)),
+            preset: self.preset.as_deref(),
+            solve_for: solve.map(|(p, _)| p),
+            target: solve.map(|(_, t)| t),
+            flux: self.flux.as_deref(),
+            tolerances: self.tol.iter().map(String::as_str).collect(),
+            slab: poisson.as_deref().or(self.bulk_modulus.as_deref()),
+            inlet_radius: self.inlet_radius.as_deref(),
+            density: self.density.as_deref(),
+        };
+        let (q, errors) = query::parse_inputs(&text);
+        match errors.into_iter().next() {
+            Some((_, e)) => Err(e),
+            None => Ok(q),
         }
-        if let Some(name) = &self.preset {
-            let preset = materials::preset(name).ok_or_else(|| DesignError::Input {
-                field: "preset",
-                given: units::clip(name),
-                reason: format!(
-                    "unknown preset; expected one of {}",
-                    materials::PRESETS
-                        .iter()
-                        .map(|p| p.name)
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ),
-            })?;
-            q.apply_preset(preset);
-        }
-        if let Some((p, target)) = solve {
-            q.set(p, None);
-            q.solve_for = Some(p);
-            q.target = Some(units::parse("target", Kind::Flux, target)?);
-        }
-        if let Some(f) = &self.flux {
-            q.flux = Some(units::parse("flux", Kind::Flux, f)?);
-        }
-        for t in &self.tol {
-            query::add_tolerances(&mut q, t)?;
-        }
-        if let Some(r) = &self.inlet_radius {
-            q.inlet_radius = Some(units::parse("inlet-radius", Kind::Length, r)?);
-        }
-        if let Some(k) = &self.bulk_modulus {
-            q.slab = SlabMaterial::BulkModulus(units::parse("bulk-modulus", Kind::Pressure, k)?);
-        }
-        if let Some(nu) = &self.poisson {
-            q.slab = query::parse_slab(&format!("nu={nu}"))?;
-        }
-        if let Some(d) = &self.density {
-            q.density = Some(units::parse("density", Kind::Density, d)?);
-        }
-        Ok(q)
     }
 }
 

@@ -132,6 +132,134 @@ pub fn parse_field(p: Param, text: &str) -> Result<Field, DesignError> {
     })
 }
 
+/// The text of every input a front end collects, as typed (a form's fields or the
+/// command line's flags). `None` or blank: not given.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct InputText<'a> {
+    /// Indexed like [`Param::ALL`].
+    pub fields: [Option<&'a str>; 5],
+    /// A named design filling the fields not given.
+    pub preset: Option<&'a str>,
+    /// The parameter sized for `target` (its field must not be given).
+    pub solve_for: Option<Param>,
+    pub target: Option<&'a str>,
+    /// Operating flux.
+    pub flux: Option<&'a str>,
+    /// Each a tolerance or a comma list of them.
+    pub tolerances: Vec<&'a str>,
+    /// The slab's bulk response: a bulk modulus (`2GPa`) or `nu=0.4999`.
+    pub slab: Option<&'a str>,
+    pub inlet_radius: Option<&'a str>,
+    pub density: Option<&'a str>,
+}
+
+/// Which input an error belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Input {
+    Field(Param),
+    Preset,
+    Target,
+    Flux,
+    Tolerances,
+    Slab,
+    InletRadius,
+    Density,
+}
+
+/// The one way from typed inputs to a [`Query`], for the CLI and the TUI: the query of
+/// everything that parsed, and the error of every input that did not (in the order of
+/// [`InputText`]'s fields). A front end may evaluate without the tolerances when only
+/// they failed (the TUI does).
+pub fn parse_inputs(t: &InputText<'_>) -> (Query, Vec<(Input, DesignError)>) {
+    fn given(s: Option<&str>) -> Option<&str> {
+        s.map(str::trim).filter(|s| !s.is_empty())
+    }
+    let mut q = Query::default();
+    let mut errors = Vec::new();
+    for (p, text) in Param::ALL.into_iter().zip(t.fields) {
+        let Some(text) = given(text) else { continue };
+        if t.solve_for == Some(p) {
+            errors.push((
+                Input::Field(p),
+                DesignError::Conflict {
+                    field: p.name(),
+                    reason: format!(
+                        "--{} conflicts with `size {}`: it is the value being solved for",
+                        p.name(),
+                        p.name()
+                    ),
+                },
+            ));
+            continue;
+        }
+        match parse_field(p, text) {
+            Ok(f) => q.set(p, Some(f)),
+            Err(e) => errors.push((Input::Field(p), e)),
+        }
+    }
+    if let Some(name) = given(t.preset) {
+        match materials::preset(name) {
+            Some(preset) => q.apply_preset(preset),
+            None => errors.push((
+                Input::Preset,
+                DesignError::Input {
+                    field: "preset",
+                    given: units::clip(name),
+                    reason: format!(
+                        "unknown preset; expected one of {}",
+                        materials::PRESETS
+                            .iter()
+                            .map(|p| p.name)
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
+                },
+            )),
+        }
+    }
+    if let Some(p) = t.solve_for {
+        q.set(p, None);
+        q.solve_for = Some(p);
+        match given(t.target).map(|x| units::parse("target", Kind::Flux, x)) {
+            Some(Ok(v)) => q.target = Some(v),
+            Some(Err(e)) => errors.push((Input::Target, e)),
+            None => errors.push((Input::Target, DesignError::Missing { field: "target" })),
+        }
+    }
+    let mut parse =
+        |input: Input,
+         text: Option<&str>,
+         f: &mut dyn FnMut(&mut Query, &str) -> Result<(), DesignError>| {
+            if let Some(x) = given(text)
+                && let Err(e) = f(&mut q, x)
+            {
+                errors.push((input, e));
+            }
+        };
+    parse(Input::Flux, t.flux, &mut |q, x| {
+        q.flux = Some(units::parse("flux", Kind::Flux, x)?);
+        Ok(())
+    });
+    for tol in &t.tolerances {
+        parse(Input::Tolerances, Some(tol), &mut |q, x| {
+            add_tolerances(q, x)
+        });
+    }
+    parse(Input::Slab, t.slab, &mut |q, x| {
+        q.slab = parse_slab(x)?;
+        Ok(())
+    });
+    parse(Input::InletRadius, t.inlet_radius, &mut |q, x| {
+        q.inlet_radius = Some(units::parse("inlet-radius", Kind::Length, x)?);
+        Ok(())
+    });
+    parse(Input::Density, t.density, &mut |q, x| {
+        q.density = Some(units::parse("density", Kind::Density, x)?);
+        Ok(())
+    });
+    (q, errors)
+}
+
 /// Adds the tolerances of `text` to `q`: one or a comma- (or semicolon-) separated list of
 /// `name=value` (`gap=5um, modulus=10%`, `gap=±5um`, `bulk-modulus=20%`,
 /// `poisson=0.00005`). The CLI's `--tol` flags and the TUI's tolerance field both come
@@ -361,4 +489,37 @@ pub fn evaluate(q: &Query, s: &Surrogate) -> Result<Evaluation, DesignError> {
         band,
         report,
     })
+}
+
+#[cfg(test)]
+mod input_tests {
+    use super::*;
+
+    #[test]
+    fn every_bad_input_is_reported_with_its_field_and_the_rest_parses() {
+        let text = InputText {
+            fields: [Some("30mm"), Some("two"), None, Some("880Pa"), Some("1mPa.s")],
+            solve_for: Some(Param::Gap),
+            target: Some("25mL/min"),
+            flux: Some("fast"),
+            tolerances: vec!["gap=5um, modulus=10%"],
+            ..Default::default()
+        };
+        let (q, errors) = parse_inputs(&text);
+        let which: Vec<Input> = errors.iter().map(|(i, _)| *i).collect();
+        assert_eq!(which, vec![Input::Field(Param::Depth), Input::Flux]);
+        assert!(errors[0].1.to_string().starts_with("depth"), "{}", errors[0].1);
+        assert_eq!(q.solve_for, Some(Param::Gap));
+        assert_eq!(q.tolerances.len(), 2);
+        assert!(q.field(Param::Radius).is_some() && q.field(Param::Depth).is_none());
+        // The solved parameter's own value is a conflict, a missing target an error.
+        let text = InputText {
+            fields: [None, None, Some("100um"), None, None],
+            solve_for: Some(Param::Gap),
+            ..Default::default()
+        };
+        let (_, errors) = parse_inputs(&text);
+        let which: Vec<Input> = errors.iter().map(|(i, _)| *i).collect();
+        assert_eq!(which, vec![Input::Field(Param::Gap), Input::Target]);
+    }
 }

@@ -6,12 +6,12 @@ use crate::worker::{
     ProfileRequest, ProfileWorker, TransientJob, TransientMessage, VerifyJob, VerifyMessage,
 };
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
+use softfuse_design::Evaluation;
 use softfuse_design::calc::{Design, Param};
 use softfuse_design::profile::Profile;
 use softfuse_design::query::{self, Query};
-use softfuse_design::units::{self, Kind, UnitSystem};
+use softfuse_design::units::{self, UnitSystem};
 use softfuse_design::verify::{MeshSpec, TransientCheck, Verification, VerifyProgress};
-use softfuse_design::{DesignError, Evaluation};
 use std::path::PathBuf;
 
 pub use crate::form::{FORM_ROWS, FieldId, Input, MAX_FIELD_CHARS};
@@ -266,62 +266,47 @@ impl App {
         f.param().is_some() && f.param() == self.solve_for
     }
 
-    /// Parses the form into a query, recording each field's error.
+    /// Parses the form into a query (`query::parse_inputs`, as the CLI does), recording
+    /// each field's error. A bad tolerance marks its field only: the design is evaluated
+    /// without the tolerances meanwhile, so one typo does not blank the screen.
     fn query(&mut self) -> Option<Query> {
-        let mut q = Query::default();
-        let mut ok = true;
         self.field_errors = Default::default();
-        for f in FieldId::ALL {
-            let text = self.inputs[f.index()].text.trim().to_string();
-            let result: Result<(), DesignError> = match f {
-                _ if self.is_solved(f) => Ok(()),
-                FieldId::Radius
-                | FieldId::Depth
-                | FieldId::Gap
-                | FieldId::Modulus
-                | FieldId::Viscosity => {
-                    let p = f.param().unwrap_or(Param::Gap);
-                    query::parse_field(p, &text).map(|v| q.set(p, Some(v)))
+        let text = |f: FieldId| Some(self.inputs[f.index()].text.as_str());
+        let input = query::InputText {
+            fields: Param::ALL.map(|p| {
+                let f = FieldId::of(p);
+                (!self.is_solved(f)).then(|| self.inputs[f.index()].text.as_str())
+            }),
+            preset: None,
+            solve_for: self.solve_for,
+            target: text(FieldId::Target),
+            flux: text(FieldId::Flux),
+            tolerances: vec![self.inputs[FieldId::Tolerances.index()].text.as_str()],
+            slab: text(FieldId::Bulk),
+            inlet_radius: None,
+            density: None,
+        };
+        let (mut q, errors) = query::parse_inputs(&input);
+        let mut ok = true;
+        for (which, e) in errors {
+            let f = match which {
+                query::Input::Field(p) => FieldId::of(p),
+                query::Input::Target => FieldId::Target,
+                query::Input::Flux => FieldId::Flux,
+                query::Input::Slab => FieldId::Bulk,
+                query::Input::Tolerances => {
+                    q.tolerances.clear();
+                    q.slab_tolerance = None;
+                    FieldId::Tolerances
                 }
-                FieldId::Target => {
-                    if self.solve_for.is_none() && text.is_empty() {
-                        Ok(())
-                    } else {
-                        units::parse("target", Kind::Flux, &text).map(|v| {
-                            if self.solve_for.is_some() {
-                                q.target = Some(v);
-                            }
-                        })
-                    }
+                // The form has no preset, inlet or density field.
+                query::Input::Preset | query::Input::InletRadius | query::Input::Density => {
+                    continue;
                 }
-                FieldId::Flux => {
-                    if text.is_empty() {
-                        Ok(())
-                    } else {
-                        units::parse("flux", Kind::Flux, &text).map(|v| q.flux = Some(v))
-                    }
-                }
-                FieldId::Tolerances => {
-                    // A bad tolerance marks its field; the design is evaluated without
-                    // the tolerances meanwhile (one typo does not blank the screen).
-                    let mut t = Query::default();
-                    match query::add_tolerances(&mut t, &text) {
-                        Ok(()) => {
-                            q.tolerances = t.tolerances;
-                            q.slab_tolerance = t.slab_tolerance;
-                        }
-                        Err(e) => self.field_errors[f.index()] = Some(e.to_string()),
-                    }
-                    Ok(())
-                }
-                FieldId::Bulk => query::parse_slab(&text).map(|s| q.slab = s),
             };
-            if let Err(e) = result {
-                self.field_errors[f.index()] = Some(e.to_string());
-                ok = false;
-            }
+            ok &= f == FieldId::Tolerances;
+            self.field_errors[f.index()].get_or_insert(e.to_string());
         }
-        q.solve_for = self.solve_for;
         ok.then_some(q)
     }
 
