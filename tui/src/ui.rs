@@ -1,5 +1,6 @@
 //! The TUI's view: draws the model. Holds no state and computes no physics; the chart
-//! series come from softfuse-design (surrogate sweeps) and the profile worker.
+//! series come from the model (softfuse-design's `series`, computed when the design
+//! changes) and the profile worker; the view computes nothing.
 
 use crate::app::{
     App, ChartKind, FieldId, Notice, ProfileState, SOLVE_CHOICES, TransientState, VerifyState,
@@ -11,7 +12,7 @@ use ratatui::style::{Color, Modifier, Style};
 use ratatui::symbols::Marker;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Axis, Block, Chart, Clear, Dataset, Gauge, GraphType, Paragraph, Wrap};
-use softfuse_design::calc::{self, Param};
+use softfuse_design::calc::Param;
 use softfuse_design::units::{self, Kind, UnitSystem};
 
 /// Smallest terminal the layout is designed for.
@@ -464,8 +465,6 @@ fn draw_chart(frame: &mut Frame, app: &App, kind: ChartKind, area: Rect) {
         empty_chart(frame, " chart ".into(), "no valid design".into(), area);
         return;
     };
-    let s = softfuse_design::surrogate::embedded();
-    let a = ev.cutoff.aspect_ratio;
     match kind {
         ChartKind::Profile => {
             let title = match &ev.operating {
@@ -538,29 +537,14 @@ fn draw_chart(frame: &mut Frame, app: &App, kind: ChartKind, area: Rect) {
         }
         ChartKind::Bulge => {
             let c = ev.cutoff.critical_constant.value;
-            let pts: Vec<(f64, f64)> = (0..=80)
-                .filter_map(|k| {
-                    let ratio = k as f64 / 80.0;
-                    s.operating_point(a, ratio)
-                        .ok()
-                        .map(|p| (ratio * c, p.bulge_height))
-                })
-                .collect();
-            let op: Vec<(f64, f64)> = ev
-                .operating
-                .iter()
-                .filter(|o| !o.chokes)
-                .filter_map(|o| {
-                    s.operating_point(a, o.flux_ratio)
-                        .ok()
-                        .map(|p| (o.rim_flux, p.bulge_height))
-                })
-                .collect();
-            let (xb, mut yb) = bounds(&pts);
+            let Some(series) = &app.series else { return };
+            let pts = &series.bulge_branch;
+            let op: Vec<(f64, f64)> = series.operating_bulge.into_iter().collect();
+            let (xb, mut yb) = bounds(pts);
             yb[0] = 0.0;
             let chart = framed(
                 vec![
-                    line(&pts, Color::Cyan).name("steady branch"),
+                    line(pts, Color::Cyan).name("steady branch"),
                     points(&op, Color::Yellow).name("operating point"),
                 ],
                 format!(" bulge height/b vs Q/Q_c* (fold at C = {c:.4}) "),
@@ -575,26 +559,23 @@ fn draw_chart(frame: &mut Frame, app: &App, kind: ChartKind, area: Rect) {
                 .and_then(FieldId::param)
                 .or(app.solve_for)
                 .unwrap_or(Param::Gap);
-            let d = ev.design;
-            let x0 = d.get(p);
+            let Some(series) = &app.series else { return };
+            let k = Param::ALL.iter().position(|q| *q == p).unwrap_or(0);
+            let x0 = ev.design.get(p);
             // One unit per axis, fixed at the design's value (a sweep over a factor of
             // four may cross a unit boundary).
             let (xd, xunit) = units::display(p.kind(), x0, ENG);
             let xscale = xd / x0;
-            let xs = |v: f64| v * xscale;
             let (qd, qunit) = units::display(Kind::Flux, ev.cutoff.critical_flux, ENG);
             let qscale = qd / ev.cutoff.critical_flux;
-            let qs = |v: f64| v * qscale;
-            let pts: Vec<(f64, f64)> = (0..=60)
-                .filter_map(|k| {
-                    let v = x0 * 2f64.powf(-1.0 + 2.0 * k as f64 / 60.0);
-                    calc::cutoff(&d.with(p, v), s)
-                        .ok()
-                        .map(|c| (xs(v), qs(c.critical_flux)))
-                })
+            let pts: Vec<(f64, f64)> = series.sweeps[k]
+                .iter()
+                .map(|(v, q)| (v * xscale, q * qscale))
                 .collect();
-            let here = [(xs(x0), qs(ev.cutoff.critical_flux))];
-            let (xb, yb) = bounds(&pts);
+            let here = [(x0 * xscale, ev.cutoff.critical_flux * qscale)];
+            let (xb, mut yb) = bounds(&pts);
+            // A flux is never negative: the axis starts at zero at the lowest.
+            yb[0] = yb[0].max(0.0);
             let chart = framed(
                 vec![
                     line(&pts, Color::Green).name("Q_c"),

@@ -15,6 +15,7 @@ pub mod materials;
 pub mod profile;
 pub mod query;
 pub mod report;
+pub mod series;
 pub mod tolerance;
 pub mod units;
 pub mod verify;

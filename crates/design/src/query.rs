@@ -498,7 +498,13 @@ mod input_tests {
     #[test]
     fn every_bad_input_is_reported_with_its_field_and_the_rest_parses() {
         let text = InputText {
-            fields: [Some("30mm"), Some("two"), None, Some("880Pa"), Some("1mPa.s")],
+            fields: [
+                Some("30mm"),
+                Some("two"),
+                None,
+                Some("880Pa"),
+                Some("1mPa.s"),
+            ],
             solve_for: Some(Param::Gap),
             target: Some("25mL/min"),
             flux: Some("fast"),
@@ -508,7 +514,11 @@ mod input_tests {
         let (q, errors) = parse_inputs(&text);
         let which: Vec<Input> = errors.iter().map(|(i, _)| *i).collect();
         assert_eq!(which, vec![Input::Field(Param::Depth), Input::Flux]);
-        assert!(errors[0].1.to_string().starts_with("depth"), "{}", errors[0].1);
+        assert!(
+            errors[0].1.to_string().starts_with("depth"),
+            "{}",
+            errors[0].1
+        );
         assert_eq!(q.solve_for, Some(Param::Gap));
         assert_eq!(q.tolerances.len(), 2);
         assert!(q.field(Param::Radius).is_some() && q.field(Param::Depth).is_none());

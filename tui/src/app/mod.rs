@@ -136,6 +136,8 @@ pub struct App {
     pub last_export: Option<PathBuf>,
     /// Draw without colours (`NO_COLOR` set and not empty).
     pub no_color: bool,
+    /// The charts' curves of the current design, computed when it changes.
+    pub series: Option<softfuse_design::series::DesignSeries>,
     pub profile: ProfileState,
     pub verify_mesh: MeshSpec,
     /// Mesh of the time run.
@@ -191,6 +193,7 @@ impl App {
             quit_pending: false,
             last_export: None,
             no_color: std::env::var_os("NO_COLOR").is_some_and(|v| !v.is_empty()),
+            series: None,
             profile: ProfileState::None,
             verify_mesh,
             transient_mesh: if verify_mesh == MeshSpec::coarse() {
@@ -316,6 +319,7 @@ impl App {
         let Some(q) = self.query() else {
             self.evaluation = Err("fix the fields marked ✗".into());
             self.profile = ProfileState::None;
+            self.series = None;
             return;
         };
         let s = softfuse_design::surrogate::embedded();
@@ -333,6 +337,11 @@ impl App {
                 self.evaluation = Ok(ev);
             }
         }
+        self.series = self
+            .evaluation
+            .as_ref()
+            .ok()
+            .map(|ev| softfuse_design::series::design_series(ev, s));
         match &self.evaluation {
             Ok(ev) => {
                 if let (Some(z), Some(p)) = (&ev.sizing, self.solve_for) {

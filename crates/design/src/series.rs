@@ -1,0 +1,90 @@
+//! The curves a front end draws for a design, computed once when the design changes (the
+//! view only draws them): the steady branch's bulge height against the rim flux up to
+//! the fold (from the operating-point surrogate) and Q_c swept over each parameter
+//! (Eq. 5 with C(A) from the surrogate). SI units.
+
+use crate::calc::{self, Design, Param};
+use crate::query::Evaluation;
+use softfuse_surrogate::Surrogate;
+
+/// Points of the branch (`Q/Q_c` from 0 to 1) and of each sweep.
+pub const BRANCH_POINTS: usize = 80;
+pub const SWEEP_POINTS: usize = 60;
+/// Each sweep spans the design's value times `2^-1 .. 2^1`.
+pub const SWEEP_OCTAVES: f64 = 1.0;
+
+/// Every curve of one evaluated design.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct DesignSeries {
+    /// `(Lambda = Q/Q_c*, beta/b)` along the steady branch up to the fold.
+    pub bulge_branch: Vec<(f64, f64)>,
+    /// The operating point on it, when the operating flux is below Q_c.
+    pub operating_bulge: Option<(f64, f64)>,
+    /// `(value, Q_c)` for each parameter, indexed like [`Param::ALL`].
+    pub sweeps: [Vec<(f64, f64)>; 5],
+}
+
+/// The curves of `ev`.
+pub fn design_series(ev: &Evaluation, s: &Surrogate) -> DesignSeries {
+    let a = ev.cutoff.aspect_ratio;
+    let c = ev.cutoff.critical_constant.value;
+    let bulge_branch = (0..=BRANCH_POINTS)
+        .filter_map(|k| {
+            let ratio = k as f64 / BRANCH_POINTS as f64;
+            s.operating_point(a, ratio)
+                .ok()
+                .map(|p| (ratio * c, p.bulge_height))
+        })
+        .collect();
+    let operating_bulge = ev.operating.filter(|o| !o.chokes).and_then(|o| {
+        s.operating_point(a, o.flux_ratio)
+            .ok()
+            .map(|p| (o.rim_flux, p.bulge_height))
+    });
+    DesignSeries {
+        bulge_branch,
+        operating_bulge,
+        sweeps: Param::ALL.map(|p| cutoff_sweep(&ev.design, p, s)),
+    }
+}
+
+/// Q_c as `p` moves over the design's value times `2^-1 .. 2^1` (points where the cutoff
+/// is not defined are left out).
+pub fn cutoff_sweep(d: &Design, p: Param, s: &Surrogate) -> Vec<(f64, f64)> {
+    let x0 = d.get(p);
+    (0..=SWEEP_POINTS)
+        .filter_map(|k| {
+            let v = x0 * 2f64.powf(SWEEP_OCTAVES * (-1.0 + 2.0 * k as f64 / SWEEP_POINTS as f64));
+            calc::cutoff(&d.with(p, v), s)
+                .ok()
+                .map(|c| (v, c.critical_flux))
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_curves_pass_through_the_design() {
+        let s = crate::surrogate::embedded();
+        let p = crate::materials::preset("pnas-small").unwrap();
+        let mut q = crate::Query::default();
+        q.apply_preset(p);
+        q.flux = Some(20e-6 / 60.0);
+        let ev = crate::evaluate(&q, s).unwrap();
+        let series = design_series(&ev, s);
+        // The sweep's middle point is the design itself.
+        for (p, sweep) in Param::ALL.into_iter().zip(&series.sweeps) {
+            let (v, qc) = sweep[SWEEP_POINTS / 2];
+            assert!((v / ev.design.get(p) - 1.0).abs() < 1e-12, "{p:?}");
+            assert!((qc / ev.cutoff.critical_flux - 1.0).abs() < 1e-12, "{p:?}");
+        }
+        // The branch ends at the fold (Lambda = C) and the operating point lies on it.
+        let (lambda, _) = *series.bulge_branch.last().unwrap();
+        assert!((lambda / ev.cutoff.critical_constant.value - 1.0).abs() < 1e-12);
+        let (lo, _) = series.operating_bulge.unwrap();
+        assert!(lo > 0.0 && lo < lambda);
+    }
+}
