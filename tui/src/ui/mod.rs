@@ -1,0 +1,121 @@
+//! The TUI's view: draws the model. Holds no state and computes no physics; the chart
+//! series come from the model (softfuse-design's `series`, computed when the design
+//! changes) and the profile worker; the view computes nothing.
+
+use crate::app::{
+    App, ChartKind, FieldId, Notice, ProfileState, SOLVE_CHOICES, TransientState, VerifyState,
+};
+use crate::keys::{HELP, STATUS};
+use ratatui::Frame;
+use ratatui::layout::{Constraint, Layout, Position, Rect};
+use ratatui::style::{Color, Modifier, Style};
+use ratatui::symbols::Marker;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Axis, Block, Chart, Clear, Dataset, Gauge, GraphType, Paragraph, Wrap};
+use softfuse_design::calc::Param;
+use softfuse_design::units::{self, Kind, UnitSystem};
+
+/// Smallest terminal the layout is designed for.
+pub const MIN_WIDTH: u16 = 80;
+pub const MIN_HEIGHT: u16 = 24;
+/// From this width the three charts sit side by side.
+const WIDE: u16 = 120;
+
+const ENG: UnitSystem = UnitSystem::Engineering;
+
+fn fmt(kind: Kind, v: f64) -> String {
+    units::format(kind, v, ENG)
+}
+
+/// Draws one frame; without colours when `NO_COLOR` is set (https://no-color.org), the
+/// bold and reversed marks kept.
+pub fn draw(frame: &mut Frame, app: &App) {
+    draw_view(frame, app);
+    if app.no_color {
+        for cell in frame.buffer_mut().content.iter_mut() {
+            cell.set_fg(Color::Reset).set_bg(Color::Reset);
+        }
+    }
+}
+
+fn draw_view(frame: &mut Frame, app: &App) {
+    let area = frame.area();
+    if area.width < MIN_WIDTH || area.height < MIN_HEIGHT {
+        let msg = format!(
+            "softfuse-tui needs at least {MIN_WIDTH}x{MIN_HEIGHT}; this terminal is {}x{}. Enlarge it, or press q to quit.",
+            area.width, area.height
+        );
+        frame.render_widget(
+            Paragraph::new(msg)
+                .wrap(Wrap { trim: true })
+                .style(Style::default().fg(Color::Yellow)),
+            area,
+        );
+        return;
+    }
+    let [title, body, message, status] = Layout::vertical([
+        Constraint::Length(1),
+        Constraint::Min(0),
+        Constraint::Length(1),
+        Constraint::Length(1),
+    ])
+    .areas(area);
+    draw_title(frame, app, title);
+    let [top, charts] = Layout::vertical([
+        Constraint::Length(crate::app::FORM_ROWS as u16 + 3),
+        Constraint::Min(8),
+    ])
+    .areas(body);
+    let [form, results] =
+        Layout::horizontal([Constraint::Length(40), Constraint::Min(0)]).areas(top);
+    draw_form(frame, app, form);
+    draw_results(frame, app, results);
+    draw_charts(frame, app, charts);
+    draw_message(frame, app, message);
+    frame.render_widget(
+        Paragraph::new(STATUS).style(Style::default().fg(Color::Black).bg(Color::Gray)),
+        status,
+    );
+    if app.show_help {
+        draw_help(frame, body);
+    }
+}
+
+fn draw_title(frame: &mut Frame, app: &App, area: Rect) {
+    let solve = match app.solve_for {
+        None => "computing Q_c".to_string(),
+        Some(p) => format!("solving for the {}", p.name()),
+    };
+    let line = Line::from(vec![
+        Span::styled(
+            " softfuse ",
+            Style::default()
+                .fg(Color::Black)
+                .bg(Color::Cyan)
+                .add_modifier(Modifier::BOLD),
+        ),
+        Span::raw(format!(" soft fluidic fuse sizing — {solve}")),
+    ]);
+    frame.render_widget(Paragraph::new(line), area);
+}
+
+fn draw_message(frame: &mut Frame, app: &App, area: Rect) {
+    // The focused field's error first: it is what the user is typing.
+    let focused_error = app.focused_field().and_then(|f| app.field_error(f));
+    let (text, style) = match (focused_error, &app.notice) {
+        (Some(e), _) => (format!("✗ {e}"), Style::default().fg(Color::Red)),
+        (None, Some(Notice::Error(e))) => (format!("✗ {e}"), Style::default().fg(Color::Red)),
+        (None, Some(Notice::Info(m))) => (m.clone(), Style::default().fg(Color::Cyan)),
+        (None, None) => (String::new(), Style::default()),
+    };
+    frame.render_widget(Paragraph::new(text).style(style), area);
+}
+
+mod charts;
+mod form;
+mod help;
+mod results;
+use charts::draw_charts;
+use form::draw_form;
+use help::draw_help;
+use results::draw_results;

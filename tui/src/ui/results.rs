@@ -1,0 +1,191 @@
+//! The results panel: Q_c and its band, the operating point, the tolerance band, the
+//! verification and the time run (with their stale marks), the warnings and the job gauge.
+
+use super::*;
+
+pub(super) fn draw_results(frame: &mut Frame, app: &App, area: Rect) {
+    let block = Block::bordered().title(" Results ");
+    let inner = block.inner(area);
+    frame.render_widget(block, area);
+    let [text_area, gauge_area] =
+        Layout::vertical([Constraint::Min(0), Constraint::Length(1)]).areas(inner);
+    let bold = Style::default().add_modifier(Modifier::BOLD);
+    let mut lines: Vec<Line> = Vec::new();
+    match &app.evaluation {
+        Err(e) => {
+            lines.push(Line::styled(
+                format!("✗ {e}"),
+                Style::default().fg(Color::Red),
+            ));
+            for f in FieldId::ALL {
+                if let Some(err) = app.field_error(f) {
+                    lines.push(Line::styled(
+                        format!("  {err}"),
+                        Style::default().fg(Color::Red),
+                    ));
+                }
+            }
+        }
+        Ok(ev) => {
+            let r = &ev.report;
+            // A field the design does without (a bad tolerance) is shown first.
+            for f in FieldId::ALL {
+                if let Some(err) = app.field_error(f) {
+                    lines.push(Line::styled(
+                        format!("✗ {err} (evaluated without it)"),
+                        Style::default().fg(Color::Red),
+                    ));
+                }
+            }
+            if let Some(z) = &ev.sizing {
+                lines.push(Line::from(vec![
+                    Span::raw(format!(
+                        "{} {} = ",
+                        z.parameter.name(),
+                        z.parameter.symbol()
+                    )),
+                    Span::styled(fmt(z.parameter.kind(), z.value), bold.fg(Color::Cyan)),
+                    Span::raw(format!("  for Q_c = {}", fmt(Kind::Flux, z.target))),
+                ]));
+                for alt in &z.alternatives {
+                    lines.push(Line::raw(format!(
+                        "  also {} = {}",
+                        z.parameter.name(),
+                        fmt(z.parameter.kind(), *alt)
+                    )));
+                }
+            }
+            let (q, unit) = units::display(Kind::Flux, ev.cutoff.critical_flux, ENG);
+            let scale = q / ev.cutoff.critical_flux;
+            lines.push(Line::from(vec![
+                Span::raw("cutoff Q_c = "),
+                Span::styled(
+                    format!("{} {unit}", units::significant(q, 5)),
+                    bold.fg(Color::Green),
+                ),
+                Span::raw(format!(" ± {:.1e}", ev.cutoff.critical_flux_error * scale)),
+            ]));
+            let c = &ev.cutoff.critical_constant;
+            lines.push(Line::raw(format!(
+                "A = {}   C(A) = {} ± {:.1e}   Q_c* = {}",
+                units::significant(ev.cutoff.aspect_ratio, 5),
+                units::significant(c.value, 6),
+                c.error,
+                fmt(Kind::Flux, ev.cutoff.flux_scale)
+            )));
+            if let Some(o) = &ev.operating {
+                let state = match o.min_gap {
+                    Some(g) => format!("min gap {}", fmt(Kind::Length, g)),
+                    None => "CHOKES".to_string(),
+                };
+                lines.push(Line::raw(format!(
+                    "at Q = {}: Q/Q_c = {:.3}, {state}",
+                    fmt(Kind::Flux, o.flux),
+                    o.flux_ratio
+                )));
+            }
+            if let Some(b) = &ev.band {
+                lines.push(Line::raw(format!(
+                    "tol: Q_c {} .. {}",
+                    fmt(Kind::Flux, b.critical_flux_min),
+                    fmt(Kind::Flux, b.critical_flux_max)
+                )));
+                lines.push(Line::raw(format!(
+                    "  rated {}  guaranteed choke {}",
+                    fmt(Kind::Flux, b.rated_flux),
+                    fmt(Kind::Flux, b.guaranteed_choke_flux)
+                )));
+            }
+            match &app.verify {
+                VerifyState::Done(v) => {
+                    let current = app.verification_is_current();
+                    lines.push(Line::styled(
+                        format!(
+                            "solver C = {:.6} ± {:.1e} ({} mesh, error bar from the {} mesh), surrogate − solver = {:+.1e} {}{}",
+                            v.solver_c,
+                            v.solver_c_error,
+                            v.reference_mesh,
+                            v.mesh,
+                            v.difference,
+                            if v.agrees { "✓" } else { "✗ DISAGREE" },
+                            if current {
+                                ""
+                            } else {
+                                " — STALE: for an earlier A or slab (F5 reruns)"
+                            }
+                        ),
+                        Style::default().fg(if v.agrees { Color::Green } else { Color::Red }),
+                    ));
+                }
+                VerifyState::Failed(e) => {
+                    lines.push(Line::styled(
+                        format!("verify: {e}"),
+                        Style::default().fg(Color::Yellow),
+                    ));
+                }
+                _ => {}
+            }
+            match &app.transient {
+                TransientState::Done(t) => {
+                    let current = app.transient_is_current();
+                    lines.push(Line::raw(format!(
+                        "at {:.2} Q_c chokes after {} s ({} t*){}",
+                        t.flux_ratio,
+                        units::significant(t.choke_time, 4),
+                        units::significant(t.choke_time_scaled, 4),
+                        if current {
+                            ""
+                        } else {
+                            " — STALE: for an earlier design (F6 reruns)"
+                        }
+                    )));
+                }
+                TransientState::Failed(e) => {
+                    lines.push(Line::styled(
+                        format!("time run: {e}"),
+                        Style::default().fg(Color::Yellow),
+                    ));
+                }
+                _ => {}
+            }
+            for w in &r.warnings {
+                lines.push(Line::styled(
+                    format!("! {}", w.message),
+                    Style::default().fg(Color::Yellow),
+                ));
+            }
+        }
+    }
+    frame.render_widget(Paragraph::new(lines).wrap(Wrap { trim: true }), text_area);
+    if let TransientState::Running { time, min_gap, .. } = &app.transient {
+        let progress = ((1.0 - min_gap) / (1.0 - 1e-3)).clamp(0.0, 1.0);
+        frame.render_widget(
+            Gauge::default()
+                .gauge_style(Style::default().fg(Color::Magenta).bg(Color::DarkGray))
+                .ratio(progress)
+                .label(format!(
+                    "time run t = {time:.3} t*, min gap {min_gap:.4} b (F8 cancels)"
+                )),
+            gauge_area,
+        );
+        return;
+    }
+    match &app.verify {
+        VerifyState::Running {
+            progress, label, ..
+        } => {
+            frame.render_widget(
+                Gauge::default()
+                    .gauge_style(Style::default().fg(Color::Cyan).bg(Color::DarkGray))
+                    .ratio(progress.clamp(0.0, 1.0))
+                    .label(format!("{label} {:.0}% (F8 cancels)", 100.0 * progress)),
+                gauge_area,
+            );
+        }
+        _ => frame.render_widget(
+            Paragraph::new("F5 verify with the full solver, F6 time run at 1.05 Q_c")
+                .style(Style::default().fg(Color::DarkGray)),
+            gauge_area,
+        ),
+    }
+}
