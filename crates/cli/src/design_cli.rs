@@ -264,10 +264,9 @@ pub fn text(r: &DesignReport, sys: UnitSystem, title: &str) -> String {
             let k = e.parameter.kind();
             let _ = writeln!(
                 s,
-                "  {:<10} {} .. {} ({})",
+                "  {:<10} {} ({})",
                 e.parameter.name(),
-                f(k, e.low, sys),
-                f(k, e.high, sys),
+                units::format_range(k, e.low, e.high, sys),
                 e.source
             );
         }
@@ -285,9 +284,13 @@ pub fn text(r: &DesignReport, sys: UnitSystem, title: &str) -> String {
         }
         let _ = writeln!(
             s,
-            "  Q_c from {} to {}",
-            f(Kind::Flux, t.critical_flux_min.value, sys),
-            f(Kind::Flux, t.critical_flux_max.value, sys)
+            "  Q_c {}",
+            units::format_range(
+                Kind::Flux,
+                t.critical_flux_min.value,
+                t.critical_flux_max.value,
+                sys
+            )
         );
         let _ = writeln!(
             s,

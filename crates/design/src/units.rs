@@ -314,6 +314,22 @@ pub fn format(kind: Kind, value: f64, system: UnitSystem) -> String {
     format_digits(kind, value, system, 5)
 }
 
+/// A range `low .. high unit` in one unit (the one `high` displays in), so that both
+/// ends read alike (`90.103 .. 134.51 µL/min`, never `90.103 µL/min .. 0.13451 mL/min`).
+pub fn format_range(kind: Kind, low: f64, high: f64, system: UnitSystem) -> String {
+    let (h, unit) = display(kind, high, system);
+    let scale = if high != 0.0 {
+        h / high
+    } else {
+        display(kind, low, system).0 / low
+    };
+    format!(
+        "{} .. {} {unit}",
+        significant(low * scale, 5),
+        significant(high * scale, 5)
+    )
+}
+
 /// `value` (SI) with `digits` significant figures and its display unit.
 pub fn format_digits(kind: Kind, value: f64, system: UnitSystem, digits: usize) -> String {
     let (v, u) = display(kind, value, system);
@@ -391,6 +407,19 @@ mod tests {
         let long = "9".repeat(500) + "mm";
         let msg = e(Kind::Length, &long);
         assert!(msg.len() < 300 && !msg.contains('\n'), "{msg}");
+    }
+
+    #[test]
+    fn a_range_is_shown_in_one_unit() {
+        let (lo, hi) = (90.103e-9 / 60.0, 134.51e-9 / 60.0);
+        assert_eq!(
+            format_range(Kind::Flux, lo, hi, UnitSystem::Engineering),
+            "0.090103 .. 0.13451 mL/min"
+        );
+        assert_eq!(
+            format_range(Kind::Length, 95e-6, 105e-6, UnitSystem::Engineering),
+            "95.000 .. 105.00 µm"
+        );
     }
 
     #[test]

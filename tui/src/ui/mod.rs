@@ -83,8 +83,8 @@ fn draw_view(frame: &mut Frame, app: &App) {
 
 fn draw_title(frame: &mut Frame, app: &App, area: Rect) {
     let solve = match app.solve_for {
-        None => "computing Q_c".to_string(),
-        Some(p) => format!("solving for the {}", p.name()),
+        None => "cutoff Q_c from the five inputs".to_string(),
+        Some(p) => format!("the {} for a target Q_c", p.name()),
     };
     let line = Line::from(vec![
         Span::styled(

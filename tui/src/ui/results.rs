@@ -86,10 +86,24 @@ pub(super) fn draw_results(frame: &mut Frame, app: &App, area: Rect) {
             }
             if let Some(b) = &ev.band {
                 lines.push(Line::raw(format!(
-                    "tol: Q_c {} .. {}",
-                    fmt(Kind::Flux, b.critical_flux_min),
-                    fmt(Kind::Flux, b.critical_flux_max)
+                    "tol: Q_c {}",
+                    units::format_range(Kind::Flux, b.critical_flux_min, b.critical_flux_max, ENG)
                 )));
+                // Every tolerance that went into the band, material ranges included.
+                for t in &ev
+                    .report
+                    .tolerance
+                    .iter()
+                    .flat_map(|r| &r.tolerances)
+                    .collect::<Vec<_>>()
+                {
+                    lines.push(Line::raw(format!(
+                        "  {} {} ({})",
+                        t.parameter.name(),
+                        units::format_range(t.parameter.kind(), t.low, t.high, ENG),
+                        t.source
+                    )));
+                }
                 lines.push(Line::raw(format!(
                     "  rated {}  guaranteed choke {}",
                     fmt(Kind::Flux, b.rated_flux),
