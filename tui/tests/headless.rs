@@ -141,7 +141,10 @@ fn switching_the_solve_for_target_turns_the_field_into_an_output() {
         clear_field(&mut app);
         type_str(&mut app, &format!("{target_ml}mL/min"));
         let t = text(&app);
-        assert!(t.contains(&format!("the {expected} for a target Q_c")), "{t}");
+        assert!(
+            t.contains(&format!("the {expected} for a target Q_c")),
+            "{t}"
+        );
         let z = calc::size(&base, param, target_ml * 1e-6 / 60.0, s).unwrap();
         assert!(
             (z.value / base.get(param) - 1.0).abs() > 1e-3,

@@ -7,7 +7,9 @@ use super::*;
 /// Design tool for soft fluidic fuses (compliant Hele-Shaw cells that choke above a
 /// critical flux).
 #[derive(Debug, Parser)]
-#[command(name = "softfuse", version, about, long_about = None)]
+#[command(name = "softfuse", version, about, long_about = None, after_help = units_help(
+    "Example: softfuse qc --preset pnas-small --flux 20mL/min --tol gap=5um,modulus=10%"
+))]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
@@ -21,11 +23,20 @@ pub struct Cli {
 pub enum Command {
     /// Cutoff flux Q_c of a design (Eq. 5 with the surrogate's C(A)); --flux adds the
     /// operating point, --tol the worst-case band.
+    #[command(after_help = units_help(
+        "Example: softfuse qc --radius 30mm --depth 2mm --gap 100um --modulus 880Pa --viscosity water --flux 20mL/min"
+    ))]
     Qc(QcArgs),
     /// Size one parameter for a target cutoff flux: gap, modulus, viscosity (closed form),
     /// depth or radius (root find, since A changes with them).
+    #[command(after_help = units_help(
+        "Example: softfuse size gap --target 25mL/min --preset pnas-small --tol gap=5um"
+    ))]
     Size(SizeArgs),
     /// Check a design with the full solver: solver C(A) against the surrogate's.
+    #[command(after_help = units_help(
+        "Example: softfuse verify --preset pnas-small --gap 50um --transient"
+    ))]
     Verify(VerifyArgs),
     /// Fold of the steady branch: the critical constant C(A) = F_c/A (Lambda_c for A = inf).
     Fold(FoldArgs),
@@ -278,4 +289,22 @@ pub struct ConvergenceArgs {
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
+}
+
+/// The units every quantity accepts (from the design crate's parser) and an example.
+fn units_help(example: &str) -> String {
+    use softfuse_design::units::Kind;
+    let mut s = String::from("Values take units:\n");
+    for (what, kind) in [
+        ("lengths", Kind::Length),
+        ("moduli", Kind::Pressure),
+        ("viscosities", Kind::Viscosity),
+        ("fluxes", Kind::Flux),
+        ("densities", Kind::Density),
+    ] {
+        s.push_str(&format!("  {what:<12} {}\n", kind.accepted()));
+    }
+    s.push('\n');
+    s.push_str(example);
+    s
 }
