@@ -485,7 +485,13 @@ fn compressibility_and_fluid_inputs_at_their_edges_keep_the_contract() {
         (&["--bulk-modulus", "1e-300Pa"], Some("bulk-modulus")),
         (&["--bulk-modulus", "inf"], Some("bulk-modulus")),
         (&["--bulk-modulus", "NaN"], Some("bulk-modulus")),
-        (&["--bulk-modulus", "1.7976931348623157e308Pa"], None),
+        // Beyond any solid (diamond: 443 GPa) and beyond what is computed with (1e12 Pa):
+        // refused with the range; an incompressible slab is the default.
+        (
+            &["--bulk-modulus", "1.7976931348623157e308Pa"],
+            Some("bulk-modulus"),
+        ),
+        (&["--bulk-modulus", "900GPa"], None),
         (&["--bulk-modulus", "5kPa"], Some("bulk-modulus")),
         (&["--poisson", "nan"], Some("poisson")),
         (&["--poisson", "0.5000001"], Some("poisson")),
@@ -614,4 +620,56 @@ fn a_tolerance_on_the_solved_parameter_applies_around_the_solved_value() {
     // One flag with a comma list, and `±`, give the same band.
     let w = size(&["--tol", "gap=±5um,modulus=10%"]);
     assert_eq!(w["tolerance"], v["tolerance"]);
+}
+
+/// Issue 17, item 1: finite but extreme inputs never give inf, NaN, null or a silent 2D
+/// limit with exit 0: each is refused in one line with the range that is computed.
+#[test]
+fn extreme_inputs_are_refused_with_the_computable_range() {
+    for (flag, value) in [
+        ("--gap", "1e300m"),
+        ("--modulus", "1e308Pa"),
+        ("--viscosity", "1e-320Pa.s"),
+        ("--depth", "1e-300m"),
+        ("--depth", "1e-320m"),
+        ("--flux", "1.7976931348623157e308L/min"),
+        ("--modulus", "1e-320Pa"),
+        ("--gap", "1e-400mm"),
+    ] {
+        let o = exits(&["qc", "--preset", "pnas-small", flag, value], 2);
+        let e = err(&o);
+        assert_eq!(e.trim_end().lines().count(), 1, "{flag} {value}: {e}");
+        assert!(
+            e.contains(&flag[2..]) && e.contains("outside the range softfuse computes with"),
+            "{flag} {value}: {e}"
+        );
+    }
+    // At the edges of the range every number is finite (no overflow inside Eq. 5).
+    for extreme in [
+        [
+            "--gap",
+            "1000m",
+            "--modulus",
+            "1e12Pa",
+            "--viscosity",
+            "1e-7Pa.s",
+        ],
+        [
+            "--gap",
+            "1nm",
+            "--modulus",
+            "1e-3Pa",
+            "--viscosity",
+            "1e9Pa.s",
+        ],
+    ] {
+        let mut args = vec!["qc", "--preset", "pnas-small", "--json"];
+        args.extend_from_slice(&extreme);
+        let o = succeeds(&args);
+        let v: serde_json::Value = serde_json::from_str(&out(&o)).unwrap();
+        for key in ["critical_flux", "flux_scale", "time_scale"] {
+            let x = v[key]["value"].as_f64().unwrap_or(f64::NAN);
+            assert!(x.is_finite() && x > 0.0, "{extreme:?}: {key} = {x}");
+        }
+    }
 }

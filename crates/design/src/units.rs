@@ -33,6 +33,22 @@ impl Kind {
         }
     }
 
+    /// The SI range of values softfuse accepts, chosen so that Eq. 5, its scales (Q_c*,
+    /// t*, F) and the aspect ratio stay finite and non-zero in double precision for any
+    /// combination (the extreme combination gives Q_c between ~1e-63 and ~1e52 m^3/s), and
+    /// wide enough for any device: lengths from 1 nm to 1 km, moduli from 1 mPa to
+    /// 1 TPa, viscosities from 0.1 µPa.s to 1 GPa.s, fluxes from 1e-24 to 1e3 m^3/s,
+    /// densities from 1e-3 to 1e5 kg/m^3.
+    pub fn computable_range(self) -> (f64, f64) {
+        match self {
+            Kind::Length => (1e-9, 1e3),
+            Kind::Pressure => (1e-3, 1e12),
+            Kind::Viscosity => (1e-7, 1e9),
+            Kind::Flux => (1e-24, 1e3),
+            Kind::Density => (1e-3, 1e5),
+        }
+    }
+
     /// What a user may type, for messages.
     pub fn accepted(self) -> &'static str {
         match self {
@@ -227,11 +243,18 @@ pub fn parse(field: &'static str, kind: Kind, text: &str) -> Result<f64, DesignE
         )));
     }
     let si = value * factor;
-    if !si.is_finite() {
-        return Err(bad("not a finite value".into()));
-    }
-    if si <= 0.0 {
+    // A mantissa with a non-zero digit that parsed to zero underflowed: it is positive.
+    let mantissa = number.split(['e', 'E']).next().unwrap_or("");
+    let underflowed = value == 0.0 && mantissa.chars().any(|c| ('1'..='9').contains(&c));
+    if value <= 0.0 && !underflowed {
         return Err(bad("must be greater than zero".into()));
+    }
+    let (lo, hi) = kind.computable_range();
+    if !(si.is_finite() && (lo..=hi).contains(&si)) {
+        return Err(bad(format!(
+            "outside the range softfuse computes with, {lo:e} to {hi:e} {} (beyond it the cutoff and its scales overflow or underflow)",
+            kind.si_unit()
+        )));
     }
     Ok(si)
 }
@@ -399,7 +422,8 @@ mod tests {
         assert!(e(Kind::Length, "0 mm").contains("greater than zero"));
         assert!(e(Kind::Length, "NaN mm").contains("no number"));
         assert!(e(Kind::Length, "inf mm").contains("no number"));
-        assert!(e(Kind::Length, "1e999 mm").contains("finite"));
+        assert!(e(Kind::Length, "1e999 mm").contains("outside the range softfuse computes with"));
+        assert!(e(Kind::Length, "1e-400 mm").contains("1e-9 to 1e3 m"));
         assert!(e(Kind::Length, "").contains("empty"));
         assert!(e(Kind::Length, "mm").contains("no number"));
         // MPa is not mPa: case matters for prefixes.
