@@ -102,7 +102,7 @@ pub struct CharacteristicArgs {
     #[command(flatten)]
     pub slab: SlabArgs,
     /// Overloads Q/Q_c (each > 1), comma-separated.
-    #[arg(long, value_delimiter = ',', default_values_t = [1.02, 1.05, 1.1, 1.2, 1.35, 1.5, 1.75, 2.0, 2.5, 3.0], allow_negative_numbers = true)]
+    #[arg(long, value_delimiter = ',', value_parser = parse_overload, default_values_t = [1.02, 1.05, 1.1, 1.2, 1.35, 1.5, 1.75, 2.0, 2.5, 3.0], allow_negative_numbers = true)]
     pub ratios: Vec<f64>,
     /// Minimum gap (units of b) that counts as choked.
     #[arg(long, default_value_t = 1e-3, allow_negative_numbers = true)]
@@ -307,4 +307,20 @@ fn units_help(example: &str) -> String {
     s.push('\n');
     s.push_str(example);
     s
+}
+
+/// One overload `Q/Q_c` of `--ratios`: a number (the range is the solver's to check).
+fn parse_overload(text: &str) -> Result<f64, String> {
+    if text.trim().is_empty() {
+        return Err(
+            "an empty entry (two commas in a row?): expected overloads Q/Q_c > 1 separated by commas, e.g. 1.05,1.5,2"
+                .into(),
+        );
+    }
+    text.trim().parse::<f64>().map_err(|_| {
+        format!(
+            "`{}` is not a number: expected overloads Q/Q_c > 1 separated by commas, e.g. 1.05,1.5,2",
+            softfuse_solver::error::sanitised(text)
+        )
+    })
 }

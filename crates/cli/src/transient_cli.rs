@@ -10,7 +10,7 @@ fn outcome_text(o: &Outcome) -> String {
     match o {
         Outcome::Steady { time } => format!("reached a steady state at t = {time:.6e} t*"),
         Outcome::Choked { time, threshold } => {
-            format!("CHOKED: minimum gap {threshold:.0e} b at t_choke = {time:.6e} t*")
+            format!("CHOKED: minimum gap {threshold} b at t_choke = {time:.6e} t*")
         }
         Outcome::EndTime { time } => format!("still evolving at the end time t = {time:.6e} t*"),
     }
@@ -239,7 +239,7 @@ pub fn characteristic_text(
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "time-flux characteristic, A = {aspect}, mesh {mesh}: time to choke (minimum gap {gap:.0e} b) in units of t* = 12 mu d^3/(G b^3)"
+        "time-flux characteristic, A = {aspect}, mesh {mesh}: time to choke (minimum gap {gap} b) in units of t* = 12 mu d^3/(G b^3)"
     );
     let _ = writeln!(
         s,

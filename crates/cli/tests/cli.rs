@@ -483,3 +483,49 @@ fn long_commands_show_no_progress_in_pipes() {
         assert!(!o.stdout.is_empty());
     }
 }
+
+/// Issue 17, item 4: one line, the argument as typed (sanitised), the accepted range and
+/// the cause.
+#[test]
+fn messages_at_the_edges_are_one_sanitised_line_with_the_cause() {
+    let cases: &[(&[&str], &[&str])] = &[
+        (
+            &["fold", "--aspect", "8", "--mesh", "x\ny"],
+            &["mesh", "'xy'"],
+        ),
+        (&["fold", "--aspect", "\u{1b}[2J"], &["aspect", "'[2J'"]),
+        (
+            &["characteristic", "--aspect", "6", "--ratios", "1.5,,2"],
+            &["--ratios", "empty entry"],
+        ),
+        (
+            &[
+                "characteristic",
+                "--aspect",
+                "6",
+                "--ratios",
+                "1.5",
+                "--choke-gap",
+                "0.999999",
+            ],
+            &["choke-gap", "(0, 0.5]"],
+        ),
+    ];
+    for (args, needles) in cases {
+        let o = exits(args, 2);
+        let e = stderr(&o);
+        assert_eq!(e.trim_end().lines().count(), 1, "{args:?}: {e}");
+        assert!(
+            !e.contains('\u{1b}'),
+            "{args:?}: an escape reached the terminal"
+        );
+        for n in *needles {
+            assert!(e.contains(n), "{args:?}: `{n}` not in {e}");
+        }
+    }
+    let o = exits(
+        &["verify", "--preset", "pnas-small", "--radius", "1.1mm"],
+        2,
+    );
+    assert!(stderr(&o).contains("the default"), "{}", stderr(&o));
+}

@@ -403,8 +403,13 @@ pub fn evaluate(q: &Query, s: &Surrogate) -> Result<Evaluation, DesignError> {
         return Err(DesignError::Conflict {
             field: "inlet-radius",
             reason: format!(
-                "{} must be smaller than the radius ({})",
+                "{}{} must be smaller than the radius ({}); give a smaller --inlet-radius",
                 units::format(Kind::Length, inlet, units::UnitSystem::Engineering),
+                if q.inlet_radius.is_none() {
+                    " (the default: the paper's inlet port)"
+                } else {
+                    ""
+                },
                 units::format(Kind::Length, design.radius, units::UnitSystem::Engineering)
             ),
         });

@@ -72,7 +72,7 @@ impl FromStr for AspectRatio {
         match t.parse::<f64>() {
             Ok(a) if a.is_finite() && a > 0.0 => Ok(Self::Finite(a)),
             _ => Err(AspectParseError {
-                given: t.chars().filter(|c| !c.is_control()).take(40).collect(),
+                given: crate::error::sanitised(t),
             }),
         }
     }

@@ -68,6 +68,17 @@ pub enum SolverError {
 
 /// A value for a one-line message: as written when it is of ordinary size, in scientific
 /// notation with five figures when it is huge or tiny (no 300-digit numbers).
+/// A text as messages quote it: control characters (newlines, escapes) dropped, at most
+/// 40 characters, so an error stays one harmless line.
+pub fn sanitised(text: &str) -> String {
+    let clean: String = text.chars().filter(|c| !c.is_control()).collect();
+    if clean.chars().count() > 40 {
+        clean.chars().take(39).chain(['…']).collect()
+    } else {
+        clean
+    }
+}
+
 fn short(v: f64) -> String {
     if v.is_finite() && v != 0.0 && !(1e-4..1e6).contains(&v.abs()) {
         format!("{v:.4e}")

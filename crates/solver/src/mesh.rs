@@ -215,7 +215,7 @@ impl MeshSpec {
             });
         }
         let bad = || SolverError::InvalidMesh {
-            given: text.to_string(),
+            given: crate::error::sanitised(text),
             accepted: format!(
                 "one of {} or a mapped spacing in [{}, {}]",
                 Self::NAMES.join(", "),

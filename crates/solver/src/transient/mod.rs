@@ -237,13 +237,14 @@ impl<'a> Transient<'a> {
         check(
             "choke-gap",
             settings.choke_gap,
-            "a gap in (0, 1) (units of b)",
+            "a gap in (0, 0.5] (units of b)",
         )?;
-        if settings.choke_gap >= 1.0 {
+        // A threshold near the undeformed gap would call the first step a choke.
+        if settings.choke_gap > 0.5 {
             return Err(SolverError::InvalidParameter {
                 name: "choke-gap",
                 value: settings.choke_gap,
-                accepted: "a gap in (0, 1) (units of b)".into(),
+                accepted: "a gap in (0, 0.5] (units of b): a choke closes the gap, and above half of it the first steps would count".into(),
             });
         }
         let mut settings = settings;
