@@ -241,12 +241,18 @@ fn run(cli: Cli) -> Result<(), Failure> {
             };
             let run = simulate(&problem, supply, settings)?;
             let label = problem.mesh().label.clone();
+            let inconclusive = critical.is_some_and(|fc| {
+                softfuse_solver::transient::steady_above_the_fold(&run, fc, problem.slab())
+            });
             if args.csv {
                 print!("{}", transient_cli::csv(&run));
             } else if args.json {
-                report::print_json(&transient_cli::json(&run, critical, &label))?;
+                report::print_json(&transient_cli::json(&run, critical, &label, inconclusive))?;
             } else {
-                print!("{}", transient_cli::text(&run, critical, &label));
+                print!(
+                    "{}",
+                    transient_cli::text(&run, critical, &label, inconclusive)
+                );
             }
         }
         Command::Characteristic(args) => {

@@ -82,6 +82,9 @@ pub struct SimulateJson<'a> {
     mesh: &'a str,
     time_unit: &'static str,
     outcome: OutcomeJson,
+    /// A "steady" outcome above the fold of an incompressible slab: the run stopped
+    /// moving in the slow passage past the fold.
+    inconclusive: bool,
     steps: usize,
     rejected_steps: usize,
     newton_iterations: usize,
@@ -117,7 +120,12 @@ pub fn csv(run: &TransientRun) -> String {
     s
 }
 
-pub fn json<'a>(run: &TransientRun, critical_flux: Option<f64>, mesh: &'a str) -> SimulateJson<'a> {
+pub fn json<'a>(
+    run: &TransientRun,
+    critical_flux: Option<f64>,
+    mesh: &'a str,
+    inconclusive: bool,
+) -> SimulateJson<'a> {
     SimulateJson {
         aspect: run.geometry.aspect(),
         supply: match run.supply {
@@ -134,6 +142,7 @@ pub fn json<'a>(run: &TransientRun, critical_flux: Option<f64>, mesh: &'a str) -
         mesh,
         time_unit: TIME_UNIT,
         outcome: OutcomeJson::from(&run.outcome),
+        inconclusive,
         steps: run.steps,
         rejected_steps: run.rejected_steps,
         newton_iterations: run.newton_iterations,
@@ -168,7 +177,12 @@ pub struct CharacteristicJson<'a> {
     pub points: &'a [CharacteristicPoint],
 }
 
-pub fn text(run: &TransientRun, critical_flux: Option<f64>, mesh: &str) -> String {
+pub fn text(
+    run: &TransientRun,
+    critical_flux: Option<f64>,
+    mesh: &str,
+    inconclusive: bool,
+) -> String {
     let mut s = String::new();
     let what = match run.supply {
         Supply::Flux(f) => match critical_flux {
@@ -188,6 +202,12 @@ pub fn text(run: &TransientRun, critical_flux: Option<f64>, mesh: &str) -> Strin
         "time evolution from the undeformed cell, {what}, mesh {mesh}"
     );
     let _ = writeln!(s, "{}", outcome_text(&run.outcome));
+    if inconclusive {
+        let _ = writeln!(
+            s,
+            "INCONCLUSIVE: above the fold no steady state exists; the deflection all but stopped in the slow passage past it (take Q/Q_c further from 1, or a longer --end-time)"
+        );
+    }
     let _ = writeln!(
         s,
         "{} steps ({} rejected), {} Newton iterations, {:.3} s{}",

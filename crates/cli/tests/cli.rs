@@ -529,3 +529,63 @@ fn messages_at_the_edges_are_one_sanitised_line_with_the_cause() {
     );
     assert!(stderr(&o).contains("the default"), "{}", stderr(&o));
 }
+
+/// Issue 17, item 2: no false steady state. An end time too short to mean anything is
+/// refused; a run that stops moving above the fold is inconclusive, not steady.
+#[test]
+fn no_false_steady_states() {
+    let o = exits(
+        &[
+            "simulate",
+            "--aspect",
+            "8.57",
+            "--flux-ratio",
+            "1.5",
+            "--end-time",
+            "5e-324",
+            "--mesh",
+            "coarse",
+        ],
+        2,
+    );
+    assert!(stderr(&o).contains("end-time"), "{}", stderr(&o));
+    let o = succeeds(&[
+        "simulate",
+        "--aspect",
+        "0.25",
+        "--flux-ratio",
+        "1.000001",
+        "--mesh",
+        "coarse",
+        "--json",
+    ]);
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["inconclusive"], true, "{}", v["outcome"]);
+    let o = succeeds(&[
+        "simulate",
+        "--aspect",
+        "6",
+        "--flux-ratio",
+        "0.7",
+        "--mesh",
+        "coarse",
+        "--json",
+    ]);
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["outcome"]["kind"], "steady");
+    assert_eq!(v["inconclusive"], false);
+    let o = exits(
+        &[
+            "characteristic",
+            "--aspect",
+            "0.25",
+            "--ratios",
+            "1.000001",
+            "--mesh",
+            "coarse",
+        ],
+        1,
+    );
+    let e = stderr(&o);
+    assert!(e.contains("inconclusive") && !e.contains("Steady {"), "{e}");
+}

@@ -59,6 +59,15 @@ pub fn choke_time_observed(
             steps,
             seconds: start.elapsed().as_secs_f64(),
         }),
+        // An incompressible slab has no steady state above its fold: a run that stopped
+        // moving there is in the slow passage past the fold, not at rest.
+        Outcome::Steady { time } if problem.slab().is_incompressible() => {
+            Err(SolverError::NotChoked {
+                reason: format!(
+                    "at Q/Q_c = {ratio} the run is inconclusive: the deflection all but stopped at t = {time:.4} t* (minimum gap {min_gap:.4} b), but no steady state exists above the fold; this close to it the passage past the fold is too slow to resolve (take Q/Q_c further from 1)"
+                ),
+            })
+        }
         Outcome::Steady { time } => Err(SolverError::NotChoked {
             reason: format!(
                 "at Q/Q_c = {ratio} it settled at t = {time:.4} t* in a steady state with minimum gap {min_gap:.4} b{throttles}"

@@ -30,6 +30,7 @@
 
 use crate::error::SolverError;
 use crate::lubrication::{PointQuadrature, deflection_minimum, deflection_volume, gap_on_element};
+use crate::material::Slab;
 use crate::mesh::Geometry;
 use crate::observe::Observe;
 use crate::steady::SteadyProblem;
@@ -44,6 +45,24 @@ mod diagnostics;
 mod step;
 
 pub use characteristic::{CharacteristicPoint, characteristic, choke_time_observed};
+
+/// Whether `run` says "steady" where an incompressible slab has no steady state: at a
+/// constant flux above `critical_flux` (the fold on the same mesh). Such a run stopped
+/// moving in the slow passage past the fold and is inconclusive, not at rest.
+pub fn steady_above_the_fold(run: &TransientRun, critical_flux: f64, slab: Slab) -> bool {
+    matches!(run.outcome, Outcome::Steady { .. })
+        && slab.is_incompressible()
+        && matches!(run.supply, Supply::Flux(f) if f > critical_flux)
+}
+
+/// Shortest end time accepted (units of t*): the deflection's first resolved steps take
+/// about this long.
+pub const MIN_END_TIME: f64 = 1e-6;
+
+/// Largest residual of the steady equations, relative to `max |w|`, at which a run that
+/// stopped moving is called steady (the converged steady states of the runs in the
+/// tests and the README sit near 1e-9).
+pub const STEADY_RESIDUAL: f64 = 1e-5;
 
 /// How fluid is supplied.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -234,6 +253,15 @@ impl<'a> Transient<'a> {
             settings.end_time,
             "a time > 0 (units of 12 mu d^3/(G b^3))",
         )?;
+        if settings.end_time < MIN_END_TIME {
+            return Err(SolverError::InvalidParameter {
+                name: "end-time",
+                value: settings.end_time,
+                accepted: format!(
+                    "a time of at least {MIN_END_TIME:e} t* (a shorter run resolves nothing of the evolution)"
+                ),
+            });
+        }
         check(
             "choke-gap",
             settings.choke_gap,
@@ -371,6 +399,28 @@ impl<'a> Transient<'a> {
         self.inlet_radius
     }
 
+    /// Whether the current deflection solves the steady problem, not only stopped moving
+    /// (a step too short to move it, or the slow passage near the fold, also gives a small
+    /// rate). At constant flux the steady problem is `w = F (K h(w) + w_D)`: its residual,
+    /// relative to `max |w|`, must be below [`STEADY_RESIDUAL`]. A pressure supply's steady
+    /// states are those of its flux with the inlet masked; the rate criterion alone
+    /// decides there.
+    fn is_steady_state(&self) -> bool {
+        if !matches!(self.supply, Supply::Flux(_)) {
+            return true;
+        }
+        let Some(response) = self.problem.response_per_flux(&self.w) else {
+            return false;
+        };
+        let wmax = self.w.iter().fold(0.0_f64, |m, w| m.max(w.abs()));
+        let residual = self
+            .w
+            .iter()
+            .zip(&response)
+            .fold(0.0_f64, |m, (w, r)| m.max((w - self.flux * r).abs()));
+        wmax > 0.0 && residual <= STEADY_RESIDUAL * wmax
+    }
+
     /// Advances by one accepted step, or reports how the run ended.
     pub fn step(&mut self) -> Result<TimeStep, SolverError> {
         if let Some(o) = self.finished {
@@ -414,7 +464,7 @@ impl<'a> Transient<'a> {
                             time: t,
                             threshold: s.choke_gap,
                         });
-                    } else if sample.rate <= s.steady_rate * wmax {
+                    } else if sample.rate <= s.steady_rate * wmax && self.is_steady_state() {
                         self.finished = Some(Outcome::Steady { time: self.time });
                     }
                     return Ok(TimeStep::Accepted(sample));
