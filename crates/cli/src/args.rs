@@ -86,15 +86,8 @@ pub struct SimulateArgs {
     /// End time (units of t* = 12 mu d^3/(G b^3)).
     #[arg(long, default_value_t = 1e6, allow_negative_numbers = true)]
     pub end_time: f64,
-    /// Minimum gap (units of b) that counts as choked.
-    #[arg(long, default_value_t = 1e-3, allow_negative_numbers = true)]
-    pub choke_gap: f64,
-    /// Print every step as CSV.
-    #[arg(long, conflicts_with = "json")]
-    pub csv: bool,
-    /// Print one JSON object.
-    #[arg(long)]
-    pub json: bool,
+    #[command(flatten)]
+    pub run: RunArgs,
 }
 
 #[derive(Debug, Args)]
@@ -104,10 +97,17 @@ pub struct CharacteristicArgs {
     /// Overloads Q/Q_c (each > 1), comma-separated.
     #[arg(long, value_delimiter = ',', value_parser = parse_overload, default_values_t = [1.02, 1.05, 1.1, 1.2, 1.35, 1.5, 1.75, 2.0, 2.5, 3.0], allow_negative_numbers = true)]
     pub ratios: Vec<f64>,
-    /// Minimum gap (units of b) that counts as choked.
+    #[command(flatten)]
+    pub run: RunArgs,
+}
+
+/// What the time runs share: the choke threshold and the output format.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Minimum gap (units of b) that counts as choked, in (0, 0.5].
     #[arg(long, default_value_t = 1e-3, allow_negative_numbers = true)]
     pub choke_gap: f64,
-    /// Print CSV.
+    /// Print CSV (simulate: every step; characteristic: one row per overload).
     #[arg(long, conflicts_with = "json")]
     pub csv: bool,
     /// Print one JSON object.

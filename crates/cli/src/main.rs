@@ -213,7 +213,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
             let problem = args.slab.problem("default")?;
             let settings = TransientSettings {
                 end_time: args.end_time,
-                choke_gap: args.choke_gap,
+                choke_gap: args.run.choke_gap,
                 ..Default::default()
             };
             let mut critical = None;
@@ -244,9 +244,9 @@ fn run(cli: Cli) -> Result<(), Failure> {
             let inconclusive = critical.is_some_and(|fc| {
                 softfuse_solver::transient::steady_above_the_fold(&run, fc, problem.slab())
             });
-            if args.csv {
+            if args.run.csv {
                 print!("{}", transient_cli::csv(&run));
-            } else if args.json {
+            } else if args.run.json {
                 report::print_json(&transient_cli::json(&run, critical, &label, inconclusive))?;
             } else {
                 print!(
@@ -260,11 +260,12 @@ fn run(cli: Cli) -> Result<(), Failure> {
             let problem = args.slab.problem("default")?;
             let fc = problem.fold()?.f_crit;
             let settings = TransientSettings {
-                choke_gap: args.choke_gap,
+                choke_gap: args.run.choke_gap,
                 ..Default::default()
             };
             // One run per ratio, each row shown as it finishes (on a terminal).
-            let progress = progress::Progress::start("characteristic", args.json || args.csv);
+            let progress =
+                progress::Progress::start("characteristic", args.run.json || args.run.csv);
             let mut points = Vec::with_capacity(args.ratios.len());
             for (k, &ratio) in args.ratios.iter().enumerate() {
                 let point = choke_time_observed(&problem, fc, ratio, settings, |p: &Sample| {
@@ -285,14 +286,14 @@ fn run(cli: Cli) -> Result<(), Failure> {
             }
             drop(progress);
             let label = problem.mesh().label.clone();
-            if args.csv {
+            if args.run.csv {
                 print!("{}", transient_cli::characteristic_csv(&points));
-            } else if args.json {
+            } else if args.run.json {
                 report::print_json(&transient_cli::CharacteristicJson {
                     aspect: problem.geometry().aspect(),
                     mesh: &label,
                     critical_fsi_parameter: fc,
-                    min_gap_threshold: args.choke_gap,
+                    min_gap_threshold: args.run.choke_gap,
                     time_unit: transient_cli::TIME_UNIT,
                     points: &points,
                 })?;
@@ -303,7 +304,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
                         &points,
                         &args.slab.aspect,
                         &label,
-                        args.choke_gap
+                        args.run.choke_gap
                     )
                 );
             }
