@@ -33,6 +33,9 @@ pub enum Command {
         "Example: softfuse size gap --target 25mL/min --preset pnas-small --tol gap=5um"
     ))]
     Size(SizeArgs),
+    /// The steady deflection profile of a design at its operating flux (--flux), from the
+    /// full solver: w/b and the gap against r/R_o (what the TUI draws).
+    Profile(ProfileArgs),
     /// Check a design with the full solver: solver C(A) against the surrogate's.
     #[command(after_help = units_help(
         "Example: softfuse verify --preset pnas-small --gap 50um --transient"
@@ -113,6 +116,18 @@ pub struct RunArgs {
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct ProfileArgs {
+    #[command(flatten)]
+    pub design: design_cli::DesignArgs,
+    /// Mesh of the solve: coarse, default, fine, xfine, or a mapped spacing in [0.02, 1].
+    #[arg(long, default_value = "default")]
+    pub mesh: String,
+    /// Print CSV (r/R_o, w/b, gap/b, r and gap in SI).
+    #[arg(long, conflicts_with = "json")]
+    pub csv: bool,
 }
 
 #[derive(Debug, Args)]

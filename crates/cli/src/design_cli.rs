@@ -358,3 +358,65 @@ pub fn text(r: &DesignReport, sys: UnitSystem, title: &str) -> String {
     }
     s
 }
+
+/// `softfuse profile`: the design's steady deflection at its operating flux.
+pub fn profile(args: crate::ProfileArgs) -> Result<(), crate::Failure> {
+    let surrogate = softfuse_design::surrogate::embedded();
+    let eval = softfuse_design::evaluate(&args.design.query(None)?, surrogate)?;
+    let mesh = softfuse_solver::MeshSpec::parse(args.mesh.trim())?;
+    let progress = crate::progress::Progress::start("profile", args.design.json || args.csv);
+    progress.say(format!(
+        "steady state at the operating flux on the {} mesh",
+        mesh.label()
+    ));
+    let p = softfuse_design::profile::design_profile(&eval, mesh)?;
+    drop(progress);
+    let (radius, gap) = (eval.design.radius, eval.design.gap);
+    if args.csv {
+        let mut s = String::from("r_over_R,w_over_b,gap_over_b,r_m,gap_m\n");
+        for (r, w) in p.radius.iter().zip(&p.deflection) {
+            let _ = writeln!(
+                s,
+                "{r:.8},{w:.8},{:.8},{:.6e},{:.6e}",
+                1.0 + w,
+                r * radius,
+                (1.0 + w) * gap
+            );
+        }
+        print!("{s}");
+    } else if args.design.json {
+        #[derive(serde::Serialize)]
+        struct ProfileJson<'a> {
+            profile: &'a softfuse_design::profile::Profile,
+            radius_m: f64,
+            gap_m: f64,
+            flux_ratio: f64,
+        }
+        crate::report::print_json(&ProfileJson {
+            profile: &p,
+            radius_m: radius,
+            gap_m: gap,
+            flux_ratio: eval.operating.map_or(f64::NAN, |o| o.flux_ratio),
+        })?;
+    } else {
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "steady deflection at Q/Q_c = {:.4} (A = {:.4}, {} mesh): minimum gap {:.4} b = {}",
+            eval.operating.map_or(f64::NAN, |o| o.flux_ratio),
+            p.aspect_ratio,
+            p.mesh,
+            p.min_gap,
+            f(Kind::Length, p.min_gap * gap, args.design.units.system())
+        );
+        let _ = writeln!(s, "{:>10} {:>12} {:>10}", "r/R_o", "w/b", "gap/b");
+        let every = p.radius.len().div_ceil(40).max(1);
+        for (k, (r, w)) in p.radius.iter().zip(&p.deflection).enumerate() {
+            if k % every == 0 || k + 1 == p.radius.len() {
+                let _ = writeln!(s, "{r:>10.5} {w:>12.6} {:>10.6}", 1.0 + w);
+            }
+        }
+        print!("{s}");
+    }
+    Ok(())
+}

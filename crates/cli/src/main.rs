@@ -309,6 +309,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 );
             }
         }
+        Command::Profile(args) => design_cli::profile(args)?,
         Command::Fold(args) => solver_cli::fold(args)?,
         Command::Branch(args) => solver_cli::branch(args)?,
         Command::Convergence(args) => solver_cli::convergence(args)?,

@@ -673,3 +673,41 @@ fn extreme_inputs_are_refused_with_the_computable_range() {
         }
     }
 }
+
+/// Issue 10, item 9: the deflection profile the TUI draws, from the CLI.
+#[test]
+fn profile_prints_the_steady_deflection_at_the_operating_flux() {
+    let o = succeeds(&[
+        "profile",
+        "--preset",
+        "pnas-small",
+        "--flux",
+        "20mL/min",
+        "--mesh",
+        "coarse",
+        "--csv",
+    ]);
+    let text = out(&o);
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("r_over_R,w_over_b,gap_over_b,r_m,gap_m"));
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert!(rows.len() > 20);
+    // r/R_o runs from the axis to the rim; the gap is 1 + w, and the narrowest gap is
+    // near the rim, below the undeformed one.
+    assert_eq!(rows[0][0], 0.0);
+    assert!((rows.last().unwrap()[0] - 1.0).abs() < 1e-9);
+    for r in &rows {
+        assert!((r[2] - (1.0 + r[1])).abs() < 1e-7 && (r[4] - r[2] * 100e-6).abs() < 1e-9);
+    }
+    let narrowest = rows.iter().min_by(|a, b| a[2].total_cmp(&b[2])).unwrap();
+    assert!(narrowest[0] > 0.9 && narrowest[2] < 1.0, "{narrowest:?}");
+    // Above Q_c there is no steady state: one line, exit 2.
+    let o = exits(
+        &["profile", "--preset", "pnas-small", "--flux", "40mL/min"],
+        2,
+    );
+    assert!(err(&o).contains("chokes"), "{}", err(&o));
+    exits(&["profile", "--preset", "pnas-small"], 2);
+}

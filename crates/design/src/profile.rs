@@ -28,6 +28,14 @@ pub fn steady_profile(aspect: f64, rim_flux: f64, mesh: MeshSpec) -> Result<Prof
     ProfileProblem::new(aspect, 0.0, mesh)?.profile(rim_flux)
 }
 
+/// The deflection profile of an evaluated design at its operating flux (the query's
+/// `--flux`), with its slab's compressibility, on `mesh`.
+pub fn design_profile(ev: &crate::Evaluation, mesh: MeshSpec) -> Result<Profile, DesignError> {
+    let o = ev.operating.ok_or(DesignError::Missing { field: "flux" })?;
+    ProfileProblem::new(ev.cutoff.aspect_ratio, ev.cutoff.compressibility, mesh)?
+        .profile(o.rim_flux)
+}
+
 /// A factorised slab for repeated profiles at one aspect ratio (front ends keep one and
 /// reuse it while only the flux changes).
 pub struct ProfileProblem {

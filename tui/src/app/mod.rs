@@ -395,12 +395,37 @@ impl App {
         serde_json::to_string_pretty(&report).map_err(|e| e.to_string())
     }
 
+    /// Every chart's data as CSV (`chart,x,y,x_unit,y_unit`, SI): the deflection profile
+    /// (when solved), the bulge branch and the Q_c sweep of each parameter.
+    pub fn charts_csv(&self) -> String {
+        use std::fmt::Write as _;
+        let mut s = String::from("chart,x,y,x_unit,y_unit\n");
+        if let ProfileState::Ready(p) = &self.profile {
+            for (r, w) in p.radius.iter().zip(&p.deflection) {
+                let _ = writeln!(s, "profile,{r},{w},r/R_o,w/b");
+            }
+        }
+        if let Some(series) = &self.series {
+            for (x, y) in &series.bulge_branch {
+                let _ = writeln!(s, "bulge_branch,{x},{y},Q/Q_c*,beta/b");
+            }
+            for (p, sweep) in Param::ALL.iter().zip(&series.sweeps) {
+                for (x, y) in sweep {
+                    let _ = writeln!(s, "qc_vs_{},{x},{y},{},m^3/s", p.name(), p.kind().si_unit());
+                }
+            }
+        }
+        s
+    }
+
     /// Writes the report to `export_path`, or when that file exists to the first free
     /// `name-2.json`, `name-3.json`, ... (never overwriting), and says where in full.
     fn export(&mut self) {
         let result = self.report_json().and_then(|text| {
             let path = free_path(&self.export_path);
+            let charts = charts_path(&path);
             std::fs::write(&path, text + "\n")
+                .and_then(|()| std::fs::write(&charts, self.charts_csv()))
                 .map(|()| path.clone())
                 .map_err(|e| format!("{}: {e}", path.display()))
         });
@@ -409,7 +434,11 @@ impl App {
                 self.saved = self.form_state();
                 self.last_export = Some(path.clone());
                 let full = std::path::absolute(&path).unwrap_or(path);
-                Notice::Info(format!("exported the design to {}", full.display()))
+                Notice::Info(format!(
+                    "exported the design to {} (chart data: {})",
+                    full.display(),
+                    charts_path(&full).display()
+                ))
             }
             Err(e) => Notice::Error(format!("export failed: {e}")),
         });
@@ -573,4 +602,12 @@ fn free_path(path: &std::path::Path) -> PathBuf {
         })
         .find(|p| !p.exists())
         .unwrap_or_else(|| path.to_path_buf())
+}
+
+/// The chart data beside an export: `name.json` -> `name-charts.csv`.
+fn charts_path(path: &std::path::Path) -> PathBuf {
+    let stem = path
+        .file_stem()
+        .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
+    path.with_file_name(format!("{stem}-charts.csv"))
 }
