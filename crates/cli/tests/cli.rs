@@ -589,3 +589,28 @@ fn no_false_steady_states() {
     let e = stderr(&o);
     assert!(e.contains("inconclusive") && !e.contains("Steady {"), "{e}");
 }
+
+/// Issue 17, item 3 (part): out of memory is said in words with the size and a remedy,
+/// never as a debug-formatted error (the address space capped at 150 MB with ulimit).
+#[test]
+fn out_of_memory_is_said_in_words() {
+    let bin = assert_cmd::cargo::cargo_bin!("softfuse");
+    let o = std::process::Command::new("bash")
+        .args([
+            "-c",
+            &format!(
+                "ulimit -v 150000; exec '{}' fold --aspect 8.57 --mesh fine --no-error",
+                bin.display()
+            ),
+        ])
+        .output()
+        .expect("bash runs");
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{e}");
+    assert_eq!(e.trim_end().lines().count(), 1, "{e}");
+    assert!(
+        e.contains("out of memory for") && e.contains("coarser --mesh"),
+        "{e}"
+    );
+    assert!(!e.contains("Generic("), "{e}");
+}

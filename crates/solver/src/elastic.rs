@@ -182,11 +182,20 @@ impl SlabOperator {
                 }
             }
         }
+        // faer's errors are debug-formatted enums; out of memory is the one a user meets
+        // (a mesh too fine for the machine), so it is said in words with the size.
+        let failed = |what: String| {
+            SolverError::Factorisation(if what.contains("OutOfMemory") {
+                format!(
+                    "out of memory for {n_free} unknowns: take a coarser --mesh (or a smaller A)"
+                )
+            } else {
+                what
+            })
+        };
         let matrix = SparseColMat::<usize, f64>::try_new_from_triplets(n_free, n_free, &triplets)
-            .map_err(|e| SolverError::Factorisation(format!("{e:?}")))?;
-        let lu = matrix
-            .sp_lu()
-            .map_err(|e| SolverError::Factorisation(format!("{e:?}")))?;
+            .map_err(|e| failed(format!("{e:?}")))?;
+        let lu = matrix.sp_lu().map_err(|e| failed(format!("{e:?}")))?;
         Ok(Self {
             mesh,
             s_nodes,
