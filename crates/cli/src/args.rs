@@ -122,7 +122,7 @@ pub struct RunArgs {
 pub struct ProfileArgs {
     #[command(flatten)]
     pub design: design_cli::DesignArgs,
-    /// Mesh of the solve: coarse, default, fine, xfine, or a mapped spacing in [0.02, 1].
+    /// Mesh of the solve: coarse, default, fine, xfine, or a mapped spacing in [0.02, 0.5].
     #[arg(long, default_value = "default")]
     pub mesh: String,
     /// Print CSV (r/R_o, w/b, gap/b, r and gap in SI).
@@ -183,7 +183,7 @@ pub struct SlabArgs {
     /// Slab aspect ratio A = R_o/d, or `inf` for the 2D rim boundary layer.
     #[arg(long, value_name = "A", allow_negative_numbers = true)]
     pub aspect: String,
-    /// Mesh: coarse, default, fine, xfine, or a mapped spacing in [0.02, 1]
+    /// Mesh: coarse, default, fine, xfine, or a mapped spacing in [0.02, 0.5]
     /// [default: default].
     #[arg(long)]
     pub mesh: Option<String>,
@@ -293,7 +293,7 @@ pub struct CriticalCompressibilityArgs {
 
 #[derive(Debug, Args)]
 #[command(mut_arg("mesh", |a| a.help(
-    "The first (coarsest) of the nested meshes: coarse, default, fine, xfine, or a mapped spacing in [0.02, 1] [default: coarse]"
+    "The first (coarsest) of the nested meshes: coarse, default, fine, xfine, or a mapped spacing in [0.02, 0.5] [default: coarse]"
 )))]
 pub struct ConvergenceArgs {
     #[command(flatten)]

@@ -219,9 +219,11 @@ fn run(cli: Cli) -> Result<(), Failure> {
             let mut critical = None;
             let supply = match (args.flux_ratio, args.flux, args.pressure_drop) {
                 (Some(r), _, _) => {
-                    if !(r.is_finite() && r > 0.0) {
+                    // Up to a thousandfold overload the first implicit steps resolve the
+                    // collapse; far beyond, the gap closes inside the first Newton iterate.
+                    if !(r.is_finite() && r > 0.0 && r <= 1000.0) {
                         return Err(Failure::Input(format!(
-                            "invalid flux-ratio = {r}: expected a ratio Q/Q_c > 0"
+                            "invalid flux-ratio = {r:e}: expected a ratio Q/Q_c in (0, 1000]"
                         )));
                     }
                     let fc = problem.fold()?.f_crit;
@@ -229,10 +231,19 @@ fn run(cli: Cli) -> Result<(), Failure> {
                     Supply::Flux(r * fc)
                 }
                 (None, Some(f), _) => Supply::Flux(f),
-                (None, None, Some(p)) => Supply::PressureDrop {
-                    drop: p,
-                    inlet_radius: args.inlet_radius,
-                },
+                (None, None, Some(p)) => {
+                    // Tested from A = 0.5 to 200 on the coarse mesh up to 1e3; at 1e4 the
+                    // first steps fail at large A.
+                    if !(p.is_finite() && p > 0.0 && p <= 1e3) {
+                        return Err(Failure::Input(format!(
+                            "invalid pressure-drop = {p:e}: expected a drop in (0, 1e3] (units of G b/d; beyond it the first steps fail)"
+                        )));
+                    }
+                    Supply::PressureDrop {
+                        drop: p,
+                        inlet_radius: args.inlet_radius,
+                    }
+                }
                 (None, None, None) => {
                     return Err(Failure::Input(
                         "simulate: give --flux-ratio, --flux or --pressure-drop".into(),

@@ -45,6 +45,9 @@ pub(super) fn fold(args: FoldArgs) -> Result<(), Failure> {
     Ok(())
 }
 
+/// Bulge height up to which an incompressible branch is traced reliably (the table's).
+const INCOMPRESSIBLE_MAX_BULGE: f64 = 0.85;
+
 pub(super) fn branch(args: BranchArgs) -> Result<(), Failure> {
     let geometry = args.slab.geometry()?;
     // Refuse a bad bulge height before paying for the factorisation.
@@ -55,6 +58,12 @@ pub(super) fn branch(args: BranchArgs) -> Result<(), Failure> {
         )));
     }
     let problem = args.slab.problem("default")?;
+    if problem.slab().is_incompressible() && args.max_bulge > INCOMPRESSIBLE_MAX_BULGE {
+        return Err(Failure::Input(format!(
+            "invalid max-bulge = {}: expected at most {INCOMPRESSIBLE_MAX_BULGE} for an incompressible slab (beyond it the continuation in the bulge height stalls in the rim corner, between 0.86 and 0.90 depending on A and the mesh)",
+            args.max_bulge
+        )));
+    }
     if !problem.slab().is_incompressible() {
         // A compressible slab's branch goes on rising (or rises again) to near
         // contact: trace it by the study's continuation, in F once the bulge

@@ -614,3 +614,58 @@ fn out_of_memory_is_said_in_words() {
     );
     assert!(!e.contains("Generic("), "{e}");
 }
+
+/// Issue 17, item 5: options accepted but unable to work are refused with the range that
+/// works, in one line.
+#[test]
+fn options_that_cannot_work_are_refused() {
+    for (args, name) in [
+        (&["branch", "--aspect", "8", "--mesh", "1"][..], "mesh"),
+        (&["fold", "--aspect", "1", "--mesh", "0.9"][..], "mesh"),
+        (
+            &["branch", "--aspect", "inf", "--max-bulge", "0.95"][..],
+            "max-bulge",
+        ),
+        (
+            &["simulate", "--aspect", "8.57", "--flux-ratio", "1e300"][..],
+            "flux-ratio",
+        ),
+        (
+            &["simulate", "--aspect", "8.57", "--pressure-drop", "1e9"][..],
+            "pressure-drop",
+        ),
+    ] {
+        let o = exits(args, 2);
+        let e = stderr(&o);
+        assert_eq!(e.trim_end().lines().count(), 1, "{args:?}: {e}");
+        assert!(e.contains(name) && e.contains("expected"), "{args:?}: {e}");
+    }
+    // The edges of the narrowed ranges work.
+    succeeds(&[
+        "simulate",
+        "--aspect",
+        "8.57",
+        "--flux-ratio",
+        "1000",
+        "--mesh",
+        "coarse",
+    ]);
+    succeeds(&[
+        "simulate",
+        "--aspect",
+        "200",
+        "--pressure-drop",
+        "1000",
+        "--mesh",
+        "coarse",
+    ]);
+    succeeds(&[
+        "branch",
+        "--aspect",
+        "inf",
+        "--max-bulge",
+        "0.85",
+        "--mesh",
+        "coarse",
+    ]);
+}

@@ -181,7 +181,9 @@ pub struct MeshSpec {
 
 /// Accepted mapped spacings (finer meshes are too large for a dense compliance; coarser
 /// ones do not resolve the boundary layer).
-pub const SPACING_RANGE: (f64, f64) = (0.02, 1.0);
+/// Mapped spacings accepted: from 0.02 (beyond xfine) to the coarse mesh's 0.5 (coarser
+/// meshes under-resolve the rim corner so much that the continuation fails at some A).
+pub const SPACING_RANGE: (f64, f64) = (0.02, 0.5);
 /// Largest number of unknowns accepted for one slab solve.
 pub const MAX_DOFS: usize = 400_000;
 /// Mapped spacing of the coarsest named mesh.
