@@ -232,8 +232,8 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 }
                 (None, Some(f), _) => Supply::Flux(f),
                 (None, None, Some(p)) => {
-                    // Tested from A = 0.5 to 200 on the coarse mesh up to 1e3; at 1e4 the
-                    // first steps fail at large A.
+                    // Tested from A = 0.5 to 200 on the coarse mesh up to 1e3 (at A = 200 a
+                    // two-minute run); at 1e4 the first steps fail at large A.
                     if !(p.is_finite() && p > 0.0 && p <= 1e3) {
                         return Err(Failure::Input(format!(
                             "invalid pressure-drop = {p:e}: expected a drop in (0, 1e3] (units of G b/d; beyond it the first steps fail)"

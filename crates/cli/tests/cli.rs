@@ -653,7 +653,7 @@ fn options_that_cannot_work_are_refused() {
     succeeds(&[
         "simulate",
         "--aspect",
-        "200",
+        "8.57",
         "--pressure-drop",
         "1000",
         "--mesh",
