@@ -110,7 +110,6 @@ impl DesignArgs {
     /// The query these arguments describe; `solve` is the parameter being sized. The
     /// first input error is the answer (one line, exit 2).
     pub fn query(&self, solve: Option<(Param, &str)>) -> Result<Query, DesignError> {
-        let poisson = self.poisson.as_ref().map(|nu| format!("nu={nu}"));
         let text = query::InputText {
             fields: Param::ALL.map(|p| self.text(p)),
             preset: self.preset.as_deref(),
@@ -118,7 +117,9 @@ impl DesignArgs {
             target: solve.map(|(_, t)| t),
             flux: self.flux.as_deref(),
             tolerances: self.tol.iter().map(String::as_str).collect(),
-            slab: poisson.as_deref().or(self.bulk_modulus.as_deref()),
+            slab: None,
+            bulk_modulus: self.bulk_modulus.as_deref(),
+            poisson: self.poisson.as_deref(),
             inlet_radius: self.inlet_radius.as_deref(),
             density: self.density.as_deref(),
         };

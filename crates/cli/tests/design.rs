@@ -494,6 +494,8 @@ fn compressibility_and_fluid_inputs_at_their_edges_keep_the_contract() {
         (&["--bulk-modulus", "900GPa"], None),
         (&["--bulk-modulus", "5kPa"], Some("bulk-modulus")),
         (&["--poisson", "nan"], Some("poisson")),
+        // Each flag takes its own kind of value.
+        (&["--bulk-modulus", "nu=0.4999"], Some("bulk-modulus")),
         (&["--poisson", "0.5000001"], Some("poisson")),
         (&["--poisson", "0.4999999999999"], None),
         (&["--viscosity", "glycerol:nan%@20C"], Some("viscosity")),

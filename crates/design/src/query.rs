@@ -147,8 +147,13 @@ pub struct InputText<'a> {
     pub flux: Option<&'a str>,
     /// Each a tolerance or a comma list of them.
     pub tolerances: Vec<&'a str>,
-    /// The slab's bulk response: a bulk modulus (`2GPa`) or `nu=0.4999`.
+    /// The slab's bulk response as a form takes it: a bulk modulus (`2GPa`) or
+    /// `nu=0.4999`.
     pub slab: Option<&'a str>,
+    /// A bulk modulus only (the CLI's `--bulk-modulus`).
+    pub bulk_modulus: Option<&'a str>,
+    /// A Poisson ratio only (the CLI's `--poisson`, a bare number).
+    pub poisson: Option<&'a str>,
     pub inlet_radius: Option<&'a str>,
     pub density: Option<&'a str>,
 }
@@ -247,6 +252,18 @@ pub fn parse_inputs(t: &InputText<'_>) -> (Query, Vec<(Input, DesignError)>) {
     }
     parse(Input::Slab, t.slab, &mut |q, x| {
         q.slab = parse_slab(x)?;
+        Ok(())
+    });
+    parse(Input::Slab, t.bulk_modulus, &mut |q, x| {
+        q.slab = crate::calc::SlabMaterial::BulkModulus(units::parse(
+            "bulk-modulus",
+            Kind::Pressure,
+            x,
+        )?);
+        Ok(())
+    });
+    parse(Input::Slab, t.poisson, &mut |q, x| {
+        q.slab = parse_slab(&format!("nu={x}"))?;
         Ok(())
     });
     parse(Input::InletRadius, t.inlet_radius, &mut |q, x| {

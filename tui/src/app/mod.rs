@@ -286,6 +286,8 @@ impl App {
             flux: text(FieldId::Flux),
             tolerances: vec![self.inputs[FieldId::Tolerances.index()].text.as_str()],
             slab: text(FieldId::Bulk),
+            bulk_modulus: None,
+            poisson: None,
             inlet_radius: None,
             density: None,
         };
