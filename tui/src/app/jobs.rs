@@ -55,7 +55,7 @@ impl App {
             || self.profile == ProfileState::Computing
     }
 
-    pub(super) fn poll_transient(&mut self) {
+    fn poll_transient(&mut self) {
         let mut finished = None;
         if let TransientState::Running { job, time, min_gap } = &mut self.transient {
             while let Some(m) = job.try_recv() {
@@ -107,7 +107,7 @@ impl App {
 
     /// The current design and its A if the full solver may run on it; otherwise the
     /// message line says why (`refusal` prefixes an evaluation error).
-    pub(super) fn solvable(&mut self, refusal: &str) -> Option<(Design, f64)> {
+    fn solvable(&mut self, refusal: &str) -> Option<(Design, f64)> {
         let problem = match &self.evaluation {
             Ok(ev) => match too_long_for_the_ui(ev.cutoff.aspect_ratio) {
                 None => return Some((ev.design, ev.cutoff.aspect_ratio)),
@@ -160,7 +160,7 @@ impl App {
 
 /// Fraction done and a label for a verification progress message: stage 1 (default
 /// mesh) is about a fifth of the work, stage 2 (the finer mesh) the rest.
-pub(super) fn progress_of(p: VerifyProgress) -> (f64, String) {
+fn progress_of(p: VerifyProgress) -> (f64, String) {
     let (stage, within, what) = match p {
         VerifyProgress::Factorising { stage } => (stage, 0.0, "factorising".to_string()),
         VerifyProgress::Branch {
