@@ -69,42 +69,101 @@ pub struct SurrogateArgs {
     pub json: bool,
 }
 
+/// The cell of a time run: a design in units (the design flags, as for `qc`), or with
+/// `--aspect` the solver's scaled slab, whose inputs and outputs are all dimensionless.
 #[derive(Debug, Args)]
+pub struct TimeCellArgs {
+    #[command(flatten)]
+    pub design: design_cli::DesignArgs,
+    /// Scaled mode: the slab aspect ratio A = R_o/d (or `inf`, the 2D rim layer) instead
+    /// of a design; times then in t* = 12 mu d^3/(G b^3), fluxes as F.
+    #[arg(
+        long,
+        value_name = "A",
+        allow_negative_numbers = true,
+        conflicts_with_all = ["preset", "radius", "depth", "gap", "modulus", "viscosity", "bulk_modulus", "flux", "inlet_radius", "density", "tol"]
+    )]
+    pub aspect: Option<String>,
+    /// Mesh: coarse, default, fine, xfine, or a mapped spacing in [0.02, 0.5]
+    /// [default: default].
+    #[arg(long)]
+    pub mesh: Option<String>,
+    /// Far-field truncation length of the 2D boundary layer (slab depths; --aspect inf).
+    #[arg(
+        long,
+        value_name = "L",
+        allow_negative_numbers = true,
+        requires = "aspect"
+    )]
+    pub far_field: Option<f64>,
+    /// Scaled mode: slab compressibility kappa = G/K in [0, 0.1] (a design takes
+    /// --bulk-modulus or --poisson).
+    #[arg(
+        long,
+        value_name = "KAPPA",
+        allow_negative_numbers = true,
+        requires = "aspect",
+        conflicts_with = "poisson"
+    )]
+    pub compressibility: Option<f64>,
+    #[command(flatten)]
+    pub run: RunArgs,
+}
+
+#[derive(Debug, Args)]
+#[command(after_help = units_help(
+    "Examples:\n  softfuse simulate --preset pnas-small --flux 30mL/min\n  softfuse simulate --preset pnas-small --pressure-drop 2kPa --end-time 10min\n  softfuse simulate --aspect 8.57 --flux-ratio 1.2   (scaled: t*, F)"
+))]
 pub struct SimulateArgs {
     #[command(flatten)]
-    pub slab: SlabArgs,
-    /// Constant flux as a multiple of the critical flux, Q/Q_c (needs the fold first).
-    #[arg(long, allow_negative_numbers = true, conflicts_with_all = ["flux", "pressure_drop"])]
+    pub cell: TimeCellArgs,
+    /// Constant flux as a multiple of the solver's cutoff, Q/Q_c (either mode). A design's
+    /// constant flux in units is --flux.
+    #[arg(long, allow_negative_numbers = true, conflicts_with_all = ["flux", "fsi_parameter", "pressure_drop", "scaled_pressure_drop"])]
     pub flux_ratio: Option<f64>,
-    /// Constant FSI parameter F (Lambda for A = inf).
-    #[arg(long, allow_negative_numbers = true, conflicts_with = "pressure_drop")]
-    pub flux: Option<f64>,
-    /// Constant pressure drop (units of G b/d) from the inlet radius to the rim instead of
-    /// a constant flux.
-    #[arg(long, allow_negative_numbers = true)]
-    pub pressure_drop: Option<f64>,
-    /// Inlet radius for --pressure-drop (slab depths; snapped to a mesh vertex).
+    /// Constant pressure drop from the inlet to the rim, with units (e.g. 2kPa); the inlet
+    /// is --inlet-radius [default: 1.5mm, the paper's port].
+    #[arg(long, allow_hyphen_values = true, conflicts_with_all = ["flux", "aspect"])]
+    pub pressure_drop: Option<String>,
+    /// Stop at this time if the cell has neither choked nor settled, with units (e.g.
+    /// 10min) [default: 1e6 t*].
+    #[arg(long, allow_hyphen_values = true, conflicts_with = "aspect")]
+    pub end_time: Option<String>,
+    /// Scaled mode: constant FSI parameter F = 12 mu Q d/(2 pi G b^4) (Lambda for A = inf).
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        requires = "aspect",
+        conflicts_with = "scaled_pressure_drop"
+    )]
+    pub fsi_parameter: Option<f64>,
+    /// Scaled mode: constant pressure drop (units of G b/d) from --scaled-inlet-radius to
+    /// the rim.
+    #[arg(long, allow_negative_numbers = true, requires = "aspect")]
+    pub scaled_pressure_drop: Option<f64>,
+    /// Scaled mode: inlet radius of the pressure drop (slab depths; snapped to a vertex).
     #[arg(long, default_value_t = 0.1, allow_negative_numbers = true)]
-    pub inlet_radius: f64,
-    /// End time (units of t* = 12 mu d^3/(G b^3)).
+    pub scaled_inlet_radius: f64,
+    /// Scaled mode: end time in units of t* = 12 mu d^3/(G b^3).
     #[arg(long, default_value_t = 1e6, allow_negative_numbers = true)]
-    pub end_time: f64,
-    #[command(flatten)]
-    pub run: RunArgs,
+    pub scaled_end_time: f64,
 }
 
 #[derive(Debug, Args)]
+#[command(after_help = units_help(
+    "Examples:\n  softfuse characteristic --preset pnas-small --flux 30mL/min\n  softfuse characteristic --aspect 15 --ratios 1.1,2   (scaled: t*)"
+))]
 pub struct CharacteristicArgs {
     #[command(flatten)]
-    pub slab: SlabArgs,
-    /// Overloads Q/Q_c (each > 1), comma-separated.
+    pub cell: TimeCellArgs,
+    /// Overloads Q/Q_c (each > 1), comma-separated; a design's --flux above its cutoff
+    /// adds the operating point.
     #[arg(long, value_delimiter = ',', value_parser = parse_overload, default_values_t = [1.02, 1.05, 1.1, 1.2, 1.35, 1.5, 1.75, 2.0, 2.5, 3.0], allow_negative_numbers = true)]
     pub ratios: Vec<f64>,
-    #[command(flatten)]
-    pub run: RunArgs,
 }
 
-/// What the time runs share: the choke threshold and the output format.
+/// What the time runs share: the choke threshold and the output format (`--json` is the
+/// design flags').
 #[derive(Debug, Args)]
 pub struct RunArgs {
     /// Minimum gap (units of b) that counts as choked, in (0, 0.5].
@@ -113,9 +172,6 @@ pub struct RunArgs {
     /// Print CSV (simulate: every step; characteristic: one row per overload).
     #[arg(long, conflicts_with = "json")]
     pub csv: bool,
-    /// Print one JSON object.
-    #[arg(long)]
-    pub json: bool,
 }
 
 #[derive(Debug, Args)]

@@ -4,7 +4,8 @@
 //! backward with sensitivities ([`calc`]), worst-case tolerances ([`tolerance`]), the validity checks
 //! of its assumptions ([`checks`]), the paper's devices and named materials
 //! ([`materials`]), the query both front ends evaluate and its report schema
-//! ([`query`]), and verification with the full solver ([`verify`]). No terminal code:
+//! ([`query`]), verification with the full solver ([`verify`]) and time runs in the
+//! designer's units ([`timerun`]). No terminal code:
 //! the CLI and the TUI only collect inputs and present [`query::DesignReport`]s.
 
 pub mod calc;
@@ -16,6 +17,7 @@ pub mod profile;
 pub mod query;
 pub mod report;
 pub mod series;
+pub mod timerun;
 pub mod tolerance;
 pub mod units;
 pub mod verify;

@@ -19,6 +19,8 @@ pub enum Kind {
     Flux,
     /// Kilograms per cubic metre.
     Density,
+    /// Seconds (times of the time runs).
+    Time,
 }
 
 impl Kind {
@@ -30,6 +32,7 @@ impl Kind {
             Kind::Viscosity => "Pa.s",
             Kind::Flux => "m^3/s",
             Kind::Density => "kg/m^3",
+            Kind::Time => "s",
         }
     }
 
@@ -46,6 +49,8 @@ impl Kind {
             Kind::Viscosity => (1e-7, 1e9),
             Kind::Flux => (1e-24, 1e3),
             Kind::Density => (1e-3, 1e5),
+            // A picosecond to thirty thousand years: any run a device can need.
+            Kind::Time => (1e-12, 1e12),
         }
     }
 
@@ -65,6 +70,7 @@ impl Kind {
             Kind::Density => {
                 "a density such as 1000kg/m^3, 1.26 g/cm^3 (units kg/m^3, g/cm^3, g/mL)"
             }
+            Kind::Time => "a time such as 10s, 250 ms, 5 min (units s, ms, us/µs, min, h)",
         }
     }
 
@@ -75,6 +81,7 @@ impl Kind {
             Kind::Viscosity => "a viscosity",
             Kind::Flux => "a flux",
             Kind::Density => "a density",
+            Kind::Time => "a time",
         }
     }
 }
@@ -133,6 +140,13 @@ const UNITS: &[(&str, Kind, f64)] = &[
     ("g/cm3", Kind::Density, 1e3),
     ("g/mL", Kind::Density, 1e3),
     ("g/ml", Kind::Density, 1e3),
+    ("s", Kind::Time, 1.0),
+    ("ms", Kind::Time, 1e-3),
+    ("us", Kind::Time, 1e-6),
+    ("µs", Kind::Time, 1e-6),
+    ("μs", Kind::Time, 1e-6),
+    ("min", Kind::Time, 60.0),
+    ("h", Kind::Time, 3600.0),
 ];
 
 /// Looks a unit up; `l`/`L` for litres are both accepted (`ml/min`, `uL/s`).
@@ -329,7 +343,26 @@ pub fn display(kind: Kind, value: f64, system: UnitSystem) -> (f64, &'static str
             }
         }
         Kind::Density => (value, "kg/m^3"),
+        Kind::Time => {
+            if a < 1e-3 {
+                (value * 1e6, "µs")
+            } else if a < 1.0 {
+                (value * 1e3, "ms")
+            } else if a < 600.0 {
+                (value, "s")
+            } else if a < 36000.0 {
+                (value / 60.0, "min")
+            } else {
+                (value / 3600.0, "h")
+            }
+        }
     }
+}
+
+/// `value` (SI) expressed in `unit` (one the parser knows, e.g. a unit [`display`]
+/// chose); an unknown unit leaves the value in SI.
+pub fn value_in(value: f64, unit: &str) -> f64 {
+    self::unit(unit).map_or(value, |(_, factor)| value / factor)
 }
 
 /// `value` (SI) formatted with five significant figures and its display unit.
@@ -410,6 +443,11 @@ mod tests {
         assert!(close(ok(Kind::Flux, "1 L/min"), 1e-3 / 60.0));
         assert!(close(ok(Kind::Flux, "90uL/min"), 1.5e-9));
         assert!(close(ok(Kind::Flux, ".5mL/min"), 0.5e-6 / 60.0));
+        assert!(close(ok(Kind::Time, "10s"), 10.0));
+        assert!(close(ok(Kind::Time, "250 ms"), 0.25));
+        assert!(close(ok(Kind::Time, "5min"), 300.0));
+        assert!(close(ok(Kind::Time, "2 h"), 7200.0));
+        assert!(close(ok(Kind::Time, "40µs"), 4e-5));
     }
 
     #[test]

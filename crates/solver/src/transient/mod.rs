@@ -487,12 +487,26 @@ impl<'a> Transient<'a> {
     }
 
     /// Runs to the end, keeping every accepted sample.
-    pub fn run(mut self) -> Result<TransientRun, SolverError> {
+    pub fn run(self) -> Result<TransientRun, SolverError> {
+        self.run_observed(crate::observe::unobserved)
+    }
+
+    /// [`Transient::run`], showing every accepted sample to `observer`, which returns
+    /// `false` to cancel ([`SolverError::Cancelled`]).
+    pub fn run_observed(
+        mut self,
+        mut observer: impl Observe<Sample>,
+    ) -> Result<TransientRun, SolverError> {
         let start = Instant::now();
         let mut samples = vec![self.last];
         let outcome = loop {
             match self.step()? {
-                TimeStep::Accepted(s) => samples.push(s),
+                TimeStep::Accepted(s) => {
+                    if !observer.observe(&s) {
+                        return Err(SolverError::Cancelled);
+                    }
+                    samples.push(s)
+                }
                 TimeStep::Finished(o) => break o,
             }
         };

@@ -1,0 +1,276 @@
+//! Issue 10, item 7: the time runs (`simulate`, `characteristic`) take a design in units
+//! and answer in seconds and the user's fluxes; the scaled mode (`--aspect`) has flag
+//! names that cannot be confused with the design's. Each design-mode figure is checked
+//! against the scaled run it must equal and against the scales computed here by hand.
+
+mod common;
+
+use common::{exits, stderr, stdout, succeeds};
+use serde_json::Value;
+
+fn json(args: &[&str]) -> Value {
+    serde_json::from_str(&stdout(&succeeds(args))).expect("stdout is one JSON object")
+}
+
+fn close(a: f64, b: f64, rel: f64) -> bool {
+    (a - b).abs() <= rel * b.abs()
+}
+
+/// pnas-small: R_o = 30 mm, d = 2 mm, b = 100 µm, G = 880 Pa, mu = 1 mPa.s, so A = 15 and
+/// t* = 12 mu d^3/(G b^3) = 12e-3 * 8e-9 / (880 * 1e-12) s.
+const T_STAR: f64 = 12e-3 * 8e-9 / (880.0 * 1e-12);
+
+#[test]
+fn a_design_run_is_the_scaled_run_in_seconds() {
+    let d = json(&[
+        "simulate",
+        "--preset",
+        "pnas-small",
+        "--flux-ratio",
+        "1.2",
+        "--mesh",
+        "coarse",
+        "--json",
+    ]);
+    let run = &d["run"];
+    assert!(close(run["time_scale"].as_f64().unwrap(), T_STAR, 1e-12));
+    assert_eq!(run["outcome"]["kind"], "choked");
+    let scaled = json(&[
+        "simulate",
+        "--aspect",
+        "15",
+        "--flux-ratio",
+        "1.2",
+        "--mesh",
+        "coarse",
+        "--json",
+    ]);
+    let t_scaled = scaled["outcome"]["choke_time"].as_f64().unwrap();
+    let t = run["outcome"]["choke_time"].as_f64().unwrap();
+    assert!(close(t, t_scaled * T_STAR, 1e-12), "{t} vs {t_scaled} t*");
+    // The threshold is 1e-3 b = 100 nm.
+    assert!(close(
+        run["outcome"]["min_gap_threshold"].as_f64().unwrap(),
+        1e-7,
+        1e-12
+    ));
+    // At constant flux the injected volume is Q t at every step (the ratio is 1.2 times
+    // the solver's Q_c, which the run reports).
+    let q = run["flux"].as_f64().unwrap();
+    let qc = run["critical_flux"].as_f64().unwrap();
+    assert!(close(q, 1.2 * qc, 1e-12));
+    for s in run["samples"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .skip(1)
+        .step_by(50)
+    {
+        let (t, v) = (s["time"].as_f64().unwrap(), s["injected"].as_f64().unwrap());
+        assert!(
+            close(v, q * t, 1e-9),
+            "injected {v} m^3 at t = {t} s, Q = {q}"
+        );
+        let m = s["min_gap"].as_f64().unwrap();
+        assert!(m > 0.0 && m <= 1e-4 * (1.0 + 1e-12), "min gap {m} m");
+    }
+}
+
+#[test]
+fn a_flux_in_units_runs_at_that_flux_and_reports_its_ratio() {
+    let d = json(&[
+        "simulate",
+        "--preset",
+        "pnas-small",
+        "--flux",
+        "20mL/min",
+        "--mesh",
+        "coarse",
+        "--json",
+    ]);
+    let run = &d["run"];
+    let q = 20e-6 / 60.0;
+    assert!(close(run["flux"].as_f64().unwrap(), q, 1e-12));
+    // Q_c ~ 28.3 mL/min: below it the cell settles.
+    assert_eq!(run["outcome"]["kind"], "steady");
+    let ratio = run["flux_ratio"].as_f64().unwrap();
+    assert!(close(
+        ratio * run["critical_flux"].as_f64().unwrap(),
+        q,
+        1e-12
+    ));
+    assert!((0.6..0.8).contains(&ratio), "{ratio}");
+    // The human output is in the designer's units.
+    let text = stdout(&succeeds(&[
+        "simulate",
+        "--preset",
+        "pnas-small",
+        "--flux",
+        "40mL/min",
+        "--mesh",
+        "coarse",
+    ]));
+    assert!(text.contains("Q = 40.000 mL/min"), "{text}");
+    assert!(text.contains("CHOKED") && text.contains(" ms"), "{text}");
+    assert!(!text.contains("t*]"), "{text}");
+}
+
+#[test]
+fn a_pressure_drop_in_pascals_is_the_scaled_drop() {
+    // G b/d = 880 * 1e-4 / 2e-3 = 44 Pa; the inlet 1.5 mm is 0.75 d.
+    let d = json(&[
+        "simulate",
+        "--preset",
+        "pnas-small",
+        "--pressure-drop",
+        "2.2kPa",
+        "--mesh",
+        "coarse",
+        "--json",
+    ]);
+    let scaled = json(&[
+        "simulate",
+        "--aspect",
+        "15",
+        "--scaled-pressure-drop",
+        "50",
+        "--scaled-inlet-radius",
+        "0.75",
+        "--mesh",
+        "coarse",
+        "--json",
+    ]);
+    let run = &d["run"];
+    assert_eq!(run["outcome"]["kind"], scaled["outcome"]["kind"]);
+    let t = run["outcome"]["time"].as_f64().unwrap();
+    let ts = scaled["outcome"]["time"].as_f64().unwrap();
+    assert!(close(t, ts * T_STAR, 1e-12), "{t} vs {ts}");
+    let r_used = run["inlet_radius_used"].as_f64().unwrap();
+    let rs = scaled["supply"]["inlet_radius"].as_f64().unwrap();
+    assert!(close(r_used, rs * 2e-3, 1e-12), "{r_used} vs {rs}");
+}
+
+#[test]
+fn the_time_flux_curve_is_in_seconds_with_the_operating_point() {
+    let d = json(&[
+        "characteristic",
+        "--preset",
+        "pnas-small",
+        "--flux",
+        "40mL/min",
+        "--ratios",
+        "1.2,3",
+        "--mesh",
+        "coarse",
+        "--json",
+    ]);
+    let c = &d["curve"];
+    let points = c["points"].as_array().unwrap();
+    assert_eq!(points.len(), 3);
+    let qc = c["critical_flux"].as_f64().unwrap();
+    let mut last = f64::INFINITY;
+    for p in points {
+        let t = p["choke_time"].as_f64().unwrap();
+        let ts = p["choke_time_scaled"].as_f64().unwrap();
+        assert!(close(t, ts * T_STAR, 1e-12));
+        assert!(t < last, "time to choke falls with the flux");
+        last = t;
+        assert!(close(
+            p["flux"].as_f64().unwrap(),
+            p["flux_ratio"].as_f64().unwrap() * qc,
+            1e-12
+        ));
+    }
+    let op: Vec<&Value> = points.iter().filter(|p| p["operating"] == true).collect();
+    assert_eq!(op.len(), 1);
+    assert!(close(op[0]["flux"].as_f64().unwrap(), 40e-6 / 60.0, 1e-12));
+    // The same overload in scaled mode gives the same t*.
+    let s = json(&[
+        "characteristic",
+        "--aspect",
+        "15",
+        "--ratios",
+        "3",
+        "--mesh",
+        "coarse",
+        "--json",
+    ]);
+    assert!(close(
+        s["points"][0]["choke_time"].as_f64().unwrap(),
+        points[2]["choke_time_scaled"].as_f64().unwrap(),
+        1e-12
+    ));
+    // An operating flux below the cutoff has no point, and says so.
+    let text = stdout(&succeeds(&[
+        "characteristic",
+        "--preset",
+        "pnas-small",
+        "--flux",
+        "20mL/min",
+        "--ratios",
+        "3",
+        "--mesh",
+        "coarse",
+    ]));
+    assert!(text.contains("does not choke"), "{text}");
+    assert!(text.contains("t_choke [ms]"), "{text}");
+}
+
+#[test]
+fn time_run_flags_cannot_be_confused() {
+    for (args, needles) in [
+        (
+            &["simulate", "--preset", "pnas-small", "--flux", "30"][..],
+            &["flux", "no unit"][..],
+        ),
+        (
+            &[
+                "simulate",
+                "--preset",
+                "pnas-small",
+                "--flux-ratio",
+                "2",
+                "--end-time",
+                "5",
+            ],
+            &["end-time", "no unit"],
+        ),
+        (
+            &["simulate", "--aspect", "6", "--flux", "30mL/min"],
+            &["--flux", "--aspect"],
+        ),
+        (
+            &["simulate", "--aspect", "6", "--pressure-drop", "3kPa"],
+            &["--pressure-drop", "--aspect"],
+        ),
+        (
+            &["simulate", "--preset", "pnas-small", "--fsi-parameter", "3"],
+            &["--aspect"],
+        ),
+        (
+            &[
+                "characteristic",
+                "--preset",
+                "pnas-small",
+                "--tol",
+                "gap=5um",
+            ],
+            &["--tol", "not used"],
+        ),
+        (
+            &["simulate", "--preset", "pnas-small"],
+            &["--flux", "--pressure-drop"],
+        ),
+        (
+            &["simulate", "--radius", "3cm", "--flux-ratio", "2"],
+            &["depth", "missing"],
+        ),
+    ] {
+        let o = exits(args, 2);
+        let e = stderr(&o);
+        assert_eq!(e.trim_end().lines().count(), 1, "{args:?}: {e}");
+        for n in needles {
+            assert!(e.contains(n), "{args:?}: `{n}` not in {e}");
+        }
+    }
+}

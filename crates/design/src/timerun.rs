@@ -1,0 +1,442 @@
+//! Time runs of a design in its own units: the evolution from the undeformed cell at a
+//! constant flux or pressure drop, and the fuse's time-flux curve (time to choke against
+//! `Q/Q_c`, in seconds). Owns only the conversion between SI and the solver's scales
+//! (`t* = 12 mu d^3/(G b^3)`, `F = 12 mu Q d/(2 pi G b^4)`, pressures in `G b/d`, radii
+//! in `d`, deflections in `b`); the time stepping is the solver's.
+
+use crate::calc::{Cutoff, Design, cutoff};
+use crate::error::DesignError;
+use serde::Serialize;
+use softfuse_solver::transient::{
+    Outcome, Sample, Supply, Transient, TransientSettings, choke_time_observed,
+    steady_above_the_fold,
+};
+use softfuse_solver::{Geometry, MeshSpec, Observe, Slab, SteadyProblem};
+use softfuse_surrogate::Surrogate;
+use std::time::Instant;
+
+/// What drives a time run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Drive {
+    /// A constant flux `Q` (m^3/s).
+    Flux { flux: f64 },
+    /// A constant flux `Q/Q_c` times the solver's cutoff on the run's mesh.
+    FluxRatio { flux_ratio: f64 },
+    /// A constant pressure drop (Pa) from `inlet_radius` (m) to the rim.
+    PressureDrop {
+        pressure_drop: f64,
+        inlet_radius: f64,
+    },
+}
+
+/// The run's limits in the designer's units.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct TimeLimits {
+    /// The run stops here if it has neither choked nor settled (s); `None`: `1e6 t*`.
+    pub end_time: Option<f64>,
+    /// The minimum gap that counts as choked, as a fraction of the gap `b`, in (0, 0.5].
+    pub choke_gap: f64,
+}
+
+impl Default for TimeLimits {
+    fn default() -> Self {
+        Self {
+            end_time: None,
+            choke_gap: TransientSettings::default().choke_gap,
+        }
+    }
+}
+
+/// One accepted step, SI.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct TimeSample {
+    /// Time since the flux was switched on (s).
+    pub time: f64,
+    /// Central deflection `w(0)` (m; positive: the slab is pushed down, the gap widens).
+    pub central_deflection: Option<f64>,
+    /// Minimum gap `b + min w` (m) and its distance from the rim (m).
+    pub min_gap: f64,
+    pub min_gap_distance_from_rim: f64,
+    /// Radius the injected fluid has reached (m; `None` once it reached the rim).
+    pub front: Option<f64>,
+    /// Flux in at the inlet and out at the rim (m^3/s).
+    pub flux_in: f64,
+    pub outflux: f64,
+    /// Volume injected, flowed out and stored in the widened gap since the start (m^3).
+    pub injected: f64,
+    pub outflow: f64,
+    pub gap_volume_change: f64,
+}
+
+/// How a run ended (times in s).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum TimeOutcome {
+    Steady {
+        time: f64,
+    },
+    Choked {
+        choke_time: f64,
+        min_gap_threshold: f64,
+    },
+    EndTime {
+        time: f64,
+    },
+}
+
+/// A design's time run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TimeRun {
+    pub aspect_ratio: f64,
+    pub compressibility: f64,
+    pub drive: Drive,
+    /// The constant flux of a flux-driven run (m^3/s) and its ratio to the solver's
+    /// cutoff on this mesh.
+    pub flux: Option<f64>,
+    pub flux_ratio: Option<f64>,
+    /// The solver's cutoff `Q_c` on this mesh (m^3/s; flux-driven runs only).
+    pub critical_flux: Option<f64>,
+    /// The inlet radius the pressure drop was applied at, snapped to a mesh vertex (m).
+    pub inlet_radius_used: Option<f64>,
+    pub outcome: TimeOutcome,
+    /// A "steady" end above the fold of an incompressible slab: the run stopped moving in
+    /// the slow passage past the fold, it did not settle.
+    pub inconclusive: bool,
+    /// `t* = 12 mu d^3/(G b^3)` (s).
+    pub time_scale: f64,
+    pub mesh: String,
+    pub steps: usize,
+    pub rejected_steps: usize,
+    pub newton_iterations: usize,
+    pub stagnant_steps: usize,
+    /// Wall time of the run (s).
+    pub seconds: f64,
+    pub samples: Vec<TimeSample>,
+}
+
+/// The solver's scales of one design.
+#[derive(Debug, Clone, Copy)]
+struct Scales {
+    /// s per t*.
+    time: f64,
+    /// m^3/s per unit of `F`.
+    flux: f64,
+    /// Pa per `G b/d`.
+    pressure: f64,
+    /// m per slab depth `d` and per gap `b`.
+    depth: f64,
+    gap: f64,
+}
+
+impl Scales {
+    fn of(design: &Design, cut: &Cutoff) -> Self {
+        Self {
+            time: design.time_scale(),
+            // F = A Q/Q_c*, so one unit of F is Q_c*/A.
+            flux: cut.flux_scale / cut.aspect_ratio,
+            pressure: design.modulus * design.gap / design.depth,
+            depth: design.depth,
+            gap: design.gap,
+        }
+    }
+
+    fn sample(&self, p: &Sample) -> TimeSample {
+        // The three volumes share one unit, F t* (the solver's balance
+        // injected = outflow + gap volume change holds in it).
+        let volume = self.flux * self.time;
+        TimeSample {
+            time: p.time * self.time,
+            central_deflection: p.central_deflection.map(|w| w * self.gap),
+            min_gap: p.min_gap * self.gap,
+            min_gap_distance_from_rim: p.min_gap_distance_from_rim * self.depth,
+            front: p.front.map(|r| r * self.depth),
+            flux_in: p.flux_in * self.flux,
+            outflux: p.outflux * self.flux,
+            injected: p.injected * volume,
+            outflow: p.outflow * volume,
+            gap_volume_change: p.gap_volume_change * volume,
+        }
+    }
+
+    fn outcome(&self, o: Outcome) -> TimeOutcome {
+        match o {
+            Outcome::Steady { time } => TimeOutcome::Steady {
+                time: time * self.time,
+            },
+            Outcome::Choked { time, threshold } => TimeOutcome::Choked {
+                choke_time: time * self.time,
+                min_gap_threshold: threshold * self.gap,
+            },
+            Outcome::EndTime { time } => TimeOutcome::EndTime {
+                time: time * self.time,
+            },
+        }
+    }
+}
+
+/// The design's slab problem on `mesh`, its cutoff and its scales.
+fn prepare(
+    design: &Design,
+    s: &Surrogate,
+    mesh: MeshSpec,
+) -> Result<(SteadyProblem, Cutoff, Scales), DesignError> {
+    let cut = cutoff(design, s)?;
+    let problem = SteadyProblem::compressible(
+        Geometry::axisymmetric(cut.aspect_ratio)?,
+        Slab::compressible(cut.compressibility)?,
+        mesh,
+    )?;
+    let scales = Scales::of(design, &cut);
+    Ok((problem, cut, scales))
+}
+
+fn settings(limits: TimeLimits, scales: &Scales) -> Result<TransientSettings, DesignError> {
+    let mut settings = TransientSettings {
+        choke_gap: limits.choke_gap,
+        ..Default::default()
+    };
+    if let Some(end) = limits.end_time {
+        if !(end.is_finite() && end > 0.0) {
+            return Err(DesignError::Input {
+                field: "end-time",
+                given: format!("{end} s"),
+                reason: "expected a time greater than zero".into(),
+            });
+        }
+        settings.end_time = end / scales.time;
+    }
+    Ok(settings)
+}
+
+/// Runs the design from the undeformed cell under `drive` on `mesh`; `observer` sees
+/// every accepted step (SI) and returns `false` to cancel.
+pub fn time_run(
+    design: &Design,
+    s: &Surrogate,
+    mesh: MeshSpec,
+    drive: Drive,
+    limits: TimeLimits,
+    mut observer: impl Observe<TimeSample>,
+) -> Result<TimeRun, DesignError> {
+    let start = Instant::now();
+    let (problem, cut, scales) = prepare(design, s, mesh)?;
+    let settings = settings(limits, &scales)?;
+    let (supply, critical) = match drive {
+        Drive::Flux { flux } => {
+            positive("flux", flux, "m^3/s")?;
+            let fold = problem.fold()?;
+            (Supply::Flux(flux / scales.flux), Some(fold.f_crit))
+        }
+        Drive::FluxRatio { flux_ratio } => {
+            // Up to a thousandfold overload the first implicit steps resolve the collapse;
+            // far beyond, the gap closes inside the first Newton iterate.
+            if !(flux_ratio.is_finite() && flux_ratio > 0.0 && flux_ratio <= 1000.0) {
+                return Err(DesignError::Input {
+                    field: "flux-ratio",
+                    given: format!("{flux_ratio}"),
+                    reason: "expected a ratio Q/Q_c in (0, 1000]".into(),
+                });
+            }
+            let fold = problem.fold()?;
+            (Supply::Flux(flux_ratio * fold.f_crit), Some(fold.f_crit))
+        }
+        Drive::PressureDrop {
+            pressure_drop,
+            inlet_radius,
+        } => {
+            positive("pressure-drop", pressure_drop, "Pa")?;
+            positive("inlet-radius", inlet_radius, "m")?;
+            let drop = pressure_drop / scales.pressure;
+            // The solver's tested range (A = 0.5 to 200, coarse mesh): beyond 1e3 G b/d
+            // the first steps fail at large A.
+            if drop > 1e3 {
+                return Err(DesignError::Input {
+                    field: "pressure-drop",
+                    given: format!("{pressure_drop} Pa"),
+                    reason: format!(
+                        "is {drop:.3e} G b/d; expected at most 1e3 G b/d = {:.4e} Pa for this design (beyond it the first steps fail)",
+                        1e3 * scales.pressure
+                    ),
+                });
+            }
+            let supply = Supply::PressureDrop {
+                drop,
+                inlet_radius: inlet_radius / scales.depth,
+            };
+            (supply, None)
+        }
+    };
+    let run = Transient::new(&problem, supply, settings)?
+        .run_observed(|p: &Sample| observer.observe(&scales.sample(p)))?;
+    let inconclusive = critical.is_some_and(|fc| steady_above_the_fold(&run, fc, problem.slab()));
+    let flux = match run.supply {
+        Supply::Flux(f) => Some(f * scales.flux),
+        Supply::PressureDrop { .. } => None,
+    };
+    Ok(TimeRun {
+        aspect_ratio: cut.aspect_ratio,
+        compressibility: cut.compressibility,
+        drive,
+        flux,
+        flux_ratio: match (run.supply, critical) {
+            (Supply::Flux(f), Some(fc)) => Some(f / fc),
+            _ => None,
+        },
+        critical_flux: critical.map(|fc| fc * scales.flux),
+        inlet_radius_used: run.inlet_radius.map(|r| r * scales.depth),
+        outcome: scales.outcome(run.outcome),
+        inconclusive,
+        time_scale: scales.time,
+        mesh: problem.mesh().label.clone(),
+        steps: run.steps,
+        rejected_steps: run.rejected_steps,
+        newton_iterations: run.newton_iterations,
+        stagnant_steps: run.stagnant_steps,
+        seconds: start.elapsed().as_secs_f64(),
+        samples: run.samples.iter().map(|p| scales.sample(p)).collect(),
+    })
+}
+
+fn positive(field: &'static str, v: f64, unit: &str) -> Result<(), DesignError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(DesignError::Input {
+            field,
+            given: format!("{v} {unit}"),
+            reason: "must be greater than zero".into(),
+        })
+    }
+}
+
+/// One point of the time-flux curve.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ChokePoint {
+    /// `Q/Q_c` with the solver's `Q_c` on the run's mesh.
+    pub flux_ratio: f64,
+    /// The run's flux (m^3/s).
+    pub flux: f64,
+    /// Time to choke (s) and in units of `t*`.
+    pub choke_time: f64,
+    pub choke_time_scaled: f64,
+    /// Whether this is the operating flux the designer gave.
+    pub operating: bool,
+    pub steps: usize,
+    /// Wall time of the run (s).
+    pub seconds: f64,
+}
+
+/// The fuse's time-flux curve: how fast the design chokes above its cutoff.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TimeFluxCurve {
+    pub aspect_ratio: f64,
+    pub compressibility: f64,
+    /// The solver's cutoff on this mesh (m^3/s), which the ratios are relative to.
+    pub critical_flux: f64,
+    /// `t* = 12 mu d^3/(G b^3)` (s).
+    pub time_scale: f64,
+    /// The minimum gap that counts as choked (m) and as a fraction of `b`.
+    pub min_gap_threshold: f64,
+    pub min_gap_threshold_ratio: f64,
+    pub mesh: String,
+    /// By increasing `Q/Q_c`.
+    pub points: Vec<ChokePoint>,
+    /// The operating flux when it does not choke (at or below the solver's cutoff), so
+    /// it has no point.
+    pub operating_below_cutoff: Option<f64>,
+    /// Wall time of the whole curve (s).
+    pub seconds: f64,
+}
+
+/// What the curve's observer sees.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum CurveProgress {
+    /// The fold is being solved (the cutoff every ratio refers to).
+    Fold,
+    /// Run `index` (0-based) of `runs`, at `flux_ratio`, reached `sample`.
+    Step {
+        index: usize,
+        runs: usize,
+        flux_ratio: f64,
+        sample: TimeSample,
+    },
+    /// A point is done.
+    Point(ChokePoint),
+}
+
+/// Time to choke at each overload `ratios` (each > 1) and, when `operating_flux` (m^3/s)
+/// lies above the solver's cutoff, at the operating flux too; on `mesh`, from the
+/// undeformed cell. `observer` returns `false` to cancel.
+pub fn time_flux_curve(
+    design: &Design,
+    s: &Surrogate,
+    mesh: MeshSpec,
+    ratios: &[f64],
+    operating_flux: Option<f64>,
+    choke_gap: f64,
+    mut observer: impl Observe<CurveProgress>,
+) -> Result<TimeFluxCurve, DesignError> {
+    let start = Instant::now();
+    let (problem, cut, scales) = prepare(design, s, mesh)?;
+    let settings = settings(
+        TimeLimits {
+            end_time: None,
+            choke_gap,
+        },
+        &scales,
+    )?;
+    if !observer.observe(&CurveProgress::Fold) {
+        return Err(softfuse_solver::SolverError::Cancelled.into());
+    }
+    let fold = problem.fold()?;
+    let critical_flux = fold.f_crit * scales.flux;
+    let mut runs: Vec<(f64, bool)> = ratios.iter().map(|&r| (r, false)).collect();
+    let mut operating_below_cutoff = None;
+    if let Some(q) = operating_flux {
+        positive("flux", q, "m^3/s")?;
+        if q > critical_flux {
+            runs.push((q / critical_flux, true));
+        } else {
+            operating_below_cutoff = Some(q);
+        }
+    }
+    runs.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let count = runs.len();
+    let mut points = Vec::with_capacity(count);
+    for (index, &(flux_ratio, operating)) in runs.iter().enumerate() {
+        let p = choke_time_observed(&problem, fold.f_crit, flux_ratio, settings, |p: &Sample| {
+            observer.observe(&CurveProgress::Step {
+                index,
+                runs: count,
+                flux_ratio,
+                sample: scales.sample(p),
+            })
+        })?;
+        let point = ChokePoint {
+            flux_ratio,
+            flux: flux_ratio * critical_flux,
+            choke_time: p.choke_time * scales.time,
+            choke_time_scaled: p.choke_time,
+            operating,
+            steps: p.steps,
+            seconds: p.seconds,
+        };
+        if !observer.observe(&CurveProgress::Point(point)) {
+            return Err(softfuse_solver::SolverError::Cancelled.into());
+        }
+        points.push(point);
+    }
+    Ok(TimeFluxCurve {
+        aspect_ratio: cut.aspect_ratio,
+        compressibility: cut.compressibility,
+        critical_flux,
+        time_scale: scales.time,
+        min_gap_threshold: choke_gap * scales.gap,
+        min_gap_threshold_ratio: choke_gap,
+        mesh: problem.mesh().label.clone(),
+        points,
+        operating_below_cutoff,
+        seconds: start.elapsed().as_secs_f64(),
+    })
+}
