@@ -13,6 +13,7 @@ pub const STATUS: &str =
 pub enum Action {
     Quit,
     ToggleHelp,
+    ShowMessages,
     LeaveField,
     NextSolveFor,
     PreviousSolveFor,
@@ -94,6 +95,12 @@ pub const BINDINGS: &[Binding] = &[
         help: Some(("F1  (? on 'solve for')", "this help (Esc closes it)")),
     },
     Binding {
+        keys: &[key(KeyCode::F(3))],
+        scope: Scope::Anywhere,
+        action: Action::ShowMessages,
+        help: Some(("F3", "every warning and note, whole")),
+    },
+    Binding {
         keys: &[key(KeyCode::Char('?'))],
         scope: Scope::SolveForRow,
         action: Action::ToggleHelp,
@@ -150,10 +157,7 @@ pub const BINDINGS: &[Binding] = &[
         keys: &[key(KeyCode::F(2)), ctrl('n')],
         scope: Scope::Anywhere,
         action: Action::NextSolveFor,
-        help: Some((
-            "F2  or Ctrl-N",
-            "next 'solve for' target (Q_c, gap, depth, modulus, viscosity, radius)",
-        )),
+        help: Some(("F2  or Ctrl-N", "next 'solve for' (Q_c, b, d, G, mu, R_o)")),
     },
     Binding {
         keys: &[key(KeyCode::F(5)), ctrl('r')],
@@ -165,7 +169,7 @@ pub const BINDINGS: &[Binding] = &[
         keys: &[key(KeyCode::F(6)), ctrl('t')],
         scope: Scope::Anywhere,
         action: Action::TimeRun,
-        help: Some(("F6  or Ctrl-T", "time run at 1.05 Q_c: the choke time")),
+        help: Some(("F6  or Ctrl-T", "time to choke against Q/Q_c (and at Q)")),
     },
     Binding {
         keys: &[key(KeyCode::F(8)), ctrl('x')],
@@ -177,7 +181,7 @@ pub const BINDINGS: &[Binding] = &[
         keys: &[key(KeyCode::F(7)), ctrl('g')],
         scope: Scope::Anywhere,
         action: Action::NextChart,
-        help: Some(("F7  or Ctrl-G", "next chart (narrow terminals)")),
+        help: Some(("F7  or Ctrl-G", "next chart (below 160 columns)")),
     },
     Binding {
         keys: &[key(KeyCode::F(4)), ctrl('e')],
@@ -269,6 +273,7 @@ mod tests {
         for a in [
             Quit,
             ToggleHelp,
+            ShowMessages,
             LeaveField,
             NextSolveFor,
             PreviousSolveFor,

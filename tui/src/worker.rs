@@ -5,10 +5,8 @@
 use softfuse_design::DesignError;
 use softfuse_design::calc::Design;
 use softfuse_design::profile::{Profile, ProfileProblem};
-use softfuse_design::verify::{
-    MeshSpec, Sample, TransientCheck, Verification, VerifyProgress, transient_check_observed,
-    verify,
-};
+use softfuse_design::timerun::{ChokePoint, CurveProgress, TimeFluxCurve, time_flux_curve};
+use softfuse_design::verify::{MeshSpec, Verification, VerifyProgress, verify};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{Receiver, Sender, channel};
@@ -20,11 +18,19 @@ pub enum VerifyMessage {
     Done(Result<Verification, String>),
 }
 
-/// What a transient job sends: progress `(time in t*, minimum gap in b)`, then the end.
+/// What a time-flux job sends: progress of run `index` of `runs` (time in s, minimum
+/// gap as a fraction of b), each point as it is done, then the curve.
 #[derive(Debug)]
 pub enum TransientMessage {
-    Progress { time: f64, min_gap: f64 },
-    Done(Result<TransientCheck, String>),
+    Progress {
+        index: usize,
+        runs: usize,
+        flux_ratio: f64,
+        time: f64,
+        min_gap: f64,
+    },
+    Point(ChokePoint),
+    Done(Result<TimeFluxCurve, String>),
 }
 
 /// A cancellable background job reporting messages `M` through a channel; dropping it
@@ -37,7 +43,7 @@ pub struct Job<M> {
 
 /// A running verification.
 pub type VerifyJob = Job<VerifyMessage>;
-/// A running time evolution at an overload (the choke time).
+/// A running time-flux curve (time to choke at several overloads).
 pub type TransientJob = Job<TransientMessage>;
 
 impl<M: Send + 'static> Job<M> {
@@ -79,25 +85,50 @@ impl Job<VerifyMessage> {
 }
 
 impl Job<TransientMessage> {
-    pub fn spawn(design: Design, mesh: MeshSpec, flux_ratio: f64) -> Self {
+    /// The time-flux curve of `design` at `ratios` and, above the cutoff, at `operating`
+    /// (m^3/s).
+    pub fn spawn(design: Design, mesh: MeshSpec, ratios: &[f64], operating: Option<f64>) -> Self {
+        let ratios = ratios.to_vec();
         Self::start(move |tx, flag| {
             let s = softfuse_design::surrogate::embedded();
+            let gap = design.gap;
             let mut last_sent = std::time::Instant::now();
-            let result =
-                transient_check_observed(&design, s, mesh, flux_ratio, |sample: &Sample| {
-                    let (time, min_gap) = (sample.time, sample.min_gap);
-                    // A thousand steps: report at most every 20 ms.
-                    if last_sent.elapsed().as_millis() >= 20 {
-                        last_sent = std::time::Instant::now();
-                        if tx
-                            .send(TransientMessage::Progress { time, min_gap })
-                            .is_err()
-                        {
-                            return false;
+            let choke_gap = softfuse_design::timerun::TimeLimits::default().choke_gap;
+            let result = time_flux_curve(
+                &design,
+                s,
+                mesh,
+                &ratios,
+                operating,
+                choke_gap,
+                |p: &CurveProgress| {
+                    let sent = match *p {
+                        CurveProgress::Fold => true,
+                        // A thousand steps a run: report at most every 20 ms.
+                        CurveProgress::Step {
+                            index,
+                            runs,
+                            flux_ratio,
+                            sample,
+                        } if last_sent.elapsed().as_millis() >= 20 => {
+                            last_sent = std::time::Instant::now();
+                            tx.send(TransientMessage::Progress {
+                                index,
+                                runs,
+                                flux_ratio,
+                                time: sample.time,
+                                min_gap: sample.min_gap / gap,
+                            })
+                            .is_ok()
                         }
-                    }
-                    !flag.load(Ordering::Relaxed)
-                });
+                        CurveProgress::Step { .. } => true,
+                        CurveProgress::Point(point) => {
+                            tx.send(TransientMessage::Point(point)).is_ok()
+                        }
+                    };
+                    sent && !flag.load(Ordering::Relaxed)
+                },
+            );
             let _ = tx.send(TransientMessage::Done(result.map_err(|e| e.to_string())));
         })
     }

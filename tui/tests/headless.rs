@@ -52,7 +52,10 @@ fn wait(app: &mut App) {
 }
 
 fn test_app() -> App {
-    App::with_meshes(MeshSpec::coarse(), MeshSpec::coarse())
+    let mut app = App::with_meshes(MeshSpec::coarse(), MeshSpec::coarse());
+    // The time-flux curve is five to six runs: on the coarse mesh in tests.
+    app.transient_mesh = MeshSpec::coarse();
+    app
 }
 
 fn flux(v: f64) -> String {
@@ -89,7 +92,7 @@ fn first_screen_shows_the_default_design_and_its_cutoff() {
     );
     assert!(t.contains("A = 15.000"), "{t}");
     assert!(t.contains("min gap"), "{t}");
-    assert!(t.contains("deflection -w/b vs r/R_o"), "{t}");
+    assert!(t.contains("-w/b vs r/R_o"), "{t}");
     assert!(t.contains("F1 help") && t.contains("Esc,q quit"), "{t}");
     // The profile arrived: its legend names the minimum gap.
     assert!(t.contains("min gap 0.7"), "{t}");
@@ -469,8 +472,8 @@ fn full_solver_results_are_marked_stale_when_their_design_changes() {
     let t = text(&app);
     assert!(t.contains("chokes after") && !t.contains("STALE"), "{t}");
     let v: serde_json::Value = serde_json::from_str(&app.report_json().unwrap()).unwrap();
-    assert!(v["transient"].is_object() && v["verification"].is_object());
-    assert_eq!(v["transient"]["time_scale"], v["time_scale"]["value"]);
+    assert!(v["time_flux_curve"].is_object() && v["verification"].is_object());
+    assert_eq!(v["time_flux_curve"]["time_scale"], v["time_scale"]["value"]);
     // A new gap: the choke time (in seconds) is stale, the verification of C(A) is not.
     app.focus = 3;
     clear_field(&mut app);
@@ -480,10 +483,11 @@ fn full_solver_results_are_marked_stale_when_their_design_changes() {
     assert!(!t.contains("STALE: for an earlier A"), "{t}");
     let v: serde_json::Value = serde_json::from_str(&app.report_json().unwrap()).unwrap();
     assert!(
-        v["transient"].is_null(),
+        v["time_flux_curve"].is_null(),
         "the export mixed designs: {}",
-        v["transient"]
+        v["time_flux_curve"]
     );
+    assert!(!app.charts_csv().contains("time_to_choke"));
     assert!(v["verification"].is_object());
     // A new radius changes A: the verification is stale too.
     app.focus = 1;
@@ -492,7 +496,7 @@ fn full_solver_results_are_marked_stale_when_their_design_changes() {
     let t = screen(&app, 250, 40).join("\n");
     assert!(t.contains("STALE: for an earlier A"), "{t}");
     let v: serde_json::Value = serde_json::from_str(&app.report_json().unwrap()).unwrap();
-    assert!(v["verification"].is_null() && v["transient"].is_null());
+    assert!(v["verification"].is_null() && v["time_flux_curve"].is_null());
 }
 
 /// Issue 10, item 4: the screen says exactly what the verification ran, and the export
@@ -548,28 +552,66 @@ fn tolerances_on_the_solved_parameter_and_bad_tolerances() {
     );
 }
 
+/// Issue 10, item 7 (TUI): F6 draws the design's time-flux curve in seconds, and runs
+/// the operating flux too when it lies above the cutoff.
 #[test]
-fn the_time_run_reports_the_choke_time() {
+fn the_time_run_draws_the_time_flux_curve_with_the_operating_flux() {
+    use softfuse_tui::app::{ChartKind, TIME_FLUX_RATIOS, TransientState};
     let mut app = test_app();
+    // The preset's 20 mL/min is below Q_c = 28.3 mL/min: the curve, and no operating point.
     key(&mut app, KeyCode::F(6));
-    assert!(matches!(
-        app.transient,
-        softfuse_tui::app::TransientState::Running { .. }
-    ));
+    assert!(matches!(app.transient, TransientState::Running { .. }));
+    assert_eq!(app.chart, ChartKind::TimeFlux, "F6 shows its chart");
     let _ = text(&app);
     wait(&mut app);
     let t = text(&app);
     assert!(t.contains("at 1.05 Q_c chokes after"), "{t}");
-    let softfuse_tui::app::TransientState::Done(c) = &app.transient else {
+    assert!(t.contains("does not choke"), "{t}");
+    assert!(t.contains("t_choke [ms] vs Q/Q_c"), "{t}");
+    let TransientState::Done(c) = &app.transient else {
         panic!("{t}")
     };
+    assert_eq!(c.points.len(), TIME_FLUX_RATIOS.len());
+    for (p, r) in c.points.iter().zip(TIME_FLUX_RATIOS) {
+        assert_eq!(p.flux_ratio, r);
+        assert!((p.choke_time / (p.choke_time_scaled * c.time_scale) - 1.0).abs() < 1e-12);
+    }
     assert!(
-        c.choke_time > 0.0
-            && (c.choke_time / (c.choke_time_scaled * c.time_scale) - 1.0).abs() < 1e-12
+        c.points
+            .windows(2)
+            .all(|w| w[1].choke_time < w[0].choke_time),
+        "the time to choke falls as the overload grows"
     );
-    // Exported with the design.
+    // The operating flux above the cutoff joins the curve.
+    app.focus = 7;
+    clear_field(&mut app);
+    type_str(&mut app, "40mL/min");
+    assert!(
+        text(&app).contains("STALE"),
+        "the old curve is for 20 mL/min"
+    );
+    key(&mut app, KeyCode::F(6));
+    wait(&mut app);
+    let t = text(&app);
+    assert!(t.contains("at the operating flux 40.000 mL/min"), "{t}");
+    let TransientState::Done(c) = &app.transient else {
+        panic!("{t}")
+    };
+    let op: Vec<_> = c.points.iter().filter(|p| p.operating).collect();
+    assert_eq!(op.len(), 1);
+    assert!((op[0].flux / (40e-6 / 60.0) - 1.0).abs() < 1e-12);
+    assert!(c.operating_below_cutoff.is_none());
+    // Exported with the design, and its points in the chart CSV.
     let v: serde_json::Value = serde_json::from_str(&app.report_json().unwrap()).unwrap();
-    assert_eq!(v["transient"]["flux_ratio"], 1.05);
+    assert_eq!(
+        v["time_flux_curve"]["points"].as_array().map(Vec::len),
+        Some(TIME_FLUX_RATIOS.len() + 1)
+    );
+    let csv = app.charts_csv();
+    assert_eq!(
+        csv.matches("time_to_choke,").count(),
+        TIME_FLUX_RATIOS.len() + 1
+    );
 }
 
 #[test]
@@ -662,4 +704,32 @@ fn no_color_draws_without_colours() {
     assert!(coloured(&app) > 0, "the default view has colours");
     app.no_color = true;
     assert_eq!(coloured(&app), 0);
+}
+
+/// Issue 10, item 10: a warning cut by a small results panel can be read whole (F3), and
+/// any key closes the popup without acting (nor quitting).
+#[test]
+fn every_warning_can_be_read_whole() {
+    let mut app = test_app();
+    let ev = app.evaluation.as_ref().expect("the preset evaluates");
+    let warning = ev.report.warnings[0].message.clone();
+    let tail: String = {
+        let words: Vec<&str> = warning.split_whitespace().collect();
+        words[words.len() - 4..].join(" ")
+    };
+    let t = screen(&app, 80, 24).join("\n");
+    assert!(
+        !t.contains(&tail),
+        "the panel is expected to cut the warning:\n{t}"
+    );
+    assert!(t.contains("F3 warnings (1)"), "{t}");
+    key(&mut app, KeyCode::F(3));
+    let t = screen(&app, 80, 24).join(" ");
+    let flat: String = t.split_whitespace().collect::<Vec<_>>().join(" ");
+    assert!(flat.contains(&tail), "`{tail}` not in the popup:\n{t}");
+    key(&mut app, KeyCode::Char('q'));
+    assert!(
+        !app.quit && !app.show_messages,
+        "a key closes the popup, q included"
+    );
 }

@@ -96,7 +96,7 @@ fn scripted_session_start_edit_switch_verify_quit() {
 
     // Start: the default design already shows its cutoff.
     s.expect("cutoff Q_c = 28.3", 20);
-    s.expect("deflection -w/b", 10);
+    s.expect("-w/b vs r/R_o", 10);
     // Type a new gap (focus starts on it).
     s.keys(&["C-u"]);
     s.literal("120um");

@@ -117,7 +117,7 @@ pub fn check(
         w.push(Warning {
             code: "chokes",
             message: format!(
-                "the operating flux is {:.3} Q_c: no steady state exists, the cell chokes (the time to choke: `softfuse verify --transient`, or F6 in the TUI)",
+                "the operating flux is {:.3} Q_c: no steady state exists, the cell chokes (the time to choke: `softfuse characteristic` with the design and --flux, or F6 in the TUI)",
                 o.flux_ratio
             ),
         });

@@ -139,6 +139,9 @@ pub struct DesignReport {
     pub verification: Option<Verification>,
     /// A time run at an overload (`softfuse verify --transient`).
     pub transient: Option<TransientCheck>,
+    /// The time-flux curve (time to choke against `Q/Q_c`; the TUI's time run).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub time_flux_curve: Option<crate::timerun::TimeFluxCurve>,
     /// The slab's bulk response and what it does to C.
     pub compressibility: CompressibilityReport,
     pub warnings: Vec<Warning>,
@@ -281,6 +284,7 @@ pub(crate) fn build_report(
         }),
         verification: None,
         transient: None,
+        time_flux_curve: None,
         compressibility: CompressibilityReport {
             slab: design.slab,
             kappa: cut.compressibility,

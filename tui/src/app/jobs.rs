@@ -57,16 +57,28 @@ impl App {
 
     fn poll_transient(&mut self) {
         let mut finished = None;
-        if let TransientState::Running { job, time, min_gap } = &mut self.transient {
+        if let TransientState::Running {
+            job,
+            index,
+            runs,
+            flux_ratio,
+            time,
+            min_gap,
+            points,
+        } = &mut self.transient
+        {
             while let Some(m) = job.try_recv() {
                 match m {
                     TransientMessage::Progress {
+                        index: i,
+                        runs: n,
+                        flux_ratio: r,
                         time: t,
                         min_gap: g,
                     } => {
-                        *time = t;
-                        *min_gap = g;
+                        (*index, *runs, *flux_ratio, *time, *min_gap) = (i, n, r, t, g);
                     }
+                    TransientMessage::Point(p) => points.push(p),
                     TransientMessage::Done(r) => finished = Some(r),
                 }
             }
@@ -75,8 +87,21 @@ impl App {
             self.transient = match r {
                 Ok(c) => {
                     self.notice = Some(Notice::Info(format!(
-                        "time run: chokes after {:.4} s at {:.2} Q_c ({} steps, {:.2} s)",
-                        c.choke_time, c.flux_ratio, c.steps, c.seconds
+                        "time-flux curve: {} runs in {:.1} s{}",
+                        c.points.len(),
+                        c.seconds,
+                        c.points
+                            .iter()
+                            .find(|p| p.operating)
+                            .map_or(String::new(), |p| format!(
+                                "; at the operating flux it chokes after {}",
+                                units::format_digits(
+                                    Kind::Time,
+                                    p.choke_time,
+                                    UnitSystem::Engineering,
+                                    4
+                                )
+                            ))
                     )));
                     TransientState::Done(Box::new(c))
                 }
@@ -93,15 +118,26 @@ impl App {
         if let Some((design, _)) = self.solvable("cannot run") {
             // The run's seconds depend on every input (through t* and Q_c): it belongs
             // to exactly this design.
-            self.transient_design = Some(design);
+            let operating = self
+                .evaluation
+                .as_ref()
+                .ok()
+                .and_then(|ev| ev.operating)
+                .map(|o| o.flux);
+            self.transient_design = Some((design, operating));
             self.transient = TransientState::Running {
-                job: TransientJob::spawn(design, self.transient_mesh, TRANSIENT_FLUX_RATIO),
+                job: TransientJob::spawn(design, self.transient_mesh, &TIME_FLUX_RATIOS, operating),
+                index: 0,
+                runs: TIME_FLUX_RATIOS.len(),
+                flux_ratio: TIME_FLUX_RATIOS[0],
                 time: 0.0,
                 min_gap: 1.0,
+                points: Vec::new(),
             };
-            self.notice = Some(Notice::Info(format!(
-                "time run at {TRANSIENT_FLUX_RATIO} Q_c from the undeformed cell..."
-            )));
+            self.chart = ChartKind::TimeFlux;
+            self.notice = Some(Notice::Info(
+                "time-flux curve: time to choke from the undeformed cell at each overload (and at the operating flux above Q_c)...".into(),
+            ));
         }
     }
 

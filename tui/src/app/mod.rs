@@ -10,8 +10,9 @@ use softfuse_design::Evaluation;
 use softfuse_design::calc::{Design, Param};
 use softfuse_design::profile::Profile;
 use softfuse_design::query::{self, Query};
-use softfuse_design::units::{self, UnitSystem};
-use softfuse_design::verify::{MeshSpec, TransientCheck, Verification, VerifyProgress};
+use softfuse_design::timerun::{ChokePoint, TimeFluxCurve};
+use softfuse_design::units::{self, Kind, UnitSystem};
+use softfuse_design::verify::{MeshSpec, Verification, VerifyProgress};
 use std::path::PathBuf;
 
 pub use crate::form::{FORM_ROWS, FieldId, Input, MAX_FIELD_CHARS};
@@ -49,15 +50,22 @@ pub enum ChartKind {
     Profile,
     Bulge,
     Sweep,
+    /// Time to choke against `Q/Q_c` (the time run, F6).
+    TimeFlux,
 }
 
 impl ChartKind {
-    fn next(self) -> Self {
-        match self {
-            ChartKind::Profile => ChartKind::Bulge,
-            ChartKind::Bulge => ChartKind::Sweep,
-            ChartKind::Sweep => ChartKind::Profile,
-        }
+    /// Every chart, in the order the chart key cycles through them.
+    pub const ALL: [ChartKind; 4] = [
+        ChartKind::Profile,
+        ChartKind::Bulge,
+        ChartKind::Sweep,
+        ChartKind::TimeFlux,
+    ];
+
+    pub fn next(self) -> Self {
+        let k = Self::ALL.iter().position(|&c| c == self).unwrap_or(0);
+        Self::ALL[(k + 1) % Self::ALL.len()]
     }
 }
 
@@ -74,8 +82,9 @@ pub enum VerifyState {
     Failed(String),
 }
 
-/// Overload of the TUI's time run (as `softfuse verify --transient`).
-pub const TRANSIENT_FLUX_RATIO: f64 = 1.05;
+/// The overloads `Q/Q_c` of the TUI's time-flux curve (the operating flux joins them
+/// when it lies above the cutoff); 1.05 is `softfuse verify --transient`'s.
+pub const TIME_FLUX_RATIOS: [f64; 5] = [1.05, 1.2, 1.5, 2.0, 3.0];
 
 /// The time run's state.
 #[derive(Debug)]
@@ -83,10 +92,17 @@ pub enum TransientState {
     Idle,
     Running {
         job: TransientJob,
+        /// Run `index` of `runs` at `flux_ratio` has reached `time` (s) and `min_gap`
+        /// (fraction of b).
+        index: usize,
+        runs: usize,
+        flux_ratio: f64,
         time: f64,
         min_gap: f64,
+        /// The points done so far (drawn while the rest run).
+        points: Vec<ChokePoint>,
     },
-    Done(Box<TransientCheck>),
+    Done(Box<TimeFluxCurve>),
     Failed(String),
 }
 
@@ -118,11 +134,14 @@ pub struct App {
     pub evaluation: Result<Evaluation, String>,
     pub notice: Option<Notice>,
     pub show_help: bool,
+    /// The popup with every warning and note (F3).
+    pub show_messages: bool,
     pub chart: ChartKind,
     pub verify: VerifyState,
     pub transient: TransientState,
-    /// The design the shown time run belongs to (its seconds depend on every input).
-    pub transient_design: Option<Design>,
+    /// The design and operating flux the shown time-flux curve belongs to (its seconds
+    /// depend on every input, its operating point on the flux).
+    pub transient_design: Option<(Design, Option<f64>)>,
     /// `(A, G/K)` of the shown verification (the solver's C depends on nothing else).
     pub verified_for: Option<(f64, f64)>,
     /// What the user typed into each field (`inputs` shows the solved value in the solved
@@ -183,6 +202,7 @@ impl App {
             evaluation: Err("not evaluated".into()),
             notice: None,
             show_help: false,
+            show_messages: false,
             chart: ChartKind::Profile,
             verify: VerifyState::Idle,
             transient: TransientState::Idle,
@@ -237,7 +257,8 @@ impl App {
 
     /// Whether the shown time run belongs to the current design.
     pub fn transient_is_current(&self) -> bool {
-        matches!(&self.evaluation, Ok(ev) if self.transient_design == Some(ev.design))
+        matches!(&self.evaluation, Ok(ev)
+            if self.transient_design == Some((ev.design, ev.operating.map(|o| o.flux))))
     }
 
     /// Quits, or with unexported changes says so once and quits on the next request.
@@ -392,13 +413,14 @@ impl App {
         if let TransientState::Done(t) = &self.transient
             && self.transient_is_current()
         {
-            report.transient = Some((**t).clone());
+            report.time_flux_curve = Some((**t).clone());
         }
         serde_json::to_string_pretty(&report).map_err(|e| e.to_string())
     }
 
     /// Every chart's data as CSV (`chart,x,y,x_unit,y_unit`, SI): the deflection profile
-    /// (when solved), the bulge branch and the Q_c sweep of each parameter.
+    /// (when solved), the bulge branch, the Q_c sweep of each parameter and the time-flux
+    /// curve (when run for this design).
     pub fn charts_csv(&self) -> String {
         use std::fmt::Write as _;
         let mut s = String::from("chart,x,y,x_unit,y_unit\n");
@@ -415,6 +437,13 @@ impl App {
                 for (x, y) in sweep {
                     let _ = writeln!(s, "qc_vs_{},{x},{y},{},m^3/s", p.name(), p.kind().si_unit());
                 }
+            }
+        }
+        if let TransientState::Done(c) = &self.transient
+            && self.transient_is_current()
+        {
+            for p in &c.points {
+                let _ = writeln!(s, "time_to_choke,{},{},Q/Q_c,s", p.flux_ratio, p.choke_time);
             }
         }
         s
@@ -518,8 +547,10 @@ impl App {
         if action != Some(Action::Quit) {
             self.quit_pending = false;
         }
-        if self.show_help && !matches!(action, Some(Action::Quit)) {
+        // An open popup takes the key to close itself (quitting still quits).
+        if (self.show_help || self.show_messages) && !matches!(action, Some(Action::Quit)) {
             self.show_help = false;
+            self.show_messages = false;
             return;
         }
         let Some(action) = action else {
@@ -535,6 +566,7 @@ impl App {
         match action {
             Action::Quit => self.request_quit(),
             Action::ToggleHelp => self.show_help = !self.show_help,
+            Action::ShowMessages => self.show_messages = true,
             Action::LeaveField => {
                 self.focus = 0;
                 self.notice = Some(Notice::Info(

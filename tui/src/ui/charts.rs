@@ -4,13 +4,34 @@
 use super::*;
 
 pub(super) fn draw_charts(frame: &mut Frame, app: &App, area: Rect) {
-    if area.width >= WIDE {
-        let [a, b, c] = Layout::horizontal([Constraint::Ratio(1, 3); 3]).areas(area);
-        draw_chart(frame, app, ChartKind::Profile, a);
-        draw_chart(frame, app, ChartKind::Bulge, b);
-        draw_chart(frame, app, ChartKind::Sweep, c);
+    // Each chart gets at least ~40 columns (below that titles and ticks are cut): all
+    // four from 160 columns, the selected and the next from 120, else the selected one.
+    let shown = if area.width >= ALL_CHARTS_WIDTH {
+        ChartKind::ALL.len()
+    } else if area.width >= WIDE {
+        2
     } else {
-        draw_chart(frame, app, app.chart, area);
+        1
+    };
+    let mut kind = if shown == ChartKind::ALL.len() {
+        ChartKind::ALL[0]
+    } else {
+        app.chart
+    };
+    // The profile is two panels (the whole and the rim): it gets a double share.
+    let weights: Vec<u32> = (0..shown)
+        .scan(kind, |k, _| {
+            let w = if *k == ChartKind::Profile { 2 } else { 1 };
+            *k = k.next();
+            Some(w)
+        })
+        .collect();
+    let total: u32 = weights.iter().sum();
+    let areas =
+        Layout::horizontal(weights.iter().map(|&w| Constraint::Ratio(w, total))).split(area);
+    for a in areas.iter() {
+        draw_chart(frame, app, kind, *a);
+        kind = kind.next();
     }
 }
 
@@ -54,8 +75,19 @@ fn labels(b: [f64; 2]) -> Vec<Line<'static>> {
     let mid = 0.5 * (b[0] + b[1]);
     [b[0], mid, b[1]]
         .iter()
-        .map(|v| Line::raw(units::significant(*v, 3)))
+        .map(|v| Line::raw(tick(*v)))
         .collect()
+}
+
+/// A tick label: three significant figures without trailing zeros (`0.5`, `-2`, `1.37`),
+/// so that labels stay short enough not to be cut.
+fn tick(v: f64) -> String {
+    let s = units::significant(v, 3);
+    if s.contains('.') && !s.contains('e') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
 }
 
 /// A curve through `data`.
@@ -97,10 +129,7 @@ fn draw_chart(frame: &mut Frame, app: &App, kind: ChartKind, area: Rect) {
     match kind {
         ChartKind::Profile => {
             let title = match &ev.operating {
-                Some(o) => format!(
-                    " deflection -w/b vs r/R_o at Q = {} ",
-                    fmt(Kind::Flux, o.flux)
-                ),
+                Some(o) => format!(" -w/b vs r/R_o, Q = {} ", fmt(Kind::Flux, o.flux)),
                 None => " deflection profile ".to_string(),
             };
             let p = match &app.profile {
@@ -151,14 +180,13 @@ fn draw_chart(frame: &mut Frame, app: &App, kind: ChartKind, area: Rect) {
                 .filter(|(x, _)| *x >= -window)
                 .collect();
             let roof = [(-window, 1.0), (0.0, 1.0)];
-            let (xr, mut yr) = bounds(&near);
+            let (_, mut yr) = bounds(&near);
             yr[1] = yr[1].max(1.05);
+            // The window itself as the axis: round ticks (-2, -1, 0).
+            let xr = [-window, 0.0];
             let rim_chart = framed(
-                vec![
-                    line(&roof, Color::Red).name("roof"),
-                    line(&near, Color::Cyan),
-                ],
-                format!(" rim, (r-R_o)/d: min gap {:.3} b ", p.min_gap),
+                vec![line(&roof, Color::Red), line(&near, Color::Cyan)],
+                format!(" rim [d]: min gap {:.3} b ", p.min_gap),
                 xr,
                 yr,
             );
@@ -173,10 +201,10 @@ fn draw_chart(frame: &mut Frame, app: &App, kind: ChartKind, area: Rect) {
             yb[0] = 0.0;
             let chart = framed(
                 vec![
-                    line(pts, Color::Cyan).name("steady branch"),
+                    line(pts, Color::Cyan).name(format!("fold C = {c:.4}")),
                     points(&op, Color::Yellow).name("operating point"),
                 ],
-                format!(" bulge height/b vs Q/Q_c* (fold at C = {c:.4}) "),
+                " bulge/b vs Q/Q_c* ",
                 xb,
                 yb,
             );
@@ -216,5 +244,72 @@ fn draw_chart(frame: &mut Frame, app: &App, kind: ChartKind, area: Rect) {
             );
             frame.render_widget(chart, area);
         }
+        ChartKind::TimeFlux => draw_time_flux(frame, app, area),
     }
 }
+
+/// Time to choke (s) against `Q/Q_c` for the design, from the time run (F6); the
+/// operating flux marked when it chokes.
+fn draw_time_flux(frame: &mut Frame, app: &App, area: Rect) {
+    let (done, curve) = match &app.transient {
+        TransientState::Done(c) => (c.points.as_slice(), Some(c)),
+        TransientState::Running { points, .. } => (points.as_slice(), None),
+        TransientState::Failed(e) => {
+            return empty_chart(
+                frame,
+                TIME_FLUX_TITLE.into(),
+                format!("time run: {e}"),
+                area,
+            );
+        }
+        TransientState::Idle => {
+            return empty_chart(
+                frame,
+                TIME_FLUX_TITLE.into(),
+                "F6 runs the design from the undeformed cell at several overloads Q/Q_c (and at the operating flux above Q_c) and draws the time to choke".into(),
+                area,
+            );
+        }
+    };
+    if done.is_empty() {
+        return empty_chart(
+            frame,
+            TIME_FLUX_TITLE.into(),
+            "the first run is under way ...".into(),
+            area,
+        );
+    }
+    // One time unit for the axis: the one the longest time displays in.
+    let longest = done.iter().map(|p| p.choke_time).fold(0.0, f64::max);
+    let (_, unit) = units::display(Kind::Time, longest, ENG);
+    let pts: Vec<(f64, f64)> = done
+        .iter()
+        .map(|p| (p.flux_ratio, units::value_in(p.choke_time, unit)))
+        .collect();
+    let op: Vec<(f64, f64)> = done
+        .iter()
+        .filter(|p| p.operating)
+        .map(|p| (p.flux_ratio, units::value_in(p.choke_time, unit)))
+        .collect();
+    let (mut xb, mut yb) = bounds(&pts);
+    // Q/Q_c = 1 (the cutoff, where the time diverges) at the left edge; times are >= 0.
+    xb[0] = xb[0].min(1.0);
+    yb[0] = 0.0;
+    let stale = curve.is_some() && !app.transient_is_current();
+    let title = format!(
+        " t_choke [{unit}] vs Q/Q_c{} ",
+        if stale { " (STALE)" } else { "" }
+    );
+    let chart = framed(
+        vec![
+            line(&pts, Color::Magenta).name("time to choke"),
+            points(&op, Color::Yellow).name("operating flux"),
+        ],
+        title,
+        xb,
+        yb,
+    );
+    frame.render_widget(chart, area);
+}
+
+const TIME_FLUX_TITLE: &str = " time to choke vs Q/Q_c ";

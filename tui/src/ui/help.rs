@@ -1,4 +1,4 @@
-//! The help popup, from the key map.
+//! The popups: the help (from the key map) and every warning and note of the design.
 
 use super::*;
 
@@ -15,6 +15,43 @@ pub(super) fn draw_help(frame: &mut Frame, area: Rect) {
     let lines: Vec<Line> = HELP.iter().map(|l| Line::raw(l.as_str())).collect();
     frame.render_widget(
         Paragraph::new(lines).block(Block::bordered().title(" Help (F1 or Esc closes) ")),
+        popup,
+    );
+}
+
+/// Every warning and note of the current design, wrapped, in a popup over the body.
+pub(super) fn draw_messages(frame: &mut Frame, app: &App, area: Rect) {
+    let popup = Rect {
+        x: area.x + 1,
+        y: area.y,
+        width: area.width.saturating_sub(2),
+        height: area.height,
+    };
+    frame.render_widget(Clear, popup);
+    let lines: Vec<Line> = match &app.evaluation {
+        Ok(ev) => {
+            let r = &ev.report;
+            let warnings = r.warnings.iter().map(|w| {
+                Line::styled(
+                    format!("! {}", w.message),
+                    Style::default().fg(Color::Yellow),
+                )
+            });
+            let notes = r.notes.iter().map(|n| Line::raw(format!("- {n}")));
+            if r.warnings.is_empty() {
+                std::iter::once(Line::raw("no warnings"))
+                    .chain(notes)
+                    .collect()
+            } else {
+                warnings.chain(notes).collect()
+            }
+        }
+        Err(e) => vec![Line::raw(format!("no valid design: {e}"))],
+    };
+    frame.render_widget(
+        Paragraph::new(lines)
+            .wrap(Wrap { trim: true })
+            .block(Block::bordered().title(" Warnings and notes (any key closes) ")),
         popup,
     );
 }

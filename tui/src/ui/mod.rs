@@ -18,8 +18,9 @@ use softfuse_design::units::{self, Kind, UnitSystem};
 /// Smallest terminal the layout is designed for.
 pub const MIN_WIDTH: u16 = 80;
 pub const MIN_HEIGHT: u16 = 24;
-/// From this width the three charts sit side by side.
+/// From this width two charts sit side by side, and from the next all four.
 const WIDE: u16 = 120;
+const ALL_CHARTS_WIDTH: u16 = 160;
 
 const ENG: UnitSystem = UnitSystem::Engineering;
 
@@ -78,6 +79,8 @@ fn draw_view(frame: &mut Frame, app: &App) {
     );
     if app.show_help {
         draw_help(frame, body);
+    } else if app.show_messages {
+        draw_messages(frame, app, body);
     }
 }
 
@@ -117,5 +120,5 @@ mod help;
 mod results;
 use charts::draw_charts;
 use form::draw_form;
-use help::draw_help;
+use help::{draw_help, draw_messages};
 use results::draw_results;

@@ -140,19 +140,38 @@ pub(super) fn draw_results(frame: &mut Frame, app: &App, area: Rect) {
                 _ => {}
             }
             match &app.transient {
-                TransientState::Done(t) => {
-                    let current = app.transient_is_current();
-                    lines.push(Line::raw(format!(
-                        "at {:.2} Q_c chokes after {} s ({} t*){}",
-                        t.flux_ratio,
-                        units::significant(t.choke_time, 4),
-                        units::significant(t.choke_time_scaled, 4),
-                        if current {
-                            ""
-                        } else {
-                            " — STALE: for an earlier design (F6 reruns)"
-                        }
-                    )));
+                TransientState::Done(c) => {
+                    let stale = if app.transient_is_current() {
+                        ""
+                    } else {
+                        " — STALE: for an earlier design (F6 reruns)"
+                    };
+                    let shown = c
+                        .points
+                        .iter()
+                        .find(|p| p.operating)
+                        .or_else(|| c.points.first());
+                    if let Some(p) = shown {
+                        lines.push(Line::raw(format!(
+                            "{}{} Q_c{} chokes after {} ({} t*){stale}",
+                            if p.operating {
+                                format!("at the operating flux {} (", fmt(Kind::Flux, p.flux))
+                            } else {
+                                "at ".to_string()
+                            },
+                            units::significant(p.flux_ratio, 3),
+                            if p.operating { ")" } else { "" },
+                            units::format_digits(Kind::Time, p.choke_time, ENG, 4),
+                            units::significant(p.choke_time_scaled, 4),
+                        )));
+                    }
+                    if let Some(q) = c.operating_below_cutoff {
+                        lines.push(Line::raw(format!(
+                            "the operating flux {} is below the solver's Q_c {}: it does not choke{stale}",
+                            fmt(Kind::Flux, q),
+                            fmt(Kind::Flux, c.critical_flux)
+                        )));
+                    }
                 }
                 TransientState::Failed(e) => {
                     lines.push(Line::styled(
@@ -171,14 +190,27 @@ pub(super) fn draw_results(frame: &mut Frame, app: &App, area: Rect) {
         }
     }
     frame.render_widget(Paragraph::new(lines).wrap(Wrap { trim: true }), text_area);
-    if let TransientState::Running { time, min_gap, .. } = &app.transient {
-        let progress = ((1.0 - min_gap) / (1.0 - 1e-3)).clamp(0.0, 1.0);
+    if let TransientState::Running {
+        index,
+        runs,
+        flux_ratio,
+        time,
+        min_gap,
+        ..
+    } = &app.transient
+    {
+        // Each run goes from the undeformed gap (1) to the choke threshold (1e-3 b).
+        let within = ((1.0 - min_gap) / (1.0 - 1e-3)).clamp(0.0, 1.0);
+        let progress = ((*index as f64 + within) / (*runs).max(1) as f64).clamp(0.0, 1.0);
         frame.render_widget(
             Gauge::default()
                 .gauge_style(Style::default().fg(Color::Magenta).bg(Color::DarkGray))
                 .ratio(progress)
                 .label(format!(
-                    "time run t = {time:.3} t*, min gap {min_gap:.4} b (F8 cancels)"
+                    "time run {}/{runs} at {} Q_c: t = {}, min gap {min_gap:.3} b (F8 cancels)",
+                    index + 1,
+                    units::significant(*flux_ratio, 3),
+                    units::format_digits(Kind::Time, *time, ENG, 3)
                 )),
             gauge_area,
         );
@@ -196,10 +228,20 @@ pub(super) fn draw_results(frame: &mut Frame, app: &App, area: Rect) {
                 gauge_area,
             );
         }
-        _ => frame.render_widget(
-            Paragraph::new("F5 verify with the full solver, F6 time run at 1.05 Q_c")
-                .style(Style::default().fg(Color::DarkGray)),
-            gauge_area,
-        ),
+        _ => {
+            let warnings = app
+                .evaluation
+                .as_ref()
+                .map_or(0, |ev| ev.report.warnings.len());
+            let hint = if warnings > 0 {
+                format!("F5 verify  F6 t_choke  F3 warnings ({warnings})")
+            } else {
+                "F5 verify  F6 t_choke  F3 notes".to_string()
+            };
+            frame.render_widget(
+                Paragraph::new(hint).style(Style::default().fg(Color::DarkGray)),
+                gauge_area,
+            )
+        }
     }
 }
