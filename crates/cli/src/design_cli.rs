@@ -139,7 +139,11 @@ fn f(kind: Kind, v: f64, sys: UnitSystem) -> String {
 fn with_error(kind: Kind, v: f64, e: f64, sys: UnitSystem) -> String {
     let (x, unit) = units::display(kind, v, sys);
     let scale = if v != 0.0 { x / v } else { 1.0 };
-    format!("{} ± {:.2e} {unit}", units::significant(x, 6), e * scale)
+    format!(
+        "{} ± {} {unit}",
+        units::significant(x, 6),
+        units::sci(e * scale, 2)
+    )
 }
 
 /// The human-readable report.

@@ -149,8 +149,9 @@ fn design_query(
                 1.05,
                 |p: &softfuse_solver::transient::Sample| {
                     progress.say(format!(
-                        "time run at 1.05 Q_c: t = {:.4e} t*, min gap {:.4} b",
-                        p.time, p.min_gap
+                        "time run at 1.05 Q_c: t = {} t*, min gap {:.4} b",
+                        softfuse_design::units::significant(p.time, 4),
+                        p.min_gap
                     ));
                     true
                 },

@@ -167,7 +167,7 @@ impl FoldReport {
             Some(e) => {
                 let _ = writeln!(
                     s,
-                    "  critical constant   {symbol} = {:.7} +/- {:.1e}",
+                    "  critical constant   {symbol} = {:.7} ± {:.1e}",
                     f.c_crit, e.c_err
                 );
             }
@@ -382,12 +382,12 @@ fn richardson_line(name: &str, r: &Richardson, default_level: Option<usize>) -> 
         .and_then(|k| r.values.get(k).map(|v| (v, r.level_errors[k])))
         .map_or(String::new(), |(v, e)| {
             format!(
-                "; default mesh {v:.9} +/- {e:.1e} ({:.1e} relative)",
+                "; default mesh {v:.9} ± {e:.1e} ({:.1e} relative)",
                 e / v.abs()
             )
         });
     format!(
-        "  {name:<10} observed order {order:<14} extrapolated {:.10} +/- {:.1e}{default}\n",
+        "  {name:<10} observed order {order:<14} extrapolated {:.10} ± {:.1e}{default}\n",
         r.extrapolated, r.extrapolation_error
     )
 }
@@ -407,7 +407,7 @@ pub fn convergence_text(study: &FoldStudy) -> String {
     let mut prev: Option<f64> = None;
     for l in &study.levels {
         let c = l.fold.c_crit;
-        let change = prev.map_or("".into(), |p| format!("{:.3e}", c - p));
+        let change = prev.map_or("".into(), |p| softfuse_design::units::sci(c - p, 3));
         let _ = writeln!(
             s,
             "{:>8} {:>9.5} {:>9} {:>15.10} {:>11} {:>10.6} {:>10.6} {:>9.2}",

@@ -3,6 +3,7 @@
 //! formatted by `report`. No physics.
 
 use super::*;
+use softfuse_solver::BranchPoint;
 
 pub(super) fn fold(args: FoldArgs) -> Result<(), Failure> {
     use softfuse_solver::convergence::PairProgress;
@@ -57,6 +58,8 @@ pub(super) fn branch(args: BranchArgs) -> Result<(), Failure> {
             args.max_bulge
         )));
     }
+    let progress = crate::progress::Progress::start("branch", args.json || args.csv);
+    progress.say("assembling and factorising the slab");
     let problem = args.slab.problem("default")?;
     if problem.slab().is_incompressible() && args.max_bulge > INCOMPRESSIBLE_MAX_BULGE {
         return Err(Failure::Input(format!(
@@ -70,13 +73,16 @@ pub(super) fn branch(args: BranchArgs) -> Result<(), Failure> {
         // parameter stalls in the rim corner.
         // Up to Lambda = 1000 (a thousand times the rim-flux scale): beyond any
         // design, and far past where a compressible branch has shown what it does.
+        progress.say("tracing the compressible branch to near contact");
         let trace =
             softfuse_solver::compressibility::trace_branch(&problem, args.max_bulge, 1000.0)?;
+        progress.say("locating the fold");
         let fold = match problem.fold() {
             Ok(f) => Some(f),
             Err(SolverError::NoFold { .. }) => None,
             Err(e) => return Err(e.into()),
         };
+        drop(progress);
         if args.csv {
             print!("{}", report::branch_csv(&trace.points));
         } else if args.json {
@@ -115,7 +121,11 @@ pub(super) fn branch(args: BranchArgs) -> Result<(), Failure> {
         }
         return Ok(());
     }
-    let (points, fold) = problem.branch(args.max_bulge)?;
+    let (points, fold) = problem.branch_observed(args.max_bulge, |p: &BranchPoint| {
+        progress.say(crate::progress::fold_message(1, 1, Some(p)));
+        true
+    })?;
+    drop(progress);
     if args.csv {
         print!("{}", report::branch_csv(&points));
     } else if args.json {
@@ -229,7 +239,7 @@ pub(super) fn critical_compressibility(args: CriticalCompressibilityArgs) -> Res
             geometry.aspect_ratio()
         );
         println!(
-            "  kappa* = G/K = {:.5e} +/- {err:.1e}   (Poisson ratio {nu:.7}; {} mesh, error from {})",
+            "  kappa* = G/K = {:.5e} ± {err:.1e}   (Poisson ratio {nu:.7}; {} mesh, error from {})",
             fine.kappa_star, fine.mesh, here.mesh
         );
         println!(

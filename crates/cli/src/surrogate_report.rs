@@ -144,7 +144,7 @@ pub fn text(s: &Surrogate) -> anyhow::Result<String> {
     let k = s.deep_slab_constant();
     let _ = writeln!(
         out,
-        "valid for every A > 0: tabulated for A in [{}, inf]; below, the deep-slab limit C = {:.6}/A^2 (+/- {:.1e})",
+        "valid for every A > 0: tabulated for A in [{}, inf]; below, the deep-slab limit C = {:.6}/A^2 (± {:.1e})",
         s.min_aspect(),
         k.value,
         k.error

@@ -282,11 +282,20 @@ fn design_text(run: &TimeRun, sys: UnitSystem) -> String {
 
 fn outcome_text(o: &Outcome) -> String {
     match o {
-        Outcome::Steady { time } => format!("reached a steady state at t = {time:.6e} t*"),
+        Outcome::Steady { time } => format!(
+            "reached a steady state at t = {} t*",
+            units::significant(*time, 7)
+        ),
         Outcome::Choked { time, threshold } => {
-            format!("CHOKED: minimum gap {threshold} b at t_choke = {time:.6e} t*")
+            format!(
+                "CHOKED: minimum gap {threshold} b at t_choke = {} t*",
+                units::significant(*time, 7)
+            )
         }
-        Outcome::EndTime { time } => format!("still evolving at the end time t = {time:.6e} t*"),
+        Outcome::EndTime { time } => format!(
+            "still evolving at the end time t = {} t*",
+            units::significant(*time, 7)
+        ),
     }
 }
 
@@ -504,8 +513,8 @@ pub fn text(
         let opt = |v: Option<f64>| v.map_or("-".to_string(), |x| format!("{x:.5}"));
         let _ = writeln!(
             s,
-            "{:>13.5e} {:>11} {:>11.6} {:>11} {:>11.6} {:>11.6}",
-            p.time,
+            "{:>13} {:>11} {:>11.6} {:>11} {:>11.6} {:>11.6}",
+            units::significant(p.time, 6),
             opt(p.central_deflection),
             p.min_gap,
             opt(p.front),
@@ -535,8 +544,11 @@ pub fn characteristic_text(
     for p in points {
         let _ = writeln!(
             s,
-            "{:>8.4} {:>14.6e} {:>7} {:>9.3}",
-            p.flux_ratio, p.choke_time, p.steps, p.seconds
+            "{:>8.4} {:>14} {:>7} {:>9.3}",
+            p.flux_ratio,
+            units::significant(p.choke_time, 7),
+            p.steps,
+            p.seconds
         );
     }
     s
@@ -623,7 +635,7 @@ fn simulate_scaled(args: &SimulateArgs, slab: &SlabArgs) -> Result<(), Failure> 
             // collapse; far beyond, the gap closes inside the first Newton iterate.
             if !(r.is_finite() && r > 0.0 && r <= 1000.0) {
                 return Err(Failure::Input(format!(
-                    "invalid flux-ratio = {r:e}: expected a ratio Q/Q_c in (0, 1000]"
+                    "invalid flux-ratio = {r}: expected a ratio Q/Q_c in (0, 1000]"
                 )));
             }
             let fc = problem.fold()?.f_crit;
@@ -636,7 +648,7 @@ fn simulate_scaled(args: &SimulateArgs, slab: &SlabArgs) -> Result<(), Failure> 
             // two-minute run); at 1e4 the first steps fail at large A.
             if !(p.is_finite() && p > 0.0 && p <= 1e3) {
                 return Err(Failure::Input(format!(
-                    "invalid scaled-pressure-drop = {p:e}: expected a drop in (0, 1e3] (units of G b/d; beyond it the first steps fail)"
+                    "invalid scaled-pressure-drop = {p}: expected a drop in (0, 1e3] (units of G b/d; beyond it the first steps fail)"
                 )));
             }
             Supply::PressureDrop {
@@ -654,8 +666,9 @@ fn simulate_scaled(args: &SimulateArgs, slab: &SlabArgs) -> Result<(), Failure> 
     let progress = progress::Progress::start("simulate", cell.quiet());
     let run = Transient::new(&problem, supply, settings)?.run_observed(|p: &Sample| {
         progress.say(format!(
-            "t = {:.4e} t*, minimum gap {:.4} b",
-            p.time, p.min_gap
+            "t = {} t*, minimum gap {:.4} b",
+            units::significant(p.time, 4),
+            p.min_gap
         ));
         true
     })?;
@@ -830,10 +843,10 @@ fn characteristic_scaled(args: &CharacteristicArgs, slab: &SlabArgs) -> Result<(
     for (k, &ratio) in args.ratios.iter().enumerate() {
         let point = choke_time_observed(&problem, fc, ratio, settings, |p: &Sample| {
             progress.say(format!(
-                "run {} of {} at Q/Q_c = {ratio}: t = {:.4e} t*, min gap {:.4} b",
+                "run {} of {} at Q/Q_c = {ratio}: t = {} t*, min gap {:.4} b",
                 k + 1,
                 args.ratios.len(),
-                p.time,
+                units::significant(p.time, 4),
                 p.min_gap
             ));
             true

@@ -105,7 +105,8 @@ pub fn check(
         w.push(Warning {
             code: "reynolds",
             message: format!(
-                "reduced gap Reynolds number at the rim rho Q b/(2 pi R_o mu d) = {re:.2} > {MAX_REDUCED_REYNOLDS} (density {}): fluid inertia is not negligible and Eq. 5 assumes Stokes flow",
+                "reduced gap Reynolds number at the rim rho Q b/(2 pi R_o mu d) = {} > {MAX_REDUCED_REYNOLDS} (density {}): fluid inertia is not negligible and Eq. 5 assumes Stokes flow",
+                units::significant(re, 3),
                 units::format(Kind::Density, density, UnitSystem::Engineering)
             ),
         });
@@ -183,7 +184,7 @@ pub fn compressibility(design: &Design, cut: &Cutoff) -> Vec<Warning> {
                 w.push(Warning {
                     code: "compressibility",
                     message: format!(
-                        "compressibility G/K = {:.2e} raises Q_c by {:.3} % (+/- {:.3} %), beyond the surrogate band; no cutoff past G/K = {kappa_star:.2e}; above Q_c this slab does not seal but throttles in a nearly closed steady state (README: compressible slab)",
+                        "compressibility G/K = {:.2e} raises Q_c by {:.3} % (± {:.3} %), beyond the surrogate band; no cutoff past G/K = {kappa_star:.2e}; above Q_c this slab does not seal but throttles in a nearly closed steady state (README: compressible slab)",
                         cut.compressibility,
                         100.0 * shift.delta,
                         100.0 * shift.error,

@@ -70,7 +70,7 @@ impl Mixture {
     /// One-line description with the source.
     pub fn describe(&self) -> String {
         let tol = if self.temperature_tolerance > 0.0 {
-            format!(" +/- {} K", self.temperature_tolerance)
+            format!(" ± {} K", self.temperature_tolerance)
         } else {
             String::new()
         };

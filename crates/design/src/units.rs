@@ -392,6 +392,20 @@ pub fn format_digits(kind: Kind, value: f64, system: UnitSystem, digits: usize) 
     format!("{} {u}", significant(v, digits))
 }
 
+/// `v` in scientific notation with `decimals` decimals, softfuse's one style for error
+/// bars and small quantities: `5.1e-3`, `2.5e4`, never `1.5e0` (shown as `1.5`) or
+/// `0e0` (shown as `0`).
+pub fn sci(v: f64, decimals: usize) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    let s = format!("{v:.decimals$e}");
+    match s.strip_suffix("e0") {
+        Some(mantissa) => mantissa.to_string(),
+        None => s,
+    }
+}
+
 /// `v` to `digits` significant figures, without exponent for moderate magnitudes.
 pub fn significant(v: f64, digits: usize) -> String {
     if v == 0.0 || !v.is_finite() {
@@ -448,6 +462,34 @@ mod tests {
         assert!(close(ok(Kind::Time, "5min"), 300.0));
         assert!(close(ok(Kind::Time, "2 h"), 7200.0));
         assert!(close(ok(Kind::Time, "40µs"), 4e-5));
+    }
+
+    #[test]
+    fn one_number_style() {
+        assert_eq!(sci(1.4866e0, 4), "1.4866");
+        assert_eq!(sci(5.12e-3, 1), "5.1e-3");
+        assert_eq!(sci(0.0, 3), "0");
+        assert_eq!(sci(2.5e4, 1), "2.5e4");
+        assert_eq!(significant(1.2107293, 7), "1.210729");
+        // Every unit `display` chooses reads back through the parser (`value_in`).
+        for kind in [
+            Kind::Length,
+            Kind::Pressure,
+            Kind::Viscosity,
+            Kind::Flux,
+            Kind::Density,
+            Kind::Time,
+        ] {
+            for v in [1e-10, 1e-7, 1e-5, 1e-3, 0.5, 1.0, 42.0, 1e4, 1e6, 1e9] {
+                for system in [UnitSystem::Engineering, UnitSystem::Si] {
+                    let (x, u) = display(kind, v, system);
+                    assert!(
+                        (value_in(v, u) / x - 1.0).abs() < 1e-12,
+                        "{kind:?} {v}: {x} {u}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]

@@ -63,7 +63,10 @@ pub(super) fn draw_results(frame: &mut Frame, app: &App, area: Rect) {
                     format!("{} {unit}", units::significant(q, 5)),
                     bold.fg(Color::Green),
                 ),
-                Span::raw(format!(" ± {:.1e}", ev.cutoff.critical_flux_error * scale)),
+                Span::raw(format!(
+                    " ± {}",
+                    units::sci(ev.cutoff.critical_flux_error * scale, 1)
+                )),
             ]));
             let c = &ev.cutoff.critical_constant;
             lines.push(Line::raw(format!(

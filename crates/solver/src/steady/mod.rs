@@ -443,6 +443,16 @@ impl SteadyProblem {
         &self,
         max_bulge: f64,
     ) -> Result<(Vec<BranchPoint>, Option<FoldResult>), SolverError> {
+        self.branch_observed(max_bulge, crate::observe::unobserved)
+    }
+
+    /// [`branch`](Self::branch), showing each point to `observer` as it is accepted; the
+    /// observer returns `false` to cancel ([`SolverError::Cancelled`]).
+    pub fn branch_observed(
+        &self,
+        max_bulge: f64,
+        mut observer: impl Observe<BranchPoint>,
+    ) -> Result<(Vec<BranchPoint>, Option<FoldResult>), SolverError> {
         if !(max_bulge.is_finite() && max_bulge > 0.0 && max_bulge < 0.99) {
             return Err(SolverError::InvalidParameter {
                 name: "max-bulge",
@@ -457,7 +467,11 @@ impl SteadyProblem {
             match cont.step()? {
                 Step::Fold(state) => fold = Some(state),
                 Step::Point(p) if p.bulge_height >= max_bulge => break,
-                Step::Point(_) => {}
+                Step::Point(p) => {
+                    if !observer.observe(&p) {
+                        return Err(SolverError::Cancelled);
+                    }
+                }
             }
         }
         let mut timing = self.timing;
