@@ -55,18 +55,13 @@ fn run(terminal: &mut ratatui::DefaultTerminal) -> anyhow::Result<()> {
         }
         // Short poll: background results show up within 50 ms.
         if event::poll(Duration::from_millis(50))? {
-            // Drain everything queued (a held key) before the next frame.
-            loop {
-                match event::read()? {
-                    Event::Key(k) => app.handle_key(k),
-                    Event::Paste(text) => app.handle_paste(&text),
-                    Event::Resize(..) => {}
-                    _ => {}
-                }
-                if app.quit || !event::poll(Duration::ZERO)? {
-                    break;
-                }
+            // Drain everything queued (a held key, a paste and its tail) before the next
+            // frame, and hand it over as one burst.
+            let mut burst: Vec<Event> = vec![event::read()?];
+            while burst.len() < 4096 && event::poll(Duration::ZERO)? {
+                burst.push(event::read()?);
             }
+            app.handle_events(burst);
         }
         if app.quit {
             return Ok(());

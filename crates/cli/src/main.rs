@@ -39,22 +39,7 @@ fn main() -> ExitCode {
                     ExitCode::SUCCESS
                 };
             }
-            // One line: clap's message up to its usage block, joined.
-            let text = e.render().to_string();
-            let line: Vec<&str> = text
-                .lines()
-                .map(str::trim)
-                .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("For more information"))
-                .filter(|l| !l.is_empty())
-                .collect();
-            eprintln!(
-                "{}",
-                if line.is_empty() {
-                    "error: invalid arguments".to_string()
-                } else {
-                    line.join(" ")
-                }
-            );
+            eprintln!("{}", clap_error_line(&e));
             return ExitCode::from(2);
         }
     };
@@ -74,6 +59,26 @@ fn main() -> ExitCode {
         }
     }
 }
+
+/// A clap error in one line: its message up to the usage block, joined, with anything a
+/// terminal would interpret removed.
+fn clap_error_line(e: &clap::Error) -> String {
+    let text = e.render().to_string();
+    let line: Vec<&str> = text
+        .lines()
+        .map(str::trim)
+        .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("For more information"))
+        .filter(|l| !l.is_empty())
+        .collect();
+    if line.is_empty() {
+        "error: invalid arguments".to_string()
+    } else {
+        line.join(" ").chars().filter(|c| !c.is_control()).collect()
+    }
+}
+
+#[cfg(test)]
+mod fuzz;
 
 /// Why a command failed: bad input (exit 2), a computation that failed (exit 1), or
 /// output that could not be written (exit 1).

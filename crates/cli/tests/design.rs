@@ -676,6 +676,41 @@ fn extreme_inputs_are_refused_with_the_computable_range() {
     }
 }
 
+/// Issue 17, item 4: a back-solve whose answer falls outside the computable range blames
+/// the parameter being solved for and says what it would need, never a value the user did
+/// not type.
+#[test]
+fn a_solved_value_beyond_the_computable_range_is_said_as_such() {
+    for (param, flag, value, target) in [
+        ("modulus", "--gap", "1e-9m", "25mL/min"),
+        ("gap", "--modulus", "1e12Pa", "1e-24m^3/s"),
+        ("viscosity", "--gap", "1m", "1e-24m^3/s"),
+    ] {
+        let o = exits(
+            &[
+                "size",
+                param,
+                "--preset",
+                "pnas-small",
+                flag,
+                value,
+                "--target",
+                target,
+            ],
+            2,
+        );
+        let e = err(&o);
+        assert_eq!(e.trim_end().lines().count(), 1, "{param}: {e}");
+        assert!(
+            e.starts_with(&format!("error: {param}: no value gives Q_c"))
+                && e.contains(&format!("it would need {param} ="))
+                && e.contains("outside the range softfuse computes with"),
+            "{param}: {e}"
+        );
+        assert!(!e.contains("`0`"), "{param}: {e}");
+    }
+}
+
 /// Issue 10, item 9: the deflection profile the TUI draws, from the CLI.
 #[test]
 fn profile_prints_the_steady_deflection_at_the_operating_flux() {

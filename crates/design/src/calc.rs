@@ -433,6 +433,21 @@ pub fn size(base: &Design, p: Param, target: f64, s: &Surrogate) -> Result<Sizin
                     break;
                 }
             }
+            // The solved value must itself be computable: the user typed only the other
+            // four, so an overflow or underflow is said as what the target would need.
+            let (lo, hi) = p.kind().computable_range();
+            if !(value.is_finite() && (lo..=hi).contains(&value)) {
+                return Err(DesignError::NoSolution {
+                    field: p.name(),
+                    target: units::format(Kind::Flux, target, UnitSystem::Engineering),
+                    reason: format!(
+                        "it would need {} = {value:.3e} {}, outside the range softfuse computes with ({lo:e} to {hi:e} {}); change the other inputs",
+                        p.name(),
+                        p.kind().si_unit(),
+                        p.kind().si_unit()
+                    ),
+                });
+            }
             design.validate()?;
             Ok(Sizing {
                 parameter: p,

@@ -5,7 +5,7 @@
 use crate::worker::{
     ProfileRequest, ProfileWorker, TransientJob, TransientMessage, VerifyJob, VerifyMessage,
 };
-use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
+use ratatui::crossterm::event::{Event, KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
 use softfuse_design::Evaluation;
 use softfuse_design::calc::{Design, Param};
 use softfuse_design::profile::Profile;
@@ -528,6 +528,40 @@ impl App {
     /// Pasted text goes into the focused field.
     pub fn handle_paste(&mut self, text: &str) {
         self.edit(|i| i.insert(text));
+    }
+
+    /// One burst of terminal events (everything queued before the next frame). A paste
+    /// that itself contains the end-of-paste sequence ends early and its tail arrives as
+    /// key presses in the same burst: printable keys right after a paste are therefore
+    /// more pasted text, never commands (a pasted `q` does not quit).
+    pub fn handle_events(&mut self, burst: impl IntoIterator<Item = Event>) {
+        let mut after_paste = false;
+        for event in burst {
+            if self.quit {
+                return;
+            }
+            match event {
+                Event::Paste(text) => {
+                    self.handle_paste(&text);
+                    after_paste = true;
+                }
+                Event::Key(k)
+                    if after_paste
+                        && k.kind != KeyEventKind::Release
+                        && !k.modifiers.contains(KeyModifiers::CONTROL)
+                        && matches!(k.code, KeyCode::Char(_)) =>
+                {
+                    if let KeyCode::Char(c) = k.code {
+                        self.handle_paste(c.encode_utf8(&mut [0u8; 4]));
+                    }
+                }
+                Event::Key(k) => {
+                    after_paste = false;
+                    self.handle_key(k);
+                }
+                _ => {}
+            }
+        }
     }
 
     /// Updates the model for one key press: the help closes on any key; otherwise the
