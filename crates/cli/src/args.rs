@@ -17,6 +17,15 @@ pub struct Cli {
     /// [default: the number of cores].
     #[arg(long, global = true, value_name = "N")]
     pub threads: Option<usize>,
+    /// Largest estimated peak memory of one solve (e.g. 8GB, 500MB, inf); a solve
+    /// estimated above it is refused before it starts [default: 4GB, or
+    /// SOFTFUSE_MEMORY_BUDGET].
+    #[arg(long, global = true, value_name = "SIZE")]
+    pub memory_budget: Option<String>,
+    /// Longest estimated wall time of one solve (e.g. 30min, 90s, inf) [default: 10min,
+    /// or SOFTFUSE_TIME_BUDGET].
+    #[arg(long, global = true, value_name = "TIME")]
+    pub time_budget: Option<String>,
 }
 
 #[derive(Debug, Subcommand)]

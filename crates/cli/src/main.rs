@@ -80,6 +80,59 @@ fn clap_error_line(e: &clap::Error) -> String {
 #[cfg(test)]
 mod fuzz;
 
+/// The solver's budget from `--memory-budget`/`--time-budget`, else the environment
+/// (`SOFTFUSE_MEMORY_BUDGET`, `SOFTFUSE_TIME_BUDGET`), else the solver's default.
+fn set_budget(memory: Option<&str>, time: Option<&str>) -> Result<(), Failure> {
+    use softfuse_solver::budget::{Budget, budget};
+    let from_env = |name: &str| std::env::var(name).ok();
+    let memory = memory
+        .map(String::from)
+        .or_else(|| from_env("SOFTFUSE_MEMORY_BUDGET"));
+    let time = time
+        .map(String::from)
+        .or_else(|| from_env("SOFTFUSE_TIME_BUDGET"));
+    let mut b: Budget = budget();
+    if let Some(text) = memory {
+        b.bytes = parse_bytes(&text).ok_or_else(|| {
+            Failure::Input(format!(
+                "invalid memory-budget `{}`: expected a size such as 8GB, 500MB, 2GiB, or inf",
+                softfuse_solver::error::sanitised(&text)
+            ))
+        })?;
+    }
+    if let Some(text) = time {
+        b.seconds = if text.trim() == "inf" {
+            f64::INFINITY
+        } else {
+            softfuse_design::units::parse("time-budget", softfuse_design::units::Kind::Time, &text)?
+        };
+    }
+    Ok(softfuse_solver::budget::set_budget(b)?)
+}
+
+/// `8GB`, `500 MB`, `2GiB`, `inf` in bytes.
+fn parse_bytes(text: &str) -> Option<f64> {
+    let t = text.trim();
+    if t == "inf" {
+        return Some(f64::INFINITY);
+    }
+    let split = t.find(|c: char| !(c.is_ascii_digit() || c == '.' || c == 'e' || c == 'E'))?;
+    let (number, unit) = t.split_at(split);
+    let factor = match unit.trim() {
+        "B" => 1.0,
+        "kB" | "KB" => 1e3,
+        "MB" => 1e6,
+        "GB" => 1e9,
+        "TB" => 1e12,
+        "KiB" => 1024.0,
+        "MiB" => 1024.0 * 1024.0,
+        "GiB" => 1024.0 * 1024.0 * 1024.0,
+        _ => return None,
+    };
+    let v: f64 = number.parse().ok()?;
+    (v.is_finite() && v > 0.0).then_some(v * factor)
+}
+
 /// Why a command failed: bad input (exit 2), a computation that failed (exit 1), or
 /// output that could not be written (exit 1).
 enum Failure {
@@ -188,6 +241,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
             .build_global()
             .map_err(|e| Failure::Output(anyhow::anyhow!("thread pool: {e}")))?;
     }
+    set_budget(cli.memory_budget.as_deref(), cli.time_budget.as_deref())?;
     match cli.command {
         Command::Qc(args) => {
             design_query(

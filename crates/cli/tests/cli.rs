@@ -675,3 +675,82 @@ fn options_that_cannot_work_are_refused() {
         "coarse",
     ]);
 }
+
+/// Issue 17, item 3: the cost of every mesh of a command is estimated before the first
+/// solve; what exceeds the budget (4 GB and 10 minutes unless --memory-budget,
+/// --time-budget or SOFTFUSE_MEMORY_BUDGET/SOFTFUSE_TIME_BUDGET say otherwise) is refused
+/// at once with the estimate and a remedy.
+#[test]
+fn work_beyond_the_budget_is_refused_before_it_starts() {
+    for (args, needles) in [
+        // A study at A = 100: its fourth mesh is estimated over 4 GB.
+        (
+            &["convergence", "--aspect", "100", "--mesh", "coarse"][..],
+            &["mesh xfine at A = 100", "memory budget", "--memory-budget"][..],
+        ),
+        (
+            &[
+                "fold",
+                "--aspect",
+                "8.57",
+                "--mesh",
+                "fine",
+                "--no-error",
+                "--memory-budget",
+                "100MB",
+            ],
+            &["mesh fine at A = 8.57", "estimated", "100 MB"],
+        ),
+        (
+            &["fold", "--aspect", "200", "--time-budget", "1s"],
+            &["time budget of 1 s", "--time-budget"],
+        ),
+        (
+            &["fold", "--aspect", "8", "--memory-budget", "lots"],
+            &["memory-budget", "8GB"],
+        ),
+    ] {
+        let o = exits(args, 2);
+        let e = stderr(&o);
+        assert_eq!(e.trim_end().lines().count(), 1, "{args:?}: {e}");
+        for n in needles {
+            assert!(e.contains(n), "{args:?}: `{n}` not in {e}");
+        }
+    }
+    // The environment sets it too, and a raised budget lets the same run through.
+    let bin = assert_cmd::cargo::cargo_bin!("softfuse");
+    let o = std::process::Command::new(bin)
+        .args(["fold", "--aspect", "8.57", "--mesh", "coarse", "--no-error"])
+        .env("SOFTFUSE_MEMORY_BUDGET", "1MB")
+        .output()
+        .expect("runs");
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    succeeds(&[
+        "fold",
+        "--aspect",
+        "8.57",
+        "--mesh",
+        "coarse",
+        "--no-error",
+        "--memory-budget",
+        "200MB",
+    ]);
+    // With the error bar, a reference mesh over the budget gives way to the coarser one.
+    let o = succeeds(&[
+        "fold",
+        "--aspect",
+        "8.57",
+        "--mesh",
+        "default",
+        "--memory-budget",
+        "300MB",
+        "--json",
+    ]);
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert!(
+        v["c_err_method"]
+            .as_str()
+            .is_some_and(|m| m.contains("coarser")),
+        "{v}"
+    );
+}

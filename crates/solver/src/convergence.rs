@@ -115,6 +115,10 @@ impl FoldStudy {
                 accepted: "3 to 6 meshes".into(),
             });
         }
+        // Every mesh of the study is checked before the first solve.
+        for k in 0..count {
+            check_mesh(geometry, first.refined(k as u32))?;
+        }
         let mut levels = Vec::with_capacity(count);
         for k in 0..count {
             let fold =
@@ -250,11 +254,19 @@ pub fn fold_with_error_observed(
             observer.observe(&PairProgress::Branch { stage, point })
         })
     };
+    // Both meshes are checked before the first solve; a finer mesh beyond the limits
+    // gives way to the next coarser one as the reference (the upper-bound rule below).
+    check_mesh(geometry, spec)?;
+    let finer = match check_mesh(geometry, spec.refined(1)) {
+        Ok(()) => Ok(spec.refined(1)),
+        Err(e @ (SolverError::InvalidMesh { .. } | SolverError::OverBudget { .. })) => Err(e),
+        Err(e) => return Err(e),
+    };
     let fold = solve(1, spec)?;
     let t = std::time::Instant::now();
-    let (reference, method) = match solve(2, spec.refined(1)) {
+    let (reference, method) = match finer.and_then(|f| solve(2, f)) {
         Ok(f) => (f, "difference to the next finer mesh, |C_h - C_h/2|"),
-        Err(SolverError::InvalidMesh { .. }) => {
+        Err(SolverError::InvalidMesh { .. } | SolverError::OverBudget { .. }) => {
             let coarser = if spec.level > 0 {
                 MeshSpec {
                     level: spec.level - 1,
@@ -280,4 +292,10 @@ pub fn fold_with_error_observed(
         fold,
         reference,
     })
+}
+
+/// Builds the mesh of `spec` (cheap) and checks it against the size limit and the budget.
+fn check_mesh(geometry: Geometry, spec: MeshSpec) -> Result<(), SolverError> {
+    let mesh = crate::mesh::Mesh::new(geometry, spec, &crate::mesh::Grading::default())?;
+    crate::budget::check(&mesh).map(|_| ())
 }

@@ -52,6 +52,10 @@ pub enum SolverError {
     GapClosed { context: String, min_gap: f64 },
     #[error("cancelled by the caller")]
     Cancelled,
+    /// A solve estimated beyond the budget ([`crate::budget`]): `what` is `memory` or
+    /// `time`, `message` says the mesh, the estimate, the limit and the remedy.
+    #[error("{message}")]
+    OverBudget { what: &'static str, message: String },
     #[error("the run above the cutoff did not choke: {reason}")]
     NotChoked { reason: String },
     #[error(
@@ -96,6 +100,7 @@ impl SolverError {
             SolverError::InvalidParameter { .. }
                 | SolverError::InvalidMesh { .. }
                 | SolverError::Unparsable { .. }
+                | SolverError::OverBudget { .. }
         )
     }
 }

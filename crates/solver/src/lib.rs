@@ -6,6 +6,8 @@
 //!
 //! * [`aspect`]: `AspectRatio`, the one type for `A` (finite, or the 2D limit `inf`);
 //! * [`mesh`]: geometry (axisymmetric cell or 2D rim boundary layer) and the graded mesh;
+//! * [`budget`]: the memory and time a solve will take, estimated from its mesh, and the
+//!   budget every solve is checked against before it starts;
 //! * [`material`]: the slab's compressibility `kappa = G/K` (0: incompressible);
 //! * [`elastic`]: Taylor–Hood Q2–Q1 slab operator, sparse LU, surface compliance `K`;
 //! * [`lubrication`]: the lubrication load on the surface and its Jacobian;
@@ -21,6 +23,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod aspect;
+pub mod budget;
 pub mod compressibility;
 pub mod convergence;
 pub mod elastic;

@@ -247,6 +247,7 @@ impl SteadyProblem {
         let mut timing = PhaseTiming::default();
         let t = Instant::now();
         let mesh = Mesh::new(geometry, spec, grading)?;
+        crate::budget::check(&mesh)?;
         timing.mesh = t.elapsed().as_secs_f64();
         let t = Instant::now();
         let op = SlabOperator::with_slab(mesh, slab)?;
