@@ -15,12 +15,19 @@ use softfuse_design::units::{self, Kind, UnitSystem};
 use softfuse_design::verify::MeshSpec;
 use softfuse_tui::app::App;
 
-/// Sequences per run: 200 in CI, `SOFTFUSE_FUZZ_CASES` for a long run.
-fn cases() -> u32 {
-    std::env::var("SOFTFUSE_FUZZ_CASES")
+/// 200 sequences from a fixed seed in CI (reproducible); `SOFTFUSE_FUZZ_CASES` for a
+/// long run from a random seed (printed by proptest on failure).
+fn config() -> ProptestConfig {
+    match std::env::var("SOFTFUSE_FUZZ_CASES")
         .ok()
         .and_then(|v| v.parse().ok())
-        .unwrap_or(200)
+    {
+        Some(cases) => ProptestConfig::with_cases(cases),
+        None => ProptestConfig {
+            rng_seed: proptest::test_runner::RngSeed::Fixed(20_261_215),
+            ..ProptestConfig::with_cases(200)
+        },
+    }
 }
 
 #[derive(Debug, Clone)]
@@ -93,14 +100,20 @@ fn check_screen(app: &App, w: u16, h: u16) -> Result<(), TestCaseError> {
     let screen = lines(app, w, h);
     let all = screen.join("\n");
     prop_assert!(!all.trim().is_empty(), "a blank {w}x{h} screen");
+    // `A = inf` names the 2D limit in a warning; a number is never inf. A wrapped
+    // warning may split the name, so the check reads the text joined.
+    let flat = all
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ")
+        .replace("(A = inf)", "(the 2D limit)");
     if w >= 80 && h >= 24 {
         prop_assert!(screen[0].contains("softfuse"), "no title:\n{all}");
     } else {
-        let flat = all.split_whitespace().collect::<Vec<_>>().join(" ");
         prop_assert!(flat.contains("needs at least 80x24"), "{w}x{h}:\n{all}");
     }
-    for bad in ["NaN", "inf ", " inf", "null"] {
-        prop_assert!(!all.contains(bad), "`{bad}` drawn:\n{all}");
+    for bad in ["NaN", "= inf", "inf ±", "± inf", "-inf", "null"] {
+        prop_assert!(!flat.contains(bad), "`{bad}` drawn:\n{all}");
     }
     Ok(())
 }
@@ -142,7 +155,7 @@ fn new_app() -> App {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(cases()))]
+    #![proptest_config(config())]
 
     #[test]
     fn random_key_paste_and_resize_sequences_keep_the_ui_consistent(

@@ -11,12 +11,19 @@
 use super::*;
 use proptest::prelude::*;
 
-/// Cases per property: 2,000 in CI, `SOFTFUSE_FUZZ_CASES` for a long run.
-fn cases() -> u32 {
-    std::env::var("SOFTFUSE_FUZZ_CASES")
+/// 2,000 cases from a fixed seed in CI (reproducible); `SOFTFUSE_FUZZ_CASES` for a long
+/// run from a random seed (printed by proptest on failure).
+fn config() -> ProptestConfig {
+    match std::env::var("SOFTFUSE_FUZZ_CASES")
         .ok()
         .and_then(|v| v.parse().ok())
-        .unwrap_or(2000)
+    {
+        Some(cases) => ProptestConfig::with_cases(cases),
+        None => ProptestConfig {
+            rng_seed: proptest::test_runner::RngSeed::Fixed(20_261_215),
+            ..ProptestConfig::with_cases(2000)
+        },
+    }
 }
 
 /// Values a user might give a design flag: good ones, extremes, unit mistakes, garbage.
@@ -319,7 +326,7 @@ fn check_query(
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(cases()))]
+    #![proptest_config(config())]
 
     #[test]
     fn argument_lists_parse_or_fail_in_one_line_and_queries_are_consistent(args in argument_list()) {

@@ -599,7 +599,7 @@ fn out_of_memory_is_said_in_words() {
         .args([
             "-c",
             &format!(
-                "ulimit -v 150000; exec '{}' fold --aspect 8.57 --mesh fine --no-error",
+                "ulimit -v 150000; exec '{}' fold --aspect 8.57 --mesh xfine --no-error",
                 bin.display()
             ),
         ])
@@ -683,10 +683,24 @@ fn options_that_cannot_work_are_refused() {
 #[test]
 fn work_beyond_the_budget_is_refused_before_it_starts() {
     for (args, needles) in [
-        // A study at A = 100: its fourth mesh is estimated over 4 GB.
+        // A study at A = 100: its fourth mesh is estimated at 2.3 GB, over a 2 GB budget;
+        // refused before the first mesh is solved.
         (
-            &["convergence", "--aspect", "100", "--mesh", "coarse"][..],
+            &[
+                "convergence",
+                "--aspect",
+                "100",
+                "--mesh",
+                "coarse",
+                "--memory-budget",
+                "2GB",
+            ][..],
             &["mesh xfine at A = 100", "memory budget", "--memory-budget"][..],
+        ),
+        // At A = 1000 and spacing 0.2: over the default ten minutes.
+        (
+            &["fold", "--aspect", "1000", "--mesh", "0.2", "--no-error"],
+            &["time budget of 600 s", "--time-budget"],
         ),
         (
             &[
@@ -735,7 +749,8 @@ fn work_beyond_the_budget_is_refused_before_it_starts() {
         "--memory-budget",
         "200MB",
     ]);
-    // With the error bar, a reference mesh over the budget gives way to the coarser one.
+    // With the error bar, a reference mesh over the budget gives way to the coarser one
+    // (default 72 MB, fine 182 MB estimated).
     let o = succeeds(&[
         "fold",
         "--aspect",
@@ -743,7 +758,7 @@ fn work_beyond_the_budget_is_refused_before_it_starts() {
         "--mesh",
         "default",
         "--memory-budget",
-        "300MB",
+        "150MB",
         "--json",
     ]);
     let v: Value = serde_json::from_str(&stdout(&o)).unwrap();

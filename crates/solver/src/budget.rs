@@ -5,27 +5,30 @@
 //! cannot fit is refused at once with the estimate and a remedy instead of failing after
 //! minutes (or being killed by the operating system).
 //!
-//! The estimate is an envelope of measurements (`/usr/bin/time -v softfuse fold --no-error`
-//! on this project's 2-core, 24 GiB reference machine, solver 0.1; README "Resources"):
+//! The estimate is an envelope of measurements (`/usr/bin/time -v softfuse fold --mesh M
+//! --no-error` on this project's 2-core, 24 GiB reference machine, with the `L B L^T`
+//! factorisation of `elastic`):
 //!
 //! | A | mesh | unknowns | surface nodes | peak RSS | estimate | wall | estimate |
 //! |---|---|---|---|---|---|---|---|
-//! | 0.5 | fine | 36,154 | 203 | 735 MB | 935 MB | 1.81 s | 1.98 s |
-//! | 8.57 | default | 4,993 | 105 | 34 MB | 155 MB | 0.10 s | 0.17 s |
-//! | 8.57 | fine | 18,226 | 207 | 235 MB | 487 MB | 0.66 s | 0.88 s |
-//! | 200 | default | 29,313 | 617 | 374 MB | 772 MB | 3.4 s | 5.4 s |
-//! | 200 | fine | 108,514 | 1,233 | 1,103 MB | 2,779 MB | 17.4 s | 41 s |
-//! | 1000 | default | 130,678 | 2,751 | 784 MB | 3,479 MB | 266 s | 337 s |
+//! | 0.5 | fine | 36,154 | 203 | 138 MB | 325 MB | 0.62 s | 1.69 s |
+//! | 0.5 | xfine | 142,082 | 407 | 530 MB | 1,192 MB | 4.24 s | 12.65 s |
+//! | 8.57 | default | 4,993 | 105 | 20 MB | 72 MB | 0.08 s | 0.17 s |
+//! | 8.57 | fine | 18,226 | 207 | 84 MB | 182 MB | 0.32 s | 0.82 s |
+//! | 8.57 | xfine | 73,890 | 415 | 373 MB | 647 MB | 2.04 s | 6.06 s |
+//! | 200 | default | 29,313 | 617 | 195 MB | 322 MB | 2.17 s | 5.53 s |
+//! | 200 | fine | 108,514 | 1,233 | 439 MB | 1,126 MB | 19.8 s | 41.8 s |
+//! | 1000 | coarse | 34,378 | 1,375 | 379 MB | 589 MB | 27.2 s | 43.1 s |
+//! | inf | fine | 15,234 | 173 | 93 MB | 156 MB | 0.55 s | 0.60 s |
 //!
-//! (unknowns before the essential conditions are eliminated.)
-//!
-//! Memory: `30 MB + 25 kB` per unknown `+ 24 B` per pair of surface nodes (the factor's
-//! fill per unknown measured between 7 and 21 kB; the dense compliance and the Newton
-//! matrices of the continuation). Time: `0.05 s + 2.2e-7 n^1.5` (sparse LU) `+ 4e-8 n
-//! n_s` (one pair of triangular solves per surface node) `+ 1.5e-8 n_s^3` (dense Newton
-//! solves of the continuation) seconds, with `n` unknowns and `n_s` surface nodes. Both
-//! bound every measured case (memory by 1.3 to 4.6 times, time by 1.1 to 2.4 times); a
-//! faster solver must move these numbers with it.
+//! (unknowns before the essential conditions are eliminated.) Memory: `30 MB + 8 kB` per
+//! unknown (the factor) `+ 150 B` per pair of surface nodes (the dense compliance, its
+//! columns in flight and the Newton matrices of the continuation). Time: `0.05 s +
+//! 1.5e-7 n^1.5` (factorisation) `+ 6e-8 n n_s` (one pair of triangular solves per
+//! surface node) `+ 1.5e-8 n_s^3 + 2e-4 n_s` (the dense Newton solves of the
+//! continuation) seconds, with `n` unknowns and `n_s` surface nodes. Both bound every
+//! measured case (memory by 1.5 to 3.7 times, time by 1.1 to 3.0 times); a faster solver
+//! must move these numbers with it (`budget::tests` holds the measurements).
 
 use crate::error::SolverError;
 use crate::mesh::Mesh;
@@ -51,8 +54,8 @@ impl Resources {
         Self {
             unknowns: mesh.dof_estimate(),
             surface_nodes: 2 * mesh.n_s() + 1,
-            bytes: 30e6 + 25e3 * n + 24.0 * ns * ns,
-            seconds: 0.05 + 2.2e-7 * n.powf(1.5) + 4e-8 * n * ns + 1.5e-8 * ns.powi(3),
+            bytes: 30e6 + 8e3 * n + 150.0 * ns * ns,
+            seconds: 0.05 + 1.5e-7 * n.powf(1.5) + 6e-8 * n * ns + 1.5e-8 * ns.powi(3) + 2e-4 * ns,
         }
     }
 }
@@ -158,20 +161,27 @@ mod tests {
     #[test]
     fn the_estimate_bounds_the_measured_cases() {
         // (A, mesh, peak RSS in MB, wall in s) measured as in the module comment.
-        for (a, spec, mb, s) in [
-            (0.5, MeshSpec::refined(&MeshSpec::coarse(), 2), 735.0, 1.81),
-            (8.57, MeshSpec::default_mesh(), 34.4, 0.10),
-            (8.57, MeshSpec::refined(&MeshSpec::coarse(), 2), 235.0, 0.66),
-            (200.0, MeshSpec::default_mesh(), 374.0, 3.36),
+        let (coarse, default) = (MeshSpec::coarse(), MeshSpec::default_mesh());
+        let (fine, xfine) = (coarse.refined(2), coarse.refined(3));
+        for (geometry, spec, mb, s) in [
+            (Geometry::axisymmetric(0.5), fine, 137.5, 0.62),
+            (Geometry::axisymmetric(0.5), xfine, 530.4, 4.24),
+            (Geometry::axisymmetric(8.57), default, 19.5, 0.08),
+            (Geometry::axisymmetric(8.57), fine, 83.7, 0.32),
+            (Geometry::axisymmetric(8.57), xfine, 372.9, 2.04),
+            (Geometry::axisymmetric(200.0), default, 195.0, 2.17),
+            (Geometry::axisymmetric(200.0), fine, 438.6, 19.8),
+            (Geometry::axisymmetric(1000.0), coarse, 378.8, 27.2),
             (
-                200.0,
-                MeshSpec::refined(&MeshSpec::coarse(), 2),
-                1103.0,
-                17.4,
+                Geometry::boundary_layer(crate::mesh::DEFAULT_FAR_FIELD_LENGTH),
+                fine,
+                92.9,
+                0.55,
             ),
-            (1000.0, MeshSpec::default_mesh(), 784.0, 266.0),
         ] {
-            let r = Resources::of_fold(&mesh(a, spec));
+            let g = geometry.expect("a valid geometry");
+            let r = Resources::of_fold(&Mesh::new(g, spec, &Grading::default()).expect("a mesh"));
+            let a = g.aspect();
             assert!(r.bytes >= mb * 1e6, "A = {a}: {} < {mb} MB", r.bytes / 1e6);
             assert!(r.seconds >= s, "A = {a}: {} < {s} s", r.seconds);
         }
@@ -179,13 +189,14 @@ mod tests {
 
     #[test]
     fn over_the_budget_is_refused_with_the_estimate() {
-        let big = mesh(100.0, MeshSpec::refined(&MeshSpec::coarse(), 3));
+        // A = 1000 at mapped spacing 0.2: about 3,400 surface nodes, beyond ten minutes.
+        let big = mesh(1000.0, MeshSpec::parse("0.2").expect("a spacing"));
         let e = check(&big).unwrap_err().to_string();
         assert!(
-            e.contains("estimated") && e.contains("GB") && e.contains("memory budget"),
+            e.contains("estimated") && e.contains("time budget of 600 s"),
             "{e}"
         );
-        assert!(e.contains("--mesh") && e.contains("--memory-budget"), "{e}");
+        assert!(e.contains("--mesh") && e.contains("--time-budget"), "{e}");
         assert!(check(&mesh(8.57, MeshSpec::default_mesh())).is_ok());
     }
 }

@@ -22,7 +22,7 @@ pub enum SolverError {
     #[error("invalid mesh '{given}': expected {accepted}")]
     InvalidMesh { given: String, accepted: String },
 
-    #[error("sparse LU factorisation of the slab operator failed: {0}")]
+    #[error("factorisation of the slab operator failed: {0}")]
     Factorisation(String),
 
     #[error(

@@ -9,7 +9,7 @@
 //! * [`budget`]: the memory and time a solve will take, estimated from its mesh, and the
 //!   budget every solve is checked against before it starts;
 //! * [`material`]: the slab's compressibility `kappa = G/K` (0: incompressible);
-//! * [`elastic`]: Taylor–Hood Q2–Q1 slab operator, sparse LU, surface compliance `K`;
+//! * [`elastic`]: Taylor–Hood Q2–Q1 slab operator, sparse `L B L^T`, surface compliance `K`;
 //! * [`lubrication`]: the lubrication load on the surface and its Jacobian;
 //! * [`steady`]: Newton on the surface unknowns, continuation of the steady branch, fold;
 //! * [`compressibility`]: the branch to near contact, its flattest point, and the
