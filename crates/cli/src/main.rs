@@ -22,6 +22,13 @@ use std::process::ExitCode;
 use args::*;
 
 fn main() -> ExitCode {
+    // Like every Unix filter, end quietly when the reader of stdout goes away
+    // (`softfuse simulate ... --csv | head`) instead of panicking on the broken pipe.
+    #[cfg(unix)]
+    // SAFETY: restoring the default disposition of SIGPIPE before any thread exists.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => {

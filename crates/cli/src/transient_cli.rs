@@ -380,25 +380,41 @@ pub struct SimulateJson<'a> {
 pub const TIME_UNIT: &str = "12 mu d^3/(G b^3)";
 
 pub fn csv(run: &TransientRun) -> String {
-    let mut s = String::from(
-        "t,w0,min_gap,min_gap_distance_from_rim,r_f,flux_in,outflux,injected,outflow,gap_volume_change\n",
-    );
-    for p in &run.samples {
-        let opt = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:.10e}"));
-        let _ = writeln!(
-            s,
-            "{:.10e},{},{:.10e},{:.6e},{},{:.10e},{:.10e},{:.10e},{:.10e},{:.6e}",
-            p.time,
-            opt(p.central_deflection),
-            p.min_gap,
-            p.min_gap_distance_from_rim,
-            opt(p.front),
-            p.flux_in,
-            p.outflux,
-            p.injected,
-            p.outflow,
-            p.gap_volume_change
-        );
+    samples_csv(
+        "t,w0,min_gap,min_gap_distance_from_rim,r_f,flux_in,outflux,injected,outflow,gap_volume_change",
+        run.samples.iter().map(|p| {
+            [
+                Some(p.time),
+                p.central_deflection,
+                Some(p.min_gap),
+                Some(p.min_gap_distance_from_rim),
+                p.front,
+                Some(p.flux_in),
+                Some(p.outflux),
+                Some(p.injected),
+                Some(p.outflow),
+                Some(p.gap_volume_change),
+            ]
+        }),
+    )
+}
+
+/// The ten sample columns of both time-run CSVs (scaled or SI) under `header`: ten
+/// significant figures, the rim distance and the gap volume change (differences of
+/// nearly equal numbers) seven; an absent value is an empty field.
+fn samples_csv(header: &str, rows: impl Iterator<Item = [Option<f64>; 10]>) -> String {
+    let mut s = format!("{header}\n");
+    for row in rows {
+        let fields: Vec<String> = row
+            .iter()
+            .enumerate()
+            .map(|(k, v)| match (k, v) {
+                (_, None) => String::new(),
+                (3 | 9, Some(x)) => format!("{x:.6e}"),
+                (_, Some(x)) => format!("{x:.10e}"),
+            })
+            .collect();
+        let _ = writeln!(s, "{}", fields.join(","));
     }
     s
 }
@@ -591,27 +607,23 @@ fn steps_line(
 
 /// Every step of a design's run, SI columns named with their units.
 fn design_csv(run: &TimeRun) -> String {
-    let mut s = String::from(
-        "t_s,w0_m,min_gap_m,min_gap_distance_from_rim_m,r_f_m,flux_in_m3_s,outflux_m3_s,injected_m3,outflow_m3,gap_volume_change_m3\n",
-    );
-    let opt = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:.10e}"));
-    for p in &run.samples {
-        let _ = writeln!(
-            s,
-            "{:.10e},{},{:.10e},{:.6e},{},{:.10e},{:.10e},{:.10e},{:.10e},{:.6e}",
-            p.time,
-            opt(p.central_deflection),
-            p.min_gap,
-            p.min_gap_distance_from_rim,
-            opt(p.front),
-            p.flux_in,
-            p.outflux,
-            p.injected,
-            p.outflow,
-            p.gap_volume_change
-        );
-    }
-    s
+    samples_csv(
+        "t_s,w0_m,min_gap_m,min_gap_distance_from_rim_m,r_f_m,flux_in_m3_s,outflux_m3_s,injected_m3,outflow_m3,gap_volume_change_m3",
+        run.samples.iter().map(|p| {
+            [
+                Some(p.time),
+                p.central_deflection,
+                Some(p.min_gap),
+                Some(p.min_gap_distance_from_rim),
+                p.front,
+                Some(p.flux_in),
+                Some(p.outflux),
+                Some(p.injected),
+                Some(p.outflow),
+                Some(p.gap_volume_change),
+            ]
+        }),
+    )
 }
 
 /// `softfuse simulate --aspect ...`: the scaled slab, every number dimensionless.

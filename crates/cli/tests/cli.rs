@@ -769,3 +769,23 @@ fn work_beyond_the_budget_is_refused_before_it_starts() {
         "{v}"
     );
 }
+
+/// A reader that stops early (`| head`) ends the program quietly, as for any Unix filter:
+/// no panic message about a broken pipe. (The CSV, about 80 kB, overflows the pipe's
+/// buffer, so the write does meet the closed pipe.)
+#[test]
+fn a_closed_pipe_ends_quietly() {
+    let bin = assert_cmd::cargo::cargo_bin!("softfuse");
+    let o = std::process::Command::new("bash")
+        .args([
+            "-c",
+            &format!(
+                "'{}' simulate --aspect 8.57 --flux-ratio 1.2 --mesh coarse --csv | head -1",
+                bin.display()
+            ),
+        ])
+        .output()
+        .expect("bash runs");
+    assert_eq!(stdout(&o).lines().count(), 1);
+    assert!(stderr(&o).is_empty(), "{}", stderr(&o));
+}
