@@ -125,3 +125,38 @@ fn the_surrogate_predicts_an_untabulated_aspect_ratio() {
         fold.c_crit
     );
 }
+
+/// Issue 12: the `L B L^T` path folds exactly where the sparse LU that generated the
+/// table folded: the default-mesh constant `c_default` of the file (written with 10
+/// decimals by the LU path) is reproduced to 1e-10 relative across A and in 2D.
+#[test]
+fn the_factorisation_leaves_the_default_mesh_fold_unchanged() {
+    let text = softfuse_surrogate::CRITICAL_TABLE_CSV;
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let col = header.iter().position(|h| *h == "c_default").unwrap();
+    for (prefix, geometry) in [
+        ("0.5,", Geometry::axisymmetric(0.5)),
+        ("8.57,", Geometry::axisymmetric(8.57)),
+        ("200,", Geometry::axisymmetric(200.0)),
+        (
+            "inf,",
+            Geometry::boundary_layer(softfuse_solver::mesh::DEFAULT_FAR_FIELD_LENGTH),
+        ),
+    ] {
+        let line = text
+            .lines()
+            .find(|l| l.starts_with(prefix))
+            .unwrap_or_else(|| panic!("{prefix} is tabulated"));
+        let c_default: f64 = line.split(',').nth(col).unwrap().parse().unwrap();
+        let fold = SteadyProblem::new(geometry.unwrap(), MeshSpec::default_mesh())
+            .unwrap()
+            .fold()
+            .unwrap();
+        let rel = (fold.c_crit - c_default).abs() / c_default;
+        assert!(
+            rel < 1e-10,
+            "{prefix} solver {} vs table {c_default}: {rel:.2e}",
+            fold.c_crit
+        );
+    }
+}
