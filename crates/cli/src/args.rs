@@ -123,6 +123,11 @@ pub struct TimeCellArgs {
 #[command(after_help = units_help(
     "Examples:\n  softfuse simulate --preset pnas-small --flux 30mL/min\n  softfuse simulate --preset pnas-small --pressure-drop 2kPa --end-time 10min\n  softfuse simulate --aspect 8.57 --flux-ratio 1.2   (scaled: t*, F)"
 ))]
+#[command(mut_arg("flux", |a| a.help("The run's constant flux Q (e.g. 30mL/min)")))]
+#[command(mut_arg("inlet_radius", |a| a.help(
+    "Radius the --pressure-drop is applied from [default: 1.5mm, the paper's port]"
+)))]
+#[command(mut_arg("tol", |a| a.hide(true)), mut_arg("density", |a| a.hide(true)))]
 pub struct SimulateArgs {
     #[command(flatten)]
     pub cell: TimeCellArgs,
@@ -160,8 +165,16 @@ pub struct SimulateArgs {
 
 #[derive(Debug, Args)]
 #[command(after_help = units_help(
-    "Examples:\n  softfuse characteristic --preset pnas-small --flux 30mL/min\n  softfuse characteristic --aspect 15 --ratios 1.1,2   (scaled: t*)"
+    "Examples:\n  softfuse characteristic --preset pnas-small --flux 40mL/min\n  softfuse characteristic --aspect 15 --ratios 1.1,2   (scaled: t*)"
 ))]
+#[command(mut_arg("flux", |a| a.help(
+    "Operating flux Q: added to the curve when it lies above the cutoff (e.g. 40mL/min)"
+)))]
+#[command(
+    mut_arg("tol", |a| a.hide(true)),
+    mut_arg("density", |a| a.hide(true)),
+    mut_arg("inlet_radius", |a| a.hide(true))
+)]
 pub struct CharacteristicArgs {
     #[command(flatten)]
     pub cell: TimeCellArgs,

@@ -87,6 +87,12 @@ fn simulate_design(args: &SimulateArgs) -> Result<(), Failure> {
             )));
         }
     }
+    if cell.design.inlet_radius.is_some() && args.pressure_drop.is_none() {
+        return Err(Failure::Input(
+            "--inlet-radius: only with --pressure-drop (the radius the drop is applied from)"
+                .into(),
+        ));
+    }
     let parse = |field, kind, text: &str| units::parse(field, kind, text);
     let drive = match (args.flux_ratio, &cell.design.flux, &args.pressure_drop) {
         (Some(flux_ratio), _, _) => Drive::FluxRatio { flux_ratio },
@@ -709,6 +715,11 @@ pub fn characteristic(args: CharacteristicArgs) -> Result<(), Failure> {
 
 fn characteristic_design(args: &CharacteristicArgs) -> Result<(), Failure> {
     let cell = &args.cell;
+    if cell.design.inlet_radius.is_some() {
+        return Err(Failure::Input(
+            "--inlet-radius: not used by characteristic (simulate --pressure-drop takes it)".into(),
+        ));
+    }
     let design = cell.design()?;
     let sys = cell.design.units.system();
     let operating = match &cell.design.flux {

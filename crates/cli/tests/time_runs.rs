@@ -265,6 +265,28 @@ fn time_run_flags_cannot_be_confused() {
             &["simulate", "--radius", "3cm", "--flux-ratio", "2"],
             &["depth", "missing"],
         ),
+        (
+            &[
+                "simulate",
+                "--preset",
+                "pnas-small",
+                "--flux",
+                "30mL/min",
+                "--inlet-radius",
+                "1mm",
+            ],
+            &["--inlet-radius", "only with --pressure-drop"],
+        ),
+        (
+            &[
+                "characteristic",
+                "--preset",
+                "pnas-small",
+                "--inlet-radius",
+                "1mm",
+            ],
+            &["--inlet-radius", "not used"],
+        ),
     ] {
         let o = exits(args, 2);
         let e = stderr(&o);
