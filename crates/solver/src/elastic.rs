@@ -91,7 +91,7 @@ pub struct SlabOperator {
     n_free: usize,
     /// Entries of the matrix coupling free rows to constrained columns: `(row, global col, value)`.
     constrained_coupling: Vec<(usize, usize, f64)>,
-    lu: Factor,
+    factor: Factor,
     slab: Slab,
 }
 
@@ -360,7 +360,7 @@ impl SlabOperator {
                 matrix.sp_lu().map_err(|e| failed(format!("{e:?}")))?,
             ))
         };
-        let lu = match kind {
+        let factor = match kind {
             Factorisation::Lu => lu_factor()?,
             Factorisation::Lblt => {
                 let f = lblt_factor(n_free, &triplets).map_err(failed)?;
@@ -381,7 +381,7 @@ impl SlabOperator {
             free_index,
             n_free,
             constrained_coupling,
-            lu,
+            factor,
             slab,
         })
     }
@@ -522,7 +522,7 @@ impl SlabOperator {
                 rhs[(row, 0)] -= v * values[col];
             }
         }
-        self.lu.solve_in_place(rhs.as_mut());
+        self.factor.solve_in_place(rhs.as_mut());
         let mut full = vec![0.0; self.free_index.len()];
         for (k, fi) in self.free_index.iter().enumerate() {
             full[k] = match fi {
@@ -589,7 +589,7 @@ impl SlabOperator {
         for (c, &(_, f)) in chunk.iter().enumerate() {
             rhs[(f, c)] = 1.0;
         }
-        self.lu.solve_in_place(rhs.as_mut());
+        self.factor.solve_in_place(rhs.as_mut());
         chunk
             .iter()
             .enumerate()
@@ -755,7 +755,7 @@ mod factorisation_tests {
             let lblt_op =
                 SlabOperator::with_factorisation(mesh, slab, Factorisation::Lblt).unwrap();
             assert!(
-                matches!(lblt_op.lu, Factor::Lblt { .. }),
+                matches!(lblt_op.factor, Factor::Lblt { .. }),
                 "A = {a}: fell back to LU"
             );
             let (lu, lblt) = (lu_op.surface_compliance(), lblt_op.surface_compliance());
