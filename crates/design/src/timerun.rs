@@ -8,8 +8,8 @@ use crate::calc::{Cutoff, Design, cutoff};
 use crate::error::DesignError;
 use serde::Serialize;
 use softfuse_solver::transient::{
-    Outcome, Sample, Supply, Transient, TransientSettings, choke_time_observed,
-    steady_above_the_fold,
+    MAX_FLUX_RATIO, MAX_PRESSURE_DROP, Outcome, Sample, Supply, Transient, TransientSettings,
+    choke_time_observed, steady_above_the_fold,
 };
 use softfuse_solver::{Geometry, MeshSpec, Observe, Slab, SteadyProblem};
 use softfuse_surrogate::Surrogate;
@@ -229,13 +229,11 @@ pub fn time_run(
             (Supply::Flux(flux / scales.flux), Some(fold.f_crit))
         }
         Drive::FluxRatio { flux_ratio } => {
-            // Up to a thousandfold overload the first implicit steps resolve the collapse;
-            // far beyond, the gap closes inside the first Newton iterate.
-            if !(flux_ratio.is_finite() && flux_ratio > 0.0 && flux_ratio <= 1000.0) {
+            if !(flux_ratio.is_finite() && flux_ratio > 0.0 && flux_ratio <= MAX_FLUX_RATIO) {
                 return Err(DesignError::Input {
                     field: "flux-ratio",
                     given: format!("{flux_ratio}"),
-                    reason: "expected a ratio Q/Q_c in (0, 1000]".into(),
+                    reason: format!("expected a ratio Q/Q_c in (0, {MAX_FLUX_RATIO}]"),
                 });
             }
             let fold = problem.fold()?;
@@ -248,15 +246,13 @@ pub fn time_run(
             positive("pressure-drop", pressure_drop, "Pa")?;
             positive("inlet-radius", inlet_radius, "m")?;
             let drop = pressure_drop / scales.pressure;
-            // The solver's tested range (A = 0.5 to 200, coarse mesh): beyond 1e3 G b/d
-            // the first steps fail at large A.
-            if drop > 1e3 {
+            if drop > MAX_PRESSURE_DROP {
                 return Err(DesignError::Input {
                     field: "pressure-drop",
                     given: format!("{pressure_drop} Pa"),
                     reason: format!(
-                        "is {drop:.3e} G b/d; expected at most 1e3 G b/d = {:.4e} Pa for this design (beyond it the first steps fail)",
-                        1e3 * scales.pressure
+                        "is {drop:.3e} G b/d; expected at most {MAX_PRESSURE_DROP:e} G b/d = {:.4e} Pa for this design (beyond it the first steps fail)",
+                        MAX_PRESSURE_DROP * scales.pressure
                     ),
                 });
             }

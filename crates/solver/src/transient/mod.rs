@@ -106,6 +106,16 @@ pub struct TransientSettings {
 /// times lie at t ~ 1 to 100).
 pub const BOUNDARY_LAYER_RAMP: f64 = 1.0;
 
+/// Largest overload `Q/Q_c` a run is accepted at: up to a thousandfold overload the first
+/// implicit steps resolve the collapse; far beyond, the gap closes inside the first Newton
+/// iterate.
+pub const MAX_FLUX_RATIO: f64 = 1000.0;
+
+/// Largest pressure drop (units of `G b/d`) a run is accepted at: tested from A = 0.5 to
+/// 200 on the coarse mesh up to 1e3 (at A = 200 a two-minute run); at 1e4 the first steps
+/// fail at large A.
+pub const MAX_PRESSURE_DROP: f64 = 1e3;
+
 impl Default for TransientSettings {
     fn default() -> Self {
         Self {
