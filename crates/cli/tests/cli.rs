@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{exits, softfuse, stderr, stdout, succeeds};
+use common::{exits, refused, softfuse, stderr, stdout, succeeds};
 use serde_json::Value;
 
 #[test]
@@ -512,16 +512,11 @@ fn messages_at_the_edges_are_one_sanitised_line_with_the_cause() {
         ),
     ];
     for (args, needles) in cases {
-        let o = exits(args, 2);
-        let e = stderr(&o);
-        assert_eq!(e.trim_end().lines().count(), 1, "{args:?}: {e}");
+        let e = refused(args, 2, needles);
         assert!(
             !e.contains('\u{1b}'),
             "{args:?}: an escape reached the terminal"
         );
-        for n in *needles {
-            assert!(e.contains(n), "{args:?}: `{n}` not in {e}");
-        }
     }
     let o = exits(
         &["verify", "--preset", "pnas-small", "--radius", "1.1mm"],
@@ -724,12 +719,7 @@ fn work_beyond_the_budget_is_refused_before_it_starts() {
             &["memory-budget", "8GB"],
         ),
     ] {
-        let o = exits(args, 2);
-        let e = stderr(&o);
-        assert_eq!(e.trim_end().lines().count(), 1, "{args:?}: {e}");
-        for n in needles {
-            assert!(e.contains(n), "{args:?}: `{n}` not in {e}");
-        }
+        refused(args, 2, needles);
     }
     // The environment sets it too, and a raised budget lets the same run through.
     let bin = assert_cmd::cargo::cargo_bin!("softfuse");

@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{exits, stderr, stdout, succeeds};
+use common::{refused, stdout, succeeds};
 use serde_json::Value;
 
 fn json(args: &[&str]) -> Value {
@@ -288,11 +288,6 @@ fn time_run_flags_cannot_be_confused() {
             &["--inlet-radius", "not used"],
         ),
     ] {
-        let o = exits(args, 2);
-        let e = stderr(&o);
-        assert_eq!(e.trim_end().lines().count(), 1, "{args:?}: {e}");
-        for n in needles {
-            assert!(e.contains(n), "{args:?}: `{n}` not in {e}");
-        }
+        refused(args, 2, needles);
     }
 }

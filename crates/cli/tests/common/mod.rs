@@ -35,3 +35,14 @@ pub fn stdout(o: &Output) -> String {
 pub fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
+
+/// Runs `softfuse args`, asserts that it exits with `code` and says why in one line on
+/// stderr containing every one of `needles`; returns that line.
+pub fn refused(args: &[&str], code: i32, needles: &[&str]) -> String {
+    let e = stderr(&exits(args, code));
+    assert_eq!(e.trim_end().lines().count(), 1, "{args:?}: {e}");
+    for n in needles {
+        assert!(e.contains(n), "{args:?}: `{n}` not in {e}");
+    }
+    e
+}
