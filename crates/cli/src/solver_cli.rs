@@ -14,7 +14,7 @@ pub(super) fn fold(args: FoldArgs) -> Result<(), Failure> {
         report::FoldReport::without_error(problem.fold_observed(
             |p: &softfuse_solver::BranchPoint| {
                 progress.say(crate::progress::fold_message(1, 1, Some(p)));
-                true
+                !crate::call::cancelled()
             },
         )?)
     } else {
@@ -33,7 +33,7 @@ pub(super) fn fold(args: FoldArgs) -> Result<(), Failure> {
                         crate::progress::fold_message(*stage, 2, Some(point))
                     }
                 });
-                true
+                !crate::call::cancelled()
             },
         )?)
     };
@@ -123,7 +123,7 @@ pub(super) fn branch(args: BranchArgs) -> Result<(), Failure> {
     }
     let (points, fold) = problem.branch_observed(args.max_bulge, |p: &BranchPoint| {
         progress.say(crate::progress::fold_message(1, 1, Some(p)));
-        true
+        !crate::call::cancelled()
     })?;
     drop(progress);
     if args.csv {
@@ -163,7 +163,7 @@ pub(super) fn convergence(args: ConvergenceArgs) -> Result<(), Failure> {
                     l.fold.timing.total()
                 ));
                 progress.say(format!("mesh {} of {}", k + 1, args.levels));
-                true
+                !crate::call::cancelled()
             }
         },
     )?;

@@ -237,22 +237,8 @@ pub struct Cutoff {
 pub fn cutoff(design: &Design, s: &Surrogate) -> Result<Cutoff, DesignError> {
     design.validate()?;
     let a = design.aspect_ratio();
-    let c0 = s.critical_constant(a)?;
     let shift = compressibility_shift(design, a)?;
-    let c = match shift {
-        None => c0,
-        Some(sh) => {
-            // C = C0 (1 + delta): the band carries both C0's and delta's.
-            let table_error = c0.table_error * (1.0 + sh.delta) + c0.value * sh.error;
-            let fit_error = c0.fit_error * (1.0 + sh.delta);
-            Estimate {
-                value: c0.value * (1.0 + sh.delta),
-                error: fit_error + table_error,
-                fit_error,
-                table_error,
-            }
-        }
-    };
+    let c = shifted_estimate(s.critical_constant(a)?, shift);
     let q_star = design.flux_scale();
     Ok(Cutoff {
         aspect_ratio: a,
@@ -385,6 +371,41 @@ fn compressibility_shift(
             softfuse_surrogate::compressibility::embedded().shift(a, design.compressibility())?,
         ),
     })
+}
+
+/// `C(A, kappa)` with its band: the surrogate's `C0(A)` at `a`, shifted by the slab
+/// compressibility `kappa = G/K` when given (`None`: incompressible assumed, no shift).
+/// What [`cutoff`] uses; exposed for callers that have an aspect ratio but no design.
+pub fn critical_constant(
+    a: f64,
+    compressibility: Option<f64>,
+    s: &Surrogate,
+) -> Result<Estimate, DesignError> {
+    let shift = match compressibility {
+        None => None,
+        Some(kappa) => Some(softfuse_surrogate::compressibility::embedded().shift(a, kappa)?),
+    };
+    Ok(shifted_estimate(s.critical_constant(a)?, shift))
+}
+
+/// `C = C0 (1 + delta)`: the band carries both C0's and delta's.
+fn shifted_estimate(
+    c0: Estimate,
+    shift: Option<softfuse_surrogate::compressibility::Shift>,
+) -> Estimate {
+    match shift {
+        None => c0,
+        Some(sh) => {
+            let table_error = c0.table_error * (1.0 + sh.delta) + c0.value * sh.error;
+            let fit_error = c0.fit_error * (1.0 + sh.delta);
+            Estimate {
+                value: c0.value * (1.0 + sh.delta),
+                error: fit_error + table_error,
+                fit_error,
+                table_error,
+            }
+        }
+    }
 }
 
 /// `C(A, kappa)` of `design` at aspect ratio `a` without the band.

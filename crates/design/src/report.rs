@@ -71,6 +71,21 @@ pub struct CriticalConstantReport {
     pub valid_aspect_max: softfuse_solver::AspectRatio,
 }
 
+impl CriticalConstantReport {
+    /// The report of the estimate `c` from the surrogate `s`.
+    pub fn new(c: &softfuse_surrogate::Estimate, s: &softfuse_surrogate::Surrogate) -> Self {
+        Self {
+            value: c.value,
+            error: c.error,
+            fit_error: c.fit_error,
+            table_error: c.table_error,
+            valid_aspect_min: 0.0,
+            tabulated_aspect_min: s.min_aspect(),
+            valid_aspect_max: softfuse_solver::AspectRatio::TwoDimensional,
+        }
+    }
+}
+
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Sensitivities {
     pub radius: f64,
@@ -228,15 +243,7 @@ pub(crate) fn build_report(
             method: z.method,
         }),
         aspect_ratio: cut.aspect_ratio,
-        critical_constant: CriticalConstantReport {
-            value: cut.critical_constant.value,
-            error: cut.critical_constant.error,
-            fit_error: cut.critical_constant.fit_error,
-            table_error: cut.critical_constant.table_error,
-            valid_aspect_min: 0.0,
-            tabulated_aspect_min: s.min_aspect(),
-            valid_aspect_max: softfuse_solver::AspectRatio::TwoDimensional,
-        },
+        critical_constant: CriticalConstantReport::new(&cut.critical_constant, s),
         flux_scale: si(Kind::Flux, cut.flux_scale),
         critical_flux: si(Kind::Flux, cut.critical_flux),
         critical_flux_error: si(Kind::Flux, cut.critical_flux_error),

@@ -73,7 +73,7 @@ pub(super) fn simulate_design(args: &SimulateArgs) -> Result<(), Failure> {
                 units::format_digits(Kind::Time, p.time, sys, 4),
                 units::format_digits(Kind::Length, p.min_gap, sys, 4)
             ));
-            true
+            !crate::call::cancelled()
         },
     )?;
     drop(progress);
@@ -287,7 +287,7 @@ pub(super) fn characteristic_design(args: &CharacteristicArgs) -> Result<(), Fai
                     units::format_digits(Kind::Time, p.choke_time, sys, 6)
                 )),
             }
-            true
+            !crate::call::cancelled()
         },
     )?;
     drop(progress);

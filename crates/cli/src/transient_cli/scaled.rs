@@ -343,7 +343,7 @@ pub(super) fn simulate_scaled(args: &SimulateArgs, slab: &SlabArgs) -> Result<()
             units::significant(p.time, 4),
             p.min_gap
         ));
-        true
+        !crate::call::cancelled()
     })?;
     drop(progress);
     let label = problem.mesh().label.clone();
@@ -385,7 +385,7 @@ pub(super) fn characteristic_scaled(
                 units::significant(p.time, 4),
                 p.min_gap
             ));
-            true
+            !crate::call::cancelled()
         })?;
         progress.row(&format!(
             "  Q/Q_c = {ratio}: chokes at t = {:.7} t*",

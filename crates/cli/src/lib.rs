@@ -1,0 +1,345 @@
+//! `softfuse`: the command-line front end (the `softfuse` binary is `main.rs`, one call
+//! into [`main_with`]; the Python package calls [`json_of`]).
+//!
+//! Owns argument parsing, the one-line error contract (a message naming the argument and
+//! what it accepts, exit code 2) and the formatting of results as text, CSV or JSON. It
+//! computes no physics: every number comes from softfuse-solver.
+
+mod args;
+pub mod call;
+mod design_cli;
+mod progress;
+mod report;
+mod solver_cli;
+mod surrogate_report;
+mod transient_cli;
+
+use clap::{Args, Parser, Subcommand};
+use softfuse_design::DesignError;
+use softfuse_solver::aspect::AspectParseError;
+use softfuse_solver::mesh::{DEFAULT_FAR_FIELD_LENGTH, Geometry, MeshSpec};
+use softfuse_solver::{AspectRatio, Slab, SolverError, SteadyProblem};
+use std::process::ExitCode;
+
+use args::*;
+pub use call::{CallError, CallErrorKind, json_of};
+
+/// The whole `softfuse` program on the process's arguments: parse, run, print, and the
+/// exit code (0 done, 1 a computation or output failed, 2 bad input).
+pub fn main_with() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            if matches!(
+                e.kind(),
+                ErrorKind::DisplayHelp
+                    | ErrorKind::DisplayVersion
+                    | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+            ) {
+                let _ = e.print();
+                return if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+                    ExitCode::from(2)
+                } else {
+                    ExitCode::SUCCESS
+                };
+            }
+            eprintln!("{}", clap_error_line(&e));
+            return ExitCode::from(2);
+        }
+    };
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure::Input(e)) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+        Err(Failure::Solver(e)) => {
+            eprintln!("error: {e}");
+            ExitCode::from(1)
+        }
+        Err(Failure::Output(e)) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+/// A clap error in one line: its message up to the usage block, joined, with anything a
+/// terminal would interpret removed.
+pub(crate) fn clap_error_line(e: &clap::Error) -> String {
+    let text = e.render().to_string();
+    let line: Vec<&str> = text
+        .lines()
+        .map(str::trim)
+        .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("For more information"))
+        .filter(|l| !l.is_empty())
+        .collect();
+    if line.is_empty() {
+        "error: invalid arguments".to_string()
+    } else {
+        line.join(" ").chars().filter(|c| !c.is_control()).collect()
+    }
+}
+
+#[cfg(test)]
+mod fuzz;
+
+/// The solver's budget from `--memory-budget`/`--time-budget`, else the environment
+/// (`SOFTFUSE_MEMORY_BUDGET`, `SOFTFUSE_TIME_BUDGET`), else the solver's default.
+fn set_budget(memory: Option<&str>, time: Option<&str>) -> Result<(), Failure> {
+    use softfuse_solver::budget::Budget;
+    let from_env = |name: &str| std::env::var(name).ok();
+    let memory = memory
+        .map(String::from)
+        .or_else(|| from_env("SOFTFUSE_MEMORY_BUDGET"));
+    let time = time
+        .map(String::from)
+        .or_else(|| from_env("SOFTFUSE_TIME_BUDGET"));
+    // From the default each time: an in-process call must not inherit the last one's.
+    let mut b = Budget::DEFAULT;
+    if let Some(text) = memory {
+        b.bytes = parse_bytes(&text).ok_or_else(|| {
+            Failure::Input(format!(
+                "invalid memory-budget `{}`: expected a size such as 8GB, 500MB, 2GiB, or inf",
+                softfuse_solver::error::sanitised(&text)
+            ))
+        })?;
+    }
+    if let Some(text) = time {
+        b.seconds = if text.trim() == "inf" {
+            f64::INFINITY
+        } else {
+            softfuse_design::units::parse("time-budget", softfuse_design::units::Kind::Time, &text)?
+        };
+    }
+    Ok(softfuse_solver::budget::set_budget(b)?)
+}
+
+/// `8GB`, `500 MB`, `2GiB`, `inf` in bytes.
+fn parse_bytes(text: &str) -> Option<f64> {
+    let t = text.trim();
+    if t == "inf" {
+        return Some(f64::INFINITY);
+    }
+    let split = t.find(|c: char| !(c.is_ascii_digit() || c == '.' || c == 'e' || c == 'E'))?;
+    let (number, unit) = t.split_at(split);
+    let factor = match unit.trim() {
+        "B" => 1.0,
+        "kB" | "KB" => 1e3,
+        "MB" => 1e6,
+        "GB" => 1e9,
+        "TB" => 1e12,
+        "KiB" => 1024.0,
+        "MiB" => 1024.0 * 1024.0,
+        "GiB" => 1024.0 * 1024.0 * 1024.0,
+        _ => return None,
+    };
+    let v: f64 = number.parse().ok()?;
+    (v.is_finite() && v > 0.0).then_some(v * factor)
+}
+
+/// Why a command failed: bad input (exit 2), a computation that failed (exit 1), or
+/// output that could not be written (exit 1).
+pub(crate) enum Failure {
+    Input(String),
+    Solver(String),
+    Output(anyhow::Error),
+}
+
+impl From<SolverError> for Failure {
+    fn from(e: SolverError) -> Self {
+        if e.is_input() {
+            Self::Input(e.to_string())
+        } else {
+            Self::Solver(e.to_string())
+        }
+    }
+}
+
+impl From<DesignError> for Failure {
+    fn from(e: DesignError) -> Self {
+        if e.is_input() {
+            Self::Input(e.to_string())
+        } else {
+            Self::Solver(e.to_string())
+        }
+    }
+}
+
+impl From<std::io::Error> for Failure {
+    fn from(e: std::io::Error) -> Self {
+        Self::Output(e.into())
+    }
+}
+
+impl From<serde_json::Error> for Failure {
+    fn from(e: serde_json::Error) -> Self {
+        Self::Output(e.into())
+    }
+}
+
+/// Evaluates a design query and prints it.
+fn design_query(
+    args: &design_cli::DesignArgs,
+    solve: Option<(softfuse_design::Param, &str)>,
+    verify_mesh: Option<(&str, bool)>,
+    title: &str,
+) -> Result<(), Failure> {
+    let surrogate = softfuse_design::surrogate::embedded();
+    let query = args.query(solve)?;
+    let mut eval = softfuse_design::evaluate(&query, surrogate)?;
+    if let Some((mesh, transient)) = verify_mesh {
+        let spec = MeshSpec::parse(mesh.trim())?;
+        use softfuse_design::verify::VerifyProgress;
+        let progress = progress::Progress::start("verify", args.json);
+        let v = softfuse_design::verify::verify(&eval.design, surrogate, spec, |p: &_| {
+            progress.say(match *p {
+                VerifyProgress::Factorising { stage } => progress::fold_message(stage, 2, None),
+                VerifyProgress::Branch {
+                    stage,
+                    bulge_height,
+                } => format!("mesh {stage}/2: branch at bulge {bulge_height:.3} b"),
+            });
+            !crate::call::cancelled()
+        })?;
+        eval.report.verification = Some(v);
+        if transient {
+            progress.say("time evolution at 1.05 Q_c from the undeformed cell");
+            eval.report.transient = Some(softfuse_design::verify::transient_check_observed(
+                &eval.design,
+                surrogate,
+                spec,
+                1.05,
+                |p: &softfuse_solver::transient::Sample| {
+                    progress.say(format!(
+                        "time run at 1.05 Q_c: t = {} t*, min gap {:.4} b",
+                        softfuse_design::units::significant(p.time, 4),
+                        p.min_gap
+                    ));
+                    !crate::call::cancelled()
+                },
+            )?);
+        }
+        drop(progress);
+    }
+    if args.json {
+        report::print_json(&eval.report)?;
+    } else {
+        print!(
+            "{}",
+            design_cli::text(&eval.report, args.units.system(), title)
+        );
+    }
+    Ok(())
+}
+
+pub(crate) fn run(cli: Cli) -> Result<(), Failure> {
+    if let Some(n) = cli.threads {
+        if n == 0 {
+            return Err(Failure::Input(
+                "invalid threads = 0: expected a whole number of at least 1".into(),
+            ));
+        }
+        // The one pool every parallel part of the run shares.
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+            .map_err(|e| Failure::Output(anyhow::anyhow!("thread pool: {e}")))?;
+    }
+    set_budget(cli.memory_budget.as_deref(), cli.time_budget.as_deref())?;
+    match cli.command {
+        Command::Qc(args) => {
+            design_query(
+                &args.design,
+                None,
+                None,
+                "cutoff flux of the design (Eq. 5)",
+            )?;
+        }
+        Command::Size(args) => {
+            let p = args.parameter.param();
+            design_query(
+                &args.design,
+                Some((p, args.target.as_str())),
+                None,
+                &format!("sizing the {} for a target cutoff flux", p.name()),
+            )?;
+        }
+        Command::Verify(args) => {
+            design_query(
+                &args.design,
+                None,
+                Some((&args.mesh, args.transient)),
+                "verification of the design with the full solver",
+            )?;
+        }
+        Command::Simulate(args) => transient_cli::simulate(args)?,
+        Command::Characteristic(args) => transient_cli::characteristic(args)?,
+        Command::Profile(args) => design_cli::profile(args)?,
+        Command::Fold(args) => solver_cli::fold(args)?,
+        Command::Branch(args) => solver_cli::branch(args)?,
+        Command::Convergence(args) => solver_cli::convergence(args)?,
+        Command::CriticalCompressibility(args) => solver_cli::critical_compressibility(args)?,
+        Command::Surrogate(args) => {
+            let s = softfuse_surrogate::embedded();
+            if args.json {
+                report::print_json(&surrogate_report::json(s).map_err(Failure::Output)?)?;
+            } else {
+                print!("{}", surrogate_report::text(s).map_err(Failure::Output)?);
+            }
+        }
+        Command::Table(args) => table(args)?,
+    }
+    Ok(())
+}
+
+/// `softfuse table`: runs the pipeline of softfuse-table on the global pool (`--threads`),
+/// progress on stderr, the paths written on stdout.
+fn table(args: TableArgs) -> Result<(), Failure> {
+    let mesh = MeshSpec::parse(args.mesh.trim())?;
+    let quiet = args.quiet;
+    let progress = |p: &softfuse_table::Progress| {
+        if !quiet {
+            eprintln!(
+                "[{:>3}/{}] {} ({:.2} s, {:.1} s elapsed)",
+                p.done, p.total, p.summary, p.seconds, p.elapsed
+            );
+        }
+        true
+    };
+    let failed = |e: softfuse_table::TableRunError| Failure::Output(e.into());
+    let paths = if args.compressible {
+        let tables = softfuse_table::compressible::CompressibleRun { mesh }
+            .run(progress)
+            .map_err(failed)?;
+        if !quiet {
+            eprintln!(
+                "{} shift rows and {} kappa* rows in {:.1} s on {} threads",
+                tables.shifts.len(),
+                tables.cusps.len(),
+                tables.meta.provenance.run_time_s,
+                tables.meta.provenance.threads
+            );
+        }
+        tables.write(&args.out).map_err(failed)?
+    } else {
+        let tables = softfuse_table::critical::CriticalRun::new(mesh)
+            .run(progress)
+            .map_err(failed)?;
+        if !quiet {
+            eprintln!(
+                "{} rows and {} branches in {:.1} s on {} threads",
+                tables.critical.len(),
+                tables.branch_count(),
+                tables.meta.provenance.run_time_s,
+                tables.meta.provenance.threads
+            );
+        }
+        tables.write(&args.out).map_err(failed)?
+    };
+    for path in paths {
+        println!("{}", path.display());
+    }
+    Ok(())
+}

@@ -1,0 +1,537 @@
+"""softfuse from Python: size soft fluidic fuses and run the solver behind them.
+
+A soft fluidic fuse is a compliant Hele-Shaw cell that chokes above a critical flux
+``Q_c = C(A) 2 pi G b^4 R_o / (12 mu d^2)`` (Eq. 5 of the paper). This package gives the
+same answers as the ``softfuse`` command line, from the same Rust code (not a
+re-implementation):
+
+* the design calculator: :func:`qc`, :func:`size`, :func:`verify` (with the tolerance band
+  of ``tol=`` and the full-solver check), :func:`critical_constant`;
+* the solver: :func:`fold`, :func:`branch`, :func:`profile`, :func:`simulate`,
+  :func:`characteristic`.
+
+Inputs are numbers in SI units (``gap=100e-6``) or strings with units exactly as the CLI
+takes them (``gap="100um"``, ``modulus="sylgard527"``, ``viscosity="glycerol:85%@22C"``),
+and ``preset="pnas-small"`` fills what is not given. Results are :class:`Record` objects
+with the fields of the CLI's ``--json`` output (SI; ``to_dict()`` gives the document),
+series as numpy arrays. :func:`qc` and :func:`critical_constant` also take numpy arrays
+and evaluate every element. Bad input raises :class:`InputError` (a ``ValueError``), a
+failed computation :class:`SolverError` (a ``RuntimeError``), each with the CLI's one-line
+message; long solves release the GIL and stop on Ctrl-C (``KeyboardInterrupt``).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from typing import Any, Mapping, Sequence, Union
+
+import numpy as np
+
+from . import _core
+from ._core import InputError, SolverError
+from ._records import (
+    BranchResult,
+    CriticalConstant,
+    CriticalConstants,
+    Cutoffs,
+    DesignResult,
+    FoldResult,
+    Profile,
+    Record,
+    Table,
+    TimeFluxCurve,
+    TimeRun,
+)
+
+__version__: str = _core.__version__
+
+__all__ = [
+    "qc",
+    "size",
+    "verify",
+    "critical_constant",
+    "fold",
+    "branch",
+    "profile",
+    "simulate",
+    "characteristic",
+    "InputError",
+    "SolverError",
+    "Record",
+    "Table",
+    "DesignResult",
+    "CriticalConstant",
+    "CriticalConstants",
+    "Cutoffs",
+    "FoldResult",
+    "BranchResult",
+    "Profile",
+    "TimeRun",
+    "TimeFluxCurve",
+]
+
+Value = Union[float, int, str]
+
+#: The SI unit a bare number is given in, by argument (the CLI never guesses units, so
+#: a number from Python is sent with its SI unit attached). Arguments not listed take
+#: plain numbers (aspect ratios, ratios, Poisson ratios, scaled quantities).
+_SI_UNIT = {
+    "radius": "m",
+    "depth": "m",
+    "gap": "m",
+    "inlet_radius": "m",
+    "modulus": "Pa",
+    "bulk_modulus": "Pa",
+    "pressure_drop": "Pa",
+    "viscosity": "Pa.s",
+    "flux": "m^3/s",
+    "target": "m^3/s",
+    "density": "kg/m^3",
+    "end_time": "s",
+}
+
+_PARAMS = ("radius", "depth", "gap", "modulus", "viscosity")
+
+
+def _text(name: str, value: Any) -> str:
+    """One argument's value as the CLI's text: strings as given, numbers with their SI
+    unit (``repr`` round-trips a float exactly)."""
+    if isinstance(value, str):
+        return value
+    if isinstance(value, (bool, np.bool_)):
+        raise TypeError(f"{name}: expected a number or a string, got a bool")
+    if isinstance(value, (int, float, np.integer, np.floating)):
+        x = float(value)
+        if math.isnan(x) or (math.isinf(x) and name in _SI_UNIT):
+            raise InputError(
+                f"{name}: {x!r} is not a value; expected a finite number in "
+                f"{_SI_UNIT.get(name, 'its units')} or a string with units"
+            )
+        return repr(x) + _SI_UNIT.get(name, "")
+    raise TypeError(
+        f"{name}: expected a number or a string with units, got {type(value).__name__}"
+    )
+
+
+def _tolerances(tol: Any) -> list[str]:
+    """``tol=`` as the CLI's ``--tol`` items: a string (``"gap=5um,modulus=10%"``), a list
+    of them, or a mapping ``{"gap": "5um", "modulus": "10%"}`` (numbers in SI)."""
+    if isinstance(tol, str):
+        return [tol]
+    if isinstance(tol, Mapping):
+        return [f"{k.replace('_', '-')}={_text(k, v)}" for k, v in tol.items()]
+    if isinstance(tol, Sequence):
+        return [str(t) for t in tol]
+    raise TypeError(f"tol: expected a string, a list or a mapping, got {type(tol).__name__}")
+
+
+def _call(command: Sequence[str], options: Mapping[str, Any]) -> dict:
+    """Runs ``softfuse COMMAND --flag value ... --json`` in-process; its JSON document."""
+    args = list(command)
+    for name, value in options.items():
+        if value is None or value is False:
+            continue
+        flag = "--" + name.replace("_", "-")
+        if value is True:
+            args.append(flag)
+        elif name == "tol":
+            for item in _tolerances(value):
+                args += ["--tol", item]
+        elif isinstance(value, (list, tuple, np.ndarray)):
+            args += [flag, ",".join(_text(name, v) for v in np.ravel(value).tolist())]
+        else:
+            args += [flag, _text(name, value)]
+    args.append("--json")
+    return json.loads(_core.run_json(args))
+
+
+def _is_array(v: Any) -> bool:
+    return isinstance(v, (np.ndarray, list, tuple)) and np.ndim(v) > 0
+
+
+def qc(
+    *,
+    preset: str | None = None,
+    radius: Value | None = None,
+    depth: Value | None = None,
+    gap: Value | None = None,
+    modulus: Value | None = None,
+    viscosity: Value | None = None,
+    flux: Value | None = None,
+    tol: Any = None,
+    inlet_radius: Value | None = None,
+    density: Value | None = None,
+    bulk_modulus: Value | None = None,
+    poisson: Value | None = None,
+):
+    """The cutoff flux ``Q_c`` of a design (``softfuse qc``): Eq. 5 with the surrogate's
+    ``C(A)``, its band, sensitivities and validity checks; ``flux=`` adds the operating
+    point, ``tol=`` the worst-case band (``"gap=5um,modulus=10%"`` or a mapping).
+
+    With numpy arrays for any of radius, depth, gap, modulus and viscosity (SI numbers,
+    broadcast together; the others as scalars, strings or a preset), returns
+    :class:`Cutoffs`: ``Q_c`` and its error, ``A`` and ``C`` for every design, equal to the
+    scalar calls. ``flux``, ``tol``, ``inlet_radius`` and ``density`` are scalar-only.
+    """
+    design = dict(
+        preset=preset, radius=radius, depth=depth, gap=gap, modulus=modulus, viscosity=viscosity
+    )
+    if any(_is_array(design[p]) for p in _PARAMS):
+        for name, v in (
+            ("flux", flux),
+            ("tol", tol),
+            ("inlet_radius", inlet_radius),
+            ("density", density),
+        ):
+            if v is not None:
+                raise InputError(
+                    f"{name}: not taken by a vectorised qc (arrays of radius, depth, gap, "
+                    "modulus or viscosity); call qc once per design for it"
+                )
+        return _qc_many(design, bulk_modulus, poisson)
+    return DesignResult(
+        _call(
+            ["qc"],
+            dict(
+                design,
+                flux=flux,
+                tol=tol,
+                inlet_radius=inlet_radius,
+                density=density,
+                bulk_modulus=bulk_modulus,
+                poisson=poisson,
+            ),
+        )
+    )
+
+
+def _qc_many(design: dict, bulk_modulus: Any, poisson: Any) -> Cutoffs:
+    arrays = {p: np.asarray(design[p], dtype=np.float64) for p in _PARAMS if _is_array(design[p])}
+    shape = np.broadcast_shapes(*(a.shape for a in arrays.values()))
+    # The scalar inputs (numbers, strings, named materials, the preset) resolve to SI the
+    # one way the CLI does: one scalar call at the first element of each array.
+    scalar = dict(design)
+    for p, a in arrays.items():
+        scalar[p] = float(np.broadcast_to(a, shape).flat[0])
+    resolved = _call(["qc"], dict(scalar, bulk_modulus=bulk_modulus, poisson=poisson))
+    columns = []
+    for p in _PARAMS:
+        if p in arrays:
+            a = np.broadcast_to(arrays[p], shape)
+        else:
+            a = np.full(shape, resolved["inputs"][p]["value"], dtype=np.float64)
+        columns.append(np.ascontiguousarray(a, dtype=np.float64).tobytes())
+    out = _core.cutoff_many(
+        *columns,
+        bulk_modulus=None if bulk_modulus is None else _text("bulk_modulus", bulk_modulus),
+        poisson=None if poisson is None else _text("poisson", poisson),
+    )
+    q, e, a, c = (np.frombuffer(b, dtype=np.float64).reshape(shape) for b in out)
+    return Cutoffs(q, e, a, c)
+
+
+def size(
+    parameter: str,
+    target: Value,
+    *,
+    preset: str | None = None,
+    radius: Value | None = None,
+    depth: Value | None = None,
+    gap: Value | None = None,
+    modulus: Value | None = None,
+    viscosity: Value | None = None,
+    flux: Value | None = None,
+    tol: Any = None,
+    inlet_radius: Value | None = None,
+    density: Value | None = None,
+    bulk_modulus: Value | None = None,
+    poisson: Value | None = None,
+) -> DesignResult:
+    """Sizes ``parameter`` (gap, modulus, viscosity, depth or radius) so that the cutoff
+    flux is ``target`` (``softfuse size``); the solved value is ``solved_for.value`` (SI)."""
+    return DesignResult(
+        _call(
+            ["size", parameter],
+            dict(
+                target=target,
+                preset=preset,
+                radius=radius,
+                depth=depth,
+                gap=gap,
+                modulus=modulus,
+                viscosity=viscosity,
+                flux=flux,
+                tol=tol,
+                inlet_radius=inlet_radius,
+                density=density,
+                bulk_modulus=bulk_modulus,
+                poisson=poisson,
+            ),
+        )
+    )
+
+
+def verify(
+    *,
+    preset: str | None = None,
+    radius: Value | None = None,
+    depth: Value | None = None,
+    gap: Value | None = None,
+    modulus: Value | None = None,
+    viscosity: Value | None = None,
+    flux: Value | None = None,
+    tol: Any = None,
+    inlet_radius: Value | None = None,
+    density: Value | None = None,
+    bulk_modulus: Value | None = None,
+    poisson: Value | None = None,
+    mesh: str = "default",
+    transient: bool = False,
+) -> DesignResult:
+    """The design report with the full solver's check (``softfuse verify``): the solver's
+    ``C(A)`` with its error bar against the surrogate's (``verification``), and with
+    ``transient=True`` a time run at 1.05 ``Q_c`` (``transient``)."""
+    return DesignResult(
+        _call(
+            ["verify"],
+            dict(
+                preset=preset,
+                radius=radius,
+                depth=depth,
+                gap=gap,
+                modulus=modulus,
+                viscosity=viscosity,
+                flux=flux,
+                tol=tol,
+                inlet_radius=inlet_radius,
+                density=density,
+                bulk_modulus=bulk_modulus,
+                poisson=poisson,
+                mesh=mesh,
+                transient=transient,
+            ),
+        )
+    )
+
+
+def critical_constant(aspect, *, compressibility=None):
+    """``C(A, kappa)`` from the surrogate with its band (the ``critical_constant`` of
+    ``softfuse qc --json`` for a design of that ``A = R_o/d``); ``aspect`` may be
+    ``float('inf')`` (the 2D limit), ``compressibility`` is ``kappa = G/K`` (default:
+    incompressible).
+
+    With an array of ``aspect`` (and optionally of ``compressibility``, broadcast), returns
+    :class:`CriticalConstants` with arrays of the value and its error parts."""
+    if _is_array(aspect) or _is_array(compressibility):
+        a = np.asarray(aspect, dtype=np.float64)
+        if compressibility is None:
+            shape = a.shape
+            k = None
+        else:
+            kk = np.asarray(compressibility, dtype=np.float64)
+            shape = np.broadcast_shapes(a.shape, kk.shape)
+            k = np.ascontiguousarray(np.broadcast_to(kk, shape)).tobytes()
+        a = np.ascontiguousarray(np.broadcast_to(a, shape))
+        out = _core.critical_constant_many(a.tobytes(), k)
+        v, e, f, t = (np.frombuffer(b, dtype=np.float64).reshape(shape) for b in out)
+        return CriticalConstants(a, v, e, f, t)
+    k = None if compressibility is None else float(compressibility)
+    return CriticalConstant(json.loads(_core.critical_constant_json(float(aspect), k)))
+
+
+def fold(
+    aspect: Value,
+    *,
+    mesh: str | None = None,
+    error: bool = True,
+    far_field: float | None = None,
+    compressibility: float | None = None,
+    poisson: float | None = None,
+    timing: bool = False,
+) -> FoldResult:
+    """The fold of the steady branch from the full solver (``softfuse fold``): the
+    critical constant ``c_crit = F_c/A`` with its error bar ``c_err`` (from the next finer
+    mesh; ``error=False`` skips it), for ``A = aspect`` (``"inf"``: the 2D boundary
+    layer)."""
+    return FoldResult(
+        _call(
+            ["fold"],
+            dict(
+                aspect=aspect,
+                mesh=mesh,
+                no_error=not error,
+                far_field=far_field,
+                compressibility=compressibility,
+                poisson=poisson,
+                timing=timing,
+            ),
+        )
+    )
+
+
+def branch(
+    aspect: Value,
+    *,
+    mesh: str | None = None,
+    max_bulge: float | None = None,
+    far_field: float | None = None,
+    compressibility: float | None = None,
+    poisson: float | None = None,
+) -> BranchResult:
+    """The steady branch from ``F = 0`` through the fold (``softfuse branch``):
+    ``points`` is a :class:`Table` (``F``, ``Lambda``, ``beta``, ``w0``, ``L_BL``,
+    ``min_gap`` as arrays), ``fold`` the fold when reached."""
+    return BranchResult(
+        _call(
+            ["branch"],
+            dict(
+                aspect=aspect,
+                mesh=mesh,
+                max_bulge=max_bulge,
+                far_field=far_field,
+                compressibility=compressibility,
+                poisson=poisson,
+            ),
+        )
+    )
+
+
+def profile(
+    *,
+    preset: str | None = None,
+    radius: Value | None = None,
+    depth: Value | None = None,
+    gap: Value | None = None,
+    modulus: Value | None = None,
+    viscosity: Value | None = None,
+    flux: Value | None = None,
+    bulk_modulus: Value | None = None,
+    poisson: Value | None = None,
+    mesh: str = "default",
+) -> Profile:
+    """The steady deflection profile of a design at its operating flux ``flux`` from the
+    full solver (``softfuse profile``)."""
+    return Profile(
+        _call(
+            ["profile"],
+            dict(
+                preset=preset,
+                radius=radius,
+                depth=depth,
+                gap=gap,
+                modulus=modulus,
+                viscosity=viscosity,
+                flux=flux,
+                bulk_modulus=bulk_modulus,
+                poisson=poisson,
+                mesh=mesh,
+            ),
+        )
+    )
+
+
+def simulate(
+    *,
+    preset: str | None = None,
+    radius: Value | None = None,
+    depth: Value | None = None,
+    gap: Value | None = None,
+    modulus: Value | None = None,
+    viscosity: Value | None = None,
+    flux: Value | None = None,
+    bulk_modulus: Value | None = None,
+    poisson: Value | None = None,
+    inlet_radius: Value | None = None,
+    flux_ratio: float | None = None,
+    pressure_drop: Value | None = None,
+    end_time: Value | None = None,
+    aspect: Value | None = None,
+    fsi_parameter: float | None = None,
+    scaled_pressure_drop: float | None = None,
+    scaled_inlet_radius: float | None = None,
+    scaled_end_time: float | None = None,
+    compressibility: float | None = None,
+    far_field: float | None = None,
+    mesh: str | None = None,
+    choke_gap: float | None = None,
+) -> TimeRun:
+    """The time evolution from the undeformed cell (``softfuse simulate``) at a constant
+    flux (``flux=``, or ``flux_ratio=`` Q/Q_c) or pressure drop (``pressure_drop=``): the
+    outcome (choke time or steady state) and the time series ``run.samples`` as a
+    :class:`Table` (SI). Scaled mode: ``aspect=`` with ``fsi_parameter=`` or
+    ``flux_ratio=`` (times in t*)."""
+    return TimeRun(
+        _call(
+            ["simulate"],
+            dict(
+                preset=preset,
+                radius=radius,
+                depth=depth,
+                gap=gap,
+                modulus=modulus,
+                viscosity=viscosity,
+                flux=flux,
+                bulk_modulus=bulk_modulus,
+                poisson=poisson,
+                inlet_radius=inlet_radius,
+                flux_ratio=flux_ratio,
+                pressure_drop=pressure_drop,
+                end_time=end_time,
+                aspect=aspect,
+                fsi_parameter=fsi_parameter,
+                scaled_pressure_drop=scaled_pressure_drop,
+                scaled_inlet_radius=scaled_inlet_radius,
+                scaled_end_time=scaled_end_time,
+                compressibility=compressibility,
+                far_field=far_field,
+                mesh=mesh,
+                choke_gap=choke_gap,
+            ),
+        )
+    )
+
+
+def characteristic(
+    *,
+    preset: str | None = None,
+    radius: Value | None = None,
+    depth: Value | None = None,
+    gap: Value | None = None,
+    modulus: Value | None = None,
+    viscosity: Value | None = None,
+    flux: Value | None = None,
+    bulk_modulus: Value | None = None,
+    poisson: Value | None = None,
+    ratios: Sequence[float] | None = None,
+    aspect: Value | None = None,
+    compressibility: float | None = None,
+    far_field: float | None = None,
+    mesh: str | None = None,
+    choke_gap: float | None = None,
+) -> TimeFluxCurve:
+    """The fuse's time-flux curve (``softfuse characteristic``): the time to choke at each
+    overload Q/Q_c of ``ratios`` (default 1.02 ... 3), with the operating ``flux`` added
+    when it lies above the cutoff."""
+    return TimeFluxCurve(
+        _call(
+            ["characteristic"],
+            dict(
+                preset=preset,
+                radius=radius,
+                depth=depth,
+                gap=gap,
+                modulus=modulus,
+                viscosity=viscosity,
+                flux=flux,
+                bulk_modulus=bulk_modulus,
+                poisson=poisson,
+                ratios=ratios,
+                aspect=aspect,
+                compressibility=compressibility,
+                far_field=far_field,
+                mesh=mesh,
+                choke_gap=choke_gap,
+            ),
+        )
+    )

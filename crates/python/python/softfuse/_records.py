@@ -1,0 +1,233 @@
+"""Result objects: the CLI's JSON documents with attribute access and numpy series.
+
+Owns the shape of what a call returns, nothing of the physics: a :class:`Record` is one
+JSON object of ``softfuse ... --json`` (the same field names, SI units as its ``units``
+field states), with nested objects as records, lists of numbers as numpy arrays and lists
+of like objects (branch points, time samples, curve points) as a :class:`Table` of column
+arrays. ``to_dict()`` gives back the document exactly as the CLI prints it.
+"""
+
+from __future__ import annotations
+
+import copy
+from typing import Any, Iterator
+
+import numpy as np
+
+
+def _is_number(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def _convert(v: Any) -> Any:
+    if isinstance(v, dict):
+        return Record(v)
+    if isinstance(v, list):
+        if v and all(_is_number(x) for x in v):
+            return np.asarray(v, dtype=np.float64)
+        if v and all(isinstance(x, dict) for x in v) and len({tuple(x) for x in v}) == 1:
+            return Table(v)
+        return [_convert(x) for x in v]
+    return v
+
+
+class Record:
+    """One JSON object of the CLI's output, read by attribute (``r.critical_flux.value``)
+    or by key (``r["critical_flux"]``)."""
+
+    __slots__ = ("_data", "_fields")
+
+    def __init__(self, data: dict):
+        object.__setattr__(self, "_data", data)
+        object.__setattr__(self, "_fields", {k: _convert(v) for k, v in data.items()})
+
+    def __getattr__(self, name: str) -> Any:
+        fields = object.__getattribute__(self, "_fields")
+        try:
+            return fields[name]
+        except KeyError:
+            raise AttributeError(
+                f"{type(self).__name__} has no field {name!r}; fields: {', '.join(fields)}"
+            ) from None
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        raise AttributeError(f"{type(self).__name__} is read-only")
+
+    def __getitem__(self, key: str) -> Any:
+        return self._fields[key]
+
+    def __contains__(self, key: object) -> bool:
+        return key in self._fields
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._fields)
+
+    def __dir__(self) -> list[str]:
+        return sorted(set(self._fields) | {"to_dict", "keys"})
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, Record) and self._data == other._data
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def keys(self) -> list[str]:
+        """The field names, in the CLI's order."""
+        return list(self._fields)
+
+    def to_dict(self) -> dict:
+        """The JSON document as the CLI prints it (a deep copy)."""
+        return copy.deepcopy(self._data)
+
+    def __repr__(self) -> str:
+        shown = []
+        for k, v in self._fields.items():
+            if isinstance(v, (Record, Table, np.ndarray, list)):
+                kind = (
+                    f"array[{len(v)}]"
+                    if isinstance(v, np.ndarray)
+                    else f"Table[{len(v)}]"
+                    if isinstance(v, Table)
+                    else "{...}"
+                    if isinstance(v, Record)
+                    else f"list[{len(v)}]"
+                )
+                shown.append(f"{k}={kind}")
+            else:
+                shown.append(f"{k}={v!r}")
+        return f"{type(self).__name__}({', '.join(shown)})"
+
+
+class Table:
+    """A list of like JSON objects (branch points, time samples, curve points) as columns:
+    ``t.time`` is a numpy array (``NaN`` where the CLI printed ``null``), ``t[3]`` the fourth
+    row as a :class:`Record`, ``len(t)`` the number of rows."""
+
+    __slots__ = ("_rows", "_columns")
+
+    def __init__(self, rows: list[dict]):
+        self._rows = rows
+        columns: dict[str, Any] = {}
+        for key in rows[0]:
+            values = [r[key] for r in rows]
+            if all(_is_number(x) or x is None for x in values) and any(
+                _is_number(x) for x in values
+            ):
+                columns[key] = np.asarray(
+                    [np.nan if x is None else x for x in values], dtype=np.float64
+                )
+            else:
+                columns[key] = [_convert(x) for x in values]
+        self._columns = columns
+
+    def __len__(self) -> int:
+        return len(self._rows)
+
+    def __getattr__(self, name: str) -> Any:
+        try:
+            return self._columns[name]
+        except KeyError:
+            raise AttributeError(
+                f"Table has no column {name!r}; columns: {', '.join(self._columns)}"
+            ) from None
+
+    def __getitem__(self, key: int | str) -> Any:
+        if isinstance(key, str):
+            return self._columns[key]
+        return Record(self._rows[key])
+
+    def __iter__(self) -> Iterator[Record]:
+        return (Record(r) for r in self._rows)
+
+    def __dir__(self) -> list[str]:
+        return sorted(set(self._columns) | {"columns", "to_dict", "to_pandas"})
+
+    @property
+    def columns(self) -> list[str]:
+        """The column names (the JSON keys of each row)."""
+        return list(self._columns)
+
+    def to_dict(self) -> list[dict]:
+        """The rows as the CLI prints them (a deep copy)."""
+        return copy.deepcopy(self._rows)
+
+    def to_pandas(self):  # pragma: no cover - pandas is optional
+        """The table as a pandas DataFrame (needs pandas)."""
+        import pandas as pd
+
+        return pd.DataFrame(self.to_dict())
+
+    def __repr__(self) -> str:
+        return f"Table({len(self)} rows: {', '.join(self._columns)})"
+
+
+class DesignResult(Record):
+    """``qc``, ``size`` and ``verify``: the design report (``softfuse qc --json``)."""
+
+
+class CriticalConstant(Record):
+    """``C(A, kappa)`` from the surrogate with its band (the ``critical_constant`` object of
+    ``softfuse qc --json``) and the aspect ratio and compressibility it is for."""
+
+
+class FoldResult(Record):
+    """``fold``: the critical constant from the full solver (``softfuse fold --json``)."""
+
+
+class BranchResult(Record):
+    """``branch``: the steady branch up to the fold (``softfuse branch --json``)."""
+
+
+class TimeRun(Record):
+    """``simulate``: a time run (``softfuse simulate --json``)."""
+
+
+class TimeFluxCurve(Record):
+    """``characteristic``: time to choke against overload (``softfuse characteristic --json``)."""
+
+
+class Profile(Record):
+    """``profile``: the steady deflection profile (``softfuse profile --json``)."""
+
+
+class Cutoffs:
+    """Vectorised ``qc``: Eq. 5 over arrays of designs, each field an array of the broadcast
+    shape of the inputs (SI)."""
+
+    __slots__ = ("critical_flux", "critical_flux_error", "aspect_ratio", "critical_constant")
+
+    def __init__(self, critical_flux, critical_flux_error, aspect_ratio, critical_constant):
+        #: Cutoff flux Q_c (m^3/s).
+        self.critical_flux = critical_flux
+        #: Its error bar (m^3/s): the band of C(A) times the flux scale.
+        self.critical_flux_error = critical_flux_error
+        #: Aspect ratio A = R_o/d.
+        self.aspect_ratio = aspect_ratio
+        #: C(A, kappa).
+        self.critical_constant = critical_constant
+
+    def to_dict(self) -> dict:
+        """The four arrays by name."""
+        return {k: getattr(self, k) for k in self.__slots__}
+
+    def __repr__(self) -> str:
+        return f"Cutoffs(shape={np.shape(self.critical_flux)})"
+
+
+class CriticalConstants:
+    """Vectorised ``critical_constant``: C(A, kappa) and its band over an array of A."""
+
+    __slots__ = ("aspect_ratio", "value", "error", "fit_error", "table_error")
+
+    def __init__(self, aspect_ratio, value, error, fit_error, table_error):
+        self.aspect_ratio = aspect_ratio
+        self.value = value
+        self.error = error
+        self.fit_error = fit_error
+        self.table_error = table_error
+
+    def to_dict(self) -> dict:
+        """The five arrays by name."""
+        return {k: getattr(self, k) for k in self.__slots__}
+
+    def __repr__(self) -> str:
+        return f"CriticalConstants(shape={np.shape(self.value)})"

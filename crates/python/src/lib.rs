@@ -1,0 +1,286 @@
+//! `softfuse._core`: the extension module behind the Python package `softfuse`.
+//!
+//! Owns the crossing between Python and softfuse, nothing else: a command's arguments in
+//! and its JSON document out (the commands are softfuse-cli's, run in-process by
+//! [`softfuse_cli::json_of`], so a call answers exactly what `softfuse ... --json`
+//! prints), the one-line errors as Python exceptions, the GIL released while a command
+//! runs and Ctrl-C turned into cancellation of the solve, and the two vectorised
+//! evaluations (`C(A)` and Eq. 5 over arrays), which call softfuse-design directly. The
+//! Python side (`python/softfuse`) builds the arguments and the result objects.
+
+use pyo3::create_exception;
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyBytes;
+use softfuse_cli::{CallError, CallErrorKind};
+use softfuse_design::calc::{self, Design};
+use softfuse_design::report::CriticalConstantReport;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{self, RecvTimeoutError};
+use std::time::Duration;
+
+create_exception!(
+    softfuse,
+    InputError,
+    PyValueError,
+    "Bad input: a value, unit, name or combination softfuse refuses (the CLI's exit code 2)."
+);
+create_exception!(
+    softfuse,
+    SolverError,
+    PyRuntimeError,
+    "A computation that failed: a solve that did not converge, a budget exceeded, a design \
+     the surrogate cannot evaluate (the CLI's exit code 1)."
+);
+
+fn to_py(e: CallError) -> PyErr {
+    match e.kind {
+        CallErrorKind::Input => InputError::new_err(e.message),
+        CallErrorKind::Solver => SolverError::new_err(e.message),
+        CallErrorKind::Output | CallErrorKind::Cancelled => PyRuntimeError::new_err(e.message),
+    }
+}
+
+/// How often a running command lets Python look for a pending Ctrl-C.
+const SIGNAL_POLL: Duration = Duration::from_millis(50);
+
+/// Runs `softfuse ARGS` (which must include `--json`) and returns its JSON document.
+///
+/// The command runs on its own thread with the GIL released; every 50 ms this thread
+/// takes the GIL back to run Python's signal handlers, and a KeyboardInterrupt (or any
+/// exception they raise) cancels the solve, waits for it to stop at its next progress
+/// report and is raised here.
+#[pyfunction]
+fn run_json(py: Python<'_>, args: Vec<String>) -> PyResult<String> {
+    let cancel = Arc::new(AtomicBool::new(false));
+    let (tx, rx) = mpsc::channel();
+    let flag = cancel.clone();
+    let worker = std::thread::Builder::new()
+        .name("softfuse".into())
+        .stack_size(16 << 20)
+        .spawn(move || {
+            let _ = tx.send(softfuse_cli::json_of(args, flag));
+        })
+        .map_err(|e| PyRuntimeError::new_err(format!("cannot start the solver thread: {e}")))?;
+    let mut rx = rx;
+    loop {
+        // The receiver moves into the GIL-free closure and back (it is Send, not Sync).
+        let (back, received) = py.detach(move || {
+            let r = rx.recv_timeout(SIGNAL_POLL);
+            (rx, r)
+        });
+        rx = back;
+        match received {
+            Ok(result) => {
+                let _ = py.detach(|| worker.join());
+                return result.map_err(to_py);
+            }
+            Err(RecvTimeoutError::Timeout) => {
+                if let Err(interrupt) = py.check_signals() {
+                    cancel.store(true, Ordering::Relaxed);
+                    let _ = py.detach(|| worker.join());
+                    return Err(interrupt);
+                }
+            }
+            Err(RecvTimeoutError::Disconnected) => {
+                let _ = py.detach(|| worker.join());
+                return Err(PyRuntimeError::new_err(
+                    "internal error: the solver thread ended without an answer",
+                ));
+            }
+        }
+    }
+}
+
+/// Native-endian `f64`s from a buffer of them (numpy's `tobytes()` of a float64 array).
+fn floats(name: &str, bytes: &[u8]) -> PyResult<Vec<f64>> {
+    if bytes.len() % 8 != 0 {
+        return Err(PyValueError::new_err(format!(
+            "{name}: a buffer of float64 values was expected ({} bytes)",
+            bytes.len()
+        )));
+    }
+    Ok(bytes
+        .chunks_exact(8)
+        .map(|c| f64::from_ne_bytes([c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]]))
+        .collect())
+}
+
+fn to_bytes<'py>(py: Python<'py>, values: &[f64]) -> Bound<'py, PyBytes> {
+    let raw: Vec<u8> = values.iter().flat_map(|v| v.to_ne_bytes()).collect();
+    PyBytes::new(py, &raw)
+}
+
+type Columns<'py> = (
+    Bound<'py, PyBytes>,
+    Bound<'py, PyBytes>,
+    Bound<'py, PyBytes>,
+    Bound<'py, PyBytes>,
+);
+
+/// `C(A, kappa)` with its band over arrays (float64 buffers of equal length; no
+/// compressibility: incompressible). Returns the buffers of the value, the error and its
+/// fit and table parts. The first element the surrogate refuses raises InputError naming
+/// its index.
+#[pyfunction]
+#[pyo3(signature = (aspect, compressibility=None))]
+fn critical_constant_many<'py>(
+    py: Python<'py>,
+    aspect: &[u8],
+    compressibility: Option<&[u8]>,
+) -> PyResult<Columns<'py>> {
+    let a = floats("aspect", aspect)?;
+    let kappa = compressibility
+        .map(|k| floats("compressibility", k))
+        .transpose()?;
+    if kappa.as_ref().is_some_and(|k| k.len() != a.len()) {
+        return Err(PyValueError::new_err(
+            "aspect and compressibility must have the same length",
+        ));
+    }
+    let s = softfuse_design::surrogate::embedded();
+    let out = py.detach(|| -> Result<[Vec<f64>; 4], (usize, String)> {
+        let mut cols: [Vec<f64>; 4] = std::array::from_fn(|_| Vec::with_capacity(a.len()));
+        for (i, &ai) in a.iter().enumerate() {
+            let k = kappa.as_ref().map(|k| k[i]);
+            let c = calc::critical_constant(ai, k, s).map_err(|e| (i, e.to_string()))?;
+            for (col, v) in cols
+                .iter_mut()
+                .zip([c.value, c.error, c.fit_error, c.table_error])
+            {
+                col.push(v);
+            }
+        }
+        Ok(cols)
+    });
+    let [v, e, f, t] = out.map_err(|(i, m)| InputError::new_err(format!("element {i}: {m}")))?;
+    Ok((
+        to_bytes(py, &v),
+        to_bytes(py, &e),
+        to_bytes(py, &f),
+        to_bytes(py, &t),
+    ))
+}
+
+/// Eq. 5 over arrays of designs (SI float64 buffers of equal length): the buffers of the
+/// cutoff flux `Q_c` (m^3/s), its error, the aspect ratio `A` and `C(A, kappa)`. The slab's
+/// bulk response, one for all designs, is given as the CLI takes it (`bulk_modulus="2GPa"`
+/// or `poisson="0.4999"`). The first invalid design raises InputError naming its index.
+#[pyfunction]
+#[pyo3(signature = (radius, depth, gap, modulus, viscosity, bulk_modulus=None, poisson=None))]
+#[allow(clippy::too_many_arguments)]
+fn cutoff_many<'py>(
+    py: Python<'py>,
+    radius: &[u8],
+    depth: &[u8],
+    gap: &[u8],
+    modulus: &[u8],
+    viscosity: &[u8],
+    bulk_modulus: Option<&str>,
+    poisson: Option<&str>,
+) -> PyResult<Columns<'py>> {
+    let inputs = [
+        floats("radius", radius)?,
+        floats("depth", depth)?,
+        floats("gap", gap)?,
+        floats("modulus", modulus)?,
+        floats("viscosity", viscosity)?,
+    ];
+    let n = inputs[0].len();
+    if inputs.iter().any(|x| x.len() != n) {
+        return Err(PyValueError::new_err(
+            "radius, depth, gap, modulus and viscosity must have the same length",
+        ));
+    }
+    if bulk_modulus.is_some() && poisson.is_some() {
+        return Err(InputError::new_err(
+            "the argument '--bulk-modulus <BULK_MODULUS>' cannot be used with '--poisson <POISSON>'",
+        ));
+    }
+    let text = softfuse_design::query::InputText {
+        bulk_modulus,
+        poisson,
+        ..Default::default()
+    };
+    let (query, errors) = softfuse_design::query::parse_inputs(&text);
+    if let Some((_, e)) = errors.into_iter().next() {
+        return Err(InputError::new_err(e.to_string()));
+    }
+    let s = softfuse_design::surrogate::embedded();
+    let out = py.detach(|| -> Result<[Vec<f64>; 4], (usize, String)> {
+        let mut cols: [Vec<f64>; 4] = std::array::from_fn(|_| Vec::with_capacity(n));
+        let [radius, depth, gap, modulus, viscosity] = &inputs;
+        let designs = radius
+            .iter()
+            .zip(depth)
+            .zip(gap)
+            .zip(modulus)
+            .zip(viscosity);
+        for (i, ((((&radius, &depth), &gap), &modulus), &viscosity)) in designs.enumerate() {
+            let design = Design {
+                radius,
+                depth,
+                gap,
+                modulus,
+                viscosity,
+                slab: query.slab,
+            };
+            let c = calc::cutoff(&design, s).map_err(|e| (i, e.to_string()))?;
+            for (col, v) in cols.iter_mut().zip([
+                c.critical_flux,
+                c.critical_flux_error,
+                c.aspect_ratio,
+                c.critical_constant.value,
+            ]) {
+                col.push(v);
+            }
+        }
+        Ok(cols)
+    });
+    let [q, e, a, c] = out.map_err(|(i, m)| InputError::new_err(format!("element {i}: {m}")))?;
+    Ok((
+        to_bytes(py, &q),
+        to_bytes(py, &e),
+        to_bytes(py, &a),
+        to_bytes(py, &c),
+    ))
+}
+
+/// `C(A, kappa)` at one aspect ratio as the JSON object `softfuse qc --json` reports it
+/// (`critical_constant`), with the `aspect_ratio` and `compressibility` it is for.
+#[pyfunction]
+#[pyo3(signature = (aspect, compressibility=None))]
+fn critical_constant_json(aspect: f64, compressibility: Option<f64>) -> PyResult<String> {
+    let s = softfuse_design::surrogate::embedded();
+    let c = calc::critical_constant(aspect, compressibility, s)
+        .map_err(|e| InputError::new_err(e.to_string()))?;
+    let mut json = serde_json::to_value(CriticalConstantReport::new(&c, s))
+        .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+    if let Some(o) = json.as_object_mut() {
+        // The CLI's one spelling of the 2D limit (`AspectRatio` serialises it as "inf").
+        let a = if aspect == f64::INFINITY {
+            serde_json::Value::from("inf")
+        } else {
+            aspect.into()
+        };
+        o.insert("aspect_ratio".into(), a);
+        o.insert(
+            "compressibility".into(),
+            compressibility.unwrap_or(0.0).into(),
+        );
+    }
+    Ok(json.to_string())
+}
+
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(run_json, m)?)?;
+    m.add_function(wrap_pyfunction!(critical_constant_many, m)?)?;
+    m.add_function(wrap_pyfunction!(cutoff_many, m)?)?;
+    m.add_function(wrap_pyfunction!(critical_constant_json, m)?)?;
+    m.add("InputError", m.py().get_type::<InputError>())?;
+    m.add("SolverError", m.py().get_type::<SolverError>())?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

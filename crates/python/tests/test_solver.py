@@ -1,0 +1,89 @@
+"""The solver from Python equals `softfuse fold/branch/profile/simulate/characteristic --json`,
+and its series are numpy arrays."""
+
+import numpy as np
+import pytest
+
+import softfuse
+from conftest import assert_same, cli
+
+
+@pytest.mark.parametrize(
+    "aspect,kwargs,argv",
+    [
+        (8.57, dict(), []),
+        (8.57, dict(mesh="coarse", error=False), ["--mesh", "coarse", "--no-error"]),
+        ("inf", dict(mesh="coarse"), ["--mesh", "coarse"]),
+        (4.0, dict(poisson=0.4999, error=False), ["--poisson", "0.4999", "--no-error"]),
+        (
+            15.0,
+            dict(mesh="coarse", compressibility=1e-4, error=False),
+            ["--mesh", "coarse", "--compressibility", "0.0001", "--no-error"],
+        ),
+    ],
+)
+def test_fold_equals_the_cli(aspect, kwargs, argv):
+    r = softfuse.fold(aspect, **kwargs)
+    a = aspect if isinstance(aspect, str) else repr(float(aspect))
+    assert_same(r.to_dict(), cli("fold", "--aspect", a, *argv))
+    assert r.c_crit > 1.0
+    if kwargs.get("error", True):
+        assert r.c_err > 0
+
+
+def test_fold_with_timing_reports_the_phases():
+    r = softfuse.fold(8.57, mesh="coarse", error=False, timing=True)
+    assert r.timing.factorisation_s >= 0 and r.timing.continuation_s > 0
+
+
+def test_branch_equals_the_cli_and_its_points_are_arrays():
+    r = softfuse.branch(8.57, mesh="coarse", max_bulge=0.7)
+    assert_same(r.to_dict(), cli("branch", "--aspect", "8.57", "--mesh", "coarse",
+                                 "--max-bulge", "0.7"))
+    pts = r.points
+    assert isinstance(pts, softfuse.Table) and len(pts) > 5
+    assert isinstance(pts.beta, np.ndarray) and pts.beta.dtype == np.float64
+    # The branch rises in the bulge height, and its fold is the largest F traced.
+    assert np.all(np.diff(pts.beta) > 0)
+    assert r.fold.f_crit >= pts.F.max() * (1 - 1e-9)
+    assert pts[0].beta == pts.beta[0]
+
+
+def test_profile_equals_the_cli():
+    r = softfuse.profile(preset="pnas-small", flux="20mL/min", mesh="coarse")
+    assert_same(r.to_dict(), cli("profile", "--preset", "pnas-small", "--flux", "20mL/min",
+                                 "--mesh", "coarse"))
+
+
+def test_simulate_in_design_units_equals_the_cli():
+    r = softfuse.simulate(preset="pnas-small", flux_ratio=2.0, mesh="coarse")
+    assert_same(r.to_dict(), cli("simulate", "--preset", "pnas-small", "--flux-ratio", "2.0",
+                                 "--mesh", "coarse"))
+    s = r.run.samples
+    assert isinstance(s.time, np.ndarray) and len(s) > 10
+    assert r.run.outcome.kind == "choked"
+    # The series is the run's: time increases, the injected volume is Q t.
+    assert np.all(np.diff(s.time) > 0)
+    assert np.allclose(s.injected, r.run.flux * s.time, rtol=1e-9, atol=0.0)
+
+
+def test_simulate_scaled_and_with_a_pressure_drop_equal_the_cli():
+    r = softfuse.simulate(aspect=8.57, fsi_parameter=5.0, scaled_end_time=0.01, mesh="coarse")
+    assert_same(r.to_dict(), cli("simulate", "--aspect", "8.57", "--fsi-parameter", "5.0",
+                                 "--scaled-end-time", "0.01", "--mesh", "coarse"))
+    r = softfuse.simulate(preset="pnas-small", pressure_drop="500Pa", end_time=0.5,
+                          mesh="coarse")
+    assert_same(r.to_dict(), cli("simulate", "--preset", "pnas-small", "--pressure-drop",
+                                 "500Pa", "--end-time", "0.5s", "--mesh", "coarse"))
+
+
+def test_characteristic_equals_the_cli():
+    r = softfuse.characteristic(preset="pnas-small", ratios=[1.5, 3.0], flux="60mL/min",
+                                mesh="coarse")
+    assert_same(r.to_dict(), cli("characteristic", "--preset", "pnas-small", "--ratios",
+                                 "1.5,3.0", "--flux", "60mL/min", "--mesh", "coarse"))
+    p = r.curve.points
+    assert len(p) == 3 and np.all(np.isfinite(p.choke_time))
+    # Higher overloads choke sooner.
+    order = np.argsort(p.flux_ratio)
+    assert np.all(np.diff(p.choke_time[order]) < 0)
