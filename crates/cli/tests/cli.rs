@@ -586,7 +586,8 @@ fn no_false_steady_states() {
 }
 
 /// Issue 17, item 3 (part): out of memory is said in words with the size and a remedy,
-/// never as a debug-formatted error (the address space capped at 150 MB with ulimit).
+/// never as a debug-formatted error (the address space capped at 80 MB with ulimit; the
+/// lean assembly solves this mesh in 150 MB).
 #[test]
 fn out_of_memory_is_said_in_words() {
     let bin = assert_cmd::cargo::cargo_bin!("softfuse");
@@ -594,7 +595,7 @@ fn out_of_memory_is_said_in_words() {
         .args([
             "-c",
             &format!(
-                "ulimit -v 150000; exec '{}' fold --aspect 8.57 --mesh xfine --no-error",
+                "ulimit -v 80000; exec '{}' fold --aspect 8.57 --mesh xfine --no-error",
                 bin.display()
             ),
         ])

@@ -168,6 +168,9 @@ impl SurfaceCoupling {
     }
 
     /// Jacobian `H = dh/dw` (dense, `n x n`): `H_ij = -3 int omega g^-4 phi_j Phi_i ds`.
+    /// (The reference [`compliance_times_load_jacobian`](Self::compliance_times_load_jacobian)
+    /// is tested against.)
+    #[cfg(test)]
     pub(crate) fn load_jacobian(&self, w: &[f64]) -> Mat<f64> {
         let n = self.nodes.len();
         let mut jac = Mat::<f64>::zeros(n, n);
@@ -192,6 +195,88 @@ impl SurfaceCoupling {
             }
         }
         jac
+    }
+
+    /// `H v` (`H = dh/dw`) in `O(n)`, from the same structure as
+    /// [`compliance_times_load_jacobian`](Self::compliance_times_load_jacobian): each
+    /// element's 3 x 3 block, plus `moment[i]` times the sum of `T_j v_j` over the columns
+    /// `j` of the elements beyond node `i`.
+    pub(crate) fn load_jacobian_times(&self, w: &[f64], v: &[f64]) -> Vec<f64> {
+        let n_el = self.n_elements();
+        let mut out = vec![0.0; self.nodes.len()];
+        let mut tv = vec![0.0; n_el + 1];
+        for e in 0..n_el {
+            for q in 0..self.basis.len() {
+                let g = self.gap_at(w, e, q);
+                let c = -3.0 * self.weight[e][q] / (g * g * g * g);
+                let phi_v: f64 = (0..3).map(|a| self.basis[q][a] * v[2 * e + a]).sum();
+                tv[e] += c * phi_v;
+                for b in 0..3 {
+                    out[2 * e + b] += c * phi_v * self.partial[e][q][b];
+                }
+            }
+        }
+        for e in (0..n_el).rev() {
+            tv[e] += tv[e + 1];
+        }
+        for (i, o) in out.iter_mut().enumerate() {
+            *o += self.moment[i] * tv[(i / 2 + 1).min(n_el)];
+        }
+        out
+    }
+
+    /// `K H` for a dense `n x n` matrix `k` (the surface compliance), `H = dh/dw`, in
+    /// `O(n^2)` instead of the `O(n^3)` product: `H` is each element's 3 x 3 block (rows and
+    /// columns of its nodes) plus, in column `j` of element `e`, `moment[i] * T_j` for every
+    /// `i < 2e` (`T_j = -3 int_e omega g^-4 phi_j`), so `(K H)[:, j]` is `k`'s three columns
+    /// of the element times the block plus `T_j` times the prefix sum
+    /// `S[:, 2e] = sum_{i < 2e} k[:, i] moment[i]`.
+    pub(crate) fn compliance_times_load_jacobian(&self, k: &Mat<f64>, w: &[f64]) -> Mat<f64> {
+        let n = self.nodes.len();
+        // prefix[m] = sum_{i < m} k[:, i] moment[i], for the even m = 2e that are used.
+        let mut prefix = Mat::<f64>::zeros(n, self.n_elements() + 1);
+        let mut running = vec![0.0; n];
+        for m in 0..n {
+            if m % 2 == 0 {
+                let col = prefix.col_as_slice_mut(m / 2);
+                col.copy_from_slice(&running);
+            }
+            let (km, c) = (k.col_as_slice(m), self.moment[m]);
+            for (r, v) in running.iter_mut().zip(km) {
+                *r += v * c;
+            }
+        }
+        let mut out = Mat::<f64>::zeros(n, n);
+        for e in 0..self.n_elements() {
+            let mut total = [0.0; 3];
+            let mut block = [[0.0; 3]; 3]; // block[b][a]: row 2e + b, column 2e + a
+            for q in 0..self.basis.len() {
+                let g = self.gap_at(w, e, q);
+                let c = -3.0 * self.weight[e][q] / (g * g * g * g);
+                for a in 0..3 {
+                    let d = c * self.basis[q][a];
+                    total[a] += d;
+                    for (b, row) in block.iter_mut().enumerate() {
+                        row[a] += d * self.partial[e][q][b];
+                    }
+                }
+            }
+            for a in 0..3 {
+                let j = 2 * e + a;
+                let (k0, k1, k2) = (
+                    k.col_as_slice(2 * e),
+                    k.col_as_slice(2 * e + 1),
+                    k.col_as_slice(2 * e + 2),
+                );
+                let p = prefix.col_as_slice(e);
+                let (b0, b1, b2, t) = (block[0][a], block[1][a], block[2][a], total[a]);
+                let col = out.col_as_slice_mut(j);
+                for r in 0..n {
+                    col[r] += k0[r] * b0 + k1[r] * b1 + k2[r] * b2 + p[r] * t;
+                }
+            }
+        }
+        out
     }
 }
 

@@ -170,12 +170,14 @@ pub struct App {
 impl App {
     /// The app on the paper's small water device (`pnas-small`), forward Q_c.
     ///
-    /// Verification solves on the coarse and the default mesh and reports the default
-    /// mesh's C(A) with `|C_coarse - C_default|` as its error bar (a bound at the observed
-    /// orders). `softfuse verify` goes one mesh finer (default and fine), but the fine
-    /// mesh's sparse LU peaks near 300 MB at A = 15, three times the TUI's memory budget.
+    /// Verification and time runs solve on the meshes `softfuse verify` uses: the
+    /// default mesh, with the error bar from the fine one (`fold_with_error`'s rule), so
+    /// the TUI and the CLI report the same numbers. (Until the factorisation and its
+    /// assembly became lean, the fine mesh peaked near 300 MB at A = 15 and the TUI went
+    /// one mesh coarser.) The live profile stays on the coarse mesh: it is redrawn at every
+    /// edit.
     pub fn new() -> Self {
-        Self::with_meshes(MeshSpec::coarse(), MeshSpec::coarse())
+        Self::with_meshes(MeshSpec::default_mesh(), MeshSpec::coarse())
     }
 
     /// As [`new`](Self::new), with the verification and profile meshes chosen (tests use

@@ -32,20 +32,54 @@ pub(super) enum Factor {
     },
 }
 
-/// The `L B L^T` factor of the symmetric matrix given by `triplets` (both triangles).
+/// The lower triangle of the symmetric operator as a compressed sparse matrix; the
+/// triplets (with their duplicates) are freed as soon as it exists.
+fn lower_matrix(
+    n: usize,
+    lower: Vec<Triplet<usize, usize, f64>>,
+) -> Result<SparseColMat<usize, f64>, String> {
+    let matrix = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &lower)
+        .map_err(|e| format!("{e:?}"))?;
+    drop(lower);
+    Ok(matrix)
+}
+
+/// Calls `f(row, col, value)` for every stored entry of the lower triangle `lower`.
+fn for_each_lower(lower: &SparseColMat<usize, f64>, mut f: impl FnMut(usize, usize, f64)) {
+    for j in 0..lower.ncols() {
+        let rows = lower.symbolic().row_idx_of_col_raw(j);
+        for (&i, &v) in rows.iter().zip(lower.val_of_col(j)) {
+            f(i, j, v);
+        }
+    }
+}
+
+/// faer's sparse LU of the whole symmetric matrix, rebuilt from its lower triangle.
+fn lu_factor(lower: &SparseColMat<usize, f64>) -> Result<Factor, String> {
+    let n = lower.nrows();
+    let mut full = Vec::new();
+    full.try_reserve_exact(2 * lower.compute_nnz())
+        .map_err(|_| "OutOfMemory".to_string())?;
+    for_each_lower(lower, |i, j, v| {
+        full.push(Triplet::new(i, j, v));
+        if i != j {
+            full.push(Triplet::new(j, i, v));
+        }
+    });
+    let matrix = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &full)
+        .map_err(|e| format!("{e:?}"))?;
+    drop(full);
+    Ok(Factor::Lu(matrix.sp_lu().map_err(|e| format!("{e:?}"))?))
+}
+
+/// The `L B L^T` factor of the symmetric matrix whose lower triangle is `matrix`.
 /// Errors are faer's, debug-formatted (the caller words out-of-memory).
-fn lblt_factor(n: usize, triplets: &[Triplet<usize, usize, f64>]) -> Result<Factor, String> {
+fn lblt_factor(matrix: &SparseColMat<usize, f64>) -> Result<Factor, String> {
     use faer::dyn_stack::{MemBuffer, MemStack};
     use faer::sparse::linalg::cholesky::{
         CholeskySymbolicParams, SymmetricOrdering, factorize_symbolic_cholesky,
     };
-    let mut lower = Vec::new();
-    lower
-        .try_reserve_exact(triplets.len() / 2 + n)
-        .map_err(|_| "OutOfMemory".to_string())?;
-    lower.extend(triplets.iter().filter(|t| t.row >= t.col).copied());
-    let matrix = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &lower)
-        .map_err(|e| format!("{e:?}"))?;
+    let n = matrix.nrows();
     // Supernodal always: its Bunch–Kaufman pivoting handles the zero pressure diagonal,
     // which the simplicial LDL^T (no pivoting) cannot.
     let symbolic = factorize_symbolic_cholesky(
@@ -98,8 +132,10 @@ fn lblt_factor(n: usize, triplets: &[Triplet<usize, usize, f64>]) -> Result<Fact
 
 impl Factor {
     /// Backward error of one solve, `|A x - b|_inf / (|A|_inf |x|_inf + |b|_inf)` for a
-    /// fixed right-hand side (infinite if anything is not finite).
-    fn residual(&self, triplets: &[Triplet<usize, usize, f64>], n: usize) -> f64 {
+    /// fixed right-hand side (infinite if anything is not finite), `A` the symmetric
+    /// matrix whose lower triangle is `lower`.
+    fn residual(&self, lower: &SparseColMat<usize, f64>) -> f64 {
+        let n = lower.nrows();
         let b: Vec<f64> = (0..n).map(|i| 1.0 + (i % 7) as f64 / 7.0).collect();
         let mut x = Mat::<f64>::zeros(n, 1);
         for (i, v) in b.iter().enumerate() {
@@ -108,10 +144,14 @@ impl Factor {
         self.solve_in_place(x.as_mut());
         let mut r: Vec<f64> = b.iter().map(|v| -v).collect();
         let mut row_sum = vec![0.0; n];
-        for t in triplets {
-            r[t.row] += t.val * x[(t.col, 0)];
-            row_sum[t.row] += t.val.abs();
-        }
+        for_each_lower(lower, |i, j, v| {
+            r[i] += v * x[(j, 0)];
+            row_sum[i] += v.abs();
+            if i != j {
+                r[j] += v * x[(i, 0)];
+                row_sum[j] += v.abs();
+            }
+        });
         let norm = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         let x_norm = (0..n).fold(0.0f64, |m, i| m.max(x[(i, 0)].abs()));
         let e = norm(&r) / (norm(&row_sum) * x_norm + norm(&b));
@@ -146,28 +186,24 @@ impl Factor {
     }
 }
 
-/// The factor of the symmetric matrix given by `triplets` (both triangles) by `kind`. An
-/// `L B L^T` whose pivoting, confined to supernodes, leaves one solve's backward error
-/// above 1e-10 gives way to the LU (full partial pivoting). Errors are faer's,
-/// debug-formatted (the caller words out-of-memory).
+/// The factor by `kind` of the symmetric matrix whose lower triangle `lower` gives
+/// (duplicates summed). An `L B L^T` whose pivoting, confined to supernodes, leaves one
+/// solve's backward error above 1e-10 gives way to the LU (full partial pivoting). Errors
+/// are faer's, debug-formatted (the caller words out-of-memory).
 pub(super) fn factorise(
     kind: Factorisation,
     n: usize,
-    triplets: &[Triplet<usize, usize, f64>],
+    lower: Vec<Triplet<usize, usize, f64>>,
 ) -> Result<Factor, String> {
-    let lu = || -> Result<Factor, String> {
-        let matrix = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, triplets)
-            .map_err(|e| format!("{e:?}"))?;
-        Ok(Factor::Lu(matrix.sp_lu().map_err(|e| format!("{e:?}"))?))
-    };
+    let matrix = lower_matrix(n, lower)?;
     match kind {
-        Factorisation::Lu => lu(),
+        Factorisation::Lu => lu_factor(&matrix),
         Factorisation::Lblt => {
-            let f = lblt_factor(n, triplets)?;
-            if f.residual(triplets, n) <= 1e-10 {
+            let f = lblt_factor(&matrix)?;
+            if f.residual(&matrix) <= 1e-10 {
                 Ok(f)
             } else {
-                lu()
+                lu_factor(&matrix)
             }
         }
     }

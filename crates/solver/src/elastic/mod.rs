@@ -171,14 +171,18 @@ impl SlabOperator {
             }
         }
 
-        // Every element entry at most: the one large allocation of the assembly, made
-        // fallibly (out of memory is an error with the size, not an abort).
-        let mut triplets: Vec<Triplet<usize, usize, f64>> = Vec::new();
-        triplets.try_reserve_exact(ns * nz * 22 * 22).map_err(|_| {
-            SolverError::Factorisation(format!(
-                "out of memory for {n_free} unknowns: take a coarser --mesh (or a smaller A)"
-            ))
-        })?;
+        // The operator is symmetric and both factorisations read its lower triangle only,
+        // so only that is assembled: every element's lower entries at most (22 * 23 / 2),
+        // the one large allocation of the assembly, made fallibly (out of memory is an
+        // error with the size, not an abort).
+        let mut lower: Vec<Triplet<usize, usize, f64>> = Vec::new();
+        lower
+            .try_reserve_exact(ns * nz * (22 * 23 / 2))
+            .map_err(|_| {
+                SolverError::Factorisation(format!(
+                    "out of memory for {n_free} unknowns: take a coarser --mesh (or a smaller A)"
+                ))
+            })?;
         let mut constrained_coupling = Vec::new();
         let kernel = ElementKernel::new(axisymmetric, slab.inverse_lame_ratio());
         let mut local = [[0.0; 22]; 22];
@@ -198,7 +202,8 @@ impl SlabOperator {
                             continue;
                         }
                         match free_index[gb] {
-                            Some(col) => triplets.push(Triplet::new(row, col, v)),
+                            Some(col) if row >= col => lower.push(Triplet::new(row, col, v)),
+                            Some(_) => {}
                             None => constrained_coupling.push((row, gb, v)),
                         }
                     }
@@ -216,7 +221,7 @@ impl SlabOperator {
                 what
             })
         };
-        let factor = factorise(kind, n_free, &triplets).map_err(failed)?;
+        let factor = factorise(kind, n_free, lower).map_err(failed)?;
         Ok(Self {
             mesh,
             s_nodes,
@@ -403,10 +408,10 @@ impl SlabOperator {
             .filter_map(|i| self.free_index[2 * i + 1].map(|f| (i, f)))
             .collect();
         let threads = rayon::current_num_threads().clamp(1, 8);
-        // Keep each batch's right-hand sides under ~16 MiB (one batch per worker is alive
+        // Keep each batch's right-hand sides under ~4 MiB (one batch per worker is alive
         // at once): the dense right-hand sides, not the factor, set the peak memory of
-        // long cells.
-        let max_batch = (2 * 1024 * 1024 / self.n_free.max(1)).clamp(1, 256);
+        // long cells, and beyond a few dozen columns a wider batch is no faster.
+        let max_batch = (512 * 1024 / self.n_free.max(1)).clamp(1, 256);
         let per_thread = surface.len().div_ceil(threads).clamp(1, max_batch);
         let columns: Vec<Vec<(usize, Vec<f64>)>> = surface
             .par_chunks(per_thread)

@@ -89,7 +89,7 @@ impl<'a> Continuation<'a> {
                 .map(|(w, t)| w + self.step * t)
                 .collect();
             let f_guess = base.flux + self.step * base.tangent_f;
-            match p.solve_at_node(node, tau, &guess, f_guess) {
+            match p.solve_at_node_from(node, tau, &guess, f_guess, Some(&base)) {
                 Ok(next) => {
                     if !self.fold_found && base.tangent_f > 0.0 && next.tangent_f <= 0.0 {
                         self.pending_fold = Some(self.locate_fold(&base, &next)?);
@@ -132,6 +132,7 @@ impl<'a> Continuation<'a> {
             b.clone()
         };
         let mut side = 0i8;
+        let mut last = b.clone();
         for _ in 0..100 {
             if (tb - ta).abs() < p.settings.fold_tolerance * tb.abs().max(1.0) {
                 break;
@@ -144,8 +145,11 @@ impl<'a> Continuation<'a> {
             let x = (t - t0) / (t1 - t0);
             let guess: Vec<f64> = wa.iter().zip(&wb).map(|(u, v)| u + x * (v - u)).collect();
             let f_guess = flux_a + x * (flux_b - flux_a);
-            let mid = p.solve_at_node(node, t, &guess, f_guess)?;
+            // The chord matrix of the last point solved (the nearest, as the bracket
+            // closes).
+            let mid = p.solve_at_node_from(node, t, &guess, f_guess, Some(&last))?;
             let fm = mid.tangent_f;
+            last = mid.clone();
             if fm.abs() < best.tangent_f.abs() {
                 best = mid.clone();
             }

@@ -197,6 +197,9 @@ struct Solved {
     tangent_w: Vec<f64>,
     /// `dF/dtau`, `tau = -w[node]`.
     tangent_f: f64,
+    /// LU of the bordered Jacobian at this point (the tangent's): the chord matrix of the
+    /// next corrector at the same node.
+    jacobian_lu: std::sync::Arc<faer::linalg::solvers::PartialPivLu<f64>>,
 }
 
 impl SteadyProblem {

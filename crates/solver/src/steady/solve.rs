@@ -4,17 +4,28 @@
 
 use super::*;
 
+/// Most chord iterations a corrector tries before Newton takes over.
+const MAX_CHORD_ITERATIONS: usize = 40;
+/// Most refinements of a tangent on a nearby point's factorisation.
+const MAX_REFINEMENTS: usize = 40;
+
+use faer::linalg::solvers::PartialPivLu;
+use std::sync::Arc;
+
 impl SteadyProblem {
-    /// `J = I - F K dh/dw` (dense `n x n`).
+    /// `J = I - F K dh/dw` (dense `n x n`; `K dh/dw` in `O(n^2)` from the structure of
+    /// `dh/dw`, see `SurfaceCoupling::compliance_times_load_jacobian`).
     pub(super) fn jacobian(&self, w: &[f64], flux: f64) -> Mat<f64> {
-        let hjac = self.coupling.load_jacobian(w);
-        let kh = &self.compliance * &hjac;
-        let n = w.len();
-        Mat::from_fn(
-            n,
-            n,
-            |i, j| if i == j { 1.0 } else { 0.0 } - flux * kh[(i, j)],
-        )
+        let mut jac = self
+            .coupling
+            .compliance_times_load_jacobian(&self.compliance, w);
+        for j in 0..w.len() {
+            for v in jac.col_as_slice_mut(j) {
+                *v *= -flux;
+            }
+            jac[(j, j)] += 1.0;
+        }
+        jac
     }
 
     pub(super) fn tolerance(&self, w: &[f64]) -> f64 {
@@ -114,9 +125,33 @@ impl SteadyProblem {
         w0: &[f64],
         f0: f64,
     ) -> Result<Solved, SolverError> {
+        self.solve_at_node_from(node, tau, w0, f0, None)
+    }
+
+    /// [`solve_at_node`](Self::solve_at_node), first by chord iterations with the bordered
+    /// Jacobian of `near` (a converged point at the same node, e.g. the last branch point):
+    /// each costs two `O(n^2)` products instead of a new `O(n^3)` factorisation. While the
+    /// residual falls by at least half per iteration they continue; otherwise, or after
+    /// [`MAX_CHORD_ITERATIONS`], Newton goes on from the best iterate. Either way the point
+    /// is accepted only at the Newton tolerance, and its tangent comes from the exact
+    /// Jacobian there, so the result is Newton's to within that tolerance.
+    pub(super) fn solve_at_node_from(
+        &self,
+        node: usize,
+        tau: f64,
+        w0: &[f64],
+        f0: f64,
+        near: Option<&Solved>,
+    ) -> Result<Solved, SolverError> {
         let n = w0.len();
         let mut w = w0.to_vec();
         let mut flux = f0;
+        let mut chord: Option<Arc<PartialPivLu<f64>>> = near
+            .filter(|p| p.node == node)
+            .map(|p| p.jacobian_lu.clone());
+        if let Some(lu) = &chord {
+            (w, flux) = self.chord_iterations(node, tau, w, flux, lu);
+        }
         let mut residual = f64::INFINITY;
         for it in 0..self.settings.max_newton_iterations {
             let resp = self
@@ -128,14 +163,23 @@ impl SteadyProblem {
             let r: Vec<f64> = w.iter().zip(&resp).map(|(wi, ri)| wi - flux * ri).collect();
             let c = w[node] + tau;
             residual = r.iter().fold(c.abs(), |m, v| m.max(v.abs()));
-            let m = self.bordered(&w, flux, &resp, node);
-            let lu = m.partial_piv_lu();
             if residual < self.tolerance(&w) {
-                let mut t = Mat::<f64>::zeros(n + 1, 1);
-                t[(n, 0)] = -1.0;
-                lu.solve_in_place(t.as_mut());
-                let tangent_w: Vec<f64> = (0..n).map(|i| t[(i, 0)]).collect();
-                let tangent_f = t[(n, 0)];
+                // The tangent: by iterative refinement on the chord matrix when that
+                // converges, else from the exact factorisation here.
+                let (t, lu) = match chord
+                    .as_ref()
+                    .and_then(|lu| Some((self.refined_tangent(lu, &w, flux, &resp, node)?, lu)))
+                {
+                    Some((t, lu)) => (t, lu.clone()),
+                    None => {
+                        let lu = Arc::new(self.bordered(&w, flux, &resp, node).partial_piv_lu());
+                        let mut t = Mat::<f64>::zeros(n + 1, 1);
+                        t[(n, 0)] = -1.0;
+                        lu.solve_in_place(t.as_mut());
+                        ((0..=n).map(|i| t[(i, 0)]).collect(), lu)
+                    }
+                };
+                let tangent_f = t[n];
                 if !tangent_f.is_finite() {
                     break;
                 }
@@ -143,15 +187,18 @@ impl SteadyProblem {
                     w,
                     flux,
                     node,
-                    tangent_w,
+                    tangent_w: t[..n].to_vec(),
                     tangent_f,
+                    jacobian_lu: lu,
                 });
             }
             if !residual.is_finite() || residual > 1e6 {
                 break;
             }
+            let lu = Arc::new(self.bordered(&w, flux, &resp, node).partial_piv_lu());
             let mut rhs = Mat::from_fn(n + 1, 1, |i, _| if i < n { -r[i] } else { -c });
             lu.solve_in_place(rhs.as_mut());
+            chord = Some(lu);
             let delta: Vec<f64> = (0..n).map(|i| rhs[(i, 0)]).collect();
             let df = rhs[(n, 0)];
             let Some((next, lambda)) = self.damped_update(&w, &delta) else {
@@ -171,5 +218,169 @@ impl SteadyProblem {
             residual,
             iterations: self.settings.max_newton_iterations,
         })
+    }
+
+    /// `K v` (dense matrix-vector product).
+    fn compliance_times(&self, v: &[f64]) -> Vec<f64> {
+        let mut out = vec![0.0; v.len()];
+        for (j, &vj) in v.iter().enumerate() {
+            for (o, k) in out.iter_mut().zip(self.compliance.col_as_slice(j)) {
+                *o += k * vj;
+            }
+        }
+        out
+    }
+
+    /// The tangent `d(w, F)/dtau` at a converged point, solving the bordered system
+    /// `B t = (0, -1)` by iterative refinement on the factorised `lu` of a nearby point's
+    /// `B`, each refinement a product with the exact `B` in `O(n^2)` (`K (H x)`, with `H x`
+    /// in `O(n)`). `None` when the corrections do not halve each time or do not fall below
+    /// 1e-12 of the tangent within [`MAX_REFINEMENTS`] (the caller then factorises `B`).
+    fn refined_tangent(
+        &self,
+        lu: &PartialPivLu<f64>,
+        w: &[f64],
+        flux: f64,
+        resp: &[f64],
+        node: usize,
+    ) -> Option<Vec<f64>> {
+        let n = w.len();
+        let rhs = |i: usize| if i == n { -1.0 } else { 0.0 };
+        let mut x = Mat::from_fn(n + 1, 1, |i, _| rhs(i));
+        lu.solve_in_place(x.as_mut());
+        let mut last = f64::INFINITY;
+        for _ in 0..MAX_REFINEMENTS {
+            let xw: Vec<f64> = (0..n).map(|i| x[(i, 0)]).collect();
+            let xf = x[(n, 0)];
+            let khx = self.compliance_times(&self.coupling.load_jacobian_times(w, &xw));
+            // r = b - B x, B = [[I - F K H, -resp], [e_node^T, 0]].
+            let mut r = Mat::from_fn(n + 1, 1, |i, _| {
+                if i < n {
+                    rhs(i) - (xw[i] - flux * khx[i] - resp[i] * xf)
+                } else {
+                    rhs(n) - xw[node]
+                }
+            });
+            lu.solve_in_place(r.as_mut());
+            let (dx, xn) = (0..=n).fold((0.0f64, 0.0f64), |(d, m), i| {
+                (d.max(r[(i, 0)].abs()), m.max(x[(i, 0)].abs()))
+            });
+            if !(dx.is_finite() && dx <= 0.9 * last) {
+                return None;
+            }
+            for i in 0..=n {
+                x[(i, 0)] += r[(i, 0)];
+            }
+            if dx <= 1e-12 * xn {
+                return Some((0..=n).map(|i| x[(i, 0)]).collect());
+            }
+            last = dx;
+        }
+        None
+    }
+
+    /// Chord iterations on `R(w, F) = 0, w[node] = -tau` with the fixed factorised
+    /// bordered Jacobian `lu`, from `(w, flux)`: the best iterate, converged or not.
+    fn chord_iterations(
+        &self,
+        node: usize,
+        tau: f64,
+        mut w: Vec<f64>,
+        mut flux: f64,
+        lu: &PartialPivLu<f64>,
+    ) -> (Vec<f64>, f64) {
+        let n = w.len();
+        let mut best: Option<(Vec<f64>, f64, f64)> = None;
+        for _ in 0..MAX_CHORD_ITERATIONS {
+            let Some(resp) = self.response_per_flux(&w) else {
+                break;
+            };
+            let c = w[node] + tau;
+            let mut rhs = Mat::from_fn(
+                n + 1,
+                1,
+                |i, _| {
+                    if i < n { flux * resp[i] - w[i] } else { -c }
+                },
+            );
+            let residual = (0..=n).fold(0.0f64, |m, i| m.max(rhs[(i, 0)].abs()));
+            if !residual.is_finite() {
+                break;
+            }
+            match &best {
+                Some((_, _, r)) if residual > 0.7 * r => break, // not contracting
+                _ => best = Some((w.clone(), flux, residual)),
+            }
+            if residual < self.tolerance(&w) {
+                break;
+            }
+            lu.solve_in_place(rhs.as_mut());
+            let delta: Vec<f64> = (0..n).map(|i| rhs[(i, 0)]).collect();
+            let Some((next, lambda)) = self.damped_update(&w, &delta) else {
+                break;
+            };
+            w = next;
+            flux += lambda * rhs[(n, 0)];
+        }
+        match best {
+            Some((w, flux, _)) => (w, flux),
+            None => (w, flux),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::{Geometry, MeshSpec};
+
+    /// The `O(n^2)` product `K dh/dw` is the dense product of the compliance with the
+    /// Jacobian, which is the central difference of the load, on a deformed state of the
+    /// cell and of the 2D layer.
+    #[test]
+    fn the_structured_jacobian_product_is_the_dense_one_and_the_load_derivative() {
+        for (geometry, flux) in [
+            (Geometry::axisymmetric(8.57).unwrap(), 10.0),
+            (Geometry::axisymmetric(200.0).unwrap(), 200.0),
+            (Geometry::boundary_layer(8.0).unwrap(), 1.0),
+        ] {
+            let p = SteadyProblem::new(geometry, MeshSpec::coarse()).unwrap();
+            let w = p.solve_at_flux(flux, None).unwrap().deflection;
+            assert!(w.iter().any(|v| v.abs() > 0.1), "a deformed state");
+            let jac = p.coupling.load_jacobian(&w);
+            let dense = &p.compliance * &jac;
+            let fast = p.coupling.compliance_times_load_jacobian(&p.compliance, &w);
+            let n = w.len();
+            let scale = (0..n)
+                .flat_map(|j| (0..n).map(move |i| (i, j)))
+                .fold(0.0f64, |m, (i, j)| m.max(dense[(i, j)].abs()));
+            let diff = (0..n)
+                .flat_map(|j| (0..n).map(move |i| (i, j)))
+                .fold(0.0f64, |m, (i, j)| {
+                    m.max((dense[(i, j)] - fast[(i, j)]).abs())
+                });
+            assert!(diff <= 1e-13 * scale, "{geometry:?}: {:.2e}", diff / scale);
+            // The Jacobian itself against central differences of the load, column by column.
+            let h = 1e-6;
+            let mut worst = 0.0f64;
+            let jac_scale = (0..n)
+                .flat_map(|j| (0..n).map(move |i| (i, j)))
+                .fold(0.0f64, |m, (i, j)| m.max(jac[(i, j)].abs()));
+            for j in (0..n).step_by(7) {
+                let (mut up, mut down) = (w.clone(), w.clone());
+                up[j] += h;
+                down[j] -= h;
+                let hu = p.coupling.load_per_flux(&up).unwrap();
+                let hd = p.coupling.load_per_flux(&down).unwrap();
+                for i in 0..n {
+                    worst = worst.max(((hu[i] - hd[i]) / (2.0 * h) - jac[(i, j)]).abs());
+                }
+            }
+            assert!(
+                worst <= 1e-6 * jac_scale,
+                "{geometry:?}: {:.2e}",
+                worst / jac_scale
+            );
+        }
     }
 }
