@@ -34,6 +34,25 @@ use crate::error::SolverError;
 use crate::mesh::Mesh;
 use std::sync::atomic::{AtomicU64, Ordering};
 
+/// Large blocks straight from the operating system and back: glibc's `M_MMAP_THRESHOLD`
+/// fixed at 1 MiB instead of its dynamic default. A solve frees and reallocates buffers
+/// of one to a few MiB (right-hand-side batches, dense Newton matrices, faer's scratch),
+/// which the dynamic threshold keeps in the heap after the first free, so the resident
+/// memory stayed at about twice what a solve holds. Measured (`/usr/bin/time -v`, medians
+/// of 7): `fold --aspect 8.57` with its error bar, peak RSS 71 MB -> 37 MB; `fold
+/// --aspect 200 --no-error`, 132 MB -> 45 MB; for up to ~15 % more time at large A (fresh
+/// pages for every large block). For binaries to call first thing (the CLI and the TUI);
+/// a library embedded in another process (the Python module) leaves its host's allocator
+/// alone. Elsewhere than glibc it does nothing.
+pub fn return_large_blocks_to_the_system() {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    // SAFETY: mallopt only sets an allocator parameter; binaries call it before any
+    // thread exists.
+    unsafe {
+        libc::mallopt(libc::M_MMAP_THRESHOLD, 1 << 20);
+    }
+}
+
 /// The estimated cost of a fold on one mesh.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Resources {

@@ -231,23 +231,37 @@ impl SurfaceCoupling {
     /// `i < 2e` (`T_j = -3 int_e omega g^-4 phi_j`), so `(K H)[:, j]` is `k`'s three columns
     /// of the element times the block plus `T_j` times the prefix sum
     /// `S[:, 2e] = sum_{i < 2e} k[:, i] moment[i]`.
+    #[cfg(test)]
     pub(crate) fn compliance_times_load_jacobian(&self, k: &Mat<f64>, w: &[f64]) -> Mat<f64> {
         let n = self.nodes.len();
-        // prefix[m] = sum_{i < m} k[:, i] moment[i], for the even m = 2e that are used.
-        let mut prefix = Mat::<f64>::zeros(n, self.n_elements() + 1);
-        let mut running = vec![0.0; n];
-        for m in 0..n {
-            if m % 2 == 0 {
-                let col = prefix.col_as_slice_mut(m / 2);
-                col.copy_from_slice(&running);
-            }
-            let (km, c) = (k.col_as_slice(m), self.moment[m]);
-            for (r, v) in running.iter_mut().zip(km) {
-                *r += v * c;
-            }
-        }
         let mut out = Mat::<f64>::zeros(n, n);
+        self.add_compliance_times_load_jacobian(k, w, 1.0, out.as_mut());
+        out
+    }
+
+    /// `out += scale K H` (see
+    /// [`compliance_times_load_jacobian`](Self::compliance_times_load_jacobian)), written
+    /// into the first `n` rows and columns of `out` with `O(n)` scratch: the prefix sum is
+    /// carried along the elements, which come in order.
+    pub(crate) fn add_compliance_times_load_jacobian(
+        &self,
+        k: &Mat<f64>,
+        w: &[f64],
+        scale: f64,
+        mut out: faer::MatMut<'_, f64>,
+    ) {
+        let n = self.nodes.len();
+        // prefix = sum_{i < 2e} k[:, i] moment[i] for the element e being processed.
+        let mut prefix = vec![0.0; n];
         for e in 0..self.n_elements() {
+            if e > 0 {
+                for m in [2 * e - 2, 2 * e - 1] {
+                    let (km, c) = (k.col_as_slice(m), self.moment[m]);
+                    for (p, v) in prefix.iter_mut().zip(km) {
+                        *p += v * c;
+                    }
+                }
+            }
             let mut total = [0.0; 3];
             let mut block = [[0.0; 3]; 3]; // block[b][a]: row 2e + b, column 2e + a
             for q in 0..self.basis.len() {
@@ -261,22 +275,24 @@ impl SurfaceCoupling {
                     }
                 }
             }
+            let (k0, k1, k2) = (
+                k.col_as_slice(2 * e),
+                k.col_as_slice(2 * e + 1),
+                k.col_as_slice(2 * e + 2),
+            );
             for a in 0..3 {
-                let j = 2 * e + a;
-                let (k0, k1, k2) = (
-                    k.col_as_slice(2 * e),
-                    k.col_as_slice(2 * e + 1),
-                    k.col_as_slice(2 * e + 2),
+                let (b0, b1, b2, t) = (
+                    scale * block[0][a],
+                    scale * block[1][a],
+                    scale * block[2][a],
+                    scale * total[a],
                 );
-                let p = prefix.col_as_slice(e);
-                let (b0, b1, b2, t) = (block[0][a], block[1][a], block[2][a], total[a]);
-                let col = out.col_as_slice_mut(j);
+                let j = 2 * e + a;
                 for r in 0..n {
-                    col[r] += k0[r] * b0 + k1[r] * b1 + k2[r] * b2 + p[r] * t;
+                    out[(r, j)] += k0[r] * b0 + k1[r] * b1 + k2[r] * b2 + prefix[r] * t;
                 }
             }
         }
-        out
     }
 }
 

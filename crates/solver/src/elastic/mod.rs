@@ -412,10 +412,19 @@ impl SlabOperator {
         // at once): the dense right-hand sides, not the factor, set the peak memory of
         // long cells, and beyond a few dozen columns a wider batch is no faster.
         let max_batch = (512 * 1024 / self.n_free.max(1)).clamp(1, 256);
-        let per_thread = surface.len().div_ceil(threads).clamp(1, max_batch);
+        // One share of the surface per worker, solved in batches through one buffer (a
+        // buffer per batch would be allocated and page-faulted a hundred times on a long
+        // cell).
+        let per_thread = surface.len().div_ceil(threads).max(1);
         let columns: Vec<Vec<(usize, Vec<f64>)>> = surface
             .par_chunks(per_thread)
-            .map(|chunk| self.compliance_columns(chunk, &surface))
+            .map(|share| {
+                let mut rhs = Mat::<f64>::zeros(self.n_free, max_batch.min(share.len()));
+                share
+                    .chunks(max_batch)
+                    .flat_map(|chunk| self.compliance_columns(chunk, &surface, &mut rhs))
+                    .collect()
+            })
             .collect();
         let mut k = Mat::<f64>::zeros(n, n);
         for (j, col) in columns.into_iter().flatten() {
@@ -431,9 +440,11 @@ impl SlabOperator {
         &self,
         chunk: &[(usize, usize)],
         surface: &[(usize, usize)],
+        buffer: &mut Mat<f64>,
     ) -> Vec<(usize, Vec<f64>)> {
         let n = self.s_nodes.len();
-        let mut rhs = Mat::<f64>::zeros(self.n_free, chunk.len());
+        let mut rhs = buffer.as_mut().subcols_mut(0, chunk.len());
+        rhs.fill(0.0);
         for (c, &(_, f)) in chunk.iter().enumerate() {
             rhs[(f, c)] = 1.0;
         }

@@ -16,15 +16,10 @@ impl SteadyProblem {
     /// `J = I - F K dh/dw` (dense `n x n`; `K dh/dw` in `O(n^2)` from the structure of
     /// `dh/dw`, see `SurfaceCoupling::compliance_times_load_jacobian`).
     pub(super) fn jacobian(&self, w: &[f64], flux: f64) -> Mat<f64> {
-        let mut jac = self
-            .coupling
-            .compliance_times_load_jacobian(&self.compliance, w);
-        for j in 0..w.len() {
-            for v in jac.col_as_slice_mut(j) {
-                *v *= -flux;
-            }
-            jac[(j, j)] += 1.0;
-        }
+        let n = w.len();
+        let mut jac = Mat::<f64>::identity(n, n);
+        self.coupling
+            .add_compliance_times_load_jacobian(&self.compliance, w, -flux, jac.as_mut());
         jac
     }
 
@@ -98,22 +93,19 @@ impl SteadyProblem {
         crate::newton::damped_update(w, delta, 20, |x| self.coupling.min_gap_at_points(x) > 0.0)
     }
 
-    /// The bordered matrix `[[J, -(K h + w_D)], [e_m^T, 0]]` at `(w, F)`.
+    /// The bordered matrix `[[J, -(K h + w_D)], [e_m^T, 0]]` at `(w, F)`, built in place
+    /// (one `(n + 1)^2` allocation).
     pub(super) fn bordered(&self, w: &[f64], flux: f64, resp: &[f64], node: usize) -> Mat<f64> {
         let n = w.len();
-        let jac = self.jacobian(w, flux);
-        Mat::from_fn(n + 1, n + 1, |i, j| match (i < n, j < n) {
-            (true, true) => jac[(i, j)],
-            (true, false) => -resp[i],
-            (false, true) => {
-                if j == node {
-                    1.0
-                } else {
-                    0.0
-                }
-            }
-            (false, false) => 0.0,
-        })
+        let mut m = Mat::<f64>::zeros(n + 1, n + 1);
+        for i in 0..n {
+            m[(i, i)] = 1.0;
+            m[(i, n)] = -resp[i];
+        }
+        m[(n, node)] = 1.0;
+        self.coupling
+            .add_compliance_times_load_jacobian(&self.compliance, w, -flux, m.as_mut());
+        m
     }
 
     /// Solves `R(w, F) = 0, w[node] = -tau` by Newton on the bordered system from the
