@@ -6,20 +6,22 @@
 //! minutes (or being killed by the operating system).
 //!
 //! The estimate is an envelope of measurements (`/usr/bin/time -v softfuse fold --mesh M
-//! --no-error` on this project's 2-core, 24 GiB reference machine, with the `L B L^T`
-//! factorisation of `elastic`):
+//! --no-error` on this project's 2-core, 24 GiB reference machine, medians of 3 to 5 runs
+//! where under 2 s; with the `L B L^T` factorisation of `elastic`, its lower-triangle
+//! assembly, the structured Newton Jacobian and chord correctors of `steady`, and the
+//! binary's [`return_large_blocks_to_the_system`]):
 //!
 //! | A | mesh | unknowns | surface nodes | peak RSS | estimate | wall | estimate |
 //! |---|---|---|---|---|---|---|---|
-//! | 0.5 | fine | 36,154 | 203 | 138 MB | 325 MB | 0.62 s | 1.69 s |
-//! | 0.5 | xfine | 142,082 | 407 | 530 MB | 1,192 MB | 4.24 s | 12.65 s |
-//! | 8.57 | default | 4,993 | 105 | 20 MB | 72 MB | 0.08 s | 0.17 s |
-//! | 8.57 | fine | 18,226 | 207 | 84 MB | 182 MB | 0.32 s | 0.82 s |
-//! | 8.57 | xfine | 73,890 | 415 | 373 MB | 647 MB | 2.04 s | 6.06 s |
-//! | 200 | default | 29,313 | 617 | 195 MB | 322 MB | 2.17 s | 5.53 s |
-//! | 200 | fine | 108,514 | 1,233 | 439 MB | 1,126 MB | 19.8 s | 41.8 s |
-//! | 1000 | coarse | 34,378 | 1,375 | 379 MB | 589 MB | 27.2 s | 43.1 s |
-//! | inf | fine | 15,234 | 173 | 93 MB | 156 MB | 0.55 s | 0.60 s |
+//! | 0.5 | fine | 36,154 | 203 | 70 MB | 325 MB | 0.90 s | 1.69 s |
+//! | 0.5 | xfine | 142,082 | 407 | 332 MB | 1,192 MB | 3.71 s | 12.65 s |
+//! | 8.57 | default | 4,993 | 105 | 17 MB | 72 MB | 0.06 s | 0.17 s |
+//! | 8.57 | fine | 18,226 | 207 | 37 MB | 182 MB | 0.44 s | 0.82 s |
+//! | 8.57 | xfine | 73,890 | 415 | 142 MB | 647 MB | 2.51 s | 6.06 s |
+//! | 200 | default | 29,313 | 617 | 45 MB | 322 MB | 1.35 s | 5.53 s |
+//! | 200 | fine | 108,514 | 1,233 | 192 MB | 1,126 MB | 8.48 s | 41.8 s |
+//! | 1000 | coarse | 34,378 | 1,375 | 130 MB | 589 MB | 5.24 s | 43.1 s |
+//! | inf | fine | 15,234 | 173 | 76 MB | 156 MB | 0.37 s | 0.60 s |
 //!
 //! (unknowns before the essential conditions are eliminated.) Memory: `30 MB + 8 kB` per
 //! unknown (the factor) `+ 150 B` per pair of surface nodes (the dense compliance, its
@@ -27,8 +29,10 @@
 //! 1.5e-7 n^1.5` (factorisation) `+ 6e-8 n n_s` (one pair of triangular solves per
 //! surface node) `+ 1.5e-8 n_s^3 + 2e-4 n_s` (the dense Newton solves of the
 //! continuation) seconds, with `n` unknowns and `n_s` surface nodes. Both bound every
-//! measured case (memory by 1.5 to 3.7 times, time by 1.1 to 3.0 times); a faster solver
-//! must move these numbers with it (`budget::tests` holds the measurements).
+//! measured case (memory by 2.1 to 7.2 times, time by 1.6 to 8.2 times: the formulas were
+//! fitted to the slower solver before these changes and are kept as safe upper bounds;
+//! refitting them is left to the stop that makes the large-A solve linear in A).
+//! `budget::tests` holds the measurements.
 
 use crate::error::SolverError;
 use crate::mesh::Mesh;
@@ -183,19 +187,19 @@ mod tests {
         let (coarse, default) = (MeshSpec::coarse(), MeshSpec::default_mesh());
         let (fine, xfine) = (coarse.refined(2), coarse.refined(3));
         for (geometry, spec, mb, s) in [
-            (Geometry::axisymmetric(0.5), fine, 137.5, 0.62),
-            (Geometry::axisymmetric(0.5), xfine, 530.4, 4.24),
-            (Geometry::axisymmetric(8.57), default, 19.5, 0.08),
-            (Geometry::axisymmetric(8.57), fine, 83.7, 0.32),
-            (Geometry::axisymmetric(8.57), xfine, 372.9, 2.04),
-            (Geometry::axisymmetric(200.0), default, 195.0, 2.17),
-            (Geometry::axisymmetric(200.0), fine, 438.6, 19.8),
-            (Geometry::axisymmetric(1000.0), coarse, 378.8, 27.2),
+            (Geometry::axisymmetric(0.5), fine, 70.2, 0.90),
+            (Geometry::axisymmetric(0.5), xfine, 331.8, 3.71),
+            (Geometry::axisymmetric(8.57), default, 16.7, 0.06),
+            (Geometry::axisymmetric(8.57), fine, 36.9, 0.44),
+            (Geometry::axisymmetric(8.57), xfine, 142.3, 2.51),
+            (Geometry::axisymmetric(200.0), default, 45.2, 1.35),
+            (Geometry::axisymmetric(200.0), fine, 191.5, 8.48),
+            (Geometry::axisymmetric(1000.0), coarse, 130.1, 5.24),
             (
                 Geometry::boundary_layer(crate::mesh::DEFAULT_FAR_FIELD_LENGTH),
                 fine,
-                92.9,
-                0.55,
+                75.8,
+                0.37,
             ),
         ] {
             let g = geometry.expect("a valid geometry");

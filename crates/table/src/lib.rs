@@ -125,10 +125,20 @@ fn provenance(
         git_commit: commit,
         date_utc: utc_now(),
         run_time_s: start.elapsed().as_secs_f64(),
+        peak_rss_bytes: peak_rss_bytes(),
         threads,
         mesh: mesh.refined(1).label(),
         error_mesh: mesh.label(),
     }
+}
+
+/// The process's peak resident memory so far (`VmHWM` of `/proc/self/status`), where the
+/// system reports it.
+fn peak_rss_bytes() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
 }
 
 /// The source state: `git rev-parse HEAD`, with `-dirty` when tracked files changed; read

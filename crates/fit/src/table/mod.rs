@@ -247,6 +247,9 @@ pub struct Provenance {
     pub date_utc: String,
     /// Wall time of the run.
     pub run_time_s: f64,
+    /// Peak resident memory of the run's process (bytes; Linux's `VmHWM`), if known.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub peak_rss_bytes: Option<u64>,
     /// Worker threads.
     pub threads: usize,
     /// The table mesh (the reference mesh of the error-bar rule).

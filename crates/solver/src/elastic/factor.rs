@@ -158,6 +158,14 @@ impl Factor {
         if e.is_finite() { e } else { f64::INFINITY }
     }
 
+    /// Bytes of the factor's values (0 for the LU, whose storage faer keeps private).
+    pub(super) fn value_bytes(&self) -> usize {
+        match self {
+            Factor::Lu(_) => 0,
+            Factor::Lblt { values, .. } => 8 * values.len(),
+        }
+    }
+
     pub(super) fn solve_in_place(&self, rhs: faer::MatMut<'_, f64>) {
         match self {
             Factor::Lu(lu) => lu.solve_in_place(rhs),

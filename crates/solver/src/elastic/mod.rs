@@ -408,10 +408,13 @@ impl SlabOperator {
             .filter_map(|i| self.free_index[2 * i + 1].map(|f| (i, f)))
             .collect();
         let threads = rayon::current_num_threads().clamp(1, 8);
-        // Keep each batch's right-hand sides under ~4 MiB (one batch per worker is alive
-        // at once): the dense right-hand sides, not the factor, set the peak memory of
-        // long cells, and beyond a few dozen columns a wider batch is no faster.
-        let max_batch = (512 * 1024 / self.n_free.max(1)).clamp(1, 256);
+        // Each batch's right-hand sides (one batch per worker alive at once) take at most
+        // a quarter of the factor's memory, and at least 4 MiB: every batch reads the
+        // whole factor, so on large meshes narrow batches are slow (A = 0.5, xfine: 3
+        // columns per batch took 7.5 s against 3.1 s), while on long cells wide ones set
+        // the peak memory.
+        let batch_bytes = (self.factor.value_bytes() / 4).max(4 << 20);
+        let max_batch = (batch_bytes / (8 * self.n_free.max(1))).clamp(1, 256);
         // One share of the surface per worker, solved in batches through one buffer (a
         // buffer per batch would be allocated and page-faulted a hundred times on a long
         // cell).
