@@ -1,8 +1,10 @@
 //! The fold solve on the default mesh, with divan (`cargo bench -p softfuse-solver --bench
 //! fold`; divan prints the median, mean and extremes of each): building the problem
-//! (mesh, sparse LU of the slab, surface compliance), the continuation to the fold on a
-//! built problem, and the whole solve, for the 2D boundary layer and the paper's
-//! A = 8.57 cell. `softfuse fold --aspect A --timing` breaks one solve into its phases.
+//! (mesh, `L B L^T` factorisation of the slab, surface compliance), the continuation to the fold on a
+//! built problem, and the whole solve, for the 2D boundary layer, the paper's A = 8.57
+//! cell and the long cells A = 30 and 200 (about a minute in all). A = 1000 takes seconds
+//! per solve: `softfuse fold --aspect 1000 --no-error --timing` breaks one solve into its
+//! phases (as for any A).
 
 // A test or benchmark that unwraps fails on the spot, which is what it should do.
 #![allow(clippy::unwrap_used)]
@@ -14,7 +16,7 @@ fn main() {
     divan::main();
 }
 
-const CASES: [&str; 2] = ["inf", "8.57"];
+const CASES: [&str; 4] = ["inf", "8.57", "30", "200"];
 
 fn geometry(aspect: &str) -> Geometry {
     match aspect {
