@@ -122,7 +122,7 @@ impl FoldReport {
             aspect: f.geometry.aspect(),
             f_crit: f.f_crit,
             c_crit: f.c_crit,
-            c_err: e.map(|e| e.c_err),
+            c_err: e.map(|e| e.fold_error),
             beta_crit: f.beta_crit,
             l_bl: f.l_bl,
             w0: f.w0,
@@ -173,7 +173,7 @@ impl FoldReport {
                 let _ = writeln!(
                     s,
                     "  critical constant   {symbol} = {:.7} ± {:.1e}",
-                    f.c_crit, e.c_err
+                    f.c_crit, e.fold_error
                 );
             }
             None => {

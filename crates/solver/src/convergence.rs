@@ -188,24 +188,33 @@ mod tests {
 /// The fold is solved on the requested mesh `h` and on the next finer one `h/2`; the error
 /// bar is `c_err = |C_h - C_h/2|`. Both values are kept:
 ///
-/// * `fold` (`C_h`, the requested mesh) is what `softfuse fold` prints: `c_err` estimates its
-///   error (at the observed orders, 3 to 5, the true error of `C_h` is within a few per cent
-///   of `|C_h - C_h/2|`; checked against Richardson values on finer meshes);
+/// * `fold` (`C_h`, the requested mesh) is what `softfuse fold` prints, with
+///   [`fold_error`](FoldWithError::fold_error) `= c_err 2^p/(2^p - 1)` at `p = 2`, i.e.
+///   `4/3 c_err`: the error of `C_h` is `|C_h - C_h/2| + |C_h/2 - C|`, and for any order
+///   `p >= 2` the second part is at most a third of the first (the observed orders are 3
+///   to 9; at A = 8.57 the true error of `C_h` exceeds `|C_h - C_h/2|` by 0.2 %, so the
+///   bare difference would not bound it). Checked against Richardson values on finer
+///   meshes at A = 0.5, 4, 15, 200 and in 2D (`tests/tests/error_bars.rs`);
 /// * `reference` (`C_h/2`) is what the table and `verify` quote, with the same `c_err`: there
 ///   it is an upper bound on the error by a factor `2^p - 1 >= 7`, and it stays an upper
 ///   bound for any order of at least 1. They quote the finer value because they pay for it
 ///   anyway and want the most accurate number.
 ///
 /// When the finer mesh is too large, the next coarser one is the reference instead
-/// (`|C_h - C_2h|`, an upper bound on `C_h`'s error once the order exceeds one).
+/// (`|C_h - C_2h|`, an upper bound on `C_h`'s error once the order exceeds one; then
+/// `fold_error = c_err`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FoldWithError {
     /// The fold on the requested mesh (`C_h`).
     pub fold: FoldResult,
     /// The fold on the reference mesh (`C_h/2`, or `C_2h` when `h/2` is too large).
     pub reference: FoldResult,
-    /// `|C_h - C_ref|`.
+    /// `|C_h - C_ref|`: the error bar of the reference value (and of the table's).
     pub c_err: f64,
+    /// The error bar of `fold` (`C_h`): `4/3 c_err` when the reference is the finer mesh
+    /// (a bound for any convergence order of at least 2), `c_err` when it is the coarser.
+    #[serde(default)]
+    pub fold_error: f64,
     /// How the estimate was made.
     pub method: String,
     /// Seconds spent on the reference solve.
@@ -264,8 +273,13 @@ pub fn fold_with_error_observed(
     };
     let fold = solve(1, spec)?;
     let t = std::time::Instant::now();
-    let (reference, method) = match finer.and_then(|f| solve(2, f)) {
-        Ok(f) => (f, "difference to the next finer mesh, |C_h - C_h/2|"),
+    let (reference, method, bound_factor) = match finer.and_then(|f| solve(2, f)) {
+        Ok(f) => (
+            f,
+            "difference to the next finer mesh, |C_h - C_h/2|; the requested mesh's value \
+             takes 4/3 of it (a bound for any order >= 2)",
+            4.0 / 3.0,
+        ),
         Err(SolverError::InvalidMesh { .. } | SolverError::OverBudget { .. }) => {
             let coarser = if spec.level > 0 {
                 MeshSpec {
@@ -281,12 +295,15 @@ pub fn fold_with_error_observed(
             (
                 solve(2, coarser)?,
                 "difference to the next coarser mesh, |C_h - C_2h| (upper bound)",
+                1.0,
             )
         }
         Err(e) => return Err(e),
     };
+    let c_err = (fold.c_crit - reference.c_crit).abs();
     Ok(FoldWithError {
-        c_err: (fold.c_crit - reference.c_crit).abs(),
+        c_err,
+        fold_error: bound_factor * c_err,
         method: method.to_string(),
         reference_seconds: t.elapsed().as_secs_f64(),
         fold,
