@@ -140,27 +140,11 @@ fn critical_constant_many<'py>(
         ));
     }
     let s = softfuse_design::surrogate::embedded();
-    let out = py.detach(|| -> Result<[Vec<f64>; 4], (usize, String)> {
-        let mut cols: [Vec<f64>; 4] = std::array::from_fn(|_| Vec::with_capacity(a.len()));
-        for (i, &ai) in a.iter().enumerate() {
-            let k = kappa.as_ref().map(|k| k[i]);
-            let c = calc::critical_constant(ai, k, s).map_err(|e| (i, e.to_string()))?;
-            for (col, v) in cols
-                .iter_mut()
-                .zip([c.value, c.error, c.fit_error, c.table_error])
-            {
-                col.push(v);
-            }
-        }
-        Ok(cols)
-    });
-    let [v, e, f, t] = out.map_err(|(i, m)| InputError::new_err(format!("element {i}: {m}")))?;
-    Ok((
-        to_bytes(py, &v),
-        to_bytes(py, &e),
-        to_bytes(py, &f),
-        to_bytes(py, &t),
-    ))
+    columns(py, a.len(), |i| {
+        let k = kappa.as_ref().map(|k| k[i]);
+        let c = calc::critical_constant(a[i], k, s).map_err(|e| e.to_string())?;
+        Ok([c.value, c.error, c.fit_error, c.table_error])
+    })
 }
 
 /// Eq. 5 over arrays of designs (SI float64 buffers of equal length): the buffers of the
@@ -208,47 +192,52 @@ fn cutoff_many<'py>(
         return Err(InputError::new_err(e.to_string()));
     }
     let s = softfuse_design::surrogate::embedded();
+    let [radius, depth, gap, modulus, viscosity] = &inputs;
+    columns(py, n, |i| {
+        let design = Design {
+            radius: radius[i],
+            depth: depth[i],
+            gap: gap[i],
+            modulus: modulus[i],
+            viscosity: viscosity[i],
+            slab: query.slab,
+        };
+        let c = calc::cutoff(&design, s).map_err(|e| e.to_string())?;
+        Ok([
+            c.critical_flux,
+            c.critical_flux_error,
+            c.aspect_ratio,
+            c.critical_constant.value,
+        ])
+    })
+}
+
+/// Four result columns over `n` elements from `each`, computed with the GIL released, as
+/// float64 buffers; the first element that fails raises InputError naming its index.
+fn columns<'py>(
+    py: Python<'py>,
+    n: usize,
+    each: impl Fn(usize) -> Result<[f64; 4], String> + Send + Sync,
+) -> PyResult<Columns<'py>> {
     let out = py.detach(|| -> Result<[Vec<f64>; 4], (usize, String)> {
         let mut cols: [Vec<f64>; 4] = std::array::from_fn(|_| Vec::with_capacity(n));
-        let [radius, depth, gap, modulus, viscosity] = &inputs;
-        let designs = radius
-            .iter()
-            .zip(depth)
-            .zip(gap)
-            .zip(modulus)
-            .zip(viscosity);
-        for (i, ((((&radius, &depth), &gap), &modulus), &viscosity)) in designs.enumerate() {
-            let design = Design {
-                radius,
-                depth,
-                gap,
-                modulus,
-                viscosity,
-                slab: query.slab,
-            };
-            let c = calc::cutoff(&design, s).map_err(|e| (i, e.to_string()))?;
-            for (col, v) in cols.iter_mut().zip([
-                c.critical_flux,
-                c.critical_flux_error,
-                c.aspect_ratio,
-                c.critical_constant.value,
-            ]) {
+        for i in 0..n {
+            let row = each(i).map_err(|m| (i, m))?;
+            for (col, v) in cols.iter_mut().zip(row) {
                 col.push(v);
             }
         }
         Ok(cols)
     });
-    let [q, e, a, c] = out.map_err(|(i, m)| InputError::new_err(format!("element {i}: {m}")))?;
+    let [a, b, c, d] = out.map_err(|(i, m)| InputError::new_err(format!("element {i}: {m}")))?;
     Ok((
-        to_bytes(py, &q),
-        to_bytes(py, &e),
         to_bytes(py, &a),
+        to_bytes(py, &b),
         to_bytes(py, &c),
+        to_bytes(py, &d),
     ))
 }
 
-/// `C(A, kappa)` at one aspect ratio as the JSON object `softfuse qc --json` reports it
-/// (`critical_constant`), with the `aspect_ratio` and `compressibility` it is for.
 #[pyfunction]
 #[pyo3(signature = (aspect, compressibility=None))]
 fn critical_constant_json(aspect: f64, compressibility: Option<f64>) -> PyResult<String> {

@@ -168,6 +168,26 @@ impl SurfaceCoupling {
     }
 
     /// Jacobian `H = dh/dw` (dense, `n x n`): `H_ij = -3 int omega g^-4 phi_j Phi_i ds`.
+    /// The pieces of `H = dh/dw` that element `e` contributes: `T_a = -3 int_e omega g^-4
+    /// phi_a` (multiplying `moment[i]` in the rows `i < 2e`) and its 3 x 3 block
+    /// `block[b][a]` (row `2e + b`, column `2e + a`).
+    fn element_jacobian(&self, w: &[f64], e: usize) -> ([f64; 3], [[f64; 3]; 3]) {
+        let mut total = [0.0; 3];
+        let mut block = [[0.0; 3]; 3];
+        for q in 0..self.basis.len() {
+            let g = self.gap_at(w, e, q);
+            let c = -3.0 * self.weight[e][q] / (g * g * g * g);
+            for a in 0..3 {
+                let d = c * self.basis[q][a];
+                total[a] += d;
+                for (b, row) in block.iter_mut().enumerate() {
+                    row[a] += d * self.partial[e][q][b];
+                }
+            }
+        }
+        (total, block)
+    }
+
     /// (The reference [`compliance_times_load_jacobian`](Self::compliance_times_load_jacobian)
     /// is tested against.)
     #[cfg(test)]
@@ -175,20 +195,12 @@ impl SurfaceCoupling {
         let n = self.nodes.len();
         let mut jac = Mat::<f64>::zeros(n, n);
         for e in 0..self.n_elements() {
-            let mut total = [0.0; 3]; // int over element of -3 omega g^-4 phi_a
-            for q in 0..self.basis.len() {
-                let g = self.gap_at(w, e, q);
-                let c = -3.0 * self.weight[e][q] / (g * g * g * g);
-                for a in 0..3 {
-                    let d = c * self.basis[q][a];
-                    total[a] += d;
-                    for b in 0..3 {
-                        jac[(2 * e + b, 2 * e + a)] += d * self.partial[e][q][b];
-                    }
-                }
-            }
+            let (total, block) = self.element_jacobian(w, e);
             for a in 0..3 {
                 let j = 2 * e + a;
+                for (b, row) in block.iter().enumerate() {
+                    jac[(2 * e + b, j)] += row[a];
+                }
                 for i in 0..2 * e {
                     jac[(i, j)] += self.moment[i] * total[a];
                 }
@@ -206,14 +218,11 @@ impl SurfaceCoupling {
         let mut out = vec![0.0; self.nodes.len()];
         let mut tv = vec![0.0; n_el + 1];
         for e in 0..n_el {
-            for q in 0..self.basis.len() {
-                let g = self.gap_at(w, e, q);
-                let c = -3.0 * self.weight[e][q] / (g * g * g * g);
-                let phi_v: f64 = (0..3).map(|a| self.basis[q][a] * v[2 * e + a]).sum();
-                tv[e] += c * phi_v;
-                for b in 0..3 {
-                    out[2 * e + b] += c * phi_v * self.partial[e][q][b];
-                }
+            let (total, block) = self.element_jacobian(w, e);
+            let ve = [v[2 * e], v[2 * e + 1], v[2 * e + 2]];
+            tv[e] = (0..3).map(|a| total[a] * ve[a]).sum();
+            for (b, row) in block.iter().enumerate() {
+                out[2 * e + b] += (0..3).map(|a| row[a] * ve[a]).sum::<f64>();
             }
         }
         for e in (0..n_el).rev() {
@@ -262,19 +271,7 @@ impl SurfaceCoupling {
                     }
                 }
             }
-            let mut total = [0.0; 3];
-            let mut block = [[0.0; 3]; 3]; // block[b][a]: row 2e + b, column 2e + a
-            for q in 0..self.basis.len() {
-                let g = self.gap_at(w, e, q);
-                let c = -3.0 * self.weight[e][q] / (g * g * g * g);
-                for a in 0..3 {
-                    let d = c * self.basis[q][a];
-                    total[a] += d;
-                    for (b, row) in block.iter_mut().enumerate() {
-                        row[a] += d * self.partial[e][q][b];
-                    }
-                }
-            }
+            let (total, block) = self.element_jacobian(w, e);
             let (k0, k1, k2) = (
                 k.col_as_slice(2 * e),
                 k.col_as_slice(2 * e + 1),

@@ -146,6 +146,12 @@ def _call(command: Sequence[str], options: Mapping[str, Any]) -> dict:
     return json.loads(_core.run_json(args))
 
 
+def _options(scope: Mapping[str, Any], *skip: str) -> dict:
+    """A function's keyword arguments (its `locals()` on entry, in the order of its
+    signature) as the CLI's options, without the names in `skip`."""
+    return {k: v for k, v in scope.items() if k not in skip}
+
+
 def _is_array(v: Any) -> bool:
     return isinstance(v, (np.ndarray, list, tuple)) and np.ndim(v) > 0
 
@@ -250,26 +256,7 @@ def size(
 ) -> DesignResult:
     """Sizes ``parameter`` (gap, modulus, viscosity, depth or radius) so that the cutoff
     flux is ``target`` (``softfuse size``); the solved value is ``solved_for.value`` (SI)."""
-    return DesignResult(
-        _call(
-            ["size", parameter],
-            dict(
-                target=target,
-                preset=preset,
-                radius=radius,
-                depth=depth,
-                gap=gap,
-                modulus=modulus,
-                viscosity=viscosity,
-                flux=flux,
-                tol=tol,
-                inlet_radius=inlet_radius,
-                density=density,
-                bulk_modulus=bulk_modulus,
-                poisson=poisson,
-            ),
-        )
-    )
+    return DesignResult(_call(["size", parameter], _options(locals(), "parameter")))
 
 
 def verify(
@@ -292,27 +279,7 @@ def verify(
     """The design report with the full solver's check (``softfuse verify``): the solver's
     ``C(A)`` with its error bar against the surrogate's (``verification``), and with
     ``transient=True`` a time run at 1.05 ``Q_c`` (``transient``)."""
-    return DesignResult(
-        _call(
-            ["verify"],
-            dict(
-                preset=preset,
-                radius=radius,
-                depth=depth,
-                gap=gap,
-                modulus=modulus,
-                viscosity=viscosity,
-                flux=flux,
-                tol=tol,
-                inlet_radius=inlet_radius,
-                density=density,
-                bulk_modulus=bulk_modulus,
-                poisson=poisson,
-                mesh=mesh,
-                transient=transient,
-            ),
-        )
-    )
+    return DesignResult(_call(["verify"], _options(locals())))
 
 
 def critical_constant(aspect, *, compressibility=None):
@@ -354,20 +321,9 @@ def fold(
     critical constant ``c_crit = F_c/A`` with its error bar ``c_err`` (from the next finer
     mesh; ``error=False`` skips it), for ``A = aspect`` (``"inf"``: the 2D boundary
     layer)."""
-    return FoldResult(
-        _call(
-            ["fold"],
-            dict(
-                aspect=aspect,
-                mesh=mesh,
-                no_error=not error,
-                far_field=far_field,
-                compressibility=compressibility,
-                poisson=poisson,
-                timing=timing,
-            ),
-        )
-    )
+    options = _options(locals(), "error")
+    options["no_error"] = not error
+    return FoldResult(_call(["fold"], options))
 
 
 def branch(
@@ -382,19 +338,7 @@ def branch(
     """The steady branch from ``F = 0`` through the fold (``softfuse branch``):
     ``points`` is a :class:`Table` (``F``, ``Lambda``, ``beta``, ``w0``, ``L_BL``,
     ``min_gap`` as arrays), ``fold`` the fold when reached."""
-    return BranchResult(
-        _call(
-            ["branch"],
-            dict(
-                aspect=aspect,
-                mesh=mesh,
-                max_bulge=max_bulge,
-                far_field=far_field,
-                compressibility=compressibility,
-                poisson=poisson,
-            ),
-        )
-    )
+    return BranchResult(_call(["branch"], _options(locals())))
 
 
 def profile(
@@ -412,23 +356,7 @@ def profile(
 ) -> Profile:
     """The steady deflection profile of a design at its operating flux ``flux`` from the
     full solver (``softfuse profile``)."""
-    return Profile(
-        _call(
-            ["profile"],
-            dict(
-                preset=preset,
-                radius=radius,
-                depth=depth,
-                gap=gap,
-                modulus=modulus,
-                viscosity=viscosity,
-                flux=flux,
-                bulk_modulus=bulk_modulus,
-                poisson=poisson,
-                mesh=mesh,
-            ),
-        )
-    )
+    return Profile(_call(["profile"], _options(locals())))
 
 
 def simulate(
@@ -461,35 +389,7 @@ def simulate(
     outcome (choke time or steady state) and the time series ``run.samples`` as a
     :class:`Table` (SI). Scaled mode: ``aspect=`` with ``fsi_parameter=`` or
     ``flux_ratio=`` (times in t*)."""
-    return TimeRun(
-        _call(
-            ["simulate"],
-            dict(
-                preset=preset,
-                radius=radius,
-                depth=depth,
-                gap=gap,
-                modulus=modulus,
-                viscosity=viscosity,
-                flux=flux,
-                bulk_modulus=bulk_modulus,
-                poisson=poisson,
-                inlet_radius=inlet_radius,
-                flux_ratio=flux_ratio,
-                pressure_drop=pressure_drop,
-                end_time=end_time,
-                aspect=aspect,
-                fsi_parameter=fsi_parameter,
-                scaled_pressure_drop=scaled_pressure_drop,
-                scaled_inlet_radius=scaled_inlet_radius,
-                scaled_end_time=scaled_end_time,
-                compressibility=compressibility,
-                far_field=far_field,
-                mesh=mesh,
-                choke_gap=choke_gap,
-            ),
-        )
-    )
+    return TimeRun(_call(["simulate"], _options(locals())))
 
 
 def characteristic(
@@ -513,25 +413,4 @@ def characteristic(
     """The fuse's time-flux curve (``softfuse characteristic``): the time to choke at each
     overload Q/Q_c of ``ratios`` (default 1.02 ... 3), with the operating ``flux`` added
     when it lies above the cutoff."""
-    return TimeFluxCurve(
-        _call(
-            ["characteristic"],
-            dict(
-                preset=preset,
-                radius=radius,
-                depth=depth,
-                gap=gap,
-                modulus=modulus,
-                viscosity=viscosity,
-                flux=flux,
-                bulk_modulus=bulk_modulus,
-                poisson=poisson,
-                ratios=ratios,
-                aspect=aspect,
-                compressibility=compressibility,
-                far_field=far_field,
-                mesh=mesh,
-                choke_gap=choke_gap,
-            ),
-        )
-    )
+    return TimeFluxCurve(_call(["characteristic"], _options(locals())))

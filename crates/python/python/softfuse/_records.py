@@ -189,45 +189,34 @@ class Profile(Record):
     """``profile``: the steady deflection profile (``softfuse profile --json``)."""
 
 
-class Cutoffs:
+class _Arrays:
+    """Named numpy arrays of one shape (the results of a vectorised call)."""
+
+    __slots__: tuple[str, ...] = ()
+
+    def __init__(self, *arrays):
+        for name, a in zip(self.__slots__, arrays):
+            object.__setattr__(self, name, a)
+
+    def to_dict(self) -> dict:
+        """The arrays by name."""
+        return {k: getattr(self, k) for k in self.__slots__}
+
+    def __repr__(self) -> str:
+        first = getattr(self, self.__slots__[0])
+        return f"{type(self).__name__}(shape={np.shape(first)}: {', '.join(self.__slots__)})"
+
+
+class Cutoffs(_Arrays):
     """Vectorised ``qc``: Eq. 5 over arrays of designs, each field an array of the broadcast
-    shape of the inputs (SI)."""
+    shape of the inputs (SI): the cutoff flux ``critical_flux`` (m^3/s), its error bar
+    ``critical_flux_error`` (the band of C(A) times the flux scale), the aspect ratio
+    ``aspect_ratio`` and ``critical_constant`` C(A, kappa)."""
 
     __slots__ = ("critical_flux", "critical_flux_error", "aspect_ratio", "critical_constant")
 
-    def __init__(self, critical_flux, critical_flux_error, aspect_ratio, critical_constant):
-        #: Cutoff flux Q_c (m^3/s).
-        self.critical_flux = critical_flux
-        #: Its error bar (m^3/s): the band of C(A) times the flux scale.
-        self.critical_flux_error = critical_flux_error
-        #: Aspect ratio A = R_o/d.
-        self.aspect_ratio = aspect_ratio
-        #: C(A, kappa).
-        self.critical_constant = critical_constant
 
-    def to_dict(self) -> dict:
-        """The four arrays by name."""
-        return {k: getattr(self, k) for k in self.__slots__}
-
-    def __repr__(self) -> str:
-        return f"Cutoffs(shape={np.shape(self.critical_flux)})"
-
-
-class CriticalConstants:
+class CriticalConstants(_Arrays):
     """Vectorised ``critical_constant``: C(A, kappa) and its band over an array of A."""
 
     __slots__ = ("aspect_ratio", "value", "error", "fit_error", "table_error")
-
-    def __init__(self, aspect_ratio, value, error, fit_error, table_error):
-        self.aspect_ratio = aspect_ratio
-        self.value = value
-        self.error = error
-        self.fit_error = fit_error
-        self.table_error = table_error
-
-    def to_dict(self) -> dict:
-        """The five arrays by name."""
-        return {k: getattr(self, k) for k in self.__slots__}
-
-    def __repr__(self) -> str:
-        return f"CriticalConstants(shape={np.shape(self.value)})"

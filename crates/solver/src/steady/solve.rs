@@ -326,9 +326,9 @@ mod tests {
     use super::*;
     use crate::mesh::{Geometry, MeshSpec};
 
-    /// The `O(n^2)` product `K dh/dw` is the dense product of the compliance with the
-    /// Jacobian, which is the central difference of the load, on a deformed state of the
-    /// cell and of the 2D layer.
+    /// The `O(n^2)` product `K dh/dw` and the `O(n)` product `dh/dw v` are the dense
+    /// products with the Jacobian, which is the central difference of the load, on a
+    /// deformed state of the cell and of the 2D layer.
     #[test]
     fn the_structured_jacobian_product_is_the_dense_one_and_the_load_derivative() {
         for (geometry, flux) in [
@@ -352,6 +352,23 @@ mod tests {
                     m.max((dense[(i, j)] - fast[(i, j)]).abs())
                 });
             assert!(diff <= 1e-13 * scale, "{geometry:?}: {:.2e}", diff / scale);
+            // H v in O(n) is the dense product too.
+            let v: Vec<f64> = (0..n)
+                .map(|i| ((i * 7919) % 13) as f64 / 13.0 - 0.5)
+                .collect();
+            let hv = p.coupling.load_jacobian_times(&w, &v);
+            let mut worst_hv = 0.0f64;
+            let mut hv_scale = 0.0f64;
+            for i in 0..n {
+                let dense_i: f64 = (0..n).map(|j| jac[(i, j)] * v[j]).sum();
+                worst_hv = worst_hv.max((dense_i - hv[i]).abs());
+                hv_scale = hv_scale.max(dense_i.abs());
+            }
+            assert!(
+                worst_hv <= 1e-12 * hv_scale,
+                "{geometry:?}: H v {:.2e}",
+                worst_hv / hv_scale
+            );
             // The Jacobian itself against central differences of the load, column by column.
             let h = 1e-6;
             let mut worst = 0.0f64;
