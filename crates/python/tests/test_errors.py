@@ -70,9 +70,11 @@ def test_the_memory_budget_of_the_environment_applies(monkeypatch):
 
 
 def _long_solve():
-    # The fold with its error bar at A = 200: about 15 s on 2 cores, most of it in
-    # continuation steps that report progress (where a cancel is seen).
-    return softfuse.fold(200.0)
+    # A time run on the fine mesh just above the fold (F = 12.6 against F_c = 12.30 at
+    # A = 8.57): about 0.3 s of set-up (factorisation and compliance, which do not see a
+    # cancel), then some 1,500 steps of ~9 ms, each a progress report; 13.6 s in all on
+    # the 2-core reference machine, so a run that is not cancelled cannot end in time.
+    return softfuse.simulate(aspect=8.57, fsi_parameter=12.6, mesh="fine")
 
 
 def test_ctrl_c_cancels_a_long_solve():
@@ -85,8 +87,9 @@ def test_ctrl_c_cancels_a_long_solve():
     finally:
         timer.cancel()
     elapsed = time.monotonic() - start
-    # Stopped within a few progress reports of the interrupt, long before the solve ends.
-    assert elapsed < 6.0, f"the solve ran {elapsed:.1f} s after Ctrl-C at 1 s"
+    # Stopped within a few steps of the interrupt (4 s leaves room for a loaded machine),
+    # long before the run's 13 s.
+    assert elapsed < 4.0, f"the solve ran {elapsed:.1f} s after Ctrl-C at 1 s"
     # The module still works after a cancelled call.
     assert softfuse.qc(preset="pnas-small").critical_flux.value > 0
 
