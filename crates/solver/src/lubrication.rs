@@ -156,18 +156,25 @@ impl SurfaceCoupling {
                 }
             }
         }
-        let mut tail = vec![0.0; n_el + 1];
-        for e in (0..n_el).rev() {
-            tail[e] = tail[e + 1] + elem[e];
-        }
-        for (i, hi) in h.iter_mut().enumerate() {
-            // Elements entirely beyond the support of phi_i.
-            *hi += self.moment[i] * tail[(i / 2 + 1).min(n_el)];
-        }
+        self.add_moment_times_tail(&elem, &mut h);
         Some(h)
     }
 
     /// Jacobian `H = dh/dw` (dense, `n x n`): `H_ij = -3 int omega g^-4 phi_j Phi_i ds`.
+    /// `out[i] += moment[i] * sum_{e > i/2} per_element[e]`: what the elements entirely
+    /// beyond the support of node `i` contribute (the pressure they carry acts on it as a
+    /// constant), for the load and for its Jacobian.
+    fn add_moment_times_tail(&self, per_element: &[f64], out: &mut [f64]) {
+        let n_el = per_element.len();
+        let mut tail = vec![0.0; n_el + 1];
+        for e in (0..n_el).rev() {
+            tail[e] = tail[e + 1] + per_element[e];
+        }
+        for (i, o) in out.iter_mut().enumerate() {
+            *o += self.moment[i] * tail[(i / 2 + 1).min(n_el)];
+        }
+    }
+
     /// The pieces of `H = dh/dw` that element `e` contributes: `T_a = -3 int_e omega g^-4
     /// phi_a` (multiplying `moment[i]` in the rows `i < 2e`) and its 3 x 3 block
     /// `block[b][a]` (row `2e + b`, column `2e + a`).
@@ -188,8 +195,7 @@ impl SurfaceCoupling {
         (total, block)
     }
 
-    /// (The reference [`compliance_times_load_jacobian`](Self::compliance_times_load_jacobian)
-    /// is tested against.)
+    /// (The dense reference the structured products are tested against.)
     #[cfg(test)]
     pub(crate) fn load_jacobian(&self, w: &[f64]) -> Mat<f64> {
         let n = self.nodes.len();
@@ -210,13 +216,13 @@ impl SurfaceCoupling {
     }
 
     /// `H v` (`H = dh/dw`) in `O(n)`, from the same structure as
-    /// [`compliance_times_load_jacobian`](Self::compliance_times_load_jacobian): each
+    /// [`add_compliance_times_load_jacobian`](Self::add_compliance_times_load_jacobian): each
     /// element's 3 x 3 block, plus `moment[i]` times the sum of `T_j v_j` over the columns
     /// `j` of the elements beyond node `i`.
     pub(crate) fn load_jacobian_times(&self, w: &[f64], v: &[f64]) -> Vec<f64> {
         let n_el = self.n_elements();
         let mut out = vec![0.0; self.nodes.len()];
-        let mut tv = vec![0.0; n_el + 1];
+        let mut tv = vec![0.0; n_el];
         for e in 0..n_el {
             let (total, block) = self.element_jacobian(w, e);
             let ve = [v[2 * e], v[2 * e + 1], v[2 * e + 2]];
@@ -225,21 +231,12 @@ impl SurfaceCoupling {
                 out[2 * e + b] += (0..3).map(|a| row[a] * ve[a]).sum::<f64>();
             }
         }
-        for e in (0..n_el).rev() {
-            tv[e] += tv[e + 1];
-        }
-        for (i, o) in out.iter_mut().enumerate() {
-            *o += self.moment[i] * tv[(i / 2 + 1).min(n_el)];
-        }
+        self.add_moment_times_tail(&tv, &mut out);
         out
     }
 
-    /// `K H` for a dense `n x n` matrix `k` (the surface compliance), `H = dh/dw`, in
-    /// `O(n^2)` instead of the `O(n^3)` product: `H` is each element's 3 x 3 block (rows and
-    /// columns of its nodes) plus, in column `j` of element `e`, `moment[i] * T_j` for every
-    /// `i < 2e` (`T_j = -3 int_e omega g^-4 phi_j`), so `(K H)[:, j]` is `k`'s three columns
-    /// of the element times the block plus `T_j` times the prefix sum
-    /// `S[:, 2e] = sum_{i < 2e} k[:, i] moment[i]`.
+    /// `K H` as a new matrix (the tests' view of
+    /// [`add_compliance_times_load_jacobian`](Self::add_compliance_times_load_jacobian)).
     #[cfg(test)]
     pub(crate) fn compliance_times_load_jacobian(&self, k: &Mat<f64>, w: &[f64]) -> Mat<f64> {
         let n = self.nodes.len();
@@ -248,10 +245,14 @@ impl SurfaceCoupling {
         out
     }
 
-    /// `out += scale K H` (see
-    /// [`compliance_times_load_jacobian`](Self::compliance_times_load_jacobian)), written
-    /// into the first `n` rows and columns of `out` with `O(n)` scratch: the prefix sum is
-    /// carried along the elements, which come in order.
+    /// `out += scale K H` for a dense `n x n` matrix `k` (the surface compliance),
+    /// `H = dh/dw`, in `O(n^2)` instead of the `O(n^3)` product: `H` is each element's
+    /// 3 x 3 block (rows and columns of its nodes) plus, in column `j` of element `e`,
+    /// `moment[i] * T_j` for every `i < 2e` (`T_j = -3 int_e omega g^-4 phi_j`), so
+    /// `(K H)[:, j]` is `k`'s three columns of the element times the block plus `T_j` times
+    /// the prefix sum `S[:, 2e] = sum_{i < 2e} k[:, i] moment[i]`. Written into the first
+    /// `n` rows and columns of `out` with `O(n)` scratch: the prefix sum is carried along
+    /// the elements, which come in order.
     pub(crate) fn add_compliance_times_load_jacobian(
         &self,
         k: &Mat<f64>,

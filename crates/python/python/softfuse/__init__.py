@@ -180,47 +180,27 @@ def qc(
     :class:`Cutoffs`: ``Q_c`` and its error, ``A`` and ``C`` for every design, equal to the
     scalar calls. ``flux``, ``tol``, ``inlet_radius`` and ``density`` are scalar-only.
     """
-    design = dict(
-        preset=preset, radius=radius, depth=depth, gap=gap, modulus=modulus, viscosity=viscosity
-    )
-    if any(_is_array(design[p]) for p in _PARAMS):
-        for name, v in (
-            ("flux", flux),
-            ("tol", tol),
-            ("inlet_radius", inlet_radius),
-            ("density", density),
-        ):
-            if v is not None:
+    options = _options(locals())
+    if any(_is_array(options[p]) for p in _PARAMS):
+        for name in ("flux", "tol", "inlet_radius", "density"):
+            if options[name] is not None:
                 raise InputError(
                     f"{name}: not taken by a vectorised qc (arrays of radius, depth, gap, "
                     "modulus or viscosity); call qc once per design for it"
                 )
-        return _qc_many(design, bulk_modulus, poisson)
-    return DesignResult(
-        _call(
-            ["qc"],
-            dict(
-                design,
-                flux=flux,
-                tol=tol,
-                inlet_radius=inlet_radius,
-                density=density,
-                bulk_modulus=bulk_modulus,
-                poisson=poisson,
-            ),
-        )
-    )
+        return _qc_many(options)
+    return DesignResult(_call(["qc"], options))
 
 
-def _qc_many(design: dict, bulk_modulus: Any, poisson: Any) -> Cutoffs:
-    arrays = {p: np.asarray(design[p], dtype=np.float64) for p in _PARAMS if _is_array(design[p])}
+def _qc_many(options: dict) -> Cutoffs:
+    arrays = {p: np.asarray(options[p], dtype=np.float64) for p in _PARAMS if _is_array(options[p])}
     shape = np.broadcast_shapes(*(a.shape for a in arrays.values()))
     # The scalar inputs (numbers, strings, named materials, the preset) resolve to SI the
     # one way the CLI does: one scalar call at the first element of each array.
-    scalar = dict(design)
+    scalar = dict(options)
     for p, a in arrays.items():
         scalar[p] = float(np.broadcast_to(a, shape).flat[0])
-    resolved = _call(["qc"], dict(scalar, bulk_modulus=bulk_modulus, poisson=poisson))
+    resolved = _call(["qc"], scalar)
     columns = []
     for p in _PARAMS:
         if p in arrays:
@@ -228,11 +208,8 @@ def _qc_many(design: dict, bulk_modulus: Any, poisson: Any) -> Cutoffs:
         else:
             a = np.full(shape, resolved["inputs"][p]["value"], dtype=np.float64)
         columns.append(np.ascontiguousarray(a, dtype=np.float64).tobytes())
-    out = _core.cutoff_many(
-        *columns,
-        bulk_modulus=None if bulk_modulus is None else _text("bulk_modulus", bulk_modulus),
-        poisson=None if poisson is None else _text("poisson", poisson),
-    )
+    slab = {k: None if options[k] is None else _text(k, options[k]) for k in ("bulk_modulus", "poisson")}
+    out = _core.cutoff_many(*columns, **slab)
     q, e, a, c = (np.frombuffer(b, dtype=np.float64).reshape(shape) for b in out)
     return Cutoffs(q, e, a, c)
 

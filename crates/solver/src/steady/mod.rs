@@ -329,16 +329,20 @@ impl SteadyProblem {
     /// Deflection per unit flux, `K h(w) + w_D`, or `None` where the gap has closed.
     pub fn response_per_flux(&self, w: &[f64]) -> Option<Vec<f64>> {
         let h = self.coupling.load_per_flux(w)?;
-        let n = h.len();
         let mut out = self.far_field.clone();
-        for j in 0..n {
-            if h[j] != 0.0 {
-                for (i, o) in out.iter_mut().enumerate() {
-                    *o += self.compliance[(i, j)] * h[j];
+        self.add_compliance_times(&h, &mut out);
+        Some(out)
+    }
+
+    /// `out += K v` (dense, column by column; zero entries of `v` skipped).
+    pub(super) fn add_compliance_times(&self, v: &[f64], out: &mut [f64]) {
+        for (j, &vj) in v.iter().enumerate() {
+            if vj != 0.0 {
+                for (o, k) in out.iter_mut().zip(self.compliance.col_as_slice(j)) {
+                    *o += k * vj;
                 }
             }
         }
-        Some(out)
     }
 
     /// What is reported about a state.

@@ -14,7 +14,7 @@ use std::sync::Arc;
 
 impl SteadyProblem {
     /// `J = I - F K dh/dw` (dense `n x n`; `K dh/dw` in `O(n^2)` from the structure of
-    /// `dh/dw`, see `SurfaceCoupling::compliance_times_load_jacobian`).
+    /// `dh/dw`, see `SurfaceCoupling::add_compliance_times_load_jacobian`).
     pub(super) fn jacobian(&self, w: &[f64], flux: f64) -> Mat<f64> {
         let n = w.len();
         let mut jac = Mat::<f64>::identity(n, n);
@@ -123,10 +123,11 @@ impl SteadyProblem {
     /// [`solve_at_node`](Self::solve_at_node), first by chord iterations with the bordered
     /// Jacobian of `near` (a converged point at the same node, e.g. the last branch point):
     /// each costs two `O(n^2)` products instead of a new `O(n^3)` factorisation. While the
-    /// residual falls by at least half per iteration they continue; otherwise, or after
+    /// residual falls to at most 0.7 of the best so far they continue; otherwise, or after
     /// [`MAX_CHORD_ITERATIONS`], Newton goes on from the best iterate. Either way the point
-    /// is accepted only at the Newton tolerance, and its tangent comes from the exact
-    /// Jacobian there, so the result is Newton's to within that tolerance.
+    /// is accepted only at the Newton tolerance, and its tangent solves the exact bordered
+    /// system there (refined on the chord factorisation to 1e-12, else factorised), so the
+    /// result is Newton's to within that tolerance.
     pub(super) fn solve_at_node_from(
         &self,
         node: usize,
@@ -146,15 +147,13 @@ impl SteadyProblem {
         }
         let mut residual = f64::INFINITY;
         for it in 0..self.settings.max_newton_iterations {
-            let resp = self
-                .response_per_flux(&w)
-                .ok_or_else(|| SolverError::GapClosed {
+            let (resp, r) = self.bordered_residual(&w, flux, node, tau).ok_or_else(|| {
+                SolverError::GapClosed {
                     context: format!("while continuing at bulge parameter {tau:.5}"),
                     min_gap: self.coupling.min_gap_at_points(&w),
-                })?;
-            let r: Vec<f64> = w.iter().zip(&resp).map(|(wi, ri)| wi - flux * ri).collect();
-            let c = w[node] + tau;
-            residual = r.iter().fold(c.abs(), |m, v| m.max(v.abs()));
+                }
+            })?;
+            residual = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
             if residual < self.tolerance(&w) {
                 // The tangent: by iterative refinement on the chord matrix when that
                 // converges, else from the exact factorisation here.
@@ -188,7 +187,7 @@ impl SteadyProblem {
                 break;
             }
             let lu = Arc::new(self.bordered(&w, flux, &resp, node).partial_piv_lu());
-            let mut rhs = Mat::from_fn(n + 1, 1, |i, _| if i < n { -r[i] } else { -c });
+            let mut rhs = Mat::from_fn(n + 1, 1, |i, _| -r[i]);
             lu.solve_in_place(rhs.as_mut());
             chord = Some(lu);
             let delta: Vec<f64> = (0..n).map(|i| rhs[(i, 0)]).collect();
@@ -212,15 +211,20 @@ impl SteadyProblem {
         })
     }
 
-    /// `K v` (dense matrix-vector product).
-    fn compliance_times(&self, v: &[f64]) -> Vec<f64> {
-        let mut out = vec![0.0; v.len()];
-        for (j, &vj) in v.iter().enumerate() {
-            for (o, k) in out.iter_mut().zip(self.compliance.col_as_slice(j)) {
-                *o += k * vj;
-            }
-        }
-        out
+    /// The residual of the bordered system at `(w, F)`: `r_i = w_i - F (K h + w_D)_i` and
+    /// `r_n = w[node] + tau`, with the response `K h + w_D` it needed; `None` where the gap
+    /// has closed.
+    fn bordered_residual(
+        &self,
+        w: &[f64],
+        flux: f64,
+        node: usize,
+        tau: f64,
+    ) -> Option<(Vec<f64>, Vec<f64>)> {
+        let resp = self.response_per_flux(w)?;
+        let mut r: Vec<f64> = w.iter().zip(&resp).map(|(wi, ri)| wi - flux * ri).collect();
+        r.push(w[node] + tau);
+        Some((resp, r))
     }
 
     /// The tangent `d(w, F)/dtau` at a converged point, solving the bordered system
@@ -244,7 +248,8 @@ impl SteadyProblem {
         for _ in 0..MAX_REFINEMENTS {
             let xw: Vec<f64> = (0..n).map(|i| x[(i, 0)]).collect();
             let xf = x[(n, 0)];
-            let khx = self.compliance_times(&self.coupling.load_jacobian_times(w, &xw));
+            let mut khx = vec![0.0; n];
+            self.add_compliance_times(&self.coupling.load_jacobian_times(w, &xw), &mut khx);
             // r = b - B x, B = [[I - F K H, -resp], [e_node^T, 0]].
             let mut r = Mat::from_fn(n + 1, 1, |i, _| {
                 if i < n {
@@ -284,18 +289,11 @@ impl SteadyProblem {
         let n = w.len();
         let mut best: Option<(Vec<f64>, f64, f64)> = None;
         for _ in 0..MAX_CHORD_ITERATIONS {
-            let Some(resp) = self.response_per_flux(&w) else {
+            let Some((_, r)) = self.bordered_residual(&w, flux, node, tau) else {
                 break;
             };
-            let c = w[node] + tau;
-            let mut rhs = Mat::from_fn(
-                n + 1,
-                1,
-                |i, _| {
-                    if i < n { flux * resp[i] - w[i] } else { -c }
-                },
-            );
-            let residual = (0..=n).fold(0.0f64, |m, i| m.max(rhs[(i, 0)].abs()));
+            let residual = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let mut rhs = Mat::from_fn(n + 1, 1, |i, _| -r[i]);
             if !residual.is_finite() {
                 break;
             }
