@@ -10,6 +10,10 @@ pub struct CharacteristicPoint {
     /// Time to choke (units of `t*`) at the stated minimum-gap threshold.
     pub choke_time: f64,
     pub steps: usize,
+    pub newton_iterations: usize,
+    /// Newton Jacobians built and factorised during the run.
+    pub jacobian_builds: usize,
+    pub factorisations: usize,
     pub seconds: f64,
 }
 
@@ -57,6 +61,9 @@ pub fn choke_time_observed(
             flux_ratio: ratio,
             choke_time: time,
             steps,
+            newton_iterations: run.newton_iterations,
+            jacobian_builds: run.jacobian_builds,
+            factorisations: run.factorisations,
             seconds: start.elapsed().as_secs_f64(),
         }),
         // An incompressible slab has no steady state above its fold: a run that stopped

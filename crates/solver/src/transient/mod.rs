@@ -13,11 +13,14 @@
 //! and the load on surface node `i`, by parts as in the steady problem,
 //! `f_i = int_0^S omega q g^-3 Phi_i ds` with `Phi_i(s) = int_0^s phi_i m ds`, so that
 //! `dV/dt` at a quadrature point is `sum_j Phi_j(s_p) dw_j/dt`. Each implicit step solves
-//! `w - K f(w, dw/dt) = 0` by Newton with the analytic Jacobian; `dw/dt` is the
-//! variable-step BDF2 formula (BDF1 for the first step), the step size is chosen from a
-//! predictor-corrector estimate of the local error, and Newton failures halve it.
+//! `w - K f(w, dw/dt) = 0` by Newton with the analytic Jacobian, built in O(n^2) from the
+//! structure of `K` and reused across iterations and steps while it still contracts;
+//! `dw/dt` is the variable-step BDF formula of order `order` (default 4; the first steps
+//! use the orders their history allows), the step size is chosen from Milne's
+//! predictor-corrector estimate of the local error, and Newton failures quarter it.
 //!
-//! A run stops at a steady state (`max |dw/dt| <= steady_rate * max |w|`), at choking
+//! A run stops at a steady state (a small rate of change and a steady residual below
+//! [`STEADY_RESIDUAL`]), at choking
 //! (the minimum gap below `choke_gap`: `t_choke` is interpolated between the two steps
 //! around the crossing), or at `end_time`. With a fixed pressure drop between an inlet
 //! radius and the rim instead of a fixed flux, `F(t)` joins the unknowns.
@@ -85,8 +88,12 @@ pub struct TransientSettings {
     pub max_step: f64,
     /// Local error per step, relative to `min(max|w|, min gap)`.
     pub tolerance: f64,
+    /// Order of the variable-step BDF formula (1 to [`MAX_ORDER`]); the first steps use
+    /// the orders their history allows.
+    pub order: usize,
     pub end_time: f64,
-    /// Steady when `max|dw/dt| <= steady_rate * max|w|`.
+    /// Steady when `max|dw/dt| <= steady_rate * max|w|` and the steady residual is below
+    /// [`STEADY_RESIDUAL`].
     pub steady_rate: f64,
     /// Choked when the minimum gap (units of b) falls below this.
     pub choke_gap: f64,
@@ -106,6 +113,12 @@ pub struct TransientSettings {
 /// times lie at t ~ 1 to 100).
 pub const BOUNDARY_LAYER_RAMP: f64 = 1.0;
 
+/// Highest BDF order offered (BDF5 and above lose too much of their stability region).
+pub const MAX_ORDER: usize = 4;
+
+/// The default BDF order (issue 13's convergence study chose it).
+pub const DEFAULT_ORDER: usize = 4;
+
 /// Largest overload `Q/Q_c` a run is accepted at: up to a thousandfold overload the first
 /// implicit steps resolve the collapse; far beyond, the gap closes inside the first Newton
 /// iterate.
@@ -123,6 +136,7 @@ impl Default for TransientSettings {
             min_step: 1e-16,
             max_step: 1e4,
             tolerance: 1e-3,
+            order: DEFAULT_ORDER,
             end_time: 1e6,
             steady_rate: 1e-9,
             choke_gap: 1e-3,
@@ -189,6 +203,10 @@ pub struct TransientRun {
     /// Steps whose Newton iteration was accepted on stagnation at roundoff (residual
     /// below 1000x the tolerance and no longer falling) rather than at the tolerance.
     pub stagnant_steps: usize,
+    /// Newton Jacobians built (each a dense `K Phi^T ...` product) and factorised (one
+    /// per build, and one per large change of the step size).
+    pub jacobian_builds: usize,
+    pub factorisations: usize,
     pub seconds: f64,
     /// Final surface deflection.
     #[serde(skip)]
@@ -212,10 +230,16 @@ pub struct Transient<'a> {
     active: Vec<f64>,
     inlet_radius: Option<f64>,
     far_field: Vec<f64>,
+    /// `K^T`: its columns are the rows of the compliance, contiguous.
+    compliance_rows: Mat<f64>,
     time: f64,
     w: Vec<f64>,
-    w_prev: Option<Vec<f64>>,
-    h_prev: f64,
+    /// Earlier accepted states `(t, w)`, the most recent first (at most `order`).
+    past: std::collections::VecDeque<(f64, Vec<f64>)>,
+    /// The Newton Jacobian, reused across iterations and steps.
+    jacobian: Option<step::StepJacobian>,
+    jacobian_builds: usize,
+    factorisations: usize,
     flux: f64,
     step_size: f64,
     steps: usize,
@@ -285,6 +309,13 @@ impl<'a> Transient<'a> {
                 accepted: "a gap in (0, 0.5] (units of b): a choke closes the gap, and above half of it the first steps would count".into(),
             });
         }
+        if !(1..=MAX_ORDER).contains(&settings.order) {
+            return Err(SolverError::InvalidParameter {
+                name: "order",
+                value: settings.order as f64,
+                accepted: format!("a BDF order from 1 to {MAX_ORDER}"),
+            });
+        }
         let mut settings = settings;
         if !problem.geometry().is_axisymmetric() && settings.ramp_time == 0.0 {
             settings.ramp_time = BOUNDARY_LAYER_RAMP;
@@ -347,6 +378,7 @@ impl<'a> Transient<'a> {
             }
         };
         let n = nodes.len();
+        let far_field = problem.far_field_response().to_vec();
         let mid = nodes
             .iter()
             .enumerate()
@@ -364,11 +396,14 @@ impl<'a> Transient<'a> {
             supply,
             active,
             inlet_radius,
-            far_field: problem.far_field_response().to_vec(),
+            far_field,
+            compliance_rows: problem.compliance().transpose().to_owned(),
             time: 0.0,
             w: vec![0.0; n],
-            w_prev: None,
-            h_prev: 0.0,
+            past: std::collections::VecDeque::with_capacity(settings.order + 1),
+            jacobian: None,
+            jacobian_builds: 0,
+            factorisations: 0,
             flux,
             step_size: settings.first_step,
             steps: 0,
@@ -449,7 +484,7 @@ impl<'a> Transient<'a> {
                 Ok(solved) => {
                     self.newton_iterations += solved.iterations;
                     self.stagnant_steps += usize::from(solved.stagnant);
-                    let (err, grow, wmax) = self.local_error(&solved, &predicted);
+                    let (err, grow, wmax) = self.local_error(&solved, &predicted, h);
                     if err > 1.0 && h > s.min_step {
                         self.rejected += 1;
                         self.step_size = h * grow;
@@ -458,8 +493,9 @@ impl<'a> Transient<'a> {
                     let (sample, inner_flux) = self.sample(&solved, h);
                     let previous_gap = self.last.min_gap;
                     let previous_time = self.time;
-                    self.w_prev = Some(std::mem::replace(&mut self.w, solved.w));
-                    self.h_prev = h;
+                    let before = std::mem::replace(&mut self.w, solved.w);
+                    self.past.push_front((self.time, before));
+                    self.past.truncate(self.settings.order);
                     self.flux = solved.flux;
                     self.time += h;
                     self.steps += 1;
@@ -530,6 +566,8 @@ impl<'a> Transient<'a> {
             rejected_steps: self.rejected,
             newton_iterations: self.newton_iterations,
             stagnant_steps: self.stagnant_steps,
+            jacobian_builds: self.jacobian_builds,
+            factorisations: self.factorisations,
             seconds: start.elapsed().as_secs_f64(),
             deflection: self.w,
         })

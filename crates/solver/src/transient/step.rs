@@ -4,37 +4,73 @@
 use super::*;
 
 impl Transient<'_> {
-    /// `dw/dt = alpha w + beta` for a step of size `h` (BDF2, or BDF1 without history).
-    pub(super) fn bdf(&self, h: f64) -> (f64, Vec<f64>) {
-        match &self.w_prev {
-            None => (1.0 / h, self.w.iter().map(|w| -w / h).collect()),
-            Some(wp) => {
-                let om = h / self.h_prev;
-                let alpha = (1.0 + 2.0 * om) / ((1.0 + om) * h);
-                let beta = self
-                    .w
-                    .iter()
-                    .zip(wp)
-                    .map(|(wn, wm)| (-(1.0 + om) * wn + om * om / (1.0 + om) * wm) / h)
-                    .collect();
-                (alpha, beta)
-            }
-        }
+    /// The order of the step about to be taken: the settings' order once the history
+    /// allows it (BDF-k needs k - 1 earlier states, its predictor k).
+    pub(super) fn step_order(&self) -> usize {
+        self.settings.order.min(self.past.len()).max(1)
     }
 
-    /// Extrapolated guess for the next state.
-    pub(super) fn predict(&self, h: f64) -> Vec<f64> {
-        match &self.w_prev {
-            None => self.w.clone(),
-            Some(wp) => {
-                let r = h / self.h_prev;
-                self.w
-                    .iter()
-                    .zip(wp)
-                    .map(|(wn, wm)| wn + r * (wn - wm))
-                    .collect()
+    /// The times of the states behind a step to `t_n + h`: `t_n + h`, `t_n`, then the
+    /// earlier ones (as many as `count` in all).
+    fn nodes(&self, h: f64, count: usize) -> Vec<f64> {
+        let mut x = vec![self.time + h, self.time];
+        x.extend(self.past.iter().map(|(t, _)| *t));
+        x.truncate(count);
+        x
+    }
+
+    /// The state at node `j` of [`Self::nodes`] (`j >= 1`).
+    fn state(&self, j: usize) -> &[f64] {
+        if j == 1 { &self.w } else { &self.past[j - 2].1 }
+    }
+
+    /// `dw/dt = alpha w + beta` for a step of size `h`: the derivative at `t_n + h` of the
+    /// polynomial through the new state and the last `k` (variable-step BDF-k).
+    pub(super) fn bdf(&self, h: f64) -> (f64, Vec<f64>) {
+        let k = self.step_order();
+        let x = self.nodes(h, k + 1);
+        let weights = derivative_weights(&x);
+        let mut beta = vec![0.0; self.w.len()];
+        for (j, wj) in weights.iter().enumerate().skip(1) {
+            for (b, v) in beta.iter_mut().zip(self.state(j)) {
+                *b += wj * v;
             }
         }
+        (weights[0], beta)
+    }
+
+    /// Extrapolated guess for the next state: the polynomial through the current state
+    /// and the last `k` earlier ones, `k` the step's order (the current state alone before
+    /// any history).
+    pub(super) fn predict(&self, h: f64) -> Vec<f64> {
+        let k = self.step_order().min(self.past.len());
+        let x = self.nodes(h, k + 2);
+        let mut out = vec![0.0; self.w.len()];
+        for j in 1..x.len() {
+            let l: f64 = (1..x.len())
+                .filter(|m| *m != j)
+                .map(|m| (x[0] - x[m]) / (x[j] - x[m]))
+                .product();
+            for (o, v) in out.iter_mut().zip(self.state(j)) {
+                *o += l * v;
+            }
+        }
+        out
+    }
+
+    /// The ratio of the corrector's error to `|corrector - predictor|` for a step of size
+    /// `h` at the step's order `k` (Milne's device). With nodes `x_0 = t_n + h` and
+    /// `x_1.. x_{k+1}` the earlier states, both errors are proportional to the `(k+1)`-th
+    /// derivative: the extrapolation's by `prod_{i=1..k+1} (x_0 - x_i)`, the BDF value's
+    /// (of opposite sign) by `prod_{i=1..k} (x_0 - x_i) / alpha`, `alpha` its weight of
+    /// the new state. For BDF2 at constant steps this is 2/11.
+    pub(super) fn milne_factor(&self, h: f64) -> f64 {
+        let k = self.step_order();
+        let x = self.nodes(h, k + 2);
+        let alpha: f64 = derivative_weights(&x[..=k])[0];
+        let corrector: f64 = x[1..=k].iter().map(|xi| x[0] - xi).product::<f64>() / alpha;
+        let predictor: f64 = x[1..].iter().map(|xi| x[0] - xi).product();
+        corrector / (corrector + predictor)
     }
 
     /// The imposed flux at time `t` (with the ramp).
@@ -48,49 +84,63 @@ impl Transient<'_> {
         }
     }
 
-    /// Newton for one implicit step of size `h`.
-    pub(super) fn solve_step(&self, h: f64, guess: &[f64]) -> Result<Solved, String> {
+    /// Newton for one implicit step of size `h`. The Jacobian is reused from earlier steps
+    /// (see [`StepJacobian`]) and rebuilt at the current iterate when the iteration
+    /// contracts slowly or fails with a reused one.
+    pub(super) fn solve_step(&mut self, h: f64, guess: &[f64]) -> Result<Solved, String> {
+        match self.newton(h, guess, false) {
+            Ok(solved) => Ok(solved),
+            // A reused Jacobian may be too far from the current one: retry with a fresh one.
+            Err(_) if self.jacobian.as_ref().is_some_and(|j| !j.fresh) => {
+                self.jacobian = None;
+                self.newton(h, guess, true)
+            }
+            Err(reason) => Err(reason),
+        }
+    }
+
+    fn newton(&mut self, h: f64, guess: &[f64], fresh_only: bool) -> Result<Solved, String> {
         let n = self.w.len();
         let np = self.quad.position.len();
         let (alpha, beta) = self.bdf(h);
         let k: MatRef<f64> = self.problem.compliance().as_ref();
-        let phi = &self.quad.cumulative;
         let pressure_mode = matches!(self.supply, Supply::PressureDrop { .. });
         let mut w = guess.to_vec();
         let mut flux = self.imposed_flux(self.time + h);
         let mut iterations = 0;
         let mut previous_norm = f64::INFINITY;
+        let mut previous_update = f64::INFINITY;
+        let mut update_contraction = 0.0;
+        if let Some(j) = &mut self.jacobian {
+            j.fresh = false;
+        }
+        // The Newton error allowed: a share of the step's local error tolerance; near a
+        // steady state (the last rate within NEAR_STEADY of the steady criterion) also
+        // a hundredth of the steady rate over the step, so that Newton's error, divided by
+        // a long step, does not read as motion that keeps the run from ever being steady.
+        let allowed = {
+            let share = NEWTON_SHARE * self.error_scale(guess);
+            let wmax = self.w.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let steady = self.settings.steady_rate * wmax;
+            if self.last.rate <= NEAR_STEADY * steady {
+                share.min(1e-2 * steady * h)
+            } else {
+                share
+            }
+        };
+        let mut c = vec![0.0; np];
+        let mut dc = vec![0.0; np]; // -3 W q / g^4
+        let mut q = vec![0.0; np];
+        let mut f = vec![0.0; n];
         loop {
             iterations += 1;
             let rate: Vec<f64> = w.iter().zip(&beta).map(|(w, b)| alpha * w + b).collect();
             // Per point: gap, c = W/g^3, local flux q.
-            let mut c = vec![0.0; np];
-            let mut dc = vec![0.0; np]; // -3 W q / g^4
-            let mut q = vec![0.0; np];
-            for p in 0..np {
-                let e = self.quad.element[p];
-                let g = gap_on_element(&w, e, &self.quad.basis[p]);
-                if g.is_nan() || g <= 0.0 {
-                    return Err(format!("the gap closed in a Newton iterate (g = {g:.2e})"));
-                }
-                let mut vdot = 0.0;
-                for j in 0..=(2 * e + 2).min(n - 1) {
-                    vdot += phi[(p, j)] * rate[j];
-                }
-                q[p] = flux - vdot;
-                let wp = self.quad.weight[p] * self.active[p];
-                c[p] = wp / (g * g * g);
-                dc[p] = -3.0 * wp * q[p] / (g * g * g * g);
-            }
+            self.point_values(&w, &rate, flux, &mut c, &mut dc, &mut q)?;
             // Load f = Phi^T (c q) and residual R = w - K f - F w_ff.
             let cq: Vec<f64> = c.iter().zip(&q).map(|(a, b)| a * b).collect();
-            let mut f = vec![0.0; n];
-            for p in 0..np {
-                let e = self.quad.element[p];
-                for i in 0..=(2 * e + 2).min(n - 1) {
-                    f[i] += phi[(p, i)] * cq[p];
-                }
-            }
+            f.fill(0.0);
+            self.add_cumulative_transpose_times(&cq, &mut f);
             let kf = k * faer::ColRef::from_slice(&f);
             let res: Vec<f64> = (0..n)
                 .map(|i| w[i] - kf[i] - flux * self.far_field[i])
@@ -109,17 +159,21 @@ impl Transient<'_> {
                 Supply::PressureDrop { drop, .. } => drop,
                 Supply::Flux(_) => 1.0,
             };
-            // Converged, or stagnating at roundoff (the point-source load sums large
-            // terms) within a thousand times the tolerance.
+            // Converged: the residual below `newton_tolerance` relative to the scale of
+            // `w`, or below `allowed` (a Newton error that small is negligible beside the
+            // time discretisation's); or stagnating at
+            // roundoff (the point-source load sums large terms) within a thousand times
+            // `newton_tolerance`.
             let tol = self.settings.newton_tolerance;
-            let stagnant =
-                iterations >= 3 && norm <= 1e3 * tol * scale && norm > 0.5 * previous_norm;
+            let target = (tol * scale).max(allowed);
+            let contraction = norm / previous_norm;
+            let stagnant = iterations >= 3 && norm <= 1e3 * tol * scale && contraction > 0.5;
             previous_norm = norm;
-            if (norm <= tol * scale || stagnant)
+            if (norm <= target || stagnant)
                 && drop_res.abs() <= 1e3 * tol * drop_scale
                 && (drop_res.abs() <= tol * drop_scale || stagnant)
             {
-                let converged = norm <= tol * scale && drop_res.abs() <= tol * drop_scale;
+                let converged = norm <= target && drop_res.abs() <= tol * drop_scale;
                 return Ok(Solved {
                     w,
                     flux,
@@ -128,61 +182,48 @@ impl Transient<'_> {
                     stagnant: !converged,
                 });
             }
-            if iterations > self.settings.max_newton_iterations {
+            let limit = self.settings.max_newton_iterations;
+            if iterations > limit {
                 return Err(format!(
-                    "Newton did not converge in {} iterations (residual {norm:.2e})",
-                    self.settings.max_newton_iterations
+                    "Newton did not converge in {limit} iterations (residual {norm:.2e})"
                 ));
             }
-            // Jacobian of f: Phi^T [diag(c) (-alpha Phi) + D], D_pj = dc_p phi_j(s_p).
-            let mut scaled = Mat::<f64>::zeros(np, n);
-            for p in 0..np {
-                let e = self.quad.element[p];
-                for j in 0..=(2 * e + 2).min(n - 1) {
-                    scaled[(p, j)] = -alpha * c[p] * phi[(p, j)];
-                }
-                for a in 0..3 {
-                    scaled[(p, 2 * e + a)] += dc[p] * self.quad.basis[p][a];
-                }
+            // A reused Jacobian is rebuilt here when it contracts slowly: by less than
+            // SLOW_CONTRACTION, or so that reaching the target would take more than
+            // three further iterations (a fresh one converges quadratically); a fresh one
+            // is kept.
+            let projected = if update_contraction < 1.0 {
+                (target * (1.0 - update_contraction) / previous_update.max(1e-300)).ln()
+                    / update_contraction.ln()
+            } else {
+                f64::INFINITY
+            };
+            let slow = update_contraction > SLOW_CONTRACTION || projected > MOST_REUSED_ITERATIONS;
+            let stale = match &self.jacobian {
+                None => true,
+                Some(j) => !j.fresh && (fresh_only || slow),
+            };
+            if stale {
+                self.jacobian = Some(self.build_jacobian(alpha, &c, &dc));
+                self.jacobian_builds += 1;
+                self.factorisations += 1;
             }
-            let jf = phi.transpose() * &scaled;
+            let Some(jacobian) = &mut self.jacobian else {
+                return Err("no Jacobian".into());
+            };
+            if jacobian.needs_factorisation(alpha) {
+                jacobian.factorise(alpha);
+                self.factorisations += 1;
+            }
             let m = n + usize::from(pressure_mode);
-            let mut jac = Mat::<f64>::zeros(m, m);
-            let kj = k * &jf;
-            for i in 0..n {
-                for j in 0..n {
-                    jac[(i, j)] = -kj[(i, j)];
-                }
-                jac[(i, i)] += 1.0;
-            }
             let mut rhs = Mat::<f64>::zeros(m, 1);
             for i in 0..n {
                 rhs[(i, 0)] = -res[i];
             }
             if pressure_mode {
-                // dR/dF = -K Phi^T c; dR_F/dw = sum_p scaled[p, j]; dR_F/dF = sum_p c_p.
-                let mut phic = vec![0.0; n];
-                for p in 0..np {
-                    let e = self.quad.element[p];
-                    for i in 0..=(2 * e + 2).min(n - 1) {
-                        phic[i] += phi[(p, i)] * c[p];
-                    }
-                }
-                let kc = k * faer::ColRef::from_slice(&phic);
-                for i in 0..n {
-                    jac[(i, n)] = -kc[i] - self.far_field[i];
-                }
-                for j in 0..n {
-                    let mut s = 0.0;
-                    for p in 0..np {
-                        s += scaled[(p, j)];
-                    }
-                    jac[(n, j)] = s;
-                }
-                jac[(n, n)] = c.iter().sum();
                 rhs[(n, 0)] = -drop_res;
             }
-            let delta = jac.partial_piv_lu().solve(&rhs);
+            let delta = jacobian.solve(&rhs);
             // Damped update: the step halved (at most 30 times) until the gap stays open
             // at every node; if it never does, the smallest step is taken anyway and the
             // next iterate's gap check reports the failure.
@@ -194,13 +235,330 @@ impl Transient<'_> {
                         let last = w.iter().zip(&dw).map(|(a, d)| a + smallest * d).collect();
                         (last, smallest)
                     });
+            if next.iter().any(|v| !v.is_finite()) || !flux.is_finite() {
+                return Err("Newton produced a non-finite iterate".into());
+            }
+            // Converged on the update (flux supply): a full Newton update whose size, times
+            // theta/(1 - theta) for the observed contraction theta of the updates (taken
+            // as 1 at the first), is below the target is the remaining error of the
+            // iterate it produced, which is accepted without another residual.
+            let update = dw.iter().fold(0.0f64, |m, d| m.max(d.abs()));
+            let theta = update / previous_update;
+            previous_update = update;
+            update_contraction = theta;
+            let remaining = if iterations == 1 {
+                update
+            } else if theta < 1.0 {
+                update * theta / (1.0 - theta)
+            } else {
+                f64::INFINITY
+            };
+            if !pressure_mode && lambda == 1.0 && remaining <= target {
+                let rate = next.iter().zip(&beta).map(|(w, b)| alpha * w + b).collect();
+                return Ok(Solved {
+                    w: next,
+                    flux,
+                    rate,
+                    iterations,
+                    stagnant: false,
+                });
+            }
             w = next;
             if pressure_mode {
                 flux += lambda * delta[(n, 0)];
             }
-            if w.iter().any(|v| !v.is_finite()) || !flux.is_finite() {
-                return Err("Newton produced a non-finite iterate".into());
+        }
+    }
+
+    /// Gap-dependent values at each quadrature point: `c = W/g^3`, `dc = -3 W q/g^4` and the
+    /// local flux `q = F - dV/dt`; an error if the gap closed at a point.
+    fn point_values(
+        &self,
+        w: &[f64],
+        rate: &[f64],
+        flux: f64,
+        c: &mut [f64],
+        dc: &mut [f64],
+        q: &mut [f64],
+    ) -> Result<(), String> {
+        // dV/dt(s_p) = sum_j Phi_j(s_p) rate_j: the nodes before the point's element
+        // contribute their whole moment (a running sum), its own three their partial one.
+        let phi = &self.quad.cumulative;
+        let moment = &self.quad.moment;
+        let (mut before, mut upto) = (0.0, 0);
+        for p in 0..c.len() {
+            let e = self.quad.element[p];
+            while upto < 2 * e {
+                before += moment[upto] * rate[upto];
+                upto += 1;
+            }
+            let g = gap_on_element(w, e, &self.quad.basis[p]);
+            if g.is_nan() || g <= 0.0 {
+                return Err(format!("the gap closed in a Newton iterate (g = {g:.2e})"));
+            }
+            let vdot = before
+                + (0..3)
+                    .map(|a| phi[(p, 2 * e + a)] * rate[2 * e + a])
+                    .sum::<f64>();
+            q[p] = flux - vdot;
+            let wp = self.quad.weight[p] * self.active[p];
+            c[p] = wp / (g * g * g);
+            dc[p] = -3.0 * wp * q[p] / (g * g * g * g);
+        }
+        Ok(())
+    }
+
+    /// `out += Phi^T v` over the quadrature points: node `i` takes its whole moment times
+    /// the sum of `v` over the elements beyond it, and its partial moment at the points of
+    /// its own elements.
+    fn add_cumulative_transpose_times(&self, v: &[f64], out: &mut [f64]) {
+        let phi = &self.quad.cumulative;
+        let moment = &self.quad.moment;
+        let n_el = (out.len() - 1) / 2;
+        // beyond[e] = sum of v over the points of elements >= e.
+        let mut beyond = vec![0.0; n_el + 2];
+        for (p, vp) in v.iter().enumerate() {
+            let e = self.quad.element[p];
+            beyond[e] += vp;
+            for a in 0..3 {
+                out[2 * e + a] += phi[(p, 2 * e + a)] * vp;
             }
         }
+        for e in (0..n_el).rev() {
+            beyond[e] += beyond[e + 1];
+        }
+        for (i, o) in out.iter_mut().enumerate() {
+            *o += moment[i] * beyond[i / 2 + 1];
+        }
+    }
+
+    /// The step Jacobian at the point values `c`, `dc` of the current iterate, split as
+    /// `J0 + alpha J1`: with `f = Phi^T (c q)` and `q = F - Phi (alpha w + beta)`,
+    /// `df/dw = -alpha Phi^T C Phi + Phi^T D` (`C = diag(c)`, `D_pj = dc_p phi_j(s_p)`), so
+    /// `J = I - K Phi^T D + alpha K Phi^T C Phi`. Both products with `K` are assembled in
+    /// O(n^2) from the structure of `Phi` (a node's whole moment `m_l` at the points beyond
+    /// its elements, its partial one inside them) with running sums of `K_il m_l` along
+    /// each row of `K`: no dense O(n^3) product.
+    fn build_jacobian(&self, alpha: f64, c: &[f64], dc: &[f64]) -> StepJacobian {
+        let n = self.w.len();
+        let n_el = (n - 1) / 2;
+        let k: MatRef<f64> = self.problem.compliance().as_ref();
+        let phi = &self.quad.cumulative;
+        let moment = &self.quad.moment;
+        let pressure_mode = matches!(self.supply, Supply::PressureDrop { .. });
+        let m = n + usize::from(pressure_mode);
+        // Per element: sum c, sum c L_a, sum c L_a L_b, sum dc b_a, sum L_a dc b_b, with
+        // L_a the partial moments of the element's nodes at the point and b_a its basis.
+        let mut c_sum = vec![0.0; n_el + 2];
+        let mut c_l = vec![[0.0; 3]; n_el];
+        let mut c_ll = vec![[[0.0; 3]; 3]; n_el];
+        let mut dc_b = vec![[0.0; 3]; n_el];
+        let mut l_dc_b = vec![[[0.0; 3]; 3]; n_el];
+        for p in 0..c.len() {
+            let e = self.quad.element[p];
+            let l = [phi[(p, 2 * e)], phi[(p, 2 * e + 1)], phi[(p, 2 * e + 2)]];
+            let basis = self.quad.basis[p];
+            c_sum[e] += c[p];
+            for a in 0..3 {
+                c_l[e][a] += c[p] * l[a];
+                dc_b[e][a] += dc[p] * basis[a];
+                for b in 0..3 {
+                    c_ll[e][a][b] += c[p] * l[a] * l[b];
+                    l_dc_b[e][a][b] += l[a] * dc[p] * basis[b];
+                }
+            }
+        }
+        // c_beyond[e] = sum of c over elements >= e (Phi^T C Phi_lj holds
+        // m_l m_j c_beyond[max(l, j)/2 + 1] from the points beyond both nodes).
+        let mut c_beyond = c_sum;
+        for e in (0..n_el).rev() {
+            c_beyond[e] += c_beyond[e + 1];
+        }
+        // Row by row (rows of K are the columns of its transpose, contiguous), into
+        // row-major buffers.
+        let mut per_alpha_rows = vec![0.0; n * n]; // K Phi^T C Phi
+        let mut rest_rows = vec![0.0; n * n]; // K Phi^T D
+        let mut before = vec![0.0; n + 1]; // before[l] = sum_{l' < l} K_il' m_l'
+        let mut after = vec![0.0; n + 1]; // after[l] = sum_{l' >= l} K_il' m_l' c_beyond(l')
+        let mut cross = vec![0.0; n_el + 2]; // cross[e] = sum_{e' >= e, a} K_i,2e'+a c_l[e'][a]
+        for i in 0..n {
+            let k_row = self.compliance_rows.col_as_slice(i);
+            let alpha_row = &mut per_alpha_rows[i * n..(i + 1) * n];
+            let rest_row = &mut rest_rows[i * n..(i + 1) * n];
+            for l in 0..n {
+                before[l + 1] = before[l] + k_row[l] * moment[l];
+            }
+            for l in (0..n).rev() {
+                after[l] = after[l + 1] + k_row[l] * moment[l] * c_beyond[l / 2 + 1];
+            }
+            for e in (0..n_el).rev() {
+                cross[e] = cross[e + 1] + (0..3).map(|a| k_row[2 * e + a] * c_l[e][a]).sum::<f64>();
+            }
+            for (j, out) in alpha_row.iter_mut().enumerate() {
+                // Whole moments on both sides, and a partial moment at j's elements
+                // against the whole moments of the nodes before them.
+                *out = moment[j]
+                    * (c_beyond[j / 2 + 1] * before[j + 1] + after[j + 1] + cross[j / 2 + 1]);
+            }
+            for e in 0..n_el {
+                let k_local = [k_row[2 * e], k_row[2 * e + 1], k_row[2 * e + 2]];
+                for a in 0..3 {
+                    let mut local = c_l[e][a] * before[2 * e];
+                    let mut rest = dc_b[e][a] * before[2 * e];
+                    for b in 0..3 {
+                        local += k_local[b] * c_ll[e][b][a];
+                        rest += k_local[b] * l_dc_b[e][b][a];
+                    }
+                    alpha_row[2 * e + a] += local;
+                    rest_row[2 * e + a] += rest;
+                }
+            }
+        }
+        let mut per_alpha = Mat::<f64>::zeros(m, m);
+        let mut base = Mat::<f64>::identity(m, m); // I - K Phi^T D
+        for j in 0..n {
+            for i in 0..n {
+                per_alpha[(i, j)] = per_alpha_rows[i * n + j];
+                base[(i, j)] -= rest_rows[i * n + j];
+            }
+        }
+        if pressure_mode {
+            // The flux joins the unknowns: column dR/dF = -K Phi^T c - w_ff; the drop row
+            // dR_F/dw_j = sum_p (dc_p phi_j(s_p) - alpha c_p Phi_j(s_p)); dR_F/dF = sum c.
+            let mut phic = vec![0.0; n];
+            self.add_cumulative_transpose_times(c, &mut phic);
+            let kc = k * faer::ColRef::from_slice(&phic);
+            for i in 0..n {
+                base[(i, n)] = -kc[i] - self.far_field[i];
+                per_alpha[(n, i)] = -phic[i];
+            }
+            for e in 0..n_el {
+                for a in 0..3 {
+                    base[(n, 2 * e + a)] += dc_b[e][a];
+                }
+            }
+            base[(n, n)] = c.iter().sum();
+        }
+        let lu = (&base + alpha * &per_alpha).partial_piv_lu();
+        StepJacobian {
+            base,
+            per_alpha,
+            alpha,
+            lu,
+            fresh: true,
+        }
+    }
+}
+
+/// Weights `c_j` with `p'(x_0) = sum_j c_j p(x_j)` for the polynomial through the nodes.
+pub(super) fn derivative_weights(x: &[f64]) -> Vec<f64> {
+    (0..x.len())
+        .map(|j| {
+            if j == 0 {
+                x[1..].iter().map(|xm| 1.0 / (x[0] - xm)).sum()
+            } else {
+                let others: f64 = (1..x.len())
+                    .filter(|m| *m != j)
+                    .map(|m| (x[0] - x[m]) / (x[j] - x[m]))
+                    .product();
+                others / (x[j] - x[0])
+            }
+        })
+        .collect()
+}
+
+/// A reused Jacobian contracting by less than this per iteration is rebuilt.
+const SLOW_CONTRACTION: f64 = 0.8;
+
+/// A reused Jacobian projected to need more iterations than this to converge is rebuilt
+/// (an iteration costs about a tenth of a build and factorisation).
+const MOST_REUSED_ITERATIONS: f64 = 6.0;
+
+/// Newton stops at this fraction of the step's local error tolerance (or at
+/// `newton_tolerance`, whichever is looser).
+const NEWTON_SHARE: f64 = 3e-2;
+
+/// The Jacobian is refactorised when the BDF coefficient `alpha` moved by more than this
+/// fraction since its last factorisation (the iteration then still contracts by about this).
+const ALPHA_DRIFT: f64 = 0.2;
+
+/// How close to the steady-rate criterion (as a multiple of it) the last rate of change
+/// must be for the Newton target to tighten to the steady rate over the step.
+const NEAR_STEADY: f64 = 1e3;
+
+/// The Jacobian of the implicit step `w - K f(w, alpha w + beta) - F w_ff = 0` at a state,
+/// kept as `J0 + alpha J1` so a new step size (a new BDF coefficient `alpha`) costs one
+/// dense factorisation, not a rebuild; rebuilt when Newton contracts slowly with it.
+pub(super) struct StepJacobian {
+    base: Mat<f64>,
+    per_alpha: Mat<f64>,
+    /// The `alpha` of the current factorisation.
+    alpha: f64,
+    lu: faer::linalg::solvers::PartialPivLu<f64>,
+    /// Built during the current step's Newton iteration.
+    fresh: bool,
+}
+
+impl StepJacobian {
+    fn needs_factorisation(&self, alpha: f64) -> bool {
+        (alpha / self.alpha - 1.0).abs() > ALPHA_DRIFT
+    }
+
+    fn factorise(&mut self, alpha: f64) {
+        self.lu = (&self.base + alpha * &self.per_alpha).partial_piv_lu();
+        self.alpha = alpha;
+    }
+
+    fn solve(&self, rhs: &Mat<f64>) -> Mat<f64> {
+        self.lu.solve(rhs)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+    use crate::{Geometry, MeshSpec};
+
+    /// The structured Jacobian equals the dense product it replaces,
+    /// `I - K Phi^T [-alpha C Phi + D]`, at a deformed state.
+    #[test]
+    fn structured_step_jacobian_equals_the_dense_product() {
+        let problem =
+            SteadyProblem::new(Geometry::axisymmetric(4.0).unwrap(), MeshSpec::coarse()).unwrap();
+        let t = Transient::new(&problem, Supply::Flux(5.0), TransientSettings::default()).unwrap();
+        let (n, np) = (t.w.len(), t.quad.position.len());
+        let h = 1e-3;
+        let (alpha, beta) = t.bdf(h);
+        // A bulge near the rim (the rim node stays fixed).
+        let nodes = problem.nodes();
+        let length = nodes[n - 1];
+        let w: Vec<f64> = nodes
+            .iter()
+            .map(|s| 0.3 * (1.0 - s / length) - 0.5 * (s / length).powi(4) * (1.0 - s / length))
+            .collect();
+        let rate: Vec<f64> = w.iter().zip(&beta).map(|(w, b)| alpha * w + b).collect();
+        let (mut c, mut dc, mut q) = (vec![0.0; np], vec![0.0; np], vec![0.0; np]);
+        t.point_values(&w, &rate, 5.0, &mut c, &mut dc, &mut q)
+            .unwrap();
+        let jac = t.build_jacobian(alpha, &c, &dc);
+        let structured = &jac.base + alpha * &jac.per_alpha;
+        let phi = &t.quad.cumulative;
+        let mut scaled = Mat::<f64>::zeros(np, n);
+        for p in 0..np {
+            let e = t.quad.element[p];
+            for j in 0..n {
+                scaled[(p, j)] = -alpha * c[p] * phi[(p, j)];
+            }
+            for a in 0..3 {
+                scaled[(p, 2 * e + a)] += dc[p] * t.quad.basis[p][a];
+            }
+        }
+        let jf = phi.transpose() * &scaled;
+        let k = problem.compliance();
+        let dense = Mat::<f64>::identity(n, n) - k * &jf;
+        let scale = dense.norm_max();
+        let diff = (&structured - &dense).norm_max();
+        assert!(diff <= 1e-9 * scale, "{diff:e} of {scale:e}");
     }
 }
