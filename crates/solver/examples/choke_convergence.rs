@@ -1,48 +1,68 @@
-//! Convergence of the time to choke in the time-step tolerance and the mesh:
-//! `cargo run --release -p softfuse-solver --example choke_convergence -- A RATIO MESH TOL...`
-//! prints t_choke at each tolerance (BDF order from $ORDER, default 3) with the steps and wall time of the run.
+//! Convergence of the time to choke in the time-step tolerance, the mesh and the closure
+//! threshold:
+//! `cargo run --release -p softfuse-solver --example choke_convergence -- A RATIO...`
+//! (`A = inf` for the 2D limit) prints, for each mesh in `$MESHES` (default
+//! `default fine`) and tolerance in `$TOLS` (default `1e-4 1e-5`), the times at which the
+//! minimum gap reaches 1e-2, 1e-3 and 1e-4, the linear extrapolation to zero gap, the
+//! steps and the wall time of the run (BDF order `$ORDER`, default 4), and how often the
+//! minimum gap rose in the last stage of closure.
 
 // An example unwraps: a failure should stop it on the spot.
 #![allow(clippy::unwrap_used)]
 
-use softfuse_solver::transient::{TransientSettings, choke_time_observed};
+use softfuse_solver::transient::{
+    Supply, TransientSettings, gap_crossing_time, simulate, zero_gap_time,
+};
 use softfuse_solver::{Geometry, MeshSpec, SteadyProblem};
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let a: f64 = args[0].parse().unwrap();
-    let ratio: f64 = args[1].parse().unwrap();
-    let mesh = MeshSpec::parse(&args[2]).unwrap();
-    let geometry = if a.is_infinite() {
-        Geometry::boundary_layer(softfuse_solver::mesh::DEFAULT_FAR_FIELD_LENGTH).unwrap()
-    } else {
-        Geometry::axisymmetric(a).unwrap()
+    let geometry = Geometry::of_aspect(a).unwrap();
+    let list = |name: &str, default: &str| -> Vec<String> {
+        std::env::var(name)
+            .unwrap_or_else(|_| default.into())
+            .split_whitespace()
+            .map(String::from)
+            .collect()
     };
-    let problem = SteadyProblem::new(geometry, mesh).unwrap();
-    let fc = problem.fold().unwrap().f_crit;
-    for tol in &args[3..] {
-        let tolerance: f64 = tol.parse().unwrap();
-        let settings = TransientSettings {
-            tolerance,
-            order: std::env::var("ORDER").map_or(3, |o| o.parse().unwrap()),
-            ..Default::default()
-        };
-        let point = choke_time_observed(
-            &problem,
-            fc,
-            ratio,
-            settings,
-            softfuse_solver::observe::unobserved,
-        )
-        .unwrap();
-        println!(
-            "tol {tolerance:.1e}  t_choke {:.9}  steps {}  newton {}  builds {}  factorisations {}  {:.3} s",
-            point.choke_time,
-            point.steps,
-            point.newton_iterations,
-            point.jacobian_builds,
-            point.factorisations,
-            point.seconds
-        );
+    let order = std::env::var("ORDER").map_or(4, |o| o.parse().unwrap());
+    for mesh in list("MESHES", "default fine") {
+        let problem = SteadyProblem::new(geometry, MeshSpec::parse(&mesh).unwrap()).unwrap();
+        let fc = problem.fold().unwrap().f_crit;
+        for ratio in &args[1..] {
+            let ratio: f64 = ratio.parse().unwrap();
+            for tol in list("TOLS", "1e-4 1e-5") {
+                let settings = TransientSettings {
+                    tolerance: tol.parse().unwrap(),
+                    order,
+                    choke_gap: 1e-4,
+                    ..Default::default()
+                };
+                let start = std::time::Instant::now();
+                let run = simulate(&problem, Supply::Flux(ratio * fc), settings).unwrap();
+                let seconds = start.elapsed().as_secs_f64();
+                let at = |g: f64| gap_crossing_time(&run.samples, g).unwrap_or(f64::NAN);
+                // The minimum gap's rises during the last stage of closure (below 0.05 b):
+                // how many steps, and the largest rise relative to the gap.
+                let (mut rises, mut largest) = (0, 0.0f64);
+                for pair in run.samples.windows(2) {
+                    let (a, b) = (pair[0].min_gap, pair[1].min_gap);
+                    if a < 0.05 && b > a && b > 0.0 {
+                        rises += 1;
+                        largest = largest.max(b / a - 1.0);
+                    }
+                }
+                println!(
+                    "A {a} ratio {ratio} mesh {mesh} tol {tol}: t(1e-2) {:.7} t(1e-3) {:.7} t(1e-4) {:.7} t(0) {:.7} steps {} {seconds:.2} s; min-gap rises below 0.05 b: {rises} (largest {:.0} %)",
+                    at(1e-2),
+                    at(1e-3),
+                    at(1e-4),
+                    zero_gap_time(&run.samples).unwrap_or(f64::NAN),
+                    run.steps,
+                    100.0 * largest,
+                );
+            }
+        }
     }
 }

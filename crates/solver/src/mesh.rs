@@ -46,6 +46,17 @@ impl Geometry {
         Ok(Self::Axisymmetric { aspect_ratio })
     }
 
+    /// The geometry an aspect ratio names: the axisymmetric cell for finite `A`, the 2D
+    /// boundary layer at the default far-field length for `A = inf` (as the tables list
+    /// it).
+    pub fn of_aspect(aspect_ratio: f64) -> Result<Self, SolverError> {
+        if aspect_ratio == f64::INFINITY {
+            Self::boundary_layer(DEFAULT_FAR_FIELD_LENGTH)
+        } else {
+            Self::axisymmetric(aspect_ratio)
+        }
+    }
+
     /// The 2D boundary layer, with the far-field length checked.
     pub fn boundary_layer(far_field_length: f64) -> Result<Self, SolverError> {
         let (lo, hi) = FAR_FIELD_RANGE;

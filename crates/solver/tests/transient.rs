@@ -277,3 +277,81 @@ fn bad_input_is_refused() {
     .to_string();
     assert!(e.contains("end-time"), "{e}");
 }
+
+/// The choke time's error bar (`choke_time_with_error`: tolerance Richardson on the
+/// requested mesh, the mesh pair, the closure threshold) bounds its actual error: on the
+/// default/fine pair (the product's) at A = 4, 1.2 Q_c, against a reference on the xfine
+/// mesh at tolerance 1e-5 (its own errors, measured in the convergence study at A = 8.57:
+/// time 5e-6, mesh ~1e-5 relative; the bar is checked with 5e-5 relative added).
+#[test]
+fn the_choke_time_error_bar_bounds_its_error() {
+    use softfuse_solver::transient::{
+        ChokeStudy, choke_time_observed, choke_time_with_error, gap_crossing_time,
+    };
+    let (default, fine, xfine) = (
+        cell(4.0, MeshSpec::default_mesh()),
+        cell(4.0, MeshSpec::parse("fine").unwrap()),
+        cell(4.0, MeshSpec::parse("xfine").unwrap()),
+    );
+    let study = ChokeStudy {
+        requested_flux: default.fold().unwrap().f_crit,
+        requested: &default,
+        finer_flux: fine.fold().unwrap().f_crit,
+        finer: &fine,
+    };
+    let e = choke_time_with_error(&study, 1.2, softfuse_solver::observe::unobserved).unwrap();
+    let settings = TransientSettings {
+        tolerance: 1e-5,
+        ..Default::default()
+    };
+    let mut samples = Vec::new();
+    let reference = choke_time_observed(
+        &xfine,
+        xfine.fold().unwrap().f_crit,
+        1.2,
+        settings,
+        |s: &softfuse_solver::transient::Sample| {
+            samples.push(*s);
+            true
+        },
+    )
+    .unwrap();
+    let at = gap_crossing_time(&samples, 1e-3).unwrap();
+    assert!(
+        (at - reference.choke_time).abs() < 1e-12 * at,
+        "{at} vs {}",
+        reference.choke_time
+    );
+    let error = (e.choke_time - reference.choke_time).abs();
+    eprintln!(
+        "A = 4, 1.2 Q_c: t = {:.7} +/- {:.1e} (time {:.1e}, mesh {:.1e}, threshold {:.1e}) vs reference {:.7}: error {error:.1e}",
+        e.choke_time, e.error, e.time_error, e.mesh_error, e.threshold_error, reference.choke_time
+    );
+    assert!(
+        error <= e.error + 5e-5 * reference.choke_time,
+        "{error} > {}",
+        e.error
+    );
+    // A bar, not a blanket: within a few times the actual error here.
+    assert!(e.error < 2e-3 * e.choke_time, "{}", e.error);
+    assert!(e.time_at_gap_1e2 < e.choke_time && e.choke_time <= e.time_at_zero_gap + e.error);
+}
+
+#[test]
+fn gap_crossings_interpolate_between_samples() {
+    use softfuse_solver::transient::{Sample, gap_crossing_time, zero_gap_time};
+    let p = cell(8.57, MeshSpec::coarse());
+    let t = Transient::new(&p, Supply::Flux(1.0), TransientSettings::default()).unwrap();
+    let template: Sample = t.last_sample();
+    let at = |time: f64, min_gap: f64| Sample {
+        time,
+        min_gap,
+        ..template
+    };
+    let samples = [at(0.0, 1.0), at(1.0, 0.5), at(2.0, 0.1), at(3.0, 0.05)];
+    assert_eq!(gap_crossing_time(&samples, 0.3), Some(1.5));
+    assert_eq!(gap_crossing_time(&samples, 1e-3), None);
+    // From the last two: 0.1 at 2, 0.05 at 3 -> zero at 4.
+    assert_eq!(zero_gap_time(&samples), Some(4.0));
+    assert_eq!(zero_gap_time(&samples[..1]), None);
+}

@@ -88,15 +88,17 @@ pub fn choke_time_observed(
     }
 }
 
-/// `t_choke` against `Q/Q_c` for each ratio (all above 1), on the problem's mesh.
+/// `t_choke` against `Q/Q_c` for each ratio (all above 1), on the problem's mesh; the
+/// runs share the factorised problem and run in parallel on the current rayon pool.
 pub fn characteristic(
     problem: &SteadyProblem,
     critical_flux: f64,
     ratios: &[f64],
     settings: TransientSettings,
 ) -> Result<Vec<CharacteristicPoint>, SolverError> {
+    use rayon::prelude::*;
     ratios
-        .iter()
+        .par_iter()
         .map(|&ratio| {
             choke_time_observed(
                 problem,
@@ -107,4 +109,27 @@ pub fn characteristic(
             )
         })
         .collect()
+}
+
+/// The first time the minimum gap of `samples` (in time order) reaches `threshold`,
+/// linear in time between the two samples around the crossing; `None` if it never does.
+pub fn gap_crossing_time(samples: &[Sample], threshold: f64) -> Option<f64> {
+    samples.windows(2).find_map(|pair| {
+        let (a, b) = (&pair[0], &pair[1]);
+        (a.min_gap > threshold && b.min_gap <= threshold).then(|| {
+            let frac = (a.min_gap - threshold) / (a.min_gap - b.min_gap);
+            a.time + frac * (b.time - a.time)
+        })
+    })
+}
+
+/// The time the minimum gap would reach zero, extrapolated linearly from the last two
+/// samples with an open gap (the final collapse takes a few steps of ~1e-6 t*).
+pub fn zero_gap_time(samples: &[Sample]) -> Option<f64> {
+    let open: Vec<&Sample> = samples.iter().filter(|s| s.min_gap > 0.0).collect();
+    let [.., a, b] = open.as_slice() else {
+        return None;
+    };
+    (b.min_gap < a.min_gap && b.time > a.time)
+        .then(|| b.time + b.min_gap * (b.time - a.time) / (a.min_gap - b.min_gap))
 }

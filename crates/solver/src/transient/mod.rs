@@ -45,9 +45,15 @@ use std::time::Instant;
 mod characteristic;
 mod control;
 mod diagnostics;
+mod estimate;
 mod step;
 
-pub use characteristic::{CharacteristicPoint, characteristic, choke_time_observed};
+pub use characteristic::{
+    CharacteristicPoint, characteristic, choke_time_observed, gap_crossing_time, zero_gap_time,
+};
+pub use estimate::{
+    CHOKE_THRESHOLD, ChokeStudy, ChokeTimeWithError, ESTIMATE_TOLERANCE, choke_time_with_error,
+};
 
 /// Whether `run` says "steady" where an incompressible slab has no steady state: at a
 /// constant flux above `critical_flux` (the fold on the same mesh). Such a run stopped
@@ -434,6 +440,11 @@ impl<'a> Transient<'a> {
 
     pub fn time(&self) -> f64 {
         self.time
+    }
+
+    /// The latest accepted sample (the initial state's before the first step).
+    pub fn last_sample(&self) -> Sample {
+        self.last
     }
 
     pub fn deflection(&self) -> &[f64] {
