@@ -28,6 +28,8 @@ fn main() {
         "compressibility.csv",
         "critical_compressibility.csv",
         "compressibility.meta.json",
+        "choke_time.csv",
+        "choke_time.meta.json",
     ] {
         println!("cargo:rerun-if-changed={}", data.join(f).display());
     }
@@ -92,6 +94,29 @@ fn run(critical_path: &std::path::Path, branches_path: &std::path::Path) -> Resu
         op.residual_max,
         op.points,
         op.branches
+    );
+    // The time-to-choke table and its tensor fit.
+    let choke_rows: Vec<table::ChokeRow> = table::read(
+        "data/choke_time.csv",
+        &read(&critical_path.with_file_name("choke_time.csv"))?,
+    )
+    .map_err(|e| e.to_string())?;
+    let ch = fit::fit_choke(&choke_rows).map_err(|e| e.to_string())?;
+    let _ = writeln!(
+        s,
+        "pub(crate) static CHOKE_TIME: choke::EmbeddedChoke = choke::EmbeddedChoke {{ aspects: &{:?}, log_c: &{:?}, min_ratio: &{:?}, s_max: {:?}, degree: {}, coefficients: &{:?}, loo_aspect_max_interior: {:?}, loo_aspect_max_all: {:?}, loo_ratio_max_interior: {:?}, loo_ratio_max_all: {:?}, residual_max: {:?}, points: {} }};",
+        ch.model.aspects,
+        ch.model.log_c,
+        ch.model.min_ratio,
+        ch.model.s_max,
+        ch.model.degree,
+        ch.model.coefficients,
+        ch.loo_aspect_max_interior,
+        ch.loo_aspect_max_all,
+        ch.loo_ratio_max_interior,
+        ch.loo_ratio_max_all,
+        ch.residual_max,
+        ch.points
     );
     let out = PathBuf::from(std::env::var("OUT_DIR").map_err(|e| e.to_string())?).join("fitted.rs");
     std::fs::write(&out, s).map_err(|e| format!("cannot write {}: {e}", out.display()))

@@ -160,3 +160,45 @@ fn the_factorisation_leaves_the_default_mesh_fold_unchanged() {
         );
     }
 }
+
+/// The time-to-choke surrogate against fresh runs at untabulated aspect ratios and
+/// overloads (between the table's rows in both A and Q/Q_c): the solver's choke time with
+/// its error bar (`choke_time_with_error` on the default and fine meshes, the table's
+/// rule) and the surrogate's value agree within the two bands combined.
+#[test]
+fn the_time_to_choke_surrogate_matches_fresh_runs_between_its_rows() {
+    use softfuse_solver::transient::{ChokeStudy, choke_time_with_error};
+    let s = softfuse_surrogate::embedded_choke();
+    for (aspect, ratio) in [(6.5, 1.3), (22.0, 1.04)] {
+        assert!(
+            s.rows()
+                .iter()
+                .all(|r| r.aspect != aspect && r.flux_ratio != ratio)
+        );
+        let g = Geometry::axisymmetric(aspect).unwrap();
+        let requested = SteadyProblem::new(g, MeshSpec::default_mesh()).unwrap();
+        let finer = SteadyProblem::new(g, MeshSpec::default_mesh().refined(1)).unwrap();
+        let study = ChokeStudy {
+            requested_flux: requested.fold().unwrap().f_crit,
+            requested: &requested,
+            finer_flux: finer.fold().unwrap().f_crit,
+            finer: &finer,
+        };
+        let solver =
+            choke_time_with_error(&study, ratio, softfuse_solver::observe::unobserved).unwrap();
+        let sur = s.choke_time(aspect, ratio).unwrap();
+        let off = (sur.choke_time - solver.choke_time).abs();
+        eprintln!(
+            "A = {aspect}, {ratio} Q_c: surrogate {:.6} ± {:.1e}, solver {:.6} ± {:.1e}: off {off:.1e} ({:.1e} relative)",
+            sur.choke_time,
+            sur.error,
+            solver.choke_time,
+            solver.error,
+            off / solver.choke_time
+        );
+        assert!(
+            off <= sur.error + solver.error,
+            "A = {aspect}, {ratio}: off {off}"
+        );
+    }
+}

@@ -552,6 +552,33 @@ fn tolerances_on_the_solved_parameter_and_bad_tolerances() {
     );
 }
 
+/// Issue 13 (TUI): the time-current curve is on screen from the surrogate before any
+/// full run, and an operating flux above the cutoff shows its time to choke with its band.
+#[test]
+fn the_time_current_curve_and_the_time_to_choke_come_from_the_surrogate() {
+    use softfuse_tui::app::{ChartKind, TransientState};
+    let mut app = test_app();
+    app.chart = ChartKind::TimeFlux;
+    let t = screen(&app, 100, 30).join("\n");
+    assert!(t.contains("t_choke [ms, log] vs Q/Q_c"), "{t}");
+    assert!(
+        matches!(app.transient, TransientState::Idle),
+        "no full run was asked for"
+    );
+    // 40 mL/min is 1.41 Q_c: it chokes, in the surrogate's time.
+    app.focus = 7;
+    clear_field(&mut app);
+    type_str(&mut app, "40mL/min");
+    let t = text(&app);
+    assert!(
+        t.contains("CHOKES in 54.9") && t.contains("(surrogate)"),
+        "{t}"
+    );
+    let o = app.evaluation.as_ref().unwrap().operating.as_ref().unwrap();
+    let c = o.choke_time.unwrap();
+    assert!(c.error_seconds > 0.0 && c.error_seconds < 1e-2 * c.seconds);
+}
+
 /// Issue 10, item 7 (TUI): F6 draws the design's time-flux curve in seconds, and runs
 /// the operating flux too when it lies above the cutoff.
 #[test]
@@ -567,7 +594,7 @@ fn the_time_run_draws_the_time_flux_curve_with_the_operating_flux() {
     let t = text(&app);
     assert!(t.contains("at 1.05 Q_c chokes after"), "{t}");
     assert!(t.contains("does not choke"), "{t}");
-    assert!(t.contains("t_choke [ms] vs Q/Q_c"), "{t}");
+    assert!(t.contains("t_choke [ms, log] vs Q/Q_c"), "{t}");
     let TransientState::Done(c) = &app.transient else {
         panic!("{t}")
     };

@@ -182,6 +182,12 @@ pub struct CharacteristicArgs {
     /// adds the operating point.
     #[arg(long, value_delimiter = ',', value_parser = parse_overload, default_values_t = [1.02, 1.05, 1.1, 1.2, 1.35, 1.5, 1.75, 2.0, 2.5, 3.0], allow_negative_numbers = true)]
     pub ratios: Vec<f64>,
+    /// Each overload's time to choke with its error bar (scaled cell, incompressible
+    /// slab): three runs on the mesh at tolerances 1e-4, 1e-5, 1e-6 and one on the next
+    /// finer mesh (`softfuse_solver::transient::choke_time_with_error`); about ten times
+    /// the cost of the plain curve.
+    #[arg(long)]
+    pub error_bar: bool,
 }
 
 /// What the time runs share: the choke threshold and the output format (`--json` is the
@@ -251,8 +257,12 @@ pub struct TableArgs {
     pub quiet: bool,
     /// Generate the compressible-slab tables instead (shift of C with kappa = G/K and
     /// the critical compressibility kappa*(A)); a few minutes on 2 cores.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "choke")]
     pub compressible: bool,
+    /// Generate the time-current table instead (time to choke over A and Q/Q_c with
+    /// error bars, `choke_time.csv`); about ten minutes on 2 cores.
+    #[arg(long)]
+    pub choke: bool,
 }
 
 /// What every solver command needs: the slab and the mesh.

@@ -254,6 +254,22 @@ pub fn text(r: &DesignReport, sys: UnitSystem, title: &str) -> String {
             }
             _ => {
                 let _ = writeln!(s, "  CHOKES: above the cutoff there is no steady state");
+                match (&o.choke_time, &o.choke_time_error) {
+                    (Some(t), Some(e)) => {
+                        let _ = writeln!(
+                            s,
+                            "  chokes in {} (± {}; t/t* = {}, time-current surrogate)",
+                            f(Kind::Time, t.value, sys),
+                            f(Kind::Time, e.value, sys),
+                            units::significant(o.choke_time_scaled.unwrap_or(f64::NAN), 5),
+                        );
+                    }
+                    _ => {
+                        if let Some(note) = &o.choke_time_note {
+                            let _ = writeln!(s, "  {note}");
+                        }
+                    }
+                }
             }
         }
         let _ = writeln!(
@@ -337,19 +353,43 @@ pub fn text(r: &DesignReport, sys: UnitSystem, title: &str) -> String {
         );
     }
     if let Some(t) = &r.transient {
+        let bar = t
+            .choke_time_error
+            .map_or(String::new(), |e| format!(" ± {}", f(Kind::Time, e, sys)));
+        let meshes = match &t.reference_mesh {
+            Some(fine) => format!("{} and {} meshes", t.mesh, fine),
+            None => format!("{} mesh", t.mesh),
+        };
         let _ = writeln!(
             s,
-            "time run at {:.2} Q_c = {} ({} mesh, {} steps, {:.2} s): chokes (minimum gap {:.0e} b) after {} s = {} t*, t* = 12 mu d^3/(G b^3) = {} s",
-            t.flux_ratio,
+            "time run at {} Q_c = {} ({meshes}, {} steps, {:.2} s): chokes (minimum gap {:.0e} b) after {}{bar} = {} t*, t* = 12 mu d^3/(G b^3) = {} s",
+            units::significant(t.flux_ratio, 4),
             f(Kind::Flux, t.flux, sys),
-            t.mesh,
             t.steps,
             t.seconds,
             t.min_gap_threshold,
-            units::significant(t.choke_time, 4),
-            units::significant(t.choke_time_scaled, 4),
+            f(Kind::Time, t.choke_time, sys),
+            units::significant(t.choke_time_scaled, 5),
             units::significant(t.time_scale, 4)
         );
+        if let (Some(sur), Some(e), Some(agrees)) = (
+            t.surrogate_choke_time,
+            t.surrogate_choke_time_error,
+            t.agrees,
+        ) {
+            let _ = writeln!(
+                s,
+                "  surrogate: {} ± {}, difference {:+.3} % ({})",
+                f(Kind::Time, sur, sys),
+                f(Kind::Time, e, sys),
+                100.0 * (sur / t.choke_time - 1.0),
+                if agrees {
+                    "agrees within the bars"
+                } else {
+                    "DISAGREES beyond the bars"
+                }
+            );
+        }
     }
     if !r.warnings.is_empty() {
         let _ = writeln!(s, "warnings:");

@@ -205,15 +205,25 @@ fn design_query(
         })?;
         eval.report.verification = Some(v);
         if transient {
-            progress.say("time evolution at 1.05 Q_c from the undeformed cell");
+            // At the operating flux when it chokes (the surrogate's time is then in the
+            // report to compare with), else at 1.05 Q_c.
+            let ratio = eval
+                .operating
+                .as_ref()
+                .map(|o| o.flux_ratio)
+                .filter(|r| *r > 1.0)
+                .unwrap_or(1.05);
+            progress.say(format!(
+                "time evolution at {ratio:.4} Q_c from the undeformed cell"
+            ));
             eval.report.transient = Some(softfuse_design::verify::transient_check_observed(
                 &eval.design,
                 surrogate,
                 spec,
-                1.05,
+                ratio,
                 |p: &softfuse_solver::transient::Sample| {
                     progress.say(format!(
-                        "time run at 1.05 Q_c: t = {} t*, min gap {:.4} b",
+                        "time runs at {ratio:.4} Q_c: t = {} t*, min gap {:.4} b",
                         softfuse_design::units::significant(p.time, 4),
                         p.min_gap
                     ));
@@ -309,7 +319,21 @@ fn table(args: TableArgs) -> Result<(), Failure> {
         true
     };
     let failed = |e: softfuse_table::TableRunError| Failure::Output(e.into());
-    let paths = if args.compressible {
+    let paths = if args.choke {
+        let tables = softfuse_table::choke::ChokeRun::new(mesh)
+            .run(progress)
+            .map_err(failed)?;
+        if !quiet {
+            eprintln!(
+                "{} choke-time rows in {:.1} s on {} threads (largest relative error {:.1e})",
+                tables.rows.len(),
+                tables.meta.provenance.run_time_s,
+                tables.meta.provenance.threads,
+                tables.meta.t_err_max_relative
+            );
+        }
+        tables.write(&args.out).map_err(failed)?
+    } else if args.compressible {
         let tables = softfuse_table::compressible::CompressibleRun { mesh }
             .run(progress)
             .map_err(failed)?;

@@ -66,6 +66,8 @@ pub struct SurrogateJson<'a> {
     beta_crit: &'a SeriesQuality,
     l_bl: &'a SeriesQuality,
     operating_point: &'a BranchQuality,
+    /// The time-current surrogate (`data/choke_time.csv`).
+    time_to_choke: &'static softfuse_surrogate::choke::ChokeQuality,
     rows: Vec<RowJson>,
 }
 
@@ -105,6 +107,7 @@ pub fn json(s: &Surrogate) -> anyhow::Result<SurrogateJson<'_>> {
         beta_crit: s.bulge_quality(),
         l_bl: s.layer_quality(),
         operating_point: s.branch_quality(),
+        time_to_choke: softfuse_surrogate::embedded_choke().quality(),
         rows,
     })
 }
@@ -163,6 +166,18 @@ pub fn text(s: &Surrogate) -> anyhow::Result<String> {
         b.leave_one_branch_out_max_interior,
         b.leave_one_branch_out_max_all,
         b.residual_max
+    );
+    let c = softfuse_surrogate::embedded_choke();
+    let (q, (a0, a1), (r0, r1)) = (c.quality(), c.aspect_range(), c.ratio_range());
+    let _ = writeln!(
+        out,
+        "  t_choke   ln(t sqrt(Q/Q_c - 1) C^1.5): degree {} in (Q/Q_c - 1)^(1/4) at each of the A in [{a0}, {a1}], cubic in ln A, Q/Q_c in [{r0}, {r1}] ({} points);\n    leave-one-A-out max {:.2e}, leave-one-overload-out max {:.2e} (interior), residual max {:.2e}, table error max {:.2e}",
+        q.degree,
+        q.points,
+        q.loo_aspect_max_interior,
+        q.loo_ratio_max_interior,
+        q.residual_max,
+        q.table_error_max_relative
     );
     let q = s.critical_quality();
     let _ = writeln!(out, "C(A) coefficients (k = {}):", q.shift);

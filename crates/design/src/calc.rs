@@ -266,7 +266,7 @@ pub fn sensitivities(cut: &Cutoff) -> Vec<(Param, f64)> {
 }
 
 /// The steady state at an operating flux.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Operating {
     /// Operating flux `Q` (m^3/s).
     pub flux: f64,
@@ -288,6 +288,66 @@ pub struct Operating {
     /// the centre (lower) and narrower near the rim (higher).
     pub inlet_pressure_rigid: f64,
     pub inlet_radius: f64,
+    /// Above the cutoff: the time to choke from the time-current surrogate (s).
+    pub choke_time: Option<ChokeTimeAt>,
+    /// Above the cutoff, why there is no time to choke (outside the table, or a
+    /// compressible slab, which may throttle instead of choking).
+    pub choke_time_note: Option<String>,
+}
+
+/// The time to choke at an operating flux above the cutoff, from the surrogate.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ChokeTimeAt {
+    /// `t_choke` (s) and its band (s).
+    pub seconds: f64,
+    pub error_seconds: f64,
+    /// `t_choke/t*`.
+    pub scaled: f64,
+}
+
+/// The time to choke of `design` at `Q/Q_c = ratio > 1`, or why there is none.
+pub fn choke_time(design: &Design, cut: &Cutoff, ratio: f64) -> Result<ChokeTimeAt, String> {
+    if cut.compressibility > 0.0 {
+        return Err(format!(
+            "no time to choke: the time-current table is for incompressible slabs, and a compressible one (G/K = {:.2e}) may throttle above its cutoff instead of sealing; run `softfuse characteristic` with the design",
+            cut.compressibility
+        ));
+    }
+    let t = softfuse_surrogate::embedded_choke()
+        .choke_time(cut.aspect_ratio, ratio)
+        .map_err(|e| format!("no time to choke: {e}"))?;
+    let unit = design.time_scale();
+    Ok(ChokeTimeAt {
+        seconds: t.choke_time * unit,
+        error_seconds: t.error * unit,
+        scaled: t.choke_time,
+    })
+}
+
+/// The design's time-current curve from the surrogate: `points` overloads spaced evenly
+/// in `ln(Q/Q_c - 1)` over the served range (1.001 to 5), each
+/// as `(Q/Q_c, t_choke (s), band (s))`; or why there is none.
+pub fn time_current_curve(
+    design: &Design,
+    cut: &Cutoff,
+    points: usize,
+) -> Result<Vec<(f64, f64, f64)>, String> {
+    let (min, max) = softfuse_surrogate::embedded_choke().ratio_range_at(cut.aspect_ratio);
+    let (lo, hi) = ((min - 1.0).ln(), (max - 1.0).ln());
+    (0..points.max(2))
+        .map(|k| {
+            let x = lo + (hi - lo) * k as f64 / (points.max(2) - 1) as f64;
+            // The end points exactly at the served range (no rounding past it).
+            let ratio = if k == 0 {
+                min
+            } else if k + 1 == points.max(2) {
+                max
+            } else {
+                1.0 + x.exp()
+            };
+            choke_time(design, cut, ratio).map(|t| (ratio, t.seconds, t.error_seconds))
+        })
+        .collect()
 }
 
 /// The operating point at flux `q` with an inlet port of radius `inlet_radius`.
@@ -320,7 +380,17 @@ pub fn operating_point(
             Some(p.error * design.gap),
         )
     };
+    let (choke_time, choke_time_note) = if chokes {
+        match choke_time(design, cut, ratio) {
+            Ok(t) => (Some(t), None),
+            Err(note) => (None, Some(note)),
+        }
+    } else {
+        (None, None)
+    };
     Ok(Operating {
+        choke_time,
+        choke_time_note,
         flux: q,
         fsi_parameter: design.fsi_parameter(q),
         rim_flux: q / cut.flux_scale,

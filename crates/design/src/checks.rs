@@ -118,7 +118,7 @@ pub fn check(
         w.push(Warning {
             code: "chokes",
             message: format!(
-                "the operating flux is {:.3} Q_c: no steady state exists, the cell chokes (the time to choke: `softfuse characteristic` with the design and --flux, or F6 in the TUI)",
+                "the operating flux is {:.3} Q_c: no steady state exists, the cell chokes (its time to choke is under the operating point; `softfuse verify --transient` checks it with full runs, `softfuse characteristic` with the design and --flux or F6 in the TUI run the whole curve)",
                 o.flux_ratio
             ),
         });

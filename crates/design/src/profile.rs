@@ -31,7 +31,10 @@ pub fn steady_profile(aspect: f64, rim_flux: f64, mesh: MeshSpec) -> Result<Prof
 /// The deflection profile of an evaluated design at its operating flux (the query's
 /// `--flux`), with its slab's compressibility, on `mesh`.
 pub fn design_profile(ev: &crate::Evaluation, mesh: MeshSpec) -> Result<Profile, DesignError> {
-    let o = ev.operating.ok_or(DesignError::Missing { field: "flux" })?;
+    let o = ev
+        .operating
+        .as_ref()
+        .ok_or(DesignError::Missing { field: "flux" })?;
     ProfileProblem::new(ev.cutoff.aspect_ratio, ev.cutoff.compressibility, mesh)?
         .profile(o.rim_flux)
 }

@@ -106,6 +106,13 @@ pub struct OperatingReport {
     pub min_gap: Option<Valued>,
     pub min_gap_error: Option<Valued>,
     pub inlet_pressure_rigid: Valued,
+    /// Above the cutoff: the time to choke (s) with its band, from the surrogate.
+    pub choke_time: Option<Valued>,
+    pub choke_time_error: Option<Valued>,
+    /// `t_choke/t*`.
+    pub choke_time_scaled: Option<f64>,
+    /// Why there is no time to choke above the cutoff.
+    pub choke_time_note: Option<String>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -269,6 +276,16 @@ pub(crate) fn build_report(
             min_gap: o.min_gap.map(|v| si(Kind::Length, v)),
             min_gap_error: o.min_gap_error.map(|v| si(Kind::Length, v)),
             inlet_pressure_rigid: si(Kind::Pressure, o.inlet_pressure_rigid),
+            choke_time: o.choke_time.map(|t| Valued {
+                value: t.seconds,
+                unit: "s",
+            }),
+            choke_time_error: o.choke_time.map(|t| Valued {
+                value: t.error_seconds,
+                unit: "s",
+            }),
+            choke_time_scaled: o.choke_time.map(|t| t.scaled),
+            choke_time_note: o.choke_time_note.clone(),
         }),
         tolerance: band.map(|b| ToleranceReport {
             slab: b.slab,

@@ -36,7 +36,7 @@ pub fn design_series(ev: &Evaluation, s: &Surrogate) -> DesignSeries {
                 .map(|p| (ratio * c, p.bulge_height))
         })
         .collect();
-    let operating_bulge = ev.operating.filter(|o| !o.chokes).and_then(|o| {
+    let operating_bulge = ev.operating.as_ref().filter(|o| !o.chokes).and_then(|o| {
         s.operating_point(a, o.flux_ratio)
             .ok()
             .map(|p| (o.rim_flux, p.bulge_height))

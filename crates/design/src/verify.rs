@@ -94,21 +94,32 @@ pub fn verify(
     })
 }
 
-/// A time run of the design at a fixed overload: how fast it chokes.
+/// A time run of the design at an overload: how fast it chokes, with the error bar of
+/// the solver's rule, against the time-current surrogate.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct TransientCheck {
-    /// `Q/Q_c` of the run (1.05 in `softfuse verify --transient`).
+    /// `Q/Q_c` of the run (the operating flux's when it chokes, else 1.05).
     pub flux_ratio: f64,
     /// The flux of the run (m^3/s): `flux_ratio` times the solver's Q_c on this mesh.
     pub flux: f64,
-    /// Time to choke in the solver's unit `t* = 12 mu d^3/(G b^3)` and in seconds.
+    /// Time to choke in the solver's unit `t* = 12 mu d^3/(G b^3)` and in seconds, with
+    /// its error bar (`ChokeTimeWithError`: time step, mesh pair and closure threshold;
+    /// None for a compressible slab, which is run once on the requested mesh).
     pub choke_time_scaled: f64,
     pub choke_time: f64,
+    pub choke_time_error: Option<f64>,
     pub time_scale: f64,
+    /// The surrogate's time to choke (s) and its band, when it answers for the design.
+    pub surrogate_choke_time: Option<f64>,
+    pub surrogate_choke_time_error: Option<f64>,
+    /// Whether the two agree within their bars combined (when both exist).
+    pub agrees: Option<bool>,
     /// The minimum gap (units of b) that counts as choked.
     pub min_gap_threshold: f64,
     pub steps: usize,
     pub mesh: String,
+    /// The finer mesh of the error bar (None for a single run).
+    pub reference_mesh: Option<String>,
     pub seconds: f64,
 }
 
@@ -130,36 +141,73 @@ pub fn transient_check(
 }
 
 /// [`transient_check`], showing every accepted step (time in t*, minimum gap in b, ...)
-/// to `observer`, which returns `false` to cancel.
+/// to `observer`, which returns `false` to cancel. An incompressible slab gets the time to
+/// choke with its error bar (four runs on `mesh` and the next finer one, by
+/// `softfuse_solver::transient::choke_time_with_error`) and the comparison with the
+/// surrogate; a compressible one a single run on `mesh`.
 pub fn transient_check_observed(
     design: &Design,
     s: &Surrogate,
     mesh: MeshSpec,
     flux_ratio: f64,
-    observer: impl Observe<Sample>,
+    mut observer: impl Observe<Sample>,
 ) -> Result<TransientCheck, DesignError> {
-    use softfuse_solver::transient::{TransientSettings, choke_time_observed};
+    use softfuse_solver::transient::{
+        CHOKE_THRESHOLD, ChokeStudy, TransientSettings, choke_time_observed, choke_time_with_error,
+    };
     let cut = cutoff(design, s)?;
     let t = Instant::now();
-    let problem = SteadyProblem::compressible(
-        Geometry::axisymmetric(cut.aspect_ratio)?,
-        Slab::compressible(cut.compressibility)?,
-        mesh,
-    )?;
+    let geometry = Geometry::axisymmetric(cut.aspect_ratio)?;
+    let problem =
+        SteadyProblem::compressible(geometry, Slab::compressible(cut.compressibility)?, mesh)?;
     let fold = problem.fold()?;
-    let settings = TransientSettings::default();
-    let point = choke_time_observed(&problem, fold.f_crit, flux_ratio, settings, observer)?;
-    let (choke, steps) = (point.choke_time, point.steps);
     let time_scale = design.time_scale();
+    let flux = flux_ratio * fold.c_crit * cut.flux_scale;
+    if cut.compressibility > 0.0 {
+        let settings = TransientSettings::default();
+        let point = choke_time_observed(&problem, fold.f_crit, flux_ratio, settings, observer)?;
+        return Ok(TransientCheck {
+            flux_ratio,
+            flux,
+            choke_time_scaled: point.choke_time,
+            choke_time: point.choke_time * time_scale,
+            choke_time_error: None,
+            time_scale,
+            surrogate_choke_time: None,
+            surrogate_choke_time_error: None,
+            agrees: None,
+            min_gap_threshold: settings.choke_gap,
+            steps: point.steps,
+            mesh: problem.mesh().label.clone(),
+            reference_mesh: None,
+            seconds: t.elapsed().as_secs_f64(),
+        });
+    }
+    let finer = SteadyProblem::new(geometry, mesh.refined(1))?;
+    let finer_fold = finer.fold()?;
+    let study = ChokeStudy {
+        requested: &problem,
+        requested_flux: fold.f_crit,
+        finer: &finer,
+        finer_flux: finer_fold.f_crit,
+    };
+    let e = choke_time_with_error(&study, flux_ratio, |p: &Sample| observer.observe(p))?;
+    let surrogate = crate::calc::choke_time(design, &cut, flux_ratio).ok();
+    let (solver, solver_err) = (e.choke_time * time_scale, e.error * time_scale);
     Ok(TransientCheck {
         flux_ratio,
-        flux: flux_ratio * fold.c_crit * cut.flux_scale,
-        choke_time_scaled: choke,
-        choke_time: choke * time_scale,
+        flux,
+        choke_time_scaled: e.choke_time,
+        choke_time: solver,
+        choke_time_error: Some(solver_err),
         time_scale,
-        min_gap_threshold: settings.choke_gap,
-        steps,
+        surrogate_choke_time: surrogate.map(|c| c.seconds),
+        surrogate_choke_time_error: surrogate.map(|c| c.error_seconds),
+        agrees: surrogate.map(|c| (c.seconds - solver).abs() <= c.error_seconds + solver_err),
+        min_gap_threshold: CHOKE_THRESHOLD,
+        steps: e.steps,
         mesh: problem.mesh().label.clone(),
+        reference_mesh: Some(finer.mesh().label.clone()),
         seconds: t.elapsed().as_secs_f64(),
     })
 }

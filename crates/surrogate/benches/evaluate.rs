@@ -1,5 +1,5 @@
 //! One surrogate evaluation (`C(A)`, with its checks and band, `dlnC/dlnA`, the operating
-//! point, the compressible shift), with divan over aspect ratios sweeping the table.
+//! point, the compressible shift, the time to choke), with divan over aspect ratios sweeping the table.
 //! `cargo bench -p softfuse-surrogate --bench evaluate` (divan reports per call).
 
 // A test or benchmark that unwraps fails on the spot, which is what it should do.
@@ -62,4 +62,24 @@ fn compressible_shift(bencher: divan::Bencher) {
         comp.shift(black_box(1.0 + (a - 0.5) * 0.245), 1e-4)
             .map_or(0.0, |x| x.delta)
     });
+}
+
+/// The time to choke with its band at `(A, Q/Q_c)` sweeping the table (A from 2 to 100,
+/// Q/Q_c from 1.001 to 5).
+#[divan::bench]
+fn choke_time_with_band(bencher: divan::Bencher) {
+    let s = softfuse_surrogate::embedded_choke();
+    let i = std::sync::atomic::AtomicUsize::new(0);
+    bencher
+        .with_inputs(move || {
+            let k = i.fetch_add(1, std::sync::atomic::Ordering::Relaxed) % 1000;
+            (
+                2.0 + (k % 100) as f64 * 0.98,
+                1.001 + (k / 100) as f64 * 0.44,
+            )
+        })
+        .bench_values(|(a, r)| {
+            s.choke_time(black_box(a), black_box(r))
+                .map_or(0.0, |t| t.choke_time + t.error)
+        });
 }

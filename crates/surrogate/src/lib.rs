@@ -7,10 +7,12 @@
 //! and fits them with linfa ([`fit`]); this crate embeds the tables and the fitted
 //! coefficients, so an evaluation is a few dozen floating-point operations.
 //!
+//! * [`choke`]: the time to choke over `(A, Q/Q_c)` (the time–current curve);
 //! * [`table`]: parsing and validation of the CSV tables;
 //! * [`fit`]: Chebyshev series in `t = 1/(A + k)`, least squares by linfa, selection by
 //!   leave-one-out error.
 
+pub mod choke;
 pub mod compressibility;
 pub use softfuse_fit::{fit, table};
 
@@ -52,6 +54,17 @@ pub(crate) struct EmbeddedBranch {
 }
 
 include!(concat!(env!("OUT_DIR"), "/fitted.rs"));
+
+/// The time-to-choke surrogate of the embedded `data/choke_time.csv` (fitted by the build
+/// script, which also validated the table).
+pub fn embedded_choke() -> &'static choke::ChokeSurrogate {
+    static CELL: OnceLock<choke::ChokeSurrogate> = OnceLock::new();
+    CELL.get_or_init(|| {
+        // The build script parsed this very text with this very parser.
+        choke::ChokeSurrogate::from_embedded(&CHOKE_TIME)
+            .unwrap_or_else(|e| panic!("embedded time-to-choke table: {e}"))
+    })
+}
 
 /// Why the surrogate will not answer.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

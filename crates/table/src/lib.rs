@@ -13,6 +13,7 @@
 //! solves inside the jobs share it. Progress goes to an observer
 //! (`softfuse_solver::Observe<Progress>`); this crate prints nothing.
 
+pub mod choke;
 pub mod compressible;
 pub mod critical;
 

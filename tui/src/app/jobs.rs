@@ -122,7 +122,7 @@ impl App {
                 .evaluation
                 .as_ref()
                 .ok()
-                .and_then(|ev| ev.operating)
+                .and_then(|ev| ev.operating.clone())
                 .map(|o| o.flux);
             self.transient_design = Some((design, operating));
             self.transient = TransientState::Running {

@@ -260,7 +260,7 @@ impl App {
     /// Whether the shown time run belongs to the current design.
     pub fn transient_is_current(&self) -> bool {
         matches!(&self.evaluation, Ok(ev)
-            if self.transient_design == Some((ev.design, ev.operating.map(|o| o.flux))))
+            if self.transient_design == Some((ev.design, ev.operating.as_ref().map(|o| o.flux))))
     }
 
     /// Quits, or with unexported changes says so once and quits on the next request.
@@ -376,7 +376,7 @@ impl App {
                     self.inputs[FieldId::of(p).index()] = Input::new(&text);
                 }
                 let too_long = too_long_for_the_ui(ev.cutoff.aspect_ratio);
-                match ev.operating {
+                match &ev.operating {
                     _ if too_long.is_some() => {
                         self.profile = ProfileState::Unavailable(too_long.unwrap_or_default());
                     }

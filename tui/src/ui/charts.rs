@@ -2,6 +2,7 @@
 //! sweep, drawn from the model's series.
 
 use super::*;
+use softfuse_design::timerun::ChokePoint;
 
 pub(super) fn draw_charts(frame: &mut Frame, app: &App, area: Rect) {
     // Each chart gets at least ~40 columns (below that titles and ticks are cut): all
@@ -248,67 +249,87 @@ fn draw_chart(frame: &mut Frame, app: &App, kind: ChartKind, area: Rect) {
     }
 }
 
-/// Time to choke (s) against `Q/Q_c` for the design, from the time run (F6); the
-/// operating flux marked when it chokes.
+/// The design's time-current curve: time to choke (s, logarithmic axis) against `Q/Q_c`
+/// from the surrogate (instant), the full runs of F6 as points over it, and the operating
+/// flux marked when it chokes.
 fn draw_time_flux(frame: &mut Frame, app: &App, area: Rect) {
-    let (done, curve) = match &app.transient {
-        TransientState::Done(c) => (c.points.as_slice(), Some(c)),
-        TransientState::Running { points, .. } => (points.as_slice(), None),
-        TransientState::Failed(e) => {
-            return empty_chart(
-                frame,
-                TIME_FLUX_TITLE.into(),
-                format!("time run: {e}"),
-                area,
-            );
-        }
-        TransientState::Idle => {
-            return empty_chart(
-                frame,
-                TIME_FLUX_TITLE.into(),
-                "F6 runs the design from the undeformed cell at several overloads Q/Q_c (and at the operating flux above Q_c) and draws the time to choke".into(),
-                area,
-            );
-        }
-    };
-    if done.is_empty() {
+    let Ok(ev) = &app.evaluation else {
         return empty_chart(
             frame,
             TIME_FLUX_TITLE.into(),
-            "the first run is under way ...".into(),
+            "no valid design".into(),
             area,
         );
-    }
-    // One time unit for the axis: the one the longest time displays in.
-    let longest = done.iter().map(|p| p.choke_time).fold(0.0, f64::max);
+    };
+    let curve = softfuse_design::calc::time_current_curve(&ev.design, &ev.cutoff, 80);
+    let (runs, curve_done): (&[ChokePoint], bool) = match &app.transient {
+        TransientState::Done(c) => (c.points.as_slice(), true),
+        TransientState::Running { points, .. } => (points.as_slice(), false),
+        TransientState::Failed(_) | TransientState::Idle => (&[], false),
+    };
+    let surrogate: &[(f64, f64, f64)] = match &curve {
+        Ok(c) => c,
+        Err(note) if runs.is_empty() => {
+            let run = match &app.transient {
+                TransientState::Failed(e) => format!("time run: {e}"),
+                _ => "F6 runs the full solver at several overloads".into(),
+            };
+            return empty_chart(
+                frame,
+                TIME_FLUX_TITLE.into(),
+                format!("{note}. {run}"),
+                area,
+            );
+        }
+        Err(_) => &[],
+    };
+    let operating = ev
+        .operating
+        .as_ref()
+        .and_then(|o| o.choke_time.map(|t| (o.flux_ratio, t.seconds)));
+    // One time unit for the axis (the one the longest time displays in), log10 of it.
+    let longest = surrogate
+        .iter()
+        .map(|p| p.1)
+        .chain(runs.iter().map(|p| p.choke_time))
+        .fold(0.0, f64::max);
     let (_, unit) = units::display(Kind::Time, longest, ENG);
-    let pts: Vec<(f64, f64)> = done
+    let log = |seconds: f64| units::value_in(seconds, unit).log10();
+    let line_pts: Vec<(f64, f64)> = surrogate.iter().map(|p| (p.0, log(p.1))).collect();
+    let run_pts: Vec<(f64, f64)> = runs
         .iter()
-        .map(|p| (p.flux_ratio, units::value_in(p.choke_time, unit)))
+        .map(|p| (p.flux_ratio, log(p.choke_time)))
         .collect();
-    let op: Vec<(f64, f64)> = done
+    let op: Vec<(f64, f64)> = operating.iter().map(|p| (p.0, log(p.1))).collect();
+    let all: Vec<(f64, f64)> = line_pts
         .iter()
-        .filter(|p| p.operating)
-        .map(|p| (p.flux_ratio, units::value_in(p.choke_time, unit)))
+        .chain(&run_pts)
+        .chain(&op)
+        .copied()
         .collect();
-    let (mut xb, mut yb) = bounds(&pts);
-    // Q/Q_c = 1 (the cutoff, where the time diverges) at the left edge; times are >= 0.
+    let (mut xb, yb) = bounds(&all);
+    // Q/Q_c = 1 (the cutoff, where the time diverges) at the left edge.
     xb[0] = xb[0].min(1.0);
-    yb[0] = 0.0;
-    let stale = curve.is_some() && !app.transient_is_current();
+    let stale = curve_done && !app.transient_is_current();
     let title = format!(
-        " t_choke [{unit}] vs Q/Q_c{} ",
-        if stale { " (STALE)" } else { "" }
+        " t_choke [{unit}, log] vs Q/Q_c{} ",
+        if stale { " (F6 runs STALE)" } else { "" }
     );
+    let y_labels: Vec<Line<'static>> = [yb[0], 0.5 * (yb[0] + yb[1]), yb[1]]
+        .iter()
+        .map(|v| Line::raw(tick(10f64.powf(*v))))
+        .collect();
     let chart = framed(
         vec![
-            line(&pts, Color::Magenta).name("time to choke"),
+            line(&line_pts, Color::Magenta).name("surrogate"),
+            points(&run_pts, Color::Cyan).name("full solve (F6)"),
             points(&op, Color::Yellow).name("operating flux"),
         ],
         title,
         xb,
         yb,
-    );
+    )
+    .y_axis(Axis::default().bounds(yb).labels(y_labels));
     frame.render_widget(chart, area);
 }
 

@@ -77,9 +77,14 @@ pub(super) fn draw_results(frame: &mut Frame, app: &App, area: Rect) {
                 fmt(Kind::Flux, ev.cutoff.flux_scale)
             )));
             if let Some(o) = &ev.operating {
-                let state = match o.min_gap {
-                    Some(g) => format!("min gap {}", fmt(Kind::Length, g)),
-                    None => "CHOKES".to_string(),
+                let state = match (o.min_gap, &o.choke_time) {
+                    (Some(g), _) => format!("min gap {}", fmt(Kind::Length, g)),
+                    (None, Some(t)) => format!(
+                        "CHOKES in {} ± {} (surrogate)",
+                        fmt(Kind::Time, t.seconds),
+                        fmt(Kind::Time, t.error_seconds)
+                    ),
+                    (None, None) => "CHOKES".to_string(),
                 };
                 lines.push(Line::raw(format!(
                     "at Q = {}: Q/Q_c = {:.3}, {state}",

@@ -361,10 +361,127 @@ pub(super) fn simulate_scaled(args: &SimulateArgs, slab: &SlabArgs) -> Result<()
 }
 
 /// `softfuse characteristic --aspect ...`: times in t*.
+/// `softfuse characteristic --aspect ... --error-bar`: each overload's choke time with the
+/// error bar of `choke_time_with_error`, the overloads in parallel.
+fn characteristic_with_error_bars(
+    args: &CharacteristicArgs,
+    slab: &SlabArgs,
+) -> Result<(), Failure> {
+    use rayon::prelude::*;
+    use softfuse_solver::transient::{CHOKE_THRESHOLD, ChokeStudy, Sample, choke_time_with_error};
+    let cell = &args.cell;
+    let requested = slab.problem("default")?;
+    if !requested.slab().is_incompressible() {
+        return Err(Failure::Input(
+            "--error-bar: the choke-time error bar is for incompressible slabs (a compressible one may throttle instead of choking); drop --compressibility or --error-bar".into(),
+        ));
+    }
+    if cell.run.choke_gap != CHOKE_THRESHOLD {
+        return Err(Failure::Input(format!(
+            "--error-bar quotes the time to a minimum gap of {CHOKE_THRESHOLD} b (the rule's threshold); drop --choke-gap"
+        )));
+    }
+    let finer = softfuse_solver::SteadyProblem::compressible(
+        requested.geometry(),
+        requested.slab(),
+        slab.mesh("default")?.refined(1),
+    )?;
+    let study = ChokeStudy {
+        requested_flux: requested.fold()?.f_crit,
+        requested: &requested,
+        finer_flux: finer.fold()?.f_crit,
+        finer: &finer,
+    };
+    let progress = progress::Progress::start("characteristic", cell.quiet());
+    let points = args
+        .ratios
+        .par_iter()
+        .map(|&ratio| {
+            let e = choke_time_with_error(&study, ratio, |p: &Sample| {
+                progress.say(format!(
+                    "Q/Q_c = {ratio}: t = {} t*, min gap {:.4} b",
+                    units::significant(p.time, 4),
+                    p.min_gap
+                ));
+                !crate::call::cancelled()
+            })?;
+            progress.row(&format!(
+                "  Q/Q_c = {ratio}: chokes at t = {:.7} ± {:.1e} t*",
+                e.choke_time, e.error
+            ));
+            Ok(e)
+        })
+        .collect::<Result<Vec<_>, Failure>>()?;
+    drop(progress);
+    let (mesh, reference) = (requested.mesh().label.clone(), finer.mesh().label.clone());
+    if cell.run.csv {
+        let mut s = String::from(
+            "flux_ratio,choke_time,error,time_error,mesh_error,threshold_error,time_at_gap_1e2,time_at_zero_gap,steps,seconds\n",
+        );
+        for e in &points {
+            let _ = writeln!(
+                s,
+                "{},{:.10e},{:.3e},{:.3e},{:.3e},{:.3e},{:.10e},{:.10e},{},{:.4}",
+                e.flux_ratio,
+                e.choke_time,
+                e.error,
+                e.time_error,
+                e.mesh_error,
+                e.threshold_error,
+                e.time_at_gap_1e2,
+                e.time_at_zero_gap,
+                e.steps,
+                e.seconds
+            );
+        }
+        print!("{s}");
+    } else if cell.design.json {
+        report::print_json(&serde_json::json!({
+            "aspect": requested.geometry().aspect(),
+            "mesh": mesh,
+            "reference_mesh": reference,
+            "min_gap_threshold": CHOKE_THRESHOLD,
+            "time_unit": TIME_UNIT,
+            "points": points,
+        }))?;
+    } else {
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "time-flux characteristic with error bars, A = {}, meshes {mesh} and {reference}: time to choke (minimum gap {CHOKE_THRESHOLD} b) in units of t* = 12 mu d^3/(G b^3); bar = time step + mesh + threshold",
+            slab.aspect
+        );
+        let _ = writeln!(
+            s,
+            "{:>8} {:>14} {:>9} {:>9} {:>9} {:>9} {:>7} {:>9}",
+            "Q/Q_c", "t_choke [t*]", "± bar", "time", "mesh", "thresh.", "steps", "time (s)"
+        );
+        for e in &points {
+            let _ = writeln!(
+                s,
+                "{:>8.4} {:>14} {:>9.2e} {:>9.1e} {:>9.1e} {:>9.1e} {:>7} {:>9.3}",
+                e.flux_ratio,
+                units::significant(e.choke_time, 7),
+                e.error,
+                e.time_error,
+                e.mesh_error,
+                e.threshold_error,
+                e.steps,
+                e.seconds
+            );
+        }
+        print!("{s}");
+    }
+    Ok(())
+}
+
 pub(super) fn characteristic_scaled(
     args: &CharacteristicArgs,
     slab: &SlabArgs,
 ) -> Result<(), Failure> {
+    if args.error_bar {
+        return characteristic_with_error_bars(args, slab);
+    }
     use softfuse_solver::transient::{Sample, TransientSettings, choke_time_observed};
     let cell = &args.cell;
     let problem = slab.problem("default")?;
@@ -373,26 +490,32 @@ pub(super) fn characteristic_scaled(
         choke_gap: cell.run.choke_gap,
         ..Default::default()
     };
-    // One run per ratio, each row shown as it finishes (on a terminal).
+    // One run per ratio, in parallel on the global pool (`--threads`; the runs share the
+    // factorised problem), each row shown as it finishes (on a terminal).
+    use rayon::prelude::*;
     let progress = progress::Progress::start("characteristic", cell.quiet());
-    let mut points = Vec::with_capacity(args.ratios.len());
-    for (k, &ratio) in args.ratios.iter().enumerate() {
-        let point = choke_time_observed(&problem, fc, ratio, settings, |p: &Sample| {
-            progress.say(format!(
-                "run {} of {} at Q/Q_c = {ratio}: t = {} t*, min gap {:.4} b",
-                k + 1,
-                args.ratios.len(),
-                units::significant(p.time, 4),
-                p.min_gap
+    let points = args
+        .ratios
+        .par_iter()
+        .enumerate()
+        .map(|(k, &ratio)| {
+            let point = choke_time_observed(&problem, fc, ratio, settings, |p: &Sample| {
+                progress.say(format!(
+                    "run {} of {} at Q/Q_c = {ratio}: t = {} t*, min gap {:.4} b",
+                    k + 1,
+                    args.ratios.len(),
+                    units::significant(p.time, 4),
+                    p.min_gap
+                ));
+                !crate::call::cancelled()
+            })?;
+            progress.row(&format!(
+                "  Q/Q_c = {ratio}: chokes at t = {:.7} t*",
+                point.choke_time
             ));
-            !crate::call::cancelled()
-        })?;
-        progress.row(&format!(
-            "  Q/Q_c = {ratio}: chokes at t = {:.7} t*",
-            point.choke_time
-        ));
-        points.push(point);
-    }
+            Ok(point)
+        })
+        .collect::<Result<Vec<_>, Failure>>()?;
     drop(progress);
     let label = problem.mesh().label.clone();
     if cell.run.csv {

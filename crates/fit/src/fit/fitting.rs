@@ -370,6 +370,166 @@ pub fn fit_tables(
     })
 }
 
+/// The overloads' `s = sqrt(Q/Q_c - 1)` span `[0, CHOKE_S_MAX]` (up to 5 Q_c).
+const CHOKE_S_MAX: f64 = 2.0;
+
+/// At each A the model is fitted to (and served over) the overloads from the smallest
+/// one above which every tabulated error bar is at most this, relative: closer to the
+/// rating at small A the time is mesh-sensitive (an S-shaped steady branch; 1 to 6 % bars
+/// at 1.001 to 1.005 Q_c for A <= 1.8) or the run settles instead of choking.
+pub const CHOKE_SERVED_ERROR: f64 = 1e-2;
+
+/// Below this A the model is fitted to (and served over) overloads from
+/// [`CHOKE_S_BRANCH_RATIO`] only: there the steady branch turns back up after its fold (an
+/// S-shape), runs at 1.001 and 1.002 Q_c settle instead of choking (A <= 1.5), the error
+/// bars reach 1 to 6 % below 1.02 (A <= 1.8), and `t sqrt(Q/Q_c - 1)` rises steeply
+/// towards the rating (threefold between 1.02 and 1.005 at A = 0.5), which no smooth
+/// series in the overload follows.
+pub const CHOKE_S_BRANCH_ASPECT: f64 = 2.0;
+/// See [`CHOKE_S_BRANCH_ASPECT`].
+pub const CHOKE_S_BRANCH_RATIO: f64 = 1.02;
+
+/// `y = ln(t sqrt(mu) C^(3/2))` of a row.
+fn choke_target(r: &crate::table::ChokeRow) -> f64 {
+    (r.t_choke * (r.flux_ratio - 1.0).sqrt() * r.c_crit.powf(1.5)).ln()
+}
+
+/// Chebyshev coefficients of `y(u)`, `u = sqrt(s)`, of degree `degree` through `rows`
+/// (one A), by linfa.
+fn choke_row_fit(rows: &[&crate::table::ChokeRow], degree: usize) -> Result<Vec<f64>, FitError> {
+    let mut x = Array2::zeros((rows.len(), degree + 1));
+    let mut cheb = vec![0.0; degree + 1];
+    for (k, r) in rows.iter().enumerate() {
+        let s = (r.flux_ratio - 1.0).sqrt();
+        chebyshev_row(2.0 * (s / CHOKE_S_MAX).sqrt() - 1.0, degree, &mut cheb);
+        for (j, v) in cheb.iter().enumerate() {
+            x[(k, j)] = *v;
+        }
+    }
+    let y: Array1<f64> = rows.iter().map(|r| choke_target(r)).collect();
+    least_squares("t_choke", x, y)
+}
+
+/// Fits the time-to-choke model to the finite-A rows of `choke_time.csv` (those served,
+/// [`CHOKE_SERVED_ERROR`]): at each A a
+/// Chebyshev series in `u = sqrt(s)`, of the degree (the same at every A) with the smallest
+/// leave-one-overload-out error over the interior overloads; cubic interpolation in
+/// `ln A` between them (no free parameter), cross-validated by leaving each A out.
+pub fn fit_choke(rows: &[crate::table::ChokeRow]) -> Result<ChokeFit, FitError> {
+    const QUANTITY: &str = "t_choke";
+    let rows: Vec<&crate::table::ChokeRow> = rows
+        .iter()
+        .filter(|r| {
+            r.aspect.is_finite()
+                && !(r.aspect < CHOKE_S_BRANCH_ASPECT && r.flux_ratio < CHOKE_S_BRANCH_RATIO)
+                && rows
+                    .iter()
+                    .filter(|o| o.aspect == r.aspect && o.flux_ratio >= r.flux_ratio)
+                    .all(|o| o.t_err <= CHOKE_SERVED_ERROR * o.t_choke)
+        })
+        .collect();
+    let mut aspects: Vec<f64> = rows.iter().map(|r| r.aspect).collect();
+    aspects.sort_by(f64::total_cmp);
+    aspects.dedup();
+    let mut ratios: Vec<f64> = rows.iter().map(|r| r.flux_ratio).collect();
+    ratios.sort_by(f64::total_cmp);
+    ratios.dedup();
+    let too_few = || FitError::TooFewPoints {
+        quantity: QUANTITY,
+        points: rows.len(),
+    };
+    if aspects.len() < 4 || ratios.len() < 5 {
+        return Err(too_few());
+    }
+    let per_aspect: Vec<Vec<&crate::table::ChokeRow>> = aspects
+        .iter()
+        .map(|&a| {
+            let mut v: Vec<&crate::table::ChokeRow> =
+                rows.iter().copied().filter(|r| r.aspect == a).collect();
+            v.sort_by(|x, y| x.flux_ratio.total_cmp(&y.flux_ratio));
+            v
+        })
+        .collect();
+    let fewest = per_aspect.iter().map(Vec::len).min().unwrap_or(0);
+    let error = |model: &ChokeModel, r: &crate::table::ChokeRow| {
+        (model.choke_time(r.aspect, r.flux_ratio) / r.t_choke - 1.0).abs()
+    };
+    let model_of = |degree: usize, skip_ratio: Option<f64>| -> Result<ChokeModel, FitError> {
+        let mut coefficients = Vec::with_capacity(aspects.len() * (degree + 1));
+        let mut log_c = Vec::with_capacity(aspects.len());
+        let mut min_ratio = Vec::with_capacity(aspects.len());
+        for group in &per_aspect {
+            let train: Vec<&crate::table::ChokeRow> = group
+                .iter()
+                .copied()
+                .filter(|r| Some(r.flux_ratio) != skip_ratio)
+                .collect();
+            coefficients.extend(choke_row_fit(&train, degree)?);
+            log_c.push(group[0].c_crit.ln());
+            min_ratio.push(group[0].flux_ratio);
+        }
+        Ok(ChokeModel {
+            aspects: aspects.clone(),
+            log_c,
+            min_ratio,
+            s_max: CHOKE_S_MAX,
+            degree,
+            coefficients,
+        })
+    };
+    // Leave one overload out: (interior, all).
+    let leave_ratio_out = |degree: usize| -> Result<(f64, f64), FitError> {
+        let (mut interior, mut all) = (0.0f64, 0.0f64);
+        for (k, &ratio) in ratios.iter().enumerate() {
+            let model = model_of(degree, Some(ratio))?;
+            let err = rows
+                .iter()
+                .filter(|r| r.flux_ratio == ratio)
+                .map(|r| error(&model, r))
+                .fold(0.0, f64::max);
+            all = all.max(err);
+            if k > 0 && k + 1 < ratios.len() {
+                interior = interior.max(err);
+            }
+        }
+        Ok((interior, all))
+    };
+    let mut best: Option<(f64, f64, usize)> = None;
+    for degree in 2..=(fewest.saturating_sub(4)).min(9) {
+        let (interior, all) = leave_ratio_out(degree)?;
+        if best.is_none_or(|b| interior < b.0) {
+            best = Some((interior, all, degree));
+        }
+    }
+    let (ratio_interior, ratio_all, degree) = best.ok_or_else(too_few)?;
+    let model = model_of(degree, None)?;
+    let (mut aspect_interior, mut aspect_all) = (0.0f64, 0.0f64);
+    for (k, group) in per_aspect.iter().enumerate() {
+        let reduced = model.without_row(k);
+        // Only where the neighbours are backed by rows (no extrapolation in the overload).
+        let from = reduced.served_from(aspects[k]);
+        let err = group
+            .iter()
+            .filter(|r| r.flux_ratio >= from)
+            .map(|r| error(&reduced, r))
+            .fold(0.0, f64::max);
+        aspect_all = aspect_all.max(err);
+        if k > 0 && k + 1 < aspects.len() {
+            aspect_interior = aspect_interior.max(err);
+        }
+    }
+    let residual_max = rows.iter().map(|r| error(&model, r)).fold(0.0, f64::max);
+    Ok(ChokeFit {
+        model,
+        loo_aspect_max_interior: aspect_interior,
+        loo_aspect_max_all: aspect_all,
+        loo_ratio_max_interior: ratio_interior,
+        loo_ratio_max_all: ratio_all,
+        residual_max,
+        points: rows.len(),
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -388,6 +548,70 @@ mod tests {
             let fd = (clenshaw(&c, xp) - clenshaw(&c, xm)) / (xp - xm);
             // One-sided at the ends: O(h) truncation there.
             assert!((clenshaw_derivative(&c, x) - fd).abs() < 1e-4, "{x}");
+        }
+    }
+
+    #[test]
+    fn recovers_a_time_to_choke_it_can_represent() {
+        // y = ln(t sqrt(mu) C^1.5) = ln K(A) + 0.3 s - 0.05 s^2 with ln K = 0.1 + 0.2 ln A
+        // (a cubic in ln A interpolates it exactly) and C = 2/A: every overload's time must
+        // come back to rounding, at tabulated and at untabulated A, and K(A) at s = 0.
+        let ratios = [1.02, 1.05, 1.1, 1.2, 1.5, 2.0, 3.0, 5.0];
+        let aspects = [
+            0.5,
+            1.0,
+            2.0,
+            3.0,
+            5.0,
+            8.0,
+            12.0,
+            20.0,
+            40.0,
+            100.0,
+            f64::INFINITY,
+        ];
+        let log_k = |a: f64| 0.1 + 0.2 * a.ln();
+        let time = |a: f64, r: f64| {
+            let s = (r - 1.0_f64).sqrt();
+            (log_k(a) + 0.3 * s - 0.05 * s * s).exp() / s / (2.0 / a).powf(1.5)
+        };
+        let mut rows = Vec::new();
+        for &a in &aspects {
+            for &r in &ratios {
+                rows.push(crate::table::ChokeRow {
+                    aspect: a,
+                    flux_ratio: r,
+                    c_crit: if a.is_finite() { 2.0 / a } else { 1.4 },
+                    t_choke: if a.is_finite() { time(a, r) } else { 1.0 },
+                    t_err: 0.0,
+                    t_err_time: 0.0,
+                    t_err_mesh: 0.0,
+                    t_err_threshold: 0.0,
+                    t_gap_1e2: 1.0,
+                    t_gap_0: 1.0,
+                });
+            }
+        }
+        let fit = fit_choke(&rows).expect("fit");
+        assert!(fit.residual_max < 1e-10, "{}", fit.residual_max);
+        assert!(
+            fit.loo_ratio_max_interior < 1e-8,
+            "{}",
+            fit.loo_ratio_max_interior
+        );
+        // ln K is linear and ln C linear in ln A: the cubic reproduces both exactly.
+        assert!(
+            fit.loo_aspect_max_interior < 1e-8,
+            "{}",
+            fit.loo_aspect_max_interior
+        );
+        // The 2D rows are left out of the fit (a ramped flux there).
+        assert_eq!(fit.points, 10 * ratios.len());
+        for a in [0.7, 6.0, 60.0] {
+            for r in [1.001, 1.3, 4.0] {
+                let t = fit.model.choke_time(a, r);
+                assert!((t / time(a, r) - 1.0).abs() < 1e-8, "A = {a}, {r}: {t}");
+            }
         }
     }
 

@@ -185,7 +185,129 @@ pub struct TableFits {
     pub operating: BranchFit,
 }
 
+/// A fitted model of the time to choke over `(A, Q/Q_c)` with the saddle-node bottleneck
+/// factor and the cutoff's scale taken out: at each tabulated A,
+/// `y = ln(t_choke sqrt(mu) C(A)^(3/2)) = sum_k c_k T_k(2 sqrt(s/s_max) - 1)`,
+/// `s = sqrt(mu)`, `mu = Q/Q_c - 1`, and between tabulated A, `y` and `ln C` are
+/// interpolated by the cubic through the four nearest rows in `ln A`. The series variable
+/// is `u = sqrt(s) = mu^(1/4)`: at small A the bottleneck region is narrow in `s`, and a
+/// series in `s` itself misses it by 1-4 % (measured on the table); `y = K + B s + ...`
+/// is a series in `u` as well.
+///
+/// Close to the rating the passage past the ghost of the fold takes
+/// `K(A) (Q/Q_c - 1)^(-1/2)` (saddle-node normal form) and the rest of the run is regular
+/// in `s`, so `t sqrt(mu)` is smooth in `s` down to `s = 0`, where it is `K(A)`. At large
+/// overloads the closure is local to the rim corner and `t ~ kappa (Q/Q_c C)^(-3/2)` (issue
+/// 13's note), which the factor `C^(3/2)` takes out of the A dependence. A global series in
+/// A does not reach 1e-3 on the tabulated A (the A dependence near the fold has structure
+/// at 10 < A < 70), hence the interpolation.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct ChokeModel {
+    /// The tabulated finite A (ascending), `ln C` at each, and the smallest overload
+    /// tabulated there (runs that settle instead of choking close to the rating at small
+    /// A leave the lowest overloads out).
+    pub aspects: Vec<f64>,
+    pub log_c: Vec<f64>,
+    pub min_ratio: Vec<f64>,
+    /// `u = sqrt(s)` is mapped from `[0, sqrt(s_max)]` onto `[-1, 1]`.
+    pub s_max: f64,
+    pub degree: usize,
+    /// Row after row (one per A), `degree + 1` Chebyshev coefficients of `y` each.
+    pub coefficients: Vec<f64>,
+}
+
+impl ChokeModel {
+    /// The rows and weights of the cubic Lagrange interpolation in `ln A` at `aspect`
+    /// (the four nearest rows; fewer when fewer are tabulated), clamped to the table.
+    fn stencil(&self, aspect: f64) -> Vec<(usize, f64)> {
+        let n = self.aspects.len();
+        let m = n.min(4);
+        let x = aspect.ln();
+        let j = self.aspects.partition_point(|a| *a < aspect);
+        let lo = j.saturating_sub(2).min(n - m);
+        let nodes: Vec<f64> = (lo..lo + m).map(|i| self.aspects[i].ln()).collect();
+        (0..m)
+            .map(|i| {
+                let w: f64 = (0..m)
+                    .filter(|k| *k != i)
+                    .map(|k| (x - nodes[k]) / (nodes[i] - nodes[k]))
+                    .product();
+                (lo + i, w)
+            })
+            .collect()
+    }
+
+    /// `y` of row `i` at `s`.
+    fn row_value(&self, i: usize, s: f64) -> f64 {
+        let d = self.degree + 1;
+        clenshaw(
+            &self.coefficients[i * d..(i + 1) * d],
+            2.0 * (s / self.s_max).sqrt() - 1.0,
+        )
+    }
+
+    /// `ln(t sqrt(mu))` at `(A, s)`.
+    fn log_scaled(&self, aspect: f64, s: f64) -> f64 {
+        self.stencil(aspect)
+            .iter()
+            .map(|&(i, w)| w * (self.row_value(i, s) - 1.5 * self.log_c[i]))
+            .sum()
+    }
+
+    /// `t_choke/t*` at `Q/Q_c = flux_ratio > 1`.
+    pub fn choke_time(&self, aspect: f64, flux_ratio: f64) -> f64 {
+        let s = (flux_ratio - 1.0).max(0.0).sqrt();
+        self.log_scaled(aspect, s).exp() / s
+    }
+
+    /// The smallest overload a value at `aspect` is backed by: the largest of the
+    /// smallest tabulated overloads of the rows it is interpolated from.
+    pub fn served_from(&self, aspect: f64) -> f64 {
+        self.stencil(aspect)
+            .iter()
+            .map(|&(i, _)| self.min_ratio[i])
+            .fold(1.0, f64::max)
+    }
+
+    /// The rows (indices into `aspects`) a value at `aspect` is interpolated from.
+    pub fn stencil_rows(&self, aspect: f64) -> Vec<usize> {
+        self.stencil(aspect).iter().map(|&(i, _)| i).collect()
+    }
+
+    /// The model without row `k` (for leave-one-A-out).
+    pub fn without_row(&self, k: usize) -> Self {
+        let d = self.degree + 1;
+        let mut m = self.clone();
+        m.aspects.remove(k);
+        m.log_c.remove(k);
+        m.min_ratio.remove(k);
+        m.coefficients.drain(k * d..(k + 1) * d);
+        m
+    }
+}
+
+/// The time-to-choke fit and its cross-validated errors (relative, in `t_choke`).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct ChokeFit {
+    pub model: ChokeModel,
+    /// Leave one A out (each A's curve predicted by interpolation from the other A, so at
+    /// twice the table's spacing: an upper bound on the interpolation error at the table's
+    /// own spacing): the largest error over the interior A and over all.
+    pub loo_aspect_max_interior: f64,
+    pub loo_aspect_max_all: f64,
+    /// Leave one overload out (each overload's column predicted by the fit to the
+    /// others): the largest error over the interior overloads and over all.
+    pub loo_ratio_max_interior: f64,
+    pub loo_ratio_max_all: f64,
+    /// Largest relative residual of the fit on its own points.
+    pub residual_max: f64,
+    pub points: usize,
+}
+
 #[cfg(feature = "fit")]
 mod fitting;
 #[cfg(feature = "fit")]
-pub use fitting::{fit_tables, leave_one_out_errors};
+pub use fitting::{
+    CHOKE_S_BRANCH_ASPECT, CHOKE_S_BRANCH_RATIO, CHOKE_SERVED_ERROR, fit_choke, fit_tables,
+    leave_one_out_errors,
+};

@@ -1,4 +1,4 @@
-// The four schemas of `data/`: one row struct per CSV file with its columns, their
+// The five schemas of `data/`: one row struct per CSV file with its columns, their
 // meanings, the range each value must lie in and the digits it is written with.
 
 use super::{Column, TableRow};
@@ -356,6 +356,102 @@ impl TableRow for CuspRow {
             ("kappa_star_err", non_negative(self.kappa_star_err)),
             ("beta_cusp", unit_interval(self.beta_cusp)),
             ("lambda_cusp", positive(self.lambda_cusp)),
+        ])
+    }
+}
+
+/// One row of `choke_time.csv`: the time to choke at one `(A, Q/Q_c)`, with its error
+/// bar by the rule of `softfuse_solver::transient::ChokeTimeWithError`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ChokeRow {
+    /// `A = R_o/d` (`inf`: the 2D rim boundary layer).
+    #[serde(serialize_with = "digits::aspect")]
+    pub aspect: f64,
+    /// `Q/Q_c`.
+    #[serde(serialize_with = "digits::shortest_sci")]
+    pub flux_ratio: f64,
+    /// `C(A) = F_c/A` on the table mesh: the cutoff the overload is relative to.
+    #[serde(serialize_with = "digits::fixed::<10, _>")]
+    pub c_crit: f64,
+    /// Time to choke (units of t*) to a minimum gap of 1e-3 b.
+    #[serde(serialize_with = "digits::sci::<8, _>")]
+    pub t_choke: f64,
+    /// Its error bar: `t_err_time + t_err_mesh + t_err_threshold`.
+    #[serde(serialize_with = "digits::sci::<3, _>")]
+    pub t_err: f64,
+    #[serde(serialize_with = "digits::sci::<3, _>")]
+    pub t_err_time: f64,
+    #[serde(serialize_with = "digits::sci::<3, _>")]
+    pub t_err_mesh: f64,
+    #[serde(serialize_with = "digits::sci::<3, _>")]
+    pub t_err_threshold: f64,
+    /// The table mesh's time to a minimum gap of 1e-2 b, and extrapolated to zero gap
+    /// (with the same time-step correction as `t_choke`).
+    #[serde(serialize_with = "digits::sci::<8, _>")]
+    pub t_gap_1e2: f64,
+    #[serde(serialize_with = "digits::sci::<8, _>")]
+    pub t_gap_0: f64,
+}
+
+impl TableRow for ChokeRow {
+    const COLUMNS: &'static [Column] = &[
+        ("aspect", "A = R_o/d (inf: the 2D rim boundary layer)"),
+        ("flux_ratio", "Q/Q_c (each mesh at its own fold)"),
+        (
+            "c_crit",
+            "C(A) = F_c/A on the table mesh (the cutoff the overload is relative to)",
+        ),
+        (
+            "t_choke",
+            "time to choke (units of t*) to a minimum gap of 1e-3 b: the table mesh's run at tolerance 1e-5, corrected by the Richardson extrapolation in the tolerance on the error mesh",
+        ),
+        (
+            "t_err",
+            "error bar: t_err_time + t_err_mesh + t_err_threshold",
+        ),
+        (
+            "t_err_time",
+            "time-step error: the Richardson error over tolerances 1e-4, 1e-5, 1e-6 plus a tenth of the correction",
+        ),
+        (
+            "t_err_mesh",
+            "|t(table mesh) - t(error mesh)| at tolerance 1e-5",
+        ),
+        (
+            "t_err_threshold",
+            "|t(zero gap) - t(1e-3 b)| on the table mesh",
+        ),
+        (
+            "t_gap_1e2",
+            "time to a minimum gap of 1e-2 b (table mesh, same time-step correction as t_choke)",
+        ),
+        (
+            "t_gap_0",
+            "time extrapolated to zero gap (table mesh, same time-step correction as t_choke)",
+        ),
+    ];
+    fn accepted(column: &str) -> &'static str {
+        match column {
+            "aspect" => ASPECT,
+            "t_err" | "t_err_time" | "t_err_mesh" | "t_err_threshold" => NON_NEGATIVE,
+            _ => POSITIVE,
+        }
+    }
+    fn invalid_column(&self) -> Option<&'static str> {
+        first_invalid(&[
+            ("aspect", aspect_ok(self.aspect)),
+            (
+                "flux_ratio",
+                positive(self.flux_ratio) && self.flux_ratio > 1.0,
+            ),
+            ("c_crit", positive(self.c_crit)),
+            ("t_choke", positive(self.t_choke)),
+            ("t_err", non_negative(self.t_err)),
+            ("t_err_time", non_negative(self.t_err_time)),
+            ("t_err_mesh", non_negative(self.t_err_mesh)),
+            ("t_err_threshold", non_negative(self.t_err_threshold)),
+            ("t_gap_1e2", positive(self.t_gap_1e2)),
+            ("t_gap_0", positive(self.t_gap_0)),
         ])
     }
 }
