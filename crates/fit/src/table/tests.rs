@@ -222,4 +222,8 @@ fn the_committed_tables_are_what_the_schema_writes() {
         "critical_compressibility.csv",
         include_str!("../../../../data/critical_compressibility.csv"),
     );
+    same::<ChokeRow>(
+        "choke_time.csv",
+        include_str!("../../../../data/choke_time.csv"),
+    );
 }
