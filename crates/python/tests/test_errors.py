@@ -70,11 +70,15 @@ def test_the_memory_budget_of_the_environment_applies(monkeypatch):
 
 
 def _long_solve():
-    # A time run on the fine mesh just above the fold (F = 12.6 against F_c = 12.30 at
-    # A = 8.57): about 0.3 s of set-up (factorisation and compliance, which do not see a
-    # cancel), then some 1,500 steps of ~9 ms, each a progress report; 13.6 s in all on
-    # the 2-core reference machine, so a run that is not cancelled cannot end in time.
-    return softfuse.simulate(aspect=8.57, fsi_parameter=12.6, mesh="fine")
+    # The time-flux curve on the fine mesh at 40 overloads just above the fold (A = 8.57,
+    # Q/Q_c from 1.001 to 1.0205): about 0.3 s of set-up (factorisation and compliance,
+    # which do not see a cancel), then the runs two at a time on the pool's threads, each
+    # step (~3 ms) a progress report; about 10 s in all on the 2-core reference machine,
+    # so a call that is not cancelled cannot end in time. (The BDF4 integrator made the
+    # single fine-mesh run this test used before end within the second.)
+    return softfuse.characteristic(
+        aspect=8.57, mesh="fine", ratios=[1.001 + 0.0005 * k for k in range(40)]
+    )
 
 
 def test_ctrl_c_cancels_a_long_solve():
@@ -88,7 +92,7 @@ def test_ctrl_c_cancels_a_long_solve():
         timer.cancel()
     elapsed = time.monotonic() - start
     # Stopped within a few steps of the interrupt (4 s leaves room for a loaded machine),
-    # long before the run's 13 s.
+    # long before the call's ~10 s.
     assert elapsed < 4.0, f"the solve ran {elapsed:.1f} s after Ctrl-C at 1 s"
     # The module still works after a cancelled call.
     assert softfuse.qc(preset="pnas-small").critical_flux.value > 0

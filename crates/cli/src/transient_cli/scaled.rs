@@ -393,6 +393,8 @@ fn characteristic_with_error_bars(
         finer: &finer,
     };
     let progress = progress::Progress::start("characteristic", cell.quiet());
+    // The runs are on the pool's threads: the caller's cancellation check goes with them.
+    let cancelled = crate::call::canceller();
     let points = args
         .ratios
         .par_iter()
@@ -403,7 +405,7 @@ fn characteristic_with_error_bars(
                     units::significant(p.time, 4),
                     p.min_gap
                 ));
-                !crate::call::cancelled()
+                !cancelled()
             })?;
             progress.row(&format!(
                 "  Q/Q_c = {ratio}: chokes at t = {:.7} ± {:.1e} t*",
@@ -494,6 +496,8 @@ pub(super) fn characteristic_scaled(
     // factorised problem), each row shown as it finishes (on a terminal).
     use rayon::prelude::*;
     let progress = progress::Progress::start("characteristic", cell.quiet());
+    // The runs are on the pool's threads: the caller's cancellation check goes with them.
+    let cancelled = crate::call::canceller();
     let points = args
         .ratios
         .par_iter()
@@ -507,7 +511,7 @@ pub(super) fn characteristic_scaled(
                     units::significant(p.time, 4),
                     p.min_gap
                 ));
-                !crate::call::cancelled()
+                !cancelled()
             })?;
             progress.row(&format!(
                 "  Q/Q_c = {ratio}: chokes at t = {:.7} t*",
