@@ -160,19 +160,9 @@ impl SurfaceCoupling {
         Some(h)
     }
 
-    /// Jacobian `H = dh/dw` (dense, `n x n`): `H_ij = -3 int omega g^-4 phi_j Phi_i ds`.
-    /// `out[i] += moment[i] * sum_{e > i/2} per_element[e]`: what the elements entirely
-    /// beyond the support of node `i` contribute (the pressure they carry acts on it as a
-    /// constant), for the load and for its Jacobian.
+    /// [`add_moment_times_tail`] with this coupling's moments.
     fn add_moment_times_tail(&self, per_element: &[f64], out: &mut [f64]) {
-        let n_el = per_element.len();
-        let mut tail = vec![0.0; n_el + 1];
-        for e in (0..n_el).rev() {
-            tail[e] = tail[e + 1] + per_element[e];
-        }
-        for (i, o) in out.iter_mut().enumerate() {
-            *o += self.moment[i] * tail[(i / 2 + 1).min(n_el)];
-        }
+        add_moment_times_tail(&self.moment, per_element, out);
     }
 
     /// The pieces of `H = dh/dw` that element `e` contributes: `T_a = -3 int_e omega g^-4
@@ -291,6 +281,20 @@ impl SurfaceCoupling {
                 }
             }
         }
+    }
+}
+
+/// `out[i] += moment[i] * sum_{e > i/2} per_element[e]`: what the elements entirely beyond
+/// the support of node `i` contribute (the pressure they carry acts on it as a constant),
+/// for the steady load and its Jacobian and for the time-dependent load `Phi^T v`.
+pub(crate) fn add_moment_times_tail(moment: &[f64], per_element: &[f64], out: &mut [f64]) {
+    let n_el = per_element.len();
+    let mut tail = vec![0.0; n_el + 1];
+    for e in (0..n_el).rev() {
+        tail[e] = tail[e + 1] + per_element[e];
+    }
+    for (i, o) in out.iter_mut().enumerate() {
+        *o += moment[i] * tail[(i / 2 + 1).min(n_el)];
     }
 }
 

@@ -21,7 +21,8 @@ pub const CHOKE_CSV: &str = include_str!("../../../data/choke_time.csv");
 /// Its metadata.
 pub const CHOKE_META: &str = include_str!("../../../data/choke_time.meta.json");
 
-/// The smallest overload served (at A >= 2; from 1.02 below): the table's smallest.
+/// The smallest overload served (above A = 2.25; from 1.02 up to it, where the interpolation
+/// stencil reaches rows below A = 2): the table's smallest.
 /// Closer to the rating the time diverges like `K(A) (Q/Q_c - 1)^(-1/2)`.
 pub const MIN_FLUX_RATIO: f64 = 1.001;
 
@@ -94,36 +95,21 @@ pub struct ChokeSurrogate {
     /// Per modelled A (the model's order): `(Q/Q_c, t_err/t_choke)` of its rows, sorted.
     errors: Vec<Vec<(f64, f64)>>,
     quality: ChokeQuality,
-    aspects: (f64, f64),
-    ratios: (f64, f64),
 }
 
 impl ChokeSurrogate {
     pub(crate) fn from_embedded(e: &EmbeddedChoke) -> Result<Self, TableError> {
         let rows: Vec<ChokeRow> = table::read("data/choke_time.csv", CHOKE_CSV)?;
-        // The rows the model is backed by: finite A, from the smallest overload served
-        // there on.
-        let served_from = |a: f64| {
-            e.aspects
-                .iter()
-                .position(|x| *x == a)
-                .map_or(f64::INFINITY, |i| e.min_ratio[i])
-        };
-        let finite = rows
+        // The table's error over the rows the model is fitted to: finite A, from the
+        // smallest overload fitted there on.
+        let table_error_max_relative = e
+            .aspects
             .iter()
-            .filter(|r| r.aspect.is_finite() && r.flux_ratio >= served_from(r.aspect));
-        let bounds = |f: fn(&ChokeRow) -> f64| {
-            finite
-                .clone()
-                .map(f)
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-                    (lo.min(v), hi.max(v))
-                })
-        };
-        let aspects = bounds(|r| r.aspect);
-        let ratios = bounds(|r| r.flux_ratio);
-        let table_error_max_relative = finite
-            .clone()
+            .zip(e.min_ratio)
+            .flat_map(|(a, from)| {
+                rows.iter()
+                    .filter(move |r| r.aspect == *a && r.flux_ratio >= *from)
+            })
             .map(|r| r.t_err / r.t_choke)
             .fold(0.0, f64::max);
         let errors = e
@@ -160,8 +146,6 @@ impl ChokeSurrogate {
                 points: e.points,
             },
             rows,
-            aspects,
-            ratios,
         })
     }
 
@@ -181,19 +165,32 @@ impl ChokeSurrogate {
         &self.quality
     }
 
-    /// `(min, max)` of the finite aspect ratios and of the overloads tabulated.
+    /// `(min, max)` of the finite aspect ratios and of the overloads the model is fitted
+    /// to.
     pub fn aspect_range(&self) -> (f64, f64) {
-        self.aspects
+        let a = &self.model.aspects;
+        (a[0], a[a.len() - 1])
     }
     pub fn ratio_range(&self) -> (f64, f64) {
-        self.ratios
+        (
+            self.model
+                .min_ratio
+                .iter()
+                .copied()
+                .fold(f64::INFINITY, f64::min),
+            self.errors
+                .iter()
+                .flat_map(|rows| rows.last())
+                .map(|r| r.0)
+                .fold(f64::NEG_INFINITY, f64::max),
+        )
     }
 
     /// The overloads served at `aspect`: from the smallest the neighbouring rows are backed
     /// by (at small A runs close to the rating may settle instead of choking) to the
     /// largest tabulated.
     pub fn ratio_range_at(&self, aspect: f64) -> (f64, f64) {
-        (self.model.served_from(aspect), self.ratios.1)
+        (self.model.served_from(aspect), self.ratio_range().1)
     }
 
     /// The table's relative error where a value at `(A, Q/Q_c)` comes from: the largest
@@ -215,7 +212,7 @@ impl ChokeSurrogate {
 
     /// The time to choke at `(A, Q/Q_c)` with its band.
     pub fn choke_time(&self, aspect: f64, flux_ratio: f64) -> Result<ChokeTime, ChokeError> {
-        let (a_min, a_max) = self.aspects;
+        let (a_min, a_max) = self.aspect_range();
         if !(aspect.is_finite() && (a_min..=a_max).contains(&aspect)) {
             return Err(ChokeError::Aspect {
                 value: aspect,
@@ -223,8 +220,7 @@ impl ChokeSurrogate {
                 max: a_max,
             });
         }
-        let (_, r_max) = self.ratios;
-        let r_min = self.model.served_from(aspect);
+        let (r_min, r_max) = self.ratio_range_at(aspect);
         if !(flux_ratio.is_finite() && (r_min..=r_max).contains(&flux_ratio)) {
             return Err(ChokeError::FluxRatio {
                 value: flux_ratio,

@@ -5,8 +5,9 @@ use super::*;
 use serde::Serialize;
 use softfuse_design::units;
 use softfuse_solver::AspectRatio;
+use softfuse_solver::SolverError;
 use softfuse_solver::transient::{
-    CharacteristicPoint, MAX_FLUX_RATIO, MAX_PRESSURE_DROP, Outcome, Supply, TransientRun,
+    CharacteristicPoint, MAX_FLUX_RATIO, MAX_PRESSURE_DROP, Outcome, Sample, Supply, TransientRun,
 };
 
 fn outcome_text(o: &Outcome) -> String {
@@ -360,15 +361,49 @@ pub(super) fn simulate_scaled(args: &SimulateArgs, slab: &SlabArgs) -> Result<()
     Ok(())
 }
 
-/// `softfuse characteristic --aspect ...`: times in t*.
+/// One solve per overload, in parallel on the global pool (`--threads`; the solves share
+/// the factorised problems), the spinner showing each step's time and gap and each
+/// finished row (`row`). `solve(ratio, observer)` runs one overload; the caller's
+/// cancellation goes with the pool's threads.
+fn over_overloads<T: Send>(
+    ratios: &[f64],
+    quiet: bool,
+    solve: impl Fn(f64, &mut dyn FnMut(&Sample) -> bool) -> Result<T, SolverError> + Sync,
+    row: impl Fn(f64, &T) -> String + Sync,
+) -> Result<Vec<T>, Failure> {
+    use rayon::prelude::*;
+    let progress = progress::Progress::start("characteristic", quiet);
+    let cancelled = crate::call::canceller();
+    let points = ratios
+        .par_iter()
+        .enumerate()
+        .map(|(k, &ratio)| {
+            let mut observer = |p: &Sample| {
+                progress.say(format!(
+                    "run {} of {} at Q/Q_c = {ratio}: t = {} t*, min gap {:.4} b",
+                    k + 1,
+                    ratios.len(),
+                    units::significant(p.time, 4),
+                    p.min_gap
+                ));
+                !cancelled()
+            };
+            let point = solve(ratio, &mut observer)?;
+            progress.row(&row(ratio, &point));
+            Ok(point)
+        })
+        .collect();
+    drop(progress);
+    points
+}
+
 /// `softfuse characteristic --aspect ... --error-bar`: each overload's choke time with the
 /// error bar of `choke_time_with_error`, the overloads in parallel.
 fn characteristic_with_error_bars(
     args: &CharacteristicArgs,
     slab: &SlabArgs,
 ) -> Result<(), Failure> {
-    use rayon::prelude::*;
-    use softfuse_solver::transient::{CHOKE_THRESHOLD, ChokeStudy, Sample, choke_time_with_error};
+    use softfuse_solver::transient::{CHOKE_THRESHOLD, ChokeStudy, choke_time_with_error};
     let cell = &args.cell;
     let requested = slab.problem("default")?;
     if !requested.slab().is_incompressible() {
@@ -392,29 +427,17 @@ fn characteristic_with_error_bars(
         finer_flux: finer.fold()?.f_crit,
         finer: &finer,
     };
-    let progress = progress::Progress::start("characteristic", cell.quiet());
-    // The runs are on the pool's threads: the caller's cancellation check goes with them.
-    let cancelled = crate::call::canceller();
-    let points = args
-        .ratios
-        .par_iter()
-        .map(|&ratio| {
-            let e = choke_time_with_error(&study, ratio, |p: &Sample| {
-                progress.say(format!(
-                    "Q/Q_c = {ratio}: t = {} t*, min gap {:.4} b",
-                    units::significant(p.time, 4),
-                    p.min_gap
-                ));
-                !cancelled()
-            })?;
-            progress.row(&format!(
+    let points = over_overloads(
+        &args.ratios,
+        cell.quiet(),
+        |ratio, observer| choke_time_with_error(&study, ratio, observer),
+        |ratio, e| {
+            format!(
                 "  Q/Q_c = {ratio}: chokes at t = {:.7} ± {:.1e} t*",
                 e.choke_time, e.error
-            ));
-            Ok(e)
-        })
-        .collect::<Result<Vec<_>, Failure>>()?;
-    drop(progress);
+            )
+        },
+    )?;
     let (mesh, reference) = (requested.mesh().label.clone(), finer.mesh().label.clone());
     if cell.run.csv {
         let mut s = String::from(
@@ -477,6 +500,7 @@ fn characteristic_with_error_bars(
     Ok(())
 }
 
+/// `softfuse characteristic --aspect ...`: times in t*.
 pub(super) fn characteristic_scaled(
     args: &CharacteristicArgs,
     slab: &SlabArgs,
@@ -484,7 +508,7 @@ pub(super) fn characteristic_scaled(
     if args.error_bar {
         return characteristic_with_error_bars(args, slab);
     }
-    use softfuse_solver::transient::{Sample, TransientSettings, choke_time_observed};
+    use softfuse_solver::transient::{TransientSettings, choke_time_observed};
     let cell = &args.cell;
     let problem = slab.problem("default")?;
     let fc = problem.fold()?.f_crit;
@@ -492,35 +516,17 @@ pub(super) fn characteristic_scaled(
         choke_gap: cell.run.choke_gap,
         ..Default::default()
     };
-    // One run per ratio, in parallel on the global pool (`--threads`; the runs share the
-    // factorised problem), each row shown as it finishes (on a terminal).
-    use rayon::prelude::*;
-    let progress = progress::Progress::start("characteristic", cell.quiet());
-    // The runs are on the pool's threads: the caller's cancellation check goes with them.
-    let cancelled = crate::call::canceller();
-    let points = args
-        .ratios
-        .par_iter()
-        .enumerate()
-        .map(|(k, &ratio)| {
-            let point = choke_time_observed(&problem, fc, ratio, settings, |p: &Sample| {
-                progress.say(format!(
-                    "run {} of {} at Q/Q_c = {ratio}: t = {} t*, min gap {:.4} b",
-                    k + 1,
-                    args.ratios.len(),
-                    units::significant(p.time, 4),
-                    p.min_gap
-                ));
-                !cancelled()
-            })?;
-            progress.row(&format!(
+    let points = over_overloads(
+        &args.ratios,
+        cell.quiet(),
+        |ratio, observer| choke_time_observed(&problem, fc, ratio, settings, observer),
+        |ratio, point| {
+            format!(
                 "  Q/Q_c = {ratio}: chokes at t = {:.7} t*",
                 point.choke_time
-            ));
-            Ok(point)
-        })
-        .collect::<Result<Vec<_>, Failure>>()?;
-    drop(progress);
+            )
+        },
+    )?;
     let label = problem.mesh().label.clone();
     if cell.run.csv {
         print!("{}", characteristic_csv(&points));

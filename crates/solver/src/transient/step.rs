@@ -309,27 +309,20 @@ impl Transient<'_> {
     }
 
     /// `out += Phi^T v` over the quadrature points: node `i` takes its whole moment times
-    /// the sum of `v` over the elements beyond it, and its partial moment at the points of
-    /// its own elements.
+    /// the sum of `v` over the elements beyond it
+    /// ([`add_moment_times_tail`](crate::lubrication::add_moment_times_tail)), and its
+    /// partial moment at the points of its own elements.
     fn add_cumulative_transpose_times(&self, v: &[f64], out: &mut [f64]) {
         let phi = &self.quad.cumulative;
-        let moment = &self.quad.moment;
-        let n_el = (out.len() - 1) / 2;
-        // beyond[e] = sum of v over the points of elements >= e.
-        let mut beyond = vec![0.0; n_el + 2];
+        let mut per_element = vec![0.0; (out.len() - 1) / 2];
         for (p, vp) in v.iter().enumerate() {
             let e = self.quad.element[p];
-            beyond[e] += vp;
+            per_element[e] += vp;
             for a in 0..3 {
                 out[2 * e + a] += phi[(p, 2 * e + a)] * vp;
             }
         }
-        for e in (0..n_el).rev() {
-            beyond[e] += beyond[e + 1];
-        }
-        for (i, o) in out.iter_mut().enumerate() {
-            *o += moment[i] * beyond[i / 2 + 1];
-        }
+        crate::lubrication::add_moment_times_tail(&self.quad.moment, &per_element, out);
     }
 
     /// The step Jacobian at the point values `c`, `dc` of the current iterate, split as
