@@ -37,6 +37,15 @@ pub struct DesignArgs {
     /// Tolerance NAME=VALUE, repeatable (gap=5um, modulus=10%).
     #[arg(long = "tol", value_name = "NAME=VALUE", allow_hyphen_values = true)]
     pub tol: Vec<String>,
+    /// Also sample the tolerances: N designs drawn (quasi-random, seeded) within them,
+    /// giving the mean, spread and percentiles of Q_c, the probability of choking at
+    /// --flux and each input's share of the variance. NAME=normal:SIGMA tolerances are
+    /// normal (truncated at 3 sigma), the others uniform over +/- their value.
+    #[arg(long, value_name = "N")]
+    pub samples: Option<usize>,
+    /// Seed of the sampled designs (the same seed gives the same result) [default: 1].
+    #[arg(long, value_name = "SEED", requires = "samples")]
+    pub seed: Option<u64>,
     /// Inlet port radius for the pressure estimate [default: 1.5mm, the paper's port].
     #[arg(long, allow_hyphen_values = true)]
     pub inlet_radius: Option<String>,
@@ -123,7 +132,13 @@ impl DesignArgs {
             inlet_radius: self.inlet_radius.as_deref(),
             density: self.density.as_deref(),
         };
-        let (q, errors) = query::parse_inputs(&text);
+        let (mut q, errors) = query::parse_inputs(&text);
+        q.samples = self
+            .samples
+            .map(|samples| softfuse_design::sampling::SampleSpec {
+                samples,
+                seed: self.seed.unwrap_or(softfuse_design::sampling::DEFAULT_SEED),
+            });
         match errors.into_iter().next() {
             Some((_, e)) => Err(e),
             None => Ok(q),
@@ -144,6 +159,63 @@ fn with_error(kind: Kind, v: f64, e: f64, sys: UnitSystem) -> String {
         units::significant(x, 6),
         units::sci(e * scale, 2)
     )
+}
+
+/// The sampled tolerance analysis as text.
+fn sampled_text(s: &mut String, z: &softfuse_design::report::SampledReport, sys: UnitSystem) {
+    let q = |v: f64| f(Kind::Flux, v, sys);
+    let _ = writeln!(
+        s,
+        "tolerances sampled ({} designs, seed {}, quasi-random):",
+        z.samples, z.seed
+    );
+    let _ = writeln!(
+        s,
+        "  Q_c mean {}, standard deviation {} ({:.2} %)",
+        q(z.critical_flux_mean.value),
+        q(z.critical_flux_std_dev.value),
+        100.0 * z.critical_flux_std_dev.value / z.critical_flux_mean.value
+    );
+    let pct: Vec<String> = z
+        .percentiles
+        .iter()
+        .map(|p| format!("P{} {}", p.percent, q(p.critical_flux.value)))
+        .collect();
+    let _ = writeln!(s, "  {}", pct.join(", "));
+    let _ = writeln!(
+        s,
+        "  sampled range {} (inside the worst case: {})",
+        units::format_range(
+            Kind::Flux,
+            z.critical_flux_min.value,
+            z.critical_flux_max.value,
+            sys
+        ),
+        if z.outside_band == 0 {
+            "yes".to_string()
+        } else {
+            format!("no, {} outside", z.outside_band)
+        }
+    );
+    if let (Some(p), Some((lo, hi))) = (z.choke_probability, z.choke_probability_range) {
+        let _ = writeln!(
+            s,
+            "  chokes at the operating flux: {:.3} % of devices ({:.3} to {:.3} % over the C(A) band)",
+            100.0 * p,
+            100.0 * lo,
+            100.0 * hi
+        );
+    }
+    let shares: Vec<String> = z
+        .sensitivity_indices
+        .iter()
+        .map(|i| format!("{} {:.3}", i.input, i.first_order))
+        .collect();
+    let _ = writeln!(
+        s,
+        "  share of the variance (first-order indices): {}",
+        shares.join(", ")
+    );
 }
 
 /// The human-readable report.
@@ -283,9 +355,16 @@ pub fn text(r: &DesignReport, sys: UnitSystem, title: &str) -> String {
         let _ = writeln!(s, "tolerances (worst case over {} designs):", t.evaluations);
         for e in &t.tolerances {
             let k = e.parameter.kind();
+            let law = match e.distribution {
+                softfuse_design::tolerance::Distribution::Normal { sigma } => format!(
+                    ", normal with sigma {}, truncated at 3 sigma",
+                    f(k, sigma, sys)
+                ),
+                softfuse_design::tolerance::Distribution::Uniform => String::new(),
+            };
             let _ = writeln!(
                 s,
-                "  {:<10} {} ({})",
+                "  {:<10} {} ({}{law})",
                 e.parameter.name(),
                 units::format_range(k, e.low, e.high, sys),
                 e.source
@@ -319,6 +398,9 @@ pub fn text(r: &DesignReport, sys: UnitSystem, title: &str) -> String {
             f(Kind::Flux, t.rated_flux.value, sys),
             f(Kind::Flux, t.guaranteed_choke_flux.value, sys)
         );
+    }
+    if let Some(z) = &r.sampled {
+        sampled_text(&mut s, z, sys);
     }
     if let Some(v) = &r.verification {
         let _ = writeln!(

@@ -8,8 +8,10 @@
 mod args;
 pub mod call;
 mod design_cli;
+mod figures_cli;
 mod progress;
 mod report;
+mod report_md;
 mod solver_cli;
 mod surrogate_report;
 mod transient_cli;
@@ -190,9 +192,32 @@ fn design_query(
     let query = args.query(solve)?;
     let mut eval = softfuse_design::evaluate(&query, surrogate)?;
     if let Some((mesh, transient)) = verify_mesh {
+        verify_evaluation(&mut eval, mesh, transient, args.json)?;
+    }
+    if args.json {
+        report::print_json(&eval.report)?;
+    } else {
+        print!(
+            "{}",
+            design_cli::text(&eval.report, args.units.system(), title)
+        );
+    }
+    Ok(())
+}
+
+/// Verifies an evaluated design with the full solver on `mesh` (and with `transient` a
+/// time run), the results put in its report; progress on stderr unless `quiet`.
+pub(crate) fn verify_evaluation(
+    eval: &mut softfuse_design::Evaluation,
+    mesh: &str,
+    transient: bool,
+    quiet: bool,
+) -> Result<(), Failure> {
+    let surrogate = softfuse_design::surrogate::embedded();
+    {
         let spec = MeshSpec::parse(mesh.trim())?;
         use softfuse_design::verify::VerifyProgress;
-        let progress = progress::Progress::start("verify", args.json);
+        let progress = progress::Progress::start("verify", quiet);
         let v = softfuse_design::verify::verify(&eval.design, surrogate, spec, |p: &_| {
             progress.say(match *p {
                 VerifyProgress::Factorising { stage } => progress::fold_message(stage, 2, None),
@@ -232,14 +257,6 @@ fn design_query(
             )?);
         }
         drop(progress);
-    }
-    if args.json {
-        report::print_json(&eval.report)?;
-    } else {
-        print!(
-            "{}",
-            design_cli::text(&eval.report, args.units.system(), title)
-        );
     }
     Ok(())
 }
@@ -300,6 +317,9 @@ pub(crate) fn run(cli: Cli) -> Result<(), Failure> {
             }
         }
         Command::Table(args) => table(args)?,
+        Command::Sweep(args) => figures_cli::sweep(args)?,
+        Command::Plot(args) => figures_cli::plot(args)?,
+        Command::Report(args) => figures_cli::report(args)?,
     }
     Ok(())
 }

@@ -313,6 +313,8 @@ pub struct Query {
     pub slab: crate::calc::SlabMaterial,
     /// A tolerance on it (`--tol bulk-modulus=20%`, `--tol poisson=0.00005`).
     pub slab_tolerance: Option<crate::tolerance::SlabTolerance>,
+    /// Sample the tolerances (`--samples N --seed S`) besides the worst case.
+    pub samples: Option<crate::sampling::SampleSpec>,
 }
 
 fn index(p: Param) -> usize {
@@ -376,6 +378,8 @@ pub struct Evaluation {
     pub sizing: Option<Sizing>,
     pub operating: Option<Operating>,
     pub band: Option<ToleranceBand>,
+    /// The sampled tolerance analysis, when asked for.
+    pub sampled: Option<crate::sampling::Sampled>,
     pub report: DesignReport,
 }
 
@@ -456,6 +460,7 @@ pub fn evaluate(q: &Query, s: &Surrogate) -> Result<Evaluation, DesignError> {
                 low: lo,
                 high: hi,
                 source: "material range",
+                distribution: Default::default(),
             });
         }
     }
@@ -469,6 +474,25 @@ pub fn evaluate(q: &Query, s: &Surrogate) -> Result<Evaluation, DesignError> {
         Some(calc::tolerance_band_with_slab(
             &design, &tols, slab_range, s,
         )?)
+    };
+    let sampled = match q.samples {
+        None => None,
+        Some(spec) => {
+            if band.is_none() {
+                return Err(DesignError::Missing {
+                    field: "tol (--samples draws designs within the tolerances; give at least one --tol)",
+                });
+            }
+            Some(crate::sampling::sample(
+                &design,
+                &tols,
+                slab_range,
+                band.as_ref(),
+                q.flux,
+                spec,
+                s,
+            )?)
+        }
     };
     let density = q.density();
     let mut warnings = checks::check(&design, &cut, operating.as_ref(), density, s);
@@ -489,6 +513,15 @@ pub fn evaluate(q: &Query, s: &Surrogate) -> Result<Evaluation, DesignError> {
             });
         }
     }
+    if let Some(z) = sampled.as_ref().filter(|z| z.outside_band > 0) {
+        warnings.push(Warning {
+            code: "sample-outside-band",
+            message: format!(
+                "{} of {} sampled designs fall outside the worst-case band: Q_c has an extremum inside the tolerance box that the corners miss; trust the sampled range",
+                z.outside_band, z.samples
+            ),
+        });
+    }
     let report = build_report(
         ReportInputs {
             q,
@@ -497,6 +530,7 @@ pub fn evaluate(q: &Query, s: &Surrogate) -> Result<Evaluation, DesignError> {
             sizing: sizing.as_ref(),
             operating: operating.as_ref(),
             band: band.as_ref(),
+            sampled: sampled.as_ref(),
             density,
             inlet,
         },
@@ -509,6 +543,7 @@ pub fn evaluate(q: &Query, s: &Surrogate) -> Result<Evaluation, DesignError> {
         sizing,
         operating,
         band,
+        sampled,
         report,
     })
 }

@@ -122,6 +122,68 @@ pub struct ToleranceEntry {
     pub high: f64,
     pub unit: &'static str,
     pub source: &'static str,
+    /// How it is sampled (omitted when uniform over the box).
+    #[serde(skip_serializing_if = "crate::tolerance::Distribution::is_uniform")]
+    pub distribution: crate::tolerance::Distribution,
+}
+
+/// One percentile of the sampled Q_c.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PercentileReport {
+    pub percent: f64,
+    pub critical_flux: Valued,
+}
+
+/// The sampled tolerance analysis (SI).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SampledReport {
+    pub samples: usize,
+    pub seed: u64,
+    pub sequence: &'static str,
+    pub critical_flux_mean: Valued,
+    pub critical_flux_std_dev: Valued,
+    pub critical_flux_min: Valued,
+    pub critical_flux_max: Valued,
+    pub percentiles: Vec<PercentileReport>,
+    /// Fraction of sampled devices that choke at the operating flux.
+    pub choke_probability: Option<f64>,
+    /// The same with every C(A) at the high and at the low edge of its band.
+    pub choke_probability_range: Option<(f64, f64)>,
+    pub sensitivity_indices: Vec<crate::sampling::SensitivityIndex>,
+    pub sensitivity_method: &'static str,
+    /// Samples outside the worst-case band (expected 0).
+    pub outside_band: usize,
+}
+
+impl SampledReport {
+    pub fn new(z: &crate::sampling::Sampled) -> Self {
+        let flux = |v: f64| Valued {
+            value: v,
+            unit: Kind::Flux.si_unit(),
+        };
+        Self {
+            samples: z.samples,
+            seed: z.seed,
+            sequence: "Halton, Cranley-Patterson shift from the seed (SplitMix64)",
+            critical_flux_mean: flux(z.mean),
+            critical_flux_std_dev: flux(z.std_dev),
+            critical_flux_min: flux(z.min),
+            critical_flux_max: flux(z.max),
+            percentiles: z
+                .percentiles
+                .iter()
+                .map(|&(p, v)| PercentileReport {
+                    percent: p,
+                    critical_flux: flux(v),
+                })
+                .collect(),
+            choke_probability: z.choke_probability,
+            choke_probability_range: z.choke_probability_range,
+            sensitivity_indices: z.sensitivity.clone(),
+            sensitivity_method: "first order, binned given-data estimator (Plischke et al. 2013), bias-corrected",
+            outside_band: z.outside_band,
+        }
+    }
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -158,6 +220,10 @@ pub struct DesignReport {
     pub time_scale: Valued,
     pub operating_point: Option<OperatingReport>,
     pub tolerance: Option<ToleranceReport>,
+    /// The tolerances sampled (`--samples`): statistics of Q_c, choke probability,
+    /// sensitivity indices.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sampled: Option<SampledReport>,
     pub verification: Option<Verification>,
     /// A time run at an overload (`softfuse verify --transient`).
     pub transient: Option<TransientCheck>,
@@ -193,6 +259,7 @@ pub(crate) struct ReportInputs<'a> {
     pub(crate) sizing: Option<&'a Sizing>,
     pub(crate) operating: Option<&'a Operating>,
     pub(crate) band: Option<&'a ToleranceBand>,
+    pub(crate) sampled: Option<&'a crate::sampling::Sampled>,
     pub(crate) density: f64,
     pub(crate) inlet: f64,
 }
@@ -209,6 +276,7 @@ pub(crate) fn build_report(
         sizing,
         operating,
         band,
+        sampled,
         density,
         inlet,
     } = r;
@@ -298,6 +366,7 @@ pub(crate) fn build_report(
                     high: t.high,
                     unit: t.parameter.kind().si_unit(),
                     source: t.source,
+                    distribution: t.distribution,
                 })
                 .collect(),
             critical_flux_min: si(Kind::Flux, b.critical_flux_min),
@@ -306,6 +375,7 @@ pub(crate) fn build_report(
             guaranteed_choke_flux: si(Kind::Flux, b.guaranteed_choke_flux),
             evaluations: b.evaluations,
         }),
+        sampled: sampled.map(SampledReport::new),
         verification: None,
         transient: None,
         time_flux_curve: None,

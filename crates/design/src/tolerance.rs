@@ -16,7 +16,31 @@ pub struct Tolerance {
     pub high: f64,
     /// Where it came from (`--tol`, or a named material's range).
     pub source: &'static str,
+    /// How it is distributed for sampling (`--samples`); the worst case uses `[low, high]`.
+    pub distribution: Distribution,
 }
+
+/// The distribution of a toleranced input when designs are sampled.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
+#[serde(rename_all = "snake_case", tag = "kind")]
+pub enum Distribution {
+    /// Uniform over `[low, high]` (the box; what `gap=5um` means).
+    #[default]
+    Uniform,
+    /// Normal about the nominal value with standard deviation `sigma` (SI), truncated at
+    /// `+/- 3 sigma`, which is also the worst-case box (`gap=normal:2um`).
+    Normal { sigma: f64 },
+}
+
+impl Distribution {
+    pub fn is_uniform(&self) -> bool {
+        matches!(self, Distribution::Uniform)
+    }
+}
+
+/// Standard deviations at which a normal tolerance is truncated; the worst-case box is
+/// the nominal value `+/- NORMAL_TRUNCATION sigma` (99.73 % of the untruncated law).
+pub const NORMAL_TRUNCATION: f64 = 3.0;
 
 /// How a tolerance was written.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -25,6 +49,10 @@ pub enum ToleranceSpec {
     Relative(f64),
     /// `+/- x` in SI.
     Absolute(f64),
+    /// Normal with a standard deviation of `x` times the nominal value (`modulus=normal:5%`).
+    NormalRelative(f64),
+    /// Normal with a standard deviation of `x` in SI (`gap=normal:2um`).
+    NormalAbsolute(f64),
 }
 
 /// A tolerance on the slab's bulk response, as typed: on the bulk modulus (relative or in
@@ -91,8 +119,9 @@ pub fn slab_range(
     match (design.slab, tolerance) {
         (SlabMaterial::BulkModulus(k), SlabTolerance::BulkModulus(s)) => {
             let d = match s {
-                ToleranceSpec::Relative(r) => r * k,
-                ToleranceSpec::Absolute(x) => x,
+                // The slab's tolerance is parsed as a half-width only (no normal law).
+                ToleranceSpec::Relative(r) | ToleranceSpec::NormalRelative(r) => r * k,
+                ToleranceSpec::Absolute(x) | ToleranceSpec::NormalAbsolute(x) => x,
             };
             if d >= k {
                 return Err(DesignError::Input {
@@ -116,7 +145,9 @@ pub fn slab_range(
     }
 }
 
-/// Parses `name=value` where value is `5%` or a quantity (`5um`).
+/// Parses `name=value` where value is `5%` or a quantity (`5um`): plus or minus that,
+/// uniform for sampling; `uniform:5um` says the same explicitly; `normal:2um` (or
+/// `normal:5%`) is a normal law with that standard deviation, truncated at 3 sigma.
 pub fn parse_tolerance(text: &str) -> Result<(Param, ToleranceSpec), DesignError> {
     let bad = |reason: String| DesignError::Input {
         field: "tol",
@@ -139,6 +170,19 @@ pub fn parse_tolerance(text: &str) -> Result<(Param, ToleranceSpec), DesignError
         .find_map(|sign| v.strip_prefix(sign))
         .unwrap_or(v)
         .trim();
+    let lower = v.to_ascii_lowercase();
+    let (normal, v) = if lower.starts_with("normal:") {
+        (true, v["normal:".len()..].trim())
+    } else if lower.starts_with("uniform:") {
+        (false, v["uniform:".len()..].trim())
+    } else if let Some((shape, _)) = v.split_once(':') {
+        return Err(bad(format!(
+            "unknown distribution `{}`; expected uniform:HALF-WIDTH or normal:SIGMA (e.g. gap=normal:2um)",
+            units::clip(shape.trim())
+        )));
+    } else {
+        (false, v)
+    };
     if let Some(pct) = v.strip_suffix('%') {
         let x: f64 = pct
             .trim()
@@ -147,7 +191,14 @@ pub fn parse_tolerance(text: &str) -> Result<(Param, ToleranceSpec), DesignError
         if !(0.0..100.0).contains(&x) {
             return Err(bad("a relative tolerance must be in [0, 100) %".into()));
         }
-        return Ok((p, ToleranceSpec::Relative(x / 100.0)));
+        return Ok((
+            p,
+            if normal {
+                ToleranceSpec::NormalRelative(x / 100.0)
+            } else {
+                ToleranceSpec::Relative(x / 100.0)
+            },
+        ));
     }
     let x = units::parse("tol", p.kind(), v).map_err(|e| match e {
         DesignError::Input { reason, .. } => {
@@ -155,14 +206,28 @@ pub fn parse_tolerance(text: &str) -> Result<(Param, ToleranceSpec), DesignError
         }
         other => other,
     })?;
-    Ok((p, ToleranceSpec::Absolute(x)))
+    Ok((
+        p,
+        if normal {
+            ToleranceSpec::NormalAbsolute(x)
+        } else {
+            ToleranceSpec::Absolute(x)
+        },
+    ))
 }
 
 impl Tolerance {
     pub fn from_spec(p: Param, spec: ToleranceSpec, nominal: f64) -> Result<Self, DesignError> {
-        let delta = match spec {
-            ToleranceSpec::Relative(r) => r * nominal,
-            ToleranceSpec::Absolute(x) => x,
+        let (delta, distribution) = match spec {
+            ToleranceSpec::Relative(r) => (r * nominal, Distribution::Uniform),
+            ToleranceSpec::Absolute(x) => (x, Distribution::Uniform),
+            ToleranceSpec::NormalRelative(r) => (
+                NORMAL_TRUNCATION * r * nominal,
+                Distribution::Normal { sigma: r * nominal },
+            ),
+            ToleranceSpec::NormalAbsolute(x) => {
+                (NORMAL_TRUNCATION * x, Distribution::Normal { sigma: x })
+            }
         };
         if delta >= nominal {
             return Err(DesignError::Input {
@@ -173,7 +238,12 @@ impl Tolerance {
                     units::format(p.kind(), delta, UnitSystem::Engineering)
                 ),
                 reason: format!(
-                    "the tolerance must be smaller than the nominal {} ({})",
+                    "the tolerance{} must be smaller than the nominal {} ({})",
+                    if distribution.is_uniform() {
+                        ""
+                    } else {
+                        " (3 standard deviations for a normal one)"
+                    },
                     p.name(),
                     units::format(p.kind(), nominal, UnitSystem::Engineering)
                 ),
@@ -184,6 +254,7 @@ impl Tolerance {
             low: nominal - delta,
             high: nominal + delta,
             source: "--tol",
+            distribution,
         })
     }
 }
