@@ -18,6 +18,7 @@ pub enum Action {
     NextSolveFor,
     PreviousSolveFor,
     Export,
+    ExportCharts,
     Verify,
     TimeRun,
     Cancel,
@@ -189,8 +190,14 @@ pub const BINDINGS: &[Binding] = &[
         action: Action::Export,
         help: Some((
             "F4  or Ctrl-E",
-            "export design + results as JSON (softfuse-design.json; never overwrites)",
+            "export design + results as JSON (new file)",
         )),
+    },
+    Binding {
+        keys: &[key(KeyCode::F(9)), ctrl('p')],
+        scope: Scope::Anywhere,
+        action: Action::ExportCharts,
+        help: Some(("F9  or Ctrl-P", "export the charts as SVG beside it")),
     },
 ];
 

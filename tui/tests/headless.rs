@@ -760,3 +760,33 @@ fn every_warning_can_be_read_whole() {
         "a key closes the popup, q included"
     );
 }
+
+/// Issue 15: F9 (and Ctrl-P) write the design's charts as SVG beside the JSON export, with
+/// their axis labels, never overwriting; the profile only once it is solved.
+#[test]
+fn f9_exports_the_charts_as_svg_beside_the_json() {
+    let dir = std::env::temp_dir().join(format!("softfuse-charts-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut app = test_app();
+    app.export_path = dir.join("fuse.json");
+    wait(&mut app);
+    key(&mut app, KeyCode::F(9));
+    let names = ["profile", "branch", "sweep", "time-current"];
+    let labels = [
+        "slab surface height -w/b",
+        "bulge height beta/b",
+        "cutoff flux Q_c (mL/min)",
+        "time to choke (",
+    ];
+    for (name, label) in names.iter().zip(labels) {
+        let path = dir.join(format!("fuse-{name}.svg"));
+        let svg = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert!(svg.starts_with("<svg") && svg.contains(label), "{name}");
+    }
+    assert!(text(&app).contains("exported 4 charts as SVG"));
+    // Again with Ctrl-P: new numbered files, the first ones kept.
+    ctrl(&mut app, 'p');
+    assert!(dir.join("fuse-branch-2.svg").exists());
+    assert!(dir.join("fuse-branch.svg").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}

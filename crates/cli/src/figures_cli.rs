@@ -380,7 +380,13 @@ fn time_current_figure(ev: &Evaluation, sys: UnitSystem) -> Result<Figure, Failu
         .operating
         .as_ref()
         .and_then(|o| o.choke_time.map(|t| (o.flux_ratio, t.seconds)));
-    Ok(figures::time_current(&curve, &ev.cutoff, operating, sys))
+    Ok(figures::time_current(
+        &curve,
+        &[],
+        &ev.cutoff,
+        operating,
+        sys,
+    ))
 }
 
 fn profile_figure(ev: &Evaluation, mesh: &str, sys: UnitSystem) -> Result<Figure, Failure> {

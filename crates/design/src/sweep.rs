@@ -229,7 +229,7 @@ pub fn sweep(q: &Query, axes: &[SweepAxis], s: &Surrogate) -> Result<Sweep, Desi
             SweepInput::Target if q.solve_for.is_none() => {
                 return Err(DesignError::Conflict {
                     field: "vary",
-                    reason: "a target sweep needs a parameter to solve for (--size PARAMETER)"
+                    reason: "a target sweep needs a parameter to solve for (--solve PARAMETER)"
                         .into(),
                 });
             }
@@ -326,5 +326,72 @@ pub fn output_kind(name: &str, solved: Option<Param>) -> Option<Kind> {
         "choke-time" => Some(Kind::Time),
         "solved" => solved.map(Param::kind),
         _ => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn query() -> Query {
+        let mut q = Query::default();
+        q.apply_preset(crate::materials::preset("pnas-small").expect("preset"));
+        q.flux = Some(20e-6 / 60.0);
+        q
+    }
+
+    #[test]
+    fn each_point_is_the_single_query_at_its_inputs() {
+        let s = crate::surrogate::embedded();
+        let q = query();
+        let axes = [
+            parse_axis("gap=60um..140um", 5, true).expect("axis"),
+            parse_axis("depth=1mm..3mm", 3, false).expect("axis"),
+        ];
+        let sw = sweep(&q, &axes, s).expect("sweep");
+        assert_eq!(sw.points.len(), 15);
+        for p in &sw.points {
+            let single = evaluate(
+                &with_input(
+                    &with_input(&q, axes[0].input, p.inputs[0]),
+                    axes[1].input,
+                    p.inputs[1],
+                ),
+                s,
+            )
+            .expect("query");
+            let o = p.outputs.as_ref().expect("outputs");
+            assert_eq!(o.critical_flux, single.cutoff.critical_flux);
+            assert_eq!(o.critical_flux_error, single.cutoff.critical_flux_error);
+            assert_eq!(
+                o.flux_ratio,
+                single.operating.as_ref().map(|x| x.flux_ratio)
+            );
+            assert_eq!(o.min_gap, single.operating.as_ref().and_then(|x| x.min_gap));
+            assert_eq!(
+                o.choke_time,
+                single
+                    .operating
+                    .as_ref()
+                    .and_then(|x| x.choke_time.map(|t| t.seconds))
+            );
+        }
+        // The axis ends are exactly the range as parsed; log steps have a constant ratio.
+        let v = axes[0].values();
+        assert_eq!((v[0], v[4]), (axes[0].low, axes[0].high));
+        assert!((v[0] / 60e-6 - 1.0).abs() < 1e-15);
+        assert!((v[2] / v[1] - v[1] / v[0]).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_point_outside_the_range_keeps_its_error_and_the_rest_go_on() {
+        let s = crate::surrogate::embedded();
+        // A = R_o/d from 0.05 to 15: the smallest radii are below the solver's range.
+        let axes = [parse_axis("radius=0.1mm..30mm", 4, true).expect("axis")];
+        let sw = sweep(&query(), &axes, s).expect("sweep");
+        assert!(sw.points.iter().any(|p| p.outputs.is_some()));
+        for p in &sw.points {
+            assert_eq!(p.outputs.is_none(), p.error.is_some());
+        }
     }
 }

@@ -485,7 +485,20 @@ fn draw_series<DB: DrawingBackend>(
         }
     };
     if let Some(label) = &s.label {
-        ann.label(label.clone()).legend(legend_line);
+        let ann = ann.label(label.clone());
+        match s.style {
+            Style::Points | Style::ErrorBars(_) => {
+                ann.legend(move |(x, y)| Circle::new((x + 10, y), 4, col.filled()));
+            }
+            Style::Bars { .. } => {
+                ann.legend(move |(x, y)| {
+                    Rectangle::new([(x, y - 5), (x + 20, y + 5)], col.mix(0.75).filled())
+                });
+            }
+            _ => {
+                ann.legend(legend_line);
+            }
+        }
     }
     Ok(())
 }

@@ -190,13 +190,21 @@ pub fn constant(rows: &[ConstantRow], curve: &[(f64, f64)], two_d: Option<(f64, 
 
 /// The design's time to choke against the overload `Q/Q_c - 1` (log-log) with the
 /// surrogate's band, the operating point marked.
+///
+/// `runs` are full-solver times `(Q/Q_c, t_choke (s))` drawn as points over it (the TUI's
+/// F6 runs; empty for none).
 pub fn time_current(
     curve: &[(f64, f64, f64)],
+    runs: &[(f64, f64)],
     cut: &Cutoff,
     operating: Option<(f64, f64)>,
     system: UnitSystem,
 ) -> Figure {
-    let reference = curve.iter().map(|p| p.1).fold(0.0, f64::max);
+    let reference = curve
+        .iter()
+        .map(|p| p.1)
+        .chain(runs.iter().map(|p| p.1))
+        .fold(0.0, f64::max);
     let (k, unit) = unit_for(Kind::Time, reference, system);
     let pts: Vec<(f64, f64)> = curve.iter().map(|p| (p.0 - 1.0, k * p.1)).collect();
     let low = curve.iter().map(|p| k * (p.1 - p.2)).collect();
@@ -215,6 +223,16 @@ pub fn time_current(
         pts,
         Style::Band { low, high },
     ));
+    if !runs.is_empty() {
+        c.series.push(
+            Series::new(
+                "full solver",
+                runs.iter().map(|p| (p.0 - 1.0, k * p.1)).collect(),
+                Style::Points,
+            )
+            .colour(3),
+        );
+    }
     if let Some((ratio, t)) = operating {
         c.marks.push(Mark::Point {
             x: ratio - 1.0,
@@ -391,7 +409,9 @@ pub fn tolerance(
             z.samples
         ),
         Axis::linear(format!("cutoff flux Q_c ({unit})")),
-        Axis::linear("share of devices per bin (%)"),
+        // Head room above the tallest bar for the legend.
+        Axis::linear("share of devices per bin (%)")
+            .with_range(0.0, 1.55 * density.iter().map(|d| d.1).fold(0.0, f64::max)),
     );
     c.series.push(Series::new(
         format!(
@@ -431,5 +451,43 @@ pub fn tolerance(
         mark(q, format!("operating flux{share}"), 1);
     }
     c.legend = Legend::UpperRight;
+    Figure::single(Panel::Chart(c))
+}
+
+/// Q_c against one design input (`(value, Q_c)` in SI), the design's own value marked.
+pub fn cutoff_sweep(
+    points: &[(f64, f64)],
+    parameter: softfuse_design::Param,
+    design_value: f64,
+    critical_flux: f64,
+    system: UnitSystem,
+) -> Figure {
+    let (kx, x_unit) = unit_for(parameter.kind(), design_value, system);
+    let (ky, y_unit) = unit_for(Kind::Flux, critical_flux, system);
+    let mut c = Chart::new(
+        format!("cutoff flux against the {}", parameter.name()),
+        Axis::linear(format!(
+            "{} {} ({x_unit})",
+            parameter.name(),
+            parameter.symbol()
+        )),
+        Axis::linear(format!("cutoff flux Q_c ({y_unit})")),
+    );
+    c.legend = Legend::UpperLeft;
+    c.series.push(Series::new(
+        "Q_c (Eq. 5, surrogate C(A))",
+        points.iter().map(|p| (kx * p.0, ky * p.1)).collect(),
+        Style::Line,
+    ));
+    c.marks.push(Mark::Point {
+        x: kx * design_value,
+        y: ky * critical_flux,
+        label: format!(
+            "design: {}, Q_c = {}",
+            units::format(parameter.kind(), design_value, system),
+            units::format(Kind::Flux, critical_flux, system)
+        ),
+        colour: 1,
+    });
     Figure::single(Panel::Chart(c))
 }

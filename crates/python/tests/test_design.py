@@ -110,3 +110,29 @@ def test_the_2d_limit_is_a_critical_constant():
     c = softfuse.critical_constant(float("inf"))
     assert c.aspect_ratio == "inf"
     assert 1.3 < c.value < 1.5 and c.error > 0
+
+
+def test_sampled_tolerances_equal_the_cli_and_a_seed_reproduces_them():
+    kwargs = dict(preset="pnas-small", flux="24mL/min", tol="gap=normal:2um,modulus=10%")
+    r = softfuse.qc(samples=20000, seed=5, **kwargs)
+    argv = ["--preset", "pnas-small", "--flux", "24mL/min", "--tol", "gap=normal:2um,modulus=10%"]
+    assert_same(r.to_dict(), cli("qc", *argv, "--samples", "20000", "--seed", "5"))
+    assert r.sampled.samples == 20000 and r.sampled.outside_band == 0
+    assert r.to_dict()["sampled"] == softfuse.qc(samples=20000, seed=5, **kwargs).to_dict()["sampled"]
+    with pytest.raises(TypeError):
+        softfuse.qc(samples=1.5, **kwargs)
+
+
+def test_sweep_equals_the_cli_and_each_point_equals_qc():
+    s = softfuse.sweep("gap=60um..140um", steps=5, log=True, preset="pnas-small", flux="20mL/min")
+    assert_same(
+        s.to_dict(),
+        cli("sweep", "--preset", "pnas-small", "--flux", "20mL/min", "--vary", "gap=60um..140um",
+            "--steps", "5", "--log"),
+    )
+    d = s.to_dict()
+    for point in d["points"]:
+        one = softfuse.qc(preset="pnas-small", flux="20mL/min", gap=point["inputs"][0])
+        assert point["outputs"]["critical_flux"] == pytest.approx(one.critical_flux.value, rel=1e-12)
+    two = softfuse.sweep(["gap=60um..140um", "depth=1mm..3mm"], steps=3, preset="pnas-small")
+    assert len(two.to_dict()["points"]) == 9

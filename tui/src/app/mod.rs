@@ -477,6 +477,112 @@ impl App {
         });
     }
 
+    /// The charts the design has data for, as figures named by chart: the profile (when
+    /// solved), the branch, the Q_c sweep of the focused (or solved) parameter and the
+    /// time-current curve with the F6 runs.
+    pub fn chart_figures(&self) -> Vec<(&'static str, softfuse_plot::Figure)> {
+        use softfuse_plot::figures;
+        let sys = softfuse_design::units::UnitSystem::Engineering;
+        let Ok(ev) = &self.evaluation else {
+            return Vec::new();
+        };
+        let mut out = Vec::new();
+        if let (ProfileState::Ready(p), Some(o)) = (&self.profile, &ev.operating) {
+            out.push((
+                "profile",
+                figures::profile(p, &ev.design, o.flux_ratio, sys),
+            ));
+        }
+        if let Some(series) = &self.series {
+            if let Some(&fold) = series.bulge_branch.last() {
+                let branch = figures::Branch {
+                    aspect_ratio: ev.cutoff.aspect_ratio,
+                    points: series.bulge_branch.clone(),
+                    fold,
+                };
+                out.push(("branch", figures::branch(&[branch], series.operating_bulge)));
+            }
+            let p = self
+                .focused_field()
+                .and_then(FieldId::param)
+                .or(self.solve_for)
+                .unwrap_or(Param::Gap);
+            let k = Param::ALL.iter().position(|q| *q == p).unwrap_or(0);
+            if series.sweeps[k].len() >= 2 {
+                out.push((
+                    "sweep",
+                    figures::cutoff_sweep(
+                        &series.sweeps[k],
+                        p,
+                        ev.design.get(p),
+                        ev.cutoff.critical_flux,
+                        sys,
+                    ),
+                ));
+            }
+        }
+        if let Ok(curve) = softfuse_design::calc::time_current_curve(&ev.design, &ev.cutoff, 80) {
+            let runs: Vec<(f64, f64)> = match &self.transient {
+                TransientState::Done(c) if self.transient_is_current() => c
+                    .points
+                    .iter()
+                    .map(|p| (p.flux_ratio, p.choke_time))
+                    .collect(),
+                _ => Vec::new(),
+            };
+            let operating = ev
+                .operating
+                .as_ref()
+                .and_then(|o| o.choke_time.map(|t| (o.flux_ratio, t.seconds)));
+            out.push((
+                "time-current",
+                figures::time_current(&curve, &runs, &ev.cutoff, operating, sys),
+            ));
+        }
+        out
+    }
+
+    /// Writes every chart with data as SVG beside the export path
+    /// (`softfuse-design-profile.svg`, ...; never overwriting) and says where.
+    fn export_charts(&mut self) {
+        let figures = self.chart_figures();
+        if figures.is_empty() {
+            self.notice = Some(Notice::Error(
+                "no chart to export: the design is not valid".into(),
+            ));
+            return;
+        }
+        let stem = self.export_path.file_stem().map_or_else(
+            || "softfuse-design".into(),
+            |s| s.to_string_lossy().into_owned(),
+        );
+        let mut written = Vec::new();
+        for (name, figure) in figures {
+            let path = free_path(
+                &self
+                    .export_path
+                    .with_file_name(format!("{stem}-{name}.svg")),
+            );
+            let result = softfuse_plot::render(&figure, softfuse_plot::Format::Svg)
+                .map_err(|e| e.to_string())
+                .and_then(|bytes| std::fs::write(&path, bytes).map_err(|e| e.to_string()));
+            if let Err(e) = result {
+                self.notice = Some(Notice::Error(format!(
+                    "chart export failed: {}: {e}",
+                    path.display()
+                )));
+                return;
+            }
+            written.push(std::path::absolute(&path).unwrap_or(path));
+        }
+        let names: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
+        self.notice = Some(Notice::Info(format!(
+            "exported {} charts as SVG: {}",
+            names.len(),
+            names.join(", ")
+        )));
+    }
+
     fn cycle_solve_for(&mut self, step: isize) {
         let i = SOLVE_CHOICES
             .iter()
@@ -612,6 +718,7 @@ impl App {
             Action::NextSolveFor => self.cycle_solve_for(1),
             Action::PreviousSolveFor => self.cycle_solve_for(-1),
             Action::Export => self.export(),
+            Action::ExportCharts => self.export_charts(),
             Action::Verify => self.start_verify(),
             Action::TimeRun => self.start_transient(),
             Action::Cancel => self.cancel_verify(),

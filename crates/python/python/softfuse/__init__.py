@@ -6,7 +6,8 @@ same answers as the ``softfuse`` command line, from the same Rust code (not a
 re-implementation):
 
 * the design calculator: :func:`qc`, :func:`size`, :func:`verify` (with the tolerance band
-  of ``tol=`` and the full-solver check), :func:`critical_constant`;
+  of ``tol=``, sampled with ``samples=``, and the full-solver check), :func:`sweep`,
+  :func:`critical_constant`;
 * the solver: :func:`fold`, :func:`branch`, :func:`profile`, :func:`simulate`,
   :func:`characteristic`.
 
@@ -51,6 +52,7 @@ __all__ = [
     "size",
     "verify",
     "critical_constant",
+    "sweep",
     "fold",
     "branch",
     "profile",
@@ -92,6 +94,9 @@ _SI_UNIT = {
 }
 
 _PARAMS = ("radius", "depth", "gap", "modulus", "viscosity")
+
+# Options that are counts (passed as integers, not as quantities).
+_COUNTS = ("samples", "seed", "steps")
 
 
 def _text(name: str, value: Any) -> str:
@@ -138,6 +143,13 @@ def _call(command: Sequence[str], options: Mapping[str, Any]) -> dict:
         elif name == "tol":
             for item in _tolerances(value):
                 args += ["--tol", item]
+        elif name == "vary":
+            for item in [value] if isinstance(value, str) else value:
+                args += ["--vary", str(item)]
+        elif name in _COUNTS:
+            if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+                raise TypeError(f"{name}: expected an integer, got {type(value).__name__}")
+            args += [flag, str(int(value))]
         elif isinstance(value, (list, tuple, np.ndarray)):
             args += [flag, ",".join(_text(name, v) for v in np.ravel(value).tolist())]
         else:
@@ -170,10 +182,16 @@ def qc(
     density: Value | None = None,
     bulk_modulus: Value | None = None,
     poisson: Value | None = None,
+    samples: int | None = None,
+    seed: int | None = None,
 ):
     """The cutoff flux ``Q_c`` of a design (``softfuse qc``): Eq. 5 with the surrogate's
     ``C(A)``, its band, sensitivities and validity checks; ``flux=`` adds the operating
-    point, ``tol=`` the worst-case band (``"gap=5um,modulus=10%"`` or a mapping).
+    point, ``tol=`` the worst-case band (``"gap=5um,modulus=10%"`` or a mapping;
+    ``"gap=normal:2um"`` a normal tolerance, truncated at 3 sigma), and ``samples=N``
+    (with ``seed=``) the sampled analysis in ``sampled``: mean, standard deviation and
+    percentiles of ``Q_c``, the probability of choking at ``flux`` and the first-order
+    sensitivity indices.
 
     With numpy arrays for any of radius, depth, gap, modulus and viscosity (SI numbers,
     broadcast together; the others as scalars, strings or a preset), returns
@@ -182,7 +200,7 @@ def qc(
     """
     options = _options(locals())
     if any(_is_array(options[p]) for p in _PARAMS):
-        for name in ("flux", "tol", "inlet_radius", "density"):
+        for name in ("flux", "tol", "inlet_radius", "density", "samples", "seed"):
             if options[name] is not None:
                 raise InputError(
                     f"{name}: not taken by a vectorised qc (arrays of radius, depth, gap, "
@@ -212,6 +230,34 @@ def _qc_many(options: dict) -> Cutoffs:
     out = _core.cutoff_many(*columns, **slab)
     q, e, a, c = (np.frombuffer(b, dtype=np.float64).reshape(shape) for b in out)
     return Cutoffs(q, e, a, c)
+
+
+def sweep(
+    vary: str | Sequence[str],
+    *,
+    steps: int = 31,
+    log: bool = False,
+    solve: str | None = None,
+    target: Value | None = None,
+    preset: str | None = None,
+    radius: Value | None = None,
+    depth: Value | None = None,
+    gap: Value | None = None,
+    modulus: Value | None = None,
+    viscosity: Value | None = None,
+    flux: Value | None = None,
+    tol: Any = None,
+    inlet_radius: Value | None = None,
+    density: Value | None = None,
+    bulk_modulus: Value | None = None,
+    poisson: Value | None = None,
+) -> Record:
+    """Q_c and the other design outputs over a grid (``softfuse sweep``): ``vary`` is one
+    or two ``"NAME=LOW..HIGH"`` (``"gap=50um..200um"``; ``flux``; ``target`` with
+    ``solve="gap"``), ``steps`` points per axis, ``log`` spacing. ``points`` lists each
+    grid point's ``inputs`` (SI, the first axis fastest) and ``outputs`` (or ``error``),
+    equal to the single :func:`qc` (or :func:`size`) at those inputs."""
+    return Record(_call(["sweep"], _options(locals())))
 
 
 def size(

@@ -143,9 +143,11 @@ def qc(
     density: Value | None = None,
     bulk_modulus: Value | None = None,
     poisson: Value | None = None,
+    samples: int | None = None,
+    seed: int | None = None,
 ) -> DesignResult:
-    """Cutoff flux Q_c of a design (Eq. 5), with flux= the operating point and tol= the
-    worst-case band."""
+    """Cutoff flux Q_c of a design (Eq. 5), with flux= the operating point, tol= the
+    worst-case band and samples= the sampled tolerance analysis."""
 
 @overload
 def qc(
@@ -160,6 +162,28 @@ def qc(
     poisson: Value | None = None,
 ) -> Cutoffs:
     """Vectorised: any of radius, depth, gap, modulus, viscosity as numpy arrays (SI)."""
+
+def sweep(
+    vary: str | Sequence[str],
+    *,
+    steps: int = 31,
+    log: bool = False,
+    solve: str | None = None,
+    target: Value | None = None,
+    preset: str | None = None,
+    radius: Value | None = None,
+    depth: Value | None = None,
+    gap: Value | None = None,
+    modulus: Value | None = None,
+    viscosity: Value | None = None,
+    flux: Value | None = None,
+    tol: Tolerances = None,
+    inlet_radius: Value | None = None,
+    density: Value | None = None,
+    bulk_modulus: Value | None = None,
+    poisson: Value | None = None,
+) -> Record:
+    """Q_c and the design outputs over a grid of one or two inputs (softfuse sweep)."""
 
 def size(
     parameter: str,
