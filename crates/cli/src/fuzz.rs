@@ -130,6 +130,10 @@ fn command() -> impl Strategy<Value = Vec<String>> {
         "critical-compressibility",
         "surrogate",
         "table",
+        "sweep",
+        "plot constant",
+        "plot tolerance",
+        "report",
         "nonsense",
     ])
     .prop_map(|c| c.split(' ').map(String::from).collect())
@@ -159,7 +163,10 @@ fn design_flag() -> impl Strategy<Value = Vec<String>> {
         1 => tolerance().prop_map(|t| vec!["--tol".to_string(), t]),
         1 => prop::sample::select(vec![
             "gap=5um", "modulus=10%", "gap=±5um,modulus=10%", "viscosity=water", "depth=1%",
+            "gap=normal:2um", "modulus=normal:5%", "radius=uniform:1mm", "gap=normal:60um",
         ]).prop_map(|t| vec!["--tol".to_string(), t.to_string()]),
+        1 => prop::sample::select(vec!["0", "1", "99", "100", "400", "-3", "many"])
+            .prop_map(|n| vec!["--samples".to_string(), n.to_string()]),
     ]
 }
 
@@ -239,6 +246,7 @@ const NAMES: &[&str] = &[
     "preset",
     "slab",
     "aspect",
+    "samples",
 ];
 
 /// Keys whose JSON value may be null (the report's optional parts).
@@ -268,6 +276,8 @@ const OPTIONAL: &[&str] = &[
     "bulk_modulus",
     "poisson",
     "density",
+    "choke_probability",
+    "choke_probability_range",
 ];
 
 fn nulls(v: &serde_json::Value, key: &str, found: &mut Vec<String>) {
@@ -308,6 +318,16 @@ fn check_query(
                     lo <= q * (1.0 + 1e-12) && q <= hi * (1.0 + 1e-12),
                     "{lo} {q} {hi}"
                 );
+            }
+            if let Some(z) = &ev.sampled {
+                prop_assert_eq!(z.outside_band, 0, "a sample outside the worst case");
+                prop_assert!(z.mean.is_finite() && z.std_dev.is_finite() && z.std_dev >= 0.0);
+                let p: Vec<f64> = z.percentiles.iter().map(|p| p.1).collect();
+                prop_assert!(p.windows(2).all(|w| w[0] <= w[1]), "percentiles {p:?}");
+                prop_assert!(z.min <= p[0] && p[p.len() - 1] <= z.max);
+                for i in &z.sensitivity {
+                    prop_assert!((0.0..=1.0).contains(&i.first_order), "{i:?}");
+                }
             }
             let json =
                 serde_json::to_value(&ev.report).map_err(|e| TestCaseError::fail(e.to_string()))?;

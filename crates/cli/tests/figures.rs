@@ -37,7 +37,8 @@ fn plot(kind: &str, extra: &[&str], labels: &[&str]) -> String {
         for k in 0..2 {
             let path = dir.join(format!("{kind}-{k}.{ext}"));
             let p = path.to_str().expect("utf-8 path");
-            let a = args(&["plot", kind, "--out", p], extra);
+            // At a small size (fast, and the labels must still be there).
+            let a = args(&["plot", kind, "--out", p, "--size", "480x320"], extra);
             succeeds(&a);
             bytes.push(std::fs::read(&path).expect("the figure was written"));
         }

@@ -22,6 +22,10 @@ pub const PERCENTILES: [f64; 5] = [0.1, 1.0, 50.0, 99.0, 99.9];
 /// Most samples accepted in one analysis.
 pub const MAX_SAMPLES: usize = 10_000_000;
 
+/// Fewest samples accepted: below about a hundred the percentiles and the binned indices
+/// (at least two bins of four) say nothing.
+pub const MIN_SAMPLES: usize = 100;
+
 /// The default seed of `--samples` (any fixed value: the result is reproducible).
 pub const DEFAULT_SEED: u64 = 1;
 
@@ -235,11 +239,11 @@ pub fn sample(
     s: &Surrogate,
 ) -> Result<Sampled, DesignError> {
     let SampleSpec { samples, seed } = spec;
-    if !(2..=MAX_SAMPLES).contains(&samples) {
+    if !(MIN_SAMPLES..=MAX_SAMPLES).contains(&samples) {
         return Err(DesignError::Input {
             field: "samples",
             given: samples.to_string(),
-            reason: format!("must be an integer from 2 to {MAX_SAMPLES}"),
+            reason: format!("must be an integer from {MIN_SAMPLES} to {MAX_SAMPLES}"),
         });
     }
     if tolerances.is_empty() && slab.is_none() {

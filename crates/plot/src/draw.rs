@@ -24,10 +24,34 @@ fn colour(i: usize) -> RGBColor {
 }
 
 const FONT: &str = "sans-serif";
+/// Text sizes (pixels) at the default figure height; smaller figures scale them down to
+/// 70 % (`Sizes::for_height`).
 const TITLE_SIZE: u32 = 22;
 const LABEL_SIZE: u32 = 18;
 const TICK_SIZE: u32 = 15;
 const NOTE_SIZE: u32 = 14;
+
+/// The text sizes of one figure.
+#[derive(Debug, Clone, Copy)]
+struct Sizes {
+    title: u32,
+    label: u32,
+    tick: u32,
+    note: u32,
+}
+
+impl Sizes {
+    fn for_height(height: u32) -> Self {
+        let k = (height as f64 / crate::DEFAULT_SIZE.1 as f64).clamp(0.7, 1.0);
+        let px = |s: u32| (s as f64 * k).round() as u32;
+        Self {
+            title: px(TITLE_SIZE),
+            label: px(LABEL_SIZE),
+            tick: px(TICK_SIZE),
+            note: px(NOTE_SIZE),
+        }
+    }
+}
 
 /// The embedded DejaVu Sans registered once for the ab_glyph text renderer (both backends
 /// measure text with it; the PNG backend also draws with it).
@@ -246,10 +270,11 @@ fn draw_figure<DB: DrawingBackend>(
             rest = b;
         }
     }
+    let sizes = Sizes::for_height(figure.height);
     for (area, panel) in areas.iter().zip(&figure.panels) {
         match panel {
-            Panel::Chart(c) => draw_chart(area, c)?,
-            Panel::HeatMap(h) => draw_heat_map(area, h)?,
+            Panel::Chart(c) => draw_chart(area, c, sizes)?,
+            Panel::HeatMap(h) => draw_heat_map(area, h, sizes)?,
         }
     }
     Ok(())
@@ -258,6 +283,7 @@ fn draw_figure<DB: DrawingBackend>(
 fn draw_chart<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     c: &Chart,
+    sz: Sizes,
 ) -> Result<(), PlotError> {
     let xs = c
         .series
@@ -292,11 +318,23 @@ fn draw_chart<DB: DrawingBackend>(
         Mark::Horizontal { y, .. } | Mark::Point { y, .. } => Some(*y),
         Mark::Vertical { .. } => None,
     }));
-    let y_range = plot_range(&c.y, ys.into_iter());
+    let mut y_range = plot_range(&c.y, ys.into_iter());
+    // Head room for a legend at the top: its lines take this share of the plot's height
+    // (about 1.6 text lines each, plus the box), kept clear above the data.
+    let entries = c.series.iter().filter(|s| s.label.is_some()).count() + c.marks.len();
+    if c.y.range.is_none()
+        && entries > 0
+        && matches!(c.legend, Legend::UpperLeft | Legend::UpperRight)
+    {
+        let plot_px = (area.dim_in_pixel().1 as f64 - 110.0).max(60.0);
+        let share = ((entries as f64 * 1.6 + 1.0) * sz.note as f64 / plot_px).min(0.6);
+        let span = y_range.1 - y_range.0;
+        y_range.1 += span * share / (1.0 - share);
+    }
     let (xk, x_data) = keyed(&c.x, x_range);
     let (yk, y_data) = keyed(&c.y, y_range);
     let mut chart = ChartBuilder::on(area)
-        .caption(&c.title, (FONT, TITLE_SIZE))
+        .caption(&c.title, (FONT, sz.title))
         .margin(12)
         .x_label_area_size(52)
         .y_label_area_size(78)
@@ -308,8 +346,8 @@ fn draw_chart<DB: DrawingBackend>(
         .configure_mesh()
         .x_desc(&c.x.label)
         .y_desc(&c.y.label)
-        .axis_desc_style((FONT, LABEL_SIZE))
-        .label_style((FONT, TICK_SIZE))
+        .axis_desc_style((FONT, sz.label))
+        .label_style((FONT, sz.tick))
         .x_label_formatter(&x_fmt)
         .y_label_formatter(&y_fmt)
         .bold_line_style(RGBColor(225, 225, 225))
@@ -395,7 +433,7 @@ fn draw_chart<DB: DrawingBackend>(
         chart
             .configure_series_labels()
             .position(pos)
-            .label_font((FONT, NOTE_SIZE))
+            .label_font((FONT, sz.note))
             .background_style(WHITE.mix(0.85))
             .border_style(RGBColor(180, 180, 180))
             .draw()
@@ -535,6 +573,7 @@ fn edges(centres: &[f64]) -> Vec<f64> {
 fn draw_heat_map<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     h: &HeatMap,
+    sz: Sizes,
 ) -> Result<(), PlotError> {
     let bar_width = 130;
     let (main, bar) = area.split_horizontally(area.dim_in_pixel().0 as i32 - bar_width);
@@ -580,7 +619,7 @@ fn draw_heat_map<DB: DrawingBackend>(
     let (xk, x_data) = keyed(&h.x, x_range);
     let (yk, y_data) = keyed(&h.y, y_range);
     let mut chart = ChartBuilder::on(&main)
-        .caption(&h.title, (FONT, TITLE_SIZE))
+        .caption(&h.title, (FONT, sz.title))
         .margin(12)
         .x_label_area_size(52)
         .y_label_area_size(78)
@@ -593,8 +632,8 @@ fn draw_heat_map<DB: DrawingBackend>(
         .disable_mesh()
         .x_desc(&h.x.label)
         .y_desc(&h.y.label)
-        .axis_desc_style((FONT, LABEL_SIZE))
-        .label_style((FONT, TICK_SIZE))
+        .axis_desc_style((FONT, sz.label))
+        .label_style((FONT, sz.tick))
         .x_label_formatter(&x_fmt)
         .y_label_formatter(&y_fmt)
         .draw()
@@ -625,7 +664,7 @@ fn draw_heat_map<DB: DrawingBackend>(
                 .draw_series(std::iter::once(Text::new(
                     label.clone(),
                     p,
-                    (FONT, NOTE_SIZE).into_font().color(&WHITE),
+                    (FONT, sz.note).into_font().color(&WHITE),
                 )))
                 .map_err(err)?;
         }
@@ -644,8 +683,8 @@ fn draw_heat_map<DB: DrawingBackend>(
         .disable_mesh()
         .disable_x_axis()
         .y_desc(&h.value_label)
-        .axis_desc_style((FONT, NOTE_SIZE))
-        .label_style((FONT, TICK_SIZE))
+        .axis_desc_style((FONT, sz.note))
+        .label_style((FONT, sz.tick))
         .y_label_formatter(&b_fmt)
         .draw()
         .map_err(err)?;
