@@ -222,14 +222,7 @@ fn sampled_text(s: &mut String, z: &softfuse_design::report::SampledReport, sys:
 pub fn text(r: &DesignReport, sys: UnitSystem, title: &str) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "{title}");
-    let inputs = [
-        (Param::Radius, &r.inputs.radius),
-        (Param::Depth, &r.inputs.depth),
-        (Param::Gap, &r.inputs.gap),
-        (Param::Modulus, &r.inputs.modulus),
-        (Param::Viscosity, &r.inputs.viscosity),
-    ];
-    for (p, i) in inputs {
+    for (p, i) in r.inputs.by_param() {
         let origin = match i.source {
             query::Source::Given => String::new(),
             query::Source::Preset => format!("  (preset {})", r.inputs.preset.unwrap_or("?")),

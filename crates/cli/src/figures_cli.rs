@@ -53,6 +53,20 @@ fn sweep_setup(
     Ok((query, parsed))
 }
 
+/// The sweep of `design` over `axes`, its query and the output to draw (`output`, or the
+/// default: the solved value of a back-solve, else Q_c).
+fn run_sweep(
+    design: &DesignArgs,
+    axes: &SweepAxesArgs,
+    output: Option<&str>,
+) -> Result<(Query, Sweep, String), Failure> {
+    let (query, axes) = sweep_setup(design, axes)?;
+    let name = output.map_or_else(|| default_output(&query).to_string(), str::to_string);
+    check_output(&name)?;
+    let result = sweep::sweep(&query, &axes, softfuse_design::surrogate::embedded())?;
+    Ok((query, result, name))
+}
+
 fn default_output(query: &Query) -> &'static str {
     if query.solve_for.is_some() {
         "solved"
@@ -102,14 +116,7 @@ fn write_figure(figure: &Figure, path: &str) -> Result<(), Failure> {
 
 /// `softfuse sweep`.
 pub(crate) fn sweep(args: SweepArgs) -> Result<(), Failure> {
-    let surrogate = softfuse_design::surrogate::embedded();
-    let (query, axes) = sweep_setup(&args.design, &args.axes)?;
-    let name = args
-        .output
-        .clone()
-        .unwrap_or_else(|| default_output(&query).to_string());
-    check_output(&name)?;
-    let result = sweep::sweep(&query, &axes, surrogate)?;
+    let (query, result, name) = run_sweep(&args.design, &args.axes, args.output.as_deref())?;
     let sys = args.design.units.system();
     if let Some(path) = &args.plot {
         write_figure(&figures::sweep(&result, &name, query.solve_for, sys), path)?;
@@ -460,13 +467,7 @@ pub(crate) fn plot(args: PlotArgs) -> Result<(), Failure> {
         PlotKind::TimeCurrent => time_current_figure(&evaluate(&args.design, false)?, sys)?,
         PlotKind::Tolerance => tolerance_figure(&evaluate(&args.design, true)?, sys)?,
         PlotKind::Sweep => {
-            let (query, axes) = sweep_setup(&args.design, &args.axes)?;
-            let name = args
-                .output
-                .clone()
-                .unwrap_or_else(|| default_output(&query).to_string());
-            check_output(&name)?;
-            let s = sweep::sweep(&query, &axes, softfuse_design::surrogate::embedded())?;
+            let (query, s, name) = run_sweep(&args.design, &args.axes, args.output.as_deref())?;
             figures::sweep(&s, &name, query.solve_for, sys)
         }
     };

@@ -4,7 +4,6 @@
 //! provenance. Formats an evaluated design; no physics.
 
 use softfuse_design::Evaluation;
-use softfuse_design::calc::Param;
 use softfuse_design::query::Source;
 use softfuse_design::units::{self, Kind, UnitSystem};
 use std::fmt::Write as _;
@@ -60,14 +59,7 @@ pub(crate) fn markdown(
 
     let _ = writeln!(s, "## Design\n");
     let _ = writeln!(s, "| input | value | where it came from |\n|---|---|---|");
-    let inputs = [
-        (Param::Radius, &r.inputs.radius),
-        (Param::Depth, &r.inputs.depth),
-        (Param::Gap, &r.inputs.gap),
-        (Param::Modulus, &r.inputs.modulus),
-        (Param::Viscosity, &r.inputs.viscosity),
-    ];
-    for (p, i) in inputs {
+    for (p, i) in r.inputs.by_param() {
         let _ = writeln!(
             s,
             "| {} `{}` | {} | {} |",

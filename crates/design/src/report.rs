@@ -48,6 +48,20 @@ pub struct Inputs {
     pub preset: Option<&'static str>,
 }
 
+impl Inputs {
+    /// The five design inputs with their parameters, in the order of [`Param::ALL`]'s
+    /// display (radius, depth, gap, modulus, viscosity).
+    pub fn by_param(&self) -> [(Param, &InputReport); 5] {
+        [
+            (Param::Radius, &self.radius),
+            (Param::Depth, &self.depth),
+            (Param::Gap, &self.gap),
+            (Param::Modulus, &self.modulus),
+            (Param::Viscosity, &self.viscosity),
+        ]
+    }
+}
+
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SolvedReport {
     pub parameter: Param,
