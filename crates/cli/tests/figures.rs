@@ -98,7 +98,13 @@ fn every_plot_kind_is_valid_labelled_and_deterministic() {
     plot(
         "time-current",
         &["--flux", "40mL/min"],
-        &["overload Q/Q_c - 1", "time to choke (", "operating point"],
+        &[
+            "flux ratio Q/Q_c",
+            "time to choke (",
+            "operating point",
+            "\n1.001\n",
+            "\n2\n",
+        ],
     );
     plot(
         "sweep",

@@ -211,7 +211,12 @@ fn label_for(axis: &Axis, data: &[f64], v: f64) -> String {
                 .unwrap_or(std::cmp::Ordering::Equal)
         })
         .unwrap_or(value);
-    format_tick(snapped, data)
+    if axis.label_offset == 0.0 {
+        format_tick(snapped, data)
+    } else {
+        let shifted: Vec<f64> = data.iter().map(|v| v + axis.label_offset).collect();
+        format_tick(snapped + axis.label_offset, &shifted)
+    }
 }
 
 pub(crate) fn svg(figure: &Figure) -> Result<String, PlotError> {

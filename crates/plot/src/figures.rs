@@ -188,8 +188,9 @@ pub fn constant(rows: &[ConstantRow], curve: &[(f64, f64)], two_d: Option<(f64, 
     }
 }
 
-/// The design's time to choke against the overload `Q/Q_c - 1` (log-log) with the
-/// surrogate's band, the operating point marked.
+/// The design's time to choke against `Q/Q_c` (log time against log overload
+/// `Q/Q_c - 1`, ticks labelled in `Q/Q_c`) with the surrogate's band, the operating point
+/// marked.
 ///
 /// `runs` are full-solver times `(Q/Q_c, t_choke (s))` drawn as points over it (the TUI's
 /// F6 runs; empty for none).
@@ -215,7 +216,9 @@ pub fn time_current(
             units::format(Kind::Flux, cut.critical_flux, system),
             units::significant(cut.aspect_ratio, 4)
         ),
-        Axis::log("overload Q/Q_c - 1"),
+        // Spaced in log(Q/Q_c - 1), so that the divergence at the rating is resolved, and
+        // labelled in Q/Q_c.
+        Axis::log("flux ratio Q/Q_c (log scale of the overload Q/Q_c - 1)").with_label_offset(1.0),
         Axis::log(format!("time to choke ({unit})")),
     );
     c.series.push(Series::new(

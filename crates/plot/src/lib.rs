@@ -54,6 +54,9 @@ pub struct Axis {
     pub label: String,
     pub log: bool,
     pub range: Option<(f64, f64)>,
+    /// The tick labels show the data value plus this (0 unless set): a log axis of
+    /// `Q/Q_c - 1` labelled in `Q/Q_c`.
+    pub label_offset: f64,
 }
 
 impl Axis {
@@ -62,6 +65,7 @@ impl Axis {
             label: label.into(),
             log: false,
             range: None,
+            label_offset: 0.0,
         }
     }
 
@@ -70,7 +74,13 @@ impl Axis {
             label: label.into(),
             log: true,
             range: None,
+            label_offset: 0.0,
         }
+    }
+
+    pub fn with_label_offset(mut self, offset: f64) -> Self {
+        self.label_offset = offset;
+        self
     }
 
     pub fn with_range(mut self, low: f64, high: f64) -> Self {
