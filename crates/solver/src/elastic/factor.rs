@@ -1,5 +1,6 @@
 //! The factorisation of the slab operator: the sparse `L B L^T` of the symmetric
-//! indefinite matrix (AMD ordering, Bunch–Kaufman pivoting within supernodes), checked by
+//! indefinite matrix (the caller's elimination order, else AMD; Bunch–Kaufman pivoting
+//! within supernodes) and the inverse of its trailing block (the compliance), checked by
 //! the backward error of one solve, with faer's sparse LU as the fallback and as the
 //! reference the `L B L^T` is tested against.
 
@@ -13,13 +14,13 @@ use faer::sparse::{SparseColMat, Triplet};
 pub enum Factorisation {
     /// faer's sparse LU with partial pivoting and a COLAMD column ordering.
     Lu,
-    /// faer's supernodal `L B L^T` with AMD ordering and Bunch–Kaufman pivoting within
-    /// supernodes (the lower triangle only).
+    /// faer's supernodal `L B L^T` in the caller's order (else AMD) and Bunch–Kaufman
+    /// pivoting within supernodes (the lower triangle only).
     Lblt,
 }
 
 /// The factorised operator: faer's sparse LU (partial pivoting, COLAMD), or the
-/// symmetric indefinite `L B L^T` (AMD ordering, Bunch–Kaufman pivoting within
+/// symmetric indefinite `L B L^T` (given order or AMD, Bunch–Kaufman pivoting within
 /// supernodes) of the same symmetric matrix.
 pub(super) enum Factor {
     Lu(Lu<usize, f64>),
@@ -30,18 +31,6 @@ pub(super) enum Factor {
         perm_fwd: Vec<usize>,
         perm_inv: Vec<usize>,
     },
-}
-
-/// The lower triangle of the symmetric operator as a compressed sparse matrix; the
-/// triplets (with their duplicates) are freed as soon as it exists.
-fn lower_matrix(
-    n: usize,
-    lower: Vec<Triplet<usize, usize, f64>>,
-) -> Result<SparseColMat<usize, f64>, String> {
-    let matrix = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &lower)
-        .map_err(|e| format!("{e:?}"))?;
-    drop(lower);
-    Ok(matrix)
 }
 
 /// Calls `f(row, col, value)` for every stored entry of the lower triangle `lower`.
@@ -74,18 +63,34 @@ fn lu_factor(lower: &SparseColMat<usize, f64>) -> Result<Factor, String> {
 
 /// The `L B L^T` factor of the symmetric matrix whose lower triangle is `matrix`.
 /// Errors are faer's, debug-formatted (the caller words out-of-memory).
-fn lblt_factor(matrix: &SparseColMat<usize, f64>) -> Result<Factor, String> {
+fn lblt_factor(
+    matrix: &SparseColMat<usize, f64>,
+    order: Option<&[usize]>,
+) -> Result<Factor, String> {
     use faer::dyn_stack::{MemBuffer, MemStack};
     use faer::sparse::linalg::cholesky::{
         CholeskySymbolicParams, SymmetricOrdering, factorize_symbolic_cholesky,
     };
     let n = matrix.nrows();
+    let inv: Option<Vec<usize>> = order.map(|fwd| {
+        let mut inv = vec![0usize; n];
+        for (k, &f) in fwd.iter().enumerate() {
+            inv[f] = k;
+        }
+        inv
+    });
+    let ordering = match (order, &inv) {
+        (Some(fwd), Some(inv)) => {
+            SymmetricOrdering::Custom(faer::perm::PermRef::new_checked(fwd, inv, n))
+        }
+        _ => SymmetricOrdering::Amd,
+    };
     // Supernodal always: its Bunch–Kaufman pivoting handles the zero pressure diagonal,
     // which the simplicial LDL^T (no pivoting) cannot.
     let symbolic = factorize_symbolic_cholesky(
         matrix.symbolic(),
         faer::Side::Lower,
-        SymmetricOrdering::Amd,
+        ordering,
         CholeskySymbolicParams {
             supernodal_flop_ratio_threshold:
                 faer::sparse::linalg::SupernodalThreshold::FORCE_SUPERNODAL,
@@ -152,10 +157,93 @@ impl Factor {
                 row_sum[j] += v.abs();
             }
         });
+        // A non-finite solution fails outright (`f64::max` would pass over a NaN).
+        if (0..n).any(|i| !x[(i, 0)].is_finite()) {
+            return f64::INFINITY;
+        }
         let norm = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         let x_norm = (0..n).fold(0.0f64, |m, i| m.max(x[(i, 0)].abs()));
         let e = norm(&r) / (norm(&row_sum) * x_norm + norm(&b));
         if e.is_finite() { e } else { f64::INFINITY }
+    }
+
+    /// The inverse of the factor's last supernode block, `(L_22 B_22 L_22^T)^{-1}`, which
+    /// is the trailing block of the inverse of the whole matrix, with the free index of
+    /// each of its rows (in the order of the block). `None` for the LU, a simplicial
+    /// factor, or a last supernode with rows below it.
+    pub(super) fn trailing_inverse(&self) -> Option<(Vec<usize>, Mat<f64>)> {
+        use faer::sparse::linalg::cholesky::SymbolicCholeskyRaw;
+        use faer::sparse::linalg::cholesky::supernodal::SupernodalIntranodeLbltRef;
+        let Factor::Lblt {
+            symbolic,
+            values,
+            subdiag,
+            perm_fwd,
+            perm_inv,
+        } = self
+        else {
+            return None;
+        };
+        let SymbolicCholeskyRaw::Supernodal(sup) = symbolic.raw() else {
+            return None;
+        };
+        let n = symbolic.nrows();
+        let pivots = faer::perm::PermRef::new_checked(perm_fwd, perm_inv, n);
+        let f = SupernodalIntranodeLbltRef::new(sup, values, subdiag, pivots);
+        let s = f.supernode(sup.n_supernodes().checked_sub(1)?);
+        if !s.pattern().is_empty() {
+            return None;
+        }
+        let (p0, m) = (s.start(), n - s.start());
+        // Position i of the factor is the free index fill[pivot[i]] (as in faer's solve).
+        let fill = symbolic.perm().map(|p| p.arrays().0);
+        let order: Vec<usize> = (p0..n)
+            .map(|i| fill.map_or(perm_fwd[i], |f| f[perm_fwd[i]]))
+            .collect();
+        let block = s.val();
+        // W = L_22^{-1}.
+        let mut w = Mat::<f64>::identity(m, m);
+        faer::linalg::triangular_solve::solve_unit_lower_triangular_in_place(
+            block,
+            w.as_mut(),
+            faer::Par::Seq,
+        );
+        // Z = B_22^{-1} W, with B's 1x1 and 2x2 pivots as faer's solve applies them.
+        let mut z = w.clone();
+        let mut idx = 0;
+        while idx < m {
+            let sub = subdiag[p0 + idx];
+            if sub == 0.0 {
+                let d = 1.0 / block[(idx, idx)];
+                for j in 0..m {
+                    z[(idx, j)] *= d;
+                }
+                idx += 1;
+            } else {
+                let d21 = 1.0 / sub;
+                let d11 = d21 * block[(idx, idx)];
+                let d22 = d21 * block[(idx + 1, idx + 1)];
+                let denom = 1.0 / (d11 * d22 - 1.0);
+                for j in 0..m {
+                    let xk = z[(idx, j)] * d21;
+                    let xk1 = z[(idx + 1, j)] * d21;
+                    z[(idx, j)] = (d22 * xk - xk1) * denom;
+                    z[(idx + 1, j)] = (d11 * xk1 - xk) * denom;
+                }
+                idx += 2;
+            }
+        }
+        // T = W^T Z.
+        let mut t = Mat::<f64>::zeros(m, m);
+        faer::linalg::matmul::matmul(
+            t.as_mut(),
+            faer::Accum::Replace,
+            w.transpose(),
+            z.as_ref(),
+            1.0,
+            faer::Par::Seq,
+        );
+        Some((order, t))
     }
 
     /// Bytes of the factor's values (0 for the LU, whose storage faer keeps private).
@@ -194,20 +282,20 @@ impl Factor {
     }
 }
 
-/// The factor by `kind` of the symmetric matrix whose lower triangle `lower` gives
-/// (duplicates summed). An `L B L^T` whose pivoting, confined to supernodes, leaves one
-/// solve's backward error above 1e-10 gives way to the LU (full partial pivoting). Errors
-/// are faer's, debug-formatted (the caller words out-of-memory).
+/// The factor by `kind` of the symmetric matrix whose lower triangle is `matrix`, in the
+/// elimination `order` (free indices, first eliminated first; AMD when `None`). An
+/// `L B L^T` whose pivoting, confined to supernodes, leaves one solve's backward error
+/// above 1e-10 gives way to the LU (full partial pivoting). Errors are faer's,
+/// debug-formatted (the caller words out-of-memory).
 pub(super) fn factorise(
     kind: Factorisation,
-    n: usize,
-    lower: Vec<Triplet<usize, usize, f64>>,
+    matrix: SparseColMat<usize, f64>,
+    order: Option<Vec<usize>>,
 ) -> Result<Factor, String> {
-    let matrix = lower_matrix(n, lower)?;
     match kind {
         Factorisation::Lu => lu_factor(&matrix),
         Factorisation::Lblt => {
-            let f = lblt_factor(&matrix)?;
+            let f = lblt_factor(&matrix, order.as_deref())?;
             if f.residual(&matrix) <= 1e-10 {
                 Ok(f)
             } else {
@@ -267,6 +355,21 @@ mod tests {
                 "A = {a}: fell back to LU"
             );
             let (lu, lblt) = (lu_op.surface_compliance(), lblt_op.surface_compliance());
+            // (f64::max passes over a NaN: every entry must be a number first.)
+            for m in [&lu, &lblt] {
+                assert!(
+                    (0..m.nrows()).all(|i| (0..m.ncols()).all(|j| m[(i, j)].is_finite())),
+                    "A = {a}: a compliance entry is not finite"
+                );
+            }
+            // The L B L^T compliance comes from the inverse of the factor's trailing block;
+            // one solve per surface node (the way it was computed before) gives the same.
+            let by_solves = lblt_op.surface_compliance_by_solves();
+            let trailing = lblt_op
+                .factor
+                .trailing_inverse()
+                .expect("the surface deflections are the last supernode");
+            assert!(trailing.0.len() + 1 >= lblt.nrows(), "A = {a}");
             let scale = (0..lu.nrows())
                 .map(|i| lu[(i, i)].abs())
                 .fold(0.0, f64::max);
@@ -285,6 +388,22 @@ mod tests {
                 asym_lblt / scale
             );
             assert!(diff <= 1e-10 * scale, "A = {a}: {}", diff / scale);
+            let mut by_solves_diff = 0.0f64;
+            for i in 0..lblt.nrows() {
+                for j in 0..lblt.ncols() {
+                    by_solves_diff = by_solves_diff.max((lblt[(i, j)] - by_solves[(i, j)]).abs());
+                }
+            }
+            eprintln!(
+                "A = {a}: trailing block against solves {:.2e} (block of {})",
+                by_solves_diff / scale,
+                trailing.0.len()
+            );
+            assert!(
+                by_solves_diff <= 1e-12 * scale,
+                "A = {a}: {}",
+                by_solves_diff / scale
+            );
         }
     }
 }

@@ -15,8 +15,15 @@
 //! the element integrals use a tensor Gauss rule (4 x 3 points axisymmetric, 3 x 3 plane),
 //! exact for the plane form on rectangles. Essential conditions are eliminated
 //! symmetrically, so the assembled matrix is symmetric indefinite; it is factorised once
-//! as `P A P^T = L B L^T` (faer's supernodal factorisation of the lower triangle, AMD
-//! ordering, Bunch–Kaufman pivoting within supernodes). Against the sparse LU with
+//! as `P A P^T = L B L^T` (faer's supernodal factorisation of the lower triangle,
+//! Bunch–Kaufman pivoting within supernodes), assembled straight into compressed columns,
+//! in a nested-dissection order of the tensor mesh with the surface deflections last
+//! ([`nested_dissection`]): the factor's last supernode is then the surface Schur
+//! complement, and the compliance is its inverse (a dense inverse of the surface size)
+//! instead of a pair of triangular solves per surface node. Against AMD and the solves
+//! (used before) the fold at A = 8.57 costs 36 ms instead of 99 on the default mesh and
+//! 171 ms instead of 440 on the fine one; the compliance agrees with the solves to 1e-15
+//! relative (tested in `elastic::factor`). Against the sparse LU with
 //! partial pivoting and COLAMD used before (kept as [`Factorisation::Lu`]), the factor
 //! takes 2 to 5 times less memory and time, and the compliance agrees to 1e-11 relative
 //! (the LU's own asymmetry; the `L B L^T` compliance is symmetric to 1e-16), tested in
@@ -40,7 +47,6 @@ use crate::quadrature::GaussRule;
 pub use factor::Factorisation;
 use factor::{Factor, factorise};
 use faer::Mat;
-use faer::sparse::Triplet;
 
 /// Quadratic Lagrange basis on [0, 1] with nodes 0, 1/2, 1: values.
 #[inline]
@@ -172,44 +178,33 @@ impl SlabOperator {
         }
 
         // The operator is symmetric and both factorisations read its lower triangle only,
-        // so only that is assembled: every element's lower entries at most (22 * 23 / 2),
-        // the one large allocation of the assembly, made fallibly (out of memory is an
-        // error with the size, not an abort).
-        let mut lower: Vec<Triplet<usize, usize, f64>> = Vec::new();
-        lower
-            .try_reserve_exact(ns * nz * (22 * 23 / 2))
-            .map_err(|_| {
-                SolverError::Factorisation(format!(
-                    "out of memory for {n_free} unknowns: take a coarser --mesh (or a smaller A)"
-                ))
-            })?;
-        let mut constrained_coupling = Vec::new();
+        // so only that is assembled, straight into compressed columns: the pattern from the
+        // elements' connectivity (every pair of free unknowns sharing an element, without
+        // the pressure-pressure pairs of an incompressible slab, which are zero), then the
+        // element matrices added at their positions. The big allocations are fallible (out
+        // of memory is an error with the size, not an abort).
+        let oom = || {
+            SolverError::Factorisation(format!(
+                "out of memory for {n_free} unknowns: take a coarser --mesh (or a smaller A)"
+            ))
+        };
+        let pressure_block = !slab.is_incompressible();
         let kernel = ElementKernel::new(axisymmetric, slab.inverse_lame_ratio());
-        let mut local = [[0.0; 22]; 22];
-        for ez in 0..nz {
-            for es in 0..ns {
-                let dofs = element_dofs(es, ez, n_qs, ns, n_u);
+        let lower = assemble_lower(
+            ElementGrid { ns, nz, n_qs, n_u },
+            &free_index,
+            n_free,
+            pressure_block,
+            |es, ez, local| {
                 kernel.stiffness(
                     [mesh.s_vertices[es], mesh.s_vertices[es + 1]],
                     [mesh.z_vertices[ez], mesh.z_vertices[ez + 1]],
-                    &mut local,
-                );
-                for (a, &ga) in dofs.iter().enumerate() {
-                    let Some(row) = free_index[ga] else { continue };
-                    for (b, &gb) in dofs.iter().enumerate() {
-                        let v = local[a][b];
-                        if v == 0.0 {
-                            continue;
-                        }
-                        match free_index[gb] {
-                            Some(col) if row >= col => lower.push(Triplet::new(row, col, v)),
-                            Some(_) => {}
-                            None => constrained_coupling.push((row, gb, v)),
-                        }
-                    }
-                }
-            }
-        }
+                    local,
+                )
+            },
+        )
+        .ok_or_else(oom)?;
+        let (lower, constrained_coupling) = lower;
         // faer's errors are debug-formatted enums; out of memory is the one a user meets
         // (a mesh too fine for the machine), so it is said in words with the size.
         let failed = |what: String| {
@@ -221,7 +216,8 @@ impl SlabOperator {
                 what
             })
         };
-        let factor = factorise(kind, n_free, lower).map_err(failed)?;
+        let order = Some(nested_dissection(n_qs, n_qz, ns, n_u, &free_index));
+        let factor = factorise(kind, lower, order).map_err(failed)?;
         Ok(Self {
             mesh,
             s_nodes,
@@ -398,15 +394,37 @@ impl SlabOperator {
     /// `i` under a unit load on surface node `j` (zero rows and columns at constrained
     /// surface nodes). Symmetric by reciprocity.
     ///
-    /// One pair of triangular solves per free surface node, batched as multi-right-hand
-    /// side solves on rayon's pool (the caller's: a table run's workers share it, so
-    /// nothing is oversubscribed); this dominates the cost on fine meshes.
+    /// The surface deflections are the last unknowns eliminated, so the compliance is the
+    /// inverse of the factor's trailing block (`(L_22 B_22 L_22^T)^{-1}`, a dense inverse
+    /// of the surface size), not a solve per surface node. If that block does not hold
+    /// them all (the LU), one pair of triangular solves per free surface node, batched as
+    /// multi-right-hand side solves on rayon's pool.
     pub fn surface_compliance(&self) -> Mat<f64> {
-        use rayon::prelude::*;
         let n = self.s_nodes.len();
         let surface: Vec<(usize, usize)> = (0..n)
             .filter_map(|i| self.free_index[2 * i + 1].map(|f| (i, f)))
             .collect();
+        // The surface deflections are eliminated last: the inverse of the factor's
+        // trailing block is the compliance, without a solve per surface node.
+        match self.compliance_from_trailing_block(&surface) {
+            Some(k) => k,
+            None => self.compliance_by_solves(&surface),
+        }
+    }
+
+    /// [`surface_compliance`](Self::surface_compliance) by one solve per surface node (the
+    /// LU's way, and the check of the trailing-block inverse).
+    pub fn surface_compliance_by_solves(&self) -> Mat<f64> {
+        let n = self.s_nodes.len();
+        let surface: Vec<(usize, usize)> = (0..n)
+            .filter_map(|i| self.free_index[2 * i + 1].map(|f| (i, f)))
+            .collect();
+        self.compliance_by_solves(&surface)
+    }
+
+    fn compliance_by_solves(&self, surface: &[(usize, usize)]) -> Mat<f64> {
+        use rayon::prelude::*;
+        let n = self.s_nodes.len();
         let threads = rayon::current_num_threads().clamp(1, 8);
         // Each batch's right-hand sides (one batch per worker alive at once) take at most
         // a quarter of the factor's memory, and at least 4 MiB: every batch reads the
@@ -425,7 +443,7 @@ impl SlabOperator {
                 let mut rhs = Mat::<f64>::zeros(self.n_free, max_batch.min(share.len()));
                 share
                     .chunks(max_batch)
-                    .flat_map(|chunk| self.compliance_columns(chunk, &surface, &mut rhs))
+                    .flat_map(|chunk| self.compliance_columns(chunk, surface, &mut rhs))
                     .collect()
             })
             .collect();
@@ -436,6 +454,27 @@ impl SlabOperator {
             }
         }
         k
+    }
+
+    /// The compliance from the inverse of the factor's trailing block, when that block
+    /// holds every surface deflection (`(node, free index)` of `surface`).
+    fn compliance_from_trailing_block(&self, surface: &[(usize, usize)]) -> Option<Mat<f64>> {
+        let (order, inverse) = self.factor.trailing_inverse()?;
+        let mut position = vec![usize::MAX; self.n_free];
+        for (k, &f) in order.iter().enumerate() {
+            position[f] = k;
+        }
+        if surface.iter().any(|&(_, f)| position[f] == usize::MAX) {
+            return None;
+        }
+        let n = self.s_nodes.len();
+        let mut k = Mat::<f64>::zeros(n, n);
+        for &(i, fi) in surface {
+            for &(j, fj) in surface {
+                k[(i, j)] = inverse[(position[fi], position[fj])];
+            }
+        }
+        Some(k)
     }
 
     /// Compliance columns for the surface nodes in `chunk`: `(node, w at every surface node)`.
@@ -464,6 +503,230 @@ impl SlabOperator {
             })
             .collect()
     }
+}
+
+/// The element grid of a mesh, as the assembly indexes it.
+#[derive(Debug, Clone, Copy)]
+struct ElementGrid {
+    ns: usize,
+    nz: usize,
+    n_qs: usize,
+    n_u: usize,
+}
+
+/// The lower triangle of the operator in compressed columns (rows sorted in each column)
+/// and the couplings of free rows to constrained columns, from `stiffness(es, ez, local)`
+/// (each element's 22 x 22 matrix). `None` when out of memory.
+#[allow(clippy::type_complexity)]
+fn assemble_lower(
+    grid: ElementGrid,
+    free_index: &[Option<usize>],
+    n_free: usize,
+    pressure_block: bool,
+    mut stiffness: impl FnMut(usize, usize, &mut [[f64; 22]; 22]),
+) -> Option<(
+    faer::sparse::SparseColMat<usize, f64>,
+    Vec<(usize, usize, f64)>,
+)> {
+    use faer::sparse::{SparseColMat, SymbolicSparseColMat};
+    let ElementGrid { ns, nz, n_qs, n_u } = grid;
+    let is_pressure = |g: usize| g >= n_u;
+    // Pattern: the rows of each column (lower part), gathered then sorted and deduplicated.
+    let mut rows: Vec<Vec<usize>> = Vec::new();
+    rows.try_reserve_exact(n_free).ok()?;
+    rows.resize_with(n_free, Vec::new);
+    for ez in 0..nz {
+        for es in 0..ns {
+            let dofs = element_dofs(es, ez, n_qs, ns, n_u);
+            for &gb in &dofs {
+                let Some(col) = free_index[gb] else { continue };
+                for &ga in &dofs {
+                    if !pressure_block && is_pressure(ga) && is_pressure(gb) {
+                        continue;
+                    }
+                    if let Some(row) = free_index[ga]
+                        && row >= col
+                    {
+                        rows[col].push(row);
+                    }
+                }
+            }
+        }
+    }
+    let mut col_ptr = Vec::new();
+    col_ptr.try_reserve_exact(n_free + 1).ok()?;
+    col_ptr.push(0usize);
+    let mut nnz = 0;
+    for r in &mut rows {
+        r.sort_unstable();
+        r.dedup();
+        nnz += r.len();
+        col_ptr.push(nnz);
+    }
+    let mut row_idx = Vec::new();
+    row_idx.try_reserve_exact(nnz).ok()?;
+    for r in &rows {
+        row_idx.extend_from_slice(r);
+    }
+    drop(rows);
+    let mut values = Vec::new();
+    values.try_reserve_exact(nnz).ok()?;
+    values.resize(nnz, 0.0);
+    let mut constrained_coupling = Vec::new();
+    let mut local = [[0.0; 22]; 22];
+    for ez in 0..nz {
+        for es in 0..ns {
+            let dofs = element_dofs(es, ez, n_qs, ns, n_u);
+            stiffness(es, ez, &mut local);
+            for (a, &ga) in dofs.iter().enumerate() {
+                let Some(row) = free_index[ga] else { continue };
+                for (b, &gb) in dofs.iter().enumerate() {
+                    let v = local[a][b];
+                    if v == 0.0 {
+                        continue;
+                    }
+                    match free_index[gb] {
+                        Some(col) if row >= col => {
+                            let column = &row_idx[col_ptr[col]..col_ptr[col + 1]];
+                            // Every nonzero entry is in the pattern (it comes from the same
+                            // element pairs; the pressure block only when assembled).
+                            let k = column.binary_search(&row).ok()?;
+                            values[col_ptr[col] + k] += v;
+                        }
+                        Some(_) => {}
+                        None => constrained_coupling.push((row, gb, v)),
+                    }
+                }
+            }
+        }
+    }
+    let symbolic = SymbolicSparseColMat::new_checked(n_free, n_free, col_ptr, None, row_idx);
+    Some((SparseColMat::new(symbolic, values), constrained_coupling))
+}
+
+/// Which unknowns of a node a pass of the ordering takes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Pass {
+    Displacement,
+    Pressure,
+}
+
+/// The elimination order of the free unknowns: nested dissection on the tensor mesh (the
+/// node grid cut recursively along a line of element vertices, which separates the
+/// elements on its two sides; the two halves first, the line last; small regions column
+/// by column), with the surface deflections `u_z(s, 0)` taken out and put last, so that
+/// the factor's trailing block is the surface Schur complement (whose inverse is the
+/// compliance). Returns the free indices in elimination order.
+pub(crate) fn nested_dissection(
+    n_qs: usize,
+    n_qz: usize,
+    ns: usize,
+    n_u: usize,
+    free_index: &[Option<usize>],
+) -> Vec<usize> {
+    let mut node_dofs: Vec<Vec<usize>> = vec![Vec::new(); n_qs * n_qz];
+    let mut surface = Vec::new();
+    let mut is_pressure = vec![false; free_index.len()];
+    for (g, f) in free_index.iter().enumerate() {
+        let Some(f) = f else { continue };
+        is_pressure[*f] = g >= n_u;
+        if g < 2 * n_qs && g % 2 == 1 {
+            surface.push(*f);
+            continue;
+        }
+        let node = if g < n_u {
+            g / 2
+        } else {
+            let v = g - n_u;
+            let (iv, jv) = (v % (ns + 1), v / (ns + 1));
+            2 * jv * n_qs + 2 * iv
+        };
+        node_dofs[node].push(*f);
+    }
+    let mut order = Vec::with_capacity(free_index.len());
+    let count = |i0: usize, i1: usize, j0: usize, j1: usize| -> usize {
+        (j0..=j1)
+            .map(|j| {
+                (i0..=i1)
+                    .map(|i| node_dofs[j * n_qs + i].len())
+                    .sum::<usize>()
+            })
+            .sum()
+    };
+    // An even index strictly inside (a, b), nearest the middle.
+    let cut = |a: usize, b: usize| -> Option<usize> {
+        let mid = (a + b) / 2;
+        [mid, mid + 1, mid.saturating_sub(1)]
+            .into_iter()
+            .find(|&m| m > a && m < b && m % 2 == 0)
+    };
+    fn visit(
+        r: (usize, usize, usize, usize),
+        count: &dyn Fn(usize, usize, usize, usize) -> usize,
+        cut: &dyn Fn(usize, usize) -> Option<usize>,
+        emit: &mut dyn FnMut(usize, usize, Pass),
+    ) {
+        let (i0, i1, j0, j1) = r;
+        const LEAF: usize = 48;
+        let split = if count(i0, i1, j0, j1) <= LEAF {
+            None
+        } else if i1 - i0 >= j1 - j0 {
+            cut(i0, i1)
+                .map(|m| (true, m))
+                .or(cut(j0, j1).map(|m| (false, m)))
+        } else {
+            cut(j0, j1)
+                .map(|m| (false, m))
+                .or(cut(i0, i1).map(|m| (true, m)))
+        };
+        match split {
+            None => {
+                // Displacements before pressures: a pressure (zero on the diagonal) is
+                // eliminated after displacements it couples to, so its pivot is not zero
+                // (the 2D layer's far-field column has free pressures only).
+                for pass in [Pass::Displacement, Pass::Pressure] {
+                    for i in i0..=i1 {
+                        for j in j0..=j1 {
+                            emit(i, j, pass);
+                        }
+                    }
+                }
+            }
+            Some((true, m)) => {
+                visit((i0, m - 1, j0, j1), count, cut, emit);
+                visit((m + 1, i1, j0, j1), count, cut, emit);
+                for pass in [Pass::Displacement, Pass::Pressure] {
+                    for j in j0..=j1 {
+                        emit(m, j, pass);
+                    }
+                }
+            }
+            Some((false, m)) => {
+                visit((i0, i1, j0, m - 1), count, cut, emit);
+                visit((i0, i1, m + 1, j1), count, cut, emit);
+                for pass in [Pass::Displacement, Pass::Pressure] {
+                    for i in i0..=i1 {
+                        emit(i, m, pass);
+                    }
+                }
+            }
+        }
+    }
+    visit(
+        (0, n_qs - 1, 0, n_qz - 1),
+        &count,
+        &cut,
+        &mut |i, j, pass| {
+            let dofs = &node_dofs[j * n_qs + i];
+            order.extend(
+                dofs.iter()
+                    .copied()
+                    .filter(|&f| is_pressure[f] == (pass == Pass::Pressure)),
+            );
+        },
+    );
+    order.extend(surface);
+    order
 }
 
 /// Global unknowns of element `(es, ez)`: 18 displacement (`u_s, u_z` at local node
