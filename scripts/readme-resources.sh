@@ -36,6 +36,12 @@ run simulate --aspect 8.57 --flux-ratio 1.2
 run characteristic --preset pnas-small --flux 40mL/min
 run characteristic --aspect 8.57
 run surrogate
+run sweep --preset pnas-small --flux 24mL/min --tol gap=5um --vary gap=80um..120um --steps 5
+run qc --preset pnas-small --flux 24mL/min --tol gap=normal:2um --tol modulus=10% --tol radius=0.5mm --samples 100000
+run plot tolerance --preset pnas-small --flux 24mL/min --tol gap=normal:2um --samples 100000 --out "$out/tolerance.png"
+run report --preset pnas-small --flux 24mL/min --tol gap=normal:2um --verify --out "$out/report"
+run fold --aspect 200
+run fold --aspect 1000
 run table --out "$out/data"
 run table --compressible --out "$out/data"
 rm -rf "$out"
