@@ -13,23 +13,25 @@
 //!
 //! | A | mesh | unknowns | surface nodes | peak RSS | estimate | wall | estimate |
 //! |---|---|---|---|---|---|---|---|
-//! | 0.5 | fine | 36,154 | 203 | 70 MB | 325 MB | 0.90 s | 1.69 s |
-//! | 0.5 | xfine | 142,082 | 407 | 332 MB | 1,192 MB | 3.71 s | 12.65 s |
-//! | 8.57 | default | 4,993 | 105 | 17 MB | 72 MB | 0.06 s | 0.17 s |
-//! | 8.57 | fine | 18,226 | 207 | 37 MB | 182 MB | 0.44 s | 0.82 s |
-//! | 8.57 | xfine | 73,890 | 415 | 142 MB | 647 MB | 2.51 s | 6.06 s |
-//! | 200 | default | 29,313 | 617 | 45 MB | 322 MB | 1.35 s | 5.53 s |
-//! | 200 | fine | 108,514 | 1,233 | 192 MB | 1,126 MB | 8.48 s | 41.8 s |
-//! | 1000 | coarse | 34,378 | 1,375 | 130 MB | 589 MB | 5.24 s | 43.1 s |
-//! | inf | fine | 15,234 | 173 | 76 MB | 156 MB | 0.37 s | 0.60 s |
+//! | 0.5 | fine | 36,154 | 203 | 66 MB | 325 MB | 0.33 s | 1.69 s |
+//! | 0.5 | xfine | 142,082 | 407 | 266 MB | 1,192 MB | 1.45 s | 12.65 s |
+//! | 8.57 | default | 4,993 | 105 | 13 MB | 72 MB | 0.04 s | 0.17 s |
+//! | 8.57 | fine | 18,226 | 207 | 33 MB | 182 MB | 0.16 s | 0.82 s |
+//! | 8.57 | xfine | 73,890 | 415 | 131 MB | 647 MB | 0.85 s | 6.06 s |
+//! | 200 | default | 29,313 | 617 | 49 MB | 322 MB | 0.58 s | 5.53 s |
+//! | 200 | fine | 108,514 | 1,233 | 189 MB | 1,126 MB | 3.95 s | 41.8 s |
+//! | 1000 | coarse | 34,378 | 1,375 | 159 MB | 589 MB | 5.41 s | 43.1 s |
+//! | inf | fine | 15,234 | 173 | 28 MB | 156 MB | 0.09 s | 0.60 s |
 //!
+//! (re-measured after the nested-dissection order and the trailing-block compliance of
+//! `elastic`; medians of 3.)
 //! (unknowns before the essential conditions are eliminated.) Memory: `30 MB + 8 kB` per
 //! unknown (the factor) `+ 150 B` per pair of surface nodes (the dense compliance, its
 //! columns in flight and the Newton matrices of the continuation). Time: `0.05 s +
 //! 1.5e-7 n^1.5` (factorisation) `+ 6e-8 n n_s` (one pair of triangular solves per
 //! surface node) `+ 1.5e-8 n_s^3 + 2e-4 n_s` (the dense Newton solves of the
 //! continuation) seconds, with `n` unknowns and `n_s` surface nodes. Both bound every
-//! measured case (memory by 2.1 to 7.2 times, time by 1.6 to 8.2 times: the formulas were
+//! measured case (memory by 3.7 to 6.6 times, time by 4 to 11 times: the formulas were
 //! fitted to the slower solver before these changes and are kept as safe upper bounds;
 //! refitting them is left to the stop that makes the large-A solve linear in A).
 //! `budget::tests` holds the measurements.
@@ -187,19 +189,19 @@ mod tests {
         let (coarse, default) = (MeshSpec::coarse(), MeshSpec::default_mesh());
         let (fine, xfine) = (coarse.refined(2), coarse.refined(3));
         for (geometry, spec, mb, s) in [
-            (Geometry::axisymmetric(0.5), fine, 70.2, 0.90),
-            (Geometry::axisymmetric(0.5), xfine, 331.8, 3.71),
-            (Geometry::axisymmetric(8.57), default, 16.7, 0.06),
-            (Geometry::axisymmetric(8.57), fine, 36.9, 0.44),
-            (Geometry::axisymmetric(8.57), xfine, 142.3, 2.51),
-            (Geometry::axisymmetric(200.0), default, 45.2, 1.35),
-            (Geometry::axisymmetric(200.0), fine, 191.5, 8.48),
-            (Geometry::axisymmetric(1000.0), coarse, 130.1, 5.24),
+            (Geometry::axisymmetric(0.5), fine, 66.0, 0.33),
+            (Geometry::axisymmetric(0.5), xfine, 266.0, 1.45),
+            (Geometry::axisymmetric(8.57), default, 13.0, 0.04),
+            (Geometry::axisymmetric(8.57), fine, 33.0, 0.16),
+            (Geometry::axisymmetric(8.57), xfine, 131.0, 0.85),
+            (Geometry::axisymmetric(200.0), default, 49.0, 0.58),
+            (Geometry::axisymmetric(200.0), fine, 189.0, 3.95),
+            (Geometry::axisymmetric(1000.0), coarse, 159.0, 5.41),
             (
                 Geometry::boundary_layer(crate::mesh::DEFAULT_FAR_FIELD_LENGTH),
                 fine,
-                75.8,
-                0.37,
+                28.0,
+                0.09,
             ),
         ] {
             let g = geometry.expect("a valid geometry");
