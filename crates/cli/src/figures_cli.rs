@@ -475,7 +475,22 @@ pub(crate) fn plot(args: PlotArgs) -> Result<(), Failure> {
         figure = figure.sized(w, h);
     }
     write_figure(&figure, &args.out)?;
-    if !args.design.json {
+    if args.design.json {
+        #[derive(serde::Serialize)]
+        struct Written<'a> {
+            figure: &'a str,
+            format: &'a str,
+        }
+        let format = if args.out.to_ascii_lowercase().ends_with(".png") {
+            "png"
+        } else {
+            "svg"
+        };
+        crate::report::print_json(&Written {
+            figure: &args.out,
+            format,
+        })?;
+    } else {
         println!("{}", args.out);
     }
     Ok(())
@@ -566,7 +581,10 @@ pub(crate) fn report(args: ReportArgs) -> Result<(), Failure> {
     std::fs::write(dir.join("report.md"), markdown).map_err(Failure::from)?;
     let json = serde_json::to_string_pretty(&ev.report)?;
     std::fs::write(dir.join("report.json"), json + "\n").map_err(Failure::from)?;
-    if !args.design.json {
+    if args.design.json {
+        // The report's JSON document (what report.json holds) on stdout too.
+        crate::report::print_json(&ev.report)?;
+    } else {
         println!("{}", dir.join("report.md").display());
     }
     Ok(())

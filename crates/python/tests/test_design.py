@@ -136,3 +136,19 @@ def test_sweep_equals_the_cli_and_each_point_equals_qc():
         assert point["outputs"]["critical_flux"] == pytest.approx(one.critical_flux.value, rel=1e-12)
     two = softfuse.sweep(["gap=60um..140um", "depth=1mm..3mm"], steps=3, preset="pnas-small")
     assert len(two.to_dict()["points"]) == 9
+
+
+def test_plot_and_report_write_what_the_cli_writes(tmp_path):
+    ours = tmp_path / "ours.svg"
+    r = softfuse.plot("time-current", str(ours), preset="pnas-small", flux="40mL/min")
+    assert r.figure == str(ours) and r.format == "svg"
+    theirs = tmp_path / "theirs.svg"
+    cli("plot", "time-current", "--preset", "pnas-small", "--flux", "40mL/min", "--out", str(theirs))
+    assert ours.read_bytes() == theirs.read_bytes()
+    rep = softfuse.report(str(tmp_path / "rep"), preset="pnas-small", flux="24mL/min",
+                          tol="gap=normal:2um", samples=1000)
+    assert (tmp_path / "rep" / "report.md").read_text().startswith("# Soft fluidic fuse")
+    assert rep.sampled.samples == 1000
+    assert_same(rep.to_dict(), cli("report", "--preset", "pnas-small", "--flux", "24mL/min",
+                                   "--tol", "gap=normal:2um", "--samples", "1000",
+                                   "--out", str(tmp_path / "rep2")))

@@ -7,7 +7,7 @@ re-implementation):
 
 * the design calculator: :func:`qc`, :func:`size`, :func:`verify` (with the tolerance band
   of ``tol=``, sampled with ``samples=``, and the full-solver check), :func:`sweep`,
-  :func:`critical_constant`;
+  :func:`critical_constant`; figures and reports: :func:`plot`, :func:`report`;
 * the solver: :func:`fold`, :func:`branch`, :func:`profile`, :func:`simulate`,
   :func:`characteristic`.
 
@@ -53,6 +53,8 @@ __all__ = [
     "verify",
     "critical_constant",
     "sweep",
+    "plot",
+    "report",
     "fold",
     "branch",
     "profile",
@@ -258,6 +260,66 @@ def sweep(
     grid point's ``inputs`` (SI, the first axis fastest) and ``outputs`` (or ``error``),
     equal to the single :func:`qc` (or :func:`size`) at those inputs."""
     return Record(_call(["sweep"], _options(locals())))
+
+
+def plot(
+    kind: str,
+    out: str,
+    *,
+    size: str | None = None,
+    vary: str | Sequence[str] | None = None,
+    steps: int | None = None,
+    log: bool = False,
+    solve: str | None = None,
+    target: Value | None = None,
+    output: str | None = None,
+    aspects: Sequence[float] | None = None,
+    mesh: str | None = None,
+    preset: str | None = None,
+    radius: Value | None = None,
+    depth: Value | None = None,
+    gap: Value | None = None,
+    modulus: Value | None = None,
+    viscosity: Value | None = None,
+    flux: Value | None = None,
+    tol: Any = None,
+    samples: int | None = None,
+    seed: int | None = None,
+    inlet_radius: Value | None = None,
+    density: Value | None = None,
+    bulk_modulus: Value | None = None,
+    poisson: Value | None = None,
+) -> Record:
+    """Draws a figure to ``out`` (``.svg`` or ``.png``; ``softfuse plot KIND``): ``kind`` is
+    profile, branch, constant, time-current, sweep or tolerance. Returns the file written
+    (``figure``) and its ``format``."""
+    return Record(_call(["plot", kind], _options(locals(), "kind")))
+
+
+def report(
+    out: str,
+    *,
+    verify: bool = False,
+    mesh: str | None = None,
+    preset: str | None = None,
+    radius: Value | None = None,
+    depth: Value | None = None,
+    gap: Value | None = None,
+    modulus: Value | None = None,
+    viscosity: Value | None = None,
+    flux: Value | None = None,
+    tol: Any = None,
+    samples: int | None = None,
+    seed: int | None = None,
+    inlet_radius: Value | None = None,
+    density: Value | None = None,
+    bulk_modulus: Value | None = None,
+    poisson: Value | None = None,
+) -> DesignResult:
+    """Writes a design report to the folder ``out`` (``softfuse report``: report.md, its
+    figures as SVG, report.json) and returns the design's result (report.json's
+    document)."""
+    return DesignResult(_call(["report"], _options(locals())))
 
 
 def size(

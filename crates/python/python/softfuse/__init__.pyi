@@ -185,6 +185,58 @@ def sweep(
 ) -> Record:
     """Q_c and the design outputs over a grid of one or two inputs (softfuse sweep)."""
 
+def plot(
+    kind: str,
+    out: str,
+    *,
+    size: str | None = None,
+    vary: str | Sequence[str] | None = None,
+    steps: int | None = None,
+    log: bool = False,
+    solve: str | None = None,
+    target: Value | None = None,
+    output: str | None = None,
+    aspects: Sequence[float] | None = None,
+    mesh: str | None = None,
+    preset: str | None = None,
+    radius: Value | None = None,
+    depth: Value | None = None,
+    gap: Value | None = None,
+    modulus: Value | None = None,
+    viscosity: Value | None = None,
+    flux: Value | None = None,
+    tol: Tolerances = None,
+    samples: int | None = None,
+    seed: int | None = None,
+    inlet_radius: Value | None = None,
+    density: Value | None = None,
+    bulk_modulus: Value | None = None,
+    poisson: Value | None = None,
+) -> Record:
+    """A figure to an SVG or PNG file (softfuse plot KIND)."""
+
+def report(
+    out: str,
+    *,
+    verify: bool = False,
+    mesh: str | None = None,
+    preset: str | None = None,
+    radius: Value | None = None,
+    depth: Value | None = None,
+    gap: Value | None = None,
+    modulus: Value | None = None,
+    viscosity: Value | None = None,
+    flux: Value | None = None,
+    tol: Tolerances = None,
+    samples: int | None = None,
+    seed: int | None = None,
+    inlet_radius: Value | None = None,
+    density: Value | None = None,
+    bulk_modulus: Value | None = None,
+    poisson: Value | None = None,
+) -> DesignResult:
+    """A design report in the folder out (softfuse report)."""
+
 def size(
     parameter: str,
     target: Value,
