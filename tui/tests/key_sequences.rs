@@ -64,7 +64,7 @@ fn key_code() -> impl Strategy<Value = (KeyCode, bool)> {
         ])
         .prop_map(|k| (k, false)),
         // F5 and F6 start full solves: rarer.
-        1 => prop::sample::select(vec![1u8, 2, 3, 4, 5, 6, 7, 8]).prop_map(|n| (KeyCode::F(n), false)),
+        1 => prop::sample::select(vec![1u8, 2, 3, 4, 5, 6, 7, 8, 9]).prop_map(|n| (KeyCode::F(n), false)),
         1 => prop::sample::select(vec!['u', 'n', 'g', 'x', 'e', 'c'])
             .prop_map(|c| (KeyCode::Char(c), true)),
     ]
