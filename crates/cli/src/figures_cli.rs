@@ -119,7 +119,10 @@ pub(crate) fn sweep(args: SweepArgs) -> Result<(), Failure> {
     let (query, result, name) = run_sweep(&args.design, &args.axes, args.output.as_deref())?;
     let sys = args.design.units.system();
     if let Some(path) = &args.plot {
-        write_figure(&figures::sweep(&result, &name, query.solve_for, sys), path)?;
+        write_figure(
+            &figures::sweep(&result, &name, query.solve_for, sys, None),
+            path,
+        )?;
     }
     if args.design.json {
         crate::report::print_json(&result)?;
@@ -468,7 +471,7 @@ pub(crate) fn plot(args: PlotArgs) -> Result<(), Failure> {
         PlotKind::Tolerance => tolerance_figure(&evaluate(&args.design, true)?, sys)?,
         PlotKind::Sweep => {
             let (query, s, name) = run_sweep(&args.design, &args.axes, args.output.as_deref())?;
-            figures::sweep(&s, &name, query.solve_for, sys)
+            figures::sweep(&s, &name, query.solve_for, sys, None)
         }
     };
     if let Some((w, h)) = size {
@@ -549,7 +552,15 @@ pub(crate) fn report(args: ReportArgs) -> Result<(), Failure> {
             unit: Kind::Length.si_unit(),
         };
         sweep::sweep(&q, &[axis], softfuse_design::surrogate::embedded())
-            .map(|s| figures::sweep(&s, "critical-flux", None, sys))
+            .map(|s| {
+                figures::sweep(
+                    &s,
+                    "critical-flux",
+                    None,
+                    sys,
+                    Some((g, ev.cutoff.critical_flux)),
+                )
+            })
             .map_err(Failure::from)
     };
     figs.push((

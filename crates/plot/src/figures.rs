@@ -279,12 +279,14 @@ fn output_label(name: &str, unit: Option<&str>) -> String {
 }
 
 /// A sweep's output `name` against its input (one axis: a line, with the band for
-/// `critical-flux`; two axes: a heat map).
+/// `critical-flux`; two axes: a heat map), with `design` `(input, output)` in SI marked
+/// on a one-input sweep when given.
 pub fn sweep(
     s: &Sweep,
     name: &str,
     solved: Option<softfuse_design::Param>,
     system: UnitSystem,
+    design: Option<(f64, f64)>,
 ) -> Figure {
     let values: Vec<Option<f64>> = s
         .points
@@ -339,6 +341,17 @@ pub fn sweep(
         } else {
             c.series
                 .push(Series::new(output_label(name, None), pts, Style::Line));
+        }
+        if let Some((x, y)) = design {
+            c.marks.push(Mark::Point {
+                x: kx * x,
+                y: ky * y,
+                label: format!(
+                    "design: {}",
+                    units::format(s.axes[0].input.kind(), x, system)
+                ),
+                colour: 1,
+            });
         }
         c.legend = Legend::UpperLeft;
         return Figure::single(Panel::Chart(c));

@@ -10,7 +10,8 @@ pub fn nice_ticks(low: f64, high: f64, log: bool) -> Vec<f64> {
     if !(low.is_finite() && high.is_finite() && low < high) {
         return Vec::new();
     }
-    if log {
+    // A log axis narrower than half a decade reads best with round linear ticks.
+    if log && (high / low).log10() >= 0.5 {
         let (a, b) = (low.log10(), high.log10());
         let decades = b - a;
         let mantissas: &[f64] = if decades > 4.0 {
@@ -129,6 +130,11 @@ mod tests {
         assert_eq!(t.len(), 7, "{t:?}");
         // Inside one decade: the mantissas, or linear ticks if fewer than two fall inside.
         assert!(nice_ticks(1.1, 1.9, true).len() >= 2);
+        // Narrower than half a decade: round linear ticks (80 .. 125: 80, 90, ..., 120).
+        assert_eq!(
+            nice_ticks(78.0, 127.0, true),
+            vec![80.0, 90.0, 100.0, 110.0, 120.0]
+        );
     }
 
     #[test]
