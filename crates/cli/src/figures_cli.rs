@@ -5,6 +5,7 @@
 use crate::design_cli::{self, DesignArgs};
 use crate::{Failure, PlotArgs, PlotKind, ReportArgs, SweepArgs, SweepAxesArgs};
 use softfuse_design::calc::Param;
+use softfuse_design::series;
 use softfuse_design::sweep::{self, OUTPUTS, Sweep, SweepAxis, SweepInput};
 use softfuse_design::units::{self, Kind, UnitSystem};
 use softfuse_design::{Evaluation, Query};
@@ -305,43 +306,49 @@ fn sweep_text(s: &Sweep, solved: Option<Param>, sys: UnitSystem) -> String {
     out
 }
 
-/// The design of a query with its evaluation (sampling on `DEFAULT_SAMPLES` if asked for
-/// by `sample` and tolerances exist but `--samples` was not given).
-fn evaluate(args: &DesignArgs, sample: bool) -> Result<Evaluation, Failure> {
-    let surrogate = softfuse_design::surrogate::embedded();
+/// The design query of `args`, sampling its tolerances on [`DEFAULT_SAMPLES`] when `sample`
+/// asks for it and it has tolerances but no `--samples`.
+fn design_query(args: &DesignArgs, sample: bool) -> Result<Query, Failure> {
     let mut q = args.query(None)?;
-    let toleranced = !q.tolerances.is_empty()
-        || q.slab_tolerance.is_some()
-        || Param::ALL
-            .iter()
-            .any(|p| q.field(*p).is_some_and(|f| f.range().is_some()));
-    if sample && q.samples.is_none() && toleranced {
+    if sample && q.samples.is_none() && q.has_tolerances() {
         q.samples = Some(softfuse_design::sampling::SampleSpec {
             samples: DEFAULT_SAMPLES,
             seed: softfuse_design::sampling::DEFAULT_SEED,
         });
     }
-    Ok(softfuse_design::evaluate(&q, surrogate)?)
+    Ok(q)
 }
 
-/// The branches at `aspects` from the operating-point surrogate.
-fn branches(aspects: &[f64]) -> Result<Vec<Branch>, Failure> {
+/// [`design_query`] evaluated.
+fn evaluate(args: &DesignArgs, sample: bool) -> Result<Evaluation, Failure> {
+    let q = design_query(args, sample)?;
+    Ok(softfuse_design::evaluate(
+        &q,
+        softfuse_design::surrogate::embedded(),
+    )?)
+}
+
+/// Points of a drawn branch.
+const BRANCH_POINTS: usize = 100;
+
+/// The branches at `aspects` from the operating-point surrogate, the design's (at its own
+/// A, with its C(A, kappa), so its operating point lies on it) for an aspect ratio equal
+/// to its own.
+fn branches(aspects: &[f64], design: Option<&Evaluation>) -> Result<Vec<Branch>, Failure> {
     let s = softfuse_design::surrogate::embedded();
     aspects
         .iter()
         .map(|&a| {
-            let c = s
-                .critical_constant(a)
-                .map_err(|e| Failure::Input(e.to_string()))?;
-            let points = (0..=100)
-                .filter_map(|k| {
-                    let r = k as f64 / 100.0;
-                    s.operating_point(a, r)
-                        .ok()
-                        .map(|p| (r * c.value, p.bulge_height))
-                })
-                .collect::<Vec<_>>();
-            let fold = points.last().copied().unwrap_or((c.value, 0.0));
+            let c = match design.filter(|ev| (ev.cutoff.aspect_ratio / a - 1.0).abs() < 1e-9) {
+                Some(ev) => ev.cutoff.critical_constant.value,
+                None => {
+                    s.critical_constant(a)
+                        .map_err(|e| Failure::Input(e.to_string()))?
+                        .value
+                }
+            };
+            let points = series::bulge_branch(a, c, BRANCH_POINTS, s);
+            let fold = points.last().copied().unwrap_or((c, 0.0));
             Ok(Branch {
                 aspect_ratio: a,
                 points,
@@ -386,10 +393,7 @@ fn constant_figure() -> Figure {
 fn time_current_figure(ev: &Evaluation, sys: UnitSystem) -> Result<Figure, Failure> {
     let curve = softfuse_design::calc::time_current_curve(&ev.design, &ev.cutoff, CURVE_POINTS)
         .map_err(Failure::Input)?;
-    let operating = ev
-        .operating
-        .as_ref()
-        .and_then(|o| o.choke_time.map(|t| (o.flux_ratio, t.seconds)));
+    let operating = ev.operating.as_ref().and_then(|o| o.choke_point());
     Ok(figures::time_current(
         &curve,
         &[],
@@ -430,31 +434,26 @@ fn tolerance_figure(ev: &Evaluation, sys: UnitSystem) -> Result<Figure, Failure>
 }
 
 fn branch_figure(args: &PlotArgs) -> Result<Figure, Failure> {
-    let ev = evaluate(&args.design, false);
-    let mut aspects = args.aspects.clone();
-    let (design_aspect, operating) = match &ev {
-        Ok(ev) => (
-            Some(ev.cutoff.aspect_ratio),
-            ev.operating.as_ref().filter(|o| !o.chokes).and_then(|o| {
-                softfuse_design::surrogate::embedded()
-                    .operating_point(ev.cutoff.aspect_ratio, o.flux_ratio)
-                    .ok()
-                    .map(|p| (o.rim_flux, p.bulge_height))
-            }),
-        ),
-        Err(_) => (None, None),
+    let design = match evaluate(&args.design, false) {
+        Ok(ev) => Some(ev),
+        // Without a design only the --aspects are drawn; with neither, the design's error.
+        Err(e) if args.aspects.is_empty() => return Err(e),
+        Err(_) => None,
     };
-    if aspects.is_empty() {
-        match (design_aspect, ev) {
-            (Some(a), _) => aspects.push(a),
-            (None, Err(e)) => return Err(e),
-            (None, Ok(_)) => {}
-        }
-    }
-    let operating = operating.filter(|_| {
-        design_aspect.is_some_and(|a| aspects.iter().any(|b| (a / b - 1.0).abs() < 1e-9))
-    });
-    Ok(figures::branch(&branches(&aspects)?, operating))
+    let aspects = match &design {
+        Some(ev) if args.aspects.is_empty() => vec![ev.cutoff.aspect_ratio],
+        _ => args.aspects.clone(),
+    };
+    let design = design.as_ref();
+    // The operating point only on the design's own branch.
+    let operating = design
+        .filter(|ev| {
+            aspects
+                .iter()
+                .any(|b| (ev.cutoff.aspect_ratio / b - 1.0).abs() < 1e-9)
+        })
+        .and_then(|ev| series::operating_bulge(ev, softfuse_design::surrogate::embedded()));
+    Ok(figures::branch(&branches(&aspects, design)?, operating))
 }
 
 /// `softfuse plot KIND`.
@@ -502,7 +501,8 @@ pub(crate) fn plot(args: PlotArgs) -> Result<(), Failure> {
 /// `softfuse report`: report.md, report.json and the figures in `--out`.
 pub(crate) fn report(args: ReportArgs) -> Result<(), Failure> {
     let sys = args.design.units.system();
-    let mut ev = evaluate(&args.design, true)?;
+    let query = design_query(&args.design, true)?;
+    let mut ev = softfuse_design::evaluate(&query, softfuse_design::surrogate::embedded())?;
     if args.verify {
         let transient = ev.operating.as_ref().is_some_and(|o| o.chokes);
         crate::verify_evaluation(&mut ev, &args.mesh, transient, args.design.json)?;
@@ -510,38 +510,32 @@ pub(crate) fn report(args: ReportArgs) -> Result<(), Failure> {
     let dir = &args.out;
     std::fs::create_dir_all(dir)
         .map_err(|e| Failure::Output(anyhow::anyhow!("cannot create {}: {e}", dir.display())))?;
-    let mut figs: Vec<(&str, String, Result<Figure, Failure>)> = Vec::new();
-    figs.push((
-        "profile.svg",
-        "Steady deflection at the operating flux (full solver)".into(),
-        profile_figure(&ev, &args.mesh, sys),
-    ));
-    figs.push((
-        "branch.svg",
-        "Steady branch up to the fold".into(),
-        Ok(figures::branch(
-            &branches(&[ev.cutoff.aspect_ratio])?,
-            ev.operating.as_ref().filter(|o| !o.chokes).and_then(|o| {
-                softfuse_design::surrogate::embedded()
-                    .operating_point(ev.cutoff.aspect_ratio, o.flux_ratio)
-                    .ok()
-                    .map(|p| (o.rim_flux, p.bulge_height))
-            }),
-        )),
-    ));
-    figs.push((
-        "time-current.svg",
-        "Time to choke against the overload".into(),
-        time_current_figure(&ev, sys),
-    ));
-    figs.push((
-        "tolerance.svg",
-        "Cutoff flux over the tolerances (sampled)".into(),
-        tolerance_figure(&ev, sys),
-    ));
+    let mut figs: Vec<(&str, String, Result<Figure, Failure>)> = vec![
+        (
+            "profile.svg",
+            "Steady deflection at the operating flux (full solver)".into(),
+            profile_figure(&ev, &args.mesh, sys),
+        ),
+        (
+            "branch.svg",
+            "Steady branch up to the fold".into(),
+            Ok(figures::branch(
+                &branches(&[ev.cutoff.aspect_ratio], Some(&ev))?,
+                series::operating_bulge(&ev, softfuse_design::surrogate::embedded()),
+            )),
+        ),
+        (
+            "time-current.svg",
+            "Time to choke against the overload".into(),
+            time_current_figure(&ev, sys),
+        ),
+        (
+            "tolerance.svg",
+            "Cutoff flux over the tolerances (sampled)".into(),
+            tolerance_figure(&ev, sys),
+        ),
+    ];
     let gap_sweep = {
-        let mut q = args.design.query(None)?;
-        q.samples = None;
         let g = ev.design.gap;
         let axis = SweepAxis {
             input: SweepInput::Param(Param::Gap),
@@ -551,7 +545,8 @@ pub(crate) fn report(args: ReportArgs) -> Result<(), Failure> {
             log: true,
             unit: Kind::Length.si_unit(),
         };
-        sweep::sweep(&q, &[axis], softfuse_design::surrogate::embedded())
+        // (A sweep does not repeat the query's sampling at its points.)
+        sweep::sweep(&query, &[axis], softfuse_design::surrogate::embedded())
             .map(|s| {
                 figures::sweep(
                     &s,

@@ -428,3 +428,20 @@ fn a_report_folder_holds_the_markdown_the_json_and_its_figures() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_compressible_designs_branch_folds_at_its_own_cutoff() {
+    // The branch is drawn with the design's C(A, kappa), so its fold is the design's Q_c
+    // (the operating point lies on it), not the incompressible C(A).
+    let extra = ["--bulk-modulus", "3MPa", "--flux", "20mL/min"];
+    let qc = json(&args(&["qc"], &extra));
+    let c = qc["critical_constant"]["value"].as_f64().expect("C");
+    let dir = temp_dir("compressible-branch");
+    let path = dir.join("branch.svg");
+    let p = path.to_str().expect("utf-8");
+    succeeds(&args(&["plot", "branch", "--out", p], &extra));
+    let svg = std::fs::read_to_string(&path).expect("written");
+    let label = format!("C = {c:.5}");
+    assert!(svg.contains(&label), "`{label}` not in the branch figure");
+    let _ = std::fs::remove_dir_all(&dir);
+}

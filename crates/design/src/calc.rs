@@ -295,6 +295,14 @@ pub struct Operating {
     pub choke_time_note: Option<String>,
 }
 
+impl Operating {
+    /// `(Q/Q_c, t_choke (s))` above the cutoff, when the surrogate gives a time to choke:
+    /// the operating point of a time-current curve.
+    pub fn choke_point(&self) -> Option<(f64, f64)> {
+        self.choke_time.map(|t| (self.flux_ratio, t.seconds))
+    }
+}
+
 /// The time to choke at an operating flux above the cutoff, from the surrogate.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ChokeTimeAt {

@@ -330,6 +330,17 @@ impl Query {
         self.fields[index(p)] = f;
     }
 
+    /// Whether [`evaluate`] gives the query a worst-case band (known before evaluating
+    /// it): typed tolerances, a tolerance on the slab, or a named material's range on an
+    /// input that is not solved for.
+    pub fn has_tolerances(&self) -> bool {
+        !self.tolerances.is_empty()
+            || self.slab_tolerance.is_some()
+            || Param::ALL.iter().any(|&p| {
+                Some(p) != self.solve_for && self.field(p).is_some_and(|f| f.range().is_some())
+            })
+    }
+
     /// Fills every unset field (and the density) from a preset.
     pub fn apply_preset(&mut self, preset: &'static Preset) {
         let d = Design {
@@ -551,6 +562,37 @@ pub fn evaluate(q: &Query, s: &Surrogate) -> Result<Evaluation, DesignError> {
 #[cfg(test)]
 mod input_tests {
     use super::*;
+
+    #[test]
+    fn has_tolerances_says_whether_evaluate_gives_a_band() {
+        let s = crate::surrogate::embedded();
+        let preset = crate::materials::preset("pnas-small").expect("preset");
+        for (tolerances, modulus, solve) in [
+            (None, None, None),
+            (Some("gap=5um"), None, None),
+            (Some("gap=normal:2um"), None, None),
+            (None, Some("sylgard527"), None),
+            (None, Some("sylgard527"), Some(Param::Gap)),
+            (None, None, Some(Param::Gap)),
+        ] {
+            let text = InputText {
+                fields: [None, None, None, modulus, None],
+                preset: Some(preset.name),
+                solve_for: solve,
+                target: solve.map(|_| "25mL/min"),
+                tolerances: tolerances.into_iter().collect(),
+                ..Default::default()
+            };
+            let (q, errors) = parse_inputs(&text);
+            assert!(errors.is_empty(), "{errors:?}");
+            let ev = evaluate(&q, s).expect("evaluates");
+            assert_eq!(
+                q.has_tolerances(),
+                ev.band.is_some(),
+                "{tolerances:?} {modulus:?} {solve:?}"
+            );
+        }
+    }
 
     #[test]
     fn every_bad_input_is_reported_with_its_field_and_the_rest_parses() {

@@ -26,26 +26,36 @@ pub struct DesignSeries {
 
 /// The curves of `ev`.
 pub fn design_series(ev: &Evaluation, s: &Surrogate) -> DesignSeries {
-    let a = ev.cutoff.aspect_ratio;
-    let c = ev.cutoff.critical_constant.value;
-    let bulge_branch = (0..=BRANCH_POINTS)
+    let (a, c) = (ev.cutoff.aspect_ratio, ev.cutoff.critical_constant.value);
+    DesignSeries {
+        bulge_branch: bulge_branch(a, c, BRANCH_POINTS, s),
+        operating_bulge: operating_bulge(ev, s),
+        sweeps: Param::ALL.map(|p| cutoff_sweep(&ev.design, p, s)),
+    }
+}
+
+/// `(Lambda = Q/Q_c*, beta/b)` along the steady branch at aspect ratio `aspect` (critical
+/// constant `c`), at `Q/Q_c = k/points` for `k = 0 ..= points` (up to the fold), from the
+/// operating-point surrogate.
+pub fn bulge_branch(aspect: f64, c: f64, points: usize, s: &Surrogate) -> Vec<(f64, f64)> {
+    (0..=points)
         .filter_map(|k| {
-            let ratio = k as f64 / BRANCH_POINTS as f64;
-            s.operating_point(a, ratio)
+            let ratio = k as f64 / points as f64;
+            s.operating_point(aspect, ratio)
                 .ok()
                 .map(|p| (ratio * c, p.bulge_height))
         })
-        .collect();
-    let operating_bulge = ev.operating.as_ref().filter(|o| !o.chokes).and_then(|o| {
-        s.operating_point(a, o.flux_ratio)
+        .collect()
+}
+
+/// The operating point `(Lambda, beta/b)` of `ev` on its branch, when its flux is below
+/// the cutoff.
+pub fn operating_bulge(ev: &Evaluation, s: &Surrogate) -> Option<(f64, f64)> {
+    ev.operating.as_ref().filter(|o| !o.chokes).and_then(|o| {
+        s.operating_point(ev.cutoff.aspect_ratio, o.flux_ratio)
             .ok()
             .map(|p| (o.rim_flux, p.bulge_height))
-    });
-    DesignSeries {
-        bulge_branch,
-        operating_bulge,
-        sweeps: Param::ALL.map(|p| cutoff_sweep(&ev.design, p, s)),
-    }
+    })
 }
 
 /// Q_c as `p` moves over the design's value times `2^-1 .. 2^1` (points where the cutoff

@@ -283,10 +283,7 @@ fn draw_time_flux(frame: &mut Frame, app: &App, area: Rect) {
         }
         Err(_) => &[],
     };
-    let operating = ev
-        .operating
-        .as_ref()
-        .and_then(|o| o.choke_time.map(|t| (o.flux_ratio, t.seconds)));
+    let operating = ev.operating.as_ref().and_then(|o| o.choke_point());
     // One time unit for the axis (the one the longest time displays in), log10 of it.
     let longest = surrogate
         .iter()
