@@ -1,11 +1,12 @@
-//! Drawing a [`Figure`] on any plotters backend: panels side by side, each a chart or a
-//! heat map. Log axes are drawn as linear axes in `log10` of the data with the tick labels
-//! in data values, so both backends and both axis kinds share one coordinate type.
+//! Drawing a [`Figure`] on any plotters backend: the figure's panels side by side (a chart
+//! here, a heat map in `heat_map`), the fonts and text sizes, and the SVG and PNG output.
+//! Log axes are drawn as linear axes in `log10` of the data with the tick labels in data
+//! values (`axes`), so both backends and both axis kinds share one coordinate type.
 
-use crate::ticks::{format_tick, nice_ticks};
-use crate::{Axis, Chart, Figure, HeatMap, Legend, Mark, Panel, PlotError, Series, Style};
+use crate::axes::{Chart2d, framed, plot_range, to_plot, usable};
+use crate::heat_map::draw_heat_map;
+use crate::{Chart, Figure, Legend, Mark, Panel, PlotError, Series, Style};
 use plotters::coord::Shift;
-use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint, Ranged};
 use plotters::prelude::*;
 use std::sync::OnceLock;
 
@@ -19,11 +20,11 @@ const PALETTE: [RGBColor; 6] = [
     RGBColor(110, 110, 110),
 ];
 
-fn colour(i: usize) -> RGBColor {
+pub(crate) fn colour(i: usize) -> RGBColor {
     PALETTE[i % PALETTE.len()]
 }
 
-const FONT: &str = "sans-serif";
+pub(crate) const FONT: &str = "sans-serif";
 /// Text sizes (pixels) at the default figure height; smaller figures scale them down to
 /// 70 % (`Sizes::for_height`).
 const TITLE_SIZE: u32 = 22;
@@ -33,11 +34,11 @@ const NOTE_SIZE: u32 = 14;
 
 /// The text sizes of one figure.
 #[derive(Debug, Clone, Copy)]
-struct Sizes {
-    title: u32,
-    label: u32,
-    tick: u32,
-    note: u32,
+pub(crate) struct Sizes {
+    pub(crate) title: u32,
+    pub(crate) label: u32,
+    pub(crate) tick: u32,
+    pub(crate) note: u32,
 }
 
 impl Sizes {
@@ -67,7 +68,7 @@ fn register_font() -> Result<(), PlotError> {
     }
 }
 
-fn err<E: std::fmt::Debug>(e: E) -> PlotError {
+pub(crate) fn err<E: std::fmt::Debug>(e: E) -> PlotError {
     PlotError::Draw(format!("{e:?}"))
 }
 
@@ -108,115 +109,6 @@ pub(crate) fn check(figure: &Figure) -> Result<(), PlotError> {
         }
     }
     Ok(())
-}
-
-fn usable(axis: &Axis, v: f64) -> bool {
-    v.is_finite() && (!axis.log || v > 0.0)
-}
-
-/// Data value to plotting coordinate.
-fn to_plot(axis: &Axis, v: f64) -> f64 {
-    if axis.log { v.log10() } else { v }
-}
-
-/// Plotted range of an axis over `values`: its fixed range, or the data's padded by 4 %
-/// (in the plotting coordinate), a degenerate range widened.
-fn plot_range(axis: &Axis, values: impl Iterator<Item = f64>) -> (f64, f64) {
-    if let Some((a, b)) = axis.range {
-        return (to_plot(axis, a), to_plot(axis, b));
-    }
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for v in values.filter(|v| usable(axis, *v)) {
-        let p = to_plot(axis, v);
-        lo = lo.min(p);
-        hi = hi.max(p);
-    }
-    if !(lo.is_finite() && hi.is_finite()) {
-        return (0.0, 1.0);
-    }
-    if hi - lo <= 1e-12 * hi.abs().max(1.0) {
-        let w = if axis.log {
-            0.1
-        } else {
-            0.05 * hi.abs().max(1e-12)
-        };
-        return (lo - w, hi + w);
-    }
-    let pad = 0.04 * (hi - lo);
-    (lo - pad, hi + pad)
-}
-
-/// Key points (ticks) of an axis over a plotted range, in plotting coordinates.
-fn keys(axis: &Axis, (lo, hi): (f64, f64)) -> (Vec<f64>, Vec<f64>) {
-    let data: Vec<f64> = if axis.log {
-        nice_ticks(10f64.powf(lo), 10f64.powf(hi), true)
-    } else {
-        nice_ticks(lo, hi, false)
-    };
-    let plot = data.iter().map(|v| to_plot(axis, *v)).collect();
-    (plot, data)
-}
-
-/// A linear coordinate in plotting units whose ticks are the ones computed here.
-#[derive(Debug, Clone)]
-struct Keyed {
-    low: f64,
-    high: f64,
-    ticks: Vec<f64>,
-}
-
-impl Ranged for Keyed {
-    type FormatOption = DefaultFormatting;
-    type ValueType = f64;
-
-    fn map(&self, v: &f64, limit: (i32, i32)) -> i32 {
-        let t = (v - self.low) / (self.high - self.low);
-        let px = limit.0 as f64 + t * (limit.1 - limit.0) as f64;
-        px.round().clamp(-1e6, 1e6) as i32
-    }
-
-    fn key_points<H: KeyPointHint>(&self, hint: H) -> Vec<f64> {
-        if hint.weight().allow_light_points() {
-            Vec::new()
-        } else {
-            self.ticks.clone()
-        }
-    }
-
-    fn range(&self) -> std::ops::Range<f64> {
-        self.low..self.high
-    }
-}
-
-fn keyed(axis: &Axis, range: (f64, f64)) -> (Keyed, Vec<f64>) {
-    let (plot, data) = keys(axis, range);
-    let k = Keyed {
-        low: range.0,
-        high: range.1,
-        ticks: plot,
-    };
-    (k, data)
-}
-
-fn label_for(axis: &Axis, data: &[f64], v: f64) -> String {
-    let value = if axis.log { 10f64.powf(v) } else { v };
-    // Snap to the tick it stands for so rounding in log10 does not show.
-    let snapped = data
-        .iter()
-        .copied()
-        .min_by(|a, b| {
-            (a - value)
-                .abs()
-                .partial_cmp(&(b - value).abs())
-                .unwrap_or(std::cmp::Ordering::Equal)
-        })
-        .unwrap_or(value);
-    if axis.label_offset == 0.0 {
-        format_tick(snapped, data)
-    } else {
-        let shifted: Vec<f64> = data.iter().map(|v| v + axis.label_offset).collect();
-        format_tick(snapped + axis.label_offset, &shifted)
-    }
 }
 
 pub(crate) fn svg(figure: &Figure) -> Result<String, PlotError> {
@@ -336,29 +228,7 @@ fn draw_chart<DB: DrawingBackend>(
         let span = y_range.1 - y_range.0;
         y_range.1 += span * share / (1.0 - share);
     }
-    let (xk, x_data) = keyed(&c.x, x_range);
-    let (yk, y_data) = keyed(&c.y, y_range);
-    let mut chart = ChartBuilder::on(area)
-        .caption(&c.title, (FONT, sz.title))
-        .margin(12)
-        .x_label_area_size(52)
-        .y_label_area_size(78)
-        .build_cartesian_2d(xk, yk)
-        .map_err(err)?;
-    let x_fmt = |v: &f64| label_for(&c.x, &x_data, *v);
-    let y_fmt = |v: &f64| label_for(&c.y, &y_data, *v);
-    chart
-        .configure_mesh()
-        .x_desc(&c.x.label)
-        .y_desc(&c.y.label)
-        .axis_desc_style((FONT, sz.label))
-        .label_style((FONT, sz.tick))
-        .x_label_formatter(&x_fmt)
-        .y_label_formatter(&y_fmt)
-        .bold_line_style(RGBColor(225, 225, 225))
-        .light_line_style(TRANSPARENT)
-        .draw()
-        .map_err(err)?;
+    let mut chart = framed(area, &c.title, (&c.x, x_range), (&c.y, y_range), sz, true)?;
     let (px, py) = (|v: f64| to_plot(&c.x, v), |v: f64| to_plot(&c.y, v));
     let inside = |x: f64, y: f64| usable(&c.x, x) && usable(&c.y, y);
     for s in &c.series {
@@ -446,8 +316,6 @@ fn draw_chart<DB: DrawingBackend>(
     }
     Ok(())
 }
-
-type Chart2d<'a, DB> = ChartContext<'a, DB, Cartesian2d<Keyed, Keyed>>;
 
 fn draw_series<DB: DrawingBackend>(
     chart: &mut Chart2d<'_, DB>,
@@ -543,165 +411,5 @@ fn draw_series<DB: DrawingBackend>(
             }
         }
     }
-    Ok(())
-}
-
-/// Viridis at `t` in [0, 1] (five stops, linear in between).
-fn viridis(t: f64) -> RGBColor {
-    const STOPS: [(f64, f64, f64); 5] = [
-        (68.0, 1.0, 84.0),
-        (59.0, 82.0, 139.0),
-        (33.0, 145.0, 140.0),
-        (94.0, 201.0, 98.0),
-        (253.0, 231.0, 37.0),
-    ];
-    let t = t.clamp(0.0, 1.0) * 4.0;
-    let k = (t.floor() as usize).min(3);
-    let f = t - k as f64;
-    let (a, b) = (STOPS[k], STOPS[k + 1]);
-    let mix = |u: f64, v: f64| (u + (v - u) * f).round() as u8;
-    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
-}
-
-/// Edges of cells centred on `centres` (plotting coordinates).
-fn edges(centres: &[f64]) -> Vec<f64> {
-    let n = centres.len();
-    let mut e = Vec::with_capacity(n + 1);
-    e.push(centres[0] - 0.5 * (centres[1] - centres[0]));
-    for k in 0..n - 1 {
-        e.push(0.5 * (centres[k] + centres[k + 1]));
-    }
-    e.push(centres[n - 1] + 0.5 * (centres[n - 1] - centres[n - 2]));
-    e
-}
-
-fn draw_heat_map<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    h: &HeatMap,
-    sz: Sizes,
-) -> Result<(), PlotError> {
-    let bar_width = 130;
-    let (main, bar) = area.split_horizontally(area.dim_in_pixel().0 as i32 - bar_width);
-    let xs: Vec<f64> = h.xs.iter().map(|v| to_plot(&h.x, *v)).collect();
-    let ys: Vec<f64> = h.ys.iter().map(|v| to_plot(&h.y, *v)).collect();
-    let (xe, ye) = (edges(&xs), edges(&ys));
-    let x_range = (xe[0], xe[xe.len() - 1]);
-    let y_range = (ye[0], ye[ye.len() - 1]);
-    let bar_axis = if h.log_values {
-        Axis::log(h.value_label.clone())
-    } else {
-        Axis::linear(h.value_label.clone())
-    };
-    let colour_value = |v: f64| {
-        if usable(&bar_axis, v) {
-            to_plot(&bar_axis, v)
-        } else {
-            f64::NAN
-        }
-    };
-    let finite: Vec<f64> = h
-        .values
-        .iter()
-        .flatten()
-        .map(|v| colour_value(*v))
-        .filter(|v| v.is_finite())
-        .collect();
-    let (vmin, vmax) = finite
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-            (a.min(*v), b.max(*v))
-        });
-    let (vmin, vmax) = if vmin.is_finite() && vmax > vmin {
-        (vmin, vmax)
-    } else if vmin.is_finite() {
-        (
-            vmin - 0.5 * vmin.abs().max(1e-12),
-            vmax + 0.5 * vmax.abs().max(1e-12),
-        )
-    } else {
-        (0.0, 1.0)
-    };
-    let (xk, x_data) = keyed(&h.x, x_range);
-    let (yk, y_data) = keyed(&h.y, y_range);
-    let mut chart = ChartBuilder::on(&main)
-        .caption(&h.title, (FONT, sz.title))
-        .margin(12)
-        .x_label_area_size(52)
-        .y_label_area_size(78)
-        .build_cartesian_2d(xk, yk)
-        .map_err(err)?;
-    let x_fmt = |v: &f64| label_for(&h.x, &x_data, *v);
-    let y_fmt = |v: &f64| label_for(&h.y, &y_data, *v);
-    chart
-        .configure_mesh()
-        .disable_mesh()
-        .x_desc(&h.x.label)
-        .y_desc(&h.y.label)
-        .axis_desc_style((FONT, sz.label))
-        .label_style((FONT, sz.tick))
-        .x_label_formatter(&x_fmt)
-        .y_label_formatter(&y_fmt)
-        .draw()
-        .map_err(err)?;
-    let mut cells = Vec::new();
-    for (j, row) in h.values.iter().enumerate().take(ys.len()) {
-        for (i, v) in row.iter().enumerate().take(xs.len()) {
-            let v = colour_value(*v);
-            let fill = if v.is_finite() {
-                viridis((v - vmin) / (vmax - vmin))
-            } else {
-                RGBColor(190, 190, 190)
-            };
-            cells.push(Rectangle::new(
-                [(xe[i], ye[j]), (xe[i + 1], ye[j + 1])],
-                fill.filled(),
-            ));
-        }
-    }
-    chart.draw_series(cells).map_err(err)?;
-    for m in &h.marks {
-        if let Mark::Point { x, y, label, .. } = m {
-            let p = (to_plot(&h.x, *x), to_plot(&h.y, *y));
-            chart
-                .draw_series(std::iter::once(Circle::new(p, 7, WHITE.stroke_width(3))))
-                .map_err(err)?;
-            chart
-                .draw_series(std::iter::once(Text::new(
-                    label.clone(),
-                    p,
-                    (FONT, sz.note).into_font().color(&WHITE),
-                )))
-                .map_err(err)?;
-        }
-    }
-    // The colour bar.
-    let (bk, b_data) = keyed(&bar_axis, (vmin, vmax));
-    let mut cb = ChartBuilder::on(&bar)
-        .margin_top(46)
-        .margin_bottom(64)
-        .margin_right(8)
-        .y_label_area_size(70)
-        .build_cartesian_2d(0.0..1.0, bk)
-        .map_err(err)?;
-    let b_fmt = |v: &f64| label_for(&bar_axis, &b_data, *v);
-    cb.configure_mesh()
-        .disable_mesh()
-        .disable_x_axis()
-        .y_desc(&h.value_label)
-        .axis_desc_style((FONT, sz.note))
-        .label_style((FONT, sz.tick))
-        .y_label_formatter(&b_fmt)
-        .draw()
-        .map_err(err)?;
-    let steps = 64;
-    cb.draw_series((0..steps).map(|k| {
-        let a = vmin + (vmax - vmin) * k as f64 / steps as f64;
-        let b = vmin + (vmax - vmin) * (k + 1) as f64 / steps as f64;
-        Rectangle::new(
-            [(0.0, a), (1.0, b)],
-            viridis((k as f64 + 0.5) / steps as f64).filled(),
-        )
-    }))
-    .map_err(err)?;
     Ok(())
 }

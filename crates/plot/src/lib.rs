@@ -7,8 +7,10 @@
 //! not by the backend; the PNG text is drawn with the embedded DejaVu Sans, so no system
 //! font is consulted).
 
+mod axes;
 mod draw;
 pub mod figures;
+mod heat_map;
 mod ticks;
 
 pub use ticks::{format_tick, nice_ticks};
