@@ -679,8 +679,8 @@ fn options_that_cannot_work_are_refused() {
 #[test]
 fn work_beyond_the_budget_is_refused_before_it_starts() {
     for (args, needles) in [
-        // A study at A = 100: its fourth mesh is estimated at 2.3 GB, over a 2 GB budget;
-        // refused before the first mesh is solved.
+        // A study at A = 100: its fourth mesh is estimated at 422 MB, over a 400 MB
+        // budget; refused before the first mesh is solved.
         (
             &[
                 "convergence",
@@ -689,14 +689,23 @@ fn work_beyond_the_budget_is_refused_before_it_starts() {
                 "--mesh",
                 "coarse",
                 "--memory-budget",
-                "2GB",
+                "400MB",
             ][..],
             &["mesh xfine at A = 100", "memory budget", "--memory-budget"][..],
         ),
-        // At A = 1000 and spacing 0.2: over the default ten minutes.
+        // At A = 1000 and spacing 0.1: estimated 7 s, over a 5 s budget.
         (
-            &["fold", "--aspect", "1000", "--mesh", "0.2", "--no-error"],
-            &["time budget of 600 s", "--time-budget"],
+            &[
+                "fold",
+                "--aspect",
+                "1000",
+                "--mesh",
+                "0.1",
+                "--no-error",
+                "--time-budget",
+                "5s",
+            ],
+            &["time budget of 5 s", "--time-budget"],
         ),
         (
             &[
@@ -707,13 +716,21 @@ fn work_beyond_the_budget_is_refused_before_it_starts() {
                 "fine",
                 "--no-error",
                 "--memory-budget",
-                "100MB",
+                "40MB",
             ],
-            &["mesh fine at A = 8.57", "estimated", "100 MB"],
+            &["mesh fine at A = 8.57", "estimated", "40 MB"],
         ),
         (
-            &["fold", "--aspect", "200", "--time-budget", "1s"],
-            &["time budget of 1 s", "--time-budget"],
+            &[
+                "fold",
+                "--aspect",
+                "1000",
+                "--mesh",
+                "fine",
+                "--time-budget",
+                "2s",
+            ],
+            &["time budget of 2 s", "--time-budget"],
         ),
         (
             &["fold", "--aspect", "8", "--memory-budget", "lots"],
@@ -741,7 +758,7 @@ fn work_beyond_the_budget_is_refused_before_it_starts() {
         "200MB",
     ]);
     // With the error bar, a reference mesh over the budget gives way to the coarser one
-    // (default 72 MB, fine 182 MB estimated).
+    // (default 22 MB, fine 52 MB estimated).
     let o = succeeds(&[
         "fold",
         "--aspect",
@@ -749,7 +766,7 @@ fn work_beyond_the_budget_is_refused_before_it_starts() {
         "--mesh",
         "default",
         "--memory-budget",
-        "150MB",
+        "40MB",
         "--json",
     ]);
     let v: Value = serde_json::from_str(&stdout(&o)).unwrap();

@@ -13,27 +13,32 @@
 //!
 //! | A | mesh | unknowns | surface nodes | peak RSS | estimate | wall | estimate |
 //! |---|---|---|---|---|---|---|---|
-//! | 0.5 | fine | 36,154 | 203 | 66 MB | 325 MB | 0.33 s | 1.69 s |
-//! | 0.5 | xfine | 142,082 | 407 | 266 MB | 1,192 MB | 1.45 s | 12.65 s |
-//! | 8.57 | default | 4,993 | 105 | 13 MB | 72 MB | 0.04 s | 0.17 s |
-//! | 8.57 | fine | 18,226 | 207 | 33 MB | 182 MB | 0.16 s | 0.82 s |
-//! | 8.57 | xfine | 73,890 | 415 | 131 MB | 647 MB | 0.85 s | 6.06 s |
-//! | 200 | default | 29,313 | 617 | 49 MB | 322 MB | 0.58 s | 5.53 s |
-//! | 200 | fine | 108,514 | 1,233 | 189 MB | 1,126 MB | 3.95 s | 41.8 s |
-//! | 1000 | coarse | 34,378 | 1,375 | 159 MB | 589 MB | 5.41 s | 43.1 s |
-//! | inf | fine | 15,234 | 173 | 28 MB | 156 MB | 0.09 s | 0.60 s |
+//! | 0.5 | fine | 35,514 | 203 | 67 MB | 92 MB | 0.22 s | 0.34 s |
+//! | 0.5 | xfine | 140,806 | 407 | 266 MB | 331 MB | 1.07 s | 1.67 s |
+//! | 8.57 | default | 4,723 | 105 | 13 MB | 22 MB | 0.03 s | 0.11 s |
+//! | 8.57 | fine | 17,698 | 207 | 34 MB | 52 MB | 0.11 s | 0.26 s |
+//! | 8.57 | xfine | 72,826 | 415 | 131 MB | 181 MB | 0.55 s | 1.10 s |
+//! | 30 | fine | 27,502 | 321 | 50 MB | 77 MB | 0.27 s | 0.53 s |
+//! | 200 | default | 12,731 | 281 | 25 MB | 43 MB | 0.20 s | 0.38 s |
+//! | 200 | fine | 48,142 | 561 | 85 MB | 134 MB | 0.71 s | 1.67 s |
+//! | 200 | xfine | 196,730 | 1,119 | 360 MB | 508 MB | 4.05 s | 10.8 s |
+//! | 1000 | coarse | 4,412 | 193 | 12 MB | 22 MB | 0.17 s | 0.20 s |
+//! | 1000 | default | 17,372 | 383 | 32 MB | 57 MB | 0.25 s | 0.67 s |
+//! | 1000 | fine | 65,686 | 765 | 115 MB | 186 MB | 1.19 s | 3.56 s |
+//! | 1000 | xfine | 269,242 | 1,531 | 496 MB | 722 MB | 6.93 s | 25.2 s |
+//! | inf | fine | 14,736 | 173 | 29 MB | 45 MB | 0.09 s | 0.21 s |
+//! | inf | xfine | 60,780 | 347 | 111 MB | 152 MB | 0.45 s | 0.79 s |
 //!
-//! (re-measured after the nested-dissection order and the trailing-block compliance of
-//! `elastic`; medians of 3.)
-//! (unknowns before the essential conditions are eliminated.) Memory: `30 MB + 8 kB` per
-//! unknown (the factor) `+ 150 B` per pair of surface nodes (the dense compliance, its
-//! columns in flight and the Newton matrices of the continuation). Time: `0.05 s +
-//! 1.5e-7 n^1.5` (factorisation) `+ 6e-8 n n_s` (one pair of triangular solves per
-//! surface node) `+ 1.5e-8 n_s^3 + 2e-4 n_s` (the dense Newton solves of the
-//! continuation) seconds, with `n` unknowns and `n_s` surface nodes. Both bound every
-//! measured case (memory by 3.7 to 6.6 times, time by 4 to 11 times: the formulas were
-//! fitted to the slower solver before these changes and are kept as safe upper bounds;
-//! refitting them is left to the stop that makes the large-A solve linear in A).
+//! (re-measured after the interior coarsening of `mesh` in wide cells, medians of 3,
+//! unknowns after the essential conditions are eliminated; the estimates use the count
+//! before, a few per cent more.) Memory: `10 MB + 2.2 kB` per unknown (the factor and
+//! the assembly) `+ 48 B` per pair of surface nodes (the dense compliance and the Newton
+//! matrices of the continuation). Time: `0.02 s + 1.8e-8 n^1.5` (assembly and
+//! factorisation) `+ 6e-9 n_s^3` (the trailing-block inverse and the dense Newton
+//! factorisations) `+ 7e-4 n_s` (the chord iterations and tangents per point) seconds,
+//! with `n` unknowns and `n_s` surface nodes. The coefficients were fitted as the smallest
+//! envelope bounding every case by about 1.2 times or more: memory is bounded by 1.24 to
+//! 1.83 times, time by 1.18 to 3.7 times.
 //! `budget::tests` holds the measurements.
 
 use crate::error::SolverError;
@@ -79,8 +84,8 @@ impl Resources {
         Self {
             unknowns: mesh.dof_estimate(),
             surface_nodes: 2 * mesh.n_s() + 1,
-            bytes: 30e6 + 8e3 * n + 150.0 * ns * ns,
-            seconds: 0.05 + 1.5e-7 * n.powf(1.5) + 6e-8 * n * ns + 1.5e-8 * ns.powi(3) + 2e-4 * ns,
+            bytes: 10e6 + 2.2e3 * n + 48.0 * ns * ns,
+            seconds: 0.02 + 1.8e-8 * n.powf(1.5) + 6e-9 * ns.powi(3) + 7e-4 * ns,
         }
     }
 }
@@ -96,7 +101,9 @@ pub struct Budget {
 
 impl Budget {
     /// The default: 4 GB and 10 minutes, well under the 24 GiB of the reference machine
-    /// and long enough for a fold at A = 1000 on the default mesh (about 4.5 minutes).
+    /// and far above any fold the mesh limit allows (A = 1000 on the finest accepted
+    /// mesh is estimated at under a minute); it stops a runaway study, and a user's own
+    /// budget, `--time-budget 30s`, says what waiting they accept.
     pub const DEFAULT: Budget = Budget {
         bytes: 4e9,
         seconds: 600.0,
@@ -137,8 +144,12 @@ pub fn set_budget(b: Budget) -> Result<(), SolverError> {
 
 /// The estimate for `mesh`, or [`SolverError::OverBudget`] when it exceeds the budget.
 pub fn check(mesh: &Mesh) -> Result<Resources, SolverError> {
+    check_within(mesh, budget())
+}
+
+/// The estimate for `mesh`, or [`SolverError::OverBudget`] when it exceeds `b`.
+pub fn check_within(mesh: &Mesh, b: Budget) -> Result<Resources, SolverError> {
     let r = Resources::of_fold(mesh);
-    let b = budget();
     let over = |what: &'static str, estimate: String, limit: String| SolverError::OverBudget {
         what,
         message: format!(
@@ -189,19 +200,30 @@ mod tests {
         let (coarse, default) = (MeshSpec::coarse(), MeshSpec::default_mesh());
         let (fine, xfine) = (coarse.refined(2), coarse.refined(3));
         for (geometry, spec, mb, s) in [
-            (Geometry::axisymmetric(0.5), fine, 66.0, 0.33),
-            (Geometry::axisymmetric(0.5), xfine, 266.0, 1.45),
-            (Geometry::axisymmetric(8.57), default, 13.0, 0.04),
-            (Geometry::axisymmetric(8.57), fine, 33.0, 0.16),
-            (Geometry::axisymmetric(8.57), xfine, 131.0, 0.85),
-            (Geometry::axisymmetric(200.0), default, 49.0, 0.58),
-            (Geometry::axisymmetric(200.0), fine, 189.0, 3.95),
-            (Geometry::axisymmetric(1000.0), coarse, 159.0, 5.41),
+            (Geometry::axisymmetric(0.5), fine, 67.0, 0.22),
+            (Geometry::axisymmetric(0.5), xfine, 266.0, 1.07),
+            (Geometry::axisymmetric(8.57), default, 13.0, 0.03),
+            (Geometry::axisymmetric(8.57), fine, 34.0, 0.11),
+            (Geometry::axisymmetric(8.57), xfine, 131.0, 0.55),
+            (Geometry::axisymmetric(30.0), fine, 50.0, 0.27),
+            (Geometry::axisymmetric(200.0), default, 25.0, 0.20),
+            (Geometry::axisymmetric(200.0), fine, 85.0, 0.71),
+            (Geometry::axisymmetric(200.0), xfine, 360.0, 4.05),
+            (Geometry::axisymmetric(1000.0), coarse, 12.0, 0.17),
+            (Geometry::axisymmetric(1000.0), default, 32.0, 0.25),
+            (Geometry::axisymmetric(1000.0), fine, 115.0, 1.19),
+            (Geometry::axisymmetric(1000.0), xfine, 496.0, 6.93),
             (
                 Geometry::boundary_layer(crate::mesh::DEFAULT_FAR_FIELD_LENGTH),
                 fine,
-                28.0,
+                29.0,
                 0.09,
+            ),
+            (
+                Geometry::boundary_layer(crate::mesh::DEFAULT_FAR_FIELD_LENGTH),
+                xfine,
+                111.0,
+                0.45,
             ),
         ] {
             let g = geometry.expect("a valid geometry");
@@ -214,14 +236,29 @@ mod tests {
 
     #[test]
     fn over_the_budget_is_refused_with_the_estimate() {
-        // A = 1000 at mapped spacing 0.2: about 3,400 surface nodes, beyond ten minutes.
-        let big = mesh(1000.0, MeshSpec::parse("0.2").expect("a spacing"));
-        let e = check(&big).unwrap_err().to_string();
+        // A = 1000 at mapped spacing 0.1: 957 surface nodes, estimated 6.6 s and 287 MB.
+        let big = mesh(1000.0, MeshSpec::parse("0.1").expect("a spacing"));
+        let tight = Budget {
+            bytes: 4e9,
+            seconds: 5.0,
+        };
+        let e = check_within(&big, tight).unwrap_err().to_string();
         assert!(
-            e.contains("estimated") && e.contains("time budget of 600 s"),
+            e.contains("estimated 7 s") && e.contains("time budget of 5 s"),
             "{e}"
         );
         assert!(e.contains("--mesh") && e.contains("--time-budget"), "{e}");
+        let small = Budget {
+            bytes: 200e6,
+            seconds: 600.0,
+        };
+        let e = check_within(&big, small).unwrap_err().to_string();
+        assert!(
+            e.contains("estimated 287 MB") && e.contains("--memory-budget"),
+            "{e}"
+        );
+        // The default budget lets through every mesh the unknown limit accepts.
+        assert!(check_within(&big, Budget::DEFAULT).is_ok());
         assert!(check(&mesh(8.57, MeshSpec::default_mesh())).is_ok());
     }
 }

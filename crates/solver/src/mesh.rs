@@ -9,7 +9,9 @@
 //! Nodes are uniform in a mapped coordinate `xi = int ds / phi(s)`, where `phi` is the
 //! relative element size: geometric (`phi ~ (dist + delta)/x_c`) into the rim corner and
 //! towards the loaded surface, one through the boundary layer, growing to three far from
-//! the wall, and mildly graded towards the axis (point source). Refinement halves the
+//! the wall, and mildly graded towards the axis (point source). In wide cells (A above
+//! about 11) the size grows on in the interior with the distance from the wall and from
+//! the axis, so the element count grows like `log A`. Refinement halves the
 //! mapped spacing, which doubles the element count in each direction exactly.
 
 use crate::error::SolverError;
@@ -133,8 +135,19 @@ pub struct Grading {
     pub layer_length: f64,
     /// Distance over which the size grows from one to `far_size` beyond the layer.
     pub growth_length: f64,
-    /// Relative element size far from the wall.
+    /// Relative element size far from the wall, where the axis is near: the size reached
+    /// by the growth from the wall is capped here within `far_size * axis_growth` of the
+    /// axis. Beyond that (interiors of cells with `A` above about 11) the size grows on
+    /// with the distance from the wall and from the axis, so that a wide cell costs
+    /// `O(log A)` elements instead of `O(A)`: the load there varies on the scale of the
+    /// distance to the point source and to the rim, not of the depth.
     pub far_size: f64,
+    /// Distance from the axis per unit relative size where the interior size exceeds
+    /// `far_size` (the size there is at most `r / axis_growth`); infinite restores the cap
+    /// everywhere. Axisymmetric only: the 2D boundary layer has no axis, and its size
+    /// grows with the distance from the wall alone.
+    #[serde(default = "default_axis_growth")]
+    pub axis_growth: f64,
     /// Offset of the mild grading towards the axis `r = 0` (axisymmetric only).
     pub axis_offset: f64,
     /// Length over which the axis grading reaches unit size.
@@ -151,10 +164,24 @@ impl Default for Grading {
             layer_length: 3.0,
             growth_length: 4.0,
             far_size: 3.0,
+            axis_growth: DEFAULT_AXIS_GROWTH,
             axis_offset: 2e-3,
             axis_length: 0.5,
         }
     }
+}
+
+/// Default [`Grading::axis_growth`]: the interior size is at most `r/4`, elements of a
+/// sixteenth of their distance from the axis on the default mesh and an eighth on the
+/// coarse one. Measured at A = 200 and 1000: elements of `r/6` (coarse mesh, `r/3`) and
+/// coarser gave a spurious bulge-up near the axis in the linear response, on which the
+/// continuation started and failed; `r/8` on every named mesh folds, within 3e-9 of the
+/// capped mesh's value (the mesh-independence test in `tests/interior_mesh.rs`).
+pub const DEFAULT_AXIS_GROWTH: f64 = 4.0;
+
+fn default_axis_growth() -> f64 {
+    // Metadata written before the field existed: the capped mesh it was made with.
+    f64::INFINITY
 }
 
 impl Grading {
@@ -164,11 +191,16 @@ impl Grading {
         // Geometric into the corner; beyond `corner_length` this exceeds one and the
         // layer/far-field size below takes over.
         let corner = (dist + self.corner_offset) / self.corner_length;
-        let far =
-            (1.0 + (dist - self.layer_length).max(0.0) / self.growth_length).min(self.far_size);
+        let far = 1.0 + (dist - self.layer_length).max(0.0) / self.growth_length;
         let mut phi = corner.min(far);
         if geometry.is_axisymmetric() {
-            phi = phi.min((s + self.axis_offset) / self.axis_length);
+            // Above `far_size` only as far from the axis as `axis_growth` allows: where the
+            // sizes above are below `far_size` (every cell with A below about 11) the mesh
+            // is the capped one exactly.
+            let interior = self.far_size.max(s / self.axis_growth);
+            phi = phi
+                .min(interior)
+                .min((s + self.axis_offset) / self.axis_length);
         }
         phi
     }

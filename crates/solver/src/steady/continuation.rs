@@ -4,6 +4,11 @@
 
 use super::*;
 
+/// How close to the wall (slab depths) the continuation looks first for its start: the
+/// boundary layer's width is below one depth at every A (`l_bl` in data/), the mesh's
+/// unit-size layer three.
+const RIM_START_DEPTHS: f64 = 3.0;
+
 /// Pseudo-arclength continuation in the bulge parameter, steppable by the caller.
 pub struct Continuation<'a> {
     problem: &'a SteadyProblem,
@@ -21,7 +26,30 @@ impl<'a> Continuation<'a> {
         let linear = problem
             .response_per_flux(&vec![0.0; n])
             .expect("the undeformed gap is open");
-        let (node, w_min) = argmin(&linear);
+        // Start at the deepest node of the rim's bulge: within `RIM_START_DEPTHS` of the
+        // wall when the linear response dips there (it always does: the bulge that folds
+        // is the rim's), else anywhere. The interior of a wide cell has a dip of its own
+        // (3 % of the rim's on the default mesh at A = 200 and 1000, converged), which the
+        // long interior elements of a coarse mesh deepen (46 % at A = 1000 on the default
+        // mesh, 190 % on the coarse one): the fold is the same from either start (2e-9),
+        // but a start on the interior dip is a detour.
+        let wall = problem.geometry().length();
+        let near_rim: Vec<f64> = problem
+            .nodes()
+            .iter()
+            .zip(&linear)
+            .map(|(s, w)| {
+                if wall - s <= RIM_START_DEPTHS {
+                    *w
+                } else {
+                    f64::INFINITY
+                }
+            })
+            .collect();
+        let (node, w_min) = match argmin(&near_rim) {
+            (node, w) if w < 0.0 => (node, w),
+            _ => argmin(&linear),
+        };
         if w_min.is_nan() || w_min >= 0.0 {
             return Err(SolverError::NoFold {
                 bulge_height: 0.0,
