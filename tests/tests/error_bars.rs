@@ -5,8 +5,9 @@
 //!
 //! Each case checks, with `C*` the Richardson value and `e*` its own error estimate (which
 //! must be small beside the bars, or the check would mean nothing):
-//! * the requested mesh's value `C_h` (what `fold` prints) within `fold_error` of `C*`;
-//! * the reference value `C_h/2` (what `verify` and the table quote) within `c_err`.
+//! * the requested mesh's value `C_h` within `fold_error` of `C*`;
+//! * the reference value `C_h/2` (what `fold`, `verify` and the table quote:
+//!   `FoldWithError::quoted`) within `c_err`.
 
 use softfuse_solver::convergence::{FoldStudy, fold_with_error};
 use softfuse_solver::mesh::DEFAULT_FAR_FIELD_LENGTH;
@@ -20,6 +21,12 @@ fn check(geometry: Geometry, first: MeshSpec) {
     // The study's first two levels are the fold and its reference.
     assert_eq!(r.values[0], bar.fold.c_crit, "A = {a}");
     assert_eq!(r.values[1], bar.reference.c_crit, "A = {a}");
+    let (quoted, quoted_bar, other) = bar.quoted();
+    assert_eq!(
+        (quoted.c_crit, quoted_bar, other.c_crit),
+        (bar.reference.c_crit, bar.c_err, bar.fold.c_crit),
+        "A = {a}: the finer value is the one quoted"
+    );
     let exact = r.extrapolated;
     let (err_h, err_ref) = (
         (bar.fold.c_crit - exact).abs(),

@@ -89,10 +89,12 @@ pub struct FoldJson<'a> {
     far_field_length: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     c_err_method: Option<&'a str>,
+    /// The other mesh of the error bar's pair (the requested one when the value is the
+    /// finer mesh's), and its constant.
     #[serde(skip_serializing_if = "Option::is_none")]
-    reference_mesh: Option<&'a str>,
+    error_mesh: Option<&'a MeshSummary>,
     #[serde(skip_serializing_if = "Option::is_none")]
-    reference_c_crit: Option<f64>,
+    error_mesh_c_crit: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     timing: Option<TimingJson>,
 }
@@ -108,21 +110,31 @@ impl FoldReport {
         Self { fold, error: None }
     }
 
+    /// The quoted fold of the pair (`FoldWithError::quoted`: the finer mesh's) with the
+    /// pair's error bar.
     pub fn with_error(e: FoldWithError) -> Self {
         Self {
-            fold: e.fold.clone(),
+            fold: e.quoted().0.clone(),
             error: Some(e),
         }
     }
 
+    /// The error bar of the quoted value and the other fold of the pair.
+    fn pair(&self) -> Option<(f64, &FoldResult, &FoldWithError)> {
+        self.error.as_ref().map(|e| {
+            let (_, bar, other) = e.quoted();
+            (bar, other, e)
+        })
+    }
+
     pub fn json(&self, timing: bool) -> FoldJson<'_> {
         let f = &self.fold;
-        let e = self.error.as_ref();
+        let pair = self.pair();
         FoldJson {
             aspect: f.geometry.aspect(),
             f_crit: f.f_crit,
             c_crit: f.c_crit,
-            c_err: e.map(|e| e.fold_error),
+            c_err: pair.map(|(bar, _, _)| bar),
             beta_crit: f.beta_crit,
             l_bl: f.l_bl,
             w0: f.w0,
@@ -136,10 +148,11 @@ impl FoldReport {
                 Geometry::BoundaryLayer { far_field_length } => Some(far_field_length),
                 Geometry::Axisymmetric { .. } => None,
             },
-            c_err_method: e.map(|e| e.method.as_str()),
-            reference_mesh: e.map(|e| e.reference.mesh.label.as_str()),
-            reference_c_crit: e.map(|e| e.reference.c_crit),
-            timing: timing.then(|| TimingJson::new(&f.timing, e.map(|e| e.reference_seconds))),
+            c_err_method: pair.map(|(_, _, e)| quoted_method(e)),
+            error_mesh: pair.map(|(_, other, _)| &other.mesh),
+            error_mesh_c_crit: pair.map(|(_, other, _)| other.c_crit),
+            timing: timing
+                .then(|| TimingJson::new(&f.timing, pair.map(|(_, o, _)| o.timing.total()))),
         }
     }
 
@@ -152,6 +165,9 @@ impl FoldReport {
             geometry_label(f.geometry)
         );
         let _ = writeln!(s, "mesh {}", mesh_label(&f.mesh));
+        if let Some((_, other, _)) = self.pair() {
+            let _ = writeln!(s, "error mesh {}", mesh_label(&other.mesh));
+        }
         if f.compressibility > 0.0 {
             let _ = writeln!(
                 s,
@@ -168,12 +184,12 @@ impl FoldReport {
         } else {
             "Lambda_c "
         };
-        match &self.error {
-            Some(e) => {
+        match self.pair() {
+            Some((bar, _, _)) => {
                 let _ = writeln!(
                     s,
                     "  critical constant   {symbol} = {:.7} ± {:.1e}",
-                    f.c_crit, e.fold_error
+                    f.c_crit, bar
                 );
             }
             None => {
@@ -202,11 +218,13 @@ impl FoldReport {
                 w0 / f.f_crit
             );
         }
-        if let Some(e) = &self.error {
+        if let Some((_, other, e)) = self.pair() {
             let _ = writeln!(
                 s,
-                "  error estimate: {} against the {} mesh (C = {:.9})",
-                e.method, e.reference.mesh.label, e.reference.c_crit
+                "  error estimate: {}; the {} mesh gives C = {:.9}",
+                quoted_method(e),
+                other.mesh.label,
+                other.c_crit
             );
         }
         if timing {
@@ -221,16 +239,27 @@ impl FoldReport {
                 f.branch_points,
                 1e3 * t.total()
             );
-            if let Some(e) = &self.error {
+            if let Some((_, other, _)) = self.pair() {
                 let _ = writeln!(
                     s,
                     "        error estimate (fold on the {} mesh) {:.1} ms",
-                    e.reference.mesh.label,
-                    1e3 * e.reference_seconds
+                    other.mesh.label,
+                    1e3 * other.timing.total()
                 );
             }
         }
         s
+    }
+}
+
+/// How the quoted value's error bar was made, in words.
+fn quoted_method(e: &FoldWithError) -> &'static str {
+    if e.reference_is_finer {
+        "|C_h - C_h/2|, the difference between the requested mesh and the next finer one, \
+         whose value is quoted (an upper bound on its error for any order of at least 1)"
+    } else {
+        "|C_h - C_2h|, the difference to the next coarser mesh (the finer one is over the \
+         limits), an upper bound on the requested mesh's error once the order exceeds 1"
     }
 }
 

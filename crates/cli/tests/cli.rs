@@ -27,7 +27,14 @@ fn fold_json_has_the_table_keys_and_consistent_values() {
     let err = v["c_err"].as_f64().unwrap();
     assert!(err > 0.0 && err < 0.01 * c, "error bar {err}");
     assert!(v["w0"].as_f64().unwrap() > 0.0, "the centre is pushed down");
-    assert_eq!(v["mesh"]["label"], "coarse");
+    // The quoted value is the finer mesh's of the pair, its bar the pair's difference.
+    assert_eq!(v["mesh"]["label"], "default");
+    assert_eq!(v["error_mesh"]["label"], "coarse");
+    let other = v["error_mesh_c_crit"].as_f64().unwrap();
+    assert!(
+        (err - (c - other).abs()).abs() <= 1e-15,
+        "{err} vs |{c} - {other}|"
+    );
 }
 
 #[test]

@@ -6,7 +6,7 @@ use crate::error::DesignError;
 use serde::Serialize;
 pub use softfuse_solver::MeshSpec;
 /// For the TUI, which reaches the solver through this crate (see the solver's doc).
-pub use softfuse_solver::budget::return_large_blocks_to_the_system;
+pub use softfuse_solver::budget::{return_large_blocks_to_the_system, set_concurrent_pairs};
 use softfuse_solver::convergence::{PairProgress, fold_with_error_observed};
 pub use softfuse_solver::transient::Sample;
 use softfuse_solver::{Geometry, Observe, Slab, SteadyProblem};
@@ -71,9 +71,11 @@ pub fn verify(
             },
         })
     })?;
+    // The quoted value: the finer mesh's with |C_h - C_h/2| (with the fallback to a
+    // coarser reference, the requested mesh's with |C_h - C_2h|).
+    let (quoted, solver_c_error, _) = pair.quoted();
+    let solver_c = quoted.c_crit;
     let (coarse, fine) = (&pair.fold, &pair.reference);
-    let solver_c = fine.c_crit;
-    let solver_c_error = pair.c_err;
     let sur = cut.critical_constant;
     let difference = sur.value - solver_c;
     Ok(Verification {

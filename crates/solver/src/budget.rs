@@ -43,7 +43,7 @@
 
 use crate::error::SolverError;
 use crate::mesh::Mesh;
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
 /// Large blocks straight from the operating system and back: glibc's `M_MMAP_THRESHOLD`
 /// fixed at 1 MiB instead of its dynamic default. A solve frees and reallocates buffers
@@ -108,6 +108,23 @@ impl Budget {
         bytes: 4e9,
         seconds: 600.0,
     };
+}
+
+/// Whether an error bar's two folds may run at once (see
+/// [`fold_with_error_observed`](crate::convergence::fold_with_error_observed)).
+static CONCURRENT_PAIRS: AtomicBool = AtomicBool::new(true);
+
+/// Lets (the default) or forbids an error bar's two folds to run at once on two threads.
+/// At once, a fold with its error bar takes the time of the finer solve alone and holds
+/// both in memory; a process that must stay small (the TUI, under 100 MB) solves them in
+/// turn.
+pub fn set_concurrent_pairs(allowed: bool) {
+    CONCURRENT_PAIRS.store(allowed, Ordering::Relaxed);
+}
+
+/// See [`set_concurrent_pairs`].
+pub fn concurrent_pairs() -> bool {
+    CONCURRENT_PAIRS.load(Ordering::Relaxed)
 }
 
 static BUDGET_BYTES: AtomicU64 = AtomicU64::new(0);

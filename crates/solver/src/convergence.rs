@@ -19,6 +19,8 @@ use crate::mesh::{Geometry, MeshSpec};
 use crate::observe::Observe;
 use crate::steady::{BranchPoint, FoldResult, MeshSummary, SteadyProblem};
 use serde::{Deserialize, Serialize};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc;
 
 /// Richardson analysis of one quantity over refined meshes.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -217,8 +219,30 @@ pub struct FoldWithError {
     pub fold_error: f64,
     /// How the estimate was made.
     pub method: String,
-    /// Seconds spent on the reference solve.
+    /// Seconds spent on the reference solve (which may have run alongside the other).
     pub reference_seconds: f64,
+    /// Whether the reference is the finer mesh (else the coarser, the fallback).
+    #[serde(default = "finer_by_default")]
+    pub reference_is_finer: bool,
+}
+
+fn finer_by_default() -> bool {
+    true
+}
+
+impl FoldWithError {
+    /// The value to quote and its error bar: the finer mesh's fold with `c_err` (the
+    /// table's and `verify`'s rule: an upper bound for any order of at least 1), i.e. the
+    /// reference when it is the finer mesh, else the requested mesh's fold with
+    /// `fold_error`. (A coarser reference is never quoted: its own error is not bounded
+    /// by `c_err`.) The second fold is the other mesh of the pair.
+    pub fn quoted(&self) -> (&FoldResult, f64, &FoldResult) {
+        if self.reference_is_finer {
+            (&self.reference, self.c_err, &self.fold)
+        } else {
+            (&self.fold, self.fold_error, &self.reference)
+        }
+    }
 }
 
 /// What a [`fold_with_error_observed`] run is doing, for a progress bar.
@@ -249,37 +273,23 @@ pub fn fold_with_error_for(
 
 /// [`fold_with_error_for`], showing its progress to `observer`, which returns `false` to
 /// cancel (then the result is [`SolverError::Cancelled`]).
+///
+/// The two solves are independent and run at once on two threads when their estimated
+/// memory together fits the budget and the process allows it
+/// ([`budget::set_concurrent_pairs`](crate::budget::set_concurrent_pairs)), else one
+/// after the other; the observer is called on the caller's thread only, with the events
+/// of both solves as they come.
 pub fn fold_with_error_observed(
     geometry: Geometry,
     slab: Slab,
     spec: MeshSpec,
     mut observer: impl for<'a> Observe<PairProgress<'a>>,
 ) -> Result<FoldWithError, SolverError> {
-    let mut solve = |stage: usize, spec: MeshSpec| -> Result<FoldResult, SolverError> {
-        if !observer.observe(&PairProgress::Factorising { stage }) {
-            return Err(SolverError::Cancelled);
-        }
-        SteadyProblem::compressible(geometry, slab, spec)?.fold_observed(|point: &BranchPoint| {
-            observer.observe(&PairProgress::Branch { stage, point })
-        })
-    };
     // Both meshes are checked before the first solve; a finer mesh beyond the limits
     // gives way to the next coarser one as the reference (the upper-bound rule below).
-    check_mesh(geometry, spec)?;
-    let finer = match check_mesh(geometry, spec.refined(1)) {
-        Ok(()) => Ok(spec.refined(1)),
-        Err(e @ (SolverError::InvalidMesh { .. } | SolverError::OverBudget { .. })) => Err(e),
-        Err(e) => return Err(e),
-    };
-    let fold = solve(1, spec)?;
-    let t = std::time::Instant::now();
-    let (reference, method, bound_factor) = match finer.and_then(|f| solve(2, f)) {
-        Ok(f) => (
-            f,
-            "difference to the next finer mesh, |C_h - C_h/2|; the requested mesh's value \
-             takes 4/3 of it (a bound for any order >= 2)",
-            4.0 / 3.0,
-        ),
+    let own = check_mesh(geometry, spec)?;
+    let (reference_spec, reference_cost, finer) = match check_mesh(geometry, spec.refined(1)) {
+        Ok(cost) => (spec.refined(1), cost, true),
         Err(SolverError::InvalidMesh { .. } | SolverError::OverBudget { .. }) => {
             let coarser = if spec.level > 0 {
                 MeshSpec {
@@ -292,27 +302,120 @@ pub fn fold_with_error_observed(
                     level: 0,
                 }
             };
-            (
-                solve(2, coarser)?,
-                "difference to the next coarser mesh, |C_h - C_2h| (upper bound)",
-                1.0,
-            )
+            let cost = check_mesh(geometry, coarser)?;
+            (coarser, cost, false)
         }
         Err(e) => return Err(e),
+    };
+    let together = crate::budget::concurrent_pairs()
+        && own.bytes + reference_cost.bytes <= crate::budget::budget().bytes;
+    let cancelled = AtomicBool::new(false);
+    let (events, inbox) = mpsc::channel::<PairEvent>();
+    // One solve of the pair; a failure stops the other (at its next branch point).
+    let solve = |stage: usize, spec: MeshSpec, events: mpsc::Sender<PairEvent>| {
+        let t = std::time::Instant::now();
+        if cancelled.load(Ordering::Relaxed) {
+            return Err(SolverError::Cancelled);
+        }
+        let _ = events.send(PairEvent::Factorising { stage });
+        let fold = SteadyProblem::compressible(geometry, slab, spec).and_then(|problem| {
+            problem.fold_observed(|point: &BranchPoint| {
+                let _ = events.send(PairEvent::Branch {
+                    stage,
+                    point: *point,
+                });
+                !cancelled.load(Ordering::Relaxed)
+            })
+        });
+        if fold.is_err() {
+            cancelled.store(true, Ordering::Relaxed);
+        }
+        Ok((fold?, t.elapsed().as_secs_f64()))
+    };
+    // The caller's thread relays the events (and a cancellation) until both solves have
+    // dropped their senders.
+    let mut relay = |inbox: &mpsc::Receiver<PairEvent>| {
+        for event in inbox {
+            let go_on = match &event {
+                PairEvent::Factorising { stage } => {
+                    observer.observe(&PairProgress::Factorising { stage: *stage })
+                }
+                PairEvent::Branch { stage, point } => observer.observe(&PairProgress::Branch {
+                    stage: *stage,
+                    point,
+                }),
+            };
+            if !go_on {
+                cancelled.store(true, Ordering::Relaxed);
+            }
+        }
+    };
+    let (fold, reference) = std::thread::scope(|scope| {
+        if together {
+            let second = events.clone();
+            let first = scope.spawn(|| solve(1, spec, events));
+            let other = scope.spawn(|| solve(2, reference_spec, second));
+            relay(&inbox);
+            (join(first), join(other))
+        } else {
+            let first = scope.spawn(|| {
+                let fold = solve(1, spec, events.clone());
+                // One after the other: the reference only once the first has succeeded.
+                let reference = match &fold {
+                    Ok(_) => solve(2, reference_spec, events),
+                    Err(_) => Err(SolverError::Cancelled),
+                };
+                (fold, reference)
+            });
+            relay(&inbox);
+            join(first)
+        }
+    });
+    // The first failure that is not the other's stopping is the one to report.
+    let ((fold, _), (reference, reference_seconds)) = match (fold, reference) {
+        (Ok(f), Ok(r)) => (f, r),
+        (Err(SolverError::Cancelled), Err(e)) | (Ok(_), Err(e)) | (Err(e), _) => return Err(e),
+    };
+    let (method, bound_factor) = if finer {
+        (
+            "difference to the next finer mesh, |C_h - C_h/2|; the requested mesh's value \
+             takes 4/3 of it (a bound for any order >= 2)",
+            4.0 / 3.0,
+        )
+    } else {
+        (
+            "difference to the next coarser mesh, |C_h - C_2h| (upper bound)",
+            1.0,
+        )
     };
     let c_err = (fold.c_crit - reference.c_crit).abs();
     Ok(FoldWithError {
         c_err,
         fold_error: bound_factor * c_err,
         method: method.to_string(),
-        reference_seconds: t.elapsed().as_secs_f64(),
+        reference_seconds,
+        reference_is_finer: finer,
         fold,
         reference,
     })
 }
 
+/// A progress event of one solve of the pair, sent to the caller's thread.
+enum PairEvent {
+    Factorising { stage: usize },
+    Branch { stage: usize, point: BranchPoint },
+}
+
+/// The result of a scoped solve thread; a panic in it is re-raised on the caller's.
+fn join<T>(handle: std::thread::ScopedJoinHandle<'_, T>) -> T {
+    match handle.join() {
+        Ok(v) => v,
+        Err(panic) => std::panic::resume_unwind(panic),
+    }
+}
+
 /// Builds the mesh of `spec` (cheap) and checks it against the size limit and the budget.
-fn check_mesh(geometry: Geometry, spec: MeshSpec) -> Result<(), SolverError> {
+fn check_mesh(geometry: Geometry, spec: MeshSpec) -> Result<crate::budget::Resources, SolverError> {
     let mesh = crate::mesh::Mesh::new(geometry, spec, &crate::mesh::Grading::default())?;
-    crate::budget::check(&mesh).map(|_| ())
+    crate::budget::check(&mesh)
 }

@@ -21,11 +21,16 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// Tabulated aspect ratios: dense at small A, where C(A) falls like A^-2 and changes
-/// fastest, thinning out logarithmically towards the 2D limit (added separately).
+/// fastest, thinning out logarithmically towards the 2D limit (added separately) and on
+/// to A = 1000, the largest the solver accepts, so that the surrogate interpolates
+/// everywhere it is used (83 rows with the 2D limit).
 pub const TABLE_ASPECTS: &[f64] = &[
-    0.5, 0.55, 0.6, 0.65, 0.7, 0.75, 0.8, 0.9, 1.0, 1.1, 1.2, 1.35, 1.5, 1.65, 1.8, 2.0, 2.25, 2.5,
-    2.75, 3.0, 3.5, 4.0, 4.5, 5.0, 5.5, 6.0, 7.0, 8.0, 8.57, 10.0, 12.0, 14.0, 17.0, 20.0, 25.0,
-    30.0, 40.0, 50.0, 65.0, 80.0, 100.0, 130.0, 160.0, 200.0,
+    0.5, 0.55, 0.6, 0.65, 0.7, 0.75, 0.8, 0.85, 0.9, 0.95, 1.0, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 1.7,
+    1.8, 1.9, 2.0, 2.2, 2.4, 2.6, 2.8, 3.0, 3.2, 3.4, 3.6, 3.8, 4.0, 4.25, 4.5, 4.75, 5.0, 5.25,
+    5.5, 5.75, 6.0, 6.5, 7.0, 7.5, 8.0, 8.57, 9.0, 10.0, 11.0, 12.0, 13.0, 14.0, 15.0, 16.0, 17.0,
+    18.0, 20.0, 22.5, 25.0, 27.5, 30.0, 35.0, 40.0, 45.0, 50.0, 57.5, 65.0, 72.5, 80.0, 90.0,
+    100.0, 115.0, 130.0, 145.0, 160.0, 180.0, 200.0, 250.0, 300.0, 400.0, 500.0, 650.0, 800.0,
+    1000.0,
 ];
 
 /// Aspect ratios whose steady branches are written to `branches.csv` (plus the 2D limit).

@@ -17,13 +17,19 @@ use std::path::PathBuf;
 
 pub use crate::form::{FORM_ROWS, FieldId, Input, MAX_FIELD_CHARS};
 
-/// Largest A for which the TUI runs the full solver (profile, verify, time run): the
-/// surrogate table's last finite row (derived from it, not copied). Beyond it the solves
-/// take seconds and hundreds of MB (A = 1000 on the coarse mesh: 9.5 s, 190 MB), past the
-/// UI's memory budget; `softfuse verify` does them from the command line.
+/// Largest A for which the TUI runs the full solver (profile, verify, time run): 200, or
+/// the surrogate table's last finite row if that is smaller. Beyond it the fine mesh of a
+/// verification alone holds more than the UI's 100 MB (A = 1000: 115 MB peak, measured
+/// with `softfuse fold --aspect 1000 --mesh fine --no-error`; A = 200: 85 MB);
+/// `softfuse verify` does them from the command line.
 pub fn max_solve_aspect() -> f64 {
-    softfuse_design::surrogate::embedded().max_finite_aspect()
+    softfuse_design::surrogate::embedded()
+        .max_finite_aspect()
+        .min(UI_MAX_SOLVE_ASPECT)
 }
+
+/// See [`max_solve_aspect`].
+const UI_MAX_SOLVE_ASPECT: f64 = 200.0;
 
 fn too_long_for_the_ui(aspect: f64) -> Option<String> {
     let max = max_solve_aspect();

@@ -403,9 +403,11 @@ def fold(
     timing: bool = False,
 ) -> FoldResult:
     """The fold of the steady branch from the full solver (``softfuse fold``): the
-    critical constant ``c_crit = F_c/A`` with its error bar ``c_err`` (from the next finer
-    mesh; ``error=False`` skips it), for ``A = aspect`` (``"inf"``: the 2D boundary
-    layer)."""
+    critical constant ``c_crit = F_c/A`` with its error bar ``c_err``, for ``A = aspect``
+    (``"inf"``: the 2D boundary layer). With the error bar the value is the next finer
+    mesh's and ``c_err`` its difference to the requested mesh's (``error_mesh``,
+    ``error_mesh_c_crit``), as in the table; ``error=False`` skips the finer solve and
+    gives the requested mesh's value alone."""
     options = _options(locals(), "error")
     options["no_error"] = not error
     return FoldResult(_call(["fold"], options))

@@ -1,0 +1,91 @@
+//! The error bar's pair of folds (`convergence::fold_with_error_observed`): run at once on
+//! two threads, or one after the other when the budget cannot hold both, it gives the
+//! folds of the two meshes solved alone, bit for bit; the observer sees both solves'
+//! events on the caller's thread and can stop them.
+//!
+//! One test function: the budget is process-wide, and this binary sets it.
+
+// A test or benchmark that unwraps fails on the spot, which is what it should do.
+#![allow(clippy::unwrap_used)]
+
+use softfuse_solver::budget::{self, Budget, Resources};
+use softfuse_solver::convergence::{PairProgress, fold_with_error_observed};
+use softfuse_solver::{Geometry, Grading, Mesh, MeshSpec, Slab, SolverError, SteadyProblem};
+
+fn run(geometry: Geometry, spec: MeshSpec) -> (Vec<usize>, [f64; 2]) {
+    let mut stages = Vec::new();
+    let pair = fold_with_error_observed(
+        geometry,
+        Slab::INCOMPRESSIBLE,
+        spec,
+        |e: &PairProgress<'_>| {
+            if let PairProgress::Branch { stage, .. } = e {
+                stages.push(*stage);
+            }
+            true
+        },
+    )
+    .unwrap();
+    (stages, [pair.fold.c_crit, pair.reference.c_crit])
+}
+
+#[test]
+fn the_pair_is_the_two_folds_solved_alone_at_once_or_in_turn() {
+    let geometry = Geometry::axisymmetric(8.57).unwrap();
+    let (coarse, default) = (MeshSpec::coarse(), MeshSpec::default_mesh());
+    let alone = [
+        SteadyProblem::new(geometry, coarse)
+            .unwrap()
+            .fold()
+            .unwrap()
+            .c_crit,
+        SteadyProblem::new(geometry, default)
+            .unwrap()
+            .fold()
+            .unwrap()
+            .c_crit,
+    ];
+
+    // At once (the default budget holds both).
+    let (stages, together) = run(geometry, coarse);
+    assert_eq!(together, alone, "concurrent pair");
+    assert!(stages.contains(&1) && stages.contains(&2), "{stages:?}");
+
+    // Stopped at the first branch point: both solves end, the result says so.
+    let mut seen = 0;
+    let stopped = fold_with_error_observed(
+        geometry,
+        Slab::INCOMPRESSIBLE,
+        coarse,
+        |e: &PairProgress<'_>| {
+            if matches!(e, PairProgress::Branch { .. }) {
+                seen += 1;
+            }
+            seen == 0
+        },
+    );
+    assert!(
+        matches!(stopped, Err(SolverError::Cancelled)),
+        "{stopped:?}"
+    );
+    // Each solve sees the stop at its next branch point: at most one more point each.
+    assert!(seen <= 3, "{seen} branch points after the stop");
+
+    // A budget that holds either solve but not both: one after the other, same values.
+    let cost =
+        |spec| Resources::of_fold(&Mesh::new(geometry, spec, &Grading::default()).unwrap()).bytes;
+    let (a, b) = (cost(coarse), cost(default));
+    budget::set_budget(Budget {
+        bytes: 0.5 * (a.max(b) + a + b),
+        seconds: f64::INFINITY,
+    })
+    .unwrap();
+    let (stages, in_turn) = run(geometry, coarse);
+    assert_eq!(in_turn, alone, "sequential pair");
+    let first_of_two = stages.iter().position(|s| *s == 2).unwrap();
+    assert!(
+        stages[first_of_two..].iter().all(|s| *s == 2),
+        "in turn, every stage-1 point comes first: {stages:?}"
+    );
+    budget::set_budget(Budget::DEFAULT).unwrap();
+}
