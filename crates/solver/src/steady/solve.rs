@@ -287,7 +287,11 @@ impl SteadyProblem {
     }
 
     /// Chord iterations on `R(w, F) = 0, w[node] = -tau` with the fixed factorised
-    /// bordered Jacobian `lu`, from `(w, flux)`: the best iterate, converged or not.
+    /// bordered Jacobian `lu`, from `(w, flux)`, accelerated by Anderson mixing of the last
+    /// [`ANDERSON_DEPTH`] chord steps (Walker & Ni 2011: the step is the chord step less
+    /// its least-squares projection on the earlier steps' differences, which turns the
+    /// linear contraction of the chord iteration into a Krylov-like one): the best
+    /// iterate, converged or not.
     fn chord_iterations(
         &self,
         node: usize,
@@ -298,6 +302,7 @@ impl SteadyProblem {
     ) -> (Vec<f64>, f64) {
         let n = w.len();
         let mut best: Option<(Vec<f64>, f64, f64)> = None;
+        let mut mixing = AndersonMixing::new(ANDERSON_DEPTH);
         for _ in 0..MAX_CHORD_ITERATIONS {
             let Some((_, r)) = self.bordered_residual(&w, flux, node, tau) else {
                 break;
@@ -315,12 +320,19 @@ impl SteadyProblem {
                 break;
             }
             lu.solve_in_place(rhs.as_mut());
-            let delta: Vec<f64> = (0..n).map(|i| rhs[(i, 0)]).collect();
-            let Some((next, lambda)) = self.damped_update(&w, &delta) else {
+            let chord: Vec<f64> = (0..=n).map(|i| rhs[(i, 0)]).collect();
+            let mut x = w.clone();
+            x.push(flux);
+            let step = mixing.step(&x, &chord);
+            let Some((next, lambda)) = self.damped_update(&w, &step[..n]) else {
                 break;
             };
+            if lambda < 1.0 {
+                // A damped step leaves the mixing's secant pairs inconsistent: restart it.
+                mixing = AndersonMixing::new(ANDERSON_DEPTH);
+            }
             w = next;
-            flux += lambda * rhs[(n, 0)];
+            flux += lambda * step[n];
         }
         match best {
             Some((w, flux, _)) => (w, flux),
@@ -329,10 +341,152 @@ impl SteadyProblem {
     }
 }
 
+/// Earlier chord steps the Anderson mixing of [`SteadyProblem::chord_iterations`] uses.
+const ANDERSON_DEPTH: usize = 5;
+
+/// Anderson mixing (type II) of a fixed-point iteration `x -> x + f(x)`: the differences
+/// of the last iterates and of their steps `f`, and the mixed step from them.
+struct AndersonMixing {
+    depth: usize,
+    last: Option<(Vec<f64>, Vec<f64>)>,
+    dx: std::collections::VecDeque<Vec<f64>>,
+    df: std::collections::VecDeque<Vec<f64>>,
+}
+
+impl AndersonMixing {
+    fn new(depth: usize) -> Self {
+        Self {
+            depth,
+            last: None,
+            dx: Default::default(),
+            df: Default::default(),
+        }
+    }
+
+    /// The step from `x` whose plain step is `f`: `f - (dX + dF) gamma`, `gamma` the least
+    /// squares fit of `f` by the step differences `dF` (the plain step when there are none
+    /// or the fit is degenerate).
+    fn step(&mut self, x: &[f64], f: &[f64]) -> Vec<f64> {
+        if let Some((px, pf)) = self.last.take() {
+            self.dx
+                .push_back(x.iter().zip(&px).map(|(a, b)| a - b).collect());
+            self.df
+                .push_back(f.iter().zip(&pf).map(|(a, b)| a - b).collect());
+            if self.dx.len() > self.depth {
+                self.dx.pop_front();
+                self.df.pop_front();
+            }
+        }
+        self.last = Some((x.to_vec(), f.to_vec()));
+        let m = self.df.len();
+        if m == 0 {
+            return f.to_vec();
+        }
+        // Normal equations (dF^T dF) gamma = dF^T f, with a relative ridge.
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+        let mut g = vec![vec![0.0; m + 1]; m];
+        for i in 0..m {
+            for j in 0..m {
+                g[i][j] = dot(&self.df[i], &self.df[j]);
+            }
+            g[i][m] = dot(&self.df[i], f);
+        }
+        let ridge = 1e-14 * (0..m).map(|i| g[i][i]).fold(0.0, f64::max);
+        for (i, row) in g.iter_mut().enumerate() {
+            row[i] += ridge;
+        }
+        let Some(gamma) = solve_small(g) else {
+            return f.to_vec();
+        };
+        let mut step = f.to_vec();
+        for (k, gk) in gamma.iter().enumerate() {
+            for i in 0..step.len() {
+                step[i] -= gk * (self.dx[k][i] + self.df[k][i]);
+            }
+        }
+        if step.iter().all(|v| v.is_finite()) {
+            step
+        } else {
+            f.to_vec()
+        }
+    }
+}
+
+/// Gaussian elimination with partial pivoting of the augmented `m x (m + 1)` system;
+/// `None` when singular.
+fn solve_small(mut a: Vec<Vec<f64>>) -> Option<Vec<f64>> {
+    let m = a.len();
+    for c in 0..m {
+        let p = (c..m).max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))?;
+        if a[p][c].abs() == 0.0 || !a[p][c].is_finite() {
+            return None;
+        }
+        a.swap(c, p);
+        for r in c + 1..m {
+            let factor = a[r][c] / a[c][c];
+            for k in c..=m {
+                a[r][k] -= factor * a[c][k];
+            }
+        }
+    }
+    let mut x = vec![0.0; m];
+    for r in (0..m).rev() {
+        let s: f64 = (r + 1..m).map(|k| a[r][k] * x[k]).sum();
+        x[r] = (a[r][m] - s) / a[r][r];
+    }
+    x.iter().all(|v| v.is_finite()).then_some(x)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::mesh::{Geometry, MeshSpec};
+
+    /// On a linear fixed-point iteration `x -> x + P^-1 (b - A x)` of dimension 4 whose
+    /// plain form contracts slowly (rate about 0.9), Anderson mixing of depth 5 converges
+    /// like a Krylov method: after 8 steps within 1e-10 (the plain iteration within 1e-2).
+    #[test]
+    fn anderson_mixing_accelerates_a_slow_linear_iteration() {
+        let a = [
+            [4.0, 1.0, 0.0, 0.2],
+            [1.0, 3.0, 0.5, 0.0],
+            [0.0, 0.5, 2.0, 0.3],
+            [0.2, 0.0, 0.3, 1.0],
+        ];
+        let b = [1.0, -2.0, 0.5, 3.0];
+        // P = A / 0.1 approximately: the plain iteration contracts by about 0.9.
+        let step = |x: &[f64]| -> Vec<f64> {
+            (0..4)
+                .map(|i| {
+                    let ax: f64 = (0..4).map(|j| a[i][j] * x[j]).sum();
+                    0.1 * (b[i] - ax) / a[i][i]
+                })
+                .collect()
+        };
+        let exact = {
+            let mut g: Vec<Vec<f64>> = (0..4)
+                .map(|i| {
+                    let mut row = a[i].to_vec();
+                    row.push(b[i]);
+                    row
+                })
+                .collect();
+            solve_small(g).unwrap()
+        };
+        let error = |x: &[f64]| (0..4).fold(0.0f64, |m, i| m.max((x[i] - exact[i]).abs()));
+        let (mut plain, mut mixed) = (vec![0.0; 4], vec![0.0; 4]);
+        let mut mixing = AndersonMixing::new(5);
+        for _ in 0..8 {
+            let f = step(&plain);
+            plain.iter_mut().zip(&f).for_each(|(x, d)| *x += d);
+            let f = step(&mixed);
+            let d = mixing.step(&mixed, &f);
+            mixed.iter_mut().zip(&d).for_each(|(x, d)| *x += d);
+        }
+        assert!(error(&mixed) < 1e-10, "mixed {:e}", error(&mixed));
+        assert!(error(&plain) > 1e-2, "plain {:e}", error(&plain));
+        assert!(solve_small(vec![vec![0.0, 1.0], vec![0.0, 2.0]]).is_none());
+    }
 
     /// The `O(n^2)` product `K dh/dw` and the `O(n)` product `dh/dw v` are the dense
     /// products with the Jacobian, which is the central difference of the load, on a
