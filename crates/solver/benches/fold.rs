@@ -2,21 +2,23 @@
 //! fold`; divan prints the median, mean and extremes of each): building the problem
 //! (mesh, `L B L^T` factorisation of the slab, surface compliance), the continuation to the fold on a
 //! built problem, and the whole solve, for the 2D boundary layer, the paper's A = 8.57
-//! cell and the long cells A = 30 and 200 (about a minute in all). A = 1000 takes seconds
-//! per solve: `softfuse fold --aspect 1000 --no-error --timing` breaks one solve into its
-//! phases (as for any A).
+//! cell and the long cells A = 30, 200 and 1000; and the fold with its error bar
+//! (`convergence::fold_with_error`: the default and the fine mesh, at once on two
+//! threads), what `softfuse fold --aspect A` runs. About two minutes in all;
+//! `softfuse fold --aspect A --timing` breaks one solve into its phases.
 
 // A test or benchmark that unwraps fails on the spot, which is what it should do.
 #![allow(clippy::unwrap_used)]
 
 use divan::Bencher;
+use softfuse_solver::convergence::fold_with_error;
 use softfuse_solver::{Geometry, MeshSpec, SteadyProblem};
 
 fn main() {
     divan::main();
 }
 
-const CASES: [&str; 4] = ["inf", "8.57", "30", "200"];
+const CASES: [&str; 5] = ["inf", "8.57", "30", "200", "1000"];
 
 fn geometry(aspect: &str) -> Geometry {
     match aspect {
@@ -46,4 +48,12 @@ fn whole_fold(aspect: &str) -> f64 {
         .fold()
         .unwrap()
         .c_crit
+}
+
+/// The fold with its error bar: default and fine mesh, at once.
+#[divan::bench(args = CASES, sample_count = 7, sample_size = 1)]
+fn fold_with_error_bar(aspect: &str) -> f64 {
+    fold_with_error(geometry(aspect), MeshSpec::default_mesh())
+        .unwrap()
+        .c_err
 }

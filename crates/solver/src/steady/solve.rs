@@ -464,7 +464,7 @@ mod tests {
                 .collect()
         };
         let exact = {
-            let mut g: Vec<Vec<f64>> = (0..4)
+            let g: Vec<Vec<f64>> = (0..4)
                 .map(|i| {
                     let mut row = a[i].to_vec();
                     row.push(b[i]);
