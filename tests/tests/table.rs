@@ -169,7 +169,7 @@ fn the_factorisation_leaves_the_default_mesh_fold_unchanged() {
 fn the_time_to_choke_surrogate_matches_fresh_runs_between_its_rows() {
     use softfuse_solver::transient::{ChokeStudy, choke_time_with_error};
     let s = softfuse_surrogate::embedded_choke();
-    for (aspect, ratio) in [(6.5, 1.3), (22.0, 1.04)] {
+    for (aspect, ratio) in [(6.2, 1.3), (23.5, 1.04)] {
         assert!(
             s.rows()
                 .iter()
