@@ -21,8 +21,8 @@ pub const CHOKE_CSV: &str = include_str!("../../../data/choke_time.csv");
 /// Its metadata.
 pub const CHOKE_META: &str = include_str!("../../../data/choke_time.meta.json");
 
-/// The smallest overload served (above A = 2.25; from 1.02 up to it, where the interpolation
-/// stencil reaches rows below A = 2): the table's smallest.
+/// The smallest overload served: the table's smallest (where the interpolation stencil
+/// reaches small-A rows whose runs settle there, the smallest that chokes at all of them).
 /// Closer to the rating the time diverges like `K(A) (Q/Q_c - 1)^(-1/2)`.
 pub const MIN_FLUX_RATIO: f64 = 1.001;
 
