@@ -18,9 +18,11 @@ fn check(geometry: Geometry, first: MeshSpec) {
     let study = FoldStudy::run(geometry, first, 3, |_: &_| true).expect("three nested folds");
     let r = &study.c_crit;
     let a = geometry.aspect();
-    // The study's first two levels are the fold and its reference.
+    // The study's first two levels are the fold and its reference (which the pair starts
+    // near the first fold: the same fold to the solver's tolerances).
     assert_eq!(r.values[0], bar.fold.c_crit, "A = {a}");
-    assert_eq!(r.values[1], bar.reference.c_crit, "A = {a}");
+    let warm = (r.values[1] - bar.reference.c_crit).abs() / r.values[1];
+    assert!(warm < 1e-10, "A = {a}: reference {warm:e} from the study's");
     let (quoted, quoted_bar, other) = bar.quoted();
     assert_eq!(
         (quoted.c_crit, quoted_bar, other.c_crit),

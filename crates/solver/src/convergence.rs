@@ -17,7 +17,7 @@ use crate::error::SolverError;
 use crate::material::Slab;
 use crate::mesh::{Geometry, MeshSpec};
 use crate::observe::Observe;
-use crate::steady::{BranchPoint, FoldResult, MeshSummary, SteadyProblem};
+use crate::steady::{BranchPoint, FoldResult, MeshSummary, SteadyProblem, WarmStart};
 use serde::{Deserialize, Serialize};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc;
@@ -311,21 +311,34 @@ pub fn fold_with_error_observed(
         && own.bytes + reference_cost.bytes <= crate::budget::budget().bytes;
     let cancelled = AtomicBool::new(false);
     let (events, inbox) = mpsc::channel::<PairEvent>();
-    // One solve of the pair; a failure stops the other (at its next branch point).
-    let solve = |stage: usize, spec: MeshSpec, events: mpsc::Sender<PairEvent>| {
+    // One solve of the pair; a failure stops the other (at its next branch point). The
+    // first hands its fold to the second (`warm_out`), which, once factorised, waits for
+    // it (`warm_in`) and starts its continuation near it (incompressible slabs; a
+    // compressible branch near kappa* can fold twice close together).
+    let warm_starts = slab.is_incompressible();
+    let solve = |stage: usize,
+                 spec: MeshSpec,
+                 events: mpsc::Sender<PairEvent>,
+                 warm_out: Option<mpsc::Sender<WarmStart>>,
+                 warm_in: Option<mpsc::Receiver<WarmStart>>| {
         let t = std::time::Instant::now();
         if cancelled.load(Ordering::Relaxed) {
             return Err(SolverError::Cancelled);
         }
         let _ = events.send(PairEvent::Factorising { stage });
         let fold = SteadyProblem::compressible(geometry, slab, spec).and_then(|problem| {
-            problem.fold_observed(|point: &BranchPoint| {
+            let near = warm_in.and_then(|r| r.recv().ok());
+            let fold = problem.fold_observed_from(near.as_ref(), |point: &BranchPoint| {
                 let _ = events.send(PairEvent::Branch {
                     stage,
                     point: *point,
                 });
                 !cancelled.load(Ordering::Relaxed)
-            })
+            })?;
+            if let Some(out) = warm_out {
+                let _ = out.send(problem.warm_start(&fold));
+            }
+            Ok(fold)
         });
         if fold.is_err() {
             cancelled.store(true, Ordering::Relaxed);
@@ -351,18 +364,24 @@ pub fn fold_with_error_observed(
         }
     };
     let (fold, reference) = std::thread::scope(|scope| {
+        let (warm_out, warm_in) = if warm_starts {
+            let (tx, rx) = mpsc::channel();
+            (Some(tx), Some(rx))
+        } else {
+            (None, None)
+        };
         if together {
             let second = events.clone();
-            let first = scope.spawn(|| solve(1, spec, events));
-            let other = scope.spawn(|| solve(2, reference_spec, second));
+            let first = scope.spawn(|| solve(1, spec, events, warm_out, None));
+            let other = scope.spawn(|| solve(2, reference_spec, second, None, warm_in));
             relay(&inbox);
             (join(first), join(other))
         } else {
             let first = scope.spawn(|| {
-                let fold = solve(1, spec, events.clone());
+                let fold = solve(1, spec, events.clone(), warm_out, None);
                 // One after the other: the reference only once the first has succeeded.
                 let reference = match &fold {
-                    Ok(_) => solve(2, reference_spec, events),
+                    Ok(_) => solve(2, reference_spec, events, None, warm_in),
                     Err(_) => Err(SolverError::Cancelled),
                 };
                 (fold, reference)

@@ -1,7 +1,8 @@
 //! The error bar's pair of folds (`convergence::fold_with_error_observed`): run at once on
-//! two threads, or one after the other when the budget cannot hold both, it gives the
-//! folds of the two meshes solved alone, bit for bit; the observer sees both solves'
-//! events on the caller's thread and can stop them.
+//! two threads, or one after the other when the budget cannot hold both, it gives the same
+//! folds bit for bit, the requested mesh's that of the mesh solved alone and the
+//! reference's (warm-started at the first fold) that of its mesh solved alone to 1e-10; the
+//! observer sees both solves' events on the caller's thread and can stop them.
 //!
 //! One test function: the budget is process-wide, and this binary sets it.
 
@@ -48,7 +49,12 @@ fn the_pair_is_the_two_folds_solved_alone_at_once_or_in_turn() {
 
     // At once (the default budget holds both).
     let (stages, together) = run(geometry, coarse);
-    assert_eq!(together, alone, "concurrent pair");
+    assert_eq!(together[0], alone[0], "concurrent pair, requested mesh");
+    let warm_change = (together[1] - alone[1]).abs() / alone[1];
+    assert!(
+        warm_change < 1e-10,
+        "warm-started reference: {warm_change:e}"
+    );
     assert!(stages.contains(&1) && stages.contains(&2), "{stages:?}");
 
     // Stopped at the first branch point: both solves end, the result says so.
@@ -81,7 +87,7 @@ fn the_pair_is_the_two_folds_solved_alone_at_once_or_in_turn() {
     })
     .unwrap();
     let (stages, in_turn) = run(geometry, coarse);
-    assert_eq!(in_turn, alone, "sequential pair");
+    assert_eq!(in_turn, together, "sequential pair");
     let first_of_two = stages.iter().position(|s| *s == 2).unwrap();
     assert!(
         stages[first_of_two..].iter().all(|s| *s == 2),

@@ -72,6 +72,34 @@ impl<'a> Continuation<'a> {
         })
     }
 
+    /// A continuation that starts on the branch at bulge parameter `tau` of node `node`,
+    /// from the guess `(w, flux)` (e.g. another mesh's fold, interpolated): `None` when
+    /// the corrector does not converge there or the point is not on the rising part of
+    /// the branch (the caller then starts from `F = 0`).
+    pub(super) fn starting_at(
+        problem: &'a SteadyProblem,
+        node: usize,
+        tau: f64,
+        w: &[f64],
+        flux: f64,
+    ) -> Option<Self> {
+        let current = problem.solve_at_node(node, tau, w, flux).ok()?;
+        // On the rising side only (a NaN slope is not).
+        if current.tangent_f.is_nan() || current.tangent_f <= 0.0 {
+            return None;
+        }
+        let s = &problem.settings;
+        let points = vec![problem.describe(current.flux, &current.w)];
+        Some(Self {
+            problem,
+            current,
+            step: s.max_step.min(2.0 * s.initial_step),
+            pending_fold: None,
+            fold_found: false,
+            points,
+        })
+    }
+
     /// The current (last accepted) point.
     pub fn current(&self) -> BranchPoint {
         self.problem.describe(self.current.flux, &self.current.w)

@@ -384,10 +384,45 @@ impl SteadyProblem {
     /// [`SolverError::Cancelled`]).
     pub fn fold_observed(
         &self,
+        observer: impl Observe<BranchPoint>,
+    ) -> Result<FoldResult, SolverError> {
+        self.fold_observed_from(None, observer)
+    }
+
+    /// [`fold_observed`](Self::fold_observed), started near the fold of another mesh of
+    /// the same cell when `near` is given: the continuation begins at
+    /// [`WARM_START_FRACTION`] of that fold's bulge parameter, from its deflection
+    /// interpolated onto this mesh, instead of at `F = 0` (and from `F = 0` after all when
+    /// that start fails). The fold is this mesh's own either way (the corrector and the
+    /// fold search converge to their tolerances from any start on the rising branch);
+    /// only the branch points before the start are not traced.
+    pub fn fold_observed_from(
+        &self,
+        near: Option<&WarmStart>,
         mut observer: impl Observe<BranchPoint>,
     ) -> Result<FoldResult, SolverError> {
         let t = Instant::now();
-        let mut cont = self.continuation()?;
+        let warm = near.and_then(|near| {
+            let guess = near.interpolated(self.nodes());
+            let (node, w_min) =
+                guess
+                    .iter()
+                    .enumerate()
+                    .fold(
+                        (0, f64::INFINITY),
+                        |(bi, bv), (i, &x)| {
+                            if x < bv { (i, x) } else { (bi, bv) }
+                        },
+                    );
+            (w_min < 0.0).then_some(())?;
+            let tau = -WARM_START_FRACTION * w_min;
+            let scaled: Vec<f64> = guess.iter().map(|v| WARM_START_FRACTION * v).collect();
+            Continuation::starting_at(self, node, tau, &scaled, near.flux)
+        });
+        let mut cont = match warm {
+            Some(c) => c,
+            None => self.continuation()?,
+        };
         let fold = loop {
             let step = match cont.step() {
                 // The bulge parameter degenerates as the bulge slides into the rim corner;
@@ -419,6 +454,16 @@ impl SteadyProblem {
         let mut timing = self.timing;
         timing.continuation = t.elapsed().as_secs_f64();
         Ok(self.fold_result(&fold, cont.points.len(), timing))
+    }
+
+    /// What a warm start of another mesh's fold takes from this one's: its surface nodes,
+    /// deflection at the fold and critical flux.
+    pub fn warm_start(&self, fold: &FoldResult) -> WarmStart {
+        WarmStart {
+            nodes: self.nodes().to_vec(),
+            deflection: fold.deflection.clone(),
+            flux: fold.f_crit,
+        }
     }
 
     fn fold_result(
@@ -486,6 +531,41 @@ impl SteadyProblem {
         timing.continuation = t.elapsed().as_secs_f64();
         let fold = fold.map(|f| self.fold_result(&f, cont.points.len(), timing));
         Ok((cont.points, fold))
+    }
+}
+
+/// Fraction of another mesh's fold bulge parameter at which a warm-started continuation
+/// begins: below the fold on the rising side for a mesh pair (the default and fine
+/// meshes' fold bulges differ by 0.3 % at A = 8.57; a start past the fold falls back to
+/// `F = 0`), near enough to leave a few steps (4 branch points instead of 18, measured).
+pub const WARM_START_FRACTION: f64 = 0.9;
+
+/// Another mesh's fold, to start a continuation near it
+/// ([`SteadyProblem::fold_observed_from`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct WarmStart {
+    nodes: Vec<f64>,
+    deflection: Vec<f64>,
+    flux: f64,
+}
+
+impl WarmStart {
+    /// The deflection interpolated linearly at `nodes` (clamped at the ends).
+    fn interpolated(&self, nodes: &[f64]) -> Vec<f64> {
+        let (xs, ys) = (&self.nodes, &self.deflection);
+        nodes
+            .iter()
+            .map(|&x| {
+                let k = xs.partition_point(|&v| v < x).clamp(1, xs.len().max(2) - 1);
+                let (x0, x1) = (xs[k - 1], xs[k]);
+                let s = if x1 > x0 {
+                    ((x - x0) / (x1 - x0)).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+                ys[k - 1] + s * (ys[k] - ys[k - 1])
+            })
+            .collect()
     }
 }
 
