@@ -61,15 +61,21 @@ impl<'a> Continuation<'a> {
         let f0 = tau / -w_min;
         let guess: Vec<f64> = linear.iter().map(|v| f0 * v).collect();
         let current = problem.solve_at_node(node, tau, &guess, f0)?;
+        Ok(Self::from_point(problem, current))
+    }
+
+    /// The continuation whose first point is `current`.
+    fn from_point(problem: &'a SteadyProblem, current: Solved) -> Self {
+        let s = &problem.settings;
         let points = vec![problem.describe(current.flux, &current.w)];
-        Ok(Self {
+        Self {
             problem,
             current,
             step: s.max_step.min(2.0 * s.initial_step),
             pending_fold: None,
             fold_found: false,
             points,
-        })
+        }
     }
 
     /// A continuation that starts on the branch at bulge parameter `tau` of node `node`,
@@ -88,16 +94,7 @@ impl<'a> Continuation<'a> {
         if current.tangent_f.is_nan() || current.tangent_f <= 0.0 {
             return None;
         }
-        let s = &problem.settings;
-        let points = vec![problem.describe(current.flux, &current.w)];
-        Some(Self {
-            problem,
-            current,
-            step: s.max_step.min(2.0 * s.initial_step),
-            pending_fold: None,
-            fold_found: false,
-            points,
-        })
+        Some(Self::from_point(problem, current))
     }
 
     /// The current (last accepted) point.
