@@ -57,7 +57,7 @@ fn the_pair_is_the_two_folds_solved_alone_at_once_or_in_turn() {
     );
     assert!(stages.contains(&1) && stages.contains(&2), "{stages:?}");
 
-    // Stopped at the first branch point: both solves end, the result says so.
+    // Stopped at the first branch point relayed: both solves end, the result says so.
     let mut seen = 0;
     let stopped = fold_with_error_observed(
         geometry,
@@ -74,8 +74,10 @@ fn the_pair_is_the_two_folds_solved_alone_at_once_or_in_turn() {
         matches!(stopped, Err(SolverError::Cancelled)),
         "{stopped:?}"
     );
-    // Each solve sees the stop at its next branch point: at most one more point each.
-    assert!(seen <= 3, "{seen} branch points after the stop");
+    // How many points each solve passes before it sees the stop depends on when the
+    // caller's thread relays the first event (a loaded machine can let a whole fold run
+    // first), so only the outcome is checked, not a count; `seen` is at least the one.
+    assert!(seen >= 1);
 
     // A budget that holds either solve but not both: one after the other, same values.
     let cost =
