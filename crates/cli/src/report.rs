@@ -148,7 +148,7 @@ impl FoldReport {
                 Geometry::BoundaryLayer { far_field_length } => Some(far_field_length),
                 Geometry::Axisymmetric { .. } => None,
             },
-            c_err_method: pair.map(|(_, _, e)| quoted_method(e)),
+            c_err_method: pair.map(|(_, _, e)| e.method.as_str()),
             error_mesh: pair.map(|(_, other, _)| &other.mesh),
             error_mesh_c_crit: pair.map(|(_, other, _)| other.c_crit),
             timing: timing
@@ -222,9 +222,7 @@ impl FoldReport {
             let _ = writeln!(
                 s,
                 "  error estimate: {}; the {} mesh gives C = {:.9}",
-                quoted_method(e),
-                other.mesh.label,
-                other.c_crit
+                e.method, other.mesh.label, other.c_crit
             );
         }
         if timing {
@@ -249,17 +247,6 @@ impl FoldReport {
             }
         }
         s
-    }
-}
-
-/// How the quoted value's error bar was made, in words.
-fn quoted_method(e: &FoldWithError) -> &'static str {
-    if e.reference_is_finer {
-        "|C_h - C_h/2|, the difference between the requested mesh and the next finer one, \
-         whose value is quoted (an upper bound on its error for any order of at least 1)"
-    } else {
-        "|C_h - C_2h|, the difference to the next coarser mesh (the finer one is over the \
-         limits), an upper bound on the requested mesh's error once the order exceeds 1"
     }
 }
 

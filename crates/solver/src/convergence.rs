@@ -217,7 +217,7 @@ pub struct FoldWithError {
     /// (a bound for any convergence order of at least 2), `c_err` when it is the coarser.
     #[serde(default)]
     pub fold_error: f64,
-    /// How the estimate was made.
+    /// How the error bar of the quoted value ([`quoted`](Self::quoted)) was made, in words.
     pub method: String,
     /// Seconds spent on the reference solve (which may have run alongside the other).
     pub reference_seconds: f64,
@@ -395,15 +395,17 @@ pub fn fold_with_error_observed(
         (Ok(f), Ok(r)) => (f, r),
         (Err(SolverError::Cancelled), Err(e)) | (Ok(_), Err(e)) | (Err(e), _) => return Err(e),
     };
+    // The words say how the quoted value's bar (`quoted`) was made.
     let (method, bound_factor) = if finer {
         (
-            "difference to the next finer mesh, |C_h - C_h/2|; the requested mesh's value \
-             takes 4/3 of it (a bound for any order >= 2)",
+            "|C_h - C_h/2|, the difference between the requested mesh and the next finer one, \
+             whose value is quoted (an upper bound on its error for any order of at least 1)",
             4.0 / 3.0,
         )
     } else {
         (
-            "difference to the next coarser mesh, |C_h - C_2h| (upper bound)",
+            "|C_h - C_2h|, the difference to the next coarser mesh (the finer one is over the \
+             limits), an upper bound on the requested mesh's error once the order exceeds 1",
             1.0,
         )
     };
