@@ -78,18 +78,20 @@ impl<'a> Continuation<'a> {
         }
     }
 
-    /// A continuation that starts on the branch at bulge parameter `tau` of node `node`,
-    /// from the guess `(w, flux)` (e.g. another mesh's fold, interpolated): `None` when
-    /// the corrector does not converge there or the point is not on the rising part of
-    /// the branch (the caller then starts from `F = 0`).
-    pub(super) fn starting_at(
-        problem: &'a SteadyProblem,
-        node: usize,
-        tau: f64,
-        w: &[f64],
-        flux: f64,
-    ) -> Option<Self> {
-        let current = problem.solve_at_node(node, tau, w, flux).ok()?;
+    /// A continuation that starts near another mesh's fold `near`: at
+    /// [`WARM_START_FRACTION`] of its bulge parameter, at the deepest node of its
+    /// deflection interpolated onto this mesh, from that deflection scaled alike and its
+    /// flux. `None` when the corrector does not converge there or the point is not on the
+    /// rising part of the branch (the caller then starts from `F = 0`).
+    pub(super) fn near_fold(problem: &'a SteadyProblem, near: &WarmStart) -> Option<Self> {
+        let guess = near.interpolated(problem.nodes());
+        let (node, w_min) = argmin(&guess);
+        if w_min.is_nan() || w_min >= 0.0 {
+            return None;
+        }
+        let tau = -WARM_START_FRACTION * w_min;
+        let scaled: Vec<f64> = guess.iter().map(|v| WARM_START_FRACTION * v).collect();
+        let current = problem.solve_at_node(node, tau, &scaled, near.flux).ok()?;
         // On the rising side only (a NaN slope is not).
         if current.tangent_f.is_nan() || current.tangent_f <= 0.0 {
             return None;

@@ -402,23 +402,7 @@ impl SteadyProblem {
         mut observer: impl Observe<BranchPoint>,
     ) -> Result<FoldResult, SolverError> {
         let t = Instant::now();
-        let warm = near.and_then(|near| {
-            let guess = near.interpolated(self.nodes());
-            let (node, w_min) =
-                guess
-                    .iter()
-                    .enumerate()
-                    .fold(
-                        (0, f64::INFINITY),
-                        |(bi, bv), (i, &x)| {
-                            if x < bv { (i, x) } else { (bi, bv) }
-                        },
-                    );
-            (w_min < 0.0).then_some(())?;
-            let tau = -WARM_START_FRACTION * w_min;
-            let scaled: Vec<f64> = guess.iter().map(|v| WARM_START_FRACTION * v).collect();
-            Continuation::starting_at(self, node, tau, &scaled, near.flux)
-        });
+        let warm = near.and_then(|near| Continuation::near_fold(self, near));
         let mut cont = match warm {
             Some(c) => c,
             None => self.continuation()?,
@@ -546,12 +530,12 @@ pub const WARM_START_FRACTION: f64 = 0.9;
 pub struct WarmStart {
     nodes: Vec<f64>,
     deflection: Vec<f64>,
-    flux: f64,
+    pub(super) flux: f64,
 }
 
 impl WarmStart {
     /// The deflection interpolated linearly at `nodes` (clamped at the ends).
-    fn interpolated(&self, nodes: &[f64]) -> Vec<f64> {
+    pub(super) fn interpolated(&self, nodes: &[f64]) -> Vec<f64> {
         let (xs, ys) = (&self.nodes, &self.deflection);
         nodes
             .iter()
