@@ -60,8 +60,7 @@ pub fn verify(
     let t = Instant::now();
     let geometry = Geometry::axisymmetric(cut.aspect_ratio)?;
     let slab = Slab::compressible(cut.compressibility)?;
-    // The one error-bar rule (softfuse_solver::convergence::FoldWithError): verify quotes
-    // the reference (finer) mesh's value with |C_h - C_h/2|.
+    // The one error-bar rule (softfuse_solver::convergence::FoldWithError).
     let pair = fold_with_error_observed(geometry, slab, mesh, |p: &PairProgress<'_>| {
         observer.observe(&match *p {
             PairProgress::Factorising { stage } => VerifyProgress::Factorising { stage },

@@ -219,8 +219,6 @@ pub struct FoldWithError {
     pub fold_error: f64,
     /// How the error bar of the quoted value ([`quoted`](Self::quoted)) was made, in words.
     pub method: String,
-    /// Seconds spent on the reference solve (which may have run alongside the other).
-    pub reference_seconds: f64,
     /// Whether the reference is the finer mesh (else the coarser, the fallback).
     #[serde(default = "finer_by_default")]
     pub reference_is_finer: bool,
@@ -321,7 +319,6 @@ pub fn fold_with_error_observed(
                  events: mpsc::Sender<PairEvent>,
                  warm_out: Option<mpsc::Sender<WarmStart>>,
                  warm_in: Option<mpsc::Receiver<WarmStart>>| {
-        let t = std::time::Instant::now();
         if cancelled.load(Ordering::Relaxed) {
             return Err(SolverError::Cancelled);
         }
@@ -343,7 +340,7 @@ pub fn fold_with_error_observed(
         if fold.is_err() {
             cancelled.store(true, Ordering::Relaxed);
         }
-        Ok((fold?, t.elapsed().as_secs_f64()))
+        fold
     };
     // The caller's thread relays the events (and a cancellation) until both solves have
     // dropped their senders.
@@ -391,7 +388,7 @@ pub fn fold_with_error_observed(
         }
     });
     // The first failure that is not the other's stopping is the one to report.
-    let ((fold, _), (reference, reference_seconds)) = match (fold, reference) {
+    let (fold, reference) = match (fold, reference) {
         (Ok(f), Ok(r)) => (f, r),
         (Err(SolverError::Cancelled), Err(e)) | (Ok(_), Err(e)) | (Err(e), _) => return Err(e),
     };
@@ -414,7 +411,6 @@ pub fn fold_with_error_observed(
         c_err,
         fold_error: bound_factor * c_err,
         method: method.to_string(),
-        reference_seconds,
         reference_is_finer: finer,
         fold,
         reference,
