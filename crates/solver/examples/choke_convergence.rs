@@ -5,15 +5,18 @@
 //! `default fine`) and tolerance in `$TOLS` (default `1e-4 1e-5`), the times at which the
 //! minimum gap reaches 1e-2, 1e-3 and 1e-4, the linear extrapolation to zero gap, the
 //! steps and the wall time of the run (BDF order `$ORDER`, default 4), and how often the
-//! minimum gap rose in the last stage of closure.
+//! minimum gap rose in the last stage of closure. `$CORNER_OFFSET` and `$CORNER_LENGTH`
+//! override the rim-corner grading (`Grading::corner_offset`, `corner_length`), for the
+//! closure's dependence on the corner mesh.
 
 // An example unwraps: a failure should stop it on the spot.
 #![allow(clippy::unwrap_used)]
 
+use softfuse_solver::steady::SteadySettings;
 use softfuse_solver::transient::{
     Supply, TransientSettings, gap_crossing_time, simulate, zero_gap_time,
 };
-use softfuse_solver::{Geometry, MeshSpec, SteadyProblem};
+use softfuse_solver::{Geometry, Grading, MeshSpec, SteadyProblem};
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -28,7 +31,21 @@ fn main() {
     };
     let order = std::env::var("ORDER").map_or(4, |o| o.parse().unwrap());
     for mesh in list("MESHES", "default fine") {
-        let problem = SteadyProblem::new(geometry, MeshSpec::parse(&mesh).unwrap()).unwrap();
+        let mut grading = Grading::default();
+        if let Ok(v) = std::env::var("CORNER_OFFSET") {
+            grading.corner_offset = v.parse().unwrap();
+        }
+        if let Ok(v) = std::env::var("CORNER_LENGTH") {
+            grading.corner_length = v.parse().unwrap();
+        }
+        let problem = SteadyProblem::with_settings(
+            geometry,
+            MeshSpec::parse(&mesh).unwrap(),
+            &grading,
+            SteadySettings::default(),
+        )
+        .unwrap();
+        eprintln!("mesh {mesh}: {} surface nodes", problem.nodes().len());
         let fc = problem.fold().unwrap().f_crit;
         for ratio in &args[1..] {
             let ratio: f64 = ratio.parse().unwrap();

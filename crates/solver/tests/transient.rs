@@ -355,3 +355,40 @@ fn gap_crossings_interpolate_between_samples() {
     assert_eq!(zero_gap_time(&samples), Some(4.0));
     assert_eq!(zero_gap_time(&samples[..1]), None);
 }
+
+/// The default tolerance's choke time is within 2e-4 of the time-converged one on its
+/// mesh (tolerance 1e-7), near the rating and well above it, and the early spreading is
+/// not step-ratio limited: the BDF4 of the log-time `ln(t + t_0)` takes its geometric
+/// steps as constant ones (BDF4 in `t` itself may grow its step by at most 1.2 per step,
+/// 13 steps a decade: 90 steps from the first step, 1e-10, to 1e-3, where a loose
+/// tolerance would allow fewer).
+#[test]
+fn a_default_run_is_converged_in_time_and_takes_few_early_steps() {
+    let p = cell(8.57, MeshSpec::coarse());
+    let fc = p.fold().unwrap().f_crit;
+    let tight = TransientSettings {
+        tolerance: 1e-7,
+        ..Default::default()
+    };
+    for ratio in [1.02, 1.2, 3.0] {
+        let run = simulate(&p, Supply::Flux(ratio * fc), TransientSettings::default()).unwrap();
+        let converged = simulate(&p, Supply::Flux(ratio * fc), tight).unwrap();
+        let (Outcome::Choked { time: t, .. }, Outcome::Choked { time: t_ref, .. }) =
+            (run.outcome, converged.outcome)
+        else {
+            panic!("{:?} {:?}", run.outcome, converged.outcome)
+        };
+        assert!(
+            (t / t_ref - 1.0).abs() <= 2e-4,
+            "Q/Q_c = {ratio}: {t} at the default tolerance, {t_ref} converged"
+        );
+    }
+    // Where the step ratio, not the accuracy, would limit the early steps: tolerance 1e-3.
+    let loose = TransientSettings {
+        tolerance: 1e-3,
+        ..Default::default()
+    };
+    let run = simulate(&p, Supply::Flux(1.2 * fc), loose).unwrap();
+    let early = run.samples.iter().filter(|s| s.time <= 1e-3).count();
+    assert!(early < 60, "{early} steps to t = 1e-3");
+}

@@ -16,8 +16,10 @@
 //! `w - K f(w, dw/dt) = 0` by Newton with the analytic Jacobian, built in O(n^2) from the
 //! structure of `K` and reused across iterations and steps while it still contracts;
 //! `dw/dt` is the variable-step BDF formula of order `order` (default 4; the first steps
-//! use the orders their history allows), the step size is chosen from Milne's
-//! predictor-corrector estimate of the local error, and Newton failures quarter it.
+//! use the orders their history allows) written in log-time `ln(t + t_0)` (`t_0` the
+//! first step: the early spreading is self-similar, and its geometric steps are then
+//! constant steps), the step size is chosen from Milne's predictor-corrector estimate of
+//! the local error, and Newton failures quarter it.
 //!
 //! A run stops at a steady state (a small rate of change and a steady residual below
 //! [`STEADY_RESIDUAL`]), at choking
@@ -92,7 +94,8 @@ pub struct TransientSettings {
     /// A step that fails below this size ends the run with an error.
     pub min_step: f64,
     pub max_step: f64,
-    /// Local error per step, relative to `min(max|w|, min gap)`.
+    /// Local error per step, relative to `min(max|w|, min gap)` (default
+    /// [`DEFAULT_TOLERANCE`]).
     pub tolerance: f64,
     /// Order of the variable-step BDF formula (1 to [`MAX_ORDER`]); the first steps use
     /// the orders their history allows.
@@ -122,6 +125,13 @@ pub const BOUNDARY_LAYER_RAMP: f64 = 1.0;
 /// Highest BDF order offered (BDF5 and above lose too much of their stability region).
 pub const MAX_ORDER: usize = 4;
 
+/// The default local tolerance of a run: its time-step error in the time to choke is at
+/// most 1.4e-4 relative from 1.02 to 5 Q_c (measured against tolerance 1e-7 on the
+/// default mesh at A = 8.57: 1.5e-5 to 1.0e-4; in 2D: 2.3e-5 to 1.4e-4; README, issue 13).
+/// 1e-3 took 40 % of the steps and was 0.9 to 2.6e-3 low near the rating; 5e-5 is up to
+/// 1.6e-4 low.
+pub const DEFAULT_TOLERANCE: f64 = 3e-5;
+
 /// The default BDF order (issue 13's convergence study chose it).
 pub const DEFAULT_ORDER: usize = 4;
 
@@ -141,7 +151,7 @@ impl Default for TransientSettings {
             first_step: 1e-10,
             min_step: 1e-16,
             max_step: 1e4,
-            tolerance: 1e-3,
+            tolerance: DEFAULT_TOLERANCE,
             order: DEFAULT_ORDER,
             end_time: 1e6,
             steady_rate: 1e-9,
@@ -498,9 +508,10 @@ impl<'a> Transient<'a> {
                     let (err, grow, wmax) = self.local_error(&solved, &predicted, h);
                     if err > 1.0 && h > s.min_step {
                         self.rejected += 1;
-                        self.step_size = h * grow;
+                        self.step_size = self.scaled_step(h, grow, false);
                         continue;
                     }
+                    let next_step = self.scaled_step(h, grow, true);
                     let (sample, inner_flux) = self.sample(&solved, h);
                     let previous_gap = self.last.min_gap;
                     let previous_time = self.time;
@@ -510,7 +521,7 @@ impl<'a> Transient<'a> {
                     self.flux = solved.flux;
                     self.time += h;
                     self.steps += 1;
-                    self.step_size = h * grow;
+                    self.step_size = next_step;
                     self.last = sample;
                     self.last_inner_flux = inner_flux;
                     if sample.min_gap <= s.choke_gap {

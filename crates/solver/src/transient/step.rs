@@ -10,13 +10,25 @@ impl Transient<'_> {
         self.settings.order.min(self.past.len()).max(1)
     }
 
-    /// The times of the states behind a step to `t_n + h`: `t_n + h`, `t_n`, then the
-    /// earlier ones (as many as `count` in all).
+    /// The log-times `x = ln(t + t_0)` of the states behind a step to `t_n + h`:
+    /// `t_n + h`, `t_n`, then the earlier ones (as many as `count` in all). The BDF
+    /// polynomials are polynomials in `x` (see [`log_time`]).
+    /// The first step (no history: backward Euler from the undeformed state) is in `t`
+    /// itself, so that its rate is `(w_1 - w_0)/h` and the volume bookkeeping of the
+    /// samples (trapezoids in time) holds from the start.
     fn nodes(&self, h: f64, count: usize) -> Vec<f64> {
-        let mut x = vec![self.time + h, self.time];
-        x.extend(self.past.iter().map(|(t, _)| *t));
-        x.truncate(count);
-        x
+        let t0 = self.settings.first_step;
+        let x = |t: f64| {
+            if self.past.is_empty() {
+                t
+            } else {
+                log_time(t, t0)
+            }
+        };
+        let mut nodes = vec![x(self.time + h), x(self.time)];
+        nodes.extend(self.past.iter().map(|(t, _)| x(*t)));
+        nodes.truncate(count);
+        nodes
     }
 
     /// The state at node `j` of [`Self::nodes`] (`j >= 1`).
@@ -25,11 +37,20 @@ impl Transient<'_> {
     }
 
     /// `dw/dt = alpha w + beta` for a step of size `h`: the derivative at `t_n + h` of the
-    /// polynomial through the new state and the last `k` (variable-step BDF-k).
+    /// polynomial in log-time through the new state and the last `k` (variable-step BDF-k
+    /// in `x = ln(t + t_0)`), divided by `dt/dx = t + t_0`.
     pub(super) fn bdf(&self, h: f64) -> (f64, Vec<f64>) {
         let k = self.step_order();
         let x = self.nodes(h, k + 1);
-        let weights = derivative_weights(&x);
+        let per_time = if self.past.is_empty() {
+            1.0
+        } else {
+            1.0 / (self.time + h + self.settings.first_step)
+        };
+        let weights: Vec<f64> = derivative_weights(&x)
+            .into_iter()
+            .map(|c| c * per_time)
+            .collect();
         let mut beta = vec![0.0; self.w.len()];
         for (j, wj) in weights.iter().enumerate().skip(1) {
             for (b, v) in beta.iter_mut().zip(self.state(j)) {
@@ -37,6 +58,15 @@ impl Transient<'_> {
             }
         }
         (weights[0], beta)
+    }
+
+    /// The step that follows a step of size `h` from `t_n` (accepted, to `t_n + h`, or
+    /// rejected, from `t_n` again) when the step in log-time is scaled by `factor`.
+    pub(super) fn scaled_step(&self, h: f64, factor: f64, accepted: bool) -> f64 {
+        let t0 = self.settings.first_step;
+        let dx = log_time(self.time + h, t0) - log_time(self.time, t0);
+        let from = if accepted { self.time + h } else { self.time } + t0;
+        from * (factor * dx).exp_m1()
     }
 
     /// Extrapolated guess for the next state: the polynomial through the current state
@@ -367,17 +397,16 @@ impl Transient<'_> {
         for e in (0..n_el).rev() {
             c_beyond[e] += c_beyond[e + 1];
         }
-        // Row by row (rows of K are the columns of its transpose, contiguous), into
-        // row-major buffers.
-        let mut per_alpha_rows = vec![0.0; n * n]; // K Phi^T C Phi
-        let mut rest_rows = vec![0.0; n * n]; // K Phi^T D
+        // Row by row (rows of K are the columns of its transpose, contiguous), each row of
+        // the Jacobian written as a column of its transpose (contiguous too): the LU is of
+        // `J^T` and solves with its transpose.
+        let mut per_alpha = Mat::<f64>::zeros(m, m); // (K Phi^T C Phi)^T
+        let mut base = Mat::<f64>::identity(m, m); // (I - K Phi^T D)^T
         let mut before = vec![0.0; n + 1]; // before[l] = sum_{l' < l} K_il' m_l'
         let mut after = vec![0.0; n + 1]; // after[l] = sum_{l' >= l} K_il' m_l' c_beyond(l')
         let mut cross = vec![0.0; n_el + 2]; // cross[e] = sum_{e' >= e, a} K_i,2e'+a c_l[e'][a]
         for i in 0..n {
             let k_row = self.compliance_rows.col_as_slice(i);
-            let alpha_row = &mut per_alpha_rows[i * n..(i + 1) * n];
-            let rest_row = &mut rest_rows[i * n..(i + 1) * n];
             for l in 0..n {
                 before[l + 1] = before[l] + k_row[l] * moment[l];
             }
@@ -387,6 +416,7 @@ impl Transient<'_> {
             for e in (0..n_el).rev() {
                 cross[e] = cross[e + 1] + (0..3).map(|a| k_row[2 * e + a] * c_l[e][a]).sum::<f64>();
             }
+            let alpha_row = &mut per_alpha.col_as_slice_mut(i)[..n];
             for (j, out) in alpha_row.iter_mut().enumerate() {
                 // Whole moments on both sides, and a partial moment at j's elements
                 // against the whole moments of the nodes before them.
@@ -397,37 +427,38 @@ impl Transient<'_> {
                 let k_local = [k_row[2 * e], k_row[2 * e + 1], k_row[2 * e + 2]];
                 for a in 0..3 {
                     let mut local = c_l[e][a] * before[2 * e];
-                    let mut rest = dc_b[e][a] * before[2 * e];
                     for b in 0..3 {
                         local += k_local[b] * c_ll[e][b][a];
-                        rest += k_local[b] * l_dc_b[e][b][a];
                     }
                     alpha_row[2 * e + a] += local;
-                    rest_row[2 * e + a] += rest;
                 }
             }
-        }
-        let mut per_alpha = Mat::<f64>::zeros(m, m);
-        let mut base = Mat::<f64>::identity(m, m); // I - K Phi^T D
-        for j in 0..n {
-            for i in 0..n {
-                per_alpha[(i, j)] = per_alpha_rows[i * n + j];
-                base[(i, j)] -= rest_rows[i * n + j];
+            let rest_row = &mut base.col_as_slice_mut(i)[..n];
+            for e in 0..n_el {
+                let k_local = [k_row[2 * e], k_row[2 * e + 1], k_row[2 * e + 2]];
+                for a in 0..3 {
+                    let mut rest = dc_b[e][a] * before[2 * e];
+                    for b in 0..3 {
+                        rest += k_local[b] * l_dc_b[e][b][a];
+                    }
+                    rest_row[2 * e + a] -= rest;
+                }
             }
         }
         if pressure_mode {
             // The flux joins the unknowns: column dR/dF = -K Phi^T c - w_ff; the drop row
-            // dR_F/dw_j = sum_p (dc_p phi_j(s_p) - alpha c_p Phi_j(s_p)); dR_F/dF = sum c.
+            // dR_F/dw_j = sum_p (dc_p phi_j(s_p) - alpha c_p Phi_j(s_p)); dR_F/dF = sum c
+            // (transposed, as the rest).
             let mut phic = vec![0.0; n];
             self.add_cumulative_transpose_times(c, &mut phic);
             let kc = k * faer::ColRef::from_slice(&phic);
             for i in 0..n {
-                base[(i, n)] = -kc[i] - self.far_field[i];
-                per_alpha[(n, i)] = -phic[i];
+                base[(n, i)] = -kc[i] - self.far_field[i];
+                per_alpha[(i, n)] = -phic[i];
             }
             for e in 0..n_el {
                 for a in 0..3 {
-                    base[(n, 2 * e + a)] += dc_b[e][a];
+                    base[(2 * e + a, n)] += dc_b[e][a];
                 }
             }
             base[(n, n)] = c.iter().sum();
@@ -441,6 +472,16 @@ impl Transient<'_> {
             fresh: true,
         }
     }
+}
+
+/// The log-time `x = ln(t + t_0)` in which the BDF formulas are written (`t_0` the first
+/// step). The early spreading is self-similar (`w ~ t^(1/3)` profiles), smooth in `ln t`:
+/// steps of a constant ratio in `t` are constant in `x`, so the step-ratio limits of
+/// variable-step BDF3/4 ([`MAX_GROWTH`](super::control)) no longer cap the growth of the
+/// step over the ten decades from the first step; where the step is short beside `t`
+/// (the passage past the fold, the closure), `x` is `t` rescaled.
+pub(super) fn log_time(t: f64, t0: f64) -> f64 {
+    (t + t0).ln()
 }
 
 /// Weights `c_j` with `p'(x_0) = sum_j c_j p(x_j)` for the polynomial through the nodes.
@@ -468,8 +509,10 @@ const SLOW_CONTRACTION: f64 = 0.8;
 const MOST_REUSED_ITERATIONS: f64 = 6.0;
 
 /// Newton stops at this fraction of the step's local error tolerance (or at
-/// `newton_tolerance`, whichever is looser).
-const NEWTON_SHARE: f64 = 3e-2;
+/// `newton_tolerance`, whichever is looser). Measured at A = 8.57, tolerance 5e-5: from
+/// 3e-2 to 1e-1 the Newton iterations fell by 13 % and the choke times moved by at most
+/// 1e-6 relative (1.02 to 5 Q_c); at 3e-1 they moved by up to 2.4e-5.
+const NEWTON_SHARE: f64 = 1e-1;
 
 /// The Jacobian is refactorised when the BDF coefficient `alpha` moved by more than this
 /// fraction since its last factorisation (the iteration then still contracts by about this).
@@ -483,6 +526,7 @@ const NEAR_STEADY: f64 = 1e3;
 /// kept as `J0 + alpha J1` so a new step size (a new BDF coefficient `alpha`) costs one
 /// dense factorisation, not a rebuild; rebuilt when Newton contracts slowly with it.
 pub(super) struct StepJacobian {
+    /// `J0^T` and `J1^T` (each row of `J` is built as a contiguous column).
     base: Mat<f64>,
     per_alpha: Mat<f64>,
     /// The `alpha` of the current factorisation.
@@ -502,8 +546,9 @@ impl StepJacobian {
         self.alpha = alpha;
     }
 
+    /// `J x = rhs`, from the LU of `J^T`.
     fn solve(&self, rhs: &Mat<f64>) -> Mat<f64> {
-        self.lu.solve(rhs)
+        self.lu.solve_transpose(rhs)
     }
 }
 
@@ -535,7 +580,7 @@ mod tests {
         t.point_values(&w, &rate, 5.0, &mut c, &mut dc, &mut q)
             .unwrap();
         let jac = t.build_jacobian(alpha, &c, &dc);
-        let structured = &jac.base + alpha * &jac.per_alpha;
+        let structured = (&jac.base + alpha * &jac.per_alpha).transpose().to_owned();
         let phi = &t.quad.cumulative;
         let mut scaled = Mat::<f64>::zeros(np, n);
         for p in 0..np {
