@@ -39,7 +39,6 @@ use crate::material::Slab;
 use crate::mesh::Geometry;
 use crate::observe::Observe;
 use crate::steady::SteadyProblem;
-use faer::linalg::solvers::Solve;
 use faer::{Mat, MatRef};
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
@@ -126,8 +125,8 @@ pub const BOUNDARY_LAYER_RAMP: f64 = 1.0;
 pub const MAX_ORDER: usize = 4;
 
 /// The default local tolerance of a run: its time-step error in the time to choke is at
-/// most 1.4e-4 relative from 1.02 to 5 Q_c (measured against tolerance 1e-7 on the
-/// default mesh at A = 8.57: 1.5e-5 to 1.0e-4; in 2D: 2.3e-5 to 1.4e-4; README, issue 13).
+/// most 1.2e-4 relative from 1.02 to 5 Q_c (measured against tolerance 1e-7 on the
+/// default mesh at A = 8.57: 1.3e-5 to 1.0e-4; in 2D: 2.2e-5 to 1.2e-4; README, issue 13).
 /// 1e-3 took 40 % of the steps and was 0.9 to 2.6e-3 low near the rating; 5e-5 is up to
 /// 1.6e-4 low.
 pub const DEFAULT_TOLERANCE: f64 = 3e-5;

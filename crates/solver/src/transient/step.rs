@@ -463,7 +463,7 @@ impl Transient<'_> {
             }
             base[(n, n)] = c.iter().sum();
         }
-        let lu = (&base + alpha * &per_alpha).partial_piv_lu();
+        let lu = SequentialLu::new(&base + alpha * &per_alpha);
         StepJacobian {
             base,
             per_alpha,
@@ -515,8 +515,12 @@ const MOST_REUSED_ITERATIONS: f64 = 6.0;
 const NEWTON_SHARE: f64 = 1e-1;
 
 /// The Jacobian is refactorised when the BDF coefficient `alpha` moved by more than this
-/// fraction since its last factorisation (the iteration then still contracts by about this).
-const ALPHA_DRIFT: f64 = 0.2;
+/// fraction since its last factorisation (the iteration then still contracts by about
+/// this). Measured at A = 8.57, 1.02 to 2 Q_c, tolerance 3e-5: from 0.2 to 0.5 the
+/// factorisations fell from about 300 to 185 a run and the run time by 10 %, the Newton
+/// iterations rose 5 %; the choke times moved by at most 5e-5 relative, inside the
+/// tolerance's time-step error; at 1.0 the extra iterations cost more than the saving.
+const ALPHA_DRIFT: f64 = 0.5;
 
 /// How close to the steady-rate criterion (as a multiple of it) the last rate of change
 /// must be for the Newton target to tighten to the steady rate over the step.
@@ -531,7 +535,7 @@ pub(super) struct StepJacobian {
     per_alpha: Mat<f64>,
     /// The `alpha` of the current factorisation.
     alpha: f64,
-    lu: faer::linalg::solvers::PartialPivLu<f64>,
+    lu: SequentialLu,
     /// Built during the current step's Newton iteration.
     fresh: bool,
 }
@@ -542,14 +546,74 @@ impl StepJacobian {
     }
 
     fn factorise(&mut self, alpha: f64) {
-        self.lu = (&self.base + alpha * &self.per_alpha).partial_piv_lu();
+        self.lu = SequentialLu::new(&self.base + alpha * &self.per_alpha);
         self.alpha = alpha;
     }
 
     /// `J x = rhs`, from the LU of `J^T`.
     fn solve(&self, rhs: &Mat<f64>) -> Mat<f64> {
-        self.lu.solve_transpose(rhs)
+        let mut x = rhs.clone();
+        self.lu.solve_transpose_in_place(&mut x);
+        x
     }
+}
+
+/// The dense LU with partial pivoting of a step Jacobian (a hundred to a few hundred
+/// unknowns), factorised and solved on the calling thread: faer's `PartialPivLu` takes the
+/// global parallelism, whose fork-join costs more than it saves at this size (and the
+/// runs of a characteristic are parallel already), and copies its two factors out of the
+/// one in-place matrix.
+pub(super) struct SequentialLu {
+    lu: Mat<f64>,
+    forward: Vec<usize>,
+    inverse: Vec<usize>,
+}
+
+impl SequentialLu {
+    fn new(mut a: Mat<f64>) -> Self {
+        use faer::dyn_stack::{MemBuffer, MemStack};
+        use faer::linalg::lu::partial_pivoting::factor;
+        let n = a.nrows();
+        let (mut forward, mut inverse) = (vec![0usize; n], vec![0usize; n]);
+        let scratch = factor::lu_in_place_scratch::<usize, f64>(n, n, faer::Par::Seq, default());
+        factor::lu_in_place(
+            a.as_mut(),
+            &mut forward,
+            &mut inverse,
+            faer::Par::Seq,
+            MemStack::new(&mut MemBuffer::new(scratch)),
+            default(),
+        );
+        Self {
+            lu: a,
+            forward,
+            inverse,
+        }
+    }
+
+    /// `A^T x = rhs` in place (`A` the factorised matrix).
+    fn solve_transpose_in_place(&self, rhs: &mut Mat<f64>) {
+        use faer::dyn_stack::{MemBuffer, MemStack};
+        use faer::linalg::lu::partial_pivoting::solve;
+        let n = self.lu.nrows();
+        let perm = faer::perm::PermRef::new_checked(&self.forward, &self.inverse, n);
+        let scratch =
+            solve::solve_transpose_in_place_scratch::<usize, f64>(n, rhs.ncols(), faer::Par::Seq);
+        // The unit lower factor and the upper one share the in-place matrix; each
+        // triangular solve reads only its own triangle.
+        solve::solve_transpose_in_place(
+            self.lu.as_ref(),
+            self.lu.as_ref(),
+            perm,
+            rhs.as_mut(),
+            faer::Par::Seq,
+            MemStack::new(&mut MemBuffer::new(scratch)),
+        );
+    }
+}
+
+fn default<T: Default>() -> T {
+    T::default()
 }
 
 #[cfg(test)]
@@ -598,5 +662,13 @@ mod tests {
         let scale = dense.norm_max();
         let diff = (&structured - &dense).norm_max();
         assert!(diff <= 1e-9 * scale, "{diff:e} of {scale:e}");
+        // And its solve (the sequential LU of the transpose) inverts the dense matrix.
+        let rhs = Mat::<f64>::from_fn(n, 2, |i, j| ((i * (j + 3)) as f64).sin());
+        let x = jac.solve(&rhs);
+        let residual = (&dense * &x - &rhs).norm_max();
+        assert!(
+            residual <= 1e-10 * rhs.norm_max() * scale * x.norm_max().max(1.0),
+            "{residual:e}"
+        );
     }
 }
