@@ -24,7 +24,7 @@ fn cell(mesh: MeshSpec) -> (SteadyProblem, f64) {
     (problem, fc)
 }
 
-/// `Q/Q_c`: 0.7 runs to a steady state, 1.05 and 1.2 to choking (default tolerance 1e-3).
+/// `Q/Q_c`: 0.7 runs to a steady state, 1.05 and 1.2 to choking (default tolerance 3e-5).
 #[divan::bench(args = [0.7, 1.05, 1.2], sample_count = 7, sample_size = 1)]
 fn run_at_flux_ratio(bencher: Bencher, ratio: f64) {
     let (problem, fc) = cell(MeshSpec::default_mesh());

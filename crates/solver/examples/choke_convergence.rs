@@ -5,9 +5,9 @@
 //! `default fine`) and tolerance in `$TOLS` (default `1e-4 1e-5`), the times at which the
 //! minimum gap reaches 1e-2, 1e-3 and 1e-4, the linear extrapolation to zero gap, the
 //! steps and the wall time of the run (BDF order `$ORDER`, default 4), and how often the
-//! minimum gap rose in the last stage of closure. `$CORNER_OFFSET` and `$CORNER_LENGTH`
-//! override the rim-corner grading (`Grading::corner_offset`, `corner_length`), for the
-//! closure's dependence on the corner mesh.
+//! minimum gap rose in the last stage of closure. `$CORNER_OFFSET`, `$CORNER_LENGTH` and
+//! `$SURFACE_OFFSET` override the rim-corner and surface grading (`Grading::corner_offset`,
+//! `corner_length`, `surface_offset`), for the closure's dependence on the mesh there.
 
 // An example unwraps: a failure should stop it on the spot.
 #![allow(clippy::unwrap_used)]
@@ -37,6 +37,9 @@ fn main() {
         }
         if let Ok(v) = std::env::var("CORNER_LENGTH") {
             grading.corner_length = v.parse().unwrap();
+        }
+        if let Ok(v) = std::env::var("SURFACE_OFFSET") {
+            grading.surface_offset = v.parse().unwrap();
         }
         let problem = SteadyProblem::with_settings(
             geometry,
