@@ -240,6 +240,8 @@ fn simulate_reports_steady_state_below_and_choke_above_the_fold() {
     ]);
     let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
     assert_eq!(v["outcome"]["kind"], "steady");
+    // Only a choke has a closure to diagnose.
+    assert!(v["closure"].is_null(), "{}", v["closure"]);
     let samples = v["samples"].as_array().unwrap();
     assert!(samples.len() > 50);
     for key in ["t", "w0", "min_gap", "r_f", "outflux"] {
@@ -257,6 +259,11 @@ fn simulate_reports_steady_state_below_and_choke_above_the_fold() {
     let text = stdout(&o);
     assert!(
         text.contains("CHOKED") && text.contains("t_choke ="),
+        "{text}"
+    );
+    // The under-resolved neck is said, with its rises (README, issue 13).
+    assert!(
+        text.contains("note: the closure is under-resolved by the mesh"),
         "{text}"
     );
     let o = softfuse(&[

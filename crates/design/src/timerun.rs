@@ -8,8 +8,8 @@ use crate::calc::{Cutoff, Design, cutoff};
 use crate::error::DesignError;
 use serde::Serialize;
 use softfuse_solver::transient::{
-    MAX_FLUX_RATIO, MAX_PRESSURE_DROP, Outcome, Sample, Supply, Transient, TransientSettings,
-    choke_time_observed, steady_above_the_fold,
+    ClosureResolution, MAX_FLUX_RATIO, MAX_PRESSURE_DROP, Outcome, Sample, Supply, Transient,
+    TransientSettings, choke_time_observed, steady_above_the_fold,
 };
 use softfuse_solver::{Geometry, MeshSpec, Observe, Slab, SteadyProblem};
 use softfuse_surrogate::Surrogate;
@@ -103,6 +103,9 @@ pub struct TimeRun {
     /// A "steady" end above the fold of an incompressible slab: the run stopped moving in
     /// the slow passage past the fold, it did not settle.
     pub inconclusive: bool,
+    /// How the last stage of a choke showed on the mesh (choked runs only): rises of the
+    /// minimum gap say the neck was narrower than the elements.
+    pub closure: Option<ClosureResolution>,
     /// `t* = 12 mu d^3/(G b^3)` (s).
     pub time_scale: f64,
     pub mesh: String,
@@ -283,6 +286,8 @@ pub fn time_run(
         inlet_radius_used: run.inlet_radius.map(|r| r * scales.depth),
         outcome: scales.outcome(run.outcome),
         inconclusive,
+        closure: matches!(run.outcome, Outcome::Choked { .. })
+            .then(|| ClosureResolution::of(&run.samples)),
         time_scale: scales.time,
         mesh: problem.mesh().label.clone(),
         steps: run.steps,

@@ -14,7 +14,7 @@
 
 use softfuse_solver::steady::SteadySettings;
 use softfuse_solver::transient::{
-    Supply, TransientSettings, gap_crossing_time, simulate, zero_gap_time,
+    ClosureResolution, Supply, TransientSettings, gap_crossing_time, simulate, zero_gap_time,
 };
 use softfuse_solver::{Geometry, Grading, MeshSpec, SteadyProblem};
 
@@ -63,24 +63,16 @@ fn main() {
                 let run = simulate(&problem, Supply::Flux(ratio * fc), settings).unwrap();
                 let seconds = start.elapsed().as_secs_f64();
                 let at = |g: f64| gap_crossing_time(&run.samples, g).unwrap_or(f64::NAN);
-                // The minimum gap's rises during the last stage of closure (below 0.05 b):
-                // how many steps, and the largest rise relative to the gap.
-                let (mut rises, mut largest) = (0, 0.0f64);
-                for pair in run.samples.windows(2) {
-                    let (a, b) = (pair[0].min_gap, pair[1].min_gap);
-                    if a < 0.05 && b > a && b > 0.0 {
-                        rises += 1;
-                        largest = largest.max(b / a - 1.0);
-                    }
-                }
+                let closure = ClosureResolution::of(&run.samples);
                 println!(
-                    "A {a} ratio {ratio} mesh {mesh} tol {tol}: t(1e-2) {:.7} t(1e-3) {:.7} t(1e-4) {:.7} t(0) {:.7} steps {} {seconds:.2} s; min-gap rises below 0.05 b: {rises} (largest {:.0} %)",
+                    "A {a} ratio {ratio} mesh {mesh} tol {tol}: t(1e-2) {:.7} t(1e-3) {:.7} t(1e-4) {:.7} t(0) {:.7} steps {} {seconds:.2} s; min-gap rises below 0.05 b: {} (largest {:.0} %)",
                     at(1e-2),
                     at(1e-3),
                     at(1e-4),
                     zero_gap_time(&run.samples).unwrap_or(f64::NAN),
                     run.steps,
-                    100.0 * largest,
+                    closure.rises,
+                    100.0 * closure.largest_rise,
                 );
             }
         }

@@ -354,6 +354,34 @@ fn gap_crossings_interpolate_between_samples() {
     // From the last two: 0.1 at 2, 0.05 at 3 -> zero at 4.
     assert_eq!(zero_gap_time(&samples), Some(4.0));
     assert_eq!(zero_gap_time(&samples[..1]), None);
+    // Closure diagnostics: only rises below 0.05 b count, relative to the gap before.
+    use softfuse_solver::transient::ClosureResolution;
+    let falling = ClosureResolution::of(&samples);
+    assert!(!falling.under_resolved(), "{falling:?}");
+    let hopping = [
+        at(0.0, 0.1),
+        at(1.0, 0.2), // a rise above 0.05 b does not count
+        at(2.0, 0.04),
+        at(3.0, 0.05),
+        at(4.0, 0.01),
+        at(5.0, 0.011),
+    ];
+    let c = ClosureResolution::of(&hopping);
+    assert_eq!(c.rises, 2);
+    assert!((c.largest_rise - 0.25).abs() < 1e-12, "{c:?}");
+}
+
+/// A real run's closure: the minimum gap hops as the neck crosses the nodes of every mesh
+/// (README, issue 13), and the diagnostic says so.
+#[test]
+fn a_choke_reports_its_under_resolved_closure() {
+    use softfuse_solver::transient::ClosureResolution;
+    let p = cell(8.57, MeshSpec::coarse());
+    let fc = p.fold().unwrap().f_crit;
+    let run = simulate(&p, Supply::Flux(1.2 * fc), TransientSettings::default()).unwrap();
+    assert!(matches!(run.outcome, Outcome::Choked { .. }));
+    let c = ClosureResolution::of(&run.samples);
+    assert!(c.under_resolved() && c.largest_rise > 0.01, "{c:?}");
 }
 
 /// The default tolerance's choke time is within 2e-4 of the time-converged one on its

@@ -156,6 +156,9 @@ fn design_text(run: &TimeRun, sys: UnitSystem) -> String {
     if run.inconclusive {
         let _ = writeln!(s, "{INCONCLUSIVE}");
     }
+    if let Some(note) = closure_note(run.closure.as_ref()) {
+        let _ = writeln!(s, "{note}");
+    }
     let _ = writeln!(
         s,
         "{}; t* = 12 mu d^3/(G b^3) = {}",

@@ -11,6 +11,7 @@ use crate::{Failure, progress, report};
 use design::{characteristic_design, simulate_design};
 use scaled::{characteristic_scaled, simulate_scaled};
 use softfuse_design::calc::Design;
+use softfuse_solver::transient::{CLOSURE_STAGE_GAP, ClosureResolution};
 use std::fmt::Write as _;
 
 impl TimeCellArgs {
@@ -102,6 +103,16 @@ fn samples_csv(header: &str, rows: impl Iterator<Item = [Option<f64>; 10]>) -> S
 
 /// What a "steady" end above the fold of an incompressible slab means.
 const INCONCLUSIVE: &str = "INCONCLUSIVE: above the fold no steady state exists; the deflection all but stopped in the slow passage past it (take Q/Q_c further from 1, or a longer end time)";
+
+/// The line saying a choke's closure was under-resolved by the mesh (none if it was not).
+fn closure_note(closure: Option<&ClosureResolution>) -> Option<String> {
+    let c = closure.filter(|c| c.under_resolved())?;
+    Some(format!(
+        "note: the closure is under-resolved by the mesh: below {CLOSURE_STAGE_GAP} b the minimum gap rose at {} steps (by up to {:.0} %) as the neck crossed the nodes; t_choke converges on nested meshes (`characteristic --error-bar` or `verify --transient` give its error bar)",
+        c.rises,
+        100.0 * c.largest_rise
+    ))
+}
 
 /// The cost of a run in one line.
 fn steps_line(

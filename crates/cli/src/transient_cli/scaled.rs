@@ -7,7 +7,8 @@ use softfuse_design::units;
 use softfuse_solver::AspectRatio;
 use softfuse_solver::SolverError;
 use softfuse_solver::transient::{
-    CharacteristicPoint, MAX_FLUX_RATIO, MAX_PRESSURE_DROP, Outcome, Sample, Supply, TransientRun,
+    CharacteristicPoint, ClosureResolution, MAX_FLUX_RATIO, MAX_PRESSURE_DROP, Outcome, Sample,
+    Supply, TransientRun,
 };
 
 fn outcome_text(o: &Outcome) -> String {
@@ -98,12 +99,19 @@ pub struct SimulateJson<'a> {
     /// A "steady" outcome above the fold of an incompressible slab: the run stopped
     /// moving in the slow passage past the fold.
     inconclusive: bool,
+    /// How the last stage of a choke showed on the mesh (choked runs only).
+    closure: Option<ClosureResolution>,
     steps: usize,
     rejected_steps: usize,
     newton_iterations: usize,
     stagnant_steps: usize,
     seconds: f64,
     samples: Vec<SampleJson>,
+}
+
+/// The closure diagnostics of a choked run.
+fn closure(run: &TransientRun) -> Option<ClosureResolution> {
+    matches!(run.outcome, Outcome::Choked { .. }).then(|| ClosureResolution::of(&run.samples))
 }
 
 /// The unit of every time the transient commands print.
@@ -152,6 +160,7 @@ pub fn json<'a>(
         time_unit: TIME_UNIT,
         outcome: OutcomeJson::from(&run.outcome),
         inconclusive,
+        closure: closure(run),
         steps: run.steps,
         rejected_steps: run.rejected_steps,
         newton_iterations: run.newton_iterations,
@@ -213,6 +222,9 @@ pub fn text(
     let _ = writeln!(s, "{}", outcome_text(&run.outcome));
     if inconclusive {
         let _ = writeln!(s, "{INCONCLUSIVE}");
+    }
+    if let Some(note) = closure_note(closure(run).as_ref()) {
+        let _ = writeln!(s, "{note}");
     }
     let _ = writeln!(
         s,

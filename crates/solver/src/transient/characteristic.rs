@@ -123,6 +123,48 @@ pub fn gap_crossing_time(samples: &[Sample], threshold: f64) -> Option<f64> {
     })
 }
 
+/// Below this minimum gap (units of b) a rise of the minimum gap between steps counts as
+/// a sign of the under-resolved neck ([`ClosureResolution`]).
+pub const CLOSURE_STAGE_GAP: f64 = 0.05;
+
+/// How the last stage of a closure shows on the mesh: at a constant flux above the fold
+/// the minimum gap should only fall, but where the neck is narrower than the elements the
+/// minimum of the piecewise-quadratic surface rises as the neck crosses nodes (on every
+/// mesh, 2 to 13 % at A = 8.57 with converged time steps; README, issue 13). The time to
+/// choke still converges on nested meshes; the rises say the profile at the neck is not
+/// resolved.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ClosureResolution {
+    /// Steps below [`CLOSURE_STAGE_GAP`] at which the minimum gap rose.
+    pub rises: usize,
+    /// The largest rise relative to the gap before it.
+    pub largest_rise: f64,
+}
+
+impl ClosureResolution {
+    /// The rises of the minimum gap of `samples` (in time order) below
+    /// [`CLOSURE_STAGE_GAP`].
+    pub fn of(samples: &[Sample]) -> Self {
+        let (mut rises, mut largest_rise) = (0, 0.0f64);
+        for pair in samples.windows(2) {
+            let (a, b) = (pair[0].min_gap, pair[1].min_gap);
+            if a < CLOSURE_STAGE_GAP && a > 0.0 && b > a {
+                rises += 1;
+                largest_rise = largest_rise.max(b / a - 1.0);
+            }
+        }
+        Self {
+            rises,
+            largest_rise,
+        }
+    }
+
+    /// Whether the closure was under-resolved (the minimum gap rose at all).
+    pub fn under_resolved(&self) -> bool {
+        self.rises > 0
+    }
+}
+
 /// The time the minimum gap would reach zero, extrapolated linearly from the last two
 /// samples with an open gap (the final collapse takes a few steps of ~1e-6 t*).
 pub fn zero_gap_time(samples: &[Sample]) -> Option<f64> {

@@ -50,7 +50,8 @@ mod estimate;
 mod step;
 
 pub use characteristic::{
-    CharacteristicPoint, characteristic, choke_time_observed, gap_crossing_time, zero_gap_time,
+    CLOSURE_STAGE_GAP, CharacteristicPoint, ClosureResolution, characteristic, choke_time_observed,
+    gap_crossing_time, zero_gap_time,
 };
 pub use estimate::{
     CHOKE_THRESHOLD, ChokeStudy, ChokeTimeWithError, ESTIMATE_TOLERANCE, choke_time_with_error,
