@@ -40,6 +40,7 @@
 
 mod assembly;
 mod factor;
+pub mod fourier;
 
 use crate::error::SolverError;
 use crate::material::Slab;
