@@ -381,7 +381,7 @@ pub struct TableArgs {
     #[arg(long, conflicts_with = "choke")]
     pub compressible: bool,
     /// Generate the time-current table instead (time to choke over A and Q/Q_c with
-    /// error bars, `choke_time.csv`); about ten minutes on 2 cores.
+    /// error bars, `choke_time.csv`); about 20 minutes on 2 cores.
     #[arg(long)]
     pub choke: bool,
 }

@@ -85,8 +85,7 @@ impl ModeOperator {
             return Err(SolverError::InvalidParameter {
                 name: "mode",
                 value: f64::from(mode),
-                accepted: "azimuthal modes of the axisymmetric cell only (a finite aspect)"
-                    .into(),
+                accepted: "azimuthal modes of the axisymmetric cell only (a finite aspect)".into(),
             });
         }
         let s_nodes = mesh.s_nodes();
@@ -149,8 +148,7 @@ impl ModeOperator {
                             continue;
                         }
                         full.push(Triplet::new(ga, gb, v));
-                        if let (Slot::Free(ra, sa), Slot::Free(rb, sb)) = (slots[ga], slots[gb])
-                        {
+                        if let (Slot::Free(ra, sa), Slot::Free(rb, sb)) = (slots[ga], slots[gb]) {
                             free.push(Triplet::new(ra, rb, sa * sb * v));
                         }
                     }
@@ -450,7 +448,12 @@ mod tests {
     use crate::mesh::{Geometry, Grading, MeshSpec};
 
     fn mesh(a: f64, spec: MeshSpec) -> Mesh {
-        Mesh::new(Geometry::axisymmetric(a).unwrap(), spec, &Grading::default()).unwrap()
+        Mesh::new(
+            Geometry::axisymmetric(a).unwrap(),
+            spec,
+            &Grading::default(),
+        )
+        .unwrap()
     }
 
     /// Mode 0 is the axisymmetric operator: the same compliance to rounding.
@@ -562,8 +565,7 @@ mod tests {
     /// axis instead, or `U_r = 0`, fails.
     #[test]
     fn mode_one_reproduces_a_quadratic_field() {
-        let op = ModeOperator::new(mesh(3.0, MeshSpec::coarse()), 1, Slab::INCOMPRESSIBLE)
-            .unwrap();
+        let op = ModeOperator::new(mesh(3.0, MeshSpec::coarse()), 1, Slab::INCOMPRESSIBLE).unwrap();
         let exact = |_r: f64, z: f64| [z * z, -z * z, 0.0];
         let load = op.load_vector(|_, _| [-2.0, 2.0, 0.0], |_| [0.0; 3]);
         let mut essential = op.essential_values(exact);
