@@ -556,6 +556,235 @@ mod tests {
         }
     }
 
+    /// The manufactured fields of mode `m` (`[U_r, U_theta, U_z]`), their body force
+    /// `-div sigma` and their traction `sigma (-e_z)` on `z = 0`, derived with sympy from
+    /// `U_r = r^(m-1) cos(0.3 r^2) e^-z`, `U_z = r^m (sin(0.2 r^2) cos(1.5 z) + 0.3)`,
+    /// `Pi = r^m cos(z + 0.2 r^2)/2` and `U_theta = -(d_r(r U_r) + r U_z,z)/m` (so
+    /// `div u = 0`), with the strains of the module docs and `sigma = -Pi I + 2 e`.
+    #[allow(clippy::type_complexity)]
+    fn manufactured(mode: u32) -> [fn(f64, f64) -> [f64; 3]; 3] {
+        match mode {
+            1 => [
+                |r, z| {
+                    [
+                        (-z).exp() * ((3_f64 / 10.0) * r.powi(2)).cos(),
+                        -(-z).exp() * ((3_f64 / 10.0) * r.powi(2)).cos()
+                            + (3_f64 / 5.0)
+                                * r.powi(2)
+                                * (-z).exp()
+                                * ((3_f64 / 10.0) * r.powi(2)).sin()
+                            + (3_f64 / 2.0)
+                                * r.powi(2)
+                                * ((1_f64 / 5.0) * r.powi(2)).sin()
+                                * ((3_f64 / 2.0) * z).sin(),
+                        (3_f64 / 10.0) * r
+                            + r * ((1_f64 / 5.0) * r.powi(2)).sin() * ((3_f64 / 2.0) * z).cos(),
+                    ]
+                },
+                |r, z| {
+                    [
+                        -1_f64 / 5.0 * r.powi(2) * ((1_f64 / 5.0) * r.powi(2) + z).sin()
+                            + (12_f64 / 5.0) * (-z).exp() * ((3_f64 / 10.0) * r.powi(2)).sin()
+                            - (-z).exp() * ((3_f64 / 10.0) * r.powi(2)).cos()
+                            + 3.0 * ((1_f64 / 5.0) * r.powi(2)).sin() * ((3_f64 / 2.0) * z).sin()
+                            + (9_f64 / 25.0)
+                                * r.powi(2)
+                                * (-z).exp()
+                                * ((3_f64 / 10.0) * r.powi(2)).cos()
+                            + (1_f64 / 2.0) * ((1_f64 / 5.0) * r.powi(2) + z).cos(),
+                        -12_f64 / 5.0 * (-z).exp() * ((3_f64 / 10.0) * r.powi(2)).sin()
+                            + (-z).exp() * ((3_f64 / 10.0) * r.powi(2)).cos()
+                            - 3.0 * ((1_f64 / 5.0) * r.powi(2)).sin() * ((3_f64 / 2.0) * z).sin()
+                            - 3_f64 / 5.0
+                                * r.powi(2)
+                                * (-z).exp()
+                                * ((3_f64 / 10.0) * r.powi(2)).sin()
+                            - 63_f64 / 25.0
+                                * r.powi(2)
+                                * (-z).exp()
+                                * ((3_f64 / 10.0) * r.powi(2)).cos()
+                            + (27_f64 / 8.0)
+                                * r.powi(2)
+                                * ((1_f64 / 5.0) * r.powi(2)).sin()
+                                * ((3_f64 / 2.0) * z).sin()
+                            - 18_f64 / 5.0
+                                * r.powi(2)
+                                * ((3_f64 / 2.0) * z).sin()
+                                * ((1_f64 / 5.0) * r.powi(2)).cos()
+                            + (27_f64 / 125.0)
+                                * r.powi(4)
+                                * (-z).exp()
+                                * ((3_f64 / 10.0) * r.powi(2)).sin()
+                            + (6_f64 / 25.0)
+                                * r.powi(4)
+                                * ((1_f64 / 5.0) * r.powi(2)).sin()
+                                * ((3_f64 / 2.0) * z).sin()
+                            - 1_f64 / 2.0 * ((1_f64 / 5.0) * r.powi(2) + z).cos(),
+                        -1_f64 / 2.0 * r * ((1_f64 / 5.0) * r.powi(2) + z).sin()
+                            + (9_f64 / 4.0)
+                                * r
+                                * ((1_f64 / 5.0) * r.powi(2)).sin()
+                                * ((3_f64 / 2.0) * z).cos()
+                            - 8_f64 / 5.0
+                                * r
+                                * ((1_f64 / 5.0) * r.powi(2)).cos()
+                                * ((3_f64 / 2.0) * z).cos()
+                            + (4_f64 / 25.0)
+                                * r.powi(3)
+                                * ((1_f64 / 5.0) * r.powi(2)).sin()
+                                * ((3_f64 / 2.0) * z).cos(),
+                    ]
+                },
+                |r, _z| {
+                    [
+                        -2_f64 / 5.0 * r.powi(2) * ((1_f64 / 5.0) * r.powi(2)).cos()
+                            - ((1_f64 / 5.0) * r.powi(2)).sin()
+                            + ((3_f64 / 10.0) * r.powi(2)).cos()
+                            - 3_f64 / 10.0,
+                        -9_f64 / 4.0 * r.powi(2) * ((1_f64 / 5.0) * r.powi(2)).sin()
+                            + (3_f64 / 5.0) * r.powi(2) * ((3_f64 / 10.0) * r.powi(2)).sin()
+                            + ((1_f64 / 5.0) * r.powi(2)).sin()
+                            - ((3_f64 / 10.0) * r.powi(2)).cos()
+                            + 3_f64 / 10.0,
+                        (1_f64 / 2.0) * r * ((1_f64 / 5.0) * r.powi(2)).cos(),
+                    ]
+                },
+            ],
+            2 => [
+                |r, z| {
+                    [
+                        r * (-z).exp() * ((3_f64 / 10.0) * r.powi(2)).cos(),
+                        -r * (-z).exp() * ((3_f64 / 10.0) * r.powi(2)).cos()
+                            + (3_f64 / 10.0)
+                                * r.powi(3)
+                                * (-z).exp()
+                                * ((3_f64 / 10.0) * r.powi(2)).sin()
+                            + (3_f64 / 4.0)
+                                * r.powi(3)
+                                * ((1_f64 / 5.0) * r.powi(2)).sin()
+                                * ((3_f64 / 2.0) * z).sin(),
+                        (3_f64 / 10.0) * r.powi(2)
+                            + r.powi(2)
+                                * ((1_f64 / 5.0) * r.powi(2)).sin()
+                                * ((3_f64 / 2.0) * z).cos(),
+                    ]
+                },
+                |r, z| {
+                    [
+                        r * ((1_f64 / 5.0) * r.powi(2) + z).cos()
+                            - 1_f64 / 5.0 * r.powi(3) * ((1_f64 / 5.0) * r.powi(2) + z).sin()
+                            + (18_f64 / 5.0) * r * (-z).exp() * ((3_f64 / 10.0) * r.powi(2)).sin()
+                            - r * (-z).exp() * ((3_f64 / 10.0) * r.powi(2)).cos()
+                            + 3.0
+                                * r
+                                * ((1_f64 / 5.0) * r.powi(2)).sin()
+                                * ((3_f64 / 2.0) * z).sin()
+                            + (9_f64 / 25.0)
+                                * r.powi(3)
+                                * (-z).exp()
+                                * ((3_f64 / 10.0) * r.powi(2)).cos(),
+                        -r * ((1_f64 / 5.0) * r.powi(2) + z).cos()
+                            - 18_f64 / 5.0 * r * (-z).exp() * ((3_f64 / 10.0) * r.powi(2)).sin()
+                            + r * (-z).exp() * ((3_f64 / 10.0) * r.powi(2)).cos()
+                            - 3.0
+                                * r
+                                * ((1_f64 / 5.0) * r.powi(2)).sin()
+                                * ((3_f64 / 2.0) * z).sin()
+                            - 3_f64 / 10.0
+                                * r.powi(3)
+                                * (-z).exp()
+                                * ((3_f64 / 10.0) * r.powi(2)).sin()
+                            - 9_f64 / 5.0
+                                * r.powi(3)
+                                * (-z).exp()
+                                * ((3_f64 / 10.0) * r.powi(2)).cos()
+                            + (27_f64 / 16.0)
+                                * r.powi(3)
+                                * ((1_f64 / 5.0) * r.powi(2)).sin()
+                                * ((3_f64 / 2.0) * z).sin()
+                            - 12_f64 / 5.0
+                                * r.powi(3)
+                                * ((3_f64 / 2.0) * z).sin()
+                                * ((1_f64 / 5.0) * r.powi(2)).cos()
+                            + (27_f64 / 250.0)
+                                * r.powi(5)
+                                * (-z).exp()
+                                * ((3_f64 / 10.0) * r.powi(2)).sin()
+                            + (3_f64 / 25.0)
+                                * r.powi(5)
+                                * ((1_f64 / 5.0) * r.powi(2)).sin()
+                                * ((3_f64 / 2.0) * z).sin(),
+                        -1_f64 / 2.0 * r.powi(2) * ((1_f64 / 5.0) * r.powi(2) + z).sin()
+                            + (9_f64 / 4.0)
+                                * r.powi(2)
+                                * ((1_f64 / 5.0) * r.powi(2)).sin()
+                                * ((3_f64 / 2.0) * z).cos()
+                            - 12_f64 / 5.0
+                                * r.powi(2)
+                                * ((1_f64 / 5.0) * r.powi(2)).cos()
+                                * ((3_f64 / 2.0) * z).cos()
+                            + (4_f64 / 25.0)
+                                * r.powi(4)
+                                * ((1_f64 / 5.0) * r.powi(2)).sin()
+                                * ((3_f64 / 2.0) * z).cos(),
+                    ]
+                },
+                |r, _z| {
+                    [
+                        -3_f64 / 5.0 * r - 2.0 * r * ((1_f64 / 5.0) * r.powi(2)).sin()
+                            + r * ((3_f64 / 10.0) * r.powi(2)).cos()
+                            - 2_f64 / 5.0 * r.powi(3) * ((1_f64 / 5.0) * r.powi(2)).cos(),
+                        (3_f64 / 5.0) * r + 2.0 * r * ((1_f64 / 5.0) * r.powi(2)).sin()
+                            - r * ((3_f64 / 10.0) * r.powi(2)).cos()
+                            - 9_f64 / 8.0 * r.powi(3) * ((1_f64 / 5.0) * r.powi(2)).sin()
+                            + (3_f64 / 10.0) * r.powi(3) * ((3_f64 / 10.0) * r.powi(2)).sin(),
+                        (1_f64 / 2.0) * r.powi(2) * ((1_f64 / 5.0) * r.powi(2)).cos(),
+                    ]
+                },
+            ],
+            _ => unreachable!("modes 1 and 2 only"),
+        }
+    }
+
+    /// A smooth divergence-free field of mode `m` (regular at the axis: `U_r` and
+    /// `U_theta` like `r^(m-1)`, `U_z` and `Pi` like `r^m`; [`manufactured`]), its body
+    /// force and its traction on `z = 0` as loads, Dirichlet values on the base and the
+    /// wall (the axis conditions of the mode): the largest nodal displacement error falls
+    /// at the element's order (Q2: 3) as the mesh spacing halves, for m = 1 and 2.
+    #[test]
+    fn a_manufactured_solution_converges_at_the_elements_order() {
+        for mode in [1u32, 2] {
+            let [exact, body, traction] = manufactured(mode);
+            let mut errors = Vec::new();
+            for spec in [
+                MeshSpec::coarse(),
+                MeshSpec::default_mesh(),
+                MeshSpec::parse("fine").unwrap(),
+            ] {
+                let op = ModeOperator::new(mesh(3.0, spec), mode, Slab::INCOMPRESSIBLE).unwrap();
+                let load = op.load_vector(body, |r| traction(r, 0.0));
+                let u = op.solve(&load, Some(&op.essential_values(exact)));
+                let (rs, zs) = op.nodes();
+                let mut worst = 0.0f64;
+                for (j, &z) in zs.iter().enumerate() {
+                    for (i, &r) in rs.iter().enumerate() {
+                        let e = exact(r, z);
+                        for (c, ec) in e.iter().enumerate() {
+                            worst = worst.max((u[op.displacement_index(i, j, c)] - ec).abs());
+                        }
+                    }
+                }
+                errors.push(worst);
+            }
+            // Measured (with xfine too): ratios 5.7, 7.2, 7.5 (m = 1) and 6.4, 6.6, 7.2
+            // (m = 2), orders 2.5 to 2.9 tending to 3.
+            assert!(
+                errors[0] / errors[1] > 2f64.powf(2.4) && errors[1] / errors[2] > 2f64.powf(2.6),
+                "m = {mode}: nodal errors {errors:?}"
+            );
+        }
+    }
+
     /// A field of the element's space is reproduced exactly: the Cartesian shear
     /// `u = (z^2, 0, 0)` (divergence-free, pressure 0, body force `f = -lap u = (-2, 0,
     /// 0)`, free of traction on `z = 0`) is mode 1 with `U_r = z^2`, `U_theta = -z^2`,
