@@ -26,6 +26,7 @@ pub mod aspect;
 pub mod budget;
 pub mod compressibility;
 pub mod convergence;
+pub mod disc;
 pub mod elastic;
 pub mod error;
 mod lubrication;
