@@ -8,6 +8,29 @@
 use softfuse_solver::disc::{PolarGrid, rigid_gap_pressure, rigid_gap_rim_flux, solve_disc};
 use std::f64::consts::PI;
 
+/// A smooth radial bump of radius `r_in` about `(x0, 0)` (any normalisation: the solver
+/// rescales it to the total flux).
+fn bump(x0: f64, r_in: f64) -> impl Fn(f64, f64) -> f64 {
+    move |x, y| {
+        let rho2 = ((x - x0).powi(2) + y * y) / (r_in * r_in);
+        if rho2 < 1.0 {
+            (1.0 - rho2).powi(2)
+        } else {
+            0.0
+        }
+    }
+}
+
+/// `n_r` equal radial intervals to `a`, `angles` angular ones.
+fn uniform(a: f64, n_r: i32, angles: usize) -> PolarGrid {
+    PolarGrid {
+        radii: (0..=n_r)
+            .map(|i| a * f64::from(i) / f64::from(n_r))
+            .collect(),
+        angles,
+    }
+}
+
 /// The image solution vanishes on the rim, tends to the central `F ln(A/r)` as the offset
 /// goes to zero, and its rim flux integrates to `2 pi F`.
 #[test]
@@ -43,24 +66,11 @@ fn the_image_solution_is_the_rigid_gap_pressure() {
 #[test]
 fn finite_volumes_converge_to_the_image_solution() {
     let (a, e, f, r_in) = (4.0, 1.2, 1.0, 0.4);
-    let source = |x: f64, y: f64| {
-        let rho2 = ((x - e).powi(2) + y * y) / (r_in * r_in);
-        if rho2 < 1.0 {
-            (1.0 - rho2).powi(2)
-        } else {
-            0.0
-        }
-    };
+    let source = bump(e, r_in);
     let mut errors = Vec::new();
     for level in 0..3 {
-        let n_r = 40 << level;
-        let grid = PolarGrid {
-            radii: (0..=n_r)
-                .map(|i| a * f64::from(i) / f64::from(n_r))
-                .collect(),
-            angles: 32 << level,
-        };
-        let solution = solve_disc(&grid, f, |_, _| 1.0, source).unwrap();
+        let grid = uniform(a, 40 << level, 32 << level);
+        let solution = solve_disc(&grid, f, |_, _| 1.0, &source).unwrap();
         let (mut pressure, mut rim) = (0.0f64, 0.0f64);
         for (k, ring) in solution.interior.iter().enumerate() {
             let r = grid.radii[k + 1];
@@ -99,24 +109,11 @@ fn a_radially_varying_gap_gives_the_axisymmetric_pressure() {
     let (a, f, r_in) = (3.0, 2.0, 0.3);
     let c = 0.5 / (a * a);
     let exact = |r: f64| f * ((a / r).ln() - 0.5 * ((1.0 + c * a * a) / (1.0 + c * r * r)).ln());
-    let source = |x: f64, y: f64| {
-        let rho2 = (x * x + y * y) / (r_in * r_in);
-        if rho2 < 1.0 {
-            (1.0 - rho2).powi(2)
-        } else {
-            0.0
-        }
-    };
+    let source = bump(0.0, r_in);
     let mut errors = Vec::new();
     for level in 0..3 {
-        let n_r = 30 << level;
-        let grid = PolarGrid {
-            radii: (0..=n_r)
-                .map(|i| a * f64::from(i) / f64::from(n_r))
-                .collect(),
-            angles: 8,
-        };
-        let solution = solve_disc(&grid, f, |r, _| 1.0 + c * r * r, source).unwrap();
+        let grid = uniform(a, 30 << level, 8);
+        let solution = solve_disc(&grid, f, |r, _| 1.0 + c * r * r, &source).unwrap();
         let mut worst = 0.0f64;
         for (k, ring) in solution.interior.iter().enumerate() {
             let r = grid.radii[k + 1];
