@@ -328,3 +328,53 @@ fn mode_one_reproduces_a_quadratic_field() {
     }
     assert!(worst <= 1e-9, "largest nodal error {worst:e}");
 }
+
+/// Each mode's compliance is symmetric (reciprocity: the reduced form is symmetric) and
+/// positive (the elastic energy): definite for m >= 1, with the one zero of the fixed
+/// volume for m = 0 (a uniform pressure does not deflect the confined incompressible
+/// slab).
+#[test]
+fn mode_compliances_are_symmetric_and_positive() {
+    let m = mesh(4.0, MeshSpec::default_mesh());
+    for mode in [0, 1, 2, 4, 8] {
+        let k = ModeOperator::new(m.clone(), mode, Slab::INCOMPRESSIBLE)
+            .unwrap()
+            .surface_compliance();
+        let n = k.nrows();
+        // The free surface nodes: off the axis (fixed there for m >= 1) and off the wall.
+        let free: Vec<usize> = (1..n - 1).collect();
+        let scale = k.norm_max();
+        for &i in &free {
+            for &j in &free {
+                let asym = (k[(i, j)] - k[(j, i)]).abs();
+                assert!(
+                    asym <= 1e-10 * scale,
+                    "m = {mode}: K[{i},{j}] asymmetric by {asym:e}"
+                );
+            }
+        }
+        let sub = faer::Mat::<f64>::from_fn(free.len(), free.len(), |a, b| {
+            0.5 * (k[(free[a], free[b])] + k[(free[b], free[a])])
+        });
+        let eigen = sub.self_adjoint_eigenvalues(faer::Side::Lower).unwrap();
+        let smallest = eigen.iter().copied().fold(f64::INFINITY, f64::min);
+        let largest = eigen.iter().copied().fold(0.0f64, f64::max);
+        if mode == 0 {
+            assert!(smallest.abs() <= 1e-12 * largest, "m = 0: {smallest:e}");
+            let second = eigen
+                .iter()
+                .copied()
+                .filter(|e| *e > smallest)
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                second > 1e-9 * largest,
+                "m = 0: second eigenvalue {second:e}"
+            );
+        } else {
+            assert!(
+                smallest > 1e-9 * largest,
+                "m = {mode}: smallest eigenvalue {smallest:e}"
+            );
+        }
+    }
+}

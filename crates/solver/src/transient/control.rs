@@ -60,7 +60,7 @@ impl Transient<'_> {
 /// (1.21502859 with the floor at 0, 1.21502847 at 0.05; tolerance 1e-3, BDF4 in t): the gap
 /// then falls fast, and an error of a few per cent of it shifts the crossing of the
 /// threshold by a few per cent of a very short time. From 0.05 to 0.2 (log-time BDF4,
-/// tolerance 3e-5) the steps of a run fell by 17 to 28 % and the choke times at 1.02, 1.05,
+/// tolerance 3e-5) the steps of a run fell by 16 to 28 % and the choke times at 1.02, 1.05,
 /// 2 and 5 Q_c moved by at most 1e-7 relative; at 1.0 (no gap scaling) by up to 1e-4.
 pub(super) const CLOSURE_GAP_FLOOR: f64 = 0.2;
 
