@@ -93,14 +93,14 @@ impl Job<TransientMessage> {
             let s = softfuse_design::surrogate::embedded();
             let gap = design.gap;
             let mut last_sent = std::time::Instant::now();
-            let choke_gap = softfuse_design::timerun::TimeLimits::default().choke_gap;
+            let limits = softfuse_design::timerun::TimeLimits::default();
             let result = time_flux_curve(
                 &design,
                 s,
                 mesh,
                 &ratios,
                 operating,
-                choke_gap,
+                limits,
                 |p: &CurveProgress| {
                     let sent = match *p {
                         CurveProgress::Fold => true,

@@ -318,6 +318,11 @@ pub struct RunArgs {
     /// Minimum gap (units of b) that counts as choked, in (0, 0.5].
     #[arg(long, default_value_t = 1e-3, allow_negative_numbers = true)]
     pub choke_gap: f64,
+    /// Local error per time step, relative to the deflection and the gap, in [1e-8, 1e-2]
+    /// (3e-5: the time to choke's time-step error within 1.2e-4; `characteristic
+    /// --error-bar` sets its own)
+    #[arg(long, default_value_t = softfuse_solver::transient::DEFAULT_TOLERANCE, allow_negative_numbers = true)]
+    pub tolerance: f64,
     /// Print CSV (simulate: every step; characteristic: one row per overload).
     #[arg(long, conflicts_with = "json")]
     pub csv: bool,

@@ -353,6 +353,46 @@ fn simulate_refuses_bad_input_in_one_line() {
             stderr(&o)
         );
     }
+    // The time steps' tolerance: outside its range, a line naming it and the range.
+    for bad in ["0", "-1e-3", "NaN", "0.5", "1e-12"] {
+        let flag = format!("--tolerance={bad}");
+        let args = ["simulate", "--aspect", "6", "--fsi-parameter", "3", &flag];
+        let o = exits(&args, 2);
+        let e = stderr(&o);
+        assert_eq!(e.trim_end().lines().count(), 1, "{bad}: {e}");
+        assert!(
+            e.contains("tolerance") && e.contains("1e-8") && e.contains("1e-2"),
+            "{bad}: {e}"
+        );
+    }
+}
+
+/// A looser tolerance takes fewer steps to the same choke, near the default's time.
+#[test]
+fn simulate_takes_the_time_step_tolerance() {
+    let steps_and_time = |tolerance: &str| {
+        let o = succeeds(&[
+            "simulate",
+            "--aspect",
+            "8.57",
+            "--flux-ratio",
+            "1.2",
+            "--mesh",
+            "coarse",
+            "--tolerance",
+            tolerance,
+            "--json",
+        ]);
+        let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+        (
+            v["steps"].as_u64().unwrap(),
+            v["outcome"]["choke_time"].as_f64().unwrap(),
+        )
+    };
+    let (loose_steps, loose) = steps_and_time("1e-3");
+    let (tight_steps, tight) = steps_and_time("3e-5");
+    assert!(loose_steps < tight_steps, "{loose_steps} vs {tight_steps}");
+    assert!((loose / tight - 1.0).abs() < 3e-3, "{loose} vs {tight}");
 }
 
 #[test]

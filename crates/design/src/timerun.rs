@@ -37,6 +37,8 @@ pub struct TimeLimits {
     pub end_time: Option<f64>,
     /// The minimum gap that counts as choked, as a fraction of the gap `b`, in (0, 0.5].
     pub choke_gap: f64,
+    /// The local tolerance of the time steps (the solver's `TOLERANCE_RANGE`).
+    pub tolerance: f64,
 }
 
 impl Default for TimeLimits {
@@ -44,6 +46,7 @@ impl Default for TimeLimits {
         Self {
             end_time: None,
             choke_gap: TransientSettings::default().choke_gap,
+            tolerance: TransientSettings::default().tolerance,
         }
     }
 }
@@ -197,6 +200,7 @@ fn prepare(
 fn settings(limits: TimeLimits, scales: &Scales) -> Result<TransientSettings, DesignError> {
     let mut settings = TransientSettings {
         choke_gap: limits.choke_gap,
+        tolerance: limits.tolerance,
         ..Default::default()
     };
     if let Some(end) = limits.end_time {
@@ -375,7 +379,7 @@ pub fn time_flux_curve(
     mesh: MeshSpec,
     ratios: &[f64],
     operating_flux: Option<f64>,
-    choke_gap: f64,
+    limits: TimeLimits,
     mut observer: impl Observe<CurveProgress>,
 ) -> Result<TimeFluxCurve, DesignError> {
     let start = Instant::now();
@@ -383,7 +387,7 @@ pub fn time_flux_curve(
     let settings = settings(
         TimeLimits {
             end_time: None,
-            choke_gap,
+            ..limits
         },
         &scales,
     )?;
@@ -433,8 +437,8 @@ pub fn time_flux_curve(
         compressibility: cut.compressibility,
         critical_flux,
         time_scale: scales.time,
-        min_gap_threshold: choke_gap * scales.gap,
-        min_gap_threshold_ratio: choke_gap,
+        min_gap_threshold: limits.choke_gap * scales.gap,
+        min_gap_threshold_ratio: limits.choke_gap,
         mesh: problem.mesh().label.clone(),
         points,
         operating_below_cutoff,

@@ -28,6 +28,8 @@ from conftest import cli_error
         (lambda: softfuse.fold(8.57, mesh="huge"), ["fold", "--aspect", "8.57", "--mesh", "huge"]),
         (lambda: softfuse.simulate(aspect=8.57, flux_ratio=1.2, choke_gap=0.9),
          ["simulate", "--aspect", "8.57", "--flux-ratio", "1.2", "--choke-gap", "0.9"]),
+        (lambda: softfuse.simulate(aspect=8.57, flux_ratio=1.2, tolerance=0.5),
+         ["simulate", "--aspect", "8.57", "--flux-ratio", "1.2", "--tolerance", "0.5"]),
         (lambda: softfuse.characteristic(preset="pnas-small", ratios=[0.5]),
          ["characteristic", "--preset", "pnas-small", "--ratios", "0.5"]),
         (lambda: softfuse.qc(preset="pnas-small", tol="gap=lots"),

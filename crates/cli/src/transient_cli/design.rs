@@ -56,6 +56,7 @@ pub(super) fn simulate_design(args: &SimulateArgs) -> Result<(), Failure> {
             None => None,
         },
         choke_gap: cell.run.choke_gap,
+        tolerance: cell.run.tolerance,
     };
     let progress = progress::Progress::start("simulate", cell.quiet());
     let sys = cell.design.units.system();
@@ -268,7 +269,11 @@ pub(super) fn characteristic_design(args: &CharacteristicArgs) -> Result<(), Fai
         cell.mesh_spec()?,
         &args.ratios,
         operating,
-        cell.run.choke_gap,
+        TimeLimits {
+            end_time: None,
+            choke_gap: cell.run.choke_gap,
+            tolerance: cell.run.tolerance,
+        },
         |p: &CurveProgress| {
             match p {
                 CurveProgress::Fold => progress.say("the fold (the cutoff the ratios refer to)"),

@@ -312,6 +312,7 @@ pub(super) fn simulate_scaled(args: &SimulateArgs, slab: &SlabArgs) -> Result<()
     let settings = TransientSettings {
         end_time: args.scaled_end_time,
         choke_gap: cell.run.choke_gap,
+        tolerance: cell.run.tolerance,
         ..Default::default()
     };
     let mut critical = None;
@@ -526,6 +527,7 @@ pub(super) fn characteristic_scaled(
     let fc = problem.fold()?.f_crit;
     let settings = TransientSettings {
         choke_gap: cell.run.choke_gap,
+        tolerance: cell.run.tolerance,
         ..Default::default()
     };
     let points = over_overloads(

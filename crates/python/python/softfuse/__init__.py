@@ -470,6 +470,7 @@ def simulate(
     far_field: float | None = None,
     mesh: str | None = None,
     choke_gap: float | None = None,
+    tolerance: float | None = None,
 ) -> TimeRun:
     """The time evolution from the undeformed cell (``softfuse simulate``) at a constant
     flux (``flux=``, or ``flux_ratio=`` Q/Q_c) or pressure drop (``pressure_drop=``): the
@@ -496,6 +497,7 @@ def characteristic(
     far_field: float | None = None,
     mesh: str | None = None,
     choke_gap: float | None = None,
+    tolerance: float | None = None,
 ) -> TimeFluxCurve:
     """The fuse's time-flux curve (``softfuse characteristic``): the time to choke at each
     overload Q/Q_c of ``ratios`` (default 1.02 ... 3), with the operating ``flux`` added

@@ -347,6 +347,7 @@ def simulate(
     far_field: float | None = None,
     mesh: str | None = None,
     choke_gap: float | None = None,
+    tolerance: float | None = None,
 ) -> TimeRun:
     """A time run from the undeformed cell to choking or a steady state."""
 
@@ -367,5 +368,6 @@ def characteristic(
     far_field: float | None = None,
     mesh: str | None = None,
     choke_gap: float | None = None,
+    tolerance: float | None = None,
 ) -> TimeFluxCurve:
     """Time to choke against the overload Q/Q_c (the fuse's time-flux curve)."""

@@ -132,6 +132,10 @@ pub const MAX_ORDER: usize = 4;
 /// 1.6e-4 low.
 pub const DEFAULT_TOLERANCE: f64 = 3e-5;
 
+/// Local tolerances accepted: below 1e-8 the steps of the last stage of closure reach the
+/// roundoff of the Newton solve; above 1e-2 the early steps are not resolved.
+pub const TOLERANCE_RANGE: (f64, f64) = (1e-8, 1e-2);
+
 /// The default BDF order (issue 13's convergence study chose it).
 pub const DEFAULT_ORDER: usize = 4;
 
@@ -323,6 +327,18 @@ impl<'a> Transient<'a> {
                 name: "choke-gap",
                 value: settings.choke_gap,
                 accepted: "a gap in (0, 0.5] (units of b): a choke closes the gap, and above half of it the first steps would count".into(),
+            });
+        }
+        if !(settings.tolerance.is_finite()
+            && (TOLERANCE_RANGE.0..=TOLERANCE_RANGE.1).contains(&settings.tolerance))
+        {
+            return Err(SolverError::InvalidParameter {
+                name: "tolerance",
+                value: settings.tolerance,
+                accepted: format!(
+                    "a local tolerance in [{:e}, {:e}] (default {DEFAULT_TOLERANCE:e})",
+                    TOLERANCE_RANGE.0, TOLERANCE_RANGE.1
+                ),
             });
         }
         if !(1..=MAX_ORDER).contains(&settings.order) {
