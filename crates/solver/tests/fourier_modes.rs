@@ -378,3 +378,19 @@ fn mode_compliances_are_symmetric_and_positive() {
         }
     }
 }
+
+/// The compliance from the inverse of the factor's trailing block (the surface deflections
+/// eliminated last) equals the one from a solve per surface node, for each kind of axis
+/// condition.
+#[test]
+fn the_trailing_block_compliance_is_the_solves_one() {
+    let m = mesh(8.57, MeshSpec::default_mesh());
+    for mode in [0, 1, 3] {
+        let op = ModeOperator::new(m.clone(), mode, Slab::INCOMPRESSIBLE).unwrap();
+        let fast = op.surface_compliance();
+        let slow = op.surface_compliance_by_solves();
+        let scale = slow.norm_max();
+        let diff = (&fast - &slow).norm_max();
+        assert!(diff <= 1e-12 * scale, "m = {mode}: {diff:e} of {scale:e}");
+    }
+}

@@ -139,13 +139,16 @@ enum Pass {
 /// elements on its two sides; the two halves first, the line last; small regions column
 /// by column), with the surface deflections `u_z(s, 0)` taken out and put last, so that
 /// the factor's trailing block is the surface Schur complement (whose inverse is the
-/// compliance). Returns the free indices in elimination order.
+/// compliance). `components` displacement components per node, the surface deflection
+/// the last of them (2: `(u_s, u_z)`; 3 for an azimuthal mode, `(U_r, U_theta, U_z)`).
+/// Returns the free indices in elimination order.
 pub(super) fn nested_dissection(
     n_qs: usize,
     n_qz: usize,
     ns: usize,
     n_u: usize,
     free_index: &[Option<usize>],
+    components: usize,
 ) -> Vec<usize> {
     let mut node_dofs: Vec<Vec<usize>> = vec![Vec::new(); n_qs * n_qz];
     let mut surface = Vec::new();
@@ -153,12 +156,12 @@ pub(super) fn nested_dissection(
     for (g, f) in free_index.iter().enumerate() {
         let Some(f) = f else { continue };
         is_pressure[*f] = g >= n_u;
-        if g < 2 * n_qs && g % 2 == 1 {
+        if g < components * n_qs && g % components == components - 1 {
             surface.push(*f);
             continue;
         }
         let node = if g < n_u {
-            g / 2
+            g / components
         } else {
             let v = g - n_u;
             let (iv, jv) = (v % (ns + 1), v / (ns + 1));

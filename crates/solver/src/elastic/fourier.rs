@@ -28,17 +28,20 @@
 //! * `m >= 2`: `U_r = U_theta = U_z = 0`.
 //!
 //! The base `z = 1` and the wall `r = R` are clamped (every component zero); the surface
-//! `z = 0` carries the load. The operator is assembled whole and factorised by faer's
-//! sparse LU (a first implementation: the nested-dissection `L B L^T` of the axisymmetric
-//! operator is the faster route once the coupled solver needs it).
+//! `z = 0` carries the load. The operator is factorised as the axisymmetric one is: the
+//! symmetric `L B L^T` in the tensor mesh's nested-dissection order with the surface
+//! deflections `U_z(r, 0)` last, so the compliance is the inverse of the factor's
+//! trailing block (with faer's sparse LU and one solve per surface node as the fallback
+//! when the pivoting's backward error is too large).
 
+use super::assembly::nested_dissection;
+use super::factor::{Factor, Factorisation, factorise};
 use super::{quadratic_basis, quadratic_basis_derivative};
 use crate::error::SolverError;
 use crate::material::Slab;
 use crate::mesh::Mesh;
 use crate::quadrature::GaussRule;
 use faer::Mat;
-use faer::linalg::solvers::Solve;
 use faer::sparse::{SparseColMat, Triplet};
 
 /// Displacement components per node: `U_r`, `U_theta`, `U_z`.
@@ -65,7 +68,7 @@ pub struct ModeOperator {
     n_free: usize,
     /// The whole unconstrained matrix, for the essential values' right-hand side.
     full: SparseColMat<usize, f64>,
-    lu: faer::sparse::linalg::solvers::Lu<usize, f64>,
+    factor: Factor,
 }
 
 impl std::fmt::Debug for ModeOperator {
@@ -148,7 +151,9 @@ impl ModeOperator {
                             continue;
                         }
                         full.push(Triplet::new(ga, gb, v));
-                        if let (Slot::Free(ra, sa), Slot::Free(rb, sb)) = (slots[ga], slots[gb]) {
+                        if let (Slot::Free(ra, sa), Slot::Free(rb, sb)) = (slots[ga], slots[gb])
+                            && ra >= rb
+                        {
                             free.push(Triplet::new(ra, rb, sa * sb * v));
                         }
                     }
@@ -158,9 +163,18 @@ impl ModeOperator {
         let failed = |e: String| SolverError::Factorisation(format!("mode {mode}: {e}"));
         let full = SparseColMat::<usize, f64>::try_new_from_triplets(n_total, n_total, &full)
             .map_err(|e| failed(format!("{e:?}")))?;
-        let matrix = SparseColMat::<usize, f64>::try_new_from_triplets(n_free, n_free, &free)
+        let lower = SparseColMat::<usize, f64>::try_new_from_triplets(n_free, n_free, &free)
             .map_err(|e| failed(format!("{e:?}")))?;
-        let lu = matrix.sp_lu().map_err(|e| failed(format!("{e:?}")))?;
+        // The ordering sees each free unknown once: the tied axis U_theta is U_r's.
+        let free_index: Vec<Option<usize>> = slots
+            .iter()
+            .map(|slot| match slot {
+                Slot::Free(k, sign) if *sign > 0.0 => Some(*k),
+                _ => None,
+            })
+            .collect();
+        let order = nested_dissection(n_qs, n_qz, ns, n_u, &free_index, COMPONENTS);
+        let factor = factorise(Factorisation::Lblt, lower, Some(order)).map_err(failed)?;
         Ok(Self {
             mesh,
             mode,
@@ -169,7 +183,7 @@ impl ModeOperator {
             slots,
             n_free,
             full,
-            lu,
+            factor,
         })
     }
 
@@ -300,7 +314,8 @@ impl ModeOperator {
                 }
             }
         }
-        let x = self.lu.solve(&rhs);
+        let mut x = rhs;
+        self.factor.solve_in_place(x.as_mut());
         self.slots
             .iter()
             .enumerate()
@@ -317,23 +332,50 @@ impl ModeOperator {
     /// [`super::SlabOperator::surface_compliance`].
     pub fn surface_compliance(&self) -> Mat<f64> {
         let n = self.s_nodes.len();
-        let surface: Vec<Option<usize>> = (0..n)
-            .map(|i| match self.slots[COMPONENTS * i + 2] {
-                Slot::Free(k, _) => Some(k),
-                Slot::Fixed => None,
-            })
-            .collect();
-        let mut rhs = Mat::<f64>::zeros(self.n_free, n);
-        for (i, k) in surface.iter().enumerate() {
-            if let Some(k) = k {
-                rhs[(*k, i)] = 1.0;
+        let surface = self.surface_unknowns();
+        // The surface deflections are eliminated last: the inverse of the factor's
+        // trailing block is the compliance.
+        if let Some((order, inverse)) = self.factor.trailing_inverse() {
+            let mut position = vec![usize::MAX; self.n_free];
+            for (p, &f) in order.iter().enumerate() {
+                position[f] = p;
+            }
+            if surface.iter().flatten().all(|&k| position[k] != usize::MAX) {
+                return Mat::from_fn(n, n, |row, col| match (surface[row], surface[col]) {
+                    (Some(a), Some(b)) => inverse[(position[a], position[b])],
+                    _ => 0.0,
+                });
             }
         }
-        let x = self.lu.solve(&rhs);
+        self.surface_compliance_by_solves()
+    }
+
+    /// [`Self::surface_compliance`] by one solve per surface node (the fallback, and the
+    /// check of the trailing-block inverse).
+    pub fn surface_compliance_by_solves(&self) -> Mat<f64> {
+        let n = self.s_nodes.len();
+        let surface = self.surface_unknowns();
+        let mut x = Mat::<f64>::zeros(self.n_free, n);
+        for (i, k) in surface.iter().enumerate() {
+            if let Some(k) = k {
+                x[(*k, i)] = 1.0;
+            }
+        }
+        self.factor.solve_in_place(x.as_mut());
         Mat::from_fn(n, n, |row, col| match (surface[row], surface[col]) {
             (Some(k), Some(_)) => x[(k, col)],
             _ => 0.0,
         })
+    }
+
+    /// The free index of each surface node's `U_z` (`None` where it is fixed).
+    fn surface_unknowns(&self) -> Vec<Option<usize>> {
+        (0..self.s_nodes.len())
+            .map(|i| match self.slots[COMPONENTS * i + 2] {
+                Slot::Free(k, _) => Some(k),
+                Slot::Fixed => None,
+            })
+            .collect()
     }
 }
 

@@ -219,7 +219,7 @@ impl SlabOperator {
                 what
             })
         };
-        let order = Some(nested_dissection(n_qs, n_qz, ns, n_u, &free_index));
+        let order = Some(nested_dissection(n_qs, n_qz, ns, n_u, &free_index, 2));
         let factor = factorise(kind, lower, order).map_err(failed)?;
         Ok(Self {
             mesh,
