@@ -132,8 +132,9 @@ pub const MAX_ORDER: usize = 4;
 /// 1.6e-4 low.
 pub const DEFAULT_TOLERANCE: f64 = 3e-5;
 
-/// Local tolerances accepted: below 1e-8 the steps of the last stage of closure reach the
-/// roundoff of the Newton solve; above 1e-2 the early steps are not resolved.
+/// Local tolerances accepted. Both ends run (A = 8.57, 1.05 Q_c, default mesh: 1e-2 gives
+/// t_choke 2.2 % low in 305 steps, 1e-8 the tolerance-converged 1.215456; the 2D layer and
+/// a run to a steady state at 1e-2 too); nothing outside was tried.
 pub const TOLERANCE_RANGE: (f64, f64) = (1e-8, 1e-2);
 
 /// The default BDF order (issue 13's convergence study chose it).
