@@ -66,8 +66,9 @@ pub struct ModeOperator {
     z_nodes: Vec<f64>,
     slots: Vec<Slot>,
     n_free: usize,
-    /// The whole unconstrained matrix, for the essential values' right-hand side.
-    full: SparseColMat<usize, f64>,
+    /// Entries coupling free rows to prescribed columns: `(row, global col, value)` (as
+    /// [`super::SlabOperator`] keeps them), for the essential values' right-hand side.
+    constrained_coupling: Vec<(usize, usize, f64)>,
     factor: Factor,
 }
 
@@ -133,7 +134,7 @@ impl ModeOperator {
             inverse_lame: slab.inverse_lame_ratio(),
             rule: GaussRule::new(4),
         };
-        let mut full = Vec::new();
+        let mut constrained_coupling = Vec::new();
         let mut free = Vec::new();
         let mut local = [[0.0; ELEMENT_DOFS]; ELEMENT_DOFS];
         for ez in 0..nz {
@@ -150,19 +151,20 @@ impl ModeOperator {
                         if v == 0.0 {
                             continue;
                         }
-                        full.push(Triplet::new(ga, gb, v));
-                        if let (Slot::Free(ra, sa), Slot::Free(rb, sb)) = (slots[ga], slots[gb])
-                            && ra >= rb
-                        {
-                            free.push(Triplet::new(ra, rb, sa * sb * v));
+                        match (slots[ga], slots[gb]) {
+                            (Slot::Free(ra, sa), Slot::Free(rb, sb)) if ra >= rb => {
+                                free.push(Triplet::new(ra, rb, sa * sb * v));
+                            }
+                            (Slot::Free(ra, sa), Slot::Fixed) => {
+                                constrained_coupling.push((ra, gb, sa * v));
+                            }
+                            _ => {}
                         }
                     }
                 }
             }
         }
         let failed = |e: String| SolverError::Factorisation(format!("mode {mode}: {e}"));
-        let full = SparseColMat::<usize, f64>::try_new_from_triplets(n_total, n_total, &full)
-            .map_err(|e| failed(format!("{e:?}")))?;
         let lower = SparseColMat::<usize, f64>::try_new_from_triplets(n_free, n_free, &free)
             .map_err(|e| failed(format!("{e:?}")))?;
         // The ordering sees each free unknown once: the tied axis U_theta is U_r's.
@@ -182,7 +184,7 @@ impl ModeOperator {
             z_nodes,
             slots,
             n_free,
-            full,
+            constrained_coupling,
             factor,
         })
     }
@@ -302,16 +304,8 @@ impl ModeOperator {
         }
         if let Some(values) = essential {
             // Move the prescribed columns to the right-hand side.
-            for col in 0..self.n_total() {
-                if self.slots[col] != Slot::Fixed || values[col] == 0.0 {
-                    continue;
-                }
-                let rows = self.full.symbolic().row_idx_of_col_raw(col);
-                for (&row, &v) in rows.iter().zip(self.full.val_of_col(col)) {
-                    if let Slot::Free(k, sign) = self.slots[row] {
-                        rhs[(k, 0)] -= sign * v * values[col];
-                    }
-                }
+            for &(row, col, v) in &self.constrained_coupling {
+                rhs[(row, 0)] -= v * values[col];
             }
         }
         let mut x = rhs;
