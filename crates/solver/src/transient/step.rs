@@ -10,19 +10,24 @@ impl Transient<'_> {
         self.settings.order.min(self.past.len()).max(1)
     }
 
-    /// The log-times `x = ln(t + t_0)` of the states behind a step to `t_n + h`:
-    /// `t_n + h`, `t_n`, then the earlier ones (as many as `count` in all). The BDF
-    /// polynomials are polynomials in `x` (see [`log_time`]).
-    /// The first step (no history: backward Euler from the undeformed state) is in `t`
-    /// itself, so that its rate is `(w_1 - w_0)/h` and the volume bookkeeping of the
-    /// samples (trapezoids in time) holds from the start.
+    /// Whether the step about to be taken is written in log-time (see [`log_time`]):
+    /// every step but the first, which (no history: backward Euler from the undeformed
+    /// state) is in `t` itself, so that its rate is `(w_1 - w_0)/h` and the volume
+    /// bookkeeping of the samples (trapezoids in time) holds from the start.
+    fn in_log_time(&self) -> bool {
+        !self.past.is_empty()
+    }
+
+    /// The log-times `x = ln(t + t_0)` (`t` for the first step, [`Self::in_log_time`]) of
+    /// the states behind a step to `t_n + h`: `t_n + h`, `t_n`, then the earlier ones (as
+    /// many as `count` in all). The BDF polynomials are polynomials in `x`.
     fn nodes(&self, h: f64, count: usize) -> Vec<f64> {
         let t0 = self.settings.first_step;
         let x = |t: f64| {
-            if self.past.is_empty() {
-                t
-            } else {
+            if self.in_log_time() {
                 log_time(t, t0)
+            } else {
+                t
             }
         };
         let mut nodes = vec![x(self.time + h), x(self.time)];
@@ -42,10 +47,10 @@ impl Transient<'_> {
     pub(super) fn bdf(&self, h: f64) -> (f64, Vec<f64>) {
         let k = self.step_order();
         let x = self.nodes(h, k + 1);
-        let per_time = if self.past.is_empty() {
-            1.0
-        } else {
+        let per_time = if self.in_log_time() {
             1.0 / (self.time + h + self.settings.first_step)
+        } else {
+            1.0
         };
         let weights: Vec<f64> = derivative_weights(&x)
             .into_iter()
@@ -417,6 +422,7 @@ impl Transient<'_> {
                 cross[e] = cross[e + 1] + (0..3).map(|a| k_row[2 * e + a] * c_l[e][a]).sum::<f64>();
             }
             let alpha_row = &mut per_alpha.col_as_slice_mut(i)[..n];
+            let rest_row = &mut base.col_as_slice_mut(i)[..n];
             for (j, out) in alpha_row.iter_mut().enumerate() {
                 // Whole moments on both sides, and a partial moment at j's elements
                 // against the whole moments of the nodes before them.
@@ -427,20 +433,12 @@ impl Transient<'_> {
                 let k_local = [k_row[2 * e], k_row[2 * e + 1], k_row[2 * e + 2]];
                 for a in 0..3 {
                     let mut local = c_l[e][a] * before[2 * e];
-                    for b in 0..3 {
-                        local += k_local[b] * c_ll[e][b][a];
-                    }
-                    alpha_row[2 * e + a] += local;
-                }
-            }
-            let rest_row = &mut base.col_as_slice_mut(i)[..n];
-            for e in 0..n_el {
-                let k_local = [k_row[2 * e], k_row[2 * e + 1], k_row[2 * e + 2]];
-                for a in 0..3 {
                     let mut rest = dc_b[e][a] * before[2 * e];
                     for b in 0..3 {
+                        local += k_local[b] * c_ll[e][b][a];
                         rest += k_local[b] * l_dc_b[e][b][a];
                     }
+                    alpha_row[2 * e + a] += local;
                     rest_row[2 * e + a] -= rest;
                 }
             }
