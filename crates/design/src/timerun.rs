@@ -290,8 +290,7 @@ pub fn time_run(
         inlet_radius_used: run.inlet_radius.map(|r| r * scales.depth),
         outcome: scales.outcome(run.outcome),
         inconclusive,
-        closure: matches!(run.outcome, Outcome::Choked { .. })
-            .then(|| ClosureResolution::of(&run.samples)),
+        closure: ClosureResolution::of_run(&run),
         time_scale: scales.time,
         mesh: problem.mesh().label.clone(),
         steps: run.steps,

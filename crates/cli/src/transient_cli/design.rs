@@ -6,8 +6,7 @@ use super::*;
 use serde::Serialize;
 use softfuse_design::calc::Design;
 use softfuse_design::timerun::{
-    self, ChokePoint, CurveProgress, Drive, TimeFluxCurve, TimeLimits, TimeOutcome, TimeRun,
-    TimeSample,
+    self, ChokePoint, CurveProgress, Drive, TimeFluxCurve, TimeOutcome, TimeRun, TimeSample,
 };
 use softfuse_design::units::{self, Kind, UnitSystem};
 
@@ -50,14 +49,10 @@ pub(super) fn simulate_design(args: &SimulateArgs) -> Result<(), Failure> {
             ));
         }
     };
-    let limits = TimeLimits {
-        end_time: match &args.end_time {
-            Some(t) => Some(parse("end-time", Kind::Time, t)?),
-            None => None,
-        },
-        choke_gap: cell.run.choke_gap,
-        tolerance: cell.run.tolerance,
-    };
+    let limits = cell.run.limits(match &args.end_time {
+        Some(t) => Some(parse("end-time", Kind::Time, t)?),
+        None => None,
+    });
     let progress = progress::Progress::start("simulate", cell.quiet());
     let sys = cell.design.units.system();
     let surrogate = softfuse_design::surrogate::embedded();
@@ -269,11 +264,7 @@ pub(super) fn characteristic_design(args: &CharacteristicArgs) -> Result<(), Fai
         cell.mesh_spec()?,
         &args.ratios,
         operating,
-        TimeLimits {
-            end_time: None,
-            choke_gap: cell.run.choke_gap,
-            tolerance: cell.run.tolerance,
-        },
+        cell.run.limits(None),
         |p: &CurveProgress| {
             match p {
                 CurveProgress::Fold => progress.say("the fold (the cutoff the ratios refer to)"),

@@ -6,13 +6,33 @@
 mod design;
 mod scaled;
 
-use crate::args::{CharacteristicArgs, SimulateArgs, SlabArgs, TimeCellArgs};
+use crate::args::{CharacteristicArgs, RunArgs, SimulateArgs, SlabArgs, TimeCellArgs};
 use crate::{Failure, progress, report};
 use design::{characteristic_design, simulate_design};
 use scaled::{characteristic_scaled, simulate_scaled};
 use softfuse_design::calc::Design;
 use softfuse_solver::transient::{CLOSURE_STAGE_GAP, ClosureResolution};
 use std::fmt::Write as _;
+
+impl RunArgs {
+    /// The solver's settings of `--choke-gap` and `--tolerance` (the rest default).
+    fn settings(&self) -> softfuse_solver::transient::TransientSettings {
+        softfuse_solver::transient::TransientSettings {
+            choke_gap: self.choke_gap,
+            tolerance: self.tolerance,
+            ..Default::default()
+        }
+    }
+
+    /// A design run's limits: `--choke-gap`, `--tolerance` and `end_time` (s).
+    fn limits(&self, end_time: Option<f64>) -> softfuse_design::timerun::TimeLimits {
+        softfuse_design::timerun::TimeLimits {
+            end_time,
+            choke_gap: self.choke_gap,
+            tolerance: self.tolerance,
+        }
+    }
+}
 
 impl TimeCellArgs {
     /// The scaled slab of `--aspect`, or `None` for a design.

@@ -109,11 +109,6 @@ pub struct SimulateJson<'a> {
     samples: Vec<SampleJson>,
 }
 
-/// The closure diagnostics of a choked run.
-fn closure(run: &TransientRun) -> Option<ClosureResolution> {
-    matches!(run.outcome, Outcome::Choked { .. }).then(|| ClosureResolution::of(&run.samples))
-}
-
 /// The unit of every time the transient commands print.
 pub const TIME_UNIT: &str = "12 mu d^3/(G b^3)";
 
@@ -160,7 +155,7 @@ pub fn json<'a>(
         time_unit: TIME_UNIT,
         outcome: OutcomeJson::from(&run.outcome),
         inconclusive,
-        closure: closure(run),
+        closure: ClosureResolution::of_run(run),
         steps: run.steps,
         rejected_steps: run.rejected_steps,
         newton_iterations: run.newton_iterations,
@@ -223,7 +218,7 @@ pub fn text(
     if inconclusive {
         let _ = writeln!(s, "{INCONCLUSIVE}");
     }
-    if let Some(note) = closure_note(closure(run).as_ref()) {
+    if let Some(note) = closure_note(ClosureResolution::of_run(run).as_ref()) {
         let _ = writeln!(s, "{note}");
     }
     let _ = writeln!(
@@ -311,9 +306,7 @@ pub(super) fn simulate_scaled(args: &SimulateArgs, slab: &SlabArgs) -> Result<()
     let problem = slab.problem("default")?;
     let settings = TransientSettings {
         end_time: args.scaled_end_time,
-        choke_gap: cell.run.choke_gap,
-        tolerance: cell.run.tolerance,
-        ..Default::default()
+        ..cell.run.settings()
     };
     let mut critical = None;
     let supply = match (
@@ -521,15 +514,11 @@ pub(super) fn characteristic_scaled(
     if args.error_bar {
         return characteristic_with_error_bars(args, slab);
     }
-    use softfuse_solver::transient::{TransientSettings, choke_time_observed};
+    use softfuse_solver::transient::choke_time_observed;
     let cell = &args.cell;
     let problem = slab.problem("default")?;
     let fc = problem.fold()?.f_crit;
-    let settings = TransientSettings {
-        choke_gap: cell.run.choke_gap,
-        tolerance: cell.run.tolerance,
-        ..Default::default()
-    };
+    let settings = cell.run.settings();
     let points = over_overloads(
         &args.ratios,
         cell.quiet(),

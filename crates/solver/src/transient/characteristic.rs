@@ -159,6 +159,11 @@ impl ClosureResolution {
         }
     }
 
+    /// The closure diagnostics of a run that choked (`None` for any other end).
+    pub fn of_run(run: &TransientRun) -> Option<Self> {
+        matches!(run.outcome, Outcome::Choked { .. }).then(|| Self::of(&run.samples))
+    }
+
     /// Whether the closure was under-resolved (the minimum gap rose at all).
     pub fn under_resolved(&self) -> bool {
         self.rises > 0
