@@ -61,17 +61,30 @@ pub struct DiscPressure {
 }
 
 impl PolarGrid {
+    /// The angle between neighbouring nodes.
+    fn spacing(&self) -> f64 {
+        std::f64::consts::PI / self.angles as f64
+    }
+
     fn theta(&self, j: usize) -> f64 {
-        std::f64::consts::PI * j as f64 / self.angles as f64
+        self.spacing() * j as f64
     }
 
     /// The angular width of node `j`'s cell (half at the symmetry line).
     fn width(&self, j: usize) -> f64 {
-        let full = std::f64::consts::PI / self.angles as f64;
         if j == 0 || j == self.angles {
-            0.5 * full
+            0.5 * self.spacing()
         } else {
-            full
+            self.spacing()
+        }
+    }
+
+    /// The angle where node `j`'s cell starts.
+    fn cell_start(&self, j: usize) -> f64 {
+        if j == 0 {
+            0.0
+        } else {
+            self.theta(j) - 0.5 * self.spacing()
         }
     }
 
@@ -115,11 +128,15 @@ pub fn solve_disc(
         }
     };
     let mut cell_source = vec![0.0; n];
+    // The conductance per unit angle of the face between ring i and i + 1 at angle j.
+    let radial = |i: usize, j: usize| {
+        let face = grid.faces(i).1;
+        gap_cubed(face, grid.theta(j)) * face / (r[i + 1] - r[i])
+    };
     // Radial faces: between ring i and i + 1 at every angle.
     for i in 0..n_r - 1 {
-        let face = grid.faces(i).1;
         for j in 0..n_t {
-            let c = gap_cubed(face, grid.theta(j)) * face * grid.width(j) / (r[i + 1] - r[i]);
+            let c = radial(i, j) * grid.width(j);
             let (a, b) = (index(i, j), (i + 1 < n_r - 1).then(|| index(i + 1, j)));
             add(a, b, c);
             if let Some(b) = b {
@@ -130,7 +147,7 @@ pub fn solve_disc(
     // Angular faces: between angles j and j + 1 on ring i >= 1.
     for i in 1..n_r - 1 {
         let (inner, outer) = grid.faces(i);
-        let dtheta = std::f64::consts::PI / grid.angles as f64;
+        let dtheta = grid.spacing();
         for j in 0..n_t - 1 {
             let mid = grid.theta(j) + 0.5 * dtheta;
             let c = gap_cubed(r[i], mid) * (outer - inner) / (r[i] * dtheta);
@@ -143,12 +160,7 @@ pub fn solve_disc(
     for i in 0..n_r - 1 {
         let (inner, outer) = grid.faces(i);
         for j in 0..n_t {
-            let w = grid.width(j);
-            let t0 = if j == 0 {
-                0.0
-            } else {
-                grid.theta(j) - 0.5 * std::f64::consts::PI / grid.angles as f64
-            };
+            let (w, t0) = (grid.width(j), grid.cell_start(j));
             let mut total = 0.0;
             for a in 0..SUB {
                 let rr = inner + (outer - inner) * (a as f64 + 0.5) / SUB as f64;
@@ -181,11 +193,8 @@ pub fn solve_disc(
         .map(|i| (0..n_t).map(|j| p[(index(i, j), 0)]).collect())
         .collect();
     let last = n_r - 2;
-    let face = grid.faces(last).1;
     let rim_flux = (0..n_t)
-        .map(|j| {
-            gap_cubed(face, grid.theta(j)) * face * p[(index(last, j), 0)] / (r[last + 1] - r[last])
-        })
+        .map(|j| radial(last, j) * p[(index(last, j), 0)])
         .collect();
     Ok(DiscPressure {
         axis: p[(0, 0)],
