@@ -231,64 +231,13 @@ impl ModeOperator {
         body: impl Fn(f64, f64) -> [f64; 3],
         traction: impl Fn(f64) -> [f64; 3],
     ) -> Vec<f64> {
-        let (n_qs, ns, nz) = (self.s_nodes.len(), self.mesh.n_s(), self.mesh.n_z());
-        let mut load = vec![0.0; self.n_total()];
-        let rule = GaussRule::new(5);
-        let (sv, zv) = (&self.mesh.s_vertices, &self.mesh.z_vertices);
-        for ez in 0..nz {
-            let (z0, hz) = (zv[ez], zv[ez + 1] - zv[ez]);
-            for es in 0..ns {
-                let (s0, hs) = (sv[es], sv[es + 1] - sv[es]);
-                for (ts, ws) in rule.points.iter().zip(&rule.weights) {
-                    let ls = quadratic_basis(*ts);
-                    let r = s0 + hs * ts;
-                    for (tz, wz) in rule.points.iter().zip(&rule.weights) {
-                        let lz = quadratic_basis(*tz);
-                        let f = body(r, z0 + hz * tz);
-                        let dv = ws * wz * hs * hz * r;
-                        for bz in 0..3 {
-                            for bs in 0..3 {
-                                let node = (2 * ez + bz) * n_qs + 2 * es + bs;
-                                for c in 0..COMPONENTS {
-                                    load[COMPONENTS * node + c] += f[c] * ls[bs] * lz[bz] * dv;
-                                }
-                            }
-                        }
-                    }
-                }
-            }
-        }
-        for es in 0..ns {
-            let (s0, hs) = (sv[es], sv[es + 1] - sv[es]);
-            for (ts, ws) in rule.points.iter().zip(&rule.weights) {
-                let ls = quadratic_basis(*ts);
-                let r = s0 + hs * ts;
-                let t = traction(r);
-                for (bs, l) in ls.iter().enumerate() {
-                    let node = 2 * es + bs;
-                    for c in 0..COMPONENTS {
-                        load[COMPONENTS * node + c] += t[c] * l * ws * hs * r;
-                    }
-                }
-            }
-        }
-        load
+        super::consistent_load(&self.mesh, self.n_total(), [5, 5], body, traction)
     }
 
     /// The essential values of a displacement field `u(r, z) = [U_r, U_theta, U_z]` (zero
     /// elsewhere; pressures zero), for [`Self::solve`].
     pub fn essential_values(&self, u: impl Fn(f64, f64) -> [f64; 3]) -> Vec<f64> {
-        let mut values = vec![0.0; self.n_total()];
-        let n_qs = self.s_nodes.len();
-        for (j, &z) in self.z_nodes.iter().enumerate() {
-            for (i, &r) in self.s_nodes.iter().enumerate() {
-                let v = u(r, z);
-                for (c, vc) in v.iter().enumerate() {
-                    values[COMPONENTS * (j * n_qs + i) + c] = *vc;
-                }
-            }
-        }
-        values
+        super::nodal_values(&self.s_nodes, &self.z_nodes, self.n_total(), u)
     }
 
     /// Solves for the whole field under `load` (global layout), with the prescribed

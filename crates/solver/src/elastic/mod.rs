@@ -272,74 +272,13 @@ impl SlabOperator {
         body: impl Fn(f64, f64) -> [f64; 2],
         traction: impl Fn(f64) -> [f64; 2],
     ) -> Vec<f64> {
-        let g = self.mesh.geometry;
-        let (n_qs, ns, nz) = (self.s_nodes.len(), self.mesh.n_s(), self.mesh.n_z());
-        let mut load = vec![0.0; self.n_u() + (ns + 1) * (nz + 1)];
-        let rule = GaussRule::new(4);
-        for ez in 0..nz {
-            let (z0, hz) = (
-                self.mesh.z_vertices[ez],
-                self.mesh.z_vertices[ez + 1] - self.mesh.z_vertices[ez],
-            );
-            for es in 0..ns {
-                let (s0, hs) = (
-                    self.mesh.s_vertices[es],
-                    self.mesh.s_vertices[es + 1] - self.mesh.s_vertices[es],
-                );
-                for (ts, ws) in rule.points.iter().zip(&rule.weights) {
-                    let ns_ = quadratic_basis(*ts);
-                    let s = s0 + hs * ts;
-                    for (tz, wz) in rule.points.iter().zip(&rule.weights) {
-                        let nz_ = quadratic_basis(*tz);
-                        let z = z0 + hz * tz;
-                        let f = body(s, z);
-                        let dv = ws * wz * hs * hz * g.measure(s);
-                        for bz in 0..3 {
-                            for bs in 0..3 {
-                                let k = 2 * ((2 * ez + bz) * n_qs + 2 * es + bs);
-                                let n = ns_[bs] * nz_[bz] * dv;
-                                load[k] += f[0] * n;
-                                load[k + 1] += f[1] * n;
-                            }
-                        }
-                    }
-                }
-            }
-        }
-        let surf = GaussRule::new(6);
-        for es in 0..ns {
-            let (s0, hs) = (
-                self.mesh.s_vertices[es],
-                self.mesh.s_vertices[es + 1] - self.mesh.s_vertices[es],
-            );
-            for (t, w) in surf.points.iter().zip(&surf.weights) {
-                let s = s0 + hs * t;
-                let tr = traction(s);
-                let basis = quadratic_basis(*t);
-                for (b, phi) in basis.iter().enumerate() {
-                    let k = 2 * (2 * es + b);
-                    load[k] += tr[0] * phi * w * hs * g.measure(s);
-                    load[k + 1] += tr[1] * phi * w * hs * g.measure(s);
-                }
-            }
-        }
-        load
+        consistent_load(&self.mesh, self.free_index.len(), [4, 6], body, traction)
     }
 
     /// Values of the essential conditions (over all global unknowns) from a prescribed
     /// displacement `u(s, z)`; only the constrained entries are used by [`Self::solve`].
     pub fn essential_values(&self, u: impl Fn(f64, f64) -> [f64; 2]) -> Vec<f64> {
-        let n_qs = self.s_nodes.len();
-        let mut values = vec![0.0; self.free_index.len()];
-        for (j, z) in self.z_nodes.iter().enumerate() {
-            for (i, s) in self.s_nodes.iter().enumerate() {
-                let k = 2 * (j * n_qs + i);
-                let v = u(*s, *z);
-                values[k] = v[0];
-                values[k + 1] = v[1];
-            }
-        }
-        values
+        nodal_values(&self.s_nodes, &self.z_nodes, self.free_index.len(), u)
     }
 
     /// The far-field lubrication profile at unit rim flux, `u_s = (1 - z^2)/2, u_z = 0`
@@ -506,4 +445,84 @@ impl SlabOperator {
             })
             .collect()
     }
+}
+
+/// The consistent load vector (over `n_total` global unknowns, `C` displacement components
+/// a Q2 node, node-major) of a body force `f(s, z)` and a surface traction `t(s)` on
+/// `z = 0`, by tensor Gauss rules of `points[0]` points a direction in the elements and
+/// `points[1]` along the surface, with the geometry's measure: [`SlabOperator`]'s
+/// `(u_s, u_z)` and [`fourier::ModeOperator`]'s `(U_r, U_theta, U_z)`.
+fn consistent_load<const C: usize>(
+    mesh: &Mesh,
+    n_total: usize,
+    points: [usize; 2],
+    body: impl Fn(f64, f64) -> [f64; C],
+    traction: impl Fn(f64) -> [f64; C],
+) -> Vec<f64> {
+    let g = mesh.geometry;
+    let (ns, nz) = (mesh.n_s(), mesh.n_z());
+    let n_qs = 2 * ns + 1;
+    let (sv, zv) = (&mesh.s_vertices, &mesh.z_vertices);
+    let mut load = vec![0.0; n_total];
+    let rule = GaussRule::new(points[0]);
+    for ez in 0..nz {
+        let (z0, hz) = (zv[ez], zv[ez + 1] - zv[ez]);
+        for es in 0..ns {
+            let (s0, hs) = (sv[es], sv[es + 1] - sv[es]);
+            for (ts, ws) in rule.points.iter().zip(&rule.weights) {
+                let ns_ = quadratic_basis(*ts);
+                let s = s0 + hs * ts;
+                for (tz, wz) in rule.points.iter().zip(&rule.weights) {
+                    let nz_ = quadratic_basis(*tz);
+                    let z = z0 + hz * tz;
+                    let f = body(s, z);
+                    let dv = ws * wz * hs * hz * g.measure(s);
+                    for bz in 0..3 {
+                        for bs in 0..3 {
+                            let k = C * ((2 * ez + bz) * n_qs + 2 * es + bs);
+                            let n = ns_[bs] * nz_[bz] * dv;
+                            for (c, fc) in f.iter().enumerate() {
+                                load[k + c] += fc * n;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    let surf = GaussRule::new(points[1]);
+    for es in 0..ns {
+        let (s0, hs) = (sv[es], sv[es + 1] - sv[es]);
+        for (t, w) in surf.points.iter().zip(&surf.weights) {
+            let s = s0 + hs * t;
+            let tr = traction(s);
+            let basis = quadratic_basis(*t);
+            for (b, phi) in basis.iter().enumerate() {
+                let k = C * (2 * es + b);
+                for (c, tc) in tr.iter().enumerate() {
+                    load[k + c] += tc * phi * w * hs * g.measure(s);
+                }
+            }
+        }
+    }
+    load
+}
+
+/// A displacement field `u(s, z)` (`C` components) at every Q2 node, as values over
+/// `n_total` global unknowns (pressures zero): the essential values of both operators.
+fn nodal_values<const C: usize>(
+    s_nodes: &[f64],
+    z_nodes: &[f64],
+    n_total: usize,
+    u: impl Fn(f64, f64) -> [f64; C],
+) -> Vec<f64> {
+    let n_qs = s_nodes.len();
+    let mut values = vec![0.0; n_total];
+    for (j, &z) in z_nodes.iter().enumerate() {
+        for (i, &s) in s_nodes.iter().enumerate() {
+            let k = C * (j * n_qs + i);
+            values[k..k + C].copy_from_slice(&u(s, z));
+        }
+    }
+    values
 }
