@@ -34,6 +34,7 @@ pub mod material;
 pub mod mesh;
 mod newton;
 pub mod observe;
+pub mod offcentre;
 mod quadrature;
 pub mod steady;
 pub mod transient;

@@ -1,0 +1,75 @@
+//! The off-centre cell (issue 14) through its public path: the centred inlet reproduces
+//! the axisymmetric fold on the same mesh, the inlet at `theta = pi` gives the same cutoff
+//! as at `theta = 0`, and the cutoff starts quadratically in the offset.
+
+// A test that unwraps fails on the spot, which is what it should do.
+#![allow(clippy::unwrap_used)]
+
+use softfuse_solver::offcentre::{AngularResolution, OffCentreProblem};
+use softfuse_solver::{Geometry, MeshSpec, SteadyProblem};
+
+const SMALL: AngularResolution = AngularResolution { modes: 4, rays: 9 };
+
+fn fold(a: f64, eps: f64, resolution: AngularResolution) -> f64 {
+    OffCentreProblem::new(a, eps, MeshSpec::coarse(), resolution)
+        .unwrap()
+        .fold()
+        .unwrap()
+        .c_crit
+}
+
+/// `eps = 0` through the rays, the modes and the off-centre continuation gives the
+/// axisymmetric fold of the same mesh to 1e-8, traced from rest and from the warm start.
+#[test]
+fn the_centred_inlet_reproduces_the_axisymmetric_fold() {
+    for a in [2.0, 8.57] {
+        let axisymmetric =
+            SteadyProblem::new(Geometry::axisymmetric(a).unwrap(), MeshSpec::coarse())
+                .unwrap()
+                .fold()
+                .unwrap()
+                .c_crit;
+        let problem = OffCentreProblem::new(a, 0.0, MeshSpec::coarse(), SMALL).unwrap();
+        for (how, c) in [
+            ("from rest", problem.fold_from_rest().unwrap().c_crit),
+            ("warm", problem.fold().unwrap().c_crit),
+        ] {
+            let error = (c / axisymmetric - 1.0).abs();
+            eprintln!("A = {a}, {how}: {c:.12} against {axisymmetric:.12} ({error:.1e})");
+            assert!(
+                error < 1e-8,
+                "A = {a}, {how}: {c} against {axisymmetric} ({error:e})"
+            );
+        }
+    }
+}
+
+/// The inlet on `theta = pi` is the inlet on `theta = 0` turned over: the same cutoff to
+/// the fold's tolerance, so `C(A, eps)` is even in `eps`.
+#[test]
+fn the_inlet_opposite_gives_the_same_cutoff() {
+    let a = 4.0;
+    let (plus, minus) = (fold(a, 0.3, SMALL), fold(a, -0.3, SMALL));
+    eprintln!("theta = 0: {plus:.12}, theta = pi: {minus:.12}");
+    assert!((plus / minus - 1.0).abs() < 1e-9, "{plus} against {minus}");
+    // And it is not the centred cell's.
+    assert!((plus / fold(a, 0.0, SMALL) - 1.0).abs() > 1e-3);
+}
+
+/// The fold is smooth and even in `eps`: `C(eps) - C(0)` grows as `eps^2` (halving the
+/// offset quarters the change, to within 10 %).
+#[test]
+fn the_cutoff_starts_quadratically_in_the_offset() {
+    let a = 4.0;
+    let c0 = fold(a, 0.0, SMALL);
+    let d1 = fold(a, 0.1, SMALL) - c0;
+    let d2 = fold(a, 0.05, SMALL) - c0;
+    let ratio = d1 / d2;
+    eprintln!(
+        "C(0) = {c0:.10}, C(0.1) - C(0) = {d1:.4e}, C(0.05) - C(0) = {d2:.4e}, ratio {ratio:.4}"
+    );
+    assert!(
+        (ratio / 4.0 - 1.0).abs() < 0.1,
+        "ratio {ratio} (changes {d1:e}, {d2:e})"
+    );
+}
