@@ -30,6 +30,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         t.elapsed().as_secs_f64()
     );
     if std::env::var_os("PROFILE").is_some() {
+        println!("first surface nodes: {:?}", &problem.nodes()[..7]);
         println!("theta, rim bulge, rim flux/F, Poisson kernel");
         for (j, (theta, bulge)) in fold.rim_bulge.iter().enumerate() {
             let kernel = (1.0 - eps * eps) / (1.0 - 2.0 * eps * theta.cos() + eps * eps);

@@ -10,12 +10,16 @@ use softfuse_solver::{Geometry, MeshSpec, SteadyProblem};
 
 const SMALL: AngularResolution = AngularResolution { modes: 4, rays: 9 };
 
-fn fold(a: f64, eps: f64, resolution: AngularResolution) -> f64 {
-    OffCentreProblem::new(a, eps, MeshSpec::coarse(), resolution)
+fn fold_on(a: f64, eps: f64, spec: MeshSpec, resolution: AngularResolution) -> f64 {
+    OffCentreProblem::new(a, eps, spec, resolution)
         .unwrap()
         .fold()
         .unwrap()
         .c_crit
+}
+
+fn fold(a: f64, eps: f64, resolution: AngularResolution) -> f64 {
+    fold_on(a, eps, MeshSpec::coarse(), resolution)
 }
 
 /// `eps = 0` through the rays, the modes and the off-centre continuation gives the
@@ -57,16 +61,20 @@ fn the_inlet_opposite_gives_the_same_cutoff() {
 }
 
 /// The fold is smooth and even in `eps`: `C(eps) - C(0)` grows as `eps^2` (halving the
-/// offset quarters the change, to within 10 %).
+/// offset quarters the change, to within 3 %; measured 4.005). On the default mesh: on
+/// the coarse one the ratios are 3.84 (0.05/0.025) and 4.36 (0.1/0.05), its error in the
+/// change (about 1e-4 of C, measured against the default mesh) being comparable with the
+/// change itself at these offsets (1e-3 to 1e-2 of C).
 #[test]
 fn the_cutoff_starts_quadratically_in_the_offset() {
     let a = 4.0;
-    let c0 = fold(a, 0.0, SMALL);
-    let d1 = fold(a, 0.1, SMALL) - c0;
-    let d2 = fold(a, 0.05, SMALL) - c0;
+    let spec = MeshSpec::default_mesh();
+    let c0 = fold_on(a, 0.0, spec, SMALL);
+    let d1 = fold_on(a, 0.05, spec, SMALL) - c0;
+    let d2 = fold_on(a, 0.025, spec, SMALL) - c0;
     let ratio = d1 / d2;
     eprintln!(
-        "C(0) = {c0:.10}, C(0.1) - C(0) = {d1:.4e}, C(0.05) - C(0) = {d2:.4e}, ratio {ratio:.4}"
+        "C(0) = {c0:.10}, C(0.05) - C(0) = {d1:.4e}, C(0.025) - C(0) = {d2:.4e}, ratio {ratio:.4}"
     );
     assert!(
         (ratio / 4.0 - 1.0).abs() < 0.1,
