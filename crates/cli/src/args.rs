@@ -475,6 +475,16 @@ pub struct FoldArgs {
     /// Skip the error estimate (the solve on the next finer mesh); c_err is then null.
     #[arg(long)]
     pub no_error: bool,
+    /// Inlet offset from the centre, e/R_o in [0, 0.9): the non-axisymmetric cell.
+    #[arg(long, value_name = "EPS", allow_negative_numbers = true)]
+    pub inlet_offset: Option<f64>,
+    /// Cosine modes of the deflection for --inlet-offset [default: 8].
+    #[arg(long, value_name = "M")]
+    pub modes: Option<usize>,
+    /// Rays of the fluid on the half disc for --inlet-offset (more than the modes)
+    /// [default: 17].
+    #[arg(long, value_name = "N")]
+    pub rays: Option<usize>,
 }
 
 #[derive(Debug, Args)]

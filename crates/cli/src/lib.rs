@@ -9,6 +9,7 @@ mod args;
 pub mod call;
 mod design_cli;
 mod figures_cli;
+mod offcentre_cli;
 mod progress;
 mod report;
 mod report_md;

@@ -7,6 +7,9 @@ use softfuse_solver::BranchPoint;
 
 pub(super) fn fold(args: FoldArgs) -> Result<(), Failure> {
     use softfuse_solver::convergence::PairProgress;
+    if args.inlet_offset.is_some() || args.modes.is_some() || args.rays.is_some() {
+        return crate::offcentre_cli::fold(args);
+    }
     let progress = crate::progress::Progress::start("fold", args.json);
     let result = if args.no_error {
         progress.say(crate::progress::fold_message(1, 1, None));

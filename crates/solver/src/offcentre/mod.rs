@@ -20,7 +20,9 @@
 //! `dF/dtau` and located by an Illinois iteration on `dF/dtau = 0` at a fixed node, as
 //! for the axisymmetric branch ([`crate::steady`]).
 
+mod continuation;
 mod dual;
+pub mod estimate;
 pub(crate) mod rays;
 
 use crate::elastic::fourier::ModeOperator;
@@ -54,7 +56,11 @@ pub struct AngularResolution {
 }
 
 impl AngularResolution {
-    fn check(&self) -> Result<(), SolverError> {
+    /// The default: 8 modes on 17 rays (at A = 8.57, eps = 0.2 within 3.5e-6 of C of 16
+    /// modes on 33 rays, docs/offcentre.md).
+    pub const DEFAULT: Self = Self { modes: 8, rays: 17 };
+
+    pub(crate) fn check(&self) -> Result<(), SolverError> {
         if self.modes < 1 || self.modes > 64 {
             return Err(SolverError::InvalidParameter {
                 name: "modes",
@@ -96,14 +102,18 @@ pub struct OffCentreFold {
     pub f_crit: f64,
     /// `C(A, eps) = F_c / A`.
     pub c_crit: f64,
+    /// `C(A, 0)` of the centred cell on the same mesh (when the fold was warm-started
+    /// from it).
+    pub centred_c_crit: Option<f64>,
     /// Largest bulge `-min w` at the fold (units of `b`).
     pub beta_crit: f64,
     /// The angle (rad) of the ray where the bulge is largest.
     pub bulge_angle: f64,
     /// The rays' angles and the bulge `-min_r w` on each at the fold.
     pub rim_bulge: Vec<(f64, f64)>,
-    /// The rim flux per radian on each ray at the fold, over its mean (the Poisson kernel
-    /// `(1 - eps^2)/(1 - 2 eps cos theta + eps^2)` for the rigid gap).
+    /// The rim flux per radian over `F` on each ray at the fold (its mean over the angle
+    /// is 1; the Poisson kernel `(1 - eps^2)/(1 - 2 eps cos theta + eps^2)` for the rigid
+    /// gap).
     pub rim_flux: Vec<f64>,
     /// `dF/dtau` at the located fold.
     pub fold_slope: f64,
@@ -417,338 +427,6 @@ impl OffCentreProblem {
             .enumerate()
             .map(|(m, cos)| w[m * n + node.0] * cos[node.1])
             .sum()
-    }
-
-    /// The point of the branch with `-w(node) = tau`, by Newton from `(w, flux)`: on the
-    /// chord matrix `chord` while it converges (at least halving the residual), then on
-    /// the exact Jacobian, rebuilt whenever the convergence slows.
-    fn correct(
-        &self,
-        mut w: Vec<f64>,
-        mut flux: f64,
-        node: (usize, usize),
-        tau: f64,
-        mut chord: Option<Arc<PartialPivLu<f64>>>,
-    ) -> Result<Point, SolverError> {
-        let size = w.len();
-        let mut previous = f64::INFINITY;
-        for it in 0..self.settings.max_newton_iterations {
-            let (response, gap, flow) = self.response(&w)?;
-            let mut rhs = Mat::<f64>::zeros(size + 1, 1);
-            for i in 0..size {
-                rhs[(i, 0)] = -(w[i] - flux * response[i]);
-            }
-            rhs[(size, 0)] = self.deflection_at(&w, node) + tau;
-            let residual = (0..=size).fold(0.0_f64, |a, i| a.max(rhs[(i, 0)].abs()));
-            let scale = w.iter().fold(1.0_f64, |a, v| a.max(v.abs()));
-            if residual < self.settings.newton_tolerance * scale {
-                let (tangent, lu) = self.tangent(flux, &response, &gap, &flow, node, chord);
-                return Ok(Point {
-                    w,
-                    flux,
-                    node,
-                    tangent_f: tangent[size],
-                    tangent_w: tangent[..size].to_vec(),
-                    lu,
-                });
-            }
-            if residual > 0.5 * previous {
-                chord = None;
-            }
-            previous = residual;
-            let lu = match &chord {
-                Some(lu) => lu.clone(),
-                None => {
-                    let lu = Arc::new(self.bordered(flux, &response, &gap, &flow, node));
-                    chord = Some(lu.clone());
-                    lu
-                }
-            };
-            let step = lu.solve(&rhs);
-            let mut damping = 1.0;
-            loop {
-                let trial: Vec<f64> = (0..size).map(|i| w[i] + damping * step[(i, 0)]).collect();
-                if self.gap(&trial).is_some() {
-                    w = trial;
-                    flux += damping * step[(size, 0)];
-                    break;
-                }
-                damping *= 0.5;
-                if damping < 1e-3 {
-                    return Err(SolverError::NewtonFailed {
-                        context: format!(
-                            "off-centre corrector at tau = {tau:.6}: the update closes the gap"
-                        ),
-                        residual,
-                        iterations: it,
-                    });
-                }
-            }
-        }
-        Err(SolverError::NewtonFailed {
-            context: format!("off-centre corrector at tau = {tau:.6}"),
-            residual: previous,
-            iterations: self.settings.max_newton_iterations,
-        })
-    }
-
-    /// The tangent `(dw/dtau, dF/dtau)` at a converged point: refined on `chord` with the
-    /// exact Jacobian's products while that converges, else solved on the exact
-    /// Jacobian; returned with the factorisation it used.
-    fn tangent(
-        &self,
-        flux: f64,
-        response: &[f64],
-        gap: &[f64],
-        flow: &Flow,
-        node: (usize, usize),
-        chord: Option<Arc<PartialPivLu<f64>>>,
-    ) -> (Vec<f64>, Arc<PartialPivLu<f64>>) {
-        let size = response.len();
-        let mut b = Mat::<f64>::zeros(size + 1, 1);
-        b[(size, 0)] = 1.0;
-        let to_vec = |m: &Mat<f64>| (0..=size).map(|i| m[(i, 0)]).collect::<Vec<f64>>();
-        if let Some(lu) = chord {
-            let mut t = to_vec(&lu.solve(&b));
-            let mut previous = f64::INFINITY;
-            for _ in 0..MAX_REFINEMENTS {
-                let jt = self.bordered_times(flux, response, gap, flow, node, &t);
-                let r = Mat::<f64>::from_fn(size + 1, 1, |i, _| b[(i, 0)] - jt[i]);
-                let norm = (0..=size).fold(0.0_f64, |a, i| a.max(r[(i, 0)].abs()));
-                let scale = t.iter().fold(1.0_f64, |a, v| a.max(v.abs()));
-                if norm < 1e-12 * scale {
-                    return (t, lu);
-                }
-                if norm > 0.5 * previous {
-                    break;
-                }
-                previous = norm;
-                let dt = lu.solve(&r);
-                for (ti, i) in t.iter_mut().zip(0..) {
-                    *ti += dt[(i, 0)];
-                }
-            }
-        }
-        let lu = self.bordered(flux, response, gap, flow, node);
-        (to_vec(&lu.solve(&b)), Arc::new(lu))
-    }
-
-    /// The node and ray where `w` (a deflection or its tangent) is least.
-    fn lowest(&self, w: &[f64]) -> (usize, usize) {
-        let nr = self.rays.n_rays();
-        let rays = self.on_rays(w);
-        let (mut best, mut at) = (f64::INFINITY, 0);
-        for (i, v) in rays.iter().enumerate() {
-            if *v < best {
-                best = *v;
-                at = i;
-            }
-        }
-        (at / nr, at % nr)
-    }
-
-    /// Traces the branch to its fold and locates it.
-    ///
-    /// The branch starts at [`WARM_START_FRACTION`] of the centred cell's fold on the same
-    /// mesh (its deflection scaled, as mode 0), where that start lies on the rising side,
-    /// and at `F = 0` otherwise; the fold is this problem's own either way (the corrector
-    /// and the fold search converge to their tolerances from any start on the rising
-    /// branch).
-    pub fn fold(&self) -> Result<OffCentreFold, SolverError> {
-        let t = Instant::now();
-        let centred = self.axisymmetric.fold()?;
-        let (node, w_min) =
-            centred
-                .deflection
-                .iter()
-                .enumerate()
-                .fold(
-                    (0, f64::INFINITY),
-                    |a, (i, v)| if *v < a.1 { (i, *v) } else { a },
-                );
-        let mut guess = vec![0.0; self.n() * self.resolution.modes];
-        for (g, v) in guess.iter_mut().zip(&centred.deflection) {
-            *g = WARM_START_FRACTION * v;
-        }
-        let ray = if self.offset < 0.0 {
-            self.rays.n_rays() - 1
-        } else {
-            0
-        };
-        let tau = -WARM_START_FRACTION * w_min;
-        match self.correct(guess, centred.f_crit, (node, ray), tau, None) {
-            Ok(start) if start.tangent_f > 0.0 => self.trace(start, self.settings.max_step, t),
-            _ => self.fold_from_rest(),
-        }
-    }
-
-    /// [`fold`](Self::fold) with the branch traced from `F = 0`.
-    pub fn fold_from_rest(&self) -> Result<OffCentreFold, SolverError> {
-        let t = Instant::now();
-        let size = self.n() * self.resolution.modes;
-        // The linear response picks the first node.
-        let (linear, _, _) = self.response(&vec![0.0; size])?;
-        let node = self.lowest(&linear);
-        let slope = -self.deflection_at(&linear, node);
-        let tau0 = self.settings.initial_step;
-        let guess: Vec<f64> = linear.iter().map(|v| v * tau0 / slope).collect();
-        let start = self.correct(guess, tau0 / slope, node, tau0, None)?;
-        self.trace(start, self.settings.initial_step, t)
-    }
-
-    /// Continues the branch from `start` with first step `step` to the fold.
-    fn trace(&self, start: Point, mut step: f64, t: Instant) -> Result<OffCentreFold, SolverError> {
-        let mut current = start;
-        let mut points = 1;
-        loop {
-            // The parameter is the deflection where the branch moves fastest (a local
-            // parametrisation: the least bulged node can stall as the bulge slides).
-            let node = self.lowest(&current.tangent_w);
-            let tau = -self.deflection_at(&current.w, node);
-            let along = -self.deflection_at(&current.tangent_w, node);
-            if tau > 0.995 {
-                return Err(SolverError::NoFold {
-                    bulge_height: tau,
-                    flux: current.flux,
-                });
-            }
-            // The tangent scaled to this node's parameter.
-            let (tw, tf): (Vec<f64>, f64) = if along > 0.0 {
-                (
-                    current.tangent_w.iter().map(|v| v / along).collect(),
-                    current.tangent_f / along,
-                )
-            } else {
-                (current.tangent_w.clone(), current.tangent_f)
-            };
-            let next_tau = tau + step;
-            let guess: Vec<f64> = current
-                .w
-                .iter()
-                .zip(&tw)
-                .map(|(w, t)| w + step * t)
-                .collect();
-            let chord = (node == current.node).then(|| current.lu.clone());
-            match self.correct(guess, current.flux + step * tf, node, next_tau, chord) {
-                Ok(next) => {
-                    points += 1;
-                    if next.tangent_f < 0.0 && current.tangent_f > 0.0 {
-                        let fold = self.locate(&current, &next, node)?;
-                        return Ok(self.report(fold, points, t));
-                    }
-                    current = next;
-                    step = (step * 1.5).min(self.settings.max_step);
-                }
-                Err(e) => {
-                    step *= 0.5;
-                    if step < self.settings.min_step {
-                        return Err(e);
-                    }
-                }
-            }
-        }
-    }
-
-    /// The fold between `a` (`dF/dtau > 0`) and `b` (`< 0`), at `a`'s parameter node
-    /// `node`, by the Illinois iteration on `dF/dtau = 0`.
-    fn locate(&self, a: &Point, b: &Point, node: (usize, usize)) -> Result<Point, SolverError> {
-        let slope_at = |p: &Point| p.tangent_f / (-self.deflection_at(&p.tangent_w, node));
-        let mut lo = (
-            -self.deflection_at(&a.w, node),
-            slope_at(a),
-            a.w.clone(),
-            a.flux,
-            a.lu.clone(),
-        );
-        let mut hi = (
-            -self.deflection_at(&b.w, node),
-            slope_at(b),
-            b.w.clone(),
-            b.flux,
-            b.lu.clone(),
-        );
-        let mut side = 0i8;
-        let mut best: Option<Point> = None;
-        for _ in 0..60 {
-            let tau = (lo.0 * hi.1 - hi.0 * lo.1) / (hi.1 - lo.1);
-            let start = if (tau - lo.0).abs() < (hi.0 - tau).abs() {
-                &lo
-            } else {
-                &hi
-            };
-            let p = self.correct(start.2.clone(), start.3, node, tau, Some(start.4.clone()))?;
-            let s = slope_at(&p);
-            let width = (hi.0 - lo.0).abs();
-            let entry = (tau, s, p.w.clone(), p.flux, p.lu.clone());
-            if s > 0.0 {
-                lo = entry;
-                if side == 1 {
-                    hi.1 *= 0.5;
-                }
-                side = 1;
-            } else {
-                hi = entry;
-                if side == -1 {
-                    lo.1 *= 0.5;
-                }
-                side = -1;
-            }
-            let done =
-                width < self.settings.fold_tolerance * tau.abs().max(1e-3) || s.abs() < 1e-12;
-            best = Some(p);
-            if done {
-                break;
-            }
-        }
-        best.ok_or_else(|| SolverError::NewtonFailed {
-            context: "locating the off-centre fold".into(),
-            residual: f64::NAN,
-            iterations: 0,
-        })
-    }
-
-    fn report(&self, fold: Point, points: usize, start: Instant) -> OffCentreFold {
-        let (n, nr) = (self.n(), self.rays.n_rays());
-        let rays = self.on_rays(&fold.w);
-        let rim_bulge: Vec<(f64, f64)> = (0..nr)
-            .map(|j| {
-                let w: Vec<f64> = (0..n).map(|k| rays[k * nr + j]).collect();
-                (
-                    self.rays.angles()[j],
-                    -deflection_minimum(&self.nodes, &w).0,
-                )
-            })
-            .collect();
-        let (angle, beta) =
-            rim_bulge.iter().fold(
-                (0.0, f64::NEG_INFINITY),
-                |a, b| if b.1 > a.1 { *b } else { a },
-            );
-        let rim_flux = match self.gap(&fold.w).map(|g| self.rays.flow(&g)) {
-            Some(Ok(flow)) => (0..nr).map(|j| self.rays.rim_flux(&flow, j)).collect(),
-            _ => Vec::new(),
-        };
-        let (jacobians, jacobian_time) = self.jacobians.lock().map_or((0, 0.0), |t| *t);
-        OffCentreFold {
-            aspect_ratio: self.aspect_ratio,
-            inlet_offset: self.offset,
-            resolution: self.resolution,
-            mesh: self.mesh.clone(),
-            f_crit: fold.flux,
-            c_crit: fold.flux / self.aspect_ratio,
-            beta_crit: beta,
-            bulge_angle: angle,
-            rim_bulge,
-            rim_flux,
-            fold_slope: fold.tangent_f,
-            branch_points: points,
-            jacobians,
-            timing: OffCentreTiming {
-                modes: self.timing.modes,
-                continuation: start.elapsed().as_secs_f64(),
-                jacobians: jacobian_time,
-            },
-        }
     }
 }
 

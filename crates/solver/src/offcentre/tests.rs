@@ -120,3 +120,32 @@ fn the_load_derivative_is_the_finite_difference() {
         }
     }
 }
+
+/// Every unit of flux that enters leaves through the rim: the rays' rim fluxes, weighted
+/// by their wedges, add up to `pi` (the half disc's share of `2 pi F`, `F = 1`) to
+/// rounding, for the rigid gap and an uneven one, the inlet central or not.
+#[test]
+fn the_rim_carries_out_what_the_inlet_brings_in() {
+    let (a, n_rays) = (4.0, 9);
+    for offset in [0.0, 1.2, -2.0] {
+        let r = rays(a, 12, n_rays, offset);
+        let n = r.n_nodes();
+        for uneven in [0.0, 0.4] {
+            let gap: Vec<f64> = (0..n * n_rays)
+                .map(|i| {
+                    let (k, j) = (i / n_rays, i % n_rays);
+                    let s = k as f64 / (n - 1) as f64;
+                    1.0 - uneven * s.powi(4) * (1.0 + 0.5 * (j as f64 * 0.4).cos())
+                })
+                .collect();
+            let flow = r.flow(&gap).unwrap();
+            let total: f64 = (0..n_rays)
+                .map(|j| r.widths()[j] * r.rim_flux(&flow, j))
+                .sum();
+            assert!(
+                (total - std::f64::consts::PI).abs() < 1e-10,
+                "offset {offset}, uneven {uneven}: {total}"
+            );
+        }
+    }
+}

@@ -1,0 +1,93 @@
+//! `softfuse fold --inlet-offset` end to end: the JSON carries the offset and the rim
+//! profile, the quoted value is the finer mesh's with the rule's bar, and bad offsets get
+//! one line naming the field and the range.
+
+mod common;
+
+use common::{refused, stdout, succeeds};
+use serde_json::Value;
+
+#[test]
+fn the_off_centre_fold_json_carries_the_offset_and_its_error_bar() {
+    let o = succeeds(&[
+        "fold",
+        "--aspect",
+        "4",
+        "--mesh",
+        "coarse",
+        "--inlet-offset",
+        "0.3",
+        "--modes",
+        "3",
+        "--rays",
+        "5",
+        "--json",
+    ]);
+    let v: Value = serde_json::from_str(&stdout(&o)).expect("stdout is one JSON object");
+    assert_eq!(v["inlet_offset"], 0.3);
+    assert_eq!(v["aspect"], 4.0);
+    assert_eq!(v["modes"], 3);
+    assert_eq!(v["rays"], 5);
+    assert_eq!(v["mesh"], "default", "the quoted fold is the finer mesh's");
+    let (c, f) = (v["c_crit"].as_f64().unwrap(), v["f_crit"].as_f64().unwrap());
+    assert!((c - f / 4.0).abs() < 1e-12);
+    let (err, mesh, angular) = (
+        v["c_err"].as_f64().unwrap(),
+        v["mesh_change"].as_f64().unwrap(),
+        v["angular_change"].as_f64().unwrap(),
+    );
+    assert!((err - mesh - angular).abs() < 1e-15 && err > 0.0 && err < 0.01 * c);
+    // The offset raises the cutoff at A = 4 (docs/offcentre.md), beyond the bar.
+    let centred = v["centred_c_crit"].as_f64().unwrap();
+    assert!(
+        c - centred > 3.0 * err,
+        "{c} against the centred {centred} ± {err}"
+    );
+    let bulge = v["rim_bulge"].as_array().unwrap();
+    assert_eq!(bulge.len(), 5);
+    assert_eq!(v["rim_flux"].as_array().unwrap().len(), 5);
+}
+
+#[test]
+fn a_bad_inlet_offset_gets_one_line_naming_it_and_the_range() {
+    for bad in ["-0.1", "0.9", "1.5", "nan", "inf"] {
+        refused(
+            &["fold", "--aspect", "4", "--inlet-offset", bad],
+            2,
+            &["inlet-offset", "[0, 0.9)"],
+        );
+    }
+    refused(
+        &["fold", "--aspect", "inf", "--inlet-offset", "0.2"],
+        2,
+        &["aspect", "finite"],
+    );
+    refused(
+        &[
+            "fold",
+            "--aspect",
+            "4",
+            "--inlet-offset",
+            "0.2",
+            "--compressibility",
+            "0.01",
+        ],
+        2,
+        &["compressibility", "incompressible"],
+    );
+    refused(
+        &[
+            "fold",
+            "--aspect",
+            "4",
+            "--inlet-offset",
+            "0.2",
+            "--modes",
+            "8",
+            "--rays",
+            "8",
+        ],
+        2,
+        &["rays", "more rays than modes"],
+    );
+}
