@@ -195,8 +195,13 @@ impl Report {
             let t = &f.timing;
             let _ = writeln!(
                 s,
-                "timing: modes {:.2} s, continuation {:.2} s (of which {} Jacobians {:.2} s)",
-                t.modes, t.continuation, f.jacobians, t.jacobians
+                "timing: modes {:.2} s, continuation {:.2} s ({} branch points; {} Jacobians {:.2} s; {} GMRES iterations)",
+                t.modes,
+                t.continuation,
+                f.branch_points,
+                f.jacobians,
+                t.jacobians,
+                f.krylov_iterations
             );
         }
         s

@@ -17,13 +17,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let problem = OffCentreProblem::new(a, eps, spec, AngularResolution { modes, rays })?;
     let fold = problem.fold()?;
     println!(
-        "A = {a}, eps = {eps}, {} mesh, M = {modes}, N = {rays}: C = {:.10}, beta = {:.5} at theta = {:.3}, {} points, {} Jacobians; modes {:.2} s, continuation {:.2} s (Jacobians {:.2} s), total {:.2} s",
+        "A = {a}, eps = {eps}, {} mesh, M = {modes}, N = {rays}: C = {:.10}, beta = {:.5} at theta = {:.3}, {} points, {} Jacobians, {} GMRES iterations; modes {:.2} s, continuation {:.2} s (Jacobians {:.2} s), total {:.2} s",
         fold.mesh,
         fold.c_crit,
         fold.beta_crit,
         fold.bulge_angle,
         fold.branch_points,
         fold.jacobians,
+        fold.krylov_iterations,
         fold.timing.modes,
         fold.timing.continuation,
         fold.timing.jacobians,

@@ -1,13 +1,57 @@
-//! The off-centre branch and its fold: the bordered Newton corrector (chord, then the
-//! exact Jacobian), tangents refined on an earlier point's factorisation, the continuation
+//! The off-centre branch and its fold: the bordered inexact-Newton corrector and the
+//! tangents (GMRES on the exact Jacobian's products, preconditioned by an earlier point's
+//! factorised Jacobian, which is rebuilt only when that stops working), the continuation
 //! in the deflection of the fastest-moving node, and the Illinois search for the fold.
 
 use super::*;
 
 impl OffCentreProblem {
-    /// The point of the branch with `-w(node) = tau`, by Newton from `(w, flux)`: on the
-    /// chord matrix `chord` while it converges (at least halving the residual), then on
-    /// the exact Jacobian, rebuilt whenever the convergence slows.
+    /// Solves the bordered system at the state `(flux, response, gap, flow)` for `rhs`:
+    /// GMRES with the exact Jacobian's products, preconditioned by `chord`, to the
+    /// relative tolerance `tolerance`; when that does not converge in
+    /// [`MAX_KRYLOV_ITERATIONS`] (or there is no chord) the exact Jacobian is formed,
+    /// factorised and becomes the chord.
+    #[allow(clippy::too_many_arguments)]
+    fn solve_bordered(
+        &self,
+        flux: f64,
+        response: &[f64],
+        gap: &[f64],
+        flow: &Flow,
+        node: (usize, usize),
+        chord: &mut Option<Arc<PartialPivLu<f64>>>,
+        rhs: &[f64],
+        tolerance: f64,
+    ) -> Vec<f64> {
+        let n = rhs.len();
+        let solve_with = |lu: &PartialPivLu<f64>, v: &[f64]| -> Vec<f64> {
+            let x = lu.solve(Mat::from_fn(n, 1, |i, _| v[i]));
+            (0..n).map(|i| x[(i, 0)]).collect()
+        };
+        if let Some(lu) = chord.as_ref() {
+            let k = krylov::gmres(
+                |v| self.bordered_times(flux, response, gap, flow, node, v),
+                |v| solve_with(lu, v),
+                rhs,
+                tolerance,
+                MAX_KRYLOV_ITERATIONS,
+            );
+            if let Ok(mut tally) = self.tally.lock() {
+                tally.krylov_iterations += k.iterations;
+            }
+            if k.converged {
+                return k.x;
+            }
+        }
+        let lu = Arc::new(self.bordered(flux, response, gap, flow, node));
+        let x = solve_with(&lu, rhs);
+        *chord = Some(lu);
+        x
+    }
+
+    /// The point of the branch with `-w(node) = tau`, by inexact Newton from `(w, flux)`:
+    /// each step solved by [`solve_bordered`](Self::solve_bordered) to a fraction
+    /// [`NEWTON_FORCING`] of the residual.
     fn correct(
         &self,
         mut w: Vec<f64>,
@@ -20,15 +64,27 @@ impl OffCentreProblem {
         let mut previous = f64::INFINITY;
         for it in 0..self.settings.max_newton_iterations {
             let (response, gap, flow) = self.response(&w)?;
-            let mut rhs = Mat::<f64>::zeros(size + 1, 1);
-            for i in 0..size {
-                rhs[(i, 0)] = -(w[i] - flux * response[i]);
-            }
-            rhs[(size, 0)] = self.deflection_at(&w, node) + tau;
-            let residual = (0..=size).fold(0.0_f64, |a, i| a.max(rhs[(i, 0)].abs()));
+            let mut rhs: Vec<f64> = (0..size).map(|i| -(w[i] - flux * response[i])).collect();
+            rhs.push(self.deflection_at(&w, node) + tau);
+            let residual = rhs.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
             let scale = w.iter().fold(1.0_f64, |a, v| a.max(v.abs()));
             if residual < self.settings.newton_tolerance * scale {
-                let (tangent, lu) = self.tangent(flux, &response, &gap, &flow, node, chord);
+                let mut e = vec![0.0; size + 1];
+                e[size] = 1.0;
+                let tangent = self.solve_bordered(
+                    flux,
+                    &response,
+                    &gap,
+                    &flow,
+                    node,
+                    &mut chord,
+                    &e,
+                    TANGENT_TOLERANCE,
+                );
+                let lu = match chord {
+                    Some(lu) => lu,
+                    None => Arc::new(self.bordered(flux, &response, &gap, &flow, node)),
+                };
                 return Ok(Point {
                     w,
                     flux,
@@ -38,25 +94,27 @@ impl OffCentreProblem {
                     lu,
                 });
             }
+            // A preconditioner that lets Newton stall is replaced by the exact Jacobian.
             if residual > 0.5 * previous {
                 chord = None;
             }
             previous = residual;
-            let lu = match &chord {
-                Some(lu) => lu.clone(),
-                None => {
-                    let lu = Arc::new(self.bordered(flux, &response, &gap, &flow, node));
-                    chord = Some(lu.clone());
-                    lu
-                }
-            };
-            let step = lu.solve(&rhs);
+            let step = self.solve_bordered(
+                flux,
+                &response,
+                &gap,
+                &flow,
+                node,
+                &mut chord,
+                &rhs,
+                NEWTON_FORCING,
+            );
             let mut damping = 1.0;
             loop {
-                let trial: Vec<f64> = (0..size).map(|i| w[i] + damping * step[(i, 0)]).collect();
+                let trial: Vec<f64> = (0..size).map(|i| w[i] + damping * step[i]).collect();
                 if self.gap(&trial).is_some() {
                     w = trial;
-                    flux += damping * step[(size, 0)];
+                    flux += damping * step[size];
                     break;
                 }
                 damping *= 0.5;
@@ -76,47 +134,6 @@ impl OffCentreProblem {
             residual: previous,
             iterations: self.settings.max_newton_iterations,
         })
-    }
-
-    /// The tangent `(dw/dtau, dF/dtau)` at a converged point: refined on `chord` with the
-    /// exact Jacobian's products while that converges, else solved on the exact
-    /// Jacobian; returned with the factorisation it used.
-    fn tangent(
-        &self,
-        flux: f64,
-        response: &[f64],
-        gap: &[f64],
-        flow: &Flow,
-        node: (usize, usize),
-        chord: Option<Arc<PartialPivLu<f64>>>,
-    ) -> (Vec<f64>, Arc<PartialPivLu<f64>>) {
-        let size = response.len();
-        let mut b = Mat::<f64>::zeros(size + 1, 1);
-        b[(size, 0)] = 1.0;
-        let to_vec = |m: &Mat<f64>| (0..=size).map(|i| m[(i, 0)]).collect::<Vec<f64>>();
-        if let Some(lu) = chord {
-            let mut t = to_vec(&lu.solve(&b));
-            let mut previous = f64::INFINITY;
-            for _ in 0..MAX_REFINEMENTS {
-                let jt = self.bordered_times(flux, response, gap, flow, node, &t);
-                let r = Mat::<f64>::from_fn(size + 1, 1, |i, _| b[(i, 0)] - jt[i]);
-                let norm = (0..=size).fold(0.0_f64, |a, i| a.max(r[(i, 0)].abs()));
-                let scale = t.iter().fold(1.0_f64, |a, v| a.max(v.abs()));
-                if norm < 1e-12 * scale {
-                    return (t, lu);
-                }
-                if norm > 0.5 * previous {
-                    break;
-                }
-                previous = norm;
-                let dt = lu.solve(&r);
-                for (ti, i) in t.iter_mut().zip(0..) {
-                    *ti += dt[(i, 0)];
-                }
-            }
-        }
-        let lu = self.bordered(flux, response, gap, flow, node);
-        (to_vec(&lu.solve(&b)), Arc::new(lu))
     }
 
     /// The node and ray where `w` (a deflection or its tangent) is least.
@@ -141,28 +158,30 @@ impl OffCentreProblem {
     /// and the fold search converge to their tolerances from any start on the rising
     /// branch).
     pub fn fold(&self) -> Result<OffCentreFold, SolverError> {
+        self.fold_near(None)
+    }
+
+    /// [`fold`](Self::fold), started at [`WARM_START_FRACTION`] of `near`'s fold instead
+    /// when it is given and is of this mesh and angular resolution (another offset's: the
+    /// table's sweep in `eps`).
+    pub fn fold_near(&self, near: Option<&OffCentreFold>) -> Result<OffCentreFold, SolverError> {
         let t = Instant::now();
         let centred = self.axisymmetric.fold()?;
-        let (node, w_min) =
-            centred
-                .deflection
-                .iter()
-                .enumerate()
-                .fold(
-                    (0, f64::INFINITY),
-                    |a, (i, v)| if *v < a.1 { (i, *v) } else { a },
-                );
-        let mut guess = vec![0.0; self.n() * self.resolution.modes];
-        for (g, v) in guess.iter_mut().zip(&centred.deflection) {
-            *g = WARM_START_FRACTION * v;
-        }
-        let ray = if self.offset < 0.0 {
-            self.rays.n_rays() - 1
-        } else {
-            0
+        let size = self.n() * self.resolution.modes;
+        let (guess, flux) = match near {
+            Some(f) if f.deflection.len() == size && f.mesh == centred.mesh.label => {
+                (f.deflection.clone(), f.f_crit)
+            }
+            _ => {
+                let mut guess = vec![0.0; size];
+                guess[..self.n()].copy_from_slice(&centred.deflection);
+                (guess, centred.f_crit)
+            }
         };
-        let tau = -WARM_START_FRACTION * w_min;
-        let mut fold = match self.correct(guess, centred.f_crit, (node, ray), tau, None) {
+        let node = self.lowest(&guess);
+        let tau = -WARM_START_FRACTION * self.deflection_at(&guess, node);
+        let guess: Vec<f64> = guess.iter().map(|v| WARM_START_FRACTION * v).collect();
+        let mut fold = match self.correct(guess, flux, node, tau, None) {
             Ok(start) if start.tangent_f > 0.0 => self.trace(start, self.settings.max_step, t)?,
             _ => self.fold_from_rest()?,
         };
@@ -190,8 +209,16 @@ impl OffCentreProblem {
         let mut points = 1;
         loop {
             // The parameter is the deflection where the branch moves fastest (a local
-            // parametrisation: the least bulged node can stall as the bulge slides).
-            let node = self.lowest(&current.tangent_w);
+            // parametrisation: the least bulged node can stall as the bulge slides), kept
+            // while it moves at least half as fast as that (a new node costs a Jacobian).
+            let fastest = self.lowest(&current.tangent_w);
+            let node = if -self.deflection_at(&current.tangent_w, current.node)
+                >= -0.5 * self.deflection_at(&current.tangent_w, fastest)
+            {
+                current.node
+            } else {
+                fastest
+            };
             let tau = -self.deflection_at(&current.w, node);
             let along = -self.deflection_at(&current.tangent_w, node);
             if tau > 0.995 {
@@ -316,7 +343,7 @@ impl OffCentreProblem {
             Some(Ok(flow)) => (0..nr).map(|j| self.rays.rim_flux(&flow, j)).collect(),
             _ => Vec::new(),
         };
-        let (jacobians, jacobian_time) = self.jacobians.lock().map_or((0, 0.0), |t| *t);
+        let tally = self.tally.lock().map_or(Tally::default(), |t| *t);
         OffCentreFold {
             aspect_ratio: self.aspect_ratio,
             inlet_offset: self.offset,
@@ -329,13 +356,15 @@ impl OffCentreProblem {
             bulge_angle: angle,
             rim_bulge,
             rim_flux,
+            deflection: fold.w.clone(),
             fold_slope: fold.tangent_f,
             branch_points: points,
-            jacobians,
+            jacobians: tally.jacobians,
+            krylov_iterations: tally.krylov_iterations,
             timing: OffCentreTiming {
                 modes: self.timing.modes,
                 continuation: start.elapsed().as_secs_f64(),
-                jacobians: jacobian_time,
+                jacobians: tally.jacobian_seconds,
             },
         }
     }

@@ -23,6 +23,7 @@
 mod continuation;
 mod dual;
 pub mod estimate;
+mod krylov;
 pub(crate) mod rays;
 
 use crate::elastic::fourier::ModeOperator;
@@ -40,8 +41,12 @@ use std::time::Instant;
 
 /// Jacobian columns whose flows are solved together.
 const JACOBIAN_BATCH: usize = 32;
-/// Most refinements of a tangent on an earlier point's factorisation.
-const MAX_REFINEMENTS: usize = 30;
+/// Most GMRES iterations before the exact Jacobian is formed instead.
+const MAX_KRYLOV_ITERATIONS: usize = 40;
+/// Relative tolerance of a Newton step's linear solve (inexact Newton).
+const NEWTON_FORCING: f64 = 1e-4;
+/// Relative tolerance of a tangent's linear solve (its `dF/dtau` locates the fold).
+const TANGENT_TOLERANCE: f64 = 1e-10;
 
 /// Accepted inlet offsets `eps = e/R_o` (the solver's; the designer's range is narrower).
 pub const OFFSET_RANGE: (f64, f64) = (-0.9, 0.9);
@@ -119,7 +124,20 @@ pub struct OffCentreFold {
     pub fold_slope: f64,
     pub branch_points: usize,
     pub jacobians: usize,
+    /// GMRES iterations (each one product with the exact Jacobian).
+    pub krylov_iterations: usize,
     pub timing: OffCentreTiming,
+    /// The deflection's cosine modes at the fold (mode-major), to start another offset's.
+    #[serde(skip)]
+    pub deflection: Vec<f64>,
+}
+
+/// What the continuation spent, counted as it goes.
+#[derive(Debug, Clone, Copy, Default)]
+struct Tally {
+    jacobians: usize,
+    jacobian_seconds: f64,
+    krylov_iterations: usize,
 }
 
 /// The discretised off-centre problem on one mesh and angular resolution.
@@ -137,7 +155,8 @@ pub struct OffCentreProblem {
     axisymmetric: SteadyProblem,
     settings: SteadySettings,
     timing: OffCentreTiming,
-    jacobians: std::sync::Mutex<(usize, f64)>,
+    /// Jacobians formed and the seconds they took; GMRES iterations (Jacobian products).
+    tally: std::sync::Mutex<Tally>,
 }
 
 /// A converged point of the branch.
@@ -219,7 +238,7 @@ impl OffCentreProblem {
             axisymmetric,
             settings: SteadySettings::default(),
             timing,
-            jacobians: std::sync::Mutex::new((0, 0.0)),
+            tally: std::sync::Mutex::new(Tally::default()),
         })
     }
 
@@ -358,9 +377,9 @@ impl OffCentreProblem {
             let product = k * load_jacobian.subrows(m * n, n);
             out.subrows_mut(m * n, n).copy_from(&product);
         }
-        if let Ok(mut tally) = self.jacobians.lock() {
-            tally.0 += 1;
-            tally.1 += t.elapsed().as_secs_f64();
+        if let Ok(mut tally) = self.tally.lock() {
+            tally.jacobians += 1;
+            tally.jacobian_seconds += t.elapsed().as_secs_f64();
         }
         out
     }

@@ -1,0 +1,46 @@
+//! The off-centre cutoff over offsets at one aspect ratio, each fold started from the
+//! previous offset's, with the ratios the issue asks for: `cargo run --release -p
+//! softfuse-solver --example offcentre_sweep -- A MESH MODES RAYS EPS...`.
+//!
+//! Prints per offset `C(A, eps)`, `C/C(A, 0)` (the centred cell on the same mesh),
+//! `C/[C(A, 0)(1 - eps)/(1 + eps)]` (the rigid local-flux estimate), the bulge and the
+//! angle where it is largest, the rim flux at `theta = 0` and `pi` over `F`, and seconds.
+
+use softfuse_solver::MeshSpec;
+use softfuse_solver::offcentre::{AngularResolution, OffCentreFold, OffCentreProblem};
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    if args.len() < 5 {
+        return Err("usage: A MESH MODES RAYS EPS...".into());
+    }
+    let a: f64 = args[0].parse()?;
+    let spec = MeshSpec::parse(&args[1])?;
+    let resolution = AngularResolution {
+        modes: args[2].parse()?,
+        rays: args[3].parse()?,
+    };
+    let mut previous: Option<OffCentreFold> = None;
+    println!("A eps C C/C0 C/local beta theta_bulge q(0) q(pi) seconds");
+    for eps in &args[4..] {
+        let eps: f64 = eps.parse()?;
+        let t = std::time::Instant::now();
+        let problem = OffCentreProblem::new(a, eps, spec, resolution)?;
+        let fold = problem.fold_near(previous.as_ref())?;
+        let c0 = fold.centred_c_crit.unwrap_or(f64::NAN);
+        let local = c0 * (1.0 - eps) / (1.0 + eps);
+        println!(
+            "{a} {eps} {:.8} {:.6} {:.5} {:.4} {:.3} {:.4} {:.4} {:.1}",
+            fold.c_crit,
+            fold.c_crit / c0,
+            fold.c_crit / local,
+            fold.beta_crit,
+            fold.bulge_angle,
+            fold.rim_flux.first().copied().unwrap_or(f64::NAN),
+            fold.rim_flux.last().copied().unwrap_or(f64::NAN),
+            t.elapsed().as_secs_f64()
+        );
+        previous = Some(fold);
+    }
+    Ok(())
+}
