@@ -387,8 +387,12 @@ pub struct TableArgs {
     pub compressible: bool,
     /// Generate the time-current table instead (time to choke over A and Q/Q_c with
     /// error bars, `choke_time.csv`); about 20 minutes on 2 cores.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "offcentre")]
     pub choke: bool,
+    /// Generate the off-centre table instead (C(A, eps) over A and the inlet offset with
+    /// error bars, `offcentre.csv`); about 15 minutes on 2 cores.
+    #[arg(long, conflicts_with = "compressible")]
+    pub offcentre: bool,
 }
 
 /// What every solver command needs: the slab and the mesh.

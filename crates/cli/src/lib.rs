@@ -340,7 +340,21 @@ fn table(args: TableArgs) -> Result<(), Failure> {
         true
     };
     let failed = |e: softfuse_table::TableRunError| Failure::Output(e.into());
-    let paths = if args.choke {
+    let paths = if args.offcentre {
+        let tables = softfuse_table::offcentre::OffCentreRun::new(mesh)
+            .run(progress)
+            .map_err(failed)?;
+        if !quiet {
+            eprintln!(
+                "{} off-centre rows in {:.1} s on {} threads (largest ratio error {:.1e})",
+                tables.rows.len(),
+                tables.meta.provenance.run_time_s,
+                tables.meta.provenance.threads,
+                tables.meta.ratio_err_max
+            );
+        }
+        tables.write(&args.out).map_err(failed)?
+    } else if args.choke {
         let tables = softfuse_table::choke::ChokeRun::new(mesh)
             .run(progress)
             .map_err(failed)?;

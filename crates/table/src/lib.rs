@@ -16,6 +16,7 @@
 pub mod choke;
 pub mod compressible;
 pub mod critical;
+pub mod offcentre;
 
 use std::path::{Path, PathBuf};
 

@@ -455,3 +455,124 @@ impl TableRow for ChokeRow {
         ])
     }
 }
+
+/// One row of `offcentre.csv`: the cutoff of the cell with its inlet at `e = eps R_o` from
+/// the centre (issue 14), by the rule of `softfuse_table::offcentre`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct OffCentreRow {
+    /// `A = R_o/d`.
+    #[serde(serialize_with = "digits::aspect")]
+    pub aspect: f64,
+    /// `eps = e/R_o`.
+    #[serde(serialize_with = "digits::fixed::<4, _>")]
+    pub inlet_offset: f64,
+    /// `C(A, eps) = C(A, 0) ratio`.
+    #[serde(serialize_with = "digits::fixed::<10, _>")]
+    pub c_crit: f64,
+    /// Its error bar: `ratio c_centred_err + c_centred ratio_err`.
+    #[serde(serialize_with = "digits::sci::<3, _>")]
+    pub c_err: f64,
+    /// `C(A, eps)/C(A, 0)` on the error mesh (both folds on the same mesh).
+    #[serde(serialize_with = "digits::fixed::<8, _>")]
+    pub ratio: f64,
+    /// Its error bar: `ratio_err_mesh + ratio_err_angle`.
+    #[serde(serialize_with = "digits::sci::<3, _>")]
+    pub ratio_err: f64,
+    #[serde(serialize_with = "digits::sci::<3, _>")]
+    pub ratio_err_mesh: f64,
+    #[serde(serialize_with = "digits::sci::<3, _>")]
+    pub ratio_err_angle: f64,
+    /// `C(A, 0)` on the table mesh, and its error bar (`|C_h/2 - C_h|`).
+    #[serde(serialize_with = "digits::fixed::<10, _>")]
+    pub c_centred: f64,
+    #[serde(serialize_with = "digits::sci::<3, _>")]
+    pub c_centred_err: f64,
+    /// The largest bulge at the fold (units of b) and the angle of its ray (rad; 0: the
+    /// inlet's side).
+    #[serde(serialize_with = "digits::fixed::<5, _>")]
+    pub beta_crit: f64,
+    #[serde(serialize_with = "digits::fixed::<4, _>")]
+    pub bulge_angle: f64,
+    /// The rim flux per radian over `F` at the fold on the inlet's side (`theta = 0`) and
+    /// opposite (`theta = pi`); the rigid gap's are `(1 + eps)/(1 - eps)` and its inverse.
+    #[serde(serialize_with = "digits::fixed::<5, _>")]
+    pub rim_flux_inlet: f64,
+    #[serde(serialize_with = "digits::fixed::<5, _>")]
+    pub rim_flux_opposite: f64,
+}
+
+impl TableRow for OffCentreRow {
+    const COLUMNS: &'static [Column] = &[
+        ("aspect", "A = R_o/d"),
+        (
+            "inlet_offset",
+            "eps = e/R_o, the inlet's distance from the centre over the radius",
+        ),
+        ("c_crit", "C(A, eps) = c_centred ratio"),
+        (
+            "c_err",
+            "error bar: ratio c_centred_err + c_centred ratio_err",
+        ),
+        (
+            "ratio",
+            "C(A, eps)/C(A, 0), both folds on the error mesh with 8 cosine modes on 17 rays",
+        ),
+        ("ratio_err", "error bar: ratio_err_mesh + ratio_err_angle"),
+        (
+            "ratio_err_mesh",
+            "|ratio(next coarser mesh) - ratio(error mesh)| (a bound for any order >= 1)",
+        ),
+        (
+            "ratio_err_angle",
+            "|ratio(16 modes, 33 rays) - ratio(8, 17)| on the error mesh at the largest offset of the band (eps <= 0.2 or <= 0.5) the row lies in",
+        ),
+        ("c_centred", "C(A, 0) on the table mesh"),
+        ("c_centred_err", "|C(A, 0) table mesh - error mesh|"),
+        (
+            "beta_crit",
+            "largest bulge at the fold (units of b), error mesh",
+        ),
+        (
+            "bulge_angle",
+            "angle (rad) of the ray where the bulge is largest (0: the inlet's side)",
+        ),
+        (
+            "rim_flux_inlet",
+            "rim flux per radian over F at the fold at theta = 0 (rigid gap: (1 + eps)/(1 - eps))",
+        ),
+        (
+            "rim_flux_opposite",
+            "rim flux per radian over F at the fold at theta = pi (rigid gap: (1 - eps)/(1 + eps))",
+        ),
+    ];
+    fn accepted(column: &str) -> &'static str {
+        match column {
+            "aspect" => ASPECT,
+            "inlet_offset" => "a number in [0, 0.9)",
+            "c_err" | "ratio_err" | "ratio_err_mesh" | "ratio_err_angle" | "c_centred_err"
+            | "bulge_angle" => NON_NEGATIVE,
+            _ => POSITIVE,
+        }
+    }
+    fn invalid_column(&self) -> Option<&'static str> {
+        first_invalid(&[
+            ("aspect", positive(self.aspect)),
+            (
+                "inlet_offset",
+                non_negative(self.inlet_offset) && self.inlet_offset < 0.9,
+            ),
+            ("c_crit", positive(self.c_crit)),
+            ("c_err", non_negative(self.c_err)),
+            ("ratio", positive(self.ratio)),
+            ("ratio_err", non_negative(self.ratio_err)),
+            ("ratio_err_mesh", non_negative(self.ratio_err_mesh)),
+            ("ratio_err_angle", non_negative(self.ratio_err_angle)),
+            ("c_centred", positive(self.c_centred)),
+            ("c_centred_err", non_negative(self.c_centred_err)),
+            ("beta_crit", positive(self.beta_crit)),
+            ("bulge_angle", non_negative(self.bulge_angle)),
+            ("rim_flux_inlet", positive(self.rim_flux_inlet)),
+            ("rim_flux_opposite", positive(self.rim_flux_opposite)),
+        ])
+    }
+}

@@ -1,0 +1,288 @@
+//! The off-centre table (issue 14): the cutoff `C(A, eps)` of the cell with its inlet at
+//! `e = eps R_o` from the centre (`offcentre.csv`, `offcentre.meta.json`).
+//!
+//! Owns the (A, eps) grid and the table's error rule. Per A: the centred fold on the
+//! requested (error) mesh and the next finer (table) mesh; the off-centre folds over the
+//! offsets on the error mesh and on the next coarser mesh (each started from the previous
+//! offset's fold), all with 8 cosine modes on 17 rays; and, at the largest offset of each
+//! band (`eps <= 0.2`, `<= 0.5`), the fold with 16 modes on 33 rays. The quoted value is
+//! the table mesh's `C(A, 0)` times the error mesh's ratio `C(A, eps)/C(A, 0)` (the ratio's
+//! mesh error is a few times smaller than C's: at A = 8.57, eps = 0.2, 5.5e-5 against
+//! 9.6e-5 from the default to the fine mesh), and its bar the centred bar carried plus
+//! the ratio's: the change to the coarser mesh (a bound for any order >= 1) and the
+//! change to twice the modes and rays at the top of the row's band.
+
+use crate::{Progress, Reporter, TableRunError, json_text, provenance, write_file};
+use rayon::prelude::*;
+use serde::Serialize;
+use softfuse_fit::table::{self, ColumnDocs, OffCentreRow, Provenance, TableRow};
+use softfuse_solver::offcentre::{AngularResolution, OffCentreFold, OffCentreProblem};
+use softfuse_solver::{Geometry, MeshSpec, Observe, SteadyProblem};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Aspect ratios of the off-centre table: from a slab as deep as the cell is wide to the
+/// thin slab whose choking is a rim boundary layer.
+pub const OFFCENTRE_ASPECTS: &[f64] = &[
+    1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.57, 12.0, 20.0, 30.0, 50.0, 100.0,
+];
+
+/// Offsets: dense at small `eps` to show the quadratic start, to half the radius.
+pub const OFFCENTRE_OFFSETS: &[f64] = &[0.0, 0.025, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5];
+
+/// The tops of the bands in which the angular error is measured once.
+const ANGLE_BANDS: &[f64] = &[0.2, 0.5];
+
+/// The doubled angular resolution of the angular error.
+const DOUBLED: AngularResolution = AngularResolution {
+    modes: 16,
+    rays: 33,
+};
+
+/// The off-centre run: the requested (error) mesh.
+#[derive(Debug, Clone)]
+pub struct OffCentreRun {
+    pub mesh: MeshSpec,
+    pub aspects: Vec<f64>,
+    pub offsets: Vec<f64>,
+}
+
+/// What a run produced.
+#[derive(Debug, Clone)]
+pub struct OffCentreTables {
+    /// Sorted by A, then by `eps`.
+    pub rows: Vec<OffCentreRow>,
+    pub meta: OffCentreMeta,
+}
+
+/// `offcentre.meta.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct OffCentreMeta {
+    pub generated_by: &'static str,
+    #[serde(flatten)]
+    pub provenance: Provenance,
+    pub file: &'static str,
+    pub modes: usize,
+    pub rays: usize,
+    pub c_err_method: &'static str,
+    pub ratio_err_max: f64,
+    pub aspects: Vec<f64>,
+    pub offsets: Vec<f64>,
+    pub rows: usize,
+    pub columns: ColumnDocs,
+}
+
+type Solved = Result<Vec<OffCentreFold>, softfuse_solver::SolverError>;
+
+impl OffCentreRun {
+    /// The table `data/` holds.
+    pub fn new(mesh: MeshSpec) -> Self {
+        Self {
+            mesh,
+            aspects: OFFCENTRE_ASPECTS.to_vec(),
+            offsets: OFFCENTRE_OFFSETS.to_vec(),
+        }
+    }
+
+    /// The off-centre folds at `offsets` (each > 0) on `mesh`, each started from the
+    /// previous one's.
+    fn sweep(
+        &self,
+        aspect: f64,
+        mesh: MeshSpec,
+        resolution: AngularResolution,
+        offsets: &[f64],
+    ) -> Solved {
+        let mut folds: Vec<OffCentreFold> = Vec::with_capacity(offsets.len());
+        for &eps in offsets {
+            let problem = OffCentreProblem::new(aspect, eps, mesh, resolution)?;
+            let fold = problem.fold_near(folds.last())?;
+            folds.push(fold);
+        }
+        Ok(folds)
+    }
+
+    fn rows_at(&self, aspect: f64) -> Result<Vec<OffCentreRow>, softfuse_solver::SolverError> {
+        let geometry = Geometry::of_aspect(aspect)?;
+        if self.mesh.level == 0 {
+            return Err(softfuse_solver::SolverError::InvalidParameter {
+                name: "mesh",
+                value: f64::from(self.mesh.level),
+                accepted: "a mesh with a coarser one below it (default or finer): the ratio's mesh error is its change from the coarser mesh".into(),
+            });
+        }
+        let centred_fold = SteadyProblem::new(geometry, self.mesh)?.fold()?;
+        let centred = centred_fold.c_crit;
+        let finer = SteadyProblem::new(geometry, self.mesh.refined(1))?
+            .fold()?
+            .c_crit;
+        let coarser_mesh = MeshSpec {
+            level: self.mesh.level.saturating_sub(1),
+            ..self.mesh
+        };
+        let coarser = SteadyProblem::new(geometry, coarser_mesh)?.fold()?.c_crit;
+        let offsets: Vec<f64> = self.offsets.iter().copied().filter(|e| *e > 0.0).collect();
+        let base = AngularResolution::DEFAULT;
+        let on_mesh = self.sweep(aspect, self.mesh, base, &offsets)?;
+        let on_coarser = self.sweep(aspect, coarser_mesh, base, &offsets)?;
+        let tops: Vec<f64> = ANGLE_BANDS
+            .iter()
+            .copied()
+            .filter(|t| offsets.iter().any(|e| e <= t))
+            .collect();
+        let doubled = self.sweep(aspect, self.mesh, DOUBLED, &tops)?;
+        let ratio_of = |f: &OffCentreFold, c0: f64| f.c_crit / c0;
+        let angle_error_at = |top: f64| -> f64 {
+            let i = offsets.iter().position(|e| *e == top);
+            let j = tops.iter().position(|t| *t == top);
+            match (i, j) {
+                (Some(i), Some(j)) => {
+                    (ratio_of(&doubled[j], centred) - ratio_of(&on_mesh[i], centred)).abs()
+                }
+                _ => f64::NAN,
+            }
+        };
+        let centred_err = (finer - centred).abs();
+        // The centred row: its bulge is the same on every ray.
+        let mut rows = vec![OffCentreRow {
+            aspect,
+            inlet_offset: 0.0,
+            c_crit: finer,
+            c_err: centred_err,
+            ratio: 1.0,
+            ratio_err: 0.0,
+            ratio_err_mesh: 0.0,
+            ratio_err_angle: 0.0,
+            c_centred: finer,
+            c_centred_err: centred_err,
+            beta_crit: centred_fold.beta_crit,
+            bulge_angle: 0.0,
+            rim_flux_inlet: 1.0,
+            rim_flux_opposite: 1.0,
+        }];
+        for (k, &eps) in offsets.iter().enumerate() {
+            let f = &on_mesh[k];
+            let ratio = ratio_of(f, centred);
+            let mesh_err = (ratio_of(&on_coarser[k], coarser) - ratio).abs();
+            let top = ANGLE_BANDS
+                .iter()
+                .copied()
+                .find(|t| eps <= *t)
+                .unwrap_or(f64::NAN);
+            let angle_err = angle_error_at(top);
+            let ratio_err = mesh_err + angle_err;
+            rows.push(OffCentreRow {
+                aspect,
+                inlet_offset: eps,
+                c_crit: finer * ratio,
+                c_err: ratio * centred_err + finer * ratio_err,
+                ratio,
+                ratio_err,
+                ratio_err_mesh: mesh_err,
+                ratio_err_angle: angle_err,
+                c_centred: finer,
+                c_centred_err: centred_err,
+                beta_crit: f.beta_crit,
+                bulge_angle: f.bulge_angle,
+                rim_flux_inlet: f.rim_flux.first().copied().unwrap_or(f64::NAN),
+                rim_flux_opposite: f.rim_flux.last().copied().unwrap_or(f64::NAN),
+            });
+        }
+        Ok(rows)
+    }
+
+    /// Runs every A on the current rayon pool, the most expensive first; `observer` sees
+    /// each finished A and returns `false` to cancel.
+    pub fn run(
+        &self,
+        observer: impl Observe<Progress> + Send,
+    ) -> Result<OffCentreTables, TableRunError> {
+        let commit = crate::git_commit();
+        let start = Instant::now();
+        let reporter = Reporter::new(observer, self.aspects.len(), start);
+        let mut order = self.aspects.clone();
+        order.sort_by(|a, b| b.total_cmp(a));
+        let per_aspect: Vec<Vec<OffCentreRow>> = order
+            .iter()
+            .par_bridge()
+            .map(|&a| -> Result<Vec<OffCentreRow>, TableRunError> {
+                let t = Instant::now();
+                let rows = self.rows_at(a).map_err(|source| TableRunError::Solver {
+                    job: format!("off-centre folds at A = {a}"),
+                    source,
+                })?;
+                let worst = rows.iter().map(|r| r.ratio_err).fold(0.0, f64::max);
+                let last = rows.last().map_or(f64::NAN, |r| r.ratio);
+                reporter.finished(
+                    format!(
+                        "offcentre A = {a:<6} {} offsets, C(A, 0.5)/C(A, 0) = {last:.5}, largest ratio error {worst:.1e}",
+                        rows.len()
+                    ),
+                    t,
+                )?;
+                Ok(rows)
+            })
+            .collect::<Result<_, _>>()?;
+        let mut rows: Vec<OffCentreRow> = per_aspect.into_iter().flatten().collect();
+        rows.sort_by(|a, b| {
+            a.aspect
+                .total_cmp(&b.aspect)
+                .then(a.inlet_offset.total_cmp(&b.inlet_offset))
+        });
+        let meta = OffCentreMeta {
+            generated_by: "softfuse table",
+            provenance: provenance("--offcentre ", commit, start, self.mesh),
+            file: "offcentre.csv",
+            modes: AngularResolution::DEFAULT.modes,
+            rays: AngularResolution::DEFAULT.rays,
+            c_err_method: "c_crit = C(A, 0) on the table mesh times the error mesh's ratio C(A, eps)/C(A, 0); c_err = ratio |C_h/2(A, 0) - C_h(A, 0)| + C(A, 0) (|ratio_2h - ratio_h| + |ratio(16 modes, 33 rays) - ratio(8, 17)| at the top of the row's band, eps <= 0.2 or <= 0.5)",
+            ratio_err_max: rows.iter().map(|r| r.ratio_err).fold(0.0, f64::max),
+            aspects: self.aspects.clone(),
+            offsets: self.offsets.clone(),
+            rows: rows.len(),
+            columns: ColumnDocs(OffCentreRow::COLUMNS),
+        };
+        Ok(OffCentreTables { rows, meta })
+    }
+}
+
+impl OffCentreTables {
+    /// Writes both files into `dir` and returns their paths.
+    pub fn write(&self, dir: &Path) -> Result<Vec<PathBuf>, TableRunError> {
+        Ok(vec![
+            write_file(dir, "offcentre.csv", &table::write(&self.rows)?)?,
+            write_file(dir, "offcentre.meta.json", &json_text(&self.meta)?)?,
+        ])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A small run: every row's bar is its parts' sum, the centred row is the centred
+    /// fold, the quoted value is the table mesh's centred C times the ratio, and the
+    /// rows pass the schema (written and read back).
+    #[test]
+    fn a_small_run_keeps_the_rule_and_the_schema() {
+        let run = OffCentreRun {
+            mesh: MeshSpec::default_mesh(),
+            aspects: vec![2.0],
+            offsets: vec![0.0, 0.1, 0.2],
+        };
+        let tables = run.run(softfuse_solver::observe::unobserved).unwrap();
+        let rows = &tables.rows;
+        assert_eq!(rows.len(), 3);
+        assert_eq!(rows[0].ratio, 1.0);
+        for r in &rows[1..] {
+            assert!((r.ratio_err - r.ratio_err_mesh - r.ratio_err_angle).abs() < 1e-15);
+            assert!(r.ratio_err > 0.0 && r.ratio_err < 1e-2, "{r:?}");
+            assert!((r.c_crit - r.c_centred * r.ratio).abs() < 1e-12 * r.c_crit);
+            // A deep slab's cutoff rises with the offset (docs/offcentre.md).
+            assert!(r.ratio - 1.0 > 3.0 * r.ratio_err, "{r:?}");
+        }
+        let text = table::write(rows).unwrap();
+        let back: Vec<OffCentreRow> = table::read("offcentre.csv", &text).unwrap();
+        assert_eq!(back.len(), rows.len());
+    }
+}
