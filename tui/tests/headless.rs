@@ -73,6 +73,7 @@ fn preset_qc(gap_factor: f64) -> f64 {
         modulus: p.modulus,
         viscosity: p.viscosity,
         slab: Default::default(),
+        inlet_offset: 0.0,
     };
     calc::cutoff(&d, s).unwrap().critical_flux
 }

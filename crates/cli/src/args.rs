@@ -211,7 +211,7 @@ pub struct TimeCellArgs {
         long,
         value_name = "A",
         allow_negative_numbers = true,
-        conflicts_with_all = ["preset", "radius", "depth", "gap", "modulus", "viscosity", "bulk_modulus", "flux", "inlet_radius", "density", "tol"]
+        conflicts_with_all = ["preset", "radius", "depth", "gap", "modulus", "viscosity", "bulk_modulus", "flux", "inlet_radius", "inlet_offset", "density", "tol"]
     )]
     pub aspect: Option<String>,
     /// Mesh: coarse, default, fine, xfine, or a mapped spacing in [0.02, 0.5]

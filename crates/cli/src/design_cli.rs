@@ -49,6 +49,11 @@ pub struct DesignArgs {
     /// Inlet port radius for the pressure estimate [default: 1.5mm, the paper's port].
     #[arg(long, allow_hyphen_values = true)]
     pub inlet_radius: Option<String>,
+    /// Distance of the inlet from the centre (e.g. 1.2mm), up to half the radius: C(A, eps)
+    /// of the off-centre table replaces the centred C(A) (incompressible slab) [default:
+    /// centred].
+    #[arg(long, allow_hyphen_values = true)]
+    pub inlet_offset: Option<String>,
     /// Fluid density for the Reynolds-number check [default: the fluid's, else water].
     #[arg(long, allow_hyphen_values = true)]
     pub density: Option<String>,
@@ -130,6 +135,7 @@ impl DesignArgs {
             bulk_modulus: self.bulk_modulus.as_deref(),
             poisson: self.poisson.as_deref(),
             inlet_radius: self.inlet_radius.as_deref(),
+            inlet_offset: self.inlet_offset.as_deref(),
             density: self.density.as_deref(),
         };
         let (mut q, errors) = query::parse_inputs(&text);
@@ -271,6 +277,17 @@ pub fn text(r: &DesignReport, sys: UnitSystem, title: &str) -> String {
         c.fit_error,
         c.table_error
     );
+    let o = &r.inlet_offset;
+    if o.offset_ratio > 0.0 {
+        let _ = writeln!(
+            s,
+            "inlet offset       e         = {} (e/R_o = {:.4}): C(A, eps)/C(A, 0) = {:.5} ± {:.1e} from the off-centre table, included in C(A) above (the sensitivities are the centred C's)",
+            f(Kind::Length, o.offset.value, sys),
+            o.offset_ratio,
+            o.factor,
+            o.factor_error
+        );
+    }
     let _ = writeln!(
         s,
         "flux scale         Q_c*      = {}",

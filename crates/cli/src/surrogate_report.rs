@@ -68,6 +68,8 @@ pub struct SurrogateJson<'a> {
     operating_point: &'a BranchQuality,
     /// The time-current surrogate (`data/choke_time.csv`).
     time_to_choke: &'static softfuse_surrogate::choke::ChokeQuality,
+    /// The off-centre ratio C(A, eps)/C(A, 0) (`data/offcentre.csv`).
+    offcentre: &'static softfuse_surrogate::offcentre::OffCentreQuality,
     rows: Vec<RowJson>,
 }
 
@@ -108,6 +110,7 @@ pub fn json(s: &Surrogate) -> anyhow::Result<SurrogateJson<'_>> {
         l_bl: s.layer_quality(),
         operating_point: s.branch_quality(),
         time_to_choke: softfuse_surrogate::embedded_choke().quality(),
+        offcentre: softfuse_surrogate::offcentre::embedded()?.quality(),
         rows,
     })
 }
@@ -179,6 +182,14 @@ pub fn text(s: &Surrogate) -> anyhow::Result<String> {
         q.residual_max,
         q.table_error_max_relative
     );
+    if let Ok(o) = softfuse_surrogate::offcentre::embedded() {
+        let (q, (a0, a1, e1)) = (o.quality(), o.range());
+        let _ = writeln!(
+            out,
+            "  C(A, eps)/C(A, 0)   monotone cubic in eps^2 at each of {} A in [{a0}, {a1}], the same in ln A, eps in [0, {e1}] ({} offsets);\n    leave-one-A-out max {:.2e}, leave-one-offset-out max {:.2e} (interior), table error max {:.2e}",
+            q.aspects, q.offsets, q.loo_aspect_max, q.loo_offset_max, q.table_error_max
+        );
+    }
     let q = s.critical_quality();
     let _ = writeln!(out, "C(A) coefficients (k = {}):", q.shift);
     for (k, c) in q.coefficients.iter().enumerate() {

@@ -91,3 +91,60 @@ fn a_bad_inlet_offset_gets_one_line_naming_it_and_the_range() {
         &["rays", "more rays than modes"],
     );
 }
+
+fn design_json(args: &[&str]) -> Value {
+    let mut a = args.to_vec();
+    a.push("--json");
+    let o = succeeds(&a);
+    serde_json::from_str(&stdout(&o)).expect("stdout is one JSON object")
+}
+
+/// `qc --inlet-offset`: the cutoff is the centred one times the reported factor, the
+/// human output says so, and the time runs refuse the offset (they are of the centred
+/// cell).
+#[test]
+fn qc_with_an_inlet_offset_scales_the_cutoff_and_says_so() {
+    let centred = design_json(&["qc", "--preset", "pnas-small"]);
+    let off = design_json(&["qc", "--preset", "pnas-small", "--inlet-offset", "6mm"]);
+    let q = |v: &Value| v["critical_flux"]["value"].as_f64().unwrap();
+    let o = &off["inlet_offset"];
+    assert_eq!(o["offset"]["value"], 6e-3);
+    assert!((o["offset_ratio"].as_f64().unwrap() - 0.2).abs() < 1e-12);
+    let factor = o["factor"].as_f64().unwrap();
+    assert!((q(&off) / q(&centred) - factor).abs() < 1e-12, "{factor}");
+    assert_eq!(centred["inlet_offset"]["factor"], 1.0);
+    let text = stdout(&succeeds(&[
+        "qc",
+        "--preset",
+        "pnas-small",
+        "--inlet-offset",
+        "6mm",
+    ]));
+    assert!(
+        text.contains("inlet offset") && text.contains("e/R_o = 0.2000"),
+        "{text}"
+    );
+    refused(
+        &["qc", "--preset", "pnas-small", "--inlet-offset", "-2mm"],
+        2,
+        &["inlet-offset"],
+    );
+    refused(
+        &["qc", "--preset", "pnas-small", "--inlet-offset", "29mm"],
+        2,
+        &["inlet-offset", "R_o - r_in"],
+    );
+    refused(
+        &[
+            "simulate",
+            "--preset",
+            "pnas-small",
+            "--inlet-offset",
+            "2mm",
+            "--flux-ratio",
+            "1.1",
+        ],
+        2,
+        &["inlet-offset", "centred"],
+    );
+}

@@ -113,9 +113,16 @@ pub struct Design {
     pub viscosity: f64,
     /// Bulk modulus or Poisson ratio of the slab, if given.
     pub slab: SlabMaterial,
+    /// Distance `e` of the inlet from the centre (m); 0: the centred cell of Eq. 5.
+    pub inlet_offset: f64,
 }
 
 impl Design {
+    /// `eps = e/R_o`, the inlet offset over the radius.
+    pub fn offset_ratio(&self) -> f64 {
+        self.inlet_offset / self.radius
+    }
+
     /// `kappa = G/K` of the slab (0 when incompressibility is assumed).
     pub fn compressibility(&self) -> f64 {
         self.slab.compressibility(self.modulus)
@@ -179,6 +186,13 @@ impl Design {
                 });
             }
         }
+        if !(self.inlet_offset.is_finite() && self.inlet_offset >= 0.0) {
+            return Err(DesignError::Input {
+                field: "inlet-offset",
+                given: format!("{}", self.inlet_offset),
+                reason: "must be a finite distance >= 0 of the inlet from the centre".into(),
+            });
+        }
         let kappa = self.compressibility();
         let max = softfuse_solver::material::MAX_COMPRESSIBILITY;
         match self.slab {
@@ -231,6 +245,11 @@ pub struct Cutoff {
     /// The shift of `C` by compressibility, `C = C(A, 0) (1 + delta)` (None when
     /// incompressibility is assumed).
     pub compressibility_shift: Option<softfuse_surrogate::compressibility::Shift>,
+    /// `eps = e/R_o` of the inlet (0: centred).
+    pub inlet_offset_ratio: f64,
+    /// The off-centre factor `C(A, eps)/C(A, 0)` with its band, folded into
+    /// `critical_constant` (None for the centred inlet).
+    pub offset_factor: Option<softfuse_surrogate::offcentre::OffCentreRatio>,
 }
 
 /// Q_c of a design (the design must be valid).
@@ -238,7 +257,8 @@ pub fn cutoff(design: &Design, s: &Surrogate) -> Result<Cutoff, DesignError> {
     design.validate()?;
     let a = design.aspect_ratio();
     let shift = compressibility_shift(design, a)?;
-    let c = shifted_estimate(s.critical_constant(a)?, shift);
+    let offset = offset_factor(design, a)?;
+    let c = offset_estimate(shifted_estimate(s.critical_constant(a)?, shift), offset);
     let q_star = design.flux_scale();
     Ok(Cutoff {
         aspect_ratio: a,
@@ -250,7 +270,50 @@ pub fn cutoff(design: &Design, s: &Surrogate) -> Result<Cutoff, DesignError> {
         critical_fsi: c.value * a,
         compressibility: design.compressibility(),
         compressibility_shift: shift,
+        inlet_offset_ratio: design.offset_ratio(),
+        offset_factor: offset,
     })
+}
+
+/// The off-centre factor `C(A, eps)/C(A, 0)` of `design` at aspect ratio `a` (issue 14;
+/// `None` for the centred inlet). The off-centre table is of incompressible slabs: an
+/// offset with a given bulk modulus or Poisson ratio is refused rather than combined.
+fn offset_factor(
+    design: &Design,
+    a: f64,
+) -> Result<Option<softfuse_surrogate::offcentre::OffCentreRatio>, DesignError> {
+    if design.inlet_offset == 0.0 {
+        return Ok(None);
+    }
+    if design.slab != SlabMaterial::Incompressible {
+        return Err(DesignError::Conflict {
+            field: "inlet-offset",
+            reason: "an off-centre inlet is tabulated for an incompressible slab only; drop --bulk-modulus/--poisson or the offset".into(),
+        });
+    }
+    Ok(Some(
+        softfuse_surrogate::offcentre::embedded()?.ratio(a, design.offset_ratio())?,
+    ))
+}
+
+/// `C = C(A) rho`: the band carries both (`rho`'s band to the table's share).
+fn offset_estimate(
+    c: Estimate,
+    factor: Option<softfuse_surrogate::offcentre::OffCentreRatio>,
+) -> Estimate {
+    match factor {
+        None => c,
+        Some(f) => {
+            let table_error = c.table_error * f.ratio + c.value * f.error;
+            let fit_error = c.fit_error * f.ratio;
+            Estimate {
+                value: c.value * f.ratio,
+                error: fit_error + table_error,
+                fit_error,
+                table_error,
+            }
+        }
+    }
 }
 
 /// `dln Q_c/dln x` for each parameter (docs/calculator.md).
@@ -489,10 +552,11 @@ fn shifted_estimate(
 /// `C(A, kappa)` of `design` at aspect ratio `a` without the band.
 fn shifted_constant(design: &Design, a: f64, s: &Surrogate) -> Result<f64, DesignError> {
     let c0 = s.critical_constant_value(a);
-    Ok(match compressibility_shift(design, a)? {
+    let shifted = match compressibility_shift(design, a)? {
         None => c0,
         Some(sh) => c0 * (1.0 + sh.delta),
-    })
+    };
+    Ok(shifted * offset_factor(design, a)?.map_or(1.0, |f| f.ratio))
 }
 
 /// Solves for `p` so that `Q_c = target`, the other four parameters taken from `base`

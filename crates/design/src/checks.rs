@@ -66,6 +66,30 @@ pub fn check(
             });
         }
     }
+    if let Some(f) = cut.offset_factor {
+        // The centred cutoff's band, against what the offset moves it by.
+        let c = cut.critical_constant;
+        let centred_band = (c.error - c.value / f.ratio * f.error) / c.value;
+        if (f.ratio - 1.0).abs() > centred_band {
+            w.push(Warning {
+                code: "inlet_offset",
+                message: format!(
+                    "the inlet offset e/R_o = {:.3} moves Q_c by {:+.2} % (C(A, eps)/C(A, 0) = {:.5} ± {:.1e}), more than the centred surrogate's band ({:.2} %): keep the inlet position as a tolerance",
+                    cut.inlet_offset_ratio,
+                    100.0 * (f.ratio - 1.0),
+                    f.ratio,
+                    f.error,
+                    100.0 * centred_band
+                ),
+            });
+        }
+        if operating.is_some() {
+            w.push(Warning {
+                code: "inlet_offset_operating_point",
+                message: "the operating point (bulge, minimum gap, time to choke) is the centred cell's at the same Q/Q_c: the off-centre cell's is not tabulated".into(),
+            });
+        }
+    }
     let a = cut.aspect_ratio;
     if a < s.min_aspect() {
         w.push(Warning {

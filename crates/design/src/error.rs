@@ -25,6 +25,9 @@ pub enum DesignError {
     /// The slab's compressibility leaves no cutoff, or one too close to vanishing.
     #[error("bulk-modulus: {0}")]
     Compressibility(#[from] softfuse_surrogate::compressibility::CompressibilityError),
+    /// The inlet offset lies outside what the off-centre surrogate covers.
+    #[error("inlet-offset: {0}")]
+    OffCentre(#[from] softfuse_surrogate::offcentre::OffCentreError),
     /// No design in the valid range reaches the target.
     #[error("{field}: no value gives Q_c = {target}: {reason}")]
     NoSolution {

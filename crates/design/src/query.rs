@@ -155,6 +155,8 @@ pub struct InputText<'a> {
     /// A Poisson ratio only (the CLI's `--poisson`, a bare number).
     pub poisson: Option<&'a str>,
     pub inlet_radius: Option<&'a str>,
+    /// Distance of the inlet from the centre (issue 14).
+    pub inlet_offset: Option<&'a str>,
     pub density: Option<&'a str>,
 }
 
@@ -168,6 +170,7 @@ pub enum Input {
     Tolerances,
     Slab,
     InletRadius,
+    InletOffset,
     Density,
 }
 
@@ -270,6 +273,10 @@ pub fn parse_inputs(t: &InputText<'_>) -> (Query, Vec<(Input, DesignError)>) {
         q.inlet_radius = Some(units::parse("inlet-radius", Kind::Length, x)?);
         Ok(())
     });
+    parse(Input::InletOffset, t.inlet_offset, &mut |q, x| {
+        q.inlet_offset = Some(units::parse("inlet-offset", Kind::Length, x)?);
+        Ok(())
+    });
     parse(Input::Density, t.density, &mut |q, x| {
         q.density = Some(units::parse("density", Kind::Density, x)?);
         Ok(())
@@ -287,6 +294,27 @@ pub fn add_tolerances(q: &mut Query, text: &str) -> Result<(), DesignError> {
         .map(str::trim)
         .filter(|t| !t.is_empty())
     {
+        if let Some(v) = t
+            .to_ascii_lowercase()
+            .strip_prefix("inlet-offset=")
+            .map(|v| {
+                v.trim()
+                    .trim_start_matches(['±', '+'])
+                    .trim_start_matches("-")
+                    .to_string()
+            })
+        {
+            let value = units::parse("tol", Kind::Length, &v)?;
+            if !(value.is_finite() && value > 0.0) {
+                return Err(DesignError::Input {
+                    field: "tol",
+                    given: units::clip(t),
+                    reason: "an inlet-offset tolerance is a distance > 0 (e.g. inlet-offset=0.5mm): the inlet lies within it of its nominal position".into(),
+                });
+            }
+            q.offset_tolerance = Some(value);
+            continue;
+        }
         match crate::tolerance::parse_slab_tolerance(t) {
             Some(spec) => q.slab_tolerance = Some(spec?),
             None => q.tolerances.push(crate::tolerance::parse_tolerance(t)?),
@@ -307,12 +335,17 @@ pub struct Query {
     pub flux: Option<f64>,
     pub tolerances: Vec<(Param, ToleranceSpec)>,
     pub inlet_radius: Option<f64>,
+    /// Distance of the inlet from the centre (m; none: centred).
+    pub inlet_offset: Option<f64>,
     pub density: Option<f64>,
     pub preset: Option<&'static Preset>,
     /// The slab's bulk modulus or Poisson ratio, if given.
     pub slab: crate::calc::SlabMaterial,
     /// A tolerance on it (`--tol bulk-modulus=20%`, `--tol poisson=0.00005`).
     pub slab_tolerance: Option<crate::tolerance::SlabTolerance>,
+    /// A tolerance on the inlet offset (m): the inlet lies within it of its nominal
+    /// position (`--tol inlet-offset=0.5mm`).
+    pub offset_tolerance: Option<f64>,
     /// Sample the tolerances (`--samples N --seed S`) besides the worst case.
     pub samples: Option<crate::sampling::SampleSpec>,
 }
@@ -336,6 +369,7 @@ impl Query {
     pub fn has_tolerances(&self) -> bool {
         !self.tolerances.is_empty()
             || self.slab_tolerance.is_some()
+            || self.offset_tolerance.is_some()
             || Param::ALL.iter().any(|&p| {
                 Some(p) != self.solve_for && self.field(p).is_some_and(|f| f.range().is_some())
             })
@@ -350,6 +384,7 @@ impl Query {
             modulus: preset.modulus,
             viscosity: preset.viscosity,
             slab: Default::default(),
+            inlet_offset: 0.0,
         };
         for p in Param::ALL {
             if self.field(p).is_none() {
@@ -416,6 +451,7 @@ pub fn evaluate(q: &Query, s: &Surrogate) -> Result<Evaluation, DesignError> {
         modulus: f64::NAN,
         viscosity: f64::NAN,
         slab: q.slab,
+        inlet_offset: q.inlet_offset.unwrap_or(0.0),
     };
     for p in Param::ALL {
         match q.field(p) {
@@ -429,8 +465,27 @@ pub fn evaluate(q: &Query, s: &Surrogate) -> Result<Evaluation, DesignError> {
         _ => None,
     };
     let design = sizing.as_ref().map_or(base, |z| z.design);
-    let cut = calc::cutoff(&design, s)?;
     let inlet = q.inlet_radius.unwrap_or(DEFAULT_INLET_RADIUS);
+    if design.inlet_offset > 0.0 && design.inlet_offset + inlet >= design.radius {
+        return Err(DesignError::Conflict {
+            field: "inlet-offset",
+            reason: format!(
+                "{} puts the inlet port (radius {}) outside the cell: the offset must be below R_o - r_in = {}",
+                units::format(
+                    Kind::Length,
+                    design.inlet_offset,
+                    units::UnitSystem::Engineering
+                ),
+                units::format(Kind::Length, inlet, units::UnitSystem::Engineering),
+                units::format(
+                    Kind::Length,
+                    design.radius - inlet,
+                    units::UnitSystem::Engineering
+                )
+            ),
+        });
+    }
+    let cut = calc::cutoff(&design, s)?;
     if inlet >= design.radius {
         return Err(DesignError::Conflict {
             field: "inlet-radius",
@@ -479,15 +534,47 @@ pub fn evaluate(q: &Query, s: &Surrogate) -> Result<Evaluation, DesignError> {
         Some(spec) => Some(calc::slab_range(&design, spec)?),
         None => None,
     };
-    let band = if tols.is_empty() && slab_range.is_none() {
+    // The offset's range: within the tolerance of the nominal position, on either side of
+    // the centre (the distance from it is what matters: C is even in the offset).
+    let offset_range = q.offset_tolerance.map(|t| {
+        let e = design.inlet_offset;
+        ((e - t).max(0.0), e + t)
+    });
+    if let Some((_, far)) = offset_range
+        && far + inlet >= design.radius
+    {
+        return Err(DesignError::Conflict {
+            field: "tol",
+            reason: format!(
+                "the inlet-offset tolerance reaches {} from the centre, beyond R_o - r_in = {}",
+                units::format(Kind::Length, far, units::UnitSystem::Engineering),
+                units::format(
+                    Kind::Length,
+                    design.radius - inlet,
+                    units::UnitSystem::Engineering
+                )
+            ),
+        });
+    }
+    let band = if tols.is_empty() && slab_range.is_none() && offset_range.is_none() {
         None
     } else {
-        Some(calc::tolerance_band_with_slab(
-            &design, &tols, slab_range, s,
+        Some(crate::tolerance::tolerance_band_with(
+            &design,
+            &tols,
+            slab_range,
+            offset_range,
+            s,
         )?)
     };
     let sampled = match q.samples {
         None => None,
+        Some(_) if offset_range.is_some() => {
+            return Err(DesignError::Conflict {
+                field: "samples",
+                reason: "sampling an inlet-offset tolerance is not supported yet: its worst case is given without --samples".into(),
+            });
+        }
         Some(spec) => {
             if band.is_none() {
                 return Err(DesignError::Missing {

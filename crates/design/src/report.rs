@@ -206,6 +206,9 @@ pub struct ToleranceReport {
     /// The slab's bulk response over its tolerance: `(stiffest, softest)`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub slab: Option<(crate::calc::SlabMaterial, crate::calc::SlabMaterial)>,
+    /// The inlet offset over its tolerance (m): `(nearest, farthest)` from the centre.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub inlet_offset: Option<(f64, f64)>,
     pub critical_flux_min: Valued,
     pub critical_flux_max: Valued,
     pub rated_flux: Valued,
@@ -246,6 +249,8 @@ pub struct DesignReport {
     pub time_flux_curve: Option<crate::timerun::TimeFluxCurve>,
     /// The slab's bulk response and what it does to C.
     pub compressibility: CompressibilityReport,
+    /// Where the inlet is and what that does to C.
+    pub inlet_offset: InletOffsetReport,
     pub warnings: Vec<Warning>,
     pub notes: Vec<String>,
 }
@@ -263,6 +268,19 @@ pub struct CompressibilityReport {
     /// `kappa*(A)`: the compressibility beyond which there is no cutoff (null below the
     /// compressible table's aspect ratios).
     pub kappa_star: Option<f64>,
+}
+
+/// What the cutoff took from the inlet's position (issue 14).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct InletOffsetReport {
+    /// Distance `e` of the inlet from the centre (m; 0: centred).
+    pub offset: Valued,
+    /// `eps = e/R_o`.
+    pub offset_ratio: f64,
+    /// `C(A, eps)/C(A, 0)` (in `critical_constant` already) and its band (1 and 0 when
+    /// centred).
+    pub factor: f64,
+    pub factor_error: f64,
 }
 
 /// What a report is made from: the query and everything evaluated for it.
@@ -371,6 +389,7 @@ pub(crate) fn build_report(
         }),
         tolerance: band.map(|b| ToleranceReport {
             slab: b.slab,
+            inlet_offset: b.inlet_offset,
             tolerances: b
                 .tolerances
                 .iter()
@@ -402,6 +421,12 @@ pub(crate) fn build_report(
                 let t = softfuse_surrogate::compressibility::embedded();
                 (cut.aspect_ratio >= t.aspect_range().0).then(|| t.critical(cut.aspect_ratio).0)
             },
+        },
+        inlet_offset: InletOffsetReport {
+            offset: si(Kind::Length, design.inlet_offset),
+            offset_ratio: cut.inlet_offset_ratio,
+            factor: cut.offset_factor.map_or(1.0, |f| f.ratio),
+            factor_error: cut.offset_factor.map_or(0.0, |f| f.error),
         },
         warnings,
         notes: checks::notes(),

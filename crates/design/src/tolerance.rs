@@ -265,6 +265,9 @@ pub struct ToleranceBand {
     pub tolerances: Vec<Tolerance>,
     /// The slab's bulk response varied over `(stiffest, softest)`, if a tolerance was given.
     pub slab: Option<(SlabMaterial, SlabMaterial)>,
+    /// The inlet offset varied over `(nearest, farthest)` from the centre (m), if a
+    /// tolerance was given.
+    pub inlet_offset: Option<(f64, f64)>,
     /// Smallest and largest Q_c over the tolerance box (m^3/s).
     pub critical_flux_min: f64,
     pub critical_flux_max: f64,
@@ -299,9 +302,32 @@ pub fn tolerance_band_with_slab(
     slab: Option<(SlabMaterial, SlabMaterial)>,
     s: &Surrogate,
 ) -> Result<ToleranceBand, DesignError> {
+    tolerance_band_with(design, tolerances, slab, None, s)
+}
+
+/// Points at which an inlet offset's range is scanned: C(A, eps) need not be monotone in
+/// eps (at A = 30 it has a minimum near eps = 0.3), so the ends alone could miss the
+/// worst case; 11 points resolve the tabulated curves' extrema to within 1e-4 of C.
+pub const OFFSET_SCAN: usize = 11;
+
+/// [`tolerance_band_with_slab`] with the inlet offset also varied over `offset` (m,
+/// nearest and farthest from the centre), scanned at [`OFFSET_SCAN`] points.
+pub fn tolerance_band_with(
+    design: &Design,
+    tolerances: &[Tolerance],
+    slab: Option<(SlabMaterial, SlabMaterial)>,
+    offset: Option<(f64, f64)>,
+    s: &Surrogate,
+) -> Result<ToleranceBand, DesignError> {
     let slabs: Vec<SlabMaterial> = match slab {
         Some((a, b)) => vec![a, b],
         None => vec![design.slab],
+    };
+    let offsets: Vec<f64> = match offset {
+        Some((lo, hi)) => (0..OFFSET_SCAN)
+            .map(|i| lo + (hi - lo) * i as f64 / (OFFSET_SCAN - 1) as f64)
+            .collect(),
+        None => vec![design.inlet_offset],
     };
     let levels: Vec<Vec<f64>> = tolerances
         .iter()
@@ -311,12 +337,14 @@ pub fn tolerance_band_with_slab(
         })
         .collect();
     let corners: usize = levels.iter().map(Vec::len).product();
-    let total = corners * slabs.len();
+    let per_offset = corners * slabs.len();
+    let total = per_offset * offsets.len();
     let mut best_min = (f64::INFINITY, *design, 0.0);
     let mut best_max = (f64::NEG_INFINITY, *design, 0.0);
     for k in 0..total {
         let mut d = *design;
-        d.slab = slabs[k / corners];
+        d.slab = slabs[(k % per_offset) / corners];
+        d.inlet_offset = offsets[k / per_offset];
         d.validate()?;
         let mut idx = k % corners;
         for (t, l) in tolerances.iter().zip(&levels) {
@@ -341,6 +369,7 @@ pub fn tolerance_band_with_slab(
     }
     Ok(ToleranceBand {
         slab,
+        inlet_offset: offset,
         tolerances: tolerances.to_vec(),
         critical_flux_min: best_min.0,
         critical_flux_max: best_max.0,

@@ -58,6 +58,9 @@ pub fn verify(
 ) -> Result<Verification, DesignError> {
     let cut = cutoff(design, s)?;
     let t = Instant::now();
+    if design.inlet_offset > 0.0 {
+        return verify_off_centre(design, &cut, mesh, observer, t);
+    }
     let geometry = Geometry::axisymmetric(cut.aspect_ratio)?;
     let slab = Slab::compressible(cut.compressibility)?;
     // The one error-bar rule (softfuse_solver::convergence::FoldWithError).
@@ -91,6 +94,58 @@ pub fn verify(
         solver_critical_flux_error: solver_c_error * cut.flux_scale,
         mesh: coarse.mesh.label.clone(),
         reference_mesh: fine.mesh.label.clone(),
+        seconds: t.elapsed().as_secs_f64(),
+    })
+}
+
+/// [`verify`] for an off-centre inlet: the non-axisymmetric solver's fold with its bar
+/// (`softfuse_solver::offcentre::estimate`: the next finer mesh, plus the change to twice
+/// the modes and rays; stages 1 to 3 in the progress) against the surrogate's
+/// `C(A) C(A, eps)/C(A, 0)`.
+fn verify_off_centre(
+    design: &Design,
+    cut: &crate::calc::Cutoff,
+    mesh: MeshSpec,
+    mut observer: impl Observe<VerifyProgress>,
+    t: Instant,
+) -> Result<Verification, DesignError> {
+    use softfuse_solver::offcentre::AngularResolution;
+    use softfuse_solver::offcentre::estimate::{EstimateStage, fold_with_error};
+    let mut cancelled = false;
+    let e = fold_with_error(
+        cut.aspect_ratio,
+        design.offset_ratio(),
+        mesh,
+        AngularResolution::DEFAULT,
+        |stage| {
+            let stage = match stage {
+                EstimateStage::Requested => 1,
+                EstimateStage::Doubled => 2,
+                EstimateStage::Finer => 3,
+            };
+            cancelled |= !observer.observe(&VerifyProgress::Factorising { stage });
+        },
+    )?;
+    if cancelled {
+        return Err(softfuse_solver::SolverError::Cancelled.into());
+    }
+    let (solver_c, solver_c_error) = (e.quoted.c_crit, e.c_err);
+    let sur = cut.critical_constant;
+    let difference = sur.value - solver_c;
+    Ok(Verification {
+        aspect_ratio: cut.aspect_ratio,
+        compressibility: cut.compressibility,
+        solver_c,
+        solver_c_error,
+        surrogate_c: sur.value,
+        surrogate_c_error: sur.error,
+        difference,
+        relative_difference: difference / solver_c,
+        agrees: difference.abs() <= sur.error + solver_c_error,
+        solver_critical_flux: solver_c * cut.flux_scale,
+        solver_critical_flux_error: solver_c_error * cut.flux_scale,
+        mesh: e.requested.mesh.clone(),
+        reference_mesh: e.quoted.mesh.clone(),
         seconds: t.elapsed().as_secs_f64(),
     })
 }
@@ -158,6 +213,12 @@ pub fn transient_check_observed(
     };
     let cut = cutoff(design, s)?;
     let t = Instant::now();
+    if design.inlet_offset > 0.0 {
+        return Err(DesignError::Conflict {
+            field: "inlet-offset",
+            reason: "the time runs (verify --transient) are of the centred cell; verify without --transient checks the off-centre cutoff".into(),
+        });
+    }
     let geometry = Geometry::axisymmetric(cut.aspect_ratio)?;
     let problem =
         SteadyProblem::compressible(geometry, Slab::compressible(cut.compressibility)?, mesh)?;

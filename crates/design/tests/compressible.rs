@@ -20,6 +20,7 @@ fn water_cell(slab: SlabMaterial) -> Design {
         modulus: p.modulus,
         viscosity: p.viscosity,
         slab,
+        inlet_offset: 0.0,
     }
 }
 

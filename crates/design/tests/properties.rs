@@ -28,6 +28,7 @@ fn design() -> impl Strategy<Value = Design> {
             modulus,
             viscosity,
             slab: Default::default(),
+            inlet_offset: 0.0,
         })
 }
 

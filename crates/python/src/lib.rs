@@ -201,6 +201,7 @@ fn cutoff_many<'py>(
             modulus: modulus[i],
             viscosity: viscosity[i],
             slab: query.slab,
+            inlet_offset: query.inlet_offset.unwrap_or(0.0),
         };
         let c = calc::cutoff(&design, s).map_err(|e| e.to_string())?;
         Ok([

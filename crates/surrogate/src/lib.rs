@@ -14,6 +14,7 @@
 
 pub mod choke;
 pub mod compressibility;
+pub mod offcentre;
 pub use softfuse_fit::{fit, table};
 
 use fit::{BranchModel, SeriesModel};

@@ -74,6 +74,17 @@ pub struct OffCentreMeta {
 
 type Solved = Result<Vec<OffCentreFold>, softfuse_solver::SolverError>;
 
+/// A job of the run: one part of one A's folds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Part {
+    /// The sweep over the offsets on the requested mesh.
+    Requested,
+    /// The same on the next coarser mesh.
+    Coarser,
+    /// The fold at this offset with twice the modes and rays.
+    Doubled(f64),
+}
+
 impl OffCentreRun {
     /// The table `data/` holds.
     pub fn new(mesh: MeshSpec) -> Self {
@@ -102,8 +113,8 @@ impl OffCentreRun {
         Ok(folds)
     }
 
-    fn rows_at(&self, aspect: f64) -> Result<Vec<OffCentreRow>, softfuse_solver::SolverError> {
-        let geometry = Geometry::of_aspect(aspect)?;
+    /// The coarser mesh of the ratio's mesh error.
+    fn coarser_mesh(&self) -> Result<MeshSpec, softfuse_solver::SolverError> {
         if self.mesh.level == 0 {
             return Err(softfuse_solver::SolverError::InvalidParameter {
                 name: "mesh",
@@ -111,34 +122,73 @@ impl OffCentreRun {
                 accepted: "a mesh with a coarser one below it (default or finer): the ratio's mesh error is its change from the coarser mesh".into(),
             });
         }
+        Ok(MeshSpec {
+            level: self.mesh.level - 1,
+            ..self.mesh
+        })
+    }
+
+    /// The offsets of the sweeps (the centred one is the axisymmetric fold).
+    fn positive_offsets(&self) -> Vec<f64> {
+        self.offsets.iter().copied().filter(|e| *e > 0.0).collect()
+    }
+
+    /// The band tops at which the doubled resolution is run.
+    fn tops(&self) -> Vec<f64> {
+        let offsets = self.positive_offsets();
+        ANGLE_BANDS
+            .iter()
+            .copied()
+            .filter(|t| offsets.contains(t))
+            .collect()
+    }
+
+    /// One job: a part of one A's folds.
+    fn part(&self, aspect: f64, part: Part) -> Solved {
+        let base = AngularResolution::DEFAULT;
+        match part {
+            Part::Requested => self.sweep(aspect, self.mesh, base, &self.positive_offsets()),
+            Part::Coarser => {
+                self.sweep(aspect, self.coarser_mesh()?, base, &self.positive_offsets())
+            }
+            Part::Doubled(top) => self.sweep(aspect, self.mesh, DOUBLED, &[top]),
+        }
+    }
+
+    /// The rows of one A from its parts' folds (`doubled` at [`Self::tops`]).
+    fn rows_from(
+        &self,
+        aspect: f64,
+        on_mesh: &[OffCentreFold],
+        on_coarser: &[OffCentreFold],
+        doubled: &[(f64, OffCentreFold)],
+    ) -> Result<Vec<OffCentreRow>, softfuse_solver::SolverError> {
+        let geometry = Geometry::of_aspect(aspect)?;
+        let offsets = self.positive_offsets();
+        if on_mesh.len() != offsets.len() || on_coarser.len() != offsets.len() {
+            return Err(softfuse_solver::SolverError::InvalidParameter {
+                name: "offsets",
+                value: on_mesh.len().min(on_coarser.len()) as f64,
+                accepted: format!(
+                    "a fold at each of the {} offsets on both meshes",
+                    offsets.len()
+                ),
+            });
+        }
         let centred_fold = SteadyProblem::new(geometry, self.mesh)?.fold()?;
         let centred = centred_fold.c_crit;
         let finer = SteadyProblem::new(geometry, self.mesh.refined(1))?
             .fold()?
             .c_crit;
-        let coarser_mesh = MeshSpec {
-            level: self.mesh.level.saturating_sub(1),
-            ..self.mesh
-        };
-        let coarser = SteadyProblem::new(geometry, coarser_mesh)?.fold()?.c_crit;
-        let offsets: Vec<f64> = self.offsets.iter().copied().filter(|e| *e > 0.0).collect();
-        let base = AngularResolution::DEFAULT;
-        let on_mesh = self.sweep(aspect, self.mesh, base, &offsets)?;
-        let on_coarser = self.sweep(aspect, coarser_mesh, base, &offsets)?;
-        let tops: Vec<f64> = ANGLE_BANDS
-            .iter()
-            .copied()
-            .filter(|t| offsets.iter().any(|e| e <= t))
-            .collect();
-        let doubled = self.sweep(aspect, self.mesh, DOUBLED, &tops)?;
+        let coarser = SteadyProblem::new(geometry, self.coarser_mesh()?)?
+            .fold()?
+            .c_crit;
         let ratio_of = |f: &OffCentreFold, c0: f64| f.c_crit / c0;
         let angle_error_at = |top: f64| -> f64 {
             let i = offsets.iter().position(|e| *e == top);
-            let j = tops.iter().position(|t| *t == top);
+            let j = doubled.iter().find(|(t, _)| *t == top).map(|(_, f)| f);
             match (i, j) {
-                (Some(i), Some(j)) => {
-                    (ratio_of(&doubled[j], centred) - ratio_of(&on_mesh[i], centred)).abs()
-                }
+                (Some(i), Some(f)) => (ratio_of(f, centred) - ratio_of(&on_mesh[i], centred)).abs(),
                 _ => f64::NAN,
             }
         };
@@ -199,28 +249,60 @@ impl OffCentreRun {
     ) -> Result<OffCentreTables, TableRunError> {
         let commit = crate::git_commit();
         let start = Instant::now();
-        let reporter = Reporter::new(observer, self.aspects.len(), start);
-        let mut order = self.aspects.clone();
-        order.sort_by(|a, b| b.total_cmp(a));
-        let per_aspect: Vec<Vec<OffCentreRow>> = order
+        // One job per part of each A (its sweeps on two meshes, each doubled fold), the
+        // most expensive first: at A = 100 the parts take several minutes each, and as
+        // one job they alone would set the run's length.
+        let mut jobs: Vec<(f64, Part)> = Vec::new();
+        for &a in &self.aspects {
+            for top in self.tops() {
+                jobs.push((a, Part::Doubled(top)));
+            }
+            jobs.push((a, Part::Requested));
+            jobs.push((a, Part::Coarser));
+        }
+        jobs.sort_by(|x, y| y.0.total_cmp(&x.0));
+        let reporter = Reporter::new(observer, jobs.len(), start);
+        let done: Vec<(f64, Part, Vec<OffCentreFold>)> = jobs
             .iter()
             .par_bridge()
+            .map(
+                |&(a, part)| -> Result<(f64, Part, Vec<OffCentreFold>), TableRunError> {
+                    let t = Instant::now();
+                    let folds = self.part(a, part).map_err(|source| TableRunError::Solver {
+                        job: format!("off-centre folds at A = {a} ({part:?})"),
+                        source,
+                    })?;
+                    let last = folds.last().map_or(f64::NAN, |f| f.c_crit);
+                    reporter.finished(
+                        format!(
+                            "offcentre A = {a:<6} {part:?}: {} folds, the last C = {last:.6}",
+                            folds.len()
+                        ),
+                        t,
+                    )?;
+                    Ok((a, part, folds))
+                },
+            )
+            .collect::<Result<_, _>>()?;
+        let per_aspect: Vec<Vec<OffCentreRow>> = self
+            .aspects
+            .par_iter()
             .map(|&a| -> Result<Vec<OffCentreRow>, TableRunError> {
-                let t = Instant::now();
-                let rows = self.rows_at(a).map_err(|source| TableRunError::Solver {
-                    job: format!("off-centre folds at A = {a}"),
-                    source,
-                })?;
-                let worst = rows.iter().map(|r| r.ratio_err).fold(0.0, f64::max);
-                let last = rows.last().map_or(f64::NAN, |r| r.ratio);
-                reporter.finished(
-                    format!(
-                        "offcentre A = {a:<6} {} offsets, C(A, 0.5)/C(A, 0) = {last:.5}, largest ratio error {worst:.1e}",
-                        rows.len()
-                    ),
-                    t,
-                )?;
-                Ok(rows)
+                let of = |want: Part| {
+                    done.iter()
+                        .find(|(b, p, _)| *b == a && *p == want)
+                        .map_or(&[][..], |(_, _, f)| f.as_slice())
+                };
+                let doubled: Vec<(f64, OffCentreFold)> = self
+                    .tops()
+                    .into_iter()
+                    .filter_map(|t| of(Part::Doubled(t)).first().map(|f| (t, f.clone())))
+                    .collect();
+                self.rows_from(a, of(Part::Requested), of(Part::Coarser), &doubled)
+                    .map_err(|source| TableRunError::Solver {
+                        job: format!("off-centre rows at A = {a}"),
+                        source,
+                    })
             })
             .collect::<Result<_, _>>()?;
         let mut rows: Vec<OffCentreRow> = per_aspect.into_iter().flatten().collect();

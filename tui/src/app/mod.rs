@@ -318,6 +318,7 @@ impl App {
             bulk_modulus: None,
             poisson: None,
             inlet_radius: None,
+            inlet_offset: None,
             density: None,
         };
         let (mut q, errors) = query::parse_inputs(&input);
@@ -331,10 +332,14 @@ impl App {
                 query::Input::Tolerances => {
                     q.tolerances.clear();
                     q.slab_tolerance = None;
+                    q.offset_tolerance = None;
                     FieldId::Tolerances
                 }
                 // The form has no preset, inlet or density field.
-                query::Input::Preset | query::Input::InletRadius | query::Input::Density => {
+                query::Input::Preset
+                | query::Input::InletRadius
+                | query::Input::InletOffset
+                | query::Input::Density => {
                     continue;
                 }
             };

@@ -70,6 +70,11 @@ impl TimeCellArgs {
                 )));
             }
         }
+        if self.design.inlet_offset.is_some() {
+            return Err(Failure::Input(
+                "--inlet-offset: the time runs (simulate, characteristic) are of the centred cell; qc, size and verify take it".into(),
+            ));
+        }
         let surrogate = softfuse_design::surrogate::embedded();
         Ok(softfuse_design::evaluate(&self.design.query(None)?, surrogate)?.design)
     }

@@ -226,4 +226,8 @@ fn the_committed_tables_are_what_the_schema_writes() {
         "choke_time.csv",
         include_str!("../../../../data/choke_time.csv"),
     );
+    same::<OffCentreRow>(
+        "offcentre.csv",
+        include_str!("../../../../data/offcentre.csv"),
+    );
 }

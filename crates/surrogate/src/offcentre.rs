@@ -1,0 +1,335 @@
+//! The off-centre inlet (issue 14): the cutoff ratio `C(A, eps)/C(A, 0)` from
+//! `data/offcentre.csv` (`softfuse table --offcentre`), so that any design's cutoff with
+//! a misaligned inlet is the centred surrogate's `C(A)` times this ratio.
+//!
+//! Owns the interpolant, its range and its band. The ratio is interpolated, not fitted:
+//! at large A it falls by 1 % within `eps < 0.05` and then barely moves (the quadratic
+//! start is confined to `eps <~ 1/A`), which no low series in `eps^2` follows. At each
+//! tabulated A, `(ratio - 1)(1 - eps^2)` is a monotone piecewise-cubic (Fritsch–Carlson)
+//! interpolant in `eps^2` (so even in `eps`, and starting as `eps^2`); between tabulated
+//! A the values are interpolated the same way in `ln A`. So the ratio is exactly 1 at `eps = 0` (the
+//! centred surrogate's C(A) is matched exactly).
+//!
+//! The band is absolute on the ratio: the largest table error bar among the four rows
+//! around the point, plus the larger of the leave-one-A-out and leave-one-offset-out
+//! errors over the interior rows (each at twice the table's spacing there, so upper
+//! bounds at its own).
+
+use crate::table::{self, OffCentreRow, TableError};
+use std::sync::OnceLock;
+
+/// The embedded off-centre table.
+pub const OFFCENTRE_CSV: &str = include_str!("../../../data/offcentre.csv");
+/// Its metadata.
+pub const OFFCENTRE_META: &str = include_str!("../../../data/offcentre.meta.json");
+
+/// Why the off-centre surrogate will not answer.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum OffCentreError {
+    #[error(
+        "inlet offset e/R_o = {value} is not in [0, {max}] (the off-centre table): run `softfuse fold --aspect A --inlet-offset EPS` for a full solve up to 0.9"
+    )]
+    Offset { value: f64, max: f64 },
+    #[error(
+        "aspect ratio A = {value} is outside the off-centre table [{min}, {max}]: run `softfuse fold --aspect A --inlet-offset EPS` for a full solve"
+    )]
+    Aspect { value: f64, min: f64, max: f64 },
+    #[error(transparent)]
+    Table(#[from] TableError),
+}
+
+/// The ratio at one point with its band.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct OffCentreRatio {
+    /// `C(A, eps)/C(A, 0)`.
+    pub ratio: f64,
+    /// Its band (absolute).
+    pub error: f64,
+}
+
+/// How good the interpolant is, for reports.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct OffCentreQuality {
+    /// Largest leave-one-A-out error of the ratio over the interior A (relative).
+    pub loo_aspect_max: f64,
+    /// Largest leave-one-offset-out error over the interior offsets (relative).
+    pub loo_offset_max: f64,
+    /// Largest error bar of the table's ratios.
+    pub table_error_max: f64,
+    pub aspects: usize,
+    pub offsets: usize,
+}
+
+/// The off-centre surrogate.
+#[derive(Debug, Clone)]
+pub struct OffCentreSurrogate {
+    /// Tabulated A (ascending) and `ln A`.
+    aspects: Vec<f64>,
+    log_aspects: Vec<f64>,
+    /// Tabulated offsets (ascending, the first 0), the same at every A.
+    offsets: Vec<f64>,
+    /// `ratio - 1` and its error bar, per A, per offset.
+    excess: Vec<Vec<f64>>,
+    errors: Vec<Vec<f64>>,
+    quality: OffCentreQuality,
+    loo_aspect: Vec<(f64, f64, f64)>,
+    loo_offset: Vec<(f64, f64, f64)>,
+}
+
+/// The slopes of the monotone piecewise-cubic interpolant of `(xs, ys)` (Fritsch–Carlson:
+/// zero where the data turn, a weighted harmonic mean of the secants elsewhere, the end
+/// secants at the ends).
+fn slopes(xs: &[f64], ys: &[f64]) -> Vec<f64> {
+    let n = xs.len();
+    if n < 2 {
+        return vec![0.0; n];
+    }
+    let secant: Vec<f64> = (0..n - 1)
+        .map(|i| (ys[i + 1] - ys[i]) / (xs[i + 1] - xs[i]))
+        .collect();
+    let mut d = vec![0.0; n];
+    d[0] = secant[0];
+    d[n - 1] = secant[n - 2];
+    for i in 1..n - 1 {
+        d[i] = if secant[i - 1] * secant[i] <= 0.0 {
+            0.0
+        } else {
+            // The weighted harmonic mean (Fritsch–Butland), which keeps monotone data
+            // monotone.
+            let (h0, h1) = (xs[i] - xs[i - 1], xs[i + 1] - xs[i]);
+            let (w0, w1) = (2.0 * h1 + h0, h1 + 2.0 * h0);
+            (w0 + w1) / (w0 / secant[i - 1] + w1 / secant[i])
+        };
+    }
+    d
+}
+
+/// The interpolant of `(xs, ys)` with slopes `d` at `x` (clamped to the ends).
+fn hermite(xs: &[f64], ys: &[f64], d: &[f64], x: f64) -> f64 {
+    let n = xs.len();
+    if n == 1 {
+        return ys[0];
+    }
+    let k = xs.partition_point(|v| *v <= x).clamp(1, n - 1) - 1;
+    let h = xs[k + 1] - xs[k];
+    let t = ((x - xs[k]) / h).clamp(0.0, 1.0);
+    let (t2, t3) = (t * t, t * t * t);
+    ys[k] * (2.0 * t3 - 3.0 * t2 + 1.0)
+        + d[k] * h * (t3 - 2.0 * t2 + t)
+        + ys[k + 1] * (-2.0 * t3 + 3.0 * t2)
+        + d[k + 1] * h * (t3 - t2)
+}
+
+/// `ratio - 1` at `eps` from one A's column (offsets `xs`, the first 0): `(ratio - 1)(1 -
+/// eps^2)` interpolated in `eps^2`, so that it is even and starts as `eps^2`. The factor
+/// `1 - eps^2` is the rigid pressure's total over the disc relative to the centred cell's,
+/// which sets the steep rise at small A; taking it out halves the leave-one-offset-out
+/// error there (measured: 9.9e-3 to 5e-3 at A = 1, eps = 0.4).
+fn along_offset(xs: &[f64], ys: &[f64], eps: f64) -> f64 {
+    let squares: Vec<f64> = xs.iter().map(|x| x * x).collect();
+    let scaled: Vec<f64> = ys
+        .iter()
+        .zip(&squares)
+        .map(|(y, s)| y * (1.0 - s))
+        .collect();
+    hermite(&squares, &scaled, &slopes(&squares, &scaled), eps * eps) / (1.0 - eps * eps)
+}
+
+/// `ratio - 1` at `(ln A, eps)` from the columns `excess` at `log_aspects`.
+fn interpolate(
+    log_aspects: &[f64],
+    offsets: &[f64],
+    excess: &[Vec<f64>],
+    la: f64,
+    eps: f64,
+) -> f64 {
+    let at: Vec<f64> = excess
+        .iter()
+        .map(|col| along_offset(offsets, col, eps))
+        .collect();
+    hermite(log_aspects, &at, &slopes(log_aspects, &at), la)
+}
+
+impl OffCentreSurrogate {
+    /// The surrogate of the table's rows (every A with the same offsets, 0 first).
+    pub fn from_rows(rows: &[OffCentreRow]) -> Result<Self, TableError> {
+        let mut aspects: Vec<f64> = rows.iter().map(|r| r.aspect).collect();
+        aspects.sort_by(f64::total_cmp);
+        aspects.dedup();
+        let column = |a: f64| -> Vec<&OffCentreRow> {
+            let mut c: Vec<&OffCentreRow> = rows.iter().filter(|r| r.aspect == a).collect();
+            c.sort_by(|x, y| x.inlet_offset.total_cmp(&y.inlet_offset));
+            c
+        };
+        let offsets: Vec<f64> = aspects
+            .first()
+            .map(|a| column(*a).iter().map(|r| r.inlet_offset).collect())
+            .unwrap_or_default();
+        let malformed = |reason: String| TableError::Malformed {
+            file: "data/offcentre.csv".into(),
+            reason,
+        };
+        if aspects.len() < 3 || offsets.len() < 3 || offsets[0] != 0.0 {
+            return Err(malformed(
+                "the off-centre table needs 3 A or more, each with 3 offsets or more from 0".into(),
+            ));
+        }
+        let mut excess: Vec<Vec<f64>> = Vec::with_capacity(aspects.len());
+        let mut errors: Vec<Vec<f64>> = Vec::with_capacity(aspects.len());
+        for &a in &aspects {
+            let c = column(a);
+            let same = c.len() == offsets.len()
+                && c.iter().zip(&offsets).all(|(r, e)| r.inlet_offset == *e);
+            if !same {
+                return Err(malformed(format!(
+                    "A = {a} does not have the offsets of the first A"
+                )));
+            }
+            excess.push(c.iter().map(|r| r.ratio - 1.0).collect());
+            errors.push(c.iter().map(|r| r.ratio_err).collect());
+        }
+        let log_aspects: Vec<f64> = aspects.iter().map(|a| a.ln()).collect();
+        let table_error_max = errors.iter().flatten().fold(0.0_f64, |m, v| m.max(*v));
+        // Each interior A left out and interpolated from the others, at every offset.
+        let loo_aspect: Vec<(f64, f64, f64)> = (1..aspects.len() - 1)
+            .flat_map(|i| {
+                let (la, ex): (Vec<f64>, Vec<Vec<f64>>) = log_aspects
+                    .iter()
+                    .zip(&excess)
+                    .enumerate()
+                    .filter(|(k, _)| *k != i)
+                    .map(|(_, (l, e))| (*l, e.clone()))
+                    .unzip();
+                let (offsets, excess, log_aspects, aspects) =
+                    (&offsets, &excess, &log_aspects, &aspects);
+                (1..offsets.len()).map(move |k| {
+                    let p = interpolate(&la, offsets, &ex, log_aspects[i], offsets[k]);
+                    (
+                        aspects[i],
+                        offsets[k],
+                        (p - excess[i][k]).abs() / (1.0 + excess[i][k]),
+                    )
+                })
+            })
+            .collect();
+        // Each interior offset left out of its A's column.
+        let loo_offset: Vec<(f64, f64, f64)> = aspects
+            .iter()
+            .zip(&excess)
+            .flat_map(|(&a, col)| {
+                let offsets = &offsets;
+                (1..offsets.len() - 1).map(move |k| {
+                    let (xs, ys): (Vec<f64>, Vec<f64>) = offsets
+                        .iter()
+                        .zip(col)
+                        .enumerate()
+                        .filter(|(j, _)| *j != k)
+                        .map(|(_, (x, y))| (*x, *y))
+                        .unzip();
+                    let e = (along_offset(&xs, &ys, offsets[k]) - col[k]).abs() / (1.0 + col[k]);
+                    (a, offsets[k], e)
+                })
+            })
+            .collect();
+        let max = |v: &[(f64, f64, f64)]| v.iter().fold(0.0_f64, |m, x| m.max(x.2));
+        let (loo_aspect_max, loo_offset_max) = (max(&loo_aspect), max(&loo_offset));
+        let quality = OffCentreQuality {
+            loo_aspect_max,
+            loo_offset_max,
+            table_error_max,
+            aspects: aspects.len(),
+            offsets: offsets.len(),
+        };
+        Ok(Self {
+            aspects,
+            log_aspects,
+            offsets,
+            excess,
+            errors,
+            quality,
+            loo_aspect,
+            loo_offset,
+        })
+    }
+
+    /// The leave-one-A-out errors `(A, eps, relative error)`.
+    pub fn leave_one_aspect_out(&self) -> &[(f64, f64, f64)] {
+        &self.loo_aspect
+    }
+
+    /// The leave-one-offset-out errors `(A, eps, relative error)`.
+    pub fn leave_one_offset_out(&self) -> &[(f64, f64, f64)] {
+        &self.loo_offset
+    }
+
+    pub fn quality(&self) -> &OffCentreQuality {
+        &self.quality
+    }
+
+    /// The tabulated range: `(A_min, A_max, eps_max)`.
+    pub fn range(&self) -> (f64, f64, f64) {
+        let last = |v: &[f64]| v.last().copied().unwrap_or(f64::NAN);
+        (
+            self.aspects.first().copied().unwrap_or(f64::NAN),
+            last(&self.aspects),
+            last(&self.offsets),
+        )
+    }
+
+    /// `C(A, eps)/C(A, 0)` with its band (`eps` of either sign: the ratio is even).
+    pub fn ratio(&self, aspect: f64, offset: f64) -> Result<OffCentreRatio, OffCentreError> {
+        let (a_min, a_max, eps_max) = self.range();
+        let eps = offset.abs();
+        if eps.is_nan() || eps > eps_max {
+            return Err(OffCentreError::Offset {
+                value: offset,
+                max: eps_max,
+            });
+        }
+        if !(aspect >= a_min && aspect <= a_max) {
+            return Err(OffCentreError::Aspect {
+                value: aspect,
+                min: a_min,
+                max: a_max,
+            });
+        }
+        if eps == 0.0 {
+            return Ok(OffCentreRatio {
+                ratio: 1.0,
+                error: 0.0,
+            });
+        }
+        let la = aspect.ln();
+        let excess = interpolate(&self.log_aspects, &self.offsets, &self.excess, la, eps);
+        // The table's bars around the point.
+        let i = self
+            .aspects
+            .partition_point(|a| *a <= aspect)
+            .clamp(1, self.aspects.len() - 1);
+        let k = self
+            .offsets
+            .partition_point(|e| *e <= eps)
+            .clamp(1, self.offsets.len() - 1);
+        let table = [i - 1, i]
+            .iter()
+            .flat_map(|&ii| [k - 1, k].map(|kk| self.errors[ii][kk]))
+            .fold(0.0_f64, f64::max);
+        let ratio = 1.0 + excess;
+        let q = &self.quality;
+        Ok(OffCentreRatio {
+            ratio,
+            error: table + ratio * q.loo_aspect_max.max(q.loo_offset_max),
+        })
+    }
+}
+
+/// The surrogate of the embedded table.
+pub fn embedded() -> Result<&'static OffCentreSurrogate, OffCentreError> {
+    static CELL: OnceLock<Result<OffCentreSurrogate, TableError>> = OnceLock::new();
+    CELL.get_or_init(|| {
+        let rows: Vec<OffCentreRow> = table::read("data/offcentre.csv", OFFCENTRE_CSV)?;
+        OffCentreSurrogate::from_rows(&rows)
+    })
+    .as_ref()
+    .map_err(|e| OffCentreError::Table(e.clone()))
+}

@@ -1,0 +1,108 @@
+//! The off-centre surrogate against its own table: the tabulated rows exactly, 1 at the
+//! centre, even in the offset, smooth between the tabulated points, the cross-validation
+//! figures, and refusals outside the range.
+
+// A test or benchmark that unwraps fails on the spot, which is what it should do.
+#![allow(clippy::unwrap_used)]
+
+use softfuse_surrogate::offcentre::{OFFCENTRE_CSV, OffCentreError, embedded};
+use softfuse_surrogate::table::{self, OffCentreRow};
+
+fn rows() -> Vec<OffCentreRow> {
+    table::read("offcentre.csv", OFFCENTRE_CSV).unwrap()
+}
+
+/// An interpolant: every tabulated ratio is returned to rounding, its band at least the
+/// table's bar.
+#[test]
+fn the_tabulated_rows_are_reproduced() {
+    let s = embedded().unwrap();
+    for r in rows() {
+        let p = s.ratio(r.aspect, r.inlet_offset).unwrap();
+        assert!((p.ratio - r.ratio).abs() < 1e-12, "{r:?}: {}", p.ratio);
+        assert!(p.error >= r.ratio_err, "{r:?}: band {}", p.error);
+    }
+}
+
+/// `C(A, 0)` is the centred surrogate's exactly (ratio 1, no band of its own), and the
+/// ratio is even in the offset.
+#[test]
+fn the_ratio_is_one_at_the_centre_and_even() {
+    let s = embedded().unwrap();
+    for a in [1.0, 3.3, 8.57, 41.0, 100.0] {
+        let centre = s.ratio(a, 0.0).unwrap();
+        assert_eq!((centre.ratio, centre.error), (1.0, 0.0));
+        for eps in [0.01, 0.13, 0.37, 0.5] {
+            assert_eq!(s.ratio(a, eps).unwrap(), s.ratio(a, -eps).unwrap());
+        }
+    }
+}
+
+/// Between tabulated points the ratio moves smoothly: on a fine sweep in eps at an
+/// untabulated A its second differences stay small against its range, and near the
+/// centre it starts quadratically (the ratio of the changes at 0.02 and 0.01 is 4 to
+/// within 10 %).
+#[test]
+fn the_interpolant_is_smooth_and_starts_quadratically() {
+    let s = embedded().unwrap();
+    for a in [2.5, 10.0] {
+        let r: Vec<f64> = (0..=100)
+            .map(|i| s.ratio(a, 0.005 * i as f64).unwrap().ratio)
+            .collect();
+        let range = r.iter().fold(0.0_f64, |m, v| m.max((v - 1.0).abs()));
+        for w in r.windows(3) {
+            let second = (w[0] - 2.0 * w[1] + w[2]).abs();
+            assert!(
+                second < 0.02 * range,
+                "A = {a}: {second:e} against {range:e}"
+            );
+        }
+        let (d1, d2) = (
+            s.ratio(a, 0.02).unwrap().ratio - 1.0,
+            s.ratio(a, 0.01).unwrap().ratio - 1.0,
+        );
+        assert!((d1 / d2 / 4.0 - 1.0).abs() < 0.1, "A = {a}: {d1:e} {d2:e}");
+    }
+}
+
+/// The cross-validation figures the README quotes, recomputed.
+#[test]
+fn cross_validation_is_reported() {
+    let s = embedded().unwrap();
+    let q = s.quality();
+    eprintln!("{q:?}");
+    for (what, list) in [
+        ("leave-one-A-out", s.leave_one_aspect_out()),
+        ("leave-one-offset-out", s.leave_one_offset_out()),
+    ] {
+        let mut worst: Vec<(f64, f64, f64)> = list.to_vec();
+        worst.sort_by(|a, b| b.2.total_cmp(&a.2));
+        eprintln!("{what}, largest: {:?}", &worst[..6.min(worst.len())]);
+    }
+    assert!(q.loo_aspect_max.is_finite() && q.loo_aspect_max > 0.0);
+    assert!(q.loo_offset_max.is_finite() && q.loo_offset_max > 0.0);
+    assert!(q.aspects >= 10 && q.offsets >= 8);
+}
+
+#[test]
+fn outside_the_table_it_refuses_with_the_range() {
+    let s = embedded().unwrap();
+    assert!(matches!(
+        s.ratio(8.57, 0.6),
+        Err(OffCentreError::Offset { .. })
+    ));
+    assert!(matches!(
+        s.ratio(0.5, 0.1),
+        Err(OffCentreError::Aspect { .. })
+    ));
+    assert!(matches!(
+        s.ratio(300.0, 0.1),
+        Err(OffCentreError::Aspect { .. })
+    ));
+    assert!(matches!(
+        s.ratio(8.57, f64::NAN),
+        Err(OffCentreError::Offset { .. })
+    ));
+    let e = s.ratio(8.57, 0.6).unwrap_err().to_string();
+    assert!(e.contains("inlet offset") && e.contains("[0, 0.5]"), "{e}");
+}
