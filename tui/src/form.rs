@@ -18,13 +18,15 @@ pub enum FieldId {
     Tolerances,
     /// The slab's bulk modulus `K` (or `nu=...`); empty: incompressible assumed.
     Bulk,
+    /// The inlet's distance from the centre; empty: centred.
+    InletOffset,
 }
 
 /// Rows of the form: the solve-for selector, then every field.
 pub const FORM_ROWS: usize = FieldId::ALL.len() + 1;
 
 impl FieldId {
-    pub const ALL: [FieldId; 9] = [
+    pub const ALL: [FieldId; 10] = [
         FieldId::Radius,
         FieldId::Depth,
         FieldId::Gap,
@@ -34,6 +36,7 @@ impl FieldId {
         FieldId::Flux,
         FieldId::Tolerances,
         FieldId::Bulk,
+        FieldId::InletOffset,
     ];
 
     pub fn label(self) -> &'static str {
@@ -47,6 +50,7 @@ impl FieldId {
             FieldId::Flux => "operating Q",
             FieldId::Tolerances => "tolerances",
             FieldId::Bulk => "bulk modulus",
+            FieldId::InletOffset => "inlet offset",
         }
     }
 

@@ -187,6 +187,12 @@ fn prepare(
     s: &Surrogate,
     mesh: MeshSpec,
 ) -> Result<(SteadyProblem, Cutoff, Scales), DesignError> {
+    if design.inlet_offset > 0.0 {
+        return Err(DesignError::Conflict {
+            field: "inlet-offset",
+            reason: "the time runs are of the centred cell (the off-centre cell has its steady fold only); clear the inlet offset for a time run".into(),
+        });
+    }
     let cut = cutoff(design, s)?;
     let problem = SteadyProblem::compressible(
         Geometry::axisymmetric(cut.aspect_ratio)?,

@@ -163,8 +163,20 @@ impl App {
             return;
         }
         if let Some((design, aspect)) = self.solvable("cannot verify") {
-            // The solver's C depends on A and the slab's compressibility only.
-            self.verified_for = Some((aspect, design.slab.compressibility(design.modulus)));
+            if design.inlet_offset > 0.0 {
+                // Its dense bordered Jacobians (8 and 16 modes on the default and fine
+                // meshes) took the TUI to 238 MB at A = 15, beyond its 100 MB budget.
+                self.notice = Some(Notice::Error(
+                    "cannot verify here: the off-centre solver needs about 250 MB, more than the TUI's budget; run `softfuse verify --inlet-offset ...` with the same inputs".into(),
+                ));
+                return;
+            }
+            // The solver's C depends on A, the slab's compressibility and e/R_o only.
+            self.verified_for = Some((
+                aspect,
+                design.slab.compressibility(design.modulus),
+                design.offset_ratio(),
+            ));
             self.verify = VerifyState::Running {
                 job: VerifyJob::spawn(design, self.verify_mesh),
                 progress: 0.0,

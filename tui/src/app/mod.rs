@@ -132,11 +132,11 @@ pub enum Notice {
 
 /// The whole model.
 pub struct App {
-    pub inputs: [Input; 9],
+    pub inputs: [Input; FieldId::ALL.len()],
     /// 0: the solve-for selector; 1..FORM_ROWS: `FieldId::ALL[focus - 1]`.
     pub focus: usize,
     pub solve_for: Option<Param>,
-    pub field_errors: [Option<String>; 9],
+    pub field_errors: [Option<String>; FieldId::ALL.len()],
     pub evaluation: Result<Evaluation, String>,
     pub notice: Option<Notice>,
     pub show_help: bool,
@@ -148,11 +148,12 @@ pub struct App {
     /// The design and operating flux the shown time-flux curve belongs to (its seconds
     /// depend on every input, its operating point on the flux).
     pub transient_design: Option<(Design, Option<f64>)>,
-    /// `(A, G/K)` of the shown verification (the solver's C depends on nothing else).
-    pub verified_for: Option<(f64, f64)>,
+    /// `(A, G/K, e/R_o)` of the shown verification (the solver's C depends on nothing
+    /// else).
+    pub verified_for: Option<(f64, f64, f64)>,
     /// What the user typed into each field (`inputs` shows the solved value in the solved
     /// field; the typed text comes back when something else is solved for).
-    typed: [Option<String>; 9],
+    typed: [Option<String>; FieldId::ALL.len()],
     /// The form as last exported (or as started): quitting with other text asks once.
     saved: (Vec<String>, Option<Param>),
     /// A quit was asked for with unexported changes; the next quit key quits.
@@ -199,6 +200,7 @@ impl App {
             Input::new("1mPa.s"),
             Input::new("25mL/min"),
             Input::new("20mL/min"),
+            Input::new(""),
             Input::new(""),
             Input::new(""),
         ];
@@ -260,7 +262,11 @@ impl App {
     /// Whether the shown verification belongs to the current design.
     pub fn verification_is_current(&self) -> bool {
         matches!(&self.evaluation, Ok(ev)
-            if self.verified_for == Some((ev.cutoff.aspect_ratio, ev.cutoff.compressibility)))
+        if self.verified_for == Some((
+            ev.cutoff.aspect_ratio,
+            ev.cutoff.compressibility,
+            ev.cutoff.inlet_offset_ratio,
+        )))
     }
 
     /// Whether the shown time run belongs to the current design.
@@ -318,7 +324,7 @@ impl App {
             bulk_modulus: None,
             poisson: None,
             inlet_radius: None,
-            inlet_offset: None,
+            inlet_offset: text(FieldId::InletOffset),
             density: None,
         };
         let (mut q, errors) = query::parse_inputs(&input);
@@ -329,6 +335,7 @@ impl App {
                 query::Input::Target => FieldId::Target,
                 query::Input::Flux => FieldId::Flux,
                 query::Input::Slab => FieldId::Bulk,
+                query::Input::InletOffset => FieldId::InletOffset,
                 query::Input::Tolerances => {
                     q.tolerances.clear();
                     q.slab_tolerance = None;
@@ -336,10 +343,7 @@ impl App {
                     FieldId::Tolerances
                 }
                 // The form has no preset, inlet or density field.
-                query::Input::Preset
-                | query::Input::InletRadius
-                | query::Input::InletOffset
-                | query::Input::Density => {
+                query::Input::Preset | query::Input::InletRadius | query::Input::Density => {
                     continue;
                 }
             };

@@ -63,6 +63,7 @@ pub(super) fn draw_form(frame: &mut Frame, app: &App, area: Rect) {
             _ if !shown.is_empty() || focused => shown,
             FieldId::Tolerances => "e.g. gap=5um, modulus=10%".to_string(),
             FieldId::Bulk => "incompressible (or 2GPa, nu=0.4999)".to_string(),
+            FieldId::InletOffset => "centred (or 1.2mm)".to_string(),
             _ => shown,
         };
         let shown_style = if input.text.is_empty() && !focused {
