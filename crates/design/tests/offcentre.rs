@@ -150,3 +150,25 @@ fn an_offset_tolerance_bounds_every_offset_in_its_range() {
     assert_eq!(band.inlet_offset, Some((0.0, 2e-3)));
     assert!(band.critical_flux_max > band.critical_flux_min);
 }
+
+/// `verify` of an off-centre design runs the off-centre solver (its fold with the bar of
+/// `offcentre::estimate`) and agrees with the surrogate's `C(A) C(A, eps)/C(A, 0)`: here at
+/// A = 4, eps = 0.2, on the coarse mesh (quoted on the default one).
+#[test]
+fn verify_runs_the_off_centre_solver() {
+    let s = softfuse_design::surrogate::embedded();
+    let mut design = cell(1.6e-3);
+    design.radius = 8e-3;
+    let v = softfuse_design::verify::verify(
+        &design,
+        s,
+        softfuse_design::verify::MeshSpec::coarse(),
+        softfuse_solver::observe::unobserved,
+    )
+    .unwrap();
+    assert!((v.aspect_ratio - 4.0).abs() < 1e-12);
+    assert_eq!(v.reference_mesh, "default");
+    // The off-centre cutoff, not the centred one (2.0133 at A = 4): 1.029 times it.
+    assert!(v.solver_c > 2.06 && v.solver_c < 2.08, "{}", v.solver_c);
+    assert!(v.agrees, "{v:?}");
+}
