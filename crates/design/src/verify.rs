@@ -78,24 +78,42 @@ pub fn verify(
     let (quoted, solver_c_error, _) = pair.quoted();
     let solver_c = quoted.c_crit;
     let (coarse, fine) = (&pair.fold, &pair.reference);
-    let sur = cut.critical_constant;
-    let difference = sur.value - solver_c;
-    Ok(Verification {
-        aspect_ratio: cut.aspect_ratio,
-        compressibility: cut.compressibility,
-        solver_c,
-        solver_c_error,
-        surrogate_c: sur.value,
-        surrogate_c_error: sur.error,
-        difference,
-        relative_difference: difference / solver_c,
-        agrees: difference.abs() <= sur.error + solver_c_error,
-        solver_critical_flux: solver_c * cut.flux_scale,
-        solver_critical_flux_error: solver_c_error * cut.flux_scale,
-        mesh: coarse.mesh.label.clone(),
-        reference_mesh: fine.mesh.label.clone(),
-        seconds: t.elapsed().as_secs_f64(),
-    })
+    Ok(Verification::of(
+        &cut,
+        (solver_c, solver_c_error),
+        (coarse.mesh.label.clone(), fine.mesh.label.clone()),
+        t,
+    ))
+}
+
+impl Verification {
+    /// The solver's `C` with its bar (on `meshes`: requested, reference) against the
+    /// surrogate's in `cut`, `t` the start of the solve.
+    fn of(
+        cut: &crate::calc::Cutoff,
+        (solver_c, solver_c_error): (f64, f64),
+        (mesh, reference_mesh): (String, String),
+        t: Instant,
+    ) -> Self {
+        let sur = cut.critical_constant;
+        let difference = sur.value - solver_c;
+        Self {
+            aspect_ratio: cut.aspect_ratio,
+            compressibility: cut.compressibility,
+            solver_c,
+            solver_c_error,
+            surrogate_c: sur.value,
+            surrogate_c_error: sur.error,
+            difference,
+            relative_difference: difference / solver_c,
+            agrees: difference.abs() <= sur.error + solver_c_error,
+            solver_critical_flux: solver_c * cut.flux_scale,
+            solver_critical_flux_error: solver_c_error * cut.flux_scale,
+            mesh,
+            reference_mesh,
+            seconds: t.elapsed().as_secs_f64(),
+        }
+    }
 }
 
 /// [`verify`] for an off-centre inlet: the non-axisymmetric solver's fold with its bar
@@ -129,25 +147,12 @@ fn verify_off_centre(
     if cancelled {
         return Err(softfuse_solver::SolverError::Cancelled.into());
     }
-    let (solver_c, solver_c_error) = (e.quoted.c_crit, e.c_err);
-    let sur = cut.critical_constant;
-    let difference = sur.value - solver_c;
-    Ok(Verification {
-        aspect_ratio: cut.aspect_ratio,
-        compressibility: cut.compressibility,
-        solver_c,
-        solver_c_error,
-        surrogate_c: sur.value,
-        surrogate_c_error: sur.error,
-        difference,
-        relative_difference: difference / solver_c,
-        agrees: difference.abs() <= sur.error + solver_c_error,
-        solver_critical_flux: solver_c * cut.flux_scale,
-        solver_critical_flux_error: solver_c_error * cut.flux_scale,
-        mesh: e.requested.mesh.clone(),
-        reference_mesh: e.quoted.mesh.clone(),
-        seconds: t.elapsed().as_secs_f64(),
-    })
+    Ok(Verification::of(
+        cut,
+        (e.quoted.c_crit, e.c_err),
+        (e.requested.mesh.clone(), e.quoted.mesh.clone()),
+        t,
+    ))
 }
 
 /// A time run of the design at an overload: how fast it chokes, with the error bar of

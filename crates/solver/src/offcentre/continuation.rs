@@ -11,13 +11,9 @@ impl OffCentreProblem {
     /// relative tolerance `tolerance`; when that does not converge in
     /// [`MAX_KRYLOV_ITERATIONS`] (or there is no chord) the exact Jacobian is formed,
     /// factorised and becomes the chord.
-    #[allow(clippy::too_many_arguments)]
     fn solve_bordered(
         &self,
-        flux: f64,
-        response: &[f64],
-        gap: &[f64],
-        flow: &Flow,
+        at: &Linearised,
         node: (usize, usize),
         chord: &mut Option<Arc<PartialPivLu<f64>>>,
         rhs: &[f64],
@@ -30,7 +26,7 @@ impl OffCentreProblem {
         };
         if let Some(lu) = chord.as_ref() {
             let k = krylov::gmres(
-                |v| self.bordered_times(flux, response, gap, flow, node, v),
+                |v| self.bordered_times(at, node, v),
                 |v| solve_with(lu, v),
                 rhs,
                 tolerance,
@@ -43,7 +39,7 @@ impl OffCentreProblem {
                 return k.x;
             }
         }
-        let lu = Arc::new(self.bordered(flux, response, gap, flow, node));
+        let lu = Arc::new(self.bordered(at, node));
         let x = solve_with(&lu, rhs);
         *chord = Some(lu);
         x
@@ -64,26 +60,23 @@ impl OffCentreProblem {
         let mut previous = f64::INFINITY;
         for it in 0..self.settings.max_newton_iterations {
             let (response, gap, flow) = self.response(&w)?;
-            let mut rhs: Vec<f64> = (0..size).map(|i| -(w[i] - flux * response[i])).collect();
+            let at = Linearised {
+                flux,
+                response,
+                gap,
+                flow,
+            };
+            let mut rhs: Vec<f64> = (0..size).map(|i| -(w[i] - flux * at.response[i])).collect();
             rhs.push(self.deflection_at(&w, node) + tau);
             let residual = rhs.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
             let scale = w.iter().fold(1.0_f64, |a, v| a.max(v.abs()));
             if residual < self.settings.newton_tolerance * scale {
                 let mut e = vec![0.0; size + 1];
                 e[size] = 1.0;
-                let tangent = self.solve_bordered(
-                    flux,
-                    &response,
-                    &gap,
-                    &flow,
-                    node,
-                    &mut chord,
-                    &e,
-                    TANGENT_TOLERANCE,
-                );
+                let tangent = self.solve_bordered(&at, node, &mut chord, &e, TANGENT_TOLERANCE);
                 let lu = match chord {
                     Some(lu) => lu,
-                    None => Arc::new(self.bordered(flux, &response, &gap, &flow, node)),
+                    None => Arc::new(self.bordered(&at, node)),
                 };
                 return Ok(Point {
                     w,
@@ -99,16 +92,7 @@ impl OffCentreProblem {
                 chord = None;
             }
             previous = residual;
-            let step = self.solve_bordered(
-                flux,
-                &response,
-                &gap,
-                &flow,
-                node,
-                &mut chord,
-                &rhs,
-                NEWTON_FORCING,
-            );
+            let step = self.solve_bordered(&at, node, &mut chord, &rhs, NEWTON_FORCING);
             let mut damping = 1.0;
             loop {
                 let trial: Vec<f64> = (0..size).map(|i| w[i] + damping * step[i]).collect();

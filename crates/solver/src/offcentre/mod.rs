@@ -159,6 +159,15 @@ pub struct OffCentreProblem {
     tally: std::sync::Mutex<Tally>,
 }
 
+/// What a Newton step linearises about: the flux, the deflection per unit flux there
+/// (`K Pi h(w)`), the gap on the rays and its flow.
+struct Linearised {
+    flux: f64,
+    response: Vec<f64>,
+    gap: Vec<f64>,
+    flow: Flow,
+}
+
 /// A converged point of the branch.
 struct Point {
     w: Vec<f64>,
@@ -386,15 +395,8 @@ impl OffCentreProblem {
 
     /// The bordered Jacobian times `(v, v_F)`: `(v - F dr v - v_F r, -e . v)`, with `dr
     /// v` from one linearised flow (no Jacobian formed).
-    fn bordered_times(
-        &self,
-        flux: f64,
-        response: &[f64],
-        gap: &[f64],
-        flow: &Flow,
-        node: (usize, usize),
-        v: &[f64],
-    ) -> Vec<f64> {
+    fn bordered_times(&self, at: &Linearised, node: (usize, usize), v: &[f64]) -> Vec<f64> {
+        let (flux, response, gap, flow) = (at.flux, &at.response, &at.gap, &at.flow);
         let size = response.len();
         let nr = self.rays.n_rays();
         let dgap = self.on_rays(&v[..size]);
@@ -413,16 +415,10 @@ impl OffCentreProblem {
     }
 
     /// The bordered Jacobian `[[I - F dr, -r], [-e^T, 0]]` at `(w, F)` for the node.
-    fn bordered(
-        &self,
-        flux: f64,
-        response: &[f64],
-        gap: &[f64],
-        flow: &Flow,
-        node: (usize, usize),
-    ) -> PartialPivLu<f64> {
+    fn bordered(&self, at: &Linearised, node: (usize, usize)) -> PartialPivLu<f64> {
+        let (flux, response) = (at.flux, &at.response);
         let size = response.len();
-        let dr = self.response_jacobian(gap, flow);
+        let dr = self.response_jacobian(&at.gap, &at.flow);
         let mut jac = Mat::<f64>::zeros(size + 1, size + 1);
         for c in 0..size {
             for r in 0..size {
