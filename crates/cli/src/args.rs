@@ -504,6 +504,10 @@ pub struct BranchArgs {
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
+    /// Inlet offset e/R_o in [0, 0.9): the off-centre branch, traced from rest to its
+    /// fold (8 modes on 17 rays; --max-bulge does not apply).
+    #[arg(long, value_name = "EPS", allow_negative_numbers = true)]
+    pub inlet_offset: Option<f64>,
 }
 
 #[derive(Debug, Args)]

@@ -13,25 +13,75 @@ use std::fmt::Write as _;
 /// pi` is this cell turned over).
 const OFFSET_RANGE: (f64, f64) = (0.0, softfuse_solver::offcentre::OFFSET_RANGE.1);
 
-pub(super) fn fold(args: FoldArgs) -> Result<(), Failure> {
-    let offset = args.inlet_offset.unwrap_or(0.0);
+/// The offset and the aspect ratio, checked (one line naming the field and the range).
+fn checked(offset: Option<f64>, slab: &SlabArgs) -> Result<(f64, f64), Failure> {
+    let offset = offset.unwrap_or(0.0);
     if !(offset.is_finite() && offset >= OFFSET_RANGE.0 && offset < OFFSET_RANGE.1) {
         return Err(Failure::Input(format!(
             "invalid inlet-offset = {offset}: expected e/R_o in [{}, {}) (the inlet's distance from the centre over the cell radius)",
             OFFSET_RANGE.0, OFFSET_RANGE.1
         )));
     }
-    let geometry = args.slab.geometry()?;
-    let softfuse_solver::Geometry::Axisymmetric { aspect_ratio } = geometry else {
+    let softfuse_solver::Geometry::Axisymmetric { aspect_ratio } = slab.geometry()? else {
         return Err(Failure::Input(
             "invalid aspect = inf with --inlet-offset: expected a finite A (the 2D layer has no centre)".into(),
         ));
     };
-    if !args.slab.slab()?.is_incompressible() {
+    if !slab.slab()?.is_incompressible() {
         return Err(Failure::Input(
             "invalid compressibility with --inlet-offset: the off-centre cell is solved for an incompressible slab only".into(),
         ));
     }
+    Ok((offset, aspect_ratio))
+}
+
+/// `softfuse branch --inlet-offset`: the off-centre branch from rest to its fold.
+pub(super) fn branch(args: BranchArgs) -> Result<(), Failure> {
+    let (offset, aspect_ratio) = checked(args.inlet_offset, &args.slab)?;
+    let mesh = args.slab.mesh("default")?;
+    let progress = crate::progress::Progress::start("branch", args.json || args.csv);
+    progress.say("the off-centre branch from rest".to_string());
+    let fold = OffCentreProblem::new(aspect_ratio, offset, mesh, AngularResolution::DEFAULT)?
+        .fold_from_rest()?;
+    drop(progress);
+    if args.json {
+        #[derive(Serialize)]
+        struct BranchJson<'a> {
+            aspect: f64,
+            inlet_offset: f64,
+            points: &'a [softfuse_solver::offcentre::OffCentreBranchPoint],
+            fold: &'a OffCentreFold,
+        }
+        report::print_json(&BranchJson {
+            aspect: aspect_ratio,
+            inlet_offset: offset,
+            points: &fold.branch,
+            fold: &fold,
+        })?;
+        return Ok(());
+    }
+    let mut s = String::new();
+    if !args.csv {
+        let _ = writeln!(
+            s,
+            "off-centre branch, A = {aspect_ratio}, e/R_o = {offset}, mesh {}, {} modes on {} rays: from rest to the fold (the last row), C = {:.7}",
+            fold.mesh, fold.resolution.modes, fold.resolution.rays, fold.c_crit
+        );
+    }
+    let _ = writeln!(s, "flux,rim_flux,bulge_height,bulge_angle");
+    for p in &fold.branch {
+        let _ = writeln!(
+            s,
+            "{:.8},{:.8},{:.6},{:.4}",
+            p.flux, p.rim_flux, p.bulge_height, p.bulge_angle
+        );
+    }
+    print!("{s}");
+    Ok(())
+}
+
+pub(super) fn fold(args: FoldArgs) -> Result<(), Failure> {
+    let (offset, aspect_ratio) = checked(args.inlet_offset, &args.slab)?;
     let resolution = AngularResolution {
         modes: args.modes.unwrap_or(AngularResolution::DEFAULT.modes),
         rays: args.rays.unwrap_or(AngularResolution::DEFAULT.rays),

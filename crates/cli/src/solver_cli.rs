@@ -53,6 +53,9 @@ pub(super) fn fold(args: FoldArgs) -> Result<(), Failure> {
 const INCOMPRESSIBLE_MAX_BULGE: f64 = 0.85;
 
 pub(super) fn branch(args: BranchArgs) -> Result<(), Failure> {
+    if args.inlet_offset.is_some() {
+        return crate::offcentre_cli::branch(args);
+    }
     let geometry = args.slab.geometry()?;
     // Refuse a bad bulge height before paying for the factorisation.
     if !(args.max_bulge.is_finite() && args.max_bulge > 0.0 && args.max_bulge < 0.99) {

@@ -148,3 +148,40 @@ fn qc_with_an_inlet_offset_scales_the_cutoff_and_says_so() {
         &["inlet-offset", "centred"],
     );
 }
+
+/// `branch --inlet-offset`: the branch from rest, its flux rising to the fold (the last
+/// point), which is the fold of `fold --inlet-offset --no-error`.
+#[test]
+fn the_off_centre_branch_rises_to_its_fold() {
+    let args = [
+        "--aspect",
+        "4",
+        "--mesh",
+        "coarse",
+        "--inlet-offset",
+        "0.3",
+        "--json",
+    ];
+    let o = succeeds(&[&["branch"][..], &args].concat());
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let points = v["points"].as_array().unwrap();
+    assert!(points.len() > 10);
+    let flux: Vec<f64> = points.iter().map(|p| p["flux"].as_f64().unwrap()).collect();
+    assert!(flux.windows(2).all(|w| w[1] > w[0]), "{flux:?}");
+    assert!(flux[0] < 0.05 * flux[flux.len() - 1], "traced from rest");
+    let f_crit = v["fold"]["f_crit"].as_f64().unwrap();
+    assert!((flux[flux.len() - 1] - f_crit).abs() < 1e-12);
+    let o = succeeds(&[&["fold"][..], &args, &["--no-error"]].concat());
+    let fold: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let c = fold["c_crit"].as_f64().unwrap();
+    assert!(
+        (c - f_crit / 4.0).abs() < 1e-9 * c,
+        "{c} against {}",
+        f_crit / 4.0
+    );
+    refused(
+        &["branch", "--aspect", "4", "--inlet-offset", "-0.2"],
+        2,
+        &["inlet-offset", "[0, 0.9)"],
+    );
+}

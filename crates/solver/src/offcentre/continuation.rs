@@ -189,8 +189,8 @@ impl OffCentreProblem {
 
     /// Continues the branch from `start` with first step `step` to the fold.
     fn trace(&self, start: Point, mut step: f64, t: Instant) -> Result<OffCentreFold, SolverError> {
+        let mut branch = vec![self.branch_point(&start)];
         let mut current = start;
-        let mut points = 1;
         loop {
             // The parameter is the deflection where the branch moves fastest (a local
             // parametrisation: the least bulged node can stall as the bulge slides), kept
@@ -230,11 +230,12 @@ impl OffCentreProblem {
             let chord = (node == current.node).then(|| current.lu.clone());
             match self.correct(guess, current.flux + step * tf, node, next_tau, chord) {
                 Ok(next) => {
-                    points += 1;
                     if next.tangent_f < 0.0 && current.tangent_f > 0.0 {
                         let fold = self.locate(&current, &next, node)?;
-                        return Ok(self.report(fold, points, t));
+                        branch.push(self.branch_point(&fold));
+                        return Ok(self.report(fold, branch, t));
                     }
+                    branch.push(self.branch_point(&next));
                     current = next;
                     step = (step * 1.5).min(self.settings.max_step);
                 }
@@ -306,10 +307,11 @@ impl OffCentreProblem {
         })
     }
 
-    fn report(&self, fold: Point, points: usize, start: Instant) -> OffCentreFold {
+    /// The bulge `-min_r w` on each ray, with the ray's angle.
+    fn rim_bulge(&self, w: &[f64]) -> Vec<(f64, f64)> {
         let (n, nr) = (self.n(), self.rays.n_rays());
-        let rays = self.on_rays(&fold.w);
-        let rim_bulge: Vec<(f64, f64)> = (0..nr)
+        let rays = self.on_rays(w);
+        (0..nr)
             .map(|j| {
                 let w: Vec<f64> = (0..n).map(|k| rays[k * nr + j]).collect();
                 (
@@ -317,7 +319,34 @@ impl OffCentreProblem {
                     -deflection_minimum(&self.nodes, &w).0,
                 )
             })
-            .collect();
+            .collect()
+    }
+
+    /// What is reported about a point of the branch.
+    fn branch_point(&self, p: &Point) -> OffCentreBranchPoint {
+        let (bulge_angle, bulge_height) =
+            self.rim_bulge(&p.w)
+                .into_iter()
+                .fold(
+                    (0.0, f64::NEG_INFINITY),
+                    |a, b| if b.1 > a.1 { b } else { a },
+                );
+        OffCentreBranchPoint {
+            flux: p.flux,
+            rim_flux: p.flux / self.aspect_ratio,
+            bulge_height,
+            bulge_angle,
+        }
+    }
+
+    fn report(
+        &self,
+        fold: Point,
+        branch: Vec<OffCentreBranchPoint>,
+        start: Instant,
+    ) -> OffCentreFold {
+        let nr = self.rays.n_rays();
+        let rim_bulge = self.rim_bulge(&fold.w);
         let (angle, beta) =
             rim_bulge.iter().fold(
                 (0.0, f64::NEG_INFINITY),
@@ -342,7 +371,8 @@ impl OffCentreProblem {
             rim_flux,
             deflection: fold.w.clone(),
             fold_slope: fold.tangent_f,
-            branch_points: points,
+            branch_points: branch.len(),
+            branch,
             jacobians: tally.jacobians,
             krylov_iterations: tally.krylov_iterations,
             timing: OffCentreTiming {

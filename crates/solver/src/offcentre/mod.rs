@@ -123,6 +123,9 @@ pub struct OffCentreFold {
     /// `dF/dtau` at the located fold.
     pub fold_slope: f64,
     pub branch_points: usize,
+    /// The branch points traced, the located fold last.
+    #[serde(skip)]
+    pub branch: Vec<OffCentreBranchPoint>,
     pub jacobians: usize,
     /// GMRES iterations (each one product with the exact Jacobian).
     pub krylov_iterations: usize,
@@ -138,6 +141,19 @@ struct Tally {
     jacobians: usize,
     jacobian_seconds: f64,
     krylov_iterations: usize,
+}
+
+/// A point of the off-centre branch.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct OffCentreBranchPoint {
+    /// FSI parameter `F`.
+    pub flux: f64,
+    /// `F/A` (`Q/Q_c*`).
+    pub rim_flux: f64,
+    /// The largest bulge `-min w` over the rays (units of b).
+    pub bulge_height: f64,
+    /// The angle (rad) of the ray where it is largest.
+    pub bulge_angle: f64,
 }
 
 /// The discretised off-centre problem on one mesh and angular resolution.
