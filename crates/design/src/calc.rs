@@ -257,8 +257,8 @@ pub fn cutoff(design: &Design, s: &Surrogate) -> Result<Cutoff, DesignError> {
     design.validate()?;
     let a = design.aspect_ratio();
     let shift = compressibility_shift(design, a)?;
-    let offset = offset_factor(design, a)?;
-    let c = offset_estimate(shifted_estimate(s.critical_constant(a)?, shift), offset);
+    let offset = crate::offset::factor(design, a)?;
+    let c = crate::offset::estimate(shifted_estimate(s.critical_constant(a)?, shift), offset);
     let q_star = design.flux_scale();
     Ok(Cutoff {
         aspect_ratio: a,
@@ -273,47 +273,6 @@ pub fn cutoff(design: &Design, s: &Surrogate) -> Result<Cutoff, DesignError> {
         inlet_offset_ratio: design.offset_ratio(),
         offset_factor: offset,
     })
-}
-
-/// The off-centre factor `C(A, eps)/C(A, 0)` of `design` at aspect ratio `a` (issue 14;
-/// `None` for the centred inlet). The off-centre table is of incompressible slabs: an
-/// offset with a given bulk modulus or Poisson ratio is refused rather than combined.
-fn offset_factor(
-    design: &Design,
-    a: f64,
-) -> Result<Option<softfuse_surrogate::offcentre::OffCentreRatio>, DesignError> {
-    if design.inlet_offset == 0.0 {
-        return Ok(None);
-    }
-    if design.slab != SlabMaterial::Incompressible {
-        return Err(DesignError::Conflict {
-            field: "inlet-offset",
-            reason: "an off-centre inlet is tabulated for an incompressible slab only; drop --bulk-modulus/--poisson or the offset".into(),
-        });
-    }
-    Ok(Some(
-        softfuse_surrogate::offcentre::embedded()?.ratio(a, design.offset_ratio())?,
-    ))
-}
-
-/// `C = C(A) rho`: the band carries both (`rho`'s band to the table's share).
-fn offset_estimate(
-    c: Estimate,
-    factor: Option<softfuse_surrogate::offcentre::OffCentreRatio>,
-) -> Estimate {
-    match factor {
-        None => c,
-        Some(f) => {
-            let table_error = c.table_error * f.ratio + c.value * f.error;
-            let fit_error = c.fit_error * f.ratio;
-            Estimate {
-                value: c.value * f.ratio,
-                error: fit_error + table_error,
-                fit_error,
-                table_error,
-            }
-        }
-    }
 }
 
 /// `dln Q_c/dln x` for each parameter (docs/calculator.md).
@@ -556,7 +515,7 @@ fn shifted_constant(design: &Design, a: f64, s: &Surrogate) -> Result<f64, Desig
         None => c0,
         Some(sh) => c0 * (1.0 + sh.delta),
     };
-    Ok(shifted * offset_factor(design, a)?.map_or(1.0, |f| f.ratio))
+    Ok(shifted * crate::offset::factor(design, a)?.map_or(1.0, |f| f.ratio))
 }
 
 /// Solves for `p` so that `Q_c = target`, the other four parameters taken from `base`

@@ -13,6 +13,7 @@ pub mod checks;
 pub mod error;
 pub mod fluids;
 pub mod materials;
+mod offset;
 pub mod profile;
 pub mod query;
 pub mod report;

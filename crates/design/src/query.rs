@@ -466,25 +466,7 @@ pub fn evaluate(q: &Query, s: &Surrogate) -> Result<Evaluation, DesignError> {
     };
     let design = sizing.as_ref().map_or(base, |z| z.design);
     let inlet = q.inlet_radius.unwrap_or(DEFAULT_INLET_RADIUS);
-    if design.inlet_offset > 0.0 && design.inlet_offset + inlet >= design.radius {
-        return Err(DesignError::Conflict {
-            field: "inlet-offset",
-            reason: format!(
-                "{} puts the inlet port (radius {}) outside the cell: the offset must be below R_o - r_in = {}",
-                units::format(
-                    Kind::Length,
-                    design.inlet_offset,
-                    units::UnitSystem::Engineering
-                ),
-                units::format(Kind::Length, inlet, units::UnitSystem::Engineering),
-                units::format(
-                    Kind::Length,
-                    design.radius - inlet,
-                    units::UnitSystem::Engineering
-                )
-            ),
-        });
-    }
+    crate::offset::check_port(&design, inlet)?;
     let cut = calc::cutoff(&design, s)?;
     if inlet >= design.radius {
         return Err(DesignError::Conflict {
@@ -534,28 +516,7 @@ pub fn evaluate(q: &Query, s: &Surrogate) -> Result<Evaluation, DesignError> {
         Some(spec) => Some(calc::slab_range(&design, spec)?),
         None => None,
     };
-    // The offset's range: within the tolerance of the nominal position, on either side of
-    // the centre (the distance from it is what matters: C is even in the offset).
-    let offset_range = q.offset_tolerance.map(|t| {
-        let e = design.inlet_offset;
-        ((e - t).max(0.0), e + t)
-    });
-    if let Some((_, far)) = offset_range
-        && far + inlet >= design.radius
-    {
-        return Err(DesignError::Conflict {
-            field: "tol",
-            reason: format!(
-                "the inlet-offset tolerance reaches {} from the centre, beyond R_o - r_in = {}",
-                units::format(Kind::Length, far, units::UnitSystem::Engineering),
-                units::format(
-                    Kind::Length,
-                    design.radius - inlet,
-                    units::UnitSystem::Engineering
-                )
-            ),
-        });
-    }
+    let offset_range = crate::offset::tolerance_range(&design, q.offset_tolerance, inlet)?;
     let band = if tols.is_empty() && slab_range.is_none() && offset_range.is_none() {
         None
     } else {
