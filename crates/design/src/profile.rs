@@ -35,6 +35,12 @@ pub fn design_profile(ev: &crate::Evaluation, mesh: MeshSpec) -> Result<Profile,
         .operating
         .as_ref()
         .ok_or(DesignError::Missing { field: "flux" })?;
+    if ev.design.inlet_offset > 0.0 {
+        return Err(DesignError::Conflict {
+            field: "inlet-offset",
+            reason: "the deflection profile is the centred cell's (the off-centre cell's is the rim bulge by angle of `softfuse fold --inlet-offset`); clear the inlet offset".into(),
+        });
+    }
     ProfileProblem::new(ev.cutoff.aspect_ratio, ev.cutoff.compressibility, mesh)?
         .profile(o.rim_flux)
 }

@@ -152,3 +152,13 @@ def test_plot_and_report_write_what_the_cli_writes(tmp_path):
     assert_same(rep.to_dict(), cli("report", "--preset", "pnas-small", "--flux", "24mL/min",
                                    "--tol", "gap=normal:2um", "--samples", "1000",
                                    "--out", str(tmp_path / "rep2")))
+
+
+def test_an_inlet_offset_scales_the_cutoff_by_the_reported_factor():
+    centred = softfuse.qc(preset="pnas-small")
+    off = softfuse.qc(preset="pnas-small", inlet_offset="6mm")
+    factor = off["inlet_offset"]["factor"]
+    assert abs(off["inlet_offset"]["offset_ratio"] - 0.2) < 1e-12
+    assert abs(off["critical_flux"]["value"] / centred["critical_flux"]["value"] - factor) < 1e-12
+    # A bare number is metres.
+    assert softfuse.qc(preset="pnas-small", inlet_offset=0.006)["inlet_offset"]["factor"] == factor

@@ -85,6 +85,7 @@ _SI_UNIT = {
     "depth": "m",
     "gap": "m",
     "inlet_radius": "m",
+    "inlet_offset": "m",
     "modulus": "Pa",
     "bulk_modulus": "Pa",
     "pressure_drop": "Pa",
@@ -181,6 +182,7 @@ def qc(
     flux: Value | None = None,
     tol: Any = None,
     inlet_radius: Value | None = None,
+    inlet_offset: Value | None = None,
     density: Value | None = None,
     bulk_modulus: Value | None = None,
     poisson: Value | None = None,
@@ -198,11 +200,13 @@ def qc(
     With numpy arrays for any of radius, depth, gap, modulus and viscosity (SI numbers,
     broadcast together; the others as scalars, strings or a preset), returns
     :class:`Cutoffs`: ``Q_c`` and its error, ``A`` and ``C`` for every design, equal to the
-    scalar calls. ``flux``, ``tol``, ``inlet_radius`` and ``density`` are scalar-only.
+    scalar calls. ``flux``, ``tol``, ``inlet_radius``, ``inlet_offset`` (the inlet's
+    distance from the centre: C(A) times the off-centre ratio) and ``density`` are
+    scalar-only.
     """
     options = _options(locals())
     if any(_is_array(options[p]) for p in _PARAMS):
-        for name in ("flux", "tol", "inlet_radius", "density", "samples", "seed"):
+        for name in ("flux", "tol", "inlet_radius", "inlet_offset", "density", "samples", "seed"):
             if options[name] is not None:
                 raise InputError(
                     f"{name}: not taken by a vectorised qc (arrays of radius, depth, gap, "
@@ -250,6 +254,7 @@ def sweep(
     flux: Value | None = None,
     tol: Any = None,
     inlet_radius: Value | None = None,
+    inlet_offset: Value | None = None,
     density: Value | None = None,
     bulk_modulus: Value | None = None,
     poisson: Value | None = None,
@@ -286,6 +291,7 @@ def plot(
     samples: int | None = None,
     seed: int | None = None,
     inlet_radius: Value | None = None,
+    inlet_offset: Value | None = None,
     density: Value | None = None,
     bulk_modulus: Value | None = None,
     poisson: Value | None = None,
@@ -312,6 +318,7 @@ def report(
     samples: int | None = None,
     seed: int | None = None,
     inlet_radius: Value | None = None,
+    inlet_offset: Value | None = None,
     density: Value | None = None,
     bulk_modulus: Value | None = None,
     poisson: Value | None = None,
@@ -335,6 +342,7 @@ def size(
     flux: Value | None = None,
     tol: Any = None,
     inlet_radius: Value | None = None,
+    inlet_offset: Value | None = None,
     density: Value | None = None,
     bulk_modulus: Value | None = None,
     poisson: Value | None = None,
@@ -355,6 +363,7 @@ def verify(
     flux: Value | None = None,
     tol: Any = None,
     inlet_radius: Value | None = None,
+    inlet_offset: Value | None = None,
     density: Value | None = None,
     bulk_modulus: Value | None = None,
     poisson: Value | None = None,
@@ -458,6 +467,7 @@ def simulate(
     bulk_modulus: Value | None = None,
     poisson: Value | None = None,
     inlet_radius: Value | None = None,
+    inlet_offset: Value | None = None,
     flux_ratio: float | None = None,
     pressure_drop: Value | None = None,
     end_time: Value | None = None,
