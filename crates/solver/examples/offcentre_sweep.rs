@@ -21,12 +21,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         rays: args[3].parse()?,
     };
     let mut previous: Option<OffCentreFold> = None;
+    let mut problem: Option<OffCentreProblem> = None;
     println!("A eps C C/C0 C/local beta theta_bulge q(0) q(pi) seconds");
     for eps in &args[4..] {
         let eps: f64 = eps.parse()?;
         let t = std::time::Instant::now();
-        let problem = OffCentreProblem::new(a, eps, spec, resolution)?;
-        let fold = problem.fold_near(previous.as_ref())?;
+        // The slab's modes are built once and serve every offset.
+        let next = match &problem {
+            Some(p) => p.at_offset(eps)?,
+            None => OffCentreProblem::new(a, eps, spec, resolution)?,
+        };
+        let fold = next.fold_near(previous.as_ref())?;
+        problem = Some(next);
         let c0 = fold.centred_c_crit.unwrap_or(f64::NAN);
         let local = c0 * (1.0 - eps) / (1.0 + eps);
         println!(

@@ -96,7 +96,7 @@ impl OffCentreRun {
     }
 
     /// The off-centre folds at `offsets` (each > 0) on `mesh`, each started from the
-    /// previous one's.
+    /// previous one's, on one factorised slab.
     fn sweep(
         &self,
         aspect: f64,
@@ -105,10 +105,15 @@ impl OffCentreRun {
         offsets: &[f64],
     ) -> Solved {
         let mut folds: Vec<OffCentreFold> = Vec::with_capacity(offsets.len());
+        // The slab's modes are built once and serve every offset.
+        let mut problem: Option<OffCentreProblem> = None;
         for &eps in offsets {
-            let problem = OffCentreProblem::new(aspect, eps, mesh, resolution)?;
-            let fold = problem.fold_near(folds.last())?;
-            folds.push(fold);
+            let next = match &problem {
+                Some(p) => p.at_offset(eps)?,
+                None => OffCentreProblem::new(aspect, eps, mesh, resolution)?,
+            };
+            folds.push(next.fold_near(folds.last())?);
+            problem = Some(next);
         }
         Ok(folds)
     }

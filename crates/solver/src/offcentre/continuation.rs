@@ -150,7 +150,7 @@ impl OffCentreProblem {
     /// table's sweep in `eps`).
     pub fn fold_near(&self, near: Option<&OffCentreFold>) -> Result<OffCentreFold, SolverError> {
         let t = Instant::now();
-        let centred = self.axisymmetric.fold()?;
+        let centred = self.centred_fold()?;
         let size = self.n() * self.resolution.modes;
         let (guess, flux) = match near {
             Some(f) if f.deflection.len() == size && f.mesh == centred.mesh.label => {

@@ -28,10 +28,10 @@ pub(crate) mod rays;
 
 use crate::elastic::fourier::ModeOperator;
 use crate::error::SolverError;
-use crate::lubrication::{SurfaceCoupling, deflection_minimum};
+use crate::lubrication::{PointQuadrature, SurfaceCoupling, deflection_minimum};
 use crate::material::Slab;
 use crate::mesh::{Geometry, Grading, Mesh, MeshSpec};
-use crate::steady::{SteadyProblem, SteadySettings, WARM_START_FRACTION};
+use crate::steady::{FoldResult, SteadyProblem, SteadySettings, WARM_START_FRACTION};
 use faer::Mat;
 use faer::linalg::solvers::{PartialPivLu, Solve};
 use rays::{Flow, Rays};
@@ -50,6 +50,21 @@ const TANGENT_TOLERANCE: f64 = 1e-10;
 
 /// Accepted inlet offsets `eps = e/R_o` (the solver's; the designer's range is narrower).
 pub const OFFSET_RANGE: (f64, f64) = (-0.9, 0.9);
+
+/// `offset` in [`OFFSET_RANGE`], or the one-line error naming it.
+fn check_offset(offset: f64) -> Result<(), SolverError> {
+    if offset.is_finite() && offset > OFFSET_RANGE.0 && offset < OFFSET_RANGE.1 {
+        return Ok(());
+    }
+    Err(SolverError::InvalidParameter {
+        name: "inlet-offset",
+        value: offset,
+        accepted: format!(
+            "e/R_o in ({}, {}) (0: the centre)",
+            OFFSET_RANGE.0, OFFSET_RANGE.1
+        ),
+    })
+}
 
 /// How finely the angle is resolved: the deflection's cosine modes and the fluid's rays.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -163,16 +178,25 @@ pub struct OffCentreProblem {
     resolution: AngularResolution,
     mesh: String,
     nodes: Vec<f64>,
-    compliance: Vec<Mat<f64>>,
+    /// The slab's modes, shared by every offset of the same cell ([`Self::at_offset`]).
+    slab: Arc<ModalSlab>,
     /// `cos(m theta_j)`, mode-major.
     cosines: Vec<Vec<f64>>,
     rays: Rays,
-    /// The centred cell on the same mesh: mode 0's compliance, and the warm start.
-    axisymmetric: SteadyProblem,
     settings: SteadySettings,
     timing: OffCentreTiming,
     /// Jacobians formed and the seconds they took; GMRES iterations (Jacobian products).
     tally: std::sync::Mutex<Tally>,
+}
+
+/// What does not depend on the inlet: the modes' compliances, the surface quadrature and
+/// the centred cell on the same mesh (mode 0's compliance, and the warm start's fold,
+/// solved once).
+struct ModalSlab {
+    axisymmetric: SteadyProblem,
+    compliance: Vec<Mat<f64>>,
+    quadrature: PointQuadrature,
+    centred: std::sync::OnceLock<Result<FoldResult, SolverError>>,
 }
 
 /// What a Newton step linearises about: the flux, the deflection per unit flux there
@@ -208,23 +232,12 @@ impl OffCentreProblem {
         resolution: AngularResolution,
     ) -> Result<Self, SolverError> {
         let geometry = Geometry::axisymmetric(aspect_ratio)?;
-        if !(offset.is_finite() && offset > OFFSET_RANGE.0 && offset < OFFSET_RANGE.1) {
-            return Err(SolverError::InvalidParameter {
-                name: "inlet-offset",
-                value: offset,
-                accepted: format!(
-                    "e/R_o in ({}, {}) (0: the centre)",
-                    OFFSET_RANGE.0, OFFSET_RANGE.1
-                ),
-            });
-        }
+        check_offset(offset)?;
         resolution.check()?;
         let t = Instant::now();
         let mesh = Mesh::new(geometry, spec, &Grading::default())?;
         crate::budget::check(&mesh)?;
-        let label = mesh.spec.label();
         let axisymmetric = SteadyProblem::new(geometry, spec)?;
-        let nodes = axisymmetric.nodes().to_vec();
         let mut compliance = vec![axisymmetric.compliance().clone()];
         let higher: Result<Vec<Mat<f64>>, SolverError> = {
             use rayon::prelude::*;
@@ -237,12 +250,54 @@ impl OffCentreProblem {
                 .collect()
         };
         compliance.extend(higher?);
-        let coupling = SurfaceCoupling::new(geometry, &nodes);
+        let quadrature = SurfaceCoupling::new(geometry, axisymmetric.nodes()).point_quadrature();
+        let slab = ModalSlab {
+            axisymmetric,
+            compliance,
+            quadrature,
+            centred: std::sync::OnceLock::new(),
+        };
+        Self::on(
+            Arc::new(slab),
+            aspect_ratio,
+            offset,
+            mesh.spec.label(),
+            resolution,
+            t,
+        )
+    }
+
+    /// The same cell with its inlet at `offset` instead: the slab's modes and the centred
+    /// fold are shared, only the rays are built again (a sweep over offsets factorises
+    /// the slab once).
+    pub fn at_offset(&self, offset: f64) -> Result<Self, SolverError> {
+        check_offset(offset)?;
+        Self::on(
+            self.slab.clone(),
+            self.aspect_ratio,
+            offset,
+            self.mesh.clone(),
+            self.resolution,
+            Instant::now(),
+        )
+    }
+
+    /// The problem on the slab `slab`, with the rays of the inlet at `offset`; `t` the
+    /// start of the set-up (for the timing).
+    fn on(
+        slab: Arc<ModalSlab>,
+        aspect_ratio: f64,
+        offset: f64,
+        mesh: String,
+        resolution: AngularResolution,
+        t: Instant,
+    ) -> Result<Self, SolverError> {
+        let nodes = slab.axisymmetric.nodes().to_vec();
         let rays = Rays::new(
             &nodes,
             resolution.rays,
             offset * aspect_ratio,
-            coupling.point_quadrature(),
+            slab.quadrature.clone(),
         )?;
         let cosines = (0..resolution.modes)
             .map(|m| rays.angles().iter().map(|t| (m as f64 * t).cos()).collect())
@@ -255,16 +310,23 @@ impl OffCentreProblem {
             aspect_ratio,
             offset,
             resolution,
-            mesh: label,
+            mesh,
             nodes,
-            compliance,
+            slab,
             cosines,
             rays,
-            axisymmetric,
             settings: SteadySettings::default(),
             timing,
             tally: std::sync::Mutex::new(Tally::default()),
         })
+    }
+
+    /// The centred cell's fold on the same mesh (solved once per slab).
+    fn centred_fold(&self) -> Result<FoldResult, SolverError> {
+        self.slab
+            .centred
+            .get_or_init(|| self.slab.axisymmetric.fold())
+            .clone()
     }
 
     /// Surface node positions `s_i`.
@@ -318,7 +380,7 @@ impl OffCentreProblem {
     fn comply(&self, v: &[f64]) -> Vec<f64> {
         let n = self.n();
         let mut out = vec![0.0; v.len()];
-        for (m, k) in self.compliance.iter().enumerate() {
+        for (m, k) in self.slab.compliance.iter().enumerate() {
             for j in 0..n {
                 let vj = v[m * n + j];
                 if vj != 0.0 {
@@ -398,7 +460,7 @@ impl OffCentreProblem {
             .collect();
         let load_jacobian = Mat::<f64>::from_fn(size, size, |i, j| projected[j][i]);
         let mut out = Mat::<f64>::zeros(size, size);
-        for (m, k) in self.compliance.iter().enumerate() {
+        for (m, k) in self.slab.compliance.iter().enumerate() {
             let product = k * load_jacobian.subrows(m * n, n);
             out.subrows_mut(m * n, n).copy_from(&product);
         }
