@@ -4,7 +4,7 @@
 
 use softfuse_design::DesignError;
 use softfuse_design::calc::Design;
-use softfuse_design::profile::{Profile, ProfileProblem};
+use softfuse_design::profile::{Profile, ProfileProblem, RimBulge, RimBulgeProblem};
 use softfuse_design::timerun::{ChokePoint, CurveProgress, TimeFluxCurve, time_flux_curve};
 use softfuse_design::verify::{MeshSpec, Verification, VerifyProgress, verify};
 use std::sync::Arc;
@@ -143,13 +143,72 @@ pub struct ProfileRequest {
     pub compressibility: f64,
     /// `Q/Q_c*`.
     pub rim_flux: f64,
+    /// `e/R_o` (0: the centred inlet, whose picture is the radial profile; otherwise the
+    /// rim bulge by angle).
+    pub inlet_offset: f64,
+}
+
+/// The steady state's picture: the radial deflection of the centred cell, or the rim
+/// bulge by angle of the off-centre one.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Picture {
+    Radial(Profile),
+    Rim(RimBulge),
 }
 
 /// A computed profile (or why not).
 #[derive(Debug)]
 pub struct ProfileResponse {
     pub generation: u64,
-    pub result: Result<Profile, String>,
+    pub result: Result<Picture, String>,
+}
+
+/// The factorised slab the worker keeps between requests.
+enum Cached {
+    Radial(Box<ProfileProblem>),
+    Rim(Box<RimBulgeProblem>),
+}
+
+impl Cached {
+    /// The cached slab if it fits `req`, else a new one (an off-centre slab of the same
+    /// A is moved to the new offset without rebuilding its modes).
+    fn for_request(
+        cached: Option<Self>,
+        req: &ProfileRequest,
+        mesh: MeshSpec,
+    ) -> Result<Self, DesignError> {
+        Ok(match (cached, req.inlet_offset > 0.0) {
+            (Some(Cached::Radial(p)), false)
+                if p.aspect_ratio() == req.aspect && p.compressibility() == req.compressibility =>
+            {
+                Cached::Radial(p)
+            }
+            (_, false) => Cached::Radial(Box::new(ProfileProblem::new(
+                req.aspect,
+                req.compressibility,
+                mesh,
+            )?)),
+            (Some(Cached::Rim(p)), true) if p.aspect_ratio() == req.aspect => {
+                if p.inlet_offset() == req.inlet_offset {
+                    Cached::Rim(p)
+                } else {
+                    Cached::Rim(Box::new(p.with_offset(req.inlet_offset)?))
+                }
+            }
+            (_, true) => Cached::Rim(Box::new(RimBulgeProblem::new(
+                req.aspect,
+                req.inlet_offset,
+                mesh,
+            )?)),
+        })
+    }
+
+    fn picture(&self, rim_flux: f64) -> Result<Picture, DesignError> {
+        match self {
+            Cached::Radial(p) => p.profile(rim_flux).map(Picture::Radial),
+            Cached::Rim(p) => p.rim_bulge(rim_flux).map(Picture::Rim),
+        }
+    }
 }
 
 /// The profile worker thread's handle.
@@ -163,25 +222,17 @@ impl ProfileWorker {
         let (tx, requests) = channel::<ProfileRequest>();
         let (answers, rx) = channel();
         std::thread::spawn(move || {
-            let mut cached: Option<ProfileProblem> = None;
+            let mut cached: Option<Cached> = None;
             while let Ok(mut req) = requests.recv() {
                 // Only the latest request matters (the user kept typing).
                 while let Ok(newer) = requests.try_recv() {
                     req = newer;
                 }
-                let result = (|| -> Result<Profile, DesignError> {
-                    let problem = match cached.take() {
-                        Some(p)
-                            if p.aspect_ratio() == req.aspect
-                                && p.compressibility() == req.compressibility =>
-                        {
-                            p
-                        }
-                        _ => ProfileProblem::new(req.aspect, req.compressibility, mesh)?,
-                    };
-                    let profile = problem.profile(req.rim_flux);
+                let result = (|| -> Result<Picture, DesignError> {
+                    let problem = Cached::for_request(cached.take(), &req, mesh)?;
+                    let picture = problem.picture(req.rim_flux);
                     cached = Some(problem);
-                    profile
+                    picture
                 })();
                 let answer = ProfileResponse {
                     generation: req.generation,

@@ -791,3 +791,41 @@ fn f9_exports_the_charts_as_svg_beside_the_json() {
     assert!(dir.join("fuse-branch.svg").exists());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Issue 14: an inlet offset turns the profile chart into the rim bulge against the angle
+/// from the inlet's side, solved by the off-centre solver at the operating flux (coarse
+/// mesh) in the background; its data goes into the charts' CSV; clearing the offset
+/// brings the radial profile back.
+#[test]
+fn an_inlet_offset_draws_the_rim_bulge_by_angle() {
+    let mut app = test_app();
+    wait(&mut app);
+    for _ in 0..7 {
+        key(&mut app, KeyCode::Down);
+    }
+    assert_eq!(app.focused_field(), Some(FieldId::InletOffset));
+    type_str(&mut app, "3mm");
+    wait(&mut app);
+    let t = text(&app);
+    assert!(t.contains("rim bulge/b: max 0.35"), "{t}");
+    assert!(t.contains("rim flux/mean"), "{t}");
+    let softfuse_tui::app::ProfileState::RimReady(r) = &app.profile else {
+        panic!("{:?}", app.profile)
+    };
+    // A = 15: the inlet's side bulges most.
+    assert_eq!(r.bulge_angle_deg, 0.0);
+    assert!(r.bulge[0] > r.bulge[r.bulge.len() - 1]);
+    let csv = app.charts_csv();
+    assert_eq!(
+        csv.lines().filter(|l| l.starts_with("rim_bulge,")).count(),
+        17
+    );
+    assert!(!csv.contains("\nprofile,"));
+    clear_field(&mut app);
+    wait(&mut app);
+    assert!(text(&app).contains("-w/b vs r/R_o"));
+    assert!(matches!(
+        app.profile,
+        softfuse_tui::app::ProfileState::Ready(_)
+    ));
+}

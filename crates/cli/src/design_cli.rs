@@ -506,6 +506,11 @@ pub fn profile(args: crate::ProfileArgs) -> Result<(), crate::Failure> {
         "steady state at the operating flux on the {} mesh",
         mesh.label()
     ));
+    if eval.design.inlet_offset > 0.0 {
+        let r = softfuse_design::profile::design_rim_bulge(&eval, mesh)?;
+        drop(progress);
+        return print_rim_bulge(&r, &eval, &args);
+    }
     let p = softfuse_design::profile::design_profile(&eval, mesh)?;
     drop(progress);
     let (radius, gap) = (eval.design.radius, eval.design.gap);
@@ -552,6 +557,68 @@ pub fn profile(args: crate::ProfileArgs) -> Result<(), crate::Failure> {
             if k % every == 0 || k + 1 == p.radius.len() {
                 let _ = writeln!(s, "{r:>10.5} {w:>12.6} {:>10.6}", 1.0 + w);
             }
+        }
+        print!("{s}");
+    }
+    Ok(())
+}
+
+/// `softfuse profile` of a design with an inlet offset: the rim bulge by angle from the
+/// inlet's side (the off-centre cell has no single radial profile).
+fn print_rim_bulge(
+    r: &softfuse_design::profile::RimBulge,
+    eval: &softfuse_design::Evaluation,
+    args: &crate::ProfileArgs,
+) -> Result<(), crate::Failure> {
+    let gap = eval.design.gap;
+    let flux_ratio = eval.operating.as_ref().map_or(f64::NAN, |o| o.flux_ratio);
+    let rows = r.angle_deg.iter().zip(&r.bulge).zip(&r.rim_flux_by_angle);
+    if args.csv {
+        let mut s =
+            String::from("angle_deg,bulge_over_b,min_gap_over_b,min_gap_m,rim_flux_over_mean\n");
+        for ((t, b), q) in rows {
+            let _ = writeln!(
+                s,
+                "{t:.6},{b:.8},{:.8},{:.6e},{q:.8}",
+                1.0 - b,
+                (1.0 - b) * gap
+            );
+        }
+        print!("{s}");
+    } else if args.design.json {
+        #[derive(serde::Serialize)]
+        struct RimBulgeJson<'a> {
+            rim_bulge: &'a softfuse_design::profile::RimBulge,
+            gap_m: f64,
+            flux_ratio: f64,
+        }
+        crate::report::print_json(&RimBulgeJson {
+            rim_bulge: r,
+            gap_m: gap,
+            flux_ratio,
+        })?;
+    } else {
+        let sys = args.design.units.system();
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "rim bulge at Q/Q_c = {flux_ratio:.4} (A = {:.4}, e/R_o = {:.4}, {} mesh, {} modes on {} rays): largest {:.4} b at {:.1} deg from the inlet's side, minimum gap {}",
+            r.aspect_ratio,
+            r.inlet_offset,
+            r.mesh,
+            r.modes,
+            r.rays,
+            r.bulge_height,
+            r.bulge_angle_deg,
+            f(Kind::Length, r.min_gap * gap, sys)
+        );
+        let _ = writeln!(
+            s,
+            "{:>10} {:>10} {:>10} {:>12}",
+            "angle/deg", "bulge/b", "gap/b", "rim flux/mean"
+        );
+        for ((t, b), q) in rows {
+            let _ = writeln!(s, "{t:>10.2} {b:>10.6} {:>10.6} {q:>12.6}", 1.0 - b);
         }
         print!("{s}");
     }

@@ -185,3 +185,52 @@ fn the_off_centre_branch_rises_to_its_fold() {
         &["inlet-offset", "[0, 0.9)"],
     );
 }
+
+/// `softfuse profile` of a design with an inlet offset prints the off-centre cell's rim
+/// bulge by angle at the operating flux (the JSON names the offset and the resolution;
+/// the CSV has one row per ray, gap = 1 - bulge), and above the cutoff it refuses.
+#[test]
+fn profile_with_an_inlet_offset_prints_the_rim_bulge_by_angle() {
+    let base = [
+        "profile",
+        "--preset",
+        "pnas-small",
+        "--flux",
+        "20mL/min",
+        "--inlet-offset",
+        "3mm",
+        "--mesh",
+        "coarse",
+    ];
+    let csv = stdout(&succeeds(&[&base[..], &["--csv"]].concat()));
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next(),
+        Some("angle_deg,bulge_over_b,min_gap_over_b,min_gap_m,rim_flux_over_mean")
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 17);
+    assert_eq!(rows[0][0], 0.0);
+    assert!((rows[16][0] - 180.0).abs() < 1e-9);
+    for r in &rows {
+        assert!((r[1] + r[2] - 1.0).abs() < 1e-7, "{r:?}");
+        assert!((r[3] - r[2] * 100e-6).abs() < 1e-10, "{r:?}");
+    }
+    // A = 15, e/R_o = 0.1: the inlet's side bulges most and carries the most flux.
+    assert!(rows[0][1] > rows[16][1] && rows[0][4] > 1.0 && rows[16][4] < 1.0);
+    let v: Value =
+        serde_json::from_str(&stdout(&succeeds(&[&base[..], &["--json"]].concat()))).unwrap();
+    assert_eq!(v["rim_bulge"]["inlet_offset"], 0.1);
+    assert_eq!(v["rim_bulge"]["rays"], 17);
+    let height = v["rim_bulge"]["bulge_height"].as_f64().unwrap();
+    assert!(
+        (height - rows[0][1]).abs() < 1e-8,
+        "{height} against {}",
+        rows[0][1]
+    );
+    let mut above = base.to_vec();
+    above[4] = "40mL/min";
+    refused(&above, 2, &["chokes"]);
+}

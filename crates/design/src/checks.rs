@@ -86,7 +86,7 @@ pub fn check(
         if operating.is_some() {
             w.push(Warning {
                 code: "inlet_offset_operating_point",
-                message: "the operating point (bulge, minimum gap, time to choke) is the centred cell's at the same Q/Q_c: the off-centre cell's is not tabulated".into(),
+                message: "the operating point (bulge, minimum gap, time to choke) is the centred cell's at the same Q/Q_c; `softfuse profile` solves the off-centre cell's rim bulge".into(),
             });
         }
     }

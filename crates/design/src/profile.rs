@@ -4,6 +4,7 @@
 //! branch near the fold).
 
 use crate::error::DesignError;
+use softfuse_solver::offcentre::{AngularResolution, OffCentreProblem};
 use softfuse_solver::steady::Step;
 use softfuse_solver::{Geometry, MeshSpec, Slab, SolverError, SteadyProblem};
 
@@ -29,7 +30,8 @@ pub fn steady_profile(aspect: f64, rim_flux: f64, mesh: MeshSpec) -> Result<Prof
 }
 
 /// The deflection profile of an evaluated design at its operating flux (the query's
-/// `--flux`), with its slab's compressibility, on `mesh`.
+/// `--flux`), with its slab's compressibility, on `mesh`. A design with an inlet offset
+/// has no axisymmetric profile: its picture is [`design_rim_bulge`].
 pub fn design_profile(ev: &crate::Evaluation, mesh: MeshSpec) -> Result<Profile, DesignError> {
     let o = ev
         .operating
@@ -38,11 +40,125 @@ pub fn design_profile(ev: &crate::Evaluation, mesh: MeshSpec) -> Result<Profile,
     if ev.design.inlet_offset > 0.0 {
         return Err(DesignError::Conflict {
             field: "inlet-offset",
-            reason: "the deflection profile is the centred cell's (the off-centre cell's is the rim bulge by angle of `softfuse fold --inlet-offset`); clear the inlet offset".into(),
+            reason: "the deflection profile is the centred cell's (the off-centre cell's is the rim bulge by angle, `softfuse profile` prints it); clear the inlet offset".into(),
         });
     }
     ProfileProblem::new(ev.cutoff.aspect_ratio, ev.cutoff.compressibility, mesh)?
         .profile(o.rim_flux)
+}
+
+/// The off-centre cell's steady state at an operating flux: the rim bulge against the
+/// angle from the inlet's side (the half disc; the other half is its mirror).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct RimBulge {
+    pub aspect_ratio: f64,
+    /// `e/R_o`.
+    pub inlet_offset: f64,
+    /// `Lambda = Q/Q_c*` the state was solved at.
+    pub rim_flux: f64,
+    /// The rays' angles (degrees; 0 on the inlet's side).
+    pub angle_deg: Vec<f64>,
+    /// The bulge `-min_r w / b` on each ray.
+    pub bulge: Vec<f64>,
+    /// The rim flux per radian over its mean on each ray.
+    pub rim_flux_by_angle: Vec<f64>,
+    /// The largest bulge (units of b) and the angle (degrees) of its ray.
+    pub bulge_height: f64,
+    pub bulge_angle_deg: f64,
+    /// Minimum gap `1 - bulge_height` (units of b).
+    pub min_gap: f64,
+    pub mesh: String,
+    /// Cosine modes of the deflection and rays of the fluid.
+    pub modes: usize,
+    pub rays: usize,
+}
+
+/// A factorised off-centre slab for repeated rim bulges (front ends keep one while only
+/// the flux or the offset changes: the slab's modes are shared across offsets).
+pub struct RimBulgeProblem {
+    problem: OffCentreProblem,
+}
+
+impl RimBulgeProblem {
+    /// The incompressible slab of aspect ratio `aspect` with its inlet at `offset = e/R_o`,
+    /// at the default angular resolution.
+    pub fn new(aspect: f64, offset: f64, mesh: MeshSpec) -> Result<Self, DesignError> {
+        Ok(Self {
+            problem: OffCentreProblem::new(aspect, offset, mesh, AngularResolution::DEFAULT)?,
+        })
+    }
+
+    pub fn aspect_ratio(&self) -> f64 {
+        self.problem.aspect_ratio()
+    }
+
+    pub fn inlet_offset(&self) -> f64 {
+        self.problem.inlet_offset()
+    }
+
+    /// The same slab with the inlet at `offset` (the modes are not rebuilt).
+    pub fn with_offset(&self, offset: f64) -> Result<Self, DesignError> {
+        Ok(Self {
+            problem: self.problem.at_offset(offset)?,
+        })
+    }
+
+    /// The rim bulge at `rim_flux = Q/Q_c*`; above the fold the error says the cell
+    /// chokes.
+    pub fn rim_bulge(&self, rim_flux: f64) -> Result<RimBulge, DesignError> {
+        let a = self.problem.aspect_ratio();
+        if !(rim_flux.is_finite() && rim_flux >= 0.0) {
+            return Err(SolverError::InvalidParameter {
+                name: "flux",
+                value: rim_flux,
+                accepted: "Q/Q_c* >= 0".into(),
+            }
+            .into());
+        }
+        let s = match self.problem.state_at_flux(rim_flux * a) {
+            Err(SolverError::AboveFold { c_crit, .. }) => {
+                return Err(DesignError::Conflict {
+                    field: "flux",
+                    reason: format!(
+                        "Q/Q_c* = {rim_flux:.4} is above the off-centre fold C(A, e/R_o) = {c_crit:.4}: no steady state, the cell chokes"
+                    ),
+                });
+            }
+            other => other?,
+        };
+        let resolution = self.problem.resolution();
+        Ok(RimBulge {
+            aspect_ratio: a,
+            inlet_offset: s.inlet_offset,
+            rim_flux,
+            angle_deg: s.rim_bulge.iter().map(|(t, _)| t.to_degrees()).collect(),
+            bulge: s.rim_bulge.iter().map(|(_, b)| *b).collect(),
+            rim_flux_by_angle: s.rim_flux_by_angle,
+            bulge_height: s.bulge_height,
+            bulge_angle_deg: s.bulge_angle.to_degrees(),
+            min_gap: 1.0 - s.bulge_height,
+            mesh: s.mesh,
+            modes: resolution.modes,
+            rays: resolution.rays,
+        })
+    }
+}
+
+/// The rim bulge of an evaluated design with an inlet offset at its operating flux, on
+/// `mesh` (the off-centre solver is incompressible: a compressible slab is refused).
+pub fn design_rim_bulge(ev: &crate::Evaluation, mesh: MeshSpec) -> Result<RimBulge, DesignError> {
+    let o = ev
+        .operating
+        .as_ref()
+        .ok_or(DesignError::Missing { field: "flux" })?;
+    if ev.cutoff.compressibility > 0.0 {
+        return Err(DesignError::Conflict {
+            field: "inlet-offset",
+            reason: "the off-centre solver's slab is incompressible; use an incompressible slab (nu = 0.5) or clear the inlet offset".into(),
+        });
+    }
+    RimBulgeProblem::new(ev.cutoff.aspect_ratio, ev.design.offset_ratio(), mesh)?
+        .rim_bulge(o.rim_flux)
 }
 
 /// A factorised slab for repeated profiles at one aspect ratio (front ends keep one and
@@ -170,5 +286,37 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("chokes"), "{e}");
+    }
+
+    /// The off-centre rim bulge: the centred inlet gives the axisymmetric profile's bulge
+    /// on every ray; an offset inlet at A = 8.57 bulges most on its own side (as at its
+    /// fold, docs/offcentre.md) and the bulge falls off round the rim; above the fold the
+    /// refusal says the cell chokes.
+    #[test]
+    fn the_rim_bulge_follows_the_inlet() {
+        let a = 8.57;
+        let s = softfuse_surrogate::embedded();
+        let c = s.critical_constant(a).unwrap().value;
+        let centred = RimBulgeProblem::new(a, 0.0, MeshSpec::coarse()).unwrap();
+        let axisymmetric = steady_profile(a, 0.8 * c, MeshSpec::coarse()).unwrap();
+        let r = centred.rim_bulge(0.8 * c).unwrap();
+        assert_eq!(r.angle_deg.len(), 17);
+        for b in &r.bulge {
+            // The profile's minimum is at the nodes, the rim bulge's on the quadratics.
+            assert!(
+                (1.0 - b - axisymmetric.min_gap).abs() < 2e-3,
+                "{b} {axisymmetric:?}"
+            );
+        }
+        let off = centred.with_offset(0.3).unwrap();
+        assert_eq!(off.inlet_offset(), 0.3);
+        let r = off.rim_bulge(0.8 * c).unwrap();
+        eprintln!("{:?}", r.bulge);
+        assert_eq!(r.bulge_angle_deg, 0.0);
+        assert!(r.bulge[0] > r.bulge[16] + 0.01, "{:?}", r.bulge);
+        assert!((r.min_gap - (1.0 - r.bulge[0])).abs() < 1e-15);
+        let e = off.rim_bulge(1.5 * c).unwrap_err().to_string();
+        assert!(e.contains("chokes") && e.contains("flux"), "{e}");
+        assert!(off.rim_bulge(f64::NAN).is_err());
     }
 }

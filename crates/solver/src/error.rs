@@ -48,6 +48,12 @@ pub enum SolverError {
     )]
     NoFold { bulge_height: f64, flux: f64 },
 
+    /// A steady state asked for above the fold, where the cell chokes.
+    #[error(
+        "no steady state at F = {flux:.6}: above the fold F_c = {fold:.6} (C = {c_crit:.6}), the cell chokes"
+    )]
+    AboveFold { flux: f64, fold: f64, c_crit: f64 },
+
     #[error("the gap closed (minimum gap {min_gap:.3e}) {context}")]
     GapClosed { context: String, min_gap: f64 },
     #[error("cancelled by the caller")]

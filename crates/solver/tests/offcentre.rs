@@ -81,3 +81,58 @@ fn the_cutoff_starts_quadratically_in_the_offset() {
         "ratio {ratio} (changes {d1:e}, {d2:e})"
     );
 }
+
+/// The steady state at a flux: with the centred inlet it is the axisymmetric branch's
+/// point at that flux (its bulge, the same on every ray); with the inlet off centre the
+/// state solved at a branch point's flux has that point's bulge and angle, and the flux
+/// is hit to its tolerance; above the fold there is none.
+#[test]
+fn the_state_at_a_flux_lies_on_the_branch() {
+    let a = 4.0;
+    let geometry = Geometry::axisymmetric(a).unwrap();
+    let axisymmetric = SteadyProblem::new(geometry, MeshSpec::coarse()).unwrap();
+    // Below the fold's bulge (0.67 b at A = 4): the rising branch only.
+    let (branch, _) = axisymmetric.branch(0.6).unwrap();
+    let centred = OffCentreProblem::new(a, 0.0, MeshSpec::coarse(), SMALL).unwrap();
+    for p in branch.iter().step_by(5) {
+        let s = centred.state_at_flux(p.flux).unwrap();
+        let spread = s
+            .rim_bulge
+            .iter()
+            .fold(0.0_f64, |m, (_, b)| m.max((b - s.bulge_height).abs()));
+        eprintln!(
+            "F = {:.6}: bulge {:.10} against {:.10}, spread over the rays {spread:.1e}",
+            p.flux, s.bulge_height, p.bulge_height
+        );
+        assert!((s.bulge_height - p.bulge_height).abs() < 1e-8);
+        assert!(spread < 1e-10);
+        assert!((s.flux / p.flux - 1.0).abs() < 1e-9);
+    }
+
+    let off = centred.at_offset(0.3).unwrap();
+    let off_fold = off.fold_from_rest().unwrap();
+    let points = &off_fold.branch;
+    for p in points[..points.len() - 1].iter().step_by(4) {
+        let s = off.state_at_flux(p.flux).unwrap();
+        eprintln!(
+            "eps = 0.3, F = {:.6}: bulge {:.10} at {:.1} deg against {:.10} at {:.1} deg",
+            p.flux,
+            s.bulge_height,
+            s.bulge_angle.to_degrees(),
+            p.bulge_height,
+            p.bulge_angle.to_degrees()
+        );
+        assert!((s.flux / p.flux - 1.0).abs() < 1e-9);
+        assert!((s.bulge_height - p.bulge_height).abs() < 1e-7);
+        assert!((s.bulge_angle - p.bulge_angle).abs() < 1e-12);
+    }
+    let above = off.state_at_flux(1.001 * off_fold.f_crit);
+    assert!(
+        matches!(above, Err(softfuse_solver::SolverError::AboveFold { .. })),
+        "{above:?}"
+    );
+    // Just below the fold (within the last step) the state is still found.
+    let near = off.state_at_flux(0.9999 * off_fold.f_crit).unwrap();
+    assert!(near.bulge_height < off_fold.beta_crit + 1e-9);
+    assert!(off.state_at_flux(f64::NAN).is_err());
+}

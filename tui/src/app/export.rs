@@ -24,7 +24,7 @@ impl App {
     }
 
     /// Every chart's data as CSV (`chart,x,y,x_unit,y_unit`, SI): the deflection profile
-    /// (when solved), the bulge branch, the Q_c sweep of each parameter and the time-flux
+    /// or, for an off-centre inlet, the rim bulge and flux by angle (when solved), the bulge branch, the Q_c sweep of each parameter and the time-flux
     /// curve (when run for this design).
     pub fn charts_csv(&self) -> String {
         use std::fmt::Write as _;
@@ -32,6 +32,14 @@ impl App {
         if let ProfileState::Ready(p) = &self.profile {
             for (r, w) in p.radius.iter().zip(&p.deflection) {
                 let _ = writeln!(s, "profile,{r},{w},r/R_o,w/b");
+            }
+        }
+        if let ProfileState::RimReady(r) = &self.profile {
+            for (t, b) in r.angle_deg.iter().zip(&r.bulge) {
+                let _ = writeln!(s, "rim_bulge,{t},{b},deg,beta/b");
+            }
+            for (t, q) in r.angle_deg.iter().zip(&r.rim_flux_by_angle) {
+                let _ = writeln!(s, "rim_flux,{t},{q},deg,q/mean");
             }
         }
         if let Some(series) = &self.series {

@@ -11,7 +11,8 @@ impl App {
         while let Some(r) = self.profile_worker.try_recv() {
             if r.generation == self.profile_generation {
                 self.profile = match r.result {
-                    Ok(p) => ProfileState::Ready(Box::new(p)),
+                    Ok(Picture::Radial(p)) => ProfileState::Ready(Box::new(p)),
+                    Ok(Picture::Rim(p)) => ProfileState::RimReady(Box::new(p)),
                     Err(e) => ProfileState::Unavailable(e),
                 };
             }

@@ -3,12 +3,13 @@
 //! each key changes them. Drawing is in `ui`; blocking work is in `worker`.
 
 use crate::worker::{
-    ProfileRequest, ProfileWorker, TransientJob, TransientMessage, VerifyJob, VerifyMessage,
+    Picture, ProfileRequest, ProfileWorker, TransientJob, TransientMessage, VerifyJob,
+    VerifyMessage,
 };
 use ratatui::crossterm::event::{Event, KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
 use softfuse_design::Evaluation;
 use softfuse_design::calc::{Design, Param};
-use softfuse_design::profile::Profile;
+use softfuse_design::profile::{Profile, RimBulge};
 use softfuse_design::query::{self, Query};
 use softfuse_design::timerun::{ChokePoint, TimeFluxCurve};
 use softfuse_design::units::{self, Kind, UnitSystem};
@@ -119,6 +120,8 @@ pub enum ProfileState {
     None,
     Computing,
     Ready(Box<Profile>),
+    /// The off-centre cell's rim bulge by angle.
+    RimReady(Box<RimBulge>),
     /// The solver said no (e.g. the operating flux chokes).
     Unavailable(String),
 }
@@ -403,6 +406,7 @@ impl App {
                             aspect: ev.cutoff.aspect_ratio,
                             compressibility: ev.cutoff.compressibility,
                             rim_flux: op.rim_flux,
+                            inlet_offset: ev.design.offset_ratio(),
                         });
                     }
                     Some(_) => {

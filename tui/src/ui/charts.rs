@@ -1,7 +1,9 @@
-//! The charts: the deflection profile with its rim close-up, the bulge branch and the Q_c
-//! sweep, drawn from the model's series.
+//! The charts: the deflection profile with its rim close-up (for an off-centre inlet, the
+//! rim bulge and the rim flux by angle), the bulge branch and the Q_c sweep, drawn from
+//! the model's series.
 
 use super::*;
+use softfuse_design::profile::RimBulge;
 use softfuse_design::timerun::ChokePoint;
 
 pub(super) fn draw_charts(frame: &mut Frame, app: &App, area: Rect) {
@@ -135,6 +137,7 @@ fn draw_chart(frame: &mut Frame, app: &App, kind: ChartKind, area: Rect) {
             };
             let p = match &app.profile {
                 ProfileState::Ready(p) => p,
+                ProfileState::RimReady(r) => return draw_rim_bulge(frame, r, area),
                 ProfileState::Computing => {
                     return empty_chart(frame, title, "solving the steady state ...".into(), area);
                 }
@@ -331,3 +334,54 @@ fn draw_time_flux(frame: &mut Frame, app: &App, area: Rect) {
 }
 
 const TIME_FLUX_TITLE: &str = " time to choke vs Q/Q_c ";
+
+/// The off-centre cell at the operating flux: the rim bulge against the angle from the
+/// inlet's side (0°) with the roof (contact at 1 b), and the rim flux over its mean.
+fn draw_rim_bulge(frame: &mut Frame, r: &RimBulge, area: Rect) {
+    let bulge: Vec<(f64, f64)> = r
+        .angle_deg
+        .iter()
+        .copied()
+        .zip(r.bulge.iter().copied())
+        .collect();
+    let roof = [(0.0, 1.0), (180.0, 1.0)];
+    let (_, mut yb) = bounds(&bulge);
+    yb[0] = 0.0;
+    yb[1] = yb[1].max(1.05);
+    let xb = [0.0, 180.0];
+    let chart = framed(
+        vec![line(&roof, Color::Red), line(&bulge, Color::Cyan)],
+        format!(
+            " rim bulge/b: max {:.3} at {:.0}° ",
+            r.bulge_height, r.bulge_angle_deg
+        ),
+        xb,
+        yb,
+    )
+    .x_axis(degrees(xb));
+    let [left, right] =
+        Layout::horizontal([Constraint::Percentage(60), Constraint::Percentage(40)]).areas(area);
+    frame.render_widget(chart, left);
+    let flux: Vec<(f64, f64)> = r
+        .angle_deg
+        .iter()
+        .copied()
+        .zip(r.rim_flux_by_angle.iter().copied())
+        .collect();
+    let mean = [(0.0, 1.0), (180.0, 1.0)];
+    let (_, yf) = bounds(&flux);
+    let yf = [yf[0].min(0.95), yf[1].max(1.05)];
+    let flux_chart = framed(
+        vec![line(&mean, Color::DarkGray), line(&flux, Color::Yellow)],
+        " rim flux/mean ",
+        xb,
+        yf,
+    )
+    .x_axis(degrees(xb));
+    frame.render_widget(flux_chart, right);
+}
+
+/// The angle axis from the inlet's side, in degrees.
+fn degrees(xb: [f64; 2]) -> Axis<'static> {
+    Axis::default().title("deg").bounds(xb).labels(labels(xb))
+}

@@ -48,7 +48,7 @@ impl OffCentreProblem {
     /// The point of the branch with `-w(node) = tau`, by inexact Newton from `(w, flux)`:
     /// each step solved by [`solve_bordered`](Self::solve_bordered) to a fraction
     /// [`NEWTON_FORCING`] of the residual.
-    fn correct(
+    pub(super) fn correct(
         &self,
         mut w: Vec<f64>,
         mut flux: f64,
@@ -121,7 +121,7 @@ impl OffCentreProblem {
     }
 
     /// The node and ray where `w` (a deflection or its tangent) is least.
-    fn lowest(&self, w: &[f64]) -> (usize, usize) {
+    pub(super) fn lowest(&self, w: &[f64]) -> (usize, usize) {
         let nr = self.rays.n_rays();
         let rays = self.on_rays(w);
         let (mut best, mut at) = (f64::INFINITY, 0);
@@ -176,19 +176,39 @@ impl OffCentreProblem {
     /// [`fold`](Self::fold) with the branch traced from `F = 0`.
     pub fn fold_from_rest(&self) -> Result<OffCentreFold, SolverError> {
         let t = Instant::now();
+        let start = self.first_point()?;
+        self.trace(start, self.settings.initial_step, t)
+    }
+
+    /// The branch's first point, a deflection of the initial step at the node the linear
+    /// response moves most.
+    pub(super) fn first_point(&self) -> Result<Point, SolverError> {
         let size = self.n() * self.resolution.modes;
-        // The linear response picks the first node.
         let (linear, _, _) = self.response(&vec![0.0; size])?;
         let node = self.lowest(&linear);
         let slope = -self.deflection_at(&linear, node);
         let tau0 = self.settings.initial_step;
         let guess: Vec<f64> = linear.iter().map(|v| v * tau0 / slope).collect();
-        let start = self.correct(guess, tau0 / slope, node, tau0, None)?;
-        self.trace(start, self.settings.initial_step, t)
+        self.correct(guess, tau0 / slope, node, tau0, None)
     }
 
     /// Continues the branch from `start` with first step `step` to the fold.
-    fn trace(&self, start: Point, mut step: f64, t: Instant) -> Result<OffCentreFold, SolverError> {
+    fn trace(&self, start: Point, step: f64, t: Instant) -> Result<OffCentreFold, SolverError> {
+        match self.trace_to(start, step, None)? {
+            Traced::Fold(fold, branch) => Ok(self.report(fold, branch, t)),
+            Traced::Passed { .. } => unreachable!("a trace without a target stops at the fold"),
+        }
+    }
+
+    /// Continues the branch from `start` with first step `step`: to the first point whose
+    /// flux reaches `target` on the rising side (with the point before it), or to the
+    /// located fold.
+    pub(super) fn trace_to(
+        &self,
+        start: Point,
+        mut step: f64,
+        target: Option<f64>,
+    ) -> Result<Traced, SolverError> {
         let mut branch = vec![self.branch_point(&start)];
         let mut current = start;
         loop {
@@ -233,7 +253,14 @@ impl OffCentreProblem {
                     if next.tangent_f < 0.0 && current.tangent_f > 0.0 {
                         let fold = self.locate(&current, &next, node)?;
                         branch.push(self.branch_point(&fold));
-                        return Ok(self.report(fold, branch, t));
+                        return Ok(Traced::Fold(fold, branch));
+                    }
+                    if target.is_some_and(|f| next.flux >= f && next.tangent_f > 0.0) {
+                        return Ok(Traced::Passed {
+                            below: current,
+                            above: next,
+                            node,
+                        });
                     }
                     branch.push(self.branch_point(&next));
                     current = next;
@@ -308,7 +335,7 @@ impl OffCentreProblem {
     }
 
     /// The bulge `-min_r w` on each ray, with the ray's angle.
-    fn rim_bulge(&self, w: &[f64]) -> Vec<(f64, f64)> {
+    pub(super) fn rim_bulge(&self, w: &[f64]) -> Vec<(f64, f64)> {
         let (n, nr) = (self.n(), self.rays.n_rays());
         let rays = self.on_rays(w);
         (0..nr)
@@ -320,6 +347,16 @@ impl OffCentreProblem {
                 )
             })
             .collect()
+    }
+
+    /// The rim flux per radian over `F` on each ray for the deflection `w` (empty if the
+    /// gap has closed).
+    pub(super) fn rim_flux_by_ray(&self, w: &[f64]) -> Vec<f64> {
+        let nr = self.rays.n_rays();
+        match self.gap(w).map(|g| self.rays.flow(&g)) {
+            Some(Ok(flow)) => (0..nr).map(|j| self.rays.rim_flux(&flow, j)).collect(),
+            _ => Vec::new(),
+        }
     }
 
     /// What is reported about a point of the branch.
@@ -345,17 +382,13 @@ impl OffCentreProblem {
         branch: Vec<OffCentreBranchPoint>,
         start: Instant,
     ) -> OffCentreFold {
-        let nr = self.rays.n_rays();
         let rim_bulge = self.rim_bulge(&fold.w);
         let (angle, beta) =
             rim_bulge.iter().fold(
                 (0.0, f64::NEG_INFINITY),
                 |a, b| if b.1 > a.1 { *b } else { a },
             );
-        let rim_flux = match self.gap(&fold.w).map(|g| self.rays.flow(&g)) {
-            Some(Ok(flow)) => (0..nr).map(|j| self.rays.rim_flux(&flow, j)).collect(),
-            _ => Vec::new(),
-        };
+        let rim_flux = self.rim_flux_by_ray(&fold.w);
         let tally = self.tally.lock().map_or(Tally::default(), |t| *t);
         OffCentreFold {
             aspect_ratio: self.aspect_ratio,

@@ -24,6 +24,7 @@ mod continuation;
 mod dual;
 pub mod estimate;
 mod krylov;
+mod operating;
 pub(crate) mod rays;
 
 use crate::elastic::fourier::ModeOperator;
@@ -34,6 +35,7 @@ use crate::mesh::{Geometry, Grading, Mesh, MeshSpec};
 use crate::steady::{FoldResult, SteadyProblem, SteadySettings, WARM_START_FRACTION};
 use faer::Mat;
 use faer::linalg::solvers::{PartialPivLu, Solve};
+pub use operating::OffCentreState;
 use rays::{Flow, Rays};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
@@ -208,6 +210,19 @@ struct Linearised {
     flow: Flow,
 }
 
+/// Where a trace of the branch stopped.
+enum Traced {
+    /// The located fold, with the branch points before it.
+    Fold(Point, Vec<OffCentreBranchPoint>),
+    /// The first point at or above the target flux, the point before it and the node
+    /// whose deflection parametrised the step between them.
+    Passed {
+        below: Point,
+        above: Point,
+        node: (usize, usize),
+    },
+}
+
 /// A converged point of the branch.
 struct Point {
     w: Vec<f64>,
@@ -327,6 +342,20 @@ impl OffCentreProblem {
             .centred
             .get_or_init(|| self.slab.axisymmetric.fold())
             .clone()
+    }
+
+    /// `A = R_o/d`.
+    pub fn aspect_ratio(&self) -> f64 {
+        self.aspect_ratio
+    }
+
+    /// `eps = e/R_o`.
+    pub fn inlet_offset(&self) -> f64 {
+        self.offset
+    }
+
+    pub fn resolution(&self) -> AngularResolution {
+        self.resolution
     }
 
     /// Surface node positions `s_i`.
