@@ -136,3 +136,37 @@ fn the_state_at_a_flux_lies_on_the_branch() {
     assert!(near.bulge_height < off_fold.beta_crit + 1e-9);
     assert!(off.state_at_flux(f64::NAN).is_err());
 }
+
+/// The inlet's representation: the fold with the source spread over a disc or a ring of
+/// radius `r_in` tends to the point source's as `r_in^2` (A = 4, eps = 0.3, coarse mesh:
+/// +5.1e-6 and +2.0e-5 of C at r_in/R_o = 0.005 and 0.01 for the disc, twice that for
+/// the ring, whose second moment about its centre is twice the disc's), so the point
+/// source is the limit and not a choice that moves C.
+#[test]
+fn the_fold_does_not_depend_on_how_a_small_inlet_is_represented() {
+    use softfuse_solver::offcentre::InletShape;
+    let point = OffCentreProblem::new(4.0, 0.3, MeshSpec::coarse(), SMALL).unwrap();
+    let c0 = point.fold().unwrap().c_crit;
+    let change = |shape| point.with_inlet(shape).unwrap().fold().unwrap().c_crit / c0 - 1.0;
+    let (disc_small, disc) = (
+        change(InletShape::Disc(0.005)),
+        change(InletShape::Disc(0.01)),
+    );
+    let ring = change(InletShape::Ring(0.01));
+    eprintln!(
+        "C point {c0:.10}; disc {disc_small:+.3e} (0.005), {disc:+.3e} (0.01); ring {ring:+.3e} (0.01)"
+    );
+    assert!(disc.abs() < 1e-4 && disc > 0.0);
+    assert!(
+        (disc / disc_small / 4.0 - 1.0).abs() < 0.05,
+        "{disc} {disc_small}"
+    );
+    assert!((ring / disc / 2.0 - 1.0).abs() < 0.05, "{ring} {disc}");
+    // An inlet reaching the axis or the rim is refused, naming the field.
+    let e = point
+        .with_inlet(InletShape::Disc(0.35))
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(e.contains("inlet-radius"), "{e}");
+}

@@ -36,6 +36,7 @@ use crate::steady::{FoldResult, SteadyProblem, SteadySettings, WARM_START_FRACTI
 use faer::Mat;
 use faer::linalg::solvers::{PartialPivLu, Solve};
 pub use operating::OffCentreState;
+pub use rays::InletShape;
 use rays::{Flow, Rays};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
@@ -275,7 +276,7 @@ impl OffCentreProblem {
         Self::on(
             Arc::new(slab),
             aspect_ratio,
-            offset,
+            (offset, InletShape::Point),
             mesh.spec.label(),
             resolution,
             t,
@@ -290,28 +291,49 @@ impl OffCentreProblem {
         Self::on(
             self.slab.clone(),
             self.aspect_ratio,
-            offset,
+            (offset, InletShape::Point),
             self.mesh.clone(),
             self.resolution,
             Instant::now(),
         )
     }
 
-    /// The problem on the slab `slab`, with the rays of the inlet at `offset`; `t` the
-    /// start of the set-up (for the timing).
+    /// The same cell and offset with the inlet's flux spread as `shape`, its radius in
+    /// units of `R_o` (`r_in/R_o`, below `e/R_o`): a second representation of the
+    /// source, to check that the fold does not depend on it beyond `r_in` itself.
+    pub fn with_inlet(&self, shape: InletShape) -> Result<Self, SolverError> {
+        let a = self.aspect_ratio;
+        let scaled = match shape {
+            InletShape::Point => InletShape::Point,
+            InletShape::Disc(r) => InletShape::Disc(r * a),
+            InletShape::Ring(r) => InletShape::Ring(r * a),
+        };
+        Self::on(
+            self.slab.clone(),
+            a,
+            (self.offset, scaled),
+            self.mesh.clone(),
+            self.resolution,
+            Instant::now(),
+        )
+    }
+
+    /// The problem on the slab `slab`, with the rays of the inlet at `offset` spread as
+    /// `shape` (slab depths); `t` the start of the set-up (for the timing).
     fn on(
         slab: Arc<ModalSlab>,
         aspect_ratio: f64,
-        offset: f64,
+        (offset, shape): (f64, InletShape),
         mesh: String,
         resolution: AngularResolution,
         t: Instant,
     ) -> Result<Self, SolverError> {
         let nodes = slab.axisymmetric.nodes().to_vec();
-        let rays = Rays::new(
+        let rays = Rays::with_inlet(
             &nodes,
             resolution.rays,
             offset * aspect_ratio,
+            shape,
             slab.quadrature.clone(),
         )?;
         let cosines = (0..resolution.modes)

@@ -47,8 +47,59 @@ const INTERVAL_POINTS: usize = 8;
 pub(crate) enum Inlet {
     /// At the axis (the axisymmetric cell).
     Axis,
-    /// On ray `ray` (0 or `N - 1`) at radius `radius > 0`.
-    Ray { ray: usize, radius: f64 },
+    /// On ray `ray` (0 or `N - 1`), centred at radius `radius > 0`, spread as `shape`.
+    Ray {
+        ray: usize,
+        radius: f64,
+        shape: InletShape,
+    },
+}
+
+/// How the off-centre inlet's flux enters the fluid: the representation of the source
+/// (its angular extent is not resolved: all of it enters the inlet's end wedge; what
+/// changes is how it is spread in `r`).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub enum InletShape {
+    /// A point source at the inlet's centre (the default): `Q_0` jumps at `r = e`.
+    Point,
+    /// A uniform source over a disc of radius `r_in` (slab depths) about the inlet's
+    /// centre: the fraction within radius `r` of the axis is the lens's area over `pi
+    /// r_in^2`.
+    Disc(f64),
+    /// A uniform source on the circle of radius `r_in` (the inlet's wall): the fraction
+    /// is the arc's.
+    Ring(f64),
+}
+
+impl InletShape {
+    /// The inlet's radius (0 for the point).
+    pub fn radius(self) -> f64 {
+        match self {
+            InletShape::Point => 0.0,
+            InletShape::Disc(a) | InletShape::Ring(a) => a,
+        }
+    }
+
+    /// The fraction of the source within radius `s` of the axis, for the inlet centred at
+    /// `e > radius`, at `s = e - a cos(psi)` (the substitution that makes it smooth).
+    pub(crate) fn fraction_at(self, e: f64, psi: f64) -> f64 {
+        let a = self.radius();
+        let s = e - a * psi.cos();
+        match self {
+            InletShape::Point => 1.0,
+            InletShape::Ring(_) => {
+                let c = ((s * s - e * e - a * a) / (2.0 * e * a)).clamp(-1.0, 1.0);
+                1.0 - c.acos() / PI
+            }
+            InletShape::Disc(_) => {
+                // The lens of the discs |x| < s and |x - e| < a.
+                let c1 = ((e * e + s * s - a * a) / (2.0 * e * s)).clamp(-1.0, 1.0);
+                let c2 = ((e * e + a * a - s * s) / (2.0 * e * a)).clamp(-1.0, 1.0);
+                let k = ((-e + s + a) * (e + s - a) * (e - s + a) * (e + s + a)).max(0.0);
+                (s * s * c1.acos() + a * a * c2.acos() - 0.5 * k.sqrt()) / (PI * a * a)
+            }
+        }
+    }
 }
 
 /// The ray discretisation of the Reynolds equation on the slab's surface nodes: the grid
@@ -80,6 +131,16 @@ pub(crate) struct RayGrid {
     first: Vec<usize>,
 }
 
+/// The inlet's flux on its ray: `Q` gains `jump` times the fraction of the source within
+/// the radius, which rises from 0 at `from` to 1 at `to` (`from = to`: the point).
+struct Source {
+    jump: f64,
+    centre: f64,
+    shape: InletShape,
+    from: f64,
+    to: f64,
+}
+
 /// The sparsity of the ray system, shared by every gap.
 struct Pattern {
     symbolic: SymbolicSparseColMat<usize>,
@@ -96,14 +157,29 @@ pub(crate) struct Flow {
 
 impl Rays {
     /// Rays for the surface `nodes` (Q2: vertices and midpoints), `rays >= 2`, the inlet
-    /// at signed radius `offset` on `theta = 0` (`offset < 0`: on `theta = pi`), and
-    /// `load` the surface coupling's quadrature.
-    pub(crate) fn new(
+    /// at signed radius `offset` on `theta = 0` (`offset < 0`: on `theta = pi`) with its
+    /// flux spread as `shape` (its radius below the offset's size, the inlet inside the
+    /// rim), and `load` the surface coupling's quadrature.
+    pub(crate) fn with_inlet(
         nodes: &[f64],
         rays: usize,
         offset: f64,
+        shape: InletShape,
         load: PointQuadrature,
     ) -> Result<Self, SolverError> {
+        let rim = nodes.last().copied().unwrap_or(0.0);
+        let a = shape.radius();
+        if !(a.is_finite() && a >= 0.0 && (a == 0.0 || a < offset.abs()) && offset.abs() + a < rim)
+        {
+            return Err(SolverError::InvalidParameter {
+                name: "inlet-radius",
+                value: a,
+                accepted: format!(
+                    "an inlet radius below the offset ({:.4}) and inside the rim (slab depths)",
+                    offset.abs()
+                ),
+            });
+        }
         let spacing = PI / (rays - 1) as f64;
         let angles = (0..rays).map(|j| j as f64 * spacing).collect();
         let widths = (0..rays)
@@ -121,11 +197,13 @@ impl Rays {
             Inlet::Ray {
                 ray: 0,
                 radius: offset,
+                shape,
             }
         } else {
             Inlet::Ray {
                 ray: rays - 1,
                 radius: -offset,
+                shape,
             }
         };
         let n_el = (nodes.len() - 1) / 2;
@@ -198,12 +276,46 @@ impl RayGrid {
         (self.nodes.len() - 1) / 2
     }
 
-    /// The flux jump on ray `j` per unit `F`, and where it is.
-    fn jump(&self, j: usize) -> Option<(f64, f64)> {
+    /// The inlet's flux on ray `j` per unit `F` (the jump of `Q_j` across the source),
+    /// the source's centre, its shape, and the radii it spans.
+    fn jump(&self, j: usize) -> Option<Source> {
         match self.inlet {
-            Inlet::Ray { ray, radius } if ray == j => Some((PI / self.widths[j], radius)),
+            Inlet::Ray { ray, radius, shape } if ray == j => Some(Source {
+                jump: PI / self.widths[j],
+                centre: radius,
+                shape,
+                from: radius - shape.radius(),
+                to: radius + shape.radius(),
+            }),
             _ => None,
         }
+    }
+
+    /// Quadrature of `int_p^q phi(s) f(s) ds` for the source's fraction `phi`: points `s`
+    /// and weights with `phi(s)` in them (Gauss in `s` where `phi = 1`, in the angle
+    /// `psi` of `s = e - a cos psi` across the source).
+    fn source_points(&self, source: &Source, p: f64, q: f64) -> Vec<(f64, f64)> {
+        let mut out = Vec::new();
+        let rule = &self.interval;
+        let (lo, hi) = (p.max(source.from), q.min(source.to));
+        if hi > lo && source.to > source.from {
+            let a = source.shape.radius();
+            let angle = |s: f64| ((source.centre - s) / a).clamp(-1.0, 1.0).acos();
+            let (t0, t1) = (angle(lo), angle(hi));
+            for (u, wu) in rule.points.iter().zip(&rule.weights) {
+                let psi = t0 + (t1 - t0) * u;
+                let s = source.centre - a * psi.cos();
+                let ds = a * psi.sin() * (t1 - t0) * wu;
+                out.push((s, ds * source.shape.fraction_at(source.centre, psi)));
+            }
+        }
+        let lo = p.max(source.to);
+        if q > lo {
+            for (u, wu) in rule.points.iter().zip(&rule.weights) {
+                out.push((lo + (q - lo) * u, wu * (q - lo)));
+            }
+        }
+        out
     }
 
     /// Index of `P(k, j)` (`None` at the rim, where `P = 0`; the axis is one unknown).
@@ -298,22 +410,21 @@ impl RayGrid {
                     }
                 }
             }
-            // The inlet's jump, integrated exactly across its radius.
+            // The inlet's flux, integrated exactly across where it enters.
             for j in 0..nr {
-                let Some((jump, radius)) = self.jump(j) else {
+                let Some(source) = self.jump(j) else {
                     continue;
                 };
-                let (lo, hi) = (self.nodes[k].max(radius), self.nodes[k + 1]);
-                if lo >= hi {
+                let points = self.source_points(&source, self.nodes[k], self.nodes[k + 1]);
+                if points.is_empty() {
                     continue;
                 }
                 let mut integral = T::c(0.0);
-                for (u, wu) in self.interval.points.iter().zip(&self.interval.weights) {
-                    let s = lo + (hi - lo) * u;
+                for (s, w) in points {
                     let g = gap_at(j, &quadratic_basis((s - s0) / h));
-                    integral = integral + T::c(wu * (hi - lo) / s) / (g * g * g);
+                    integral = integral + T::c(w / s) / (g * g * g);
                 }
-                emit(radial_row + j, None, integral * T::c(jump));
+                emit(radial_row + j, None, integral * T::c(source.jump));
             }
         }
     }
@@ -370,7 +481,7 @@ impl RayGrid {
     /// The radial flux per radian through the rim on ray `j` (unit `F`).
     pub(crate) fn rim_flux(&self, flow: &Flow, j: usize) -> f64 {
         let k = self.nodes.len() - 1;
-        flow.unknowns[self.flux(k, j)] + self.jump(j).map_or(0.0, |(jump, _)| jump)
+        flow.unknowns[self.flux(k, j)] + self.jump(j).map_or(0.0, |source| source.jump)
     }
 
     /// `int_{s0}^{s0 + h t} phi_a r dr` over element `e`, `a = 0, 1, 2`.
@@ -415,7 +526,9 @@ impl RayGrid {
                 let at = |b: &[f64; 3], f: &dyn Fn(usize, usize) -> T| {
                     f(2 * e, j) * b[0] + f(2 * e + 1, j) * b[1] + f(2 * e + 2, j) * b[2]
                 };
-                let uniform_jump = jump.map_or(0.0, |(v, r)| if s0 >= r { v } else { 0.0 });
+                let uniform_jump = jump
+                    .as_ref()
+                    .map_or(0.0, |v| if s0 >= v.to { v.jump } else { 0.0 });
                 for p in self.first[e]..self.first[e + 1] {
                     let b = &q.basis[p];
                     let g = at(b, gap);
@@ -426,20 +539,19 @@ impl RayGrid {
                         out[i * nr + j] = out[i * nr + j] + c * T::c(q.cumulative[(p, i)]);
                     }
                 }
-                // The jump inside this element: from its radius to the element's end.
-                if let Some((v, r)) = jump
-                    && s0 < r
-                    && r < s2
+                // The source inside this element: from where it starts to the element's
+                // end.
+                if let Some(v) = &jump
+                    && s0 < v.to
+                    && v.from < s2
                 {
                     let h = s2 - s0;
-                    let t_lo = (r - s0) / h;
                     let left = q.moment[2 * e] - self.element_moments(e, 1.0)[0];
-                    for (u, wu) in self.interval.points.iter().zip(&self.interval.weights) {
-                        let t = t_lo + (1.0 - t_lo) * u;
-                        let s = s0 + h * t;
+                    for (s, w) in self.source_points(v, s0, s2) {
+                        let t = (s - s0) / h;
                         let b = quadratic_basis(t);
                         let g = at(&b, gap);
-                        let c = T::c(v * wu * (1.0 - t_lo) * h / s) / (g * g * g);
+                        let c = T::c(v.jump * w / s) / (g * g * g);
                         per_element[e] = per_element[e] + c;
                         let mut partial = self.element_moments(e, t);
                         partial[0] += left;

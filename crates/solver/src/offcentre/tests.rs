@@ -1,7 +1,7 @@
 //! The ray lubrication against the rigid-gap solution (image pressure, Poisson kernel)
 //! and its derivative against finite differences.
 
-use super::rays::Rays;
+use super::rays::{InletShape, Rays};
 use crate::disc::{rigid_gap_pressure, rigid_gap_rim_flux};
 use crate::lubrication::SurfaceCoupling;
 use crate::mesh::Geometry;
@@ -14,9 +14,13 @@ fn nodes(a: f64, elements: usize) -> Vec<f64> {
 }
 
 fn rays(a: f64, elements: usize, n_rays: usize, offset: f64) -> Rays {
+    shaped(a, elements, n_rays, offset, InletShape::Point)
+}
+
+fn shaped(a: f64, elements: usize, n_rays: usize, offset: f64, shape: InletShape) -> Rays {
     let nodes = nodes(a, elements);
     let coupling = SurfaceCoupling::new(Geometry::axisymmetric(a).unwrap(), &nodes);
-    Rays::new(&nodes, n_rays, offset, coupling.point_quadrature()).unwrap()
+    Rays::with_inlet(&nodes, n_rays, offset, shape, coupling.point_quadrature()).unwrap()
 }
 
 /// Largest relative error of the rim flux against the Poisson kernel `(1 - eps^2)/(1 - 2
@@ -79,10 +83,22 @@ fn the_rigid_gap_converges_to_the_image_solution() {
 
 /// The load's derivative in the gap (through the flow) is the finite difference of the
 /// load, for an uneven gap and the inlet off the centre.
+/// For the point inlet and for a disc and a ring inlet spread across an element
+/// boundary (0.6 to 1.2 with boundaries at 0.5 and 1).
 #[test]
 fn the_load_derivative_is_the_finite_difference() {
+    for shape in [
+        InletShape::Point,
+        InletShape::Disc(0.3),
+        InletShape::Ring(0.3),
+    ] {
+        load_derivative_against_differences(shape);
+    }
+}
+
+fn load_derivative_against_differences(shape: InletShape) {
     let (a, n_rays) = (3.0, 5);
-    let r = rays(a, 6, n_rays, 0.9);
+    let r = shaped(a, 6, n_rays, 0.9, shape);
     let n = r.n_nodes();
     let gap: Vec<f64> = (0..n * n_rays)
         .map(|i| {
@@ -114,7 +130,7 @@ fn the_load_derivative_is_the_finite_difference() {
             let fd = (plus[i] - minus[i]) / (2.0 * h);
             assert!(
                 (fd - analytic[i]).abs() < 1e-6 * scale,
-                "node {k}, entry {i}: {fd} against {}",
+                "{shape:?}, node {k}, entry {i}: {fd} against {}",
                 analytic[i]
             );
         }
@@ -127,8 +143,14 @@ fn the_load_derivative_is_the_finite_difference() {
 #[test]
 fn the_rim_carries_out_what_the_inlet_brings_in() {
     let (a, n_rays) = (4.0, 9);
-    for offset in [0.0, 1.2, -2.0] {
-        let r = rays(a, 12, n_rays, offset);
+    for (offset, shape) in [
+        (0.0, InletShape::Point),
+        (1.2, InletShape::Point),
+        (-2.0, InletShape::Point),
+        (1.2, InletShape::Disc(0.4)),
+        (-2.0, InletShape::Ring(0.3)),
+    ] {
+        let r = shaped(a, 12, n_rays, offset, shape);
         let n = r.n_nodes();
         for uneven in [0.0, 0.4] {
             let gap: Vec<f64> = (0..n * n_rays)
@@ -144,8 +166,92 @@ fn the_rim_carries_out_what_the_inlet_brings_in() {
                 .sum();
             assert!(
                 (total - std::f64::consts::PI).abs() < 1e-10,
-                "offset {offset}, uneven {uneven}: {total}"
+                "offset {offset}, {shape:?}, uneven {uneven}: {total}"
             );
         }
     }
+}
+
+/// The fraction of a disc or ring source within radius `s` of the axis against the area
+/// or arc counted on a fine grid over the source, and its ends (0 and 1).
+#[test]
+fn the_source_fractions_are_the_lens_and_the_arc() {
+    let (e, a) = (1.5, 0.4);
+    let n = 2000;
+    for psi in [0.3, 1.0, 1.6, 2.5] {
+        let s = e - a * f64::cos(psi);
+        // The disc: midpoint rule on a polar grid about the inlet's centre.
+        let (mut inside, mut total) = (0.0, 0.0);
+        for i in 0..n {
+            let rho = a * (i as f64 + 0.5) / n as f64;
+            for k in 0..n {
+                let phi = std::f64::consts::TAU * (k as f64 + 0.5) / n as f64;
+                let (x, y) = (e + rho * phi.cos(), rho * phi.sin());
+                total += rho;
+                if x * x + y * y < s * s {
+                    inside += rho;
+                }
+            }
+        }
+        let disc = InletShape::Disc(a).fraction_at(e, psi);
+        assert!(
+            (disc - inside / total).abs() < 2e-3,
+            "psi {psi}: {disc} against {}",
+            inside / total
+        );
+        let m = 200_000;
+        let arc = (0..m)
+            .filter(|k| {
+                let phi = std::f64::consts::TAU * (*k as f64 + 0.5) / m as f64;
+                let (x, y) = (e + a * phi.cos(), a * phi.sin());
+                x * x + y * y < s * s
+            })
+            .count() as f64
+            / m as f64;
+        let ring = InletShape::Ring(a).fraction_at(e, psi);
+        assert!((ring - arc).abs() < 1e-4, "psi {psi}: {ring} against {arc}");
+    }
+    for shape in [InletShape::Disc(a), InletShape::Ring(a)] {
+        assert!(shape.fraction_at(e, 0.0).abs() < 1e-7, "{shape:?}");
+        assert!(
+            (shape.fraction_at(e, std::f64::consts::PI) - 1.0).abs() < 1e-7,
+            "{shape:?}"
+        );
+    }
+}
+
+/// The rigid gap's rim flux with the source spread over a disc of radius `a` approaches
+/// the point source's as `a^2` (halving `a` quarters the change, within 5 %), once the
+/// radial elements resolve the source: with 128 elements on `[0, 4]` the ratios are 4.02,
+/// 3.98 and 3.88 for `a` = 0.4, 0.2, 0.1, 0.05; with 32 they are 3.91, 3.52, 3.35, and
+/// with 16 a source inside one interval between nodes (`a = 0.05`) changes nothing
+/// (3.5e-10): the discretisation does not see how a source is spread below its spacing.
+#[test]
+fn a_small_inlet_gives_the_point_sources_rim_flux() {
+    let (a, n_rays, offset, elements) = (4.0, 9, 1.2, 128);
+    let n = nodes(a, elements).len();
+    let gap = vec![1.0; n * n_rays];
+    let rim = |shape| {
+        let r = shaped(a, elements, n_rays, offset, shape);
+        let flow = r.flow(&gap).unwrap();
+        (0..n_rays)
+            .map(|j| r.rim_flux(&flow, j))
+            .collect::<Vec<f64>>()
+    };
+    let point = rim(InletShape::Point);
+    let change = |radius| {
+        rim(InletShape::Disc(radius))
+            .iter()
+            .zip(&point)
+            .fold(0.0_f64, |m, (q, p)| m.max((q / p - 1.0).abs()))
+    };
+    let (big, small) = (change(0.2), change(0.1));
+    eprintln!(
+        "rim flux change: {big:.3e} at a = 0.2, {small:.3e} at 0.1, ratio {:.3}",
+        big / small
+    );
+    assert!(
+        big > 0.0 && (big / small / 4.0 - 1.0).abs() < 0.05,
+        "{big} {small}"
+    );
 }
