@@ -320,8 +320,10 @@ impl OffCentreProblem {
                 }
                 side = -1;
             }
-            let done =
-                width < self.settings.fold_tolerance * tau.abs().max(1e-3) || s.abs() < 1e-12;
+            // Done when the bracket is narrow or the slope is at rounding relative to the
+            // flux (`F` then moves by `s^2` over the curvature, far below 1e-12 of it).
+            let done = width < self.settings.fold_tolerance * tau.abs().max(1e-3)
+                || s.abs() < 1e-12 * p.flux.abs().max(1.0);
             best = Some(p);
             if done {
                 break;
