@@ -281,7 +281,7 @@ pub fn text(r: &DesignReport, sys: UnitSystem, title: &str) -> String {
     if o.offset_ratio > 0.0 {
         let _ = writeln!(
             s,
-            "inlet offset       e         = {} (e/R_o = {:.4}): C(A, eps)/C(A, 0) = {:.5} ± {:.1e} from the off-centre table, included in C(A) above (the sensitivities are the centred C's)",
+            "inlet offset       e         = {} (e/R_o = {:.4}): C(A, eps)/C(A, 0) = {:.5} ± {:.1e} from the off-centre table, included in C(A) above and in the sensitivities (e held in length: e/R_o falls as R_o grows)",
             f(Kind::Length, o.offset.value, sys),
             o.offset_ratio,
             o.factor,

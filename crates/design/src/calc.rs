@@ -236,14 +236,15 @@ pub struct Cutoff {
     pub critical_flux: f64,
     /// Band of `Q_c` from the surrogate's band of `C` (m^3/s).
     pub critical_flux_error: f64,
-    /// `dln C/dln A`.
+    /// `dln C/dln A` (with an inlet offset, of `C(A) C(A, eps)/C(A, 0)` at fixed `eps`).
     pub log_slope: f64,
+    /// `dln C/dln eps` at fixed A (0 centred); the radius's sensitivity carries minus it.
+    pub offset_log_slope: f64,
     /// The critical FSI parameter `F_c = C A`.
     pub critical_fsi: f64,
     /// Compressibility `kappa = G/K` used (0: incompressible).
     pub compressibility: f64,
-    /// The shift of `C` by compressibility, `C = C(A, 0) (1 + delta)` (None when
-    /// incompressibility is assumed).
+    /// The shift of `C` by compressibility, `C = C(A, 0) (1 + delta)` (None: incompressible).
     pub compressibility_shift: Option<softfuse_surrogate::compressibility::Shift>,
     /// `eps = e/R_o` of the inlet (0: centred).
     pub inlet_offset_ratio: f64,
@@ -260,13 +261,15 @@ pub fn cutoff(design: &Design, s: &Surrogate) -> Result<Cutoff, DesignError> {
     let offset = crate::offset::factor(design, a)?;
     let c = crate::offset::estimate(shifted_estimate(s.critical_constant(a)?, shift), offset);
     let q_star = design.flux_scale();
+    let (offset_a, offset_eps) = crate::offset::log_slopes(design, a)?;
     Ok(Cutoff {
         aspect_ratio: a,
         critical_constant: c,
         flux_scale: q_star,
         critical_flux: c.value * q_star,
         critical_flux_error: c.error * q_star,
-        log_slope: s.log_slope(a)?,
+        log_slope: s.log_slope(a)? + offset_a,
+        offset_log_slope: offset_eps,
         critical_fsi: c.value * a,
         compressibility: design.compressibility(),
         compressibility_shift: shift,
@@ -275,11 +278,11 @@ pub fn cutoff(design: &Design, s: &Surrogate) -> Result<Cutoff, DesignError> {
     })
 }
 
-/// `dln Q_c/dln x` for each parameter (docs/calculator.md).
+/// `dln Q_c/dln x` for each parameter (docs/calculator.md; `eps = e/R_o` moves with R_o).
 pub fn sensitivities(cut: &Cutoff) -> Vec<(Param, f64)> {
     let s = cut.log_slope;
     vec![
-        (Param::Radius, 1.0 + s),
+        (Param::Radius, 1.0 + s - cut.offset_log_slope),
         (Param::Depth, -2.0 - s),
         (Param::Gap, 4.0),
         (Param::Modulus, 1.0),

@@ -27,6 +27,15 @@ pub(crate) fn factor(
     ))
 }
 
+/// `(dln rho/dln A, dln rho/dln eps)` of the off-centre factor of `design` at `a`
+/// (`(0, 0)` for the centred inlet).
+pub(crate) fn log_slopes(design: &Design, a: f64) -> Result<(f64, f64), DesignError> {
+    if design.inlet_offset == 0.0 || design.slab != SlabMaterial::Incompressible {
+        return Ok((0.0, 0.0));
+    }
+    Ok(softfuse_surrogate::offcentre::embedded()?.log_slopes(a, design.offset_ratio())?)
+}
+
 /// `C = C(A) rho`: the band carries both (`rho`'s band to the table's share).
 pub(crate) fn estimate(
     c: Estimate,

@@ -172,3 +172,37 @@ fn verify_runs_the_off_centre_solver() {
     assert!(v.solver_c > 2.06 && v.solver_c < 2.08, "{}", v.solver_c);
     assert!(v.agrees, "{v:?}");
 }
+
+/// The sensitivities of an off-centre design are the log-derivatives of its Q_c with the
+/// offset held in metres: the radius's carries the ratio's change with A and with
+/// `eps = e/R_o`, the depth's its change with A (against central differences of the
+/// whole cutoff; the centred C's alone were 1 + dln C/dln A and -2 - dln C/dln A).
+#[test]
+fn the_sensitivities_carry_the_offsets_dependence() {
+    let s = softfuse_design::surrogate::embedded();
+    for offset in [0.0, 1.5e-3, 6e-3, 12e-3] {
+        let design = cell(offset);
+        let cut = calc::cutoff(&design, s).unwrap();
+        let q = cut.critical_flux;
+        for (p, got) in calc::sensitivities(&cut) {
+            let h = 1e-5;
+            let at = |f: f64| {
+                calc::cutoff(&design.with(p, design.get(p) * f), s)
+                    .unwrap()
+                    .critical_flux
+            };
+            let fd = (at(1.0 + h) / at(1.0 / (1.0 + h))).ln() / (2.0 * (1.0 + h).ln());
+            eprintln!("offset {offset}: {p:?} {got:.6} against {fd:.6}");
+            assert!(
+                (got - fd).abs() < 1e-5,
+                "offset {offset}, {p:?}: {got} against {fd}"
+            );
+        }
+        if offset > 0.0 {
+            let centred = calc::cutoff(&cell(0.0), s).unwrap();
+            assert!(cut.offset_log_slope != 0.0);
+            assert!((cut.log_slope - centred.log_slope).abs() > 1e-4, "{offset}");
+        }
+        assert!(q > 0.0);
+    }
+}

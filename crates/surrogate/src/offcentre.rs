@@ -323,6 +323,47 @@ impl OffCentreSurrogate {
     }
 }
 
+impl OffCentreSurrogate {
+    /// `(dln rho/dln A, dln rho/dln eps)` of the ratio `rho` at `(aspect, offset)`, by
+    /// central differences of the interpolant (relative step 1e-4, one-sided at the
+    /// table's ends; `(0, 0)` at the centre, where the ratio is flat).
+    pub fn log_slopes(&self, aspect: f64, offset: f64) -> Result<(f64, f64), OffCentreError> {
+        let eps = offset.abs();
+        let at = |a: f64, e: f64| self.ratio(a, e).map(|r| r.ratio.ln());
+        let centre = at(aspect, eps)?;
+        if eps == 0.0 {
+            return Ok((0.0, 0.0));
+        }
+        let (a_min, a_max, eps_max) = self.range();
+        let h: f64 = 1e-4;
+        let slope = |lo: f64, hi: f64, f: &dyn Fn(f64) -> Result<f64, OffCentreError>| {
+            // `lo`, `hi`: the log steps down and up that stay in the table.
+            let (down, up) = (f(-lo)?, f(hi)?);
+            Ok::<f64, OffCentreError>((up - down) / (lo + hi))
+        };
+        let room = |x: f64, max: f64| if x * h.exp() <= max { h } else { 0.0 };
+        let along_a = slope(
+            if aspect * (-h).exp() >= a_min { h } else { 0.0 },
+            room(aspect, a_max),
+            &|d| {
+                if d == 0.0 {
+                    Ok(centre)
+                } else {
+                    at(aspect * d.exp(), eps)
+                }
+            },
+        )?;
+        let along_eps = slope(h, room(eps, eps_max), &|d| {
+            if d == 0.0 {
+                Ok(centre)
+            } else {
+                at(aspect, eps * d.exp())
+            }
+        })?;
+        Ok((along_a, along_eps))
+    }
+}
+
 /// The surrogate of the embedded table.
 pub fn embedded() -> Result<&'static OffCentreSurrogate, OffCentreError> {
     static CELL: OnceLock<Result<OffCentreSurrogate, TableError>> = OnceLock::new();
