@@ -821,6 +821,13 @@ fn an_inlet_offset_draws_the_rim_bulge_by_angle() {
         17
     );
     assert!(!csv.contains("\nprofile,"));
+    // F9's figure of it is the rim bulge by angle.
+    let figures = app.chart_figures();
+    let (_, profile) = figures.iter().find(|(n, _)| *n == "profile").unwrap();
+    let softfuse_plot::Panel::Chart(c) = &profile.panels[0] else {
+        panic!("not a chart")
+    };
+    assert!(c.title.starts_with("rim bulge at Q/Q_c"), "{}", c.title);
     clear_field(&mut app);
     wait(&mut app);
     assert!(text(&app).contains("-w/b vs r/R_o"));

@@ -414,6 +414,10 @@ fn profile_figure(ev: &Evaluation, mesh: &str, sys: UnitSystem) -> Result<Figure
         )));
     }
     let spec = softfuse_solver::MeshSpec::parse(mesh.trim())?;
+    if ev.design.inlet_offset > 0.0 {
+        let r = softfuse_design::profile::design_rim_bulge(ev, spec)?;
+        return Ok(figures::rim_bulge(&r, &ev.design, o.flux_ratio, sys));
+    }
     let p = softfuse_design::profile::design_profile(ev, spec)?;
     Ok(figures::profile(&p, &ev.design, o.flux_ratio, sys))
 }
@@ -513,7 +517,11 @@ pub(crate) fn report(args: ReportArgs) -> Result<(), Failure> {
     let mut figs: Vec<(&str, String, Result<Figure, Failure>)> = vec![
         (
             "profile.svg",
-            "Steady deflection at the operating flux (full solver)".into(),
+            if ev.design.inlet_offset > 0.0 {
+                "Rim bulge by angle at the operating flux (off-centre solver)".into()
+            } else {
+                "Steady deflection at the operating flux (full solver)".into()
+            },
             profile_figure(&ev, &args.mesh, sys),
         ),
         (

@@ -79,6 +79,19 @@ fn every_plot_kind_is_valid_labelled_and_deterministic() {
             "minimum gap",
         ],
     );
+    // With an inlet offset the profile is the off-centre cell's rim bulge by angle.
+    plot(
+        "profile",
+        &["--flux", "24mL/min", "--mesh", "coarse", "--inlet-offset", "6mm"],
+        &[
+            "rim bulge at Q/Q_c",
+            "e/R_o = 0.200",
+            "angle from the inlet",
+            "roof",
+            "rigid gap (Poisson kernel)",
+            "rim flux per radian",
+        ],
+    );
     plot(
         "branch",
         &["--flux", "24mL/min", "--aspects", "4,15"],

@@ -6,7 +6,7 @@
 
 use crate::{Axis, Chart, Figure, HeatMap, Legend, Mark, Panel, Series, Style};
 use softfuse_design::calc::{Cutoff, Design};
-use softfuse_design::profile::Profile;
+use softfuse_design::profile::{Profile, RimBulge};
 use softfuse_design::sampling::Sampled;
 use softfuse_design::sweep::{Sweep, SweepInput, output, output_kind};
 use softfuse_design::tolerance::ToleranceBand;
@@ -78,6 +78,76 @@ pub fn profile(p: &Profile, design: &Design, flux_ratio: f64, system: UnitSystem
     rim.marks.push(mark(1));
     Figure {
         panels: vec![Panel::Chart(whole), Panel::Chart(rim)],
+        weights: vec![3, 2],
+        width: 1100,
+        height: 520,
+    }
+}
+
+/// The off-centre cell at the operating flux: the rim bulge `-min_r w/b` against the
+/// angle from the inlet's side (the roof and the largest bulge marked), beside the rim
+/// flux over its mean with the rigid gap's (the Poisson kernel) for comparison.
+pub fn rim_bulge(r: &RimBulge, design: &Design, flux_ratio: f64, system: UnitSystem) -> Figure {
+    let bulge: Vec<(f64, f64)> = r
+        .angle_deg
+        .iter()
+        .copied()
+        .zip(r.bulge.iter().copied())
+        .collect();
+    let gap = units::format(Kind::Length, r.min_gap * design.gap, system);
+    let angle = || Axis::linear("angle from the inlet's side [deg]").with_range(0.0, 180.0);
+    let mut left = Chart::new(
+        format!(
+            "rim bulge at Q/Q_c = {flux_ratio:.3} (A = {}, e/R_o = {}, {} mesh)",
+            units::significant(r.aspect_ratio, 4),
+            units::significant(r.inlet_offset, 3),
+            r.mesh
+        ),
+        angle(),
+        Axis::linear("bulge -min w/b along the ray"),
+    );
+    left.legend = Legend::UpperRight;
+    left.series
+        .push(Series::new("bulge (full solver)", bulge, Style::Line));
+    left.marks.push(Mark::Horizontal {
+        y: 1.0,
+        label: "roof (gap closed)".into(),
+        colour: 3,
+    });
+    left.marks.push(Mark::Point {
+        x: r.bulge_angle_deg,
+        y: r.bulge_height,
+        label: format!("largest {:.3} b (minimum gap {gap})", r.bulge_height),
+        colour: 1,
+    });
+    let eps = r.inlet_offset;
+    let flux: Vec<(f64, f64)> = r
+        .angle_deg
+        .iter()
+        .copied()
+        .zip(r.rim_flux_by_angle.iter().copied())
+        .collect();
+    let kernel: Vec<(f64, f64)> = (0..=90)
+        .map(|k| {
+            let t = 2.0 * k as f64;
+            let c = t.to_radians().cos();
+            (t, (1.0 - eps * eps) / (1.0 - 2.0 * eps * c + eps * eps))
+        })
+        .collect();
+    let mut right = Chart::new(
+        "rim flux per radian over its mean",
+        angle(),
+        Axis::linear("q/mean"),
+    );
+    right.legend = Legend::UpperRight;
+    right
+        .series
+        .push(Series::new("deformed (full solver)", flux, Style::Line));
+    right
+        .series
+        .push(Series::new("rigid gap (Poisson kernel)", kernel, Style::Dashed).colour(2));
+    Figure {
+        panels: vec![Panel::Chart(left), Panel::Chart(right)],
         weights: vec![3, 2],
         width: 1100,
         height: 520,

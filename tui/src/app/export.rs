@@ -88,8 +88,8 @@ impl App {
         });
     }
 
-    /// The charts the design has data for, as figures named by chart: the profile (when
-    /// solved), the branch, the Q_c sweep of the focused (or solved) parameter and the
+    /// The charts the design has data for, as figures named by chart: the profile or the
+    /// off-centre rim bulge (when solved), the branch, the Q_c sweep of the focused (or solved) parameter and the
     /// time-current curve with the F6 runs.
     pub fn chart_figures(&self) -> Vec<(&'static str, softfuse_plot::Figure)> {
         use softfuse_plot::figures;
@@ -102,6 +102,12 @@ impl App {
             out.push((
                 "profile",
                 figures::profile(p, &ev.design, o.flux_ratio, sys),
+            ));
+        }
+        if let (ProfileState::RimReady(r), Some(o)) = (&self.profile, &ev.operating) {
+            out.push((
+                "profile",
+                figures::rim_bulge(r, &ev.design, o.flux_ratio, sys),
             ));
         }
         if let Some(series) = &self.series {
