@@ -82,7 +82,14 @@ fn every_plot_kind_is_valid_labelled_and_deterministic() {
     // With an inlet offset the profile is the off-centre cell's rim bulge by angle.
     plot(
         "profile",
-        &["--flux", "24mL/min", "--mesh", "coarse", "--inlet-offset", "6mm"],
+        &[
+            "--flux",
+            "24mL/min",
+            "--mesh",
+            "coarse",
+            "--inlet-offset",
+            "6mm",
+        ],
         &[
             "rim bulge at Q/Q_c",
             "e/R_o = 0.200",

@@ -55,6 +55,18 @@ def test_profile_equals_the_cli():
                                  "--mesh", "coarse"))
 
 
+def test_profile_with_an_inlet_offset_is_the_rim_bulge():
+    r = softfuse.profile(preset="pnas-small", flux="20mL/min", inlet_offset=3e-3, mesh="coarse")
+    assert isinstance(r, softfuse.RimBulge)
+    assert_same(r.to_dict(), cli("profile", "--preset", "pnas-small", "--flux", "20mL/min",
+                                 "--inlet-offset", "3mm", "--mesh", "coarse"))
+    b = r.rim_bulge
+    assert b.inlet_offset == 0.1 and len(b.angle_deg) == b.rays == 17
+    # The inlet's side bulges most; the minimum gap is one less the largest bulge.
+    assert b.bulge_angle_deg == 0.0 and b.bulge[0] > b.bulge[-1]
+    assert abs(b.min_gap - (1.0 - b.bulge_height)) < 1e-15
+
+
 def test_simulate_in_design_units_equals_the_cli():
     r = softfuse.simulate(preset="pnas-small", flux_ratio=2.0, mesh="coarse")
     assert_same(r.to_dict(), cli("simulate", "--preset", "pnas-small", "--flux-ratio", "2.0",

@@ -40,6 +40,7 @@ from ._records import (
     FoldResult,
     Profile,
     Record,
+    RimBulge,
     Table,
     TimeFluxCurve,
     TimeRun,
@@ -71,6 +72,7 @@ __all__ = [
     "FoldResult",
     "BranchResult",
     "Profile",
+    "RimBulge",
     "TimeRun",
     "TimeFluxCurve",
 ]
@@ -448,11 +450,14 @@ def profile(
     flux: Value | None = None,
     bulk_modulus: Value | None = None,
     poisson: Value | None = None,
+    inlet_offset: Value | None = None,
     mesh: str = "default",
-) -> Profile:
+) -> Profile | RimBulge:
     """The steady deflection profile of a design at its operating flux ``flux`` from the
-    full solver (``softfuse profile``)."""
-    return Profile(_call(["profile"], _options(locals())))
+    full solver (``softfuse profile``); with ``inlet_offset`` (a length; a bare number is
+    metres) the off-centre cell's rim bulge by angle (a ``RimBulge``)."""
+    out = _call(["profile"], _options(locals()))
+    return RimBulge(out) if "rim_bulge" in out else Profile(out)
 
 
 def simulate(

@@ -105,6 +105,12 @@ class Profile(Record):
     gap_m: float
     flux_ratio: float
 
+class RimBulge(Record):
+    """profile with an inlet offset: the rim bulge and rim flux by angle."""
+    rim_bulge: Record
+    gap_m: float
+    flux_ratio: float
+
 class TimeRun(Record):
     """simulate: the run's outcome and `run.samples` (SI) or, scaled, `samples` (t*)."""
 
@@ -325,9 +331,11 @@ def profile(
     flux: Value | None = None,
     bulk_modulus: Value | None = None,
     poisson: Value | None = None,
+    inlet_offset: Value | None = None,
     mesh: str = "default",
-) -> Profile:
-    """The steady deflection profile at the operating flux."""
+) -> Profile | RimBulge:
+    """The steady deflection profile at the operating flux (with `inlet_offset`, the
+    off-centre rim bulge by angle)."""
 
 def simulate(
     *,

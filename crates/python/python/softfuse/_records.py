@@ -189,6 +189,11 @@ class Profile(Record):
     """``profile``: the steady deflection profile (``softfuse profile --json``)."""
 
 
+class RimBulge(Record):
+    """``profile`` with an inlet offset: the off-centre cell's rim bulge and rim flux by
+    angle from the inlet's side (``softfuse profile --inlet-offset ... --json``)."""
+
+
 class _Arrays:
     """Named numpy arrays of one shape (the results of a vectorised call)."""
 
