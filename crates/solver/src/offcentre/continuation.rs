@@ -50,12 +50,29 @@ impl OffCentreProblem {
     /// [`NEWTON_FORCING`] of the residual.
     pub(super) fn correct(
         &self,
+        w: Vec<f64>,
+        flux: f64,
+        node: (usize, usize),
+        tau: f64,
+        chord: Option<Arc<PartialPivLu<f64>>>,
+    ) -> Result<Point, SolverError> {
+        self.correct_to(w, flux, node, tau, chord, Precision::Tight)
+    }
+
+    /// [`correct`](Self::correct) to `precision`.
+    fn correct_to(
+        &self,
         mut w: Vec<f64>,
         mut flux: f64,
         node: (usize, usize),
         tau: f64,
         mut chord: Option<Arc<PartialPivLu<f64>>>,
+        precision: Precision,
     ) -> Result<Point, SolverError> {
+        let (newton_tolerance, tangent_tolerance) = match precision {
+            Precision::Tight => (self.settings.newton_tolerance, TANGENT_TOLERANCE),
+            Precision::Trace => (TRACE_NEWTON_TOLERANCE, TRACE_TANGENT_TOLERANCE),
+        };
         let size = w.len();
         let mut previous = f64::INFINITY;
         for it in 0..self.settings.max_newton_iterations {
@@ -70,10 +87,10 @@ impl OffCentreProblem {
             rhs.push(self.deflection_at(&w, node) + tau);
             let residual = rhs.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
             let scale = w.iter().fold(1.0_f64, |a, v| a.max(v.abs()));
-            if residual < self.settings.newton_tolerance * scale {
+            if residual < newton_tolerance * scale {
                 let mut e = vec![0.0; size + 1];
                 e[size] = 1.0;
-                let tangent = self.solve_bordered(&at, node, &mut chord, &e, TANGENT_TOLERANCE);
+                let tangent = self.solve_bordered(&at, node, &mut chord, &e, tangent_tolerance);
                 let lu = match chord {
                     Some(lu) => lu,
                     None => Arc::new(self.bordered(&at, node)),
@@ -248,7 +265,15 @@ impl OffCentreProblem {
                 .map(|(w, t)| w + step * t)
                 .collect();
             let chord = (node == current.node).then(|| current.lu.clone());
-            match self.correct(guess, current.flux + step * tf, node, next_tau, chord) {
+            let corrected = self.correct_to(
+                guess,
+                current.flux + step * tf,
+                node,
+                next_tau,
+                chord,
+                Precision::Trace,
+            );
+            match corrected {
                 Ok(next) => {
                     if next.tangent_f < 0.0 && current.tangent_f > 0.0 {
                         let fold = self.locate(&current, &next, node)?;

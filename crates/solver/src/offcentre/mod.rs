@@ -50,6 +50,21 @@ const MAX_KRYLOV_ITERATIONS: usize = 40;
 const NEWTON_FORCING: f64 = 1e-4;
 /// Relative tolerance of a tangent's linear solve (its `dF/dtau` locates the fold).
 const TANGENT_TOLERANCE: f64 = 1e-10;
+/// Newton's tolerance on the points the trace steps through (the fold, the states at a
+/// flux and the first point are corrected to the settings' tolerance).
+const TRACE_NEWTON_TOLERANCE: f64 = 1e-8;
+/// A traced point's tangent tolerance (it predicts the next point and brackets the fold
+/// by its sign; the bracket's ends are corrected again, tightly, by the fold search).
+const TRACE_TANGENT_TOLERANCE: f64 = 1e-6;
+
+/// How tightly a point of the branch is corrected.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Precision {
+    /// To the settings' Newton tolerance and [`TANGENT_TOLERANCE`].
+    Tight,
+    /// To [`TRACE_NEWTON_TOLERANCE`] and [`TRACE_TANGENT_TOLERANCE`].
+    Trace,
+}
 
 /// Accepted inlet offsets `eps = e/R_o` (the solver's; the designer's range is narrower).
 pub const OFFSET_RANGE: (f64, f64) = (-0.9, 0.9);
