@@ -33,18 +33,14 @@ pub fn steady_profile(aspect: f64, rim_flux: f64, mesh: MeshSpec) -> Result<Prof
 /// `--flux`), with its slab's compressibility, on `mesh`. A design with an inlet offset
 /// has no axisymmetric profile: its picture is [`design_rim_bulge`].
 pub fn design_profile(ev: &crate::Evaluation, mesh: MeshSpec) -> Result<Profile, DesignError> {
-    let o = ev
-        .operating
-        .as_ref()
-        .ok_or(DesignError::Missing { field: "flux" })?;
+    let rim_flux = operating_rim_flux(ev)?;
     if ev.design.inlet_offset > 0.0 {
         return Err(DesignError::Conflict {
             field: "inlet-offset",
             reason: "the deflection profile is the centred cell's (the off-centre cell's is the rim bulge by angle, `softfuse profile` prints it); clear the inlet offset".into(),
         });
     }
-    ProfileProblem::new(ev.cutoff.aspect_ratio, ev.cutoff.compressibility, mesh)?
-        .profile(o.rim_flux)
+    ProfileProblem::new(ev.cutoff.aspect_ratio, ev.cutoff.compressibility, mesh)?.profile(rim_flux)
 }
 
 /// The off-centre cell's steady state at an operating flux: the rim bulge against the
@@ -71,6 +67,26 @@ pub struct RimBulge {
     /// Cosine modes of the deflection and rays of the fluid.
     pub modes: usize,
     pub rays: usize,
+}
+
+impl RimBulge {
+    /// `(angle in degrees, bulge/b)` on each ray.
+    pub fn bulge_by_angle(&self) -> Vec<(f64, f64)> {
+        self.angle_deg
+            .iter()
+            .copied()
+            .zip(self.bulge.iter().copied())
+            .collect()
+    }
+
+    /// `(angle in degrees, rim flux over its mean)` on each ray.
+    pub fn flux_by_angle(&self) -> Vec<(f64, f64)> {
+        self.angle_deg
+            .iter()
+            .copied()
+            .zip(self.rim_flux_by_angle.iter().copied())
+            .collect()
+    }
 }
 
 /// A factorised off-centre slab for repeated rim bulges (front ends keep one while only
@@ -145,20 +161,19 @@ impl RimBulgeProblem {
 }
 
 /// The rim bulge of an evaluated design with an inlet offset at its operating flux, on
-/// `mesh` (the off-centre solver is incompressible: a compressible slab is refused).
+/// `mesh`.
 pub fn design_rim_bulge(ev: &crate::Evaluation, mesh: MeshSpec) -> Result<RimBulge, DesignError> {
-    let o = ev
-        .operating
-        .as_ref()
-        .ok_or(DesignError::Missing { field: "flux" })?;
-    if ev.cutoff.compressibility > 0.0 {
-        return Err(DesignError::Conflict {
-            field: "inlet-offset",
-            reason: "the off-centre solver's slab is incompressible; use an incompressible slab (nu = 0.5) or clear the inlet offset".into(),
-        });
-    }
+    // (An evaluation with an offset is of an incompressible slab: `offset::factor`.)
     RimBulgeProblem::new(ev.cutoff.aspect_ratio, ev.design.offset_ratio(), mesh)?
-        .rim_bulge(o.rim_flux)
+        .rim_bulge(operating_rim_flux(ev)?)
+}
+
+/// `Q/Q_c*` of the evaluation's operating flux (`--flux`), which a steady picture needs.
+fn operating_rim_flux(ev: &crate::Evaluation) -> Result<f64, DesignError> {
+    ev.operating
+        .as_ref()
+        .map(|o| o.rim_flux)
+        .ok_or(DesignError::Missing { field: "flux" })
 }
 
 /// A factorised slab for repeated profiles at one aspect ratio (front ends keep one and

@@ -88,12 +88,7 @@ pub fn profile(p: &Profile, design: &Design, flux_ratio: f64, system: UnitSystem
 /// angle from the inlet's side (the roof and the largest bulge marked), beside the rim
 /// flux over its mean with the rigid gap's (the Poisson kernel) for comparison.
 pub fn rim_bulge(r: &RimBulge, design: &Design, flux_ratio: f64, system: UnitSystem) -> Figure {
-    let bulge: Vec<(f64, f64)> = r
-        .angle_deg
-        .iter()
-        .copied()
-        .zip(r.bulge.iter().copied())
-        .collect();
+    let bulge = r.bulge_by_angle();
     let gap = units::format(Kind::Length, r.min_gap * design.gap, system);
     let angle = || Axis::linear("angle from the inlet's side [deg]").with_range(0.0, 180.0);
     let mut left = Chart::new(
@@ -121,12 +116,7 @@ pub fn rim_bulge(r: &RimBulge, design: &Design, flux_ratio: f64, system: UnitSys
         colour: 1,
     });
     let eps = r.inlet_offset;
-    let flux: Vec<(f64, f64)> = r
-        .angle_deg
-        .iter()
-        .copied()
-        .zip(r.rim_flux_by_angle.iter().copied())
-        .collect();
+    let flux = r.flux_by_angle();
     let kernel: Vec<(f64, f64)> = (0..=90)
         .map(|k| {
             let t = 2.0 * k as f64;

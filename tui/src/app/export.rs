@@ -35,10 +35,10 @@ impl App {
             }
         }
         if let ProfileState::RimReady(r) = &self.profile {
-            for (t, b) in r.angle_deg.iter().zip(&r.bulge) {
+            for (t, b) in r.bulge_by_angle() {
                 let _ = writeln!(s, "rim_bulge,{t},{b},deg,beta/b");
             }
-            for (t, q) in r.angle_deg.iter().zip(&r.rim_flux_by_angle) {
+            for (t, q) in r.flux_by_angle() {
                 let _ = writeln!(s, "rim_flux,{t},{q},deg,q/mean");
             }
         }

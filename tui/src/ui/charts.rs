@@ -338,12 +338,7 @@ const TIME_FLUX_TITLE: &str = " time to choke vs Q/Q_c ";
 /// The off-centre cell at the operating flux: the rim bulge against the angle from the
 /// inlet's side (0°) with the roof (contact at 1 b), and the rim flux over its mean.
 fn draw_rim_bulge(frame: &mut Frame, r: &RimBulge, area: Rect) {
-    let bulge: Vec<(f64, f64)> = r
-        .angle_deg
-        .iter()
-        .copied()
-        .zip(r.bulge.iter().copied())
-        .collect();
+    let bulge = r.bulge_by_angle();
     let roof = [(0.0, 1.0), (180.0, 1.0)];
     let (_, mut yb) = bounds(&bulge);
     yb[0] = 0.0;
@@ -362,12 +357,7 @@ fn draw_rim_bulge(frame: &mut Frame, r: &RimBulge, area: Rect) {
     let [left, right] =
         Layout::horizontal([Constraint::Percentage(60), Constraint::Percentage(40)]).areas(area);
     frame.render_widget(chart, left);
-    let flux: Vec<(f64, f64)> = r
-        .angle_deg
-        .iter()
-        .copied()
-        .zip(r.rim_flux_by_angle.iter().copied())
-        .collect();
+    let flux = r.flux_by_angle();
     let mean = [(0.0, 1.0), (180.0, 1.0)];
     let (_, yf) = bounds(&flux);
     let yf = [yf[0].min(0.95), yf[1].max(1.05)];
