@@ -808,6 +808,8 @@ fn an_inlet_offset_draws_the_rim_bulge_by_angle() {
     wait(&mut app);
     let t = text(&app);
     assert!(t.contains("rim bulge/b: max 0.35"), "{t}");
+    // The results line gives the solved minimum gap, not the centred cell's.
+    assert!(t.contains("(off-centre solve, coarse mesh)"), "{t}");
     assert!(t.contains("rim flux/mean"), "{t}");
     let softfuse_tui::app::ProfileState::RimReady(r) = &app.profile else {
         panic!("{:?}", app.profile)

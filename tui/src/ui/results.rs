@@ -77,7 +77,24 @@ pub(super) fn draw_results(frame: &mut Frame, app: &App, area: Rect) {
                 fmt(Kind::Flux, ev.cutoff.flux_scale)
             )));
             if let Some(o) = &ev.operating {
+                // An off-centre design's gap is the background solve's once it is in (the
+                // surrogate's is the centred cell's).
+                let solved = match &app.profile {
+                    ProfileState::RimReady(r) => Some(r),
+                    _ => None,
+                };
                 let state = match (o.min_gap, &o.choke_time) {
+                    (Some(_), _) if solved.is_some() => solved.map_or(String::new(), |r| {
+                        format!(
+                            "min gap {} at {:.0}° (off-centre solve, {} mesh)",
+                            fmt(Kind::Length, r.min_gap * ev.design.gap),
+                            r.bulge_angle_deg,
+                            r.mesh
+                        )
+                    }),
+                    (Some(g), _) if ev.design.inlet_offset > 0.0 => {
+                        format!("min gap {} (the centred cell's)", fmt(Kind::Length, g))
+                    }
                     (Some(g), _) => format!("min gap {}", fmt(Kind::Length, g)),
                     (None, Some(t)) => format!(
                         "CHOKES in {} ± {} (surrogate)",
