@@ -123,14 +123,7 @@ impl RimBulgeProblem {
     /// chokes.
     pub fn rim_bulge(&self, rim_flux: f64) -> Result<RimBulge, DesignError> {
         let a = self.problem.aspect_ratio();
-        if !(rim_flux.is_finite() && rim_flux >= 0.0) {
-            return Err(SolverError::InvalidParameter {
-                name: "flux",
-                value: rim_flux,
-                accepted: "Q/Q_c* >= 0".into(),
-            }
-            .into());
-        }
+        check_rim_flux(rim_flux)?;
         let s = match self.problem.state_at_flux(rim_flux * a) {
             Err(SolverError::AboveFold { c_crit, .. }) => {
                 return Err(DesignError::Conflict {
@@ -211,16 +204,22 @@ impl ProfileProblem {
     }
 }
 
+/// `rim_flux = Q/Q_c*` is a flux a steady state can be solved at (finite, not negative).
+fn check_rim_flux(rim_flux: f64) -> Result<(), DesignError> {
+    if rim_flux.is_finite() && rim_flux >= 0.0 {
+        return Ok(());
+    }
+    Err(SolverError::InvalidParameter {
+        name: "flux",
+        value: rim_flux,
+        accepted: "Q/Q_c* >= 0".into(),
+    }
+    .into())
+}
+
 /// [`steady_profile`] on an already factorised problem.
 fn profile_on(problem: &SteadyProblem, aspect: f64, rim_flux: f64) -> Result<Profile, DesignError> {
-    if !(rim_flux.is_finite() && rim_flux >= 0.0) {
-        return Err(SolverError::InvalidParameter {
-            name: "flux",
-            value: rim_flux,
-            accepted: "Q/Q_c* >= 0".into(),
-        }
-        .into());
-    }
+    check_rim_flux(rim_flux)?;
     let target = rim_flux * aspect;
     let n = problem.nodes().len();
     let mut guess = vec![0.0; n];
