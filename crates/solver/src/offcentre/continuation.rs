@@ -302,63 +302,84 @@ impl OffCentreProblem {
     }
 
     /// The fold between `a` (`dF/dtau > 0`) and `b` (`< 0`), at `a`'s parameter node
-    /// `node`, by the Illinois iteration on `dF/dtau = 0`.
+    /// `node`, by the Illinois iteration on `dF/dtau = 0` (the last iterate if it has not
+    /// converged in [`ILLINOIS_ITERATIONS`]).
     fn locate(&self, a: &Point, b: &Point, node: (usize, usize)) -> Result<Point, SolverError> {
         let slope_at = |p: &Point| p.tangent_f / (-self.deflection_at(&p.tangent_w, node));
-        let mut lo = (
-            -self.deflection_at(&a.w, node),
-            slope_at(a),
-            a.w.clone(),
-            a.flux,
-            a.lu.clone(),
+        let (lo, hi) = (
+            self.end(a, node, slope_at(a)),
+            self.end(b, node, slope_at(b)),
         );
-        let mut hi = (
-            -self.deflection_at(&b.w, node),
-            slope_at(b),
-            b.w.clone(),
-            b.flux,
-            b.lu.clone(),
-        );
+        // Done when the bracket is narrow or the slope is at rounding relative to the
+        // flux (`F` then moves by `s^2` over the curvature, far below 1e-12 of it).
+        let done = |p: &Point, s: f64, tau: f64, width: f64| {
+            width < self.settings.fold_tolerance * tau.abs().max(1e-3)
+                || s.abs() < 1e-12 * p.flux.abs().max(1.0)
+        };
+        Ok(self.illinois(lo, hi, node, slope_at, done)?.0)
+    }
+
+    /// The bracket end at `p` on the deflection at `node`, with `value` there.
+    pub(super) fn end(&self, p: &Point, node: (usize, usize), value: f64) -> End {
+        End {
+            tau: -self.deflection_at(&p.w, node),
+            value,
+            flux: p.flux,
+            w: p.w.clone(),
+            lu: Some(p.lu.clone()),
+        }
+    }
+
+    /// The Illinois iteration on `value(point) = 0` in the deflection at `node`, between
+    /// `lo` and `hi` (values of opposite signs): each trial corrected from the nearer end,
+    /// until `done(point, value, tau, bracket width)` accepts one or
+    /// [`ILLINOIS_ITERATIONS`] have run. The last point, and whether it was accepted.
+    pub(super) fn illinois(
+        &self,
+        mut lo: End,
+        mut hi: End,
+        node: (usize, usize),
+        value: impl Fn(&Point) -> f64,
+        done: impl Fn(&Point, f64, f64, f64) -> bool,
+    ) -> Result<(Point, bool), SolverError> {
         let mut side = 0i8;
-        let mut best: Option<Point> = None;
-        for _ in 0..60 {
-            let tau = (lo.0 * hi.1 - hi.0 * lo.1) / (hi.1 - lo.1);
-            let start = if (tau - lo.0).abs() < (hi.0 - tau).abs() {
+        let mut last = None;
+        for _ in 0..ILLINOIS_ITERATIONS {
+            let tau = (lo.tau * hi.value - hi.tau * lo.value) / (hi.value - lo.value);
+            let start = if (tau - lo.tau).abs() < (hi.tau - tau).abs() {
                 &lo
             } else {
                 &hi
             };
-            let p = self.correct(start.2.clone(), start.3, node, tau, Some(start.4.clone()))?;
-            let s = slope_at(&p);
-            let width = (hi.0 - lo.0).abs();
-            let entry = (tau, s, p.w.clone(), p.flux, p.lu.clone());
-            if s > 0.0 {
+            let p = self.correct(start.w.clone(), start.flux, node, tau, start.lu.clone())?;
+            let v = value(&p);
+            if done(&p, v, tau, (hi.tau - lo.tau).abs()) {
+                return Ok((p, true));
+            }
+            // The new point replaces the end of its sign; an end kept twice running has
+            // its value halved (Illinois).
+            let entry = self.end(&p, node, v);
+            if (v < 0.0) == (lo.value < 0.0) {
                 lo = entry;
-                if side == 1 {
-                    hi.1 *= 0.5;
-                }
-                side = 1;
-            } else {
-                hi = entry;
                 if side == -1 {
-                    lo.1 *= 0.5;
+                    hi.value *= 0.5;
                 }
                 side = -1;
+            } else {
+                hi = entry;
+                if side == 1 {
+                    lo.value *= 0.5;
+                }
+                side = 1;
             }
-            // Done when the bracket is narrow or the slope is at rounding relative to the
-            // flux (`F` then moves by `s^2` over the curvature, far below 1e-12 of it).
-            let done = width < self.settings.fold_tolerance * tau.abs().max(1e-3)
-                || s.abs() < 1e-12 * p.flux.abs().max(1.0);
-            best = Some(p);
-            if done {
-                break;
-            }
+            last = Some(p);
         }
-        best.ok_or_else(|| SolverError::NewtonFailed {
-            context: "locating the off-centre fold".into(),
-            residual: f64::NAN,
-            iterations: 0,
-        })
+        last.map(|p| (p, false))
+            .ok_or_else(|| SolverError::NewtonFailed {
+                context: "the off-centre Illinois iteration ran no trial".into(),
+                residual: f64::NAN,
+                iterations: 0,
+            })
     }
 
     /// The bulge `-min_r w` on each ray, with the ray's angle.
@@ -388,13 +409,7 @@ impl OffCentreProblem {
 
     /// What is reported about a point of the branch.
     fn branch_point(&self, p: &Point) -> OffCentreBranchPoint {
-        let (bulge_angle, bulge_height) =
-            self.rim_bulge(&p.w)
-                .into_iter()
-                .fold(
-                    (0.0, f64::NEG_INFINITY),
-                    |a, b| if b.1 > a.1 { b } else { a },
-                );
+        let (bulge_angle, bulge_height) = largest(&self.rim_bulge(&p.w));
         OffCentreBranchPoint {
             flux: p.flux,
             rim_flux: p.flux / self.aspect_ratio,
@@ -410,11 +425,7 @@ impl OffCentreProblem {
         start: Instant,
     ) -> OffCentreFold {
         let rim_bulge = self.rim_bulge(&fold.w);
-        let (angle, beta) =
-            rim_bulge.iter().fold(
-                (0.0, f64::NEG_INFINITY),
-                |a, b| if b.1 > a.1 { *b } else { a },
-            );
+        let (angle, beta) = largest(&rim_bulge);
         let rim_flux = self.rim_flux_by_ray(&fold.w);
         let tally = self.tally.lock().map_or(Tally::default(), |t| *t);
         OffCentreFold {
@@ -442,4 +453,12 @@ impl OffCentreProblem {
             },
         }
     }
+}
+
+/// The `(angle, bulge)` of the ray where the bulge is largest (the first of equals).
+pub(super) fn largest(rim_bulge: &[(f64, f64)]) -> (f64, f64) {
+    rim_bulge.iter().fold(
+        (0.0, f64::NEG_INFINITY),
+        |a, b| if b.1 > a.1 { *b } else { a },
+    )
 }

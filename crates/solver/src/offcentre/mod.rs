@@ -66,6 +66,9 @@ enum Precision {
     Trace,
 }
 
+/// Most trials of an Illinois iteration (the fold's search, a state's flux).
+const ILLINOIS_ITERATIONS: usize = 60;
+
 /// Accepted inlet offsets `eps = e/R_o` (the solver's; the designer's range is narrower).
 pub const OFFSET_RANGE: (f64, f64) = (-0.9, 0.9);
 
@@ -237,6 +240,17 @@ enum Traced {
         above: Point,
         node: (usize, usize),
     },
+}
+
+/// An end of a bracket on the deflection `tau` at one node, for the Illinois iteration:
+/// the function's value there, and the point to start a corrector from (its chord, if
+/// any).
+struct End {
+    tau: f64,
+    value: f64,
+    flux: f64,
+    w: Vec<f64>,
+    lu: Option<Arc<PartialPivLu<f64>>>,
 }
 
 /// A converged point of the branch.

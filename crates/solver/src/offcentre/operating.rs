@@ -30,16 +30,6 @@ pub struct OffCentreState {
     pub rim_flux_by_angle: Vec<f64>,
 }
 
-/// An end of the bracket on the flux: the parameter, the flux less the target, the
-/// deflection and a chord to start the corrector with.
-struct End {
-    tau: f64,
-    residual: f64,
-    flux: f64,
-    w: Vec<f64>,
-    lu: Option<Arc<PartialPivLu<f64>>>,
-}
-
 impl OffCentreProblem {
     /// The steady state on the stable branch at FSI parameter `flux` (`F = Q/Q_c* A`),
     /// continued from rest. Above the fold the error is [`SolverError::AboveFold`].
@@ -58,20 +48,20 @@ impl OffCentreProblem {
         let first = self.first_point()?;
         let rest = End {
             tau: 0.0,
-            residual: -flux,
+            value: -flux,
             flux: 0.0,
             w: vec![0.0; size],
             lu: None,
         };
         let (lo, hi, node) = if first.flux >= flux {
             let node = first.node;
-            let hi = self.end(&first, node, flux);
+            let hi = self.end(&first, node, first.flux - flux);
             (rest, hi, node)
         } else {
             match self.trace_to(first, self.settings.initial_step, Some(flux))? {
                 Traced::Passed { below, above, node } => {
-                    let lo = self.end(&below, node, flux);
-                    let hi = self.end(&above, node, flux);
+                    let lo = self.end(&below, node, below.flux - flux);
+                    let hi = self.end(&above, node, above.flux - flux);
                     (lo, hi, node)
                 }
                 Traced::Fold(fold, _) => {
@@ -85,7 +75,7 @@ impl OffCentreProblem {
                     // The flux lies in the last step below the fold: bracket it between
                     // the fold and a point lower on the branch at the fold's node.
                     let node = fold.node;
-                    let hi = self.end(&fold, node, flux);
+                    let hi = self.end(&fold, node, fold.flux - flux);
                     let mut tau = hi.tau;
                     let lo = loop {
                         tau *= 0.5;
@@ -97,7 +87,7 @@ impl OffCentreProblem {
                             Some(fold.lu.clone()),
                         )?;
                         if p.flux < flux {
-                            break self.end(&p, node, flux);
+                            break self.end(&p, node, p.flux - flux);
                         }
                         if tau < 1e-6 {
                             break rest;
@@ -111,70 +101,34 @@ impl OffCentreProblem {
         Ok(self.state(&p.0, p.1))
     }
 
-    fn end(&self, p: &Point, node: (usize, usize), target: f64) -> End {
-        End {
-            tau: -self.deflection_at(&p.w, node),
-            residual: p.flux - target,
-            flux: p.flux,
-            w: p.w.clone(),
-            lu: Some(p.lu.clone()),
-        }
-    }
-
     /// The point with flux `target` between `lo` (below it) and `hi` (at or above), by
     /// the Illinois iteration on the deflection at `node`.
     fn settle(
         &self,
-        mut lo: End,
-        mut hi: End,
+        lo: End,
+        hi: End,
         node: (usize, usize),
         target: f64,
     ) -> Result<(Vec<f64>, f64), SolverError> {
-        if hi.residual.abs() <= FLUX_TOLERANCE * target {
+        if hi.value.abs() <= FLUX_TOLERANCE * target {
             return Ok((hi.w, hi.flux));
         }
-        let mut side = 0i8;
-        for _ in 0..60 {
-            let tau = (lo.tau * hi.residual - hi.tau * lo.residual) / (hi.residual - lo.residual);
-            let start = if (tau - lo.tau).abs() < (hi.tau - tau).abs() {
-                &lo
-            } else {
-                &hi
-            };
-            let p = self.correct(start.w.clone(), start.flux, node, tau, start.lu.clone())?;
-            let residual = p.flux - target;
-            if residual.abs() <= FLUX_TOLERANCE * target {
-                return Ok((p.w, p.flux));
-            }
-            let entry = self.end(&p, node, target);
-            if residual < 0.0 {
-                lo = entry;
-                if side == -1 {
-                    hi.residual *= 0.5;
-                }
-                side = -1;
-            } else {
-                hi = entry;
-                if side == 1 {
-                    lo.residual *= 0.5;
-                }
-                side = 1;
-            }
+        let residual = |p: &Point| p.flux - target;
+        let done = |_: &Point, r: f64, _: f64, _: f64| r.abs() <= FLUX_TOLERANCE * target;
+        match self.illinois(lo, hi, node, residual, done)? {
+            (p, true) => Ok((p.w, p.flux)),
+            (p, false) => Err(SolverError::NewtonFailed {
+                context: format!("settling the off-centre state at F = {target:.6}"),
+                residual: (p.flux - target).abs(),
+                iterations: ILLINOIS_ITERATIONS,
+            }),
         }
-        Err(SolverError::NewtonFailed {
-            context: format!("settling the off-centre state at F = {target:.6}"),
-            residual: lo.residual.abs().min(hi.residual.abs()),
-            iterations: 60,
-        })
     }
 
     /// What is reported about the state `w` at `flux`.
     fn state(&self, w: &[f64], flux: f64) -> OffCentreState {
         let rim_bulge = self.rim_bulge(w);
-        let (bulge_angle, bulge_height) = rim_bulge.iter().fold(
-            (0.0, f64::NEG_INFINITY),
-            |a, b| if b.1 > a.1 { *b } else { a },
-        );
+        let (bulge_angle, bulge_height) = continuation::largest(&rim_bulge);
         OffCentreState {
             aspect_ratio: self.aspect_ratio,
             inlet_offset: self.offset,
