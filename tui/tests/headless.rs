@@ -67,13 +67,8 @@ fn preset_qc(gap_factor: f64) -> f64 {
     let s = softfuse_design::surrogate::embedded();
     let p = softfuse_design::materials::preset("pnas-small").unwrap();
     let d = calc::Design {
-        radius: p.radius,
-        depth: p.depth,
         gap: p.gap * gap_factor,
-        modulus: p.modulus,
-        viscosity: p.viscosity,
-        slab: Default::default(),
-        inlet_offset: 0.0,
+        ..p.design()
     };
     calc::cutoff(&d, s).unwrap().critical_flux
 }

@@ -17,6 +17,22 @@ pub struct Preset {
     pub density: f64,
 }
 
+impl Preset {
+    /// The preset as a design: its five inputs, an incompressible slab and the inlet at
+    /// the centre.
+    pub fn design(&self) -> crate::calc::Design {
+        crate::calc::Design {
+            radius: self.radius,
+            depth: self.depth,
+            gap: self.gap,
+            modulus: self.modulus,
+            viscosity: self.viscosity,
+            slab: Default::default(),
+            inlet_offset: 0.0,
+        }
+    }
+}
+
 /// The paper's devices. `pnas-small` is fully specified in the paper (Fig. 4). For the
 /// glycerol cells the paper gives R_o = 60 mm and d = 7, 10, 15 mm but only ranges for
 /// the rest (0.25 <= b <= 2.5 mm, 770 <= G <= 1720 Pa, 0.33 <= mu <= 1.20 Pa.s): these

@@ -377,15 +377,7 @@ impl Query {
 
     /// Fills every unset field (and the density) from a preset.
     pub fn apply_preset(&mut self, preset: &'static Preset) {
-        let d = Design {
-            radius: preset.radius,
-            depth: preset.depth,
-            gap: preset.gap,
-            modulus: preset.modulus,
-            viscosity: preset.viscosity,
-            slab: Default::default(),
-            inlet_offset: 0.0,
-        };
+        let d = preset.design();
         for p in Param::ALL {
             if self.field(p).is_none() {
                 self.set(

@@ -12,15 +12,9 @@ use softfuse_design::{Design, DesignError, materials};
 use softfuse_surrogate::compressibility;
 
 fn water_cell(slab: SlabMaterial) -> Design {
-    let p = materials::preset("pnas-small").unwrap();
     Design {
-        radius: p.radius,
-        depth: p.depth,
-        gap: p.gap,
-        modulus: p.modulus,
-        viscosity: p.viscosity,
         slab,
-        inlet_offset: 0.0,
+        ..materials::preset("pnas-small").unwrap().design()
     }
 }
 

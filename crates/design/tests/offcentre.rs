@@ -6,21 +6,15 @@
 // A test or benchmark that unwraps fails on the spot, which is what it should do.
 #![allow(clippy::unwrap_used)]
 
-use softfuse_design::calc::{self, Param, SlabMaterial};
+use softfuse_design::calc::{self, Param};
 use softfuse_design::query::{self, InputText};
 use softfuse_design::{Design, DesignError, materials};
 
 /// The paper's small water device (A = 15) with its inlet `offset` from the centre.
 fn cell(offset: f64) -> Design {
-    let p = materials::preset("pnas-small").unwrap();
     Design {
-        radius: p.radius,
-        depth: p.depth,
-        gap: p.gap,
-        modulus: p.modulus,
-        viscosity: p.viscosity,
-        slab: SlabMaterial::Incompressible,
         inlet_offset: offset,
+        ..materials::preset("pnas-small").unwrap().design()
     }
 }
 
