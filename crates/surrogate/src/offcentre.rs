@@ -68,8 +68,9 @@ pub struct OffCentreSurrogate {
     log_aspects: Vec<f64>,
     /// Tabulated offsets (ascending, the first 0), the same at every A.
     offsets: Vec<f64>,
-    /// `ratio - 1` and its error bar, per A, per offset.
-    excess: Vec<Vec<f64>>,
+    /// Per A, the interpolant of `ratio - 1` in the offset; the error bars per A, per
+    /// offset.
+    columns: Vec<Column>,
     errors: Vec<Vec<f64>>,
     quality: OffCentreQuality,
     loo_aspect: Vec<(f64, f64, f64)>,
@@ -120,33 +121,50 @@ fn hermite(xs: &[f64], ys: &[f64], d: &[f64], x: f64) -> f64 {
         + d[k + 1] * h * (t3 - t2)
 }
 
-/// `ratio - 1` at `eps` from one A's column (offsets `xs`, the first 0): `(ratio - 1)(1 -
-/// eps^2)` interpolated in `eps^2`, so that it is even and starts as `eps^2`. The factor
-/// `1 - eps^2` is the rigid pressure's total over the disc relative to the centred cell's,
+/// One A's column as its interpolant in `eps`: `(ratio - 1)(1 - eps^2)` against `eps^2`
+/// with its monotone slopes, so that it is even and starts as `eps^2`. The factor `1 -
+/// eps^2` is the rigid pressure's total over the disc relative to the centred cell's,
 /// which sets the steep rise at small A; taking it out halves the leave-one-offset-out
-/// error there (measured: 9.9e-3 to 5e-3 at A = 1, eps = 0.4).
-fn along_offset(xs: &[f64], ys: &[f64], eps: f64) -> f64 {
-    let squares: Vec<f64> = xs.iter().map(|x| x * x).collect();
-    let scaled: Vec<f64> = ys
-        .iter()
-        .zip(&squares)
-        .map(|(y, s)| y * (1.0 - s))
-        .collect();
-    hermite(&squares, &scaled, &slopes(&squares, &scaled), eps * eps) / (1.0 - eps * eps)
+/// error there (measured: 9.9e-3 to 5e-3 at A = 1, eps = 0.4). Built once per column (the
+/// slopes do not depend on the offset asked for).
+#[derive(Debug, Clone)]
+struct Column {
+    squares: Vec<f64>,
+    scaled: Vec<f64>,
+    slopes: Vec<f64>,
 }
 
-/// `ratio - 1` at `(ln A, eps)` from the columns `excess` at `log_aspects`.
-fn interpolate(
+impl Column {
+    /// The column of `ratio - 1` values `ys` at offsets `xs` (the first 0).
+    fn new(xs: &[f64], ys: &[f64]) -> Self {
+        let squares: Vec<f64> = xs.iter().map(|x| x * x).collect();
+        let scaled: Vec<f64> = ys
+            .iter()
+            .zip(&squares)
+            .map(|(y, s)| y * (1.0 - s))
+            .collect();
+        let slopes = slopes(&squares, &scaled);
+        Self {
+            squares,
+            scaled,
+            slopes,
+        }
+    }
+
+    /// `ratio - 1` at `eps`.
+    fn at(&self, eps: f64) -> f64 {
+        hermite(&self.squares, &self.scaled, &self.slopes, eps * eps) / (1.0 - eps * eps)
+    }
+}
+
+/// `ratio - 1` at `(ln A, eps)` from the `columns` at `log_aspects`.
+fn interpolate<'a>(
     log_aspects: &[f64],
-    offsets: &[f64],
-    excess: &[Vec<f64>],
+    columns: impl Iterator<Item = &'a Column>,
     la: f64,
     eps: f64,
 ) -> f64 {
-    let at: Vec<f64> = excess
-        .iter()
-        .map(|col| along_offset(offsets, col, eps))
-        .collect();
+    let at: Vec<f64> = columns.map(|col| col.at(eps)).collect();
     hermite(log_aspects, &at, &slopes(log_aspects, &at), la)
 }
 
@@ -189,21 +207,29 @@ impl OffCentreSurrogate {
             errors.push(c.iter().map(|r| r.ratio_err).collect());
         }
         let log_aspects: Vec<f64> = aspects.iter().map(|a| a.ln()).collect();
+        let columns: Vec<Column> = excess
+            .iter()
+            .map(|col| Column::new(&offsets, col))
+            .collect();
         let table_error_max = errors.iter().flatten().fold(0.0_f64, |m, v| m.max(*v));
         // Each interior A left out and interpolated from the others, at every offset.
         let loo_aspect: Vec<(f64, f64, f64)> = (1..aspects.len() - 1)
             .flat_map(|i| {
-                let (la, ex): (Vec<f64>, Vec<Vec<f64>>) = log_aspects
+                let la: Vec<f64> = log_aspects
                     .iter()
-                    .zip(&excess)
                     .enumerate()
                     .filter(|(k, _)| *k != i)
-                    .map(|(_, (l, e))| (*l, e.clone()))
-                    .unzip();
-                let (offsets, excess, log_aspects, aspects) =
-                    (&offsets, &excess, &log_aspects, &aspects);
+                    .map(|(_, l)| *l)
+                    .collect();
+                let (offsets, excess, log_aspects, aspects, columns) =
+                    (&offsets, &excess, &log_aspects, &aspects, &columns);
                 (1..offsets.len()).map(move |k| {
-                    let p = interpolate(&la, offsets, &ex, log_aspects[i], offsets[k]);
+                    let others = columns
+                        .iter()
+                        .enumerate()
+                        .filter(|(j, _)| *j != i)
+                        .map(|(_, c)| c);
+                    let p = interpolate(&la, others, log_aspects[i], offsets[k]);
                     (
                         aspects[i],
                         offsets[k],
@@ -226,7 +252,7 @@ impl OffCentreSurrogate {
                         .filter(|(j, _)| *j != k)
                         .map(|(_, (x, y))| (*x, *y))
                         .unzip();
-                    let e = (along_offset(&xs, &ys, offsets[k]) - col[k]).abs() / (1.0 + col[k]);
+                    let e = (Column::new(&xs, &ys).at(offsets[k]) - col[k]).abs() / (1.0 + col[k]);
                     (a, offsets[k], e)
                 })
             })
@@ -244,7 +270,7 @@ impl OffCentreSurrogate {
             aspects,
             log_aspects,
             offsets,
-            excess,
+            columns,
             errors,
             quality,
             loo_aspect,
@@ -300,7 +326,7 @@ impl OffCentreSurrogate {
             });
         }
         let la = aspect.ln();
-        let excess = interpolate(&self.log_aspects, &self.offsets, &self.excess, la, eps);
+        let excess = interpolate(&self.log_aspects, self.columns.iter(), la, eps);
         // The table's bars around the point.
         let i = self
             .aspects
