@@ -186,8 +186,8 @@ pub fn text(s: &Surrogate) -> anyhow::Result<String> {
         let (q, (a0, a1, e1)) = (o.quality(), o.range());
         let _ = writeln!(
             out,
-            "  C(A, eps)/C(A, 0)   monotone cubic in eps^2 at each of {} A in [{a0}, {a1}], the same in ln A, eps in [0, {e1}] ({} offsets);\n    leave-one-A-out max {:.2e}, leave-one-offset-out max {:.2e} (interior), table error max {:.2e}",
-            q.aspects, q.offsets, q.loo_aspect_max, q.loo_offset_max, q.table_error_max
+            "  C(A, eps)/C(A, 0)   monotone cubic in eps^2 at each of {} A in [{a0}, {a1}], the same in ln A, eps in [0, {e1}] ({} rows);\n    leave-one-A-out max {:.2e}, leave-one-offset-out max {:.2e} (interior), table error max {:.2e}",
+            q.aspects, q.rows, q.loo_aspect_max, q.loo_offset_max, q.table_error_max
         );
     }
     let q = s.critical_quality();

@@ -170,3 +170,45 @@ fn the_fold_does_not_depend_on_how_a_small_inlet_is_represented() {
         .to_string();
     assert!(e.contains("inlet-radius"), "{e}");
 }
+
+/// A fold started from a nearby fold (another offset's with its factorised Jacobian, in
+/// either direction, or the same offset's at half the modes and rays) is the fold traced
+/// from the centred cell's warm start, to the fold's tolerance.
+#[test]
+fn a_fold_started_from_a_nearby_fold_is_the_same_fold() {
+    let a = 8.57;
+    let spec = MeshSpec::coarse();
+    let first = OffCentreProblem::new(a, 0.2, spec, SMALL).unwrap();
+    let (near, chord) = first.fold_after(None, None).unwrap();
+    for eps in [0.25, 0.1] {
+        let problem = first.at_offset(eps).unwrap();
+        let (warm, _) = problem
+            .fold_after(Some(&near), Some(chord.clone()))
+            .unwrap();
+        let cold = fold(a, eps, SMALL);
+        eprintln!(
+            "eps = {eps} from 0.2: {:.12} ({} points, {} Jacobians) against {cold:.12}",
+            warm.c_crit, warm.branch_points, warm.jacobians
+        );
+        assert!(
+            (warm.c_crit / cold - 1.0).abs() < 1e-9,
+            "{} against {cold}",
+            warm.c_crit
+        );
+    }
+    let doubled = AngularResolution { modes: 8, rays: 17 };
+    let problem = OffCentreProblem::new(a, 0.2, spec, doubled).unwrap();
+    let warm = problem.fold_near(Some(&near)).unwrap();
+    let cold = fold(a, 0.2, doubled);
+    eprintln!(
+        "8 modes from 4: {:.12} ({} points) against {cold:.12}",
+        warm.c_crit, warm.branch_points
+    );
+    assert!(
+        (warm.c_crit / cold - 1.0).abs() < 1e-9,
+        "{} against {cold}",
+        warm.c_crit
+    );
+    // Started at the fold, not traced from the centred cell's start.
+    assert!(warm.branch_points <= 4, "{} points", warm.branch_points);
+}

@@ -57,7 +57,8 @@ pub struct OffCentreQuality {
     /// Largest error bar of the table's ratios.
     pub table_error_max: f64,
     pub aspects: usize,
-    pub offsets: usize,
+    /// Rows of the table (each A has its own offsets: denser near 0 at large A).
+    pub rows: usize,
 }
 
 /// The off-centre surrogate.
@@ -66,10 +67,10 @@ pub struct OffCentreSurrogate {
     /// Tabulated A (ascending) and `ln A`.
     aspects: Vec<f64>,
     log_aspects: Vec<f64>,
-    /// Tabulated offsets (ascending, the first 0), the same at every A.
-    offsets: Vec<f64>,
-    /// Per A, the interpolant of `ratio - 1` in the offset; the error bars per A, per
-    /// offset.
+    /// The largest offset, the same at every A.
+    offset_max: f64,
+    /// Per A, the interpolant of `ratio - 1` in the offset (at that A's own offsets, the
+    /// first 0); the error bars per A, per offset.
     columns: Vec<Column>,
     errors: Vec<Vec<f64>>,
     quality: OffCentreQuality,
@@ -129,6 +130,7 @@ fn hermite(xs: &[f64], ys: &[f64], d: &[f64], x: f64) -> f64 {
 /// slopes do not depend on the offset asked for).
 #[derive(Debug, Clone)]
 struct Column {
+    offsets: Vec<f64>,
     squares: Vec<f64>,
     scaled: Vec<f64>,
     slopes: Vec<f64>,
@@ -145,6 +147,7 @@ impl Column {
             .collect();
         let slopes = slopes(&squares, &scaled);
         Self {
+            offsets: xs.to_vec(),
             squares,
             scaled,
             slopes,
@@ -169,50 +172,52 @@ fn interpolate<'a>(
 }
 
 impl OffCentreSurrogate {
-    /// The surrogate of the table's rows (every A with the same offsets, 0 first).
+    /// The surrogate of the table's rows (every A with 3 offsets or more from 0 to the
+    /// same largest offset).
     pub fn from_rows(rows: &[OffCentreRow]) -> Result<Self, TableError> {
         let mut aspects: Vec<f64> = rows.iter().map(|r| r.aspect).collect();
         aspects.sort_by(f64::total_cmp);
         aspects.dedup();
-        let column = |a: f64| -> Vec<&OffCentreRow> {
-            let mut c: Vec<&OffCentreRow> = rows.iter().filter(|r| r.aspect == a).collect();
-            c.sort_by(|x, y| x.inlet_offset.total_cmp(&y.inlet_offset));
-            c
-        };
-        let offsets: Vec<f64> = aspects
-            .first()
-            .map(|a| column(*a).iter().map(|r| r.inlet_offset).collect())
-            .unwrap_or_default();
         let malformed = |reason: String| TableError::Malformed {
             file: "data/offcentre.csv".into(),
             reason,
         };
-        if aspects.len() < 3 || offsets.len() < 3 || offsets[0] != 0.0 {
-            return Err(malformed(
-                "the off-centre table needs 3 A or more, each with 3 offsets or more from 0".into(),
-            ));
+        if aspects.len() < 3 {
+            return Err(malformed("the off-centre table needs 3 A or more".into()));
         }
+        let mut offsets: Vec<Vec<f64>> = Vec::with_capacity(aspects.len());
         let mut excess: Vec<Vec<f64>> = Vec::with_capacity(aspects.len());
         let mut errors: Vec<Vec<f64>> = Vec::with_capacity(aspects.len());
         for &a in &aspects {
-            let c = column(a);
-            let same = c.len() == offsets.len()
-                && c.iter().zip(&offsets).all(|(r, e)| r.inlet_offset == *e);
-            if !same {
+            let mut c: Vec<&OffCentreRow> = rows.iter().filter(|r| r.aspect == a).collect();
+            c.sort_by(|x, y| x.inlet_offset.total_cmp(&y.inlet_offset));
+            let eps: Vec<f64> = c.iter().map(|r| r.inlet_offset).collect();
+            let distinct = eps.windows(2).all(|w| w[0] < w[1]);
+            if eps.len() < 3 || eps[0] != 0.0 || !distinct {
                 return Err(malformed(format!(
-                    "A = {a} does not have the offsets of the first A"
+                    "A = {a} needs 3 distinct offsets or more from 0"
                 )));
             }
+            offsets.push(eps);
             excess.push(c.iter().map(|r| r.ratio - 1.0).collect());
             errors.push(c.iter().map(|r| r.ratio_err).collect());
         }
+        let offset_max = offsets[0].last().copied().unwrap_or(0.0);
+        if let Some(i) = offsets.iter().position(|e| e.last() != Some(&offset_max)) {
+            return Err(malformed(format!(
+                "A = {} does not reach the first A's largest offset {offset_max}",
+                aspects[i]
+            )));
+        }
         let log_aspects: Vec<f64> = aspects.iter().map(|a| a.ln()).collect();
-        let columns: Vec<Column> = excess
+        let columns: Vec<Column> = offsets
             .iter()
-            .map(|col| Column::new(&offsets, col))
+            .zip(&excess)
+            .map(|(eps, col)| Column::new(eps, col))
             .collect();
         let table_error_max = errors.iter().flatten().fold(0.0_f64, |m, v| m.max(*v));
-        // Each interior A left out and interpolated from the others, at every offset.
+        // Each interior A left out and interpolated from the others, at each of its
+        // offsets.
         let loo_aspect: Vec<(f64, f64, f64)> = (1..aspects.len() - 1)
             .flat_map(|i| {
                 let la: Vec<f64> = log_aspects
@@ -221,18 +226,19 @@ impl OffCentreSurrogate {
                     .filter(|(k, _)| *k != i)
                     .map(|(_, l)| *l)
                     .collect();
-                let (offsets, excess, log_aspects, aspects, columns) =
-                    (&offsets, &excess, &log_aspects, &aspects, &columns);
-                (1..offsets.len()).map(move |k| {
+                let (excess, log_aspects, aspects, columns) =
+                    (&excess, &log_aspects, &aspects, &columns);
+                let eps = &columns[i].offsets;
+                (1..eps.len()).map(move |k| {
                     let others = columns
                         .iter()
                         .enumerate()
                         .filter(|(j, _)| *j != i)
                         .map(|(_, c)| c);
-                    let p = interpolate(&la, others, log_aspects[i], offsets[k]);
+                    let p = interpolate(&la, others, log_aspects[i], eps[k]);
                     (
                         aspects[i],
-                        offsets[k],
+                        eps[k],
                         (p - excess[i][k]).abs() / (1.0 + excess[i][k]),
                     )
                 })
@@ -241,19 +247,18 @@ impl OffCentreSurrogate {
         // Each interior offset left out of its A's column.
         let loo_offset: Vec<(f64, f64, f64)> = aspects
             .iter()
-            .zip(&excess)
-            .flat_map(|(&a, col)| {
-                let offsets = &offsets;
-                (1..offsets.len() - 1).map(move |k| {
-                    let (xs, ys): (Vec<f64>, Vec<f64>) = offsets
+            .zip(offsets.iter().zip(&excess))
+            .flat_map(|(&a, (eps, col))| {
+                (1..eps.len() - 1).map(move |k| {
+                    let (xs, ys): (Vec<f64>, Vec<f64>) = eps
                         .iter()
                         .zip(col)
                         .enumerate()
                         .filter(|(j, _)| *j != k)
                         .map(|(_, (x, y))| (*x, *y))
                         .unzip();
-                    let e = (Column::new(&xs, &ys).at(offsets[k]) - col[k]).abs() / (1.0 + col[k]);
-                    (a, offsets[k], e)
+                    let e = (Column::new(&xs, &ys).at(eps[k]) - col[k]).abs() / (1.0 + col[k]);
+                    (a, eps[k], e)
                 })
             })
             .collect();
@@ -264,12 +269,12 @@ impl OffCentreSurrogate {
             loo_offset_max,
             table_error_max,
             aspects: aspects.len(),
-            offsets: offsets.len(),
+            rows: offsets.iter().map(Vec::len).sum(),
         };
         Ok(Self {
             aspects,
             log_aspects,
-            offsets,
+            offset_max,
             columns,
             errors,
             quality,
@@ -298,7 +303,7 @@ impl OffCentreSurrogate {
         (
             self.aspects.first().copied().unwrap_or(f64::NAN),
             last(&self.aspects),
-            last(&self.offsets),
+            self.offset_max,
         )
     }
 
@@ -332,13 +337,15 @@ impl OffCentreSurrogate {
             .aspects
             .partition_point(|a| *a <= aspect)
             .clamp(1, self.aspects.len() - 1);
-        let k = self
-            .offsets
-            .partition_point(|e| *e <= eps)
-            .clamp(1, self.offsets.len() - 1);
         let table = [i - 1, i]
             .iter()
-            .flat_map(|&ii| [k - 1, k].map(|kk| self.errors[ii][kk]))
+            .flat_map(|&ii| {
+                let eps_of = &self.columns[ii].offsets;
+                let k = eps_of
+                    .partition_point(|e| *e <= eps)
+                    .clamp(1, eps_of.len() - 1);
+                [k - 1, k].map(|kk| self.errors[ii][kk])
+            })
             .fold(0.0_f64, f64::max);
         let ratio = 1.0 + excess;
         let q = &self.quality;

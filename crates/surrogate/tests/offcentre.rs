@@ -81,7 +81,7 @@ fn cross_validation_is_reported() {
     }
     assert!(q.loo_aspect_max.is_finite() && q.loo_aspect_max > 0.0);
     assert!(q.loo_offset_max.is_finite() && q.loo_offset_max > 0.0);
-    assert!(q.aspects >= 10 && q.offsets >= 8);
+    assert!(q.aspects >= 10 && q.rows >= 80);
 }
 
 #[test]

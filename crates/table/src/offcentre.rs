@@ -3,9 +3,10 @@
 //!
 //! Owns the (A, eps) grid and the table's error rule. Per A: the centred fold on the
 //! requested (error) mesh and the next finer (table) mesh; the off-centre folds over the
-//! offsets on the error mesh and on the next coarser mesh (each started from the previous
-//! offset's fold), all with 8 cosine modes on 17 rays; and, at the largest offset of each
-//! band (`eps <= 0.2`, `<= 0.5`), the fold with 16 modes on 33 rays. The quoted value is
+//! offsets on the error mesh and on the next coarser mesh (each started just below the
+//! previous offset's fold, with its factorised Jacobian), all with 8 cosine modes on 17
+//! rays; and, at the largest offset of each band (`eps <= 0.2`, `<= 0.5`), the fold with
+//! 16 modes on 33 rays (started from the 8-mode fold there). The quoted value is
 //! the table mesh's `C(A, 0)` times the error mesh's ratio `C(A, eps)/C(A, 0)` (the ratio's
 //! mesh error is a few times smaller than C's: at A = 8.57, eps = 0.2, 5.5e-5 against
 //! 9.6e-5 from the default to the fine mesh), and its bar the centred bar carried plus
@@ -16,19 +17,27 @@ use crate::{Progress, Reporter, TableRunError, json_text, provenance, write_file
 use rayon::prelude::*;
 use serde::Serialize;
 use softfuse_fit::table::{self, ColumnDocs, OffCentreRow, Provenance, TableRow};
-use softfuse_solver::offcentre::{AngularResolution, OffCentreFold, OffCentreProblem};
+use softfuse_solver::offcentre::{AngularResolution, Chord, OffCentreFold, OffCentreProblem};
 use softfuse_solver::{Geometry, MeshSpec, Observe, SteadyProblem};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// Aspect ratios of the off-centre table: from a slab as deep as the cell is wide to the
-/// thin slab whose choking is a rim boundary layer.
+/// thin slab whose choking is a rim boundary layer, about 1.2 to 1.4 apart in A (so that
+/// the surrogate's leave-one-A-out, at twice that, stays within 1e-3 at eps = 0.5, where
+/// the ratio moves most with A).
 pub const OFFCENTRE_ASPECTS: &[f64] = &[
-    1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.57, 12.0, 20.0, 30.0, 50.0, 100.0,
+    1.0, 1.25, 1.5, 1.75, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0, 7.0, 8.57, 10.0, 12.0, 15.0, 20.0,
+    25.0, 30.0, 40.0, 50.0, 70.0, 100.0,
 ];
 
-/// Offsets: dense at small `eps` to show the quadratic start, to half the radius.
-pub const OFFCENTRE_OFFSETS: &[f64] = &[0.0, 0.025, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5];
+/// Offsets to half the radius: dense at small `eps`, where at large A the ratio drops by
+/// 1 % within `eps ~ 1/A` (0.01 apart there; at A = 100 a leave-one-offset-out of 5.5e-4 on
+/// a dense sweep against 4.2e-3 with 0.025 apart), and 0.05 apart from 0.2, where at
+/// A = 1 it rises steeply.
+pub const OFFCENTRE_OFFSETS: &[f64] = &[
+    0.0, 0.01, 0.02, 0.03, 0.05, 0.075, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5,
+];
 
 /// The tops of the bands in which the angular error is measured once.
 const ANGLE_BANDS: &[f64] = &[0.2, 0.5];
@@ -77,12 +86,11 @@ type Solved = Result<Vec<OffCentreFold>, softfuse_solver::SolverError>;
 /// A job of the run: one part of one A's folds.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Part {
-    /// The sweep over the offsets on the requested mesh.
+    /// The sweep over the offsets on the requested mesh, then the folds with twice the
+    /// modes and rays at the band tops (each started from the sweep's fold there).
     Requested,
-    /// The same on the next coarser mesh.
+    /// The sweep on the next coarser mesh.
     Coarser,
-    /// The fold at this offset with twice the modes and rays.
-    Doubled(f64),
 }
 
 impl OffCentreRun {
@@ -95,24 +103,42 @@ impl OffCentreRun {
         }
     }
 
-    /// The off-centre folds at `offsets` (each > 0) on `mesh`, each started from the
-    /// previous one's, on one factorised slab.
-    fn sweep(
-        &self,
-        aspect: f64,
-        mesh: MeshSpec,
-        resolution: AngularResolution,
-        offsets: &[f64],
-    ) -> Solved {
+    /// The off-centre folds at `offsets` (each > 0) on `mesh`, each started just below
+    /// the previous one's with its factorised Jacobian, on one factorised slab.
+    fn sweep(&self, aspect: f64, mesh: MeshSpec, offsets: &[f64]) -> Solved {
         let mut folds: Vec<OffCentreFold> = Vec::with_capacity(offsets.len());
         // The slab's modes are built once and serve every offset.
         let mut problem: Option<OffCentreProblem> = None;
+        let mut chord: Option<Chord> = None;
         for &eps in offsets {
             let next = match &problem {
                 Some(p) => p.at_offset(eps)?,
-                None => OffCentreProblem::new(aspect, eps, mesh, resolution)?,
+                None => OffCentreProblem::new(aspect, eps, mesh, AngularResolution::DEFAULT)?,
             };
-            folds.push(next.fold_near(folds.last())?);
+            let (fold, its_chord) = next.fold_after(folds.last(), chord.take())?;
+            folds.push(fold);
+            chord = Some(its_chord);
+            problem = Some(next);
+        }
+        Ok(folds)
+    }
+
+    /// The folds with twice the modes and rays at the band tops, each started from the
+    /// sweep's fold at that offset (`on_mesh`, at [`Self::positive_offsets`]).
+    fn doubled(&self, aspect: f64, on_mesh: &[OffCentreFold]) -> Solved {
+        let offsets = self.positive_offsets();
+        let mut problem: Option<OffCentreProblem> = None;
+        let mut folds = Vec::new();
+        for top in self.tops() {
+            let near = offsets
+                .iter()
+                .position(|e| *e == top)
+                .and_then(|i| on_mesh.get(i));
+            let next = match &problem {
+                Some(p) => p.at_offset(top)?,
+                None => OffCentreProblem::new(aspect, top, self.mesh, DOUBLED)?,
+            };
+            folds.push(next.fold_near(near)?);
             problem = Some(next);
         }
         Ok(folds)
@@ -148,15 +174,17 @@ impl OffCentreRun {
             .collect()
     }
 
-    /// One job: a part of one A's folds.
+    /// One job: a part of one A's folds (the requested mesh's sweep, then its doubled
+    /// folds at the band tops, last).
     fn part(&self, aspect: f64, part: Part) -> Solved {
-        let base = AngularResolution::DEFAULT;
         match part {
-            Part::Requested => self.sweep(aspect, self.mesh, base, &self.positive_offsets()),
-            Part::Coarser => {
-                self.sweep(aspect, self.coarser_mesh()?, base, &self.positive_offsets())
+            Part::Requested => {
+                let mut folds = self.sweep(aspect, self.mesh, &self.positive_offsets())?;
+                let doubled = self.doubled(aspect, &folds)?;
+                folds.extend(doubled);
+                Ok(folds)
             }
-            Part::Doubled(top) => self.sweep(aspect, self.mesh, DOUBLED, &[top]),
+            Part::Coarser => self.sweep(aspect, self.coarser_mesh()?, &self.positive_offsets()),
         }
     }
 
@@ -254,14 +282,10 @@ impl OffCentreRun {
     ) -> Result<OffCentreTables, TableRunError> {
         let commit = crate::git_commit();
         let start = Instant::now();
-        // One job per part of each A (its sweeps on two meshes, each doubled fold), the
-        // most expensive first: at A = 100 the parts take several minutes each, and as
-        // one job they alone would set the run's length.
+        // Two jobs per A (its sweeps on the two meshes, the doubled folds after the
+        // requested mesh's), the most expensive first.
         let mut jobs: Vec<(f64, Part)> = Vec::new();
         for &a in &self.aspects {
-            for top in self.tops() {
-                jobs.push((a, Part::Doubled(top)));
-            }
             jobs.push((a, Part::Requested));
             jobs.push((a, Part::Coarser));
         }
@@ -298,12 +322,15 @@ impl OffCentreRun {
                         .find(|(b, p, _)| *b == a && *p == want)
                         .map_or(&[][..], |(_, _, f)| f.as_slice())
                 };
+                let n = self.positive_offsets().len();
+                let requested = of(Part::Requested);
+                let (on_mesh, doubled) = requested.split_at(n.min(requested.len()));
                 let doubled: Vec<(f64, OffCentreFold)> = self
                     .tops()
                     .into_iter()
-                    .filter_map(|t| of(Part::Doubled(t)).first().map(|f| (t, f.clone())))
+                    .zip(doubled.iter().cloned())
                     .collect();
-                self.rows_from(a, of(Part::Requested), of(Part::Coarser), &doubled)
+                self.rows_from(a, on_mesh, of(Part::Coarser), &doubled)
                     .map_err(|source| TableRunError::Solver {
                         job: format!("off-centre rows at A = {a}"),
                         source,

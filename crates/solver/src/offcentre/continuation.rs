@@ -162,32 +162,102 @@ impl OffCentreProblem {
         self.fold_near(None)
     }
 
-    /// [`fold`](Self::fold), started at [`WARM_START_FRACTION`] of `near`'s fold instead
-    /// when it is given and is of this mesh and angular resolution (another offset's: the
-    /// table's sweep in `eps`).
+    /// [`fold`](Self::fold), started from `near`'s fold when it is of this mesh (another
+    /// offset's, as in the table's sweep in `eps`, or this offset's at a lower angular
+    /// resolution, its higher modes zero): see [`fold_after`](Self::fold_after).
     pub fn fold_near(&self, near: Option<&OffCentreFold>) -> Result<OffCentreFold, SolverError> {
+        self.fold_after(near, None).map(|(fold, _)| fold)
+    }
+
+    /// [`fold_near`](Self::fold_near) with `chord` (the factorised Jacobian at `near`'s
+    /// fold, same resolution) as the start's preconditioner; returns the fold's own chord
+    /// for the next.
+    ///
+    /// The start is a corrected point [`NEAR_START_BACK`] below `near`'s fold in the
+    /// deflection at its fold node, predicted along its tangent there (doubled, up to
+    /// three times, while that point is past this fold); the trace then brackets the fold
+    /// within a step or two. Without a usable `near` it is [`WARM_START_FRACTION`] of
+    /// `near`'s (or the centred cell's) fold deflection, scaled.
+    pub fn fold_after(
+        &self,
+        near: Option<&OffCentreFold>,
+        chord: Option<Chord>,
+    ) -> Result<(OffCentreFold, Chord), SolverError> {
         let t = Instant::now();
         let centred = self.centred_fold()?;
         let size = self.n() * self.resolution.modes;
-        let (guess, flux) = match near {
-            Some(f) if f.deflection.len() == size && f.mesh == centred.mesh.label => {
-                (f.deflection.clone(), f.f_crit)
-            }
-            _ => {
-                let mut guess = vec![0.0; size];
-                guess[..self.n()].copy_from_slice(&centred.deflection);
-                (guess, centred.f_crit)
-            }
+        let near =
+            near.filter(|f| f.mesh == centred.mesh.label && f.deflection.len() % self.n() == 0);
+        let chord = chord.filter(|c| c.size == size + 1).map(|c| c.lu);
+        let traced = match near.and_then(|f| self.start_below(f, chord.clone())) {
+            Some((start, back)) => Some(self.trace_keeping(start, 2.0 * back, t)?),
+            None => None,
         };
-        let node = self.lowest(&guess);
-        let tau = -WARM_START_FRACTION * self.deflection_at(&guess, node);
-        let guess: Vec<f64> = guess.iter().map(|v| WARM_START_FRACTION * v).collect();
-        let mut fold = match self.correct(guess, flux, node, tau, None) {
-            Ok(start) if start.tangent_f > 0.0 => self.trace(start, self.settings.max_step, t)?,
-            _ => self.fold_from_rest()?,
+        let (mut fold, lu) = match traced {
+            Some(done) => done,
+            None => {
+                let (guess, flux) = match near {
+                    Some(f) if f.deflection.len() == size => (f.deflection.clone(), f.f_crit),
+                    _ => {
+                        let mut guess = vec![0.0; size];
+                        guess[..self.n()].copy_from_slice(&centred.deflection);
+                        (guess, centred.f_crit)
+                    }
+                };
+                let node = self.lowest(&guess);
+                let tau = -WARM_START_FRACTION * self.deflection_at(&guess, node);
+                let guess: Vec<f64> = guess.iter().map(|v| WARM_START_FRACTION * v).collect();
+                match self.correct(guess, flux, node, tau, None) {
+                    Ok(start) if start.tangent_f > 0.0 => {
+                        self.trace_keeping(start, self.settings.max_step, t)?
+                    }
+                    _ => {
+                        let start = self.first_point()?;
+                        self.trace_keeping(start, self.settings.initial_step, t)?
+                    }
+                }
+            }
         };
         fold.centred_c_crit = Some(centred.c_crit);
-        Ok(fold)
+        Ok((fold, Chord { lu, size: size + 1 }))
+    }
+
+    /// A corrected point on this problem's rising branch just below `near`'s fold and how
+    /// far below it in the deflection at the fold node, or `None` when none of the tries lies below this fold (or corrects).
+    fn start_below(
+        &self,
+        near: &OffCentreFold,
+        chord: Option<Arc<PartialPivLu<f64>>>,
+    ) -> Option<(Point, f64)> {
+        let size = self.n() * self.resolution.modes;
+        let pad = |v: &[f64]| -> Vec<f64> {
+            let mut out = vec![0.0; size];
+            let common = v.len().min(size);
+            out[..common].copy_from_slice(&v[..common]);
+            out
+        };
+        if near.fold_tangent.len() != near.deflection.len() {
+            return None;
+        }
+        let (w, tw) = (pad(&near.deflection), pad(&near.fold_tangent));
+        // The fold node's ray at this resolution: the one nearest its angle.
+        let angle = near.fold_node.1 as f64 / (near.resolution.rays.max(2) - 1) as f64;
+        let ray = (angle * (self.resolution.rays - 1) as f64).round() as usize;
+        let node = (near.fold_node.0, ray.min(self.resolution.rays - 1));
+        let tau0 = -self.deflection_at(&w, node);
+        let mut back = NEAR_START_BACK;
+        let mut chord = chord;
+        for _ in 0..3 {
+            let guess: Vec<f64> = w.iter().zip(&tw).map(|(a, b)| a - back * b).collect();
+            let flux = near.f_crit - back * near.fold_slope;
+            match self.correct(guess, flux, node, tau0 - back, chord.take()) {
+                Ok(p) if p.tangent_f > 0.0 => return Some((p, back)),
+                Ok(p) => chord = Some(p.lu),
+                Err(_) => {}
+            }
+            back *= 2.0;
+        }
+        None
     }
 
     /// [`fold`](Self::fold) with the branch traced from `F = 0`.
@@ -195,6 +265,22 @@ impl OffCentreProblem {
         let t = Instant::now();
         let start = self.first_point()?;
         self.trace(start, self.settings.initial_step, t)
+    }
+
+    /// [`trace`](Self::trace), with the factorised Jacobian at the fold.
+    fn trace_keeping(
+        &self,
+        start: Point,
+        step: f64,
+        t: Instant,
+    ) -> Result<(OffCentreFold, Arc<PartialPivLu<f64>>), SolverError> {
+        match self.trace_to(start, step, None)? {
+            Traced::Fold(fold, branch) => {
+                let lu = fold.lu.clone();
+                Ok((self.report(fold, branch, t), lu))
+            }
+            Traced::Passed { .. } => unreachable!("a trace without a target stops at the fold"),
+        }
     }
 
     /// The branch's first point, a deflection of the initial step at the node the linear
@@ -441,6 +527,8 @@ impl OffCentreProblem {
             rim_bulge,
             rim_flux,
             deflection: fold.w.clone(),
+            fold_tangent: fold.tangent_w.clone(),
+            fold_node: fold.node,
             fold_slope: fold.tangent_f,
             branch_points: branch.len(),
             branch,

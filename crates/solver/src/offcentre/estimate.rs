@@ -58,7 +58,9 @@ pub fn fold_with_error(
     progress(EstimateStage::Requested);
     let requested = OffCentreProblem::new(aspect_ratio, offset, spec, resolution)?.fold()?;
     progress(EstimateStage::Doubled);
-    let doubled = OffCentreProblem::new(aspect_ratio, offset, spec, doubled_resolution)?.fold()?;
+    // Started just below the requested resolution's fold (its higher modes zero).
+    let doubled = OffCentreProblem::new(aspect_ratio, offset, spec, doubled_resolution)?
+        .fold_near(Some(&requested))?;
     progress(EstimateStage::Finer);
     let quoted =
         OffCentreProblem::new(aspect_ratio, offset, spec.refined(1), resolution)?.fold()?;

@@ -37,6 +37,7 @@ use faer::Mat;
 use faer::linalg::solvers::{PartialPivLu, Solve};
 pub use operating::OffCentreState;
 pub use rays::InletShape;
+
 use rays::{Flow, Rays};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
@@ -46,6 +47,11 @@ use std::time::Instant;
 const JACOBIAN_BATCH: usize = 32;
 /// Most GMRES iterations before the exact Jacobian is formed instead.
 const MAX_KRYLOV_ITERATIONS: usize = 40;
+
+/// How far below a nearby fold (in the deflection at its fold node, units of `b`) a fold
+/// started from it begins ([`OffCentreProblem::fold_after`]): one step of the trace's
+/// largest at A = 100, where the branch is flattest near the fold.
+const NEAR_START_BACK: f64 = 0.02;
 /// Relative tolerance of a Newton step's linear solve (inexact Newton).
 const NEWTON_FORCING: f64 = 1e-4;
 /// Relative tolerance of a tangent's linear solve (its `dF/dtau` locates the fold).
@@ -169,6 +175,28 @@ pub struct OffCentreFold {
     /// The deflection's cosine modes at the fold (mode-major), to start another offset's.
     #[serde(skip)]
     pub deflection: Vec<f64>,
+    /// The branch's tangent at the fold per unit `tau` at [`Self::fold_node`] (mode-major
+    /// like the deflection; its flux component is `fold_slope`), to start a nearby fold.
+    #[serde(skip)]
+    pub fold_tangent: Vec<f64>,
+    /// `(surface node, ray)` whose deflection parametrised the fold's search.
+    #[serde(skip)]
+    pub fold_node: (usize, usize),
+}
+
+/// The factorised bordered Jacobian at a fold (opaque): the first corrector's
+/// preconditioner when the next fold on the same mesh and resolution starts from it
+/// ([`OffCentreProblem::fold_after`]), so that the start forms no Jacobian.
+#[derive(Clone)]
+pub struct Chord {
+    lu: Arc<PartialPivLu<f64>>,
+    size: usize,
+}
+
+impl std::fmt::Debug for Chord {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Chord({} unknowns)", self.size)
+    }
 }
 
 /// What the continuation spent, counted as it goes.
