@@ -106,3 +106,68 @@ fn outside_the_table_it_refuses_with_the_range() {
     let e = s.ratio(8.57, 0.6).unwrap_err().to_string();
     assert!(e.contains("inlet offset") && e.contains("[0, 0.5]"), "{e}");
 }
+
+/// A row of a synthetic table: the ratio `1 + g eps^2/(1 + 4 eps^2)`, `g = ln(A) - 1`.
+fn synthetic(aspect: f64, inlet_offset: f64) -> OffCentreRow {
+    let ratio =
+        1.0 + (aspect.ln() - 1.0) * inlet_offset.powi(2) / (1.0 + 4.0 * inlet_offset.powi(2));
+    OffCentreRow {
+        aspect,
+        inlet_offset,
+        c_crit: ratio,
+        c_err: 1e-6,
+        ratio,
+        ratio_err: 1e-6,
+        ratio_err_mesh: 1e-6,
+        ratio_err_angle: 0.0,
+        c_centred: 1.0,
+        c_centred_err: 0.0,
+        beta_crit: 0.7,
+        bulge_angle: 0.0,
+        rim_flux_inlet: 1.0,
+        rim_flux_opposite: 1.0,
+    }
+}
+
+/// Each A may have its own offsets (the table's are denser near the centre at large A):
+/// the rows are reproduced, the cross-validation runs at each column's own offsets, and
+/// a column that stops short of the others' largest offset is refused.
+#[test]
+fn each_aspect_may_have_its_own_offsets() {
+    use softfuse_surrogate::offcentre::OffCentreSurrogate;
+    let grids: [(f64, &[f64]); 4] = [
+        (1.0, &[0.0, 0.1, 0.2, 0.3, 0.4, 0.5]),
+        (3.0, &[0.0, 0.05, 0.15, 0.25, 0.5]),
+        (10.0, &[0.0, 0.01, 0.02, 0.05, 0.1, 0.2, 0.3, 0.5]),
+        (30.0, &[0.0, 0.02, 0.1, 0.5]),
+    ];
+    let rows: Vec<OffCentreRow> = grids
+        .iter()
+        .flat_map(|(a, eps)| eps.iter().map(|e| synthetic(*a, *e)))
+        .collect();
+    let s = OffCentreSurrogate::from_rows(&rows).unwrap();
+    for r in &rows {
+        let p = s.ratio(r.aspect, r.inlet_offset).unwrap().ratio;
+        assert!((p - r.ratio).abs() < 1e-12, "{r:?}: {p}");
+    }
+    let q = s.quality();
+    assert_eq!((q.aspects, q.rows), (4, rows.len()));
+    // Left out at A = 3 and 10, each at its own offsets.
+    let at: Vec<(f64, f64)> = s
+        .leave_one_aspect_out()
+        .iter()
+        .map(|x| (x.0, x.1))
+        .collect();
+    assert_eq!(at.len(), 4 + 7);
+    assert!(at.contains(&(3.0, 0.15)) && at.contains(&(10.0, 0.01)));
+    assert!(!at.contains(&(3.0, 0.01)));
+    // Between the offsets the interpolant follows the smooth function.
+    let e = (s.ratio(10.0, 0.15).unwrap().ratio - synthetic(10.0, 0.15).ratio).abs();
+    assert!(e < 1e-3, "{e:e}");
+    let mut short = rows.clone();
+    short.retain(|r| !(r.aspect == 30.0 && r.inlet_offset == 0.5));
+    let err = OffCentreSurrogate::from_rows(&short)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("A = 30") && err.contains("0.5"), "{err}");
+}

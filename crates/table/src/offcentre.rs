@@ -39,6 +39,14 @@ pub const OFFCENTRE_OFFSETS: &[f64] = &[
     0.0, 0.01, 0.02, 0.03, 0.05, 0.075, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5,
 ];
 
+/// At and below this A the ratio is solved on the next finer mesh than the requested one
+/// (and its mesh error measured against the requested one): in a deep slab the surface
+/// elements are long against the cell, and where the inlet falls in its element moves the
+/// default mesh's ratio by up to 2e-3 (A = 1, eps = 0.45: 1.32950 against 1.33152 on the
+/// fine mesh and 1.33142 on the extra-fine one), noise the surrogate cannot interpolate
+/// through.
+pub const FINER_RATIO_BELOW: f64 = 3.0;
+
 /// The tops of the bands in which the angular error is measured once.
 const ANGLE_BANDS: &[f64] = &[0.2, 0.5];
 
@@ -71,6 +79,8 @@ pub struct OffCentreMeta {
     #[serde(flatten)]
     pub provenance: Provenance,
     pub file: &'static str,
+    /// The meshes by A: the ratio's, its error's and the centred C's.
+    pub meshes_by_aspect: String,
     pub modes: usize,
     pub rays: usize,
     pub c_err_method: &'static str,
@@ -136,7 +146,7 @@ impl OffCentreRun {
                 .and_then(|i| on_mesh.get(i));
             let next = match &problem {
                 Some(p) => p.at_offset(top)?,
-                None => OffCentreProblem::new(aspect, top, self.mesh, DOUBLED)?,
+                None => OffCentreProblem::new(aspect, top, self.ratio_mesh(aspect), DOUBLED)?,
             };
             folds.push(next.fold_near(near)?);
             problem = Some(next);
@@ -144,18 +154,29 @@ impl OffCentreRun {
         Ok(folds)
     }
 
-    /// The coarser mesh of the ratio's mesh error.
-    fn coarser_mesh(&self) -> Result<MeshSpec, softfuse_solver::SolverError> {
-        if self.mesh.level == 0 {
+    /// The mesh of the ratio at `aspect`: the requested one, or the next finer at and
+    /// below [`FINER_RATIO_BELOW`].
+    fn ratio_mesh(&self, aspect: f64) -> MeshSpec {
+        if aspect <= FINER_RATIO_BELOW {
+            self.mesh.refined(1)
+        } else {
+            self.mesh
+        }
+    }
+
+    /// The coarser mesh of the ratio's mesh error at `aspect`.
+    fn coarser_mesh(&self, aspect: f64) -> Result<MeshSpec, softfuse_solver::SolverError> {
+        let mesh = self.ratio_mesh(aspect);
+        if mesh.level == 0 {
             return Err(softfuse_solver::SolverError::InvalidParameter {
                 name: "mesh",
-                value: f64::from(self.mesh.level),
+                value: f64::from(mesh.level),
                 accepted: "a mesh with a coarser one below it (default or finer): the ratio's mesh error is its change from the coarser mesh".into(),
             });
         }
         Ok(MeshSpec {
-            level: self.mesh.level - 1,
-            ..self.mesh
+            level: mesh.level - 1,
+            ..mesh
         })
     }
 
@@ -179,12 +200,15 @@ impl OffCentreRun {
     fn part(&self, aspect: f64, part: Part) -> Solved {
         match part {
             Part::Requested => {
-                let mut folds = self.sweep(aspect, self.mesh, &self.positive_offsets())?;
+                let mesh = self.ratio_mesh(aspect);
+                let mut folds = self.sweep(aspect, mesh, &self.positive_offsets())?;
                 let doubled = self.doubled(aspect, &folds)?;
                 folds.extend(doubled);
                 Ok(folds)
             }
-            Part::Coarser => self.sweep(aspect, self.coarser_mesh()?, &self.positive_offsets()),
+            Part::Coarser => {
+                self.sweep(aspect, self.coarser_mesh(aspect)?, &self.positive_offsets())
+            }
         }
     }
 
@@ -208,12 +232,13 @@ impl OffCentreRun {
                 ),
             });
         }
-        let centred_fold = SteadyProblem::new(geometry, self.mesh)?.fold()?;
+        let mesh = self.ratio_mesh(aspect);
+        let centred_fold = SteadyProblem::new(geometry, mesh)?.fold()?;
         let centred = centred_fold.c_crit;
-        let finer = SteadyProblem::new(geometry, self.mesh.refined(1))?
+        let finer = SteadyProblem::new(geometry, mesh.refined(1))?
             .fold()?
             .c_crit;
-        let coarser = SteadyProblem::new(geometry, self.coarser_mesh()?)?
+        let coarser = SteadyProblem::new(geometry, self.coarser_mesh(aspect)?)?
             .fold()?
             .c_crit;
         let ratio_of = |f: &OffCentreFold, c0: f64| f.c_crit / c0;
@@ -349,7 +374,17 @@ impl OffCentreRun {
             file: "offcentre.csv",
             modes: AngularResolution::DEFAULT.modes,
             rays: AngularResolution::DEFAULT.rays,
-            c_err_method: "c_crit = C(A, 0) on the table mesh times the error mesh's ratio C(A, eps)/C(A, 0); c_err = ratio |C_h/2(A, 0) - C_h(A, 0)| + C(A, 0) (|ratio_2h - ratio_h| + |ratio(16 modes, 33 rays) - ratio(8, 17)| at the top of the row's band, eps <= 0.2 or <= 0.5)",
+            meshes_by_aspect: format!(
+                "for A <= {FINER_RATIO_BELOW}: the ratio on the {} mesh, its mesh error against the {} mesh, C(A, 0) on the {} mesh; above: {}, {} and {} (the `mesh` and `error_mesh` fields)",
+                self.mesh.refined(1).label(),
+                self.mesh.label(),
+                self.mesh.refined(2).label(),
+                self.mesh.label(),
+                self.coarser_mesh(f64::INFINITY)
+                    .map_or("none".into(), |m| m.label()),
+                self.mesh.refined(1).label()
+            ),
+            c_err_method: "c_crit = C(A, 0) on the mesh above the ratio's times the ratio C(A, eps)/C(A, 0) (meshes_by_aspect); c_err = ratio |C_h/2(A, 0) - C_h(A, 0)| + C(A, 0) (|ratio_2h - ratio_h| + |ratio(16 modes, 33 rays) - ratio(8, 17)| at the top of the row's band, eps <= 0.2 or <= 0.5)",
             ratio_err_max: rows.iter().map(|r| r.ratio_err).fold(0.0, f64::max),
             aspects: self.aspects.clone(),
             offsets: self.offsets.clone(),

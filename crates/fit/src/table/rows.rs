@@ -472,7 +472,8 @@ pub struct OffCentreRow {
     /// Its error bar: `ratio c_centred_err + c_centred ratio_err`.
     #[serde(serialize_with = "digits::sci::<3, _>")]
     pub c_err: f64,
-    /// `C(A, eps)/C(A, 0)` on the error mesh (both folds on the same mesh).
+    /// `C(A, eps)/C(A, 0)` on the ratio mesh (both folds on the same mesh: the error mesh,
+    /// or the next finer one at small A, `meshes_by_aspect` in the metadata).
     #[serde(serialize_with = "digits::fixed::<8, _>")]
     pub ratio: f64,
     /// Its error bar: `ratio_err_mesh + ratio_err_angle`.
@@ -515,19 +516,22 @@ impl TableRow for OffCentreRow {
         ),
         (
             "ratio",
-            "C(A, eps)/C(A, 0), both folds on the error mesh with 8 cosine modes on 17 rays",
+            "C(A, eps)/C(A, 0), both folds on the ratio mesh (meshes_by_aspect) with 8 cosine modes on 17 rays",
         ),
         ("ratio_err", "error bar: ratio_err_mesh + ratio_err_angle"),
         (
             "ratio_err_mesh",
-            "|ratio(next coarser mesh) - ratio(error mesh)| (a bound for any order >= 1)",
+            "|ratio(next coarser mesh) - ratio(ratio mesh)| (a bound for any order >= 1)",
         ),
         (
             "ratio_err_angle",
-            "|ratio(16 modes, 33 rays) - ratio(8, 17)| on the error mesh at the largest offset of the band (eps <= 0.2 or <= 0.5) the row lies in",
+            "|ratio(16 modes, 33 rays) - ratio(8, 17)| on the ratio mesh at the largest offset of the band (eps <= 0.2 or <= 0.5) the row lies in",
         ),
-        ("c_centred", "C(A, 0) on the table mesh"),
-        ("c_centred_err", "|C(A, 0) table mesh - error mesh|"),
+        ("c_centred", "C(A, 0) on the mesh above the ratio's"),
+        (
+            "c_centred_err",
+            "|C(A, 0) on that mesh - on the ratio mesh|",
+        ),
         (
             "beta_crit",
             "largest bulge at the fold (units of b), error mesh",

@@ -521,9 +521,13 @@ impl OffCentreProblem {
         Ok((self.comply(&self.project(&load)), gap, flow))
     }
 
-    /// `d(K Pi h)/dw` (dense, mode-major both ways): a column per mode and node, the
+    /// The bordered Jacobian `[[I - F dr, -r], [-e^T, 0]]` at `(w, F)` for the node, with
+    /// `dr = d(K Pi h)/dw` (dense, mode-major both ways): a column per mode and node, the
     /// flow's changes solved in batches on the flow's factorisation, on rayon's pool.
-    fn response_jacobian(&self, gap: &[f64], flow: &Flow) -> Mat<f64> {
+    /// At most two dense copies are alive at once (the load's Jacobian and the bordered
+    /// matrix; then the matrix and its factor).
+    fn bordered(&self, at: &Linearised, node: (usize, usize)) -> PartialPivLu<f64> {
+        let (gap, flow, flux, response) = (&at.gap, &at.flow, at.flux, &at.response);
         use rayon::prelude::*;
         let t = Instant::now();
         let n = self.n();
@@ -567,16 +571,27 @@ impl OffCentreProblem {
             })
             .collect();
         let load_jacobian = Mat::<f64>::from_fn(size, size, |i, j| projected[j][i]);
-        let mut out = Mat::<f64>::zeros(size, size);
+        drop(projected);
+        let mut jac = Mat::<f64>::zeros(size + 1, size + 1);
         for (m, k) in self.slab.compliance.iter().enumerate() {
             let product = k * load_jacobian.subrows(m * n, n);
-            out.subrows_mut(m * n, n).copy_from(&product);
+            jac.submatrix_mut(m * n, 0, n, size)
+                .copy_from(&(product * faer::Scale(-flux)));
         }
+        drop(load_jacobian);
+        for c in 0..size {
+            jac[(c, c)] += 1.0;
+            jac[(c, size)] = -response[c];
+        }
+        for (m, cos) in self.cosines.iter().enumerate() {
+            jac[(size, m * n + node.0)] = -cos[node.1];
+        }
+        let lu = jac.partial_piv_lu();
         if let Ok(mut tally) = self.tally.lock() {
             tally.jacobians += 1;
             tally.jacobian_seconds += t.elapsed().as_secs_f64();
         }
-        out
+        lu
     }
 
     /// The bordered Jacobian times `(v, v_F)`: `(v - F dr v - v_F r, -e . v)`, with `dr
@@ -598,26 +613,6 @@ impl OffCentreProblem {
             .collect();
         out.push(-self.deflection_at(&v[..size], node));
         out
-    }
-
-    /// The bordered Jacobian `[[I - F dr, -r], [-e^T, 0]]` at `(w, F)` for the node.
-    fn bordered(&self, at: &Linearised, node: (usize, usize)) -> PartialPivLu<f64> {
-        let (flux, response) = (at.flux, &at.response);
-        let size = response.len();
-        let dr = self.response_jacobian(&at.gap, &at.flow);
-        let mut jac = Mat::<f64>::zeros(size + 1, size + 1);
-        for c in 0..size {
-            for r in 0..size {
-                jac[(r, c)] = -flux * dr[(r, c)];
-            }
-            jac[(c, c)] += 1.0;
-            jac[(c, size)] = -response[c];
-        }
-        let n = self.n();
-        for (m, cos) in self.cosines.iter().enumerate() {
-            jac[(size, m * n + node.0)] = -cos[node.1];
-        }
-        jac.partial_piv_lu()
     }
 
     /// The deflection at `(node, ray)` of the modes `w`.

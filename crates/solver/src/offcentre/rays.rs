@@ -318,6 +318,56 @@ impl RayGrid {
         out
     }
 
+    /// The quadrature of interval `half` (0, 1) of the element from `s0` of length `h`,
+    /// as `(t, dt)` in the element's coordinate `t = (s - s0)/h`: Gauss on the interval,
+    /// split where the inlet's flux starts, is centred and ends when those fall inside
+    /// it (the integrands have kinks there).
+    fn interval_points(&self, half: usize, s0: f64, h: f64) -> Vec<(f64, f64)> {
+        let (ta, tb) = (0.5 * half as f64, 0.5 * (half as f64 + 1.0));
+        let mut breaks = vec![ta];
+        if let Inlet::Ray { radius, shape, .. } = self.inlet {
+            for r in [radius - shape.radius(), radius, radius + shape.radius()] {
+                let t = (r - s0) / h;
+                if t > ta && t < tb && breaks.last().is_none_or(|l| t > *l) {
+                    breaks.push(t);
+                }
+            }
+        }
+        breaks.push(tb);
+        let rule = &self.interval;
+        breaks
+            .windows(2)
+            .flat_map(|w| {
+                let (a, b) = (w[0], w[1]);
+                rule.points
+                    .iter()
+                    .zip(&rule.weights)
+                    .map(move |(u, wu)| (a + (b - a) * u, (b - a) * wu))
+            })
+            .collect()
+    }
+
+    /// The pressure of the inlet's flux alone from `s0` to `r` on its ray (unit `F`):
+    /// `-jump int_{s0}^r phi(s) g^-3 ds/s`, `g` the element's gap interpolant (`gap_of`
+    /// at the quadratic basis of `(s - s0)/h`).
+    fn jump_pressure<T: Num>(
+        &self,
+        source: &Source,
+        s0: f64,
+        r: f64,
+        h: f64,
+        gap_of: &impl Fn(&[f64; 3]) -> T,
+    ) -> T {
+        let mut integral = T::c(0.0);
+        if r > s0 {
+            for (s, w) in self.source_points(source, s0, r) {
+                let g = gap_of(&quadratic_basis((s - s0) / h));
+                integral = integral + T::c(w / s) / (g * g * g);
+            }
+        }
+        T::c(0.0) - integral * T::c(source.jump)
+    }
+
     /// Index of `P(k, j)` (`None` at the rim, where `P = 0`; the axis is one unknown).
     fn pressure(&self, k: usize, j: usize) -> Option<usize> {
         let n = self.nodes.len();
@@ -355,6 +405,28 @@ impl RayGrid {
         let gap_at = |j: usize, b: &[f64; 3]| {
             gap(2 * e, j) * b[0] + gap(2 * e + 1, j) * b[1] + gap(2 * e + 2, j) * b[2]
         };
+        // On the inlet's ray the pressure has a kink where the source enters (its slope
+        // `-Q/(r g^3)` jumps with `Q`), which the quadratic interpolant of the element's
+        // nodal pressures misses: at the angular fluxes' points it is corrected by the
+        // jump's own pressure `K(r) = -jump int_{s0}^r phi g^-3 ds/s` less its quadratic
+        // interpolant (zero at the nodes; without it the cutoff wobbles by 1e-3 with where
+        // the inlet falls in its element at small A).
+        let kinks: Vec<Option<(Source, [T; 3])>> = (0..nr)
+            .map(|j| {
+                let source = self.jump(j)?;
+                if !(s0 < source.to && source.from < s2) {
+                    return None;
+                }
+                let nodal = [s0, self.nodes[2 * e + 1], s2]
+                    .map(|r| self.jump_pressure(&source, s0, r, h, &|b| gap_at(j, b)));
+                Some((source, nodal))
+            })
+            .collect();
+        let kink_at = |j: usize, s: f64, b: &[f64; 3]| -> Option<T> {
+            let (source, nodal) = kinks[j].as_ref()?;
+            let exact = self.jump_pressure(source, s0, s, h, &|bb| gap_at(j, bb));
+            Some(exact - (nodal[0] * b[0] + nodal[1] * b[1] + nodal[2] * b[2]))
+        };
         for half in 0..2 {
             let k = 2 * e + half;
             let radial_row = k * nr;
@@ -371,11 +443,10 @@ impl RayGrid {
                 emit(row_m, Some(self.flux(k + 1, j)), T::c(self.widths[j]));
                 emit(row_m, Some(self.flux(k, j)), T::c(-self.widths[j]));
             }
-            for (u, wu) in self.interval.points.iter().zip(&self.interval.weights) {
-                let t = 0.5 * (half as f64 + u);
+            for (t, dt) in self.interval_points(half, s0, h) {
                 let s = s0 + h * t;
                 let b = quadratic_basis(t);
-                let weight = 0.5 * h * wu / s;
+                let weight = h * dt / s;
                 let cubes: Vec<T> = (0..nr)
                     .map(|j| {
                         let g = gap_at(j, &b);
@@ -406,6 +477,14 @@ impl RayGrid {
                             emit(mass_row + j, Some(pa), c);
                             emit(mass_row + j + 1, Some(pa_next), c);
                             emit(mass_row + j + 1, Some(pa), T::c(0.0) - c);
+                        }
+                        // The kink's part of `P_{j+1} - P_j`, known: on the right.
+                        let (kj, kn) = (kink_at(j, s, &b), kink_at(j + 1, s, &b));
+                        if kj.is_some() || kn.is_some() {
+                            let zero = T::c(0.0);
+                            let d = kn.unwrap_or(zero) - kj.unwrap_or(zero);
+                            emit(mass_row + j, None, conductance * d);
+                            emit(mass_row + j + 1, None, zero - conductance * d);
                         }
                     }
                 }
