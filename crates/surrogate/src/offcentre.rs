@@ -79,8 +79,10 @@ pub struct OffCentreSurrogate {
 }
 
 /// The slopes of the monotone piecewise-cubic interpolant of `(xs, ys)` (Fritsch–Carlson:
-/// zero where the data turn, a weighted harmonic mean of the secants elsewhere, the end
-/// secants at the ends).
+/// zero where the data turn, a weighted harmonic mean of the secants elsewhere; at the
+/// ends the one-sided three-point slope, kept to the secant's sign and to three times
+/// it where the data turn, as in Moler's `pchip`). With the end secants instead, leaving
+/// out A = 1.25 at eps = 0.5 (next to the table's end) missed by 1.3e-3 instead of 9.9e-4.
 fn slopes(xs: &[f64], ys: &[f64]) -> Vec<f64> {
     let n = xs.len();
     if n < 2 {
@@ -92,6 +94,25 @@ fn slopes(xs: &[f64], ys: &[f64]) -> Vec<f64> {
     let mut d = vec![0.0; n];
     d[0] = secant[0];
     d[n - 1] = secant[n - 2];
+    if n > 2 {
+        let end = |h0: f64, h1: f64, s0: f64, s1: f64| {
+            let v = ((2.0 * h0 + h1) * s0 - h0 * s1) / (h0 + h1);
+            if v * s0 <= 0.0 {
+                0.0
+            } else if s0 * s1 <= 0.0 && v.abs() > 3.0 * s0.abs() {
+                3.0 * s0
+            } else {
+                v
+            }
+        };
+        d[0] = end(xs[1] - xs[0], xs[2] - xs[1], secant[0], secant[1]);
+        d[n - 1] = end(
+            xs[n - 1] - xs[n - 2],
+            xs[n - 2] - xs[n - 3],
+            secant[n - 2],
+            secant[n - 3],
+        );
+    }
     for i in 1..n - 1 {
         d[i] = if secant[i - 1] * secant[i] <= 0.0 {
             0.0
