@@ -833,3 +833,35 @@ fn an_inlet_offset_draws_the_rim_bulge_by_angle() {
         softfuse_tui::app::ProfileState::Ready(_)
     ));
 }
+
+/// Issue 14: F5 verifies an off-centre design with the off-centre solver, one mesh lower
+/// than a centred design (the TUI's memory budget): the screen names the meshes, and the
+/// solver's C carries the offset (it is not the centred fold's).
+#[test]
+fn f5_verifies_an_off_centre_design() {
+    let mut app = test_app();
+    wait(&mut app);
+    for _ in 0..7 {
+        key(&mut app, KeyCode::Down);
+    }
+    assert_eq!(app.focused_field(), Some(FieldId::InletOffset));
+    type_str(&mut app, "12mm");
+    wait(&mut app);
+    key(&mut app, KeyCode::F(5));
+    wait(&mut app);
+    let t = screen(&app, 250, 40).join("\n");
+    assert!(t.contains("solver C = "), "{t}");
+    assert!(t.contains("mesh, error bar from the coarse mesh)"), "{t}");
+    let v: serde_json::Value = serde_json::from_str(&app.report_json().unwrap()).unwrap();
+    let solver = v["verification"]["solver_c"].as_f64().unwrap();
+    let error = v["verification"]["solver_c_error"].as_f64().unwrap();
+    let surrogate = v["verification"]["surrogate_c"].as_f64().unwrap();
+    let band = v["verification"]["surrogate_c_error"].as_f64().unwrap();
+    eprintln!("solver {solver} ± {error}, surrogate {surrogate} ± {band}");
+    // The off-centre surrogate's C (A = 15, eps = 0.4) against the off-centre solver's.
+    assert!(
+        (solver - surrogate).abs() <= error + band,
+        "{solver} {surrogate}"
+    );
+    assert!(error > 0.0 && error < 1e-2, "{error}");
+}

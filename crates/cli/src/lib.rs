@@ -226,6 +226,14 @@ pub(crate) fn verify_evaluation(
                     stage,
                     bulge_height,
                 } => format!("mesh {stage}/2: branch at bulge {bulge_height:.3} b"),
+                VerifyProgress::OffCentre { stage } => format!(
+                    "off-centre {stage}/3: the fold {}",
+                    match stage {
+                        1 => "on the requested mesh",
+                        2 => "with twice the modes and rays",
+                        _ => "on the finer mesh",
+                    }
+                ),
             });
             !crate::call::cancelled()
         })?;

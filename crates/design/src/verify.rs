@@ -45,6 +45,9 @@ pub enum VerifyProgress {
     Factorising { stage: usize },
     /// A branch point on the way to the fold.
     Branch { stage: usize, bulge_height: f64 },
+    /// The off-centre cell's error-bar run (stage 1 to 3: the requested mesh, twice the
+    /// modes and rays, the finer mesh) starting a stage.
+    OffCentre { stage: usize },
 }
 
 /// Runs the solver at the design's A on `mesh` and one refinement finer. `observer`
@@ -141,7 +144,7 @@ fn verify_off_centre(
                 EstimateStage::Doubled => 2,
                 EstimateStage::Finer => 3,
             };
-            cancelled |= !observer.observe(&VerifyProgress::Factorising { stage });
+            cancelled |= !observer.observe(&VerifyProgress::OffCentre { stage });
         },
     )?;
     if cancelled {

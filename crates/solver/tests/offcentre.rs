@@ -139,7 +139,7 @@ fn the_state_at_a_flux_lies_on_the_branch() {
 
 /// The inlet's representation: the fold with the source spread over a disc or a ring of
 /// radius `r_in` tends to the point source's as `r_in^2` (A = 4, eps = 0.3, coarse mesh:
-/// +5.1e-6 and +2.0e-5 of C at r_in/R_o = 0.005 and 0.01 for the disc, twice that for
+/// +7.4e-6 and +2.9e-5 of C at r_in/R_o = 0.005 and 0.01 for the disc, twice that for
 /// the ring, whose second moment about its centre is twice the disc's), so the point
 /// source is the limit and not a choice that moves C.
 #[test]

@@ -164,14 +164,19 @@ impl App {
             return;
         }
         if let Some((design, aspect)) = self.solvable("cannot verify") {
-            if design.inlet_offset > 0.0 {
-                // Its dense bordered Jacobians (8 and 16 modes on the default and fine
-                // meshes) took the TUI to 238 MB at A = 15, beyond its 100 MB budget.
-                self.notice = Some(Notice::Error(
-                    "cannot verify here: the off-centre solver needs about 250 MB, more than the TUI's budget; run `softfuse verify --inlet-offset ...` with the same inputs".into(),
-                ));
-                return;
-            }
+            // An off-centre design is verified one mesh lower than a centred one: its
+            // dense bordered Jacobians (16 modes on the requested mesh, 8 on the finer)
+            // took the TUI to 238 MB at A = 15 with the default mesh requested, beyond its
+            // 100 MB budget; from the coarse mesh the quoted value is the default mesh's,
+            // with the same rule (`softfuse verify` runs it a mesh higher).
+            let mesh = if design.inlet_offset > 0.0 {
+                MeshSpec {
+                    level: self.verify_mesh.level.saturating_sub(1),
+                    ..self.verify_mesh
+                }
+            } else {
+                self.verify_mesh
+            };
             // The solver's C depends on A, the slab's compressibility and e/R_o only.
             self.verified_for = Some((
                 aspect,
@@ -179,7 +184,7 @@ impl App {
                 design.offset_ratio(),
             ));
             self.verify = VerifyState::Running {
-                job: VerifyJob::spawn(design, self.verify_mesh),
+                job: VerifyJob::spawn(design, mesh),
                 progress: 0.0,
                 label: "starting".into(),
             };
@@ -208,9 +213,25 @@ impl App {
 }
 
 /// Fraction done and a label for a verification progress message: stage 1 (default
-/// mesh) is about a fifth of the work, stage 2 (the finer mesh) the rest.
+/// mesh) is about a fifth of the work, stage 2 (the finer mesh) the rest; the off-centre
+/// run's three stages (requested mesh, twice the modes and rays, finer mesh) a fifth and
+/// two fifths each.
 fn progress_of(p: VerifyProgress) -> (f64, String) {
+    if let VerifyProgress::OffCentre { stage } = p {
+        let what = match stage {
+            1 => "8 modes",
+            2 => "16 modes",
+            _ => "finer mesh",
+        };
+        let start = match stage {
+            1 => 0.0,
+            2 => 0.2,
+            _ => 0.6,
+        };
+        return (start, format!("verify off-centre {stage}/3: {what}"));
+    }
     let (stage, within, what) = match p {
+        VerifyProgress::OffCentre { .. } => (0, 0.0, String::new()),
         VerifyProgress::Factorising { stage } => (stage, 0.0, "factorising".to_string()),
         VerifyProgress::Branch {
             stage,

@@ -221,11 +221,11 @@ fn the_source_fractions_are_the_lens_and_the_arc() {
 }
 
 /// The rigid gap's rim flux with the source spread over a disc of radius `a` approaches
-/// the point source's as `a^2` (halving `a` quarters the change, within 5 %), once the
-/// radial elements resolve the source: with 128 elements on `[0, 4]` the ratios are 4.02,
-/// 3.98 and 3.88 for `a` = 0.4, 0.2, 0.1, 0.05; with 32 they are 3.91, 3.52, 3.35, and
-/// with 16 a source inside one interval between nodes (`a = 0.05`) changes nothing
-/// (3.5e-10): the discretisation does not see how a source is spread below its spacing.
+/// the point source's as `a^2` (halving `a` quarters the change, within 5 %): with 128
+/// elements on `[0, 4]` the ratios are 4.03, 4.01 and 4.00 for `a` = 0.4, 0.2, 0.1, 0.05,
+/// with 32 4.02, 3.98, 3.92 and with 16 3.98, 3.98, 4.02 (the intervals' quadratures split
+/// at the source; before that split a source inside one interval between nodes changed
+/// nothing on 16 elements, 3.5e-10).
 #[test]
 fn a_small_inlet_gives_the_point_sources_rim_flux() {
     let (a, n_rays, offset, elements) = (4.0, 9, 1.2, 128);
