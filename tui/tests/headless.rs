@@ -787,20 +787,26 @@ fn f9_exports_the_charts_as_svg_beside_the_json() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// Issue 14: an inlet offset turns the profile chart into the rim bulge against the angle
-/// from the inlet's side, solved by the off-centre solver at the operating flux (coarse
-/// mesh) in the background; its data goes into the charts' CSV; clearing the offset
-/// brings the radial profile back.
-#[test]
-fn an_inlet_offset_draws_the_rim_bulge_by_angle() {
+/// The test app with `offset` typed into the inlet-offset field, evaluated.
+fn app_with_offset(offset: &str) -> App {
     let mut app = test_app();
     wait(&mut app);
     for _ in 0..7 {
         key(&mut app, KeyCode::Down);
     }
     assert_eq!(app.focused_field(), Some(FieldId::InletOffset));
-    type_str(&mut app, "3mm");
+    type_str(&mut app, offset);
     wait(&mut app);
+    app
+}
+
+/// Issue 14: an inlet offset turns the profile chart into the rim bulge against the angle
+/// from the inlet's side, solved by the off-centre solver at the operating flux (coarse
+/// mesh) in the background; its data goes into the charts' CSV; clearing the offset
+/// brings the radial profile back.
+#[test]
+fn an_inlet_offset_draws_the_rim_bulge_by_angle() {
+    let mut app = app_with_offset("3mm");
     let t = text(&app);
     assert!(t.contains("rim bulge/b: max 0.35"), "{t}");
     // The results line gives the solved minimum gap, not the centred cell's.
@@ -836,17 +842,10 @@ fn an_inlet_offset_draws_the_rim_bulge_by_angle() {
 
 /// Issue 14: F5 verifies an off-centre design with the off-centre solver, one mesh lower
 /// than a centred design (the TUI's memory budget): the screen names the meshes, and the
-/// solver's C carries the offset (it is not the centred fold's).
+/// solver's C agrees with the off-centre surrogate's within the two bars.
 #[test]
 fn f5_verifies_an_off_centre_design() {
-    let mut app = test_app();
-    wait(&mut app);
-    for _ in 0..7 {
-        key(&mut app, KeyCode::Down);
-    }
-    assert_eq!(app.focused_field(), Some(FieldId::InletOffset));
-    type_str(&mut app, "12mm");
-    wait(&mut app);
+    let mut app = app_with_offset("12mm");
     key(&mut app, KeyCode::F(5));
     wait(&mut app);
     let t = screen(&app, 250, 40).join("\n");
