@@ -322,29 +322,35 @@ impl RayGrid {
     /// as `(t, dt)` in the element's coordinate `t = (s - s0)/h`: Gauss on the interval,
     /// split where the inlet's flux starts, is centred and ends when those fall inside
     /// it (the integrands have kinks there).
-    fn interval_points(&self, half: usize, s0: f64, h: f64) -> Vec<(f64, f64)> {
+    fn interval_points(
+        &self,
+        half: usize,
+        s0: f64,
+        h: f64,
+    ) -> impl Iterator<Item = (f64, f64)> + '_ {
         let (ta, tb) = (0.5 * half as f64, 0.5 * (half as f64 + 1.0));
-        let mut breaks = vec![ta];
+        // At most the interval's two ends and three breaks, without allocating (this runs
+        // for every interval of every flow and Jacobian column).
+        let mut breaks = [ta; 5];
+        let mut count = 1;
         if let Inlet::Ray { radius, shape, .. } = self.inlet {
             for r in [radius - shape.radius(), radius, radius + shape.radius()] {
                 let t = (r - s0) / h;
-                if t > ta && t < tb && breaks.last().is_none_or(|l| t > *l) {
-                    breaks.push(t);
+                if t > ta && t < tb && t > breaks[count - 1] {
+                    breaks[count] = t;
+                    count += 1;
                 }
             }
         }
-        breaks.push(tb);
+        breaks[count] = tb;
         let rule = &self.interval;
-        breaks
-            .windows(2)
-            .flat_map(|w| {
-                let (a, b) = (w[0], w[1]);
-                rule.points
-                    .iter()
-                    .zip(&rule.weights)
-                    .map(move |(u, wu)| (a + (b - a) * u, (b - a) * wu))
-            })
-            .collect()
+        (0..count).flat_map(move |i| {
+            let (a, b) = (breaks[i], breaks[i + 1]);
+            rule.points
+                .iter()
+                .zip(&rule.weights)
+                .map(move |(u, wu)| (a + (b - a) * u, (b - a) * wu))
+        })
     }
 
     /// The pressure of the inlet's flux alone from `s0` to `r` on its ray (unit `F`):
@@ -411,20 +417,18 @@ impl RayGrid {
         // jump's own pressure `K(r) = -jump int_{s0}^r phi g^-3 ds/s` less its quadratic
         // interpolant (zero at the nodes; without it the cutoff wobbles by 1e-3 with where
         // the inlet falls in its element at small A).
-        let kinks: Vec<Option<(Source, [T; 3])>> = (0..nr)
-            .map(|j| {
-                let source = self.jump(j)?;
-                if !(s0 < source.to && source.from < s2) {
-                    return None;
-                }
-                let nodal = [s0, self.nodes[2 * e + 1], s2]
-                    .map(|r| self.jump_pressure(&source, s0, r, h, &|b| gap_at(j, b)));
-                Some((source, nodal))
-            })
-            .collect();
+        let kink: Option<(usize, Source, [T; 3])> = (0..nr).find_map(|j| {
+            let source = self.jump(j)?;
+            if !(s0 < source.to && source.from < s2) {
+                return None;
+            }
+            let nodal = [s0, self.nodes[2 * e + 1], s2]
+                .map(|r| self.jump_pressure(&source, s0, r, h, &|b| gap_at(j, b)));
+            Some((j, source, nodal))
+        });
         let kink_at = |j: usize, s: f64, b: &[f64; 3]| -> Option<T> {
-            let (source, nodal) = kinks[j].as_ref()?;
-            let exact = self.jump_pressure(source, s0, s, h, &|bb| gap_at(j, bb));
+            let (ray, source, nodal) = kink.as_ref().filter(|k| k.0 == j)?;
+            let exact = self.jump_pressure(source, s0, s, h, &|bb| gap_at(*ray, bb));
             Some(exact - (nodal[0] * b[0] + nodal[1] * b[1] + nodal[2] * b[2]))
         };
         for half in 0..2 {
