@@ -6,7 +6,9 @@
 //! offsets on the error mesh and on the next coarser mesh (each started just below the
 //! previous offset's fold, with its factorised Jacobian), all with 8 cosine modes on 17
 //! rays; and, at the largest offset of each band (`eps <= 0.2`, `<= 0.5`), the fold with
-//! 16 modes on 33 rays (started from the 8-mode fold there). The quoted value is
+//! 16 modes on 33 rays (started from the 8-mode fold there). At A <= [`FINER_RATIO_BELOW`]
+//! every mesh is one level finer (the ratio on the next finer mesh than the requested
+//! one, its error against the requested one). The quoted value is
 //! the table mesh's `C(A, 0)` times the error mesh's ratio `C(A, eps)/C(A, 0)` (the ratio's
 //! mesh error is a few times smaller than C's: at A = 8.57, eps = 0.2, 5.5e-5 against
 //! 9.6e-5 from the default to the fine mesh), and its bar the centred bar carried plus

@@ -186,11 +186,17 @@ impl OffCentreProblem {
         let t = Instant::now();
         let centred = self.centred_fold()?;
         let size = self.n() * self.resolution.modes;
-        let near =
-            near.filter(|f| f.mesh == centred.mesh.label && f.deflection.len() % self.n() == 0);
+        // A fold read back from JSON has no deflection (it is not serialised).
+        let near = near.filter(|f| {
+            f.mesh == centred.mesh.label
+                && !f.deflection.is_empty()
+                && f.deflection.len() % self.n() == 0
+        });
         let chord = chord.filter(|c| c.size == size + 1).map(|c| c.lu);
         let traced = match near.and_then(|f| self.start_below(f, chord.clone())) {
-            Some((start, back)) => Some(self.trace_keeping(start, 2.0 * back, t)?),
+            // A trace that fails from there falls back to the usual start (which reports
+            // its own failure, if any).
+            Some((start, back)) => self.trace_keeping(start, 2.0 * back, t).ok(),
             None => None,
         };
         let (mut fold, lu) = match traced {
@@ -223,7 +229,8 @@ impl OffCentreProblem {
     }
 
     /// A corrected point on this problem's rising branch just below `near`'s fold and how
-    /// far below it in the deflection at the fold node, or `None` when none of the tries lies below this fold (or corrects).
+    /// far below it in the deflection at the fold node, or `None` when none of the tries
+    /// lies below this fold (or corrects).
     fn start_below(
         &self,
         near: &OffCentreFold,
