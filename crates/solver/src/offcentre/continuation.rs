@@ -10,21 +10,22 @@ impl OffCentreProblem {
     /// GMRES with the exact Jacobian's products, preconditioned by `chord`, to the
     /// relative tolerance `tolerance`; when that does not converge in
     /// [`MAX_KRYLOV_ITERATIONS`] (or there is no chord) the exact Jacobian is formed,
-    /// factorised and becomes the chord.
+    /// factorised (in single precision) and becomes the chord, and GMRES runs again with
+    /// it.
     fn solve_bordered(
         &self,
         at: &Linearised,
         node: (usize, usize),
-        chord: &mut Option<Arc<PartialPivLu<f64>>>,
+        chord: &mut Option<Arc<JacobianFactor>>,
         rhs: &[f64],
         tolerance: f64,
     ) -> Vec<f64> {
         let n = rhs.len();
-        let solve_with = |lu: &PartialPivLu<f64>, v: &[f64]| -> Vec<f64> {
-            let x = lu.solve(Mat::from_fn(n, 1, |i, _| v[i]));
-            (0..n).map(|i| x[(i, 0)]).collect()
+        let solve_with = |lu: &JacobianFactor, v: &[f64]| -> Vec<f64> {
+            let x = lu.solve(Mat::<f32>::from_fn(n, 1, |i, _| v[i] as f32));
+            (0..n).map(|i| f64::from(x[(i, 0)])).collect()
         };
-        if let Some(lu) = chord.as_ref() {
+        let run = |lu: &JacobianFactor| {
             let k = krylov::gmres(
                 |v| self.bordered_times(at, node, v),
                 |v| solve_with(lu, v),
@@ -35,14 +36,22 @@ impl OffCentreProblem {
             if let Ok(mut tally) = self.tally.lock() {
                 tally.krylov_iterations += k.iterations;
             }
+            k
+        };
+        if let Some(lu) = chord.as_ref() {
+            let k = run(lu);
             if k.converged {
                 return k.x;
             }
         }
+        // The old chord is dropped before the new one is formed (its memory), and the
+        // new one preconditions GMRES like any other (the single-precision factor is no
+        // direct solve to the tolerance).
+        *chord = None;
         let lu = Arc::new(self.bordered(at, node));
-        let x = solve_with(&lu, rhs);
+        let k = run(&lu);
         *chord = Some(lu);
-        x
+        k.x
     }
 
     /// The point of the branch with `-w(node) = tau`, by inexact Newton from `(w, flux)`:
@@ -54,7 +63,7 @@ impl OffCentreProblem {
         flux: f64,
         node: (usize, usize),
         tau: f64,
-        chord: Option<Arc<PartialPivLu<f64>>>,
+        chord: Option<Arc<JacobianFactor>>,
     ) -> Result<Point, SolverError> {
         self.correct_to(w, flux, node, tau, chord, Precision::Tight)
     }
@@ -66,7 +75,7 @@ impl OffCentreProblem {
         mut flux: f64,
         node: (usize, usize),
         tau: f64,
-        mut chord: Option<Arc<PartialPivLu<f64>>>,
+        mut chord: Option<Arc<JacobianFactor>>,
         precision: Precision,
     ) -> Result<Point, SolverError> {
         let (newton_tolerance, tangent_tolerance) = match precision {
@@ -234,7 +243,7 @@ impl OffCentreProblem {
     fn start_below(
         &self,
         near: &OffCentreFold,
-        chord: Option<Arc<PartialPivLu<f64>>>,
+        chord: Option<Arc<JacobianFactor>>,
     ) -> Option<(Point, f64)> {
         let size = self.n() * self.resolution.modes;
         let pad = |v: &[f64]| -> Vec<f64> {
@@ -280,7 +289,7 @@ impl OffCentreProblem {
         start: Point,
         step: f64,
         t: Instant,
-    ) -> Result<(OffCentreFold, Arc<PartialPivLu<f64>>), SolverError> {
+    ) -> Result<(OffCentreFold, Arc<JacobianFactor>), SolverError> {
         match self.trace_to(start, step, None)? {
             Traced::Fold(fold, branch) => {
                 let lu = fold.lu.clone();

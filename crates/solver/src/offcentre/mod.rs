@@ -35,6 +35,9 @@ use crate::mesh::{Geometry, Grading, Mesh, MeshSpec};
 use crate::steady::{FoldResult, SteadyProblem, SteadySettings, WARM_START_FRACTION};
 use faer::Mat;
 use faer::linalg::solvers::{PartialPivLu, Solve};
+
+/// The factorised bordered Jacobian, in single precision: GMRES's preconditioner.
+type JacobianFactor = PartialPivLu<f32>;
 pub use operating::OffCentreState;
 pub use rays::InletShape;
 
@@ -189,7 +192,7 @@ pub struct OffCentreFold {
 /// ([`OffCentreProblem::fold_after`]), so that the start forms no Jacobian.
 #[derive(Clone)]
 pub struct Chord {
-    lu: Arc<PartialPivLu<f64>>,
+    lu: Arc<JacobianFactor>,
     size: usize,
 }
 
@@ -278,7 +281,7 @@ struct End {
     value: f64,
     flux: f64,
     w: Vec<f64>,
-    lu: Option<Arc<PartialPivLu<f64>>>,
+    lu: Option<Arc<JacobianFactor>>,
 }
 
 /// A converged point of the branch.
@@ -292,7 +295,7 @@ struct Point {
     tangent_f: f64,
     /// The factorised bordered Jacobian the tangent was solved with (here or at an
     /// earlier point): the next corrector's chord.
-    lu: Arc<PartialPivLu<f64>>,
+    lu: Arc<JacobianFactor>,
 }
 
 impl OffCentreProblem {
@@ -524,9 +527,11 @@ impl OffCentreProblem {
     /// The bordered Jacobian `[[I - F dr, -r], [-e^T, 0]]` at `(w, F)` for the node, with
     /// `dr = d(K Pi h)/dw` (dense, mode-major both ways): a column per mode and node, the
     /// flow's changes solved in batches on the flow's factorisation, on rayon's pool.
-    /// At most two dense copies are alive at once (the load's Jacobian and the bordered
-    /// matrix; then the matrix and its factor).
-    fn bordered(&self, at: &Linearised, node: (usize, usize)) -> PartialPivLu<f64> {
+    /// Assembled and factorised in single precision (it only preconditions GMRES on the
+    /// exact products, which sets the accuracy), with at most two dense single copies
+    /// alive at once (the load's Jacobian and the bordered matrix; then the matrix and
+    /// its factor): the memory of one double copy.
+    fn bordered(&self, at: &Linearised, node: (usize, usize)) -> JacobianFactor {
         let (gap, flow, flux, response) = (&at.gap, &at.flow, at.flux, &at.response);
         use rayon::prelude::*;
         let t = Instant::now();
@@ -536,7 +541,7 @@ impl OffCentreProblem {
         let columns: Vec<(usize, usize)> = (0..self.resolution.modes)
             .flat_map(|m| (0..n).map(move |k| (m, k)))
             .collect();
-        let projected: Vec<Vec<f64>> = columns
+        let projected: Vec<Vec<f32>> = columns
             .par_chunks(JACOBIAN_BATCH)
             .flat_map_iter(|chunk| {
                 let mut rhs = Mat::<f64>::zeros(self.rays.n_unknowns(), chunk.len());
@@ -565,26 +570,30 @@ impl OffCentreProblem {
                             &dgap,
                             self.rays.elements_of(k),
                         );
-                        self.project(&d)
+                        // Single precision: the factor only preconditions GMRES on the
+                        // exact products.
+                        self.project(&d).into_iter().map(|v| v as f32).collect()
                     })
-                    .collect::<Vec<_>>()
+                    .collect::<Vec<Vec<f32>>>()
             })
             .collect();
-        let load_jacobian = Mat::<f64>::from_fn(size, size, |i, j| projected[j][i]);
+        let load_jacobian = Mat::<f32>::from_fn(size, size, |i, j| projected[j][i]);
         drop(projected);
-        let mut jac = Mat::<f64>::zeros(size + 1, size + 1);
+        let mut jac = Mat::<f32>::zeros(size + 1, size + 1);
+        let scale = -flux as f32;
         for (m, k) in self.slab.compliance.iter().enumerate() {
-            let product = k * load_jacobian.subrows(m * n, n);
+            let k = Mat::<f32>::from_fn(n, n, |i, j| k[(i, j)] as f32);
+            let product = &k * load_jacobian.subrows(m * n, n);
             jac.submatrix_mut(m * n, 0, n, size)
-                .copy_from(&(product * faer::Scale(-flux)));
+                .copy_from(&(product * faer::Scale(scale)));
         }
         drop(load_jacobian);
         for c in 0..size {
             jac[(c, c)] += 1.0;
-            jac[(c, size)] = -response[c];
+            jac[(c, size)] = -response[c] as f32;
         }
         for (m, cos) in self.cosines.iter().enumerate() {
-            jac[(size, m * n + node.0)] = -cos[node.1];
+            jac[(size, m * n + node.0)] = -cos[node.1] as f32;
         }
         let lu = jac.partial_piv_lu();
         if let Ok(mut tally) = self.tally.lock() {
