@@ -280,10 +280,12 @@ impl OffCentreProblem {
     pub fn fold_from_rest(&self) -> Result<OffCentreFold, SolverError> {
         let t = Instant::now();
         let start = self.first_point()?;
-        self.trace(start, self.settings.initial_step, t)
+        self.trace_keeping(start, self.settings.initial_step, t)
+            .map(|(fold, _)| fold)
     }
 
-    /// [`trace`](Self::trace), with the factorised Jacobian at the fold.
+    /// Continues the branch from `start` with first step `step` to the fold: the fold and
+    /// the factorised Jacobian there.
     fn trace_keeping(
         &self,
         start: Point,
@@ -309,14 +311,6 @@ impl OffCentreProblem {
         let tau0 = self.settings.initial_step;
         let guess: Vec<f64> = linear.iter().map(|v| v * tau0 / slope).collect();
         self.correct(guess, tau0 / slope, node, tau0, None)
-    }
-
-    /// Continues the branch from `start` with first step `step` to the fold.
-    fn trace(&self, start: Point, step: f64, t: Instant) -> Result<OffCentreFold, SolverError> {
-        match self.trace_to(start, step, None)? {
-            Traced::Fold(fold, branch) => Ok(self.report(fold, branch, t)),
-            Traced::Passed { .. } => unreachable!("a trace without a target stops at the fold"),
-        }
     }
 
     /// Continues the branch from `start` with first step `step`: to the first point whose

@@ -39,68 +39,13 @@ use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
 use faer::sparse::{Argsort, Pair, SparseColMat, SymbolicSparseColMat};
 use std::f64::consts::PI;
 
+mod inlet;
+pub(crate) use inlet::Inlet;
+pub use inlet::InletShape;
+use inlet::Source;
+
 /// Gauss points on each interval between neighbouring nodes.
 const INTERVAL_POINTS: usize = 8;
-
-/// Where the fluid enters.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) enum Inlet {
-    /// At the axis (the axisymmetric cell).
-    Axis,
-    /// On ray `ray` (0 or `N - 1`), centred at radius `radius > 0`, spread as `shape`.
-    Ray {
-        ray: usize,
-        radius: f64,
-        shape: InletShape,
-    },
-}
-
-/// How the off-centre inlet's flux enters the fluid: the representation of the source
-/// (its angular extent is not resolved: all of it enters the inlet's end wedge; what
-/// changes is how it is spread in `r`).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-pub enum InletShape {
-    /// A point source at the inlet's centre (the default): `Q_0` jumps at `r = e`.
-    Point,
-    /// A uniform source over a disc of radius `r_in` (slab depths) about the inlet's
-    /// centre: the fraction within radius `r` of the axis is the lens's area over `pi
-    /// r_in^2`.
-    Disc(f64),
-    /// A uniform source on the circle of radius `r_in` (the inlet's wall): the fraction
-    /// is the arc's.
-    Ring(f64),
-}
-
-impl InletShape {
-    /// The inlet's radius (0 for the point).
-    pub fn radius(self) -> f64 {
-        match self {
-            InletShape::Point => 0.0,
-            InletShape::Disc(a) | InletShape::Ring(a) => a,
-        }
-    }
-
-    /// The fraction of the source within radius `s` of the axis, for the inlet centred at
-    /// `e > radius`, at `s = e - a cos(psi)` (the substitution that makes it smooth).
-    pub(crate) fn fraction_at(self, e: f64, psi: f64) -> f64 {
-        let a = self.radius();
-        let s = e - a * psi.cos();
-        match self {
-            InletShape::Point => 1.0,
-            InletShape::Ring(_) => {
-                let c = ((s * s - e * e - a * a) / (2.0 * e * a)).clamp(-1.0, 1.0);
-                1.0 - c.acos() / PI
-            }
-            InletShape::Disc(_) => {
-                // The lens of the discs |x| < s and |x - e| < a.
-                let c1 = ((e * e + s * s - a * a) / (2.0 * e * s)).clamp(-1.0, 1.0);
-                let c2 = ((e * e + a * a - s * s) / (2.0 * e * a)).clamp(-1.0, 1.0);
-                let k = ((-e + s + a) * (e + s - a) * (e - s + a) * (e + s + a)).max(0.0);
-                (s * s * c1.acos() + a * a * c2.acos() - 0.5 * k.sqrt()) / (PI * a * a)
-            }
-        }
-    }
-}
 
 /// The ray discretisation of the Reynolds equation on the slab's surface nodes: the grid
 /// and its equations ([`RayGrid`]) with their sparsity, computed once.
@@ -129,16 +74,6 @@ pub(crate) struct RayGrid {
     /// Per element, the first point of the load quadrature (points of element `e` are
     /// `first[e]..first[e + 1]`).
     first: Vec<usize>,
-}
-
-/// The inlet's flux on its ray: `Q` gains `jump` times the fraction of the source within
-/// the radius, which rises from 0 at `from` to 1 at `to` (`from = to`: the point).
-struct Source {
-    jump: f64,
-    centre: f64,
-    shape: InletShape,
-    from: f64,
-    to: f64,
 }
 
 /// The sparsity of the ray system, shared by every gap.
@@ -274,104 +209,6 @@ impl RayGrid {
 
     fn n_elements(&self) -> usize {
         (self.nodes.len() - 1) / 2
-    }
-
-    /// The inlet's flux on ray `j` per unit `F` (the jump of `Q_j` across the source),
-    /// the source's centre, its shape, and the radii it spans.
-    fn jump(&self, j: usize) -> Option<Source> {
-        match self.inlet {
-            Inlet::Ray { ray, radius, shape } if ray == j => Some(Source {
-                jump: PI / self.widths[j],
-                centre: radius,
-                shape,
-                from: radius - shape.radius(),
-                to: radius + shape.radius(),
-            }),
-            _ => None,
-        }
-    }
-
-    /// Quadrature of `int_p^q phi(s) f(s) ds` for the source's fraction `phi`: points `s`
-    /// and weights with `phi(s)` in them (Gauss in `s` where `phi = 1`, in the angle
-    /// `psi` of `s = e - a cos psi` across the source).
-    fn source_points(&self, source: &Source, p: f64, q: f64) -> Vec<(f64, f64)> {
-        let mut out = Vec::new();
-        let rule = &self.interval;
-        let (lo, hi) = (p.max(source.from), q.min(source.to));
-        if hi > lo && source.to > source.from {
-            let a = source.shape.radius();
-            let angle = |s: f64| ((source.centre - s) / a).clamp(-1.0, 1.0).acos();
-            let (t0, t1) = (angle(lo), angle(hi));
-            for (u, wu) in rule.points.iter().zip(&rule.weights) {
-                let psi = t0 + (t1 - t0) * u;
-                let s = source.centre - a * psi.cos();
-                let ds = a * psi.sin() * (t1 - t0) * wu;
-                out.push((s, ds * source.shape.fraction_at(source.centre, psi)));
-            }
-        }
-        let lo = p.max(source.to);
-        if q > lo {
-            for (u, wu) in rule.points.iter().zip(&rule.weights) {
-                out.push((lo + (q - lo) * u, wu * (q - lo)));
-            }
-        }
-        out
-    }
-
-    /// The quadrature of interval `half` (0, 1) of the element from `s0` of length `h`,
-    /// as `(t, dt)` in the element's coordinate `t = (s - s0)/h`: Gauss on the interval,
-    /// split where the inlet's flux starts, is centred and ends when those fall inside
-    /// it (the integrands have kinks there).
-    fn interval_points(
-        &self,
-        half: usize,
-        s0: f64,
-        h: f64,
-    ) -> impl Iterator<Item = (f64, f64)> + '_ {
-        let (ta, tb) = (0.5 * half as f64, 0.5 * (half as f64 + 1.0));
-        // At most the interval's two ends and three breaks, without allocating (this runs
-        // for every interval of every flow and Jacobian column).
-        let mut breaks = [ta; 5];
-        let mut count = 1;
-        if let Inlet::Ray { radius, shape, .. } = self.inlet {
-            for r in [radius - shape.radius(), radius, radius + shape.radius()] {
-                let t = (r - s0) / h;
-                if t > ta && t < tb && t > breaks[count - 1] {
-                    breaks[count] = t;
-                    count += 1;
-                }
-            }
-        }
-        breaks[count] = tb;
-        let rule = &self.interval;
-        (0..count).flat_map(move |i| {
-            let (a, b) = (breaks[i], breaks[i + 1]);
-            rule.points
-                .iter()
-                .zip(&rule.weights)
-                .map(move |(u, wu)| (a + (b - a) * u, (b - a) * wu))
-        })
-    }
-
-    /// The pressure of the inlet's flux alone from `s0` to `r` on its ray (unit `F`):
-    /// `-jump int_{s0}^r phi(s) g^-3 ds/s`, `g` the element's gap interpolant (`gap_of`
-    /// at the quadratic basis of `(s - s0)/h`).
-    fn jump_pressure<T: Num>(
-        &self,
-        source: &Source,
-        s0: f64,
-        r: f64,
-        h: f64,
-        gap_of: &impl Fn(&[f64; 3]) -> T,
-    ) -> T {
-        let mut integral = T::c(0.0);
-        if r > s0 {
-            for (s, w) in self.source_points(source, s0, r) {
-                let g = gap_of(&quadratic_basis((s - s0) / h));
-                integral = integral + T::c(w / s) / (g * g * g);
-            }
-        }
-        T::c(0.0) - integral * T::c(source.jump)
     }
 
     /// Index of `P(k, j)` (`None` at the rim, where `P = 0`; the axis is one unknown).
