@@ -312,6 +312,10 @@ pub(crate) struct PointQuadrature {
     pub basis: Vec<[f64; 3]>,
     /// `Phi_j(s_p) = int_0^{s_p} phi_j m ds`, dense `n_points x n_nodes`.
     pub cumulative: Mat<f64>,
+    /// The same at the three nodes of the point's own element (`Phi_{2e + a}(s_p)`),
+    /// contiguous: the partial moments, the only entries of a row of `cumulative` that
+    /// are not whole moments or zero.
+    pub partial: Vec<[f64; 3]>,
     /// `M_j = Phi_j(S)`, the moment of each basis function.
     pub moment: Vec<f64>,
 }
@@ -329,6 +333,7 @@ impl SurfaceCoupling {
             element: Vec::with_capacity(n_el * nq),
             basis: Vec::with_capacity(n_el * nq),
             cumulative: Mat::zeros(n_el * nq, n),
+            partial: Vec::with_capacity(n_el * nq),
             moment: self.moment.clone(),
         };
         for e in 0..n_el {
@@ -345,6 +350,7 @@ impl SurfaceCoupling {
                 for a in 0..3 {
                     q.cumulative[(p, 2 * e + a)] = self.partial[e][k][a];
                 }
+                q.partial.push(self.partial[e][k]);
             }
         }
         q

@@ -251,8 +251,6 @@ pub struct Transient<'a> {
     active: Vec<f64>,
     inlet_radius: Option<f64>,
     far_field: Vec<f64>,
-    /// `K^T`: its columns are the rows of the compliance, contiguous.
-    compliance_rows: Mat<f64>,
     time: f64,
     w: Vec<f64>,
     /// Earlier accepted states `(t, w)`, the most recent first (at most `order`).
@@ -430,7 +428,6 @@ impl<'a> Transient<'a> {
             active,
             inlet_radius,
             far_field,
-            compliance_rows: problem.compliance().transpose().to_owned(),
             time: 0.0,
             w: vec![0.0; n],
             past: std::collections::VecDeque::with_capacity(settings.order + 1),

@@ -126,8 +126,10 @@ impl Transient<'_> {
         match self.newton(h, guess, false) {
             Ok(solved) => Ok(solved),
             // A reused Jacobian may be too far from the current one: retry with a fresh one.
-            Err(_) if self.jacobian.as_ref().is_some_and(|j| !j.fresh) => {
-                self.jacobian = None;
+            Err(_) if self.jacobian.as_ref().is_some_and(|j| j.usable && !j.fresh) => {
+                if let Some(j) = &mut self.jacobian {
+                    j.usable = false;
+                }
                 self.newton(h, guess, true)
             }
             Err(reason) => Err(reason),
@@ -166,20 +168,37 @@ impl Transient<'_> {
         let mut c = vec![0.0; np];
         let mut dc = vec![0.0; np]; // -3 W q / g^4
         let mut q = vec![0.0; np];
+        let mut cq = vec![0.0; np];
         let mut f = vec![0.0; n];
+        let mut kf = faer::Col::<f64>::zeros(n);
+        let mut rate = vec![0.0; n];
+        let mut res = vec![0.0; n];
+        let mut update_rhs = vec![0.0; n + usize::from(pressure_mode)];
         loop {
             iterations += 1;
-            let rate: Vec<f64> = w.iter().zip(&beta).map(|(w, b)| alpha * w + b).collect();
+            for ((r, w), b) in rate.iter_mut().zip(&w).zip(&beta) {
+                *r = alpha * w + b;
+            }
             // Per point: gap, c = W/g^3, local flux q.
             self.point_values(&w, &rate, flux, &mut c, &mut dc, &mut q)?;
             // Load f = Phi^T (c q) and residual R = w - K f - F w_ff.
-            let cq: Vec<f64> = c.iter().zip(&q).map(|(a, b)| a * b).collect();
+            for ((o, a), b) in cq.iter_mut().zip(&c).zip(&q) {
+                *o = a * b;
+            }
             f.fill(0.0);
             self.add_cumulative_transpose_times(&cq, &mut f);
-            let kf = k * faer::ColRef::from_slice(&f);
-            let res: Vec<f64> = (0..n)
-                .map(|i| w[i] - kf[i] - flux * self.far_field[i])
-                .collect();
+            // K f on this thread (faer's product is sequential at this size anyway).
+            faer::linalg::matmul::matmul(
+                kf.as_mut(),
+                faer::Accum::Replace,
+                k,
+                faer::ColRef::from_slice(&f),
+                1.0,
+                faer::Par::Seq,
+            );
+            for (i, r) in res.iter_mut().enumerate() {
+                *r = w[i] - kf[i] - flux * self.far_field[i];
+            }
             let drop_res = match self.supply {
                 Supply::PressureDrop { drop, .. } => cq.iter().sum::<f64>() - drop,
                 Supply::Flux(_) => 0.0,
@@ -236,10 +255,11 @@ impl Transient<'_> {
             let slow = update_contraction > SLOW_CONTRACTION || projected > MOST_REUSED_ITERATIONS;
             let stale = match &self.jacobian {
                 None => true,
-                Some(j) => !j.fresh && (fresh_only || slow),
+                Some(j) => !j.usable || (!j.fresh && (fresh_only || slow)),
             };
             if stale {
-                self.jacobian = Some(self.build_jacobian(alpha, &c, &dc));
+                let storage = self.jacobian.take();
+                self.jacobian = Some(self.build_jacobian(alpha, &c, &dc, storage));
                 self.jacobian_builds += 1;
                 self.factorisations += 1;
             }
@@ -250,24 +270,23 @@ impl Transient<'_> {
                 jacobian.factorise(alpha);
                 self.factorisations += 1;
             }
-            let m = n + usize::from(pressure_mode);
-            let mut rhs = Mat::<f64>::zeros(m, 1);
-            for i in 0..n {
-                rhs[(i, 0)] = -res[i];
+            for (d, r) in update_rhs.iter_mut().zip(&res) {
+                *d = -r;
             }
             if pressure_mode {
-                rhs[(n, 0)] = -drop_res;
+                update_rhs[n] = -drop_res;
             }
-            let delta = jacobian.solve(&rhs);
+            jacobian.solve_in_place(&mut update_rhs);
+            let delta = &update_rhs;
             // Damped update: the step halved (at most 30 times) until the gap stays open
             // at every node; if it never does, the smallest step is taken anyway and the
             // next iterate's gap check reports the failure.
-            let dw: Vec<f64> = (0..n).map(|i| delta[(i, 0)]).collect();
+            let dw = &delta[..n];
             let smallest = 0.5_f64.powi(30);
             let (next, lambda) =
-                crate::newton::damped_update(&w, &dw, 30, |x| x.iter().all(|v| 1.0 + v > 0.0))
+                crate::newton::damped_update(&w, dw, 30, |x| x.iter().all(|v| 1.0 + v > 0.0))
                     .unwrap_or_else(|| {
-                        let last = w.iter().zip(&dw).map(|(a, d)| a + smallest * d).collect();
+                        let last = w.iter().zip(dw).map(|(a, d)| a + smallest * d).collect();
                         (last, smallest)
                     });
             if next.iter().any(|v| !v.is_finite()) || !flux.is_finite() {
@@ -300,7 +319,7 @@ impl Transient<'_> {
             }
             w = next;
             if pressure_mode {
-                flux += lambda * delta[(n, 0)];
+                flux += lambda * delta[n];
             }
         }
     }
@@ -318,7 +337,7 @@ impl Transient<'_> {
     ) -> Result<(), String> {
         // dV/dt(s_p) = sum_j Phi_j(s_p) rate_j: the nodes before the point's element
         // contribute their whole moment (a running sum), its own three their partial one.
-        let phi = &self.quad.cumulative;
+        let partial = &self.quad.partial;
         let moment = &self.quad.moment;
         let (mut before, mut upto) = (0.0, 0);
         for p in 0..c.len() {
@@ -331,10 +350,7 @@ impl Transient<'_> {
             if g.is_nan() || g <= 0.0 {
                 return Err(format!("the gap closed in a Newton iterate (g = {g:.2e})"));
             }
-            let vdot = before
-                + (0..3)
-                    .map(|a| phi[(p, 2 * e + a)] * rate[2 * e + a])
-                    .sum::<f64>();
+            let vdot = before + (0..3).map(|a| partial[p][a] * rate[2 * e + a]).sum::<f64>();
             q[p] = flux - vdot;
             let wp = self.quad.weight[p] * self.active[p];
             c[p] = wp / (g * g * g);
@@ -348,13 +364,11 @@ impl Transient<'_> {
     /// ([`add_moment_times_tail`](crate::lubrication::add_moment_times_tail)), and its
     /// partial moment at the points of its own elements.
     fn add_cumulative_transpose_times(&self, v: &[f64], out: &mut [f64]) {
-        let phi = &self.quad.cumulative;
         let mut per_element = vec![0.0; (out.len() - 1) / 2];
-        for (p, vp) in v.iter().enumerate() {
-            let e = self.quad.element[p];
-            per_element[e] += vp;
+        for ((vp, e), partial) in v.iter().zip(&self.quad.element).zip(&self.quad.partial) {
+            per_element[*e] += vp;
             for a in 0..3 {
-                out[2 * e + a] += phi[(p, 2 * e + a)] * vp;
+                out[2 * e + a] += partial[a] * vp;
             }
         }
         crate::lubrication::add_moment_times_tail(&self.quad.moment, &per_element, out);
@@ -366,12 +380,24 @@ impl Transient<'_> {
     /// `J = I - K Phi^T D + alpha K Phi^T C Phi`. Both products with `K` are assembled in
     /// O(n^2) from the structure of `Phi` (a node's whole moment `m_l` at the points beyond
     /// its elements, its partial one inside them) with running sums of `K_il m_l` along
-    /// each row of `K`: no dense O(n^3) product.
-    fn build_jacobian(&self, alpha: f64, c: &[f64], dc: &[f64]) -> StepJacobian {
+    /// each row of `K`: no dense O(n^3) product. The sums of all rows advance together,
+    /// one contiguous column of `K` at a time, each in the order of its own row (the
+    /// Jacobian is the same to the bit as built row by row, and twice as fast).
+    ///
+    /// `storage`, an earlier Jacobian of the same run, lends its matrices and its LU's
+    /// storage, which are overwritten: no allocation per build.
+    fn build_jacobian(
+        &self,
+        alpha: f64,
+        c: &[f64],
+        dc: &[f64],
+        storage: Option<StepJacobian>,
+    ) -> StepJacobian {
         let n = self.w.len();
         let n_el = (n - 1) / 2;
-        let k: MatRef<f64> = self.problem.compliance().as_ref();
-        let phi = &self.quad.cumulative;
+        let kmat = self.problem.compliance();
+        let k: MatRef<f64> = kmat.as_ref();
+        let phi = &self.quad.partial;
         let moment = &self.quad.moment;
         let pressure_mode = matches!(self.supply, Supply::PressureDrop { .. });
         let m = n + usize::from(pressure_mode);
@@ -384,7 +410,7 @@ impl Transient<'_> {
         let mut l_dc_b = vec![[[0.0; 3]; 3]; n_el];
         for p in 0..c.len() {
             let e = self.quad.element[p];
-            let l = [phi[(p, 2 * e)], phi[(p, 2 * e + 1)], phi[(p, 2 * e + 2)]];
+            let l = phi[p];
             let basis = self.quad.basis[p];
             c_sum[e] += c[p];
             for a in 0..3 {
@@ -402,72 +428,123 @@ impl Transient<'_> {
         for e in (0..n_el).rev() {
             c_beyond[e] += c_beyond[e + 1];
         }
-        // Row by row (rows of K are the columns of its transpose, contiguous), each row of
-        // the Jacobian written as a column of its transpose (contiguous too): the LU is of
-        // `J^T` and solves with its transpose.
-        let mut per_alpha = Mat::<f64>::zeros(m, m); // (K Phi^T C Phi)^T
-        let mut base = Mat::<f64>::identity(m, m); // (I - K Phi^T D)^T
-        let mut before = vec![0.0; n + 1]; // before[l] = sum_{l' < l} K_il' m_l'
-        let mut after = vec![0.0; n + 1]; // after[l] = sum_{l' >= l} K_il' m_l' c_beyond(l')
-        let mut cross = vec![0.0; n_el + 2]; // cross[e] = sum_{e' >= e, a} K_i,2e'+a c_l[e'][a]
-        for i in 0..n {
-            let k_row = self.compliance_rows.col_as_slice(i);
-            for l in 0..n {
-                before[l + 1] = before[l] + k_row[l] * moment[l];
+        // Column by column, each a sweep over the rows of K at once (its columns are
+        // contiguous): the running sums along a row of K are independent across the rows,
+        // so a sweep updates them all together, in the same order as one row at a time.
+        let (mut per_alpha, mut base, mut before, lu) = match storage {
+            Some(j) if j.base.nrows() == m => {
+                let (mut per_alpha, mut base) = (j.per_alpha, j.base);
+                per_alpha.fill(0.0);
+                base.fill(0.0);
+                base.diagonal_mut().column_vector_mut().fill(1.0);
+                (per_alpha, base, j.before, j.lu)
             }
-            for l in (0..n).rev() {
-                after[l] = after[l + 1] + k_row[l] * moment[l] * c_beyond[l / 2 + 1];
+            _ => (
+                Mat::<f64>::zeros(m, m),
+                Mat::<f64>::identity(m, m),
+                Mat::<f64>::zeros(n, n + 1),
+                SequentialLu::with_size(m),
+            ),
+        };
+        // per_alpha: K Phi^T C Phi; base: I - K Phi^T D.
+        // before[., l] = sum_{l' < l} K_.l' m_l'.
+        before.col_as_slice_mut(0).fill(0.0);
+        for l in 0..n {
+            let (head, tail) = before.as_mut().split_at_col_mut(l + 1);
+            let (previous, next) = (head.col(l), tail.col_mut(0));
+            let k_col = kmat.col_as_slice(l);
+            for ((nx, pv), kl) in next.iter_mut().zip(previous.iter()).zip(k_col) {
+                *nx = pv + kl * moment[l];
             }
-            for e in (0..n_el).rev() {
-                cross[e] = cross[e + 1] + (0..3).map(|a| k_row[2 * e + a] * c_l[e][a]).sum::<f64>();
+        }
+        // Downwards in j: after = sum_{l' > j} K_.l' m_l' c_beyond(l'), cross = sum over
+        // the elements beyond j's of K_.,2e'+a c_l[e'][a].
+        let mut after = vec![0.0; n];
+        let mut cross = vec![0.0; n];
+        for j in (0..n).rev() {
+            // Whole moments on both sides, and a partial moment at j's elements against
+            // the whole moments of the nodes before them.
+            let beyond = c_beyond[j / 2 + 1];
+            let column = &mut per_alpha.col_as_slice_mut(j)[..n];
+            for (((out, bf), af), cr) in column
+                .iter_mut()
+                .zip(before.col_as_slice(j + 1))
+                .zip(&after)
+                .zip(&cross)
+            {
+                *out = moment[j] * (beyond * bf + af + cr);
             }
-            let alpha_row = &mut per_alpha.col_as_slice_mut(i)[..n];
-            let rest_row = &mut base.col_as_slice_mut(i)[..n];
-            for (j, out) in alpha_row.iter_mut().enumerate() {
-                // Whole moments on both sides, and a partial moment at j's elements
-                // against the whole moments of the nodes before them.
-                *out = moment[j]
-                    * (c_beyond[j / 2 + 1] * before[j + 1] + after[j + 1] + cross[j / 2 + 1]);
+            let k_col = kmat.col_as_slice(j);
+            let weight = c_beyond[j / 2 + 1];
+            for (af, kl) in after.iter_mut().zip(k_col) {
+                *af += kl * moment[j] * weight;
             }
-            for e in 0..n_el {
-                let k_local = [k_row[2 * e], k_row[2 * e + 1], k_row[2 * e + 2]];
-                for a in 0..3 {
-                    let mut local = c_l[e][a] * before[2 * e];
-                    let mut rest = dc_b[e][a] * before[2 * e];
-                    for b in 0..3 {
-                        local += k_local[b] * c_ll[e][b][a];
-                        rest += k_local[b] * l_dc_b[e][b][a];
-                    }
-                    alpha_row[2 * e + a] += local;
-                    rest_row[2 * e + a] -= rest;
+            if j % 2 == 0 && j / 2 < n_el {
+                let e = j / 2;
+                let (k0, k1, k2) = (
+                    kmat.col_as_slice(j),
+                    kmat.col_as_slice(j + 1),
+                    kmat.col_as_slice(j + 2),
+                );
+                for (i, cr) in cross.iter_mut().enumerate() {
+                    *cr += k0[i] * c_l[e][0] + k1[i] * c_l[e][1] + k2[i] * c_l[e][2];
+                }
+            }
+        }
+        // The partial moments at each element's own points.
+        for e in 0..n_el {
+            let (k0, k1, k2) = (
+                kmat.col_as_slice(2 * e),
+                kmat.col_as_slice(2 * e + 1),
+                kmat.col_as_slice(2 * e + 2),
+            );
+            let bf = before.col_as_slice(2 * e);
+            for a in 0..3 {
+                let alpha_col = &mut per_alpha.col_as_slice_mut(2 * e + a)[..n];
+                for (i, out) in alpha_col.iter_mut().enumerate() {
+                    let mut local = c_l[e][a] * bf[i];
+                    local += k0[i] * c_ll[e][0][a];
+                    local += k1[i] * c_ll[e][1][a];
+                    local += k2[i] * c_ll[e][2][a];
+                    *out += local;
+                }
+                let rest_col = &mut base.col_as_slice_mut(2 * e + a)[..n];
+                for (i, out) in rest_col.iter_mut().enumerate() {
+                    let mut rest = dc_b[e][a] * bf[i];
+                    rest += k0[i] * l_dc_b[e][0][a];
+                    rest += k1[i] * l_dc_b[e][1][a];
+                    rest += k2[i] * l_dc_b[e][2][a];
+                    *out -= rest;
                 }
             }
         }
         if pressure_mode {
             // The flux joins the unknowns: column dR/dF = -K Phi^T c - w_ff; the drop row
-            // dR_F/dw_j = sum_p (dc_p phi_j(s_p) - alpha c_p Phi_j(s_p)); dR_F/dF = sum c
-            // (transposed, as the rest).
+            // dR_F/dw_j = sum_p (dc_p phi_j(s_p) - alpha c_p Phi_j(s_p)); dR_F/dF = sum c.
             let mut phic = vec![0.0; n];
             self.add_cumulative_transpose_times(c, &mut phic);
             let kc = k * faer::ColRef::from_slice(&phic);
             for i in 0..n {
-                base[(n, i)] = -kc[i] - self.far_field[i];
-                per_alpha[(i, n)] = -phic[i];
+                base[(i, n)] = -kc[i] - self.far_field[i];
+                per_alpha[(n, i)] = -phic[i];
             }
             for e in 0..n_el {
                 for a in 0..3 {
-                    base[(2 * e + a, n)] += dc_b[e][a];
+                    base[(n, 2 * e + a)] += dc_b[e][a];
                 }
             }
             base[(n, n)] = c.iter().sum();
         }
-        let lu = SequentialLu::new(&base + alpha * &per_alpha);
+        let mut lu = lu;
+        lu.factorise_sum(&base, alpha, &per_alpha);
         StepJacobian {
             base,
             per_alpha,
             alpha,
+            before,
             lu,
             fresh: true,
+            usable: true,
         }
     }
 }
@@ -528,14 +605,20 @@ const NEAR_STEADY: f64 = 1e3;
 /// kept as `J0 + alpha J1` so a new step size (a new BDF coefficient `alpha`) costs one
 /// dense factorisation, not a rebuild; rebuilt when Newton contracts slowly with it.
 pub(super) struct StepJacobian {
-    /// `J0^T` and `J1^T` (each row of `J` is built as a contiguous column).
+    /// `J0` and `J1`.
     base: Mat<f64>,
     per_alpha: Mat<f64>,
+    /// The build's running sums `sum_{l' < l} K_il' m_l'` (column `l`), kept for the next
+    /// build's storage.
+    before: Mat<f64>,
     /// The `alpha` of the current factorisation.
     alpha: f64,
     lu: SequentialLu,
     /// Built during the current step's Newton iteration.
     fresh: bool,
+    /// False once Newton failed with it reused: the next iteration builds it again (in
+    /// the same storage).
+    usable: bool,
 }
 
 impl StepJacobian {
@@ -544,15 +627,13 @@ impl StepJacobian {
     }
 
     fn factorise(&mut self, alpha: f64) {
-        self.lu = SequentialLu::new(&self.base + alpha * &self.per_alpha);
+        self.lu.factorise_sum(&self.base, alpha, &self.per_alpha);
         self.alpha = alpha;
     }
 
-    /// `J x = rhs`, from the LU of `J^T`.
-    fn solve(&self, rhs: &Mat<f64>) -> Mat<f64> {
-        let mut x = rhs.clone();
-        self.lu.solve_transpose_in_place(&mut x);
-        x
+    /// `J x = rhs` in place, from the LU of `J^T`.
+    fn solve_in_place(&mut self, rhs: &mut [f64]) {
+        self.lu.solve_transpose_in_place(rhs);
     }
 }
 
@@ -560,52 +641,67 @@ impl StepJacobian {
 /// unknowns), factorised and solved on the calling thread: faer's `PartialPivLu` takes the
 /// global parallelism, whose fork-join costs more than it saves at this size (and the
 /// runs of a characteristic are parallel already), and copies its two factors out of the
-/// one in-place matrix.
+/// one in-place matrix. Its matrix, permutation and scratch are allocated once a run and
+/// overwritten by every factorisation.
 pub(super) struct SequentialLu {
     lu: Mat<f64>,
     forward: Vec<usize>,
     inverse: Vec<usize>,
+    scratch: faer::dyn_stack::MemBuffer,
 }
 
 impl SequentialLu {
-    fn new(mut a: Mat<f64>) -> Self {
-        use faer::dyn_stack::{MemBuffer, MemStack};
-        use faer::linalg::lu::partial_pivoting::factor;
-        let n = a.nrows();
-        let (mut forward, mut inverse) = (vec![0usize; n], vec![0usize; n]);
-        let scratch = factor::lu_in_place_scratch::<usize, f64>(n, n, faer::Par::Seq, default());
-        factor::lu_in_place(
-            a.as_mut(),
-            &mut forward,
-            &mut inverse,
-            faer::Par::Seq,
-            MemStack::new(&mut MemBuffer::new(scratch)),
-            default(),
-        );
+    /// Storage for `size x size` factorisations (nothing factorised yet).
+    fn with_size(size: usize) -> Self {
+        use faer::linalg::lu::partial_pivoting::{factor, solve};
+        let scratch =
+            factor::lu_in_place_scratch::<usize, f64>(size, size, faer::Par::Seq, default()).or(
+                solve::solve_transpose_in_place_scratch::<usize, f64>(size, 1, faer::Par::Seq),
+            );
         Self {
-            lu: a,
-            forward,
-            inverse,
+            lu: Mat::zeros(size, size),
+            forward: vec![0; size],
+            inverse: vec![0; size],
+            scratch: faer::dyn_stack::MemBuffer::new(scratch),
         }
     }
 
+    /// Factorises `(base + alpha per_alpha)^T` (formed in the LU's own storage, row by
+    /// row of the sum).
+    fn factorise_sum(&mut self, base: &Mat<f64>, alpha: f64, per_alpha: &Mat<f64>) {
+        use faer::dyn_stack::MemStack;
+        use faer::linalg::lu::partial_pivoting::factor;
+        for i in 0..base.nrows() {
+            let out = self.lu.col_as_slice_mut(i);
+            for (j, o) in out.iter_mut().enumerate() {
+                *o = base[(i, j)] + alpha * per_alpha[(i, j)];
+            }
+        }
+        factor::lu_in_place(
+            self.lu.as_mut(),
+            &mut self.forward,
+            &mut self.inverse,
+            faer::Par::Seq,
+            MemStack::new(&mut self.scratch),
+            default(),
+        );
+    }
+
     /// `A^T x = rhs` in place (`A` the factorised matrix).
-    fn solve_transpose_in_place(&self, rhs: &mut Mat<f64>) {
-        use faer::dyn_stack::{MemBuffer, MemStack};
+    fn solve_transpose_in_place(&mut self, rhs: &mut [f64]) {
+        use faer::dyn_stack::MemStack;
         use faer::linalg::lu::partial_pivoting::solve;
         let n = self.lu.nrows();
         let perm = faer::perm::PermRef::new_checked(&self.forward, &self.inverse, n);
-        let scratch =
-            solve::solve_transpose_in_place_scratch::<usize, f64>(n, rhs.ncols(), faer::Par::Seq);
         // The unit lower factor and the upper one share the in-place matrix; each
         // triangular solve reads only its own triangle.
         solve::solve_transpose_in_place(
             self.lu.as_ref(),
             self.lu.as_ref(),
             perm,
-            rhs.as_mut(),
+            faer::MatMut::from_column_major_slice_mut(rhs, n, 1),
             faer::Par::Seq,
-            MemStack::new(&mut MemBuffer::new(scratch)),
+            MemStack::new(&mut self.scratch),
         );
     }
 }
@@ -641,8 +737,8 @@ mod tests {
         let (mut c, mut dc, mut q) = (vec![0.0; np], vec![0.0; np], vec![0.0; np]);
         t.point_values(&w, &rate, 5.0, &mut c, &mut dc, &mut q)
             .unwrap();
-        let jac = t.build_jacobian(alpha, &c, &dc);
-        let structured = (&jac.base + alpha * &jac.per_alpha).transpose().to_owned();
+        let mut jac = t.build_jacobian(alpha, &c, &dc, None);
+        let structured = &jac.base + alpha * &jac.per_alpha;
         let phi = &t.quad.cumulative;
         let mut scaled = Mat::<f64>::zeros(np, n);
         for p in 0..np {
@@ -662,7 +758,10 @@ mod tests {
         assert!(diff <= 1e-9 * scale, "{diff:e} of {scale:e}");
         // And its solve (the sequential LU of the transpose) inverts the dense matrix.
         let rhs = Mat::<f64>::from_fn(n, 2, |i, j| ((i * (j + 3)) as f64).sin());
-        let x = jac.solve(&rhs);
+        let mut x = rhs.clone();
+        for j in 0..2 {
+            jac.solve_in_place(x.col_as_slice_mut(j));
+        }
         let residual = (&dense * &x - &rhs).norm_max();
         assert!(
             residual <= 1e-10 * rhs.norm_max() * scale * x.norm_max().max(1.0),
