@@ -11,7 +11,7 @@ impl Transient<'_> {
             return None;
         }
         let nodes = self.problem.nodes();
-        let rule = crate::quadrature::GaussRule::new(4);
+        let rule = &self.front_rule;
         let mut acc = 0.0;
         for e in 0..(nodes.len() - 1) / 2 {
             let (s0, s1) = (nodes[2 * e], nodes[2 * e + 2]);

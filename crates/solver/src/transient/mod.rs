@@ -268,6 +268,8 @@ pub struct Transient<'a> {
     last: Sample,
     finished: Option<Outcome>,
     mid_index: usize,
+    /// The 4-point rule of the front's volume integrals (built once, not every step).
+    front_rule: crate::quadrature::GaussRule,
     /// `q(S/2)` at the last accepted step.
     last_inner_flux: f64,
 }
@@ -458,6 +460,7 @@ impl<'a> Transient<'a> {
             },
             finished: None,
             mid_index: mid,
+            front_rule: crate::quadrature::GaussRule::new(4),
             last_inner_flux: flux,
         })
     }

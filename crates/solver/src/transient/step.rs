@@ -353,8 +353,9 @@ impl Transient<'_> {
             let vdot = before + (0..3).map(|a| partial[p][a] * rate[2 * e + a]).sum::<f64>();
             q[p] = flux - vdot;
             let wp = self.quad.weight[p] * self.active[p];
-            c[p] = wp / (g * g * g);
-            dc[p] = -3.0 * wp * q[p] / (g * g * g * g);
+            let g3 = g * g * g;
+            c[p] = wp / g3;
+            dc[p] = -3.0 * wp * q[p] / (g3 * g);
         }
         Ok(())
     }
