@@ -3,8 +3,9 @@
 //! `cargo run --release -p softfuse-solver --example choke_convergence -- A RATIO...`
 //! (`A = inf` for the 2D limit) prints, for each mesh in `$MESHES` (default
 //! `default fine`) and tolerance in `$TOLS` (default `1e-4 1e-5`), the times at which the
-//! minimum gap reaches 1e-2, 1e-3 and 1e-4, the linear extrapolation to zero gap, the
-//! steps and the wall time of the run (BDF order `$ORDER`, default 4), and how often the
+//! minimum gap reaches 0.3, 0.1, 3e-2, 1e-2, 1e-3 and 1e-4 (where in the run a mesh's
+//! error is made), the linear extrapolation to zero gap, the steps and the wall time of
+//! the run (BDF order `$ORDER`, default 4), and how often the
 //! minimum gap rose in the last stage of closure. `$CORNER_OFFSET`, `$CORNER_LENGTH` and
 //! `$SURFACE_OFFSET` override the rim-corner and surface grading (`Grading::corner_offset`,
 //! `corner_length`, `surface_offset`), for the closure's dependence on the mesh there.
@@ -65,7 +66,10 @@ fn main() {
                 let at = |g: f64| gap_crossing_time(&run.samples, g).unwrap_or(f64::NAN);
                 let closure = ClosureResolution::of(&run.samples);
                 println!(
-                    "A {a} ratio {ratio} mesh {mesh} tol {tol}: t(1e-2) {:.7} t(1e-3) {:.7} t(1e-4) {:.7} t(0) {:.7} steps {} {seconds:.2} s; min-gap rises below 0.05 b: {} (largest {:.0} %)",
+                    "A {a} ratio {ratio} mesh {mesh} tol {tol}: t(0.3) {:.7} t(1e-1) {:.7} t(3e-2) {:.7} t(1e-2) {:.7} t(1e-3) {:.7} t(1e-4) {:.7} t(0) {:.7} steps {} {seconds:.2} s; min-gap rises below 0.05 b: {} (largest {:.0} %)",
+                    at(0.3),
+                    at(1e-1),
+                    at(3e-2),
                     at(1e-2),
                     at(1e-3),
                     at(1e-4),
