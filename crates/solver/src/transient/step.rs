@@ -500,22 +500,24 @@ impl Transient<'_> {
                 kmat.col_as_slice(2 * e + 2),
             );
             let bf = before.col_as_slice(2 * e);
+            // Row i's `first before_i,2e + sum_b K_i,2e+b own[b]`, summed in that order.
+            let part = |i: usize, first: f64, own: [f64; 3]| {
+                let mut v = first * bf[i];
+                v += k0[i] * own[0];
+                v += k1[i] * own[1];
+                v += k2[i] * own[2];
+                v
+            };
             for a in 0..3 {
+                let alpha_own = [c_ll[e][0][a], c_ll[e][1][a], c_ll[e][2][a]];
                 let alpha_col = &mut per_alpha.col_as_slice_mut(2 * e + a)[..n];
                 for (i, out) in alpha_col.iter_mut().enumerate() {
-                    let mut local = c_l[e][a] * bf[i];
-                    local += k0[i] * c_ll[e][0][a];
-                    local += k1[i] * c_ll[e][1][a];
-                    local += k2[i] * c_ll[e][2][a];
-                    *out += local;
+                    *out += part(i, c_l[e][a], alpha_own);
                 }
+                let rest_own = [l_dc_b[e][0][a], l_dc_b[e][1][a], l_dc_b[e][2][a]];
                 let rest_col = &mut base.col_as_slice_mut(2 * e + a)[..n];
                 for (i, out) in rest_col.iter_mut().enumerate() {
-                    let mut rest = dc_b[e][a] * bf[i];
-                    rest += k0[i] * l_dc_b[e][0][a];
-                    rest += k1[i] * l_dc_b[e][1][a];
-                    rest += k2[i] * l_dc_b[e][2][a];
-                    *out -= rest;
+                    *out -= part(i, dc_b[e][a], rest_own);
                 }
             }
         }
