@@ -167,7 +167,8 @@ pub struct PlotArgs {
     /// design's].
     #[arg(long, value_name = "A,A,...", value_delimiter = ',')]
     pub aspects: Vec<f64>,
-    /// Mesh of the profile's solve: coarse, default, fine, xfine, or a mapped spacing.
+    /// Mesh of the profile's solve: coarse, default, fine, xfine, closure, or a mapped
+    /// spacing.
     #[arg(long, default_value = "default")]
     pub mesh: String,
     /// Width and height in pixels, WxH [default: the figure's own, about 900x560].
@@ -214,8 +215,9 @@ pub struct TimeCellArgs {
         conflicts_with_all = ["preset", "radius", "depth", "gap", "modulus", "viscosity", "bulk_modulus", "flux", "inlet_radius", "inlet_offset", "density", "tol"]
     )]
     pub aspect: Option<String>,
-    /// Mesh: coarse, default, fine, xfine, or a mapped spacing in [0.02, 0.5]
-    /// [default: default].
+    /// Mesh: coarse, default, fine, xfine, closure (the default with its rim corner and
+    /// surface twice as dense: a run to choke within 1e-4 of converged; also fine-closure,
+    /// ...), or a mapped spacing in [0.02, 0.5] [default: default].
     #[arg(long)]
     pub mesh: Option<String>,
     /// Far-field truncation length of the 2D boundary layer (slab depths; --aspect inf).
@@ -332,7 +334,8 @@ pub struct RunArgs {
 pub struct ProfileArgs {
     #[command(flatten)]
     pub design: design_cli::DesignArgs,
-    /// Mesh of the solve: coarse, default, fine, xfine, or a mapped spacing in [0.02, 0.5].
+    /// Mesh of the solve: coarse, default, fine, xfine, closure (the default with its rim
+    /// corner and surface twice as dense), or a mapped spacing in [0.02, 0.5].
     #[arg(long, default_value = "default")]
     pub mesh: String,
     /// Print CSV (r/R_o, w/b, gap/b, r and gap in SI).
@@ -401,8 +404,9 @@ pub struct SlabArgs {
     /// Slab aspect ratio A = R_o/d, or `inf` for the 2D rim boundary layer.
     #[arg(long, value_name = "A", allow_negative_numbers = true)]
     pub aspect: String,
-    /// Mesh: coarse, default, fine, xfine, or a mapped spacing in [0.02, 0.5]
-    /// [default: default].
+    /// Mesh: coarse, default, fine, xfine, closure (the default with its rim corner and
+    /// surface twice as dense: a run to choke within 1e-4 of converged; also fine-closure,
+    /// ...), or a mapped spacing in [0.02, 0.5] [default: default].
     #[arg(long)]
     pub mesh: Option<String>,
     /// Far-field truncation length of the 2D boundary layer (slab depths; A = inf only).

@@ -6,9 +6,11 @@
 //! minimum gap reaches 0.3, 0.1, 3e-2, 1e-2, 1e-3 and 1e-4 (where in the run a mesh's
 //! error is made), the linear extrapolation to zero gap, the steps and the wall time of
 //! the run (BDF order `$ORDER`, default 4), and how often the
-//! minimum gap rose in the last stage of closure. `$CORNER_OFFSET`, `$CORNER_LENGTH` and
-//! `$SURFACE_OFFSET` override the rim-corner and surface grading (`Grading::corner_offset`,
-//! `corner_length`, `surface_offset`), for the closure's dependence on the mesh there.
+//! minimum gap rose in the last stage of closure. `$CORNER_OFFSET`, `$CORNER_LENGTH`,
+//! `$SURFACE_OFFSET` and `$SURFACE_LENGTH` override the rim-corner and surface grading
+//! (`Grading::corner_offset`, `corner_length`, `surface_offset`, `surface_length`: a
+//! longer length is a denser geometric grading, elements of `(distance + offset)/length`
+//! spacings), for the closure's dependence on the mesh there.
 
 // An example unwraps: a failure should stop it on the spot.
 #![allow(clippy::unwrap_used)]
@@ -41,6 +43,9 @@ fn main() {
         }
         if let Ok(v) = std::env::var("SURFACE_OFFSET") {
             grading.surface_offset = v.parse().unwrap();
+        }
+        if let Ok(v) = std::env::var("SURFACE_LENGTH") {
+            grading.surface_length = v.parse().unwrap();
         }
         let problem = SteadyProblem::with_settings(
             geometry,

@@ -298,6 +298,7 @@ pub fn fold_with_error_observed(
                 MeshSpec {
                     base_spacing: (2.0 * spec.base_spacing).min(crate::mesh::SPACING_RANGE.1),
                     level: 0,
+                    ..spec
                 }
             };
             let cost = check_mesh(geometry, coarser)?;

@@ -216,10 +216,23 @@ impl Grading {
 /// surface (along `z`); the element at the far end absorbs the remainder (between half and
 /// one and a half spacings). Halving the spacing therefore nests the meshes, and the mesh
 /// near the wall does not depend on the slab length.
+///
+/// `corner_refinement` `k` makes the geometric gradings into the rim corner and towards
+/// the surface `2^k` times denser (their lengths [`Grading::corner_length`] and
+/// [`Grading::surface_length`] times `2^k`) and leaves the rest of the mesh as it is: the
+/// closure happens there, in the rim corner at the surface. The `closure` mesh (the
+/// default spacing, `k = 1`) gives the time to choke of the xfine mesh to 3.8e-5 at
+/// A = 8.57 and in 2D, 1.02 to 5 Q_c (README, "Refining where the closure happens").
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct MeshSpec {
     pub base_spacing: f64,
     pub level: u32,
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub corner_refinement: u32,
+}
+
+fn is_zero(k: &u32) -> bool {
+    *k == 0
 }
 
 /// Accepted mapped spacings (finer meshes are too large for a dense compliance; coarser
@@ -231,6 +244,11 @@ pub const SPACING_RANGE: (f64, f64) = (0.02, 0.5);
 pub const MAX_DOFS: usize = 400_000;
 /// Mapped spacing of the coarsest named mesh.
 const COARSE_SPACING: f64 = 0.5;
+/// Most [`MeshSpec::corner_refinement`] accepted (the corner and surface 8 times denser).
+pub const MAX_CORNER_REFINEMENT: u32 = 3;
+/// The suffix of a named mesh with its rim corner and surface refined once
+/// (`fine-closure`); `closure` alone is `default-closure`.
+const CLOSURE_SUFFIX: &str = "-closure";
 
 impl MeshSpec {
     /// The named meshes: coarse (level 0), default (1), fine (2), xfine (3).
@@ -240,6 +258,7 @@ impl MeshSpec {
         Self {
             base_spacing: COARSE_SPACING,
             level: 0,
+            corner_refinement: 0,
         }
     }
 
@@ -248,21 +267,49 @@ impl MeshSpec {
         Self {
             base_spacing: COARSE_SPACING,
             level: 1,
+            corner_refinement: 0,
         }
     }
 
-    /// A mesh by name (`coarse`, `default`, `fine`, `xfine`) or by mapped spacing.
+    /// The `closure` mesh: the default spacing with the rim-corner and surface gradings
+    /// twice as dense (see [`MeshSpec`]).
+    pub fn closure() -> Self {
+        Self {
+            corner_refinement: 1,
+            ..Self::default_mesh()
+        }
+    }
+
+    /// A mesh by name (`coarse`, `default`, `fine`, `xfine`; `closure`, or a name with
+    /// `-closure` for its rim corner and surface refined once) or by mapped spacing.
     pub fn parse(text: &str) -> Result<Self, SolverError> {
-        if let Some(level) = Self::NAMES.iter().position(|n| *n == text) {
+        let named = |name: &str| {
+            Self::NAMES
+                .iter()
+                .position(|n| *n == name)
+                .map(|level| Self {
+                    base_spacing: COARSE_SPACING,
+                    level: level as u32,
+                    corner_refinement: 0,
+                })
+        };
+        if text == "closure" {
+            return Ok(Self::closure());
+        }
+        if let Some(spec) = named(text) {
+            return Ok(spec);
+        }
+        if let Some(spec) = text.strip_suffix(CLOSURE_SUFFIX).and_then(named) {
             return Ok(Self {
-                base_spacing: COARSE_SPACING,
-                level: level as u32,
+                corner_refinement: 1,
+                ..spec
             });
         }
         let bad = || SolverError::InvalidMesh {
             given: crate::error::sanitised(text),
             accepted: format!(
-                "one of {} or a mapped spacing in [{}, {}]",
+                "one of {}, closure (the default with its rim corner and surface refined; \
+                 also fine-closure, ...) or a mapped spacing in [{}, {}]",
                 Self::NAMES.join(", "),
                 SPACING_RANGE.0,
                 SPACING_RANGE.1
@@ -275,14 +322,16 @@ impl MeshSpec {
         Ok(Self {
             base_spacing: spacing,
             level: 0,
+            corner_refinement: 0,
         })
     }
 
-    /// The same mesh refined `extra` more times (spacing halved each time).
+    /// The same mesh refined `extra` more times (spacing halved each time; the corner
+    /// refinement kept).
     pub fn refined(&self, extra: u32) -> Self {
         Self {
-            base_spacing: self.base_spacing,
             level: self.level + extra,
+            ..*self
         }
     }
 
@@ -291,12 +340,21 @@ impl MeshSpec {
         self.base_spacing / f64::from(1u32 << self.level)
     }
 
-    /// A human-readable label (`default`, or `spacing 0.3`).
+    /// A human-readable label (`default`, `closure`, `fine-closure`, or `spacing 0.3`),
+    /// which [`MeshSpec::parse`] reads back for the named meshes.
     pub fn label(&self) -> String {
-        if self.base_spacing == COARSE_SPACING && (self.level as usize) < Self::NAMES.len() {
-            Self::NAMES[self.level as usize].to_string()
-        } else {
-            format!("spacing {}", self.spacing())
+        let named =
+            self.base_spacing == COARSE_SPACING && (self.level as usize) < Self::NAMES.len();
+        match (named, self.corner_refinement) {
+            (true, 0) => Self::NAMES[self.level as usize].to_string(),
+            (true, 1) if self.level == 1 => "closure".to_string(),
+            (true, 1) => format!("{}{CLOSURE_SUFFIX}", Self::NAMES[self.level as usize]),
+            (false, 0) => format!("spacing {}", self.spacing()),
+            (_, k) => format!(
+                "spacing {}, rim corner and surface {}x denser",
+                self.spacing(),
+                1u32 << k.min(MAX_CORNER_REFINEMENT)
+            ),
         }
     }
 }
@@ -321,12 +379,24 @@ impl Mesh {
         // (at most 2) so the default mesh meets the 0.05 % target for all A; nesting and
         // the refinement ratio between levels are unchanged.
         let spacing = spec.spacing() * geometry.resolution_factor();
-        if !(spacing.is_finite() && spacing > 0.0 && spec.level <= 8) {
+        if !(spacing.is_finite()
+            && spacing > 0.0
+            && spec.level <= 8
+            && spec.corner_refinement <= MAX_CORNER_REFINEMENT)
+        {
             return Err(SolverError::InvalidMesh {
                 given: spec.label(),
-                accepted: "a positive spacing, at most 8 refinements".into(),
+                accepted: format!(
+                    "a positive spacing, at most 8 refinements and {MAX_CORNER_REFINEMENT} of the rim corner"
+                ),
             });
         }
+        let denser = f64::from(1u32 << spec.corner_refinement);
+        let grading = &Grading {
+            corner_length: grading.corner_length * denser,
+            surface_length: grading.surface_length * denser,
+            ..*grading
+        };
         let s_len = geometry.length();
         let phi_s = |s: f64| grading.size_along_s(&geometry, s);
         let phi_z = |z: f64| grading.size_along_z(z);
@@ -511,6 +581,29 @@ mod tests {
         assert!(sizes.iter().cloned().fold(0.0, f64::max) > 0.3);
     }
 
+    /// The closure meshes read back from their labels, refine as their base mesh does,
+    /// and are denser than it near the wall and the surface, not away from them.
+    #[test]
+    fn closure_meshes_refine_the_rim_corner_and_the_surface_only() {
+        for name in ["closure", "coarse-closure", "fine-closure", "xfine-closure"] {
+            let spec = MeshSpec::parse(name).unwrap();
+            assert_eq!(spec.label(), name);
+            assert_eq!(spec.corner_refinement, 1);
+        }
+        assert_eq!(MeshSpec::closure().refined(1).label(), "fine-closure");
+        let g = Geometry::axisymmetric(8.57).unwrap();
+        let plain = Mesh::new(g, MeshSpec::default_mesh(), &Grading::default()).unwrap();
+        let closure = Mesh::new(g, MeshSpec::closure(), &Grading::default()).unwrap();
+        let wall = g.length();
+        let near = |v: &[f64], from: f64| v.iter().filter(|x| **x > from).count();
+        assert!(near(&closure.s_vertices, wall - 1.0) > near(&plain.s_vertices, wall - 1.0));
+        assert!(near(&closure.z_vertices, -1.0) > near(&plain.z_vertices, -1.0));
+        // Away from the wall (beyond the layer) the elements are as large as the default's.
+        let largest = |v: &[f64]| v.windows(2).map(|w| w[1] - w[0]).fold(0.0, f64::max);
+        assert!((largest(&closure.s_vertices) / largest(&plain.s_vertices) - 1.0).abs() < 0.5);
+        assert!(MeshSpec::parse("closure-fine").is_err());
+    }
+
     #[test]
     fn bad_meshes_are_refused_with_the_range() {
         assert!(MeshSpec::parse("default").is_ok());
@@ -523,6 +616,7 @@ mod tests {
         let spec = MeshSpec {
             base_spacing: 0.02,
             level: 3,
+            corner_refinement: 0,
         };
         let e = Mesh::new(g, spec, &Grading::default())
             .unwrap_err()

@@ -420,3 +420,40 @@ fn a_default_run_is_converged_in_time_and_takes_few_early_steps() {
     let early = run.samples.iter().filter(|s| s.time <= 1e-3).count();
     assert!(early < 60, "{early} steps to t = 1e-3");
 }
+
+/// The `closure` mesh (the default spacing with the rim-corner and surface gradings twice
+/// as dense, where the gap closes) gives one run to choke, at the default tolerance,
+/// within 2e-4 of the converged choke time; the default mesh, 8.5e-4 early at 1.02 Q_c,
+/// does not. Converged: each of the default, fine and xfine meshes extrapolated in the
+/// tolerance (1e-4, 1e-5, 1e-6), then in the mesh (README, the choke-time convergence
+/// table; `scripts/choke-converged.py`).
+#[test]
+fn one_run_on_the_closure_mesh_is_within_2e_4_of_the_converged_choke_time() {
+    let time = |geometry: Geometry, mesh: MeshSpec, ratio: f64| {
+        let p = SteadyProblem::new(geometry, mesh).unwrap();
+        let fc = p.fold().unwrap().f_crit;
+        let run = simulate(&p, Supply::Flux(ratio * fc), TransientSettings::default()).unwrap();
+        let Outcome::Choked { time, .. } = run.outcome else {
+            panic!("{:?}", run.outcome)
+        };
+        time
+    };
+    let cell = Geometry::axisymmetric(8.57).unwrap();
+    let layer = Geometry::of_aspect(f64::INFINITY).unwrap();
+    for (geometry, ratio, converged) in [
+        (cell, 1.02, 1.860780),
+        (cell, 1.05, 1.215972),
+        (cell, 5.0, 0.0523816),
+        (layer, 1.02, 1.959293),
+    ] {
+        let t = time(geometry, MeshSpec::closure(), ratio);
+        let error = t / converged - 1.0;
+        eprintln!(
+            "{:?} at {ratio} Q_c: {t:.7} on the closure mesh, {error:+.1e}",
+            geometry.aspect()
+        );
+        assert!(error.abs() <= 2e-4, "{ratio}: {t} against {converged}");
+    }
+    let t = time(cell, MeshSpec::default_mesh(), 1.02);
+    assert!(t / 1.860780 - 1.0 < -4e-4, "the default mesh: {t}");
+}
