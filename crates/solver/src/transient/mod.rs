@@ -29,8 +29,9 @@
 //!
 //! Layout: this file holds the types, the state machine (`Transient::new`, `step` with
 //! the step-size control, `run`) and `simulate`; [`step`] the implicit step and its
-//! Newton; [`control`] the local error estimate and the step-size factor;
-//! [`diagnostics`] the fluid front and the volume bookkeeping of a sample;
+//! Newton; [`jacobian`] the step Jacobian, its storage and its LU; [`control`] the local
+//! error estimate and the step-size factor; [`diagnostics`] the fluid front and the
+//! volume bookkeeping of a sample;
 //! [`characteristic`] the run to choke and the time-flux curve.
 
 use crate::error::SolverError;
@@ -47,6 +48,7 @@ mod characteristic;
 mod control;
 mod diagnostics;
 mod estimate;
+mod jacobian;
 mod step;
 
 pub use characteristic::{
@@ -256,7 +258,7 @@ pub struct Transient<'a> {
     /// Earlier accepted states `(t, w)`, the most recent first (at most `order`).
     past: std::collections::VecDeque<(f64, Vec<f64>)>,
     /// The Newton Jacobian, reused across iterations and steps.
-    jacobian: Option<step::StepJacobian>,
+    jacobian: Option<jacobian::StepJacobian>,
     jacobian_builds: usize,
     factorisations: usize,
     flux: f64,
