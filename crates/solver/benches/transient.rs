@@ -1,6 +1,7 @@
 //! Time runs with divan, reusing factorised slabs: whole runs at A = 8.57 on the default
 //! mesh to a steady state (Q/Q_c = 0.7) and to choking (1.05, 1.2) at the default
-//! tolerance and at the quoted one (1e-5); one run on the fine mesh; a 10-point
+//! tolerance and at the quoted one (1e-5); one run on the closure mesh and one on the
+//! fine mesh; a 10-point
 //! characteristic; and one choke time with its error bar (`choke_time_with_error`: four
 //! runs on the default and fine meshes).
 //! `cargo bench -p softfuse-solver --bench transient`
@@ -32,6 +33,22 @@ fn run_at_flux_ratio(bencher: Bencher, ratio: f64) {
         simulate(
             &problem,
             Supply::Flux(ratio * fc),
+            TransientSettings::default(),
+        )
+        .unwrap()
+        .steps
+    });
+}
+
+/// One run to choke at 1.05 Q_c at the default tolerance on the closure mesh (the rim
+/// corner and surface twice as dense: within 2e-4 of the converged choke time).
+#[divan::bench(sample_count = 7, sample_size = 1)]
+fn run_on_the_closure_mesh(bencher: Bencher) {
+    let (problem, fc) = cell(MeshSpec::closure());
+    bencher.bench_local(|| {
+        simulate(
+            &problem,
+            Supply::Flux(1.05 * fc),
             TransientSettings::default(),
         )
         .unwrap()
