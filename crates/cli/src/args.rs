@@ -215,9 +215,9 @@ pub struct TimeCellArgs {
         conflicts_with_all = ["preset", "radius", "depth", "gap", "modulus", "viscosity", "bulk_modulus", "flux", "inlet_radius", "inlet_offset", "density", "tol"]
     )]
     pub aspect: Option<String>,
-    /// Mesh: coarse, default, fine, xfine, closure (the default with its rim corner and
-    /// surface twice as dense: a run to choke within 1e-4 of converged; also fine-closure,
-    /// ...), or a mapped spacing in [0.02, 0.5] [default: default].
+    /// Mesh: coarse, default, fine, xfine, closure (the coarse mesh with the fine mesh's
+    /// rim corner and surface: one run to choke within 2e-4 of converged; also
+    /// default-closure, ...), or a mapped spacing in [0.02, 0.5] [default: default].
     #[arg(long)]
     pub mesh: Option<String>,
     /// Far-field truncation length of the 2D boundary layer (slab depths; --aspect inf).
@@ -334,8 +334,8 @@ pub struct RunArgs {
 pub struct ProfileArgs {
     #[command(flatten)]
     pub design: design_cli::DesignArgs,
-    /// Mesh of the solve: coarse, default, fine, xfine, closure (the default with its rim
-    /// corner and surface twice as dense), or a mapped spacing in [0.02, 0.5].
+    /// Mesh of the solve: coarse, default, fine, xfine, closure (the coarse mesh with the
+    /// fine mesh's rim corner and surface), or a mapped spacing in [0.02, 0.5].
     #[arg(long, default_value = "default")]
     pub mesh: String,
     /// Print CSV (r/R_o, w/b, gap/b, r and gap in SI).
@@ -404,9 +404,9 @@ pub struct SlabArgs {
     /// Slab aspect ratio A = R_o/d, or `inf` for the 2D rim boundary layer.
     #[arg(long, value_name = "A", allow_negative_numbers = true)]
     pub aspect: String,
-    /// Mesh: coarse, default, fine, xfine, closure (the default with its rim corner and
-    /// surface twice as dense: a run to choke within 1e-4 of converged; also fine-closure,
-    /// ...), or a mapped spacing in [0.02, 0.5] [default: default].
+    /// Mesh: coarse, default, fine, xfine, closure (the coarse mesh with the fine mesh's
+    /// rim corner and surface: one run to choke within 2e-4 of converged; also
+    /// default-closure, ...), or a mapped spacing in [0.02, 0.5] [default: default].
     #[arg(long)]
     pub mesh: Option<String>,
     /// Far-field truncation length of the 2D boundary layer (slab depths; A = inf only).

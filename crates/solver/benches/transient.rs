@@ -40,8 +40,9 @@ fn run_at_flux_ratio(bencher: Bencher, ratio: f64) {
     });
 }
 
-/// One run to choke at 1.05 Q_c at the default tolerance on the closure mesh (the rim
-/// corner and surface twice as dense: within 2e-4 of the converged choke time).
+/// One run to choke at 1.05 Q_c at the default tolerance on the closure mesh (the coarse
+/// mesh with the fine mesh's rim corner and surface: within 2e-4 of the converged choke
+/// time).
 #[divan::bench(sample_count = 7, sample_size = 1)]
 fn run_on_the_closure_mesh(bencher: Bencher) {
     let (problem, fc) = cell(MeshSpec::closure());

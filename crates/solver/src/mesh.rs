@@ -219,10 +219,13 @@ impl Grading {
 ///
 /// `corner_refinement` `k` makes the geometric gradings into the rim corner and towards
 /// the surface `2^k` times denser (their lengths [`Grading::corner_length`] and
-/// [`Grading::surface_length`] times `2^k`) and leaves the rest of the mesh as it is: the
-/// closure happens there, in the rim corner at the surface. The `closure` mesh (the
-/// default spacing, `k = 1`) gives the time to choke of the xfine mesh to 3.8e-5 at
-/// A = 8.57 and in 2D, 1.02 to 5 Q_c (README, "Refining where the closure happens").
+/// [`Grading::surface_length`] times `2^k`: near the wall and the surface, the mesh `k`
+/// levels finer) and leaves the rest of the mesh as it is: every stage of a run to choke
+/// happens there, in the rim corner at the surface. The `closure` mesh (the coarse
+/// spacing with `k = 2`: the fine mesh's corner and surface, the coarse mesh's interior;
+/// 109 surface nodes at A = 8.57, the default mesh has 105) gives one run's time to choke
+/// within 1.1e-4 of the converged one at A = 8.57 and in 2D, 1.02 to 5 Q_c, where the
+/// default mesh is up to 8.5e-4 early (README, "Refining where the closure happens").
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct MeshSpec {
     pub base_spacing: f64,
@@ -246,9 +249,11 @@ pub const MAX_DOFS: usize = 400_000;
 const COARSE_SPACING: f64 = 0.5;
 /// Most [`MeshSpec::corner_refinement`] accepted (the corner and surface 8 times denser).
 pub const MAX_CORNER_REFINEMENT: u32 = 3;
-/// The suffix of a named mesh with its rim corner and surface refined once
-/// (`fine-closure`); `closure` alone is `default-closure`.
+/// The suffix of a named mesh with its rim corner and surface refined twice
+/// (`default-closure`); `closure` alone is `coarse-closure`.
 const CLOSURE_SUFFIX: &str = "-closure";
+/// The [`MeshSpec::corner_refinement`] of the closure meshes.
+const CLOSURE_REFINEMENT: u32 = 2;
 
 impl MeshSpec {
     /// The named meshes: coarse (level 0), default (1), fine (2), xfine (3).
@@ -271,17 +276,17 @@ impl MeshSpec {
         }
     }
 
-    /// The `closure` mesh: the default spacing with the rim-corner and surface gradings
-    /// twice as dense (see [`MeshSpec`]).
+    /// The `closure` mesh: the coarse spacing with the rim-corner and surface gradings
+    /// four times as dense (see [`MeshSpec`]).
     pub fn closure() -> Self {
         Self {
-            corner_refinement: 1,
-            ..Self::default_mesh()
+            corner_refinement: CLOSURE_REFINEMENT,
+            ..Self::coarse()
         }
     }
 
     /// A mesh by name (`coarse`, `default`, `fine`, `xfine`; `closure`, or a name with
-    /// `-closure` for its rim corner and surface refined once) or by mapped spacing.
+    /// `-closure` for its rim corner and surface refined twice) or by mapped spacing.
     pub fn parse(text: &str) -> Result<Self, SolverError> {
         let named = |name: &str| {
             Self::NAMES
@@ -301,15 +306,15 @@ impl MeshSpec {
         }
         if let Some(spec) = text.strip_suffix(CLOSURE_SUFFIX).and_then(named) {
             return Ok(Self {
-                corner_refinement: 1,
+                corner_refinement: CLOSURE_REFINEMENT,
                 ..spec
             });
         }
         let bad = || SolverError::InvalidMesh {
             given: crate::error::sanitised(text),
             accepted: format!(
-                "one of {}, closure (the default with its rim corner and surface refined; \
-                 also fine-closure, ...) or a mapped spacing in [{}, {}]",
+                "one of {}, closure (the coarse mesh with its rim corner and surface \
+                 refined twice; also default-closure, ...) or a mapped spacing in [{}, {}]",
                 Self::NAMES.join(", "),
                 SPACING_RANGE.0,
                 SPACING_RANGE.1
@@ -340,15 +345,17 @@ impl MeshSpec {
         self.base_spacing / f64::from(1u32 << self.level)
     }
 
-    /// A human-readable label (`default`, `closure`, `fine-closure`, or `spacing 0.3`),
+    /// A human-readable label (`default`, `closure`, `default-closure`, or `spacing 0.3`),
     /// which [`MeshSpec::parse`] reads back for the named meshes.
     pub fn label(&self) -> String {
         let named =
             self.base_spacing == COARSE_SPACING && (self.level as usize) < Self::NAMES.len();
         match (named, self.corner_refinement) {
             (true, 0) => Self::NAMES[self.level as usize].to_string(),
-            (true, 1) if self.level == 1 => "closure".to_string(),
-            (true, 1) => format!("{}{CLOSURE_SUFFIX}", Self::NAMES[self.level as usize]),
+            (true, CLOSURE_REFINEMENT) if self.level == 0 => "closure".to_string(),
+            (true, CLOSURE_REFINEMENT) => {
+                format!("{}{CLOSURE_SUFFIX}", Self::NAMES[self.level as usize])
+            }
             (false, 0) => format!("spacing {}", self.spacing()),
             (_, k) => format!(
                 "spacing {}, rim corner and surface {}x denser",
@@ -585,14 +592,23 @@ mod tests {
     /// and are denser than it near the wall and the surface, not away from them.
     #[test]
     fn closure_meshes_refine_the_rim_corner_and_the_surface_only() {
-        for name in ["closure", "coarse-closure", "fine-closure", "xfine-closure"] {
+        for name in [
+            "closure",
+            "default-closure",
+            "fine-closure",
+            "xfine-closure",
+        ] {
             let spec = MeshSpec::parse(name).unwrap();
             assert_eq!(spec.label(), name);
-            assert_eq!(spec.corner_refinement, 1);
+            assert_eq!(spec.corner_refinement, CLOSURE_REFINEMENT);
         }
-        assert_eq!(MeshSpec::closure().refined(1).label(), "fine-closure");
+        assert_eq!(
+            MeshSpec::parse("coarse-closure").unwrap(),
+            MeshSpec::closure()
+        );
+        assert_eq!(MeshSpec::closure().refined(1).label(), "default-closure");
         let g = Geometry::axisymmetric(8.57).unwrap();
-        let plain = Mesh::new(g, MeshSpec::default_mesh(), &Grading::default()).unwrap();
+        let plain = Mesh::new(g, MeshSpec::coarse(), &Grading::default()).unwrap();
         let closure = Mesh::new(g, MeshSpec::closure(), &Grading::default()).unwrap();
         let wall = g.length();
         let near = |v: &[f64], from: f64| v.iter().filter(|x| **x > from).count();
@@ -601,6 +617,14 @@ mod tests {
         // Away from the wall (beyond the layer) the elements are as large as the default's.
         let largest = |v: &[f64]| v.windows(2).map(|w| w[1] - w[0]).fold(0.0, f64::max);
         assert!((largest(&closure.s_vertices) / largest(&plain.s_vertices) - 1.0).abs() < 0.5);
+        // About as many surface nodes as the default mesh (what a transient step costs).
+        let default = Mesh::new(g, MeshSpec::default_mesh(), &Grading::default()).unwrap();
+        assert!(
+            closure.n_s() * 10 <= default.n_s() * 11,
+            "{} {}",
+            closure.n_s(),
+            default.n_s()
+        );
         assert!(MeshSpec::parse("closure-fine").is_err());
     }
 

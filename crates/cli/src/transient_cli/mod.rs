@@ -133,7 +133,7 @@ const INCONCLUSIVE: &str = "INCONCLUSIVE: above the fold no steady state exists;
 fn closure_note(closure: Option<&ClosureResolution>) -> Option<String> {
     let c = closure.filter(|c| c.under_resolved())?;
     Some(format!(
-        "note: the closure is under-resolved by the mesh: below {CLOSURE_STAGE_GAP} b the minimum gap rose at {} steps (by up to {:.0} %) as the neck crossed the nodes; t_choke converges on nested meshes (`characteristic --error-bar` or `verify --transient` give its error bar; `--mesh closure`, denser where the neck forms, gives one run within 2e-4 of converged at A = 8.57 and in 2D)",
+        "note: the closure is under-resolved by the mesh: below {CLOSURE_STAGE_GAP} b the minimum gap rose at {} steps (by up to {:.0} %) as the neck crossed the nodes; t_choke converges on nested meshes (`characteristic --error-bar` or `verify --transient` give its error bar; `--mesh closure`, denser in the rim corner where the neck forms, gives one run within 2e-4 of converged at A = 8.57 and in 2D)",
         c.rises,
         100.0 * c.largest_rise
     ))
