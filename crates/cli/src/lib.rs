@@ -217,7 +217,7 @@ pub(crate) fn verify_evaluation(
     let surrogate = softfuse_design::surrogate::embedded();
     {
         let spec = MeshSpec::parse(mesh.trim())?;
-        use softfuse_design::verify::VerifyProgress;
+        use softfuse_design::verify::{EstimateStage, VerifyProgress};
         let progress = progress::Progress::start("verify", quiet);
         let v = softfuse_design::verify::verify(&eval.design, surrogate, spec, |p: &_| {
             progress.say(match *p {
@@ -227,12 +227,10 @@ pub(crate) fn verify_evaluation(
                     bulge_height,
                 } => format!("mesh {stage}/2: branch at bulge {bulge_height:.3} b"),
                 VerifyProgress::OffCentre { stage } => format!(
-                    "off-centre {stage}/3: the fold {}",
-                    match stage {
-                        1 => "on the requested mesh",
-                        2 => "with twice the modes and rays",
-                        _ => "on the finer mesh",
-                    }
+                    "off-centre {}/{}: {}",
+                    stage.number(),
+                    EstimateStage::COUNT,
+                    stage.describe()
                 ),
             });
             !crate::call::cancelled()

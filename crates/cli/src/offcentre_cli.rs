@@ -96,14 +96,12 @@ pub(super) fn fold(args: FoldArgs) -> Result<(), Failure> {
         }
     } else {
         let e = fold_with_error(aspect_ratio, offset, mesh, resolution, |stage| {
-            progress.say(
-                match stage {
-                    EstimateStage::Requested => "the off-centre fold (1 of 3)",
-                    EstimateStage::Doubled => "twice the modes and rays (2 of 3)",
-                    EstimateStage::Finer => "the next finer mesh (3 of 3)",
-                }
-                .to_string(),
-            );
+            progress.say(format!(
+                "{} ({} of {})",
+                stage.describe(),
+                stage.number(),
+                EstimateStage::COUNT
+            ));
         })?;
         Report {
             fold: e.quoted.clone(),

@@ -8,6 +8,7 @@ pub use softfuse_solver::MeshSpec;
 /// For the TUI, which reaches the solver through this crate (see the solver's doc).
 pub use softfuse_solver::budget::{return_large_blocks_to_the_system, set_concurrent_pairs};
 use softfuse_solver::convergence::{PairProgress, fold_with_error_observed};
+pub use softfuse_solver::offcentre::estimate::EstimateStage;
 pub use softfuse_solver::transient::Sample;
 use softfuse_solver::{Geometry, Observe, Slab, SteadyProblem};
 use softfuse_surrogate::Surrogate;
@@ -45,9 +46,9 @@ pub enum VerifyProgress {
     Factorising { stage: usize },
     /// A branch point on the way to the fold.
     Branch { stage: usize, bulge_height: f64 },
-    /// The off-centre cell's error-bar run (stage 1 to 3: the requested mesh, twice the
-    /// modes and rays, the finer mesh) starting a stage.
-    OffCentre { stage: usize },
+    /// The off-centre cell's error-bar run starting a stage (the requested mesh, twice
+    /// the modes and rays, the finer mesh).
+    OffCentre { stage: EstimateStage },
 }
 
 /// Runs the solver at the design's A on `mesh` and one refinement finer. `observer`
@@ -131,7 +132,7 @@ fn verify_off_centre(
     t: Instant,
 ) -> Result<Verification, DesignError> {
     use softfuse_solver::offcentre::AngularResolution;
-    use softfuse_solver::offcentre::estimate::{EstimateStage, fold_with_error};
+    use softfuse_solver::offcentre::estimate::fold_with_error;
     let mut cancelled = false;
     let e = fold_with_error(
         cut.aspect_ratio,
@@ -139,11 +140,6 @@ fn verify_off_centre(
         mesh,
         AngularResolution::DEFAULT,
         |stage| {
-            let stage = match stage {
-                EstimateStage::Requested => 1,
-                EstimateStage::Doubled => 2,
-                EstimateStage::Finer => 3,
-            };
             cancelled |= !observer.observe(&VerifyProgress::OffCentre { stage });
         },
     )?;

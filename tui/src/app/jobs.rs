@@ -217,21 +217,24 @@ impl App {
 /// run's three stages (requested mesh, twice the modes and rays, finer mesh) a fifth and
 /// two fifths each.
 fn progress_of(p: VerifyProgress) -> (f64, String) {
-    if let VerifyProgress::OffCentre { stage } = p {
-        let what = match stage {
-            1 => "8 modes",
-            2 => "16 modes",
-            _ => "finer mesh",
-        };
-        let start = match stage {
-            1 => 0.0,
-            2 => 0.2,
-            _ => 0.6,
-        };
-        return (start, format!("verify off-centre {stage}/3: {what}"));
-    }
+    use softfuse_design::verify::EstimateStage;
     let (stage, within, what) = match p {
-        VerifyProgress::OffCentre { .. } => (0, 0.0, String::new()),
+        VerifyProgress::OffCentre { stage } => {
+            let start = match stage {
+                EstimateStage::Requested => 0.0,
+                EstimateStage::Doubled => 0.2,
+                EstimateStage::Finer => 0.6,
+            };
+            return (
+                start,
+                format!(
+                    "verify off-centre {}/{}: {}",
+                    stage.number(),
+                    EstimateStage::COUNT,
+                    stage.describe()
+                ),
+            );
+        }
         VerifyProgress::Factorising { stage } => (stage, 0.0, "factorising".to_string()),
         VerifyProgress::Branch {
             stage,

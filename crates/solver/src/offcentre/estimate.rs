@@ -40,6 +40,29 @@ pub enum EstimateStage {
     Finer,
 }
 
+impl EstimateStage {
+    /// How many stages an error-bar run has.
+    pub const COUNT: usize = 3;
+
+    /// The stage's place in the run, 1 to [`Self::COUNT`].
+    pub fn number(self) -> usize {
+        match self {
+            Self::Requested => 1,
+            Self::Doubled => 2,
+            Self::Finer => 3,
+        }
+    }
+
+    /// What the stage solves, for a progress line.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Self::Requested => "the fold on the requested mesh",
+            Self::Doubled => "the fold with twice the modes and rays",
+            Self::Finer => "the fold on the next finer mesh",
+        }
+    }
+}
+
 /// The fold at `(aspect_ratio, offset)` on `spec` and `resolution` with its error bar;
 /// `progress` hears each stage as it starts.
 pub fn fold_with_error(
