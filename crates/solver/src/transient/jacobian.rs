@@ -106,9 +106,8 @@ impl Transient<'_> {
                 *out = moment[j] * (beyond * bf + af + cr);
             }
             let k_col = kmat.col_as_slice(j);
-            let weight = c_beyond[j / 2 + 1];
             for (af, kl) in after.iter_mut().zip(k_col) {
-                *af += kl * moment[j] * weight;
+                *af += kl * moment[j] * beyond;
             }
             if j % 2 == 0 && j / 2 < n_el {
                 let e = j / 2;
