@@ -231,8 +231,19 @@ impl StepJacobian {
 /// runs of a characteristic are parallel already), and copies its two factors out of the
 /// one in-place matrix. Its matrix, permutation and scratch are allocated once a run and
 /// overwritten by every factorisation.
+///
+/// The matrix is the top `size` rows of a zeroed [`padded_rows`]`(size)`-row storage, so
+/// that the rows below it in each column are zeros. A faer `Mat` pads its columns to the
+/// SIMD alignment and leaves the padding uninitialised, and the AVX-512 kernels of the LU's
+/// trailing products compute on those rows (masking the results out). Recycled heap memory
+/// there often holds subnormal bit patterns (freed index arrays: a small integer read as
+/// an `f64` is subnormal), and every FMA on a subnormal takes a microcode assist. That
+/// made a run's LU about three times as slow, depending on what the process had allocated
+/// before: one run on the closure mesh took 0.107 s after a text-mode start of the CLI and
+/// 0.063 s after a `--json` one, with bit-identical results (README, "Speed").
 pub(super) struct SequentialLu {
-    lu: Mat<f64>,
+    storage: Mat<f64>,
+    size: usize,
     forward: Vec<usize>,
     inverse: Vec<usize>,
     scratch: faer::dyn_stack::MemBuffer,
@@ -247,7 +258,8 @@ impl SequentialLu {
                 solve::solve_transpose_in_place_scratch::<usize, f64>(size, 1, faer::Par::Seq),
             );
         Self {
-            lu: Mat::zeros(size, size),
+            storage: Mat::zeros(padded_rows(size), size),
+            size,
             forward: vec![0; size],
             inverse: vec![0; size],
             scratch: faer::dyn_stack::MemBuffer::new(scratch),
@@ -259,14 +271,15 @@ impl SequentialLu {
     fn factorise_sum(&mut self, base: &Mat<f64>, alpha: f64, per_alpha: &Mat<f64>) {
         use faer::dyn_stack::MemStack;
         use faer::linalg::lu::partial_pivoting::factor;
-        for i in 0..base.nrows() {
-            let out = self.lu.col_as_slice_mut(i);
+        let n = self.size;
+        for i in 0..n {
+            let out = &mut self.storage.col_as_slice_mut(i)[..n];
             for (j, o) in out.iter_mut().enumerate() {
                 *o = base[(i, j)] + alpha * per_alpha[(i, j)];
             }
         }
         factor::lu_in_place(
-            self.lu.as_mut(),
+            self.storage.as_mut().submatrix_mut(0, 0, n, n),
             &mut self.forward,
             &mut self.inverse,
             faer::Par::Seq,
@@ -279,19 +292,27 @@ impl SequentialLu {
     fn solve_transpose_in_place(&mut self, rhs: &mut [f64]) {
         use faer::dyn_stack::MemStack;
         use faer::linalg::lu::partial_pivoting::solve;
-        let n = self.lu.nrows();
+        let n = self.size;
         let perm = faer::perm::PermRef::new_checked(&self.forward, &self.inverse, n);
         // The unit lower factor and the upper one share the in-place matrix; each
         // triangular solve reads only its own triangle.
+        let lu = self.storage.as_ref().submatrix(0, 0, n, n);
         solve::solve_transpose_in_place(
-            self.lu.as_ref(),
-            self.lu.as_ref(),
+            lu,
+            lu,
             perm,
             faer::MatMut::from_column_major_slice_mut(rhs, n, 1),
             faer::Par::Seq,
             MemStack::new(&mut self.scratch),
         );
     }
+}
+
+/// Rows of the LU's storage for a `size x size` matrix: `size` rounded up to 16 `f64`s
+/// (128 bytes, the largest alignment faer pads a column to), so that the padding below
+/// the matrix is rows of the zeroed storage (see [`SequentialLu`]).
+fn padded_rows(size: usize) -> usize {
+    size.next_multiple_of(16)
 }
 
 fn default<T: Default>() -> T {
@@ -303,6 +324,38 @@ mod tests {
     #![allow(clippy::unwrap_used)]
     use super::*;
     use crate::{Geometry, MeshSpec};
+
+    /// The LU factorises `(base + alpha per_alpha)^T` in the top `size` rows of its storage
+    /// (its transposed solve then solves with the sum) and leaves the rows below them (the
+    /// columns' padding) zeros, which is what keeps subnormal garbage out of
+    /// faer's kernels.
+    #[test]
+    fn the_sequential_lu_solves_above_zeroed_padding_rows() {
+        let n = 21;
+        let base = Mat::<f64>::from_fn(n, n, |i, j| {
+            if i == j {
+                4.0
+            } else {
+                1.0 / (1.0 + (i + 2 * j) as f64)
+            }
+        });
+        let per_alpha = Mat::<f64>::from_fn(n, n, |i, j| 0.1 * ((i * j) as f64).cos());
+        let mut lu = SequentialLu::with_size(n);
+        for alpha in [0.5, 2.0] {
+            lu.factorise_sum(&base, alpha, &per_alpha);
+            assert_eq!(lu.storage.nrows(), 32);
+            for j in 0..n {
+                assert!(lu.storage.col_as_slice(j)[n..].iter().all(|v| *v == 0.0));
+            }
+            let a = &base + alpha * &per_alpha;
+            let rhs: Vec<f64> = (0..n).map(|i| (i as f64 + 1.0).sqrt()).collect();
+            let mut x = rhs.clone();
+            lu.solve_transpose_in_place(&mut x);
+            let residual =
+                (&a * faer::ColRef::from_slice(&x) - faer::ColRef::from_slice(&rhs)).norm_max();
+            assert!(residual < 1e-13, "{residual:e}");
+        }
+    }
 
     /// The structured Jacobian equals the dense product it replaces,
     /// `I - K Phi^T [-alpha C Phi + D]`, at a deformed state.
