@@ -496,8 +496,13 @@ fn rk4(phi: &impl Fn(f64) -> f64, x: f64, h: f64) -> f64 {
     x + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
 }
 
-/// Total mapped length `xi(len) = int_0^len dx / phi(x)`, by integrating `dx/dxi = phi`.
-fn mapped_length(phi: &impl Fn(f64) -> f64, len: f64) -> f64 {
+/// Total mapped length `xi(len) = int_0^len dx / phi(x)`, by integrating `dx/dxi = phi`;
+/// `trajectory`, if given, receives `x` after each whole step (`x(k XI_STEP)`, `k >= 1`).
+fn mapped_length(
+    phi: &impl Fn(f64) -> f64,
+    len: f64,
+    mut trajectory: Option<&mut Vec<f64>>,
+) -> f64 {
     let mut x = 0.0;
     let mut xi = 0.0;
     loop {
@@ -513,6 +518,9 @@ fn mapped_length(phi: &impl Fn(f64) -> f64, len: f64) -> f64 {
         }
         x = next;
         xi += XI_STEP;
+        if let Some(t) = trajectory.as_mut() {
+            t.push(x);
+        }
     }
 }
 
@@ -520,19 +528,29 @@ fn mapped_length(phi: &impl Fn(f64) -> f64, len: f64) -> f64 {
 /// `xi = int dx / phi`, the last element absorbing the remainder (at least half a spacing,
 /// less than one and a half).
 fn mapped_nodes(phi: &impl Fn(f64) -> f64, len: f64, spacing: f64) -> Vec<f64> {
-    let total = mapped_length(phi, len);
-    let n = ((total / spacing - 0.5).ceil() as usize).max(1);
     // Sub-steps per spacing: a divisor-friendly power of two keeps nested levels on the
     // same integration points.
     let per_element = (spacing / XI_STEP).ceil().max(1.0) as usize;
     let h = spacing / per_element as f64;
-    let mut nodes = Vec::with_capacity(n + 1);
-    let mut x = 0.0;
-    nodes.push(0.0);
-    for _ in 1..n {
-        for _ in 0..per_element {
-            x = rk4(phi, x, h);
+    // Where the sub-step is the length integration's own (the coarse and default
+    // spacings), the nodes lie on that integration's trajectory, step for step the same
+    // numbers: it is kept and read instead of integrated again (half the mesh's cost).
+    let (reuse, mut trajectory) = (h == XI_STEP, Vec::new());
+    let total = mapped_length(phi, len, reuse.then_some(&mut trajectory));
+    let n = ((total / spacing - 0.5).ceil() as usize).max(1);
+    let (mut nodes, mut x, mut steps) = (vec![0.0], 0.0, 0);
+    for i in 1..n {
+        let target = i * per_element;
+        match trajectory.get(target - 1) {
+            Some(&on_it) if reuse => x = on_it,
+            _ => {
+                while steps < target {
+                    x = rk4(phi, x, h);
+                    steps += 1;
+                }
+            }
         }
+        steps = target;
         nodes.push(x);
     }
     nodes.push(len);
@@ -542,6 +560,28 @@ fn mapped_nodes(phi: &impl Fn(f64) -> f64, len: f64, spacing: f64) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Read off the length integration's trajectory or integrated again, the nodes are
+    /// those of integrating `dx/dxi = phi` from zero, element by element, to the bit.
+    #[test]
+    fn mapped_nodes_are_the_integrated_ones_to_the_bit() {
+        let g = Geometry::axisymmetric(8.57).unwrap();
+        let grading = Grading::default();
+        let phi = |x: f64| grading.size_along_s(&g, g.length() - x);
+        for spacing in [0.5, 0.25, 0.125, 0.3] {
+            let nodes = mapped_nodes(&phi, g.length(), spacing);
+            let per_element = (spacing / XI_STEP).ceil() as usize;
+            let h = spacing / per_element as f64;
+            let mut x = 0.0;
+            for (i, node) in nodes.iter().enumerate().take(nodes.len() - 1).skip(1) {
+                for _ in 0..per_element {
+                    x = rk4(&phi, x, h);
+                }
+                assert_eq!(node.to_bits(), x.to_bits(), "spacing {spacing}, node {i}");
+            }
+            assert_eq!(*nodes.last().unwrap(), g.length());
+        }
+    }
 
     #[test]
     fn mesh_levels_nest_and_grade_into_the_corner() {
