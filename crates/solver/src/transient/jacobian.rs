@@ -240,7 +240,8 @@ impl StepJacobian {
 /// an `f64` is subnormal), and every FMA on a subnormal takes a microcode assist. That
 /// made a run's LU about three times as slow, depending on what the process had allocated
 /// before: one run on the closure mesh took 0.107 s after a text-mode start of the CLI and
-/// 0.063 s after a `--json` one, with bit-identical results (README, "Speed").
+/// 0.063 s after a `--json` one, with bit-identical results (README, "Refining where
+/// the closure happens").
 pub(super) struct SequentialLu {
     storage: Mat<f64>,
     size: usize,
