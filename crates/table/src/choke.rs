@@ -211,7 +211,7 @@ impl ChokeRun {
             choke_threshold: CHOKE_THRESHOLD,
             tolerance: ESTIMATE_TOLERANCE,
             bdf_order: softfuse_solver::transient::DEFAULT_ORDER,
-            t_err_method: "t_err_time (Richardson over tolerances 1e-4, 1e-5, 1e-6 on the error mesh, plus a tenth of its correction) + t_err_mesh (|t_h/2 - t_h| at 1e-5; a bound for any order >= 1) + t_err_threshold (|t(0) - t(1e-3 b)|); checked against converged values at A = 8.57 and 2D, 1.02 to 3 Q_c (README)",
+            t_err_method: "t_err_time (Richardson over tolerances 1e-4, 1e-5, 1e-6 on the error mesh, plus a tenth of its correction) + t_err_mesh (|t_h/2 - t_h| at 1e-5; a bound for any order >= 1) + t_err_threshold (|t(0) - t(1e-3 b)|); checked against converged values at A = 8.57 and 2D, 1.02 to 5 Q_c (README)",
             t_err_max_relative: rows.iter().map(|r| r.t_err / r.t_choke).fold(0.0, f64::max),
             aspects: self.aspects.clone(),
             ratios: self.ratios.clone(),

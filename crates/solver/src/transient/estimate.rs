@@ -18,8 +18,9 @@
 //!   the rim corner is fast) joins the bar, so the value bounds both definitions.
 //!
 //! `error = err_t + |t_h/2 - t_h| + |t_h/2(0) - t_h/2(1e-3)|`. Checked against converged
-//! values (the next finer mesh again, `tau/100`) at A = 8.57 and in 2D, 1.02 to 3 Q_c:
-//! the value is within 8e-5 relative and inside its bar in every case (README, issue 13).
+//! values (default, fine and xfine runs extrapolated in the tolerance, then in the mesh)
+//! at A = 8.57 and in 2D, 1.02 to 5 Q_c: the value is within 9.1e-5 relative and inside
+//! its bar in every case (README, issue 13).
 
 use super::*;
 use crate::convergence::Richardson;
