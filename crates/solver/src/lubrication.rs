@@ -310,11 +310,10 @@ pub(crate) struct PointQuadrature {
     pub element: Vec<usize>,
     /// The three basis values at each point.
     pub basis: Vec<[f64; 3]>,
-    /// `Phi_j(s_p) = int_0^{s_p} phi_j m ds`, dense `n_points x n_nodes`.
-    pub cumulative: Mat<f64>,
-    /// The same at the three nodes of the point's own element (`Phi_{2e + a}(s_p)`),
-    /// contiguous: the partial moments, the only entries of a row of `cumulative` that
-    /// are not whole moments or zero.
+    /// `Phi_j(s_p) = int_0^{s_p} phi_j m ds` at the three nodes of the point's own element
+    /// (`j = 2e + a`): the partial moments. The rest of `Phi_j(s_p)` is the whole moment
+    /// `M_j` for the nodes before the element and zero beyond it (see
+    /// [`PointQuadrature::cumulative`]).
     pub partial: Vec<[f64; 3]>,
     /// `M_j = Phi_j(S)`, the moment of each basis function.
     pub moment: Vec<f64>,
@@ -323,7 +322,6 @@ pub(crate) struct PointQuadrature {
 impl SurfaceCoupling {
     /// The quadrature behind [`load_per_flux`](Self::load_per_flux), point by point.
     pub(crate) fn point_quadrature(&self) -> PointQuadrature {
-        let n = self.nodes.len();
         let n_el = self.n_elements();
         let nq = self.basis.len();
         let rule = GaussRule::new(SURFACE_POINTS);
@@ -332,28 +330,39 @@ impl SurfaceCoupling {
             weight: Vec::with_capacity(n_el * nq),
             element: Vec::with_capacity(n_el * nq),
             basis: Vec::with_capacity(n_el * nq),
-            cumulative: Mat::zeros(n_el * nq, n),
             partial: Vec::with_capacity(n_el * nq),
             moment: self.moment.clone(),
         };
         for e in 0..n_el {
             let (s0, s1) = (self.nodes[2 * e], self.nodes[2 * e + 2]);
             for k in 0..nq {
-                let p = q.position.len();
                 q.position.push(s0 + (s1 - s0) * rule.points[k]);
                 q.weight.push(self.weight[e][k]);
                 q.element.push(e);
                 q.basis.push(self.basis[k]);
-                for j in 0..2 * e {
-                    q.cumulative[(p, j)] = self.moment[j];
-                }
-                for a in 0..3 {
-                    q.cumulative[(p, 2 * e + a)] = self.partial[e][k][a];
-                }
                 q.partial.push(self.partial[e][k]);
             }
         }
         q
+    }
+}
+
+#[cfg(test)]
+impl PointQuadrature {
+    /// `Phi_j(s_p)` as a dense `n_points x n_nodes` matrix: the whole moments of the
+    /// nodes before each point's element, the partial ones at its own nodes, zero beyond.
+    pub(crate) fn cumulative(&self) -> Mat<f64> {
+        let n = self.moment.len();
+        let mut phi = Mat::zeros(self.position.len(), n);
+        for (p, &e) in self.element.iter().enumerate() {
+            for j in 0..2 * e {
+                phi[(p, j)] = self.moment[j];
+            }
+            for a in 0..3 {
+                phi[(p, 2 * e + a)] = self.partial[p][a];
+            }
+        }
+        phi
     }
 }
 

@@ -456,7 +456,7 @@ impl RayGrid {
                     per_element[e] = per_element[e] + c;
                     for a in 0..3 {
                         let i = 2 * e + a;
-                        out[i * nr + j] = out[i * nr + j] + c * T::c(q.cumulative[(p, i)]);
+                        out[i * nr + j] = out[i * nr + j] + c * T::c(q.partial[p][a]);
                     }
                 }
                 // The source inside this element: from where it starts to the element's

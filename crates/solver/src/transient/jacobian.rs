@@ -381,7 +381,7 @@ mod tests {
             .unwrap();
         let mut jac = t.build_jacobian(alpha, &c, &dc, None);
         let structured = &jac.base + alpha * &jac.per_alpha;
-        let phi = &t.quad.cumulative;
+        let phi = &t.quad.cumulative();
         let mut scaled = Mat::<f64>::zeros(np, n);
         for p in 0..np {
             let e = t.quad.element[p];
