@@ -541,16 +541,14 @@ fn mapped_nodes(phi: &impl Fn(f64) -> f64, len: f64, spacing: f64) -> Vec<f64> {
     let (mut nodes, mut x, mut steps) = (vec![0.0], 0.0, 0);
     for i in 1..n {
         let target = i * per_element;
-        match trajectory.get(target - 1) {
-            Some(&on_it) if reuse => x = on_it,
-            _ => {
-                while steps < target {
-                    x = rk4(phi, x, h);
-                    steps += 1;
-                }
-            }
+        if let Some(&on_it) = trajectory.get(target - 1) {
+            x = on_it;
+            steps = target;
         }
-        steps = target;
+        while steps < target {
+            x = rk4(phi, x, h);
+            steps += 1;
+        }
         nodes.push(x);
     }
     nodes.push(len);
