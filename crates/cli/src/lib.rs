@@ -217,7 +217,7 @@ pub(crate) fn verify_evaluation(
     let surrogate = softfuse_design::surrogate::embedded();
     {
         let spec = MeshSpec::parse(mesh.trim())?;
-        use softfuse_design::verify::{EstimateStage, VerifyProgress};
+        use softfuse_design::verify::VerifyProgress;
         let progress = progress::Progress::start("verify", quiet);
         let v = softfuse_design::verify::verify(&eval.design, surrogate, spec, |p: &_| {
             progress.say(match *p {
@@ -226,12 +226,7 @@ pub(crate) fn verify_evaluation(
                     stage,
                     bulge_height,
                 } => format!("mesh {stage}/2: branch at bulge {bulge_height:.3} b"),
-                VerifyProgress::OffCentre { stage } => format!(
-                    "off-centre {}/{}: {}",
-                    stage.number(),
-                    EstimateStage::COUNT,
-                    stage.describe()
-                ),
+                VerifyProgress::OffCentre { stage } => format!("off-centre {}", stage.progress()),
             });
             !crate::call::cancelled()
         })?;

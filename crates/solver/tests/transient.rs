@@ -424,9 +424,9 @@ fn a_default_run_is_converged_in_time_and_takes_few_early_steps() {
 /// The `closure` mesh (the coarse mesh with the fine mesh's rim-corner and surface
 /// gradings, where every stage of the closure happens) gives one run to choke, at the
 /// default tolerance, within 2e-4 of the converged choke time; the default mesh, 8.5e-4
-/// early at 1.02 Q_c, does not. Converged: each of the default, fine and xfine meshes extrapolated in the
-/// tolerance (1e-4, 1e-5, 1e-6), then in the mesh (README, the choke-time convergence
-/// table; `scripts/choke-converged.py`).
+/// early at 1.02 Q_c, does not. Converged: each of the default, fine and xfine meshes
+/// extrapolated in the tolerance (1e-4, 1e-5, 1e-6), then in the mesh (README, the
+/// choke-time convergence table; `scripts/choke-converged.py`).
 #[test]
 fn one_run_on_the_closure_mesh_is_within_2e_4_of_the_converged_choke_time() {
     let time = |geometry: Geometry, mesh: MeshSpec, ratio: f64| {

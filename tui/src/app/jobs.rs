@@ -225,15 +225,7 @@ fn progress_of(p: VerifyProgress) -> (f64, String) {
                 EstimateStage::Doubled => 0.2,
                 EstimateStage::Finer => 0.6,
             };
-            return (
-                start,
-                format!(
-                    "verify off-centre {}/{}: {}",
-                    stage.number(),
-                    EstimateStage::COUNT,
-                    stage.describe()
-                ),
-            );
+            return (start, format!("verify off-centre {}", stage.progress()));
         }
         VerifyProgress::Factorising { stage } => (stage, 0.0, "factorising".to_string()),
         VerifyProgress::Branch {

@@ -53,6 +53,11 @@ impl EstimateStage {
         }
     }
 
+    /// `n/3: what it solves`, for a progress line.
+    pub fn progress(self) -> String {
+        format!("{}/{}: {}", self.number(), Self::COUNT, self.describe())
+    }
+
     /// What the stage solves, for a progress line.
     pub fn describe(self) -> &'static str {
         match self {
