@@ -24,6 +24,7 @@
 
 pub mod aspect;
 pub mod budget;
+pub mod channel;
 pub mod compressibility;
 pub mod convergence;
 pub mod disc;

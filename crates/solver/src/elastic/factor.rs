@@ -22,7 +22,7 @@ pub enum Factorisation {
 /// The factorised operator: faer's sparse LU (partial pivoting, COLAMD), or the
 /// symmetric indefinite `L B L^T` (given order or AMD, Bunch–Kaufman pivoting within
 /// supernodes) of the same symmetric matrix.
-pub(super) enum Factor {
+pub(crate) enum Factor {
     Lu(Lu<usize, f64>),
     Lblt {
         symbolic: faer::sparse::linalg::cholesky::SymbolicCholesky<usize>,
@@ -171,7 +171,7 @@ impl Factor {
     /// is the trailing block of the inverse of the whole matrix, with the free index of
     /// each of its rows (in the order of the block). `None` for the LU, a simplicial
     /// factor, or a last supernode with rows below it.
-    pub(super) fn trailing_inverse(&self) -> Option<(Vec<usize>, Mat<f64>)> {
+    pub(crate) fn trailing_inverse(&self) -> Option<(Vec<usize>, Mat<f64>)> {
         use faer::sparse::linalg::cholesky::SymbolicCholeskyRaw;
         use faer::sparse::linalg::cholesky::supernodal::SupernodalIntranodeLbltRef;
         let Factor::Lblt {
@@ -247,14 +247,14 @@ impl Factor {
     }
 
     /// Bytes of the factor's values (0 for the LU, whose storage faer keeps private).
-    pub(super) fn value_bytes(&self) -> usize {
+    pub(crate) fn value_bytes(&self) -> usize {
         match self {
             Factor::Lu(_) => 0,
             Factor::Lblt { values, .. } => 8 * values.len(),
         }
     }
 
-    pub(super) fn solve_in_place(&self, rhs: faer::MatMut<'_, f64>) {
+    pub(crate) fn solve_in_place(&self, rhs: faer::MatMut<'_, f64>) {
         match self {
             Factor::Lu(lu) => lu.solve_in_place(rhs),
             Factor::Lblt {
@@ -287,7 +287,7 @@ impl Factor {
 /// `L B L^T` whose pivoting, confined to supernodes, leaves one solve's backward error
 /// above 1e-10 gives way to the LU (full partial pivoting). Errors are faer's,
 /// debug-formatted (the caller words out-of-memory).
-pub(super) fn factorise(
+pub(crate) fn factorise(
     kind: Factorisation,
     matrix: SparseColMat<usize, f64>,
     order: Option<Vec<usize>>,

@@ -39,7 +39,7 @@
 //! `z = 0` is a traction boundary (the fluid load).
 
 mod assembly;
-mod factor;
+pub(crate) mod factor;
 pub mod fourier;
 
 use crate::error::SolverError;

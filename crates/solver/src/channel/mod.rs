@@ -1,0 +1,22 @@
+//! The channel fuse: a slab in a rigid rectangular mould (`0 <= x <= L` along the flow,
+//! `|y| <= W/2` across it, depth `d`), bonded to its base and end walls and bonded or
+//! frictionless at its side walls, under a straight Hele-Shaw gap fed with a flux `q`
+//! per unit width at `x = 0` and open at `x = L`. Dimensionless as the radial cell
+//! (lengths by `d`, displacements by `b`, stresses by `G b/d`) with the flux parameter
+//! `Lambda = 12 mu q d^2/(G b^4)`; the fold `Lambda_c` is the channel's critical
+//! constant `C_ch(L/d, W/d)` of `Q_c = C_ch G b^4 W/(12 mu d^2)`.
+//!
+//! * [`mesh`]: geometry, side walls and the graded tensor mesh of the half channel;
+//! * [`elastic`]: the 3D Taylor–Hood slab operator and its surface compliance;
+//! * [`reynolds`]: the lubrication flow on the surface;
+//! * [`steady`]: the coupled steady states, the branch and its fold.
+
+pub mod elastic;
+pub mod mesh;
+mod reynolds;
+pub mod steady;
+
+pub use mesh::{ChannelGeometry, ChannelGrading, ChannelMesh, ChannelMeshSpec, SideWalls};
+pub use steady::{
+    ChannelFold, ChannelOutcome, ChannelPoint, ChannelProblem, ChannelProgress, ChannelState,
+};

@@ -1,0 +1,236 @@
+//! The channel fuse's solver: the 3D slab operator against a manufactured solution, its
+//! compliance (reciprocity, the trailing-block route against one solve per node), the
+//! Reynolds solve's rigid-gap limit, the confined slab's volume, frictionless side walls
+//! against the plane-strain channel at every width, and the bonded walls' branch.
+
+use softfuse_solver::Slab;
+use softfuse_solver::channel::elastic::ChannelSlab;
+use softfuse_solver::channel::{
+    ChannelGeometry, ChannelMesh, ChannelMeshSpec, ChannelOutcome, ChannelProblem, SideWalls,
+};
+use softfuse_solver::observe::unobserved;
+
+fn uniform(n: usize, len: f64) -> Vec<f64> {
+    (0..=n).map(|i| len * i as f64 / n as f64).collect()
+}
+
+/// A divergence-free field `u = curl(0, c, a)` with `a = sin y cos x e^z`,
+/// `c = cos y sin x e^z` (so `Laplace u = -u`), even in `y` for `u_x, u_z` and odd for
+/// `u_y` (the symmetry plane's conditions hold), and a pressure `p = sin x cos y (1 + z)`.
+fn exact(x: f64, y: f64, z: f64) -> ([f64; 3], f64) {
+    let e = z.exp();
+    let u = [
+        y.cos() * x.cos() * e - y.cos() * x.sin() * e,
+        y.sin() * x.sin() * e,
+        y.cos() * x.cos() * e,
+    ];
+    (u, x.sin() * y.cos() * (1.0 + z))
+}
+
+/// Gradient `g[i][j] = d u_i / d x_j` of the exact field.
+fn gradient(x: f64, y: f64, z: f64) -> [[f64; 3]; 3] {
+    let e = z.exp();
+    let (sx, cx, sy, cy) = (x.sin(), x.cos(), y.sin(), y.cos());
+    [
+        [
+            (-cy * sx - cy * cx) * e,
+            (-sy * cx + sy * sx) * e,
+            (cy * cx - cy * sx) * e,
+        ],
+        [sy * cx * e, cy * sx * e, sy * sx * e],
+        [-cy * sx * e, -sy * cx * e, cy * cx * e],
+    ]
+}
+
+#[test]
+fn the_slab_operator_converges_to_a_manufactured_solution_at_the_elements_orders() {
+    // f = -div sigma = grad p - Laplace u = grad p + u; traction on z = 0 (normal -z):
+    // t_i = -sigma_iz = p delta_iz - (du_i/dz + du_z/dx_i).
+    let body = |x: f64, y: f64, z: f64| {
+        let (u, _) = exact(x, y, z);
+        [
+            x.cos() * y.cos() * (1.0 + z) + u[0],
+            -x.sin() * y.sin() * (1.0 + z) + u[1],
+            x.sin() * y.cos() + u[2],
+        ]
+    };
+    let traction = |x: f64, y: f64| {
+        let g = gradient(x, y, 0.0);
+        let (_, p) = exact(x, y, 0.0);
+        [
+            -(g[0][2] + g[2][0]),
+            -(g[1][2] + g[2][1]),
+            p - 2.0 * g[2][2],
+        ]
+    };
+    let geometry = ChannelGeometry::new(1.0, 1.0, SideWalls::Bonded).expect("valid");
+    let mut errors = Vec::new();
+    for n in [2usize, 4, 8] {
+        let mesh = ChannelMesh {
+            geometry,
+            spec: ChannelMeshSpec::coarse(),
+            x_vertices: uniform(n, 1.0),
+            y_vertices: uniform(n / 2, 0.5),
+            z_vertices: uniform(n, 1.0),
+        };
+        let (xs, ys, zs) = (mesh.x_nodes(), mesh.y_nodes(), mesh.z_nodes());
+        let op = ChannelSlab::new(mesh.clone(), Slab::INCOMPRESSIBLE).expect("factorises");
+        let field = op.solve_with(body, traction, |x, y, z| exact(x, y, z).0);
+        let mut eu = 0.0f64;
+        for (k, z) in zs.iter().enumerate() {
+            for (j, y) in ys.iter().enumerate() {
+                for (i, x) in xs.iter().enumerate() {
+                    let d = field.displacement(i, j, k);
+                    let (u, _) = exact(*x, *y, *z);
+                    for c in 0..3 {
+                        eu = eu.max((d[c] - u[c]).abs());
+                    }
+                }
+            }
+        }
+        let mut ep = 0.0f64;
+        let p = field.pressure();
+        let (vx, vy, vz) = (&mesh.x_vertices, &mesh.y_vertices, &mesh.z_vertices);
+        for (k, z) in vz.iter().enumerate() {
+            for (j, y) in vy.iter().enumerate() {
+                for (i, x) in vx.iter().enumerate() {
+                    let idx = (k * vy.len() + j) * vx.len() + i;
+                    ep = ep.max((p[idx] - exact(*x, *y, *z).1).abs());
+                }
+            }
+        }
+        eprintln!("n = {n}: max nodal |u - u_h| = {eu:.3e}, max vertex |p - p_h| = {ep:.3e}");
+        errors.push((eu, ep));
+    }
+    let orders: Vec<(f64, f64)> = errors
+        .windows(2)
+        .map(|w| ((w[0].0 / w[1].0).log2(), (w[0].1 / w[1].1).log2()))
+        .collect();
+    eprintln!("observed orders (u, p): {orders:?}");
+    // Q2 displacement: order 3 (nodal); Q1 pressure: order 2. The coarsest pair is
+    // before the asymptotic range; the finest pair is in it.
+    let (ou, op) = orders[orders.len() - 1];
+    assert!(ou > 2.7, "displacement order {ou}");
+    assert!(op > 1.8, "pressure order {op}");
+    assert!(
+        orders.iter().all(|(u, p)| *u > 2.2 && *p > 1.8),
+        "{orders:?}"
+    );
+}
+
+#[test]
+fn the_compliance_is_reciprocal_and_its_trailing_block_is_one_solve_per_node() {
+    for walls in [SideWalls::Bonded, SideWalls::Frictionless] {
+        let g = ChannelGeometry::new(4.0, 2.0, walls).expect("valid");
+        let mesh = ChannelMesh::new(g, ChannelMeshSpec::coarse()).expect("mesh");
+        let op = ChannelSlab::new(mesh, Slab::INCOMPRESSIBLE).expect("factorises");
+        let (k, by_solves) = (op.surface_compliance(), op.surface_compliance_by_solves());
+        let n = k.nrows();
+        let scale = (0..n).map(|i| k[(i, i)].abs()).fold(0.0, f64::max);
+        let (mut asym, mut diff) = (0.0f64, 0.0f64);
+        for i in 0..n {
+            for j in 0..n {
+                assert!(k[(i, j)].is_finite());
+                asym = asym.max((k[(i, j)] - k[(j, i)]).abs());
+                diff = diff.max((k[(i, j)] - by_solves[(i, j)]).abs());
+            }
+            // A load pushes its own node into the slab.
+            assert!(k[(i, i)] > 0.0);
+        }
+        eprintln!(
+            "{walls:?}: asymmetry {:.2e}, trailing block against solves {:.2e}",
+            asym / scale,
+            diff / scale
+        );
+        assert!(asym < 1e-10 * scale);
+        assert!(diff < 1e-10 * scale);
+    }
+}
+
+#[test]
+fn the_rigid_gap_gives_the_slit_law() {
+    // Q = W b^3 dp/(12 mu L): in the scaling, P(x, y) = Lambda (L - x) exactly.
+    for walls in [SideWalls::Bonded, SideWalls::Frictionless] {
+        let g = ChannelGeometry::new(8.0, 2.0, walls).expect("valid");
+        let problem = ChannelProblem::new(g, ChannelMeshSpec::coarse(), Slab::INCOMPRESSIBLE)
+            .expect("set up");
+        let p = problem.rigid_pressure().expect("solves");
+        let (xs, ys) = problem.surface_nodes();
+        let mut err = 0.0f64;
+        for j in 0..ys.len() {
+            for (i, x) in xs.iter().enumerate() {
+                err = err.max((p[j * xs.len() + i] - (8.0 - x)).abs());
+            }
+        }
+        assert!(err < 1e-11, "{walls:?}: {err:.2e}");
+    }
+}
+
+fn fold_of(
+    length: f64,
+    width: f64,
+    walls: SideWalls,
+    level: u32,
+) -> (ChannelOutcome, f64, [usize; 2]) {
+    let g = ChannelGeometry::new(length, width, walls).expect("valid");
+    let spec = ChannelMeshSpec {
+        level,
+        ..ChannelMeshSpec::coarse()
+    };
+    let problem = ChannelProblem::new(g, spec, Slab::INCOMPRESSIBLE).expect("set up");
+    let out = problem.fold(&mut unobserved).expect("the branch is traced");
+    let volume = match &out {
+        ChannelOutcome::Fold(f) => problem.deflection_volume(&f.state.deflection),
+        ChannelOutcome::NoFold { last, .. } => problem.deflection_volume(&last.deflection),
+    };
+    (out, volume, problem.surface_shape())
+}
+
+#[test]
+fn frictionless_side_walls_give_the_plane_strain_channel_at_every_width() {
+    let mut values = Vec::new();
+    for width in [0.5, 2.0, 8.0, 50.0] {
+        let (out, volume, [nqx, nqy]) = fold_of(8.0, width, SideWalls::Frictionless, 1);
+        let fold = out.fold().expect("the plane-strain channel folds");
+        eprintln!(
+            "W/d = {width}: Lambda_c = {:.10}, beta = {:.6}, volume {volume:.1e}",
+            fold.point.flux, fold.point.bulge_height
+        );
+        // The slab is confined: the surface deflection has no net volume.
+        assert!(volume.abs() < 1e-10, "volume {volume}");
+        // The deflection is the same at every y.
+        let w = &fold.state.deflection;
+        for j in 1..nqy {
+            for i in 0..nqx {
+                assert!(
+                    (w[j * nqx + i] - w[i]).abs() < 1e-9,
+                    "row {j} differs at {i}"
+                );
+            }
+        }
+        values.push(fold.point.flux);
+    }
+    for v in &values {
+        assert!((v - values[0]).abs() < 1e-6 * values[0], "{values:?}");
+    }
+}
+
+#[test]
+fn bonded_side_walls_stiffen_the_channel_and_a_narrow_one_throttles_without_a_fold() {
+    let (plane, _, _) = fold_of(8.0, 2.0, SideWalls::Frictionless, 0);
+    let plane = plane.fold().expect("plane strain folds").point.flux;
+    // A narrow bonded channel: the flux rises all the way to near contact.
+    let (narrow, volume, _) = fold_of(8.0, 2.0, SideWalls::Bonded, 0);
+    assert!(volume.abs() < 1e-10, "volume {volume}");
+    let ChannelOutcome::NoFold {
+        branch, max_bulge, ..
+    } = &narrow
+    else {
+        panic!("W/d = 2 folded: {:?}", narrow.fold().map(|f| f.point));
+    };
+    assert!(*max_bulge > 0.95);
+    assert!(branch.windows(2).all(|w| w[1].flux > w[0].flux));
+    assert!(branch.last().expect("points").flux > 1.5 * plane);
+    // The gap at the side wall stays open (the wall pins the surface).
+    assert!(branch.iter().all(|p| (p.wall_gap - 1.0).abs() < 1e-12));
+}
