@@ -126,7 +126,7 @@ fn the_surrogate_predicts_an_untabulated_aspect_ratio() {
     );
 }
 
-/// Issue 12: the `L B L^T` path folds exactly where the sparse LU that generated the
+/// The `L B L^T` path folds exactly where the sparse LU that generated the
 /// table folded: the default-mesh constant `c_default` of the file (written with 10
 /// decimals by the LU path) is reproduced to 1e-10 relative across A and in 2D.
 #[test]

@@ -323,7 +323,7 @@ fn export_writes_the_clis_json_schema() {
     assert!(text(&app).contains("exported the design to"));
 }
 
-/// Issue 10, item 9: an export never overwrites a file; it goes to a numbered name beside
+/// An export never overwrites a file; it goes to a numbered name beside
 /// it and the message gives the full path.
 #[test]
 fn export_never_overwrites() {
@@ -367,7 +367,7 @@ fn quit_keys() {
     assert_eq!(app.focus, 0, "Esc leaves the field");
 }
 
-/// Issue 10, item 2: keys typed into a field are text, Esc leaves editing or closes the
+/// Keys typed into a field are text, Esc leaves editing or closes the
 /// help and never quits, and quitting with unexported changes asks once.
 #[test]
 fn q_in_a_field_is_text_and_quitting_never_loses_work_silently() {
@@ -410,7 +410,7 @@ fn q_in_a_field_is_text_and_quitting_never_loses_work_silently() {
     let _ = std::fs::remove_file(&app.export_path);
 }
 
-/// Issue 10, item 3: a field the user typed keeps the user's text through solve-for
+/// A field the user typed keeps the user's text through solve-for
 /// cycling; the solved value is shown as solved and never becomes an input.
 #[test]
 fn cycling_solve_for_keeps_what_the_user_typed() {
@@ -456,7 +456,7 @@ fn cycling_solve_for_keeps_what_the_user_typed() {
     assert_eq!(v["inputs"]["depth"]["source"], "given");
 }
 
-/// Issue 10, item 1: a result of the full solver belongs to the design it was computed
+/// A result of the full solver belongs to the design it was computed
 /// for. The time run's seconds depend on every input; the verification of C on A and the
 /// slab only. A stale result is marked on screen and left out of the export.
 #[test]
@@ -495,7 +495,7 @@ fn full_solver_results_are_marked_stale_when_their_design_changes() {
     assert!(v["verification"].is_null() && v["time_flux_curve"].is_null());
 }
 
-/// Issue 10, item 4: the screen says exactly what the verification ran, and the export
+/// The screen says exactly what the verification ran, and the export
 /// agrees with it.
 #[test]
 fn verify_says_which_meshes_it_ran() {
@@ -519,7 +519,7 @@ fn verify_says_which_meshes_it_ran() {
     );
 }
 
-/// Issue 10, item 6 (TUI): a tolerance on the solved parameter applies around the solved
+/// A tolerance on the solved parameter applies around the solved
 /// value, and a bad tolerance marks its field without blanking the results.
 #[test]
 fn tolerances_on_the_solved_parameter_and_bad_tolerances() {
@@ -548,7 +548,7 @@ fn tolerances_on_the_solved_parameter_and_bad_tolerances() {
     );
 }
 
-/// Issue 13 (TUI): the time-current curve is on screen from the surrogate before any
+/// The time-current curve is on screen from the surrogate before any
 /// full run, and an operating flux above the cutoff shows its time to choke with its band.
 #[test]
 fn the_time_current_curve_and_the_time_to_choke_come_from_the_surrogate() {
@@ -575,7 +575,7 @@ fn the_time_current_curve_and_the_time_to_choke_come_from_the_surrogate() {
     assert!(c.error_seconds > 0.0 && c.error_seconds < 1e-2 * c.seconds);
 }
 
-/// Issue 10, item 7 (TUI): F6 draws the design's time-flux curve in seconds, and runs
+/// F6 draws the design's time-flux curve in seconds, and runs
 /// the operating flux too when it lies above the cutoff.
 #[test]
 fn the_time_run_draws_the_time_flux_curve_with_the_operating_flux() {
@@ -708,7 +708,7 @@ fn screens_snapshot_at_80x24_and_100x30() {
     insta::assert_snapshot!("input_error_100x30", screen(&app, 100, 30).join("\n"));
 }
 
-/// Issue 10, item 10: `NO_COLOR` draws without colours (modifiers such as bold stay).
+/// `NO_COLOR` draws without colours (modifiers such as bold stay).
 #[test]
 fn no_color_draws_without_colours() {
     let mut app = test_app();
@@ -729,7 +729,7 @@ fn no_color_draws_without_colours() {
     assert_eq!(coloured(&app), 0);
 }
 
-/// Issue 10, item 10: a warning cut by a small results panel can be read whole (F3), and
+/// A warning cut by a small results panel can be read whole (F3), and
 /// any key closes the popup without acting (nor quitting).
 #[test]
 fn every_warning_can_be_read_whole() {
@@ -757,7 +757,7 @@ fn every_warning_can_be_read_whole() {
     );
 }
 
-/// Issue 15: F9 (and Ctrl-P) write the design's charts as SVG beside the JSON export, with
+/// F9 (and Ctrl-P) write the design's charts as SVG beside the JSON export, with
 /// their axis labels, never overwriting; the profile only once it is solved.
 #[test]
 fn f9_exports_the_charts_as_svg_beside_the_json() {
@@ -800,7 +800,7 @@ fn app_with_offset(offset: &str) -> App {
     app
 }
 
-/// Issue 14: an inlet offset turns the profile chart into the rim bulge against the angle
+/// An inlet offset turns the profile chart into the rim bulge against the angle
 /// from the inlet's side, solved by the off-centre solver at the operating flux (coarse
 /// mesh) in the background; its data goes into the charts' CSV; clearing the offset
 /// brings the radial profile back.
@@ -840,7 +840,7 @@ fn an_inlet_offset_draws_the_rim_bulge_by_angle() {
     ));
 }
 
-/// Issue 14: F5 verifies an off-centre design with the off-centre solver, one mesh lower
+/// F5 verifies an off-centre design with the off-centre solver, one mesh lower
 /// than a centred design (the TUI's memory budget): the screen names the meshes, and the
 /// solver's C agrees with the off-centre surrogate's within the two bars.
 #[test]

@@ -1,4 +1,4 @@
-//! Issue 17: the TUI under random key, paste and resize sequences (TestBackend), with the
+//! The TUI under random key, paste and resize sequences (TestBackend), with the
 //! invariants a user relies on: no panic; the screen is never blank (the title, or the
 //! "terminal too small" message); no inf or NaN is ever drawn; and what is drawn agrees
 //! with the model (the cutoff shown is the model's, an invalid design shows its error,
@@ -192,7 +192,7 @@ proptest! {
     }
 }
 
-/// Issue 17, item 4: a paste containing the end-of-paste sequence followed by `q` (the
+/// A paste containing the end-of-paste sequence followed by `q` (the
 /// terminal delivers `q` as a key right behind the paste) does not quit.
 #[test]
 fn a_paste_whose_tail_is_q_does_not_quit() {

@@ -1,4 +1,4 @@
-//! Issue 17: the argument parser and the query layer fuzzed in process (no process per
+//! The argument parser and the query layer fuzzed in process (no process per
 //! case): random argument lists of every command, with valid, extreme and garbage values.
 //! Invariants: nothing panics; a refused command line is one line; a design query
 //! (`qc`, `size`) either fails with one line that names an argument, or succeeds with a

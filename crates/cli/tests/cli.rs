@@ -261,7 +261,7 @@ fn simulate_reports_steady_state_below_and_choke_above_the_fold() {
         text.contains("CHOKED") && text.contains("t_choke ="),
         "{text}"
     );
-    // The under-resolved neck is said, with its rises (README, issue 13).
+    // The under-resolved neck is said, with its rises (`ClosureResolution`).
     assert!(
         text.contains("note: the closure is under-resolved by the mesh"),
         "{text}"
@@ -507,7 +507,7 @@ fn aspect_arguments_are_one_line_sanitised_and_short() {
     assert_eq!(v["aspect"], "inf");
 }
 
-/// Issue 10, item 8: progress goes to stderr only on a terminal; piped (as here) the long
+/// Progress goes to stderr only on a terminal; piped (as here) the long
 /// commands print nothing there, so logs and pipes stay clean.
 #[test]
 fn long_commands_show_no_progress_in_pipes() {
@@ -538,8 +538,8 @@ fn long_commands_show_no_progress_in_pipes() {
     }
 }
 
-/// Issue 17, item 4: one line, the argument as typed (sanitised), the accepted range and
-/// the cause.
+/// An error at the edge of a range is one line: the argument as typed (sanitised), the
+/// accepted range and the cause.
 #[test]
 fn messages_at_the_edges_are_one_sanitised_line_with_the_cause() {
     let cases: &[(&[&str], &[&str])] = &[
@@ -579,7 +579,7 @@ fn messages_at_the_edges_are_one_sanitised_line_with_the_cause() {
     assert!(stderr(&o).contains("the default"), "{}", stderr(&o));
 }
 
-/// Issue 17, item 2: no false steady state. An end time too short to mean anything is
+/// No false steady state. An end time too short to mean anything is
 /// refused; a run that stops moving above the fold is inconclusive, not steady.
 #[test]
 fn no_false_steady_states() {
@@ -639,7 +639,7 @@ fn no_false_steady_states() {
     assert!(e.contains("inconclusive") && !e.contains("Steady {"), "{e}");
 }
 
-/// Issue 17, item 3 (part): out of memory is said in words with the size and a remedy,
+/// Out of memory is said in words with the size and a remedy,
 /// never as a debug-formatted error (the address space capped at 80 MB with ulimit; the
 /// lean assembly solves this mesh in 150 MB).
 #[test]
@@ -701,7 +701,7 @@ fn options_that_cannot_work_are_refused() {
     ]);
 }
 
-/// Issue 17, item 3: the cost of every mesh of a command is estimated before the first
+/// The cost of every mesh of a command is estimated before the first
 /// solve; what exceeds the budget (4 GB and 10 minutes unless --memory-budget,
 /// --time-budget or SOFTFUSE_MEMORY_BUDGET/SOFTFUSE_TIME_BUDGET say otherwise) is refused
 /// at once with the estimate and a remedy.

@@ -541,7 +541,7 @@ fn compressibility_and_fluid_inputs_at_their_edges_keep_the_contract() {
     }
 }
 
-/// Issue 10, item 5: an operating flux above the rated flux (but below Q_c) is the
+/// An operating flux above the rated flux (but below Q_c) is the
 /// warning a fuse designer needs most; above Q_c the cell chokes.
 #[test]
 fn operating_above_the_rated_flux_is_warned() {
@@ -585,7 +585,7 @@ fn operating_above_the_rated_flux_is_warned() {
     assert!(out(&o).contains("above the rated flux"), "{}", out(&o));
 }
 
-/// Issue 10, item 6: a tolerance on the solved parameter applies around the solved
+/// A tolerance on the solved parameter applies around the solved
 /// value; `--tol` takes a comma list and `±`.
 #[test]
 fn a_tolerance_on_the_solved_parameter_applies_around_the_solved_value() {
@@ -624,7 +624,7 @@ fn a_tolerance_on_the_solved_parameter_applies_around_the_solved_value() {
     assert_eq!(w["tolerance"], v["tolerance"]);
 }
 
-/// Issue 17, item 1: finite but extreme inputs never give inf, NaN, null or a silent 2D
+/// Finite but extreme inputs never give inf, NaN, null or a silent 2D
 /// limit with exit 0: each is refused in one line with the range that is computed.
 #[test]
 fn extreme_inputs_are_refused_with_the_computable_range() {
@@ -676,7 +676,7 @@ fn extreme_inputs_are_refused_with_the_computable_range() {
     }
 }
 
-/// Issue 17, item 4: a back-solve whose answer falls outside the computable range blames
+/// A back-solve whose answer falls outside the computable range blames
 /// the parameter being solved for and says what it would need, never a value the user did
 /// not type.
 #[test]
@@ -711,7 +711,7 @@ fn a_solved_value_beyond_the_computable_range_is_said_as_such() {
     }
 }
 
-/// Issue 10, item 9: the deflection profile the TUI draws, from the CLI.
+/// The deflection profile the TUI draws, from the CLI.
 #[test]
 fn profile_prints_the_steady_deflection_at_the_operating_flux() {
     let o = succeeds(&[

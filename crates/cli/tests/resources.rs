@@ -30,7 +30,7 @@ fn out_of_memory_is_said_in_words() {
     assert!(!e.contains("Generic("), "{e}");
 }
 
-/// Issue 17, item 5: options accepted but unable to work are refused with the range that
+/// Options accepted but unable to work are refused with the range that
 /// works, in one line.
 #[test]
 fn work_beyond_the_budget_is_refused_before_it_starts() {

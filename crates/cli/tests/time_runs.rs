@@ -1,4 +1,4 @@
-//! Issue 10, item 7: the time runs (`simulate`, `characteristic`) take a design in units
+//! The time runs (`simulate`, `characteristic`) take a design in units
 //! and answer in seconds and the user's fluxes; the scaled mode (`--aspect`) has flag
 //! names that cannot be confused with the design's. Each design-mode figure is checked
 //! against the scaled run it must equal and against the scales computed here by hand.

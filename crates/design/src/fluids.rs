@@ -206,7 +206,7 @@ mod tests {
 
     #[test]
     fn cheng_reproduces_published_viscosities_at_20c() {
-        // The reference values (Cheng 2008 against the published tables) in mPa s.
+        // Reference values (Cheng 2008 against the published tables) in mPa s.
         for (c, expected) in [
             (0.0, 1.005),
             (0.5, 6.0),

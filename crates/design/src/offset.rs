@@ -1,4 +1,4 @@
-//! The off-centre inlet in the calculator (issue 14): the factor `C(A, eps)/C(A, 0)` the
+//! The off-centre inlet in the calculator: the factor `C(A, eps)/C(A, 0)` the
 //! off-centre surrogate puts on C(A), and the checks of where the inlet port may be.
 
 use crate::calc::{Design, SlabMaterial};
@@ -6,8 +6,8 @@ use crate::error::DesignError;
 use crate::units::{self, Kind};
 use softfuse_surrogate::Estimate;
 
-/// The off-centre factor `C(A, eps)/C(A, 0)` of `design` at aspect ratio `a` (issue 14;
-/// `None` for the centred inlet). The off-centre table is of incompressible slabs: an
+/// The off-centre factor `C(A, eps)/C(A, 0)` of `design` at aspect ratio `a`
+/// (`None` for the centred inlet). The off-centre table is of incompressible slabs: an
 /// offset with a given bulk modulus or Poisson ratio is refused rather than combined.
 pub(crate) fn factor(
     design: &Design,

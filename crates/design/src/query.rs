@@ -155,7 +155,7 @@ pub struct InputText<'a> {
     /// A Poisson ratio only (the CLI's `--poisson`, a bare number).
     pub poisson: Option<&'a str>,
     pub inlet_radius: Option<&'a str>,
-    /// Distance of the inlet from the centre (issue 14).
+    /// Distance of the inlet from the centre (none: centred).
     pub inlet_offset: Option<&'a str>,
     pub density: Option<&'a str>,
 }

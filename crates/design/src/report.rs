@@ -270,7 +270,7 @@ pub struct CompressibilityReport {
     pub kappa_star: Option<f64>,
 }
 
-/// What the cutoff took from the inlet's position (issue 14).
+/// What the cutoff took from the inlet's position (the off-centre factor and its checks).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct InletOffsetReport {
     /// Distance `e` of the inlet from the centre (m; 0: centred).

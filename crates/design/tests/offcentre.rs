@@ -1,4 +1,4 @@
-//! The off-centre inlet in the calculator (issue 14): the centred design is today's
+//! The off-centre inlet in the calculator: the centred design is the axisymmetric
 //! cutoff exactly, an offset multiplies C(A) by the off-centre surrogate's ratio (with
 //! its band), back-solves honour it (the radius's through e/R_o), and bad offsets are
 //! refused naming the field and the range.

@@ -1,5 +1,5 @@
 //! The off-centre cutoff over offsets at one aspect ratio, each fold started from the
-//! previous offset's, with the ratios the issue asks for: `cargo run --release -p
+//! previous offset's, with the ratios `docs/offcentre.md` compares: `cargo run --release -p
 //! softfuse-solver --example offcentre_sweep -- A MESH MODES RAYS EPS...`.
 //!
 //! Prints per offset `C(A, eps)`, `C/C(A, 0)` (the centred cell on the same mesh),

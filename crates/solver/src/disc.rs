@@ -1,5 +1,5 @@
-//! Steady lubrication flow on the disc with an off-centre source (issue 14, the
-//! off-centre inlet): the Reynolds equation `div(g^3 grad P) = -2 pi F s(x)` on
+//! Steady lubrication flow on the disc with an off-centre source (the rigid-gap
+//! reference of `offcentre`): the Reynolds equation `div(g^3 grad P) = -2 pi F s(x)` on
 //! `r < A` with `P = 0` on the rim, `s` a source of unit integral centred at
 //! `x_s = (e, 0)`, and its rigid-gap closed form.
 //!

@@ -1,4 +1,4 @@
-//! Lubrication on the disc with an off-centre source (`disc`, issue 14): the rigid-gap
+//! Lubrication on the disc with an off-centre source (`disc`): the rigid-gap
 //! closed form (method of images) and its rim flux (the Poisson kernel), and the finite
 //! volumes converging to them at second order.
 

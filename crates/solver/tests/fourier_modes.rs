@@ -1,4 +1,4 @@
-//! One azimuthal mode of the slab (`elastic::fourier`, issue 14): mode 0 is the
+//! One azimuthal mode of the slab (`elastic::fourier`): mode 0 is the
 //! axisymmetric operator, mode 1 reproduces a field of its space with the axis tie, a
 //! manufactured solution converges at the element's order for m = 1 and 2, and short
 //! loads see the half-space.

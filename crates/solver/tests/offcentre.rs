@@ -1,4 +1,4 @@
-//! The off-centre cell (issue 14) through its public path: the centred inlet reproduces
+//! The off-centre cell through its public path: the centred inlet reproduces
 //! the axisymmetric fold on the same mesh, the inlet at `theta = pi` gives the same cutoff
 //! as at `theta = 0`, and the cutoff starts quadratically in the offset.
 

@@ -372,7 +372,7 @@ fn gap_crossings_interpolate_between_samples() {
 }
 
 /// A real run's closure: the minimum gap hops as the neck crosses the nodes of every mesh
-/// (README, issue 13), and the diagnostic says so.
+/// (README, "Time evolution and choking"), and the diagnostic says so.
 #[test]
 fn a_choke_reports_its_under_resolved_closure() {
     use softfuse_solver::transient::ClosureResolution;

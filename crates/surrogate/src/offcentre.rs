@@ -1,4 +1,4 @@
-//! The off-centre inlet (issue 14): the cutoff ratio `C(A, eps)/C(A, 0)` from
+//! The off-centre inlet: the cutoff ratio `C(A, eps)/C(A, 0)` from
 //! `data/offcentre.csv` (`softfuse table --offcentre`), so that any design's cutoff with
 //! a misaligned inlet is the centred surrogate's `C(A)` times this ratio.
 //!

@@ -79,7 +79,7 @@ fn cross_validation_is_reported() {
         worst.sort_by(|a, b| b.2.total_cmp(&a.2));
         eprintln!("{what}, largest: {:?}", &worst[..6.min(worst.len())]);
     }
-    // The bar: leave-one-out within 0.1 % both ways.
+    // The required accuracy: leave-one-out within 0.1 % both ways.
     assert!(q.loo_aspect_max > 0.0 && q.loo_aspect_max <= 1e-3, "{q:?}");
     assert!(q.loo_offset_max > 0.0 && q.loo_offset_max <= 1e-3, "{q:?}");
     assert!(q.aspects >= 10 && q.rows >= 80);

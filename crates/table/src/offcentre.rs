@@ -1,4 +1,4 @@
-//! The off-centre table (issue 14): the cutoff `C(A, eps)` of the cell with its inlet at
+//! The off-centre table: the cutoff `C(A, eps)` of the cell with its inlet at
 //! `e = eps R_o` from the centre (`offcentre.csv`, `offcentre.meta.json`).
 //!
 //! Owns the (A, eps) grid and the table's error rule. Per A: the centred fold on the

@@ -197,8 +197,8 @@ pub struct TableFits {
 /// Close to the rating the passage past the ghost of the fold takes
 /// `K(A) (Q/Q_c - 1)^(-1/2)` (saddle-node normal form) and the rest of the run is regular
 /// in `s`, so `t sqrt(mu)` is smooth in `s` down to `s = 0`, where it is `K(A)`. At large
-/// overloads the closure is local to the rim corner and `t ~ kappa (Q/Q_c C)^(-3/2)` (issue
-/// 13's note), which the factor `C^(3/2)` takes out of the A dependence. A global series in
+/// overloads the closure is local to the rim corner and `t ~ kappa (Q/Q_c C)^(-3/2)`, which
+/// the factor `C^(3/2)` takes out of the A dependence. A global series in
 /// A does not reach 1e-3 on the tabulated A (the A dependence near the fold has structure
 /// at 10 < A < 70), hence the interpolation.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]

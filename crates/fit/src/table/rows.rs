@@ -457,7 +457,7 @@ impl TableRow for ChokeRow {
 }
 
 /// One row of `offcentre.csv`: the cutoff of the cell with its inlet at `e = eps R_o` from
-/// the centre (issue 14), by the rule of `softfuse_table::offcentre`.
+/// the centre, by the rule of `softfuse_table::offcentre`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct OffCentreRow {
     /// `A = R_o/d`.

@@ -1,5 +1,5 @@
 //! The slab's response to a surface load that varies round the axis: one azimuthal
-//! Fourier mode `m` of the axisymmetric slab (issue 14, the off-centre inlet).
+//! Fourier mode `m` of the axisymmetric slab (what `offcentre` loads it with).
 //!
 //! The slab is axisymmetric, so a load `P(r) cos(m theta)` on its surface gives the
 //! displacement `(U_r(r, z) cos m theta, U_theta(r, z) sin m theta, U_z(r, z) cos m theta)`

@@ -1,4 +1,4 @@
-//! The cell with an off-centre inlet (issue 14): its steady states and their fold.
+//! The cell with an off-centre inlet (docs/offcentre.md): its steady states and their fold.
 //!
 //! Owns the coupled non-axisymmetric problem
 //!

@@ -1,4 +1,4 @@
-//! Lubrication on the disc with an off-centre inlet, discretised along rays (issue 14):
+//! Lubrication on the disc with an off-centre inlet, discretised along rays:
 //! owns the pressure and radial flux of every ray for a given gap, the load they put on
 //! the slab surface, and the derivatives of both in the gap.
 //!

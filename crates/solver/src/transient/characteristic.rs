@@ -130,9 +130,9 @@ pub const CLOSURE_STAGE_GAP: f64 = 0.05;
 /// How the last stage of a closure shows on the mesh: at a constant flux above the fold
 /// the minimum gap should only fall, but where the neck is narrower than the elements the
 /// minimum of the piecewise-quadratic surface rises as the neck crosses nodes (on every
-/// mesh, 2 to 13 % at A = 8.57 with converged time steps; README, issue 13). The time to
-/// choke still converges on nested meshes; the rises say the profile at the neck is not
-/// resolved.
+/// mesh, 2 to 13 % at A = 8.57 with converged time steps; README, "Time evolution and
+/// choking"). The time to choke still converges on nested meshes; the rises say the
+/// profile at the neck is not resolved.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ClosureResolution {
     /// Steps below [`CLOSURE_STAGE_GAP`] at which the minimum gap rose.

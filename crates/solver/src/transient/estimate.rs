@@ -1,5 +1,6 @@
 //! The time to choke with its error bar: the rule that covers the time-step error, the
-//! mesh error and the closure threshold (issue 13's convergence study chose it).
+//! mesh error and the closure threshold (chosen by the choke-time convergence study of
+//! the README, "Time evolution and choking").
 //!
 //! At `Q/Q_c = ratio` (each mesh at its own fold):
 //!
@@ -20,7 +21,7 @@
 //! `error = err_t + |t_h/2 - t_h| + |t_h/2(0) - t_h/2(1e-3)|`. Checked against converged
 //! values (default, fine and xfine runs extrapolated in the tolerance, then in the mesh)
 //! at A = 8.57 and in 2D, 1.02 to 5 Q_c: the value is within 9.1e-5 relative and inside
-//! its bar in every case (README, issue 13).
+//! its bar in every case (README, "Choke times with error bars").
 
 use super::*;
 use crate::convergence::Richardson;

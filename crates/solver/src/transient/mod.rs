@@ -129,7 +129,8 @@ pub const MAX_ORDER: usize = 4;
 
 /// The default local tolerance of a run: its time-step error in the time to choke is at
 /// most 1.2e-4 relative from 1.02 to 5 Q_c (measured against tolerance 1e-7 on the
-/// default mesh at A = 8.57: 1.3e-5 to 1.0e-4; in 2D: 2.2e-5 to 1.2e-4; README, issue 13).
+/// default mesh at A = 8.57: 1.3e-5 to 1.0e-4; in 2D: 2.2e-5 to 1.2e-4; README,
+/// "Time evolution and choking").
 /// 1e-3 took 40 % of the steps and was 0.9 to 2.6e-3 low near the rating; 5e-5 is up to
 /// 1.6e-4 low.
 pub const DEFAULT_TOLERANCE: f64 = 3e-5;
@@ -139,7 +140,7 @@ pub const DEFAULT_TOLERANCE: f64 = 3e-5;
 /// a run to a steady state at 1e-2 too); nothing outside was tried.
 pub const TOLERANCE_RANGE: (f64, f64) = (1e-8, 1e-2);
 
-/// The default BDF order (issue 13's convergence study chose it).
+/// The default BDF order (chosen by the choke-time convergence study of the README).
 pub const DEFAULT_ORDER: usize = 4;
 
 /// Largest overload `Q/Q_c` a run is accepted at: up to a thousandfold overload the first
