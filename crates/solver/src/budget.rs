@@ -5,41 +5,16 @@
 //! cannot fit is refused at once with the estimate and a remedy instead of failing after
 //! minutes (or being killed by the operating system).
 //!
-//! The estimate is an envelope of measurements (`/usr/bin/time -v softfuse fold --mesh M
-//! --no-error` on this project's 2-core, 24 GiB reference machine, medians of 3 to 5 runs
-//! where under 2 s; with the `L B L^T` factorisation of `elastic`, its lower-triangle
-//! assembly, the structured Newton Jacobian and chord correctors of `steady`, and the
-//! binary's [`return_large_blocks_to_the_system`]):
-//!
-//! | A | mesh | unknowns | surface nodes | peak RSS | estimate | wall | estimate |
-//! |---|---|---|---|---|---|---|---|
-//! | 0.5 | fine | 35,514 | 203 | 67 MB | 92 MB | 0.22 s | 0.34 s |
-//! | 0.5 | xfine | 140,806 | 407 | 266 MB | 331 MB | 1.07 s | 1.67 s |
-//! | 8.57 | default | 4,723 | 105 | 13 MB | 22 MB | 0.03 s | 0.11 s |
-//! | 8.57 | fine | 17,698 | 207 | 34 MB | 52 MB | 0.11 s | 0.26 s |
-//! | 8.57 | xfine | 72,826 | 415 | 131 MB | 181 MB | 0.55 s | 1.10 s |
-//! | 30 | fine | 27,502 | 321 | 50 MB | 77 MB | 0.27 s | 0.53 s |
-//! | 200 | default | 12,731 | 281 | 25 MB | 43 MB | 0.20 s | 0.38 s |
-//! | 200 | fine | 48,142 | 561 | 85 MB | 134 MB | 0.71 s | 1.67 s |
-//! | 200 | xfine | 196,730 | 1,119 | 360 MB | 508 MB | 4.05 s | 10.8 s |
-//! | 1000 | coarse | 4,412 | 193 | 12 MB | 22 MB | 0.17 s | 0.20 s |
-//! | 1000 | default | 17,372 | 383 | 32 MB | 57 MB | 0.25 s | 0.67 s |
-//! | 1000 | fine | 65,686 | 765 | 115 MB | 186 MB | 1.19 s | 3.56 s |
-//! | 1000 | xfine | 269,242 | 1,531 | 496 MB | 722 MB | 6.93 s | 25.2 s |
-//! | inf | fine | 14,736 | 173 | 29 MB | 45 MB | 0.09 s | 0.21 s |
-//! | inf | xfine | 60,780 | 347 | 111 MB | 152 MB | 0.45 s | 0.79 s |
-//!
-//! (re-measured after the interior coarsening of `mesh` in wide cells, medians of 3,
-//! unknowns after the essential conditions are eliminated; the estimates use the count
-//! before, a few per cent more.) Memory: `10 MB + 2.2 kB` per unknown (the factor and
-//! the assembly) `+ 48 B` per pair of surface nodes (the dense compliance and the Newton
+//! The estimate is an envelope of measured folds (peak resident memory and wall time on
+//! the 2-core reference machine; the cases and how they were taken are in
+//! `docs/measurements.md`, and `tests::the_estimate_bounds_the_measured_cases` asserts that
+//! the estimate bounds each). Memory: `10 MB + 2.2 kB` per unknown (the factor and the
+//! assembly) `+ 48 B` per pair of surface nodes (the dense compliance and the Newton
 //! matrices of the continuation). Time: `0.02 s + 1.8e-8 n^1.5` (assembly and
 //! factorisation) `+ 6e-9 n_s^3` (the trailing-block inverse and the dense Newton
 //! factorisations) `+ 7e-4 n_s` (the chord iterations and tangents per point) seconds,
-//! with `n` unknowns and `n_s` surface nodes. The coefficients were fitted as the smallest
-//! envelope bounding every case by about 1.2 times or more: memory is bounded by 1.24 to
-//! 1.83 times, time by 1.18 to 3.7 times.
-//! `budget::tests` holds the measurements.
+//! with `n` unknowns and `n_s` surface nodes: the smallest such envelope that bounds every
+//! measured case by about 1.2 times or more.
 
 use crate::error::SolverError;
 use crate::mesh::Mesh;
@@ -49,12 +24,10 @@ use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 /// fixed at 1 MiB instead of its dynamic default. A solve frees and reallocates buffers
 /// of one to a few MiB (right-hand-side batches, dense Newton matrices, faer's scratch),
 /// which the dynamic threshold keeps in the heap after the first free, so the resident
-/// memory stayed at about twice what a solve holds. Measured (`/usr/bin/time -v`, medians
-/// of 7): `fold --aspect 8.57` with its error bar, peak RSS 71 MB -> 37 MB; `fold
-/// --aspect 200 --no-error`, 132 MB -> 45 MB; for up to ~15 % more time at large A (fresh
-/// pages for every large block). For binaries to call first thing (the CLI and the TUI);
-/// a library embedded in another process (the Python module) leaves its host's allocator
-/// alone. Elsewhere than glibc it does nothing.
+/// memory stayed at about twice what a solve holds; the price is some time at large A
+/// (fresh pages for every large block; `docs/measurements.md`). For binaries to call
+/// first thing (the CLI and the TUI); a library embedded in another process (the Python
+/// module) leaves its host's allocator alone. Elsewhere than glibc it does nothing.
 pub fn return_large_blocks_to_the_system() {
     #[cfg(all(target_os = "linux", target_env = "gnu"))]
     // SAFETY: mallopt only sets an allocator parameter; binaries call it before any
@@ -213,7 +186,7 @@ mod tests {
 
     #[test]
     fn the_estimate_bounds_the_measured_cases() {
-        // (A, mesh, peak RSS in MB, wall in s) measured as in the module comment.
+        // (A, mesh, peak RSS in MB, wall in s) measured as docs/measurements.md says.
         let (coarse, default) = (MeshSpec::coarse(), MeshSpec::default_mesh());
         let (fine, xfine) = (coarse.refined(2), coarse.refined(3));
         for (geometry, spec, mb, s) in [

@@ -20,14 +20,11 @@
 //! in a nested-dissection order of the tensor mesh with the surface deflections last
 //! (`assembly::nested_dissection`): the factor's last supernode is then the surface Schur
 //! complement, and the compliance is its inverse (a dense inverse of the surface size)
-//! instead of a pair of triangular solves per surface node. Against AMD and the solves
-//! (used before) the fold at A = 8.57 costs 36 ms instead of 99 on the default mesh and
-//! 171 ms instead of 440 on the fine one; the compliance agrees with the solves to 1e-15
-//! relative (tested in `elastic::factor`). Against the sparse LU with
-//! partial pivoting and COLAMD used before (kept as [`Factorisation::Lu`]), the factor
-//! takes 2 to 5 times less memory and time, and the compliance agrees to 1e-11 relative
-//! (the LU's own asymmetry; the `L B L^T` compliance is symmetric to 1e-16), tested in
-//! `elastic::factor` (its tests).
+//! instead of a pair of triangular solves per surface node (faster, and the compliance
+//! agrees with the solves to roundoff). The sparse LU with partial pivoting and COLAMD is
+//! kept as [`Factorisation::Lu`], the checked fallback and the reference of the
+//! equivalence tests in `elastic::factor`; it takes more memory and time, and its
+//! compliance is only as symmetric as the LU (`docs/measurements.md`).
 //!
 //! Compressible slab ([`crate::material`]): the second row becomes
 //! `-int q (div u + (G/lambda) p) m dV = 0`, i.e. the element matrix gains the pressure

@@ -183,10 +183,8 @@ impl Transient<'_> {
 
 /// The Jacobian is refactorised when the BDF coefficient `alpha` moved by more than this
 /// fraction since its last factorisation (the iteration then still contracts by about
-/// this). Measured at A = 8.57, 1.02 to 2 Q_c, tolerance 3e-5: from 0.2 to 0.5 the
-/// factorisations fell from about 300 to 185 a run and the run time by 10 %, the Newton
-/// iterations rose 5 %; the choke times moved by at most 5e-5 relative, inside the
-/// tolerance's time-step error; at 1.0 the extra iterations cost more than the saving.
+/// this): fewer factorisations for a few more Newton iterations, without moving the choke
+/// times beyond the tolerance's time-step error (`docs/measurements.md`).
 const ALPHA_DRIFT: f64 = 0.5;
 
 /// The Jacobian of the implicit step `w - K f(w, alpha w + beta) - F w_ff = 0` at a state,
@@ -238,10 +236,8 @@ impl StepJacobian {
 /// trailing products compute on those rows (masking the results out). Recycled heap memory
 /// there often holds subnormal bit patterns (freed index arrays: a small integer read as
 /// an `f64` is subnormal), and every FMA on a subnormal takes a microcode assist. That
-/// made a run's LU about three times as slow, depending on what the process had allocated
-/// before: one run on the closure mesh took 0.107 s after a text-mode start of the CLI and
-/// 0.063 s after a `--json` one, with bit-identical results (README, "Refining where
-/// the closure happens").
+/// made a run's LU up to about three times as slow, depending on what the process had
+/// allocated before, with bit-identical results (`docs/measurements.md`).
 pub(super) struct SequentialLu {
     storage: Mat<f64>,
     size: usize,

@@ -118,29 +118,25 @@ pub struct TransientSettings {
     pub ramp_time: f64,
 }
 
-/// Default flux ramp of the 2D boundary layer (units of t*). A ramp of 0.1 t* chokes the
-/// layer during the ramp below its fold (the far field displaces the solid faster than the
-/// fluid relaxes); 1 t* and 10 t* both settle below the fold and choke above it (steady states and choke
-/// times lie at t ~ 1 to 100).
+/// Default flux ramp of the 2D boundary layer (units of t*): slow enough that the far field
+/// does not displace the solid faster than the fluid relaxes (a much shorter ramp chokes
+/// the layer below its fold), short beside the times of its steady states and chokes
+/// (`docs/measurements.md`).
 pub const BOUNDARY_LAYER_RAMP: f64 = 1.0;
 
 /// Highest BDF order offered (BDF5 and above lose too much of their stability region).
 pub const MAX_ORDER: usize = 4;
 
-/// The default local tolerance of a run: its time-step error in the time to choke is at
-/// most 1.2e-4 relative from 1.02 to 5 Q_c (measured against tolerance 1e-7 on the
-/// default mesh at A = 8.57: 1.3e-5 to 1.0e-4; in 2D: 2.2e-5 to 1.2e-4; README,
-/// "Time evolution and choking").
-/// 1e-3 took 40 % of the steps and was 0.9 to 2.6e-3 low near the rating; 5e-5 is up to
-/// 1.6e-4 low.
+/// The default local tolerance of a run: it keeps the time-step error in the time to choke
+/// near 1e-4 relative from 1.02 to 5 Q_c, which looser tolerances exceed (the study is in
+/// `docs/measurements.md` and the README, "Time evolution and choking").
 pub const DEFAULT_TOLERANCE: f64 = 3e-5;
 
-/// Local tolerances accepted. Both ends run (A = 8.57, 1.05 Q_c, default mesh: 1e-2 gives
-/// t_choke 2.2 % low in 305 steps, 1e-8 the tolerance-converged 1.215456; the 2D layer and
-/// a run to a steady state at 1e-2 too); nothing outside was tried.
+/// Local tolerances accepted: both ends were run (to choke, in 2D and to a steady state;
+/// `docs/measurements.md`); nothing outside was tried.
 pub const TOLERANCE_RANGE: (f64, f64) = (1e-8, 1e-2);
 
-/// The default BDF order (chosen by the choke-time convergence study of the README).
+/// The default BDF order (chosen by the same study as [`DEFAULT_TOLERANCE`]).
 pub const DEFAULT_ORDER: usize = 4;
 
 /// Largest overload `Q/Q_c` a run is accepted at: up to a thousandfold overload the first
@@ -148,9 +144,9 @@ pub const DEFAULT_ORDER: usize = 4;
 /// iterate.
 pub const MAX_FLUX_RATIO: f64 = 1000.0;
 
-/// Largest pressure drop (units of `G b/d`) a run is accepted at: tested from A = 0.5 to
-/// 200 on the coarse mesh up to 1e3 (at A = 200 a two-minute run); at 1e4 the first steps
-/// fail at large A.
+/// Largest pressure drop (units of `G b/d`) a run is accepted at: the largest tested over
+/// the range of A (at ten times more the first steps fail at large A;
+/// `docs/measurements.md`).
 pub const MAX_PRESSURE_DROP: f64 = 1e3;
 
 impl Default for TransientSettings {

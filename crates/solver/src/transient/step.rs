@@ -412,9 +412,8 @@ const SLOW_CONTRACTION: f64 = 0.8;
 const MOST_REUSED_ITERATIONS: f64 = 6.0;
 
 /// Newton stops at this fraction of the step's local error tolerance (or at
-/// `newton_tolerance`, whichever is looser). Measured at A = 8.57, tolerance 5e-5: from
-/// 3e-2 to 1e-1 the Newton iterations fell by 13 % and the choke times moved by at most
-/// 1e-6 relative (1.02 to 5 Q_c); at 3e-1 they moved by up to 2.4e-5.
+/// `newton_tolerance`, whichever is looser): loose enough to save iterations, tight enough
+/// that the choke times do not move (`docs/measurements.md`).
 const NEWTON_SHARE: f64 = 1e-1;
 
 /// How close to the steady-rate criterion (as a multiple of it) the last rate of change
