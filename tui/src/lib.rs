@@ -1,9 +1,9 @@
 //! softfuse-tui: the terminal front end over softfuse-design.
 //!
 //! Model / update / view: [`app`] owns the state and how keys change it ([`form`] the
-//! fields and their text), [`ui`] draws
-//! it, [`worker`] runs the full solver (verification, deflection profile) off the UI
-//! thread, [`keys`] holds the bindings and their help text. No physics here.
+//! fields and their text; `app/export.rs` what the TUI writes), [`ui`] draws it,
+//! [`worker`] runs the full solver (verification, time runs, deflection profile) off the
+//! UI thread, [`keys`] holds the one key map and its help text. No physics here.
 
 pub mod app;
 pub mod form;

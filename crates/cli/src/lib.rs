@@ -2,8 +2,13 @@
 //! into [`main_with`]; the Python package calls [`json_of`]).
 //!
 //! Owns argument parsing, the one-line error contract (a message naming the argument and
-//! what it accepts, exit code 2) and the formatting of results as text, CSV or JSON. It
-//! computes no physics: every number comes from softfuse-solver.
+//! what it accepts, exit code 2; a failed computation, exit code 1) and the formatting of
+//! results as text, CSV, Markdown or JSON. It computes no physics: the design queries
+//! (`qc`, `size`, `verify`, `profile`, the time runs of a design) are softfuse-design's,
+//! the raw solver commands (`fold`, `branch`, `convergence`, `critical-compressibility`,
+//! the scaled `simulate` and `characteristic`) call softfuse-solver, `table` runs
+//! softfuse-table, `surrogate` reports softfuse-surrogate's fits, and the figures are
+//! drawn by softfuse-plot.
 
 mod args;
 pub mod call;

@@ -1,12 +1,15 @@
 //! softfuse-design: sizing a soft fluidic fuse.
 //!
 //! Owns SI quantities and unit parsing ([`units`]), Eq. 5 of the paper forward and
-//! backward with sensitivities ([`calc`]), worst-case tolerances ([`tolerance`]), the validity checks
-//! of its assumptions ([`checks`]), the paper's devices and named materials
-//! ([`materials`]), the query both front ends evaluate and its report schema
-//! ([`query`]), verification with the full solver ([`verify`]) and time runs in the
-//! designer's units ([`timerun`]). No terminal code:
-//! the CLI and the TUI only collect inputs and present [`query::DesignReport`]s.
+//! backward with sensitivities ([`calc`]; the off-centre inlet's factor in the private
+//! `offset`), worst-case and sampled tolerances ([`tolerance`], [`sampling`]), sweeps
+//! ([`sweep`]), the validity checks of its assumptions ([`checks`]), the paper's devices
+//! and named materials ([`materials`]) and fluids ([`fluids`]), the query both front ends
+//! evaluate ([`query`]: `parse_inputs`, `evaluate`) and its one report schema
+//! ([`report`]), the curves a front end draws ([`series`]), verification with the full
+//! solver ([`verify`]), the steady deflection profile ([`profile`]) and time runs in the
+//! designer's units ([`timerun`]). No terminal code: the CLI, the TUI and the Python
+//! package only collect inputs and present [`DesignReport`]s.
 
 pub mod calc;
 pub mod checks;

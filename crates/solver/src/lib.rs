@@ -9,14 +9,22 @@
 //! * [`budget`]: the memory and time a solve will take, estimated from its mesh, and the
 //!   budget every solve is checked against before it starts;
 //! * [`material`]: the slab's compressibility `kappa = G/K` (0: incompressible);
-//! * [`elastic`]: Taylor–Hood Q2–Q1 slab operator, sparse `L B L^T`, surface compliance `K`;
-//! * [`lubrication`]: the lubrication load on the surface and its Jacobian;
+//! * [`elastic`]: Taylor–Hood Q2–Q1 slab operator, sparse `L B L^T`, surface compliance
+//!   `K`, and one azimuthal Fourier mode of the slab (`elastic::fourier`);
+//! * `lubrication` (private): the lubrication load on the surface and its Jacobian;
 //! * [`steady`]: Newton on the surface unknowns, continuation of the steady branch, fold;
+//! * [`offcentre`]: the cell with an off-centre inlet (cosine modes of the slab, the flow
+//!   along rays, its branch, fold and error bar; docs/offcentre.md);
+//! * [`disc`]: the rigid-gap reference of the off-centre flow (the image solution and
+//!   finite volumes on the disc);
 //! * [`compressibility`]: the branch to near contact, its flattest point, and the
 //!   compressibility `kappa*` at which the fold disappears;
 //! * [`observe`]: the one observer shape (progress and cancellation) of long computations;
-//! * [`convergence`]: mesh-convergence studies with Richardson extrapolation;
-//! * [`transient`]: the time-dependent cell (spreading, steady state, choking).
+//! * [`convergence`]: mesh-convergence studies with Richardson extrapolation, and the one
+//!   error-bar rule of a fold (`FoldWithError`);
+//! * [`transient`]: the time-dependent cell (spreading, steady state, choking) and the
+//!   error-bar rule of a time to choke (`choke_time_with_error`);
+//! * [`error`]: `SolverError`, every message naming the parameter or the state.
 
 // Element kernels index basis functions and local nodes as the formulas in their doc
 // comments do; iterator rewrites of those loops obscure the correspondence.

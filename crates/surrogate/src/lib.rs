@@ -8,9 +8,13 @@
 //! coefficients, so an evaluation is a few dozen floating-point operations.
 //!
 //! * [`choke`]: the time to choke over `(A, Q/Q_c)` (the time–current curve);
-//! * [`table`]: parsing and validation of the CSV tables;
-//! * [`fit`]: Chebyshev series in `t = 1/(A + k)`, least squares by linfa, selection by
-//!   leave-one-out error.
+//! * [`compressibility`]: the shift of `C` with the slab's compressibility and `kappa*(A)`;
+//! * [`offcentre`]: the ratio `C(A, eps)/C(A, 0)` of an off-centre inlet;
+//! * [`table`], [`fit`]: softfuse-fit's table schema and series models, re-exported.
+//!
+//! The build script validates `critical_constant.csv`, `branches.csv`, the compressible
+//! tables and `choke_time.csv`; `offcentre.csv` is parsed when [`offcentre::embedded`] is
+//! first called (its round trip and its fit are tests).
 
 pub mod choke;
 pub mod compressibility;

@@ -4,10 +4,14 @@
 //!   aspect ratios, and the steady branches (`critical_constant.csv`, `branches.csv`);
 //! * [`compressible`]: the shift of `C` with the slab's compressibility and `kappa*(A)`
 //!   (`compressibility.csv`, `critical_compressibility.csv`);
+//! * [`choke`]: the time to choke over `(A, Q/Q_c)` with its error bars (`choke_time.csv`);
+//! * [`offcentre`]: the cutoff of an off-centre inlet over `(A, eps)` (`offcentre.csv`);
 //! * provenance (the source commit, the UTC date) and the files' metadata.
 //!
-//! Every number is a solver result, with the solver's one error-bar rule
-//! (`softfuse_solver::convergence::FoldWithError`). The rows are the schema of
+//! Every number is a solver result with the solver's error-bar rule for its kind
+//! (`softfuse_solver::convergence::FoldWithError` for a fold,
+//! `softfuse_solver::transient::choke_time_with_error` for a time to choke; the
+//! off-centre table's own rule in [`offcentre`]). The rows are the schema of
 //! `softfuse_fit::table`, written with the csv crate, so the surrogate reads exactly what
 //! is written here. The work runs on the caller's rayon pool (the CLI's `--threads`); the
 //! solves inside the jobs share it. Progress goes to an observer
