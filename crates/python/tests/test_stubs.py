@@ -1,5 +1,7 @@
 """The type stubs say what the functions take: every public function's parameters in
-`softfuse/__init__.pyi` are the implementation's, in order, with the same defaults."""
+`softfuse/__init__.pyi` are the implementation's, in order, with the same defaults, and
+`softfuse/_core.pyi` names exactly the extension module's functions (with the parameters
+pyo3 records for them), exceptions and attributes."""
 
 import ast
 import inspect
@@ -51,3 +53,50 @@ def test_every_public_function_has_a_stub_with_its_parameters():
         if len(stubs[name]) == 1:
             assert [n for n, _ in stub_parameters(stubs[name][0])] == real_names, name
         assert getattr(softfuse, name).__doc__, f"{name} has no docstring"
+
+
+CORE_STUBS = STUBS.with_name("_core.pyi")
+
+
+def core_stub_mismatches(core) -> list[str]:
+    """What `softfuse/_core.pyi` says that the extension module `core` does not: functions
+    (and their parameters and defaults, from the signatures pyo3 records), exception
+    classes (and their bases) and module attributes, both ways."""
+    tree = ast.parse(CORE_STUBS.read_text())
+    functions = {n.name: n for n in tree.body if isinstance(n, ast.FunctionDef)}
+    classes = {n.name: n for n in tree.body if isinstance(n, ast.ClassDef)}
+    attributes = {
+        n.target.id
+        for n in tree.body
+        if isinstance(n, ast.AnnAssign) and isinstance(n.target, ast.Name)
+    }
+    members = {n: getattr(core, n) for n in dir(core) if not n.startswith("_")}
+    real_classes = {n for n, v in members.items() if isinstance(v, type)}
+    real_functions = {n for n, v in members.items() if callable(v) and n not in real_classes}
+    out = []
+    if set(functions) != real_functions:
+        out.append(f"functions: stubs {sorted(functions)}, module {sorted(real_functions)}")
+    if set(classes) != real_classes:
+        out.append(f"classes: stubs {sorted(classes)}, module {sorted(real_classes)}")
+    for name in set(functions) & real_functions:
+        real = [
+            (p.name, None if p.default is inspect.Parameter.empty else repr(p.default))
+            for p in inspect.signature(getattr(core, name)).parameters.values()
+        ]
+        if stub_parameters(functions[name]) != real:
+            out.append(f"{name}: stub {stub_parameters(functions[name])}, module {real}")
+    for name in set(classes) & real_classes:
+        bases = [ast.unparse(b) for b in classes[name].bases]
+        real_bases = [b.__name__ for b in getattr(core, name).__bases__]
+        if bases != real_bases:
+            out.append(f"{name}: stub bases {bases}, module {real_bases}")
+    for name in attributes:
+        if not hasattr(core, name):
+            out.append(f"attribute {name} is in the stubs, not in the module")
+    return out
+
+
+def test_the_extension_module_matches_its_stubs():
+    from softfuse import _core
+
+    assert core_stub_mismatches(_core) == []
