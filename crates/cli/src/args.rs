@@ -401,9 +401,10 @@ pub struct TableArgs {
 /// What every solver command needs: the slab and the mesh.
 #[derive(Debug, Args)]
 pub struct SlabArgs {
-    /// Slab aspect ratio A = R_o/d, or `inf` for the 2D rim boundary layer.
+    /// Slab aspect ratio A = R_o/d, or `inf` for the 2D rim boundary layer (required;
+    /// `fold` takes --channel-length and --channel-width instead for the channel fuse).
     #[arg(long, value_name = "A", allow_negative_numbers = true)]
-    pub aspect: String,
+    pub aspect: Option<String>,
     /// Mesh: coarse, default, fine, xfine, closure (the coarse mesh with the fine mesh's
     /// rim corner and surface: one run to choke within 2e-4 of converged; also
     /// default-closure, ...), or a mapped spacing in [0.02, 0.5] [default: default].
@@ -427,10 +428,24 @@ pub struct SlabArgs {
 }
 
 impl SlabArgs {
+    /// The `--aspect` text, or the error that names the missing flag.
+    pub fn aspect_text(&self) -> Result<&str, SolverError> {
+        let (lo, hi) = softfuse_solver::mesh::ASPECT_RATIO_RANGE;
+        self.aspect
+            .as_deref()
+            .ok_or_else(|| SolverError::Unparsable {
+                name: "aspect",
+                given: "(missing)".into(),
+                accepted: format!(
+                    "--aspect A with A in [{lo}, {hi}] or inf (for the channel fuse, `fold` takes --channel-length and --channel-width)"
+                ),
+            })
+    }
+
     pub fn geometry(&self) -> Result<Geometry, SolverError> {
         let (lo, hi) = softfuse_solver::mesh::ASPECT_RATIO_RANGE;
         let aspect: AspectRatio =
-            self.aspect
+            self.aspect_text()?
                 .parse()
                 .map_err(|e: AspectParseError| SolverError::Unparsable {
                     name: "aspect",
@@ -493,6 +508,30 @@ pub struct FoldArgs {
     /// [default: 17].
     #[arg(long, value_name = "N")]
     pub rays: Option<usize>,
+    #[command(flatten)]
+    pub channel: ChannelArgs,
+}
+
+/// The channel fuse's geometry in slab depths (instead of --aspect).
+#[derive(Debug, Args)]
+pub struct ChannelArgs {
+    /// Channel slab length L/d along the flow, in [1, 100]: selects the channel fuse.
+    #[arg(long, value_name = "L/d", allow_negative_numbers = true)]
+    pub channel_length: Option<f64>,
+    /// Channel width W/d, in [0.25, 100].
+    #[arg(long, value_name = "W/d", allow_negative_numbers = true)]
+    pub channel_width: Option<f64>,
+    /// The slab at the side walls: bonded (cured in the mould) or frictionless (the
+    /// plane-strain channel) [default: bonded].
+    #[arg(long, value_name = "WALLS")]
+    pub side_walls: Option<String>,
+}
+
+impl ChannelArgs {
+    /// Whether any channel flag is given.
+    pub fn selected(&self) -> bool {
+        self.channel_length.is_some() || self.channel_width.is_some() || self.side_walls.is_some()
+    }
 }
 
 #[derive(Debug, Args)]

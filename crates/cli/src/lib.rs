@@ -12,6 +12,7 @@
 
 mod args;
 pub mod call;
+mod channel_cli;
 mod design_cli;
 mod figures_cli;
 mod offcentre_cli;

@@ -7,6 +7,9 @@ use softfuse_solver::BranchPoint;
 
 pub(super) fn fold(args: FoldArgs) -> Result<(), Failure> {
     use softfuse_solver::convergence::PairProgress;
+    if args.channel.selected() {
+        return crate::channel_cli::fold(&args);
+    }
     if args.inlet_offset.is_some() || args.modes.is_some() || args.rays.is_some() {
         return crate::offcentre_cli::fold(args);
     }
@@ -183,7 +186,7 @@ pub(super) fn convergence(args: ConvergenceArgs) -> Result<(), Failure> {
 
 pub(super) fn critical_compressibility(args: CriticalCompressibilityArgs) -> Result<(), Failure> {
     let slab = SlabArgs {
-        aspect: args.aspect.clone(),
+        aspect: Some(args.aspect.clone()),
         mesh: args.mesh.clone(),
         far_field: None,
         compressibility: None,

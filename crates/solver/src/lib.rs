@@ -15,6 +15,8 @@
 //! * [`steady`]: Newton on the surface unknowns, continuation of the steady branch, fold;
 //! * [`offcentre`]: the cell with an off-centre inlet (cosine modes of the slab, the flow
 //!   along rays, its branch, fold and error bar; docs/offcentre.md);
+//! * [`channel`]: the channel fuse, a slab in a rectangular mould under a straight gap
+//!   (3D Taylor–Hood slab, Reynolds flow on its surface, branch and fold; docs/channel.md);
 //! * [`disc`]: the rigid-gap reference of the off-centre flow (the image solution and
 //!   finite volumes on the disc);
 //! * [`compressibility`]: the branch to near contact, its flattest point, and the

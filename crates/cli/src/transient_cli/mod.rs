@@ -50,7 +50,7 @@ impl TimeCellArgs {
             })?),
         };
         Ok(Some(SlabArgs {
-            aspect: aspect.clone(),
+            aspect: Some(aspect.clone()),
             mesh: self.mesh.clone(),
             far_field: self.far_field,
             compressibility: self.compressibility,

@@ -480,7 +480,7 @@ fn characteristic_with_error_bars(
         let _ = writeln!(
             s,
             "time-flux characteristic with error bars, A = {}, meshes {mesh} and {reference}: time to choke (minimum gap {CHOKE_THRESHOLD} b) in units of t* = 12 mu d^3/(G b^3); bar = time step + mesh + threshold",
-            slab.aspect
+            slab.aspect.as_deref().unwrap_or_default()
         );
         let _ = writeln!(
             s,
@@ -545,7 +545,12 @@ pub(super) fn characteristic_scaled(
     } else {
         print!(
             "{}",
-            characteristic_text(&points, &slab.aspect, &label, cell.run.choke_gap)
+            characteristic_text(
+                &points,
+                slab.aspect.as_deref().unwrap_or_default(),
+                &label,
+                cell.run.choke_gap
+            )
         );
     }
     Ok(())

@@ -327,6 +327,56 @@ impl ChannelMesh {
         (2 * ex + 1) * (2 * ey + 1)
     }
 
+    /// The estimated cost of a fold on this mesh: the sparse factor of the 3D slab
+    /// (nested dissection: memory about `n^(4/3)`, work about `n^2` in the unknowns `n`)
+    /// and the dense surface matrices (compliance, `K M`, the bordered Jacobian and its
+    /// LU: about five `n_s x n_s`, and about 120 LUs of `n_s^3 2/3` flops along a branch).
+    /// Upper estimates, calibrated on whole-process measurements (docs/channel.md).
+    pub fn resources(&self) -> crate::budget::Resources {
+        let n = self.dof_estimate() as f64;
+        let ns = self.surface_nodes() as f64;
+        crate::budget::Resources {
+            unknowns: self.dof_estimate(),
+            surface_nodes: self.surface_nodes(),
+            bytes: 60e6 + 1200.0 * n.powf(4.0 / 3.0) + 48.0 * ns * ns,
+            seconds: 0.5 + 1.5e-10 * n * n + 1.2e-8 * ns.powi(3),
+        }
+    }
+
+    /// [`resources`](Self::resources), or [`SolverError::OverBudget`] beyond `budget`.
+    pub fn check_within(
+        &self,
+        budget: crate::budget::Budget,
+    ) -> Result<crate::budget::Resources, SolverError> {
+        let r = self.resources();
+        let over = |what: &'static str, estimate: String, limit: String| SolverError::OverBudget {
+            what,
+            message: format!(
+                "channel mesh {} at L/d = {}, W/d = {} ({} unknowns, {} surface nodes): estimated {estimate}, over the {what} budget of {limit}: take a coarser --mesh, or raise the budget with --{what}-budget",
+                self.spec.label(),
+                self.geometry.length,
+                self.geometry.width,
+                r.unknowns,
+                r.surface_nodes
+            ),
+        };
+        if r.bytes > budget.bytes {
+            return Err(over(
+                "memory",
+                format!("{:.1} GB", r.bytes / 1e9),
+                format!("{:.1} GB", budget.bytes / 1e9),
+            ));
+        }
+        if r.seconds > budget.seconds {
+            return Err(over(
+                "time",
+                format!("{:.0} s", r.seconds),
+                format!("{:.0} s", budget.seconds),
+            ));
+        }
+        Ok(r)
+    }
+
     /// Smallest element size along x (at the outlet corner), y and z.
     pub fn min_sizes(&self) -> [f64; 3] {
         let m = |v: &[f64]| {

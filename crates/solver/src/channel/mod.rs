@@ -18,5 +18,6 @@ pub mod steady;
 
 pub use mesh::{ChannelGeometry, ChannelGrading, ChannelMesh, ChannelMeshSpec, SideWalls};
 pub use steady::{
-    ChannelFold, ChannelOutcome, ChannelPoint, ChannelProblem, ChannelProgress, ChannelState,
+    ChannelFold, ChannelOutcome, ChannelPoint, ChannelProblem, ChannelProgress, ChannelSettings,
+    ChannelState, NoFoldStop,
 };

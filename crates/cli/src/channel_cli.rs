@@ -1,0 +1,238 @@
+//! `softfuse fold --channel-length L/d --channel-width W/d [--side-walls ...]`: the
+//! channel fuse's fold on the requested mesh and, for its error bar, on the next finer
+//! one; text or JSON. No physics: the solver's channel module does the work.
+
+use crate::Failure;
+use crate::args::FoldArgs;
+use crate::report;
+use serde::Serialize;
+use softfuse_solver::channel::{
+    ChannelGeometry, ChannelMesh, ChannelMeshSpec, ChannelOutcome, ChannelPoint, ChannelProblem,
+    ChannelProgress, NoFoldStop, SideWalls,
+};
+use softfuse_solver::{Slab, SolverError, budget};
+use std::fmt::Write as _;
+use std::time::Instant;
+
+/// One mesh's result.
+#[derive(Debug, Serialize)]
+struct MeshResult {
+    mesh: String,
+    unknowns: usize,
+    surface_nodes: usize,
+    folds: bool,
+    /// `Lambda_c` where the branch folds.
+    c_crit: Option<f64>,
+    /// The fold's point, or the branch's last point where it does not fold.
+    point: ChannelPoint,
+    /// Why a branch without a fold stopped.
+    stopped: Option<NoFoldStop>,
+    newton_iterations: Option<usize>,
+    seconds: f64,
+}
+
+#[derive(Debug, Serialize)]
+struct ChannelFoldJson {
+    geometry: &'static str,
+    channel_length: f64,
+    channel_width: f64,
+    side_walls: &'static str,
+    /// Whether the branch folds on the quoted mesh (and, with the error bar, on both).
+    folds: bool,
+    /// `C_ch = Lambda_c` quoted: the finer mesh's with the error bar, else the requested
+    /// mesh's.
+    c_crit: Option<f64>,
+    /// `|C_h - C_h/2|`: the error bar of the quoted value (null without --no-error's pair).
+    c_err: Option<f64>,
+    /// Each mesh's result, requested mesh first.
+    meshes: Vec<MeshResult>,
+    /// What the tool concludes, in words.
+    verdict: String,
+}
+
+fn geometry(args: &FoldArgs) -> Result<ChannelGeometry, Failure> {
+    let c = &args.channel;
+    if args.slab.aspect.is_some() {
+        return Err(Failure::Input(
+            "invalid --aspect with --channel-length/--channel-width: the channel fuse has no aspect ratio; give one geometry".into(),
+        ));
+    }
+    if args.inlet_offset.is_some() || args.modes.is_some() || args.rays.is_some() {
+        return Err(Failure::Input(
+            "invalid --inlet-offset/--modes/--rays with the channel fuse: its flux enters across the whole width".into(),
+        ));
+    }
+    if args.slab.far_field.is_some() {
+        return Err(Failure::Input(
+            "invalid --far-field with the channel fuse: the channel is bounded by its end walls"
+                .into(),
+        ));
+    }
+    if args.slab.compressibility.is_some_and(|k| k != 0.0)
+        || args.slab.poisson.is_some_and(|n| n != 0.5)
+    {
+        return Err(Failure::Input(
+            "invalid compressibility for the channel fuse: only the incompressible slab (kappa = 0, Poisson 0.5) is solved in the channel so far".into(),
+        ));
+    }
+    let missing = |name: &str| {
+        Failure::Input(format!(
+            "{name}: missing; the channel fuse needs both --channel-length L/d in [1, 100] and --channel-width W/d in [0.25, 100]"
+        ))
+    };
+    let length = c.channel_length.ok_or_else(|| missing("channel-length"))?;
+    let width = c.channel_width.ok_or_else(|| missing("channel-width"))?;
+    let walls = match c.side_walls.as_deref() {
+        None => SideWalls::Bonded,
+        Some(text) => SideWalls::parse(text.trim())?,
+    };
+    Ok(ChannelGeometry::new(length, width, walls)?)
+}
+
+fn solve(
+    mesh: ChannelMesh,
+    progress: &crate::progress::Progress,
+    stage: &str,
+) -> Result<MeshResult, Failure> {
+    let t0 = Instant::now();
+    let label = mesh.spec.label();
+    let surface_nodes = mesh.surface_nodes();
+    let problem = ChannelProblem::on_mesh(mesh, Slab::INCOMPRESSIBLE)?;
+    let mut observer = |e: &ChannelProgress| {
+        if let ChannelProgress::Point(p) = e {
+            progress.say(format!(
+                "{stage}: Lambda = {:.5}, bulge {:.4} b",
+                p.flux, p.bulge_height
+            ));
+        }
+        !crate::call::cancelled()
+    };
+    let outcome = problem.fold(&mut observer)?;
+    let seconds = t0.elapsed().as_secs_f64();
+    let unknowns = problem.unknowns();
+    Ok(match outcome {
+        ChannelOutcome::Fold(f) => MeshResult {
+            mesh: label,
+            unknowns,
+            surface_nodes,
+            folds: true,
+            c_crit: Some(f.point.flux),
+            point: f.point,
+            stopped: None,
+            newton_iterations: Some(f.newton_iterations),
+            seconds,
+        },
+        ChannelOutcome::NoFold {
+            branch, stopped, ..
+        } => MeshResult {
+            mesh: label,
+            unknowns,
+            surface_nodes,
+            folds: false,
+            c_crit: None,
+            point: *branch
+                .last()
+                .ok_or_else(|| Failure::Solver("the channel branch has no point".into()))?,
+            stopped: Some(stopped),
+            newton_iterations: None,
+            seconds,
+        },
+    })
+}
+
+pub(crate) fn fold(args: &FoldArgs) -> Result<(), Failure> {
+    let geometry = geometry(args)?;
+    let spec = ChannelMeshSpec::parse(args.slab.mesh.as_deref().unwrap_or("default").trim())?;
+    let mut specs = vec![spec];
+    if !args.no_error {
+        specs.push(spec.refined(1));
+    }
+    // Every mesh is built and checked against the budget before any work.
+    let meshes = specs
+        .iter()
+        .map(|s| ChannelMesh::new(geometry, *s))
+        .collect::<Result<Vec<_>, SolverError>>()?;
+    for m in &meshes {
+        m.check_within(budget::budget())?;
+    }
+    let progress = crate::progress::Progress::start("fold", args.json);
+    let n = meshes.len();
+    let mut results = Vec::with_capacity(n);
+    for (k, m) in meshes.into_iter().enumerate() {
+        let stage = format!("{}/{n}: channel mesh {}", k + 1, m.spec.label());
+        results.push(solve(m, &progress, &stage)?);
+    }
+    drop(progress);
+    let quoted = results.last().expect("at least one mesh");
+    let all_fold = results.iter().all(|r| r.folds);
+    let none_fold = results.iter().all(|r| !r.folds);
+    let c_crit = all_fold.then(|| quoted.c_crit).flatten();
+    let c_err = (all_fold && n == 2)
+        .then(|| Some((results[0].c_crit? - results[1].c_crit?).abs()))
+        .flatten();
+    let verdict = if all_fold {
+        match c_err {
+            Some(e) => format!(
+                "the branch folds: C_ch = {:.6} ± {e:.1e}",
+                c_crit.unwrap_or(f64::NAN)
+            ),
+            None => format!(
+                "the branch folds: C_ch = {:.6} (no error bar: --no-error)",
+                c_crit.unwrap_or(f64::NAN)
+            ),
+        }
+    } else if none_fold {
+        format!(
+            "no fold: the flux still rises at bulge height {:.4} b (minimum gap {:.4} b, Lambda = {:.5}); the cell throttles towards contact instead of choking at a fold",
+            quoted.point.bulge_height,
+            1.0 - quoted.point.bulge_height,
+            quoted.point.flux
+        )
+    } else {
+        "undecided: the branch folds on one mesh and not on the other; refine the mesh".into()
+    };
+    let doc = ChannelFoldJson {
+        geometry: "channel",
+        channel_length: geometry.length,
+        channel_width: geometry.width,
+        side_walls: geometry.side_walls.label(),
+        folds: all_fold,
+        c_crit,
+        c_err,
+        meshes: results,
+        verdict,
+    };
+    if args.json {
+        report::print_json(&doc)?;
+    } else {
+        print!("{}", text(&doc, args.timing));
+    }
+    Ok(())
+}
+
+fn text(doc: &ChannelFoldJson, timing: bool) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "channel fuse L/d = {}, W/d = {}, {} side walls (Q_c = C_ch G b^4 W/(12 mu d^2))",
+        doc.channel_length, doc.channel_width, doc.side_walls
+    );
+    for r in &doc.meshes {
+        let p = &r.point;
+        let what = match r.c_crit {
+            Some(c) => format!("fold Lambda_c = {c:.7}"),
+            None => format!("no fold up to Lambda = {:.6}", p.flux),
+        };
+        let _ = write!(
+            s,
+            "  mesh {:<8} {what}; bulge {:.4} b at x = {:.4}, y = {:.4} (from the centre plane); gap at the side wall {:.4} b; {} unknowns, {} surface nodes",
+            r.mesh, p.bulge_height, p.bulge_x, p.bulge_y, p.wall_gap, r.unknowns, r.surface_nodes
+        );
+        if timing {
+            let _ = write!(s, "; {:.2} s", r.seconds);
+        }
+        let _ = writeln!(s);
+    }
+    let _ = writeln!(s, "{}", doc.verdict);
+    s
+}

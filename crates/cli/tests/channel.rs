@@ -1,0 +1,135 @@
+//! `softfuse fold --channel-length ... --channel-width ...`: the channel fuse's fold in
+//! text and JSON, its error bar from the next finer mesh, and the one-line refusals.
+
+mod common;
+
+use common::{refused, stdout, succeeds};
+use serde_json::Value;
+
+#[test]
+fn the_plane_strain_channel_folds_with_an_error_bar_from_the_finer_mesh() {
+    let o = succeeds(&[
+        "fold",
+        "--channel-length",
+        "8",
+        "--channel-width",
+        "2",
+        "--side-walls",
+        "frictionless",
+        "--mesh",
+        "coarse",
+        "--json",
+    ]);
+    let v: Value = serde_json::from_str(&stdout(&o)).expect("one JSON object");
+    assert_eq!(v["geometry"], "channel");
+    assert_eq!(v["side_walls"], "frictionless");
+    assert_eq!(v["folds"], true);
+    let meshes = v["meshes"].as_array().expect("meshes");
+    assert_eq!(meshes.len(), 2);
+    assert_eq!(meshes[0]["mesh"], "coarse");
+    assert_eq!(meshes[1]["mesh"], "default");
+    let (c, err) = (v["c_crit"].as_f64().unwrap(), v["c_err"].as_f64().unwrap());
+    let (c0, c1) = (
+        meshes[0]["c_crit"].as_f64().unwrap(),
+        meshes[1]["c_crit"].as_f64().unwrap(),
+    );
+    // The quoted value is the finer mesh's, its bar the pair's difference.
+    assert_eq!(c, c1);
+    assert!((err - (c0 - c1).abs()).abs() < 1e-15);
+    // The plane-strain channel at L/d = 8 folds above the long channel's 1.4034.
+    assert!(c > 1.41 && c < 1.5, "{c}");
+}
+
+#[test]
+fn a_narrow_bonded_channel_reports_no_fold_in_words_and_json() {
+    let args = [
+        "fold",
+        "--channel-length",
+        "8",
+        "--channel-width",
+        "2",
+        "--mesh",
+        "coarse",
+        "--no-error",
+    ];
+    let text = stdout(&succeeds(&args));
+    assert!(text.contains("bonded side walls"), "{text}");
+    assert!(text.contains("no fold"), "{text}");
+    let mut json_args = args.to_vec();
+    json_args.push("--json");
+    let v: Value = serde_json::from_str(&stdout(&succeeds(&json_args))).expect("JSON");
+    assert_eq!(v["folds"], false);
+    assert!(v["c_crit"].is_null() && v["c_err"].is_null());
+    let m = &v["meshes"][0];
+    assert!(m["point"]["bulge_height"].as_f64().unwrap() > 0.9);
+    assert!(m["stopped"].is_string());
+}
+
+#[test]
+fn channel_flags_are_refused_with_the_field_and_the_range() {
+    for (args, needles) in [
+        (
+            vec![
+                "fold",
+                "--channel-length",
+                "8",
+                "--channel-width",
+                "2",
+                "--aspect",
+                "4",
+            ],
+            vec!["--aspect", "channel"],
+        ),
+        (
+            vec!["fold", "--channel-length", "0.5", "--channel-width", "2"],
+            vec!["channel-length", "[1, 100]"],
+        ),
+        (
+            vec!["fold", "--channel-length", "8"],
+            vec!["channel-width", "missing"],
+        ),
+        (
+            vec!["fold", "--channel-length", "8", "--channel-width", "nan"],
+            vec!["channel-width"],
+        ),
+        (
+            vec![
+                "fold",
+                "--channel-length",
+                "8",
+                "--channel-width",
+                "2",
+                "--side-walls",
+                "glued",
+            ],
+            vec!["side-walls", "bonded or frictionless"],
+        ),
+        (
+            vec![
+                "fold",
+                "--channel-length",
+                "8",
+                "--channel-width",
+                "2",
+                "--mesh",
+                "xfine",
+            ],
+            vec!["mesh", "coarse, default or fine"],
+        ),
+        (
+            vec![
+                "fold",
+                "--channel-length",
+                "8",
+                "--channel-width",
+                "2",
+                "--compressibility",
+                "1e-3",
+            ],
+            vec!["incompressible"],
+        ),
+        (vec!["fold"], vec!["--aspect", "--channel-length"]),
+    ] {
+        refused(&args, 2, &needles);
+    }
+}
