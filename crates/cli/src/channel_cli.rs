@@ -166,7 +166,7 @@ pub(crate) fn fold(args: &FoldArgs) -> Result<(), Failure> {
     let quoted = results.last().expect("at least one mesh");
     let all_fold = results.iter().all(|r| r.folds);
     let none_fold = results.iter().all(|r| !r.folds);
-    let c_crit = all_fold.then(|| quoted.c_crit).flatten();
+    let c_crit = all_fold.then_some(quoted.c_crit).flatten();
     let c_err = (all_fold && n == 2)
         .then(|| Some((results[0].c_crit? - results[1].c_crit?).abs()))
         .flatten();

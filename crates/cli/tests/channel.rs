@@ -129,6 +129,19 @@ fn channel_flags_are_refused_with_the_field_and_the_range() {
             vec!["incompressible"],
         ),
         (vec!["fold"], vec!["--aspect", "--channel-length"]),
+        // Refused before any work: the estimate is over the default budget.
+        (
+            vec![
+                "fold",
+                "--channel-length",
+                "100",
+                "--channel-width",
+                "100",
+                "--mesh",
+                "fine",
+            ],
+            vec!["budget", "unknowns"],
+        ),
     ] {
         refused(&args, 2, &needles);
     }

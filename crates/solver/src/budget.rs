@@ -162,7 +162,7 @@ pub fn check_within(mesh: &Mesh, b: Budget) -> Result<Resources, SolverError> {
     Ok(r)
 }
 
-fn megabytes(bytes: f64) -> String {
+pub(crate) fn megabytes(bytes: f64) -> String {
     if bytes >= 1e9 {
         format!("{:.1} GB", bytes / 1e9)
     } else {

@@ -474,7 +474,7 @@ fn min_gap(v: &[f64]) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
-fn quadratic_nodes(vertices: &[f64]) -> Vec<f64> {
+pub(crate) fn quadratic_nodes(vertices: &[f64]) -> Vec<f64> {
     let mut nodes = Vec::with_capacity(2 * vertices.len() - 1);
     for w in vertices.windows(2) {
         nodes.push(w[0]);
@@ -488,7 +488,7 @@ fn quadratic_nodes(vertices: &[f64]) -> Vec<f64> {
 const XI_STEP: f64 = 2e-3;
 
 /// One classical Runge–Kutta step of `dx/dxi = phi(x)`.
-fn rk4(phi: &impl Fn(f64) -> f64, x: f64, h: f64) -> f64 {
+pub(crate) fn rk4(phi: &impl Fn(f64) -> f64, x: f64, h: f64) -> f64 {
     let k1 = phi(x);
     let k2 = phi(x + 0.5 * h * k1);
     let k3 = phi(x + 0.5 * h * k2);

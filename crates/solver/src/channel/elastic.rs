@@ -432,11 +432,7 @@ impl ChannelSlab {
         for ez in 0..ez_n {
             for ey in 0..ey_n {
                 for ex in 0..ex_n {
-                    let h = [
-                        xv[ex + 1] - xv[ex],
-                        yv[ey + 1] - yv[ey],
-                        zv[ez + 1] - zv[ez],
-                    ];
+                    let h = self.mesh.element_size(ex, ey, ez);
                     let dofs = nb.element(ex, ey, ez);
                     reference.element_matrix(h, self.slab.inverse_lame_ratio(), &mut local);
                     // Body force.
@@ -565,15 +561,10 @@ fn assemble_lower(
     values.resize(nnz, 0.0);
     let reference = Reference::new();
     let mut local = Box::new([[0.0; LOCAL]; LOCAL]);
-    let (xv, yv, zv) = (&mesh.x_vertices, &mesh.y_vertices, &mesh.z_vertices);
     for ez in 0..ez_n {
         for ey in 0..ey_n {
             for ex in 0..ex_n {
-                let h = [
-                    xv[ex + 1] - xv[ex],
-                    yv[ey + 1] - yv[ey],
-                    zv[ez + 1] - zv[ez],
-                ];
+                let h = mesh.element_size(ex, ey, ez);
                 reference.element_matrix(h, inverse_lame, &mut local);
                 let dofs = nb.element(ex, ey, ez);
                 let lf = local_free(&dofs);

@@ -5,6 +5,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::SolverError;
+use crate::mesh::{quadratic_nodes, rk4};
 
 /// Which side walls bound the channel slab at `y = +-W/2`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -303,6 +304,15 @@ impl ChannelMesh {
         ]
     }
 
+    /// The sizes along x, y, z of element `(ex, ey, ez)`.
+    pub fn element_size(&self, ex: usize, ey: usize, ez: usize) -> [f64; 3] {
+        [
+            self.x_vertices[ex + 1] - self.x_vertices[ex],
+            self.y_vertices[ey + 1] - self.y_vertices[ey],
+            self.z_vertices[ez + 1] - self.z_vertices[ez],
+        ]
+    }
+
     /// The quadratic (Q2) nodes along each direction: vertices and element midpoints.
     pub fn x_nodes(&self) -> Vec<f64> {
         quadratic_nodes(&self.x_vertices)
@@ -328,7 +338,8 @@ impl ChannelMesh {
     }
 
     /// The estimated cost of a fold on this mesh: the sparse factor of the 3D slab
-    /// (nested dissection: memory about `n^(4/3)`, work about `n^2` in the unknowns `n`)
+    /// (nested dissection: work about `n^2` in the unknowns `n`; its memory, at these
+    /// sizes, within `6 kB n`)
     /// and the dense surface matrices (compliance, `K M`, the bordered Jacobian and its
     /// LU: about five `n_s x n_s`, and about 120 LUs of `n_s^3 2/3` flops along a branch).
     /// Upper estimates, calibrated on whole-process measurements (docs/channel.md).
@@ -338,8 +349,8 @@ impl ChannelMesh {
         crate::budget::Resources {
             unknowns: self.dof_estimate(),
             surface_nodes: self.surface_nodes(),
-            bytes: 60e6 + 1200.0 * n.powf(4.0 / 3.0) + 48.0 * ns * ns,
-            seconds: 0.5 + 1.5e-10 * n * n + 1.2e-8 * ns.powi(3),
+            bytes: 80e6 + 6000.0 * n + 48.0 * ns * ns,
+            seconds: 1.0 + 1.5e-10 * n * n + 2.5e-8 * ns.powi(3),
         }
     }
 
@@ -363,8 +374,8 @@ impl ChannelMesh {
         if r.bytes > budget.bytes {
             return Err(over(
                 "memory",
-                format!("{:.1} GB", r.bytes / 1e9),
-                format!("{:.1} GB", budget.bytes / 1e9),
+                crate::budget::megabytes(r.bytes),
+                crate::budget::megabytes(budget.bytes),
             ));
         }
         if r.seconds > budget.seconds {
@@ -390,25 +401,6 @@ impl ChannelMesh {
             m(&self.z_vertices),
         ]
     }
-}
-
-fn quadratic_nodes(vertices: &[f64]) -> Vec<f64> {
-    let mut nodes = Vec::with_capacity(2 * vertices.len() - 1);
-    for w in vertices.windows(2) {
-        nodes.push(w[0]);
-        nodes.push(0.5 * (w[0] + w[1]));
-    }
-    nodes.extend(vertices.last());
-    nodes
-}
-
-/// One classical Runge–Kutta step of `dx/dxi = phi(x)`.
-fn rk4(phi: &impl Fn(f64) -> f64, x: f64, h: f64) -> f64 {
-    let k1 = phi(x);
-    let k2 = phi(x + 0.5 * h * k1);
-    let k3 = phi(x + 0.5 * h * k2);
-    let k4 = phi(x + h * k3);
-    x + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
 }
 
 /// Sub-steps of the mapped-coordinate integration per finest element.

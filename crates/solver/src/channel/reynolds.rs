@@ -15,6 +15,7 @@
 use faer::Mat;
 
 use crate::elastic::{quadratic_basis, quadratic_basis_derivative};
+use crate::mesh::quadratic_nodes;
 use crate::quadrature::GaussRule;
 
 /// The surface grid: Q2 nodes along x and y, numbered `j * nqx + i`.
@@ -38,18 +39,9 @@ struct Point {
 
 impl SurfaceGrid {
     pub(crate) fn new(x_vertices: Vec<f64>, y_vertices: Vec<f64>) -> Self {
-        let q2 = |v: &[f64]| {
-            let mut n = Vec::with_capacity(2 * v.len() - 1);
-            for w in v.windows(2) {
-                n.push(w[0]);
-                n.push(0.5 * (w[0] + w[1]));
-            }
-            n.extend(v.last());
-            n
-        };
         Self {
-            xs: q2(&x_vertices),
-            ys: q2(&y_vertices),
+            xs: quadratic_nodes(&x_vertices),
+            ys: quadratic_nodes(&y_vertices),
             x_vertices,
             y_vertices,
             rule: GaussRule::new(4),

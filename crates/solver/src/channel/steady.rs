@@ -12,7 +12,7 @@
 //! bracketed by the sign change of `dLambda/dbeta` and located by false position on it.
 
 use faer::Mat;
-use faer::linalg::solvers::Solve;
+use faer::linalg::solvers::{PartialPivLu, Solve};
 use serde::{Deserialize, Serialize};
 
 use super::elastic::ChannelSlab;
@@ -23,7 +23,10 @@ use crate::material::Slab;
 use crate::observe::Observe;
 
 /// Most Newton iterations at one point.
-const MAX_NEWTON: usize = 40;
+const MAX_NEWTON: usize = 60;
+/// A chord iteration must shrink the update by this factor, else the Jacobian is
+/// factorised afresh.
+const CHORD_CONTRACTION: f64 = 0.25;
 
 /// One steady state of the channel cell.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -267,10 +270,11 @@ impl ChannelProblem {
 
     /// The deflection (every surface node) under the nodal pressure unknowns `p`.
     fn deflection_of(&self, p: &[f64]) -> Vec<f64> {
+        let free = &self.km * Mat::from_fn(p.len(), 1, |i, _| p[i]);
         let mut w = vec![0.0; self.grid.n_nodes()];
         for (n, wi) in self.w_index.iter().enumerate() {
             if let Some(wi) = wi {
-                w[n] = (0..p.len()).map(|c| self.km[(*wi, c)] * p[c]).sum();
+                w[n] = free[(*wi, 0)];
             }
         }
         w
@@ -311,13 +315,19 @@ impl ChannelProblem {
     }
 
     /// Newton on the bordered system `{R = 0, e . P = dp}` at the inlet pressure `dp`
-    /// (`e . P` the width average of the inlet pressure), from `(p, flux)`. An update
-    /// that would close the gap at a Gauss point is halved until it does not.
+    /// (`e . P` the width average of the inlet pressure), from `(p, flux)`: chord
+    /// iterations on the last factorised Jacobian while they contract by at least
+    /// [`CHORD_CONTRACTION`] per iteration, a fresh factorisation otherwise. An update
+    /// that would close the gap at a Gauss point is halved until it does not. With
+    /// `exact_tangent` the tangent `d(P, Lambda)/d(dp)` comes from the Jacobian at the
+    /// converged point (the fold's bracket needs its sign); else from the last
+    /// factorisation (a predictor).
     fn solve_at_pressure(
         &self,
         dp: f64,
         mut p: Vec<f64>,
         mut flux: f64,
+        exact_tangent: bool,
     ) -> Result<Converged, SolverError> {
         let n_p = self.grid.n_pressures();
         let n = n_p + 1;
@@ -325,6 +335,9 @@ impl ChannelProblem {
         let mut deriv = Vec::new();
         let tol = self.settings.tolerance;
         let mut last_update = f64::INFINITY;
+        let mut lu: Option<PartialPivLu<f64>> = None;
+        let mut fresh = false;
+        let mut refactor = true;
         let width: f64 = self.inflow.iter().sum();
         let mut gap = self.gap_of(&p);
         for it in 0..MAX_NEWTON {
@@ -332,27 +345,13 @@ impl ChannelProblem {
             self.grid
                 .assemble(&gap, &nodal, &mut a, &mut deriv)
                 .ok_or_else(|| closed(&format!("at inlet pressure {dp:.4}"), min_of(&gap)))?;
-            // Bordered Jacobian [[A + D K M, -b], [e, 0]].
-            let mut jac = Mat::<f64>::zeros(n, n);
-            for c in 0..n_p {
-                for r in 0..n_p {
-                    jac[(r, c)] = a[(r, c)];
-                }
-                for &(r, nd, v) in &deriv {
-                    if let Some(wi) = self.w_index[nd] {
-                        jac[(r, c)] += v * self.km[(wi, c)];
-                    }
-                }
-                jac[(n_p, c)] = self.inflow[c] / width;
-                jac[(c, n_p)] = -self.inflow[c];
-            }
-            let lu = jac.partial_piv_lu();
             if last_update <= tol {
-                // Converged at the previous update: this factorisation is at the point
-                // and gives the exact tangent d(P, Lambda)/d(dp).
+                if exact_tangent && !fresh {
+                    lu = Some(self.bordered_jacobian(&a, &deriv, width).partial_piv_lu());
+                }
                 let mut t = Mat::<f64>::zeros(n, 1);
                 t[(n_p, 0)] = 1.0;
-                let t = lu.solve(t);
+                let t = lu.as_ref().expect("factorised before any update").solve(t);
                 return Ok(Converged {
                     tangent: ((0..n_p).map(|i| t[(i, 0)]).collect(), t[(n_p, 0)]),
                     pressure: p,
@@ -360,18 +359,29 @@ impl ChannelProblem {
                     iterations: it,
                 });
             }
+            if refactor || lu.is_none() {
+                lu = Some(self.bordered_jacobian(&a, &deriv, width).partial_piv_lu());
+                fresh = true;
+            } else {
+                fresh = false;
+            }
+            let pm = Mat::from_fn(n_p, 1, |i, _| p[i]);
+            let ap = &a * &pm;
             let mut rhs = Mat::<f64>::zeros(n, 1);
             for r in 0..n_p {
-                let ap: f64 = (0..n_p).map(|c| a[(r, c)] * p[c]).sum();
-                rhs[(r, 0)] = flux * self.inflow[r] - ap;
+                rhs[(r, 0)] = flux * self.inflow[r] - ap[(r, 0)];
             }
             let mean: f64 = (0..n_p).map(|c| self.inflow[c] * p[c]).sum::<f64>() / width;
             rhs[(n_p, 0)] = dp - mean;
-            let dx = lu.solve(rhs);
+            let dx = lu.as_ref().expect("factorised above").solve(rhs);
             let scale = p.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-300);
             let dmax = (0..n_p).fold(0.0f64, |m, i| m.max(dx[(i, 0)].abs()));
             if !dmax.is_finite() {
-                break;
+                if fresh {
+                    break;
+                }
+                refactor = true;
+                continue;
             }
             // Damped: the largest fraction 2^-k of the update that keeps the gap open.
             let mut fraction = 1.0;
@@ -389,10 +399,14 @@ impl ChannelProblem {
             p = next_p;
             gap = next_gap;
             flux += fraction * dx[(n_p, 0)];
+            let update = (dmax / scale).max(dx[(n_p, 0)].abs() / flux.abs().max(1e-300));
+            // A chord step that contracts too slowly (or was damped) is followed by a
+            // fresh factorisation.
+            refactor = fraction < 1.0 || update > CHORD_CONTRACTION * last_update.min(1.0);
             last_update = if fraction < 1.0 {
                 f64::INFINITY
             } else {
-                (dmax / scale).max(dx[(n_p, 0)].abs() / flux.abs().max(1e-300))
+                update
             };
         }
         Err(SolverError::NewtonFailed {
@@ -400,6 +414,31 @@ impl ChannelProblem {
             residual: last_update,
             iterations: MAX_NEWTON,
         })
+    }
+
+    /// The bordered Jacobian `[[A + D K M, -b], [e, 0]]` from the assembled Reynolds
+    /// operator `a` and its gap derivative `deriv`.
+    fn bordered_jacobian(
+        &self,
+        a: &Mat<f64>,
+        deriv: &[(usize, usize, f64)],
+        width: f64,
+    ) -> Mat<f64> {
+        let n_p = self.grid.n_pressures();
+        let mut jac = Mat::<f64>::zeros(n_p + 1, n_p + 1);
+        for c in 0..n_p {
+            for r in 0..n_p {
+                jac[(r, c)] = a[(r, c)];
+            }
+            for &(r, nd, v) in deriv {
+                if let Some(wi) = self.w_index[nd] {
+                    jac[(r, c)] += v * self.km[(wi, c)];
+                }
+            }
+            jac[(n_p, c)] = self.inflow[c] / width;
+            jac[(c, n_p)] = -self.inflow[c];
+        }
+        jac
     }
 
     /// The nodal gap `1 + w` (every surface node) under the pressure unknowns `p`.
@@ -475,7 +514,7 @@ impl ChannelProblem {
         let mut prev: Option<(f64, Converged, ChannelPoint)> = None;
         let mut iterations = 0;
         loop {
-            let conv = match self.solve_at_pressure(dp, guess_p.clone(), guess_flux) {
+            let conv = match self.solve_at_pressure(dp, guess_p.clone(), guess_flux, false) {
                 Ok(c) => c,
                 Err(e) => {
                     let Some((pdp, pc, _)) = prev.as_ref() else {
@@ -570,8 +609,22 @@ impl ChannelProblem {
         hi: (f64, &Converged),
         iterations: &mut usize,
     ) -> Result<Converged, SolverError> {
-        let (mut a_dp, mut a) = (lo.0, clone_conv(lo.1));
-        let (mut b_dp, mut b) = (hi.0, clone_conv(hi.1));
+        // The continuation's tangents are predictors; the bracket's ends get exact ones.
+        let exact = |(dp, c): (f64, &Converged)| {
+            self.solve_at_pressure(dp, c.pressure.clone(), c.flux, true)
+        };
+        let (mut a_dp, mut a) = (lo.0, exact(lo)?);
+        let (mut b_dp, mut b) = (hi.0, exact(hi)?);
+        if !(a.tangent.1 > 0.0 && b.tangent.1 <= 0.0) {
+            return Err(SolverError::NewtonFailed {
+                context: format!(
+                    "for the channel's fold between inlet pressures {a_dp:.4} and {b_dp:.4}: the exact slopes {:.3e}, {:.3e} do not bracket it",
+                    a.tangent.1, b.tangent.1
+                ),
+                residual: 0.0,
+                iterations: 0,
+            });
+        }
         let mut side = 0i32;
         for _ in 0..60 {
             let (mut fa, mut fb) = (a.tangent.1, b.tangent.1);
@@ -589,7 +642,7 @@ impl ChannelProblem {
                 .map(|(x, y)| x + t * (y - x))
                 .collect();
             let guess_flux = a.flux + t * (b.flux - a.flux);
-            let m = self.solve_at_pressure(m_dp, guess_p, guess_flux)?;
+            let m = self.solve_at_pressure(m_dp, guess_p, guess_flux, true)?;
             *iterations += m.iterations;
             if m.tangent.1 > 0.0 {
                 a_dp = m_dp;
@@ -605,15 +658,6 @@ impl ChannelProblem {
             }
         }
         Ok(if a.flux >= b.flux { a } else { b })
-    }
-}
-
-fn clone_conv(c: &Converged) -> Converged {
-    Converged {
-        pressure: c.pressure.clone(),
-        flux: c.flux,
-        iterations: 0,
-        tangent: c.tangent.clone(),
     }
 }
 
