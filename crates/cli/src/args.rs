@@ -396,6 +396,19 @@ pub struct TableArgs {
     /// error bars, `offcentre.csv`); about 15 minutes on 2 cores.
     #[arg(long, conflicts_with = "compressible")]
     pub offcentre: bool,
+    /// Generate the channel fuse's table instead (C_ch over L/d and W/d, bonded side
+    /// walls, and the plane-strain channel per length; `channel_constant.csv`); --mesh is
+    /// the error mesh (coarse, default), the table mesh one halving finer.
+    #[arg(long, conflicts_with_all = ["compressible", "choke", "offcentre"])]
+    pub channel: bool,
+    /// With --channel: solve only shard i of n (every n-th row from the i-th), written to
+    /// `channel_constant.shard-i-of-n.csv`, for spreading the run over machines.
+    #[arg(long, value_name = "i/n", requires = "channel")]
+    pub shard: Option<String>,
+    /// With --channel: merge these shard files into `channel_constant.csv` in --out
+    /// (every row of the grid exactly once) instead of solving.
+    #[arg(long, value_name = "FILE", num_args = 1.., requires = "channel", conflicts_with = "shard")]
+    pub merge: Vec<std::path::PathBuf>,
 }
 
 /// What every solver command needs: the slab and the mesh.

@@ -236,3 +236,41 @@ fn text(doc: &ChannelFoldJson, timing: bool) -> String {
     let _ = writeln!(s, "{}", doc.verdict);
     s
 }
+
+/// `softfuse table --channel [--shard i/n | --merge FILES]`.
+pub(crate) fn table(args: &crate::args::TableArgs) -> Result<(), Failure> {
+    use softfuse_table::channel::{ChannelRun, Shard, merge, write_merged};
+    let failed = |e: softfuse_table::TableRunError| Failure::Output(e.into());
+    if !args.merge.is_empty() {
+        let rows = merge(&args.merge).map_err(failed)?;
+        let path = write_merged(&args.out, &rows).map_err(failed)?;
+        if !args.quiet {
+            eprintln!("{} rows merged into {}", rows.len(), path.display());
+        }
+        return Ok(());
+    }
+    let mesh = ChannelMeshSpec::parse(args.mesh.trim())?;
+    let shard = match args.shard.as_deref() {
+        None => Shard::WHOLE,
+        Some(text) => Shard::parse(text).map_err(Failure::Input)?,
+    };
+    let quiet = args.quiet;
+    let progress = |p: &softfuse_table::Progress| {
+        if !quiet {
+            eprintln!(
+                "[{:>3}/{}] {} ({:.2} s, {:.1} s elapsed)",
+                p.done, p.total, p.summary, p.seconds, p.elapsed
+            );
+        }
+        true
+    };
+    let run = ChannelRun::new(mesh, shard);
+    let tables = run.run(progress).map_err(failed)?;
+    let paths = tables.write(&args.out, shard).map_err(failed)?;
+    if !quiet {
+        for p in paths {
+            eprintln!("wrote {}", p.display());
+        }
+    }
+    Ok(())
+}

@@ -335,6 +335,9 @@ pub(crate) fn run(cli: Cli) -> Result<(), Failure> {
 /// `softfuse table`: runs the pipeline of softfuse-table on the global pool (`--threads`),
 /// progress on stderr, the paths written on stdout.
 fn table(args: TableArgs) -> Result<(), Failure> {
+    if args.channel {
+        return channel_cli::table(&args);
+    }
     let mesh = MeshSpec::parse(args.mesh.trim())?;
     let quiet = args.quiet;
     let progress = |p: &softfuse_table::Progress| {

@@ -6,6 +6,7 @@
 //!   (`compressibility.csv`, `critical_compressibility.csv`);
 //! * [`choke`]: the time to choke over `(A, Q/Q_c)` with its error bars (`choke_time.csv`);
 //! * [`offcentre`]: the cutoff of an off-centre inlet over `(A, eps)` (`offcentre.csv`);
+//! * [`channel`]: the channel fuse's `C_ch(L/d, W/d)` (`channel_constant.csv`), in shards;
 //! * provenance (the source commit, the UTC date) and the files' metadata.
 //!
 //! Every number is a solver result with the solver's error-bar rule for its kind
@@ -17,6 +18,7 @@
 //! solves inside the jobs share it. Progress goes to an observer
 //! (`softfuse_solver::Observe<Progress>`); this crate prints nothing.
 
+pub mod channel;
 pub mod choke;
 pub mod compressible;
 pub mod critical;
@@ -47,6 +49,8 @@ pub enum TableRunError {
     Meta(#[from] serde_json::Error),
     #[error("cancelled")]
     Cancelled,
+    #[error("merging the channel shards: {0}")]
+    Merge(String),
 }
 
 /// One finished job of a run, for progress displays.
@@ -140,7 +144,7 @@ fn provenance(
 
 /// The process's peak resident memory so far (`VmHWM` of `/proc/self/status`), where the
 /// system reports it.
-fn peak_rss_bytes() -> Option<u64> {
+pub(crate) fn peak_rss_bytes() -> Option<u64> {
     let status = std::fs::read_to_string("/proc/self/status").ok()?;
     let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
     let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;

@@ -1,4 +1,4 @@
-// The five schemas of `data/`: one row struct per CSV file with its columns, their
+// The schemas of `data/`: one row struct per CSV file with its columns, their
 // meanings, the range each value must lie in and the digits it is written with.
 
 use super::{Column, TableRow};
@@ -577,6 +577,105 @@ impl TableRow for OffCentreRow {
             ("bulge_angle", non_negative(self.bulge_angle)),
             ("rim_flux_inlet", positive(self.rim_flux_inlet)),
             ("rim_flux_opposite", positive(self.rim_flux_opposite)),
+        ])
+    }
+}
+
+/// One row of `channel_constant.csv`: the channel fuse at one `(L/d, W/d)` and side-wall
+/// kind, by the rule of `softfuse_table::channel` (the table mesh and the next coarser
+/// one).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ChannelRow {
+    /// `L/d`.
+    #[serde(serialize_with = "digits::fixed::<3, _>")]
+    pub channel_length: f64,
+    /// `W/d`.
+    #[serde(serialize_with = "digits::fixed::<3, _>")]
+    pub channel_width: f64,
+    /// 1 for bonded side walls, 0 for frictionless ones.
+    #[serde(
+        serialize_with = "digits::flag",
+        deserialize_with = "digits::read_flag"
+    )]
+    pub bonded: bool,
+    /// 1 when the branch folds on both meshes.
+    #[serde(
+        serialize_with = "digits::flag",
+        deserialize_with = "digits::read_flag"
+    )]
+    pub folds: bool,
+    /// `C_ch = Lambda_c` on the table mesh where it folds; where it does not, the
+    /// largest flux the branch reached (a lower bound of any cutoff).
+    #[serde(serialize_with = "digits::fixed::<8, _>")]
+    pub c_crit: f64,
+    /// Its error bar `|C_h - C_2h|` (the same for the flux reached).
+    #[serde(serialize_with = "digits::sci::<3, _>")]
+    pub c_err: f64,
+    /// The bulge height (units of b) at the fold, or where the branch stopped.
+    #[serde(serialize_with = "digits::fixed::<5, _>")]
+    pub beta: f64,
+    /// Where the gap is smallest then: from the outlet wall and from the side wall
+    /// (slab depths).
+    #[serde(serialize_with = "digits::fixed::<5, _>")]
+    pub bulge_from_outlet: f64,
+    #[serde(serialize_with = "digits::fixed::<5, _>")]
+    pub bulge_from_wall: f64,
+    /// The width-averaged inlet pressure then (units of `G b/d`).
+    #[serde(serialize_with = "digits::fixed::<5, _>")]
+    pub inlet_pressure: f64,
+}
+
+impl TableRow for ChannelRow {
+    const COLUMNS: &'static [Column] = &[
+        ("channel_length", "L/d, the slab's length along the flow"),
+        ("channel_width", "W/d, the channel's width"),
+        (
+            "bonded",
+            "1: side walls bonded to the slab; 0: frictionless",
+        ),
+        ("folds", "1: the steady branch folds on both meshes"),
+        (
+            "c_crit",
+            "C_ch = Lambda_c of Q_c = C_ch G b^4 W/(12 mu d^2) on the table mesh where the branch folds; else the largest flux reached (a lower bound of any cutoff)",
+        ),
+        (
+            "c_err",
+            "|C_h - C_2h|: the table mesh against the next coarser one",
+        ),
+        (
+            "beta",
+            "bulge height (units of b) at the fold, or where the branch stopped",
+        ),
+        (
+            "bulge_from_outlet",
+            "L - x of the smallest gap (slab depths)",
+        ),
+        (
+            "bulge_from_wall",
+            "W/2 - |y| of the smallest gap (slab depths)",
+        ),
+        (
+            "inlet_pressure",
+            "width-averaged inlet pressure (units of G b/d) there",
+        ),
+    ];
+    fn accepted(column: &str) -> &'static str {
+        match column {
+            "bonded" | "folds" => FLAG,
+            "c_err" | "bulge_from_outlet" | "bulge_from_wall" => NON_NEGATIVE,
+            _ => POSITIVE,
+        }
+    }
+    fn invalid_column(&self) -> Option<&'static str> {
+        first_invalid(&[
+            ("channel_length", positive(self.channel_length)),
+            ("channel_width", positive(self.channel_width)),
+            ("c_crit", positive(self.c_crit)),
+            ("c_err", non_negative(self.c_err)),
+            ("beta", positive(self.beta)),
+            ("bulge_from_outlet", non_negative(self.bulge_from_outlet)),
+            ("bulge_from_wall", non_negative(self.bulge_from_wall)),
+            ("inlet_pressure", positive(self.inlet_pressure)),
         ])
     }
 }

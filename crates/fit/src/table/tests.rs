@@ -194,6 +194,29 @@ fn every_schema_writes_what_it_reads() {
         "{text}"
     );
     assert_eq!(read::<CuspRow>("t", &text).unwrap(), vec![cusp]);
+
+    let channel = ChannelRow {
+        channel_length: 8.0,
+        channel_width: 16.0,
+        bonded: true,
+        folds: true,
+        c_crit: 1.56625408,
+        c_err: 3.1e-2,
+        beta: 0.717,
+        bulge_from_outlet: 0.18,
+        bulge_from_wall: 8.0,
+        inlet_pressure: 20.5,
+    };
+    assert_eq!(
+        serde_header(&channel),
+        column_names::<ChannelRow>().collect::<Vec<_>>().join(",")
+    );
+    let text = write(&[channel]).unwrap();
+    assert!(
+        text.ends_with("\n8.000,16.000,1,1,1.56625408,3.100e-2,0.71700,0.18000,8.00000,20.50000\n"),
+        "{text}"
+    );
+    assert_eq!(read::<ChannelRow>("t", &text).unwrap(), vec![channel]);
 }
 
 /// The committed tables are exactly what the schema writes: reading and writing them

@@ -199,19 +199,32 @@ impl ChannelMeshSpec {
         }
     }
 
-    /// The mesh by name (`coarse`, `default`, `fine`).
+    /// The mesh by name (`coarse`, `default`, `fine`), optionally with its corner and
+    /// surface gradings `2^K` times denser: `default-corners1` to `-corners3` (the
+    /// corner-convergence study).
     pub fn parse(text: &str) -> Result<Self, SolverError> {
+        let refused = || {
+            SolverError::InvalidMesh {
+            given: text.into(),
+            accepted: "coarse, default or fine for a channel, optionally with -corners1, -corners2 or -corners3".into(),
+        }
+        };
+        let (name, corners) = match text.split_once("-corners") {
+            Some((name, k)) => (name, k.parse::<u32>().map_err(|_| refused())?),
+            None => (text, 0),
+        };
+        if corners > 3 {
+            return Err(refused());
+        }
         Self::NAMES
             .iter()
-            .position(|n| *n == text)
+            .position(|n| *n == name)
             .map(|level| Self {
                 level: level as u32,
+                corner_refinement: corners,
                 ..Self::coarse()
             })
-            .ok_or_else(|| SolverError::InvalidMesh {
-                given: text.into(),
-                accepted: "coarse, default or fine for a channel".into(),
-            })
+            .ok_or_else(refused)
     }
 
     /// The next finer mesh of the nested sequence.
@@ -233,7 +246,7 @@ impl ChannelMeshSpec {
         if self.corner_refinement == 0 {
             name
         } else {
-            format!("{name}, corners x{}", 1u32 << self.corner_refinement)
+            format!("{name}-corners{}", self.corner_refinement)
         }
     }
 }

@@ -27,6 +27,8 @@ const MAX_NEWTON: usize = 60;
 /// A chord iteration must shrink the update by this factor, else the Jacobian is
 /// factorised afresh.
 const CHORD_CONTRACTION: f64 = 0.25;
+/// Below this fraction of the slope at rest, continuation points get exact tangents.
+const NEAR_FOLD_SLOPE: f64 = 0.3;
 
 /// One steady state of the channel cell.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -512,9 +514,19 @@ impl ChannelProblem {
         let mut ratio = s.first_ratio;
         let mut branch = Vec::new();
         let mut prev: Option<(f64, Converged, ChannelPoint)> = None;
+        // Earlier points (inlet pressure, pressures, flux), for a fold that the exact
+        // slopes place before the bracket the predictors found.
+        let mut earlier: Vec<(f64, Vec<f64>, f64)> = Vec::new();
+        // dLambda/d(dp) of the rigid cell: the branch's slope at rest.
+        let first_slope = 1.0 / dp_unit;
         let mut iterations = 0;
         loop {
-            let conv = match self.solve_at_pressure(dp, guess_p.clone(), guess_flux, false) {
+            // Near the fold (the slope below a third of the first one) every point gets its
+            // exact tangent, so that the bracket is found by exact slopes.
+            let near_fold = prev
+                .as_ref()
+                .is_some_and(|(_, pc, _)| pc.tangent.1 < NEAR_FOLD_SLOPE * first_slope);
+            let conv = match self.solve_at_pressure(dp, guess_p.clone(), guess_flux, near_fold) {
                 Ok(c) => c,
                 Err(e) => {
                     let Some((pdp, pc, _)) = prev.as_ref() else {
@@ -560,7 +572,8 @@ impl ChannelProblem {
             }
             if let Some((pdp, pc, _)) = prev.as_ref() {
                 if pc.tangent.1 > 0.0 && conv.tangent.1 <= 0.0 {
-                    let fold = self.refine_fold((*pdp, pc), (dp, &conv), &mut iterations)?;
+                    let fold =
+                        self.refine_fold(&earlier, (*pdp, pc), (dp, &conv), &mut iterations)?;
                     let (point, state) = self.describe(&fold.pressure, fold.flux);
                     branch.push(point);
                     return Ok(ChannelOutcome::Fold(Box::new(ChannelFold {
@@ -596,6 +609,9 @@ impl ChannelProblem {
                 .map(|(p, t)| p + step * t)
                 .collect();
             guess_flux = conv.flux + step * conv.tangent.1;
+            if let Some((pdp, pc, _)) = prev.take() {
+                earlier.push((pdp, pc.pressure, pc.flux));
+            }
             prev = Some((dp, conv, point));
             dp += step;
         }
@@ -605,16 +621,26 @@ impl ChannelProblem {
     /// `(inlet pressure, converged point)`.
     fn refine_fold(
         &self,
+        earlier: &[(f64, Vec<f64>, f64)],
         lo: (f64, &Converged),
         hi: (f64, &Converged),
         iterations: &mut usize,
     ) -> Result<Converged, SolverError> {
         // The continuation's tangents are predictors; the bracket's ends get exact ones.
-        let exact = |(dp, c): (f64, &Converged)| {
-            self.solve_at_pressure(dp, c.pressure.clone(), c.flux, true)
-        };
-        let (mut a_dp, mut a) = (lo.0, exact(lo)?);
-        let (mut b_dp, mut b) = (hi.0, exact(hi)?);
+        // Where the lower end's exact slope is not rising, the fold lies before it: the
+        // bracket moves back through the earlier points until it rises.
+        let exact =
+            |dp: f64, p: &[f64], flux: f64| self.solve_at_pressure(dp, p.to_vec(), flux, true);
+        let (mut b_dp, mut b) = (hi.0, exact(hi.0, &hi.1.pressure, hi.1.flux)?);
+        let (mut a_dp, mut a) = (lo.0, exact(lo.0, &lo.1.pressure, lo.1.flux)?);
+        let mut back = earlier.iter().rev();
+        while a.tangent.1 <= 0.0 {
+            let Some((dp, p, flux)) = back.next() else {
+                break;
+            };
+            (b_dp, b) = (a_dp, a);
+            (a_dp, a) = (*dp, exact(*dp, p, *flux)?);
+        }
         if !(a.tangent.1 > 0.0 && b.tangent.1 <= 0.0) {
             return Err(SolverError::NewtonFailed {
                 context: format!(
