@@ -234,3 +234,57 @@ fn bonded_side_walls_stiffen_the_channel_and_a_narrow_one_throttles_without_a_fo
     // The gap at the side wall stays open (the wall pins the surface).
     assert!(branch.iter().all(|p| (p.wall_gap - 1.0).abs() < 1e-12));
 }
+
+fn plane_strain_fold(length: f64, mesh: &str) -> f64 {
+    let g = ChannelGeometry::new(length, 1.0, SideWalls::Frictionless).expect("valid");
+    let spec = ChannelMeshSpec::parse(mesh).expect("mesh name");
+    let problem = ChannelProblem::new(g, spec, Slab::INCOMPRESSIBLE).expect("set up");
+    let out = problem.fold(&mut unobserved).expect("traced");
+    out.fold().expect("plane strain folds").point.flux
+}
+
+#[test]
+fn the_long_plane_strain_channel_tends_to_the_2d_boundary_layer() {
+    // The radial solver's 2D layer (A = inf row of data/critical_constant.csv).
+    let layer = 1.4034193181;
+    let (c8, c32) = (
+        plane_strain_fold(8.0, "default"),
+        plane_strain_fold(32.0, "default"),
+    );
+    eprintln!("L/d = 8: {c8:.7}, L/d = 32: {c32:.7}, 2D layer {layer}");
+    assert!((c32 - layer).abs() < 5e-4, "{c32}");
+    assert!((c8 - layer).abs() > 10.0 * (c32 - layer).abs());
+}
+
+#[test]
+fn the_plane_strain_fold_converges_in_the_spacing_and_in_the_corner_grading() {
+    let v: Vec<(&str, f64)> = [
+        "default",
+        "default-corners1",
+        "default-corners2",
+        "fine",
+        "fine-corners1",
+    ]
+    .into_iter()
+    .map(|m| (m, plane_strain_fold(8.0, m)))
+    .collect();
+    eprintln!("{v:?}");
+    let c = |name: &str| v.iter().find(|(m, _)| *m == name).expect("solved").1;
+    // Refining the corner converges: the second refinement changes less than the first.
+    let (d1, d2) = (
+        (c("default-corners1") - c("default")).abs(),
+        (c("default-corners2") - c("default-corners1")).abs(),
+    );
+    assert!(d2 < 0.5 * d1, "{d1:.2e} then {d2:.2e}");
+    // Both refinements reach the same value: the corner-refined default mesh and the fine
+    // meshes agree to 1e-4, and the default mesh's bar (against the fine mesh) bounds its
+    // distance to the best value.
+    for name in ["fine", "fine-corners1"] {
+        assert!((c(name) - c("default-corners2")).abs() < 1e-4, "{name}");
+    }
+    let bar = (c("default") - c("fine")).abs();
+    assert!(
+        (c("default") - c("fine-corners1")).abs() <= bar,
+        "bar {bar:.2e}"
+    );
+}

@@ -132,7 +132,7 @@ pub struct ChannelTables {
     pub meta: ChannelMeta,
 }
 
-const ERROR_METHOD: &str = "each row on the table mesh and the next coarser one: where both fold, c_crit is the table mesh's Lambda_c and c_err = |C_h - C_2h|; where neither folds, c_crit is the largest flux the table mesh's branch reached (the branch rose to a bulge of 0.97 b, or to where the mesh no longer resolves the closing gap beyond 0.9 b) and c_err the same difference; rows that fold on one mesh only are marked folds = 0 and listed as undecided";
+const ERROR_METHOD: &str = "each row on the table mesh and the next coarser one: where both fold, c_crit is the table mesh's Lambda_c and c_err = |C_h - C_2h|; where neither folds, c_crit is the largest flux the table mesh's branch reached (the branch rose to a bulge of 0.97 b, or to where the mesh no longer resolves the closing gap beyond 0.85 b) and c_err the same difference; rows that fold on one mesh only are marked folds = 0 and listed as undecided";
 
 impl ChannelRun {
     pub fn new(mesh: ChannelMeshSpec, shard: Shard) -> Self {

@@ -350,20 +350,19 @@ impl ChannelMesh {
         (2 * ex + 1) * (2 * ey + 1)
     }
 
-    /// The estimated cost of a fold on this mesh: the sparse factor of the 3D slab
-    /// (nested dissection: work about `n^2` in the unknowns `n`; its memory, at these
-    /// sizes, within `6 kB n`)
-    /// and the dense surface matrices (compliance, `K M`, the bordered Jacobian and its
-    /// LU: about five `n_s x n_s`, and about 120 LUs of `n_s^3 2/3` flops along a branch).
-    /// Upper estimates, calibrated on whole-process measurements (docs/channel.md).
+    /// The estimated cost of a fold on this mesh, an upper estimate: the sparse factor of
+    /// the 3D slab (nested dissection: its work grows like `n^2` in the unknowns `n`, its
+    /// memory like `n^(4/3)`) and the dense surface matrices (compliance,
+    /// `K M`, the bordered Jacobian and its LU, and the LUs along a branch). The constants
+    /// are calibrated on whole-process measurements (docs/channel.md, "Cost").
     pub fn resources(&self) -> crate::budget::Resources {
         let n = self.dof_estimate() as f64;
         let ns = self.surface_nodes() as f64;
         crate::budget::Resources {
             unknowns: self.dof_estimate(),
             surface_nodes: self.surface_nodes(),
-            bytes: 80e6 + 6000.0 * n + 48.0 * ns * ns,
-            seconds: 1.0 + 1.5e-10 * n * n + 2.5e-8 * ns.powi(3),
+            bytes: 50e6 + 230.0 * n.powf(4.0 / 3.0) + 52.0 * ns * ns,
+            seconds: 2.0 + 1.5e-10 * n * n + 6e-9 * ns.powi(3),
         }
     }
 
@@ -470,6 +469,46 @@ fn mapped_length(phi: &impl Fn(f64) -> f64, len: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_cost_estimate_bounds_the_measured_folds() {
+        // Whole-process peaks and wall times of `softfuse fold --channel-length 8
+        // --channel-width W --no-error --mesh M` on the 2-core reference machine
+        // (`/usr/bin/time -v`; docs/channel.md, "Cost").
+        for (width, spec, bytes, seconds) in [
+            (2.0, ChannelMeshSpec::default_mesh(), 81e6, 1.2),
+            (
+                2.0,
+                ChannelMeshSpec::default_mesh().refined(1),
+                1.035e9,
+                28.1,
+            ),
+            (16.0, ChannelMeshSpec::default_mesh(), 227e6, 8.5),
+            (
+                16.0,
+                ChannelMeshSpec::default_mesh().refined(1),
+                3.41e9,
+                168.8,
+            ),
+        ] {
+            let g = ChannelGeometry::new(8.0, width, SideWalls::Bonded).unwrap();
+            let r = ChannelMesh::new(g, spec).unwrap().resources();
+            assert!(
+                r.bytes >= bytes,
+                "W/d = {width}, {}: {} < {bytes}",
+                spec.label(),
+                r.bytes
+            );
+            assert!(
+                r.seconds >= seconds,
+                "W/d = {width}, {}: {} < {seconds}",
+                spec.label(),
+                r.seconds
+            );
+            // An upper estimate, not a wild one.
+            assert!(r.bytes < 2.5 * bytes && r.seconds < 5.0 * seconds, "{r:?}");
+        }
+    }
 
     #[test]
     fn levels_nest_and_grade_into_the_outlet_corner() {
