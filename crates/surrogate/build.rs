@@ -30,6 +30,8 @@ fn main() {
         "compressibility.meta.json",
         "choke_time.csv",
         "choke_time.meta.json",
+        "channel_constant.csv",
+        "channel_constant.meta.json",
     ] {
         println!("cargo:rerun-if-changed={}", data.join(f).display());
     }
@@ -95,6 +97,13 @@ fn run(critical_path: &std::path::Path, branches_path: &std::path::Path) -> Resu
         op.points,
         op.branches
     );
+    // The channel table: checked here (file, line and column at fault), interpolated at
+    // run time.
+    let _channel: Vec<table::ChannelRow> = table::read(
+        "data/channel_constant.csv",
+        &read(&critical_path.with_file_name("channel_constant.csv"))?,
+    )
+    .map_err(|e| e.to_string())?;
     // The time-to-choke table and its tensor fit.
     let choke_rows: Vec<table::ChokeRow> = table::read(
         "data/choke_time.csv",

@@ -255,15 +255,7 @@ pub(crate) fn table(args: &crate::args::TableArgs) -> Result<(), Failure> {
         Some(text) => Shard::parse(text).map_err(Failure::Input)?,
     };
     let quiet = args.quiet;
-    let progress = |p: &softfuse_table::Progress| {
-        if !quiet {
-            eprintln!(
-                "[{:>3}/{}] {} ({:.2} s, {:.1} s elapsed)",
-                p.done, p.total, p.summary, p.seconds, p.elapsed
-            );
-        }
-        true
-    };
+    let progress = crate::table_progress(quiet);
     let run = ChannelRun::new(mesh, shard);
     let tables = run.run(progress).map_err(failed)?;
     let paths = tables.write(&args.out, shard).map_err(failed)?;

@@ -284,6 +284,7 @@ pub(crate) fn run(cli: Cli) -> Result<(), Failure> {
     }
     set_budget(cli.memory_budget.as_deref(), cli.time_budget.as_deref())?;
     match cli.command {
+        Command::Qc(args) if args.design.channel() => design_cli::channel_qc(&args.design)?,
         Command::Qc(args) => {
             design_query(
                 &args.design,
@@ -332,6 +333,19 @@ pub(crate) fn run(cli: Cli) -> Result<(), Failure> {
     Ok(())
 }
 
+/// The table runs' progress: one line per finished job on stderr (none when `quiet`).
+pub(crate) fn table_progress(quiet: bool) -> impl FnMut(&softfuse_table::Progress) -> bool {
+    move |p: &softfuse_table::Progress| {
+        if !quiet {
+            eprintln!(
+                "[{:>3}/{}] {} ({:.2} s, {:.1} s elapsed)",
+                p.done, p.total, p.summary, p.seconds, p.elapsed
+            );
+        }
+        true
+    }
+}
+
 /// `softfuse table`: runs the pipeline of softfuse-table on the global pool (`--threads`),
 /// progress on stderr, the paths written on stdout.
 fn table(args: TableArgs) -> Result<(), Failure> {
@@ -340,15 +354,7 @@ fn table(args: TableArgs) -> Result<(), Failure> {
     }
     let mesh = MeshSpec::parse(args.mesh.trim())?;
     let quiet = args.quiet;
-    let progress = |p: &softfuse_table::Progress| {
-        if !quiet {
-            eprintln!(
-                "[{:>3}/{}] {} ({:.2} s, {:.1} s elapsed)",
-                p.done, p.total, p.summary, p.seconds, p.elapsed
-            );
-        }
-        true
-    };
+    let progress = table_progress(quiet);
     let failed = |e: softfuse_table::TableRunError| Failure::Output(e.into());
     let paths = if args.offcentre {
         let tables = softfuse_table::offcentre::OffCentreRun::new(mesh)

@@ -28,6 +28,9 @@ pub enum DesignError {
     /// The inlet offset lies outside what the off-centre surrogate covers.
     #[error("inlet-offset: {0}")]
     OffCentre(#[from] softfuse_surrogate::offcentre::OffCentreError),
+    /// The channel fuse lies outside its table, or does not fold there.
+    #[error("channel: {0}")]
+    Channel(#[from] softfuse_surrogate::channel::ChannelError),
     /// No design in the valid range reaches the target.
     #[error("{field}: no value gives Q_c = {target}: {reason}")]
     NoSolution {

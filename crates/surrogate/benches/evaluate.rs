@@ -1,5 +1,5 @@
 //! One surrogate evaluation (`C(A)`, with its checks and band, `dlnC/dlnA`, the operating
-//! point, the compressible shift, the time to choke), with divan over aspect ratios sweeping the table.
+//! point, the compressible shift, the time to choke, the channel fuse), with divan over aspect ratios sweeping the table.
 //! `cargo bench -p softfuse-surrogate --bench evaluate` (divan reports per call).
 
 // A test or benchmark that unwraps fails on the spot, which is what it should do.
@@ -81,5 +81,24 @@ fn choke_time_with_band(bencher: divan::Bencher) {
         .bench_values(|(a, r)| {
             s.choke_time(black_box(a), black_box(r))
                 .map_or(0.0, |t| t.choke_time + t.error)
+        });
+}
+
+/// The channel fuse's `C_ch(L/d, W/d)` with its band, over the wide channels of the table
+/// (and the refusals of the narrow ones, which cost the same lookup).
+#[divan::bench]
+fn channel_constant(bencher: divan::Bencher) {
+    let s = softfuse_surrogate::channel::ChannelSurrogate::embedded()
+        .as_ref()
+        .unwrap();
+    let i = std::sync::atomic::AtomicUsize::new(0);
+    bencher
+        .with_inputs(|| {
+            let k = i.fetch_add(1, std::sync::atomic::Ordering::Relaxed) % 400;
+            (2.0 + (k % 20) as f64 * 2.4, 1.0 + (k / 20) as f64 * 2.4)
+        })
+        .bench_values(|(l, w)| {
+            s.bonded(black_box(l), black_box(w))
+                .map_or(0.0, |c| c.c_crit + c.error)
         });
 }

@@ -10,12 +10,14 @@
 //! * [`choke`]: the time to choke over `(A, Q/Q_c)` (the time–current curve);
 //! * [`compressibility`]: the shift of `C` with the slab's compressibility and `kappa*(A)`;
 //! * [`offcentre`]: the ratio `C(A, eps)/C(A, 0)` of an off-centre inlet;
+//! * [`channel`]: the channel fuse's `C_ch(L/d, W/d)` and where it does not fold;
 //! * [`table`], [`fit`]: softfuse-fit's table schema and series models, re-exported.
 //!
 //! The build script validates `critical_constant.csv`, `branches.csv`, the compressible
 //! tables and `choke_time.csv`; `offcentre.csv` is parsed when [`offcentre::embedded`] is
 //! first called (its round trip and its fit are tests).
 
+pub mod channel;
 pub mod choke;
 pub mod compressibility;
 pub mod offcentre;

@@ -83,7 +83,7 @@ pub struct OffCentreSurrogate {
 /// ends the one-sided three-point slope, kept to the secant's sign and to three times
 /// it where the data turn, as in Moler's `pchip`). With the end secants instead, leaving
 /// out A = 1.25 at eps = 0.5 (next to the table's end) missed by 1.3e-3 instead of 9.9e-4.
-fn slopes(xs: &[f64], ys: &[f64]) -> Vec<f64> {
+pub(crate) fn slopes(xs: &[f64], ys: &[f64]) -> Vec<f64> {
     let n = xs.len();
     if n < 2 {
         return vec![0.0; n];
@@ -128,7 +128,7 @@ fn slopes(xs: &[f64], ys: &[f64]) -> Vec<f64> {
 }
 
 /// The interpolant of `(xs, ys)` with slopes `d` at `x` (clamped to the ends).
-fn hermite(xs: &[f64], ys: &[f64], d: &[f64], x: f64) -> f64 {
+pub(crate) fn hermite(xs: &[f64], ys: &[f64], d: &[f64], x: f64) -> f64 {
     let n = xs.len();
     if n == 1 {
         return ys[0];

@@ -253,4 +253,8 @@ fn the_committed_tables_are_what_the_schema_writes() {
         "offcentre.csv",
         include_str!("../../../../data/offcentre.csv"),
     );
+    same::<ChannelRow>(
+        "channel_constant.csv",
+        include_str!("../../../../data/channel_constant.csv"),
+    );
 }

@@ -1,0 +1,145 @@
+//! The channel fuse as a design: a slab of depth `d` in a rectangular mould of length `L`
+//! and width `W` under a straight gap `b`, its cutoff flux
+//! `Q_c = C_ch(L/d, W/d) G b^4 W/(12 mu d^2)` from the channel surrogate, with its band,
+//! and the refusal where the table says the channel does not fold (it throttles instead).
+//! Only the bonded side walls are served here (a slab cured in its mould); the
+//! frictionless walls' plane-strain channel is the solver's check.
+
+use crate::calc::Param;
+use crate::error::DesignError;
+use crate::query::parse_field;
+use crate::units::{self, Kind};
+use serde::Serialize;
+use softfuse_surrogate::channel::{ChannelConstant, ChannelSurrogate};
+
+/// The channel fuse's inputs in SI.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ChannelDesign {
+    /// Slab length `L` along the flow (m).
+    pub length: f64,
+    /// Channel width `W` (m).
+    pub width: f64,
+    /// Slab depth `d` (m).
+    pub depth: f64,
+    /// Gap `b` (m).
+    pub gap: f64,
+    /// Shear modulus `G` (Pa).
+    pub modulus: f64,
+    /// Viscosity `mu` (Pa s).
+    pub viscosity: f64,
+}
+
+/// The text of the channel fuse's inputs, as typed.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct ChannelText<'a> {
+    pub length: Option<&'a str>,
+    pub width: Option<&'a str>,
+    pub depth: Option<&'a str>,
+    pub gap: Option<&'a str>,
+    pub modulus: Option<&'a str>,
+    pub viscosity: Option<&'a str>,
+}
+
+/// The cutoff of a channel fuse.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ChannelCutoff {
+    pub design: ChannelDesign,
+    /// `L/d` and `W/d`.
+    pub length_ratio: f64,
+    pub width_ratio: f64,
+    pub constant: ChannelConstant,
+    /// `G b^4 W/(12 mu d^2)` (m^3/s).
+    pub flux_scale: f64,
+    /// `Q_c` and its band (m^3/s).
+    pub cutoff: f64,
+    pub cutoff_error: f64,
+}
+
+impl ChannelDesign {
+    /// Parses the inputs: lengths with units, the modulus and viscosity as the radial
+    /// designer takes them (a value with unit, or a named material or fluid).
+    pub fn parse(t: &ChannelText<'_>) -> Result<Self, DesignError> {
+        let need = |field: &'static str, v: Option<&str>| {
+            v.map(str::trim)
+                .filter(|s| !s.is_empty())
+                .map(str::to_string)
+                .ok_or(DesignError::Missing { field })
+        };
+        let length = units::parse(
+            "channel-length",
+            Kind::Length,
+            &need("channel-length", t.length)?,
+        )?;
+        let width = units::parse(
+            "channel-width",
+            Kind::Length,
+            &need("channel-width", t.width)?,
+        )?;
+        let field = |p: Param, v: Option<&str>| -> Result<f64, DesignError> {
+            Ok(parse_field(p, &need(p.name(), v)?)?.value)
+        };
+        let d = Self {
+            length,
+            width,
+            depth: field(Param::Depth, t.depth)?,
+            gap: field(Param::Gap, t.gap)?,
+            modulus: field(Param::Modulus, t.modulus)?,
+            viscosity: field(Param::Viscosity, t.viscosity)?,
+        };
+        for (name, v) in [
+            ("channel-length", d.length),
+            ("channel-width", d.width),
+            ("depth", d.depth),
+            ("gap", d.gap),
+            ("modulus", d.modulus),
+            ("viscosity", d.viscosity),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(DesignError::Input {
+                    field: name,
+                    given: format!("{v}"),
+                    reason: "must be a positive finite value".into(),
+                });
+            }
+        }
+        Ok(d)
+    }
+
+    /// `Q_c` from the channel surrogate, or why the channel has none.
+    pub fn cutoff(&self, s: &ChannelSurrogate) -> Result<ChannelCutoff, DesignError> {
+        let (l, w) = (self.length / self.depth, self.width / self.depth);
+        let constant = s.bonded(l, w)?;
+        let flux_scale = self.modulus * self.gap.powi(4) * self.width
+            / (12.0 * self.viscosity * self.depth * self.depth);
+        Ok(ChannelCutoff {
+            design: *self,
+            length_ratio: l,
+            width_ratio: w,
+            constant,
+            flux_scale,
+            cutoff: constant.c_crit * flux_scale,
+            cutoff_error: constant.error * flux_scale,
+        })
+    }
+}
+
+impl ChannelCutoff {
+    /// Validity warnings: the lubrication and small-strain assumptions.
+    pub fn warnings(&self) -> Vec<String> {
+        let d = &self.design;
+        let mut out = Vec::new();
+        if d.width / d.gap < 20.0 {
+            out.push(format!(
+                "W/b = {:.1}: the gap is not thin against the width; lubrication assumes W/b >> 1",
+                d.width / d.gap
+            ));
+        }
+        if d.gap / d.depth > 0.1 {
+            out.push(format!(
+                "b/d = {:.3}: the bulge is not a small strain of the slab (linear elasticity assumes b/d << 1)",
+                d.gap / d.depth
+            ));
+        }
+        out
+    }
+}
