@@ -170,12 +170,12 @@ impl DesignArgs {
     }
 }
 
-fn f(kind: Kind, v: f64, sys: UnitSystem) -> String {
+pub(crate) fn f(kind: Kind, v: f64, sys: UnitSystem) -> String {
     units::format(kind, v, sys)
 }
 
 /// `value ± error` with the error's unit matching the value's.
-fn with_error(kind: Kind, v: f64, e: f64, sys: UnitSystem) -> String {
+pub(crate) fn with_error(kind: Kind, v: f64, e: f64, sys: UnitSystem) -> String {
     let (x, unit) = units::display(kind, v, sys);
     let scale = if v != 0.0 { x / v } else { 1.0 };
     format!(
@@ -640,100 +640,5 @@ fn print_rim_bulge(
         }
         print!("{s}");
     }
-    Ok(())
-}
-
-/// `softfuse qc --channel-length L --channel-width W --depth D --gap B --modulus G
-/// --viscosity MU`: the channel fuse's cutoff from the channel surrogate, or why there is
-/// none.
-pub(crate) fn channel_qc(a: &DesignArgs) -> Result<(), crate::Failure> {
-    use softfuse_design::channel::{ChannelDesign, ChannelText};
-    for (flag, given) in [
-        ("radius", a.radius.is_some()),
-        ("preset", a.preset.is_some()),
-        ("inlet-offset", a.inlet_offset.is_some()),
-        ("inlet-radius", a.inlet_radius.is_some()),
-        ("bulk-modulus", a.bulk_modulus.is_some()),
-        ("poisson", a.poisson.is_some()),
-        ("flux", a.flux.is_some()),
-        ("tol", !a.tol.is_empty()),
-        ("samples", a.samples.is_some()),
-    ] {
-        if given {
-            return Err(DesignError::Conflict {
-                field: flag,
-                reason: format!(
-                    "--{flag} is not taken with --channel-length/--channel-width: the channel fuse's cutoff takes --channel-length, --channel-width, --depth, --gap, --modulus and --viscosity (an incompressible slab, bonded side walls)"
-                ),
-            }
-            .into());
-        }
-    }
-    let design = ChannelDesign::parse(&ChannelText {
-        length: a.channel_length.as_deref(),
-        width: a.channel_width.as_deref(),
-        depth: a.depth.as_deref(),
-        gap: a.gap.as_deref(),
-        modulus: a.modulus.as_deref(),
-        viscosity: a.viscosity.as_deref(),
-    })?;
-    let surrogate = softfuse_design::surrogate::channel::ChannelSurrogate::embedded()
-        .as_ref()
-        .map_err(|e| crate::Failure::Solver(e.to_string()))?;
-    let cut = design.cutoff(surrogate)?;
-    let warnings = cut.warnings();
-    if a.json {
-        crate::report::print_json(&serde_json::json!({
-            "geometry": "channel",
-            "side_walls": "bonded",
-            "cutoff": cut,
-            "warnings": warnings,
-            "units": "SI (m, Pa, Pa s, m^3/s)",
-        }))?;
-        return Ok(());
-    }
-    let sys = a.units.system();
-    let mut s = String::new();
-    let _ = writeln!(s, "cutoff flux of the channel fuse (bonded side walls)");
-    for (name, sym, kind, v) in [
-        ("length", "L", Kind::Length, design.length),
-        ("width", "W", Kind::Length, design.width),
-        ("depth", "d", Kind::Length, design.depth),
-        ("gap", "b", Kind::Length, design.gap),
-        ("modulus", "G", Kind::Pressure, design.modulus),
-        ("viscosity", "mu", Kind::Viscosity, design.viscosity),
-    ] {
-        let _ = writeln!(s, "  {name:<10} {sym:<3} = {}", f(kind, v, sys));
-    }
-    let _ = writeln!(
-        s,
-        "aspect ratios      L/d = {:.4}, W/d = {:.4}",
-        cut.length_ratio, cut.width_ratio
-    );
-    let _ = writeln!(
-        s,
-        "critical constant  C_ch      = {} ± {} (table {} + interpolation {})",
-        units::significant(cut.constant.c_crit, 6),
-        units::sci(cut.constant.error, 2),
-        units::sci(cut.constant.table_error, 2),
-        units::sci(cut.constant.fit_error, 2)
-    );
-    let _ = writeln!(
-        s,
-        "flux scale         G b^4 W/(12 mu d^2) = {}",
-        f(Kind::Flux, cut.flux_scale, sys)
-    );
-    let _ = writeln!(
-        s,
-        "cutoff flux        Q_c       = {}",
-        with_error(Kind::Flux, cut.cutoff, cut.cutoff_error, sys)
-    );
-    if !warnings.is_empty() {
-        let _ = writeln!(s, "warnings:");
-        for w in &warnings {
-            let _ = writeln!(s, "  ! {w}");
-        }
-    }
-    print!("{s}");
     Ok(())
 }

@@ -284,7 +284,7 @@ pub(crate) fn run(cli: Cli) -> Result<(), Failure> {
     }
     set_budget(cli.memory_budget.as_deref(), cli.time_budget.as_deref())?;
     match cli.command {
-        Command::Qc(args) if args.design.channel() => design_cli::channel_qc(&args.design)?,
+        Command::Qc(args) if args.design.channel() => channel_cli::qc(&args.design)?,
         Command::Qc(args) => {
             design_query(
                 &args.design,

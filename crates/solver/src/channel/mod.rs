@@ -9,8 +9,10 @@
 //! * [`mesh`]: geometry, side walls and the graded tensor mesh of the half channel;
 //! * [`elastic`]: the 3D Taylor–Hood slab operator and its surface compliance;
 //! * [`reynolds`]: the lubrication flow on the surface;
-//! * [`steady`]: the coupled steady states, the branch and its fold.
+//! * [`steady`]: the coupled steady states, the branch and its fold (its results in the
+//!   private `branch`).
 
+mod branch;
 pub mod elastic;
 pub mod mesh;
 mod reynolds;
