@@ -99,3 +99,32 @@ def test_characteristic_equals_the_cli():
     # Higher overloads choke sooner.
     order = np.argsort(p.flux_ratio)
     assert np.all(np.diff(p.choke_time[order]) < 0)
+
+
+def test_channel_fold_equals_the_cli():
+    r = softfuse.channel_fold(8.0, 2.0, side_walls="frictionless", mesh="coarse")
+    assert_same(
+        r.to_dict(),
+        cli(
+            "fold", "--channel-length", "8.0", "--channel-width", "2.0",
+            "--side-walls", "frictionless", "--mesh", "coarse",
+        ),
+    )
+    assert r.folds and r.c_crit > 1.4 and r.c_err > 0
+    narrow = softfuse.channel_fold(8.0, 2.0, mesh="coarse", error=False)
+    assert not narrow.folds and narrow.c_crit is None
+
+
+def test_channel_cutoff_equals_the_cli_and_refuses_a_throttling_channel():
+    kw = dict(depth="2mm", gap="60um", modulus="880Pa", viscosity="water")
+    r = softfuse.channel_cutoff(channel_length="16mm", channel_width="64mm", **kw)
+    assert_same(
+        r.to_dict(),
+        cli(
+            "qc", "--channel-length", "16mm", "--channel-width", "64mm", "--depth", "2mm",
+            "--gap", "60um", "--modulus", "880Pa", "--viscosity", "water",
+        ),
+    )
+    assert r.cutoff.cutoff > 0 and r.cutoff.cutoff_error > 0
+    with pytest.raises(softfuse.InputError, match="does not fold"):
+        softfuse.channel_cutoff(channel_length="16mm", channel_width="4mm", **kw)

@@ -61,6 +61,8 @@ __all__ = [
     "profile",
     "simulate",
     "characteristic",
+    "channel_cutoff",
+    "channel_fold",
     "InputError",
     "SolverError",
     "Record",
@@ -422,6 +424,40 @@ def fold(
     options = _options(locals(), "error")
     options["no_error"] = not error
     return FoldResult(_call(["fold"], options))
+
+
+def channel_cutoff(
+    *,
+    channel_length: Value,
+    channel_width: Value,
+    depth: Value,
+    gap: Value,
+    modulus: Value,
+    viscosity: Value,
+) -> Record:
+    """The channel fuse's cutoff (``softfuse qc --channel-length ... --channel-width
+    ...``): ``cutoff.cutoff`` is ``Q_c = C_ch G b^4 W/(12 mu d^2)`` with its band
+    ``cutoff.cutoff_error`` (SI) and ``cutoff.constant`` the channel surrogate's ``C_ch``
+    (bonded side walls). Raises :class:`InputError` with the reason where the channel does
+    not fold (it throttles), where the fold's return is undecided, or outside the table."""
+    return Record(_call(["qc"], _options(locals())))
+
+
+def channel_fold(
+    channel_length: float,
+    channel_width: float,
+    *,
+    side_walls: str = "bonded",
+    mesh: str | None = None,
+    error: bool = True,
+) -> Record:
+    """The channel fuse's fold from the full 3D solver (``softfuse fold --channel-length
+    L/d --channel-width W/d``): ``folds``, ``c_crit`` (``Lambda_c``, the finer mesh's) with
+    ``c_err``, each mesh's result in ``meshes``, and ``verdict`` in words (a narrow bonded
+    channel does not fold; ``c_crit`` is then None)."""
+    options = _options(locals(), "error")
+    options["no_error"] = not error
+    return Record(_call(["fold"], options))
 
 
 def branch(

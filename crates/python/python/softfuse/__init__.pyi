@@ -309,6 +309,27 @@ def fold(
 ) -> FoldResult:
     """The fold from the full solver: c_crit with its error bar c_err."""
 
+def channel_cutoff(
+    *,
+    channel_length: Value,
+    channel_width: Value,
+    depth: Value,
+    gap: Value,
+    modulus: Value,
+    viscosity: Value,
+) -> Record:
+    """The channel fuse's cutoff from the channel surrogate (bonded side walls)."""
+
+def channel_fold(
+    channel_length: float,
+    channel_width: float,
+    *,
+    side_walls: str = "bonded",
+    mesh: str | None = None,
+    error: bool = True,
+) -> Record:
+    """The channel fuse's fold from the full 3D solver."""
+
 def branch(
     aspect: Value,
     *,
