@@ -128,3 +128,106 @@ fn the_soups_reach_the_accepting_paths() {
     eprintln!("unit parser fuzz: {accepted} of 20000 soups accepted");
     assert!(accepted > 20, "{accepted}");
 }
+
+/// A channel-fuse input: a plausible value times 10^U(-0.6, 0.6) or 10^U(-3, 3) with its
+/// unit, or a fragment mix.
+fn channel_value(unit: &'static str, nominal: f64) -> impl Strategy<Value = String> {
+    prop_oneof![
+        3 => (-0.6f64..0.6).prop_map(move |e| format!("{:.4}{unit}", nominal * 10f64.powf(e))),
+        2 => (-3.0f64..3.0).prop_map(move |e| format!("{:.4}{unit}", nominal * 10f64.powf(e))),
+        1 => proptest::collection::vec(select(FRAGMENTS), 0..6).prop_map(|v| v.concat()),
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(
+        std::env::var("SOFTFUSE_FUZZ_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(2000)
+    ))]
+
+    /// Every channel design parses and gives a finite positive cutoff with a band, or a
+    /// one-line error naming the field or the channel; never a panic, never NaN.
+    #[test]
+    fn channel_designs_give_a_cutoff_or_one_line(
+        length in channel_value("mm", 16.0),
+        width in channel_value("mm", 40.0),
+        depth in channel_value("mm", 2.0),
+        gap in channel_value("um", 60.0),
+        modulus in prop_oneof![3 => channel_value("Pa", 880.0), 1 => select(vec!["sylgard527", "sylgard184"]).prop_map(String::from)],
+        viscosity in prop_oneof![3 => channel_value("mPa.s", 1.0), 1 => select(vec!["water", "glycerol:85%@22C"]).prop_map(String::from)],
+    ) {
+        use softfuse_design::channel::{ChannelDesign, ChannelText};
+        let text = ChannelText {
+            length: Some(&length),
+            width: Some(&width),
+            depth: Some(&depth),
+            gap: Some(&gap),
+            modulus: Some(&modulus),
+            viscosity: Some(&viscosity),
+        };
+        let one_line = |m: String| -> Result<(), TestCaseError> {
+            prop_assert!(!m.contains('\n') && !m.is_empty() && m.len() < 600, "{m}");
+            Ok(())
+        };
+        match ChannelDesign::parse(&text) {
+            Err(e) => one_line(e.to_string())?,
+            Ok(d) => {
+                let s = softfuse_design::surrogate::channel::ChannelSurrogate::embedded()
+                    .as_ref()
+                    .unwrap();
+                match d.cutoff(s) {
+                    Ok(c) => {
+                        prop_assert!(c.cutoff.is_finite() && c.cutoff > 0.0, "{c:?}");
+                        prop_assert!(c.cutoff_error.is_finite() && c.cutoff_error > 0.0, "{c:?}");
+                        prop_assert!(c.constant.c_crit > 1.0 && c.constant.c_crit < 5.0, "{c:?}");
+                    }
+                    Err(e) => {
+                        let m = e.to_string();
+                        prop_assert!(m.starts_with("channel: "), "{m}");
+                        one_line(m)?;
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// The channel fuzz is not vacuous: of 2,000 deterministic designs, some fail to parse,
+/// some are refused by the channel table, and some get a cutoff.
+#[test]
+fn the_channel_fuzz_reaches_every_path() {
+    use proptest::strategy::ValueTree;
+    use proptest::test_runner::TestRunner;
+    use softfuse_design::channel::{ChannelDesign, ChannelText};
+    let s = softfuse_design::surrogate::channel::ChannelSurrogate::embedded()
+        .as_ref()
+        .unwrap();
+    let strategy = (
+        channel_value("mm", 16.0),
+        channel_value("mm", 40.0),
+        channel_value("mm", 2.0),
+        channel_value("um", 60.0),
+    );
+    let mut runner = TestRunner::deterministic();
+    let (mut unparsed, mut refused, mut cut) = (0, 0, 0);
+    for _ in 0..2000 {
+        let (l, w, d, g) = strategy.new_tree(&mut runner).unwrap().current();
+        let text = ChannelText {
+            length: Some(&l),
+            width: Some(&w),
+            depth: Some(&d),
+            gap: Some(&g),
+            modulus: Some("880Pa"),
+            viscosity: Some("water"),
+        };
+        match ChannelDesign::parse(&text).map(|d| d.cutoff(s)) {
+            Err(_) => unparsed += 1,
+            Ok(Err(_)) => refused += 1,
+            Ok(Ok(_)) => cut += 1,
+        }
+    }
+    eprintln!("unparsed {unparsed}, refused {refused}, cut off {cut}");
+    assert!(
+        unparsed > 50 && refused > 50 && cut > 100,
+        "{unparsed} {refused} {cut}"
+    );
+}
