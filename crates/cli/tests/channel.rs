@@ -147,94 +147,60 @@ fn channel_flags_are_refused_with_the_field_and_the_range() {
     }
 }
 
+/// `softfuse COMMAND... --channel-length 16mm --channel-width WIDTH` with the paper's
+/// small slab and water (depth 2 mm, gap 60 µm, 880 Pa), then `extra`.
+fn channel_design<'a>(command: &[&'a str], width: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
+    let mut args = command.to_vec();
+    args.extend_from_slice(&[
+        "--channel-length",
+        "16mm",
+        "--channel-width",
+        width,
+        "--depth",
+        "2mm",
+        "--modulus",
+        "880Pa",
+        "--viscosity",
+        "water",
+    ]);
+    args.extend_from_slice(extra);
+    args
+}
+
 #[test]
 fn qc_refuses_a_narrow_bonded_channel_and_sizes_a_wide_one() {
     // The narrow channel of L/d = 8, W/d = 2 throttles: no cutoff to quote.
     let e = refused(
-        &[
-            "qc",
-            "--channel-length",
-            "16mm",
-            "--channel-width",
-            "4mm",
-            "--depth",
-            "2mm",
-            "--gap",
-            "60um",
-            "--modulus",
-            "880Pa",
-            "--viscosity",
-            "water",
-        ],
+        &channel_design(&["qc"], "4mm", &["--gap", "60um"]),
         2,
         &["does not fold", "throttles"],
     );
     assert!(e.contains("W/d = 2"), "{e}");
     // A wide one: W/d = 32 at L/d = 8 folds at its centre.
-    let o = succeeds(&[
-        "qc",
-        "--channel-length",
-        "16mm",
-        "--channel-width",
+    let o = succeeds(&channel_design(
+        &["qc"],
         "64mm",
-        "--depth",
-        "2mm",
-        "--gap",
-        "60um",
-        "--modulus",
-        "880Pa",
-        "--viscosity",
-        "1mPa.s",
-        "--json",
-    ]);
+        &["--gap", "60um", "--json"],
+    ));
     let v: Value = serde_json::from_str(&stdout(&o)).expect("JSON");
     let cut = &v["cutoff"];
     let c = cut["constant"]["c_crit"].as_f64().unwrap();
     assert!(c > 1.4 && c < 1.6, "{c}");
-    // Q_c = C_ch G b^4 W / (12 mu d^2), SI.
-    let scale = 880.0 * 60e-6f64.powi(4) * 64e-3 / (12.0 * 1e-3 * 2e-3 * 2e-3);
+    // Q_c = C_ch G b^4 W / (12 mu d^2), SI (water at 20 C: 1.0016 mPa.s).
+    let mu = cut["design"]["viscosity"].as_f64().unwrap();
+    assert!((mu / 1e-3 - 1.0).abs() < 0.01, "{mu}");
+    let scale = 880.0 * 60e-6f64.powi(4) * 64e-3 / (12.0 * mu * 2e-3 * 2e-3);
     assert!((cut["flux_scale"].as_f64().unwrap() / scale - 1.0).abs() < 1e-12);
     assert!((cut["cutoff"].as_f64().unwrap() / (c * scale) - 1.0).abs() < 1e-12);
     assert!(cut["cutoff_error"].as_f64().unwrap() > 0.0);
     // The radial geometry's flags and the other commands are refused with the reason.
     refused(
-        &[
-            "qc",
-            "--channel-length",
-            "16mm",
-            "--channel-width",
-            "64mm",
-            "--radius",
-            "30mm",
-            "--depth",
-            "2mm",
-            "--gap",
-            "60um",
-            "--modulus",
-            "880Pa",
-            "--viscosity",
-            "water",
-        ],
+        &channel_design(&["qc"], "64mm", &["--gap", "60um", "--radius", "30mm"]),
         2,
         &["--radius", "channel"],
     );
     refused(
-        &[
-            "size",
-            "gap",
-            "--target",
-            "1mL/min",
-            "--channel-length",
-            "16mm",
-            "--channel-width",
-            "64mm",
-            "--depth",
-            "2mm",
-            "--modulus",
-            "880Pa",
-            "--viscosity",
-            "water",
-        ],
+        &channel_design(&["size", "gap"], "64mm", &["--target", "1mL/min"]),
         2,
         &["channel", "qc"],
     );
