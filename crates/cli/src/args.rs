@@ -538,12 +538,20 @@ pub struct ChannelArgs {
     /// plane-strain channel) [default: bonded].
     #[arg(long, value_name = "WALLS")]
     pub side_walls: Option<String>,
+    /// Draw the quoted mesh's result to this file (.svg or .png): the gap over the surface
+    /// at the fold (or where the branch stopped), the gap across the width through the
+    /// smallest gap, and the branch.
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<std::path::PathBuf>,
 }
 
 impl ChannelArgs {
     /// Whether any channel flag is given.
     pub fn selected(&self) -> bool {
-        self.channel_length.is_some() || self.channel_width.is_some() || self.side_walls.is_some()
+        self.channel_length.is_some()
+            || self.channel_width.is_some()
+            || self.side_walls.is_some()
+            || self.plot.is_some()
     }
 }
 

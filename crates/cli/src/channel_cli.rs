@@ -11,6 +11,7 @@ use crate::report;
 use serde::Serialize;
 use softfuse_design::DesignError;
 use softfuse_design::units::{self, Kind};
+use softfuse_plot::channel::ChannelFigureData;
 use softfuse_solver::channel::{
     ChannelGeometry, ChannelMesh, ChannelMeshSpec, ChannelOutcome, ChannelPoint, ChannelProblem,
     ChannelProgress, NoFoldStop, SideWalls,
@@ -98,10 +99,11 @@ fn solve(
     mesh: ChannelMesh,
     progress: &crate::progress::Progress,
     stage: &str,
-) -> Result<MeshResult, Failure> {
+) -> Result<(MeshResult, ChannelFigureData), Failure> {
     let t0 = Instant::now();
     let label = mesh.spec.label();
     let surface_nodes = mesh.surface_nodes();
+    let geometry = mesh.geometry;
     let problem = ChannelProblem::on_mesh(mesh, Slab::INCOMPRESSIBLE)?;
     let mut observer = |e: &ChannelProgress| {
         if let ChannelProgress::Point(p) = e {
@@ -115,34 +117,50 @@ fn solve(
     let outcome = problem.fold(&mut observer)?;
     let seconds = t0.elapsed().as_secs_f64();
     let unknowns = problem.unknowns();
-    Ok(match outcome {
-        ChannelOutcome::Fold(f) => MeshResult {
-            mesh: label,
-            unknowns,
-            surface_nodes,
-            folds: true,
-            c_crit: Some(f.point.flux),
-            point: f.point,
-            stopped: None,
-            newton_iterations: Some(f.newton_iterations),
-            seconds,
-        },
-        ChannelOutcome::NoFold {
-            branch, stopped, ..
-        } => MeshResult {
-            mesh: label,
-            unknowns,
-            surface_nodes,
-            folds: false,
-            c_crit: None,
-            point: *branch
-                .last()
-                .ok_or_else(|| Failure::Solver("the channel branch has no point".into()))?,
-            stopped: Some(stopped),
-            newton_iterations: None,
-            seconds,
-        },
-    })
+    let (xs, ys) = problem.surface_nodes();
+    let (state, fold) = match &outcome {
+        ChannelOutcome::Fold(f) => (&f.state, Some(f.point)),
+        ChannelOutcome::NoFold { last, .. } => (&**last, None),
+    };
+    let figure = ChannelFigureData {
+        title: format!(
+            "channel L/d = {}, W/d = {}, {} side walls, mesh {label}",
+            geometry.length,
+            geometry.width,
+            geometry.side_walls.label()
+        ),
+        xs: xs.to_vec(),
+        ys: ys.to_vec(),
+        gap: state.deflection.iter().map(|w| 1.0 + w).collect(),
+        branch: outcome
+            .branch()
+            .iter()
+            .map(|p| (p.bulge_height, p.flux))
+            .collect(),
+        fold: fold.map(|p| (p.bulge_height, p.flux)),
+    };
+    let point = match &outcome {
+        ChannelOutcome::Fold(f) => f.point,
+        ChannelOutcome::NoFold { branch, .. } => *branch
+            .last()
+            .ok_or_else(|| Failure::Solver("the channel branch has no point".into()))?,
+    };
+    let (stopped, newton_iterations) = match &outcome {
+        ChannelOutcome::Fold(f) => (None, Some(f.newton_iterations)),
+        ChannelOutcome::NoFold { stopped, .. } => (Some(*stopped), None),
+    };
+    let result = MeshResult {
+        mesh: label,
+        unknowns,
+        surface_nodes,
+        folds: fold.is_some(),
+        c_crit: fold.map(|p| p.flux),
+        point,
+        stopped,
+        newton_iterations,
+        seconds,
+    };
+    Ok((result, figure))
 }
 
 pub(crate) fn fold(args: &FoldArgs) -> Result<(), Failure> {
@@ -160,14 +178,35 @@ pub(crate) fn fold(args: &FoldArgs) -> Result<(), Failure> {
     for m in &meshes {
         m.check_within(budget::budget())?;
     }
+    // The figure's format is checked before any work.
+    let plot_format = args
+        .channel
+        .plot
+        .as_ref()
+        .map(|p| {
+            softfuse_plot::Format::from_path(&p.display().to_string())
+                .map_err(|e| Failure::Input(format!("plot: {e}")))
+        })
+        .transpose()?;
     let progress = crate::progress::Progress::start("fold", args.json);
     let n = meshes.len();
     let mut results = Vec::with_capacity(n);
+    let mut figure = None;
     for (k, m) in meshes.into_iter().enumerate() {
         let stage = format!("{}/{n}: channel mesh {}", k + 1, m.spec.label());
-        results.push(solve(m, &progress, &stage)?);
+        let (result, data) = solve(m, &progress, &stage)?;
+        results.push(result);
+        figure = Some(data);
     }
     drop(progress);
+    if let (Some(path), Some(format), Some(data)) = (&args.channel.plot, plot_format, &figure) {
+        // The quoted (finest) mesh's result.
+        let bytes = softfuse_plot::render(&softfuse_plot::channel::channel_figure(data), format)
+            .map_err(|e| Failure::Output(anyhow::anyhow!("plot: {e}")))?;
+        std::fs::write(path, bytes).map_err(|e| {
+            Failure::Output(anyhow::anyhow!("cannot write {}: {e}", path.display()))
+        })?;
+    }
     let quoted = results.last().expect("at least one mesh");
     let all_fold = results.iter().all(|r| r.folds);
     let none_fold = results.iter().all(|r| !r.folds);

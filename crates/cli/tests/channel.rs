@@ -222,3 +222,61 @@ fn qc_refuses_a_narrow_bonded_channel_and_sizes_a_wide_one() {
         &["channel-width", "missing"],
     );
 }
+
+#[test]
+fn the_channel_figure_is_written_and_a_bad_plot_name_is_refused_before_work() {
+    let dir = std::env::temp_dir().join(format!("softfuse-channel-plot-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let png = dir.join("channel.png");
+    let png_text = png.display().to_string();
+    succeeds(&[
+        "fold",
+        "--channel-length",
+        "8",
+        "--channel-width",
+        "2",
+        "--mesh",
+        "coarse",
+        "--no-error",
+        "--plot",
+        &png_text,
+    ]);
+    let bytes = std::fs::read(&png).unwrap();
+    assert!(
+        bytes.starts_with(b"\x89PNG\r\n\x1a\n") && bytes.len() > 10_000,
+        "{} bytes",
+        bytes.len()
+    );
+    let svg = dir.join("channel.svg");
+    let svg_text = svg.display().to_string();
+    succeeds(&[
+        "fold",
+        "--channel-length",
+        "8",
+        "--channel-width",
+        "2",
+        "--side-walls",
+        "frictionless",
+        "--mesh",
+        "coarse",
+        "--no-error",
+        "--plot",
+        &svg_text,
+    ]);
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.contains("<svg") && text.contains("the branch") && text.contains("fold"));
+    refused(
+        &[
+            "fold",
+            "--channel-length",
+            "8",
+            "--channel-width",
+            "2",
+            "--plot",
+            "out.txt",
+        ],
+        2,
+        &["plot", ".svg or .png"],
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

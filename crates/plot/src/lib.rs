@@ -8,6 +8,7 @@
 //! font is consulted).
 
 mod axes;
+pub mod channel;
 mod draw;
 pub mod figures;
 mod heat_map;
