@@ -405,3 +405,131 @@ pub(crate) fn qc(a: &DesignArgs) -> Result<(), crate::Failure> {
     print!("{s}");
     Ok(())
 }
+
+/// `softfuse verify --channel-length L --channel-width W ...`: the channel design's
+/// fold solved at its `(L/d, W/d)` on the requested mesh and the next coarser one (the
+/// table's rule: `--mesh default`, the table's own pair, is the default), against the
+/// channel surrogate's answer.
+pub(crate) fn verify(args: &crate::args::VerifyArgs) -> Result<(), Failure> {
+    use softfuse_design::channel::{ChannelDesign, ChannelText};
+    let a = &args.design;
+    let design = ChannelDesign::parse(&ChannelText {
+        length: a.channel_length.as_deref(),
+        width: a.channel_width.as_deref(),
+        depth: a.depth.as_deref(),
+        gap: a.gap.as_deref(),
+        modulus: a.modulus.as_deref(),
+        viscosity: a.viscosity.as_deref(),
+    })?;
+    let surrogate = softfuse_design::surrogate::channel::ChannelSurrogate::embedded()
+        .as_ref()
+        .map_err(|e| Failure::Solver(e.to_string()))?;
+    let served = design.cutoff(surrogate);
+    let (l, w) = (design.length / design.depth, design.width / design.depth);
+    let geometry = ChannelGeometry::new(l, w, SideWalls::Bonded)?;
+    let requested = ChannelMeshSpec::parse(args.mesh.trim())?;
+    let quoted = ChannelMeshSpec {
+        level: requested.level.max(1),
+        ..requested
+    };
+    let coarser = ChannelMeshSpec {
+        level: quoted.level - 1,
+        ..quoted
+    };
+    let meshes = [coarser, quoted]
+        .iter()
+        .map(|s| ChannelMesh::new(geometry, *s))
+        .collect::<Result<Vec<_>, SolverError>>()?;
+    for m in &meshes {
+        m.check_within(budget::budget())?;
+    }
+    let progress = crate::progress::Progress::start("verify", a.json);
+    let mut results = Vec::new();
+    for (k, m) in meshes.into_iter().enumerate() {
+        let stage = format!("{}/2: channel mesh {}", k + 1, m.spec.label());
+        results.push(solve(m, &progress, &stage)?.0);
+    }
+    drop(progress);
+    let (c, f) = (&results[0], &results[1]);
+    let solver = match (c.c_crit, f.c_crit) {
+        (Some(x), Some(y)) => Some((y, (x - y).abs())),
+        _ => None,
+    };
+    let scale = design.modulus * design.gap.powi(4) * design.width
+        / (12.0 * design.viscosity * design.depth * design.depth);
+    let verdict = match (&served, solver) {
+        (Ok(cut), Some((v, e))) => {
+            let diff = (cut.constant.c_crit - v).abs();
+            let agree = diff <= e + cut.constant.error;
+            format!(
+                "solver C_ch = {v:.6} ± {e:.1e} against the surrogate's {:.6} ± {:.1e}: difference {diff:.1e}, {}",
+                cut.constant.c_crit,
+                cut.constant.error,
+                if agree {
+                    "within the bars"
+                } else {
+                    "NOT within the bars"
+                }
+            )
+        }
+        (Ok(cut), None) => format!(
+            "the surrogate serves C_ch = {:.6}, but the solver's branch does not fold on both meshes ({}): do not use the surrogate's cutoff here",
+            cut.constant.c_crit,
+            if f.folds {
+                "the coarser one does not"
+            } else {
+                "the quoted one does not"
+            }
+        ),
+        (Err(e), Some((v, err))) => format!(
+            "the surrogate refuses ({e}); the solver folds at C_ch = {v:.6} ± {err:.1e} on these meshes"
+        ),
+        (Err(e), None) => {
+            format!("the surrogate refuses ({e}); the solver agrees: no fold on both meshes")
+        }
+    };
+    if a.json {
+        report::print_json(&serde_json::json!({
+            "geometry": "channel",
+            "channel_length": l,
+            "channel_width": w,
+            "side_walls": "bonded",
+            "surrogate": served.as_ref().ok(),
+            "surrogate_refusal": served.as_ref().err().map(ToString::to_string),
+            "solver_c_crit": solver.map(|s| s.0),
+            "solver_c_err": solver.map(|s| s.1),
+            "solver_cutoff": solver.map(|s| s.0 * scale),
+            "meshes": results,
+            "verdict": verdict,
+            "units": "SI (m^3/s)",
+        }))?;
+        return Ok(());
+    }
+    let sys = a.units.system();
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "verification of the channel fuse with the full solver (L/d = {l:.4}, W/d = {w:.4}, bonded side walls)"
+    );
+    for r in &results {
+        let what = match r.c_crit {
+            Some(c) => format!("fold C_ch = {c:.7}"),
+            None => format!("no fold up to Lambda = {:.6}", r.point.flux),
+        };
+        let _ = writeln!(
+            s,
+            "  mesh {:<8} {what}; bulge {:.4} b",
+            r.mesh, r.point.bulge_height
+        );
+    }
+    if let Some((v, e)) = solver {
+        let _ = writeln!(
+            s,
+            "solver cutoff      Q_c       = {}",
+            with_error(Kind::Flux, v * scale, e * scale, sys)
+        );
+    }
+    let _ = writeln!(s, "{verdict}");
+    print!("{s}");
+    Ok(())
+}

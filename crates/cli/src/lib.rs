@@ -302,6 +302,7 @@ pub(crate) fn run(cli: Cli) -> Result<(), Failure> {
                 &format!("sizing the {} for a target cutoff flux", p.name()),
             )?;
         }
+        Command::Verify(args) if args.design.channel() => channel_cli::verify(&args)?,
         Command::Verify(args) => {
             design_query(
                 &args.design,

@@ -280,3 +280,39 @@ fn the_channel_figure_is_written_and_a_bad_plot_name_is_refused_before_work() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn verify_resolves_the_channel_design_against_the_surrogate() {
+    // At a table row (L/d = 8, W/d = 16) the solve reproduces the row.
+    let o = succeeds(&channel_design(
+        &["verify"],
+        "32mm",
+        &["--gap", "60um", "--json"],
+    ));
+    let v: Value = serde_json::from_str(&stdout(&o)).expect("JSON");
+    let solver = v["solver_c_crit"].as_f64().unwrap();
+    let served = v["surrogate"]["constant"]["c_crit"].as_f64().unwrap();
+    assert!((solver - served).abs() < 1e-7, "{solver} vs {served}");
+    assert!(
+        v["verdict"].as_str().unwrap().contains("within the bars"),
+        "{v}"
+    );
+    // A throttling channel: both say no fold.
+    let o = succeeds(&channel_design(
+        &["verify"],
+        "4mm",
+        &["--gap", "60um", "--json"],
+    ));
+    let v: Value = serde_json::from_str(&stdout(&o)).expect("JSON");
+    assert!(v["solver_c_crit"].is_null() && v["surrogate"].is_null());
+    assert!(
+        v["surrogate_refusal"]
+            .as_str()
+            .unwrap()
+            .contains("does not fold")
+    );
+    assert!(
+        v["verdict"].as_str().unwrap().contains("the solver agrees"),
+        "{v}"
+    );
+}
