@@ -423,9 +423,8 @@ const SUBSTEPS: usize = 64;
 /// level's vertices are among the next one's (the integration runs on the finest
 /// sub-steps of level 6 at every level, so nesting holds to rounding).
 fn graded_vertices(phi: impl Fn(f64) -> f64, len: f64, base: f64, level: u32) -> Vec<f64> {
-    // Total mapped length by Simpson's rule on a fine log-aware grid: phi is piecewise
-    // linear-ish and positive, so 1/phi is integrated in the variable x itself with many
-    // panels where phi is small.
+    // The total mapped length, then the vertices at equal mapped steps, each reached by
+    // the same RK4 sub-steps of `dx/dxi = phi` at every level (level 6's finest ones).
     let total = mapped_length(&phi, len);
     let n0 = ((total / base).round() as usize).max(1);
     let n = n0 << level;
@@ -435,13 +434,12 @@ fn graded_vertices(phi: impl Fn(f64) -> f64, len: f64, base: f64, level: u32) ->
     let mut nodes = Vec::with_capacity(n + 1);
     nodes.push(0.0);
     let mut x = 0.0;
-    for e in 1..n {
+    for _ in 1..n {
         for _ in 0..per * SUBSTEPS {
             x = rk4(&phi, x, h);
         }
         // The integration's drift is tiny; the vertex stays inside and increasing.
         nodes.push(x.min(len * (1.0 - 1e-12)));
-        let _ = e;
     }
     nodes.push(len);
     nodes
