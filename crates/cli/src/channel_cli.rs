@@ -311,10 +311,17 @@ pub(crate) fn table(args: &crate::args::TableArgs) -> Result<(), Failure> {
     Ok(())
 }
 
-/// `softfuse qc --channel-length L --channel-width W --depth D --gap B --modulus G
-/// --viscosity MU`: the channel fuse's cutoff from the channel surrogate, or why there is
-/// none.
-pub(crate) fn qc(a: &DesignArgs) -> Result<(), crate::Failure> {
+/// The channel design of the design flags and the embedded channel surrogate; the radial
+/// cell's flags (and the query options the channel does not take yet) are refused.
+fn channel_inputs(
+    a: &DesignArgs,
+) -> Result<
+    (
+        softfuse_design::channel::ChannelDesign,
+        &'static softfuse_design::surrogate::channel::ChannelSurrogate,
+    ),
+    crate::Failure,
+> {
     use softfuse_design::channel::{ChannelDesign, ChannelText};
     for (flag, given) in [
         ("radius", a.radius.is_some()),
@@ -348,6 +355,14 @@ pub(crate) fn qc(a: &DesignArgs) -> Result<(), crate::Failure> {
     let surrogate = softfuse_design::surrogate::channel::ChannelSurrogate::embedded()
         .as_ref()
         .map_err(|e| crate::Failure::Solver(e.to_string()))?;
+    Ok((design, surrogate))
+}
+
+/// `softfuse qc --channel-length L --channel-width W --depth D --gap B --modulus G
+/// --viscosity MU`: the channel fuse's cutoff from the channel surrogate, or why there is
+/// none.
+pub(crate) fn qc(a: &DesignArgs) -> Result<(), crate::Failure> {
+    let (design, surrogate) = channel_inputs(a)?;
     let cut = design.cutoff(surrogate)?;
     let warnings = cut.warnings();
     if a.json {
@@ -411,19 +426,8 @@ pub(crate) fn qc(a: &DesignArgs) -> Result<(), crate::Failure> {
 /// table's rule: `--mesh default`, the table's own pair, is the default), against the
 /// channel surrogate's answer.
 pub(crate) fn verify(args: &crate::args::VerifyArgs) -> Result<(), Failure> {
-    use softfuse_design::channel::{ChannelDesign, ChannelText};
     let a = &args.design;
-    let design = ChannelDesign::parse(&ChannelText {
-        length: a.channel_length.as_deref(),
-        width: a.channel_width.as_deref(),
-        depth: a.depth.as_deref(),
-        gap: a.gap.as_deref(),
-        modulus: a.modulus.as_deref(),
-        viscosity: a.viscosity.as_deref(),
-    })?;
-    let surrogate = softfuse_design::surrogate::channel::ChannelSurrogate::embedded()
-        .as_ref()
-        .map_err(|e| Failure::Solver(e.to_string()))?;
+    let (design, surrogate) = channel_inputs(a)?;
     let served = design.cutoff(surrogate);
     let (l, w) = (design.length / design.depth, design.width / design.depth);
     let geometry = ChannelGeometry::new(l, w, SideWalls::Bonded)?;
