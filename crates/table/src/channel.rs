@@ -324,6 +324,76 @@ pub fn write_merged(dir: &Path, rows: &[ChannelRow]) -> Result<PathBuf, TableRun
 mod tests {
     use super::*;
 
+    /// A row per job, as a shard would write it (values made up; only the keys matter).
+    fn rows_of(jobs: &[ChannelJob]) -> Vec<ChannelRow> {
+        jobs.iter()
+            .map(|j| ChannelRow {
+                channel_length: j.length,
+                channel_width: j.width,
+                bonded: j.walls == SideWalls::Bonded,
+                folds: true,
+                c_crit: 1.5,
+                c_err: 1e-3,
+                beta: 0.7,
+                bulge_from_outlet: 0.2,
+                bulge_from_wall: 0.5 * j.width,
+                inlet_pressure: 20.0,
+            })
+            .collect()
+    }
+
+    #[test]
+    fn merging_shards_needs_every_row_of_the_grid_once() {
+        let dir = std::env::temp_dir().join(format!("softfuse-merge-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("temporary directory");
+        let write = |name: &str, rows: &[ChannelRow]| {
+            let path = dir.join(name);
+            std::fs::write(&path, table::write(rows).expect("writes")).expect("written");
+            path
+        };
+        let shards: Vec<PathBuf> = (1..=3)
+            .map(|i| {
+                let run = ChannelRun::new(
+                    ChannelMeshSpec::coarse(),
+                    Shard::parse(&format!("{i}/3")).expect("valid"),
+                );
+                write(&format!("s{i}.csv"), &rows_of(&run.jobs()))
+            })
+            .collect();
+        // All three: the whole grid in file order.
+        let merged = merge(&shards).expect("complete");
+        let keys: Vec<(f64, f64)> = merged
+            .iter()
+            .map(|r| (r.channel_length, r.channel_width))
+            .collect();
+        let grid: Vec<(f64, f64)> = channel_jobs().iter().map(|j| (j.length, j.width)).collect();
+        assert_eq!(keys, grid);
+        // A shard missing: the first absent row is named.
+        let e = merge(&shards[..2]).expect_err("incomplete").to_string();
+        assert!(e.contains("no row for"), "{e}");
+        // A shard given twice: the repeated row is named.
+        let twice = [
+            shards[0].clone(),
+            shards[0].clone(),
+            shards[1].clone(),
+            shards[2].clone(),
+        ];
+        let e = merge(&twice).expect_err("repeated").to_string();
+        assert!(e.contains("two rows for"), "{e}");
+        // A row that is not the grid's.
+        let mut extra = rows_of(&[ChannelJob {
+            length: 3.0,
+            width: 3.0,
+            walls: SideWalls::Bonded,
+        }]);
+        extra.extend(rows_of(&channel_jobs()));
+        let e = merge(&[write("extra.csv", &extra)])
+            .expect_err("foreign")
+            .to_string();
+        assert!(e.contains("not the grid's"), "{e}");
+        std::fs::remove_dir_all(&dir).expect("removed");
+    }
+
     #[test]
     fn shards_cover_the_grid_once() {
         let n = 5;
