@@ -37,6 +37,16 @@ struct MeshResult {
     seconds: f64,
 }
 
+impl MeshResult {
+    /// "fold NAME = ..." or "no fold up to Lambda = ...", for the text reports.
+    fn outcome_text(&self, name: &str) -> String {
+        match self.c_crit {
+            Some(c) => format!("fold {name} = {c:.7}"),
+            None => format!("no fold up to Lambda = {:.6}", self.point.flux),
+        }
+    }
+}
+
 #[derive(Debug, Serialize)]
 struct ChannelFoldJson {
     geometry: &'static str,
@@ -139,12 +149,9 @@ fn solve(
             .collect(),
         fold: fold.map(|p| (p.bulge_height, p.flux)),
     };
-    let point = match &outcome {
-        ChannelOutcome::Fold(f) => f.point,
-        ChannelOutcome::NoFold { branch, .. } => *branch
-            .last()
-            .ok_or_else(|| Failure::Solver("the channel branch has no point".into()))?,
-    };
+    let point = outcome
+        .end_point()
+        .ok_or_else(|| Failure::Solver("the channel branch has no point".into()))?;
     let (stopped, newton_iterations) = match &outcome {
         ChannelOutcome::Fold(f) => (None, Some(f.newton_iterations)),
         ChannelOutcome::NoFold { stopped, .. } => (Some(*stopped), None),
@@ -263,10 +270,7 @@ fn text(doc: &ChannelFoldJson, timing: bool) -> String {
     );
     for r in &doc.meshes {
         let p = &r.point;
-        let what = match r.c_crit {
-            Some(c) => format!("fold Lambda_c = {c:.7}"),
-            None => format!("no fold up to Lambda = {:.6}", p.flux),
-        };
+        let what = r.outcome_text("Lambda_c");
         let _ = write!(
             s,
             "  mesh {:<8} {what}; bulge {:.4} b at x = {:.4}, y = {:.4} (from the centre plane); gap at the side wall {:.4} b; {} unknowns, {} surface nodes",
@@ -429,7 +433,7 @@ pub(crate) fn verify(args: &crate::args::VerifyArgs) -> Result<(), Failure> {
     let a = &args.design;
     let (design, surrogate) = channel_inputs(a)?;
     let served = design.cutoff(surrogate);
-    let (l, w) = (design.length / design.depth, design.width / design.depth);
+    let (l, w) = design.ratios();
     let geometry = ChannelGeometry::new(l, w, SideWalls::Bonded)?;
     let requested = ChannelMeshSpec::parse(args.mesh.trim())?;
     let quoted = ChannelMeshSpec {
@@ -459,8 +463,7 @@ pub(crate) fn verify(args: &crate::args::VerifyArgs) -> Result<(), Failure> {
         (Some(x), Some(y)) => Some((y, (x - y).abs())),
         _ => None,
     };
-    let scale = design.modulus * design.gap.powi(4) * design.width
-        / (12.0 * design.viscosity * design.depth * design.depth);
+    let scale = design.flux_scale();
     let verdict = match (&served, solver) {
         (Ok(cut), Some((v, e))) => {
             let diff = (cut.constant.c_crit - v).abs();
@@ -516,10 +519,7 @@ pub(crate) fn verify(args: &crate::args::VerifyArgs) -> Result<(), Failure> {
         "verification of the channel fuse with the full solver (L/d = {l:.4}, W/d = {w:.4}, bonded side walls)"
     );
     for r in &results {
-        let what = match r.c_crit {
-            Some(c) => format!("fold C_ch = {c:.7}"),
-            None => format!("no fold up to Lambda = {:.6}", r.point.flux),
-        };
+        let what = r.outcome_text("C_ch");
         let _ = writeln!(
             s,
             "  mesh {:<8} {what}; bulge {:.4} b",

@@ -105,12 +105,22 @@ impl ChannelDesign {
         Ok(d)
     }
 
+    /// `(L/d, W/d)`.
+    pub fn ratios(&self) -> (f64, f64) {
+        (self.length / self.depth, self.width / self.depth)
+    }
+
+    /// The flux scale `G b^4 W/(12 mu d^2)` (m^3/s): `Q_c = C_ch` times it.
+    pub fn flux_scale(&self) -> f64 {
+        self.modulus * self.gap.powi(4) * self.width
+            / (12.0 * self.viscosity * self.depth * self.depth)
+    }
+
     /// `Q_c` from the channel surrogate, or why the channel has none.
     pub fn cutoff(&self, s: &ChannelSurrogate) -> Result<ChannelCutoff, DesignError> {
-        let (l, w) = (self.length / self.depth, self.width / self.depth);
+        let (l, w) = self.ratios();
         let constant = s.bonded(l, w)?;
-        let flux_scale = self.modulus * self.gap.powi(4) * self.width
-            / (12.0 * self.viscosity * self.depth * self.depth);
+        let flux_scale = self.flux_scale();
         Ok(ChannelCutoff {
             design: *self,
             length_ratio: l,

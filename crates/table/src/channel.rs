@@ -185,12 +185,7 @@ impl ChannelRun {
             };
             let coarse = solve(self.mesh)?;
             let fine = solve(table_mesh)?;
-            let end = |o: &ChannelOutcome| match o {
-                ChannelOutcome::Fold(f) => f.point,
-                ChannelOutcome::NoFold { branch, .. } => {
-                    *branch.last().expect("a branch has its first point")
-                }
-            };
+            let end = |o: &ChannelOutcome| o.end_point().expect("a branch has its first point");
             let (pc, pf) = (end(&coarse), end(&fine));
             let folds = coarse.fold().is_some() && fine.fold().is_some();
             if coarse.fold().is_some() != fine.fold().is_some() {

@@ -80,6 +80,15 @@ impl ChannelOutcome {
             Self::NoFold { branch, .. } => branch,
         }
     }
+
+    /// The fold's point, or the last point of a branch without a fold (`None` only for
+    /// an empty branch, which the continuation never returns).
+    pub fn end_point(&self) -> Option<ChannelPoint> {
+        match self {
+            Self::Fold(f) => Some(f.point),
+            Self::NoFold { branch, .. } => branch.last().copied(),
+        }
+    }
 }
 
 /// Progress of a channel fold.
