@@ -10,16 +10,28 @@
 //! * [`elastic`]: the 3D Taylor–Hood slab operator and its surface compliance;
 //! * [`reynolds`]: the lubrication flow on the surface;
 //! * [`steady`]: the coupled steady states, the branch and its fold (its results in the
-//!   private `branch`).
+//!   private `branch`);
+//! * [`transient`]: the cell in time at a constant flux, to a steady state or to choking;
+//! * [`estimate`]: a time run with its error bar (the finer mesh, a tenth of the tolerance).
 
 mod branch;
 pub mod elastic;
+pub mod estimate;
 pub mod mesh;
 mod reynolds;
 pub mod steady;
+pub mod transient;
 
+pub use estimate::{
+    ChannelDrive, ChannelRunProgress, ChannelTimeStudy, ChannelTimeVerdict, StudyRun,
+    channel_time_study,
+};
 pub use mesh::{ChannelGeometry, ChannelGrading, ChannelMesh, ChannelMeshSpec, SideWalls};
 pub use steady::{
     ChannelFold, ChannelOutcome, ChannelPoint, ChannelProblem, ChannelProgress, ChannelSettings,
     ChannelState, NoFoldStop,
+};
+pub use transient::{
+    CHANNEL_CHOKE_GAP, CHANNEL_RUN_TOLERANCE, ChannelRun, ChannelRunOutcome, ChannelRunSettings,
+    ChannelSample, STEADY_FLUX_MISMATCH,
 };

@@ -171,6 +171,23 @@ impl SurfaceGrid {
         out
     }
 
+    /// The smallest of the nodal gaps `gap` and of their interpolant at the Gauss points
+    /// (the interpolant of a sharp bulge dips below its nodes).
+    pub(crate) fn min_gap(&self, gap: &[f64]) -> f64 {
+        let nqx = self.nqx();
+        let nodal = gap.iter().fold(f64::INFINITY, |m, g| m.min(*g));
+        self.elements().fold(nodal, |m, (ex, ey)| {
+            let nodes = self.element_nodes(ex, ey);
+            self.points(ex, ey).fold(m, |m, p| {
+                m.min(
+                    (0..9)
+                        .map(|l| gap[nodes[l].1 * nqx + nodes[l].0] * p.phi[l])
+                        .sum::<f64>(),
+                )
+            })
+        })
+    }
+
     /// Whether the gap interpolated from its nodal values `gap` is positive at every
     /// Gauss point.
     pub(crate) fn gap_is_open(&self, gap: &[f64]) -> bool {

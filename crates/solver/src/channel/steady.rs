@@ -39,12 +39,12 @@ const NEAR_FOLD_SLOPE: f64 = 0.3;
 pub struct ChannelProblem {
     mesh: ChannelMesh,
     slab: Slab,
-    grid: SurfaceGrid,
+    pub(super) grid: SurfaceGrid,
     /// Free-deflection index of each surface node.
-    w_index: Vec<Option<usize>>,
+    pub(super) w_index: Vec<Option<usize>>,
     /// `K M`: free deflections by pressure unknowns.
-    km: Mat<f64>,
-    inflow: Vec<f64>,
+    pub(super) km: Mat<f64>,
+    pub(super) inflow: Vec<f64>,
     areas: Vec<f64>,
     unknowns: usize,
     settings: ChannelSettings,
@@ -146,7 +146,7 @@ impl ChannelProblem {
     }
 
     /// The deflection (every surface node) under the nodal pressure unknowns `p`.
-    fn deflection_of(&self, p: &[f64]) -> Vec<f64> {
+    pub(super) fn deflection_of(&self, p: &[f64]) -> Vec<f64> {
         let free = &self.km * Mat::from_fn(p.len(), 1, |i, _| p[i]);
         let mut w = vec![0.0; self.grid.n_nodes()];
         for (n, wi) in self.w_index.iter().enumerate() {
@@ -158,7 +158,7 @@ impl ChannelProblem {
     }
 
     /// The nodal pressure (every surface node, 0 at the outlet) of the unknowns `p`.
-    fn nodal_pressure(&self, p: &[f64]) -> Vec<f64> {
+    pub(super) fn nodal_pressure(&self, p: &[f64]) -> Vec<f64> {
         let (nqx, nqy) = (self.grid.nqx(), self.grid.nqy());
         let mut out = vec![0.0; nqx * nqy];
         for j in 0..nqy {
@@ -300,6 +300,21 @@ impl ChannelProblem {
         })
     }
 
+    /// The steady state at the width-averaged inlet pressure `inlet_pressure`, by Newton
+    /// from `guess` (a state of the same mesh): the check of a time run's end state.
+    pub fn state_at_inlet_pressure(
+        &self,
+        inlet_pressure: f64,
+        guess: &ChannelState,
+    ) -> Result<(ChannelPoint, ChannelState), SolverError> {
+        let nqx = self.grid.nqx();
+        let p: Vec<f64> = (0..self.grid.n_pressures())
+            .map(|k| guess.pressure[(k / (nqx - 1)) * nqx + k % (nqx - 1)])
+            .collect();
+        let c = self.solve_at_pressure(inlet_pressure, p, guess.flux, false)?;
+        Ok(self.describe(&c.pressure, c.flux))
+    }
+
     /// The bordered Jacobian `[[A + D K M, -b], [e, 0]]` from the assembled Reynolds
     /// operator `a` and its gap derivative `deriv`.
     fn bordered_jacobian(
@@ -326,11 +341,11 @@ impl ChannelProblem {
     }
 
     /// The nodal gap `1 + w` (every surface node) under the pressure unknowns `p`.
-    fn gap_of(&self, p: &[f64]) -> Vec<f64> {
+    pub(super) fn gap_of(&self, p: &[f64]) -> Vec<f64> {
         self.deflection_of(p).iter().map(|v| 1.0 + v).collect()
     }
 
-    fn describe(&self, p: &[f64], flux: f64) -> (ChannelPoint, ChannelState) {
+    pub(super) fn describe(&self, p: &[f64], flux: f64) -> (ChannelPoint, ChannelState) {
         let w = self.deflection_of(p);
         let nodal = self.nodal_pressure(p);
         let nqx = self.grid.nqx();
@@ -343,7 +358,9 @@ impl ChannelProblem {
         }
         let (bi, bj) = (at % nqx, at / nqx);
         let nqy = self.grid.nqy();
-        let inlet: f64 = (0..nqy).map(|j| nodal[j * nqx]).sum::<f64>() / nqy as f64;
+        // The width average `int p dy / (W/2)` at the inlet: the continuation's `e . P`.
+        let width: f64 = self.inflow.iter().sum();
+        let inlet = p.iter().zip(&self.inflow).map(|(p, b)| p * b).sum::<f64>() / width;
         let point = ChannelPoint {
             flux,
             bulge_height: -best,
