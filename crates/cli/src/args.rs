@@ -238,6 +238,10 @@ pub struct TimeCellArgs {
         conflicts_with = "poisson"
     )]
     pub compressibility: Option<f64>,
+    /// The channel fuse's side walls (with --channel-length/--channel-width): bonded or,
+    /// scaled only, frictionless (the plane-strain channel) [default: bonded].
+    #[arg(long, value_name = "WALLS")]
+    pub side_walls: Option<String>,
     #[command(flatten)]
     pub run: RunArgs,
 }
@@ -266,11 +270,11 @@ pub struct SimulateArgs {
     /// 10min) [default: 1e6 t*].
     #[arg(long, allow_hyphen_values = true, conflicts_with = "aspect")]
     pub end_time: Option<String>,
-    /// Scaled mode: constant FSI parameter F = 12 mu Q d/(2 pi G b^4) (Lambda for A = inf).
+    /// Scaled mode: constant FSI parameter F = 12 mu Q d/(2 pi G b^4) (Lambda for A = inf
+    /// and for the channel fuse, Lambda = 12 mu (Q/W) d^2/(G b^4)).
     #[arg(
         long,
         allow_negative_numbers = true,
-        requires = "aspect",
         conflicts_with = "scaled_pressure_drop"
     )]
     pub fsi_parameter: Option<f64>,
@@ -284,6 +288,10 @@ pub struct SimulateArgs {
     /// Scaled mode: end time in units of t* = 12 mu d^3/(G b^3).
     #[arg(long, default_value_t = 1e6, allow_negative_numbers = true)]
     pub scaled_end_time: f64,
+    /// The channel fuse: the run's error bar (the next finer mesh, and it at a tenth of
+    /// the tolerance). The radial cell's is `characteristic --error-bar`.
+    #[arg(long)]
+    pub error_bar: bool,
 }
 
 #[derive(Debug, Args)]
@@ -313,12 +321,16 @@ pub struct CharacteristicArgs {
     pub error_bar: bool,
 }
 
+/// The radial cell's default choke threshold (units of b): the choke-time study's.
+pub const RADIAL_CHOKE_GAP: f64 = softfuse_solver::transient::CHOKE_THRESHOLD;
+
 /// What the time runs share: the choke threshold and the output format (`--json` is the
 /// design flags').
 #[derive(Debug, Args)]
 pub struct RunArgs {
-    /// Minimum gap (units of b) that counts as choked, in (0, 0.5].
-    #[arg(long, default_value_t = 1e-3, allow_negative_numbers = true)]
+    /// Minimum gap (units of b) that counts as choked, in (0, 0.5] (the channel fuse's
+    /// runs: 1e-2 unless given).
+    #[arg(long, default_value_t = RADIAL_CHOKE_GAP, allow_negative_numbers = true)]
     pub choke_gap: f64,
     /// Local error per time step, relative to the deflection and the gap, in [1e-8, 1e-2]
     /// (3e-5: the time to choke's time-step error within 1.2e-4; `characteristic

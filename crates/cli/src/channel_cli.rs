@@ -14,7 +14,7 @@ use softfuse_design::units::{self, Kind};
 use softfuse_plot::channel::ChannelFigureData;
 use softfuse_solver::channel::{
     ChannelGeometry, ChannelMesh, ChannelMeshSpec, ChannelOutcome, ChannelPoint, ChannelProblem,
-    ChannelProgress, NoFoldStop, SideWalls,
+    ChannelProgress, ChannelRunSettings, ChannelSample, ChokeBracket, NoFoldStop, SideWalls,
 };
 use softfuse_solver::{Slab, SolverError, budget};
 use std::fmt::Write as _;
@@ -34,15 +34,22 @@ struct MeshResult {
     /// Why a branch without a fold stopped.
     stopped: Option<NoFoldStop>,
     newton_iterations: Option<usize>,
+    /// Where the branch does not fold: the fluxes at which runs from rest settle and
+    /// choke (the limiting flux lies between).
+    choke_bracket: Option<ChokeBracket>,
     seconds: f64,
 }
 
 impl MeshResult {
     /// "fold NAME = ..." or "no fold up to Lambda = ...", for the text reports.
     fn outcome_text(&self, name: &str) -> String {
-        match self.c_crit {
-            Some(c) => format!("fold {name} = {c:.7}"),
-            None => format!("no fold up to Lambda = {:.6}", self.point.flux),
+        match (self.c_crit, self.choke_bracket) {
+            (Some(c), _) => format!("fold {name} = {c:.7}"),
+            (None, Some(b)) => format!(
+                "no steady fold up to Lambda = {:.6}; runs settle at {:.6}, choke at {:.6}",
+                self.point.flux, b.settles, b.chokes
+            ),
+            (None, None) => format!("no fold up to Lambda = {:.6}", self.point.flux),
         }
     }
 }
@@ -60,6 +67,11 @@ struct ChannelFoldJson {
     c_crit: Option<f64>,
     /// `|C_h - C_h/2|`: the error bar of the quoted value (null without --no-error's pair).
     c_err: Option<f64>,
+    /// Where no mesh folds: the limiting flux (the middle of the quoted mesh's bracket
+    /// between settling and choking runs) and its bar (half the bracket, plus the
+    /// difference to the other mesh's middle with the error bar).
+    limiting_flux: Option<f64>,
+    limiting_flux_err: Option<f64>,
     /// Each mesh's result, requested mesh first.
     meshes: Vec<MeshResult>,
     /// What the tool concludes, in words.
@@ -105,6 +117,9 @@ fn geometry(args: &FoldArgs) -> Result<ChannelGeometry, Failure> {
     Ok(ChannelGeometry::new(length, width, walls)?)
 }
 
+/// Relative width to which the limiting flux of a branch without a fold is bracketed.
+const BRACKET_TOLERANCE: f64 = 2e-3;
+
 fn solve(
     mesh: ChannelMesh,
     progress: &crate::progress::Progress,
@@ -125,7 +140,6 @@ fn solve(
         !crate::call::cancelled()
     };
     let outcome = problem.fold(&mut observer)?;
-    let seconds = t0.elapsed().as_secs_f64();
     let unknowns = problem.unknowns();
     let (xs, ys) = problem.surface_nodes();
     let (state, fold) = match &outcome {
@@ -156,6 +170,24 @@ fn solve(
         ChannelOutcome::Fold(f) => (None, Some(f.newton_iterations)),
         ChannelOutcome::NoFold { stopped, .. } => (Some(*stopped), None),
     };
+    // Without a fold, time runs from rest above the branch's last point find the flux
+    // beyond which the cell chokes.
+    let choke_bracket = match &outcome {
+        ChannelOutcome::Fold(_) => None,
+        ChannelOutcome::NoFold { .. } => problem.choke_bracket(
+            point.flux,
+            BRACKET_TOLERANCE,
+            ChannelRunSettings::default(),
+            |sample: &ChannelSample| {
+                progress.say(format!(
+                    "{stage}: runs above Lambda = {:.5}: t = {:.3e} t*, minimum gap {:.4} b",
+                    point.flux, sample.time, sample.min_gap
+                ));
+                !crate::call::cancelled()
+            },
+        )?,
+    };
+    let seconds = t0.elapsed().as_secs_f64();
     let result = MeshResult {
         mesh: label,
         unknowns,
@@ -165,6 +197,7 @@ fn solve(
         point,
         stopped,
         newton_iterations,
+        choke_bracket,
         seconds,
     };
     Ok((result, figure))
@@ -221,6 +254,18 @@ pub(crate) fn fold(args: &FoldArgs) -> Result<(), Failure> {
     let c_err = (all_fold && n == 2)
         .then(|| Some((results[0].c_crit? - results[1].c_crit?).abs()))
         .flatten();
+    let brackets: Option<Vec<ChokeBracket>> = results.iter().map(|r| r.choke_bracket).collect();
+    let limiting = brackets.filter(|_| none_fold).map(|b| {
+        let mid = |b: &ChokeBracket| 0.5 * (b.settles + b.chokes);
+        let q = &b[b.len() - 1];
+        let half = 0.5 * (q.chokes - q.settles);
+        let mesh = if b.len() == 2 {
+            (mid(&b[0]) - mid(q)).abs()
+        } else {
+            0.0
+        };
+        (mid(q), half + mesh)
+    });
     let verdict = if all_fold {
         match c_err {
             Some(e) => format!(
@@ -233,12 +278,24 @@ pub(crate) fn fold(args: &FoldArgs) -> Result<(), Failure> {
             ),
         }
     } else if none_fold {
-        format!(
-            "no fold: the flux still rises at bulge height {:.4} b (minimum gap {:.4} b, Lambda = {:.5}); the cell throttles towards contact instead of choking at a fold",
-            quoted.point.bulge_height,
-            1.0 - quoted.point.bulge_height,
-            quoted.point.flux
-        )
+        match limiting {
+            Some((m, e)) => format!(
+                "no steady fold: the flux saturates as the gap closes (bulge {:.4} b at Lambda = {:.5}); runs from rest settle below and choke above the limiting flux Lambda_lim = {m:.5} ± {e:.1e}{}: the channel's cutoff, reached through a nearly closed, throttled state",
+                quoted.point.bulge_height,
+                quoted.point.flux,
+                if n == 2 {
+                    ""
+                } else {
+                    " (no mesh error: --no-error)"
+                }
+            ),
+            None => format!(
+                "no fold: the flux still rises at bulge height {:.4} b (minimum gap {:.4} b, Lambda = {:.5}), and no run up to twice that flux was found to choke",
+                quoted.point.bulge_height,
+                1.0 - quoted.point.bulge_height,
+                quoted.point.flux
+            ),
+        }
     } else {
         "undecided: the branch folds on one mesh and not on the other; refine the mesh".into()
     };
@@ -250,6 +307,8 @@ pub(crate) fn fold(args: &FoldArgs) -> Result<(), Failure> {
         folds: all_fold,
         c_crit,
         c_err,
+        limiting_flux: limiting.map(|l| l.0),
+        limiting_flux_err: limiting.map(|l| l.1),
         meshes: results,
         verdict,
     };
@@ -491,9 +550,18 @@ pub(crate) fn verify(args: &crate::args::VerifyArgs) -> Result<(), Failure> {
         (Err(e), Some((v, err))) => format!(
             "the surrogate refuses ({e}); the solver folds at C_ch = {v:.6} ± {err:.1e} on these meshes"
         ),
-        (Err(e), None) => {
-            format!("the surrogate refuses ({e}); the solver agrees: no fold on both meshes")
-        }
+        (Err(e), None) => match (c.choke_bracket, f.choke_bracket) {
+            (Some(bc), Some(bf)) => {
+                let mid = |b: ChokeBracket| 0.5 * (b.settles + b.chokes);
+                let err = 0.5 * (bf.chokes - bf.settles) + (mid(bc) - mid(bf)).abs();
+                format!(
+                    "the surrogate refuses ({e}); the solver agrees there is no steady fold on both meshes, and its runs from rest choke above the limiting flux Lambda_lim = {:.5} ± {err:.1e}, Q_lim = {}",
+                    mid(bf),
+                    with_error(Kind::Flux, mid(bf) * scale, err * scale, a.units.system())
+                )
+            }
+            _ => format!("the surrogate refuses ({e}); the solver agrees: no fold on both meshes"),
+        },
     };
     if a.json {
         report::print_json(&serde_json::json!({

@@ -70,8 +70,9 @@ pub struct DesignArgs {
     /// Print one JSON object (SI, units stated) and nothing else on stdout.
     #[arg(long)]
     pub json: bool,
-    /// The channel fuse (`qc` only so far): slab length L along the flow (e.g. 16mm);
-    /// with --channel-width instead of --radius. Side walls bonded (cured in the mould).
+    /// The channel fuse (`qc`, `verify`, `simulate` so far): slab length L along the flow
+    /// (e.g. 16mm); with --channel-width instead of --radius. Side walls bonded (cured in
+    /// the mould). `simulate` also takes plain numbers, L/d and W/d: a scaled run.
     #[arg(long, allow_hyphen_values = true)]
     pub channel_length: Option<String>,
     /// The channel fuse's width W (e.g. 4mm).
@@ -139,7 +140,7 @@ impl DesignArgs {
         if self.channel() {
             return Err(DesignError::Conflict {
                 field: "channel-length",
-                reason: "the channel fuse is served by `qc` (and the solver's `fold --channel-length L/d --channel-width W/d`) so far; this command sizes the radial cell".into(),
+                reason: "the channel fuse is served by `qc`, `verify` and `simulate` (and the solver's `fold --channel-length L/d --channel-width W/d`) so far; this command sizes the radial cell".into(),
             });
         }
         let text = query::InputText {

@@ -13,6 +13,7 @@
 mod args;
 pub mod call;
 mod channel_cli;
+mod channel_time_cli;
 mod design_cli;
 mod figures_cli;
 mod offcentre_cli;

@@ -54,7 +54,7 @@ fn a_narrow_bonded_channel_reports_no_fold_in_words_and_json() {
     ];
     let text = stdout(&succeeds(&args));
     assert!(text.contains("bonded side walls"), "{text}");
-    assert!(text.contains("no fold"), "{text}");
+    assert!(text.contains("no steady fold"), "{text}");
     let mut json_args = args.to_vec();
     json_args.push("--json");
     let v: Value = serde_json::from_str(&stdout(&succeeds(&json_args))).expect("JSON");
@@ -63,6 +63,193 @@ fn a_narrow_bonded_channel_reports_no_fold_in_words_and_json() {
     let m = &v["meshes"][0];
     assert!(m["point"]["bulge_height"].as_f64().unwrap() > 0.9);
     assert!(m["stopped"].is_string());
+    // Runs from rest above the branch's last point bracket the limiting flux.
+    let last = m["point"]["flux"].as_f64().unwrap();
+    let (settles, chokes) = (
+        m["choke_bracket"]["settles"].as_f64().unwrap(),
+        m["choke_bracket"]["chokes"].as_f64().unwrap(),
+    );
+    assert!(last <= settles && settles < chokes && chokes < 2.0 * last);
+    assert!((chokes - settles) / chokes <= 2e-3, "{settles} {chokes}");
+    let lim = v["limiting_flux"].as_f64().unwrap();
+    assert!(settles < lim && lim < chokes);
+    assert!(text.contains("limiting flux"), "{text}");
+    // `simulate` agrees on either side of the bracket.
+    let run = |lambda: f64| {
+        let l = format!("{lambda}");
+        let o = succeeds(&[
+            "simulate",
+            "--channel-length",
+            "8",
+            "--channel-width",
+            "2",
+            "--mesh",
+            "coarse",
+            "--fsi-parameter",
+            &l,
+            "--json",
+        ]);
+        let v: Value = serde_json::from_str(&stdout(&o)).expect("JSON");
+        v["verdict"]["verdict"].as_str().unwrap().to_string()
+    };
+    assert_eq!(run(0.99 * settles), "settles");
+    assert_eq!(run(1.01 * chokes), "chokes");
+}
+
+#[test]
+fn simulate_runs_a_channel_scaled_and_as_a_design_with_the_same_physics() {
+    // Scaled: the plane-strain channel 10 % above its fold chokes; with the error bar.
+    let o = succeeds(&[
+        "simulate",
+        "--channel-length",
+        "8",
+        "--channel-width",
+        "0.5",
+        "--side-walls",
+        "frictionless",
+        "--mesh",
+        "coarse",
+        "--flux-ratio",
+        "1.1",
+        "--error-bar",
+        "--json",
+    ]);
+    let v: Value = serde_json::from_str(&stdout(&o)).expect("JSON");
+    assert_eq!(v["verdict"]["verdict"], "chokes");
+    let runs = v["runs"].as_array().expect("runs");
+    assert_eq!(runs.len(), 3);
+    let t = v["verdict"]["time"].as_f64().unwrap();
+    let e = v["verdict"]["error"].as_f64().unwrap();
+    // The quoted time is the finer mesh's at a tenth of the tolerance, and its bar covers
+    // the difference to the coarse mesh's run.
+    let t0 = runs[0]["run"]["outcome"]["time"].as_f64().unwrap();
+    assert_eq!(runs[2]["mesh"], "default");
+    assert!((runs[2]["run"]["outcome"]["time"].as_f64().unwrap() - t).abs() < 1e-15);
+    assert!(
+        e >= (t - t0).abs() * 0.99 && e < 0.1 * t,
+        "{t} ± {e}, coarse {t0}"
+    );
+    // A design at the same L/d, W/d and Lambda: the same run, its time in seconds.
+    // d = 1 mm, b = 20 um, G = 1 kPa, water: t* = 12 mu d^3/(G b^3).
+    let design = [
+        "simulate",
+        "--channel-length",
+        "8mm",
+        "--channel-width",
+        "3mm",
+        "--depth",
+        "1mm",
+        "--gap",
+        "20um",
+        "--modulus",
+        "1kPa",
+        "--viscosity",
+        "1mPa.s",
+        "--mesh",
+        "coarse",
+        "--json",
+    ];
+    // Q = Lambda G b^4 W/(12 mu d^2) for the bonded channel W/d = 3.
+    let scale = 1e3 * (20e-6f64).powi(4) * 3e-3 / (12.0 * 1e-3 * 1e-6);
+    let q = format!("{}m^3/s", 4.0 * scale);
+    let mut args = design.to_vec();
+    args.extend(["--flux", q.as_str()]);
+    let v: Value = serde_json::from_str(&stdout(&succeeds(&args))).expect("JSON");
+    let t_star = 12.0 * 1e-3 * 1e-9 / (1e3 * (20e-6f64).powi(3));
+    assert!((v["scales"]["time"].as_f64().unwrap() / t_star - 1.0).abs() < 1e-12);
+    assert!((v["runs"][0]["flux"].as_f64().unwrap() / 4.0 - 1.0).abs() < 1e-9);
+    let scaled = succeeds(&[
+        "simulate",
+        "--channel-length",
+        "8",
+        "--channel-width",
+        "3",
+        "--mesh",
+        "coarse",
+        "--fsi-parameter",
+        "4",
+        "--json",
+    ]);
+    let s: Value = serde_json::from_str(&stdout(&scaled)).expect("JSON");
+    assert_eq!(v["verdict"]["verdict"], s["verdict"]["verdict"]);
+    let (td, ts) = (
+        v["verdict"]["time"].as_f64().unwrap(),
+        s["verdict"]["time"].as_f64().unwrap(),
+    );
+    assert!((td - ts).abs() < 1e-9 * ts, "{td} vs {ts}");
+}
+
+#[test]
+fn simulate_refuses_mixed_or_missing_channel_inputs_in_one_line() {
+    for (args, needle) in [
+        (
+            vec![
+                "simulate",
+                "--channel-length",
+                "8",
+                "--channel-width",
+                "2mm",
+                "--flux-ratio",
+                "1.1",
+            ],
+            "both as plain numbers",
+        ),
+        (
+            vec!["simulate", "--channel-length", "8", "--flux-ratio", "1.1"],
+            "needs both",
+        ),
+        (
+            vec![
+                "simulate",
+                "--channel-length",
+                "8",
+                "--channel-width",
+                "2",
+                "--fsi-parameter",
+                "2",
+                "--aspect",
+                "8",
+            ],
+            "one geometry",
+        ),
+        (
+            vec![
+                "simulate",
+                "--channel-length",
+                "8",
+                "--channel-width",
+                "2",
+                "--mesh",
+                "coarse",
+            ],
+            "--flux-ratio",
+        ),
+        (
+            vec![
+                "simulate",
+                "--channel-length",
+                "8",
+                "--channel-width",
+                "2",
+                "--fsi-parameter",
+                "-1",
+            ],
+            "flux Lambda",
+        ),
+        (
+            vec![
+                "simulate",
+                "--aspect",
+                "8",
+                "--fsi-parameter",
+                "1",
+                "--error-bar",
+            ],
+            "characteristic --error-bar",
+        ),
+    ] {
+        refused(&args, 2, &[needle]);
+    }
 }
 
 #[test]

@@ -116,6 +116,21 @@ impl ChannelDesign {
             / (12.0 * self.viscosity * self.depth * self.depth)
     }
 
+    /// The time scale `t* = 12 mu d^3/(G b^3)` (s) of the channel's time runs.
+    pub fn time_scale(&self) -> f64 {
+        12.0 * self.viscosity * self.depth.powi(3) / (self.modulus * self.gap.powi(3))
+    }
+
+    /// The pressure scale `G b/d` (Pa) of the solver's pressures.
+    pub fn pressure_scale(&self) -> f64 {
+        self.modulus * self.gap / self.depth
+    }
+
+    /// The flux parameter `Lambda = 12 mu (Q/W) d^2/(G b^4)` of the flux `flux` (m^3/s).
+    pub fn flux_parameter(&self, flux: f64) -> f64 {
+        flux / self.flux_scale()
+    }
+
     /// `Q_c` from the channel surrogate, or why the channel has none.
     pub fn cutoff(&self, s: &ChannelSurrogate) -> Result<ChannelCutoff, DesignError> {
         let (l, w) = self.ratios();

@@ -92,6 +92,14 @@ impl TimeCellArgs {
 
 /// `softfuse simulate`.
 pub fn simulate(args: SimulateArgs) -> Result<(), Failure> {
+    if crate::channel_time_cli::selected(&args) {
+        return crate::channel_time_cli::simulate(&args);
+    }
+    if args.error_bar {
+        return Err(Failure::Input(
+            "--error-bar: the channel fuse's runs take it; the radial cell's time to choke with its error bar is `characteristic --error-bar`".into(),
+        ));
+    }
     match args.cell.scaled()? {
         Some(slab) => simulate_scaled(&args, &slab),
         None => simulate_design(&args),

@@ -226,3 +226,80 @@ fn verdict(runs: &[StudyRun], choke_gap: f64) -> ChannelTimeVerdict {
     }
     ChannelTimeVerdict::Undecided
 }
+
+/// The limiting flux of a channel whose steady branch rises to near contact without a
+/// resolved fold: runs settle below it and choke above it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ChokeBracket {
+    /// The largest `Lambda` at which a run settled (or the branch's last steady point).
+    pub settles: f64,
+    /// The smallest `Lambda` at which a run choked.
+    pub chokes: f64,
+    /// Runs made, and whether the bisection reached its tolerance (else it stopped at a
+    /// run that neither settled nor choked within the mesh's resolution).
+    pub runs: usize,
+    pub converged: bool,
+}
+
+impl ChannelProblem {
+    /// Bisects on `Lambda` between `settles` (a flux with a steady state: the branch's
+    /// last point) and the first of `settles (1 + 5 %) ...` at which a run chokes, to a
+    /// relative width `tolerance`. `None` when no run up to twice `settles` chokes.
+    pub fn choke_bracket(
+        &self,
+        settles: f64,
+        tolerance: f64,
+        settings: ChannelRunSettings,
+        mut observer: impl Observe<ChannelSample>,
+    ) -> Result<Option<ChokeBracket>, SolverError> {
+        let mut runs = 0;
+        // What a run at `flux` does: Some(true) chokes, Some(false) settles, None neither.
+        let mut probe = |flux: f64| -> Result<Option<bool>, SolverError> {
+            runs += 1;
+            match self.run(flux, settings, |s: &ChannelSample| observer.observe(s)) {
+                Ok(r) => Ok(match r.outcome {
+                    ChannelRunOutcome::Choked { .. } => Some(true),
+                    ChannelRunOutcome::Steady { .. } => Some(false),
+                    _ => None,
+                }),
+                Err(SolverError::TimeStepFailed { .. }) => Ok(None),
+                Err(e) => Err(e),
+            }
+        };
+        let mut lo = settles;
+        let mut hi = None;
+        let mut trial = settles * 1.05;
+        while trial <= 2.0 * settles {
+            match probe(trial)? {
+                Some(true) => {
+                    hi = Some(trial);
+                    break;
+                }
+                Some(false) => lo = trial,
+                None => break,
+            }
+            trial *= 1.05;
+        }
+        let Some(mut hi) = hi else {
+            return Ok(None);
+        };
+        let mut converged = true;
+        while hi - lo > tolerance * hi {
+            let mid = 0.5 * (lo + hi);
+            match probe(mid)? {
+                Some(true) => hi = mid,
+                Some(false) => lo = mid,
+                None => {
+                    converged = false;
+                    break;
+                }
+            }
+        }
+        Ok(Some(ChokeBracket {
+            settles: lo,
+            chokes: hi,
+            runs,
+            converged,
+        }))
+    }
+}

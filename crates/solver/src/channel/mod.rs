@@ -23,7 +23,7 @@ pub mod steady;
 pub mod transient;
 
 pub use estimate::{
-    ChannelDrive, ChannelRunProgress, ChannelTimeStudy, ChannelTimeVerdict, StudyRun,
+    ChannelDrive, ChannelRunProgress, ChannelTimeStudy, ChannelTimeVerdict, ChokeBracket, StudyRun,
     channel_time_study,
 };
 pub use mesh::{ChannelGeometry, ChannelGrading, ChannelMesh, ChannelMeshSpec, SideWalls};
