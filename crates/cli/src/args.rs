@@ -292,6 +292,10 @@ pub struct SimulateArgs {
     /// the tolerance). The radial cell's is `characteristic --error-bar`.
     #[arg(long)]
     pub error_bar: bool,
+    /// The channel fuse: draw the runs to this file (.svg or .png): the minimum gap and
+    /// the inlet pressure against time.
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<std::path::PathBuf>,
 }
 
 #[derive(Debug, Args)]

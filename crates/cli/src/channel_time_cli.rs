@@ -12,6 +12,7 @@ use serde::Serialize;
 use softfuse_design::DesignError;
 use softfuse_design::channel::{ChannelDesign, ChannelText};
 use softfuse_design::units::{Kind, UnitSystem};
+use softfuse_plot::channel::{ChannelRunFigureData, ChannelRunSeries, channel_run_figure};
 use softfuse_solver::channel::{
     CHANNEL_CHOKE_GAP, CHANNEL_RUN_TOLERANCE, ChannelDrive, ChannelGeometry, ChannelMesh,
     ChannelMeshSpec, ChannelProgress, ChannelRunOutcome, ChannelRunProgress, ChannelRunSettings,
@@ -205,6 +206,15 @@ pub(crate) fn simulate(args: &SimulateArgs) -> Result<(), Failure> {
         end_time,
         ..ChannelRunSettings::default()
     };
+    // The figure's format is checked before any work.
+    let plot_format = args
+        .plot
+        .as_ref()
+        .map(|p| {
+            softfuse_plot::Format::from_path(&p.display().to_string())
+                .map_err(|e| Failure::Input(format!("plot: {e}")))
+        })
+        .transpose()?;
     let progress = crate::progress::Progress::start("simulate", d.json || cell.run.csv);
     let observer = |e: &ChannelRunProgress| {
         match e {
@@ -239,6 +249,14 @@ pub(crate) fn simulate(args: &SimulateArgs) -> Result<(), Failure> {
     })?;
     drop(progress);
     let sys = d.units.system();
+    if let (Some(path), Some(format)) = (&args.plot, plot_format) {
+        let figure = channel_run_figure(&figure_data(&study, geometry, scales, choke_gap));
+        let bytes = softfuse_plot::render(&figure, format)
+            .map_err(|e| Failure::Output(anyhow::anyhow!("plot: {e}")))?;
+        std::fs::write(path, bytes).map_err(|e| {
+            Failure::Output(anyhow::anyhow!("cannot write {}: {e}", path.display()))
+        })?;
+    }
     let verdict_text = verdict_text(&study, scales, sys);
     if cell.run.csv {
         print!("{}", csv(&study, scales));
@@ -443,4 +461,57 @@ fn csv(study: &ChannelTimeStudy, scales: Option<Scales>) -> String {
         );
     }
     s
+}
+
+/// The runs as the figure's series, in the design's SI units or scaled.
+fn figure_data(
+    study: &ChannelTimeStudy,
+    g: ChannelGeometry,
+    scales: Option<Scales>,
+    choke_gap: f64,
+) -> ChannelRunFigureData {
+    let (ts, ps) = scales.map_or((1.0, 1.0), |s| (s.time, s.pressure));
+    ChannelRunFigureData {
+        title: format!(
+            "channel L/d = {:.3}, W/d = {:.3}, {} side walls",
+            g.length,
+            g.width,
+            g.side_walls.label()
+        ),
+        time_label: if scales.is_some() {
+            "time (s)"
+        } else {
+            "time (units of t*)"
+        }
+        .into(),
+        pressure_label: if scales.is_some() {
+            "inlet pressure (Pa)"
+        } else {
+            "inlet pressure (units of G b/d)"
+        }
+        .into(),
+        runs: study
+            .runs
+            .iter()
+            .map(|r| ChannelRunSeries {
+                label: format!(
+                    "Lambda = {:.4}, mesh {}, tol {:.0e}",
+                    r.flux, r.mesh, r.tolerance
+                ),
+                gap: r
+                    .run
+                    .samples
+                    .iter()
+                    .map(|s| (s.time * ts, s.min_gap))
+                    .collect(),
+                inlet_pressure: r
+                    .run
+                    .samples
+                    .iter()
+                    .map(|s| (s.time * ts, s.inlet_pressure * ps))
+                    .collect(),
+            })
+            .collect(),
+        choke_gap,
+    }
 }

@@ -503,3 +503,45 @@ fn verify_resolves_the_channel_design_against_the_surrogate() {
         "{v}"
     );
 }
+
+#[test]
+fn simulate_draws_the_channel_runs_and_refuses_a_bad_plot_name_before_work() {
+    let dir = std::env::temp_dir().join(format!("softfuse-channel-run-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let svg = dir.join("run.svg");
+    let path = svg.display().to_string();
+    succeeds(&[
+        "simulate",
+        "--channel-length",
+        "8",
+        "--channel-width",
+        "2",
+        "--mesh",
+        "coarse",
+        "--fsi-parameter",
+        "2.5",
+        "--plot",
+        &path,
+    ]);
+    let text = std::fs::read_to_string(&svg).expect("the figure");
+    assert!(text.starts_with("<svg"), "not an SVG");
+    for label in ["minimum gap (units of b)", "inlet pressure", "Lambda = 2.5000"] {
+        assert!(text.contains(label), "{label} not in the figure");
+    }
+    refused(
+        &[
+            "simulate",
+            "--channel-length",
+            "8",
+            "--channel-width",
+            "2",
+            "--fsi-parameter",
+            "2.5",
+            "--plot",
+            "run.gif",
+        ],
+        2,
+        &["plot"],
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

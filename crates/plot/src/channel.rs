@@ -88,3 +88,63 @@ pub fn channel_figure(d: &ChannelFigureData) -> Figure {
         height: 520,
     }
 }
+
+/// One time run of the channel fuse: its label and, per accepted step, the time (units
+/// of `t*` or s), the minimum gap (units of `b`) and the inlet pressure.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChannelRunSeries {
+    pub label: String,
+    pub gap: Vec<(f64, f64)>,
+    pub inlet_pressure: Vec<(f64, f64)>,
+}
+
+/// What the channel run figure shows.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChannelRunFigureData {
+    pub title: String,
+    /// The time axis's label (with its unit).
+    pub time_label: String,
+    /// The pressure axis's label (with its unit).
+    pub pressure_label: String,
+    pub runs: Vec<ChannelRunSeries>,
+    /// The choke threshold (units of `b`), marked on the gap panel.
+    pub choke_gap: f64,
+}
+
+/// Two panels: the minimum gap and the inlet pressure against time (log time), one line
+/// per run.
+pub fn channel_run_figure(d: &ChannelRunFigureData) -> Figure {
+    let mut gap = Chart::new(
+        format!("{}: minimum gap", d.title),
+        Axis::log(d.time_label.clone()),
+        Axis::linear("minimum gap (units of b)").with_range(0.0, 1.05),
+    );
+    let mut pressure = Chart::new(
+        "inlet pressure (width average)",
+        Axis::log(d.time_label.clone()),
+        Axis::linear(d.pressure_label.clone()),
+    );
+    for (k, r) in d.runs.iter().enumerate() {
+        let positive = |v: &[(f64, f64)]| -> Vec<(f64, f64)> {
+            v.iter().copied().filter(|(t, _)| *t > 0.0).collect()
+        };
+        gap.series
+            .push(Series::new(r.label.clone(), positive(&r.gap), Style::Line).colour(k));
+        pressure
+            .series
+            .push(Series::new(r.label.clone(), positive(&r.inlet_pressure), Style::Line).colour(k));
+    }
+    gap.marks.push(Mark::Horizontal {
+        y: d.choke_gap,
+        label: format!("choked at {} b", d.choke_gap),
+        colour: 3,
+    });
+    gap.legend = Legend::LowerLeft;
+    pressure.legend = Legend::UpperLeft;
+    Figure {
+        panels: vec![Panel::Chart(gap), Panel::Chart(pressure)],
+        weights: vec![1, 1],
+        width: 1300,
+        height: 520,
+    }
+}

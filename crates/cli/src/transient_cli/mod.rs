@@ -100,6 +100,11 @@ pub fn simulate(args: SimulateArgs) -> Result<(), Failure> {
             "--error-bar: the channel fuse's runs take it; the radial cell's time to choke with its error bar is `characteristic --error-bar`".into(),
         ));
     }
+    if args.plot.is_some() {
+        return Err(Failure::Input(
+            "--plot: the channel fuse's runs take it; the radial cell's figures are `softfuse plot profile|branch|time-current`".into(),
+        ));
+    }
     match args.cell.scaled()? {
         Some(slab) => simulate_scaled(&args, &slab),
         None => simulate_design(&args),
