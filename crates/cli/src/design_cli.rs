@@ -104,16 +104,46 @@ pub enum ParamArg {
     Viscosity,
     Depth,
     Radius,
+    /// The channel fuse's width W (with --channel-length and --channel-width).
+    #[value(name = "channel-width")]
+    ChannelWidth,
+    /// The channel fuse's length L.
+    #[value(name = "channel-length")]
+    ChannelLength,
 }
 
 impl ParamArg {
-    pub fn param(self) -> Param {
+    /// The radial cell's parameter (`None` for the channel's width and length).
+    pub fn param(self) -> Option<Param> {
         match self {
-            ParamArg::Gap => Param::Gap,
-            ParamArg::Modulus => Param::Modulus,
-            ParamArg::Viscosity => Param::Viscosity,
-            ParamArg::Depth => Param::Depth,
-            ParamArg::Radius => Param::Radius,
+            ParamArg::Gap => Some(Param::Gap),
+            ParamArg::Modulus => Some(Param::Modulus),
+            ParamArg::Viscosity => Some(Param::Viscosity),
+            ParamArg::Depth => Some(Param::Depth),
+            ParamArg::Radius => Some(Param::Radius),
+            ParamArg::ChannelWidth | ParamArg::ChannelLength => None,
+        }
+    }
+
+    /// The radial cell's parameter, or the one-line refusal of a channel-only one.
+    pub fn radial(self) -> Result<Param, DesignError> {
+        self.param().ok_or(DesignError::Conflict {
+            field: "channel-width",
+            reason: "channel-width and channel-length are the channel fuse's (give --channel-length and --channel-width); the radial cell sizes gap, modulus, viscosity, depth or radius".into(),
+        })
+    }
+
+    /// The channel fuse's parameter (`None` for the radius).
+    pub fn channel(self) -> Option<softfuse_design::channel_size::ChannelParam> {
+        use softfuse_design::channel_size::ChannelParam as C;
+        match self {
+            ParamArg::Gap => Some(C::Gap),
+            ParamArg::Modulus => Some(C::Modulus),
+            ParamArg::Viscosity => Some(C::Viscosity),
+            ParamArg::Depth => Some(C::Depth),
+            ParamArg::ChannelWidth => Some(C::Width),
+            ParamArg::ChannelLength => Some(C::Length),
+            ParamArg::Radius => None,
         }
     }
 }

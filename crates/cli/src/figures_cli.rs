@@ -36,7 +36,7 @@ fn sweep_setup(
         .map(|v| sweep::parse_axis(v, axes.steps, axes.log))
         .collect::<Result<_, _>>()?;
     let target_axis = parsed.iter().find(|a| a.input == SweepInput::Target);
-    let solve = axes.solve.map(design_cli::ParamArg::param);
+    let solve = axes.solve.map(design_cli::ParamArg::radial).transpose()?;
     let target_text = match (&axes.target, target_axis) {
         (Some(t), _) => Some(t.clone()),
         (None, Some(a)) => Some(format!("{}m^3/s", a.low)),

@@ -365,7 +365,11 @@ proptest! {
             }
             Ok(cli) => match &cli.command {
                 Command::Qc(a) => check_query(&a.design, None)?,
-                Command::Size(a) => check_query(&a.design, Some((a.parameter.param(), a.target.as_str())))?,
+                Command::Size(a) => {
+                    if let Some(p) = a.parameter.param() {
+                        check_query(&a.design, Some((p, a.target.as_str())))?;
+                    }
+                }
                 _ => {}
             },
         }
@@ -388,10 +392,10 @@ fn the_fuzz_reaches_every_path() {
             Ok(cli) => {
                 let outcome = match &cli.command {
                     Command::Qc(a) => Some(a.design.query(None)),
-                    Command::Size(a) => Some(
-                        a.design
-                            .query(Some((a.parameter.param(), a.target.as_str()))),
-                    ),
+                    Command::Size(a) => a
+                        .parameter
+                        .param()
+                        .map(|p| a.design.query(Some((p, a.target.as_str())))),
                     _ => None,
                 };
                 match outcome.map(|q| {

@@ -13,6 +13,7 @@
 mod args;
 pub mod call;
 mod channel_cli;
+mod channel_size_cli;
 mod channel_time_cli;
 mod design_cli;
 mod figures_cli;
@@ -294,8 +295,9 @@ pub(crate) fn run(cli: Cli) -> Result<(), Failure> {
                 "cutoff flux of the design (Eq. 5)",
             )?;
         }
+        Command::Size(args) if args.design.channel() => channel_size_cli::size(&args)?,
         Command::Size(args) => {
-            let p = args.parameter.param();
+            let p = args.parameter.radial()?;
             design_query(
                 &args.design,
                 Some((p, args.target.as_str())),

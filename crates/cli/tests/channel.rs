@@ -525,7 +525,11 @@ fn simulate_draws_the_channel_runs_and_refuses_a_bad_plot_name_before_work() {
     ]);
     let text = std::fs::read_to_string(&svg).expect("the figure");
     assert!(text.starts_with("<svg"), "not an SVG");
-    for label in ["minimum gap (units of b)", "inlet pressure", "Lambda = 2.5000"] {
+    for label in [
+        "minimum gap (units of b)",
+        "inlet pressure",
+        "Lambda = 2.5000",
+    ] {
         assert!(text.contains(label), "{label} not in the figure");
     }
     refused(
@@ -544,4 +548,66 @@ fn simulate_draws_the_channel_runs_and_refuses_a_bad_plot_name_before_work() {
         &["plot"],
     );
     std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn size_finds_the_channel_input_that_qc_then_confirms() {
+    let base = [
+        "--channel-length",
+        "16mm",
+        "--channel-width",
+        "64mm",
+        "--depth",
+        "2mm",
+        "--modulus",
+        "880Pa",
+        "--viscosity",
+        "water",
+    ];
+    let mut args = vec!["size", "gap", "--target", "2mL/min", "--json"];
+    args.extend(base);
+    let v: Value = serde_json::from_str(&stdout(&succeeds(&args))).expect("JSON");
+    let gap = v["sizing"]["solutions"][0]["value"].as_f64().unwrap();
+    let gap_text = format!("{gap}m");
+    let mut qc = vec!["qc", "--gap", gap_text.as_str(), "--json"];
+    qc.extend(base);
+    let q: Value = serde_json::from_str(&stdout(&succeeds(&qc))).expect("JSON");
+    let cutoff = q["cutoff"]["cutoff"].as_f64().unwrap();
+    let target = 2e-6 / 60.0;
+    assert!((cutoff / target - 1.0).abs() < 1e-9, "{cutoff} vs {target}");
+    // The text names every solution with its band.
+    let mut text_args = vec![
+        "size",
+        "channel-width",
+        "--target",
+        "2mL/min",
+        "--gap",
+        "60um",
+    ];
+    text_args.extend(
+        base.iter()
+            .filter(|a| **a != "64mm" && **a != "--channel-width"),
+    );
+    text_args.extend(["--channel-width", "64mm"]);
+    let text = stdout(&succeeds(&text_args));
+    assert!(
+        text.contains("solution channel-width") && text.contains("±"),
+        "{text}"
+    );
+    // The radius is the radial cell's, the channel's width not the radial cell's.
+    let mut radius = vec!["size", "radius", "--target", "2mL/min", "--gap", "60um"];
+    radius.extend(base);
+    refused(&radius, 2, &["no radius"]);
+    refused(
+        &[
+            "size",
+            "channel-width",
+            "--target",
+            "2mL/min",
+            "--preset",
+            "pnas-small",
+        ],
+        2,
+        &["channel fuse's"],
+    );
 }

@@ -1,0 +1,93 @@
+//! Sizing the channel fuse: every solution reproduces the target through the forward
+//! cutoff, the closed forms agree with the scan's shape, bands follow the cutoff's band,
+//! and a target out of reach is refused with the range that is reachable.
+
+use softfuse_design::DesignError;
+use softfuse_design::channel::ChannelDesign;
+use softfuse_design::channel_size::ChannelParam;
+use softfuse_design::surrogate::channel::ChannelSurrogate;
+
+fn surrogate() -> &'static ChannelSurrogate {
+    ChannelSurrogate::embedded()
+        .as_ref()
+        .expect("embedded table")
+}
+
+/// The README's wide channel: L = 16 mm, W = 64 mm, d = 2 mm, b = 60 um, G = 880 Pa,
+/// water (1 mPa s).
+fn wide() -> ChannelDesign {
+    ChannelDesign {
+        length: 16e-3,
+        width: 64e-3,
+        depth: 2e-3,
+        gap: 60e-6,
+        modulus: 880.0,
+        viscosity: 1e-3,
+    }
+}
+
+#[test]
+fn every_sized_input_reproduces_the_target_cutoff() {
+    let s = surrogate();
+    let base = wide().cutoff(s).expect("served").cutoff;
+    for (param, factor) in [
+        (ChannelParam::Gap, 1.5),
+        (ChannelParam::Modulus, 0.7),
+        (ChannelParam::Viscosity, 1.3),
+        (ChannelParam::Depth, 1.4),
+        (ChannelParam::Width, 1.4),
+        (ChannelParam::Length, 1.02),
+    ] {
+        let target = factor * base;
+        let sizing = wide().size(param, target, s).expect("a solution");
+        assert!(!sizing.solutions.is_empty());
+        for sol in &sizing.solutions {
+            let q = sol.cutoff.cutoff;
+            assert!(
+                ((q - target) / target).abs() < 1e-9,
+                "{param:?}: {q} vs {target}"
+            );
+            assert!(sol.band > 0.0 && sol.band.is_finite(), "{param:?}: {sol:?}");
+        }
+    }
+}
+
+#[test]
+fn the_gap_follows_the_fourth_root_and_its_band_a_quarter_of_the_cutoffs() {
+    let s = surrogate();
+    let now = wide().cutoff(s).expect("served");
+    let sizing = wide()
+        .size(ChannelParam::Gap, 16.0 * now.cutoff, s)
+        .expect("a gap");
+    let sol = sizing.solutions[0];
+    // Q_c ~ b^4 with the ratios fixed: sixteen times the flux, twice the gap.
+    assert!((sol.value / (2.0 * wide().gap) - 1.0).abs() < 1e-12);
+    let relative = now.cutoff_error / now.cutoff;
+    assert!((sol.band / sol.value - relative / 4.0).abs() < 1e-12);
+}
+
+#[test]
+fn a_target_out_of_reach_is_refused_with_the_reachable_range() {
+    let s = surrogate();
+    // The length barely moves a wide channel's cutoff: a hundredfold target is out of reach.
+    let base = wide().cutoff(s).expect("served").cutoff;
+    let e = wide()
+        .size(ChannelParam::Length, 100.0 * base, s)
+        .expect_err("out of reach");
+    assert!(
+        matches!(
+            e,
+            DesignError::NoSolution {
+                field: "channel-length",
+                ..
+            }
+        ),
+        "{e}"
+    );
+    let text = e.to_string();
+    assert!(text.contains("Q_c runs from"), "{text}");
+    let e = wide()
+        .size(ChannelParam::Gap, -1.0, s)
+        .expect_err("negative");
+    assert!(e.to_string().contains("target"), "{e}");
+}
