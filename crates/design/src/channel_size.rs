@@ -157,7 +157,7 @@ impl ChannelDesign {
             target: format!("{target:.6e} m^3/s"),
             reason,
         };
-        if !(lo < hi) {
+        if lo.partial_cmp(&hi) != Some(std::cmp::Ordering::Less) {
             return Err(no_solution(format!(
                 "the other inputs put every {} outside the channel table",
                 param.name()
