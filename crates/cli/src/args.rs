@@ -559,6 +559,10 @@ pub struct ChannelArgs {
     /// smallest gap, and the branch.
     #[arg(long, value_name = "FILE")]
     pub plot: Option<std::path::PathBuf>,
+    /// Where the branch does not fold: bracket the limiting flux by time runs from rest
+    /// (those below it settle, those above it choke) on each mesh.
+    #[arg(long)]
+    pub limiting_flux: bool,
 }
 
 impl ChannelArgs {
@@ -568,6 +572,7 @@ impl ChannelArgs {
             || self.channel_width.is_some()
             || self.side_walls.is_some()
             || self.plot.is_some()
+            || self.limiting_flux
     }
 }
 

@@ -124,6 +124,7 @@ fn solve(
     mesh: ChannelMesh,
     progress: &crate::progress::Progress,
     stage: &str,
+    bracket: bool,
 ) -> Result<(MeshResult, ChannelFigureData), Failure> {
     let t0 = Instant::now();
     let label = mesh.spec.label();
@@ -173,8 +174,7 @@ fn solve(
     // Without a fold, time runs from rest above the branch's last point find the flux
     // beyond which the cell chokes.
     let choke_bracket = match &outcome {
-        ChannelOutcome::Fold(_) => None,
-        ChannelOutcome::NoFold { .. } => problem.choke_bracket(
+        ChannelOutcome::NoFold { .. } if bracket => problem.choke_bracket(
             point.flux,
             BRACKET_TOLERANCE,
             ChannelRunSettings::default(),
@@ -186,6 +186,7 @@ fn solve(
                 !crate::call::cancelled()
             },
         )?,
+        _ => None,
     };
     let seconds = t0.elapsed().as_secs_f64();
     let result = MeshResult {
@@ -234,7 +235,7 @@ pub(crate) fn fold(args: &FoldArgs) -> Result<(), Failure> {
     let mut figure = None;
     for (k, m) in meshes.into_iter().enumerate() {
         let stage = format!("{}/{n}: channel mesh {}", k + 1, m.spec.label());
-        let (result, data) = solve(m, &progress, &stage)?;
+        let (result, data) = solve(m, &progress, &stage, args.channel.limiting_flux)?;
         results.push(result);
         figure = Some(data);
     }
@@ -289,8 +290,14 @@ pub(crate) fn fold(args: &FoldArgs) -> Result<(), Failure> {
                     " (no mesh error: --no-error)"
                 }
             ),
-            None => format!(
+            None if args.channel.limiting_flux => format!(
                 "no fold: the flux still rises at bulge height {:.4} b (minimum gap {:.4} b, Lambda = {:.5}), and no run up to twice that flux was found to choke",
+                quoted.point.bulge_height,
+                1.0 - quoted.point.bulge_height,
+                quoted.point.flux
+            ),
+            None => format!(
+                "no steady fold: the flux still rises at bulge height {:.4} b (minimum gap {:.4} b, Lambda = {:.5}); the cell throttles to a nearly closed gap (`--limiting-flux` brackets the flux above which runs from rest choke)",
                 quoted.point.bulge_height,
                 1.0 - quoted.point.bulge_height,
                 quoted.point.flux
@@ -514,7 +521,7 @@ pub(crate) fn verify(args: &crate::args::VerifyArgs) -> Result<(), Failure> {
     let mut results = Vec::new();
     for (k, m) in meshes.into_iter().enumerate() {
         let stage = format!("{}/2: channel mesh {}", k + 1, m.spec.label());
-        results.push(solve(m, &progress, &stage)?.0);
+        results.push(solve(m, &progress, &stage, true)?.0);
     }
     drop(progress);
     let (c, f) = (&results[0], &results[1]);

@@ -51,6 +51,7 @@ fn a_narrow_bonded_channel_reports_no_fold_in_words_and_json() {
         "--mesh",
         "coarse",
         "--no-error",
+        "--limiting-flux",
     ];
     let text = stdout(&succeeds(&args));
     assert!(text.contains("bonded side walls"), "{text}");
@@ -360,7 +361,7 @@ fn qc_refuses_a_narrow_bonded_channel_and_sizes_a_wide_one() {
     let e = refused(
         &channel_design(&["qc"], "4mm", &["--gap", "60um"]),
         2,
-        &["does not fold", "throttles"],
+        &["has no steady fold", "throttles", "limiting flux"],
     );
     assert!(e.contains("W/d = 2"), "{e}");
     // A wide one: W/d = 32 at L/d = 8 folds at its centre.
@@ -386,8 +387,9 @@ fn qc_refuses_a_narrow_bonded_channel_and_sizes_a_wide_one() {
         2,
         &["--radius", "channel"],
     );
+    // Commands that size only the radial cell name the ones that take the channel.
     refused(
-        &channel_design(&["size", "gap"], "64mm", &["--target", "1mL/min"]),
+        &channel_design(&["sweep"], "64mm", &["--gap", "60um", "--vary", "gap=50um..70um"]),
         2,
         &["channel", "qc"],
     );
@@ -496,7 +498,7 @@ fn verify_resolves_the_channel_design_against_the_surrogate() {
         v["surrogate_refusal"]
             .as_str()
             .unwrap()
-            .contains("does not fold")
+            .contains("has no steady fold")
     );
     assert!(
         v["verdict"].as_str().unwrap().contains("the solver agrees"),

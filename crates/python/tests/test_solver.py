@@ -126,5 +126,5 @@ def test_channel_cutoff_equals_the_cli_and_refuses_a_throttling_channel():
         ),
     )
     assert r.cutoff.cutoff > 0 and r.cutoff.cutoff_error > 0
-    with pytest.raises(softfuse.InputError, match="does not fold"):
+    with pytest.raises(softfuse.InputError, match="has no steady fold"):
         softfuse.channel_cutoff(channel_length="16mm", channel_width="4mm", **kw)

@@ -56,7 +56,7 @@ pub enum ChannelError {
     )]
     Width { value: f64, min: f64, max: f64 },
     #[error(
-        "a bonded channel of L/d = {length}, W/d = {width} does not fold: it throttles towards contact without a cutoff (its branch still rises at a bulge of {bulge:.2} b, flux parameter {flux_reached:.3} and more); it is a flow limiter, not a fuse"
+        "a bonded channel of L/d = {length}, W/d = {width} has no steady fold: it throttles to a nearly closed gap (its branch still rises at a bulge of {bulge:.2} b, flux parameter {flux_reached:.3}) and chokes only above a limiting flux that the table does not serve; `softfuse verify` (or `fold --channel-length {length} --channel-width {width}`) brackets it with a full solve"
     )]
     NoFold {
         length: f64,
@@ -463,7 +463,7 @@ mod tests {
         assert!((s.plane_strain(4.0).expect("in range").c_crit - 1.8).abs() < 1e-12);
         // Messages name the geometry and the way out.
         let e = s.bonded(8.0, 2.0).expect_err("no fold").to_string();
-        assert!(e.contains("does not fold") && e.contains("W/d = 2"), "{e}");
+        assert!(e.contains("has no steady fold") && e.contains("W/d = 2"), "{e}");
     }
 
     #[test]
