@@ -120,6 +120,9 @@ fn geometry(args: &FoldArgs) -> Result<ChannelGeometry, Failure> {
 /// Relative width to which the limiting flux of a branch without a fold is bracketed.
 const BRACKET_TOLERANCE: f64 = 2e-3;
 
+/// What the limiting flux's bar leaves out (measured in docs/channel.md, "Time runs").
+const LIMITING_FLUX_CAVEAT: &str = "its bar covers the mesh spacing, not the corner's grading, which moved it by up to 3 % at L/d = 8, W/d = 2: docs/channel.md";
+
 fn solve(
     mesh: ChannelMesh,
     progress: &crate::progress::Progress,
@@ -281,7 +284,7 @@ pub(crate) fn fold(args: &FoldArgs) -> Result<(), Failure> {
     } else if none_fold {
         match limiting {
             Some((m, e)) => format!(
-                "no steady fold: the flux saturates as the gap closes (bulge {:.4} b at Lambda = {:.5}); runs from rest settle below and choke above the limiting flux Lambda_lim = {m:.5} ± {e:.1e}{}: the channel's cutoff, reached through a nearly closed, throttled state",
+                "no steady fold: the flux saturates as the gap closes (bulge {:.4} b at Lambda = {:.5}); runs from rest settle below and choke above the limiting flux Lambda_lim = {m:.5} ± {e:.1e}{}: the channel's cutoff, reached through a nearly closed, throttled state ({LIMITING_FLUX_CAVEAT})",
                 quoted.point.bulge_height,
                 quoted.point.flux,
                 if n == 2 {
@@ -562,7 +565,7 @@ pub(crate) fn verify(args: &crate::args::VerifyArgs) -> Result<(), Failure> {
                 let mid = |b: ChokeBracket| 0.5 * (b.settles + b.chokes);
                 let err = 0.5 * (bf.chokes - bf.settles) + (mid(bc) - mid(bf)).abs();
                 format!(
-                    "the surrogate refuses ({e}); the solver agrees there is no steady fold on both meshes, and its runs from rest choke above the limiting flux Lambda_lim = {:.5} ± {err:.1e}, Q_lim = {}",
+                    "the surrogate refuses ({e}); the solver agrees there is no steady fold on both meshes, and its runs from rest choke above the limiting flux Lambda_lim = {:.5} ± {err:.1e}, Q_lim = {} ({LIMITING_FLUX_CAVEAT})",
                     mid(bf),
                     with_error(Kind::Flux, mid(bf) * scale, err * scale, a.units.system())
                 )
