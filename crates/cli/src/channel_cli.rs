@@ -10,6 +10,7 @@ use crate::design_cli::{DesignArgs, f, with_error};
 use crate::report;
 use serde::Serialize;
 use softfuse_design::DesignError;
+use softfuse_design::channel_tolerance::{channel_tolerance_band, parse_channel_tolerance};
 use softfuse_design::units::{self, Kind};
 use softfuse_plot::channel::ChannelFigureData;
 use softfuse_solver::channel::{
@@ -388,6 +389,7 @@ pub(crate) fn table(args: &crate::args::TableArgs) -> Result<(), Failure> {
 /// cell's flags (and the query options the channel does not take yet) are refused.
 fn channel_inputs(
     a: &DesignArgs,
+    takes_tolerances: bool,
 ) -> Result<
     (
         softfuse_design::channel::ChannelDesign,
@@ -404,14 +406,14 @@ fn channel_inputs(
         ("bulk-modulus", a.bulk_modulus.is_some()),
         ("poisson", a.poisson.is_some()),
         ("flux", a.flux.is_some()),
-        ("tol", !a.tol.is_empty()),
+        ("tol", !takes_tolerances && !a.tol.is_empty()),
         ("samples", a.samples.is_some()),
     ] {
         if given {
             return Err(DesignError::Conflict {
                 field: flag,
                 reason: format!(
-                    "--{flag} is not taken with --channel-length/--channel-width: the channel fuse's cutoff takes --channel-length, --channel-width, --depth, --gap, --modulus and --viscosity (an incompressible slab, bonded side walls)"
+                    "--{flag} is not taken here with --channel-length/--channel-width: the channel fuse's cutoff takes --tol (with qc) and --channel-length, --channel-width, --depth, --gap, --modulus and --viscosity (an incompressible slab, bonded side walls)"
                 ),
             }
             .into());
@@ -435,14 +437,26 @@ fn channel_inputs(
 /// --viscosity MU`: the channel fuse's cutoff from the channel surrogate, or why there is
 /// none.
 pub(crate) fn qc(a: &DesignArgs) -> Result<(), crate::Failure> {
-    let (design, surrogate) = channel_inputs(a)?;
+    let (design, surrogate) = channel_inputs(a, true)?;
     let cut = design.cutoff(surrogate)?;
     let warnings = cut.warnings();
+    let band = if a.tol.is_empty() {
+        None
+    } else {
+        let tolerances = a
+            .tol
+            .iter()
+            .flat_map(|t| t.split(','))
+            .map(|t| parse_channel_tolerance(t.trim(), &design))
+            .collect::<Result<Vec<_>, _>>()?;
+        Some(channel_tolerance_band(&design, &tolerances, surrogate)?)
+    };
     if a.json {
         crate::report::print_json(&serde_json::json!({
             "geometry": "channel",
             "side_walls": "bonded",
             "cutoff": cut,
+            "tolerance": band,
             "warnings": warnings,
             "units": "SI (m, Pa, Pa s, m^3/s)",
         }))?;
@@ -484,6 +498,25 @@ pub(crate) fn qc(a: &DesignArgs) -> Result<(), crate::Failure> {
         "cutoff flux        Q_c       = {}",
         with_error(Kind::Flux, cut.cutoff, cut.cutoff_error, sys)
     );
+    if let Some(b) = &band {
+        let _ = writeln!(
+            s,
+            "over the tolerances ({} designs): Q_c from {} to {}",
+            b.evaluations,
+            f(Kind::Flux, b.cutoff_min.cutoff, sys),
+            f(Kind::Flux, b.cutoff_max.cutoff, sys)
+        );
+        let _ = writeln!(
+            s,
+            "rated flux         no device in the box cuts off below {}",
+            f(Kind::Flux, b.rated_flux, sys)
+        );
+        let _ = writeln!(
+            s,
+            "guaranteed cutoff  every device in the box cuts off above {}",
+            f(Kind::Flux, b.guaranteed_choke_flux, sys)
+        );
+    }
     if !warnings.is_empty() {
         let _ = writeln!(s, "warnings:");
         for w in &warnings {
@@ -500,7 +533,7 @@ pub(crate) fn qc(a: &DesignArgs) -> Result<(), crate::Failure> {
 /// channel surrogate's answer.
 pub(crate) fn verify(args: &crate::args::VerifyArgs) -> Result<(), Failure> {
     let a = &args.design;
-    let (design, surrogate) = channel_inputs(a)?;
+    let (design, surrogate) = channel_inputs(a, false)?;
     let served = design.cutoff(surrogate);
     let (l, w) = design.ratios();
     let geometry = ChannelGeometry::new(l, w, SideWalls::Bonded)?;

@@ -389,7 +389,11 @@ fn qc_refuses_a_narrow_bonded_channel_and_sizes_a_wide_one() {
     );
     // Commands that size only the radial cell name the ones that take the channel.
     refused(
-        &channel_design(&["sweep"], "64mm", &["--gap", "60um", "--vary", "gap=50um..70um"]),
+        &channel_design(
+            &["sweep"],
+            "64mm",
+            &["--gap", "60um", "--vary", "gap=50um..70um"],
+        ),
         2,
         &["channel", "qc"],
     );
@@ -611,5 +615,49 @@ fn size_finds_the_channel_input_that_qc_then_confirms() {
         ],
         2,
         &["channel fuse's"],
+    );
+}
+
+#[test]
+fn qc_gives_the_channel_fuses_worst_case_over_its_tolerances() {
+    let o = succeeds(&channel_design(
+        &["qc"],
+        "64mm",
+        &[
+            "--gap",
+            "60um",
+            "--tol",
+            "gap=2um,channel-width=5%",
+            "--json",
+        ],
+    ));
+    let v: Value = serde_json::from_str(&stdout(&o)).expect("JSON");
+    let t = &v["tolerance"];
+    let (lo, hi) = (
+        t["cutoff_min"]["cutoff"].as_f64().unwrap(),
+        t["cutoff_max"]["cutoff"].as_f64().unwrap(),
+    );
+    let q = v["cutoff"]["cutoff"].as_f64().unwrap();
+    assert!(lo < q && q < hi);
+    assert!(t["rated_flux"].as_f64().unwrap() < lo);
+    assert_eq!(t["evaluations"], 6);
+    let text = stdout(&succeeds(&channel_design(
+        &["qc"],
+        "64mm",
+        &["--gap", "60um", "--tol", "gap=2um"],
+    )));
+    assert!(
+        text.contains("rated flux") && text.contains("guaranteed cutoff"),
+        "{text}"
+    );
+    refused(
+        &channel_design(&["qc"], "64mm", &["--gap", "60um", "--tol", "radius=1mm"]),
+        2,
+        &["tol", "channel-length"],
+    );
+    refused(
+        &channel_design(&["verify"], "64mm", &["--gap", "60um", "--tol", "gap=1um"]),
+        2,
+        &["--tol"],
     );
 }

@@ -38,7 +38,8 @@ impl ChannelParam {
         }
     }
 
-    fn get(self, d: &ChannelDesign) -> f64 {
+    /// The input's value in `d` (SI).
+    pub fn value_of(self, d: &ChannelDesign) -> f64 {
         match self {
             Self::Gap => d.gap,
             Self::Modulus => d.modulus,
@@ -49,7 +50,8 @@ impl ChannelParam {
         }
     }
 
-    fn with(self, d: &ChannelDesign, v: f64) -> ChannelDesign {
+    /// `d` with the input set to `v` (SI).
+    pub fn with_value(self, d: &ChannelDesign, v: f64) -> ChannelDesign {
         let mut out = *d;
         match self {
             Self::Gap => out.gap = v,
@@ -111,7 +113,7 @@ impl ChannelDesign {
                     _ => (-1.0, self.viscosity),
                 };
                 let value = current * ratio.powf(exponent);
-                let design = param.with(self, value);
+                let design = param.with_value(self, value);
                 let cutoff = design.cutoff(s)?;
                 // dv/v = exponent dQ/Q.
                 let band = (exponent * cutoff.cutoff_error / cutoff.cutoff).abs() * value;
@@ -165,7 +167,7 @@ impl ChannelDesign {
         }
         let q = |v: f64| {
             param
-                .with(self, v)
+                .with_value(self, v)
                 .cutoff(s)
                 .ok()
                 .map(|c| c.cutoff - target)
@@ -200,7 +202,7 @@ impl ChannelDesign {
                     }
                 }
                 let value = (a * b).sqrt();
-                let cutoff = param.with(self, value).cutoff(s)?;
+                let cutoff = param.with_value(self, value).cutoff(s)?;
                 // The band of the value: the cutoff's band over the local slope dQ/dv.
                 let h = 1e-4 * value;
                 let slope = match (q(value + h), q(value - h)) {
@@ -232,7 +234,7 @@ impl ChannelDesign {
                 )
             }));
         }
-        let current = param.get(self);
+        let current = param.value_of(self);
         solutions.sort_by(|a, b| {
             (a.value / current)
                 .ln()

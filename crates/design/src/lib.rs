@@ -9,12 +9,13 @@
 //! ([`report`]), the curves a front end draws ([`series`]), verification with the full
 //! solver ([`verify`]), the steady deflection profile ([`profile`]) and time runs in the
 //! designer's units ([`timerun`]), and the channel fuse's cutoff and scales
-//! ([`channel`]) and its sizing ([`channel_size`]). No terminal code: the CLI, the TUI
+//! ([`channel`]), its sizing ([`channel_size`]) and worst case ([`channel_tolerance`]). No terminal code: the CLI, the TUI
 //! and the Python package only collect inputs and present [`DesignReport`]s.
 
 pub mod calc;
 pub mod channel;
 pub mod channel_size;
+pub mod channel_tolerance;
 pub mod checks;
 pub mod error;
 pub mod fluids;

@@ -91,3 +91,52 @@ fn a_target_out_of_reach_is_refused_with_the_reachable_range() {
         .expect_err("negative");
     assert!(e.to_string().contains("target"), "{e}");
 }
+
+#[test]
+fn the_tolerance_band_holds_every_sampled_design_and_refuses_a_box_that_leaves_the_table() {
+    use softfuse_design::channel_tolerance::{channel_tolerance_band, parse_channel_tolerance};
+    let s = surrogate();
+    let d = wide();
+    let tols: Vec<_> = [
+        "gap=2um",
+        "modulus=10%",
+        "channel-width=5%",
+        "depth=normal:0.02mm",
+    ]
+    .iter()
+    .map(|t| parse_channel_tolerance(t, &d).expect("a tolerance"))
+    .collect();
+    let band = channel_tolerance_band(&d, &tols, s).expect("served box");
+    assert_eq!(band.evaluations, 2 * 2 * 3 * 3);
+    let nominal = d.cutoff(s).expect("served").cutoff;
+    assert!(band.cutoff_min.cutoff < nominal && nominal < band.cutoff_max.cutoff);
+    assert!(band.rated_flux < band.cutoff_min.cutoff);
+    assert!(band.guaranteed_choke_flux > band.cutoff_max.cutoff);
+    // Designs inside the box (a deterministic grid through its interior) lie in the band.
+    for k in 0..50 {
+        let u = |j: usize| ((k * (2 * j + 3) + j) % 11) as f64 / 10.0;
+        let mut x = d;
+        for (j, t) in tols.iter().enumerate() {
+            x = t.parameter.with_value(&x, t.low + u(j) * (t.high - t.low));
+        }
+        let q = x.cutoff(s).expect("inside the box").cutoff;
+        assert!(
+            band.cutoff_min.cutoff <= q * (1.0 + 1e-12)
+                && q <= band.cutoff_max.cutoff * (1.0 + 1e-12),
+            "{q} outside [{}, {}]",
+            band.cutoff_min.cutoff,
+            band.cutoff_max.cutoff
+        );
+    }
+    // The gap's corners alone: Q_c ~ b^4.
+    let gap = [parse_channel_tolerance("gap=±6um", &d).expect("gap")];
+    let b = channel_tolerance_band(&d, &gap, s).expect("band");
+    assert!((b.cutoff_max.cutoff / nominal - (66.0f64 / 60.0).powi(4)).abs() < 1e-12);
+    // A width tolerance that reaches the narrow, unserved channels is refused.
+    let far = [parse_channel_tolerance("channel-width=60mm", &d).expect("width")];
+    let e = channel_tolerance_band(&d, &far, s).expect_err("leaves the served table");
+    assert!(e.to_string().contains("no served cutoff"), "{e}");
+    for bad in ["radius=1mm", "gap=80um", "gap", "channel-width=120%"] {
+        assert!(parse_channel_tolerance(bad, &d).is_err(), "{bad}");
+    }
+}

@@ -115,6 +115,26 @@ def test_channel_fold_equals_the_cli():
     assert not narrow.folds and narrow.c_crit is None
 
 
+def test_channel_simulate_and_size_equal_the_cli():
+    r = softfuse.channel_simulate(8.0, 2.0, mesh="coarse", fsi_parameter=2.5)
+    assert_same(
+        r.to_dict(),
+        cli(
+            "simulate", "--channel-length", "8.0", "--channel-width", "2.0",
+            "--mesh", "coarse", "--fsi-parameter", "2.5",
+        ),
+    )
+    assert r.verdict.verdict == "settles" and 0 < r.verdict.min_gap < 1
+    kw = dict(channel_length="16mm", channel_width="64mm", depth="2mm", modulus="880Pa",
+              viscosity="water")
+    s = softfuse.channel_size("gap", "2mL/min", **kw)
+    gap = s.sizing.solutions[0].value
+    q = softfuse.channel_cutoff(gap=f"{gap}m", **kw)
+    assert abs(q.cutoff.cutoff / (2e-6 / 60) - 1) < 1e-9
+    narrow = softfuse.channel_fold(8.0, 2.0, mesh="coarse", error=False, limiting_flux=True)
+    assert not narrow.folds and narrow.limiting_flux > narrow.meshes[0].point.flux
+
+
 def test_channel_cutoff_equals_the_cli_and_refuses_a_throttling_channel():
     kw = dict(depth="2mm", gap="60um", modulus="880Pa", viscosity="water")
     r = softfuse.channel_cutoff(channel_length="16mm", channel_width="64mm", **kw)

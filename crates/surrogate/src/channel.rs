@@ -48,15 +48,19 @@ pub const CHANNEL_META: &str = include_str!("../../../data/channel_constant.meta
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ChannelError {
     #[error(
-        "channel length L/d = {value} is outside the channel table [{min}, {max}]: run `softfuse fold --channel-length L/d --channel-width W/d` for a full solve"
+        "channel length L/d = {} is outside the channel table [{min}, {max}]: run `softfuse fold --channel-length L/d --channel-width W/d` for a full solve",
+        ratio(*value)
     )]
     Length { value: f64, min: f64, max: f64 },
     #[error(
-        "channel width W/d = {value} is outside the channel table [{min}, {max}]: run `softfuse fold --channel-length L/d --channel-width W/d` for a full solve"
+        "channel width W/d = {} is outside the channel table [{min}, {max}]: run `softfuse fold --channel-length L/d --channel-width W/d` for a full solve",
+        ratio(*value)
     )]
     Width { value: f64, min: f64, max: f64 },
     #[error(
-        "a bonded channel of L/d = {length}, W/d = {width} has no steady fold: it throttles to a nearly closed gap (its branch still rises at a bulge of {bulge:.2} b, flux parameter {flux_reached:.3}) and chokes only above a limiting flux that the table does not serve; `softfuse verify` (or `fold --channel-length {length} --channel-width {width}`) brackets it with a full solve"
+        "a bonded channel of L/d = {l}, W/d = {w} has no steady fold: it throttles to a nearly closed gap (its branch still rises at a bulge of {bulge:.2} b, flux parameter {flux_reached:.3}) and chokes only above a limiting flux that the table does not serve; `softfuse verify` (or `fold --channel-length {l} --channel-width {w} --limiting-flux`) brackets it with a full solve",
+        l = ratio(*length),
+        w = ratio(*width)
     )]
     NoFold {
         length: f64,
@@ -65,11 +69,23 @@ pub enum ChannelError {
         bulge: f64,
     },
     #[error(
-        "a bonded channel of L/d = {length}, W/d = {width} lies where the fold returns (between table rows that fold and rows that do not, or where a high fold sits within one depth of the side wall and depends on the corner's grading): run `softfuse fold --channel-length {length} --channel-width {width} --mesh fine` to decide"
+        "a bonded channel of L/d = {l}, W/d = {w} lies where the fold returns (between table rows that fold and rows that do not, or where a high fold sits within one depth of the side wall and depends on the corner's grading): run `softfuse fold --channel-length {l} --channel-width {w} --mesh fine` to decide",
+        l = ratio(*length),
+        w = ratio(*width)
     )]
     Undecided { length: f64, width: f64 },
     #[error(transparent)]
     Table(#[from] TableError),
+}
+
+/// A ratio as messages quote it: four decimals at most, trailing zeros dropped (no
+/// `2.0000000000000018`).
+fn ratio(v: f64) -> String {
+    if !v.is_finite() {
+        return format!("{v}");
+    }
+    let t = format!("{v:.4}");
+    t.trim_end_matches('0').trim_end_matches('.').to_string()
 }
 
 /// `C_ch` at one point with its band.
@@ -463,7 +479,10 @@ mod tests {
         assert!((s.plane_strain(4.0).expect("in range").c_crit - 1.8).abs() < 1e-12);
         // Messages name the geometry and the way out.
         let e = s.bonded(8.0, 2.0).expect_err("no fold").to_string();
-        assert!(e.contains("has no steady fold") && e.contains("W/d = 2"), "{e}");
+        assert!(
+            e.contains("has no steady fold") && e.contains("W/d = 2"),
+            "{e}"
+        );
     }
 
     #[test]

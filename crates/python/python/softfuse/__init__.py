@@ -62,7 +62,9 @@ __all__ = [
     "simulate",
     "characteristic",
     "channel_cutoff",
+    "channel_size",
     "channel_fold",
+    "channel_simulate",
     "InputError",
     "SolverError",
     "Record",
@@ -450,14 +452,53 @@ def channel_fold(
     side_walls: str = "bonded",
     mesh: str | None = None,
     error: bool = True,
+    limiting_flux: bool = False,
 ) -> Record:
     """The channel fuse's fold from the full 3D solver (``softfuse fold --channel-length
     L/d --channel-width W/d``): ``folds``, ``c_crit`` (``Lambda_c``, the finer mesh's) with
     ``c_err``, each mesh's result in ``meshes``, and ``verdict`` in words (a narrow bonded
-    channel does not fold; ``c_crit`` is then None)."""
+    channel has no steady fold; ``c_crit`` is then None, and ``limiting_flux`` brackets
+    the flux above which its runs from rest choke: ``limiting_flux`` with
+    ``limiting_flux_err``)."""
     options = _options(locals(), "error")
     options["no_error"] = not error
     return Record(_call(["fold"], options))
+
+
+def channel_size(
+    parameter: str,
+    target: Value,
+    *,
+    channel_length: Value | None = None,
+    channel_width: Value | None = None,
+    depth: Value | None = None,
+    gap: Value | None = None,
+    modulus: Value | None = None,
+    viscosity: Value | None = None,
+) -> Record:
+    """Sizes the channel fuse's ``parameter`` (gap, modulus, viscosity, depth,
+    channel-width or channel-length) for the cutoff ``target`` (``softfuse size PARAM
+    --channel-length ...``): ``sizing.solutions``, each with ``value`` and ``band`` (SI)
+    and the ``cutoff`` there, the first the closest to the given value."""
+    return Record(_call(["size", parameter], _options(locals(), "parameter")))
+
+
+def channel_simulate(
+    channel_length: float,
+    channel_width: float,
+    *,
+    flux_ratio: float | None = None,
+    fsi_parameter: float | None = None,
+    side_walls: str = "bonded",
+    mesh: str | None = None,
+    error_bar: bool = False,
+) -> Record:
+    """The channel fuse in time from rest (``softfuse simulate --channel-length L/d
+    --channel-width W/d``), scaled: at ``flux_ratio`` times the fold's ``Lambda_c`` or at
+    ``fsi_parameter`` ``Lambda``. ``verdict`` says whether it chokes (``time`` in ``t*``
+    with ``error`` when ``error_bar``) or settles (``min_gap``, ``inlet_pressure``);
+    ``runs`` holds every run's steps."""
+    return Record(_call(["simulate"], _options(locals())))
 
 
 def branch(

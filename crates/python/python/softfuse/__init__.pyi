@@ -327,8 +327,34 @@ def channel_fold(
     side_walls: str = "bonded",
     mesh: str | None = None,
     error: bool = True,
+    limiting_flux: bool = False,
 ) -> Record:
     """The channel fuse's fold from the full 3D solver."""
+
+def channel_size(
+    parameter: str,
+    target: Value,
+    *,
+    channel_length: Value | None = None,
+    channel_width: Value | None = None,
+    depth: Value | None = None,
+    gap: Value | None = None,
+    modulus: Value | None = None,
+    viscosity: Value | None = None,
+) -> Record:
+    """Sizes the channel fuse's ``parameter`` for the cutoff ``target``."""
+
+def channel_simulate(
+    channel_length: float,
+    channel_width: float,
+    *,
+    flux_ratio: float | None = None,
+    fsi_parameter: float | None = None,
+    side_walls: str = "bonded",
+    mesh: str | None = None,
+    error_bar: bool = False,
+) -> Record:
+    """The channel fuse in time from rest, scaled."""
 
 def branch(
     aspect: Value,
