@@ -224,15 +224,9 @@ pub(crate) fn fold(args: &FoldArgs) -> Result<(), Failure> {
         m.check_within(budget::budget())?;
     }
     // The figure's format is checked before any work.
-    let plot_format = args
-        .channel
-        .plot
-        .as_ref()
-        .map(|p| {
-            softfuse_plot::Format::from_path(&p.display().to_string())
-                .map_err(|e| Failure::Input(format!("plot: {e}")))
-        })
-        .transpose()?;
+    if let Some(p) = &args.channel.plot {
+        crate::figures_cli::check_figure_path(&p.display().to_string())?;
+    }
     let progress = crate::progress::Progress::start("fold", args.json);
     let n = meshes.len();
     let mut results = Vec::with_capacity(n);
@@ -244,13 +238,12 @@ pub(crate) fn fold(args: &FoldArgs) -> Result<(), Failure> {
         figure = Some(data);
     }
     drop(progress);
-    if let (Some(path), Some(format), Some(data)) = (&args.channel.plot, plot_format, &figure) {
+    if let (Some(path), Some(data)) = (&args.channel.plot, &figure) {
         // The quoted (finest) mesh's result.
-        let bytes = softfuse_plot::render(&softfuse_plot::channel::channel_figure(data), format)
-            .map_err(|e| Failure::Output(anyhow::anyhow!("plot: {e}")))?;
-        std::fs::write(path, bytes).map_err(|e| {
-            Failure::Output(anyhow::anyhow!("cannot write {}: {e}", path.display()))
-        })?;
+        crate::figures_cli::write_figure(
+            &softfuse_plot::channel::channel_figure(data),
+            &path.display().to_string(),
+        )?;
     }
     let quoted = results.last().expect("at least one mesh");
     let all_fold = results.iter().all(|r| r.folds);
@@ -385,19 +378,13 @@ pub(crate) fn table(args: &crate::args::TableArgs) -> Result<(), Failure> {
     Ok(())
 }
 
-/// The channel design of the design flags and the embedded channel surrogate; the radial
-/// cell's flags (and the query options the channel does not take yet) are refused.
-fn channel_inputs(
+/// Refuses the radial cell's design flags (and `--tol` unless `takes_tolerances`) with
+/// the channel fuse's flags: `what` says what the command takes besides its geometry.
+pub(crate) fn refuse_radial_flags(
     a: &DesignArgs,
     takes_tolerances: bool,
-) -> Result<
-    (
-        softfuse_design::channel::ChannelDesign,
-        &'static softfuse_design::surrogate::channel::ChannelSurrogate,
-    ),
-    crate::Failure,
-> {
-    use softfuse_design::channel::{ChannelDesign, ChannelText};
+    what: &str,
+) -> Result<(), DesignError> {
     for (flag, given) in [
         ("radius", a.radius.is_some()),
         ("preset", a.preset.is_some()),
@@ -413,12 +400,32 @@ fn channel_inputs(
             return Err(DesignError::Conflict {
                 field: flag,
                 reason: format!(
-                    "--{flag} is not taken here with --channel-length/--channel-width: the channel fuse's cutoff takes --tol (with qc) and --channel-length, --channel-width, --depth, --gap, --modulus and --viscosity (an incompressible slab, bonded side walls)"
+                    "--{flag} is not taken here with --channel-length/--channel-width: {what} --channel-length, --channel-width, --depth, --gap, --modulus and --viscosity (an incompressible slab, bonded side walls)"
                 ),
-            }
-            .into());
+            });
         }
     }
+    Ok(())
+}
+
+/// The channel design of the design flags and the embedded channel surrogate; the radial
+/// cell's flags (and the query options the channel does not take yet) are refused.
+fn channel_inputs(
+    a: &DesignArgs,
+    takes_tolerances: bool,
+) -> Result<
+    (
+        softfuse_design::channel::ChannelDesign,
+        &'static softfuse_design::surrogate::channel::ChannelSurrogate,
+    ),
+    crate::Failure,
+> {
+    use softfuse_design::channel::{ChannelDesign, ChannelText};
+    refuse_radial_flags(
+        a,
+        takes_tolerances,
+        "the channel fuse's cutoff takes --tol (with qc) and",
+    )?;
     let design = ChannelDesign::parse(&ChannelText {
         length: a.channel_length.as_deref(),
         width: a.channel_width.as_deref(),

@@ -30,27 +30,7 @@ pub(crate) fn size(args: &SizeArgs) -> Result<(), Failure> {
         field: "radius",
         reason: "the channel fuse has no radius: size gap, modulus, viscosity, depth, channel-width or channel-length".into(),
     })?;
-    for (flag, given) in [
-        ("radius", a.radius.is_some()),
-        ("preset", a.preset.is_some()),
-        ("inlet-offset", a.inlet_offset.is_some()),
-        ("inlet-radius", a.inlet_radius.is_some()),
-        ("bulk-modulus", a.bulk_modulus.is_some()),
-        ("poisson", a.poisson.is_some()),
-        ("flux", a.flux.is_some()),
-        ("tol", !a.tol.is_empty()),
-        ("samples", a.samples.is_some()),
-    ] {
-        if given {
-            return Err(DesignError::Conflict {
-                field: flag,
-                reason: format!(
-                    "--{flag} is not taken when sizing the channel fuse: it takes --target, --channel-length, --channel-width, --depth, --gap, --modulus and --viscosity (an incompressible slab, bonded side walls)"
-                ),
-            }
-            .into());
-        }
-    }
+    crate::channel_cli::refuse_radial_flags(a, false, "sizing the channel fuse takes --target,")?;
     let target = units::parse("target", Kind::Flux, &args.target)?;
     let given = |p: ChannelParam, v: Option<&'static str>, text: Option<&str>| -> Option<String> {
         text.map(str::to_string)

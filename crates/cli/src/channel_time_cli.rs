@@ -207,14 +207,9 @@ pub(crate) fn simulate(args: &SimulateArgs) -> Result<(), Failure> {
         ..ChannelRunSettings::default()
     };
     // The figure's format is checked before any work.
-    let plot_format = args
-        .plot
-        .as_ref()
-        .map(|p| {
-            softfuse_plot::Format::from_path(&p.display().to_string())
-                .map_err(|e| Failure::Input(format!("plot: {e}")))
-        })
-        .transpose()?;
+    if let Some(p) = &args.plot {
+        crate::figures_cli::check_figure_path(&p.display().to_string())?;
+    }
     let progress = crate::progress::Progress::start("simulate", d.json || cell.run.csv);
     let observer = |e: &ChannelRunProgress| {
         match e {
@@ -249,13 +244,9 @@ pub(crate) fn simulate(args: &SimulateArgs) -> Result<(), Failure> {
     })?;
     drop(progress);
     let sys = d.units.system();
-    if let (Some(path), Some(format)) = (&args.plot, plot_format) {
+    if let Some(path) = &args.plot {
         let figure = channel_run_figure(&figure_data(&study, geometry, scales, choke_gap));
-        let bytes = softfuse_plot::render(&figure, format)
-            .map_err(|e| Failure::Output(anyhow::anyhow!("plot: {e}")))?;
-        std::fs::write(path, bytes).map_err(|e| {
-            Failure::Output(anyhow::anyhow!("cannot write {}: {e}", path.display()))
-        })?;
+        crate::figures_cli::write_figure(&figure, &path.display().to_string())?;
     }
     let verdict_text = verdict_text(&study, scales, sys);
     if cell.run.csv {

@@ -104,8 +104,15 @@ fn parse_size(text: &str) -> Result<(u32, u32), Failure> {
     Ok((w, h))
 }
 
+/// Checks that `path` names a figure format (before any work is done for it).
+pub(crate) fn check_figure_path(path: &str) -> Result<(), Failure> {
+    Format::from_path(path)
+        .map(|_| ())
+        .map_err(|e| Failure::Input(format!("plot: {e}")))
+}
+
 /// Writes `figure` to `path` in the format its extension names.
-fn write_figure(figure: &Figure, path: &str) -> Result<(), Failure> {
+pub(crate) fn write_figure(figure: &Figure, path: &str) -> Result<(), Failure> {
     let format = Format::from_path(path).map_err(|e| Failure::Input(e.to_string()))?;
     let bytes = softfuse_plot::render(figure, format).map_err(|e| match e {
         softfuse_plot::PlotError::Empty(_) => Failure::Input(e.to_string()),
