@@ -1,6 +1,7 @@
 //! The TUI's model and update (The Elm Architecture): the form's text, what is solved
 //! for, the latest evaluation from softfuse-design, the background jobs' state, and how
-//! each key changes them. Drawing is in `ui`; blocking work is in `worker`.
+//! each key changes them. The radial cell's evaluation is in `app/radial.rs`; drawing is
+//! in `ui`; blocking work is in `worker`.
 
 use crate::worker::{
     Picture, ProfileRequest, ProfileWorker, TransientJob, TransientMessage, VerifyJob,
@@ -307,120 +308,6 @@ impl App {
         f.param().is_some() && f.param() == self.solve_for
     }
 
-    /// Parses the form into a query (`query::parse_inputs`, as the CLI does), recording
-    /// each field's error. A bad tolerance marks its field only: the design is evaluated
-    /// without the tolerances meanwhile, so one typo does not blank the screen.
-    fn query(&mut self) -> Option<Query> {
-        self.field_errors = Default::default();
-        let text = |f: FieldId| Some(self.inputs[f.index()].text.as_str());
-        let input = query::InputText {
-            fields: Param::ALL.map(|p| {
-                let f = FieldId::of(p);
-                (!self.is_solved(f)).then(|| self.inputs[f.index()].text.as_str())
-            }),
-            preset: None,
-            solve_for: self.solve_for,
-            target: text(FieldId::Target),
-            flux: text(FieldId::Flux),
-            tolerances: vec![self.inputs[FieldId::Tolerances.index()].text.as_str()],
-            slab: text(FieldId::Bulk),
-            bulk_modulus: None,
-            poisson: None,
-            inlet_radius: None,
-            inlet_offset: text(FieldId::InletOffset),
-            density: None,
-        };
-        let (mut q, errors) = query::parse_inputs(&input);
-        let mut ok = true;
-        for (which, e) in errors {
-            let f = match which {
-                query::Input::Field(p) => FieldId::of(p),
-                query::Input::Target => FieldId::Target,
-                query::Input::Flux => FieldId::Flux,
-                query::Input::Slab => FieldId::Bulk,
-                query::Input::InletOffset => FieldId::InletOffset,
-                query::Input::Tolerances => {
-                    q.tolerances.clear();
-                    q.slab_tolerance = None;
-                    q.offset_tolerance = None;
-                    FieldId::Tolerances
-                }
-                // The form has no preset, inlet or density field.
-                query::Input::Preset | query::Input::InletRadius | query::Input::Density => {
-                    continue;
-                }
-            };
-            ok &= f == FieldId::Tolerances;
-            self.field_errors[f.index()].get_or_insert(e.to_string());
-        }
-        ok.then_some(q)
-    }
-
-    /// Re-evaluates the design from the form (microseconds: the surrogate) and asks the
-    /// profile worker for the new deflection profile.
-    pub fn recompute(&mut self) {
-        let Some(q) = self.query() else {
-            self.evaluation = Err("fix the fields marked ✗".into());
-            self.profile = ProfileState::None;
-            self.series = None;
-            return;
-        };
-        let s = softfuse_design::surrogate::embedded();
-        self.evaluation = softfuse_design::evaluate(&q, s).map_err(|e| e.to_string());
-        if let Err(e) = &self.evaluation
-            && (!q.tolerances.is_empty() || q.slab_tolerance.is_some())
-        {
-            // If the design stands without its tolerances, they are what failed: mark
-            // their field and show the design.
-            let mut plain = q.clone();
-            plain.tolerances.clear();
-            plain.slab_tolerance = None;
-            if let Ok(ev) = softfuse_design::evaluate(&plain, s) {
-                self.field_errors[FieldId::Tolerances.index()] = Some(e.clone());
-                self.evaluation = Ok(ev);
-            }
-        }
-        self.series = self
-            .evaluation
-            .as_ref()
-            .ok()
-            .map(|ev| softfuse_design::series::design_series(ev, s));
-        match &self.evaluation {
-            Ok(ev) => {
-                if let (Some(z), Some(p)) = (&ev.sizing, self.solve_for) {
-                    // Eight figures: the value stays an exact-enough input when the
-                    // user switches to solving for something else.
-                    let text = units::format_digits(p.kind(), z.value, UnitSystem::Engineering, 8);
-                    self.inputs[FieldId::of(p).index()] = Input::new(&text);
-                }
-                let too_long = too_long_for_the_ui(ev.cutoff.aspect_ratio);
-                match &ev.operating {
-                    _ if too_long.is_some() => {
-                        self.profile = ProfileState::Unavailable(too_long.unwrap_or_default());
-                    }
-                    Some(op) if !op.chokes => {
-                        self.profile_generation += 1;
-                        self.profile = ProfileState::Computing;
-                        self.profile_worker.request(ProfileRequest {
-                            generation: self.profile_generation,
-                            aspect: ev.cutoff.aspect_ratio,
-                            compressibility: ev.cutoff.compressibility,
-                            rim_flux: op.rim_flux,
-                            inlet_offset: ev.design.offset_ratio(),
-                        });
-                    }
-                    Some(_) => {
-                        self.profile = ProfileState::Unavailable(
-                            "the operating flux is above Q_c: no steady state (chokes)".into(),
-                        )
-                    }
-                    None => self.profile = ProfileState::None,
-                }
-            }
-            Err(_) => self.profile = ProfileState::None,
-        }
-    }
-
     fn cycle_solve_for(&mut self, step: isize) {
         let i = SOLVE_CHOICES
             .iter()
@@ -598,3 +485,4 @@ impl Default for App {
 
 mod export;
 mod jobs;
+mod radial;
