@@ -1,11 +1,49 @@
-//! The form: its input fields (`FieldId`, in display order) and the editable text of
-//! each (`Input`: characters, a cursor, a length limit). What the text means is the
-//! design crate's business; how keys edit it is `app`'s.
+//! The form: the geometry it designs (`Geometry`: the radial cell or the channel fuse,
+//! each with its fields in display order), its input fields (`FieldId`) and the editable
+//! text of each (`Input`: characters, a cursor, a length limit). What the text means is
+//! the design crate's business; how keys edit it is `app`'s.
 
 use softfuse_design::calc::Param;
+use softfuse_design::channel_size::ChannelParam;
 
-/// The form's input fields, in display order (row 0 of the form is the solve-for
-/// selector).
+/// The fuse the form designs; each has its own fields, and the fields they share (depth,
+/// gap, modulus, viscosity, target, operating flux) hold one text for both.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Geometry {
+    /// The radial cell (Eq. 5 and the solver table).
+    Radial,
+    /// The channel fuse (the channel surrogate, bonded side walls).
+    Channel,
+}
+
+impl Geometry {
+    /// Every geometry, in the order the geometry key cycles through them.
+    pub const ALL: [Geometry; 2] = [Geometry::Radial, Geometry::Channel];
+
+    pub fn label(self) -> &'static str {
+        match self {
+            Geometry::Radial => "radial cell",
+            Geometry::Channel => "channel fuse",
+        }
+    }
+
+    pub fn next(self) -> Self {
+        let k = Self::ALL.iter().position(|&g| g == self).unwrap_or(0);
+        Self::ALL[(k + 1) % Self::ALL.len()]
+    }
+
+    /// The fields the form shows for this geometry, in display order.
+    pub fn fields(self) -> &'static [FieldId] {
+        match self {
+            Geometry::Radial => &FieldId::RADIAL,
+            Geometry::Channel => &FieldId::CHANNEL,
+        }
+    }
+}
+
+/// Every input field (the radial cell's first, in their display order, then the
+/// channel's own); row 0 of the form is the solve-for selector, and the geometry's
+/// fields follow it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum FieldId {
     Radius,
@@ -20,13 +58,19 @@ pub enum FieldId {
     Bulk,
     /// The inlet's distance from the centre; empty: centred.
     InletOffset,
+    /// The channel's length `L` along the flow.
+    ChannelLength,
+    /// The channel's width `W`.
+    ChannelWidth,
 }
 
-/// Rows of the form: the solve-for selector, then every field.
-pub const FORM_ROWS: usize = FieldId::ALL.len() + 1;
+/// Rows of the tallest form that take the focus: the solve-for selector, then the
+/// radial cell's fields (the geometry row above them is cycled by its key).
+pub const FORM_ROWS: usize = FieldId::RADIAL.len() + 1;
 
 impl FieldId {
-    pub const ALL: [FieldId; 10] = [
+    /// Every field, in the order of the app's text arrays.
+    pub const ALL: [FieldId; 12] = [
         FieldId::Radius,
         FieldId::Depth,
         FieldId::Gap,
@@ -37,6 +81,34 @@ impl FieldId {
         FieldId::Tolerances,
         FieldId::Bulk,
         FieldId::InletOffset,
+        FieldId::ChannelLength,
+        FieldId::ChannelWidth,
+    ];
+
+    /// The radial cell's fields, in display order.
+    pub const RADIAL: [FieldId; 10] = [
+        FieldId::Radius,
+        FieldId::Depth,
+        FieldId::Gap,
+        FieldId::Modulus,
+        FieldId::Viscosity,
+        FieldId::Target,
+        FieldId::Flux,
+        FieldId::Tolerances,
+        FieldId::Bulk,
+        FieldId::InletOffset,
+    ];
+
+    /// The channel fuse's fields, in display order.
+    pub const CHANNEL: [FieldId; 8] = [
+        FieldId::ChannelLength,
+        FieldId::ChannelWidth,
+        FieldId::Depth,
+        FieldId::Gap,
+        FieldId::Modulus,
+        FieldId::Viscosity,
+        FieldId::Target,
+        FieldId::Flux,
     ];
 
     pub fn label(self) -> &'static str {
@@ -51,6 +123,8 @@ impl FieldId {
             FieldId::Tolerances => "tolerances",
             FieldId::Bulk => "bulk modulus",
             FieldId::InletOffset => "inlet offset",
+            FieldId::ChannelLength => "length L",
+            FieldId::ChannelWidth => "width W",
         }
     }
 
@@ -62,6 +136,35 @@ impl FieldId {
             FieldId::Modulus => Some(Param::Modulus),
             FieldId::Viscosity => Some(Param::Viscosity),
             _ => None,
+        }
+    }
+
+    /// The channel fuse's input this field holds, if any.
+    pub fn channel_param(self) -> Option<ChannelParam> {
+        match self {
+            FieldId::ChannelLength => Some(ChannelParam::Length),
+            FieldId::ChannelWidth => Some(ChannelParam::Width),
+            FieldId::Depth => Some(ChannelParam::Depth),
+            FieldId::Gap => Some(ChannelParam::Gap),
+            FieldId::Modulus => Some(ChannelParam::Modulus),
+            FieldId::Viscosity => Some(ChannelParam::Viscosity),
+            _ => None,
+        }
+    }
+
+    /// Whether every geometry has this field (one text for all).
+    pub fn is_shared(self) -> bool {
+        Geometry::ALL.iter().all(|g| g.fields().contains(&self))
+    }
+
+    pub(crate) fn of_channel(p: ChannelParam) -> FieldId {
+        match p {
+            ChannelParam::Length => FieldId::ChannelLength,
+            ChannelParam::Width => FieldId::ChannelWidth,
+            ChannelParam::Depth => FieldId::Depth,
+            ChannelParam::Gap => FieldId::Gap,
+            ChannelParam::Modulus => FieldId::Modulus,
+            ChannelParam::Viscosity => FieldId::Viscosity,
         }
     }
 

@@ -4,9 +4,9 @@
 
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 
-/// The status line (fits 80 columns).
+/// The status line (fits 80 columns; F5 and F6 are on the results panel's last line).
 pub const STATUS: &str =
-    " ↑↓ field  F2 solve-for  F5 verify  F4 export  F7 chart  F1 help  Esc,q quit";
+    " ↑↓ field  F2 solve-for  F10 geometry  F4 export  F7 chart  F1 help  Esc,q quit";
 
 /// What a key does.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -17,6 +17,8 @@ pub enum Action {
     LeaveField,
     NextSolveFor,
     PreviousSolveFor,
+    /// The other geometry (radial cell, channel fuse).
+    NextGeometry,
     Export,
     ExportCharts,
     Verify,
@@ -158,7 +160,13 @@ pub const BINDINGS: &[Binding] = &[
         keys: &[key(KeyCode::F(2)), ctrl('n')],
         scope: Scope::Anywhere,
         action: Action::NextSolveFor,
-        help: Some(("F2  or Ctrl-N", "next 'solve for' (Q_c, b, d, G, mu, R_o)")),
+        help: Some(("F2  or Ctrl-N", "next 'solve for' (Q_c, b, d, G, mu, ...)")),
+    },
+    Binding {
+        keys: &[key(KeyCode::F(10)), ctrl('k')],
+        scope: Scope::Anywhere,
+        action: Action::NextGeometry,
+        help: Some(("F10  or Ctrl-K", "geometry: radial cell or channel fuse")),
     },
     Binding {
         keys: &[key(KeyCode::F(5)), ctrl('r')],
@@ -231,8 +239,8 @@ const KEYS_COLUMN: usize = 29;
 /// Width of the text column (the help box is 74 columns wide inside its frame).
 const TEXT_COLUMN: usize = 43;
 
-/// The help screen: Eq. 5, one line per binding (wrapped), the value syntax; 21 lines,
-/// so that it fits an 80x24 terminal with its frame.
+/// The help screen: Eq. 5, one line per binding (wrapped), the value syntax; 19 lines,
+/// so that it fits an 80x24 terminal with its frame (a test holds it there).
 pub fn help_lines() -> Vec<String> {
     let mut lines = vec![
         "Eq. 5: Q_c = C(A) 2 pi G b^4 R_o/(12 mu d^2), C(A) from the solver table".to_string(),
@@ -284,6 +292,7 @@ mod tests {
             LeaveField,
             NextSolveFor,
             PreviousSolveFor,
+            NextGeometry,
             Export,
             Verify,
             TimeRun,
@@ -330,5 +339,23 @@ mod tests {
         }
         let e = KeyEvent::new(KeyCode::Char('q'), KeyModifiers::NONE);
         assert_eq!(action_for(e, Scope::SolveForRow), Some(Action::Quit));
+        // The geometry key is no text: it switches in a field and off it.
+        for scope in [Scope::InField, Scope::SolveForRow] {
+            for e in [
+                KeyEvent::new(KeyCode::F(10), KeyModifiers::NONE),
+                KeyEvent::new(KeyCode::Char('k'), KeyModifiers::CONTROL),
+            ] {
+                assert_eq!(action_for(e, scope), Some(Action::NextGeometry));
+            }
+        }
+        let e = KeyEvent::new(KeyCode::Char('k'), KeyModifiers::NONE);
+        assert_eq!(action_for(e, Scope::InField), None);
+    }
+
+    #[test]
+    fn the_status_line_and_the_help_fit_80x24() {
+        assert!(STATUS.chars().count() <= 80, "{STATUS}");
+        // The body of an 80x24 screen is 21 rows: the help and its frame fit in it.
+        assert!(help_lines().len() + 2 <= 21, "{}", help_lines().len());
     }
 }

@@ -75,7 +75,7 @@ impl App {
         });
         self.notice = Some(match result {
             Ok(path) => {
-                self.saved = self.form_state();
+                self.mark_saved(Geometry::Radial);
                 self.last_export = Some(path.clone());
                 let full = std::path::absolute(&path).unwrap_or(path);
                 Notice::Info(format!(
@@ -199,7 +199,7 @@ impl App {
 }
 
 /// `path` if nothing is there yet, otherwise the first free `stem-N.ext` beside it.
-fn free_path(path: &std::path::Path) -> PathBuf {
+pub(super) fn free_path(path: &std::path::Path) -> PathBuf {
     if !path.exists() {
         return path.to_path_buf();
     }

@@ -1,7 +1,8 @@
-//! The TUI's model and update (The Elm Architecture): the form's text, what is solved
-//! for, the latest evaluation from softfuse-design, the background jobs' state, and how
-//! each key changes them. The radial cell's evaluation is in `app/radial.rs`; drawing is
-//! in `ui`; blocking work is in `worker`.
+//! The TUI's model and update (The Elm Architecture): the form's text, the geometry and
+//! what is solved for, the latest evaluation from softfuse-design, the background jobs'
+//! state, and how each key changes them. The radial cell's evaluation is in
+//! `app/radial.rs`, the channel fuse's in `app/channel.rs`; drawing is in `ui`; blocking
+//! work is in `worker`.
 
 use crate::worker::{
     Picture, ProfileRequest, ProfileWorker, TransientJob, TransientMessage, VerifyJob,
@@ -17,7 +18,11 @@ use softfuse_design::units::{self, Kind, UnitSystem};
 use softfuse_design::verify::{MeshSpec, Verification, VerifyProgress};
 use std::path::PathBuf;
 
-pub use crate::form::{FORM_ROWS, FieldId, Input, MAX_FIELD_CHARS};
+pub use self::channel::{
+    CHANNEL_SOLVE_CHOICES, ChannelEvaluation, ChannelOperating, channel_kind, channel_symbol,
+};
+pub use crate::form::{FORM_ROWS, FieldId, Geometry, Input, MAX_FIELD_CHARS};
+use softfuse_design::channel_size::ChannelParam;
 
 /// Largest A for which the TUI runs the full solver (profile, verify, time run): 200, or
 /// the surrogate table's last finite row if that is smaller. Beyond it the fine mesh of a
@@ -134,12 +139,27 @@ pub enum Notice {
     Error(String),
 }
 
+/// What an export of one geometry covers of its own: the text of its own fields (as
+/// typed; the shared ones are kept once for both) and what it solves for.
+#[derive(Debug, Clone, PartialEq)]
+struct FormState {
+    text: Vec<String>,
+    solve_for: Option<&'static str>,
+}
+
 /// The whole model.
 pub struct App {
     pub inputs: [Input; FieldId::ALL.len()],
-    /// 0: the solve-for selector; 1..FORM_ROWS: `FieldId::ALL[focus - 1]`.
+    /// 0: the solve-for selector; 1..=n: `self.fields()[focus - 1]`.
     pub focus: usize,
+    /// The fuse the form designs (F10 switches).
+    pub geometry: Geometry,
+    /// What the radial cell solves for.
     pub solve_for: Option<Param>,
+    /// What the channel fuse solves for.
+    pub channel_solve_for: Option<ChannelParam>,
+    /// The channel fuse's latest evaluation (while the channel is shown).
+    pub channel: Result<ChannelEvaluation, String>,
     pub field_errors: [Option<String>; FieldId::ALL.len()],
     pub evaluation: Result<Evaluation, String>,
     pub notice: Option<Notice>,
@@ -158,8 +178,11 @@ pub struct App {
     /// What the user typed into each field (`inputs` shows the solved value in the solved
     /// field; the typed text comes back when something else is solved for).
     typed: [Option<String>; FieldId::ALL.len()],
-    /// The form as last exported (or as started): quitting with other text asks once.
-    saved: (Vec<String>, Option<Param>),
+    /// Each geometry's own fields as last exported (or as started), by `Geometry::ALL`,
+    /// and the shared fields as in the last export of either: quitting with other text
+    /// in any asks once.
+    saved: [FormState; 2],
+    saved_shared: Vec<String>,
     /// A quit was asked for with unexported changes; the next quit key quits.
     quit_pending: bool,
     /// Where the last export went (`export_path` or a numbered name beside it).
@@ -207,11 +230,21 @@ impl App {
             Input::new(""),
             Input::new(""),
             Input::new(""),
+            // The README's wide channel (L/d = 8, W/d = 32 at the shared 2 mm depth).
+            Input::new(channel::DEFAULT_LENGTH),
+            Input::new(channel::DEFAULT_WIDTH),
         ];
+        let empty = FormState {
+            text: Vec::new(),
+            solve_for: None,
+        };
         let mut app = Self {
             inputs,
             focus: 3,
+            geometry: Geometry::Radial,
             solve_for: None,
+            channel_solve_for: None,
+            channel: Err("not evaluated".into()),
             field_errors: Default::default(),
             evaluation: Err("not evaluated".into()),
             notice: None,
@@ -223,7 +256,8 @@ impl App {
             transient_design: None,
             verified_for: None,
             typed: Default::default(),
-            saved: (Vec::new(), None),
+            saved: [empty.clone(), empty],
+            saved_shared: Vec::new(),
             quit_pending: false,
             last_export: None,
             no_color: std::env::var_os("NO_COLOR").is_some_and(|v| !v.is_empty()),
@@ -241,26 +275,102 @@ impl App {
             profile_generation: 0,
         };
         app.recompute();
-        app.saved = app.form_state();
+        app.saved = Geometry::ALL.map(|g| app.form_state(g));
+        app.saved_shared = app.shared_state();
         app
     }
 
-    /// The form's text and what is solved for, as a quit check compares them.
-    fn form_state(&self) -> (Vec<String>, Option<Param>) {
-        let text = FieldId::ALL
-            .iter()
-            .map(|f| {
-                self.typed[f.index()]
-                    .clone()
-                    .unwrap_or_else(|| self.inputs[f.index()].text.clone())
-            })
-            .collect();
-        (text, self.solve_for)
+    /// The text of a field as the user typed it (the solved field shows the solved value).
+    pub fn typed_text(&self, f: FieldId) -> &str {
+        self.typed[f.index()]
+            .as_deref()
+            .unwrap_or(self.inputs[f.index()].text.as_str())
     }
 
-    /// Whether the form differs from what was last exported (or started with).
+    /// A geometry's own fields as typed and what it solves for, as a quit check compares
+    /// them.
+    fn form_state(&self, g: Geometry) -> FormState {
+        FormState {
+            text: g
+                .fields()
+                .iter()
+                .filter(|f| !f.is_shared())
+                .map(|f| self.typed_text(*f).to_string())
+                .collect(),
+            solve_for: match g {
+                Geometry::Radial => self.solve_for.map(Param::name),
+                Geometry::Channel => self.channel_solve_for.map(ChannelParam::name),
+            },
+        }
+    }
+
+    fn geometry_index(g: Geometry) -> usize {
+        Geometry::ALL.iter().position(|x| *x == g).unwrap_or(0)
+    }
+
+    /// The shared fields as typed.
+    fn shared_state(&self) -> Vec<String> {
+        FieldId::ALL
+            .iter()
+            .filter(|f| f.is_shared())
+            .map(|f| self.typed_text(*f).to_string())
+            .collect()
+    }
+
+    /// Marks the geometry's form as exported (its own fields and the shared ones).
+    fn mark_saved(&mut self, g: Geometry) {
+        self.saved[Self::geometry_index(g)] = self.form_state(g);
+        self.saved_shared = self.shared_state();
+    }
+
+    /// Whether the geometry's form differs from what was last exported of it (or started
+    /// with): its own fields, or the shared ones since the last export of either.
+    fn unexported(&self, g: Geometry) -> bool {
+        self.form_state(g) != self.saved[Self::geometry_index(g)]
+            || self.shared_state() != self.saved_shared
+    }
+
+    /// Whether the form differs from what was last exported (or started with): each
+    /// geometry's own fields against its last export, the shared ones against the last
+    /// export of either, so every text typed is in an export.
     pub fn has_unexported_changes(&self) -> bool {
-        self.form_state() != self.saved
+        Geometry::ALL.into_iter().any(|g| self.unexported(g))
+    }
+
+    /// The fields the form shows (the geometry's).
+    pub fn fields(&self) -> &'static [FieldId] {
+        self.geometry.fields()
+    }
+
+    /// Rows of the form that take the focus: the solve-for selector and the fields.
+    pub fn form_rows(&self) -> usize {
+        self.fields().len() + 1
+    }
+
+    /// The field that shows the solved value, if something is solved for.
+    pub fn solved_field(&self) -> Option<FieldId> {
+        match self.geometry {
+            Geometry::Radial => self.solve_for.map(FieldId::of),
+            Geometry::Channel => self.channel_solve_for.map(FieldId::of_channel),
+        }
+    }
+
+    /// Gives the solved field the user's own text back (nothing is solved for meanwhile).
+    fn release_solved(&mut self) {
+        if let Some(f) = self.solved_field()
+            && let Some(text) = self.typed[f.index()].take()
+        {
+            self.inputs[f.index()] = Input::new(&text);
+        }
+    }
+
+    /// Keeps the user's text of the field now solved for aside while it shows the solved
+    /// value.
+    fn hold_solved(&mut self) {
+        if let Some(f) = self.solved_field() {
+            let text = self.inputs[f.index()].text.clone();
+            self.typed[f.index()].get_or_insert(text);
+        }
     }
 
     /// Whether the shown verification belongs to the current design.
@@ -285,9 +395,15 @@ impl App {
             self.quit = true;
         } else {
             self.quit_pending = true;
-            self.notice = Some(Notice::Error(
-                "the design has changed since the last export: F4 exports it; q or Ctrl-C again quits without saving".into(),
-            ));
+            let other = self.geometry.next();
+            self.notice = Some(Notice::Error(if self.unexported(self.geometry) {
+                "the design has changed since the last export: F4 exports it; q or Ctrl-C again quits without saving".into()
+            } else {
+                format!(
+                    "the {} has changed since the last export: F10 shows it, F4 exports it; q or Ctrl-C again quits without saving",
+                    other.label()
+                )
+            }));
         }
     }
 
@@ -300,35 +416,77 @@ impl App {
     }
 
     pub fn focused_field(&self) -> Option<FieldId> {
-        self.focus.checked_sub(1).map(|i| FieldId::ALL[i])
+        self.focus
+            .checked_sub(1)
+            .and_then(|i| self.fields().get(i).copied())
     }
 
     /// Whether a field is the computed output (the solved-for parameter).
     pub fn is_solved(&self, f: FieldId) -> bool {
-        f.param().is_some() && f.param() == self.solve_for
+        self.solved_field() == Some(f)
+    }
+
+    /// Re-evaluates the shown geometry's design from the form (microseconds: the
+    /// surrogates); the radial cell also asks the profile worker for its deflection
+    /// profile.
+    pub fn recompute(&mut self) {
+        match self.geometry {
+            Geometry::Radial => self.recompute_radial(),
+            Geometry::Channel => self.recompute_channel(),
+        }
     }
 
     fn cycle_solve_for(&mut self, step: isize) {
-        let i = SOLVE_CHOICES
-            .iter()
-            .position(|c| *c == self.solve_for)
-            .unwrap_or(0) as isize;
-        let n = SOLVE_CHOICES.len() as isize;
         // The field that was solved gets the user's own text back; the one now solved
         // keeps it aside while it shows the solved value.
-        if let Some(p) = self.solve_for
-            && let Some(text) = self.typed[FieldId::of(p).index()].take()
-        {
-            self.inputs[FieldId::of(p).index()] = Input::new(&text);
+        self.release_solved();
+        let next = |k: usize, n: usize| (k as isize + step).rem_euclid(n as isize) as usize;
+        let name = match self.geometry {
+            Geometry::Radial => {
+                let i = SOLVE_CHOICES
+                    .iter()
+                    .position(|c| *c == self.solve_for)
+                    .unwrap_or(0);
+                self.solve_for = SOLVE_CHOICES[next(i, SOLVE_CHOICES.len())];
+                self.solve_for.map(Param::name)
+            }
+            Geometry::Channel => {
+                let i = CHANNEL_SOLVE_CHOICES
+                    .iter()
+                    .position(|c| *c == self.channel_solve_for)
+                    .unwrap_or(0);
+                self.channel_solve_for =
+                    CHANNEL_SOLVE_CHOICES[next(i, CHANNEL_SOLVE_CHOICES.len())];
+                self.channel_solve_for.map(ChannelParam::name)
+            }
+        };
+        self.hold_solved();
+        self.notice = Some(Notice::Info(match (name, self.geometry) {
+            (None, Geometry::Radial) => "computing Q_c from all five inputs".into(),
+            (None, Geometry::Channel) => "computing Q_c from all six inputs".into(),
+            (Some(p), _) => format!("solving for the {p} that gives the target Q_c"),
+        }));
+        self.recompute();
+    }
+
+    /// Shows the other geometry: its own fields keep their text, the shared ones hold one
+    /// text for both, and each geometry keeps what it solves for.
+    fn switch_geometry(&mut self) {
+        let focused = self.focused_field();
+        self.release_solved();
+        self.geometry = self.geometry.next();
+        self.hold_solved();
+        // The same field keeps the focus where the new form has it, else the first field.
+        if self.focus > 0 {
+            self.focus = focused
+                .and_then(|f| self.fields().iter().position(|g| *g == f))
+                .map_or(1, |i| i + 1);
         }
-        self.solve_for = SOLVE_CHOICES[((i + step).rem_euclid(n)) as usize];
-        if let Some(p) = self.solve_for {
-            self.typed[FieldId::of(p).index()] =
-                Some(self.inputs[FieldId::of(p).index()].text.clone());
-        }
-        self.notice = Some(Notice::Info(match self.solve_for {
-            None => "computing Q_c from all five inputs".into(),
-            Some(p) => format!("solving for the {} that gives the target Q_c", p.name()),
+        self.notice = Some(Notice::Info(match self.geometry {
+            Geometry::Radial => "the radial cell (F10: the channel fuse)".into(),
+            Geometry::Channel => {
+                "the channel fuse, bonded side walls (F10: the radial cell); depth, gap, modulus, viscosity and the fluxes are shared".into()
+            }
         }));
         self.recompute();
     }
@@ -442,18 +600,34 @@ impl App {
             }
             Action::NextSolveFor => self.cycle_solve_for(1),
             Action::PreviousSolveFor => self.cycle_solve_for(-1),
+            Action::NextGeometry => self.switch_geometry(),
+            Action::Export if self.geometry == Geometry::Channel => self.export_channel(),
             Action::Export => self.export(),
+            Action::ExportCharts if self.geometry == Geometry::Channel => {
+                self.refuse_channel_charts(true)
+            }
             Action::ExportCharts => self.export_charts(),
+            Action::Verify if self.geometry == Geometry::Channel => {
+                self.refuse_channel_solve(false)
+            }
             Action::Verify => self.start_verify(),
+            Action::TimeRun if self.geometry == Geometry::Channel => {
+                self.refuse_channel_solve(true)
+            }
             Action::TimeRun => self.start_transient(),
             Action::Cancel => self.cancel_verify(),
+            Action::NextChart if self.geometry == Geometry::Channel => {
+                self.refuse_channel_charts(false)
+            }
             Action::NextChart => self.chart = self.chart.next(),
             Action::ClearField => self.edit(|i| {
                 *i = Input::default();
                 0
             }),
-            Action::PreviousField => self.focus = (self.focus + FORM_ROWS - 1) % FORM_ROWS,
-            Action::NextField => self.focus = (self.focus + 1) % FORM_ROWS,
+            Action::PreviousField => {
+                self.focus = (self.focus + self.form_rows() - 1) % self.form_rows()
+            }
+            Action::NextField => self.focus = (self.focus + 1) % self.form_rows(),
             Action::CursorLeft => self.move_cursor(|i| i.cursor.saturating_sub(1)),
             Action::CursorRight => self.move_cursor(|i| (i.cursor + 1).min(i.len())),
             Action::CursorHome => self.move_cursor(|_| 0),
@@ -483,6 +657,7 @@ impl Default for App {
     }
 }
 
+mod channel;
 mod export;
 mod jobs;
 mod radial;

@@ -54,9 +54,9 @@ impl App {
         ok.then_some(q)
     }
 
-    /// Re-evaluates the design from the form (microseconds: the surrogate) and asks the
-    /// profile worker for the new deflection profile.
-    pub fn recompute(&mut self) {
+    /// Re-evaluates the radial cell (microseconds: the surrogate) and asks the profile
+    /// worker for its deflection profile.
+    pub(super) fn recompute_radial(&mut self) {
         let Some(q) = self.query() else {
             self.evaluation = Err("fix the fields marked ✗".into());
             self.profile = ProfileState::None;

@@ -28,8 +28,9 @@ pub(super) fn draw_messages(frame: &mut Frame, app: &App, area: Rect) {
         height: area.height,
     };
     frame.render_widget(Clear, popup);
-    let lines: Vec<Line> = match &app.evaluation {
-        Ok(ev) => {
+    let lines: Vec<Line> = match (&app.evaluation, app.geometry) {
+        (_, Geometry::Channel) => channel::channel_messages(app),
+        (Ok(ev), _) => {
             let r = &ev.report;
             let warnings = r.warnings.iter().map(|w| {
                 Line::styled(
@@ -46,7 +47,7 @@ pub(super) fn draw_messages(frame: &mut Frame, app: &App, area: Rect) {
                 warnings.chain(notes).collect()
             }
         }
-        Err(e) => vec![Line::raw(format!("no valid design: {e}"))],
+        (Err(e), _) => vec![Line::raw(format!("no valid design: {e}"))],
     };
     frame.render_widget(
         Paragraph::new(lines)

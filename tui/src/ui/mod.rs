@@ -3,7 +3,8 @@
 //! changes) and the profile worker; the view computes nothing.
 
 use crate::app::{
-    App, ChartKind, FieldId, Notice, ProfileState, SOLVE_CHOICES, TransientState, VerifyState,
+    App, CHANNEL_SOLVE_CHOICES, ChartKind, FieldId, Geometry, Notice, ProfileState, SOLVE_CHOICES,
+    TransientState, VerifyState,
 };
 use crate::keys::{HELP, STATUS};
 use ratatui::Frame;
@@ -13,6 +14,7 @@ use ratatui::symbols::Marker;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Axis, Block, Chart, Clear, Dataset, Gauge, GraphType, Paragraph, Wrap};
 use softfuse_design::calc::Param;
+use softfuse_design::channel_size::ChannelParam;
 use softfuse_design::units::{self, Kind, UnitSystem};
 
 /// Smallest terminal the layout is designed for.
@@ -62,6 +64,7 @@ fn draw_view(frame: &mut Frame, app: &App) {
     ])
     .areas(area);
     draw_title(frame, app, title);
+    // The tallest form: the geometry row, the focusable rows and the frame.
     let [top, charts] = Layout::vertical([
         Constraint::Length(crate::app::FORM_ROWS as u16 + 3),
         Constraint::Min(8),
@@ -70,8 +73,16 @@ fn draw_view(frame: &mut Frame, app: &App) {
     let [form, results] =
         Layout::horizontal([Constraint::Length(40), Constraint::Min(0)]).areas(top);
     draw_form(frame, app, form);
-    draw_results(frame, app, results);
-    draw_charts(frame, app, charts);
+    match app.geometry {
+        Geometry::Radial => {
+            draw_results(frame, app, results);
+            draw_charts(frame, app, charts);
+        }
+        Geometry::Channel => {
+            channel::draw_channel_results(frame, app, results);
+            channel::draw_channel_solves(frame, app, charts);
+        }
+    }
     draw_message(frame, app, message);
     frame.render_widget(
         Paragraph::new(STATUS).style(Style::default().fg(Color::Black).bg(Color::Gray)),
@@ -85,9 +96,21 @@ fn draw_view(frame: &mut Frame, app: &App) {
 }
 
 fn draw_title(frame: &mut Frame, app: &App, area: Rect) {
-    let solve = match app.solve_for {
-        None => "cutoff Q_c from the five inputs".to_string(),
-        Some(p) => format!("the {} for a target Q_c", p.name()),
+    let (what, solve) = match app.geometry {
+        Geometry::Radial => (
+            "soft fluidic fuse sizing",
+            match app.solve_for {
+                None => "cutoff Q_c from the five inputs".to_string(),
+                Some(p) => format!("the {} for a target Q_c", p.name()),
+            },
+        ),
+        Geometry::Channel => (
+            "channel fuse sizing",
+            match app.channel_solve_for {
+                None => "cutoff Q_c from the six inputs".to_string(),
+                Some(p) => format!("the {} for a target Q_c", p.name()),
+            },
+        ),
     };
     let line = Line::from(vec![
         Span::styled(
@@ -97,7 +120,7 @@ fn draw_title(frame: &mut Frame, app: &App, area: Rect) {
                 .bg(Color::Cyan)
                 .add_modifier(Modifier::BOLD),
         ),
-        Span::raw(format!(" soft fluidic fuse sizing — {solve}")),
+        Span::raw(format!(" {what} — {solve}")),
     ]);
     frame.render_widget(Paragraph::new(line), area);
 }
@@ -114,6 +137,7 @@ fn draw_message(frame: &mut Frame, app: &App, area: Rect) {
     frame.render_widget(Paragraph::new(text).style(style), area);
 }
 
+mod channel;
 mod charts;
 mod form;
 mod help;
