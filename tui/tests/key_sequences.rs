@@ -2,7 +2,7 @@
 //! invariants a user relies on: no panic; the screen is never blank (the title, or the
 //! "terminal too small" message); no inf or NaN is ever drawn; and what is drawn agrees
 //! with the model (the cutoff shown is the model's, an invalid design shows its error,
-//! an open popup is drawn).
+//! an open popup is drawn), in either geometry (F10 and Ctrl-K switch it).
 //!
 //! CI runs a bounded number of sequences; a long run is
 //! `SOFTFUSE_FUZZ_CASES=100000 cargo test --release -p softfuse-tui --test key_sequences`.
@@ -13,7 +13,7 @@ use ratatui::backend::TestBackend;
 use ratatui::crossterm::event::{Event, KeyCode, KeyEvent, KeyModifiers};
 use softfuse_design::units::{self, Kind, UnitSystem};
 use softfuse_design::verify::MeshSpec;
-use softfuse_tui::app::App;
+use softfuse_tui::app::{App, Geometry};
 
 /// 200 sequences from a fixed seed in CI (reproducible); `SOFTFUSE_FUZZ_CASES` for a
 /// long run from a random seed (printed by proptest on failure).
@@ -65,7 +65,9 @@ fn key_code() -> impl Strategy<Value = (KeyCode, bool)> {
         .prop_map(|k| (k, false)),
         // F5 and F6 start full solves: rarer.
         1 => prop::sample::select(vec![1u8, 2, 3, 4, 5, 6, 7, 8, 9]).prop_map(|n| (KeyCode::F(n), false)),
-        1 => prop::sample::select(vec!['u', 'n', 'g', 'x', 'e', 'c'])
+        // The geometry key: as often as the other F-keys together.
+        1 => Just((KeyCode::F(10), false)),
+        1 => prop::sample::select(vec!['u', 'n', 'g', 'x', 'e', 'c', 'k'])
             .prop_map(|c| (KeyCode::Char(c), true)),
     ]
 }
@@ -127,6 +129,29 @@ fn check_model_drawn(app: &App) -> Result<(), TestCaseError> {
     }
     if app.show_messages {
         prop_assert!(all.contains("Warnings and notes"), "{all}");
+        return Ok(());
+    }
+    if app.geometry == Geometry::Channel {
+        prop_assert!(all.contains("◀ channel fuse ▶"), "{all}");
+        match &app.channel {
+            Ok(ev) => {
+                let c = &ev.cutoff;
+                let (q, unit) = units::display(Kind::Flux, c.cutoff, UnitSystem::Engineering);
+                let shown = format!(
+                    "cutoff Q_c = {} ± {} {unit}",
+                    units::significant(q, 6),
+                    units::sci(c.cutoff_error * q / c.cutoff, 2)
+                );
+                prop_assert!(all.contains(&shown), "`{shown}` not drawn:\n{all}");
+            }
+            Err(e) => {
+                let first: String = e.chars().take(40).collect();
+                prop_assert!(
+                    all.contains(&format!("✗ {first}")),
+                    "the channel's error `{e}` not drawn:\n{all}"
+                );
+            }
+        }
         return Ok(());
     }
     match &app.evaluation {

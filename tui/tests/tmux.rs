@@ -1,7 +1,8 @@
 //! A scripted terminal session: the real `softfuse-tui` binary in a tmux pane, driven
 //! with send-keys and read with capture-pane: start, type a value, switch the solve-for
-//! target, verify, quit; then the terminal must be restored (alternate screen off, the
-//! shell's exit line visible). Needs tmux (`.ci/run` installs it when missing).
+//! target, verify, quit; the channel fuse through the geometry key; then the terminal
+//! must be restored (alternate screen off, the shell's exit line visible). Needs tmux
+//! (`.ci/run` installs it when missing).
 
 use std::process::Command;
 use std::time::{Duration, Instant};
@@ -141,6 +142,52 @@ fn scripted_session_start_edit_switch_verify_quit() {
         !p.contains("cutoff Q_c"),
         "the TUI's screen is still up:\n{p}"
     );
+    assert!(s.alternate_screen_off(), "alternate screen left on");
+}
+
+/// The channel fuse as a person would reach it: F10, the README's wide channel typed
+/// in (the CLI's `qc` and `size gap` numbers), a narrow channel refused in one line, the
+/// full solve left to the CLI, back to the radial cell and quit.
+#[test]
+fn scripted_session_channel_fuse() {
+    let bin = env!("CARGO_BIN_EXE_softfuse-tui");
+    let cmd = format!("'{bin}'; echo \"EXITED $?\"; sleep 60");
+    let Some(s) = Session::start("softfuse-tui-channel", &cmd) else {
+        return;
+    };
+    s.expect("cutoff Q_c = 28.3", 20);
+    s.keys(&["F10"]);
+    s.expect("◀ channel fuse ▶", 5);
+    s.expect("C_ch = 1.50600 ± 2.99e-2", 5);
+    // The focus stays on the gap (shared): the README's 60 µm, then water.
+    s.keys(&["C-u"]);
+    s.literal("60um");
+    s.keys(&["Down", "Down", "C-u"]);
+    s.literal("water");
+    s.expect("cutoff Q_c = 1.37405 ± 2.73e-2 mL/min", 5);
+    // Solve for the gap at 2 mL/min.
+    s.keys(&["Down", "C-u"]);
+    s.literal("2mL/min");
+    s.keys(&["F2"]);
+    s.expect("gap b = 65.9034 ± 3.28e-1 µm", 5);
+    // A narrow channel: the surrogate's reason, inline.
+    s.keys(&["F2", "F2", "F2", "F2", "F2", "F2"]);
+    s.expect("◀ Q_c ▶  1/7", 5);
+    s.keys(&["Up", "Up", "Up", "Up", "Up", "C-u"]);
+    s.literal("4mm");
+    let p = s.expect("✗ channel: a bonded channel of L/d = 8, W/d = 2", 5);
+    assert!(!p.contains("cutoff Q_c ="), "{p}");
+    s.keys(&["F5"]);
+    s.expect("`softfuse verify --channel-length ...`", 5);
+    // Back to the radial cell (the gap and viscosity are shared), and quit: asked once.
+    s.keys(&["F10"]);
+    s.expect("soft fluidic fuse sizing", 5);
+    s.expect("60um", 5);
+    s.keys(&["Escape"]);
+    s.keys(&["q"]);
+    s.expect("changed since the last export", 5);
+    s.keys(&["q"]);
+    s.expect("EXITED 0", 10);
     assert!(s.alternate_screen_off(), "alternate screen left on");
 }
 
