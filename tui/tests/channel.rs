@@ -232,7 +232,21 @@ fn a_narrow_channel_is_refused_inline_in_one_line() {
     let refusal = design_of(&app).cutoff(surrogate()).unwrap_err().to_string();
     assert!(!refusal.contains('\n'));
     let t = wide(&app);
-    assert!(t.contains(&format!("✗ {refusal}")), "`{refusal}`:\n{t}");
+    // The refusal may wrap over the results panel's lines (right of the design panel's
+    // `││`): compare that panel's text with its lines joined.
+    let words = |s: &str| s.split_whitespace().collect::<Vec<_>>().join(" ");
+    let results: String = t
+        .lines()
+        .filter_map(|l| {
+            l.split_once("││")
+                .map(|(_, r)| r.trim_end_matches('│').to_string())
+        })
+        .collect::<Vec<_>>()
+        .join(" ");
+    assert!(
+        words(&results).contains(&words(&format!("✗ {refusal}"))),
+        "`{refusal}`:\n{t}"
+    );
     assert!(
         refusal.starts_with("channel: "),
         "it names the channel: {refusal}"
