@@ -4,9 +4,10 @@
 //! the text kept across geometry switches, the full solves left to the CLI, the export
 //! and quitting.
 
-use ratatui::Terminal;
-use ratatui::backend::TestBackend;
-use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+mod common;
+
+use common::{ctrl, key, screen, text, type_str};
+use ratatui::crossterm::event::KeyCode;
 use softfuse_design::channel::{ChannelCutoff, ChannelDesign, ChannelText};
 use softfuse_design::channel_size::ChannelParam;
 use softfuse_design::surrogate::channel::ChannelSurrogate;
@@ -14,36 +15,9 @@ use softfuse_design::units::{self, Kind, UnitSystem};
 use softfuse_design::verify::MeshSpec;
 use softfuse_tui::app::{App, FieldId, Geometry, TransientState, VerifyState};
 
-fn screen(app: &App, w: u16, h: u16) -> Vec<String> {
-    let mut t = Terminal::new(TestBackend::new(w, h)).unwrap();
-    t.draw(|f| softfuse_tui::ui::draw(f, app)).unwrap();
-    let buf = t.backend().buffer();
-    (0..h)
-        .map(|y| (0..w).map(|x| buf[(x, y)].symbol()).collect::<String>())
-        .collect()
-}
-
-fn text(app: &App) -> String {
-    screen(app, 100, 30).join("\n")
-}
-
 /// A screen wide enough that every result and message is one line.
 fn wide(app: &App) -> String {
     screen(app, 320, 45).join("\n")
-}
-
-fn key(app: &mut App, code: KeyCode) {
-    app.handle_key(KeyEvent::new(code, KeyModifiers::NONE));
-}
-
-fn ctrl(app: &mut App, c: char) {
-    app.handle_key(KeyEvent::new(KeyCode::Char(c), KeyModifiers::CONTROL));
-}
-
-fn type_str(app: &mut App, s: &str) {
-    for c in s.chars() {
-        key(app, KeyCode::Char(c));
-    }
 }
 
 /// Focuses `f` in the shown form, clears it and types `s`.

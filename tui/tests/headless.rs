@@ -2,41 +2,17 @@
 //! events, as a person would: the first screen, editing, switching the solve-for
 //! target, invalid and garbage input, help, tiny terminals, verify, export, quitting.
 
+mod common;
+
+use common::{ctrl, key, screen, text, type_str};
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
-use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+use ratatui::crossterm::event::KeyCode;
 use softfuse_design::calc::{self, Param};
 use softfuse_design::units::{self, Kind, UnitSystem};
 use softfuse_design::verify::MeshSpec;
 use softfuse_tui::app::{App, FieldId, VerifyState};
 use std::time::{Duration, Instant};
-
-fn screen(app: &App, w: u16, h: u16) -> Vec<String> {
-    let mut t = Terminal::new(TestBackend::new(w, h)).unwrap();
-    t.draw(|f| softfuse_tui::ui::draw(f, app)).unwrap();
-    let buf = t.backend().buffer();
-    (0..h)
-        .map(|y| (0..w).map(|x| buf[(x, y)].symbol()).collect::<String>())
-        .collect()
-}
-
-fn text(app: &App) -> String {
-    screen(app, 100, 30).join("\n")
-}
-
-fn key(app: &mut App, code: KeyCode) {
-    app.handle_key(KeyEvent::new(code, KeyModifiers::NONE));
-}
-
-fn ctrl(app: &mut App, c: char) {
-    app.handle_key(KeyEvent::new(KeyCode::Char(c), KeyModifiers::CONTROL));
-}
-
-fn type_str(app: &mut App, s: &str) {
-    for c in s.chars() {
-        key(app, KeyCode::Char(c));
-    }
-}
 
 fn clear_field(app: &mut App) {
     ctrl(app, 'u');

@@ -12,18 +12,6 @@ use softfuse_design::channel_size::ChannelParam;
 use softfuse_design::units::{self, Kind};
 use std::fmt::Write as _;
 
-/// A stand-in for the sized input when it is not given: its value only orders the
-/// solutions (the closest to the given value first).
-fn placeholder(p: ChannelParam) -> &'static str {
-    match p {
-        ChannelParam::Gap => "100um",
-        ChannelParam::Modulus => "1kPa",
-        ChannelParam::Viscosity => "1mPa.s",
-        ChannelParam::Depth => "1mm",
-        ChannelParam::Width | ChannelParam::Length => "10mm",
-    }
-}
-
 pub(crate) fn size(args: &SizeArgs) -> Result<(), Failure> {
     let a = &args.design;
     let param = args.parameter.channel().ok_or(DesignError::Conflict {
@@ -36,7 +24,7 @@ pub(crate) fn size(args: &SizeArgs) -> Result<(), Failure> {
         text.map(str::to_string)
             .or_else(|| (p == param).then(|| v.unwrap_or_default().to_string()))
     };
-    let ph = Some(placeholder(param));
+    let ph = Some(param.stand_in());
     let texts = [
         given(ChannelParam::Length, ph, a.channel_length.as_deref()),
         given(ChannelParam::Width, ph, a.channel_width.as_deref()),

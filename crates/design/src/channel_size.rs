@@ -38,6 +38,18 @@ impl ChannelParam {
         }
     }
 
+    /// A stand-in value, as typed, for the sized input when none is given: when sizing,
+    /// the input's own value only orders the solutions (the closest first).
+    pub fn stand_in(self) -> &'static str {
+        match self {
+            Self::Gap => "100um",
+            Self::Modulus => "1kPa",
+            Self::Viscosity => "1mPa.s",
+            Self::Depth => "1mm",
+            Self::Width | Self::Length => "10mm",
+        }
+    }
+
     /// The input's value in `d` (SI).
     pub fn value_of(self, d: &ChannelDesign) -> f64 {
         match self {

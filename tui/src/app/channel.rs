@@ -77,18 +77,6 @@ pub fn channel_symbol(p: ChannelParam) -> &'static str {
     }
 }
 
-/// A stand-in for the solved input when its own text is not a value (the CLI's): the
-/// value only orders the solutions.
-fn placeholder(p: ChannelParam) -> &'static str {
-    match p {
-        ChannelParam::Gap => "100um",
-        ChannelParam::Modulus => "1kPa",
-        ChannelParam::Viscosity => "1mPa.s",
-        ChannelParam::Depth => "1mm",
-        ChannelParam::Width | ChannelParam::Length => "10mm",
-    }
-}
-
 /// Parses one channel input as `ChannelDesign::parse` does, for marking its field.
 fn check(p: ChannelParam, text: &str) -> Result<f64, DesignError> {
     let t = text.trim();
@@ -175,7 +163,7 @@ impl App {
                 if check(p, own).is_ok() {
                     own.to_string()
                 } else {
-                    placeholder(p).to_string()
+                    p.stand_in().to_string()
                 }
             } else {
                 let own = self.inputs[f.index()].text.clone();
