@@ -10,7 +10,10 @@ use crate::design_cli::{DesignArgs, f, with_error};
 use crate::report;
 use serde::Serialize;
 use softfuse_design::DesignError;
-use softfuse_design::channel_tolerance::{channel_tolerance_band, parse_channel_tolerance};
+use softfuse_design::channel_tolerance::{
+    channel_samples, channel_tolerance_band, parse_channel_tolerance,
+};
+use softfuse_design::sampling::{DEFAULT_SEED, SampleSpec};
 use softfuse_design::units::{self, Kind};
 use softfuse_plot::channel::ChannelFigureData;
 use softfuse_solver::channel::{
@@ -394,7 +397,8 @@ pub(crate) fn refuse_radial_flags(
         ("poisson", a.poisson.is_some()),
         ("flux", a.flux.is_some()),
         ("tol", !takes_tolerances && !a.tol.is_empty()),
-        ("samples", a.samples.is_some()),
+        ("samples", !takes_tolerances && a.samples.is_some()),
+        ("seed", !takes_tolerances && a.seed.is_some()),
     ] {
         if given {
             return Err(DesignError::Conflict {
@@ -424,7 +428,7 @@ fn channel_inputs(
     refuse_radial_flags(
         a,
         takes_tolerances,
-        "the channel fuse's cutoff takes --tol (with qc) and",
+        "the channel fuse's cutoff takes --tol, --samples and --seed (with qc) and",
     )?;
     let design = ChannelDesign::parse(&ChannelText {
         length: a.channel_length.as_deref(),
@@ -456,14 +460,38 @@ pub(crate) fn qc(a: &DesignArgs) -> Result<(), crate::Failure> {
             .flat_map(|t| t.split(','))
             .map(|t| parse_channel_tolerance(t.trim(), &design))
             .collect::<Result<Vec<_>, _>>()?;
-        Some(channel_tolerance_band(&design, &tolerances, surrogate)?)
+        Some((
+            channel_tolerance_band(&design, &tolerances, surrogate)?,
+            tolerances,
+        ))
     };
+    if a.samples.is_some() && band.is_none() {
+        return Err(DesignError::Missing {
+            field: "tol (sampling needs at least one tolerance)",
+        }
+        .into());
+    }
+    let sampled = match (&band, a.samples) {
+        (Some((b, tolerances)), Some(n)) => Some(channel_samples(
+            &design,
+            tolerances,
+            b,
+            SampleSpec {
+                samples: n,
+                seed: a.seed.unwrap_or(DEFAULT_SEED),
+            },
+            surrogate,
+        )?),
+        _ => None,
+    };
+    let band = band.map(|(b, _)| b);
     if a.json {
         crate::report::print_json(&serde_json::json!({
             "geometry": "channel",
             "side_walls": "bonded",
             "cutoff": cut,
             "tolerance": band,
+            "sampled": sampled,
             "warnings": warnings,
             "units": "SI (m, Pa, Pa s, m^3/s)",
         }))?;
@@ -523,6 +551,39 @@ pub(crate) fn qc(a: &DesignArgs) -> Result<(), crate::Failure> {
             "guaranteed cutoff  every device in the box cuts off above {}",
             f(Kind::Flux, b.guaranteed_choke_flux, sys)
         );
+    }
+    if let Some(m) = &sampled {
+        let _ = writeln!(
+            s,
+            "sampled            {} designs (seed {}): Q_c = {} ± {} (mean ± standard deviation)",
+            m.samples,
+            m.seed,
+            f(Kind::Flux, m.mean, sys),
+            f(Kind::Flux, m.std_dev, sys)
+        );
+        let percentiles: Vec<String> = m
+            .percentiles
+            .iter()
+            .map(|(p, q)| format!("P{p} {}", f(Kind::Flux, *q, sys)))
+            .collect();
+        let _ = writeln!(s, "                   {}", percentiles.join(", "));
+        let shares: Vec<String> = m
+            .sensitivity
+            .iter()
+            .map(|i| format!("{} {:.2}", i.input, i.first_order))
+            .collect();
+        let _ = writeln!(
+            s,
+            "variance shares    {} (first-order indices)",
+            shares.join(", ")
+        );
+        if m.outside_band > 0 {
+            let _ = writeln!(
+                s,
+                "  ! {} sampled designs lie outside the worst-case band",
+                m.outside_band
+            );
+        }
     }
     if !warnings.is_empty() {
         let _ = writeln!(s, "warnings:");

@@ -660,4 +660,28 @@ fn qc_gives_the_channel_fuses_worst_case_over_its_tolerances() {
         2,
         &["--tol"],
     );
+    // Sampled within the same box: every sample inside the worst case.
+    let o = succeeds(&channel_design(
+        &["qc"],
+        "64mm",
+        &[
+            "--gap",
+            "60um",
+            "--tol",
+            "gap=2um,channel-width=5%",
+            "--samples",
+            "2000",
+            "--json",
+        ],
+    ));
+    let v: Value = serde_json::from_str(&stdout(&o)).expect("JSON");
+    let m = &v["sampled"];
+    assert_eq!(m["samples"], 2000);
+    assert_eq!(m["outside_band"], 0);
+    assert!(lo <= m["min"].as_f64().unwrap() && m["max"].as_f64().unwrap() <= hi);
+    refused(
+        &channel_design(&["qc"], "64mm", &["--gap", "60um", "--samples", "2000"]),
+        2,
+        &["tol"],
+    );
 }

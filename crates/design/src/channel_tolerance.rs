@@ -2,12 +2,17 @@
 //! channel-width=2%`): the cutoff at every corner of the tolerance box (and at the
 //! nominal value of the inputs that move `L/d` and `W/d`, where `C_ch` can have an
 //! interior extremum), the rated flux (no device in the box cuts off below it, even at
-//! the low edge of the surrogate's band) and the flux above which every device does.
+//! the low edge of the surrogate's band) and the flux above which every device does;
+//! and the same box sampled (`--samples`) by the radial cell's seeded Halton sequence.
 
 use crate::channel::{ChannelCutoff, ChannelDesign};
 use crate::channel_size::ChannelParam;
 use crate::error::DesignError;
-use crate::tolerance::{NORMAL_TRUNCATION, ToleranceSpec, parse_tolerance};
+use crate::sampling::{
+    MAX_SAMPLES, MIN_SAMPLES, PERCENTILES, SampleSpec, SensitivityIndex, draw_between,
+    first_order_index, halton, quantile, splitmix,
+};
+use crate::tolerance::{Distribution, NORMAL_TRUNCATION, ToleranceSpec, parse_tolerance};
 use crate::units;
 use serde::Serialize;
 use softfuse_surrogate::channel::ChannelSurrogate;
@@ -18,6 +23,8 @@ pub struct ChannelTolerance {
     pub parameter: ChannelParam,
     pub low: f64,
     pub high: f64,
+    /// How it is sampled (`--samples`); the worst case uses `[low, high]`.
+    pub distribution: Distribution,
 }
 
 /// The worst case of the channel's cutoff over the tolerance box.
@@ -70,11 +77,16 @@ pub fn parse_channel_tolerance(
         other => other,
     })?;
     let nominal = parameter.value_of(design);
-    let delta = match spec {
-        ToleranceSpec::Relative(r) => r * nominal,
-        ToleranceSpec::Absolute(x) => x,
-        ToleranceSpec::NormalRelative(r) => NORMAL_TRUNCATION * r * nominal,
-        ToleranceSpec::NormalAbsolute(x) => NORMAL_TRUNCATION * x,
+    let (delta, distribution) = match spec {
+        ToleranceSpec::Relative(r) => (r * nominal, Distribution::Uniform),
+        ToleranceSpec::Absolute(x) => (x, Distribution::Uniform),
+        ToleranceSpec::NormalRelative(r) => (
+            NORMAL_TRUNCATION * r * nominal,
+            Distribution::Normal { sigma: r * nominal },
+        ),
+        ToleranceSpec::NormalAbsolute(x) => {
+            (NORMAL_TRUNCATION * x, Distribution::Normal { sigma: x })
+        }
     };
     if !(delta.is_finite() && delta >= 0.0 && delta < nominal) {
         return Err(bad(format!(
@@ -86,6 +98,7 @@ pub fn parse_channel_tolerance(
         parameter,
         low: nominal - delta,
         high: nominal + delta,
+        distribution,
     })
 }
 
@@ -153,5 +166,104 @@ pub fn channel_tolerance_band(
         rated_flux: rated,
         guaranteed_choke_flux: guaranteed,
         evaluations: total,
+    })
+}
+
+/// The channel's cutoff over designs sampled within its tolerances.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ChannelSampled {
+    pub samples: usize,
+    pub seed: u64,
+    /// Mean and standard deviation of `Q_c` (m^3/s), its percentiles
+    /// (`(percent, Q_c)`), smallest and largest.
+    pub mean: f64,
+    pub std_dev: f64,
+    pub percentiles: Vec<(f64, f64)>,
+    pub min: f64,
+    pub max: f64,
+    /// First-order indices, one per toleranced input.
+    pub sensitivity: Vec<SensitivityIndex>,
+    /// Samples outside the worst-case band (0 unless it missed an interior extremum).
+    pub outside_band: usize,
+}
+
+/// Draws `spec.samples` designs from the tolerances' distributions (uniform over the
+/// box, or normal truncated at it) and evaluates each with the channel surrogate. A
+/// sampled design the surrogate does not serve is refused with it.
+pub fn channel_samples(
+    design: &ChannelDesign,
+    tolerances: &[ChannelTolerance],
+    band: &ChannelToleranceBand,
+    spec: SampleSpec,
+    s: &ChannelSurrogate,
+) -> Result<ChannelSampled, DesignError> {
+    let SampleSpec { samples, seed } = spec;
+    if !(MIN_SAMPLES..=MAX_SAMPLES).contains(&samples) {
+        return Err(DesignError::Input {
+            field: "samples",
+            given: samples.to_string(),
+            reason: format!("must be an integer from {MIN_SAMPLES} to {MAX_SAMPLES}"),
+        });
+    }
+    if tolerances.is_empty() {
+        return Err(DesignError::Missing {
+            field: "tol (sampling needs at least one tolerance)",
+        });
+    }
+    let mut state = seed;
+    let shifts: Vec<f64> = (0..tolerances.len())
+        .map(|_| (splitmix(&mut state) >> 11) as f64 / (1u64 << 53) as f64)
+        .collect();
+    let mut inputs: Vec<Vec<f64>> = vec![Vec::with_capacity(samples); tolerances.len()];
+    let mut values = Vec::with_capacity(samples);
+    for k in 0..samples {
+        let mut d = *design;
+        for (j, u) in halton(k as u64 + 1, &shifts).enumerate() {
+            let t = &tolerances[j];
+            let v = draw_between(
+                t.low,
+                t.high,
+                t.distribution,
+                t.parameter.value_of(design),
+                u,
+            );
+            d = t.parameter.with_value(&d, v);
+            inputs[j].push(v);
+        }
+        let c = d.cutoff(s).map_err(|e| DesignError::Conflict {
+            field: "tol",
+            reason: format!("a sampled channel fuse has no served cutoff ({e})"),
+        })?;
+        values.push(c.cutoff);
+    }
+    let n = samples as f64;
+    let mean = values.iter().sum::<f64>() / n;
+    let std_dev = (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+    let mut sorted = values.clone();
+    sorted.sort_by(f64::total_cmp);
+    let tol = 1e-12 * band.cutoff_max.cutoff;
+    Ok(ChannelSampled {
+        samples,
+        seed,
+        mean,
+        std_dev,
+        percentiles: PERCENTILES
+            .iter()
+            .map(|p| (*p, quantile(&sorted, p / 100.0)))
+            .collect(),
+        min: sorted[0],
+        max: sorted[samples - 1],
+        sensitivity: tolerances
+            .iter()
+            .zip(&inputs)
+            .map(|(t, x)| SensitivityIndex {
+                input: t.parameter.name(),
+                first_order: first_order_index(x, &values),
+            })
+            .collect(),
+        outside_band: values
+            .iter()
+            .filter(|v| **v < band.cutoff_min.cutoff - tol || **v > band.cutoff_max.cutoff + tol)
+            .count(),
     })
 }

@@ -77,7 +77,7 @@ pub struct Sampled {
 }
 
 /// SplitMix64 (Steele, Lea & Flood 2014): the seed's stream of shifts.
-fn splitmix(state: &mut u64) -> u64 {
+pub(crate) fn splitmix(state: &mut u64) -> u64 {
     *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
     let mut z = *state;
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
@@ -98,7 +98,7 @@ fn radical_inverse(mut index: u64, base: u64) -> f64 {
 
 /// Point `index` of the Halton sequence in `dims` dimensions, shifted modulo 1 by
 /// `shifts` (Cranley–Patterson rotation) and kept strictly inside (0, 1).
-fn halton(index: u64, shifts: &[f64]) -> impl Iterator<Item = f64> + '_ {
+pub(crate) fn halton(index: u64, shifts: &[f64]) -> impl Iterator<Item = f64> + '_ {
     shifts.iter().zip(BASES).map(move |(s, b)| {
         let u = (radical_inverse(index, b) + s).fract();
         u.clamp(1e-15, 1.0 - 1e-15)
@@ -161,12 +161,24 @@ const _: () = assert!(NORMAL_TRUNCATION == 3.0, "PHI_MINUS_3 is Phi(-3)");
 
 /// The value of a toleranced input at the unit-interval coordinate `u`.
 fn draw(t: &Tolerance, nominal: f64, u: f64) -> f64 {
-    match t.distribution {
-        Distribution::Uniform => t.low + u * (t.high - t.low),
+    draw_between(t.low, t.high, t.distribution, nominal, u)
+}
+
+/// The value at the unit-interval coordinate `u` of an input over `[low, high]` with
+/// `distribution` about `nominal` (a normal one truncated at its `+/- 3 sigma` box).
+pub(crate) fn draw_between(
+    low: f64,
+    high: f64,
+    distribution: Distribution,
+    nominal: f64,
+    u: f64,
+) -> f64 {
+    match distribution {
+        Distribution::Uniform => low + u * (high - low),
         Distribution::Normal { sigma } => {
             // Truncated at +/- 3 sigma: u maps onto [Phi(-3), Phi(3)].
             let p = PHI_MINUS_3 + u * (1.0 - 2.0 * PHI_MINUS_3);
-            (nominal + sigma * normal_quantile(p)).clamp(t.low, t.high)
+            (nominal + sigma * normal_quantile(p)).clamp(low, high)
         }
     }
 }
@@ -185,7 +197,7 @@ fn draw_slab((a, b): (SlabMaterial, SlabMaterial), u: f64) -> SlabMaterial {
 }
 
 /// The `q`-th quantile (0..1) of sorted `v` (linear between order statistics).
-fn quantile(sorted: &[f64], q: f64) -> f64 {
+pub(crate) fn quantile(sorted: &[f64], q: f64) -> f64 {
     let n = sorted.len();
     if n == 1 {
         return sorted[0];

@@ -140,3 +140,41 @@ fn the_tolerance_band_holds_every_sampled_design_and_refuses_a_box_that_leaves_t
         assert!(parse_channel_tolerance(bad, &d).is_err(), "{bad}");
     }
 }
+
+#[test]
+fn sampled_channel_fuses_match_the_linear_spread_and_stay_in_the_worst_case_band() {
+    use softfuse_design::channel_tolerance::{
+        channel_samples, channel_tolerance_band, parse_channel_tolerance,
+    };
+    use softfuse_design::sampling::SampleSpec;
+    let s = surrogate();
+    let d = wide();
+    let tols: Vec<_> = ["gap=normal:1um", "modulus=10%"]
+        .iter()
+        .map(|t| parse_channel_tolerance(t, &d).expect("a tolerance"))
+        .collect();
+    let band = channel_tolerance_band(&d, &tols, s).expect("band");
+    let spec = SampleSpec {
+        samples: 20_000,
+        seed: 7,
+    };
+    let m = channel_samples(&d, &tols, &band, spec, s).expect("sampled");
+    assert_eq!(m.outside_band, 0);
+    // Q_c ~ b^4 G: relative spread sqrt((4 sigma_b/b)^2 + (0.1/sqrt 3)^2) to first order
+    // (the normal gap truncated at 3 sigma has 98.6 % of the untruncated variance).
+    let nominal = d.cutoff(s).expect("served").cutoff;
+    let linear = nominal * ((4.0 * 1.0 / 60.0f64).powi(2) + 0.01 / 3.0).sqrt();
+    assert!(
+        (m.std_dev / linear - 1.0).abs() < 0.03,
+        "{} vs {linear}",
+        m.std_dev
+    );
+    assert!((m.mean / nominal - 1.0).abs() < 0.01);
+    let shares: f64 = m.sensitivity.iter().map(|i| i.first_order).sum();
+    assert!((shares - 1.0).abs() < 0.05, "{shares}");
+    // The same seed, the same samples.
+    assert_eq!(
+        m,
+        channel_samples(&d, &tols, &band, spec, s).expect("again")
+    );
+}
