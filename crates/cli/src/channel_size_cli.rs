@@ -1,6 +1,8 @@
 //! `softfuse size PARAM --target Q --channel-length L --channel-width W ...`: the channel
 //! fuse's gap, modulus, viscosity, depth, width or length for a target cutoff, every
-//! solution with its band. No physics: softfuse-design's `channel_size` does the work.
+//! solution with its band; and `softfuse sweep --vary NAME=LOW..HIGH` with the channel's
+//! flags, its cutoff over one input. No physics: softfuse-design's `channel_size` does
+//! the work.
 
 use crate::Failure;
 use crate::args::SizeArgs;
@@ -91,6 +93,174 @@ pub(crate) fn size(args: &SizeArgs) -> Result<(), Failure> {
                 param.name(),
                 100.0 * sol.band / sol.value
             );
+        }
+    }
+    print!("{s}");
+    Ok(())
+}
+
+/// `softfuse sweep --vary NAME=LOW..HIGH --channel-length L --channel-width W ...`: the
+/// channel fuse's cutoff over one input (text, CSV or JSON; `--plot` draws `Q_c` with its
+/// band). Points the surrogate does not serve carry its reason.
+pub(crate) fn sweep(args: &crate::args::SweepArgs) -> Result<(), Failure> {
+    use softfuse_design::sweep::parse_axis;
+    let a = &args.design;
+    crate::channel_cli::refuse_radial_flags(a, false, "a channel sweep takes --vary and")?;
+    let axes = &args.axes;
+    if axes.solve.is_some() || axes.target.is_some() || args.output.is_some() {
+        return Err(DesignError::Conflict {
+            field: "solve",
+            reason: "a channel sweep draws the cutoff over one input; --solve, --target and --output are the radial cell's".into(),
+        }
+        .into());
+    }
+    let [vary] = axes.vary.as_slice() else {
+        return Err(DesignError::Conflict {
+            field: "vary",
+            reason: "a channel sweep takes one --vary NAME=LOW..HIGH (channel-length, channel-width, depth, gap, modulus or viscosity)".into(),
+        }
+        .into());
+    };
+    let (name, range) = vary.split_once('=').unwrap_or((vary.as_str(), ""));
+    let param = ChannelParam::parse(name).ok_or_else(|| DesignError::Input {
+        field: "vary",
+        given: units::clip(vary),
+        reason: "expected channel-length, channel-width, depth, gap, modulus or viscosity for the channel fuse".into(),
+    })?;
+    // The range's grammar is the radial sweep's; a length is read as the depth's.
+    let proxy = match param {
+        ChannelParam::Length | ChannelParam::Width => "depth",
+        other => other.name(),
+    };
+    let values = parse_axis(&format!("{proxy}={range}"), axes.steps, axes.log)?.values();
+    let given = |p: ChannelParam, text: Option<&str>| -> Option<String> {
+        text.map(str::to_string)
+            .or_else(|| (p == param).then(|| p.stand_in().to_string()))
+    };
+    let design = ChannelDesign::parse(&ChannelText {
+        length: given(ChannelParam::Length, a.channel_length.as_deref()).as_deref(),
+        width: given(ChannelParam::Width, a.channel_width.as_deref()).as_deref(),
+        depth: given(ChannelParam::Depth, a.depth.as_deref()).as_deref(),
+        gap: given(ChannelParam::Gap, a.gap.as_deref()).as_deref(),
+        modulus: given(ChannelParam::Modulus, a.modulus.as_deref()).as_deref(),
+        viscosity: given(ChannelParam::Viscosity, a.viscosity.as_deref()).as_deref(),
+    })?;
+    if let Some(p) = &args.plot {
+        crate::figures_cli::check_figure_path(p)?;
+    }
+    let surrogate = softfuse_design::surrogate::channel::ChannelSurrogate::embedded()
+        .as_ref()
+        .map_err(|e| Failure::Solver(e.to_string()))?;
+    let points = design.sweep(param, &values, surrogate);
+    let sys = a.units.system();
+    let kind = param.kind();
+    if let Some(path) = &args.plot {
+        use softfuse_plot::{Axis, Chart, Figure, Panel, Series, Style};
+        let served: Vec<_> = points
+            .iter()
+            .filter_map(|p| p.cutoff.map(|c| (p.value, c)))
+            .collect();
+        let unit = kind.si_unit();
+        let mut chart = Chart::new(
+            format!("channel fuse: Q_c against the {}", param.name()),
+            if axes.log {
+                Axis::log(format!("{} ({unit})", param.name()))
+            } else {
+                Axis::linear(format!("{} ({unit})", param.name()))
+            },
+            Axis::linear("cutoff flux Q_c (mL/min)"),
+        );
+        let ml = 6e7;
+        chart.series.push(Series::new(
+            "Q_c and its band",
+            served.iter().map(|(v, c)| (*v, c.cutoff * ml)).collect(),
+            Style::Band {
+                low: served
+                    .iter()
+                    .map(|(_, c)| (c.cutoff - c.cutoff_error) * ml)
+                    .collect(),
+                high: served
+                    .iter()
+                    .map(|(_, c)| (c.cutoff + c.cutoff_error) * ml)
+                    .collect(),
+            },
+        ));
+        crate::figures_cli::write_figure(&Figure::single(Panel::Chart(chart)), path)?;
+    }
+    if a.json {
+        report::print_json(&serde_json::json!({
+            "geometry": "channel",
+            "side_walls": "bonded",
+            "input": param,
+            "points": points,
+            "units": "SI (m, Pa, Pa s, m^3/s)",
+        }))?;
+        return Ok(());
+    }
+    let mut s = String::new();
+    if args.csv {
+        let _ = writeln!(
+            s,
+            "{}_{},length_ratio,width_ratio,c_ch,c_ch_error,cutoff_m3_per_s,cutoff_error_m3_per_s,error",
+            param.name().replace('-', "_"),
+            kind.si_unit().replace(['.', '^', '/'], "_")
+        );
+        for p in &points {
+            match (&p.cutoff, &p.error) {
+                (Some(c), _) => {
+                    let _ = writeln!(
+                        s,
+                        "{:.10e},{:.10e},{:.10e},{:.10e},{:.6e},{:.10e},{:.6e},",
+                        p.value,
+                        c.length_ratio,
+                        c.width_ratio,
+                        c.constant.c_crit,
+                        c.constant.error,
+                        c.cutoff,
+                        c.cutoff_error
+                    );
+                }
+                (None, e) => {
+                    let _ = writeln!(
+                        s,
+                        "{:.10e},,,,,,,\"{}\"",
+                        p.value,
+                        e.as_deref().unwrap_or_default().replace('"', "'")
+                    );
+                }
+            }
+        }
+        print!("{s}");
+        return Ok(());
+    }
+    let _ = writeln!(
+        s,
+        "channel fuse (bonded side walls): Q_c against the {} ({} points)",
+        param.name(),
+        points.len()
+    );
+    for p in &points {
+        match (&p.cutoff, &p.error) {
+            (Some(c), _) => {
+                let _ = writeln!(
+                    s,
+                    "  {:<14} L/d = {:>8.4}  W/d = {:>8.4}  C_ch = {} ± {}  Q_c = {}",
+                    f(kind, p.value, sys),
+                    c.length_ratio,
+                    c.width_ratio,
+                    units::significant(c.constant.c_crit, 6),
+                    units::sci(c.constant.error, 2),
+                    with_error(Kind::Flux, c.cutoff, c.cutoff_error, sys)
+                );
+            }
+            (None, e) => {
+                let _ = writeln!(
+                    s,
+                    "  {:<14} not served: {}",
+                    f(kind, p.value, sys),
+                    e.as_deref().unwrap_or_default()
+                );
+            }
         }
     }
     print!("{s}");

@@ -124,6 +124,9 @@ pub(crate) fn write_figure(figure: &Figure, path: &str) -> Result<(), Failure> {
 
 /// `softfuse sweep`.
 pub(crate) fn sweep(args: SweepArgs) -> Result<(), Failure> {
+    if args.design.channel() {
+        return crate::channel_size_cli::sweep(&args);
+    }
     let (query, result, name) = run_sweep(&args.design, &args.axes, args.output.as_deref())?;
     let sys = args.design.units.system();
     if let Some(path) = &args.plot {

@@ -390,9 +390,9 @@ fn qc_refuses_a_narrow_bonded_channel_and_sizes_a_wide_one() {
     // Commands that size only the radial cell name the ones that take the channel.
     refused(
         &channel_design(
-            &["sweep"],
+            &["profile"],
             "64mm",
-            &["--gap", "60um", "--vary", "gap=50um..70um"],
+            &["--gap", "60um", "--flux", "1mL/min"],
         ),
         2,
         &["channel", "qc"],
@@ -683,5 +683,81 @@ fn qc_gives_the_channel_fuses_worst_case_over_its_tolerances() {
         &channel_design(&["qc"], "64mm", &["--gap", "60um", "--samples", "2000"]),
         2,
         &["tol"],
+    );
+}
+
+#[test]
+fn sweep_gives_the_channel_cutoff_over_one_input_as_qc_does_at_each_point() {
+    let o = succeeds(&channel_design(
+        &["sweep"],
+        "64mm",
+        &[
+            "--gap",
+            "60um",
+            "--vary",
+            "channel-width=20mm..64mm",
+            "--steps",
+            "3",
+            "--json",
+        ],
+    ));
+    let v: Value = serde_json::from_str(&stdout(&o)).expect("JSON");
+    let points = v["points"].as_array().expect("points");
+    assert_eq!(points.len(), 3);
+    // W/d = 10 throttles: the point carries the surrogate's reason.
+    assert!(points[0]["cutoff"].is_null());
+    assert!(
+        points[0]["error"]
+            .as_str()
+            .unwrap()
+            .contains("no steady fold")
+    );
+    // The last point is the README's design: qc's cutoff.
+    let q: Value = serde_json::from_str(&stdout(&succeeds(&channel_design(
+        &["qc"],
+        "64mm",
+        &["--gap", "60um", "--json"],
+    ))))
+    .expect("JSON");
+    assert_eq!(points[2]["cutoff"]["cutoff"], q["cutoff"]["cutoff"]);
+    let csv = stdout(&succeeds(&channel_design(
+        &["sweep"],
+        "64mm",
+        &[
+            "--gap",
+            "60um",
+            "--vary",
+            "gap=50um..70um",
+            "--steps",
+            "5",
+            "--csv",
+        ],
+    )));
+    assert_eq!(csv.lines().count(), 6, "{csv}");
+    assert!(csv.starts_with("gap_m,"), "{csv}");
+    refused(
+        &channel_design(
+            &["sweep"],
+            "64mm",
+            &["--gap", "60um", "--vary", "radius=1mm..2mm"],
+        ),
+        2,
+        &["vary", "channel-width"],
+    );
+    refused(
+        &channel_design(
+            &["sweep"],
+            "64mm",
+            &[
+                "--gap",
+                "60um",
+                "--vary",
+                "gap=50um..70um",
+                "--vary",
+                "depth=1mm..2mm",
+            ],
+        ),
+        2,
+        &["one --vary"],
     );
 }

@@ -6,7 +6,8 @@
 //! closed form. The depth, the width and the length move the design across the channel
 //! table: the cutoff is scanned over the tabulated range of the parameter (on a log grid,
 //! where the surrogate serves it) and every crossing of the target is closed by
-//! bisection, so that several solutions are all reported.
+//! bisection, so that several solutions are all reported. A sweep evaluates the cutoff
+//! over given values of one input.
 
 use crate::channel::{ChannelCutoff, ChannelDesign};
 use crate::error::DesignError;
@@ -26,6 +27,29 @@ pub enum ChannelParam {
 }
 
 impl ChannelParam {
+    /// The input of a flag's name (`channel-width` or `width`, ...).
+    pub fn parse(name: &str) -> Option<Self> {
+        Some(match name.trim().to_ascii_lowercase().as_str() {
+            "gap" => Self::Gap,
+            "modulus" => Self::Modulus,
+            "viscosity" => Self::Viscosity,
+            "depth" => Self::Depth,
+            "channel-width" | "width" => Self::Width,
+            "channel-length" | "length" => Self::Length,
+            _ => return None,
+        })
+    }
+
+    /// What the input is measured in.
+    pub fn kind(self) -> crate::units::Kind {
+        use crate::units::Kind;
+        match self {
+            Self::Modulus => Kind::Pressure,
+            Self::Viscosity => Kind::Viscosity,
+            _ => Kind::Length,
+        }
+    }
+
     /// The flag's name.
     pub fn name(self) -> &'static str {
         match self {
@@ -254,5 +278,40 @@ impl ChannelDesign {
                 .total_cmp(&(b.value / current).ln().abs())
         });
         Ok(solutions)
+    }
+}
+
+/// One point of a channel sweep: the input's value and the cutoff there, or why the
+/// surrogate does not serve it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ChannelSweepPoint {
+    pub value: f64,
+    pub cutoff: Option<ChannelCutoff>,
+    pub error: Option<String>,
+}
+
+impl ChannelDesign {
+    /// The cutoff with `param` set to each of `values` (the other inputs as in `self`).
+    pub fn sweep(
+        &self,
+        param: ChannelParam,
+        values: &[f64],
+        s: &ChannelSurrogate,
+    ) -> Vec<ChannelSweepPoint> {
+        values
+            .iter()
+            .map(|v| match param.with_value(self, *v).cutoff(s) {
+                Ok(c) => ChannelSweepPoint {
+                    value: *v,
+                    cutoff: Some(c),
+                    error: None,
+                },
+                Err(e) => ChannelSweepPoint {
+                    value: *v,
+                    cutoff: None,
+                    error: Some(e.to_string()),
+                },
+            })
+            .collect()
     }
 }

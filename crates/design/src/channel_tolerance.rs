@@ -57,19 +57,15 @@ pub fn parse_channel_tolerance(
     let (name, spec) = text
         .split_once('=')
         .ok_or_else(|| bad("expected name=value, e.g. gap=5um or channel-width=2%".into()))?;
-    let (parameter, proxy) = match name.trim() {
-        "channel-length" | "length" => (ChannelParam::Length, "depth"),
-        "channel-width" | "width" => (ChannelParam::Width, "depth"),
-        "depth" => (ChannelParam::Depth, "depth"),
-        "gap" => (ChannelParam::Gap, "gap"),
-        "modulus" => (ChannelParam::Modulus, "modulus"),
-        "viscosity" => (ChannelParam::Viscosity, "viscosity"),
-        other => {
-            return Err(bad(format!(
-                "unknown parameter `{}` for the channel fuse; expected channel-length, channel-width, depth, gap, modulus or viscosity",
-                units::clip(other)
-            )));
-        }
+    let parameter = ChannelParam::parse(name).ok_or_else(|| {
+        bad(format!(
+            "unknown parameter `{}` for the channel fuse; expected channel-length, channel-width, depth, gap, modulus or viscosity",
+            units::clip(name.trim())
+        ))
+    })?;
+    let proxy = match parameter {
+        ChannelParam::Length | ChannelParam::Width => "depth",
+        other => other.name(),
     };
     // The spec's grammar is the radial cell's; a length's is read as the depth's.
     let (_, spec) = parse_tolerance(&format!("{proxy}={spec}")).map_err(|e| match e {

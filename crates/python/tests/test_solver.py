@@ -146,5 +146,19 @@ def test_channel_cutoff_equals_the_cli_and_refuses_a_throttling_channel():
         ),
     )
     assert r.cutoff.cutoff > 0 and r.cutoff.cutoff_error > 0
+    t = softfuse.channel_cutoff(
+        channel_length="16mm", channel_width="64mm", tol=["gap=2um", "modulus=10%"],
+        samples=1000, **kw,
+    )
+    assert_same(
+        t.to_dict(),
+        cli(
+            "qc", "--channel-length", "16mm", "--channel-width", "64mm", "--depth", "2mm",
+            "--gap", "60um", "--modulus", "880Pa", "--viscosity", "water",
+            "--tol", "gap=2um", "--tol", "modulus=10%", "--samples", "1000",
+        ),
+    )
+    assert t.tolerance.cutoff_min.cutoff < r.cutoff.cutoff < t.tolerance.cutoff_max.cutoff
+    assert t.sampled.outside_band == 0
     with pytest.raises(softfuse.InputError, match="has no steady fold"):
         softfuse.channel_cutoff(channel_length="16mm", channel_width="4mm", **kw)

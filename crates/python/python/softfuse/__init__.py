@@ -436,12 +436,18 @@ def channel_cutoff(
     gap: Value,
     modulus: Value,
     viscosity: Value,
+    tol: Any = None,
+    samples: int | None = None,
+    seed: int | None = None,
 ) -> Record:
     """The channel fuse's cutoff (``softfuse qc --channel-length ... --channel-width
     ...``): ``cutoff.cutoff`` is ``Q_c = C_ch G b^4 W/(12 mu d^2)`` with its band
     ``cutoff.cutoff_error`` (SI) and ``cutoff.constant`` the channel surrogate's ``C_ch``
-    (bonded side walls). Raises :class:`InputError` with the reason where the channel does
-    not fold (it throttles), where the fold's return is undecided, or outside the table."""
+    (bonded side walls); with ``tol`` the worst case over the tolerance box
+    (``tolerance``) and with ``samples`` its sampled spread (``sampled``). Raises
+    :class:`InputError` with the reason where the channel has no steady fold (it throttles,
+    then chokes above a limiting flux), where the fold's return is undecided, or outside
+    the table."""
     return Record(_call(["qc"], _options(locals())))
 
 

@@ -317,6 +317,9 @@ def channel_cutoff(
     gap: Value,
     modulus: Value,
     viscosity: Value,
+    tol: Any = None,
+    samples: int | None = None,
+    seed: int | None = None,
 ) -> Record:
     """The channel fuse's cutoff from the channel surrogate (bonded side walls)."""
 
