@@ -26,22 +26,22 @@ use std::time::Instant;
 
 /// One mesh's result.
 #[derive(Debug, Serialize)]
-struct MeshResult {
-    mesh: String,
-    unknowns: usize,
-    surface_nodes: usize,
-    folds: bool,
+pub(crate) struct MeshResult {
+    pub(crate) mesh: String,
+    pub(crate) unknowns: usize,
+    pub(crate) surface_nodes: usize,
+    pub(crate) folds: bool,
     /// `Lambda_c` where the branch folds.
-    c_crit: Option<f64>,
+    pub(crate) c_crit: Option<f64>,
     /// The fold's point, or the branch's last point where it does not fold.
-    point: ChannelPoint,
+    pub(crate) point: ChannelPoint,
     /// Why a branch without a fold stopped.
-    stopped: Option<NoFoldStop>,
-    newton_iterations: Option<usize>,
+    pub(crate) stopped: Option<NoFoldStop>,
+    pub(crate) newton_iterations: Option<usize>,
     /// Where the branch does not fold: the fluxes at which runs from rest settle and
     /// choke (the limiting flux lies between).
-    choke_bracket: Option<ChokeBracket>,
-    seconds: f64,
+    pub(crate) choke_bracket: Option<ChokeBracket>,
+    pub(crate) seconds: f64,
 }
 
 impl MeshResult {
@@ -127,7 +127,7 @@ const BRACKET_TOLERANCE: f64 = 2e-3;
 /// What the limiting flux's bar leaves out (measured in docs/channel.md, "Time runs").
 const LIMITING_FLUX_CAVEAT: &str = "its bar covers the mesh spacing, not the corner's grading, which moved it by up to 3 % at L/d = 8, W/d = 2: docs/channel.md";
 
-fn solve(
+pub(crate) fn solve(
     mesh: ChannelMesh,
     progress: &crate::progress::Progress,
     stage: &str,
@@ -414,7 +414,7 @@ pub(crate) fn refuse_radial_flags(
 
 /// The channel design of the design flags and the embedded channel surrogate; the radial
 /// cell's flags (and the query options the channel does not take yet) are refused.
-fn channel_inputs(
+pub(crate) fn channel_inputs(
     a: &DesignArgs,
     takes_tolerances: bool,
 ) -> Result<

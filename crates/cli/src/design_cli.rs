@@ -170,7 +170,7 @@ impl DesignArgs {
         if self.channel() {
             return Err(DesignError::Conflict {
                 field: "channel-length",
-                reason: "the channel fuse is served by `qc`, `size`, `sweep`, `verify` and `simulate` (and the solver's `fold --channel-length L/d --channel-width W/d`) so far; this command sizes the radial cell".into(),
+                reason: "the channel fuse is served by `qc`, `size`, `sweep`, `verify`, `simulate` and `report` (and the solver's `fold --channel-length L/d --channel-width W/d`) so far; this command sizes the radial cell".into(),
             });
         }
         let text = query::InputText {

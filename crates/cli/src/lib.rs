@@ -13,6 +13,7 @@
 mod args;
 pub mod call;
 mod channel_cli;
+mod channel_report;
 mod channel_size_cli;
 mod channel_time_cli;
 mod design_cli;
@@ -332,6 +333,7 @@ pub(crate) fn run(cli: Cli) -> Result<(), Failure> {
         Command::Table(args) => table(args)?,
         Command::Sweep(args) => figures_cli::sweep(args)?,
         Command::Plot(args) => figures_cli::plot(args)?,
+        Command::Report(args) if args.design.channel() => channel_report::report(&args)?,
         Command::Report(args) => figures_cli::report(args)?,
     }
     Ok(())

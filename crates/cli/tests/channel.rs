@@ -761,3 +761,52 @@ fn sweep_gives_the_channel_cutoff_over_one_input_as_qc_does_at_each_point() {
         &["one --vary"],
     );
 }
+
+#[test]
+fn report_writes_the_channel_fuses_report_and_its_verification() {
+    let dir = std::env::temp_dir().join(format!("softfuse-channel-report-{}", std::process::id()));
+    let out = dir.display().to_string();
+    succeeds(&channel_design(
+        &["report"],
+        "64mm",
+        &["--gap", "60um", "--tol", "gap=2um", "--out", &out],
+    ));
+    let md = std::fs::read_to_string(dir.join("report.md")).expect("report.md");
+    for needle in [
+        "cutoff flux Q_c = 1.37405",
+        "Tolerances (worst case",
+        "Not covered",
+    ] {
+        assert!(md.contains(needle), "{needle} not in\n{md}");
+    }
+    let json: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).expect("json"))
+            .expect("JSON");
+    let q: Value = serde_json::from_str(&stdout(&succeeds(&channel_design(
+        &["qc"],
+        "64mm",
+        &["--gap", "60um", "--json"],
+    ))))
+    .expect("JSON");
+    assert_eq!(json["cutoff"], q["cutoff"]);
+    for f in ["sweep-width.svg", "sweep-gap.svg"] {
+        assert!(
+            std::fs::read_to_string(dir.join(f))
+                .expect(f)
+                .starts_with("<svg")
+        );
+    }
+    // A narrow channel: the refusal, and the solver's limiting flux with --verify.
+    succeeds(&channel_design(
+        &["report"],
+        "4mm",
+        &[
+            "--gap", "60um", "--out", &out, "--verify", "--mesh", "default",
+        ],
+    ));
+    let md = std::fs::read_to_string(dir.join("report.md")).expect("report.md");
+    assert!(md.contains("not served by the surrogate"), "{md}");
+    assert!(md.contains("limiting flux Lambda_lim"), "{md}");
+    assert!(dir.join("solver.svg").exists());
+    std::fs::remove_dir_all(&dir).ok();
+}
