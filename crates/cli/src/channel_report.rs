@@ -7,15 +7,15 @@
 
 use crate::Failure;
 use crate::args::ReportArgs;
-use crate::channel_cli::{MeshResult, channel_inputs, solve};
+use crate::channel_cli::{MeshResult, solve};
+use crate::channel_design_cli::{channel_inputs, verification_meshes};
 use crate::design_cli::{f, with_error};
 use softfuse_design::channel::ChannelCutoff;
 use softfuse_design::channel_size::{ChannelParam, ChannelSweepPoint};
 use softfuse_design::channel_tolerance::{channel_tolerance_band, parse_channel_tolerance};
 use softfuse_design::units::{self, Kind};
 use softfuse_plot::{Axis, Chart, Figure, Panel, Series, Style};
-use softfuse_solver::channel::{ChannelGeometry, ChannelMesh, ChannelMeshSpec, SideWalls};
-use softfuse_solver::{SolverError, budget};
+use softfuse_solver::channel::{ChannelGeometry, SideWalls};
 use std::fmt::Write as _;
 
 /// mL/min per m^3/s.
@@ -89,24 +89,8 @@ pub(crate) fn report(args: &ReportArgs) -> Result<(), Failure> {
     // The verification's meshes are checked against the budget before any work.
     let (l, w) = design.ratios();
     let geometry = ChannelGeometry::new(l, w, SideWalls::Bonded)?;
-    let quoted = ChannelMeshSpec::parse(args.mesh.trim())?;
-    let quoted = ChannelMeshSpec {
-        level: quoted.level.max(1),
-        ..quoted
-    };
-    let coarser = ChannelMeshSpec {
-        level: quoted.level - 1,
-        ..quoted
-    };
     let meshes = if args.verify {
-        let m = [coarser, quoted]
-            .iter()
-            .map(|s| ChannelMesh::new(geometry, *s))
-            .collect::<Result<Vec<_>, SolverError>>()?;
-        for x in &m {
-            x.check_within(budget::budget())?;
-        }
-        m
+        verification_meshes(geometry, &args.mesh)?
     } else {
         Vec::new()
     };

@@ -20,7 +20,11 @@ pub(crate) fn size(args: &SizeArgs) -> Result<(), Failure> {
         field: "radius",
         reason: "the channel fuse has no radius: size gap, modulus, viscosity, depth, channel-width or channel-length".into(),
     })?;
-    crate::channel_cli::refuse_radial_flags(a, false, "sizing the channel fuse takes --target,")?;
+    crate::channel_design_cli::refuse_radial_flags(
+        a,
+        false,
+        "sizing the channel fuse takes --target,",
+    )?;
     let target = units::parse("target", Kind::Flux, &args.target)?;
     let given = |p: ChannelParam, v: Option<&'static str>, text: Option<&str>| -> Option<String> {
         text.map(str::to_string)
@@ -105,7 +109,7 @@ pub(crate) fn size(args: &SizeArgs) -> Result<(), Failure> {
 pub(crate) fn sweep(args: &crate::args::SweepArgs) -> Result<(), Failure> {
     use softfuse_design::sweep::parse_axis;
     let a = &args.design;
-    crate::channel_cli::refuse_radial_flags(a, false, "a channel sweep takes --vary and")?;
+    crate::channel_design_cli::refuse_radial_flags(a, false, "a channel sweep takes --vary and")?;
     let axes = &args.axes;
     if axes.solve.is_some() || axes.target.is_some() || args.output.is_some() {
         return Err(DesignError::Conflict {

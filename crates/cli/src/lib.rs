@@ -13,6 +13,7 @@
 mod args;
 pub mod call;
 mod channel_cli;
+mod channel_design_cli;
 mod channel_report;
 mod channel_size_cli;
 mod channel_time_cli;
@@ -287,7 +288,7 @@ pub(crate) fn run(cli: Cli) -> Result<(), Failure> {
     }
     set_budget(cli.memory_budget.as_deref(), cli.time_budget.as_deref())?;
     match cli.command {
-        Command::Qc(args) if args.design.channel() => channel_cli::qc(&args.design)?,
+        Command::Qc(args) if args.design.channel() => channel_design_cli::qc(&args.design)?,
         Command::Qc(args) => {
             design_query(
                 &args.design,
@@ -306,7 +307,7 @@ pub(crate) fn run(cli: Cli) -> Result<(), Failure> {
                 &format!("sizing the {} for a target cutoff flux", p.name()),
             )?;
         }
-        Command::Verify(args) if args.design.channel() => channel_cli::verify(&args)?,
+        Command::Verify(args) if args.design.channel() => channel_design_cli::verify(&args)?,
         Command::Verify(args) => {
             design_query(
                 &args.design,

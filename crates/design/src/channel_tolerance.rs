@@ -9,8 +9,8 @@ use crate::channel::{ChannelCutoff, ChannelDesign};
 use crate::channel_size::ChannelParam;
 use crate::error::DesignError;
 use crate::sampling::{
-    MAX_SAMPLES, MIN_SAMPLES, PERCENTILES, SampleSpec, SensitivityIndex, draw_between,
-    first_order_index, halton, quantile, splitmix,
+    PERCENTILES, SampleSpec, SensitivityIndex, checked_shifts, draw_between, first_order_index,
+    halton, quantile,
 };
 use crate::tolerance::{Distribution, NORMAL_TRUNCATION, ToleranceSpec, parse_tolerance};
 use crate::units;
@@ -194,22 +194,7 @@ pub fn channel_samples(
     s: &ChannelSurrogate,
 ) -> Result<ChannelSampled, DesignError> {
     let SampleSpec { samples, seed } = spec;
-    if !(MIN_SAMPLES..=MAX_SAMPLES).contains(&samples) {
-        return Err(DesignError::Input {
-            field: "samples",
-            given: samples.to_string(),
-            reason: format!("must be an integer from {MIN_SAMPLES} to {MAX_SAMPLES}"),
-        });
-    }
-    if tolerances.is_empty() {
-        return Err(DesignError::Missing {
-            field: "tol (sampling needs at least one tolerance)",
-        });
-    }
-    let mut state = seed;
-    let shifts: Vec<f64> = (0..tolerances.len())
-        .map(|_| (splitmix(&mut state) >> 11) as f64 / (1u64 << 53) as f64)
-        .collect();
+    let shifts = checked_shifts(spec, tolerances.len())?;
     let mut inputs: Vec<Vec<f64>> = vec![Vec::with_capacity(samples); tolerances.len()];
     let mut values = Vec::with_capacity(samples);
     for k in 0..samples {

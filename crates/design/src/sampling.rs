@@ -77,12 +77,40 @@ pub struct Sampled {
 }
 
 /// SplitMix64 (Steele, Lea & Flood 2014): the seed's stream of shifts.
-pub(crate) fn splitmix(state: &mut u64) -> u64 {
+fn splitmix(state: &mut u64) -> u64 {
     *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
     let mut z = *state;
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
     z ^ (z >> 31)
+}
+
+/// The random shifts of the Halton sequence's `dims` coordinates from the spec's seed,
+/// after checking the sample count and that there are from one to six inputs.
+pub(crate) fn checked_shifts(spec: SampleSpec, dims: usize) -> Result<Vec<f64>, DesignError> {
+    let SampleSpec { samples, seed } = spec;
+    if !(MIN_SAMPLES..=MAX_SAMPLES).contains(&samples) {
+        return Err(DesignError::Input {
+            field: "samples",
+            given: samples.to_string(),
+            reason: format!("must be an integer from {MIN_SAMPLES} to {MAX_SAMPLES}"),
+        });
+    }
+    if dims == 0 {
+        return Err(DesignError::Missing {
+            field: "tol (sampling needs at least one tolerance)",
+        });
+    }
+    if dims > BASES.len() {
+        return Err(DesignError::Conflict {
+            field: "tol",
+            reason: format!("at most {} toleranced inputs can be sampled", BASES.len()),
+        });
+    }
+    let mut state = seed;
+    Ok((0..dims)
+        .map(|_| (splitmix(&mut state) >> 11) as f64 / (1u64 << 53) as f64)
+        .collect())
 }
 
 /// The radical inverse of `index` in `base` (van der Corput).
@@ -251,29 +279,8 @@ pub fn sample(
     s: &Surrogate,
 ) -> Result<Sampled, DesignError> {
     let SampleSpec { samples, seed } = spec;
-    if !(MIN_SAMPLES..=MAX_SAMPLES).contains(&samples) {
-        return Err(DesignError::Input {
-            field: "samples",
-            given: samples.to_string(),
-            reason: format!("must be an integer from {MIN_SAMPLES} to {MAX_SAMPLES}"),
-        });
-    }
-    if tolerances.is_empty() && slab.is_none() {
-        return Err(DesignError::Missing {
-            field: "tol (sampling needs at least one tolerance)",
-        });
-    }
     let dims = tolerances.len() + usize::from(slab.is_some());
-    if dims > BASES.len() {
-        return Err(DesignError::Conflict {
-            field: "tol",
-            reason: format!("at most {} toleranced inputs can be sampled", BASES.len()),
-        });
-    }
-    let mut state = seed;
-    let shifts: Vec<f64> = (0..dims)
-        .map(|_| (splitmix(&mut state) >> 11) as f64 / (1u64 << 53) as f64)
-        .collect();
+    let shifts = checked_shifts(spec, dims)?;
     let mut inputs: Vec<Vec<f64>> = vec![Vec::with_capacity(samples); dims];
     let mut values = Vec::with_capacity(samples);
     let mut rel_err = Vec::with_capacity(samples);

@@ -1,0 +1,368 @@
+//! The channel fuse's design commands: `qc --channel-length L --channel-width W ...`
+//! (the cutoff from the channel surrogate, with `--tol` its worst case and `--samples`
+//! its sampled spread) and `verify` (the design re-solved on a mesh pair against the
+//! surrogate, the limiting flux where the branch does not fold); the refusal of the
+//! radial cell's flags the channel commands share. No physics: the design crate and the
+//! solver's channel module do the work.
+
+use crate::Failure;
+use crate::channel_cli::{LIMITING_FLUX_CAVEAT, solve};
+use crate::design_cli::{DesignArgs, f, with_error};
+use crate::report;
+use softfuse_design::DesignError;
+use softfuse_design::channel_tolerance::{
+    channel_samples, channel_tolerance_band, parse_channel_tolerance,
+};
+use softfuse_design::sampling::{DEFAULT_SEED, SampleSpec};
+use softfuse_design::units::{self, Kind};
+use softfuse_solver::channel::{
+    ChannelGeometry, ChannelMesh, ChannelMeshSpec, ChokeBracket, SideWalls,
+};
+use softfuse_solver::{SolverError, budget};
+use std::fmt::Write as _;
+
+/// The meshes a channel design is verified on: the requested one (at least the default)
+/// and the next coarser, each built and checked against the budget before any work.
+pub(crate) fn verification_meshes(
+    geometry: ChannelGeometry,
+    mesh: &str,
+) -> Result<Vec<ChannelMesh>, Failure> {
+    let requested = ChannelMeshSpec::parse(mesh.trim())?;
+    let quoted = ChannelMeshSpec {
+        level: requested.level.max(1),
+        ..requested
+    };
+    let coarser = ChannelMeshSpec {
+        level: quoted.level - 1,
+        ..quoted
+    };
+    let meshes = [coarser, quoted]
+        .iter()
+        .map(|s| ChannelMesh::new(geometry, *s))
+        .collect::<Result<Vec<_>, SolverError>>()?;
+    for m in &meshes {
+        m.check_within(budget::budget())?;
+    }
+    Ok(meshes)
+}
+
+/// Refuses the radial cell's design flags (and `--tol` unless `takes_tolerances`) with
+/// the channel fuse's flags: `what` says what the command takes besides its geometry.
+pub(crate) fn refuse_radial_flags(
+    a: &DesignArgs,
+    takes_tolerances: bool,
+    what: &str,
+) -> Result<(), DesignError> {
+    for (flag, given) in [
+        ("radius", a.radius.is_some()),
+        ("preset", a.preset.is_some()),
+        ("inlet-offset", a.inlet_offset.is_some()),
+        ("inlet-radius", a.inlet_radius.is_some()),
+        ("bulk-modulus", a.bulk_modulus.is_some()),
+        ("poisson", a.poisson.is_some()),
+        ("flux", a.flux.is_some()),
+        ("tol", !takes_tolerances && !a.tol.is_empty()),
+        ("samples", !takes_tolerances && a.samples.is_some()),
+        ("seed", !takes_tolerances && a.seed.is_some()),
+    ] {
+        if given {
+            return Err(DesignError::Conflict {
+                field: flag,
+                reason: format!(
+                    "--{flag} is not taken here with --channel-length/--channel-width: {what} --channel-length, --channel-width, --depth, --gap, --modulus and --viscosity (an incompressible slab, bonded side walls)"
+                ),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The channel design of the design flags and the embedded channel surrogate; the radial
+/// cell's flags (and the query options the channel does not take yet) are refused.
+pub(crate) fn channel_inputs(
+    a: &DesignArgs,
+    takes_tolerances: bool,
+) -> Result<
+    (
+        softfuse_design::channel::ChannelDesign,
+        &'static softfuse_design::surrogate::channel::ChannelSurrogate,
+    ),
+    crate::Failure,
+> {
+    use softfuse_design::channel::{ChannelDesign, ChannelText};
+    refuse_radial_flags(
+        a,
+        takes_tolerances,
+        "the channel fuse's cutoff takes --tol, --samples and --seed (with qc) and",
+    )?;
+    let design = ChannelDesign::parse(&ChannelText {
+        length: a.channel_length.as_deref(),
+        width: a.channel_width.as_deref(),
+        depth: a.depth.as_deref(),
+        gap: a.gap.as_deref(),
+        modulus: a.modulus.as_deref(),
+        viscosity: a.viscosity.as_deref(),
+    })?;
+    let surrogate = softfuse_design::surrogate::channel::ChannelSurrogate::embedded()
+        .as_ref()
+        .map_err(|e| crate::Failure::Solver(e.to_string()))?;
+    Ok((design, surrogate))
+}
+
+/// `softfuse qc --channel-length L --channel-width W --depth D --gap B --modulus G
+/// --viscosity MU`: the channel fuse's cutoff from the channel surrogate, or why there is
+/// none.
+pub(crate) fn qc(a: &DesignArgs) -> Result<(), crate::Failure> {
+    let (design, surrogate) = channel_inputs(a, true)?;
+    let cut = design.cutoff(surrogate)?;
+    let warnings = cut.warnings();
+    let band = if a.tol.is_empty() {
+        None
+    } else {
+        let tolerances = a
+            .tol
+            .iter()
+            .flat_map(|t| t.split(','))
+            .map(|t| parse_channel_tolerance(t.trim(), &design))
+            .collect::<Result<Vec<_>, _>>()?;
+        Some((
+            channel_tolerance_band(&design, &tolerances, surrogate)?,
+            tolerances,
+        ))
+    };
+    if a.samples.is_some() && band.is_none() {
+        return Err(DesignError::Missing {
+            field: "tol (sampling needs at least one tolerance)",
+        }
+        .into());
+    }
+    let sampled = match (&band, a.samples) {
+        (Some((b, tolerances)), Some(n)) => Some(channel_samples(
+            &design,
+            tolerances,
+            b,
+            SampleSpec {
+                samples: n,
+                seed: a.seed.unwrap_or(DEFAULT_SEED),
+            },
+            surrogate,
+        )?),
+        _ => None,
+    };
+    let band = band.map(|(b, _)| b);
+    if a.json {
+        crate::report::print_json(&serde_json::json!({
+            "geometry": "channel",
+            "side_walls": "bonded",
+            "cutoff": cut,
+            "tolerance": band,
+            "sampled": sampled,
+            "warnings": warnings,
+            "units": "SI (m, Pa, Pa s, m^3/s)",
+        }))?;
+        return Ok(());
+    }
+    let sys = a.units.system();
+    let mut s = String::new();
+    let _ = writeln!(s, "cutoff flux of the channel fuse (bonded side walls)");
+    for (name, sym, kind, v) in [
+        ("length", "L", Kind::Length, design.length),
+        ("width", "W", Kind::Length, design.width),
+        ("depth", "d", Kind::Length, design.depth),
+        ("gap", "b", Kind::Length, design.gap),
+        ("modulus", "G", Kind::Pressure, design.modulus),
+        ("viscosity", "mu", Kind::Viscosity, design.viscosity),
+    ] {
+        let _ = writeln!(s, "  {name:<10} {sym:<3} = {}", f(kind, v, sys));
+    }
+    let _ = writeln!(
+        s,
+        "aspect ratios      L/d = {:.4}, W/d = {:.4}",
+        cut.length_ratio, cut.width_ratio
+    );
+    let _ = writeln!(
+        s,
+        "critical constant  C_ch      = {} ± {} (table {} + interpolation {})",
+        units::significant(cut.constant.c_crit, 6),
+        units::sci(cut.constant.error, 2),
+        units::sci(cut.constant.table_error, 2),
+        units::sci(cut.constant.fit_error, 2)
+    );
+    let _ = writeln!(
+        s,
+        "flux scale         G b^4 W/(12 mu d^2) = {}",
+        f(Kind::Flux, cut.flux_scale, sys)
+    );
+    let _ = writeln!(
+        s,
+        "cutoff flux        Q_c       = {}",
+        with_error(Kind::Flux, cut.cutoff, cut.cutoff_error, sys)
+    );
+    if let Some(b) = &band {
+        let _ = writeln!(
+            s,
+            "over the tolerances ({} designs): Q_c from {} to {}",
+            b.evaluations,
+            f(Kind::Flux, b.cutoff_min.cutoff, sys),
+            f(Kind::Flux, b.cutoff_max.cutoff, sys)
+        );
+        let _ = writeln!(
+            s,
+            "rated flux         no device in the box cuts off below {}",
+            f(Kind::Flux, b.rated_flux, sys)
+        );
+        let _ = writeln!(
+            s,
+            "guaranteed cutoff  every device in the box cuts off above {}",
+            f(Kind::Flux, b.guaranteed_choke_flux, sys)
+        );
+    }
+    if let Some(m) = &sampled {
+        let _ = writeln!(
+            s,
+            "sampled            {} designs (seed {}): Q_c = {} ± {} (mean ± standard deviation)",
+            m.samples,
+            m.seed,
+            f(Kind::Flux, m.mean, sys),
+            f(Kind::Flux, m.std_dev, sys)
+        );
+        let percentiles: Vec<String> = m
+            .percentiles
+            .iter()
+            .map(|(p, q)| format!("P{p} {}", f(Kind::Flux, *q, sys)))
+            .collect();
+        let _ = writeln!(s, "                   {}", percentiles.join(", "));
+        let shares: Vec<String> = m
+            .sensitivity
+            .iter()
+            .map(|i| format!("{} {:.2}", i.input, i.first_order))
+            .collect();
+        let _ = writeln!(
+            s,
+            "variance shares    {} (first-order indices)",
+            shares.join(", ")
+        );
+        if m.outside_band > 0 {
+            let _ = writeln!(
+                s,
+                "  ! {} sampled designs lie outside the worst-case band",
+                m.outside_band
+            );
+        }
+    }
+    if !warnings.is_empty() {
+        let _ = writeln!(s, "warnings:");
+        for w in &warnings {
+            let _ = writeln!(s, "  ! {w}");
+        }
+    }
+    print!("{s}");
+    Ok(())
+}
+
+/// `softfuse verify --channel-length L --channel-width W ...`: the channel design's
+/// fold solved at its `(L/d, W/d)` on the requested mesh and the next coarser one (the
+/// table's rule: `--mesh default`, the table's own pair, is the default), against the
+/// channel surrogate's answer.
+pub(crate) fn verify(args: &crate::args::VerifyArgs) -> Result<(), Failure> {
+    let a = &args.design;
+    let (design, surrogate) = channel_inputs(a, false)?;
+    let served = design.cutoff(surrogate);
+    let (l, w) = design.ratios();
+    let geometry = ChannelGeometry::new(l, w, SideWalls::Bonded)?;
+    let meshes = verification_meshes(geometry, &args.mesh)?;
+    let progress = crate::progress::Progress::start("verify", a.json);
+    let mut results = Vec::new();
+    for (k, m) in meshes.into_iter().enumerate() {
+        let stage = format!("{}/2: channel mesh {}", k + 1, m.spec.label());
+        results.push(solve(m, &progress, &stage, true)?.0);
+    }
+    drop(progress);
+    let (c, f) = (&results[0], &results[1]);
+    let solver = match (c.c_crit, f.c_crit) {
+        (Some(x), Some(y)) => Some((y, (x - y).abs())),
+        _ => None,
+    };
+    let scale = design.flux_scale();
+    let verdict = match (&served, solver) {
+        (Ok(cut), Some((v, e))) => {
+            let diff = (cut.constant.c_crit - v).abs();
+            let agree = diff <= e + cut.constant.error;
+            format!(
+                "solver C_ch = {v:.6} ± {e:.1e} against the surrogate's {:.6} ± {:.1e}: difference {diff:.1e}, {}",
+                cut.constant.c_crit,
+                cut.constant.error,
+                if agree {
+                    "within the bars"
+                } else {
+                    "NOT within the bars"
+                }
+            )
+        }
+        (Ok(cut), None) => format!(
+            "the surrogate serves C_ch = {:.6}, but the solver's branch does not fold on both meshes ({}): do not use the surrogate's cutoff here",
+            cut.constant.c_crit,
+            if f.folds {
+                "the coarser one does not"
+            } else {
+                "the quoted one does not"
+            }
+        ),
+        (Err(e), Some((v, err))) => format!(
+            "the surrogate refuses ({e}); the solver folds at C_ch = {v:.6} ± {err:.1e} on these meshes"
+        ),
+        (Err(e), None) => match (c.choke_bracket, f.choke_bracket) {
+            (Some(bc), Some(bf)) => {
+                let mid = |b: ChokeBracket| 0.5 * (b.settles + b.chokes);
+                let err = 0.5 * (bf.chokes - bf.settles) + (mid(bc) - mid(bf)).abs();
+                format!(
+                    "the surrogate refuses ({e}); the solver agrees there is no steady fold on both meshes, and its runs from rest choke above the limiting flux Lambda_lim = {:.5} ± {err:.1e}, Q_lim = {} ({LIMITING_FLUX_CAVEAT})",
+                    mid(bf),
+                    with_error(Kind::Flux, mid(bf) * scale, err * scale, a.units.system())
+                )
+            }
+            _ => format!("the surrogate refuses ({e}); the solver agrees: no fold on both meshes"),
+        },
+    };
+    if a.json {
+        report::print_json(&serde_json::json!({
+            "geometry": "channel",
+            "channel_length": l,
+            "channel_width": w,
+            "side_walls": "bonded",
+            "surrogate": served.as_ref().ok(),
+            "surrogate_refusal": served.as_ref().err().map(ToString::to_string),
+            "solver_c_crit": solver.map(|s| s.0),
+            "solver_c_err": solver.map(|s| s.1),
+            "solver_cutoff": solver.map(|s| s.0 * scale),
+            "meshes": results,
+            "verdict": verdict,
+            "units": "SI (m^3/s)",
+        }))?;
+        return Ok(());
+    }
+    let sys = a.units.system();
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "verification of the channel fuse with the full solver (L/d = {l:.4}, W/d = {w:.4}, bonded side walls)"
+    );
+    for r in &results {
+        let what = r.outcome_text("C_ch");
+        let _ = writeln!(
+            s,
+            "  mesh {:<8} {what}; bulge {:.4} b",
+            r.mesh, r.point.bulge_height
+        );
+    }
+    if let Some((v, e)) = solver {
+        let _ = writeln!(
+            s,
+            "solver cutoff      Q_c       = {}",
+            with_error(Kind::Flux, v * scale, e * scale, sys)
+        );
+    }
+    let _ = writeln!(s, "{verdict}");
+    print!("{s}");
+    Ok(())
+}
