@@ -154,6 +154,9 @@ proptest! {
         gap in channel_value("um", 60.0),
         modulus in prop_oneof![3 => channel_value("Pa", 880.0), 1 => select(vec!["sylgard527", "sylgard184"]).prop_map(String::from)],
         viscosity in prop_oneof![3 => channel_value("mPa.s", 1.0), 1 => select(vec!["water", "glycerol:85%@22C"]).prop_map(String::from)],
+        target_exponent in -2.0f64..2.0,
+        sized in select(vec!["gap", "modulus", "viscosity", "depth", "channel-width", "channel-length"]),
+        tol in select(vec!["gap=2um", "channel-width=5%", "depth=normal:0.05mm", "modulus=200%", "length=1km", "gap"]),
     ) {
         use softfuse_design::channel::{ChannelDesign, ChannelText};
         let text = ChannelText {
@@ -185,6 +188,33 @@ proptest! {
                         prop_assert!(m.starts_with("channel: "), "{m}");
                         one_line(m)?;
                     }
+                }
+                // Sizing any input for a target: every solution reproduces it, or one line.
+                use softfuse_design::channel_size::ChannelParam;
+                let target = 1.4e-6 / 60.0 * 10f64.powf(target_exponent);
+                let param = ChannelParam::parse(sized).expect("a channel input");
+                match d.size(param, target, s) {
+                    Ok(sizing) => {
+                        prop_assert!(!sizing.solutions.is_empty());
+                        for sol in &sizing.solutions {
+                            prop_assert!(sol.value.is_finite() && sol.value > 0.0, "{sol:?}");
+                            prop_assert!(!sol.band.is_nan(), "{sol:?}");
+                            prop_assert!(((sol.cutoff.cutoff - target) / target).abs() < 1e-6, "{sol:?}");
+                        }
+                    }
+                    Err(e) => one_line(e.to_string())?,
+                }
+                // The worst case over a tolerance: a band around the nominal cutoff, or one line.
+                use softfuse_design::channel_tolerance::{channel_tolerance_band, parse_channel_tolerance};
+                match parse_channel_tolerance(tol, &d).and_then(|t| channel_tolerance_band(&d, &[t], s)) {
+                    Ok(b) => {
+                        prop_assert!(b.rated_flux <= b.cutoff_min.cutoff && b.cutoff_min.cutoff <= b.cutoff_max.cutoff);
+                        prop_assert!(b.cutoff_max.cutoff <= b.guaranteed_choke_flux && b.rated_flux.is_finite());
+                        if let Ok(c) = d.cutoff(s) {
+                            prop_assert!(b.cutoff_min.cutoff <= c.cutoff && c.cutoff <= b.cutoff_max.cutoff);
+                        }
+                    }
+                    Err(e) => one_line(e.to_string())?,
                 }
             }
         }
