@@ -70,7 +70,7 @@ fn a_narrow_bonded_channel_reports_no_fold_in_words_and_json() {
         m["choke_bracket"]["settles"].as_f64().unwrap(),
         m["choke_bracket"]["chokes"].as_f64().unwrap(),
     );
-    assert!(last <= settles && settles < chokes && chokes < 2.0 * last);
+    assert!(0.5 * last < settles && settles < chokes && chokes < 2.0 * last);
     assert!((chokes - settles) / chokes <= 2e-3, "{settles} {chokes}");
     let lim = v["limiting_flux"].as_f64().unwrap();
     assert!(settles < lim && lim < chokes);

@@ -142,3 +142,69 @@ fn bad_run_settings_are_refused_with_the_accepted_range() {
         .expect_err("NaN flux");
     assert!(e.to_string().contains("flux"), "{e}");
 }
+
+#[test]
+fn a_study_with_its_error_bar_quotes_the_finer_mesh_and_bounds_the_difference() {
+    use softfuse_solver::channel::{ChannelDrive, ChannelTimeVerdict, channel_time_study};
+    let g = ChannelGeometry::new(8.0, 2.0, SideWalls::Bonded).expect("geometry");
+    let coarse = ChannelMeshSpec::parse("coarse").expect("mesh");
+    let study = channel_time_study(
+        g,
+        coarse,
+        Slab::INCOMPRESSIBLE,
+        ChannelDrive::Flux(2.5),
+        ChannelRunSettings::default(),
+        true,
+        |_: &_| true,
+    )
+    .expect("study");
+    assert_eq!(study.runs.len(), 3);
+    assert_eq!(study.runs[0].mesh, "coarse");
+    assert_eq!(study.runs[2].mesh, "default");
+    assert!((study.runs[2].tolerance - study.runs[1].tolerance / 10.0).abs() < 1e-18);
+    let gap = |k: usize| study.runs[k].run.samples.last().expect("samples").min_gap;
+    match study.verdict {
+        ChannelTimeVerdict::Settles {
+            min_gap,
+            min_gap_error,
+            ..
+        } => {
+            assert_eq!(min_gap, gap(2));
+            assert!((min_gap_error - (gap(2) - gap(0)).abs()).abs() < 1e-15);
+            // The two tolerances on the finer mesh agree far inside the mesh's bar.
+            assert!((gap(2) - gap(1)).abs() < 0.1 * min_gap_error, "{study:?}");
+        }
+        other => panic!("expected a settling channel, got {other:?}"),
+    }
+}
+
+#[test]
+fn the_limiting_flux_of_a_narrow_channel_is_bracketed_by_runs_that_settle_and_choke() {
+    let p = problem(8.0, 2.0, SideWalls::Bonded, "coarse");
+    let last = match p.fold(&mut |_: &ChannelProgress| true).expect("branch") {
+        ChannelOutcome::NoFold { branch, .. } => branch.last().expect("points").flux,
+        ChannelOutcome::Fold(_) => panic!("the narrow bonded channel has no steady fold"),
+    };
+    let b = p
+        .choke_bracket(
+            last,
+            2e-3,
+            ChannelRunSettings::default(),
+            |_: &ChannelSample| true,
+        )
+        .expect("runs")
+        .expect("a bracket");
+    // On the coarse mesh a run from rest at the branch's last point already reaches the
+    // choke threshold, so the bracket lies just below it.
+    assert!(b.converged && b.settles < b.chokes && b.chokes <= last && b.settles > 0.9 * last);
+    assert!((b.chokes - b.settles) / b.chokes <= 2e-3, "{b:?}");
+    // Either side of it, the runs do what the bracket says.
+    assert!(matches!(
+        run(&p, b.settles * 0.995, 1e-4).outcome,
+        ChannelRunOutcome::Steady { .. }
+    ));
+    assert!(matches!(
+        run(&p, b.chokes * 1.005, 1e-4).outcome,
+        ChannelRunOutcome::Choked { .. }
+    ));
+}

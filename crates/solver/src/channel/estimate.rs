@@ -231,7 +231,7 @@ fn verdict(runs: &[StudyRun], choke_gap: f64) -> ChannelTimeVerdict {
 /// resolved fold: runs settle below it and choke above it.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ChokeBracket {
-    /// The largest `Lambda` at which a run settled (or the branch's last steady point).
+    /// The largest `Lambda` at which a run from rest settled.
     pub settles: f64,
     /// The smallest `Lambda` at which a run choked.
     pub chokes: f64,
@@ -242,9 +242,11 @@ pub struct ChokeBracket {
 }
 
 impl ChannelProblem {
-    /// Bisects on `Lambda` between `settles` (a flux with a steady state: the branch's
-    /// last point) and the first of `settles (1 + 5 %) ...` at which a run chokes, to a
-    /// relative width `tolerance`. `None` when no run up to twice `settles` chokes.
+    /// Bisects on `Lambda` between a run that settles and one that chokes, to a relative
+    /// width `tolerance`: from `settles` (the branch's last point) upwards in 5 % steps
+    /// until a run chokes, or, where a run there already chokes, downwards in 2 % steps
+    /// until one settles. `None` when no run up to twice `settles` chokes, none down to
+    /// half of it settles, or a run neither settles nor chokes before the bracket closes.
     pub fn choke_bracket(
         &self,
         settles: f64,
@@ -266,10 +268,28 @@ impl ChannelProblem {
                 Err(e) => Err(e),
             }
         };
+        // The branch's last point has a steady state, but a run from rest there may still
+        // reach the choke threshold (the interpolated gap of a state that close to contact
+        // dips below it): the lower end is a run that settled.
         let mut lo = settles;
         let mut hi = None;
-        let mut trial = settles * 1.05;
-        while trial <= 2.0 * settles {
+        let mut down = 0;
+        loop {
+            match probe(lo)? {
+                Some(false) => break,
+                Some(true) => {
+                    hi = Some(lo);
+                    lo /= 1.02;
+                    down += 1;
+                    if down > 35 {
+                        return Ok(None);
+                    }
+                }
+                None => return Ok(None),
+            }
+        }
+        let mut trial = lo * 1.05;
+        while hi.is_none() && trial <= 2.0 * settles {
             match probe(trial)? {
                 Some(true) => {
                     hi = Some(trial);
