@@ -132,7 +132,8 @@ def test_channel_simulate_and_size_equal_the_cli():
     q = softfuse.channel_cutoff(gap=f"{gap}m", **kw)
     assert abs(q.cutoff.cutoff / (2e-6 / 60) - 1) < 1e-9
     narrow = softfuse.channel_fold(8.0, 2.0, mesh="coarse", error=False, limiting_flux=True)
-    assert not narrow.folds and narrow.limiting_flux > narrow.meshes[0].point.flux
+    b = narrow.meshes[0].choke_bracket
+    assert not narrow.folds and b.settles < narrow.limiting_flux < b.chokes
 
 
 def test_channel_cutoff_equals_the_cli_and_refuses_a_throttling_channel():
