@@ -11,7 +11,7 @@ use crate::design_cli::{DesignArgs, f, with_error};
 use crate::report;
 use softfuse_design::DesignError;
 use softfuse_design::channel_tolerance::{
-    channel_samples, channel_tolerance_band, parse_channel_tolerance,
+    channel_samples, channel_tolerance_band, parse_channel_tolerances,
 };
 use softfuse_design::sampling::{DEFAULT_SEED, SampleSpec};
 use softfuse_design::units::{self, Kind};
@@ -119,12 +119,7 @@ pub(crate) fn qc(a: &DesignArgs) -> Result<(), crate::Failure> {
     let band = if a.tol.is_empty() {
         None
     } else {
-        let tolerances = a
-            .tol
-            .iter()
-            .flat_map(|t| t.split(','))
-            .map(|t| parse_channel_tolerance(t.trim(), &design))
-            .collect::<Result<Vec<_>, _>>()?;
+        let tolerances = parse_channel_tolerances(&a.tol, &design)?;
         Some((
             channel_tolerance_band(&design, &tolerances, surrogate)?,
             tolerances,

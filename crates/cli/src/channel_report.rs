@@ -12,7 +12,7 @@ use crate::channel_design_cli::{channel_inputs, verification_meshes};
 use crate::design_cli::{f, with_error};
 use softfuse_design::channel::ChannelCutoff;
 use softfuse_design::channel_size::{ChannelParam, ChannelSweepPoint};
-use softfuse_design::channel_tolerance::{channel_tolerance_band, parse_channel_tolerance};
+use softfuse_design::channel_tolerance::{channel_tolerance_band, parse_channel_tolerances};
 use softfuse_design::units::{self, Kind};
 use softfuse_plot::{Axis, Chart, Figure, Panel, Series, Style};
 use softfuse_solver::channel::{ChannelGeometry, SideWalls};
@@ -75,12 +75,7 @@ pub(crate) fn report(args: &ReportArgs) -> Result<(), Failure> {
     }
     let sys = a.units.system();
     let served = design.cutoff(surrogate);
-    let tolerances = a
-        .tol
-        .iter()
-        .flat_map(|t| t.split(','))
-        .map(|t| parse_channel_tolerance(t.trim(), &design))
-        .collect::<Result<Vec<_>, _>>()?;
+    let tolerances = parse_channel_tolerances(&a.tol, &design)?;
     let band = if tolerances.is_empty() {
         None
     } else {

@@ -14,6 +14,26 @@ use softfuse_design::channel_size::ChannelParam;
 use softfuse_design::units::{self, Kind};
 use std::fmt::Write as _;
 
+/// The channel design of the flags with `param` (the input sized or swept) at its
+/// stand-in value where it is not given.
+fn design_sizing(
+    a: &crate::design_cli::DesignArgs,
+    param: ChannelParam,
+) -> Result<ChannelDesign, DesignError> {
+    let given = |p: ChannelParam, text: Option<&str>| -> Option<String> {
+        text.map(str::to_string)
+            .or_else(|| (p == param).then(|| p.stand_in().to_string()))
+    };
+    ChannelDesign::parse(&ChannelText {
+        length: given(ChannelParam::Length, a.channel_length.as_deref()).as_deref(),
+        width: given(ChannelParam::Width, a.channel_width.as_deref()).as_deref(),
+        depth: given(ChannelParam::Depth, a.depth.as_deref()).as_deref(),
+        gap: given(ChannelParam::Gap, a.gap.as_deref()).as_deref(),
+        modulus: given(ChannelParam::Modulus, a.modulus.as_deref()).as_deref(),
+        viscosity: given(ChannelParam::Viscosity, a.viscosity.as_deref()).as_deref(),
+    })
+}
+
 pub(crate) fn size(args: &SizeArgs) -> Result<(), Failure> {
     let a = &args.design;
     let param = args.parameter.channel().ok_or(DesignError::Conflict {
@@ -26,27 +46,7 @@ pub(crate) fn size(args: &SizeArgs) -> Result<(), Failure> {
         "sizing the channel fuse takes --target,",
     )?;
     let target = units::parse("target", Kind::Flux, &args.target)?;
-    let given = |p: ChannelParam, v: Option<&'static str>, text: Option<&str>| -> Option<String> {
-        text.map(str::to_string)
-            .or_else(|| (p == param).then(|| v.unwrap_or_default().to_string()))
-    };
-    let ph = Some(param.stand_in());
-    let texts = [
-        given(ChannelParam::Length, ph, a.channel_length.as_deref()),
-        given(ChannelParam::Width, ph, a.channel_width.as_deref()),
-        given(ChannelParam::Depth, ph, a.depth.as_deref()),
-        given(ChannelParam::Gap, ph, a.gap.as_deref()),
-        given(ChannelParam::Modulus, ph, a.modulus.as_deref()),
-        given(ChannelParam::Viscosity, ph, a.viscosity.as_deref()),
-    ];
-    let design = ChannelDesign::parse(&ChannelText {
-        length: texts[0].as_deref(),
-        width: texts[1].as_deref(),
-        depth: texts[2].as_deref(),
-        gap: texts[3].as_deref(),
-        modulus: texts[4].as_deref(),
-        viscosity: texts[5].as_deref(),
-    })?;
+    let design = design_sizing(a, param)?;
     let surrogate = softfuse_design::surrogate::channel::ChannelSurrogate::embedded()
         .as_ref()
         .map_err(|e| Failure::Solver(e.to_string()))?;
@@ -132,23 +132,13 @@ pub(crate) fn sweep(args: &crate::args::SweepArgs) -> Result<(), Failure> {
         reason: "expected channel-length, channel-width, depth, gap, modulus or viscosity for the channel fuse".into(),
     })?;
     // The range's grammar is the radial sweep's; a length is read as the depth's.
-    let proxy = match param {
-        ChannelParam::Length | ChannelParam::Width => "depth",
-        other => other.name(),
-    };
-    let values = parse_axis(&format!("{proxy}={range}"), axes.steps, axes.log)?.values();
-    let given = |p: ChannelParam, text: Option<&str>| -> Option<String> {
-        text.map(str::to_string)
-            .or_else(|| (p == param).then(|| p.stand_in().to_string()))
-    };
-    let design = ChannelDesign::parse(&ChannelText {
-        length: given(ChannelParam::Length, a.channel_length.as_deref()).as_deref(),
-        width: given(ChannelParam::Width, a.channel_width.as_deref()).as_deref(),
-        depth: given(ChannelParam::Depth, a.depth.as_deref()).as_deref(),
-        gap: given(ChannelParam::Gap, a.gap.as_deref()).as_deref(),
-        modulus: given(ChannelParam::Modulus, a.modulus.as_deref()).as_deref(),
-        viscosity: given(ChannelParam::Viscosity, a.viscosity.as_deref()).as_deref(),
-    })?;
+    let values = parse_axis(
+        &format!("{}={range}", param.radial_name()),
+        axes.steps,
+        axes.log,
+    )?
+    .values();
+    let design = design_sizing(a, param)?;
     if let Some(p) = &args.plot {
         crate::figures_cli::check_figure_path(p)?;
     }

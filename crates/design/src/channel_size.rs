@@ -50,6 +50,15 @@ impl ChannelParam {
         }
     }
 
+    /// The radial cell's input of the same kind, whose grammar (tolerances, sweep ranges)
+    /// the channel's input is read with: the depth for the channel's length and width.
+    pub fn radial_name(self) -> &'static str {
+        match self {
+            Self::Length | Self::Width => "depth",
+            other => other.name(),
+        }
+    }
+
     /// The flag's name.
     pub fn name(self) -> &'static str {
         match self {

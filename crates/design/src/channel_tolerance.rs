@@ -63,15 +63,12 @@ pub fn parse_channel_tolerance(
             units::clip(name.trim())
         ))
     })?;
-    let proxy = match parameter {
-        ChannelParam::Length | ChannelParam::Width => "depth",
-        other => other.name(),
-    };
     // The spec's grammar is the radial cell's; a length's is read as the depth's.
-    let (_, spec) = parse_tolerance(&format!("{proxy}={spec}")).map_err(|e| match e {
-        DesignError::Input { reason, .. } => bad(reason),
-        other => other,
-    })?;
+    let (_, spec) =
+        parse_tolerance(&format!("{}={spec}", parameter.radial_name())).map_err(|e| match e {
+            DesignError::Input { reason, .. } => bad(reason),
+            other => other,
+        })?;
     let nominal = parameter.value_of(design);
     let (delta, distribution) = match spec {
         ToleranceSpec::Relative(r) => (r * nominal, Distribution::Uniform),
@@ -96,6 +93,18 @@ pub fn parse_channel_tolerance(
         high: nominal + delta,
         distribution,
     })
+}
+
+/// Every `--tol` entry (each a comma list) read as a channel tolerance of `design`.
+pub fn parse_channel_tolerances(
+    entries: &[String],
+    design: &ChannelDesign,
+) -> Result<Vec<ChannelTolerance>, DesignError> {
+    entries
+        .iter()
+        .flat_map(|t| t.split(','))
+        .map(|t| parse_channel_tolerance(t.trim(), design))
+        .collect()
 }
 
 /// The worst case over the box of `tolerances` (one per input; a repeated input is
