@@ -57,6 +57,8 @@ struct ChannelFoldJson {
     channel_length: f64,
     channel_width: f64,
     side_walls: &'static str,
+    /// The slab's `kappa = G/K` (0: incompressible).
+    compressibility: f64,
     /// Whether the branch folds on the quoted mesh (and, with the error bar, on both).
     folds: bool,
     /// `C_ch = Lambda_c` quoted: the finer mesh's with the error bar, else the requested
@@ -93,13 +95,6 @@ fn geometry(args: &FoldArgs) -> Result<ChannelGeometry, Failure> {
                 .into(),
         ));
     }
-    if args.slab.compressibility.is_some_and(|k| k != 0.0)
-        || args.slab.poisson.is_some_and(|n| n != 0.5)
-    {
-        return Err(Failure::Input(
-            "invalid compressibility for the channel fuse: only the incompressible slab (kappa = 0, Poisson 0.5) is solved in the channel so far".into(),
-        ));
-    }
     let missing = |name: &str| {
         Failure::Input(format!(
             "{name}: missing; the channel fuse needs both --channel-length L/d in [1, 100] and --channel-width W/d in [0.25, 100]"
@@ -122,6 +117,7 @@ pub(crate) const LIMITING_FLUX_CAVEAT: &str = "its bar covers the mesh spacing, 
 
 pub(crate) fn solve(
     mesh: ChannelMesh,
+    slab: Slab,
     progress: &crate::progress::Progress,
     stage: &str,
     bracket: bool,
@@ -130,7 +126,7 @@ pub(crate) fn solve(
     let label = mesh.spec.label();
     let surface_nodes = mesh.surface_nodes();
     let geometry = mesh.geometry;
-    let problem = ChannelProblem::on_mesh(mesh, Slab::INCOMPRESSIBLE)?;
+    let problem = ChannelProblem::on_mesh(mesh, slab)?;
     let mut observer = |e: &ChannelProgress| {
         if let ChannelProgress::Point(p) = e {
             progress.say(format!(
@@ -206,6 +202,7 @@ pub(crate) fn solve(
 
 pub(crate) fn fold(args: &FoldArgs) -> Result<(), Failure> {
     let geometry = geometry(args)?;
+    let slab = args.slab.slab()?;
     let spec = ChannelMeshSpec::parse(args.slab.mesh.as_deref().unwrap_or("default").trim())?;
     let mut specs = vec![spec];
     if !args.no_error {
@@ -229,7 +226,7 @@ pub(crate) fn fold(args: &FoldArgs) -> Result<(), Failure> {
     let mut figure = None;
     for (k, m) in meshes.into_iter().enumerate() {
         let stage = format!("{}/{n}: channel mesh {}", k + 1, m.spec.label());
-        let (result, data) = solve(m, &progress, &stage, args.channel.limiting_flux)?;
+        let (result, data) = solve(m, slab, &progress, &stage, args.channel.limiting_flux)?;
         results.push(result);
         figure = Some(data);
     }
@@ -304,6 +301,7 @@ pub(crate) fn fold(args: &FoldArgs) -> Result<(), Failure> {
         channel_length: geometry.length,
         channel_width: geometry.width,
         side_walls: geometry.side_walls.label(),
+        compressibility: slab.compressibility,
         folds: all_fold,
         c_crit,
         c_err,
@@ -324,8 +322,15 @@ fn text(doc: &ChannelFoldJson, timing: bool) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "channel fuse L/d = {}, W/d = {}, {} side walls (Q_c = C_ch G b^4 W/(12 mu d^2))",
-        doc.channel_length, doc.channel_width, doc.side_walls
+        "channel fuse L/d = {}, W/d = {}, {} side walls{} (Q_c = C_ch G b^4 W/(12 mu d^2))",
+        doc.channel_length,
+        doc.channel_width,
+        doc.side_walls,
+        if doc.compressibility == 0.0 {
+            String::new()
+        } else {
+            format!(", slab G/K = {:.4e}", doc.compressibility)
+        }
     );
     for r in &doc.meshes {
         let p = &r.point;

@@ -6,7 +6,7 @@
 //! solver's channel module do the work.
 
 use crate::Failure;
-use crate::channel_cli::{LIMITING_FLUX_CAVEAT, solve};
+use crate::channel_cli::{LIMITING_FLUX_CAVEAT, MeshResult, solve};
 use crate::design_cli::{DesignArgs, f, with_error};
 use crate::report;
 use softfuse_design::DesignError;
@@ -14,11 +14,11 @@ use softfuse_design::channel_tolerance::{
     channel_samples, channel_tolerance_band, parse_channel_tolerances,
 };
 use softfuse_design::sampling::{DEFAULT_SEED, SampleSpec};
-use softfuse_design::units::{self, Kind};
+use softfuse_design::units::{self, Kind, UnitSystem};
 use softfuse_solver::channel::{
     ChannelGeometry, ChannelMesh, ChannelMeshSpec, ChokeBracket, SideWalls,
 };
-use softfuse_solver::{SolverError, budget};
+use softfuse_solver::{Slab, SolverError, budget};
 use std::fmt::Write as _;
 
 /// The meshes a channel design is verified on: the requested one (at least the default)
@@ -46,20 +46,30 @@ pub(crate) fn verification_meshes(
     Ok(meshes)
 }
 
-/// Refuses the radial cell's design flags (and `--tol` unless `takes_tolerances`) with
-/// the channel fuse's flags: `what` says what the command takes besides its geometry.
+/// What a channel command takes beyond the channel's six inputs.
+#[derive(Clone, Copy, Default)]
+pub(crate) struct Takes {
+    /// `--tol`, `--samples`, `--seed`.
+    pub(crate) tolerances: bool,
+    /// `--bulk-modulus`, `--poisson` (the slab's compressibility).
+    pub(crate) slab: bool,
+}
+
+/// Refuses the radial cell's design flags (and what `takes` does not list) with the
+/// channel fuse's flags: `what` says what the command takes besides its geometry.
 pub(crate) fn refuse_radial_flags(
     a: &DesignArgs,
-    takes_tolerances: bool,
+    takes: Takes,
     what: &str,
 ) -> Result<(), DesignError> {
+    let takes_tolerances = takes.tolerances;
     for (flag, given) in [
         ("radius", a.radius.is_some()),
         ("preset", a.preset.is_some()),
         ("inlet-offset", a.inlet_offset.is_some()),
         ("inlet-radius", a.inlet_radius.is_some()),
-        ("bulk-modulus", a.bulk_modulus.is_some()),
-        ("poisson", a.poisson.is_some()),
+        ("bulk-modulus", !takes.slab && a.bulk_modulus.is_some()),
+        ("poisson", !takes.slab && a.poisson.is_some()),
         ("flux", a.flux.is_some()),
         ("tol", !takes_tolerances && !a.tol.is_empty()),
         ("samples", !takes_tolerances && a.samples.is_some()),
@@ -69,7 +79,7 @@ pub(crate) fn refuse_radial_flags(
             return Err(DesignError::Conflict {
                 field: flag,
                 reason: format!(
-                    "--{flag} is not taken here with --channel-length/--channel-width: {what} --channel-length, --channel-width, --depth, --gap, --modulus and --viscosity (an incompressible slab, bonded side walls)"
+                    "--{flag} is not taken here with --channel-length/--channel-width: {what} --channel-length, --channel-width, --depth, --gap, --modulus and --viscosity (bonded side walls; an incompressible slab, except in `verify`, which takes --bulk-modulus or --poisson)"
                 ),
             });
         }
@@ -81,7 +91,7 @@ pub(crate) fn refuse_radial_flags(
 /// cell's flags (and the query options the channel does not take yet) are refused.
 pub(crate) fn channel_inputs(
     a: &DesignArgs,
-    takes_tolerances: bool,
+    takes: Takes,
 ) -> Result<
     (
         softfuse_design::channel::ChannelDesign,
@@ -92,7 +102,7 @@ pub(crate) fn channel_inputs(
     use softfuse_design::channel::{ChannelDesign, ChannelText};
     refuse_radial_flags(
         a,
-        takes_tolerances,
+        takes,
         "the channel fuse's cutoff takes --tol, --samples and --seed (with qc) and",
     )?;
     let design = ChannelDesign::parse(&ChannelText {
@@ -113,7 +123,13 @@ pub(crate) fn channel_inputs(
 /// --viscosity MU`: the channel fuse's cutoff from the channel surrogate, or why there is
 /// none.
 pub(crate) fn qc(a: &DesignArgs) -> Result<(), crate::Failure> {
-    let (design, surrogate) = channel_inputs(a, true)?;
+    let (design, surrogate) = channel_inputs(
+        a,
+        Takes {
+            tolerances: true,
+            ..Takes::default()
+        },
+    )?;
     let cut = design.cutoff(surrogate)?;
     let warnings = cut.warnings();
     let band = if a.tol.is_empty() {
@@ -261,7 +277,15 @@ pub(crate) fn qc(a: &DesignArgs) -> Result<(), crate::Failure> {
 /// channel surrogate's answer.
 pub(crate) fn verify(args: &crate::args::VerifyArgs) -> Result<(), Failure> {
     let a = &args.design;
-    let (design, surrogate) = channel_inputs(a, false)?;
+    let (design, surrogate) = channel_inputs(
+        a,
+        Takes {
+            slab: true,
+            ..Takes::default()
+        },
+    )?;
+    let kappa = design.compressibility(a.bulk_modulus.as_deref(), a.poisson.as_deref())?;
+    let slab = Slab::compressible(kappa)?;
     let served = design.cutoff(surrogate);
     let (l, w) = design.ratios();
     let geometry = ChannelGeometry::new(l, w, SideWalls::Bonded)?;
@@ -270,7 +294,7 @@ pub(crate) fn verify(args: &crate::args::VerifyArgs) -> Result<(), Failure> {
     let mut results = Vec::new();
     for (k, m) in meshes.into_iter().enumerate() {
         let stage = format!("{}/2: channel mesh {}", k + 1, m.spec.label());
-        results.push(solve(m, &progress, &stage, true)?.0);
+        results.push(solve(m, slab, &progress, &stage, true)?.0);
     }
     drop(progress);
     let (c, f) = (&results[0], &results[1]);
@@ -279,7 +303,73 @@ pub(crate) fn verify(args: &crate::args::VerifyArgs) -> Result<(), Failure> {
         _ => None,
     };
     let scale = design.flux_scale();
-    let verdict = match (&served, solver) {
+    let verdict = if kappa > 0.0 {
+        compressible_verdict(&served, solver, kappa)
+    } else {
+        incompressible_verdict(&served, solver, c, f, scale, a.units.system())
+    };
+    if a.json {
+        report::print_json(&serde_json::json!({
+            "geometry": "channel",
+            "channel_length": l,
+            "channel_width": w,
+            "side_walls": "bonded",
+            "compressibility": kappa,
+            "surrogate": served.as_ref().ok(),
+            "surrogate_refusal": served.as_ref().err().map(ToString::to_string),
+            "solver_c_crit": solver.map(|s| s.0),
+            "solver_c_err": solver.map(|s| s.1),
+            "solver_cutoff": solver.map(|s| s.0 * scale),
+            "meshes": results,
+            "verdict": verdict,
+            "units": "SI (m^3/s)",
+        }))?;
+        return Ok(());
+    }
+    let sys = a.units.system();
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "verification of the channel fuse with the full solver (L/d = {l:.4}, W/d = {w:.4}, bonded side walls{})",
+        if kappa > 0.0 {
+            format!(", slab G/K = {kappa:.4e}")
+        } else {
+            String::new()
+        }
+    );
+    for r in &results {
+        let what = r.outcome_text("C_ch");
+        let _ = writeln!(
+            s,
+            "  mesh {:<8} {what}; bulge {:.4} b",
+            r.mesh, r.point.bulge_height
+        );
+    }
+    if let Some((v, e)) = solver {
+        let _ = writeln!(
+            s,
+            "solver cutoff      Q_c       = {}",
+            with_error(Kind::Flux, v * scale, e * scale, sys)
+        );
+    }
+    let _ = writeln!(s, "{verdict}");
+    print!("{s}");
+    Ok(())
+}
+
+type Served = Result<softfuse_design::channel::ChannelCutoff, DesignError>;
+
+/// The incompressible slab's verdict: the solver's fold (or its absence and limiting
+/// flux) against the channel surrogate's answer.
+fn incompressible_verdict(
+    served: &Served,
+    solver: Option<(f64, f64)>,
+    c: &MeshResult,
+    f: &MeshResult,
+    scale: f64,
+    sys: UnitSystem,
+) -> String {
+    match (served, solver) {
         (Ok(cut), Some((v, e))) => {
             let diff = (cut.constant.c_crit - v).abs();
             let agree = diff <= e + cut.constant.error;
@@ -313,51 +403,34 @@ pub(crate) fn verify(args: &crate::args::VerifyArgs) -> Result<(), Failure> {
                 format!(
                     "the surrogate refuses ({e}); the solver agrees there is no steady fold on both meshes, and its runs from rest choke above the limiting flux Lambda_lim = {:.5} ± {err:.1e}, Q_lim = {} ({LIMITING_FLUX_CAVEAT})",
                     mid(bf),
-                    with_error(Kind::Flux, mid(bf) * scale, err * scale, a.units.system())
+                    with_error(Kind::Flux, mid(bf) * scale, err * scale, sys)
                 )
             }
             _ => format!("the surrogate refuses ({e}); the solver agrees: no fold on both meshes"),
         },
+    }
+}
+
+/// A compressible slab's verdict: the table serves the incompressible slab, so the solver's
+/// `C_ch(kappa)` is the answer and its shift from the table's value is reported.
+fn compressible_verdict(served: &Served, solver: Option<(f64, f64)>, kappa: f64) -> String {
+    let table = match served {
+        Ok(cut) => format!(
+            "the table's incompressible C_ch = {:.6} ± {:.1e}",
+            cut.constant.c_crit, cut.constant.error
+        ),
+        Err(e) => format!("the table refuses the incompressible slab here ({e})"),
     };
-    if a.json {
-        report::print_json(&serde_json::json!({
-            "geometry": "channel",
-            "channel_length": l,
-            "channel_width": w,
-            "side_walls": "bonded",
-            "surrogate": served.as_ref().ok(),
-            "surrogate_refusal": served.as_ref().err().map(ToString::to_string),
-            "solver_c_crit": solver.map(|s| s.0),
-            "solver_c_err": solver.map(|s| s.1),
-            "solver_cutoff": solver.map(|s| s.0 * scale),
-            "meshes": results,
-            "verdict": verdict,
-            "units": "SI (m^3/s)",
-        }))?;
-        return Ok(());
+    match (solver, served) {
+        (Some((v, e)), Ok(cut)) => format!(
+            "at G/K = {kappa:.3e} the solver folds at C_ch = {v:.6} ± {e:.1e}, {:+.2} % from {table}: use the solver's cutoff (the table covers kappa = 0 only)",
+            100.0 * (v / cut.constant.c_crit - 1.0)
+        ),
+        (Some((v, e)), Err(_)) => {
+            format!("at G/K = {kappa:.3e} the solver folds at C_ch = {v:.6} ± {e:.1e}; {table}")
+        }
+        (None, _) => format!(
+            "at G/K = {kappa:.3e} the branch does not fold on both meshes (the slab is past the channel's critical compressibility, or the channel is too narrow to fold): no steady cutoff; the cell throttles to a nearly closed gap as the flux rises; {table}"
+        ),
     }
-    let sys = a.units.system();
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "verification of the channel fuse with the full solver (L/d = {l:.4}, W/d = {w:.4}, bonded side walls)"
-    );
-    for r in &results {
-        let what = r.outcome_text("C_ch");
-        let _ = writeln!(
-            s,
-            "  mesh {:<8} {what}; bulge {:.4} b",
-            r.mesh, r.point.bulge_height
-        );
-    }
-    if let Some((v, e)) = solver {
-        let _ = writeln!(
-            s,
-            "solver cutoff      Q_c       = {}",
-            with_error(Kind::Flux, v * scale, e * scale, sys)
-        );
-    }
-    let _ = writeln!(s, "{verdict}");
-    print!("{s}");
-    Ok(())
 }

@@ -67,7 +67,13 @@ fn sweep_figure(
 
 pub(crate) fn report(args: &ReportArgs) -> Result<(), Failure> {
     let a = &args.design;
-    let (design, surrogate) = channel_inputs(a, true)?;
+    let (design, surrogate) = channel_inputs(
+        a,
+        crate::channel_design_cli::Takes {
+            tolerances: true,
+            ..Default::default()
+        },
+    )?;
     if a.samples.is_some() {
         return Err(Failure::Input(
             "--samples: the channel report gives the worst case over --tol; `softfuse qc --channel-length ... --tol ... --samples N` samples it".into(),
@@ -116,7 +122,13 @@ pub(crate) fn report(args: &ReportArgs) -> Result<(), Failure> {
     let n = meshes.len();
     for (k, m) in meshes.into_iter().enumerate() {
         let stage = format!("{}/{n}: channel mesh {}", k + 1, m.spec.label());
-        let (r, data) = solve(m, &progress, &stage, true)?;
+        let (r, data) = solve(
+            m,
+            softfuse_solver::Slab::INCOMPRESSIBLE,
+            &progress,
+            &stage,
+            true,
+        )?;
         if k + 1 == n {
             figures.push((
                 "solver.svg",

@@ -42,7 +42,7 @@ pub(crate) fn size(args: &SizeArgs) -> Result<(), Failure> {
     })?;
     crate::channel_design_cli::refuse_radial_flags(
         a,
-        false,
+        crate::channel_design_cli::Takes::default(),
         "sizing the channel fuse takes --target,",
     )?;
     let target = units::parse("target", Kind::Flux, &args.target)?;
@@ -109,7 +109,11 @@ pub(crate) fn size(args: &SizeArgs) -> Result<(), Failure> {
 pub(crate) fn sweep(args: &crate::args::SweepArgs) -> Result<(), Failure> {
     use softfuse_design::sweep::parse_axis;
     let a = &args.design;
-    crate::channel_design_cli::refuse_radial_flags(a, false, "a channel sweep takes --vary and")?;
+    crate::channel_design_cli::refuse_radial_flags(
+        a,
+        crate::channel_design_cli::Takes::default(),
+        "a channel sweep takes --vary and",
+    )?;
     let axes = &args.axes;
     if axes.solve.is_some() || axes.target.is_some() || args.output.is_some() {
         return Err(DesignError::Conflict {

@@ -41,6 +41,50 @@ fn the_plane_strain_channel_folds_with_an_error_bar_from_the_finer_mesh() {
 }
 
 #[test]
+fn a_compressible_slab_raises_the_channel_cutoff_and_says_so() {
+    let fold = |kappa: &str| {
+        let o = succeeds(&[
+            "fold",
+            "--channel-length",
+            "8",
+            "--channel-width",
+            "2",
+            "--side-walls",
+            "frictionless",
+            "--compressibility",
+            kappa,
+            "--mesh",
+            "coarse",
+            "--no-error",
+            "--json",
+        ]);
+        let v: Value = serde_json::from_str(&stdout(&o)).expect("one JSON object");
+        (
+            v["compressibility"].as_f64().unwrap(),
+            v["c_crit"].as_f64().unwrap(),
+        )
+    };
+    let ((k0, c0), (k1, c1)) = (fold("0"), fold("2e-4"));
+    assert_eq!((k0, k1), (0.0, 2e-4));
+    assert!(c1 > c0, "{c0} then {c1}");
+    let text = stdout(&succeeds(&[
+        "fold",
+        "--channel-length",
+        "8",
+        "--channel-width",
+        "2",
+        "--side-walls",
+        "frictionless",
+        "--poisson",
+        "0.4999",
+        "--mesh",
+        "coarse",
+        "--no-error",
+    ]));
+    assert!(text.contains("slab G/K = 2.0001e-4"), "{text}");
+}
+
+#[test]
 fn a_narrow_bonded_channel_reports_no_fold_in_words_and_json() {
     let args = [
         "fold",
@@ -312,9 +356,9 @@ fn channel_flags_are_refused_with_the_field_and_the_range() {
                 "--channel-width",
                 "2",
                 "--compressibility",
-                "1e-3",
+                "0.5",
             ],
-            vec!["incompressible"],
+            vec!["compressibility", "[0, 0.1]"],
         ),
         (vec!["fold"], vec!["--aspect", "--channel-length"]),
         // Refused before any work: the estimate is over the default budget.
@@ -507,6 +551,56 @@ fn verify_resolves_the_channel_design_against_the_surrogate() {
     assert!(
         v["verdict"].as_str().unwrap().contains("the solver agrees"),
         "{v}"
+    );
+}
+
+#[test]
+fn verify_solves_a_compressible_channel_design_and_refuses_a_bad_slab_in_one_line() {
+    // W/d = 32 at G/K = 1e-4 (K = 8.8 MPa for G = 880 Pa): the solver's cutoff, above the
+    // table's incompressible value.
+    let o = succeeds(&channel_design(
+        &["verify"],
+        "64mm",
+        &["--gap", "60um", "--bulk-modulus", "8.8MPa", "--json"],
+    ));
+    let v: Value = serde_json::from_str(&stdout(&o)).expect("JSON");
+    assert!((v["compressibility"].as_f64().unwrap() - 1e-4).abs() < 1e-12);
+    let (solver, served) = (
+        v["solver_c_crit"].as_f64().unwrap(),
+        v["surrogate"]["constant"]["c_crit"].as_f64().unwrap(),
+    );
+    assert!(solver > served, "{solver} vs {served}");
+    let verdict = v["verdict"].as_str().unwrap();
+    assert!(verdict.contains("use the solver's cutoff"), "{verdict}");
+    for (extra, needles) in [
+        (
+            vec![
+                "--gap",
+                "60um",
+                "--poisson",
+                "0.4999",
+                "--bulk-modulus",
+                "1GPa",
+            ],
+            vec!["--poisson", "--bulk-modulus"],
+        ),
+        (
+            vec!["--gap", "60um", "--poisson", "0.3"],
+            vec!["poisson", "[0.4516, 0.5]"],
+        ),
+        (
+            vec!["--gap", "60um", "--bulk-modulus", "1kPa"],
+            vec!["bulk-modulus", "at least 8800.0 Pa"],
+        ),
+    ] {
+        refused(&channel_design(&["verify"], "64mm", &extra), 2, &needles);
+    }
+    // qc serves the incompressible table only and says where the compressible slab is
+    // solved.
+    refused(
+        &channel_design(&["qc"], "64mm", &["--gap", "60um", "--poisson", "0.4999"]),
+        2,
+        &["--poisson", "verify"],
     );
 }
 

@@ -5,7 +5,7 @@
 //! Only the bonded side walls are served here (a slab cured in its mould); the
 //! frictionless walls' plane-strain channel is the solver's check.
 
-use crate::calc::Param;
+use crate::calc::{Param, SlabMaterial};
 use crate::error::DesignError;
 use crate::query::parse_field;
 use crate::units::{self, Kind};
@@ -131,6 +131,63 @@ impl ChannelDesign {
         flux / self.flux_scale()
     }
 
+    /// The compressibility `kappa = G/K` of the slab given by its bulk modulus or its
+    /// Poisson ratio (at most one; neither: the incompressible slab), checked against the
+    /// solver's range.
+    pub fn compressibility(
+        &self,
+        bulk_modulus: Option<&str>,
+        poisson: Option<&str>,
+    ) -> Result<f64, DesignError> {
+        use softfuse_solver::material::MAX_COMPRESSIBILITY;
+        match (bulk_modulus, poisson) {
+            (Some(_), Some(_)) => Err(DesignError::Conflict {
+                field: "poisson",
+                reason: "give the slab's compressibility once: --bulk-modulus or --poisson".into(),
+            }),
+            (Some(text), None) => {
+                let k = units::parse("bulk-modulus", Kind::Pressure, text)?;
+                let kappa = SlabMaterial::BulkModulus(k).compressibility(self.modulus);
+                if kappa <= MAX_COMPRESSIBILITY {
+                    return Ok(kappa);
+                }
+                Err(DesignError::Input {
+                    field: "bulk-modulus",
+                    given: units::clip(text),
+                    reason: format!(
+                        "gives G/K = {kappa:.3e}, outside the solver's [0, {MAX_COMPRESSIBILITY}]: K must be at least {} for G = {}",
+                        units::format(
+                            Kind::Pressure,
+                            self.modulus / MAX_COMPRESSIBILITY,
+                            units::UnitSystem::Engineering
+                        ),
+                        units::format(Kind::Pressure, self.modulus, units::UnitSystem::Engineering)
+                    ),
+                })
+            }
+            (None, Some(text)) => {
+                let bad = |reason: String| DesignError::Input {
+                    field: "poisson",
+                    given: units::clip(text),
+                    reason,
+                };
+                let nu: f64 = text
+                    .trim()
+                    .parse()
+                    .map_err(|_| bad("expected a number".into()))?;
+                softfuse_solver::Slab::from_poisson(nu)
+                    .map(|slab| slab.compressibility)
+                    .map_err(|_| {
+                        bad(format!(
+                            "expected a Poisson ratio in [{:.4}, 0.5]",
+                            softfuse_solver::material::min_poisson()
+                        ))
+                    })
+            }
+            (None, None) => Ok(0.0),
+        }
+    }
+
     /// `Q_c` from the channel surrogate, or why the channel has none.
     pub fn cutoff(&self, s: &ChannelSurrogate) -> Result<ChannelCutoff, DesignError> {
         let (l, w) = self.ratios();
@@ -148,11 +205,24 @@ impl ChannelDesign {
     }
 }
 
+/// The smallest compressibility `G/K` measured to remove a bonded channel's fold: at
+/// `L/d = 8`, `W/d = 16` the fine mesh folds at 2e-5 and not at 5e-5 (docs/channel.md,
+/// "A compressible slab"; wider channels and the plane-strain channel keep it longer).
+pub const FOLD_LOSING_COMPRESSIBILITY: f64 = 5e-5;
+
 impl ChannelCutoff {
-    /// Validity warnings: the lubrication and small-strain assumptions.
+    /// Validity warnings: the lubrication and small-strain assumptions, and the
+    /// incompressible slab the table assumes.
     pub fn warnings(&self) -> Vec<String> {
         let d = &self.design;
-        let mut out = Vec::new();
+        let mut out = vec![format!(
+            "incompressible slab assumed: a slab with K below {} (G/K above {FOLD_LOSING_COMPRESSIBILITY:.0e}) takes the fold away at W/d = 16 (docs/channel.md); `softfuse verify --bulk-modulus K` solves the real slab",
+            units::format(
+                Kind::Pressure,
+                d.modulus / FOLD_LOSING_COMPRESSIBILITY,
+                units::UnitSystem::Engineering
+            )
+        )];
         if d.width / d.gap < 20.0 {
             out.push(format!(
                 "W/b = {:.1}: the gap is not thin against the width; lubrication assumes W/b >> 1",

@@ -1,6 +1,6 @@
-//! The channel fuse's solver: the 3D slab operator against a manufactured solution, its
-//! compliance (reciprocity, the trailing-block route against one solve per node), the
-//! Reynolds solve's rigid-gap limit, the confined slab's volume, frictionless side walls
+//! The channel fuse's solver (its operator's manufactured solution is in
+//! `channel_compressible.rs`): the slab's compliance (reciprocity, the trailing-block
+//! route against one solve per node), the Reynolds solve's rigid-gap limit, the confined slab's volume, frictionless side walls
 //! against the plane-strain channel at every width, and the bonded walls' branch.
 
 use softfuse_solver::Slab;
@@ -9,114 +9,6 @@ use softfuse_solver::channel::{
     ChannelGeometry, ChannelMesh, ChannelMeshSpec, ChannelOutcome, ChannelProblem, SideWalls,
 };
 use softfuse_solver::observe::unobserved;
-
-fn uniform(n: usize, len: f64) -> Vec<f64> {
-    (0..=n).map(|i| len * i as f64 / n as f64).collect()
-}
-
-/// A divergence-free field `u = curl(0, c, a)` with `a = sin y cos x e^z`,
-/// `c = cos y sin x e^z` (so `Laplace u = -u`), even in `y` for `u_x, u_z` and odd for
-/// `u_y` (the symmetry plane's conditions hold), and a pressure `p = sin x cos y (1 + z)`.
-fn exact(x: f64, y: f64, z: f64) -> ([f64; 3], f64) {
-    let e = z.exp();
-    let u = [
-        y.cos() * x.cos() * e - y.cos() * x.sin() * e,
-        y.sin() * x.sin() * e,
-        y.cos() * x.cos() * e,
-    ];
-    (u, x.sin() * y.cos() * (1.0 + z))
-}
-
-/// Gradient `g[i][j] = d u_i / d x_j` of the exact field.
-fn gradient(x: f64, y: f64, z: f64) -> [[f64; 3]; 3] {
-    let e = z.exp();
-    let (sx, cx, sy, cy) = (x.sin(), x.cos(), y.sin(), y.cos());
-    [
-        [
-            (-cy * sx - cy * cx) * e,
-            (-sy * cx + sy * sx) * e,
-            (cy * cx - cy * sx) * e,
-        ],
-        [sy * cx * e, cy * sx * e, sy * sx * e],
-        [-cy * sx * e, -sy * cx * e, cy * cx * e],
-    ]
-}
-
-#[test]
-fn the_slab_operator_converges_to_a_manufactured_solution_at_the_elements_orders() {
-    // f = -div sigma = grad p - Laplace u = grad p + u; traction on z = 0 (normal -z):
-    // t_i = -sigma_iz = p delta_iz - (du_i/dz + du_z/dx_i).
-    let body = |x: f64, y: f64, z: f64| {
-        let (u, _) = exact(x, y, z);
-        [
-            x.cos() * y.cos() * (1.0 + z) + u[0],
-            -x.sin() * y.sin() * (1.0 + z) + u[1],
-            x.sin() * y.cos() + u[2],
-        ]
-    };
-    let traction = |x: f64, y: f64| {
-        let g = gradient(x, y, 0.0);
-        let (_, p) = exact(x, y, 0.0);
-        [
-            -(g[0][2] + g[2][0]),
-            -(g[1][2] + g[2][1]),
-            p - 2.0 * g[2][2],
-        ]
-    };
-    let geometry = ChannelGeometry::new(1.0, 1.0, SideWalls::Bonded).expect("valid");
-    let mut errors = Vec::new();
-    for n in [2usize, 4, 8] {
-        let mesh = ChannelMesh {
-            geometry,
-            spec: ChannelMeshSpec::coarse(),
-            x_vertices: uniform(n, 1.0),
-            y_vertices: uniform(n / 2, 0.5),
-            z_vertices: uniform(n, 1.0),
-        };
-        let (xs, ys, zs) = (mesh.x_nodes(), mesh.y_nodes(), mesh.z_nodes());
-        let op = ChannelSlab::new(mesh.clone(), Slab::INCOMPRESSIBLE).expect("factorises");
-        let field = op.solve_with(body, traction, |x, y, z| exact(x, y, z).0);
-        let mut eu = 0.0f64;
-        for (k, z) in zs.iter().enumerate() {
-            for (j, y) in ys.iter().enumerate() {
-                for (i, x) in xs.iter().enumerate() {
-                    let d = field.displacement(i, j, k);
-                    let (u, _) = exact(*x, *y, *z);
-                    for c in 0..3 {
-                        eu = eu.max((d[c] - u[c]).abs());
-                    }
-                }
-            }
-        }
-        let mut ep = 0.0f64;
-        let p = field.pressure();
-        let (vx, vy, vz) = (&mesh.x_vertices, &mesh.y_vertices, &mesh.z_vertices);
-        for (k, z) in vz.iter().enumerate() {
-            for (j, y) in vy.iter().enumerate() {
-                for (i, x) in vx.iter().enumerate() {
-                    let idx = (k * vy.len() + j) * vx.len() + i;
-                    ep = ep.max((p[idx] - exact(*x, *y, *z).1).abs());
-                }
-            }
-        }
-        eprintln!("n = {n}: max nodal |u - u_h| = {eu:.3e}, max vertex |p - p_h| = {ep:.3e}");
-        errors.push((eu, ep));
-    }
-    let orders: Vec<(f64, f64)> = errors
-        .windows(2)
-        .map(|w| ((w[0].0 / w[1].0).log2(), (w[0].1 / w[1].1).log2()))
-        .collect();
-    eprintln!("observed orders (u, p): {orders:?}");
-    // Q2 displacement: order 3 (nodal); Q1 pressure: order 2. The coarsest pair is
-    // before the asymptotic range; the finest pair is in it.
-    let (ou, op) = orders[orders.len() - 1];
-    assert!(ou > 2.7, "displacement order {ou}");
-    assert!(op > 1.8, "pressure order {op}");
-    assert!(
-        orders.iter().all(|(u, p)| *u > 2.2 && *p > 1.8),
-        "{orders:?}"
-    );
-}
 
 #[test]
 fn the_compliance_is_reciprocal_and_its_trailing_block_is_one_solve_per_node() {
