@@ -597,9 +597,14 @@ pub struct BranchArgs {
 
 #[derive(Debug, Args)]
 pub struct CriticalCompressibilityArgs {
-    /// Slab aspect ratio A = R_o/d (finite).
+    /// Slab aspect ratio A = R_o/d (finite); or the channel flags.
     #[arg(long, value_name = "A", allow_negative_numbers = true)]
-    pub aspect: String,
+    pub aspect: Option<String>,
+    #[command(flatten)]
+    pub channel: ChannelArgs,
+    /// The channel only: bracket on the requested mesh alone (no error bar).
+    #[arg(long)]
+    pub no_error: bool,
     /// Mesh (the error bar uses the next finer one) [default: default].
     #[arg(long)]
     pub mesh: Option<String>,

@@ -10,6 +10,10 @@ use std::cell::RefCell;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
+/// Stack of a call's threads: the solves recurse into faer's supernodal factorisation,
+/// which wants more than the 2 MiB a spawned thread gets by default.
+const CALL_STACK: usize = 16 << 20;
+
 thread_local! {
     /// JSON documents printed by the command running on this thread, when captured.
     static CAPTURE: RefCell<Option<Vec<String>>> = const { RefCell::new(None) };
@@ -94,11 +98,25 @@ where
         .chain(args.into_iter().map(Into::into));
     let cli = Cli::try_parse_from(argv)
         .map_err(|e| CallError::new(CallErrorKind::Input, &crate::clap_error_line(&e)))?;
-    CAPTURE.with(|c| *c.borrow_mut() = Some(Vec::new()));
-    CANCEL.with(|c| *c.borrow_mut() = Some(cancel.clone()));
-    let outcome = crate::run(cli);
-    let documents = CAPTURE.with(|c| c.borrow_mut().take()).unwrap_or_default();
-    CANCEL.with(|c| *c.borrow_mut() = None);
+    let options = crate::run_options(&cli).map_err(call_error)?;
+    // The call's own pool and budget: two calls at once (two Python threads) never share
+    // or override them. The command runs on one of the pool's workers, which capture its
+    // output and see its cancellation.
+    let pool = crate::pool_builder(options)
+        .stack_size(CALL_STACK)
+        .build()
+        .map_err(|e| CallError::new(CallErrorKind::Output, &format!("thread pool: {e}")))?;
+    let flag = cancel.clone();
+    let (outcome, documents) = pool.install(move || {
+        CAPTURE.with(|c| *c.borrow_mut() = Some(Vec::new()));
+        CANCEL.with(|c| *c.borrow_mut() = Some(flag));
+        let outcome = softfuse_solver::budget::with_budget(options.budget, || crate::dispatch(cli))
+            .map_err(Failure::from)
+            .and_then(|r| r);
+        let documents = CAPTURE.with(|c| c.borrow_mut().take()).unwrap_or_default();
+        CANCEL.with(|c| *c.borrow_mut() = None);
+        (outcome, documents)
+    });
     match outcome {
         Ok(()) => documents.into_iter().last().ok_or_else(|| {
             CallError::new(
@@ -109,9 +127,16 @@ where
         Err(_) if cancel.load(Ordering::Relaxed) => {
             Err(CallError::new(CallErrorKind::Cancelled, "cancelled"))
         }
-        Err(Failure::Input(m)) => Err(CallError::new(CallErrorKind::Input, &m)),
-        Err(Failure::Solver(m)) => Err(CallError::new(CallErrorKind::Solver, &m)),
-        Err(Failure::Output(e)) => Err(CallError::new(CallErrorKind::Output, &format!("{e:#}"))),
+        Err(f) => Err(call_error(f)),
+    }
+}
+
+/// The typed error of a command's failure, with the line the binary prints.
+fn call_error(f: Failure) -> CallError {
+    match f {
+        Failure::Input(m) => CallError::new(CallErrorKind::Input, &m),
+        Failure::Solver(m) => CallError::new(CallErrorKind::Solver, &m),
+        Failure::Output(e) => CallError::new(CallErrorKind::Output, &format!("{e:#}")),
     }
 }
 

@@ -5,7 +5,7 @@
 //! physics: the solver's channel module and the table crate do the work.
 
 use crate::Failure;
-use crate::args::FoldArgs;
+use crate::args::{ChannelArgs, FoldArgs};
 use crate::report;
 use serde::Serialize;
 use softfuse_plot::channel::ChannelFigureData;
@@ -95,6 +95,11 @@ fn geometry(args: &FoldArgs) -> Result<ChannelGeometry, Failure> {
                 .into(),
         ));
     }
+    channel_geometry(c)
+}
+
+/// The scaled channel of `--channel-length L/d --channel-width W/d [--side-walls ...]`.
+pub(crate) fn channel_geometry(c: &ChannelArgs) -> Result<ChannelGeometry, Failure> {
     let missing = |name: &str| {
         Failure::Input(format!(
             "{name}: missing; the channel fuse needs both --channel-length L/d in [1, 100] and --channel-width W/d in [0.25, 100]"
@@ -200,15 +205,18 @@ pub(crate) fn solve(
     Ok((result, figure))
 }
 
-pub(crate) fn fold(args: &FoldArgs) -> Result<(), Failure> {
-    let geometry = geometry(args)?;
-    let slab = args.slab.slab()?;
-    let spec = ChannelMeshSpec::parse(args.slab.mesh.as_deref().unwrap_or("default").trim())?;
+/// The requested mesh (`--mesh`, default `default`) and, for the error bar, the next
+/// finer one, each built and checked against the run's budget before any work.
+pub(crate) fn requested_meshes(
+    geometry: ChannelGeometry,
+    mesh: Option<&str>,
+    error_bar: bool,
+) -> Result<Vec<ChannelMesh>, Failure> {
+    let spec = ChannelMeshSpec::parse(mesh.unwrap_or("default").trim())?;
     let mut specs = vec![spec];
-    if !args.no_error {
+    if error_bar {
         specs.push(spec.refined(1));
     }
-    // Every mesh is built and checked against the budget before any work.
     let meshes = specs
         .iter()
         .map(|s| ChannelMesh::new(geometry, *s))
@@ -216,6 +224,13 @@ pub(crate) fn fold(args: &FoldArgs) -> Result<(), Failure> {
     for m in &meshes {
         m.check_within(budget::budget())?;
     }
+    Ok(meshes)
+}
+
+pub(crate) fn fold(args: &FoldArgs) -> Result<(), Failure> {
+    let geometry = geometry(args)?;
+    let slab = args.slab.slab()?;
+    let meshes = requested_meshes(geometry, args.slab.mesh.as_deref(), !args.no_error)?;
     // The figure's format is checked before any work.
     if let Some(p) = &args.channel.plot {
         crate::figures_cli::check_figure_path(&p.display().to_string())?;

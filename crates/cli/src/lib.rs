@@ -13,6 +13,7 @@
 mod args;
 pub mod call;
 mod channel_cli;
+mod channel_compressibility_cli;
 mod channel_design_cli;
 mod channel_report;
 mod channel_size_cli;
@@ -98,9 +99,12 @@ pub(crate) fn clap_error_line(e: &clap::Error) -> String {
 #[cfg(test)]
 mod fuzz;
 
-/// The solver's budget from `--memory-budget`/`--time-budget`, else the environment
+/// The run's budget from `--memory-budget`/`--time-budget`, else the environment
 /// (`SOFTFUSE_MEMORY_BUDGET`, `SOFTFUSE_TIME_BUDGET`), else the solver's default.
-fn set_budget(memory: Option<&str>, time: Option<&str>) -> Result<(), Failure> {
+fn run_budget(
+    memory: Option<&str>,
+    time: Option<&str>,
+) -> Result<softfuse_solver::budget::Budget, Failure> {
     use softfuse_solver::budget::Budget;
     let from_env = |name: &str| std::env::var(name).ok();
     let memory = memory
@@ -109,7 +113,6 @@ fn set_budget(memory: Option<&str>, time: Option<&str>) -> Result<(), Failure> {
     let time = time
         .map(String::from)
         .or_else(|| from_env("SOFTFUSE_TIME_BUDGET"));
-    // From the default each time: an in-process call must not inherit the last one's.
     let mut b = Budget::DEFAULT;
     if let Some(text) = memory {
         b.bytes = parse_bytes(&text).ok_or_else(|| {
@@ -126,7 +129,7 @@ fn set_budget(memory: Option<&str>, time: Option<&str>) -> Result<(), Failure> {
             softfuse_design::units::parse("time-budget", softfuse_design::units::Kind::Time, &text)?
         };
     }
-    Ok(softfuse_solver::budget::set_budget(b)?)
+    Ok(b)
 }
 
 /// `8GB`, `500 MB`, `2GiB`, `inf` in bytes.
@@ -273,20 +276,47 @@ pub(crate) fn verify_evaluation(
     Ok(())
 }
 
-pub(crate) fn run(cli: Cli) -> Result<(), Failure> {
-    if let Some(n) = cli.threads {
-        if n == 0 {
+/// A run's own options: its budget and its number of worker threads (0: rayon's default,
+/// the number of cores or RAYON_NUM_THREADS).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct RunOptions {
+    pub(crate) budget: softfuse_solver::budget::Budget,
+    pub(crate) threads: usize,
+}
+
+/// The run's options from `--threads`, `--memory-budget` and `--time-budget`.
+pub(crate) fn run_options(cli: &Cli) -> Result<RunOptions, Failure> {
+    let threads = match cli.threads {
+        Some(0) => {
             return Err(Failure::Input(
                 "invalid threads = 0: expected a whole number of at least 1".into(),
             ));
         }
-        // The one pool every parallel part of the run shares.
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build_global()
-            .map_err(|e| Failure::Output(anyhow::anyhow!("thread pool: {e}")))?;
-    }
-    set_budget(cli.memory_budget.as_deref(), cli.time_budget.as_deref())?;
+        n => n.unwrap_or(0),
+    };
+    let budget = run_budget(cli.memory_budget.as_deref(), cli.time_budget.as_deref())?;
+    Ok(RunOptions { budget, threads })
+}
+
+/// A pool of the run's `threads` workers, each carrying the run's budget.
+pub(crate) fn pool_builder(options: RunOptions) -> rayon::ThreadPoolBuilder {
+    let budget = options.budget;
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(options.threads)
+        .start_handler(move |_| softfuse_solver::budget::adopt(budget))
+}
+
+/// The binary's one run: its pool is the process's (one run per process), the command
+/// runs on the main thread with the run's budget.
+pub(crate) fn run(cli: Cli) -> Result<(), Failure> {
+    let options = run_options(&cli)?;
+    pool_builder(options)
+        .build_global()
+        .map_err(|e| Failure::Output(anyhow::anyhow!("thread pool: {e}")))?;
+    softfuse_solver::budget::with_budget(options.budget, || dispatch(cli))?
+}
+
+pub(crate) fn dispatch(cli: Cli) -> Result<(), Failure> {
     match cli.command {
         Command::Qc(args) if args.design.channel() => channel_design_cli::qc(&args.design)?,
         Command::Qc(args) => {

@@ -185,8 +185,21 @@ pub(super) fn convergence(args: ConvergenceArgs) -> Result<(), Failure> {
 }
 
 pub(super) fn critical_compressibility(args: CriticalCompressibilityArgs) -> Result<(), Failure> {
+    if args.channel.selected() {
+        return crate::channel_compressibility_cli::critical_compressibility(&args);
+    }
+    if args.no_error {
+        return Err(Failure::Input(
+            "invalid --no-error without --channel-length/--channel-width: the radial cell's kappa* always comes with its error bar".into(),
+        ));
+    }
+    let Some(aspect) = args.aspect.clone() else {
+        return Err(Failure::Input(
+            "aspect: missing; give --aspect A (the radial cell) or --channel-length L/d --channel-width W/d (the channel fuse)".into(),
+        ));
+    };
     let slab = SlabArgs {
-        aspect: Some(args.aspect.clone()),
+        aspect: Some(aspect),
         mesh: args.mesh.clone(),
         far_field: None,
         compressibility: None,

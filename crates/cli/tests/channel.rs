@@ -904,3 +904,62 @@ fn report_writes_the_channel_fuses_report_and_its_verification() {
     assert!(dir.join("solver.svg").exists());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn critical_compressibility_brackets_the_channels_kappa_star_or_says_there_is_none() {
+    let scaled = |width: &str, walls: &str, mesh: &str| {
+        let o = succeeds(&[
+            "critical-compressibility",
+            "--channel-length",
+            "8",
+            "--channel-width",
+            width,
+            "--side-walls",
+            walls,
+            "--mesh",
+            mesh,
+            "--no-error",
+            "--json",
+        ]);
+        serde_json::from_str::<Value>(&stdout(&o)).expect("one JSON object")
+    };
+    let v = scaled("1", "frictionless", "default");
+    let k = v["kappa_star"].as_f64().unwrap();
+    let m = &v["meshes"][0];
+    let (lo, hi) = (
+        m["folds_at"].as_f64().unwrap(),
+        m["no_fold_at"].as_f64().unwrap(),
+    );
+    assert!(lo < k && k < hi && hi / lo <= 1.05, "{v}");
+    // The default mesh's bracket (5.9e-4, 6.0e-4) lies above the corner-converged 4.7e-4
+    // (the solver's test).
+    assert!(k > 4e-4 && k < 7e-4, "{k}");
+    assert!(v["kappa_star_err"].is_null());
+    assert!(v["verdict"].as_str().unwrap().contains("no error bar"));
+    // A narrow bonded channel has no fold to lose.
+    let v = scaled("2", "bonded", "coarse");
+    assert_eq!(v["folds_incompressible"], false);
+    assert!(v["kappa_star"].is_null());
+    assert!(v["verdict"].as_str().unwrap().contains("no kappa*"), "{v}");
+    for (args, needles) in [
+        (
+            vec!["critical-compressibility", "--aspect", "8", "--no-error"],
+            vec!["--no-error", "channel"],
+        ),
+        (vec!["critical-compressibility"], vec!["aspect", "missing"]),
+        (
+            vec![
+                "critical-compressibility",
+                "--aspect",
+                "8",
+                "--channel-length",
+                "8",
+                "--channel-width",
+                "2",
+            ],
+            vec!["--aspect", "one geometry"],
+        ),
+    ] {
+        refused(&args, 2, &needles);
+    }
+}

@@ -206,7 +206,7 @@ impl ChannelDesign {
 }
 
 /// The smallest compressibility `G/K` measured to remove a bonded channel's fold: at
-/// `L/d = 8`, `W/d = 16` the fine mesh folds at 2e-5 and not at 5e-5 (docs/channel.md,
+/// `L/d = 8`, `W/d = 16` the fine mesh folds at 3.5e-5 and not at 5e-5 (docs/channel.md,
 /// "A compressible slab"; wider channels and the plane-strain channel keep it longer).
 pub const FOLD_LOSING_COMPRESSIBILITY: f64 = 5e-5;
 

@@ -123,3 +123,32 @@ def test_a_solve_releases_the_gil():
     assert isinstance(results[0], softfuse.FoldResult), results[0]
     # The main thread kept running while the solve was in progress.
     assert ticks > 10
+
+
+def test_two_calls_at_once_each_keep_their_own_budget():
+    # Both calls start together; with one process-wide budget the later setting would
+    # apply to both, so the tight call would pass or the loose one be refused.
+    import threading
+
+    barrier = threading.Barrier(2)
+    outcomes = {}
+
+    def call(name, budget):
+        barrier.wait()
+        try:
+            softfuse.verify(preset="pnas-small", memory_budget=budget)
+            outcomes[name] = "solved"
+        except softfuse.InputError as e:
+            outcomes[name] = str(e)
+
+    for _ in range(3):
+        runs = [
+            threading.Thread(target=call, args=("tight", "1MB")),
+            threading.Thread(target=call, args=("loose", "8GB")),
+        ]
+        for t in runs:
+            t.start()
+        for t in runs:
+            t.join()
+        assert outcomes["loose"] == "solved"
+        assert "over the memory budget of 1 MB" in outcomes["tight"]

@@ -113,6 +113,10 @@ def test_channel_fold_equals_the_cli():
     assert r.folds and r.c_crit > 1.4 and r.c_err > 0
     narrow = softfuse.channel_fold(8.0, 2.0, mesh="coarse", error=False)
     assert not narrow.folds and narrow.c_crit is None
+    soft = softfuse.channel_fold(
+        8.0, 2.0, side_walls="frictionless", compressibility=2e-4, mesh="coarse", error=False
+    )
+    assert soft.compressibility == 2e-4 and soft.c_crit > r.meshes[0].c_crit
 
 
 def test_channel_simulate_and_size_equal_the_cli():

@@ -18,7 +18,7 @@
 
 use crate::error::SolverError;
 use crate::mesh::Mesh;
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Large blocks straight from the operating system and back: glibc's `M_MMAP_THRESHOLD`
 /// fixed at 1 MiB instead of its dynamic default. A solve frees and reallocates buffers
@@ -100,24 +100,22 @@ pub fn concurrent_pairs() -> bool {
     CONCURRENT_PAIRS.load(Ordering::Relaxed)
 }
 
-static BUDGET_BYTES: AtomicU64 = AtomicU64::new(0);
-static BUDGET_SECONDS: AtomicU64 = AtomicU64::new(0);
-
-/// The budget every solve of this process is checked against ([`Budget::DEFAULT`] unless
-/// [`set_budget`] said otherwise).
-pub fn budget() -> Budget {
-    let read = |a: &AtomicU64, default: f64| match a.load(Ordering::Relaxed) {
-        0 => default,
-        bits => f64::from_bits(bits),
-    };
-    Budget {
-        bytes: read(&BUDGET_BYTES, Budget::DEFAULT.bytes),
-        seconds: read(&BUDGET_SECONDS, Budget::DEFAULT.seconds),
-    }
+thread_local! {
+    /// The budget of the run on this thread (`None`: [`Budget::DEFAULT`]).
+    static RUN_BUDGET: std::cell::Cell<Option<Budget>> = const { std::cell::Cell::new(None) };
 }
 
-/// Sets the budget of every later solve in this process (infinite values: no limit).
-pub fn set_budget(b: Budget) -> Result<(), SolverError> {
+/// The budget of the run this thread is part of ([`with_budget`]), else
+/// [`Budget::DEFAULT`]. A run's budget is its own: two runs on two threads (two Python
+/// calls at once) never see each other's.
+pub fn budget() -> Budget {
+    RUN_BUDGET.with(|b| b.get()).unwrap_or(Budget::DEFAULT)
+}
+
+/// Runs `run` with `b` as the budget of every solve it starts on this thread (and on the
+/// threads it hands the budget to: [`scoped`] or [`adopt`] there), once `b` is checked.
+/// The thread's previous budget is restored afterwards, also when `run` panics.
+pub fn with_budget<R>(b: Budget, run: impl FnOnce() -> R) -> Result<R, SolverError> {
     for (name, v) in [("memory-budget", b.bytes), ("time-budget", b.seconds)] {
         if v.is_nan() || v <= 0.0 {
             return Err(SolverError::InvalidParameter {
@@ -127,9 +125,26 @@ pub fn set_budget(b: Budget) -> Result<(), SolverError> {
             });
         }
     }
-    BUDGET_BYTES.store(b.bytes.to_bits(), Ordering::Relaxed);
-    BUDGET_SECONDS.store(b.seconds.to_bits(), Ordering::Relaxed);
-    Ok(())
+    Ok(scoped(b, run))
+}
+
+/// [`with_budget`] for a budget already checked (one read by [`budget`] on the thread
+/// that spawns this one).
+pub fn scoped<R>(b: Budget, run: impl FnOnce() -> R) -> R {
+    struct Restore(Option<Budget>);
+    impl Drop for Restore {
+        fn drop(&mut self) {
+            RUN_BUDGET.with(|cell| cell.set(self.0));
+        }
+    }
+    let _restore = Restore(RUN_BUDGET.with(|cell| cell.replace(Some(b))));
+    run()
+}
+
+/// Makes `b` this thread's budget from now on: for the worker threads of a run's own pool
+/// (their start handler), which live only as long as the run.
+pub fn adopt(b: Budget) {
+    RUN_BUDGET.with(|cell| cell.set(Some(b)));
 }
 
 /// The estimate for `mesh`, or [`SolverError::OverBudget`] when it exceeds the budget.
@@ -182,6 +197,59 @@ mod tests {
             &Grading::default(),
         )
         .expect("a valid mesh")
+    }
+
+    #[test]
+    fn two_runs_at_once_each_keep_their_own_budget() {
+        let tight = Budget {
+            bytes: 1e6,
+            seconds: 1.0,
+        };
+        let loose = Budget {
+            bytes: 1e12,
+            seconds: f64::INFINITY,
+        };
+        let small = mesh(8.57, MeshSpec::coarse());
+        // Both runs set their budget, then wait for each other, then check the same mesh:
+        // with one process-wide budget the later setting would win for both.
+        let barrier = std::sync::Barrier::new(2);
+        let outcomes: Vec<bool> = std::thread::scope(|scope| {
+            let runs: Vec<_> = [tight, loose]
+                .into_iter()
+                .map(|b| {
+                    let (barrier, small) = (&barrier, &small);
+                    scope.spawn(move || {
+                        with_budget(b, || {
+                            barrier.wait();
+                            assert_eq!(budget(), b);
+                            // Handed on to a thread the run spawns.
+                            let inner = budget();
+                            std::thread::scope(|s| {
+                                s.spawn(|| scoped(inner, || assert_eq!(budget(), b)));
+                            });
+                            check(small).is_ok()
+                        })
+                        .expect("a valid budget")
+                    })
+                })
+                .collect();
+            runs.into_iter()
+                .map(|r| r.join().expect("no panic"))
+                .collect()
+        });
+        assert_eq!(outcomes, [false, true]);
+        // Outside a run: the default.
+        assert_eq!(budget(), Budget::DEFAULT);
+        assert!(
+            with_budget(
+                Budget {
+                    bytes: -1.0,
+                    ..loose
+                },
+                || ()
+            )
+            .is_err()
+        );
     }
 
     #[test]

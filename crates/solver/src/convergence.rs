@@ -361,6 +361,15 @@ pub fn fold_with_error_observed(
             }
         }
     };
+    // The run's budget goes with its solves onto the threads below.
+    let run_budget = crate::budget::budget();
+    let solve = |stage: usize,
+                 spec: MeshSpec,
+                 events: mpsc::Sender<PairEvent>,
+                 warm_out: Option<mpsc::Sender<WarmStart>>,
+                 warm_in: Option<mpsc::Receiver<WarmStart>>| {
+        crate::budget::scoped(run_budget, || solve(stage, spec, events, warm_out, warm_in))
+    };
     let (fold, reference) = std::thread::scope(|scope| {
         let (warm_out, warm_in) = if warm_starts {
             let (tx, rx) = mpsc::channel();

@@ -63,13 +63,14 @@ fn fold_of(
     width: f64,
     walls: SideWalls,
     level: u32,
+    slab: Slab,
 ) -> (ChannelOutcome, f64, [usize; 2]) {
     let g = ChannelGeometry::new(length, width, walls).expect("valid");
     let spec = ChannelMeshSpec {
         level,
         ..ChannelMeshSpec::coarse()
     };
-    let problem = ChannelProblem::new(g, spec, Slab::INCOMPRESSIBLE).expect("set up");
+    let problem = ChannelProblem::new(g, spec, slab).expect("set up");
     let out = problem.fold(&mut unobserved).expect("the branch is traced");
     let volume = match &out {
         ChannelOutcome::Fold(f) => problem.deflection_volume(&f.state.deflection),
@@ -80,39 +81,58 @@ fn fold_of(
 
 #[test]
 fn frictionless_side_walls_give_the_plane_strain_channel_at_every_width() {
-    let mut values = Vec::new();
-    for width in [0.5, 2.0, 8.0, 50.0] {
-        let (out, volume, [nqx, nqy]) = fold_of(8.0, width, SideWalls::Frictionless, 1);
-        let fold = out.fold().expect("the plane-strain channel folds");
-        eprintln!(
-            "W/d = {width}: Lambda_c = {:.10}, beta = {:.6}, volume {volume:.1e}",
-            fold.point.flux, fold.point.bulge_height
-        );
-        // The slab is confined: the surface deflection has no net volume.
-        assert!(volume.abs() < 1e-10, "volume {volume}");
-        // The deflection is the same at every y.
-        let w = &fold.state.deflection;
-        for j in 1..nqy {
-            for i in 0..nqx {
+    let soft = Slab::compressible(2e-4).expect("kappa");
+    let mut folds = Vec::new();
+    for slab in [Slab::INCOMPRESSIBLE, soft] {
+        let mut values = Vec::new();
+        for width in [0.5, 2.0, 8.0, 50.0] {
+            let (out, volume, [nqx, nqy]) = fold_of(8.0, width, SideWalls::Frictionless, 1, slab);
+            let fold = out.fold().expect("the plane-strain channel folds");
+            eprintln!(
+                "kappa = {:e}, W/d = {width}: Lambda_c = {:.10}, beta = {:.6}, volume {volume:.3e}",
+                slab.compressibility, fold.point.flux, fold.point.bulge_height
+            );
+            if slab.is_incompressible() {
+                // The slab is confined: the surface deflection has no net volume.
+                assert!(volume.abs() < 1e-10, "volume {volume}");
+            } else {
+                // The compressed slab loses volume: its surface sinks on the whole,
+                // opening the gap (`h = 1 + w`), by more than the linear profile's layer
+                // law `int P/(lambda + 2G) dA` with `P = Lambda_c (L - x)`, since the
+                // bulge at the outlet raises the pressure upstream of it.
+                let layer = fold.point.flux * 32.0 * (width / 2.0) / (slab.lame_ratio() + 2.0);
                 assert!(
-                    (w[j * nqx + i] - w[i]).abs() < 1e-9,
-                    "row {j} differs at {i}"
+                    volume > layer && volume < 4.0 * layer,
+                    "volume {volume}, layer law {layer}"
                 );
             }
+            // The deflection is the same at every y.
+            let w = &fold.state.deflection;
+            for j in 1..nqy {
+                for i in 0..nqx {
+                    assert!(
+                        (w[j * nqx + i] - w[i]).abs() < 1e-9,
+                        "row {j} differs at {i}"
+                    );
+                }
+            }
+            values.push(fold.point.flux);
         }
-        values.push(fold.point.flux);
+        for v in &values {
+            assert!((v - values[0]).abs() < 1e-6 * values[0], "{values:?}");
+        }
+        folds.push(values[0]);
     }
-    for v in &values {
-        assert!((v - values[0]).abs() < 1e-6 * values[0], "{values:?}");
-    }
+    // Compressibility raises the cutoff (the slab yields under the mean pressure too).
+    assert!(folds[1] > folds[0], "{folds:?}");
 }
 
 #[test]
 fn bonded_side_walls_stiffen_the_channel_and_a_narrow_one_throttles_without_a_fold() {
-    let (plane, _, _) = fold_of(8.0, 2.0, SideWalls::Frictionless, 0);
+    let (plane, _, _) = fold_of(8.0, 2.0, SideWalls::Frictionless, 0, Slab::INCOMPRESSIBLE);
     let plane = plane.fold().expect("plane strain folds").point.flux;
     // A narrow bonded channel: the flux rises all the way to near contact.
-    let (narrow, volume, _) = fold_of(8.0, 2.0, SideWalls::Bonded, 0);
+    let (narrow, volume, _) = fold_of(8.0, 2.0, SideWalls::Bonded, 0, Slab::INCOMPRESSIBLE);
     assert!(volume.abs() < 1e-10, "volume {volume}");
     let ChannelOutcome::NoFold {
         branch, max_bulge, ..

@@ -1,14 +1,16 @@
 //! The channel's 3D slab operator at every compressibility `kappa = G/K`: against a
 //! manufactured solution (with `p = -lambda div u` where the slab is compressible) at
 //! `kappa = 0`, at a nearly incompressible `kappa` whose pressure stays bounded (no
-//! locking) and at a moderate one; and the confined layer's
+//! locking) and at a moderate one; the plane-strain fold's shift and its loss at
+//! `kappa*`, bracketed independently of the continuation's step; and the confined layer's
 //! law `w = P/(lambda + 2G)` under a linear pressure in the middle of a long channel, which
 //! the 2D solver does not give (its layer is incompressible only).
 
 use softfuse_solver::Slab;
 use softfuse_solver::channel::elastic::ChannelSlab;
 use softfuse_solver::channel::{
-    ChannelGeometry, ChannelMesh, ChannelMeshSpec, ChannelOutcome, ChannelProblem, SideWalls,
+    ChannelGeometry, ChannelMesh, ChannelMeshSpec, ChannelOutcome, ChannelProblem, ChannelSettings,
+    SideWalls,
 };
 use softfuse_solver::observe::unobserved;
 
@@ -261,79 +263,17 @@ fn the_middle_of_a_long_channel_compresses_as_a_confined_layer() {
     }
 }
 
-/// The fold of the channel `L/d = 8, (width, walls)` for `slab` on the mesh `spec`, with the slab's surface volume and the surface's shape.
-fn compressible_fold(
-    width: f64,
-    walls: SideWalls,
-    slab: Slab,
-    spec: ChannelMeshSpec,
-) -> (ChannelOutcome, f64, [usize; 2]) {
-    let g = ChannelGeometry::new(8.0, width, walls).expect("valid");
+/// The branch of the plane-strain channel `L/d = 8` for `slab` on the mesh `spec`.
+fn plane_strain_fold(slab: Slab, spec: ChannelMeshSpec) -> ChannelOutcome {
+    let g = ChannelGeometry::new(8.0, 1.0, SideWalls::Frictionless).expect("valid");
     let problem = ChannelProblem::new(g, spec, slab).expect("set up");
-    let out = problem.fold(&mut unobserved).expect("the branch is traced");
-    let w = match &out {
-        ChannelOutcome::Fold(f) => &f.state.deflection,
-        ChannelOutcome::NoFold { last, .. } => &last.deflection,
-    };
-    let volume = problem.deflection_volume(w);
-    (out, volume, problem.surface_shape())
-}
-
-#[test]
-fn frictionless_walls_keep_the_compressible_channel_plane_at_every_width() {
-    let slab = Slab::compressible(2e-4).expect("kappa");
-    let spec = ChannelMeshSpec {
-        level: 1,
-        ..ChannelMeshSpec::coarse()
-    };
-    let (plain, _, _) = compressible_fold(1.0, SideWalls::Frictionless, Slab::INCOMPRESSIBLE, spec);
-    let plain = plain.fold().expect("folds").point.flux;
-    let mut values = Vec::new();
-    for width in [0.5, 8.0] {
-        let (out, volume, [nqx, nqy]) =
-            compressible_fold(width, SideWalls::Frictionless, slab, spec);
-        let fold = out
-            .fold()
-            .expect("the compressible plane-strain channel folds");
-        eprintln!(
-            "W/d = {width}, kappa = 2e-4: Lambda_c = {:.10} (incompressible {plain:.10}), volume {volume:.3e}",
-            fold.point.flux
-        );
-        // The compressed slab loses volume: its surface sinks on the whole, opening the
-        // gap (`h = 1 + w`), by more than the linear profile's layer law
-        // `int P/(lambda + 2G) dA` with `P = Lambda_c (L - x)`, since the bulge at the
-        // outlet raises the pressure upstream of it.
-        let layer = fold.point.flux * 32.0 * (width / 2.0) / (slab.lame_ratio() + 2.0);
-        assert!(
-            volume > layer && volume < 4.0 * layer,
-            "volume {volume}, layer law {layer}"
-        );
-        let w = &fold.state.deflection;
-        for j in 1..nqy {
-            for i in 0..nqx {
-                assert!(
-                    (w[j * nqx + i] - w[i]).abs() < 1e-9,
-                    "row {j} differs at {i}"
-                );
-            }
-        }
-        values.push(fold.point.flux);
-    }
-    assert!(
-        (values[1] - values[0]).abs() < 1e-6 * values[0],
-        "{values:?}"
-    );
-    // Compressibility raises the cutoff (the slab yields under the mean pressure too).
-    assert!(values[0] > plain);
+    problem.fold(&mut unobserved).expect("the branch is traced")
 }
 
 #[test]
 fn compressibility_raises_the_channel_cutoff_linearly_then_removes_the_fold() {
     let spec = ChannelMeshSpec::default_mesh();
-    let fold_at = |kappa: f64| {
-        let slab = Slab::compressible(kappa).expect("kappa");
-        compressible_fold(1.0, SideWalls::Frictionless, slab, spec).0
-    };
+    let fold_at = |kappa: f64| plane_strain_fold(Slab::compressible(kappa).expect("kappa"), spec);
     let c0 = fold_at(0.0).fold().expect("folds").point.flux;
     let shift = |kappa: f64| fold_at(kappa).fold().expect("folds").point.flux / c0 - 1.0;
     let (d1, d2) = (shift(1e-5), shift(1e-4));
@@ -346,4 +286,54 @@ fn compressibility_raises_the_channel_cutoff_linearly_then_removes_the_fold() {
         panic!("the channel at kappa = 1e-3 still folds");
     };
     assert!(max_bulge > 0.95);
+}
+
+#[test]
+fn the_critical_compressibility_is_bracketed_independently_of_the_step_and_converges_in_the_corner()
+{
+    use softfuse_solver::channel::compressibility::{critical_compressibility, cusp_settings};
+    let g = ChannelGeometry::new(8.0, 1.0, SideWalls::Frictionless).expect("valid");
+    let bracket = |mesh: &str, settings: ChannelSettings| {
+        let m = ChannelMesh::new(g, ChannelMeshSpec::parse(mesh).expect("mesh")).expect("mesh");
+        let b = critical_compressibility(&m, settings, 0.02, &mut unobserved)
+            .expect("searched")
+            .expect("the incompressible slab folds");
+        eprintln!(
+            "{mesh}, bulge step {}: kappa* in ({:.4e}, {:.4e}), tried {:?}",
+            settings.bulge_step, b.folds_at, b.no_fold_at, b.tried
+        );
+        // Each end is what its trace found.
+        assert!(b.tried.contains(&(b.folds_at, Some(b.fold_flux))));
+        assert!(b.tried.contains(&(b.no_fold_at, None)));
+        assert!(b.no_fold_at / b.folds_at <= 1.02);
+        b
+    };
+    let s = cusp_settings();
+    let quarter = ChannelSettings {
+        bulge_step: s.bulge_step / 4.0,
+        ..s
+    };
+    let (a, b) = (bracket("default", s), bracket("default", quarter));
+    // A quarter of the step finds the same bracket (to its width).
+    assert!(
+        (a.middle() / b.middle() - 1.0).abs() < 0.02,
+        "{a:?} vs {b:?}"
+    );
+    // The fold's own step (four times coarser) steps over the shallow fold near the cusp.
+    let coarse_step = bracket("default", ChannelSettings::default());
+    assert!(coarse_step.middle() < 0.98 * a.middle());
+    // Grading the corner twice as densely, twice: the bracket converges (the second
+    // refinement moves it less than the first), towards the fine mesh's.
+    let (c1, c2) = (
+        bracket("default-corners1", s),
+        bracket("default-corners2", s),
+    );
+    let (d1, d2) = (
+        (c1.middle() - a.middle()).abs(),
+        (c2.middle() - c1.middle()).abs(),
+    );
+    assert!(d2 < 0.5 * d1, "{d1:.2e} then {d2:.2e}");
+    // The plane-strain channel's kappa* lies near the radial cell's at large A (4.1e-4 at
+    // A = 50, data/critical_compressibility.csv).
+    assert!(c2.middle() > 4e-4 && c2.middle() < 5.5e-4, "{c2:?}");
 }

@@ -83,17 +83,18 @@ fn the_pair_is_the_two_folds_solved_alone_at_once_or_in_turn() {
     let cost =
         |spec| Resources::of_fold(&Mesh::new(geometry, spec, &Grading::default()).unwrap()).bytes;
     let (a, b) = (cost(coarse), cost(default));
-    budget::set_budget(Budget {
-        bytes: 0.5 * (a.max(b) + a + b),
-        seconds: f64::INFINITY,
-    })
+    let (stages, in_turn) = budget::with_budget(
+        Budget {
+            bytes: 0.5 * (a.max(b) + a + b),
+            seconds: f64::INFINITY,
+        },
+        || run(geometry, coarse),
+    )
     .unwrap();
-    let (stages, in_turn) = run(geometry, coarse);
     assert_eq!(in_turn, together, "sequential pair");
     let first_of_two = stages.iter().position(|s| *s == 2).unwrap();
     assert!(
         stages[first_of_two..].iter().all(|s| *s == 2),
         "in turn, every stage-1 point comes first: {stages:?}"
     );
-    budget::set_budget(Budget::DEFAULT).unwrap();
 }

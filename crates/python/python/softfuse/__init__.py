@@ -375,10 +375,13 @@ def verify(
     poisson: Value | None = None,
     mesh: str = "default",
     transient: bool = False,
+    memory_budget: str | None = None,
+    time_budget: str | None = None,
 ) -> DesignResult:
     """The design report with the full solver's check (``softfuse verify``): the solver's
     ``C(A)`` with its error bar against the surrogate's (``verification``), and with
-    ``transient=True`` a time run at 1.05 ``Q_c`` (``transient``)."""
+    ``transient=True`` a time run at 1.05 ``Q_c`` (``transient``). ``memory_budget``
+    (``"8GB"``) and ``time_budget`` (``"30min"``) bound this call's solves alone."""
     return DesignResult(_call(["verify"], _options(locals())))
 
 
@@ -416,13 +419,16 @@ def fold(
     compressibility: float | None = None,
     poisson: float | None = None,
     timing: bool = False,
+    memory_budget: str | None = None,
+    time_budget: str | None = None,
 ) -> FoldResult:
     """The fold of the steady branch from the full solver (``softfuse fold``): the
     critical constant ``c_crit = F_c/A`` with its error bar ``c_err``, for ``A = aspect``
     (``"inf"``: the 2D boundary layer). With the error bar the value is the next finer
     mesh's and ``c_err`` its difference to the requested mesh's (``error_mesh``,
     ``error_mesh_c_crit``), as in the table; ``error=False`` skips the finer solve and
-    gives the requested mesh's value alone."""
+    gives the requested mesh's value alone. ``memory_budget`` and ``time_budget`` bound
+    this call's solves alone."""
     options = _options(locals(), "error")
     options["no_error"] = not error
     return FoldResult(_call(["fold"], options))
@@ -456,6 +462,7 @@ def channel_fold(
     channel_width: float,
     *,
     side_walls: str = "bonded",
+    compressibility: float | None = None,
     mesh: str | None = None,
     error: bool = True,
     limiting_flux: bool = False,
@@ -465,7 +472,7 @@ def channel_fold(
     ``c_err``, each mesh's result in ``meshes``, and ``verdict`` in words (a narrow bonded
     channel has no steady fold; ``c_crit`` is then None, and ``limiting_flux`` brackets
     the flux above which its runs from rest choke: ``limiting_flux`` with
-    ``limiting_flux_err``)."""
+    ``limiting_flux_err``). ``compressibility`` is the slab's ``G/K`` (default 0)."""
     options = _options(locals(), "error")
     options["no_error"] = not error
     return Record(_call(["fold"], options))

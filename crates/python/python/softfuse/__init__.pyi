@@ -284,6 +284,8 @@ def verify(
     poisson: Value | None = None,
     mesh: str = "default",
     transient: bool = False,
+    memory_budget: str | None = None,
+    time_budget: str | None = None,
 ) -> DesignResult:
     """The design report with the full solver's check (and a time run if transient)."""
 
@@ -306,6 +308,8 @@ def fold(
     compressibility: float | None = None,
     poisson: float | None = None,
     timing: bool = False,
+    memory_budget: str | None = None,
+    time_budget: str | None = None,
 ) -> FoldResult:
     """The fold from the full solver: c_crit with its error bar c_err."""
 
@@ -328,6 +332,7 @@ def channel_fold(
     channel_width: float,
     *,
     side_walls: str = "bonded",
+    compressibility: float | None = None,
     mesh: str | None = None,
     error: bool = True,
     limiting_flux: bool = False,

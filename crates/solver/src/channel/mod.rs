@@ -12,9 +12,11 @@
 //! * [`steady`]: the coupled steady states, the branch and its fold (its results in the
 //!   private `branch`);
 //! * [`transient`]: the cell in time at a constant flux, to a steady state or to choking;
-//! * [`estimate`]: a time run with its error bar (the finer mesh, a tenth of the tolerance).
+//! * [`estimate`]: a time run with its error bar (the finer mesh, a tenth of the tolerance);
+//! * [`compressibility`]: the compressibility `kappa*` beyond which the branch does not fold.
 
 mod branch;
+pub mod compressibility;
 pub mod elastic;
 pub mod estimate;
 pub mod mesh;
