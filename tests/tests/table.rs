@@ -3,7 +3,7 @@
 //! reproduced exactly, so the table is what `softfuse table` writes today.
 
 use softfuse_solver::{FoldResult, Geometry, MeshSpec, SteadyProblem};
-use softfuse_surrogate::embedded;
+use softfuse_surrogate::Surrogate;
 
 /// The coarse mesh's error is estimated from its difference to the default mesh: with the
 /// observed orders of the convergence studies (3 to 5), `|C_coarse - C_exact|` is at most
@@ -12,7 +12,7 @@ use softfuse_surrogate::embedded;
 const COARSE_ERROR_FACTOR: f64 = 1.25;
 
 fn row(aspect: f64) -> softfuse_surrogate::table::CriticalRow {
-    *embedded()
+    *Surrogate::embedded()
         .rows()
         .iter()
         .find(|r| r.aspect == aspect)
@@ -54,7 +54,7 @@ fn coarse_spot_solves_agree_with_the_table_within_the_coarse_error() {
 /// error, like the spot values above.
 #[test]
 fn the_deep_slab_limit_matches_a_solve_below_the_table() {
-    let s = embedded();
+    let s = Surrogate::embedded();
     let aspect = 0.3;
     let (coarse, default) = coarse_and_default(aspect);
     let limit = s.critical_constant(aspect).unwrap();
@@ -107,7 +107,7 @@ fn default_mesh_reproduces_the_tables_error_column() {
 fn the_surrogate_predicts_an_untabulated_aspect_ratio() {
     // A = 11 lies between rows (10, 12): the surrogate against a default-mesh solve,
     // within the surrogate's band plus the default mesh's own error.
-    let s = embedded();
+    let s = Surrogate::embedded();
     let e = s.critical_constant(11.0).unwrap();
     let fold = SteadyProblem::new(
         Geometry::axisymmetric(11.0).unwrap(),
@@ -168,7 +168,7 @@ fn the_factorisation_leaves_the_default_mesh_fold_unchanged() {
 #[test]
 fn the_time_to_choke_surrogate_matches_fresh_runs_between_its_rows() {
     use softfuse_solver::transient::{ChokeStudy, choke_time_with_error};
-    let s = softfuse_surrogate::embedded_choke();
+    let s = softfuse_surrogate::choke::ChokeSurrogate::embedded();
     for (aspect, ratio) in [(6.2, 1.3), (23.5, 1.04)] {
         assert!(
             s.rows()

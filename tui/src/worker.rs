@@ -74,7 +74,7 @@ impl<M> Drop for Job<M> {
 impl Job<VerifyMessage> {
     pub fn spawn(design: Design, mesh: MeshSpec) -> Self {
         Self::start(move |tx, flag| {
-            let s = softfuse_design::surrogate::embedded();
+            let s = softfuse_design::surrogate::Surrogates::embedded();
             let result = verify(&design, s, mesh, |p: &VerifyProgress| {
                 // A closed receiver (the UI went away) also stops the job.
                 tx.send(VerifyMessage::Progress(*p)).is_ok() && !flag.load(Ordering::Relaxed)
@@ -90,7 +90,7 @@ impl Job<TransientMessage> {
     pub fn spawn(design: Design, mesh: MeshSpec, ratios: &[f64], operating: Option<f64>) -> Self {
         let ratios = ratios.to_vec();
         Self::start(move |tx, flag| {
-            let s = softfuse_design::surrogate::embedded();
+            let s = softfuse_design::surrogate::Surrogates::embedded();
             let gap = design.gap;
             let mut last_sent = std::time::Instant::now();
             let limits = softfuse_design::timerun::TimeLimits::default();

@@ -40,7 +40,7 @@ fn flux(v: f64) -> String {
 }
 
 fn preset_qc(gap_factor: f64) -> f64 {
-    let s = softfuse_design::surrogate::embedded();
+    let s = softfuse_design::surrogate::Surrogates::embedded();
     let p = softfuse_design::materials::preset("pnas-small").unwrap();
     let d = calc::Design {
         gap: p.gap * gap_factor,
@@ -94,7 +94,7 @@ fn editing_a_field_moves_the_cutoff_at_once() {
 #[test]
 fn switching_the_solve_for_target_turns_the_field_into_an_output() {
     let mut app = test_app();
-    let s = softfuse_design::surrogate::embedded();
+    let s = softfuse_design::surrogate::Surrogates::embedded();
     // Each step solves for the next parameter at a new target; the previously solved
     // field gets the user's own text back (see
     // `cycling_solve_for_keeps_what_the_user_typed`).

@@ -547,7 +547,7 @@ pub fn text(r: &DesignReport, sys: UnitSystem, title: &str) -> String {
 
 /// `softfuse profile`: the design's steady deflection at its operating flux.
 pub fn profile(args: crate::ProfileArgs) -> Result<(), crate::Failure> {
-    let surrogate = softfuse_design::surrogate::embedded();
+    let surrogate = softfuse_design::surrogate::Surrogates::embedded();
     let eval = softfuse_design::evaluate(&args.design.query(None)?, surrogate)?;
     let mesh = softfuse_solver::MeshSpec::parse(args.mesh.trim())?;
     let progress = crate::progress::Progress::start("profile", args.design.json || args.csv);

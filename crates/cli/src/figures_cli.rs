@@ -64,7 +64,11 @@ fn run_sweep(
     let (query, axes) = sweep_setup(design, axes)?;
     let name = output.map_or_else(|| default_output(&query).to_string(), str::to_string);
     check_output(&name)?;
-    let result = sweep::sweep(&query, &axes, softfuse_design::surrogate::embedded())?;
+    let result = sweep::sweep(
+        &query,
+        &axes,
+        softfuse_design::surrogate::Surrogates::embedded(),
+    )?;
     Ok((query, result, name))
 }
 
@@ -334,7 +338,7 @@ fn evaluate(args: &DesignArgs, sample: bool) -> Result<Evaluation, Failure> {
     let q = design_query(args, sample)?;
     Ok(softfuse_design::evaluate(
         &q,
-        softfuse_design::surrogate::embedded(),
+        softfuse_design::surrogate::Surrogates::embedded(),
     )?)
 }
 
@@ -345,14 +349,15 @@ const BRANCH_POINTS: usize = 100;
 /// A, with its C(A, kappa), so its operating point lies on it) for an aspect ratio equal
 /// to its own.
 fn branches(aspects: &[f64], design: Option<&Evaluation>) -> Result<Vec<Branch>, Failure> {
-    let s = softfuse_design::surrogate::embedded();
+    let s = softfuse_design::surrogate::Surrogates::embedded();
     aspects
         .iter()
         .map(|&a| {
             let c = match design.filter(|ev| (ev.cutoff.aspect_ratio / a - 1.0).abs() < 1e-9) {
                 Some(ev) => ev.cutoff.critical_constant.value,
                 None => {
-                    s.critical_constant(a)
+                    s.critical
+                        .critical_constant(a)
                         .map_err(|e| Failure::Input(e.to_string()))?
                         .value
                 }
@@ -371,7 +376,7 @@ fn branches(aspects: &[f64], design: Option<&Evaluation>) -> Result<Vec<Branch>,
 /// The critical-constant figure's data: the table's finite rows, the surrogate on a log
 /// grid over them, and the 2D row.
 fn constant_figure() -> Figure {
-    let s = softfuse_design::surrogate::embedded();
+    let s = softfuse_design::surrogate::Surrogate::embedded();
     let rows: Vec<ConstantRow> = s
         .rows()
         .iter()
@@ -401,8 +406,13 @@ fn constant_figure() -> Figure {
 }
 
 fn time_current_figure(ev: &Evaluation, sys: UnitSystem) -> Result<Figure, Failure> {
-    let curve = softfuse_design::calc::time_current_curve(&ev.design, &ev.cutoff, CURVE_POINTS)
-        .map_err(Failure::Input)?;
+    let curve = softfuse_design::calc::time_current_curve(
+        &ev.design,
+        &ev.cutoff,
+        CURVE_POINTS,
+        softfuse_design::surrogate::Surrogates::embedded(),
+    )
+    .map_err(Failure::Input)?;
     let operating = ev.operating.as_ref().and_then(|o| o.choke_point());
     Ok(figures::time_current(
         &curve,
@@ -466,7 +476,9 @@ fn branch_figure(args: &PlotArgs) -> Result<Figure, Failure> {
                 .iter()
                 .any(|b| (ev.cutoff.aspect_ratio / b - 1.0).abs() < 1e-9)
         })
-        .and_then(|ev| series::operating_bulge(ev, softfuse_design::surrogate::embedded()));
+        .and_then(|ev| {
+            series::operating_bulge(ev, softfuse_design::surrogate::Surrogates::embedded())
+        });
     Ok(figures::branch(&branches(&aspects, design)?, operating))
 }
 
@@ -516,7 +528,8 @@ pub(crate) fn plot(args: PlotArgs) -> Result<(), Failure> {
 pub(crate) fn report(args: ReportArgs) -> Result<(), Failure> {
     let sys = args.design.units.system();
     let query = design_query(&args.design, true)?;
-    let mut ev = softfuse_design::evaluate(&query, softfuse_design::surrogate::embedded())?;
+    let mut ev =
+        softfuse_design::evaluate(&query, softfuse_design::surrogate::Surrogates::embedded())?;
     if args.verify {
         let transient = ev.operating.as_ref().is_some_and(|o| o.chokes);
         crate::verify_evaluation(&mut ev, &args.mesh, transient, args.design.json)?;
@@ -539,7 +552,7 @@ pub(crate) fn report(args: ReportArgs) -> Result<(), Failure> {
             "Steady branch up to the fold".into(),
             Ok(figures::branch(
                 &branches(&[ev.cutoff.aspect_ratio], Some(&ev))?,
-                series::operating_bulge(&ev, softfuse_design::surrogate::embedded()),
+                series::operating_bulge(&ev, softfuse_design::surrogate::Surrogates::embedded()),
             )),
         ),
         (
@@ -564,17 +577,21 @@ pub(crate) fn report(args: ReportArgs) -> Result<(), Failure> {
             unit: Kind::Length.si_unit(),
         };
         // (A sweep does not repeat the query's sampling at its points.)
-        sweep::sweep(&query, &[axis], softfuse_design::surrogate::embedded())
-            .map(|s| {
-                figures::sweep(
-                    &s,
-                    "critical-flux",
-                    None,
-                    sys,
-                    Some((g, ev.cutoff.critical_flux)),
-                )
-            })
-            .map_err(Failure::from)
+        sweep::sweep(
+            &query,
+            &[axis],
+            softfuse_design::surrogate::Surrogates::embedded(),
+        )
+        .map(|s| {
+            figures::sweep(
+                &s,
+                "critical-flux",
+                None,
+                sys,
+                Some((g, ev.cutoff.critical_flux)),
+            )
+        })
+        .map_err(Failure::from)
     };
     figs.push((
         "sweep-gap.svg",

@@ -293,9 +293,9 @@ fn check_query(
     args: &design_cli::DesignArgs,
     solve: Option<(softfuse_design::Param, &str)>,
 ) -> Result<(), TestCaseError> {
-    let outcome = args
-        .query(solve)
-        .and_then(|q| softfuse_design::evaluate(&q, softfuse_design::surrogate::embedded()));
+    let outcome = args.query(solve).and_then(|q| {
+        softfuse_design::evaluate(&q, softfuse_design::surrogate::Surrogates::embedded())
+    });
     match outcome {
         Err(e) => {
             let m = e.to_string();
@@ -400,7 +400,10 @@ fn the_fuzz_reaches_every_path() {
                 };
                 match outcome.map(|q| {
                     q.and_then(|q| {
-                        softfuse_design::evaluate(&q, softfuse_design::surrogate::embedded())
+                        softfuse_design::evaluate(
+                            &q,
+                            softfuse_design::surrogate::Surrogates::embedded(),
+                        )
                     })
                 }) {
                     Some(Ok(_)) => evaluated += 1,

@@ -202,7 +202,7 @@ fn design_query(
     verify_mesh: Option<(&str, bool)>,
     title: &str,
 ) -> Result<(), Failure> {
-    let surrogate = softfuse_design::surrogate::embedded();
+    let surrogate = softfuse_design::surrogate::Surrogates::embedded();
     let query = args.query(solve)?;
     let mut eval = softfuse_design::evaluate(&query, surrogate)?;
     if let Some((mesh, transient)) = verify_mesh {
@@ -227,7 +227,7 @@ pub(crate) fn verify_evaluation(
     transient: bool,
     quiet: bool,
 ) -> Result<(), Failure> {
-    let surrogate = softfuse_design::surrogate::embedded();
+    let surrogate = softfuse_design::surrogate::Surrogates::embedded();
     {
         let spec = MeshSpec::parse(mesh.trim())?;
         use softfuse_design::verify::VerifyProgress;
@@ -354,7 +354,7 @@ pub(crate) fn dispatch(cli: Cli) -> Result<(), Failure> {
         Command::Convergence(args) => solver_cli::convergence(args)?,
         Command::CriticalCompressibility(args) => solver_cli::critical_compressibility(args)?,
         Command::Surrogate(args) => {
-            let s = softfuse_surrogate::embedded();
+            let s = softfuse_surrogate::Surrogates::embedded();
             if args.json {
                 report::print_json(&surrogate_report::json(s).map_err(Failure::Output)?)?;
             } else {

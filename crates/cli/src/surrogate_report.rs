@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 use softfuse_solver::AspectRatio;
-use softfuse_surrogate::{BranchQuality, SeriesQuality, Surrogate};
+use softfuse_surrogate::{BranchQuality, SeriesQuality, Surrogates};
 use std::fmt::Write as _;
 
 fn aspect_text(a: f64) -> String {
@@ -73,7 +73,8 @@ pub struct SurrogateJson<'a> {
     rows: Vec<RowJson>,
 }
 
-pub fn json(s: &Surrogate) -> anyhow::Result<SurrogateJson<'_>> {
+pub fn json(all: &Surrogates) -> anyhow::Result<SurrogateJson<'static>> {
+    let s = all.critical;
     let loo = s.critical_leave_one_out()?;
     let rows = s
         .rows()
@@ -109,8 +110,8 @@ pub fn json(s: &Surrogate) -> anyhow::Result<SurrogateJson<'_>> {
         beta_crit: s.bulge_quality(),
         l_bl: s.layer_quality(),
         operating_point: s.branch_quality(),
-        time_to_choke: softfuse_surrogate::embedded_choke().quality(),
-        offcentre: softfuse_surrogate::offcentre::embedded()?.quality(),
+        time_to_choke: all.choke.quality(),
+        offcentre: all.offcentre.clone()?.quality(),
         rows,
     })
 }
@@ -127,7 +128,8 @@ fn quality_line(q: &SeriesQuality) -> String {
     )
 }
 
-pub fn text(s: &Surrogate) -> anyhow::Result<String> {
+pub fn text(all: &Surrogates) -> anyhow::Result<String> {
+    let s = all.critical;
     let loo = s.critical_leave_one_out()?;
     let m = meta();
     let mut out = String::new();
@@ -170,7 +172,7 @@ pub fn text(s: &Surrogate) -> anyhow::Result<String> {
         b.leave_one_branch_out_max_all,
         b.residual_max
     );
-    let c = softfuse_surrogate::embedded_choke();
+    let c = all.choke;
     let (q, (a0, a1), (r0, r1)) = (c.quality(), c.aspect_range(), c.ratio_range());
     let _ = writeln!(
         out,
@@ -182,7 +184,7 @@ pub fn text(s: &Surrogate) -> anyhow::Result<String> {
         q.residual_max,
         q.table_error_max_relative
     );
-    if let Ok(o) = softfuse_surrogate::offcentre::embedded() {
+    if let Ok(o) = &all.offcentre {
         let (q, (a0, a1, e1)) = (o.quality(), o.range());
         let _ = writeln!(
             out,

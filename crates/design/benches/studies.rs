@@ -22,7 +22,7 @@ fn query() -> Query {
 /// 10^5 designs drawn within three tolerances, Q_c of each, the statistics and indices.
 #[divan::bench(sample_count = 21, sample_size = 1)]
 fn samples_100k() {
-    let s = surrogate::embedded();
+    let s = surrogate::Surrogates::embedded();
     let ev = evaluate(&query(), s).expect("design");
     let band = ev.band.as_ref().expect("band");
     let z = sample(
@@ -44,7 +44,7 @@ fn samples_100k() {
 /// 31 gaps, log-spaced, each a whole query with the operating point and the worst case.
 #[divan::bench(sample_count = 51, sample_size = 1)]
 fn sweep_31_points() {
-    let s = surrogate::embedded();
+    let s = surrogate::Surrogates::embedded();
     let axes = [parse_axis("gap=50um..200um", 31, true).expect("axis")];
     divan::black_box(sweep(&query(), &axes, s).expect("sweep"));
 }

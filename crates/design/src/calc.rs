@@ -9,7 +9,7 @@
 use crate::error::DesignError;
 use crate::units::{self, Kind, UnitSystem};
 use serde::Serialize;
-use softfuse_surrogate::{Estimate, Surrogate};
+use softfuse_surrogate::{Estimate, Surrogates};
 use std::f64::consts::PI;
 
 /// A design parameter of Eq. 5.
@@ -254,21 +254,24 @@ pub struct Cutoff {
 }
 
 /// Q_c of a design (the design must be valid).
-pub fn cutoff(design: &Design, s: &Surrogate) -> Result<Cutoff, DesignError> {
+pub fn cutoff(design: &Design, s: &Surrogates) -> Result<Cutoff, DesignError> {
     design.validate()?;
     let a = design.aspect_ratio();
-    let shift = compressibility_shift(design, a)?;
-    let offset = crate::offset::factor(design, a)?;
-    let c = crate::offset::estimate(shifted_estimate(s.critical_constant(a)?, shift), offset);
+    let shift = compressibility_shift(design, a, s)?;
+    let offset = crate::offset::factor(design, a, s)?;
+    let c = crate::offset::estimate(
+        shifted_estimate(s.critical.critical_constant(a)?, shift),
+        offset,
+    );
     let q_star = design.flux_scale();
-    let (offset_a, offset_eps) = crate::offset::log_slopes(design, a)?;
+    let (offset_a, offset_eps) = crate::offset::log_slopes(design, a, s)?;
     Ok(Cutoff {
         aspect_ratio: a,
         critical_constant: c,
         flux_scale: q_star,
         critical_flux: c.value * q_star,
         critical_flux_error: c.error * q_star,
-        log_slope: s.log_slope(a)? + offset_a,
+        log_slope: s.critical.log_slope(a)? + offset_a,
         offset_log_slope: offset_eps,
         critical_fsi: c.value * a,
         compressibility: design.compressibility(),
@@ -339,14 +342,20 @@ pub struct ChokeTimeAt {
 }
 
 /// The time to choke of `design` at `Q/Q_c = ratio > 1`, or why there is none.
-pub fn choke_time(design: &Design, cut: &Cutoff, ratio: f64) -> Result<ChokeTimeAt, String> {
+pub fn choke_time(
+    design: &Design,
+    cut: &Cutoff,
+    ratio: f64,
+    s: &Surrogates,
+) -> Result<ChokeTimeAt, String> {
     if cut.compressibility > 0.0 {
         return Err(format!(
             "no time to choke: the time-current table is for incompressible slabs, and a compressible one (G/K = {:.2e}) may throttle above its cutoff instead of sealing; run `softfuse characteristic` with the design",
             cut.compressibility
         ));
     }
-    let t = softfuse_surrogate::embedded_choke()
+    let t = s
+        .choke
         .choke_time(cut.aspect_ratio, ratio)
         .map_err(|e| format!("no time to choke: {e}"))?;
     let unit = design.time_scale();
@@ -364,8 +373,9 @@ pub fn time_current_curve(
     design: &Design,
     cut: &Cutoff,
     points: usize,
+    s: &Surrogates,
 ) -> Result<Vec<(f64, f64, f64)>, String> {
-    let (min, max) = softfuse_surrogate::embedded_choke().ratio_range_at(cut.aspect_ratio);
+    let (min, max) = s.choke.ratio_range_at(cut.aspect_ratio);
     let (lo, hi) = ((min - 1.0).ln(), (max - 1.0).ln());
     (0..points.max(2))
         .map(|k| {
@@ -378,7 +388,7 @@ pub fn time_current_curve(
             } else {
                 1.0 + x.exp()
             };
-            choke_time(design, cut, ratio).map(|t| (ratio, t.seconds, t.error_seconds))
+            choke_time(design, cut, ratio, s).map(|t| (ratio, t.seconds, t.error_seconds))
         })
         .collect()
 }
@@ -389,7 +399,7 @@ pub fn operating_point(
     cut: &Cutoff,
     q: f64,
     inlet_radius: f64,
-    s: &Surrogate,
+    s: &Surrogates,
 ) -> Result<Operating, DesignError> {
     if !(inlet_radius.is_finite() && inlet_radius > 0.0 && inlet_radius < design.radius) {
         return Err(DesignError::Conflict {
@@ -406,7 +416,7 @@ pub fn operating_point(
     let (bulge, gap, err) = if chokes {
         (None, None, None)
     } else {
-        let p = s.operating_point(cut.aspect_ratio, ratio)?;
+        let p = s.critical.operating_point(cut.aspect_ratio, ratio)?;
         (
             Some(p.bulge_height * design.gap),
             Some(p.min_gap * design.gap),
@@ -414,7 +424,7 @@ pub fn operating_point(
         )
     };
     let (choke_time, choke_time_note) = if chokes {
-        match choke_time(design, cut, ratio) {
+        match choke_time(design, cut, ratio, s) {
             Ok(t) => (Some(t), None),
             Err(note) => (None, Some(note)),
         }
@@ -467,12 +477,11 @@ fn flux_text(q: f64) -> String {
 fn compressibility_shift(
     design: &Design,
     a: f64,
+    s: &Surrogates,
 ) -> Result<Option<softfuse_surrogate::compressibility::Shift>, DesignError> {
     Ok(match design.slab {
         SlabMaterial::Incompressible => None,
-        _ => Some(
-            softfuse_surrogate::compressibility::embedded().shift(a, design.compressibility())?,
-        ),
+        _ => Some(s.compressibility.shift(a, design.compressibility())?),
     })
 }
 
@@ -482,13 +491,13 @@ fn compressibility_shift(
 pub fn critical_constant(
     a: f64,
     compressibility: Option<f64>,
-    s: &Surrogate,
+    s: &Surrogates,
 ) -> Result<Estimate, DesignError> {
     let shift = match compressibility {
         None => None,
-        Some(kappa) => Some(softfuse_surrogate::compressibility::embedded().shift(a, kappa)?),
+        Some(kappa) => Some(s.compressibility.shift(a, kappa)?),
     };
-    Ok(shifted_estimate(s.critical_constant(a)?, shift))
+    Ok(shifted_estimate(s.critical.critical_constant(a)?, shift))
 }
 
 /// `C = C0 (1 + delta)`: the band carries both C0's and delta's.
@@ -512,18 +521,18 @@ fn shifted_estimate(
 }
 
 /// `C(A, kappa)` of `design` at aspect ratio `a` without the band.
-fn shifted_constant(design: &Design, a: f64, s: &Surrogate) -> Result<f64, DesignError> {
-    let c0 = s.critical_constant_value(a);
-    let shifted = match compressibility_shift(design, a)? {
+fn shifted_constant(design: &Design, a: f64, s: &Surrogates) -> Result<f64, DesignError> {
+    let c0 = s.critical.critical_constant_value(a);
+    let shifted = match compressibility_shift(design, a, s)? {
         None => c0,
         Some(sh) => c0 * (1.0 + sh.delta),
     };
-    Ok(shifted * crate::offset::factor(design, a)?.map_or(1.0, |f| f.ratio))
+    Ok(shifted * crate::offset::factor(design, a, s)?.map_or(1.0, |f| f.ratio))
 }
 
 /// Solves for `p` so that `Q_c = target`, the other four parameters taken from `base`
 /// (its value of `p` is ignored).
-pub fn size(base: &Design, p: Param, target: f64, s: &Surrogate) -> Result<Sizing, DesignError> {
+pub fn size(base: &Design, p: Param, target: f64, s: &Surrogates) -> Result<Sizing, DesignError> {
     if !(target.is_finite() && target > 0.0) {
         return Err(DesignError::Input {
             field: "target",
@@ -593,7 +602,7 @@ fn size_through_aspect(
     base: &Design,
     p: Param,
     target: f64,
-    s: &Surrogate,
+    s: &Surrogates,
 ) -> Result<Sizing, DesignError> {
     let (a_lo, a_hi) = SEARCH_ASPECT;
     // The design at aspect ratio A with the other length held.
@@ -658,7 +667,7 @@ fn size_through_aspect(
                 if v.abs() < b.1 { (i, v.abs()) } else { b }
             });
         let nearest = at(grid[k_min]);
-        let q_near = s.critical_constant_value(grid[k_min]) * nearest.flux_scale();
+        let q_near = s.critical.critical_constant_value(grid[k_min]) * nearest.flux_scale();
         let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
         let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         return Err(DesignError::NoSolution {

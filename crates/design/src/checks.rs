@@ -5,7 +5,7 @@
 use crate::calc::{Cutoff, Design, Operating, ToleranceBand};
 use crate::units::{self, Kind, UnitSystem};
 use serde::Serialize;
-use softfuse_surrogate::Surrogate;
+use softfuse_surrogate::Surrogates;
 
 /// Something the user should know before trusting the number.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -29,7 +29,7 @@ pub fn check(
     cut: &Cutoff,
     operating: Option<&Operating>,
     density: f64,
-    s: &Surrogate,
+    s: &Surrogates,
 ) -> Vec<Warning> {
     let mut w = Vec::new();
     let b_over_r = design.gap / design.radius;
@@ -52,7 +52,7 @@ pub fn check(
             ),
         });
     }
-    if let Some(per_f) = s.central_deflection_per_flux(cut.aspect_ratio) {
+    if let Some(per_f) = s.critical.central_deflection_per_flux(cut.aspect_ratio) {
         // w(0) at the cutoff, in metres: (w0/F) F_c b.
         let w0 = (per_f * cut.critical_fsi).abs() * design.gap;
         if w0 > MAX_DEFLECTION_OVER_DEPTH * design.depth {
@@ -91,17 +91,17 @@ pub fn check(
         }
     }
     let a = cut.aspect_ratio;
-    if a < s.min_aspect() {
+    if a < s.critical.min_aspect() {
         w.push(Warning {
             code: "deep_slab",
             message: format!(
                 "A = {a:.4} lies below the table (A >= {}): the deep-slab limit C = {:.5}/A^2 is used, where Q_c = C A^2 2 pi G b^4/(12 mu R_o) no longer depends on the depth",
-                s.min_aspect(),
-                s.deep_slab_constant().value
+                s.critical.min_aspect(),
+                s.critical.deep_slab_constant().value
             ),
         });
     }
-    let max_tab = s.max_finite_aspect();
+    let max_tab = s.critical.max_finite_aspect();
     if a > max_tab {
         w.push(Warning {
             code: "aspect_ratio",
@@ -135,7 +135,7 @@ pub fn check(
             ),
         });
     }
-    w.extend(compressibility(design, cut));
+    w.extend(compressibility(design, cut, s));
     if let Some(o) = operating
         && o.chokes
     {
@@ -169,8 +169,8 @@ pub fn above_rated(operating: Option<&Operating>, band: Option<&ToleranceBand>) 
 /// bulk modulus does to the cutoff. Every number comes from the compressible-slab tables
 /// (`data/compressibility.csv`, `data/critical_compressibility.csv`); none is a material
 /// property.
-pub fn compressibility(design: &Design, cut: &Cutoff) -> Vec<Warning> {
-    let table = softfuse_surrogate::compressibility::embedded();
+pub fn compressibility(design: &Design, cut: &Cutoff, s: &Surrogates) -> Vec<Warning> {
+    let table = s.compressibility;
     let a = cut.aspect_ratio;
     let (kappa_star, _) = table.critical(a);
     let pa = |v: f64| units::format(Kind::Pressure, v, UnitSystem::Engineering);

@@ -12,6 +12,7 @@ use softfuse_surrogate::Estimate;
 pub(crate) fn factor(
     design: &Design,
     a: f64,
+    s: &softfuse_surrogate::Surrogates,
 ) -> Result<Option<softfuse_surrogate::offcentre::OffCentreRatio>, DesignError> {
     if design.inlet_offset == 0.0 {
         return Ok(None);
@@ -22,18 +23,20 @@ pub(crate) fn factor(
             reason: "an off-centre inlet is tabulated for an incompressible slab only; drop --bulk-modulus/--poisson or the offset".into(),
         });
     }
-    Ok(Some(
-        softfuse_surrogate::offcentre::embedded()?.ratio(a, design.offset_ratio())?,
-    ))
+    Ok(Some(s.offcentre.clone()?.ratio(a, design.offset_ratio())?))
 }
 
 /// `(dln rho/dln A, dln rho/dln eps)` of the off-centre factor of `design` at `a`
 /// (`(0, 0)` for the centred inlet).
-pub(crate) fn log_slopes(design: &Design, a: f64) -> Result<(f64, f64), DesignError> {
+pub(crate) fn log_slopes(
+    design: &Design,
+    a: f64,
+    s: &softfuse_surrogate::Surrogates,
+) -> Result<(f64, f64), DesignError> {
     if design.inlet_offset == 0.0 || design.slab != SlabMaterial::Incompressible {
         return Ok((0.0, 0.0));
     }
-    Ok(softfuse_surrogate::offcentre::embedded()?.log_slopes(a, design.offset_ratio())?)
+    Ok(s.offcentre.clone()?.log_slopes(a, design.offset_ratio())?)
 }
 
 /// `C = C(A) rho`: the band carries both (`rho`'s band to the table's share).

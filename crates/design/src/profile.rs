@@ -271,9 +271,9 @@ mod tests {
 
     #[test]
     fn profile_conserves_volume_and_matches_the_surrogate_gap() {
-        let s = softfuse_surrogate::embedded();
+        let s = softfuse_surrogate::Surrogates::embedded();
         let a = 8.57;
-        let c = s.critical_constant(a).unwrap().value;
+        let c = s.critical.critical_constant(a).unwrap().value;
         let p = steady_profile(a, 0.7 * c, MeshSpec::coarse()).unwrap();
         // Confined slab: int w r dr = 0 (trapezoid on the nodes, loose).
         let mut vol = 0.0;
@@ -288,7 +288,7 @@ mod tests {
         assert!(vol.abs() < 0.02 * scale, "{vol} vs {scale}");
         // Depressed centre, bulge near the rim.
         assert!(p.deflection[0] > 0.0);
-        let op = s.operating_point(a, 0.7).unwrap();
+        let op = s.critical.operating_point(a, 0.7).unwrap();
         assert!(
             (p.min_gap - op.min_gap).abs() < 0.02,
             "{} vs {}",
@@ -309,8 +309,8 @@ mod tests {
     #[test]
     fn the_rim_bulge_follows_the_inlet() {
         let a = 8.57;
-        let s = softfuse_surrogate::embedded();
-        let c = s.critical_constant(a).unwrap().value;
+        let s = softfuse_surrogate::Surrogates::embedded();
+        let c = s.critical.critical_constant(a).unwrap().value;
         let centred = RimBulgeProblem::new(a, 0.0, MeshSpec::coarse()).unwrap();
         let axisymmetric = steady_profile(a, 0.8 * c, MeshSpec::coarse()).unwrap();
         let r = centred.rim_bulge(0.8 * c).unwrap();

@@ -12,7 +12,7 @@ use crate::materials::{self, Material, Preset};
 use crate::report::{ReportInputs, build_report};
 use crate::units::{self, Kind};
 use serde::Serialize;
-use softfuse_surrogate::Surrogate;
+use softfuse_surrogate::Surrogates;
 
 pub use crate::report::{
     CompressibilityReport, CriticalConstantReport, DesignReport, InputReport, Inputs,
@@ -422,7 +422,7 @@ pub struct Evaluation {
 }
 
 /// Evaluates a query: back-solve if asked, Q_c, operating point, tolerances, checks.
-pub fn evaluate(q: &Query, s: &Surrogate) -> Result<Evaluation, DesignError> {
+pub fn evaluate(q: &Query, s: &Surrogates) -> Result<Evaluation, DesignError> {
     // A tolerance on the solved parameter applies around the solved value (the machining
     // tolerance of a back-solved gap is what a designer wants to see).
     if q.solve_for.is_some() {
@@ -605,7 +605,7 @@ mod input_tests {
 
     #[test]
     fn has_tolerances_says_whether_evaluate_gives_a_band() {
-        let s = crate::surrogate::embedded();
+        let s = crate::surrogate::Surrogates::embedded();
         let preset = crate::materials::preset("pnas-small").expect("preset");
         for (tolerances, modulus, solve) in [
             (None, None, None),

@@ -7,7 +7,7 @@ use crate::query::{Query, Source};
 use crate::units::Kind;
 use crate::verify::{TransientCheck, Verification};
 use serde::Serialize;
-use softfuse_surrogate::Surrogate;
+use softfuse_surrogate::Surrogates;
 
 /// A value with its unit, as reported.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -87,14 +87,14 @@ pub struct CriticalConstantReport {
 
 impl CriticalConstantReport {
     /// The report of the estimate `c` from the surrogate `s`.
-    pub fn new(c: &softfuse_surrogate::Estimate, s: &softfuse_surrogate::Surrogate) -> Self {
+    pub fn new(c: &softfuse_surrogate::Estimate, s: &softfuse_surrogate::Surrogates) -> Self {
         Self {
             value: c.value,
             error: c.error,
             fit_error: c.fit_error,
             table_error: c.table_error,
             valid_aspect_min: 0.0,
-            tabulated_aspect_min: s.min_aspect(),
+            tabulated_aspect_min: s.critical.min_aspect(),
             valid_aspect_max: softfuse_solver::AspectRatio::TwoDimensional,
         }
     }
@@ -298,7 +298,7 @@ pub(crate) struct ReportInputs<'a> {
 
 pub(crate) fn build_report(
     r: ReportInputs<'_>,
-    s: &Surrogate,
+    s: &Surrogates,
     warnings: Vec<Warning>,
 ) -> DesignReport {
     let ReportInputs {
@@ -418,7 +418,7 @@ pub(crate) fn build_report(
             shift: cut.compressibility_shift.map_or(0.0, |s| s.delta),
             shift_error: cut.compressibility_shift.map_or(0.0, |s| s.error),
             kappa_star: {
-                let t = softfuse_surrogate::compressibility::embedded();
+                let t = s.compressibility;
                 (cut.aspect_ratio >= t.aspect_range().0).then(|| t.critical(cut.aspect_ratio).0)
             },
         },

@@ -14,7 +14,7 @@ use crate::calc::{Design, Param, SlabMaterial, cutoff};
 use crate::error::DesignError;
 use crate::tolerance::{Distribution, NORMAL_TRUNCATION, Tolerance, ToleranceBand};
 use serde::Serialize;
-use softfuse_surrogate::Surrogate;
+use softfuse_surrogate::Surrogates;
 
 /// The percentiles reported (in per cent).
 pub const PERCENTILES: [f64; 5] = [0.1, 1.0, 50.0, 99.0, 99.9];
@@ -276,7 +276,7 @@ pub fn sample(
     band: Option<&ToleranceBand>,
     flux: Option<f64>,
     spec: SampleSpec,
-    s: &Surrogate,
+    s: &Surrogates,
 ) -> Result<Sampled, DesignError> {
     let SampleSpec { samples, seed } = spec;
     let dims = tolerances.len() + usize::from(slab.is_some());

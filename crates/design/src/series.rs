@@ -5,7 +5,7 @@
 
 use crate::calc::{self, Design, Param};
 use crate::query::Evaluation;
-use softfuse_surrogate::Surrogate;
+use softfuse_surrogate::Surrogates;
 
 /// Points of the branch (`Q/Q_c` from 0 to 1) and of each sweep.
 pub const BRANCH_POINTS: usize = 80;
@@ -25,7 +25,7 @@ pub struct DesignSeries {
 }
 
 /// The curves of `ev`.
-pub fn design_series(ev: &Evaluation, s: &Surrogate) -> DesignSeries {
+pub fn design_series(ev: &Evaluation, s: &Surrogates) -> DesignSeries {
     let (a, c) = (ev.cutoff.aspect_ratio, ev.cutoff.critical_constant.value);
     DesignSeries {
         bulge_branch: bulge_branch(a, c, BRANCH_POINTS, s),
@@ -37,11 +37,12 @@ pub fn design_series(ev: &Evaluation, s: &Surrogate) -> DesignSeries {
 /// `(Lambda = Q/Q_c*, beta/b)` along the steady branch at aspect ratio `aspect` (critical
 /// constant `c`), at `Q/Q_c = k/points` for `k = 0 ..= points` (up to the fold), from the
 /// operating-point surrogate.
-pub fn bulge_branch(aspect: f64, c: f64, points: usize, s: &Surrogate) -> Vec<(f64, f64)> {
+pub fn bulge_branch(aspect: f64, c: f64, points: usize, s: &Surrogates) -> Vec<(f64, f64)> {
     (0..=points)
         .filter_map(|k| {
             let ratio = k as f64 / points as f64;
-            s.operating_point(aspect, ratio)
+            s.critical
+                .operating_point(aspect, ratio)
                 .ok()
                 .map(|p| (ratio * c, p.bulge_height))
         })
@@ -50,9 +51,10 @@ pub fn bulge_branch(aspect: f64, c: f64, points: usize, s: &Surrogate) -> Vec<(f
 
 /// The operating point `(Lambda, beta/b)` of `ev` on its branch, when its flux is below
 /// the cutoff.
-pub fn operating_bulge(ev: &Evaluation, s: &Surrogate) -> Option<(f64, f64)> {
+pub fn operating_bulge(ev: &Evaluation, s: &Surrogates) -> Option<(f64, f64)> {
     ev.operating.as_ref().filter(|o| !o.chokes).and_then(|o| {
-        s.operating_point(ev.cutoff.aspect_ratio, o.flux_ratio)
+        s.critical
+            .operating_point(ev.cutoff.aspect_ratio, o.flux_ratio)
             .ok()
             .map(|p| (o.rim_flux, p.bulge_height))
     })
@@ -60,7 +62,7 @@ pub fn operating_bulge(ev: &Evaluation, s: &Surrogate) -> Option<(f64, f64)> {
 
 /// Q_c as `p` moves over the design's value times `2^-1 .. 2^1` (points where the cutoff
 /// is not defined are left out).
-pub fn cutoff_sweep(d: &Design, p: Param, s: &Surrogate) -> Vec<(f64, f64)> {
+pub fn cutoff_sweep(d: &Design, p: Param, s: &Surrogates) -> Vec<(f64, f64)> {
     let x0 = d.get(p);
     (0..=SWEEP_POINTS)
         .filter_map(|k| {
@@ -78,7 +80,7 @@ mod tests {
 
     #[test]
     fn the_curves_pass_through_the_design() {
-        let s = crate::surrogate::embedded();
+        let s = crate::surrogate::Surrogates::embedded();
         let p = crate::materials::preset("pnas-small").unwrap();
         let mut q = crate::Query::default();
         q.apply_preset(p);

@@ -8,7 +8,7 @@ use crate::error::DesignError;
 use crate::query::{Field, Query, Source, evaluate};
 use crate::units::{self, Kind};
 use serde::Serialize;
-use softfuse_surrogate::Surrogate;
+use softfuse_surrogate::Surrogates;
 
 /// Most points in one sweep (all axes together).
 pub const MAX_POINTS: usize = 1_000_000;
@@ -193,7 +193,7 @@ fn with_input(q: &Query, input: SweepInput, value: f64) -> Query {
 /// the surrogate's range, say) keeps its error and the sweep goes on; a sweep that cannot
 /// be set up (a swept input that is also solved for, a target without a back-solve) is an
 /// error. Sampling (`q.samples`) is not repeated per point.
-pub fn sweep(q: &Query, axes: &[SweepAxis], s: &Surrogate) -> Result<Sweep, DesignError> {
+pub fn sweep(q: &Query, axes: &[SweepAxis], s: &Surrogates) -> Result<Sweep, DesignError> {
     if axes.is_empty() || axes.len() > 2 {
         return Err(DesignError::Input {
             field: "vary",
@@ -342,7 +342,7 @@ mod tests {
 
     #[test]
     fn each_point_is_the_single_query_at_its_inputs() {
-        let s = crate::surrogate::embedded();
+        let s = crate::surrogate::Surrogates::embedded();
         let q = query();
         let axes = [
             parse_axis("gap=60um..140um", 5, true).expect("axis"),
@@ -385,7 +385,7 @@ mod tests {
 
     #[test]
     fn a_point_outside_the_range_keeps_its_error_and_the_rest_go_on() {
-        let s = crate::surrogate::embedded();
+        let s = crate::surrogate::Surrogates::embedded();
         // A = R_o/d from 0.05 to 15: the smallest radii are below the solver's range.
         let axes = [parse_axis("radius=0.1mm..30mm", 4, true).expect("axis")];
         let sw = sweep(&query(), &axes, s).expect("sweep");

@@ -12,7 +12,7 @@ use softfuse_solver::transient::{
     TransientSettings, choke_time_observed, steady_above_the_fold,
 };
 use softfuse_solver::{Geometry, MeshSpec, Observe, Slab, SteadyProblem};
-use softfuse_surrogate::Surrogate;
+use softfuse_surrogate::Surrogates;
 use std::time::Instant;
 
 /// What drives a time run.
@@ -184,7 +184,7 @@ impl Scales {
 /// The design's slab problem on `mesh`, its cutoff and its scales.
 fn prepare(
     design: &Design,
-    s: &Surrogate,
+    s: &Surrogates,
     mesh: MeshSpec,
 ) -> Result<(SteadyProblem, Cutoff, Scales), DesignError> {
     if design.inlet_offset > 0.0 {
@@ -226,7 +226,7 @@ fn settings(limits: TimeLimits, scales: &Scales) -> Result<TransientSettings, De
 /// every accepted step (SI) and returns `false` to cancel.
 pub fn time_run(
     design: &Design,
-    s: &Surrogate,
+    s: &Surrogates,
     mesh: MeshSpec,
     drive: Drive,
     limits: TimeLimits,
@@ -380,7 +380,7 @@ pub enum CurveProgress {
 /// undeformed cell. `observer` returns `false` to cancel.
 pub fn time_flux_curve(
     design: &Design,
-    s: &Surrogate,
+    s: &Surrogates,
     mesh: MeshSpec,
     ratios: &[f64],
     operating_flux: Option<f64>,

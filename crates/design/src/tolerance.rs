@@ -6,7 +6,7 @@ use crate::calc::{Design, Param, SlabMaterial, cutoff};
 use crate::error::DesignError;
 use crate::units::{self, Kind, UnitSystem};
 use serde::Serialize;
-use softfuse_surrogate::Surrogate;
+use softfuse_surrogate::Surrogates;
 
 /// Bounds of one input for the tolerance analysis (SI).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -288,7 +288,7 @@ pub struct ToleranceBand {
 pub fn tolerance_band(
     design: &Design,
     tolerances: &[Tolerance],
-    s: &Surrogate,
+    s: &Surrogates,
 ) -> Result<ToleranceBand, DesignError> {
     tolerance_band_with_slab(design, tolerances, None, s)
 }
@@ -300,7 +300,7 @@ pub fn tolerance_band_with_slab(
     design: &Design,
     tolerances: &[Tolerance],
     slab: Option<(SlabMaterial, SlabMaterial)>,
-    s: &Surrogate,
+    s: &Surrogates,
 ) -> Result<ToleranceBand, DesignError> {
     tolerance_band_with(design, tolerances, slab, None, s)
 }
@@ -317,7 +317,7 @@ pub fn tolerance_band_with(
     tolerances: &[Tolerance],
     slab: Option<(SlabMaterial, SlabMaterial)>,
     offset: Option<(f64, f64)>,
-    s: &Surrogate,
+    s: &Surrogates,
 ) -> Result<ToleranceBand, DesignError> {
     let slabs: Vec<SlabMaterial> = match slab {
         Some((a, b)) => vec![a, b],

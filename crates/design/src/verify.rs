@@ -11,7 +11,7 @@ use softfuse_solver::convergence::{PairProgress, fold_with_error_observed};
 pub use softfuse_solver::offcentre::estimate::EstimateStage;
 pub use softfuse_solver::transient::Sample;
 use softfuse_solver::{Geometry, Observe, Slab, SteadyProblem};
-use softfuse_surrogate::Surrogate;
+use softfuse_surrogate::Surrogates;
 use std::time::Instant;
 
 /// What the solver found and how it compares.
@@ -56,7 +56,7 @@ pub enum VerifyProgress {
 /// `Solver(Cancelled)`).
 pub fn verify(
     design: &Design,
-    s: &Surrogate,
+    s: &Surrogates,
     mesh: MeshSpec,
     mut observer: impl Observe<VerifyProgress>,
 ) -> Result<Verification, DesignError> {
@@ -187,7 +187,7 @@ pub struct TransientCheck {
 /// solver's, on `mesh`) from the undeformed cell, and reports the choke time.
 pub fn transient_check(
     design: &Design,
-    s: &Surrogate,
+    s: &Surrogates,
     mesh: MeshSpec,
     flux_ratio: f64,
 ) -> Result<TransientCheck, DesignError> {
@@ -207,7 +207,7 @@ pub fn transient_check(
 /// surrogate; a compressible one a single run on `mesh`.
 pub fn transient_check_observed(
     design: &Design,
-    s: &Surrogate,
+    s: &Surrogates,
     mesh: MeshSpec,
     flux_ratio: f64,
     mut observer: impl Observe<Sample>,
@@ -258,7 +258,7 @@ pub fn transient_check_observed(
         finer_flux: finer_fold.f_crit,
     };
     let e = choke_time_with_error(&study, flux_ratio, |p: &Sample| observer.observe(p))?;
-    let surrogate = crate::calc::choke_time(design, &cut, flux_ratio).ok();
+    let surrogate = crate::calc::choke_time(design, &cut, flux_ratio, s).ok();
     let (solver, solver_err) = (e.choke_time * time_scale, e.error * time_scale);
     Ok(TransientCheck {
         flux_ratio,

@@ -20,9 +20,9 @@ fn water_cell(slab: SlabMaterial) -> Design {
 
 #[test]
 fn incompressible_or_zero_kappa_is_todays_cutoff_exactly() {
-    let s = softfuse_design::surrogate::embedded();
+    let s = softfuse_design::surrogate::Surrogates::embedded();
     let plain = calc::cutoff(&water_cell(SlabMaterial::Incompressible), s).unwrap();
-    let c0 = s.critical_constant(plain.aspect_ratio).unwrap();
+    let c0 = s.critical.critical_constant(plain.aspect_ratio).unwrap();
     assert_eq!(plain.critical_constant, c0);
     let nu_half = calc::cutoff(&water_cell(SlabMaterial::Poisson(0.5)), s).unwrap();
     assert_eq!(
@@ -33,14 +33,14 @@ fn incompressible_or_zero_kappa_is_todays_cutoff_exactly() {
 
 #[test]
 fn a_bulk_modulus_shifts_c_by_the_tabulated_amount() {
-    let s = softfuse_design::surrogate::embedded();
-    let table = compressibility::embedded();
+    let s = softfuse_design::surrogate::Surrogates::embedded();
+    let table = compressibility::Compressibility::embedded();
     // A = 15 is tabulated: the shift at a tabulated kappa equals the table's delta.
     let rows = table.shift_rows(15.0).unwrap();
     let (kappa, delta, _) = rows[rows.len() / 2];
     let design = water_cell(SlabMaterial::BulkModulus(880.0 / kappa));
     let cut = calc::cutoff(&design, s).unwrap();
-    let c0 = s.critical_constant(15.0).unwrap().value;
+    let c0 = s.critical.critical_constant(15.0).unwrap().value;
     let got = cut.critical_constant.value / c0 - 1.0;
     eprintln!("kappa {kappa:e}: delta {got:.6e} vs table {delta:.6e}");
     assert!((got - delta).abs() < 1e-9 * delta.abs().max(1e-12) + 1e-14);
@@ -61,8 +61,8 @@ fn a_bulk_modulus_shifts_c_by_the_tabulated_amount() {
 
 #[test]
 fn beyond_kappa_star_the_design_is_refused_with_what_happens_instead() {
-    let s = softfuse_design::surrogate::embedded();
-    let (star, _) = compressibility::embedded().critical(15.0);
+    let s = softfuse_design::surrogate::Surrogates::embedded();
+    let (star, _) = compressibility::Compressibility::embedded().critical(15.0);
     let design = water_cell(SlabMaterial::BulkModulus(880.0 / (1.5 * star)));
     let e = calc::cutoff(&design, s).unwrap_err();
     let msg = e.to_string();
@@ -81,8 +81,8 @@ fn beyond_kappa_star_the_design_is_refused_with_what_happens_instead() {
 
 #[test]
 fn back_solves_honour_the_shift() {
-    let s = softfuse_design::surrogate::embedded();
-    let (star, _) = compressibility::embedded().critical(15.0);
+    let s = softfuse_design::surrogate::Surrogates::embedded();
+    let (star, _) = compressibility::Compressibility::embedded().critical(15.0);
     let k = 880.0 / (0.5 * star);
     let base = water_cell(SlabMaterial::BulkModulus(k));
     let target = 30e-6 / 60.0; // 30 mL/min
@@ -107,7 +107,7 @@ fn back_solves_honour_the_shift() {
 
 #[test]
 fn a_fluid_by_composition_carries_its_viscosity_and_band() {
-    let s = softfuse_design::surrogate::embedded();
+    let s = softfuse_design::surrogate::Surrogates::embedded();
     let mut q = Query::default();
     q.apply_preset(materials::preset("pnas-small").unwrap());
     q.set(
@@ -130,8 +130,8 @@ fn a_fluid_by_composition_carries_its_viscosity_and_band() {
 
 #[test]
 fn a_bulk_modulus_tolerance_widens_the_band_and_refuses_a_box_that_reaches_kappa_star() {
-    let s = softfuse_design::surrogate::embedded();
-    let (star, _) = compressibility::embedded().critical(15.0);
+    let s = softfuse_design::surrogate::Surrogates::embedded();
+    let (star, _) = compressibility::Compressibility::embedded().critical(15.0);
     let k = 880.0 / (0.3 * star);
     let design = water_cell(SlabMaterial::BulkModulus(k));
     let spec = calc::parse_slab_tolerance("bulk-modulus=20%")
@@ -188,7 +188,7 @@ fn a_bulk_modulus_tolerance_widens_the_band_and_refuses_a_box_that_reaches_kappa
 
 #[test]
 fn verify_solves_the_compressible_slab_and_agrees_with_the_surrogate() {
-    let s = softfuse_design::surrogate::embedded();
+    let s = softfuse_design::surrogate::Surrogates::embedded();
     // An untabulated G/K (between table rows) at a tabulated A.
     let design = water_cell(SlabMaterial::BulkModulus(5e6));
     let v = softfuse_design::verify::verify(
@@ -206,7 +206,7 @@ fn verify_solves_the_compressible_slab_and_agrees_with_the_surrogate() {
     assert!(v.agrees, "{v:?}");
     // It is not the incompressible solve: the shift (~1 %) exceeds twice the coarse pair's
     // error bar (4.7e-3) and far exceeds the surrogate-solver difference.
-    let c0 = s.critical_constant(15.0).unwrap().value;
+    let c0 = s.critical.critical_constant(15.0).unwrap().value;
     assert!(
         v.solver_c - c0 > 2.0 * v.solver_c_error,
         "{} vs {c0}",

@@ -20,15 +20,15 @@ fn cell(offset: f64) -> Design {
 
 #[test]
 fn an_offset_multiplies_the_cutoff_by_the_tabulated_ratio() {
-    let s = softfuse_design::surrogate::embedded();
+    let s = softfuse_design::surrogate::Surrogates::embedded();
     let centred = calc::cutoff(&cell(0.0), s).unwrap();
     assert_eq!(centred.offset_factor, None);
     assert_eq!(
         centred.critical_constant,
-        s.critical_constant(15.0).unwrap()
+        s.critical.critical_constant(15.0).unwrap()
     );
     let off = calc::cutoff(&cell(6e-3), s).unwrap();
-    let ratio = softfuse_surrogate::offcentre::embedded()
+    let ratio = softfuse_surrogate::offcentre::OffCentreSurrogate::embedded()
         .unwrap()
         .ratio(15.0, 0.2)
         .unwrap();
@@ -45,7 +45,7 @@ fn an_offset_multiplies_the_cutoff_by_the_tabulated_ratio() {
 
 #[test]
 fn back_solves_honour_the_offset() {
-    let s = softfuse_design::surrogate::embedded();
+    let s = softfuse_design::surrogate::Surrogates::embedded();
     let design = cell(4.5e-3);
     let target = 1.3 * calc::cutoff(&design, s).unwrap().critical_flux;
     for p in [Param::Gap, Param::Radius, Param::Depth] {
@@ -75,7 +75,7 @@ fn evaluate(offset: &str, extra: impl FnOnce(&mut InputText<'_>)) -> Result<f64,
     if let Some((_, e)) = errors.into_iter().next() {
         return Err(e);
     }
-    let s = softfuse_design::surrogate::embedded();
+    let s = softfuse_design::surrogate::Surrogates::embedded();
     Ok(softfuse_design::evaluate(&q, s)?.cutoff.critical_flux)
 }
 
@@ -110,7 +110,7 @@ fn bad_offsets_are_refused_naming_the_field() {
 /// offset in the range, the interior ones included.
 #[test]
 fn an_offset_tolerance_bounds_every_offset_in_its_range() {
-    let s = softfuse_design::surrogate::embedded();
+    let s = softfuse_design::surrogate::Surrogates::embedded();
     let text = InputText {
         preset: Some("pnas-small"),
         inlet_offset: Some("4mm"),
@@ -150,7 +150,7 @@ fn an_offset_tolerance_bounds_every_offset_in_its_range() {
 /// A = 4, eps = 0.2, on the coarse mesh (quoted on the default one).
 #[test]
 fn verify_runs_the_off_centre_solver() {
-    let s = softfuse_design::surrogate::embedded();
+    let s = softfuse_design::surrogate::Surrogates::embedded();
     let mut design = cell(1.6e-3);
     design.radius = 8e-3;
     let v = softfuse_design::verify::verify(
@@ -173,7 +173,7 @@ fn verify_runs_the_off_centre_solver() {
 /// whole cutoff; the centred C's alone were 1 + dln C/dln A and -2 - dln C/dln A).
 #[test]
 fn the_sensitivities_carry_the_offsets_dependence() {
-    let s = softfuse_design::surrogate::embedded();
+    let s = softfuse_design::surrogate::Surrogates::embedded();
     for offset in [0.0, 1.5e-3, 6e-3, 12e-3] {
         let design = cell(offset);
         let cut = calc::cutoff(&design, s).unwrap();

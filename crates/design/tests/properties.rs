@@ -8,7 +8,7 @@
 
 use proptest::prelude::*;
 use softfuse_design::calc::{self, Design, Param};
-use softfuse_design::surrogate::embedded;
+use softfuse_design::surrogate::Surrogates;
 
 /// A random design with A in [0.6, 500] and physical values spread over decades
 /// (log-uniform), as the strategy proptest samples and shrinks.
@@ -50,7 +50,7 @@ proptest! {
         d in design(),
         moves in proptest::array::uniform5(factor(0.5, 2.0)),
     ) {
-        let s = embedded();
+        let s = Surrogates::embedded();
         let q_design = calc::cutoff(&d, s).unwrap().critical_flux;
         for (p, m) in Param::ALL.into_iter().zip(moves) {
             // A target the original design meets, moved so the answer differs.
@@ -91,7 +91,7 @@ proptest! {
         d in design(),
         f in 1.0 + 1e-6..1.5 + 1e-6,
     ) {
-        let s = embedded();
+        let s = Surrogates::embedded();
         let q = calc::cutoff(&d, s).unwrap().critical_flux;
         for (p, grows) in [
             (Param::Gap, true),
@@ -146,7 +146,7 @@ proptest! {
         d in design(),
         samples in proptest::collection::vec(proptest::array::uniform5(0.0..=1.0f64), 40),
     ) {
-        let s = embedded();
+        let s = Surrogates::embedded();
         let tols: Vec<calc::Tolerance> = Param::ALL
             .into_iter()
             .map(|p| {
@@ -179,7 +179,7 @@ proptest! {
 fn radius_and_depth_back_solves_mostly_reach_their_target() {
     use proptest::strategy::ValueTree;
     use proptest::test_runner::{Config, TestRunner};
-    let s = embedded();
+    let s = Surrogates::embedded();
     let mut runner = TestRunner::new_with_rng(
         Config::with_cases(DESIGNS),
         proptest::test_runner::TestRng::deterministic_rng(

@@ -19,7 +19,7 @@ fn pnas_small() -> Query {
 }
 
 fn report(q: &Query) -> serde_json::Value {
-    let e = query::evaluate(q, softfuse_design::surrogate::embedded()).unwrap();
+    let e = query::evaluate(q, softfuse_design::surrogate::Surrogates::embedded()).unwrap();
     serde_json::to_value(&e.report).unwrap()
 }
 

@@ -139,7 +139,7 @@ fn critical_constant_many<'py>(
             "aspect and compressibility must have the same length",
         ));
     }
-    let s = softfuse_design::surrogate::embedded();
+    let s = softfuse_design::surrogate::Surrogates::embedded();
     columns(py, a.len(), |i| {
         let k = kappa.as_ref().map(|k| k[i]);
         let c = calc::critical_constant(a[i], k, s).map_err(|e| e.to_string())?;
@@ -191,7 +191,7 @@ fn cutoff_many<'py>(
     if let Some((_, e)) = errors.into_iter().next() {
         return Err(InputError::new_err(e.to_string()));
     }
-    let s = softfuse_design::surrogate::embedded();
+    let s = softfuse_design::surrogate::Surrogates::embedded();
     let [radius, depth, gap, modulus, viscosity] = &inputs;
     columns(py, n, |i| {
         let design = Design {
@@ -242,7 +242,7 @@ fn columns<'py>(
 #[pyfunction]
 #[pyo3(signature = (aspect, compressibility=None))]
 fn critical_constant_json(aspect: f64, compressibility: Option<f64>) -> PyResult<String> {
-    let s = softfuse_design::surrogate::embedded();
+    let s = softfuse_design::surrogate::Surrogates::embedded();
     let c = calc::critical_constant(aspect, compressibility, s)
         .map_err(|e| InputError::new_err(e.to_string()))?;
     let mut json = serde_json::to_value(CriticalConstantReport::new(&c, s))

@@ -22,7 +22,7 @@ fn aspects() -> impl Fn() -> f64 {
 
 #[divan::bench]
 fn critical_constant_value(bencher: divan::Bencher) {
-    let s = softfuse_surrogate::embedded();
+    let s = softfuse_surrogate::Surrogate::embedded();
     bencher
         .with_inputs(aspects())
         .bench_values(|a| s.critical_constant_value(black_box(a)));
@@ -30,7 +30,7 @@ fn critical_constant_value(bencher: divan::Bencher) {
 
 #[divan::bench]
 fn critical_constant_with_band(bencher: divan::Bencher) {
-    let s = softfuse_surrogate::embedded();
+    let s = softfuse_surrogate::Surrogate::embedded();
     bencher.with_inputs(aspects()).bench_values(|a| {
         s.critical_constant(black_box(a))
             .map_or(0.0, |e| e.value + e.error)
@@ -39,7 +39,7 @@ fn critical_constant_with_band(bencher: divan::Bencher) {
 
 #[divan::bench]
 fn log_slope(bencher: divan::Bencher) {
-    let s = softfuse_surrogate::embedded();
+    let s = softfuse_surrogate::Surrogate::embedded();
     bencher
         .with_inputs(aspects())
         .bench_values(|a| s.log_slope(black_box(a)).unwrap_or(0.0));
@@ -47,7 +47,7 @@ fn log_slope(bencher: divan::Bencher) {
 
 #[divan::bench]
 fn operating_point(bencher: divan::Bencher) {
-    let s = softfuse_surrogate::embedded();
+    let s = softfuse_surrogate::Surrogate::embedded();
     bencher.with_inputs(aspects()).bench_values(|a| {
         s.operating_point(black_box(a), 0.7)
             .map_or(0.0, |p| p.min_gap)
@@ -57,7 +57,7 @@ fn operating_point(bencher: divan::Bencher) {
 /// The compressible shift over A in [1, 50] at kappa = 1e-4 (between rows in both).
 #[divan::bench]
 fn compressible_shift(bencher: divan::Bencher) {
-    let comp = softfuse_surrogate::compressibility::embedded();
+    let comp = softfuse_surrogate::compressibility::Compressibility::embedded();
     bencher.with_inputs(aspects()).bench_values(|a| {
         comp.shift(black_box(1.0 + (a - 0.5) * 0.245), 1e-4)
             .map_or(0.0, |x| x.delta)
@@ -68,7 +68,7 @@ fn compressible_shift(bencher: divan::Bencher) {
 /// Q/Q_c from 1.001 to 5).
 #[divan::bench]
 fn choke_time_with_band(bencher: divan::Bencher) {
-    let s = softfuse_surrogate::embedded_choke();
+    let s = softfuse_surrogate::choke::ChokeSurrogate::embedded();
     let i = std::sync::atomic::AtomicUsize::new(0);
     bencher
         .with_inputs(move || {

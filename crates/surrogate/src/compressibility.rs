@@ -322,13 +322,15 @@ pub fn leave_one_out(c: &Compressibility) -> Vec<(f64, f64)> {
     out
 }
 
-/// The surrogate built from the embedded tables.
-pub fn embedded() -> &'static Compressibility {
-    static S: OnceLock<Compressibility> = OnceLock::new();
-    S.get_or_init(|| {
-        // The build script parses these very strings with this very function and fails
-        // the build (naming file and line) if they are bad, so this cannot fail here.
-        Compressibility::from_tables(SHIFT_CSV, CRITICAL_CSV)
-            .unwrap_or_else(|e| panic!("embedded compressibility table: {e}"))
-    })
+impl Compressibility {
+    /// The surrogate built from the embedded tables.
+    pub fn embedded() -> &'static Compressibility {
+        static S: OnceLock<Compressibility> = OnceLock::new();
+        S.get_or_init(|| {
+            // The build script parses these very strings with this very function and fails
+            // the build (naming file and line) if they are bad, so this cannot fail here.
+            Compressibility::from_tables(SHIFT_CSV, CRITICAL_CSV)
+                .unwrap_or_else(|e| panic!("embedded compressibility table: {e}"))
+        })
+    }
 }

@@ -62,15 +62,42 @@ pub(crate) struct EmbeddedBranch {
 
 include!(concat!(env!("OUT_DIR"), "/fitted.rs"));
 
-/// The time-to-choke surrogate of the embedded `data/choke_time.csv` (fitted by the build
-/// script, which also validated the table).
-pub fn embedded_choke() -> &'static choke::ChokeSurrogate {
-    static CELL: OnceLock<choke::ChokeSurrogate> = OnceLock::new();
-    CELL.get_or_init(|| {
-        // The build script parsed this very text with this very parser.
-        choke::ChokeSurrogate::from_embedded(&CHOKE_TIME)
-            .unwrap_or_else(|e| panic!("embedded time-to-choke table: {e}"))
-    })
+impl choke::ChokeSurrogate {
+    /// The time-to-choke surrogate of the embedded `data/choke_time.csv` (fitted by the
+    /// build script, which also validated the table).
+    pub fn embedded() -> &'static choke::ChokeSurrogate {
+        static CELL: OnceLock<choke::ChokeSurrogate> = OnceLock::new();
+        CELL.get_or_init(|| {
+            // The build script parsed this very text with this very parser.
+            choke::ChokeSurrogate::from_embedded(&CHOKE_TIME)
+                .unwrap_or_else(|e| panic!("embedded time-to-choke table: {e}"))
+        })
+    }
+}
+
+/// The embedded surrogates of the radial cell, one bundle passed explicitly to what
+/// answers a design: the critical constant (and the fold's bulge, layer and operating
+/// point), the compressible slab's shift and `kappa*`, the time to choke and the
+/// off-centre factor (or why its table did not load).
+#[derive(Debug, Clone)]
+pub struct Surrogates {
+    pub critical: &'static Surrogate,
+    pub compressibility: &'static compressibility::Compressibility,
+    pub choke: &'static choke::ChokeSurrogate,
+    pub offcentre: Result<&'static offcentre::OffCentreSurrogate, offcentre::OffCentreError>,
+}
+
+impl Surrogates {
+    /// The bundle of the embedded tables (each fitted once, on first use).
+    pub fn embedded() -> &'static Surrogates {
+        static CELL: OnceLock<Surrogates> = OnceLock::new();
+        CELL.get_or_init(|| Surrogates {
+            critical: Surrogate::embedded(),
+            compressibility: compressibility::Compressibility::embedded(),
+            choke: choke::ChokeSurrogate::embedded(),
+            offcentre: offcentre::OffCentreSurrogate::embedded(),
+        })
+    }
 }
 
 /// Why the surrogate will not answer.
@@ -177,47 +204,49 @@ fn series_from(e: &EmbeddedSeries, quantity: &'static str) -> (SeriesModel, Seri
     )
 }
 
-/// The surrogate of the embedded tables (fitted by the build script).
-pub fn embedded() -> &'static Surrogate {
-    static CELL: OnceLock<Surrogate> = OnceLock::new();
-    CELL.get_or_init(|| {
-        // The build script parses this very text with this very parser and fails the
-        // build if it is bad, so this cannot fail here; it never yields an empty table.
-        let rows = table::parse_critical("data/critical_constant.csv", CRITICAL_TABLE_CSV)
-            .unwrap_or_else(|e| panic!("embedded critical-constant table: {e}"));
-        let (critical, critical_quality) = series_from(&CRITICAL_CONSTANT, "c_crit");
-        let (bulge, bulge_quality) = series_from(&BULGE_AT_FOLD, "beta_crit");
-        let (layer, layer_quality) = series_from(&LAYER_WIDTH, "l_bl");
-        let b = &OPERATING_POINT;
-        Surrogate {
-            rows,
-            critical,
-            critical_quality,
-            bulge,
-            bulge_quality,
-            layer,
-            layer_quality,
-            branch: BranchModel {
-                shift: b.shift,
-                t_min: b.t_min,
-                t_max: b.t_max,
-                degree_u: b.degree_u,
-                degree_t: b.degree_t,
-                coefficients: b.coefficients.to_vec(),
-            },
-            branch_error: b.lobo_max_interior,
-            branch_quality: BranchQuality {
-                degree_u: b.degree_u,
-                degree_t: b.degree_t,
-                coefficients: b.coefficients.len(),
-                leave_one_branch_out_max_interior: b.lobo_max_interior,
-                leave_one_branch_out_max_all: b.lobo_max_all,
-                residual_max: b.residual_max,
-                points: b.points,
-                branches: b.branches,
-            },
-        }
-    })
+impl Surrogate {
+    /// The surrogate of the embedded tables (fitted by the build script).
+    pub fn embedded() -> &'static Surrogate {
+        static CELL: OnceLock<Surrogate> = OnceLock::new();
+        CELL.get_or_init(|| {
+            // The build script parses this very text with this very parser and fails the
+            // build if it is bad, so this cannot fail here; it never yields an empty table.
+            let rows = table::parse_critical("data/critical_constant.csv", CRITICAL_TABLE_CSV)
+                .unwrap_or_else(|e| panic!("embedded critical-constant table: {e}"));
+            let (critical, critical_quality) = series_from(&CRITICAL_CONSTANT, "c_crit");
+            let (bulge, bulge_quality) = series_from(&BULGE_AT_FOLD, "beta_crit");
+            let (layer, layer_quality) = series_from(&LAYER_WIDTH, "l_bl");
+            let b = &OPERATING_POINT;
+            Surrogate {
+                rows,
+                critical,
+                critical_quality,
+                bulge,
+                bulge_quality,
+                layer,
+                layer_quality,
+                branch: BranchModel {
+                    shift: b.shift,
+                    t_min: b.t_min,
+                    t_max: b.t_max,
+                    degree_u: b.degree_u,
+                    degree_t: b.degree_t,
+                    coefficients: b.coefficients.to_vec(),
+                },
+                branch_error: b.lobo_max_interior,
+                branch_quality: BranchQuality {
+                    degree_u: b.degree_u,
+                    degree_t: b.degree_t,
+                    coefficients: b.coefficients.len(),
+                    leave_one_branch_out_max_interior: b.lobo_max_interior,
+                    leave_one_branch_out_max_all: b.lobo_max_all,
+                    residual_max: b.residual_max,
+                    points: b.points,
+                    branches: b.branches,
+                },
+            }
+        })
+    }
 }
 
 impl Surrogate {

@@ -418,13 +418,15 @@ impl OffCentreSurrogate {
     }
 }
 
-/// The surrogate of the embedded table.
-pub fn embedded() -> Result<&'static OffCentreSurrogate, OffCentreError> {
-    static CELL: OnceLock<Result<OffCentreSurrogate, TableError>> = OnceLock::new();
-    CELL.get_or_init(|| {
-        let rows: Vec<OffCentreRow> = table::read("data/offcentre.csv", OFFCENTRE_CSV)?;
-        OffCentreSurrogate::from_rows(&rows)
-    })
-    .as_ref()
-    .map_err(|e| OffCentreError::Table(e.clone()))
+impl OffCentreSurrogate {
+    /// The surrogate of the embedded table.
+    pub fn embedded() -> Result<&'static OffCentreSurrogate, OffCentreError> {
+        static CELL: OnceLock<Result<OffCentreSurrogate, TableError>> = OnceLock::new();
+        CELL.get_or_init(|| {
+            let rows: Vec<OffCentreRow> = table::read("data/offcentre.csv", OFFCENTRE_CSV)?;
+            OffCentreSurrogate::from_rows(&rows)
+        })
+        .as_ref()
+        .map_err(|e| OffCentreError::Table(e.clone()))
+    }
 }

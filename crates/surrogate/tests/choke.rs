@@ -5,12 +5,12 @@
 // A test or benchmark that unwraps fails on the spot, which is what it should do.
 #![allow(clippy::unwrap_used)]
 
+use softfuse_surrogate::choke::ChokeSurrogate;
 use softfuse_surrogate::choke::{ChokeError, MIN_FLUX_RATIO};
-use softfuse_surrogate::embedded_choke;
 
 #[test]
 fn the_tabulated_rows_lie_within_the_band() {
-    let c = embedded_choke();
+    let c = ChokeSurrogate::embedded();
     let mut checked = 0;
     let mut worst: f64 = 0.0;
     for r in c.rows().iter().filter(|r| c.serves(r)) {
@@ -38,7 +38,7 @@ fn the_tabulated_rows_lie_within_the_band() {
 
 #[test]
 fn cross_validation_errors_are_reported_and_small() {
-    let q = embedded_choke().quality();
+    let q = ChokeSurrogate::embedded().quality();
     eprintln!("{q:?}");
     // Measured at the last regeneration: 3.3e-3 and 9.2e-3.
     assert!(q.loo_aspect_max_interior > 0.0 && q.loo_aspect_max_interior < 1e-2);
@@ -48,7 +48,7 @@ fn cross_validation_errors_are_reported_and_small() {
 
 #[test]
 fn the_time_grows_towards_the_rating_over_the_served_range() {
-    let c = embedded_choke();
+    let c = ChokeSurrogate::embedded();
     let (r_min, r_max) = c.ratio_range();
     assert_eq!(r_min, MIN_FLUX_RATIO);
     assert!(r_max >= 5.0);
@@ -74,7 +74,7 @@ fn the_time_grows_towards_the_rating_over_the_served_range() {
 
 #[test]
 fn the_interpolation_in_a_is_continuous_at_the_tabulated_rows() {
-    let c = embedded_choke();
+    let c = ChokeSurrogate::embedded();
     for a in [1.0, 8.57, 40.0] {
         for r in [1.02, 1.3, 4.5] {
             let (lo, hi) = (
@@ -88,7 +88,7 @@ fn the_interpolation_in_a_is_continuous_at_the_tabulated_rows() {
 
 #[test]
 fn outside_the_table_it_refuses_with_the_range() {
-    let c = embedded_choke();
+    let c = ChokeSurrogate::embedded();
     let (a_min, a_max) = c.aspect_range();
     for (a, r) in [
         (8.57, 1.0),

@@ -8,7 +8,7 @@ use softfuse_surrogate::compressibility::{self, CompressibilityError, leave_one_
 
 #[test]
 fn exact_at_zero_and_at_the_tabulated_points() {
-    let c = compressibility::embedded();
+    let c = compressibility::Compressibility::embedded();
     for (a, star, _) in c.critical_rows() {
         assert_eq!(c.shift(a, 0.0).unwrap().delta, 0.0);
         for (kappa, delta, err) in c.shift_rows(a).unwrap().into_iter().skip(1) {
@@ -26,7 +26,7 @@ fn exact_at_zero_and_at_the_tabulated_points() {
 
 #[test]
 fn cross_validation_error_in_c_is_below_1e_3() {
-    let c = compressibility::embedded();
+    let c = compressibility::Compressibility::embedded();
     let errs = leave_one_out(c);
     let max = errs.iter().fold(0.0_f64, |m, e| m.max(e.0));
     let max_abs = errs.iter().fold(0.0_f64, |m, e| m.max(e.1));
@@ -45,7 +45,7 @@ fn cross_validation_error_in_c_is_below_1e_3() {
 
 #[test]
 fn beyond_kappa_star_there_is_no_cutoff() {
-    let c = compressibility::embedded();
+    let c = compressibility::Compressibility::embedded();
     for a in [1.0, 4.0, 8.57, 11.0, 50.0] {
         let (star, _) = c.critical(a);
         match c.shift(a, 1.2 * star) {

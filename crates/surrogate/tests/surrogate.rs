@@ -4,11 +4,11 @@
 // A test or benchmark that unwraps fails on the spot, which is what it should do.
 #![allow(clippy::unwrap_used)]
 
-use softfuse_surrogate::{SurrogateError, embedded, table};
+use softfuse_surrogate::{Surrogate, SurrogateError, table};
 
 #[test]
 fn residual_on_every_row_is_within_five_hundredths_of_a_percent() {
-    let s = embedded();
+    let s = Surrogate::embedded();
     let rows = s.rows();
     assert!(rows.len() >= 40, "{} rows", rows.len());
     assert!(rows[0].aspect <= 0.5 && rows.last().unwrap().aspect.is_infinite());
@@ -27,7 +27,7 @@ fn residual_on_every_row_is_within_five_hundredths_of_a_percent() {
 
 #[test]
 fn leave_one_out_error_is_within_a_tenth_of_a_percent_and_reproducible() {
-    let s = embedded();
+    let s = Surrogate::embedded();
     assert!(s.critical_quality().loo_max_relative <= 1e-3);
     // Refit at run time from the embedded text: the same selection and coefficients as
     // the build script's (the fit is deterministic).
@@ -49,7 +49,7 @@ fn leave_one_out_error_is_within_a_tenth_of_a_percent_and_reproducible() {
 
 #[test]
 fn log_slope_matches_finite_differences_of_the_table() {
-    let s = embedded();
+    let s = Surrogate::embedded();
     let rows = s.rows();
     for w in rows.windows(3) {
         if !w[2].aspect.is_finite() {
@@ -77,7 +77,7 @@ fn log_slope_matches_finite_differences_of_the_table() {
 
 #[test]
 fn below_the_table_the_deep_slab_limit_holds_and_bad_aspects_are_refused() {
-    let s = embedded();
+    let s = Surrogate::embedded();
     let k = s.deep_slab_constant();
     let first = s.rows().first().unwrap();
     // C A^2 is constant below the table, continuous with it at the first row.
@@ -119,7 +119,7 @@ fn below_the_table_the_deep_slab_limit_holds_and_bad_aspects_are_refused() {
 
 #[test]
 fn operating_point_follows_the_tabulated_branches() {
-    let s = embedded();
+    let s = Surrogate::embedded();
     let rows = table::parse_branches("branches.csv", softfuse_surrogate::BRANCHES_CSV).unwrap();
     for r in rows.iter().filter(|r| r.stable) {
         let p = s.operating_point(r.aspect, r.flux_ratio).unwrap();
@@ -194,7 +194,7 @@ fn bad_tables_are_refused_with_file_line_and_column() {
 
 #[test]
 fn per_row_leave_one_out_agrees_with_the_reported_maximum() {
-    let s = embedded();
+    let s = Surrogate::embedded();
     let loo = s.critical_leave_one_out().unwrap();
     assert_eq!(loo.len(), s.rows().len());
     let max = loo.iter().copied().fold(0.0, f64::max);

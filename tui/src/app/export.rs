@@ -138,7 +138,12 @@ impl App {
                 ));
             }
         }
-        if let Ok(curve) = softfuse_design::calc::time_current_curve(&ev.design, &ev.cutoff, 80) {
+        if let Ok(curve) = softfuse_design::calc::time_current_curve(
+            &ev.design,
+            &ev.cutoff,
+            80,
+            softfuse_design::surrogate::Surrogates::embedded(),
+        ) {
             let runs: Vec<(f64, f64)> = match &self.transient {
                 TransientState::Done(c) if self.transient_is_current() => c
                     .points

@@ -30,7 +30,7 @@ use softfuse_design::channel_size::ChannelParam;
 /// with `softfuse fold --aspect 1000 --mesh fine --no-error`; A = 200: 85 MB);
 /// `softfuse verify` does them from the command line.
 pub fn max_solve_aspect() -> f64 {
-    softfuse_design::surrogate::embedded()
+    softfuse_design::surrogate::Surrogate::embedded()
         .max_finite_aspect()
         .min(UI_MAX_SOLVE_ASPECT)
 }

@@ -63,7 +63,7 @@ impl App {
             self.series = None;
             return;
         };
-        let s = softfuse_design::surrogate::embedded();
+        let s = softfuse_design::surrogate::Surrogates::embedded();
         self.evaluation = softfuse_design::evaluate(&q, s).map_err(|e| e.to_string());
         if let Err(e) = &self.evaluation
             && (!q.tolerances.is_empty() || q.slab_tolerance.is_some())

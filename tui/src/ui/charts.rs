@@ -264,7 +264,12 @@ fn draw_time_flux(frame: &mut Frame, app: &App, area: Rect) {
             area,
         );
     };
-    let curve = softfuse_design::calc::time_current_curve(&ev.design, &ev.cutoff, 80);
+    let curve = softfuse_design::calc::time_current_curve(
+        &ev.design,
+        &ev.cutoff,
+        80,
+        softfuse_design::surrogate::Surrogates::embedded(),
+    );
     let (runs, curve_done): (&[ChokePoint], bool) = match &app.transient {
         TransientState::Done(c) => (c.points.as_slice(), true),
         TransientState::Running { points, .. } => (points.as_slice(), false),

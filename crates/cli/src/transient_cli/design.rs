@@ -55,7 +55,7 @@ pub(super) fn simulate_design(args: &SimulateArgs) -> Result<(), Failure> {
     });
     let progress = progress::Progress::start("simulate", cell.quiet());
     let sys = cell.design.units.system();
-    let surrogate = softfuse_design::surrogate::embedded();
+    let surrogate = softfuse_design::surrogate::Surrogates::embedded();
     progress.say("assembling and factorising the slab");
     let run = timerun::time_run(
         &design,
@@ -257,7 +257,7 @@ pub(super) fn characteristic_design(args: &CharacteristicArgs) -> Result<(), Fai
         None => None,
     };
     let progress = progress::Progress::start("characteristic", cell.quiet());
-    let surrogate = softfuse_design::surrogate::embedded();
+    let surrogate = softfuse_design::surrogate::Surrogates::embedded();
     let curve = timerun::time_flux_curve(
         &design,
         surrogate,

@@ -75,7 +75,7 @@ impl TimeCellArgs {
                 "--inlet-offset: the time runs (simulate, characteristic) are of the centred cell; qc, size and verify take it".into(),
             ));
         }
-        let surrogate = softfuse_design::surrogate::embedded();
+        let surrogate = softfuse_design::surrogate::Surrogates::embedded();
         Ok(softfuse_design::evaluate(&self.design.query(None)?, surrogate)?.design)
     }
 
