@@ -213,7 +213,8 @@ pub fn transient_check_observed(
     mut observer: impl Observe<Sample>,
 ) -> Result<TransientCheck, DesignError> {
     use softfuse_solver::transient::{
-        CHOKE_THRESHOLD, ChokeStudy, TransientSettings, choke_time_observed, choke_time_with_error,
+        CHOKE_THRESHOLD, ChokeReference, ChokeStudy, TransientSettings, choke_time_observed,
+        choke_time_with_error,
     };
     let cut = cutoff(design, s)?;
     let t = Instant::now();
@@ -249,14 +250,8 @@ pub fn transient_check_observed(
             seconds: t.elapsed().as_secs_f64(),
         });
     }
-    let finer = SteadyProblem::new(geometry, mesh.refined(1))?;
-    let finer_fold = finer.fold()?;
-    let study = ChokeStudy {
-        requested: &problem,
-        requested_flux: fold.f_crit,
-        finer: &finer,
-        finer_flux: finer_fold.f_crit,
-    };
+    let reference = ChokeReference::of(&problem, mesh)?;
+    let study = ChokeStudy::new(&problem, fold.f_crit, &reference);
     let e = choke_time_with_error(&study, flux_ratio, |p: &Sample| observer.observe(p))?;
     let surrogate = crate::calc::choke_time(design, &cut, flux_ratio, s).ok();
     let (solver, solver_err) = (e.choke_time * time_scale, e.error * time_scale);
@@ -273,7 +268,7 @@ pub fn transient_check_observed(
         min_gap_threshold: CHOKE_THRESHOLD,
         steps: e.steps,
         mesh: problem.mesh().label.clone(),
-        reference_mesh: Some(finer.mesh().label.clone()),
+        reference_mesh: Some(reference.problem.mesh().label.clone()),
         seconds: t.elapsed().as_secs_f64(),
     })
 }

@@ -11,7 +11,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 use softfuse_fit::table::{self, ChokeRow, ColumnDocs, Provenance, TableRow};
 use softfuse_solver::transient::{
-    CHOKE_THRESHOLD, ChokeStudy, ESTIMATE_TOLERANCE, choke_time_with_error,
+    CHOKE_THRESHOLD, ChokeReference, ChokeStudy, ESTIMATE_TOLERANCE, choke_time_with_error,
 };
 use softfuse_solver::{Geometry, MeshSpec, Observe, SteadyProblem};
 use std::path::{Path, PathBuf};
@@ -105,15 +105,8 @@ impl ChokeRun {
         let geometry = Geometry::of_aspect(aspect)?;
         let requested = SteadyProblem::new(geometry, self.mesh)?;
         let requested_flux = requested.fold()?.f_crit;
-        let finer = SteadyProblem::new(geometry, self.mesh.refined(1))?;
-        let finer_fold = finer.fold()?;
-        let finer_flux = finer_fold.f_crit;
-        let study = ChokeStudy {
-            requested: &requested,
-            requested_flux,
-            finer: &finer,
-            finer_flux,
-        };
+        let reference = ChokeReference::of(&requested, self.mesh)?;
+        let study = ChokeStudy::new(&requested, requested_flux, &reference);
         let (mut rows, mut not_choked) = (Vec::new(), Vec::new());
         for &ratio in &self.ratios {
             let e = match choke_time_with_error(&study, ratio, softfuse_solver::observe::unobserved)
@@ -132,7 +125,7 @@ impl ChokeRun {
             rows.push(ChokeRow {
                 aspect,
                 flux_ratio: ratio,
-                c_crit: finer_fold.c_crit,
+                c_crit: reference.fold.c_crit,
                 t_choke: e.choke_time,
                 t_err: e.error,
                 t_err_time: e.time_error,

@@ -409,7 +409,9 @@ fn characteristic_with_error_bars(
     args: &CharacteristicArgs,
     slab: &SlabArgs,
 ) -> Result<(), Failure> {
-    use softfuse_solver::transient::{CHOKE_THRESHOLD, ChokeStudy, choke_time_with_error};
+    use softfuse_solver::transient::{
+        CHOKE_THRESHOLD, ChokeReference, ChokeStudy, choke_time_with_error,
+    };
     let cell = &args.cell;
     let requested = slab.problem("default")?;
     if !requested.slab().is_incompressible() {
@@ -422,17 +424,8 @@ fn characteristic_with_error_bars(
             "--error-bar quotes the time to a minimum gap of {CHOKE_THRESHOLD} b (the rule's threshold); drop --choke-gap"
         )));
     }
-    let finer = softfuse_solver::SteadyProblem::compressible(
-        requested.geometry(),
-        requested.slab(),
-        slab.mesh("default")?.refined(1),
-    )?;
-    let study = ChokeStudy {
-        requested_flux: requested.fold()?.f_crit,
-        requested: &requested,
-        finer_flux: finer.fold()?.f_crit,
-        finer: &finer,
-    };
+    let reference = ChokeReference::of(&requested, slab.mesh("default")?)?;
+    let study = ChokeStudy::new(&requested, requested.fold()?.f_crit, &reference);
     let points = over_overloads(
         &args.ratios,
         cell.quiet(),
@@ -444,7 +437,10 @@ fn characteristic_with_error_bars(
             )
         },
     )?;
-    let (mesh, reference) = (requested.mesh().label.clone(), finer.mesh().label.clone());
+    let (mesh, reference) = (
+        requested.mesh().label.clone(),
+        reference.problem.mesh().label.clone(),
+    );
     if cell.run.csv {
         let mut s = String::from(
             "flux_ratio,choke_time,error,time_error,mesh_error,threshold_error,time_at_gap_1e2,time_at_zero_gap,steps,seconds\n",

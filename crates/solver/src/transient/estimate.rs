@@ -70,6 +70,45 @@ pub struct ChokeStudy<'a> {
     pub finer_flux: f64,
 }
 
+/// The study's second mesh by its rule: the same cell (geometry and slab) on the next
+/// finer mesh than the requested one, with its fold. The one place that picks it.
+pub struct ChokeReference {
+    pub problem: SteadyProblem,
+    pub fold: crate::steady::FoldResult,
+}
+
+impl ChokeReference {
+    /// The reference of `requested`, built on `requested_spec` (its mesh).
+    pub fn of(
+        requested: &SteadyProblem,
+        requested_spec: crate::mesh::MeshSpec,
+    ) -> Result<Self, SolverError> {
+        let problem = SteadyProblem::compressible(
+            requested.geometry(),
+            requested.slab(),
+            requested_spec.refined(1),
+        )?;
+        let fold = problem.fold()?;
+        Ok(Self { problem, fold })
+    }
+}
+
+impl<'a> ChokeStudy<'a> {
+    /// The study of `requested` (its fold at `requested_flux`) against `reference`.
+    pub fn new(
+        requested: &'a SteadyProblem,
+        requested_flux: f64,
+        reference: &'a ChokeReference,
+    ) -> Self {
+        Self {
+            requested,
+            requested_flux,
+            finer: &reference.problem,
+            finer_flux: reference.fold.f_crit,
+        }
+    }
+}
+
 /// The run at `ratio` on `problem` at tolerance `tolerance`, to a minimum gap of
 /// `stop_gap`: its samples and steps.
 fn run_to_choke(

@@ -56,7 +56,8 @@ pub use characteristic::{
     gap_crossing_time, zero_gap_time,
 };
 pub use estimate::{
-    CHOKE_THRESHOLD, ChokeStudy, ChokeTimeWithError, ESTIMATE_TOLERANCE, choke_time_with_error,
+    CHOKE_THRESHOLD, ChokeReference, ChokeStudy, ChokeTimeWithError, ESTIMATE_TOLERANCE,
+    choke_time_with_error,
 };
 
 /// Whether `run` says "steady" where an incompressible slab has no steady state: at a
