@@ -2,7 +2,11 @@
 //! the solver arguments' conversion to a problem (`SlabArgs`). What each command does is
 //! in `main` and the `*_cli` modules.
 
-use super::*;
+use crate::design_cli;
+use clap::{Args, Parser, Subcommand};
+use softfuse_solver::aspect::AspectParseError;
+use softfuse_solver::mesh::{DEFAULT_FAR_FIELD_LENGTH, Geometry, MeshSpec};
+use softfuse_solver::{AspectRatio, Slab, SolverError, SteadyProblem};
 
 /// Design tool for soft fluidic fuses (compliant Hele-Shaw cells that choke above a
 /// critical flux).

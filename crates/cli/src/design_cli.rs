@@ -546,7 +546,7 @@ pub fn text(r: &DesignReport, sys: UnitSystem, title: &str) -> String {
 }
 
 /// `softfuse profile`: the design's steady deflection at its operating flux.
-pub fn profile(args: crate::ProfileArgs) -> Result<(), crate::Failure> {
+pub fn profile(args: crate::args::ProfileArgs) -> Result<(), crate::Failure> {
     let surrogate = softfuse_design::surrogate::Surrogates::embedded();
     let eval = softfuse_design::evaluate(&args.design.query(None)?, surrogate)?;
     let mesh = softfuse_solver::MeshSpec::parse(args.mesh.trim())?;
@@ -617,7 +617,7 @@ pub fn profile(args: crate::ProfileArgs) -> Result<(), crate::Failure> {
 fn print_rim_bulge(
     r: &softfuse_design::profile::RimBulge,
     eval: &softfuse_design::Evaluation,
-    args: &crate::ProfileArgs,
+    args: &crate::args::ProfileArgs,
 ) -> Result<(), crate::Failure> {
     let gap = eval.design.gap;
     let flux_ratio = eval.operating.as_ref().map_or(f64::NAN, |o| o.flux_ratio);

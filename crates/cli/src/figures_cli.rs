@@ -2,8 +2,9 @@
 //! grid, as figures (softfuse-plot) and as a report folder. Gathers computed data and
 //! formats it; no physics.
 
+use crate::Failure;
+use crate::args::{PlotArgs, PlotKind, ReportArgs, SweepArgs, SweepAxesArgs};
 use crate::design_cli::{self, DesignArgs};
-use crate::{Failure, PlotArgs, PlotKind, ReportArgs, SweepArgs, SweepAxesArgs};
 use softfuse_design::calc::Param;
 use softfuse_design::series;
 use softfuse_design::sweep::{self, OUTPUTS, Sweep, SweepAxis, SweepInput};

@@ -28,14 +28,13 @@ mod solver_cli;
 mod surrogate_report;
 mod transient_cli;
 
-use clap::{Args, Parser, Subcommand};
+use clap::Parser;
 use softfuse_design::DesignError;
-use softfuse_solver::aspect::AspectParseError;
-use softfuse_solver::mesh::{DEFAULT_FAR_FIELD_LENGTH, Geometry, MeshSpec};
-use softfuse_solver::{AspectRatio, Slab, SolverError, SteadyProblem};
+use softfuse_solver::SolverError;
+use softfuse_solver::mesh::MeshSpec;
 use std::process::ExitCode;
 
-use args::*;
+use args::{Cli, Command, TableArgs};
 pub use call::{CallError, CallErrorKind, json_of};
 
 /// The whole `softfuse` program on the process's arguments: parse, run, print, and the

@@ -1,7 +1,9 @@
 //! `softfuse fold --inlet-offset`: the off-centre cell's fold, its arguments checked and
 //! turned into solver calls, the result formatted. No physics.
 
-use super::*;
+use crate::args::{BranchArgs, FoldArgs, SlabArgs};
+use crate::{Failure, report};
+
 use serde::Serialize;
 use softfuse_solver::offcentre::estimate::{
     EstimateStage, OffCentreFoldWithError, fold_with_error,

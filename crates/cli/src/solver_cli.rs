@@ -2,7 +2,10 @@
 //! `critical-compressibility`): their arguments turned into solver calls, the results
 //! formatted by `report`. No physics.
 
-use super::*;
+use crate::args::{BranchArgs, ConvergenceArgs, CriticalCompressibilityArgs, FoldArgs, SlabArgs};
+use crate::{Failure, report};
+use softfuse_solver::{Slab, SolverError};
+
 use softfuse_solver::BranchPoint;
 
 pub(super) fn fold(args: FoldArgs) -> Result<(), Failure> {

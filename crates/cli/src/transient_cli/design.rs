@@ -2,7 +2,11 @@
 //! `--aspect`, through softfuse-design's `timerun`; text in the user's units, CSV and
 //! JSON in SI.
 
-use super::*;
+use super::{INCONCLUSIVE, closure_note, samples_csv, steps_line};
+use crate::args::{CharacteristicArgs, SimulateArgs};
+use crate::{Failure, progress, report};
+use std::fmt::Write as _;
+
 use serde::Serialize;
 use softfuse_design::calc::Design;
 use softfuse_design::timerun::{

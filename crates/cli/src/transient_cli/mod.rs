@@ -6,8 +6,8 @@
 mod design;
 mod scaled;
 
+use crate::Failure;
 use crate::args::{CharacteristicArgs, RunArgs, SimulateArgs, SlabArgs, TimeCellArgs};
-use crate::{Failure, progress, report};
 use design::{characteristic_design, simulate_design};
 use scaled::{characteristic_scaled, simulate_scaled};
 use softfuse_design::calc::Design;

@@ -1,7 +1,11 @@
 //! Time runs of the scaled slab (`--aspect`): every input and output dimensionless,
 //! times in `t* = 12 mu d^3/(G b^3)`, straight from softfuse-solver's `transient`.
 
-use super::*;
+use super::{INCONCLUSIVE, closure_note, samples_csv, steps_line};
+use crate::args::{CharacteristicArgs, SimulateArgs, SlabArgs};
+use crate::{Failure, progress, report};
+use std::fmt::Write as _;
+
 use serde::Serialize;
 use softfuse_design::units;
 use softfuse_solver::AspectRatio;
