@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The limiting flux of narrow bonded channels (no steady fold): for each (L/d, W/d) given
-# as arguments `L:W` (default: the rows of docs/channel.md, "The limiting flux by length"),
+# as arguments `L:W` (default: the rows of docs/channel.md, "The limiting flux by length
+# and width"),
 # `softfuse fold --limiting-flux` on the default and fine meshes, one CSV line per row:
 # the bracket middles of both meshes and the quoted value with its bar. Offline: minutes
 # per row on 2 cores (docs/channel.md gives each row's time).
@@ -8,7 +9,7 @@ set -euo pipefail
 bin="${SOFTFUSE:-softfuse}"
 rows=("$@")
 if [ ${#rows[@]} -eq 0 ]; then
-    rows=(4:1 4:2 8:1 8:2 16:1 16:2)
+    rows=(2:0.5 4:1 4:2 8:0.5 8:1 8:2 8:4 8:8 16:1 16:2)
 fi
 echo "channel_length,channel_width,default_mesh,fine_mesh,limiting_flux,limiting_flux_err,seconds"
 for row in "${rows[@]}"; do

@@ -10,8 +10,8 @@ use std::cell::RefCell;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-/// Stack of a call's threads: the solves recurse into faer's supernodal factorisation,
-/// which wants more than the 2 MiB a spawned thread gets by default.
+/// Stack of a call's threads: the 16 MiB the Python module's solver thread has always
+/// given the command (more than a spawned thread's 2 MiB default).
 const CALL_STACK: usize = 16 << 20;
 
 thread_local! {
@@ -100,8 +100,9 @@ where
         .map_err(|e| CallError::new(CallErrorKind::Input, &crate::clap_error_line(&e)))?;
     let options = crate::run_options(&cli).map_err(call_error)?;
     // The call's own pool and budget: two calls at once (two Python threads) never share
-    // or override them. The command runs on one of the pool's workers, which capture its
-    // output and see its cancellation.
+    // or override them. (The error bar's pair folds run on two threads of their own with
+    // the call's budget; their compliance solves use the process's pool.) The command runs
+    // on one of the pool's workers, which capture its output and see its cancellation.
     let pool = crate::pool_builder(options)
         .stack_size(CALL_STACK)
         .build()

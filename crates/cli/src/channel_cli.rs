@@ -230,6 +230,11 @@ pub(crate) fn requested_meshes(
 pub(crate) fn fold(args: &FoldArgs) -> Result<(), Failure> {
     let geometry = geometry(args)?;
     let slab = args.slab.slab()?;
+    if args.channel.limiting_flux && !slab.is_incompressible() {
+        return Err(Failure::Input(
+            "invalid --limiting-flux with a compressible slab: the channel's time runs are of the incompressible slab only; drop --compressibility/--poisson or --limiting-flux".into(),
+        ));
+    }
     let meshes = requested_meshes(geometry, args.slab.mesh.as_deref(), !args.no_error)?;
     // The figure's format is checked before any work.
     if let Some(p) = &args.channel.plot {

@@ -24,7 +24,7 @@ struct ChannelCriticalJson {
     channel_length: f64,
     channel_width: f64,
     side_walls: &'static str,
-    /// Whether the incompressible slab folds at all (else there is no kappa*).
+    /// Whether the incompressible slab folds on every mesh (else there is no kappa*).
     folds_incompressible: bool,
     /// The quoted (finest) mesh's bracket middle, or null.
     kappa_star: Option<f64>,
@@ -60,8 +60,10 @@ pub(crate) fn critical_compressibility(args: &CriticalCompressibilityArgs) -> Re
     for (k, m) in meshes.iter().enumerate() {
         let stage = format!("{}/{n}: channel mesh {}", k + 1, m.spec.label());
         let mut observer = |e: &CompressibilityProgress| {
-            if let CompressibilityProgress::Trying(kappa) = e {
-                progress.say(format!("{stage}: tracing the branch at G/K = {kappa:.3e}"));
+            if let CompressibilityProgress::Point { kappa, flux, bulge } = e {
+                progress.say(format!(
+                    "{stage}: G/K = {kappa:.3e}: Lambda = {flux:.5}, bulge {bulge:.4} b"
+                ));
             }
             !crate::call::cancelled()
         };
@@ -80,9 +82,11 @@ pub(crate) fn critical_compressibility(args: &CriticalCompressibilityArgs) -> Re
     });
     let verdict = match (quoted, kappa_star) {
         (Some(q), Some(k)) => format!(
-            "the fold disappears between G/K = {:.3e} (folds at Lambda_c = {:.5}) and {:.3e} on the {} mesh: kappa* = {k:.2e}{}; a slab of shear modulus G has no steady cutoff here if its bulk modulus is below G/kappa* = {:.0} G",
+            "the fold disappears between G/K = {:.3e} (folds at Lambda_c = {:.5}, its bulge at y = {:.3} of the half-width {:.3}) and {:.3e} on the {} mesh: kappa* = {k:.2e}{}; a slab of shear modulus G has no steady cutoff here if its bulk modulus is below G/kappa* = {:.0} G",
             q.folds_at,
             q.fold_flux,
+            q.fold_bulge_y,
+            0.5 * geometry.width,
             q.no_fold_at,
             q.mesh,
             match kappa_star_err {

@@ -294,7 +294,8 @@ pub(crate) fn verify(args: &crate::args::VerifyArgs) -> Result<(), Failure> {
     let mut results = Vec::new();
     for (k, m) in meshes.into_iter().enumerate() {
         let stage = format!("{}/2: channel mesh {}", k + 1, m.spec.label());
-        results.push(solve(m, slab, &progress, &stage, true)?.0);
+        // The limiting flux's runs are of the incompressible slab only.
+        results.push(solve(m, slab, &progress, &stage, kappa == 0.0)?.0);
     }
     drop(progress);
     let (c, f) = (&results[0], &results[1]);

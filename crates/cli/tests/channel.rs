@@ -360,6 +360,19 @@ fn channel_flags_are_refused_with_the_field_and_the_range() {
             ],
             vec!["compressibility", "[0, 0.1]"],
         ),
+        (
+            vec![
+                "fold",
+                "--channel-length",
+                "8",
+                "--channel-width",
+                "2",
+                "--compressibility",
+                "1e-4",
+                "--limiting-flux",
+            ],
+            vec!["--limiting-flux", "incompressible"],
+        ),
         (vec!["fold"], vec!["--aspect", "--channel-length"]),
         // Refused before any work: the estimate is over the default budget.
         (

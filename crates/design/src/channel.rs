@@ -205,10 +205,11 @@ impl ChannelDesign {
     }
 }
 
-/// The smallest compressibility `G/K` measured to remove a bonded channel's fold: at
-/// `L/d = 8`, `W/d = 16` the fine mesh folds at 3.5e-5 and not at 5e-5 (docs/channel.md,
-/// "A compressible slab"; wider channels and the plane-strain channel keep it longer).
-pub const FOLD_LOSING_COMPRESSIBILITY: f64 = 5e-5;
+/// The compressibilities that keep and that remove a bonded channel's fold at the one
+/// size measured, `L/d = 8`, `W/d = 16`: the fine mesh folds at `G/K = 3.5e-5` and not at
+/// 5e-5 (docs/channel.md, "A compressible slab"; wider channels keep it longer).
+pub const FOLD_KEPT_COMPRESSIBILITY: f64 = 3.5e-5;
+pub const FOLD_LOST_COMPRESSIBILITY: f64 = 5e-5;
 
 impl ChannelCutoff {
     /// Validity warnings: the lubrication and small-strain assumptions, and the
@@ -216,10 +217,10 @@ impl ChannelCutoff {
     pub fn warnings(&self) -> Vec<String> {
         let d = &self.design;
         let mut out = vec![format!(
-            "incompressible slab assumed: a slab with K below {} (G/K above {FOLD_LOSING_COMPRESSIBILITY:.0e}) takes the fold away at W/d = 16 (docs/channel.md); `softfuse verify --bulk-modulus K` solves the real slab",
+            "incompressible slab assumed: at L/d = 8, W/d = 16 (the size measured) G/K = {FOLD_LOST_COMPRESSIBILITY:.1e} takes the fold away and {FOLD_KEPT_COMPRESSIBILITY:.1e} keeps it, so keep K above {} for this G (docs/channel.md); `softfuse verify --bulk-modulus K` solves the real slab",
             units::format(
                 Kind::Pressure,
-                d.modulus / FOLD_LOSING_COMPRESSIBILITY,
+                d.modulus / FOLD_KEPT_COMPRESSIBILITY,
                 units::UnitSystem::Engineering
             )
         )];

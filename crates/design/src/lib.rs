@@ -17,6 +17,7 @@ pub mod channel;
 pub mod channel_size;
 pub mod channel_tolerance;
 pub mod checks;
+mod choke_time;
 pub mod error;
 pub mod fluids;
 pub mod materials;

@@ -222,9 +222,11 @@ mod tests {
                         with_budget(b, || {
                             barrier.wait();
                             assert_eq!(budget(), b);
-                            // Handed on to a thread the run spawns.
+                            // A thread the run spawns starts with the default; handed
+                            // on, it has the run's.
                             let inner = budget();
                             std::thread::scope(|s| {
+                                s.spawn(|| assert_eq!(budget(), Budget::DEFAULT));
                                 s.spawn(|| scoped(inner, || assert_eq!(budget(), b)));
                             });
                             check(small).is_ok()

@@ -64,6 +64,11 @@ pub enum SolverError {
     OverBudget { what: &'static str, message: String },
     #[error("the run above the cutoff did not choke: {reason}")]
     NotChoked { reason: String },
+    /// The channel's branch folds at every compressibility the solver takes.
+    #[error(
+        "the channel's branch still folds at G/K = {kappa}, the largest compressibility the solver takes: its kappa* lies above it"
+    )]
+    FoldsThroughout { kappa: f64 },
     #[error(
         "time step failed at t = {time:.6e} (step {step}, minimum gap {min_gap:.3e}): {reason}; the step size fell below {min_step:.1e}"
     )]

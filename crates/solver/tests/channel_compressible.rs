@@ -240,6 +240,7 @@ fn the_middle_of_a_long_channel_compresses_as_a_confined_layer() {
                 .collect()
         };
         let rigid = middle(&deflection_under_linear_pressure(geometry, 0.0));
+        assert!(rigid.len() >= 3, "nodes in the middle: {}", rigid.len());
         let still = rigid
             .iter()
             .map(|(x, w)| (w / (length - x)).abs())

@@ -8,7 +8,7 @@
 //! cusp would be missed, so the search steps finer than the fold does ([`cusp_settings`]).
 
 use super::mesh::ChannelMesh;
-use super::steady::{ChannelOutcome, ChannelProblem, ChannelSettings};
+use super::steady::{ChannelOutcome, ChannelProblem, ChannelProgress, ChannelSettings};
 use crate::error::SolverError;
 use crate::material::{MAX_COMPRESSIBILITY, Slab};
 use crate::observe::Observe;
@@ -35,8 +35,10 @@ pub struct CompressibilityBracket {
     pub mesh: String,
     /// The largest `kappa` tried whose branch folds (0: only the incompressible slab).
     pub folds_at: f64,
-    /// `Lambda_c` there.
+    /// `Lambda_c` there, and where its bulge sits across the width (`y` from the centre
+    /// plane, slab depths; the half-width is the side wall).
     pub fold_flux: f64,
+    pub fold_bulge_y: f64,
     /// The smallest `kappa` tried whose branch does not fold.
     pub no_fold_at: f64,
     /// Every slab tried: `(kappa, Lambda_c or None)`, in the order tried.
@@ -59,6 +61,8 @@ impl CompressibilityBracket {
 pub enum CompressibilityProgress {
     /// The slab `kappa` is being traced.
     Trying(f64),
+    /// A point of its branch (the flux and the bulge height there).
+    Point { kappa: f64, flux: f64, bulge: f64 },
     /// Its branch folds (at `Lambda_c`) or does not.
     Traced { kappa: f64, fold: Option<f64> },
 }
@@ -80,24 +84,32 @@ pub fn critical_compressibility(
         });
     }
     let mut tried = Vec::new();
-    let mut fold_at = |kappa: f64| -> Result<Option<f64>, SolverError> {
+    let mut fold_at = |kappa: f64| -> Result<Option<(f64, f64)>, SolverError> {
         if !observer.observe(&CompressibilityProgress::Trying(kappa)) {
             return Err(SolverError::Cancelled);
         }
         let problem = ChannelProblem::on_mesh(mesh.clone(), Slab::compressible(kappa)?)?
             .with_settings(settings);
-        let outcome = problem.fold(&mut crate::observe::unobserved)?;
+        let outcome = problem.fold(&mut |e: &ChannelProgress| match e {
+            ChannelProgress::Point(p) => observer.observe(&CompressibilityProgress::Point {
+                kappa,
+                flux: p.flux,
+                bulge: p.bulge_height,
+            }),
+            ChannelProgress::Compliance { .. } => true,
+        })?;
         let fold = match outcome {
-            ChannelOutcome::Fold(f) => Some(f.point.flux),
+            ChannelOutcome::Fold(f) => Some((f.point.flux, f.point.bulge_y)),
             ChannelOutcome::NoFold { .. } => None,
         };
-        tried.push((kappa, fold));
-        if !observer.observe(&CompressibilityProgress::Traced { kappa, fold }) {
+        let flux = fold.map(|f| f.0);
+        tried.push((kappa, flux));
+        if !observer.observe(&CompressibilityProgress::Traced { kappa, fold: flux }) {
             return Err(SolverError::Cancelled);
         }
         Ok(fold)
     };
-    let Some(mut fold_flux) = fold_at(0.0)? else {
+    let Some(mut fold) = fold_at(0.0)? else {
         return Ok(None);
     };
     let mut lo = 0.0;
@@ -107,18 +119,10 @@ pub fn critical_compressibility(
         match fold_at(hi)? {
             None => break,
             Some(f) if hi < MAX_COMPRESSIBILITY => {
-                (lo, fold_flux) = (hi, f);
+                (lo, fold) = (hi, f);
                 hi = (10.0 * hi).min(MAX_COMPRESSIBILITY);
             }
-            Some(_) => {
-                return Err(SolverError::InvalidParameter {
-                    name: "compressibility",
-                    value: hi,
-                    accepted: format!(
-                        "a slab whose fold disappears below G/K = {MAX_COMPRESSIBILITY}; this channel still folds there"
-                    ),
-                });
-            }
+            Some(_) => return Err(SolverError::FoldsThroughout { kappa: hi }),
         }
     }
     while lo == 0.0 || hi / lo > 1.0 + tolerance {
@@ -128,7 +132,7 @@ pub fn critical_compressibility(
             (lo * hi).sqrt()
         };
         match fold_at(mid)? {
-            Some(f) => (lo, fold_flux) = (mid, f),
+            Some(f) => (lo, fold) = (mid, f),
             None => hi = mid,
         }
         // Below 1e-8 the slab is incompressible to every digit quoted.
@@ -139,7 +143,8 @@ pub fn critical_compressibility(
     Ok(Some(CompressibilityBracket {
         mesh: mesh.spec.label(),
         folds_at: lo,
-        fold_flux,
+        fold_flux: fold.0,
+        fold_bulge_y: fold.1,
         no_fold_at: hi,
         tried,
     }))
