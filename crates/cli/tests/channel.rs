@@ -374,6 +374,23 @@ fn channel_flags_are_refused_with_the_field_and_the_range() {
             vec!["--limiting-flux", "incompressible"],
         ),
         (vec!["fold"], vec!["--aspect", "--channel-length"]),
+        (
+            vec!["critical-compressibility", "--aspect", "8", "--no-error"],
+            vec!["--no-error", "channel"],
+        ),
+        (vec!["critical-compressibility"], vec!["aspect", "missing"]),
+        (
+            vec![
+                "critical-compressibility",
+                "--aspect",
+                "8",
+                "--channel-length",
+                "8",
+                "--channel-width",
+                "2",
+            ],
+            vec!["--aspect", "one geometry"],
+        ),
         // Refused before any work: the estimate is over the default budget.
         (
             vec![
@@ -954,25 +971,4 @@ fn critical_compressibility_brackets_the_channels_kappa_star_or_says_there_is_no
     assert_eq!(v["folds_incompressible"], false);
     assert!(v["kappa_star"].is_null());
     assert!(v["verdict"].as_str().unwrap().contains("no kappa*"), "{v}");
-    for (args, needles) in [
-        (
-            vec!["critical-compressibility", "--aspect", "8", "--no-error"],
-            vec!["--no-error", "channel"],
-        ),
-        (vec!["critical-compressibility"], vec!["aspect", "missing"]),
-        (
-            vec![
-                "critical-compressibility",
-                "--aspect",
-                "8",
-                "--channel-length",
-                "8",
-                "--channel-width",
-                "2",
-            ],
-            vec!["--aspect", "one geometry"],
-        ),
-    ] {
-        refused(&args, 2, &needles);
-    }
 }
