@@ -14,7 +14,13 @@ use softfuse_solver::mesh::DEFAULT_FAR_FIELD_LENGTH;
 use softfuse_solver::{Geometry, MeshSpec};
 
 fn check(geometry: Geometry, first: MeshSpec) {
-    let bar = fold_with_error(geometry, first).expect("the fold and its reference solve");
+    let bar = fold_with_error(
+        geometry,
+        softfuse_solver::Slab::INCOMPRESSIBLE,
+        first,
+        |_: &softfuse_solver::convergence::PairProgress<'_>| true,
+    )
+    .expect("the fold and its reference solve");
     let study = FoldStudy::run(geometry, first, 3, |_: &_| true).expect("three nested folds");
     let r = &study.c_crit;
     let a = geometry.aspect();

@@ -29,7 +29,7 @@ pub(super) fn fold(args: FoldArgs) -> Result<(), Failure> {
     } else {
         let (geometry, slab) = (args.slab.geometry()?, args.slab.slab()?);
         let mesh = args.slab.mesh("default")?;
-        report::FoldReport::with_error(softfuse_solver::convergence::fold_with_error_observed(
+        report::FoldReport::with_error(softfuse_solver::convergence::fold_with_error(
             geometry,
             slab,
             mesh,

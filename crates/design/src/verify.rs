@@ -7,7 +7,7 @@ use serde::Serialize;
 pub use softfuse_solver::MeshSpec;
 /// For the TUI, which reaches the solver through this crate (see the solver's doc).
 pub use softfuse_solver::budget::{return_large_blocks_to_the_system, set_concurrent_pairs};
-use softfuse_solver::convergence::{PairProgress, fold_with_error_observed};
+use softfuse_solver::convergence::{PairProgress, fold_with_error};
 pub use softfuse_solver::offcentre::estimate::EstimateStage;
 pub use softfuse_solver::transient::Sample;
 use softfuse_solver::{Geometry, Observe, Slab, SteadyProblem};
@@ -68,7 +68,7 @@ pub fn verify(
     let geometry = Geometry::axisymmetric(cut.aspect_ratio)?;
     let slab = Slab::compressible(cut.compressibility)?;
     // The one error-bar rule (softfuse_solver::convergence::FoldWithError).
-    let pair = fold_with_error_observed(geometry, slab, mesh, |p: &PairProgress<'_>| {
+    let pair = fold_with_error(geometry, slab, mesh, |p: &PairProgress<'_>| {
         observer.observe(&match *p {
             PairProgress::Factorising { stage } => VerifyProgress::Factorising { stage },
             PairProgress::Branch { stage, point } => VerifyProgress::Branch {

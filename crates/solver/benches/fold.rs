@@ -53,7 +53,12 @@ fn whole_fold(aspect: &str) -> f64 {
 /// The fold with its error bar: default and fine mesh, at once.
 #[divan::bench(args = CASES, sample_count = 7, sample_size = 1)]
 fn fold_with_error_bar(aspect: &str) -> f64 {
-    fold_with_error(geometry(aspect), MeshSpec::default_mesh())
-        .unwrap()
-        .c_err
+    fold_with_error(
+        geometry(aspect),
+        softfuse_solver::Slab::INCOMPRESSIBLE,
+        MeshSpec::default_mesh(),
+        |_: &softfuse_solver::convergence::PairProgress<'_>| true,
+    )
+    .unwrap()
+    .c_err
 }

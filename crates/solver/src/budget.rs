@@ -84,7 +84,7 @@ impl Budget {
 }
 
 /// Whether an error bar's two folds may run at once (see
-/// [`fold_with_error_observed`](crate::convergence::fold_with_error_observed)).
+/// [`fold_with_error`](crate::convergence::fold_with_error)).
 static CONCURRENT_PAIRS: AtomicBool = AtomicBool::new(true);
 
 /// Lets (the default) or forbids an error bar's two folds to run at once on two threads.

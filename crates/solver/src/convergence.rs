@@ -243,7 +243,7 @@ impl FoldWithError {
     }
 }
 
-/// What a [`fold_with_error_observed`] run is doing, for a progress bar.
+/// What a [`fold_with_error`] run is doing, for a progress bar.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum PairProgress<'a> {
     /// Assembling and factorising the slab for solve `stage` (1: requested, 2: reference).
@@ -255,29 +255,16 @@ pub enum PairProgress<'a> {
     },
 }
 
-/// [`fold_with_error_for`] for the incompressible slab.
-pub fn fold_with_error(geometry: Geometry, spec: MeshSpec) -> Result<FoldWithError, SolverError> {
-    fold_with_error_for(geometry, Slab::INCOMPRESSIBLE, spec)
-}
-
-/// The fold on `spec` and on the next finer mesh, by the rule of [`FoldWithError`].
-pub fn fold_with_error_for(
-    geometry: Geometry,
-    slab: Slab,
-    spec: MeshSpec,
-) -> Result<FoldWithError, SolverError> {
-    fold_with_error_observed(geometry, slab, spec, |_: &PairProgress<'_>| true)
-}
-
-/// [`fold_with_error_for`], showing its progress to `observer`, which returns `false` to
-/// cancel (then the result is [`SolverError::Cancelled`]).
+/// The fold of `slab` on `spec` and on the next finer mesh, by the rule of
+/// [`FoldWithError`], showing its progress to `observer` (`observe::unobserved` for none),
+/// which returns `false` to cancel (then the result is [`SolverError::Cancelled`]).
 ///
 /// The two solves are independent and run at once on two threads when their estimated
 /// memory together fits the budget and the process allows it
 /// ([`budget::set_concurrent_pairs`](crate::budget::set_concurrent_pairs)), else one
 /// after the other; the observer is called on the caller's thread only, with the events
 /// of both solves as they come.
-pub fn fold_with_error_observed(
+pub fn fold_with_error(
     geometry: Geometry,
     slab: Slab,
     spec: MeshSpec,

@@ -1,4 +1,4 @@
-//! The error bar's pair of folds (`convergence::fold_with_error_observed`): run at once on
+//! The error bar's pair of folds (`convergence::fold_with_error`): run at once on
 //! two threads, or one after the other when the budget cannot hold both, it gives the same
 //! folds bit for bit, the requested mesh's that of the mesh solved alone and the
 //! reference's (warm-started at the first fold) that of its mesh solved alone to 1e-10; the
@@ -10,12 +10,12 @@
 #![allow(clippy::unwrap_used)]
 
 use softfuse_solver::budget::{self, Budget, Resources};
-use softfuse_solver::convergence::{PairProgress, fold_with_error_observed};
+use softfuse_solver::convergence::{PairProgress, fold_with_error};
 use softfuse_solver::{Geometry, Grading, Mesh, MeshSpec, Slab, SolverError, SteadyProblem};
 
 fn run(geometry: Geometry, spec: MeshSpec) -> (Vec<usize>, [f64; 2]) {
     let mut stages = Vec::new();
-    let pair = fold_with_error_observed(
+    let pair = fold_with_error(
         geometry,
         Slab::INCOMPRESSIBLE,
         spec,
@@ -59,7 +59,7 @@ fn the_pair_is_the_two_folds_solved_alone_at_once_or_in_turn() {
 
     // Stopped at the first branch point relayed: both solves end, the result says so.
     let mut seen = 0;
-    let stopped = fold_with_error_observed(
+    let stopped = fold_with_error(
         geometry,
         Slab::INCOMPRESSIBLE,
         coarse,

@@ -19,7 +19,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 use softfuse_fit::table::{self, ColumnDocs, CuspRow, Provenance, ShiftRow, TableRow};
 use softfuse_solver::compressibility::critical_compressibility;
-use softfuse_solver::convergence::fold_with_error_for;
+use softfuse_solver::convergence::fold_with_error;
 use softfuse_solver::{FoldResult, Geometry, MeshSpec, Observe, Slab};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -148,10 +148,11 @@ impl CompressibleRun {
             .map(|&(a, k)| -> Result<_, TableRunError> {
                 let t = Instant::now();
                 // The one error-bar rule (softfuse_solver::convergence::FoldWithError).
-                let pair = fold_with_error_for(
+                let pair = fold_with_error(
                     Geometry::axisymmetric(a)?,
                     Slab::compressible(k)?,
                     self.mesh,
+                    |_: &softfuse_solver::convergence::PairProgress<'_>| true,
                 )
                 .map_err(|source| TableRunError::Solver {
                     job: format!("fold at A = {a}, kappa = {k:e}"),

@@ -124,7 +124,12 @@ pub struct BranchesMeta {
 
 /// The row of a fold: the reference mesh's values, `c_err` by the one rule.
 fn critical_row(geometry: Geometry, mesh: MeshSpec) -> Result<CriticalRow, SolverError> {
-    let e = softfuse_solver::convergence::fold_with_error(geometry, mesh)?;
+    let e = softfuse_solver::convergence::fold_with_error(
+        geometry,
+        softfuse_solver::Slab::INCOMPRESSIBLE,
+        mesh,
+        |_: &softfuse_solver::convergence::PairProgress<'_>| true,
+    )?;
     let r = &e.reference;
     Ok(CriticalRow {
         aspect: geometry.aspect().value(),
@@ -340,7 +345,13 @@ mod tests {
             } else {
                 Geometry::boundary_layer(softfuse_solver::mesh::DEFAULT_FAR_FIELD_LENGTH).unwrap()
             };
-            let e = fold_with_error(g, MeshSpec::coarse()).unwrap();
+            let e = fold_with_error(
+                g,
+                softfuse_solver::Slab::INCOMPRESSIBLE,
+                MeshSpec::coarse(),
+                |_: &softfuse_solver::convergence::PairProgress<'_>| true,
+            )
+            .unwrap();
             assert_eq!(r.c_crit, e.reference.c_crit);
             assert_eq!(r.c_default, e.fold.c_crit);
             assert_eq!(r.c_err, (e.reference.c_crit - e.fold.c_crit).abs());
