@@ -217,6 +217,15 @@ pub(crate) fn requested_meshes(
     if error_bar {
         specs.push(spec.refined(1));
     }
+    checked_meshes(geometry, &specs)
+}
+
+/// The meshes of `specs` for `geometry`, each built and checked against the run's budget
+/// before any work.
+pub(crate) fn checked_meshes(
+    geometry: ChannelGeometry,
+    specs: &[ChannelMeshSpec],
+) -> Result<Vec<ChannelMesh>, Failure> {
     let meshes = specs
         .iter()
         .map(|s| ChannelMesh::new(geometry, *s))

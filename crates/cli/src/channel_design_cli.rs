@@ -15,10 +15,10 @@ use softfuse_design::channel_tolerance::{
 };
 use softfuse_design::sampling::{DEFAULT_SEED, SampleSpec};
 use softfuse_design::units::{self, Kind, UnitSystem};
+use softfuse_solver::Slab;
 use softfuse_solver::channel::{
     ChannelGeometry, ChannelMesh, ChannelMeshSpec, ChokeBracket, SideWalls,
 };
-use softfuse_solver::{Slab, SolverError, budget};
 use std::fmt::Write as _;
 
 /// The meshes a channel design is verified on: the requested one (at least the default)
@@ -36,14 +36,7 @@ pub(crate) fn verification_meshes(
         level: quoted.level - 1,
         ..quoted
     };
-    let meshes = [coarser, quoted]
-        .iter()
-        .map(|s| ChannelMesh::new(geometry, *s))
-        .collect::<Result<Vec<_>, SolverError>>()?;
-    for m in &meshes {
-        m.check_within(budget::budget())?;
-    }
-    Ok(meshes)
+    crate::channel_cli::checked_meshes(geometry, &[coarser, quoted])
 }
 
 /// What a channel command takes beyond the channel's six inputs.
