@@ -12,7 +12,7 @@ use crate::sampling::{
     PERCENTILES, SampleSpec, SensitivityIndex, checked_shifts, draw_between, first_order_index,
     halton, quantile,
 };
-use crate::tolerance::{Distribution, NORMAL_TRUNCATION, ToleranceSpec, parse_tolerance};
+use crate::tolerance::{Distribution, parse_tolerance};
 use crate::units;
 use serde::Serialize;
 use softfuse_surrogate::channel::ChannelSurrogate;
@@ -70,17 +70,7 @@ pub fn parse_channel_tolerance(
             other => other,
         })?;
     let nominal = parameter.value_of(design);
-    let (delta, distribution) = match spec {
-        ToleranceSpec::Relative(r) => (r * nominal, Distribution::Uniform),
-        ToleranceSpec::Absolute(x) => (x, Distribution::Uniform),
-        ToleranceSpec::NormalRelative(r) => (
-            NORMAL_TRUNCATION * r * nominal,
-            Distribution::Normal { sigma: r * nominal },
-        ),
-        ToleranceSpec::NormalAbsolute(x) => {
-            (NORMAL_TRUNCATION * x, Distribution::Normal { sigma: x })
-        }
-    };
+    let (delta, distribution) = crate::tolerance::spread_of(spec, nominal);
     if !(delta.is_finite() && delta >= 0.0 && delta < nominal) {
         return Err(bad(format!(
             "the tolerance must be smaller than the nominal {} ({nominal:.4e} SI)",

@@ -216,19 +216,25 @@ pub fn parse_tolerance(text: &str) -> Result<(Param, ToleranceSpec), DesignError
     ))
 }
 
+/// The half-width of the band a tolerance `spec` puts around `nominal`, and how a sample
+/// is drawn within it (a normal tolerance is truncated at [`NORMAL_TRUNCATION`] sigma).
+pub(crate) fn spread_of(spec: ToleranceSpec, nominal: f64) -> (f64, Distribution) {
+    match spec {
+        ToleranceSpec::Relative(r) => (r * nominal, Distribution::Uniform),
+        ToleranceSpec::Absolute(x) => (x, Distribution::Uniform),
+        ToleranceSpec::NormalRelative(r) => (
+            NORMAL_TRUNCATION * r * nominal,
+            Distribution::Normal { sigma: r * nominal },
+        ),
+        ToleranceSpec::NormalAbsolute(x) => {
+            (NORMAL_TRUNCATION * x, Distribution::Normal { sigma: x })
+        }
+    }
+}
+
 impl Tolerance {
     pub fn from_spec(p: Param, spec: ToleranceSpec, nominal: f64) -> Result<Self, DesignError> {
-        let (delta, distribution) = match spec {
-            ToleranceSpec::Relative(r) => (r * nominal, Distribution::Uniform),
-            ToleranceSpec::Absolute(x) => (x, Distribution::Uniform),
-            ToleranceSpec::NormalRelative(r) => (
-                NORMAL_TRUNCATION * r * nominal,
-                Distribution::Normal { sigma: r * nominal },
-            ),
-            ToleranceSpec::NormalAbsolute(x) => {
-                (NORMAL_TRUNCATION * x, Distribution::Normal { sigma: x })
-            }
-        };
+        let (delta, distribution) = spread_of(spec, nominal);
         if delta >= nominal {
             return Err(DesignError::Input {
                 field: "tol",
