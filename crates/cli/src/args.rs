@@ -1,12 +1,10 @@
 //! The command line as clap sees it: every command, its arguments and their help, and
-//! the solver arguments' conversion to a problem (`SlabArgs`). What each command does is
+//! the solver arguments' conversion to a problem (`SlabInputs`). What each command does is
 //! in `main` and the `*_cli` modules.
 
-use crate::design_cli;
 use clap::{Args, Parser, Subcommand};
-use softfuse_solver::aspect::AspectParseError;
-use softfuse_solver::mesh::{DEFAULT_FAR_FIELD_LENGTH, Geometry, MeshSpec};
-use softfuse_solver::{AspectRatio, Slab, SolverError, SteadyProblem};
+pub use softfuse_app::inputs::{ChannelInputs, DesignInputs, Parameter, SlabInputs};
+pub use softfuse_app::requests::{FoldRequest, QcRequest, SizeRequest, VerifyRequest};
 
 /// Design tool for soft fluidic fuses (compliant Hele-Shaw cells that choke above a
 /// critical flux).
@@ -39,13 +37,13 @@ pub enum Command {
     #[command(after_help = units_help(
         "Example: softfuse qc --radius 30mm --depth 2mm --gap 100um --modulus 880Pa --viscosity water --flux 20mL/min"
     ))]
-    Qc(QcArgs),
+    Qc(QcRequest),
     /// Size one parameter for a target cutoff flux: gap, modulus, viscosity (closed form),
     /// depth or radius (root find, since A changes with them).
     #[command(after_help = units_help(
         "Example: softfuse size gap --target 25mL/min --preset pnas-small --tol gap=5um"
     ))]
-    Size(SizeArgs),
+    Size(SizeRequest),
     /// The steady deflection profile of a design at its operating flux (--flux), from the
     /// full solver: w/b and the gap against r/R_o (what the TUI draws).
     Profile(ProfileArgs),
@@ -53,9 +51,9 @@ pub enum Command {
     #[command(after_help = units_help(
         "Example: softfuse verify --preset pnas-small --gap 50um --transient"
     ))]
-    Verify(VerifyArgs),
+    Verify(VerifyRequest),
     /// Fold of the steady branch: the critical constant C(A) = F_c/A (Lambda_c for A = inf).
-    Fold(FoldArgs),
+    Fold(FoldRequest),
     /// The steady branch from F = 0 through the fold (F, Lambda, bulge height, w(0), L_BL).
     Branch(BranchArgs),
     /// Mesh-convergence study of the fold: observed order, Richardson estimate, error bars.
@@ -107,7 +105,7 @@ pub struct SweepAxesArgs {
     /// Back-solve this parameter at every point (then --vary target=LOW..HIGH sweeps the
     /// target cutoff flux, as `size` would at each value).
     #[arg(long, value_enum)]
-    pub solve: Option<design_cli::ParamArg>,
+    pub solve: Option<Parameter>,
     /// The target cutoff flux of the back-solve when the target is not swept.
     #[arg(long, allow_hyphen_values = true, requires = "solve")]
     pub target: Option<String>,
@@ -116,7 +114,7 @@ pub struct SweepAxesArgs {
 #[derive(Debug, Args)]
 pub struct SweepArgs {
     #[command(flatten)]
-    pub design: design_cli::DesignArgs,
+    pub design: DesignInputs,
     #[command(flatten)]
     pub axes: SweepAxesArgs,
     /// Print CSV (SI units, one row per grid point).
@@ -161,7 +159,7 @@ pub struct PlotArgs {
     #[arg(long, value_name = "FILE")]
     pub out: String,
     #[command(flatten)]
-    pub design: design_cli::DesignArgs,
+    pub design: DesignInputs,
     #[command(flatten)]
     pub axes: SweepAxesArgs,
     /// The sweep output drawn (see `sweep --output`).
@@ -183,7 +181,7 @@ pub struct PlotArgs {
 #[derive(Debug, Args)]
 pub struct ReportArgs {
     #[command(flatten)]
-    pub design: design_cli::DesignArgs,
+    pub design: DesignInputs,
     /// Folder the report (report.md) and its figures (SVG) are written to; created if
     /// missing, files in it replaced.
     #[arg(long, value_name = "DIR")]
@@ -209,7 +207,7 @@ pub struct SurrogateArgs {
 #[derive(Debug, Args)]
 pub struct TimeCellArgs {
     #[command(flatten)]
-    pub design: design_cli::DesignArgs,
+    pub design: DesignInputs,
     /// Scaled mode: the slab aspect ratio A = R_o/d (or `inf`, the 2D rim layer) instead
     /// of a design; times then in t* = 12 mu d^3/(G b^3), fluxes as F.
     #[arg(
@@ -353,7 +351,7 @@ pub struct RunArgs {
 #[derive(Debug, Args)]
 pub struct ProfileArgs {
     #[command(flatten)]
-    pub design: design_cli::DesignArgs,
+    pub design: DesignInputs,
     /// Mesh of the solve: coarse, default, fine, xfine, closure (the coarse mesh with the
     /// fine mesh's rim corner and surface), or a mapped spacing in [0.02, 0.5].
     #[arg(long, default_value = "default")]
@@ -361,36 +359,6 @@ pub struct ProfileArgs {
     /// Print CSV (r/R_o, w/b, gap/b, r and gap in SI).
     #[arg(long, conflicts_with = "json")]
     pub csv: bool,
-}
-
-#[derive(Debug, Args)]
-pub struct QcArgs {
-    #[command(flatten)]
-    pub design: design_cli::DesignArgs,
-}
-
-#[derive(Debug, Args)]
-pub struct SizeArgs {
-    /// The parameter to solve for.
-    #[arg(value_enum)]
-    pub parameter: design_cli::ParamArg,
-    /// The cutoff flux Q_c the design must have (e.g. 25mL/min).
-    #[arg(long, allow_hyphen_values = true)]
-    pub target: String,
-    #[command(flatten)]
-    pub design: design_cli::DesignArgs,
-}
-
-#[derive(Debug, Args)]
-pub struct VerifyArgs {
-    #[command(flatten)]
-    pub design: design_cli::DesignArgs,
-    /// Mesh of the solve (the error estimate uses the next finer one).
-    #[arg(long, default_value = "default")]
-    pub mesh: String,
-    /// Also run the time evolution at 1.05 Q_c and report the choke time.
-    #[arg(long)]
-    pub transient: bool,
 }
 
 #[derive(Debug, Args)]
@@ -431,159 +399,10 @@ pub struct TableArgs {
     pub merge: Vec<std::path::PathBuf>,
 }
 
-/// What every solver command needs: the slab and the mesh.
-#[derive(Debug, Args)]
-pub struct SlabArgs {
-    /// Slab aspect ratio A = R_o/d, or `inf` for the 2D rim boundary layer (required;
-    /// `fold` takes --channel-length and --channel-width instead for the channel fuse).
-    #[arg(long, value_name = "A", allow_negative_numbers = true)]
-    pub aspect: Option<String>,
-    /// Mesh: coarse, default, fine, xfine, closure (the coarse mesh with the fine mesh's
-    /// rim corner and surface: one run to choke within 2e-4 of converged; also
-    /// default-closure, ...), or a mapped spacing in [0.02, 0.5] [default: default].
-    #[arg(long)]
-    pub mesh: Option<String>,
-    /// Far-field truncation length of the 2D boundary layer (slab depths; A = inf only).
-    #[arg(long, value_name = "L", allow_negative_numbers = true)]
-    pub far_field: Option<f64>,
-    /// Slab compressibility kappa = G/K (shear over bulk modulus) in [0, 0.1]
-    /// [default: 0, incompressible]. Finite A only.
-    #[arg(
-        long,
-        value_name = "KAPPA",
-        allow_negative_numbers = true,
-        conflicts_with = "poisson"
-    )]
-    pub compressibility: Option<f64>,
-    /// Poisson ratio of the slab in [0.4516, 0.5], instead of --compressibility.
-    #[arg(long, value_name = "NU", allow_negative_numbers = true)]
-    pub poisson: Option<f64>,
-}
-
-impl SlabArgs {
-    /// The `--aspect` text, or the error that names the missing flag.
-    pub fn aspect_text(&self) -> Result<&str, SolverError> {
-        let (lo, hi) = softfuse_solver::mesh::ASPECT_RATIO_RANGE;
-        self.aspect
-            .as_deref()
-            .ok_or_else(|| SolverError::Unparsable {
-                name: "aspect",
-                given: "(missing)".into(),
-                accepted: format!(
-                    "--aspect A with A in [{lo}, {hi}] or inf (for the channel fuse, `fold` takes --channel-length and --channel-width)"
-                ),
-            })
-    }
-
-    pub fn geometry(&self) -> Result<Geometry, SolverError> {
-        let (lo, hi) = softfuse_solver::mesh::ASPECT_RATIO_RANGE;
-        let aspect: AspectRatio =
-            self.aspect_text()?
-                .parse()
-                .map_err(|e: AspectParseError| SolverError::Unparsable {
-                    name: "aspect",
-                    given: e.given,
-                    accepted: format!("a number in [{lo}, {hi}] or inf"),
-                })?;
-        let AspectRatio::Finite(value) = aspect else {
-            return Geometry::boundary_layer(self.far_field.unwrap_or(DEFAULT_FAR_FIELD_LENGTH));
-        };
-        if self.far_field.is_some() {
-            return Err(SolverError::InvalidParameter {
-                name: "far-field",
-                value: self.far_field.unwrap_or(f64::NAN),
-                accepted: "no value unless --aspect inf (the cell is bounded by its wall)".into(),
-            });
-        }
-        Geometry::axisymmetric(value)
-    }
-
-    pub fn mesh(&self, default: &str) -> Result<MeshSpec, SolverError> {
-        MeshSpec::parse(self.mesh.as_deref().unwrap_or(default).trim())
-    }
-
-    pub fn slab(&self) -> Result<Slab, SolverError> {
-        match (self.compressibility, self.poisson) {
-            (Some(kappa), _) => Slab::compressible(kappa),
-            (None, Some(nu)) => Slab::from_poisson(nu),
-            (None, None) => Ok(Slab::INCOMPRESSIBLE),
-        }
-    }
-
-    /// The steady problem these arguments describe, on `default` unless `--mesh` is given.
-    pub fn problem(&self, default: &str) -> Result<SteadyProblem, SolverError> {
-        // Check every argument before paying for the factorisation.
-        let (geometry, slab, mesh) = (self.geometry()?, self.slab()?, self.mesh(default)?);
-        SteadyProblem::compressible(geometry, slab, mesh)
-    }
-}
-
-#[derive(Debug, Args)]
-pub struct FoldArgs {
-    #[command(flatten)]
-    pub slab: SlabArgs,
-    /// Print one JSON object instead of text.
-    #[arg(long)]
-    pub json: bool,
-    /// Report the wall time of each phase.
-    #[arg(long)]
-    pub timing: bool,
-    /// Skip the error estimate (the solve on the next finer mesh); c_err is then null.
-    #[arg(long)]
-    pub no_error: bool,
-    /// Inlet offset from the centre, e/R_o in [0, 0.9): the non-axisymmetric cell.
-    #[arg(long, value_name = "EPS", allow_negative_numbers = true)]
-    pub inlet_offset: Option<f64>,
-    /// Cosine modes of the deflection for --inlet-offset [default: 8].
-    #[arg(long, value_name = "M")]
-    pub modes: Option<usize>,
-    /// Rays of the fluid on the half disc for --inlet-offset (more than the modes)
-    /// [default: 17].
-    #[arg(long, value_name = "N")]
-    pub rays: Option<usize>,
-    #[command(flatten)]
-    pub channel: ChannelArgs,
-}
-
-/// The channel fuse's geometry in slab depths (instead of --aspect).
-#[derive(Debug, Args)]
-pub struct ChannelArgs {
-    /// Channel slab length L/d along the flow, in [1, 100]: selects the channel fuse.
-    #[arg(long, value_name = "L/d", allow_negative_numbers = true)]
-    pub channel_length: Option<f64>,
-    /// Channel width W/d, in [0.25, 100].
-    #[arg(long, value_name = "W/d", allow_negative_numbers = true)]
-    pub channel_width: Option<f64>,
-    /// The slab at the side walls: bonded (cured in the mould) or frictionless (the
-    /// plane-strain channel) [default: bonded].
-    #[arg(long, value_name = "WALLS")]
-    pub side_walls: Option<String>,
-    /// Draw the quoted mesh's result to this file (.svg or .png): the gap over the surface
-    /// at the fold (or where the branch stopped), the gap across the width through the
-    /// smallest gap, and the branch.
-    #[arg(long, value_name = "FILE")]
-    pub plot: Option<std::path::PathBuf>,
-    /// Where the branch does not fold: bracket the limiting flux by time runs from rest
-    /// (those below it settle, those above it choke) on each mesh.
-    #[arg(long)]
-    pub limiting_flux: bool,
-}
-
-impl ChannelArgs {
-    /// Whether any channel flag is given.
-    pub fn selected(&self) -> bool {
-        self.channel_length.is_some()
-            || self.channel_width.is_some()
-            || self.side_walls.is_some()
-            || self.plot.is_some()
-            || self.limiting_flux
-    }
-}
-
 #[derive(Debug, Args)]
 pub struct BranchArgs {
     #[command(flatten)]
-    pub slab: SlabArgs,
+    pub slab: SlabInputs,
     /// Trace until the bulge height (units of b) reaches this value.
     #[arg(long, default_value_t = 0.85, allow_negative_numbers = true)]
     pub max_bulge: f64,
@@ -605,7 +424,7 @@ pub struct CriticalCompressibilityArgs {
     #[arg(long, value_name = "A", allow_negative_numbers = true)]
     pub aspect: Option<String>,
     #[command(flatten)]
-    pub channel: ChannelArgs,
+    pub channel: ChannelInputs,
     /// The channel only: bracket on the requested mesh alone (no error bar).
     #[arg(long)]
     pub no_error: bool,
@@ -623,7 +442,7 @@ pub struct CriticalCompressibilityArgs {
 )))]
 pub struct ConvergenceArgs {
     #[command(flatten)]
-    pub slab: SlabArgs,
+    pub slab: SlabInputs,
     /// Number of nested meshes, each with half the spacing of the one before.
     #[arg(long, default_value_t = 4)]
     pub levels: usize,

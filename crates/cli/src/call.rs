@@ -46,6 +46,17 @@ pub(crate) fn cancelled() -> bool {
     })
 }
 
+/// The cancel token of the call running on this thread (a fresh one, never set, for the
+/// binary).
+pub(crate) fn cancel_token() -> softfuse_app::Cancel {
+    CANCEL.with(|c| {
+        c.borrow()
+            .clone()
+            .map(softfuse_app::Cancel::of)
+            .unwrap_or_default()
+    })
+}
+
 /// [`cancelled`] for worker threads: the flag is per calling thread, so a command that
 /// runs solves on the rayon pool takes this check on its own thread and hands it to them.
 pub(crate) fn canceller() -> impl Fn() -> bool + Send + Sync + Clone {
@@ -103,7 +114,8 @@ where
     // or override them. (The error bar's pair folds run on two threads of their own with
     // the call's budget; their compliance solves use the process's pool.) The command runs
     // on one of the pool's workers, which capture its output and see its cancellation.
-    let pool = crate::pool_builder(options)
+    let pool = options
+        .pool_builder()
         .stack_size(CALL_STACK)
         .build()
         .map_err(|e| CallError::new(CallErrorKind::Output, &format!("thread pool: {e}")))?;

@@ -51,9 +51,9 @@ pub(crate) fn critical_compressibility(args: &CriticalCompressibilityArgs) -> Re
                 .into(),
         ));
     }
-    let geometry = crate::channel_cli::channel_geometry(c)?;
+    let geometry = c.geometry()?;
     let meshes =
-        crate::channel_cli::requested_meshes(geometry, args.mesh.as_deref(), !args.no_error)?;
+        softfuse_app::channel::requested_meshes(geometry, args.mesh.as_deref(), !args.no_error)?;
     let progress = crate::progress::Progress::start("critical-compressibility", args.json);
     let n = meshes.len();
     let mut brackets = Vec::with_capacity(n);

@@ -7,9 +7,9 @@
 
 use crate::Failure;
 use crate::args::ReportArgs;
-use crate::channel_cli::{MeshResult, solve};
-use crate::channel_design_cli::{channel_inputs, verification_meshes};
 use crate::design_cli::{f, with_error};
+use softfuse_app::channel::design::{Takes, channel_inputs, verification_meshes};
+use softfuse_app::channel::{MeshResult, solve};
 use softfuse_design::channel::ChannelCutoff;
 use softfuse_design::channel_size::{ChannelParam, ChannelSweepPoint};
 use softfuse_design::channel_tolerance::{channel_tolerance_band, parse_channel_tolerances};
@@ -69,7 +69,7 @@ pub(crate) fn report(args: &ReportArgs) -> Result<(), Failure> {
     let a = &args.design;
     let (design, surrogate) = channel_inputs(
         a,
-        crate::channel_design_cli::Takes {
+        Takes {
             tolerances: true,
             ..Default::default()
         },
@@ -117,31 +117,26 @@ pub(crate) fn report(args: &ReportArgs) -> Result<(), Failure> {
         "Cutoff flux against the gap (-20 % to +25 %)".into(),
         sweep(ChannelParam::Gap, 0.8, 1.25),
     ));
-    let progress = crate::progress::Progress::start("report", a.json);
-    let mut results: Vec<MeshResult> = Vec::new();
-    let n = meshes.len();
-    for (k, m) in meshes.into_iter().enumerate() {
-        let stage = format!("{}/{n}: channel mesh {}", k + 1, m.spec.label());
-        let (r, data) = solve(
-            m,
-            softfuse_solver::Slab::INCOMPRESSIBLE,
-            &progress,
-            &stage,
-            true,
-        )?;
-        if k + 1 == n {
-            figures.push((
-                "solver.svg",
-                format!(
-                    "The full solve on mesh {}: the gap at the fold (or where the branch stopped), across the width, and the branch",
-                    r.mesh
-                ),
-                Some(softfuse_plot::channel::channel_figure(&data)),
-            ));
+    let results = crate::with_run("report", a.json, |run| {
+        let mut results: Vec<MeshResult> = Vec::new();
+        let n = meshes.len();
+        for (k, m) in meshes.into_iter().enumerate() {
+            let stage = format!("{}/{n}: channel mesh {}", k + 1, m.spec.label());
+            let (r, data) = solve(m, softfuse_solver::Slab::INCOMPRESSIBLE, run, &stage, true)?;
+            if k + 1 == n {
+                figures.push((
+                    "solver.svg",
+                    format!(
+                        "The full solve on mesh {}: the gap at the fold (or where the branch stopped), across the width, and the branch",
+                        r.mesh
+                    ),
+                    Some(softfuse_plot::channel::channel_figure(&data)),
+                ));
+            }
+            results.push(r);
         }
-        results.push(r);
-    }
-    drop(progress);
+        Ok(results)
+    })?;
     let mut written = Vec::new();
     for (file, caption, fig) in &figures {
         if let Some(fig) = fig {

@@ -1,66 +1,23 @@
-//! `softfuse size PARAM --target Q --channel-length L --channel-width W ...`: the channel
-//! fuse's gap, modulus, viscosity, depth, width or length for a target cutoff, every
-//! solution with its band; and `softfuse sweep --vary NAME=LOW..HIGH` with the channel's
+//! `softfuse size PARAM --target Q --channel-length L --channel-width W ...` as text (the
+//! channel fuse's gap, modulus, viscosity, depth, width or length for a target cutoff,
+//! every solution with its band; softfuse-app sizes it); and `softfuse sweep --vary NAME=LOW..HIGH` with the channel's
 //! flags, its cutoff over one input. No physics: softfuse-design's `channel_size` does
 //! the work.
 
 use crate::Failure;
-use crate::args::SizeArgs;
 use crate::design_cli::{f, with_error};
-use crate::report;
+use softfuse_app::design::{ChannelSizeOutput, channel_design_sizing as design_sizing};
 use softfuse_design::DesignError;
-use softfuse_design::channel::{ChannelDesign, ChannelText};
 use softfuse_design::channel_size::ChannelParam;
 use softfuse_design::units::{self, Kind};
 use std::fmt::Write as _;
 
-/// The channel design of the flags with `param` (the input sized or swept) at its
-/// stand-in value where it is not given.
-fn design_sizing(
-    a: &crate::design_cli::DesignArgs,
-    param: ChannelParam,
-) -> Result<ChannelDesign, DesignError> {
-    let given = |p: ChannelParam, text: Option<&str>| -> Option<String> {
-        text.map(str::to_string)
-            .or_else(|| (p == param).then(|| p.stand_in().to_string()))
-    };
-    ChannelDesign::parse(&ChannelText {
-        length: given(ChannelParam::Length, a.channel_length.as_deref()).as_deref(),
-        width: given(ChannelParam::Width, a.channel_width.as_deref()).as_deref(),
-        depth: given(ChannelParam::Depth, a.depth.as_deref()).as_deref(),
-        gap: given(ChannelParam::Gap, a.gap.as_deref()).as_deref(),
-        modulus: given(ChannelParam::Modulus, a.modulus.as_deref()).as_deref(),
-        viscosity: given(ChannelParam::Viscosity, a.viscosity.as_deref()).as_deref(),
-    })
-}
-
-pub(crate) fn size(args: &SizeArgs) -> Result<(), Failure> {
-    let a = &args.design;
-    let param = args.parameter.channel().ok_or(DesignError::Conflict {
-        field: "radius",
-        reason: "the channel fuse has no radius: size gap, modulus, viscosity, depth, channel-width or channel-length".into(),
-    })?;
-    crate::channel_design_cli::refuse_radial_flags(
-        a,
-        crate::channel_design_cli::Takes::default(),
-        "sizing the channel fuse takes --target,",
-    )?;
-    let target = units::parse("target", Kind::Flux, &args.target)?;
-    let design = design_sizing(a, param)?;
-    let surrogate = softfuse_design::surrogate::channel::ChannelSurrogate::embedded()
-        .as_ref()
-        .map_err(|e| Failure::Solver(e.to_string()))?;
-    let sizing = design.size(param, target, surrogate)?;
-    if a.json {
-        report::print_json(&serde_json::json!({
-            "geometry": "channel",
-            "side_walls": "bonded",
-            "sizing": sizing,
-            "units": "SI (m, Pa, Pa s, m^3/s)",
-        }))?;
-        return Ok(());
-    }
-    let sys = a.units.system();
+/// The channel sizing as text.
+pub(crate) fn size_text(
+    out: &ChannelSizeOutput,
+    sys: softfuse_design::units::UnitSystem,
+) -> String {
+    let (param, target, sizing) = (out.parameter, out.target, &out.sizing);
     let kind = match param {
         ChannelParam::Modulus => Kind::Pressure,
         ChannelParam::Viscosity => Kind::Viscosity,
@@ -99,8 +56,7 @@ pub(crate) fn size(args: &SizeArgs) -> Result<(), Failure> {
             );
         }
     }
-    print!("{s}");
-    Ok(())
+    s
 }
 
 /// `softfuse sweep --vary NAME=LOW..HIGH --channel-length L --channel-width W ...`: the
@@ -109,9 +65,9 @@ pub(crate) fn size(args: &SizeArgs) -> Result<(), Failure> {
 pub(crate) fn sweep(args: &crate::args::SweepArgs) -> Result<(), Failure> {
     use softfuse_design::sweep::parse_axis;
     let a = &args.design;
-    crate::channel_design_cli::refuse_radial_flags(
+    softfuse_app::channel::design::refuse_radial_flags(
         a,
-        crate::channel_design_cli::Takes::default(),
+        softfuse_app::channel::design::Takes::default(),
         "a channel sweep takes --vary and",
     )?;
     let axes = &args.axes;
@@ -186,7 +142,7 @@ pub(crate) fn sweep(args: &crate::args::SweepArgs) -> Result<(), Failure> {
         crate::figures_cli::write_figure(&Figure::single(Panel::Chart(chart)), path)?;
     }
     if a.json {
-        report::print_json(&serde_json::json!({
+        crate::report::print_json(&serde_json::json!({
             "geometry": "channel",
             "side_walls": "bonded",
             "input": param,

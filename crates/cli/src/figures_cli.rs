@@ -4,7 +4,8 @@
 
 use crate::Failure;
 use crate::args::{PlotArgs, PlotKind, ReportArgs, SweepArgs, SweepAxesArgs};
-use crate::design_cli::{self, DesignArgs};
+use crate::design_cli::DesignInputs;
+use softfuse_app::inputs::Parameter;
 use softfuse_design::calc::Param;
 use softfuse_design::series;
 use softfuse_design::sweep::{self, OUTPUTS, Sweep, SweepAxis, SweepInput};
@@ -22,7 +23,7 @@ const CURVE_POINTS: usize = 80;
 
 /// The query and axes of a sweep.
 fn sweep_setup(
-    design: &DesignArgs,
+    design: &DesignInputs,
     axes: &SweepAxesArgs,
 ) -> Result<(Query, Vec<SweepAxis>), Failure> {
     if axes.vary.is_empty() || axes.vary.len() > 2 {
@@ -37,7 +38,7 @@ fn sweep_setup(
         .map(|v| sweep::parse_axis(v, axes.steps, axes.log))
         .collect::<Result<_, _>>()?;
     let target_axis = parsed.iter().find(|a| a.input == SweepInput::Target);
-    let solve = axes.solve.map(design_cli::ParamArg::radial).transpose()?;
+    let solve = axes.solve.map(Parameter::radial).transpose()?;
     let target_text = match (&axes.target, target_axis) {
         (Some(t), _) => Some(t.clone()),
         (None, Some(a)) => Some(format!("{}m^3/s", a.low)),
@@ -58,7 +59,7 @@ fn sweep_setup(
 /// The sweep of `design` over `axes`, its query and the output to draw (`output`, or the
 /// default: the solved value of a back-solve, else Q_c).
 fn run_sweep(
-    design: &DesignArgs,
+    design: &DesignInputs,
     axes: &SweepAxesArgs,
     output: Option<&str>,
 ) -> Result<(Query, Sweep, String), Failure> {
@@ -111,20 +112,12 @@ fn parse_size(text: &str) -> Result<(u32, u32), Failure> {
 
 /// Checks that `path` names a figure format (before any work is done for it).
 pub(crate) fn check_figure_path(path: &str) -> Result<(), Failure> {
-    Format::from_path(path)
-        .map(|_| ())
-        .map_err(|e| Failure::Input(format!("plot: {e}")))
+    Ok(softfuse_app::figure_file::check_figure_path(path)?)
 }
 
 /// Writes `figure` to `path` in the format its extension names.
 pub(crate) fn write_figure(figure: &Figure, path: &str) -> Result<(), Failure> {
-    let format = Format::from_path(path).map_err(|e| Failure::Input(e.to_string()))?;
-    let bytes = softfuse_plot::render(figure, format).map_err(|e| match e {
-        softfuse_plot::PlotError::Empty(_) => Failure::Input(e.to_string()),
-        e => Failure::Output(e.into()),
-    })?;
-    std::fs::write(path, bytes)
-        .map_err(|e| Failure::Output(anyhow::anyhow!("cannot write {path}: {e}")))
+    Ok(softfuse_app::figure_file::write_figure(figure, path)?)
 }
 
 /// `softfuse sweep`.
@@ -323,7 +316,7 @@ fn sweep_text(s: &Sweep, solved: Option<Param>, sys: UnitSystem) -> String {
 
 /// The design query of `args`, sampling its tolerances on [`DEFAULT_SAMPLES`] when `sample`
 /// asks for it and it has tolerances but no `--samples`.
-fn design_query(args: &DesignArgs, sample: bool) -> Result<Query, Failure> {
+fn design_query(args: &DesignInputs, sample: bool) -> Result<Query, Failure> {
     let mut q = args.query(None)?;
     if sample && q.samples.is_none() && q.has_tolerances() {
         q.samples = Some(softfuse_design::sampling::SampleSpec {
@@ -335,7 +328,7 @@ fn design_query(args: &DesignArgs, sample: bool) -> Result<Query, Failure> {
 }
 
 /// [`design_query`] evaluated.
-fn evaluate(args: &DesignArgs, sample: bool) -> Result<Evaluation, Failure> {
+fn evaluate(args: &DesignInputs, sample: bool) -> Result<Evaluation, Failure> {
     let q = design_query(args, sample)?;
     Ok(softfuse_design::evaluate(
         &q,
@@ -533,7 +526,15 @@ pub(crate) fn report(args: ReportArgs) -> Result<(), Failure> {
         softfuse_design::evaluate(&query, softfuse_design::surrogate::Surrogates::embedded())?;
     if args.verify {
         let transient = ev.operating.as_ref().is_some_and(|o| o.chokes);
-        crate::verify_evaluation(&mut ev, &args.mesh, transient, args.design.json)?;
+        crate::with_run("verify", args.design.json, |run| {
+            softfuse_app::design::verify_evaluation(
+                &mut ev,
+                softfuse_design::surrogate::Surrogates::embedded(),
+                &args.mesh,
+                transient,
+                run,
+            )
+        })?;
     }
     let dir = &args.out;
     std::fs::create_dir_all(dir)

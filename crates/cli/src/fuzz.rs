@@ -10,6 +10,7 @@
 
 use super::*;
 use proptest::prelude::*;
+use softfuse_app::inputs::DesignInputs;
 
 /// 2,000 cases from a fixed seed in CI (reproducible); `SOFTFUSE_FUZZ_CASES` for a long
 /// run from a random seed (printed by proptest on failure).
@@ -290,7 +291,7 @@ fn nulls(v: &serde_json::Value, key: &str, found: &mut Vec<String>) {
 }
 
 fn check_query(
-    args: &design_cli::DesignArgs,
+    args: &DesignInputs,
     solve: Option<(softfuse_design::Param, &str)>,
 ) -> Result<(), TestCaseError> {
     let outcome = args.query(solve).and_then(|q| {

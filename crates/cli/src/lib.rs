@@ -1,14 +1,15 @@
 //! `softfuse`: the command-line front end (the `softfuse` binary is `main.rs`, one call
-//! into [`main_with`]; the Python package calls [`json_of`]).
+//! into [`main_with`]).
 //!
-//! Owns argument parsing, the one-line error contract (a message naming the argument and
-//! what it accepts, exit code 2; a failed computation, exit code 1) and the formatting of
-//! results as text, CSV, Markdown or JSON. It computes no physics: the design queries
-//! (`qc`, `size`, `verify`, `profile`, the time runs of a design) are softfuse-design's,
-//! the raw solver commands (`fold`, `branch`, `convergence`, `critical-compressibility`,
-//! the scaled `simulate` and `characteristic`) call softfuse-solver, `table` runs
-//! softfuse-table, `surrogate` reports softfuse-surrogate's fits, and the figures are
-//! drawn by softfuse-plot.
+//! Owns argument parsing (clap, into softfuse-app's request types where the app serves the
+//! command: `qc`, `size`, `verify`, `fold`), the one-line error contract (a message naming
+//! the argument and what it accepts, exit code 2; a failed computation, exit code 1) and
+//! the rendering of outputs as text, CSV, Markdown or JSON. It computes no physics: the
+//! app's commands, softfuse-design (`profile`, `sweep`, the time runs of a design) and
+//! softfuse-solver (`branch`, `convergence`, `critical-compressibility`, the scaled
+//! `simulate` and `characteristic`) do the work, `table` runs softfuse-table, `surrogate`
+//! reports softfuse-surrogate's fits and softfuse-plot draws the figures. [`json_of`] runs
+//! the commands the app does not serve yet in process, for the Python package.
 
 mod args;
 pub mod call;
@@ -98,62 +99,6 @@ pub(crate) fn clap_error_line(e: &clap::Error) -> String {
 #[cfg(test)]
 mod fuzz;
 
-/// The run's budget from `--memory-budget`/`--time-budget`, else the environment
-/// (`SOFTFUSE_MEMORY_BUDGET`, `SOFTFUSE_TIME_BUDGET`), else the solver's default.
-fn run_budget(
-    memory: Option<&str>,
-    time: Option<&str>,
-) -> Result<softfuse_solver::budget::Budget, Failure> {
-    use softfuse_solver::budget::Budget;
-    let from_env = |name: &str| std::env::var(name).ok();
-    let memory = memory
-        .map(String::from)
-        .or_else(|| from_env("SOFTFUSE_MEMORY_BUDGET"));
-    let time = time
-        .map(String::from)
-        .or_else(|| from_env("SOFTFUSE_TIME_BUDGET"));
-    let mut b = Budget::DEFAULT;
-    if let Some(text) = memory {
-        b.bytes = parse_bytes(&text).ok_or_else(|| {
-            Failure::Input(format!(
-                "invalid memory-budget `{}`: expected a size such as 8GB, 500MB, 2GiB, or inf",
-                softfuse_solver::error::sanitised(&text)
-            ))
-        })?;
-    }
-    if let Some(text) = time {
-        b.seconds = if text.trim() == "inf" {
-            f64::INFINITY
-        } else {
-            softfuse_design::units::parse("time-budget", softfuse_design::units::Kind::Time, &text)?
-        };
-    }
-    Ok(b)
-}
-
-/// `8GB`, `500 MB`, `2GiB`, `inf` in bytes.
-fn parse_bytes(text: &str) -> Option<f64> {
-    let t = text.trim();
-    if t == "inf" {
-        return Some(f64::INFINITY);
-    }
-    let split = t.find(|c: char| !(c.is_ascii_digit() || c == '.' || c == 'e' || c == 'E'))?;
-    let (number, unit) = t.split_at(split);
-    let factor = match unit.trim() {
-        "B" => 1.0,
-        "kB" | "KB" => 1e3,
-        "MB" => 1e6,
-        "GB" => 1e9,
-        "TB" => 1e12,
-        "KiB" => 1024.0,
-        "MiB" => 1024.0 * 1024.0,
-        "GiB" => 1024.0 * 1024.0 * 1024.0,
-        _ => return None,
-    };
-    let v: f64 = number.parse().ok()?;
-    (v.is_finite() && v > 0.0).then_some(v * factor)
-}
-
 /// Why a command failed: bad input (exit 2), a computation that failed (exit 1), or
 /// output that could not be written (exit 1).
 pub(crate) enum Failure {
@@ -182,6 +127,18 @@ impl From<DesignError> for Failure {
     }
 }
 
+impl From<softfuse_app::AppError> for Failure {
+    fn from(e: softfuse_app::AppError) -> Self {
+        use softfuse_app::AppError as E;
+        match e {
+            E::Input(m) => Self::Input(m),
+            E::Solver(m) => Self::Solver(m),
+            E::Cancelled => Self::Solver("cancelled".into()),
+            E::Output(m) => Self::Output(anyhow::anyhow!(m)),
+        }
+    }
+}
+
 impl From<std::io::Error> for Failure {
     fn from(e: std::io::Error) -> Self {
         Self::Output(e.into())
@@ -194,94 +151,42 @@ impl From<serde_json::Error> for Failure {
     }
 }
 
-/// Evaluates a design query and prints it.
-fn design_query(
-    args: &design_cli::DesignArgs,
-    solve: Option<(softfuse_design::Param, &str)>,
-    verify_mesh: Option<(&str, bool)>,
-    title: &str,
-) -> Result<(), Failure> {
-    let surrogate = softfuse_design::surrogate::Surrogates::embedded();
-    let query = args.query(solve)?;
-    let mut eval = softfuse_design::evaluate(&query, surrogate)?;
-    if let Some((mesh, transient)) = verify_mesh {
-        verify_evaluation(&mut eval, mesh, transient, args.json)?;
-    }
-    if args.json {
-        report::print_json(&eval.report)?;
-    } else {
-        print!(
-            "{}",
-            design_cli::text(&eval.report, args.units.system(), title)
-        );
-    }
-    Ok(())
-}
-
-/// Verifies an evaluated design with the full solver on `mesh` (and with `transient` a
-/// time run), the results put in its report; progress on stderr unless `quiet`.
-pub(crate) fn verify_evaluation(
-    eval: &mut softfuse_design::Evaluation,
-    mesh: &str,
-    transient: bool,
+/// Runs `work` with a spinner labelled `what` (none when `quiet`) and the cancel token of
+/// an in-process call (none for the binary); a failure after the token was set is a
+/// cancellation.
+pub(crate) fn with_run<T>(
+    what: &str,
     quiet: bool,
-) -> Result<(), Failure> {
-    let surrogate = softfuse_design::surrogate::Surrogates::embedded();
-    {
-        let spec = MeshSpec::parse(mesh.trim())?;
-        use softfuse_design::verify::VerifyProgress;
-        let progress = progress::Progress::start("verify", quiet);
-        let v = softfuse_design::verify::verify(&eval.design, surrogate, spec, |p: &_| {
-            progress.say(match *p {
-                VerifyProgress::Factorising { stage } => progress::fold_message(stage, 2, None),
-                VerifyProgress::Branch {
-                    stage,
-                    bulge_height,
-                } => format!("mesh {stage}/2: branch at bulge {bulge_height:.3} b"),
-                VerifyProgress::OffCentre { stage } => format!("off-centre {}", stage.progress()),
-            });
-            !crate::call::cancelled()
-        })?;
-        eval.report.verification = Some(v);
-        if transient {
-            // At the operating flux when it chokes (the surrogate's time is then in the
-            // report to compare with), else at 1.05 Q_c.
-            let ratio = eval
-                .operating
-                .as_ref()
-                .map(|o| o.flux_ratio)
-                .filter(|r| *r > 1.0)
-                .unwrap_or(1.05);
-            progress.say(format!(
-                "time evolution at {ratio:.4} Q_c from the undeformed cell"
-            ));
-            eval.report.transient = Some(softfuse_design::verify::transient_check_observed(
-                &eval.design,
-                surrogate,
-                spec,
-                ratio,
-                |p: &softfuse_solver::transient::Sample| {
-                    progress.say(format!(
-                        "time runs at {ratio:.4} Q_c: t = {} t*, min gap {:.4} b",
-                        softfuse_design::units::significant(p.time, 4),
-                        p.min_gap
-                    ));
-                    !crate::call::cancelled()
-                },
-            )?);
+    work: impl FnOnce(softfuse_app::Run<'_>) -> Result<T, softfuse_app::AppError>,
+) -> Result<T, Failure> {
+    let progress = progress::Progress::start(what, quiet);
+    let cancel = call::cancel_token();
+    let out = work(softfuse_app::Run::new(&progress, &cancel));
+    drop(progress);
+    out.map_err(|e| {
+        if cancel.is_cancelled() {
+            softfuse_app::AppError::Cancelled.into()
+        } else {
+            e.into()
         }
-        drop(progress);
+    })
+}
+
+/// The radial design report, or the channel's document, as the command prints it.
+fn print_design(
+    out: &impl serde::Serialize,
+    json: bool,
+    text: impl FnOnce() -> String,
+) -> Result<(), Failure> {
+    if json {
+        report::print_json(out)?;
+    } else {
+        print!("{}", text());
     }
     Ok(())
 }
 
-/// A run's own options: its budget and its number of worker threads (0: rayon's default,
-/// the number of cores or RAYON_NUM_THREADS).
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct RunOptions {
-    pub(crate) budget: softfuse_solver::budget::Budget,
-    pub(crate) threads: usize,
-}
+use softfuse_app::RunOptions;
 
 /// The run's options from `--threads`, `--memory-budget` and `--time-budget`.
 pub(crate) fn run_options(cli: &Cli) -> Result<RunOptions, Failure> {
@@ -293,62 +198,77 @@ pub(crate) fn run_options(cli: &Cli) -> Result<RunOptions, Failure> {
         }
         n => n.unwrap_or(0),
     };
-    let budget = run_budget(cli.memory_budget.as_deref(), cli.time_budget.as_deref())?;
+    let budget =
+        softfuse_app::run_budget(cli.memory_budget.as_deref(), cli.time_budget.as_deref())?;
     Ok(RunOptions { budget, threads })
-}
-
-/// A pool of the run's `threads` workers, each carrying the run's budget.
-pub(crate) fn pool_builder(options: RunOptions) -> rayon::ThreadPoolBuilder {
-    let budget = options.budget;
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(options.threads)
-        .start_handler(move |_| softfuse_solver::budget::adopt(budget))
 }
 
 /// The binary's one run: its pool is the process's (one run per process), the command
 /// runs on the main thread with the run's budget.
 pub(crate) fn run(cli: Cli) -> Result<(), Failure> {
     let options = run_options(&cli)?;
-    pool_builder(options)
+    options
+        .pool_builder()
         .build_global()
         .map_err(|e| Failure::Output(anyhow::anyhow!("thread pool: {e}")))?;
     softfuse_solver::budget::with_budget(options.budget, || dispatch(cli))?
 }
 
 pub(crate) fn dispatch(cli: Cli) -> Result<(), Failure> {
+    use softfuse_app::design::{QcOutput, SizeOutput, VerifyOutput};
+    let surrogates = softfuse_design::surrogate::Surrogates::embedded();
     match cli.command {
-        Command::Qc(args) if args.design.channel() => channel_design_cli::qc(&args.design)?,
-        Command::Qc(args) => {
-            design_query(
-                &args.design,
-                None,
-                None,
-                "cutoff flux of the design (Eq. 5)",
-            )?;
+        Command::Qc(r) => {
+            let out = softfuse_app::design::qc(&r, surrogates)?;
+            let sys = r.design.units.system();
+            print_design(&out, r.design.json, || match &out {
+                QcOutput::Radial(report) => {
+                    design_cli::text(report, sys, "cutoff flux of the design (Eq. 5)")
+                }
+                QcOutput::Channel(c) => channel_design_cli::qc_text(c, sys),
+            })?;
         }
-        Command::Size(args) if args.design.channel() => channel_size_cli::size(&args)?,
-        Command::Size(args) => {
-            let p = args.parameter.radial()?;
-            design_query(
-                &args.design,
-                Some((p, args.target.as_str())),
-                None,
-                &format!("sizing the {} for a target cutoff flux", p.name()),
-            )?;
+        Command::Size(r) => {
+            let out = softfuse_app::design::size(&r, surrogates)?;
+            let sys = r.design.units.system();
+            print_design(&out, r.design.json, || match &out {
+                SizeOutput::Radial(report) => {
+                    let name = r.parameter.param().map_or("", |p| p.name());
+                    design_cli::text(
+                        report,
+                        sys,
+                        &format!("sizing the {name} for a target cutoff flux"),
+                    )
+                }
+                SizeOutput::Channel(c) => channel_size_cli::size_text(c, sys),
+            })?;
         }
-        Command::Verify(args) if args.design.channel() => channel_design_cli::verify(&args)?,
-        Command::Verify(args) => {
-            design_query(
-                &args.design,
-                None,
-                Some((&args.mesh, args.transient)),
-                "verification of the design with the full solver",
-            )?;
+        Command::Verify(r) => {
+            let out = with_run("verify", r.design.json, |run| {
+                softfuse_app::design::verify(&r, surrogates, run)
+            })?;
+            let sys = r.design.units.system();
+            print_design(&out, r.design.json, || match &out {
+                VerifyOutput::Radial(report) => design_cli::text(
+                    report,
+                    sys,
+                    "verification of the design with the full solver",
+                ),
+                VerifyOutput::Channel(c) => channel_design_cli::verify_text(c, sys),
+            })?;
+        }
+        Command::Fold(r) => {
+            use softfuse_app::fold::FoldOutput;
+            let out = with_run("fold", r.json, |run| softfuse_app::fold::fold(&r, run))?;
+            print_design(&out, r.json, || match &out {
+                FoldOutput::Radial(f) => report::fold_text(&f.report, r.timing),
+                FoldOutput::OffCentre(f) => offcentre_cli::fold_text(&f.report, r.timing),
+                FoldOutput::Channel(c) => channel_cli::fold_text(c, r.timing),
+            })?;
         }
         Command::Simulate(args) => transient_cli::simulate(args)?,
         Command::Characteristic(args) => transient_cli::characteristic(args)?,
         Command::Profile(args) => design_cli::profile(args)?,
-        Command::Fold(args) => solver_cli::fold(args)?,
         Command::Branch(args) => solver_cli::branch(args)?,
         Command::Convergence(args) => solver_cli::convergence(args)?,
         Command::CriticalCompressibility(args) => solver_cli::critical_compressibility(args)?,

@@ -48,17 +48,14 @@ impl Drop for Progress {
     }
 }
 
-/// The message for a fold's progress: the mesh stage and the branch point reached.
-pub fn fold_message(
-    stage: usize,
-    stages: usize,
-    point: Option<&softfuse_solver::BranchPoint>,
-) -> String {
-    match point {
-        None => format!("mesh {stage}/{stages}: assembling and factorising the slab"),
-        Some(p) => format!(
-            "mesh {stage}/{stages}: branch at bulge {:.3} b, F = {:.4}",
-            p.bulge_height, p.flux
-        ),
+impl softfuse_app::Progress for Progress {
+    fn say(&self, message: &str) {
+        Progress::say(self, message);
+    }
+
+    fn row(&self, line: &str) {
+        Progress::row(self, line);
     }
 }
+
+pub use softfuse_app::fold_message;

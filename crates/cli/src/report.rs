@@ -6,9 +6,10 @@
 //! (a number, or the string "inf" for the boundary layer).
 
 use serde::Serialize;
-use softfuse_solver::convergence::{FoldStudy, FoldWithError, Richardson};
-use softfuse_solver::steady::{BranchPoint, FoldResult, MeshSummary, PhaseTiming};
-use softfuse_solver::{AspectRatio, Geometry, SOLVER_VERSION};
+use softfuse_app::fold::FoldReport;
+use softfuse_solver::convergence::{FoldStudy, Richardson};
+use softfuse_solver::steady::{BranchPoint, FoldResult, MeshSummary};
+use softfuse_solver::{AspectRatio, Geometry};
 use std::fmt::Write as _;
 use std::io::Write as _;
 
@@ -42,212 +43,98 @@ fn mesh_label(m: &MeshSummary) -> String {
     )
 }
 
-/// Seconds per phase of a solve.
-#[derive(Debug, Serialize)]
-pub struct TimingJson {
-    mesh_s: f64,
-    factorisation_s: f64,
-    compliance_s: f64,
-    continuation_s: f64,
-    total_s: f64,
-    /// The reference solve of the error bar, when there is one.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    error_estimate_s: Option<f64>,
-}
-
-impl TimingJson {
-    fn new(t: &PhaseTiming, error_estimate_s: Option<f64>) -> Self {
-        Self {
-            mesh_s: t.mesh,
-            factorisation_s: t.factorisation,
-            compliance_s: t.compliance,
-            continuation_s: t.continuation,
-            total_s: t.total(),
-            error_estimate_s,
-        }
+/// The radial fold as text.
+pub fn fold_text(report: &FoldReport, timing: bool) -> String {
+    let f = &report.fold;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "fold of the steady branch, {}",
+        geometry_label(f.geometry)
+    );
+    let _ = writeln!(s, "mesh {}", mesh_label(&f.mesh));
+    if let Some((_, other, _)) = report.pair() {
+        let _ = writeln!(s, "error mesh {}", mesh_label(&other.mesh));
     }
-}
-
-/// `softfuse fold --json`.
-#[derive(Debug, Serialize)]
-pub struct FoldJson<'a> {
-    aspect: AspectRatio,
-    f_crit: f64,
-    c_crit: f64,
-    /// `|C_h - C_h/2|` (null without an error estimate).
-    c_err: Option<f64>,
-    beta_crit: f64,
-    l_bl: f64,
-    w0: Option<f64>,
-    w0_over_f: Option<f64>,
-    min_gap: f64,
-    fold_slope: f64,
-    compressibility: f64,
-    mesh: &'a MeshSummary,
-    solver_version: &'static str,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    far_field_length: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    c_err_method: Option<&'a str>,
-    /// The other mesh of the error bar's pair (the requested one when the value is the
-    /// finer mesh's), and its constant.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    error_mesh: Option<&'a MeshSummary>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    error_mesh_c_crit: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    timing: Option<TimingJson>,
-}
-
-/// A fold and, when computed, its error estimate.
-pub struct FoldReport {
-    fold: FoldResult,
-    error: Option<FoldWithError>,
-}
-
-impl FoldReport {
-    pub fn without_error(fold: FoldResult) -> Self {
-        Self { fold, error: None }
-    }
-
-    /// The quoted fold of the pair (`FoldWithError::quoted`: the finer mesh's) with the
-    /// pair's error bar.
-    pub fn with_error(e: FoldWithError) -> Self {
-        Self {
-            fold: e.quoted().0.clone(),
-            error: Some(e),
-        }
-    }
-
-    /// The error bar of the quoted value and the other fold of the pair.
-    fn pair(&self) -> Option<(f64, &FoldResult, &FoldWithError)> {
-        self.error.as_ref().map(|e| {
-            let (_, bar, other) = e.quoted();
-            (bar, other, e)
-        })
-    }
-
-    pub fn json(&self, timing: bool) -> FoldJson<'_> {
-        let f = &self.fold;
-        let pair = self.pair();
-        FoldJson {
-            aspect: f.geometry.aspect(),
-            f_crit: f.f_crit,
-            c_crit: f.c_crit,
-            c_err: pair.map(|(bar, _, _)| bar),
-            beta_crit: f.beta_crit,
-            l_bl: f.l_bl,
-            w0: f.w0,
-            w0_over_f: f.w0.map(|w| w / f.f_crit),
-            min_gap: 1.0 - f.beta_crit,
-            fold_slope: f.fold_slope,
-            compressibility: f.compressibility,
-            mesh: &f.mesh,
-            solver_version: SOLVER_VERSION,
-            far_field_length: match f.geometry {
-                Geometry::BoundaryLayer { far_field_length } => Some(far_field_length),
-                Geometry::Axisymmetric { .. } => None,
-            },
-            c_err_method: pair.map(|(_, _, e)| e.method.as_str()),
-            error_mesh: pair.map(|(_, other, _)| &other.mesh),
-            error_mesh_c_crit: pair.map(|(_, other, _)| other.c_crit),
-            timing: timing
-                .then(|| TimingJson::new(&f.timing, pair.map(|(_, o, _)| o.timing.total()))),
-        }
-    }
-
-    pub fn text(&self, timing: bool) -> String {
-        let f = &self.fold;
-        let mut s = String::new();
+    if f.compressibility > 0.0 {
         let _ = writeln!(
             s,
-            "fold of the steady branch, {}",
-            geometry_label(f.geometry)
+            "slab compressibility kappa = G/K = {:.3e} (Poisson ratio {:.6})",
+            f.compressibility,
+            softfuse_solver::Slab {
+                compressibility: f.compressibility
+            }
+            .poisson()
         );
-        let _ = writeln!(s, "mesh {}", mesh_label(&f.mesh));
-        if let Some((_, other, _)) = self.pair() {
-            let _ = writeln!(s, "error mesh {}", mesh_label(&other.mesh));
-        }
-        if f.compressibility > 0.0 {
+    }
+    let symbol = if f.geometry.is_axisymmetric() {
+        "C = F_c/A"
+    } else {
+        "Lambda_c "
+    };
+    match report.pair() {
+        Some((bar, _, _)) => {
             let _ = writeln!(
                 s,
-                "slab compressibility kappa = G/K = {:.3e} (Poisson ratio {:.6})",
-                f.compressibility,
-                softfuse_solver::Slab {
-                    compressibility: f.compressibility
-                }
-                .poisson()
+                "  critical constant   {symbol} = {:.7} ± {:.1e}",
+                f.c_crit, bar
             );
         }
-        let symbol = if f.geometry.is_axisymmetric() {
-            "C = F_c/A"
-        } else {
-            "Lambda_c "
-        };
-        match self.pair() {
-            Some((bar, _, _)) => {
-                let _ = writeln!(
-                    s,
-                    "  critical constant   {symbol} = {:.7} ± {:.1e}",
-                    f.c_crit, bar
-                );
-            }
-            None => {
-                let _ = writeln!(
-                    s,
-                    "  critical constant   {symbol} = {:.7} (no error estimate)",
-                    f.c_crit
-                );
-            }
+        None => {
+            let _ = writeln!(
+                s,
+                "  critical constant   {symbol} = {:.7} (no error estimate)",
+                f.c_crit
+            );
         }
-        if f.geometry.is_axisymmetric() {
-            let _ = writeln!(s, "  critical FSI param  F_c       = {:.7}", f.f_crit);
-        }
+    }
+    if f.geometry.is_axisymmetric() {
+        let _ = writeln!(s, "  critical FSI param  F_c       = {:.7}", f.f_crit);
+    }
+    let _ = writeln!(
+        s,
+        "  bulge height        beta      = {:.5} b (minimum gap {:.5} b)",
+        f.beta_crit,
+        1.0 - f.beta_crit
+    );
+    let _ = writeln!(s, "  boundary layer      L_BL      = {:.5} d", f.l_bl);
+    if let Some(w0) = f.w0 {
         let _ = writeln!(
             s,
-            "  bulge height        beta      = {:.5} b (minimum gap {:.5} b)",
-            f.beta_crit,
-            1.0 - f.beta_crit
+            "  central deflection  w(0)      = {:.5} b (w(0)/F = {:.6})",
+            w0,
+            w0 / f.f_crit
         );
-        let _ = writeln!(s, "  boundary layer      L_BL      = {:.5} d", f.l_bl);
-        if let Some(w0) = f.w0 {
-            let _ = writeln!(
-                s,
-                "  central deflection  w(0)      = {:.5} b (w(0)/F = {:.6})",
-                w0,
-                w0 / f.f_crit
-            );
-        }
-        if let Some((_, other, e)) = self.pair() {
-            let _ = writeln!(
-                s,
-                "  error estimate: {}; the {} mesh gives C = {:.9}",
-                e.method, other.mesh.label, other.c_crit
-            );
-        }
-        if timing {
-            let t = &f.timing;
-            let _ = writeln!(
-                s,
-                "timing: mesh {:.1} ms, factorisation {:.1} ms, compliance {:.1} ms, continuation {:.1} ms ({} branch points), total {:.1} ms",
-                1e3 * t.mesh,
-                1e3 * t.factorisation,
-                1e3 * t.compliance,
-                1e3 * t.continuation,
-                f.branch_points,
-                1e3 * t.total()
-            );
-            if let Some((_, other, _)) = self.pair() {
-                let _ = writeln!(
-                    s,
-                    "        error estimate (fold on the {} mesh) {:.1} ms",
-                    other.mesh.label,
-                    1e3 * other.timing.total()
-                );
-            }
-        }
-        s
     }
+    if let Some((_, other, e)) = report.pair() {
+        let _ = writeln!(
+            s,
+            "  error estimate: {}; the {} mesh gives C = {:.9}",
+            e.method, other.mesh.label, other.c_crit
+        );
+    }
+    if timing {
+        let t = &f.timing;
+        let _ = writeln!(
+            s,
+            "timing: mesh {:.1} ms, factorisation {:.1} ms, compliance {:.1} ms, continuation {:.1} ms ({} branch points), total {:.1} ms",
+            1e3 * t.mesh,
+            1e3 * t.factorisation,
+            1e3 * t.compliance,
+            1e3 * t.continuation,
+            f.branch_points,
+            1e3 * t.total()
+        );
+        if let Some((_, other, _)) = report.pair() {
+            let _ = writeln!(
+                s,
+                "        error estimate (fold on the {} mesh) {:.1} ms",
+                other.mesh.label,
+                1e3 * other.timing.total()
+            );
+        }
+    }
+    s
 }
 
 fn opt(v: Option<f64>) -> String {

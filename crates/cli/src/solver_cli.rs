@@ -2,58 +2,11 @@
 //! `critical-compressibility`): their arguments turned into solver calls, the results
 //! formatted by `report`. No physics.
 
-use crate::args::{BranchArgs, ConvergenceArgs, CriticalCompressibilityArgs, FoldArgs, SlabArgs};
+use crate::args::{BranchArgs, ConvergenceArgs, CriticalCompressibilityArgs, SlabInputs};
 use crate::{Failure, report};
 use softfuse_solver::{Slab, SolverError};
 
 use softfuse_solver::BranchPoint;
-
-pub(super) fn fold(args: FoldArgs) -> Result<(), Failure> {
-    use softfuse_solver::convergence::PairProgress;
-    if args.channel.selected() {
-        return crate::channel_cli::fold(&args);
-    }
-    if args.inlet_offset.is_some() || args.modes.is_some() || args.rays.is_some() {
-        return crate::offcentre_cli::fold(args);
-    }
-    let progress = crate::progress::Progress::start("fold", args.json);
-    let result = if args.no_error {
-        progress.say(crate::progress::fold_message(1, 1, None));
-        let problem = args.slab.problem("default")?;
-        report::FoldReport::without_error(problem.fold_observed(
-            |p: &softfuse_solver::BranchPoint| {
-                progress.say(crate::progress::fold_message(1, 1, Some(p)));
-                !crate::call::cancelled()
-            },
-        )?)
-    } else {
-        let (geometry, slab) = (args.slab.geometry()?, args.slab.slab()?);
-        let mesh = args.slab.mesh("default")?;
-        report::FoldReport::with_error(softfuse_solver::convergence::fold_with_error(
-            geometry,
-            slab,
-            mesh,
-            |e: &PairProgress<'_>| {
-                progress.say(match e {
-                    PairProgress::Factorising { stage } => {
-                        crate::progress::fold_message(*stage, 2, None)
-                    }
-                    PairProgress::Branch { stage, point } => {
-                        crate::progress::fold_message(*stage, 2, Some(point))
-                    }
-                });
-                !crate::call::cancelled()
-            },
-        )?)
-    };
-    drop(progress);
-    if args.json {
-        report::print_json(&result.json(args.timing))?;
-    } else {
-        print!("{}", result.text(args.timing));
-    }
-    Ok(())
-}
 
 /// Bulge height up to which an incompressible branch is traced reliably (the table's).
 const INCOMPRESSIBLE_MAX_BULGE: f64 = 0.85;
@@ -201,7 +154,7 @@ pub(super) fn critical_compressibility(args: CriticalCompressibilityArgs) -> Res
             "aspect: missing; give --aspect A (the radial cell) or --channel-length L/d --channel-width W/d (the channel fuse)".into(),
         ));
     };
-    let slab = SlabArgs {
+    let slab = SlabInputs {
         aspect: Some(aspect),
         mesh: args.mesh.clone(),
         far_field: None,

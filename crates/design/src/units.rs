@@ -386,6 +386,13 @@ pub fn format_range(kind: Kind, low: f64, high: f64, system: UnitSystem) -> Stri
     )
 }
 
+/// `value ± error unit` (SI in) with the error in the value's display unit.
+pub fn format_with_error(kind: Kind, value: f64, error: f64, system: UnitSystem) -> String {
+    let (x, unit) = display(kind, value, system);
+    let scale = if value != 0.0 { x / value } else { 1.0 };
+    format!("{} ± {} {unit}", significant(x, 6), sci(error * scale, 2))
+}
+
 /// `value` (SI) with `digits` significant figures and its display unit.
 pub fn format_digits(kind: Kind, value: f64, system: UnitSystem, digits: usize) -> String {
     let (v, u) = display(kind, value, system);

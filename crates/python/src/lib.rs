@@ -1,12 +1,13 @@
 //! `softfuse._core`: the extension module behind the Python package `softfuse`.
 //!
-//! Owns the crossing between Python and softfuse, nothing else: a command's arguments in
-//! and its JSON document out (the commands are softfuse-cli's, run in-process by
-//! [`softfuse_cli::json_of`], so a call answers exactly what `softfuse ... --json`
-//! prints), the one-line errors as Python exceptions, the GIL released while a command
-//! runs and Ctrl-C turned into cancellation of the solve, and the two vectorised
-//! evaluations (`C(A)` and Eq. 5 over arrays), which call softfuse-design directly. The
-//! Python side (`python/softfuse`) builds the arguments and the result objects.
+//! Owns the crossing between Python and softfuse, nothing else: a command's request in
+//! and its output out as JSON (`run_command`: softfuse-app's typed requests, with the
+//! call's own budget; `run_json`: the CLI's in-process call for the commands the app does
+//! not serve yet, so a call answers what `softfuse ... --json` prints), the one-line
+//! errors as Python exceptions, the GIL released while a command runs and Ctrl-C turned
+//! into cancellation, and the two vectorised evaluations (`C(A)` and Eq. 5 over arrays),
+//! which call softfuse-design directly. The Python side (`python/softfuse`) builds the
+//! requests and the result objects.
 
 use pyo3::create_exception;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
@@ -45,14 +46,52 @@ fn to_py(e: CallError) -> PyErr {
 /// How often a running command lets Python look for a pending Ctrl-C.
 const SIGNAL_POLL: Duration = Duration::from_millis(50);
 
-/// Runs `softfuse ARGS` (which must include `--json`) and returns its JSON document.
-///
-/// The command runs on its own thread with the GIL released; every 50 ms this thread
-/// takes the GIL back to run Python's signal handlers, and a KeyboardInterrupt (or any
-/// exception they raise) cancels the solve, waits for it to stop at its next progress
-/// report and is raised here.
+/// Runs `softfuse ARGS` (which must include `--json`) and returns its JSON document: the
+/// commands softfuse-app does not serve yet, through the CLI's in-process call.
 #[pyfunction]
 fn run_json(py: Python<'_>, args: Vec<String>) -> PyResult<String> {
+    cancellable(py, move |flag| {
+        softfuse_cli::json_of(args, flag).map_err(to_py)
+    })
+}
+
+/// Runs the command `command` of softfuse-app on its request (a JSON object of its
+/// inputs) with this call's own budget, and returns its output as JSON.
+#[pyfunction]
+#[pyo3(signature = (command, request, memory_budget=None, time_budget=None))]
+fn run_command(
+    py: Python<'_>,
+    command: String,
+    request: String,
+    memory_budget: Option<String>,
+    time_budget: Option<String>,
+) -> PyResult<String> {
+    let budget = softfuse_app::run_budget(memory_budget.as_deref(), time_budget.as_deref())
+        .map_err(app_to_py)?;
+    let options = softfuse_app::RunOptions { budget, threads: 0 };
+    cancellable(py, move |flag| {
+        softfuse_app::call::call_json(&command, &request, options, &softfuse_app::Cancel::of(flag))
+            .map_err(app_to_py)
+    })
+}
+
+fn app_to_py(e: softfuse_app::AppError) -> PyErr {
+    use softfuse_app::AppError as E;
+    match e {
+        E::Input(m) => InputError::new_err(m),
+        E::Solver(m) => SolverError::new_err(m),
+        e @ (E::Output(_) | E::Cancelled) => PyRuntimeError::new_err(e.to_string()),
+    }
+}
+
+/// Runs `work` on its own thread with the GIL released; every 50 ms this thread takes the
+/// GIL back to run Python's signal handlers, and a KeyboardInterrupt (or any exception
+/// they raise) sets the cancel flag `work` was given, waits for it to stop at its next
+/// progress report and is raised here.
+fn cancellable(
+    py: Python<'_>,
+    work: impl FnOnce(Arc<AtomicBool>) -> PyResult<String> + Send + 'static,
+) -> PyResult<String> {
     let cancel = Arc::new(AtomicBool::new(false));
     let (tx, rx) = mpsc::channel();
     let flag = cancel.clone();
@@ -60,7 +99,7 @@ fn run_json(py: Python<'_>, args: Vec<String>) -> PyResult<String> {
         .name("softfuse".into())
         .stack_size(16 << 20)
         .spawn(move || {
-            let _ = tx.send(softfuse_cli::json_of(args, flag));
+            let _ = tx.send(work(flag));
         })
         .map_err(|e| PyRuntimeError::new_err(format!("cannot start the solver thread: {e}")))?;
     let mut rx = rx;
@@ -74,7 +113,7 @@ fn run_json(py: Python<'_>, args: Vec<String>) -> PyResult<String> {
         match received {
             Ok(result) => {
                 let _ = py.detach(|| worker.join());
-                return result.map_err(to_py);
+                return result;
             }
             Err(RecvTimeoutError::Timeout) => {
                 if let Err(interrupt) = py.check_signals() {
@@ -266,6 +305,7 @@ fn critical_constant_json(aspect: f64, compressibility: Option<f64>) -> PyResult
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run_json, m)?)?;
+    m.add_function(wrap_pyfunction!(run_command, m)?)?;
     m.add_function(wrap_pyfunction!(critical_constant_many, m)?)?;
     m.add_function(wrap_pyfunction!(cutoff_many, m)?)?;
     m.add_function(wrap_pyfunction!(critical_constant_json, m)?)?;

@@ -7,7 +7,7 @@ mod design;
 mod scaled;
 
 use crate::Failure;
-use crate::args::{CharacteristicArgs, RunArgs, SimulateArgs, SlabArgs, TimeCellArgs};
+use crate::args::{CharacteristicArgs, RunArgs, SimulateArgs, SlabInputs, TimeCellArgs};
 use design::{characteristic_design, simulate_design};
 use scaled::{characteristic_scaled, simulate_scaled};
 use softfuse_design::calc::Design;
@@ -36,7 +36,7 @@ impl RunArgs {
 
 impl TimeCellArgs {
     /// The scaled slab of `--aspect`, or `None` for a design.
-    fn scaled(&self) -> Result<Option<SlabArgs>, Failure> {
+    fn scaled(&self) -> Result<Option<SlabInputs>, Failure> {
         let Some(aspect) = &self.aspect else {
             return Ok(None);
         };
@@ -49,7 +49,7 @@ impl TimeCellArgs {
                 ))
             })?),
         };
-        Ok(Some(SlabArgs {
+        Ok(Some(SlabInputs {
             aspect: Some(aspect.clone()),
             mesh: self.mesh.clone(),
             far_field: self.far_field,

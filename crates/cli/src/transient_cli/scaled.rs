@@ -2,7 +2,7 @@
 //! times in `t* = 12 mu d^3/(G b^3)`, straight from softfuse-solver's `transient`.
 
 use super::{INCONCLUSIVE, closure_note, samples_csv, steps_line};
-use crate::args::{CharacteristicArgs, SimulateArgs, SlabArgs};
+use crate::args::{CharacteristicArgs, SimulateArgs, SlabInputs};
 use crate::{Failure, progress, report};
 use std::fmt::Write as _;
 
@@ -304,7 +304,7 @@ pub fn characteristic_csv(points: &[CharacteristicPoint]) -> String {
 }
 
 /// `softfuse simulate --aspect ...`: the scaled slab, every number dimensionless.
-pub(super) fn simulate_scaled(args: &SimulateArgs, slab: &SlabArgs) -> Result<(), Failure> {
+pub(super) fn simulate_scaled(args: &SimulateArgs, slab: &SlabInputs) -> Result<(), Failure> {
     use softfuse_solver::transient::{Sample, Transient, TransientSettings};
     let cell = &args.cell;
     let problem = slab.problem("default")?;
@@ -411,7 +411,7 @@ fn over_overloads<T: Send>(
 /// error bar of `choke_time_with_error`, the overloads in parallel.
 fn characteristic_with_error_bars(
     args: &CharacteristicArgs,
-    slab: &SlabArgs,
+    slab: &SlabInputs,
 ) -> Result<(), Failure> {
     use softfuse_solver::transient::{
         CHOKE_THRESHOLD, ChokeReference, ChokeStudy, choke_time_with_error,
@@ -509,7 +509,7 @@ fn characteristic_with_error_bars(
 /// `softfuse characteristic --aspect ...`: times in t*.
 pub(super) fn characteristic_scaled(
     args: &CharacteristicArgs,
-    slab: &SlabArgs,
+    slab: &SlabInputs,
 ) -> Result<(), Failure> {
     if args.error_bar {
         return characteristic_with_error_bars(args, slab);

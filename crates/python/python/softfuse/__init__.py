@@ -140,7 +140,50 @@ def _tolerances(tol: Any) -> list[str]:
     raise TypeError(f"tol: expected a string, a list or a mapping, got {type(tol).__name__}")
 
 
+# Commands softfuse-app serves as typed requests (a JSON object of the request's fields);
+# the others run through the CLI's in-process call.
+_REQUESTS = ("qc", "size", "verify", "fold")
+
+# Options that are the run's, not the request's.
+_RUN_OPTIONS = ("memory_budget", "time_budget")
+
+
 def _call(command: Sequence[str], options: Mapping[str, Any]) -> dict:
+    """Runs the command with these options in-process; its JSON document."""
+    if command[0] in _REQUESTS:
+        return _request(command, options)
+    return _argv_call(command, options)
+
+
+def _request(command: Sequence[str], options: Mapping[str, Any]) -> dict:
+    """The command's request as a JSON object (a design's quantities as the CLI's text, the
+    scaled solver's as numbers), run by softfuse-app with this call's own budget."""
+    name = command[0]
+    request: dict[str, Any] = {}
+    if name == "size":
+        request["parameter"] = command[1]
+    run = {k: options.get(k) for k in _RUN_OPTIONS}
+    for key, value in options.items():
+        if value is None or key in _RUN_OPTIONS:
+            continue
+        if isinstance(value, (bool, np.bool_)):
+            request[key] = bool(value)
+        elif key == "tol":
+            request[key] = _tolerances(value)
+        elif key in _COUNTS:
+            if not isinstance(value, (int, np.integer)):
+                raise TypeError(f"{key}: expected an integer, got {type(value).__name__}")
+            request[key] = int(value)
+        elif isinstance(value, str) or name != "fold" or key == "aspect":
+            request[key] = _text(key, value)
+        elif isinstance(value, (int, float, np.integer, np.floating)):
+            request[key] = float(value)
+        else:
+            raise TypeError(f"{key}: expected a number, got {type(value).__name__}")
+    return json.loads(_core.run_command(name, json.dumps(request), **run))
+
+
+def _argv_call(command: Sequence[str], options: Mapping[str, Any]) -> dict:
     """Runs ``softfuse COMMAND --flag value ... --json`` in-process; its JSON document."""
     args = list(command)
     for name, value in options.items():

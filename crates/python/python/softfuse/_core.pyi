@@ -11,6 +11,14 @@ class SolverError(RuntimeError):
 def run_json(args: list[str]) -> str:
     """Runs `softfuse ARGS` (with --json) in-process and returns its JSON document."""
 
+def run_command(
+    command: str,
+    request: str,
+    memory_budget: str | None = None,
+    time_budget: str | None = None,
+) -> str:
+    """Runs softfuse-app's COMMAND on its request (a JSON object) and returns its output."""
+
 def critical_constant_json(aspect: float, compressibility: float | None = None) -> str:
     """C(A, kappa) with its band as the JSON object qc reports."""
 

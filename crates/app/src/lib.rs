@@ -1,0 +1,20 @@
+//! softfuse's commands as a library. Each command is a request type (its inputs and
+//! options as data: [`requests`], [`inputs`]) and a function that runs it with a [`Run`]
+//! (its progress and cancel token) and returns a `Serialize` output, whose serialisation
+//! is the command's JSON document. The CLI parses its arguments into requests (the `cli`
+//! feature derives `clap::Args` on them) and renders the outputs; the Python module
+//! deserialises requests from keyword arguments ([`call`]); the TUI runs the same design
+//! functions. No physics here: the design crate and the solver do the work.
+
+pub mod call;
+pub mod channel;
+pub mod design;
+mod error;
+pub mod figure_file;
+pub mod fold;
+pub mod inputs;
+pub mod requests;
+mod run;
+
+pub use error::AppError;
+pub use run::{Cancel, Progress, Run, RunOptions, Silent, fold_message, run_budget};
