@@ -9,7 +9,7 @@ use serde::de::DeserializeOwned;
 use softfuse_design::surrogate::Surrogates;
 
 /// The commands [`call_json`] serves.
-pub const COMMANDS: [&str; 4] = ["qc", "size", "verify", "fold"];
+pub const COMMANDS: [&str; 5] = ["qc", "size", "verify", "fold", "profile"];
 
 /// Runs `command` on the JSON object `request` and returns its output as JSON.
 pub fn call_json(
@@ -29,6 +29,11 @@ pub fn call_json(
             "size" => document(&crate::design::size(&parse(&request)?, surrogates)?),
             "verify" => document(&crate::design::verify(&parse(&request)?, surrogates, run)?),
             "fold" => document(&crate::fold::fold(&parse(&request)?, run)?),
+            "profile" => document(&crate::profile::profile(
+                &parse(&request)?,
+                surrogates,
+                run,
+            )?),
             other => Err(AppError::Input(format!(
                 "command: unknown `{other}`; expected one of {}",
                 COMMANDS.join(", ")
@@ -97,6 +102,17 @@ mod tests {
         assert!(e.is_input() && e.to_string().contains("qc, size"), "{e}");
         let e = call("qc", "[1]").expect_err("not an object");
         assert!(e.is_input(), "{e}");
+    }
+
+    #[test]
+    fn every_listed_command_is_served() {
+        for command in COMMANDS {
+            // An empty request is refused by the command itself (a missing input), not
+            // as an unknown command.
+            if let Err(e) = call(command, "{}") {
+                assert!(!e.to_string().starts_with("command:"), "{command}: {e}");
+            }
+        }
     }
 
     #[test]

@@ -13,6 +13,7 @@ mod error;
 pub mod figure_file;
 pub mod fold;
 pub mod inputs;
+pub mod profile;
 pub mod requests;
 mod run;
 

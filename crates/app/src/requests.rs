@@ -85,3 +85,22 @@ pub struct FoldRequest {
     #[cfg_attr(feature = "cli", command(flatten))]
     pub channel: ChannelInputs,
 }
+
+/// `profile`: the steady deflection of a design at its operating flux, from the full
+/// solver.
+#[derive(Debug, serde::Serialize, serde::Deserialize)]
+#[cfg_attr(feature = "cli", derive(clap::Args))]
+pub struct ProfileRequest {
+    #[serde(flatten)]
+    #[cfg_attr(feature = "cli", command(flatten))]
+    pub design: DesignInputs,
+    /// Mesh of the solve: coarse, default, fine, xfine, closure (the coarse mesh with the
+    /// fine mesh's rim corner and surface), or a mapped spacing in [0.02, 0.5].
+    #[cfg_attr(feature = "cli", arg(long, default_value = "default"))]
+    #[serde(default = "default_mesh")]
+    pub mesh: String,
+    /// Print CSV (r/R_o, w/b, gap/b, r and gap in SI).
+    #[cfg_attr(feature = "cli", arg(long, conflicts_with = "json"))]
+    #[serde(skip)]
+    pub csv: bool,
+}

@@ -4,7 +4,9 @@
 
 use clap::{Args, Parser, Subcommand};
 pub use softfuse_app::inputs::{ChannelInputs, DesignInputs, Parameter, SlabInputs};
-pub use softfuse_app::requests::{FoldRequest, QcRequest, SizeRequest, VerifyRequest};
+pub use softfuse_app::requests::{
+    FoldRequest, ProfileRequest, QcRequest, SizeRequest, VerifyRequest,
+};
 
 /// Design tool for soft fluidic fuses (compliant Hele-Shaw cells that choke above a
 /// critical flux).
@@ -46,7 +48,7 @@ pub enum Command {
     Size(SizeRequest),
     /// The steady deflection profile of a design at its operating flux (--flux), from the
     /// full solver: w/b and the gap against r/R_o (what the TUI draws).
-    Profile(ProfileArgs),
+    Profile(ProfileRequest),
     /// Check a design with the full solver: solver C(A) against the surrogate's.
     #[command(after_help = units_help(
         "Example: softfuse verify --preset pnas-small --gap 50um --transient"
@@ -344,19 +346,6 @@ pub struct RunArgs {
     #[arg(long, default_value_t = softfuse_solver::transient::DEFAULT_TOLERANCE, allow_negative_numbers = true)]
     pub tolerance: f64,
     /// Print CSV (simulate: every step; characteristic: one row per overload).
-    #[arg(long, conflicts_with = "json")]
-    pub csv: bool,
-}
-
-#[derive(Debug, Args)]
-pub struct ProfileArgs {
-    #[command(flatten)]
-    pub design: DesignInputs,
-    /// Mesh of the solve: coarse, default, fine, xfine, closure (the coarse mesh with the
-    /// fine mesh's rim corner and surface), or a mapped spacing in [0.02, 0.5].
-    #[arg(long, default_value = "default")]
-    pub mesh: String,
-    /// Print CSV (r/R_o, w/b, gap/b, r and gap in SI).
     #[arg(long, conflicts_with = "json")]
     pub csv: bool,
 }

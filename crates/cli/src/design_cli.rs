@@ -347,25 +347,35 @@ pub fn text(r: &DesignReport, sys: UnitSystem, title: &str) -> String {
 }
 
 /// `softfuse profile`: the design's steady deflection at its operating flux.
-pub fn profile(args: crate::args::ProfileArgs) -> Result<(), crate::Failure> {
-    let surrogate = softfuse_design::surrogate::Surrogates::embedded();
-    let eval = softfuse_design::evaluate(&args.design.query(None)?, surrogate)?;
-    let mesh = softfuse_solver::MeshSpec::parse(args.mesh.trim())?;
-    let progress = crate::progress::Progress::start("profile", args.design.json || args.csv);
-    progress.say(format!(
-        "steady state at the operating flux on the {} mesh",
-        mesh.label()
-    ));
-    if eval.design.inlet_offset > 0.0 {
-        let r = softfuse_design::profile::design_rim_bulge(&eval, mesh)?;
-        drop(progress);
-        return print_rim_bulge(&r, &eval, &args);
+/// `softfuse profile`: the app's profile as CSV, JSON or text.
+pub fn profile(args: softfuse_app::requests::ProfileRequest) -> Result<(), crate::Failure> {
+    use softfuse_app::profile::ProfileOutput;
+    let surrogates = softfuse_design::surrogate::Surrogates::embedded();
+    let out = crate::with_run("profile", args.design.json || args.csv, |run| {
+        softfuse_app::profile::profile(&args, surrogates, run)
+    })?;
+    if args.design.json && !args.csv {
+        crate::report::print_json(&out)?;
+        return Ok(());
     }
-    let p = softfuse_design::profile::design_profile(&eval, mesh)?;
-    drop(progress);
-    let (radius, gap) = (eval.design.radius, eval.design.gap);
-    if args.csv {
-        let mut s = String::from("r_over_R,w_over_b,gap_over_b,r_m,gap_m\n");
+    let sys = args.design.units.system();
+    match &out {
+        ProfileOutput::Radial(p) => print!("{}", radial_profile_text(p, args.csv, sys)),
+        ProfileOutput::RimBulge(r) => print!("{}", rim_bulge_text(r, args.csv, sys)),
+    }
+    Ok(())
+}
+
+/// The radial profile as CSV or text.
+fn radial_profile_text(
+    out: &softfuse_app::profile::RadialProfile,
+    csv: bool,
+    sys: UnitSystem,
+) -> String {
+    let (p, radius, gap) = (&out.profile, out.radius_m, out.gap_m);
+    let mut s = String::new();
+    if csv {
+        s.push_str("r_over_R,w_over_b,gap_over_b,r_m,gap_m\n");
         for (r, w) in p.radius.iter().zip(&p.deflection) {
             let _ = writeln!(
                 s,
@@ -375,57 +385,39 @@ pub fn profile(args: crate::args::ProfileArgs) -> Result<(), crate::Failure> {
                 (1.0 + w) * gap
             );
         }
-        print!("{s}");
-    } else if args.design.json {
-        #[derive(serde::Serialize)]
-        struct ProfileJson<'a> {
-            profile: &'a softfuse_design::profile::Profile,
-            radius_m: f64,
-            gap_m: f64,
-            flux_ratio: f64,
-        }
-        crate::report::print_json(&ProfileJson {
-            profile: &p,
-            radius_m: radius,
-            gap_m: gap,
-            flux_ratio: eval.operating.map_or(f64::NAN, |o| o.flux_ratio),
-        })?;
-    } else {
-        let mut s = String::new();
-        let _ = writeln!(
-            s,
-            "steady deflection at Q/Q_c = {:.4} (A = {:.4}, {} mesh): minimum gap {:.4} b = {}",
-            eval.operating.map_or(f64::NAN, |o| o.flux_ratio),
-            p.aspect_ratio,
-            p.mesh,
-            p.min_gap,
-            f(Kind::Length, p.min_gap * gap, args.design.units.system())
-        );
-        let _ = writeln!(s, "{:>10} {:>12} {:>10}", "r/R_o", "w/b", "gap/b");
-        let every = p.radius.len().div_ceil(40).max(1);
-        for (k, (r, w)) in p.radius.iter().zip(&p.deflection).enumerate() {
-            if k % every == 0 || k + 1 == p.radius.len() {
-                let _ = writeln!(s, "{r:>10.5} {w:>12.6} {:>10.6}", 1.0 + w);
-            }
-        }
-        print!("{s}");
+        return s;
     }
-    Ok(())
+    let _ = writeln!(
+        s,
+        "steady deflection at Q/Q_c = {:.4} (A = {:.4}, {} mesh): minimum gap {:.4} b = {}",
+        out.flux_ratio,
+        p.aspect_ratio,
+        p.mesh,
+        p.min_gap,
+        f(Kind::Length, p.min_gap * gap, sys)
+    );
+    let _ = writeln!(s, "{:>10} {:>12} {:>10}", "r/R_o", "w/b", "gap/b");
+    let every = p.radius.len().div_ceil(40).max(1);
+    for (k, (r, w)) in p.radius.iter().zip(&p.deflection).enumerate() {
+        if k % every == 0 || k + 1 == p.radius.len() {
+            let _ = writeln!(s, "{r:>10.5} {w:>12.6} {:>10.6}", 1.0 + w);
+        }
+    }
+    s
 }
 
-/// `softfuse profile` of a design with an inlet offset: the rim bulge by angle from the
-/// inlet's side (the off-centre cell has no single radial profile).
-fn print_rim_bulge(
-    r: &softfuse_design::profile::RimBulge,
-    eval: &softfuse_design::Evaluation,
-    args: &crate::args::ProfileArgs,
-) -> Result<(), crate::Failure> {
-    let gap = eval.design.gap;
-    let flux_ratio = eval.operating.as_ref().map_or(f64::NAN, |o| o.flux_ratio);
+/// The off-centre cell's rim bulge by angle from the inlet's side, as CSV or text (it has
+/// no single radial profile).
+fn rim_bulge_text(
+    out: &softfuse_app::profile::RimBulgeProfile,
+    csv: bool,
+    sys: UnitSystem,
+) -> String {
+    let (r, gap, flux_ratio) = (&out.rim_bulge, out.gap_m, out.flux_ratio);
     let rows = r.angle_deg.iter().zip(&r.bulge).zip(&r.rim_flux_by_angle);
-    if args.csv {
-        let mut s =
-            String::from("angle_deg,bulge_over_b,min_gap_over_b,min_gap_m,rim_flux_over_mean\n");
+    let mut s = String::new();
+    if csv {
+        s.push_str("angle_deg,bulge_over_b,min_gap_over_b,min_gap_m,rim_flux_over_mean\n");
         for ((t, b), q) in rows {
             let _ = writeln!(
                 s,
@@ -434,43 +426,27 @@ fn print_rim_bulge(
                 (1.0 - b) * gap
             );
         }
-        print!("{s}");
-    } else if args.design.json {
-        #[derive(serde::Serialize)]
-        struct RimBulgeJson<'a> {
-            rim_bulge: &'a softfuse_design::profile::RimBulge,
-            gap_m: f64,
-            flux_ratio: f64,
-        }
-        crate::report::print_json(&RimBulgeJson {
-            rim_bulge: r,
-            gap_m: gap,
-            flux_ratio,
-        })?;
-    } else {
-        let sys = args.design.units.system();
-        let mut s = String::new();
-        let _ = writeln!(
-            s,
-            "rim bulge at Q/Q_c = {flux_ratio:.4} (A = {:.4}, e/R_o = {:.4}, {} mesh, {} modes on {} rays): largest {:.4} b at {:.1} deg from the inlet's side, minimum gap {}",
-            r.aspect_ratio,
-            r.inlet_offset,
-            r.mesh,
-            r.modes,
-            r.rays,
-            r.bulge_height,
-            r.bulge_angle_deg,
-            f(Kind::Length, r.min_gap * gap, sys)
-        );
-        let _ = writeln!(
-            s,
-            "{:>10} {:>10} {:>10} {:>12}",
-            "angle/deg", "bulge/b", "gap/b", "rim flux/mean"
-        );
-        for ((t, b), q) in rows {
-            let _ = writeln!(s, "{t:>10.2} {b:>10.6} {:>10.6} {q:>12.6}", 1.0 - b);
-        }
-        print!("{s}");
+        return s;
     }
-    Ok(())
+    let _ = writeln!(
+        s,
+        "rim bulge at Q/Q_c = {flux_ratio:.4} (A = {:.4}, e/R_o = {:.4}, {} mesh, {} modes on {} rays): largest {:.4} b at {:.1} deg from the inlet's side, minimum gap {}",
+        r.aspect_ratio,
+        r.inlet_offset,
+        r.mesh,
+        r.modes,
+        r.rays,
+        r.bulge_height,
+        r.bulge_angle_deg,
+        f(Kind::Length, r.min_gap * gap, sys)
+    );
+    let _ = writeln!(
+        s,
+        "{:>10} {:>10} {:>10} {:>12}",
+        "angle/deg", "bulge/b", "gap/b", "rim flux/mean"
+    );
+    for ((t, b), q) in rows {
+        let _ = writeln!(s, "{t:>10.2} {b:>10.6} {:>10.6} {q:>12.6}", 1.0 - b);
+    }
+    s
 }

@@ -142,7 +142,7 @@ def _tolerances(tol: Any) -> list[str]:
 
 # Commands softfuse-app serves as typed requests (a JSON object of the request's fields);
 # the others run through the CLI's in-process call.
-_REQUESTS = ("qc", "size", "verify", "fold")
+_REQUESTS = ("qc", "size", "verify", "fold", "profile")
 
 # Options that are the run's, not the request's.
 _RUN_OPTIONS = ("memory_budget", "time_budget")
