@@ -109,21 +109,13 @@ pub(crate) enum Failure {
 
 impl From<SolverError> for Failure {
     fn from(e: SolverError) -> Self {
-        if e.is_input() {
-            Self::Input(e.to_string())
-        } else {
-            Self::Solver(e.to_string())
-        }
+        softfuse_app::AppError::from(e).into()
     }
 }
 
 impl From<DesignError> for Failure {
     fn from(e: DesignError) -> Self {
-        if e.is_input() {
-            Self::Input(e.to_string())
-        } else {
-            Self::Solver(e.to_string())
-        }
+        softfuse_app::AppError::from(e).into()
     }
 }
 
