@@ -140,7 +140,7 @@ pub(crate) fn report(args: &ReportArgs) -> Result<(), Failure> {
     let mut written = Vec::new();
     for (file, caption, fig) in &figures {
         if let Some(fig) = fig {
-            crate::figures_cli::write_figure(fig, &dir.join(file).display().to_string())?;
+            softfuse_app::figure_file::write_figure(fig, &dir.join(file).display().to_string())?;
             written.push((*file, caption.clone()));
         }
     }

@@ -100,7 +100,7 @@ pub(crate) fn sweep(args: &crate::args::SweepArgs) -> Result<(), Failure> {
     .values();
     let design = design_sizing(a, param)?;
     if let Some(p) = &args.plot {
-        crate::figures_cli::check_figure_path(p)?;
+        softfuse_app::figure_file::check_figure_path(p)?;
     }
     let surrogate = softfuse_design::surrogate::channel::ChannelSurrogate::embedded()
         .as_ref()
@@ -139,7 +139,7 @@ pub(crate) fn sweep(args: &crate::args::SweepArgs) -> Result<(), Failure> {
                     .collect(),
             },
         ));
-        crate::figures_cli::write_figure(&Figure::single(Panel::Chart(chart)), path)?;
+        softfuse_app::figure_file::write_figure(&Figure::single(Panel::Chart(chart)), path)?;
     }
     if a.json {
         crate::report::print_json(&serde_json::json!({

@@ -208,7 +208,7 @@ pub(crate) fn simulate(args: &SimulateArgs) -> Result<(), Failure> {
     };
     // The figure's format is checked before any work.
     if let Some(p) = &args.plot {
-        crate::figures_cli::check_figure_path(&p.display().to_string())?;
+        softfuse_app::figure_file::check_figure_path(&p.display().to_string())?;
     }
     let progress = crate::progress::Progress::start("simulate", d.json || cell.run.csv);
     let observer = |e: &ChannelRunProgress| {
@@ -246,7 +246,7 @@ pub(crate) fn simulate(args: &SimulateArgs) -> Result<(), Failure> {
     let sys = d.units.system();
     if let Some(path) = &args.plot {
         let figure = channel_run_figure(&figure_data(&study, geometry, scales, choke_gap));
-        crate::figures_cli::write_figure(&figure, &path.display().to_string())?;
+        softfuse_app::figure_file::write_figure(&figure, &path.display().to_string())?;
     }
     let verdict_text = verdict_text(&study, scales, sys);
     if cell.run.csv {

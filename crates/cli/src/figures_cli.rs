@@ -110,11 +110,6 @@ fn parse_size(text: &str) -> Result<(u32, u32), Failure> {
     Ok((w, h))
 }
 
-/// Checks that `path` names a figure format (before any work is done for it).
-pub(crate) fn check_figure_path(path: &str) -> Result<(), Failure> {
-    Ok(softfuse_app::figure_file::check_figure_path(path)?)
-}
-
 /// Writes `figure` to `path` in the format its extension names.
 pub(crate) fn write_figure(figure: &Figure, path: &str) -> Result<(), Failure> {
     Ok(softfuse_app::figure_file::write_figure(figure, path)?)
