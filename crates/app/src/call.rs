@@ -9,7 +9,7 @@ use serde::de::DeserializeOwned;
 use softfuse_design::surrogate::Surrogates;
 
 /// The commands [`call_json`] serves.
-pub const COMMANDS: [&str; 5] = ["qc", "size", "verify", "fold", "profile"];
+pub const COMMANDS: [&str; 6] = ["qc", "size", "verify", "fold", "profile", "branch"];
 
 /// Runs `command` on the JSON object `request` and returns its output as JSON.
 pub fn call_json(
@@ -29,6 +29,7 @@ pub fn call_json(
             "size" => document(&crate::design::size(&parse(&request)?, surrogates)?),
             "verify" => document(&crate::design::verify(&parse(&request)?, surrogates, run)?),
             "fold" => document(&crate::fold::fold(&parse(&request)?, run)?),
+            "branch" => document(&crate::branch::branch(&parse(&request)?, run)?),
             "profile" => document(&crate::profile::profile(
                 &parse(&request)?,
                 surrogates,

@@ -6,6 +6,7 @@
 //! deserialises requests from keyword arguments ([`call`]); the TUI runs the same design
 //! functions. No physics here: the design crate and the solver do the work.
 
+pub mod branch;
 pub mod call;
 pub mod channel;
 pub mod design;

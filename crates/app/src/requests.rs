@@ -3,6 +3,14 @@
 
 use crate::inputs::{ChannelInputs, DesignInputs, Parameter, SlabInputs};
 
+/// Bulge height up to which `branch` traces unless the request says (the table's reach
+/// for an incompressible slab).
+pub const DEFAULT_MAX_BULGE: f64 = 0.85;
+
+fn default_max_bulge() -> f64 {
+    DEFAULT_MAX_BULGE
+}
+
 /// The mesh a verification runs on unless the request names one.
 fn default_mesh() -> String {
     "default".into()
@@ -103,4 +111,32 @@ pub struct ProfileRequest {
     #[cfg_attr(feature = "cli", arg(long, conflicts_with = "json"))]
     #[serde(skip)]
     pub csv: bool,
+}
+
+/// `branch`: the steady branch of the scaled slab from rest through its fold.
+#[derive(Debug, serde::Serialize, serde::Deserialize)]
+#[cfg_attr(feature = "cli", derive(clap::Args))]
+pub struct BranchRequest {
+    #[serde(flatten)]
+    #[cfg_attr(feature = "cli", command(flatten))]
+    pub slab: SlabInputs,
+    /// Trace until the bulge height (units of b) reaches this value.
+    #[cfg_attr(feature = "cli", arg(long, default_value_t = DEFAULT_MAX_BULGE, allow_negative_numbers = true))]
+    #[serde(default = "default_max_bulge")]
+    pub max_bulge: f64,
+    /// Print CSV (header + one row per branch point).
+    #[cfg_attr(feature = "cli", arg(long, conflicts_with = "json"))]
+    #[serde(skip)]
+    pub csv: bool,
+    /// Print one JSON object.
+    #[cfg_attr(feature = "cli", arg(long))]
+    #[serde(skip)]
+    pub json: bool,
+    /// Inlet offset e/R_o in [0, 0.9): the off-centre branch, traced from rest to its
+    /// fold (8 modes on 17 rays; --max-bulge does not apply).
+    #[cfg_attr(
+        feature = "cli",
+        arg(long, value_name = "EPS", allow_negative_numbers = true)
+    )]
+    pub inlet_offset: Option<f64>,
 }

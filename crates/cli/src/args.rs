@@ -5,7 +5,7 @@
 use clap::{Args, Parser, Subcommand};
 pub use softfuse_app::inputs::{ChannelInputs, DesignInputs, Parameter, SlabInputs};
 pub use softfuse_app::requests::{
-    FoldRequest, ProfileRequest, QcRequest, SizeRequest, VerifyRequest,
+    BranchRequest, FoldRequest, ProfileRequest, QcRequest, SizeRequest, VerifyRequest,
 };
 
 /// Design tool for soft fluidic fuses (compliant Hele-Shaw cells that choke above a
@@ -57,7 +57,7 @@ pub enum Command {
     /// Fold of the steady branch: the critical constant C(A) = F_c/A (Lambda_c for A = inf).
     Fold(FoldRequest),
     /// The steady branch from F = 0 through the fold (F, Lambda, bulge height, w(0), L_BL).
-    Branch(BranchArgs),
+    Branch(BranchRequest),
     /// Mesh-convergence study of the fold: observed order, Richardson estimate, error bars.
     Convergence(ConvergenceArgs),
     /// The slab compressibility kappa* = G/K at which the fold (the cutoff) disappears, with
@@ -386,25 +386,6 @@ pub struct TableArgs {
     /// (every row of the grid exactly once) instead of solving.
     #[arg(long, value_name = "FILE", num_args = 1.., requires = "channel", conflicts_with = "shard")]
     pub merge: Vec<std::path::PathBuf>,
-}
-
-#[derive(Debug, Args)]
-pub struct BranchArgs {
-    #[command(flatten)]
-    pub slab: SlabInputs,
-    /// Trace until the bulge height (units of b) reaches this value.
-    #[arg(long, default_value_t = 0.85, allow_negative_numbers = true)]
-    pub max_bulge: f64,
-    /// Print CSV (header + one row per branch point).
-    #[arg(long, conflicts_with = "json")]
-    pub csv: bool,
-    /// Print one JSON object.
-    #[arg(long)]
-    pub json: bool,
-    /// Inlet offset e/R_o in [0, 0.9): the off-centre branch, traced from rest to its
-    /// fold (8 modes on 17 rays; --max-bulge does not apply).
-    #[arg(long, value_name = "EPS", allow_negative_numbers = true)]
-    pub inlet_offset: Option<f64>,
 }
 
 #[derive(Debug, Args)]

@@ -1,57 +1,35 @@
-//! The off-centre cell: `branch --inlet-offset` (its branch from rest to the fold) and the
-//! text of `fold --inlet-offset` (softfuse-app runs it). No physics.
+//! The off-centre cell's text: `branch --inlet-offset` (its branch from rest to the fold)
+//! and `fold --inlet-offset`; softfuse-app runs both. No physics.
 
-use crate::args::BranchArgs;
-use crate::{Failure, report};
-
-use serde::Serialize;
-use softfuse_app::fold::{OFFCENTRE_METHOD, OffCentreReport, checked_offcentre};
-use softfuse_solver::offcentre::{AngularResolution, OffCentreFold, OffCentreProblem};
+use softfuse_app::branch::OffCentreBranch;
+use softfuse_app::fold::{OFFCENTRE_METHOD, OffCentreReport};
 use std::fmt::Write as _;
 
-/// `softfuse branch --inlet-offset`: the off-centre branch from rest to its fold.
-pub(super) fn branch(args: BranchArgs) -> Result<(), Failure> {
-    let (offset, aspect_ratio) = checked_offcentre(args.inlet_offset, &args.slab)?;
-    let mesh = args.slab.mesh("default")?;
-    let progress = crate::progress::Progress::start("branch", args.json || args.csv);
-    progress.say("the off-centre branch from rest".to_string());
-    let fold = OffCentreProblem::new(aspect_ratio, offset, mesh, AngularResolution::DEFAULT)?
-        .fold_from_rest()?;
-    drop(progress);
-    if args.json {
-        #[derive(Serialize)]
-        struct BranchJson<'a> {
-            aspect: f64,
-            inlet_offset: f64,
-            points: &'a [softfuse_solver::offcentre::OffCentreBranchPoint],
-            fold: &'a OffCentreFold,
-        }
-        report::print_json(&BranchJson {
-            aspect: aspect_ratio,
-            inlet_offset: offset,
-            points: &fold.branch,
-            fold: &fold,
-        })?;
-        return Ok(());
-    }
+/// The off-centre branch as CSV, or as text (a heading line, then the CSV rows).
+pub(crate) fn branch_text(b: &OffCentreBranch, csv: bool) -> String {
+    let fold = &b.fold;
     let mut s = String::new();
-    if !args.csv {
+    if !csv {
         let _ = writeln!(
             s,
-            "off-centre branch, A = {aspect_ratio}, e/R_o = {offset}, mesh {}, {} modes on {} rays: from rest to the fold (the last row), C = {:.7}",
-            fold.mesh, fold.resolution.modes, fold.resolution.rays, fold.c_crit
+            "off-centre branch, A = {}, e/R_o = {}, mesh {}, {} modes on {} rays: from rest to the fold (the last row), C = {:.7}",
+            b.aspect,
+            b.inlet_offset,
+            fold.mesh,
+            fold.resolution.modes,
+            fold.resolution.rays,
+            fold.c_crit
         );
     }
     let _ = writeln!(s, "flux,rim_flux,bulge_height,bulge_angle");
-    for p in &fold.branch {
+    for p in &b.points {
         let _ = writeln!(
             s,
             "{:.8},{:.8},{:.6},{:.4}",
             p.flux, p.rim_flux, p.bulge_height, p.bulge_angle
         );
     }
-    print!("{s}");
-    Ok(())
+    s
 }
 
 /// The off-centre fold as text.

@@ -57,5 +57,3 @@ impl softfuse_app::Progress for Progress {
         Progress::row(self, line);
     }
 }
-
-pub use softfuse_app::fold_message;

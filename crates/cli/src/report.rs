@@ -7,9 +7,9 @@
 
 use serde::Serialize;
 use softfuse_app::fold::FoldReport;
+use softfuse_solver::Geometry;
 use softfuse_solver::convergence::{FoldStudy, Richardson};
 use softfuse_solver::steady::{BranchPoint, FoldResult, MeshSummary};
-use softfuse_solver::{AspectRatio, Geometry};
 use std::fmt::Write as _;
 use std::io::Write as _;
 
@@ -156,77 +156,6 @@ pub fn branch_csv(points: &[BranchPoint]) -> String {
         );
     }
     s
-}
-
-/// One point of a steady branch in `softfuse branch --json`.
-#[derive(Debug, Serialize)]
-#[allow(non_snake_case)] // the keys are the paper's symbols
-pub struct BranchPointJson {
-    F: f64,
-    Lambda: f64,
-    beta: f64,
-    w0: Option<f64>,
-    L_BL: f64,
-    min_gap: f64,
-}
-
-/// The fold of a branch in `softfuse branch --json`.
-#[derive(Debug, Serialize)]
-pub struct BranchFoldJson {
-    f_crit: f64,
-    c_crit: f64,
-    beta_crit: f64,
-    l_bl: f64,
-    w0: Option<f64>,
-}
-
-/// How a compressible slab's branch was traced (`softfuse branch --compressibility`).
-#[derive(Debug, Serialize)]
-pub struct CompressibleTraceJson {
-    pub compressibility: f64,
-    /// Bulge height at which the trace switched to the flux as parameter.
-    pub continued_in_flux_from_bulge: Option<f64>,
-    pub stopped: String,
-}
-
-/// `softfuse branch --json`.
-#[derive(Debug, Serialize)]
-pub struct BranchJson {
-    aspect: AspectRatio,
-    points: Vec<BranchPointJson>,
-    fold: Option<BranchFoldJson>,
-    #[serde(flatten, skip_serializing_if = "Option::is_none")]
-    trace: Option<CompressibleTraceJson>,
-}
-
-pub fn branch_json(
-    g: Geometry,
-    points: &[BranchPoint],
-    fold: Option<&FoldResult>,
-    trace: Option<CompressibleTraceJson>,
-) -> BranchJson {
-    BranchJson {
-        aspect: g.aspect(),
-        points: points
-            .iter()
-            .map(|p| BranchPointJson {
-                F: p.flux,
-                Lambda: p.rim_flux,
-                beta: p.bulge_height,
-                w0: p.central_deflection,
-                L_BL: p.boundary_layer_width,
-                min_gap: p.min_gap,
-            })
-            .collect(),
-        fold: fold.map(|f| BranchFoldJson {
-            f_crit: f.f_crit,
-            c_crit: f.c_crit,
-            beta_crit: f.beta_crit,
-            l_bl: f.l_bl,
-            w0: f.w0,
-        }),
-        trace,
-    }
 }
 
 pub fn branch_text(

@@ -2,107 +2,9 @@
 //! `critical-compressibility`): their arguments turned into solver calls, the results
 //! formatted by `report`. No physics.
 
-use crate::args::{BranchArgs, ConvergenceArgs, CriticalCompressibilityArgs, SlabInputs};
+use crate::args::{BranchRequest, ConvergenceArgs, CriticalCompressibilityArgs, SlabInputs};
 use crate::{Failure, report};
-use softfuse_solver::{Slab, SolverError};
-
-use softfuse_solver::BranchPoint;
-
-/// Bulge height up to which an incompressible branch is traced reliably (the table's).
-const INCOMPRESSIBLE_MAX_BULGE: f64 = 0.85;
-
-pub(super) fn branch(args: BranchArgs) -> Result<(), Failure> {
-    if args.inlet_offset.is_some() {
-        return crate::offcentre_cli::branch(args);
-    }
-    let geometry = args.slab.geometry()?;
-    // Refuse a bad bulge height before paying for the factorisation.
-    if !(args.max_bulge.is_finite() && args.max_bulge > 0.0 && args.max_bulge < 0.99) {
-        return Err(Failure::Input(format!(
-            "invalid max-bulge = {}: expected a bulge height in (0, 0.99)",
-            args.max_bulge
-        )));
-    }
-    let progress = crate::progress::Progress::start("branch", args.json || args.csv);
-    progress.say("assembling and factorising the slab");
-    let problem = args.slab.problem("default")?;
-    if problem.slab().is_incompressible() && args.max_bulge > INCOMPRESSIBLE_MAX_BULGE {
-        return Err(Failure::Input(format!(
-            "invalid max-bulge = {}: expected at most {INCOMPRESSIBLE_MAX_BULGE} for an incompressible slab (beyond it the continuation in the bulge height stalls in the rim corner, between 0.86 and 0.90 depending on A and the mesh)",
-            args.max_bulge
-        )));
-    }
-    if !problem.slab().is_incompressible() {
-        // A compressible slab's branch goes on rising (or rises again) to near
-        // contact: trace it by the study's continuation, in F once the bulge
-        // parameter stalls in the rim corner.
-        // Up to Lambda = 1000 (a thousand times the rim-flux scale): beyond any
-        // design, and far past where a compressible branch has shown what it does.
-        progress.say("tracing the compressible branch to near contact");
-        let trace =
-            softfuse_solver::compressibility::trace_branch(&problem, args.max_bulge, 1000.0)?;
-        progress.say("locating the fold");
-        let fold = match problem.fold() {
-            Ok(f) => Some(f),
-            Err(SolverError::NoFold { .. }) => None,
-            Err(e) => return Err(e.into()),
-        };
-        drop(progress);
-        if args.csv {
-            print!("{}", report::branch_csv(&trace.points));
-        } else if args.json {
-            report::print_json(&report::branch_json(
-                geometry,
-                &trace.points,
-                fold.as_ref(),
-                Some(report::CompressibleTraceJson {
-                    compressibility: problem.slab().compressibility,
-                    continued_in_flux_from_bulge: trace.switched_to_flux_at,
-                    stopped: trace.stopped.to_string(),
-                }),
-            ))?;
-        } else {
-            // The generic "did not reach its fold" line is replaced by the verdict below.
-            let text = report::branch_text(geometry, problem.mesh(), &trace.points, fold.as_ref());
-            for line in text
-                .lines()
-                .filter(|l| !l.contains("did not reach its fold"))
-            {
-                println!("{line}");
-            }
-            println!(
-                "compressibility G/K = {:.3e}: {}",
-                problem.slab().compressibility,
-                if fold.is_some() {
-                    "the branch folds, then rises again to near contact (above Q_c the cell throttles)"
-                } else {
-                    "no fold: the flux rises monotonically with the bulge (no cutoff)"
-                }
-            );
-            if let Some(b) = trace.switched_to_flux_at {
-                println!("continued with the flux as parameter from bulge height {b:.4}");
-            }
-            println!("stopped: {}", trace.stopped);
-        }
-        return Ok(());
-    }
-    let (points, fold) = problem.branch_observed(args.max_bulge, |p: &BranchPoint| {
-        progress.say(crate::progress::fold_message(1, 1, Some(p)));
-        !crate::call::cancelled()
-    })?;
-    drop(progress);
-    if args.csv {
-        print!("{}", report::branch_csv(&points));
-    } else if args.json {
-        report::print_json(&report::branch_json(geometry, &points, fold.as_ref(), None))?;
-    } else {
-        print!(
-            "{}",
-            report::branch_text(geometry, problem.mesh(), &points, fold.as_ref())
-        );
-    }
-    Ok(())
-}
+use softfuse_solver::Slab;
 
 pub(super) fn convergence(args: ConvergenceArgs) -> Result<(), Failure> {
     let geometry = args.slab.geometry()?;
@@ -228,6 +130,53 @@ pub(super) fn critical_compressibility(args: CriticalCompressibilityArgs) -> Res
             "  a slab of shear modulus G has no cutoff if its bulk modulus is below G/kappa* = {:.1} G",
             1.0 / fine.kappa_star
         );
+    }
+    Ok(())
+}
+
+/// `softfuse branch`: the app's branch as CSV, JSON or text.
+pub(super) fn branch(args: BranchRequest) -> Result<(), Failure> {
+    use softfuse_app::branch::BranchOutput;
+    let out = crate::with_run("branch", args.json || args.csv, |run| {
+        softfuse_app::branch::branch(&args, run)
+    })?;
+    if args.json && !args.csv {
+        report::print_json(&out)?;
+        return Ok(());
+    }
+    match &out {
+        BranchOutput::OffCentre(b) => print!("{}", crate::offcentre_cli::branch_text(b, args.csv)),
+        BranchOutput::Radial(b) => match &b.trace {
+            _ if args.csv => print!("{}", report::branch_csv(&b.points)),
+            None => print!(
+                "{}",
+                report::branch_text(b.geometry, &b.mesh, &b.points, b.fold.as_ref())
+            ),
+            Some(trace) => {
+                // The generic "did not reach its fold" line is replaced by the verdict
+                // below.
+                let text = report::branch_text(b.geometry, &b.mesh, &b.points, b.fold.as_ref());
+                for line in text
+                    .lines()
+                    .filter(|l| !l.contains("did not reach its fold"))
+                {
+                    println!("{line}");
+                }
+                println!(
+                    "compressibility G/K = {:.3e}: {}",
+                    trace.compressibility,
+                    if b.fold.is_some() {
+                        "the branch folds, then rises again to near contact (above Q_c the cell throttles)"
+                    } else {
+                        "no fold: the flux rises monotonically with the bulge (no cutoff)"
+                    }
+                );
+                if let Some(h) = trace.continued_in_flux_from_bulge {
+                    println!("continued with the flux as parameter from bulge height {h:.4}");
+                }
+                println!("stopped: {}", trace.stopped);
+            }
+        },
     }
     Ok(())
 }

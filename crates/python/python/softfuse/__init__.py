@@ -142,7 +142,10 @@ def _tolerances(tol: Any) -> list[str]:
 
 # Commands softfuse-app serves as typed requests (a JSON object of the request's fields);
 # the others run through the CLI's in-process call.
-_REQUESTS = ("qc", "size", "verify", "fold", "profile")
+_REQUESTS = ("qc", "size", "verify", "fold", "profile", "branch")
+
+# Commands of the scaled slab: their numbers go as numbers (a design's as the CLI's text).
+_SCALED = ("fold", "branch")
 
 # Options that are the run's, not the request's.
 _RUN_OPTIONS = ("memory_budget", "time_budget")
@@ -174,7 +177,7 @@ def _request(command: Sequence[str], options: Mapping[str, Any]) -> dict:
             if not isinstance(value, (int, np.integer)):
                 raise TypeError(f"{key}: expected an integer, got {type(value).__name__}")
             request[key] = int(value)
-        elif isinstance(value, str) or name != "fold" or key == "aspect":
+        elif isinstance(value, str) or name not in _SCALED or key == "aspect":
             request[key] = _text(key, value)
         elif isinstance(value, (int, float, np.integer, np.floating)):
             request[key] = float(value)
