@@ -9,7 +9,9 @@ use serde::de::DeserializeOwned;
 use softfuse_design::surrogate::Surrogates;
 
 /// The commands [`call_json`] serves.
-pub const COMMANDS: [&str; 6] = ["qc", "size", "verify", "fold", "profile", "branch"];
+pub const COMMANDS: [&str; 9] = [
+    "qc", "size", "verify", "fold", "profile", "branch", "sweep", "plot", "report",
+];
 
 /// Runs `command` on the JSON object `request` and returns its output as JSON.
 pub fn call_json(
@@ -29,12 +31,15 @@ pub fn call_json(
             "size" => document(&crate::design::size(&parse(&request)?, surrogates)?),
             "verify" => document(&crate::design::verify(&parse(&request)?, surrogates, run)?),
             "fold" => document(&crate::fold::fold(&parse(&request)?, run)?),
-            "branch" => document(&crate::branch::branch(&parse(&request)?, run)?),
             "profile" => document(&crate::profile::profile(
                 &parse(&request)?,
                 surrogates,
                 run,
             )?),
+            "branch" => document(&crate::branch::branch(&parse(&request)?, run)?),
+            "sweep" => document(&crate::figures::sweep(&parse(&request)?)?),
+            "plot" => document(&crate::figures::plot(&parse(&request)?)?),
+            "report" => document(&crate::figures::report(&parse(&request)?, run)?),
             other => Err(AppError::Input(format!(
                 "command: unknown `{other}`; expected one of {}",
                 COMMANDS.join(", ")

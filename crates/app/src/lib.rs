@@ -10,11 +10,14 @@ pub mod branch;
 pub mod call;
 pub mod channel;
 pub mod design;
+pub mod design_text;
 mod error;
 pub mod figure_file;
+pub mod figures;
 pub mod fold;
 pub mod inputs;
 pub mod profile;
+mod report_md;
 pub mod requests;
 mod run;
 

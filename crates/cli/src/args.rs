@@ -3,9 +3,10 @@
 //! in `main` and the `*_cli` modules.
 
 use clap::{Args, Parser, Subcommand};
-pub use softfuse_app::inputs::{ChannelInputs, DesignInputs, Parameter, SlabInputs};
+pub use softfuse_app::inputs::{ChannelInputs, DesignInputs, SlabInputs};
 pub use softfuse_app::requests::{
-    BranchRequest, FoldRequest, ProfileRequest, QcRequest, SizeRequest, VerifyRequest,
+    BranchRequest, FoldRequest, PlotRequest, ProfileRequest, QcRequest, ReportRequest, SizeRequest,
+    SweepRequest, VerifyRequest,
 };
 
 /// Design tool for soft fluidic fuses (compliant Hele-Shaw cells that choke above a
@@ -78,123 +79,17 @@ pub enum Command {
     #[command(after_help = units_help(
         "Example: softfuse sweep --preset pnas-small --vary gap=50um..200um --steps 31 --log --csv"
     ))]
-    Sweep(SweepArgs),
+    Sweep(SweepRequest),
     /// A figure to an SVG or PNG file (the format from --out's extension).
     #[command(after_help = units_help(
         "Example: softfuse plot time-current --preset pnas-small --flux 40mL/min --out tc.svg"
     ))]
-    Plot(PlotArgs),
+    Plot(PlotRequest),
     /// A design report a designer can hand on: Markdown with its figures (SVG) in a folder.
     #[command(after_help = units_help(
         "Example: softfuse report --preset pnas-small --flux 20mL/min --tol gap=normal:2um --samples 100000 --verify --out report"
     ))]
-    Report(ReportArgs),
-}
-
-/// The swept axes of `sweep` and `plot sweep`.
-#[derive(Debug, Args)]
-pub struct SweepAxesArgs {
-    /// Input and range NAME=LOW..HIGH (gap, radius, depth, modulus, viscosity, flux, or
-    /// target with --solve); give it twice for a two-input grid.
-    #[arg(long, value_name = "NAME=LOW..HIGH", allow_hyphen_values = true)]
-    pub vary: Vec<String>,
-    /// Points along each axis.
-    #[arg(long, default_value_t = 31)]
-    pub steps: usize,
-    /// Space the points evenly in the logarithm.
-    #[arg(long)]
-    pub log: bool,
-    /// Back-solve this parameter at every point (then --vary target=LOW..HIGH sweeps the
-    /// target cutoff flux, as `size` would at each value).
-    #[arg(long, value_enum)]
-    pub solve: Option<Parameter>,
-    /// The target cutoff flux of the back-solve when the target is not swept.
-    #[arg(long, allow_hyphen_values = true, requires = "solve")]
-    pub target: Option<String>,
-}
-
-#[derive(Debug, Args)]
-pub struct SweepArgs {
-    #[command(flatten)]
-    pub design: DesignInputs,
-    #[command(flatten)]
-    pub axes: SweepAxesArgs,
-    /// Print CSV (SI units, one row per grid point).
-    #[arg(long, conflicts_with = "json")]
-    pub csv: bool,
-    /// Also draw the sweep to this SVG or PNG file (a line for one input, a heat map for
-    /// two).
-    #[arg(long, value_name = "FILE")]
-    pub plot: Option<String>,
-    /// The output drawn by --plot: critical-flux, critical-constant, aspect-ratio, solved,
-    /// flux-ratio, min-gap, bulge-height, choke-time, rated-flux, guaranteed-choke-flux
-    /// [default: solved with --solve, else critical-flux].
-    #[arg(long, value_name = "NAME")]
-    pub output: Option<String>,
-}
-
-/// Which figure `plot` draws.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum PlotKind {
-    /// Steady deflection -w/b against r/R_o at --flux (full solver), roof and minimum gap
-    /// marked, with a rim close-up.
-    Profile,
-    /// Bulge height against Q/Q_c* up to the fold (--aspects to overlay several A).
-    Branch,
-    /// C(A) from the table with its error bars and the surrogate, the 2D limit.
-    Constant,
-    /// Time to choke against the overload for the design, --flux marked.
-    TimeCurrent,
-    /// A sweep's output against its input(s) (--vary, --output).
-    Sweep,
-    /// Histogram of the sampled Q_c (--tol, --samples) with the rated and
-    /// guaranteed-choke fluxes.
-    Tolerance,
-}
-
-#[derive(Debug, Args)]
-pub struct PlotArgs {
-    /// The figure.
-    #[arg(value_enum)]
-    pub kind: PlotKind,
-    /// The file to write (.svg or .png).
-    #[arg(long, value_name = "FILE")]
-    pub out: String,
-    #[command(flatten)]
-    pub design: DesignInputs,
-    #[command(flatten)]
-    pub axes: SweepAxesArgs,
-    /// The sweep output drawn (see `sweep --output`).
-    #[arg(long, value_name = "NAME")]
-    pub output: Option<String>,
-    /// Aspect ratios of the branches overlaid (comma list, e.g. 4,8.57,30) [default: the
-    /// design's].
-    #[arg(long, value_name = "A,A,...", value_delimiter = ',')]
-    pub aspects: Vec<f64>,
-    /// Mesh of the profile's solve: coarse, default, fine, xfine, closure, or a mapped
-    /// spacing.
-    #[arg(long, default_value = "default")]
-    pub mesh: String,
-    /// Width and height in pixels, WxH [default: the figure's own, about 900x560].
-    #[arg(long, value_name = "WxH")]
-    pub size: Option<String>,
-}
-
-#[derive(Debug, Args)]
-pub struct ReportArgs {
-    #[command(flatten)]
-    pub design: DesignInputs,
-    /// Folder the report (report.md) and its figures (SVG) are written to; created if
-    /// missing, files in it replaced.
-    #[arg(long, value_name = "DIR")]
-    pub out: std::path::PathBuf,
-    /// Also verify the design with the full solver (the fold with its error bar; with a
-    /// --flux above Q_c, a time run too).
-    #[arg(long)]
-    pub verify: bool,
-    /// Mesh of the verification and the profile.
-    #[arg(long, default_value = "default")]
-    pub mesh: String,
+    Report(ReportRequest),
 }
 
 #[derive(Debug, Args)]

@@ -16,7 +16,6 @@ pub mod call;
 mod channel_cli;
 mod channel_compressibility_cli;
 mod channel_design_cli;
-mod channel_report;
 mod channel_size_cli;
 mod channel_time_cli;
 mod design_cli;
@@ -24,7 +23,7 @@ mod figures_cli;
 mod offcentre_cli;
 mod progress;
 mod report;
-mod report_md;
+
 mod solver_cli;
 mod surrogate_report;
 mod transient_cli;
@@ -275,7 +274,6 @@ pub(crate) fn dispatch(cli: Cli) -> Result<(), Failure> {
         Command::Table(args) => table(args)?,
         Command::Sweep(args) => figures_cli::sweep(args)?,
         Command::Plot(args) => figures_cli::plot(args)?,
-        Command::Report(args) if args.design.channel() => channel_report::report(&args)?,
         Command::Report(args) => figures_cli::report(args)?,
     }
     Ok(())

@@ -14,6 +14,8 @@ use std::time::Instant;
 
 pub mod design;
 pub mod fold;
+pub mod report;
+pub mod sweep;
 
 /// One mesh's result.
 #[derive(Debug, Serialize)]

@@ -142,7 +142,7 @@ def _tolerances(tol: Any) -> list[str]:
 
 # Commands softfuse-app serves as typed requests (a JSON object of the request's fields);
 # the others run through the CLI's in-process call.
-_REQUESTS = ("qc", "size", "verify", "fold", "profile", "branch")
+_REQUESTS = ("qc", "size", "verify", "fold", "profile", "branch", "sweep", "plot", "report")
 
 # Commands of the scaled slab: their numbers go as numbers (a design's as the CLI's text).
 _SCALED = ("fold", "branch")
@@ -165,6 +165,8 @@ def _request(command: Sequence[str], options: Mapping[str, Any]) -> dict:
     request: dict[str, Any] = {}
     if name == "size":
         request["parameter"] = command[1]
+    if name == "plot":
+        request["kind"] = command[1]
     run = {k: options.get(k) for k in _RUN_OPTIONS}
     for key, value in options.items():
         if value is None or key in _RUN_OPTIONS:
@@ -173,6 +175,10 @@ def _request(command: Sequence[str], options: Mapping[str, Any]) -> dict:
             request[key] = bool(value)
         elif key == "tol":
             request[key] = _tolerances(value)
+        elif key == "vary":
+            request[key] = [value] if isinstance(value, str) else [str(v) for v in value]
+        elif isinstance(value, (list, tuple, np.ndarray)):
+            request[key] = [float(v) for v in np.ravel(value).tolist()]
         elif key in _COUNTS:
             if not isinstance(value, (int, np.integer)):
                 raise TypeError(f"{key}: expected an integer, got {type(value).__name__}")

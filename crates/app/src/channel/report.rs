@@ -5,11 +5,11 @@
 //! the verification's mesh pair with its figure. What the report does not cover is listed
 //! from what the channel solver computes. No physics here.
 
-use crate::Failure;
-use crate::args::ReportArgs;
-use crate::design_cli::{f, with_error};
-use softfuse_app::channel::design::{Takes, channel_inputs, verification_meshes};
-use softfuse_app::channel::{MeshResult, solve};
+use super::design::{Takes, channel_inputs, verification_meshes};
+use super::{MeshResult, solve};
+use crate::design_text::{f, with_error};
+use crate::requests::ReportRequest;
+use crate::{AppError, Run};
 use softfuse_design::channel::ChannelCutoff;
 use softfuse_design::channel_size::{ChannelParam, ChannelSweepPoint};
 use softfuse_design::channel_tolerance::{channel_tolerance_band, parse_channel_tolerances};
@@ -65,7 +65,23 @@ fn sweep_figure(
     Some(Figure::single(Panel::Chart(chart)))
 }
 
-pub(crate) fn report(args: &ReportArgs) -> Result<(), Failure> {
+/// `report` of the channel fuse: what `report.json` holds, the folder and the figures
+/// written.
+#[derive(Debug)]
+pub struct ChannelReportOutput {
+    pub document: serde_json::Value,
+    pub dir: std::path::PathBuf,
+    pub figures: usize,
+}
+
+impl serde::Serialize for ChannelReportOutput {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        self.document.serialize(s)
+    }
+}
+
+/// `report` of the channel fuse.
+pub fn report(args: &ReportRequest, run: Run<'_>) -> Result<ChannelReportOutput, AppError> {
     let a = &args.design;
     let (design, surrogate) = channel_inputs(
         a,
@@ -75,7 +91,7 @@ pub(crate) fn report(args: &ReportArgs) -> Result<(), Failure> {
         },
     )?;
     if a.samples.is_some() {
-        return Err(Failure::Input(
+        return Err(AppError::Input(
             "--samples: the channel report gives the worst case over --tol; `softfuse qc --channel-length ... --tol ... --samples N` samples it".into(),
         ));
     }
@@ -97,7 +113,7 @@ pub(crate) fn report(args: &ReportArgs) -> Result<(), Failure> {
     };
     let dir = &args.out;
     std::fs::create_dir_all(dir)
-        .map_err(|e| Failure::Output(anyhow::anyhow!("cannot create {}: {e}", dir.display())))?;
+        .map_err(|e| AppError::Output(format!("cannot create {}: {e}", dir.display())))?;
     let mut figures: Vec<(&str, String, Option<Figure>)> = Vec::new();
     let sweep = |param: ChannelParam, lo: f64, hi: f64| {
         let v = param.value_of(&design);
@@ -117,7 +133,7 @@ pub(crate) fn report(args: &ReportArgs) -> Result<(), Failure> {
         "Cutoff flux against the gap (-20 % to +25 %)".into(),
         sweep(ChannelParam::Gap, 0.8, 1.25),
     ));
-    let results = crate::with_run("report", a.json, |run| {
+    let results = {
         let mut results: Vec<MeshResult> = Vec::new();
         let n = meshes.len();
         for (k, m) in meshes.into_iter().enumerate() {
@@ -135,12 +151,12 @@ pub(crate) fn report(args: &ReportArgs) -> Result<(), Failure> {
             }
             results.push(r);
         }
-        Ok(results)
-    })?;
+        results
+    };
     let mut written = Vec::new();
     for (file, caption, fig) in &figures {
         if let Some(fig) = fig {
-            softfuse_app::figure_file::write_figure(fig, &dir.join(file).display().to_string())?;
+            crate::figure_file::write_figure(fig, &dir.join(file).display().to_string())?;
             written.push((*file, caption.clone()));
         }
     }
@@ -272,7 +288,7 @@ pub(crate) fn report(args: &ReportArgs) -> Result<(), Failure> {
     ] {
         let _ = writeln!(md, "- {line}");
     }
-    std::fs::write(dir.join("report.md"), md).map_err(Failure::from)?;
+    std::fs::write(dir.join("report.md"), md).map_err(AppError::from)?;
     let json = serde_json::json!({
         "geometry": "channel",
         "side_walls": "bonded",
@@ -286,15 +302,12 @@ pub(crate) fn report(args: &ReportArgs) -> Result<(), Failure> {
     });
     std::fs::write(
         dir.join("report.json"),
-        serde_json::to_string_pretty(&json).map_err(|e| Failure::Output(e.into()))?,
+        serde_json::to_string_pretty(&json).map_err(|e| AppError::Output(e.to_string()))?,
     )
-    .map_err(Failure::from)?;
-    if !a.json {
-        eprintln!(
-            "wrote {} (report.md, report.json and {} figures)",
-            dir.display(),
-            written.len()
-        );
-    }
-    Ok(())
+    .map_err(AppError::from)?;
+    Ok(ChannelReportOutput {
+        document: json,
+        dir: dir.clone(),
+        figures: written.len(),
+    })
 }

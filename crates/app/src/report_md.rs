@@ -50,7 +50,7 @@ pub(crate) fn markdown(
         s,
         "softfuse {} · C(A) table from commit `{commit}` ({table_date}) · report written {}\n",
         r.softfuse_version,
-        softfuse_table::utc_now()
+        written_at()
     );
     let _ = writeln!(
         s,
@@ -376,7 +376,16 @@ pub(crate) fn markdown(
     let _ = writeln!(
         s,
         "```text\n{}```",
-        crate::design_cli::text(r, sys, "softfuse qc")
+        crate::design_text::text(r, sys, "softfuse qc")
     );
     s
+}
+
+/// Now, UTC, to the second: when the report was written.
+fn written_at() -> String {
+    let format =
+        time::macros::format_description!("[year]-[month]-[day]T[hour]:[minute]:[second]Z");
+    time::OffsetDateTime::now_utc()
+        .format(&format)
+        .unwrap_or_else(|_| "unknown".into())
 }
