@@ -9,8 +9,18 @@ use serde::de::DeserializeOwned;
 use softfuse_design::surrogate::Surrogates;
 
 /// The commands [`call_json`] serves.
-pub const COMMANDS: [&str; 9] = [
-    "qc", "size", "verify", "fold", "profile", "branch", "sweep", "plot", "report",
+pub const COMMANDS: [&str; 11] = [
+    "qc",
+    "size",
+    "verify",
+    "fold",
+    "profile",
+    "branch",
+    "sweep",
+    "plot",
+    "report",
+    "simulate",
+    "characteristic",
 ];
 
 /// Runs `command` on the JSON object `request` and returns its output as JSON.
@@ -40,6 +50,8 @@ pub fn call_json(
             "sweep" => document(&crate::figures::sweep(&parse(&request)?)?),
             "plot" => document(&crate::figures::plot(&parse(&request)?)?),
             "report" => document(&crate::figures::report(&parse(&request)?, run)?),
+            "simulate" => document(&crate::time::simulate(&parse(&request)?, run)?),
+            "characteristic" => document(&crate::time::characteristic(&parse(&request)?, run)?),
             other => Err(AppError::Input(format!(
                 "command: unknown `{other}`; expected one of {}",
                 COMMANDS.join(", ")

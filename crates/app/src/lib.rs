@@ -20,6 +20,7 @@ pub mod profile;
 mod report_md;
 pub mod requests;
 mod run;
+pub mod time;
 
 pub use error::AppError;
 pub use run::{Cancel, Progress, Run, RunOptions, Silent, fold_message, run_budget};

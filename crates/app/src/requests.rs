@@ -284,3 +284,245 @@ pub struct ReportRequest {
     #[serde(default = "default_mesh")]
     pub mesh: String,
 }
+
+/// The radial cell's default choke threshold (units of b): the choke-time study's.
+pub const RADIAL_CHOKE_GAP: f64 = softfuse_solver::transient::CHOKE_THRESHOLD;
+
+fn default_choke_gap() -> f64 {
+    RADIAL_CHOKE_GAP
+}
+
+fn default_tolerance() -> f64 {
+    softfuse_solver::transient::DEFAULT_TOLERANCE
+}
+
+/// The overloads `Q/Q_c` of a time-flux curve unless the request says.
+pub const DEFAULT_OVERLOADS: [f64; 10] = [1.02, 1.05, 1.1, 1.2, 1.35, 1.5, 1.75, 2.0, 2.5, 3.0];
+
+fn default_overloads() -> Vec<f64> {
+    DEFAULT_OVERLOADS.to_vec()
+}
+
+/// A scaled run's pressure-drop inlet radius (slab depths) unless the request says.
+pub const DEFAULT_SCALED_INLET_RADIUS: f64 = 0.1;
+
+fn default_scaled_inlet_radius() -> f64 {
+    DEFAULT_SCALED_INLET_RADIUS
+}
+
+/// A scaled run's end time (t*) unless the request says.
+pub const DEFAULT_SCALED_END_TIME: f64 = 1e6;
+
+fn default_scaled_end_time() -> f64 {
+    DEFAULT_SCALED_END_TIME
+}
+
+/// The cell of a time run: a design in units (the design flags, as for `qc`), or with
+/// `--aspect` the solver's scaled slab, whose inputs and outputs are all dimensionless.
+#[derive(Debug, serde::Serialize, serde::Deserialize)]
+#[cfg_attr(feature = "cli", derive(clap::Args))]
+pub struct TimeCell {
+    #[serde(flatten)]
+    #[cfg_attr(feature = "cli", command(flatten))]
+    pub design: DesignInputs,
+    /// Scaled mode: the slab aspect ratio A = R_o/d (or `inf`, the 2D rim layer) instead
+    /// of a design; times then in t* = 12 mu d^3/(G b^3), fluxes as F.
+    #[cfg_attr(feature = "cli", arg(
+        long,
+        value_name = "A",
+        allow_negative_numbers = true,
+        conflicts_with_all = ["preset", "radius", "depth", "gap", "modulus", "viscosity", "bulk_modulus", "flux", "inlet_radius", "inlet_offset", "density", "tol"]
+    ))]
+    pub aspect: Option<String>,
+    /// Mesh: coarse, default, fine, xfine, closure (the coarse mesh with the fine mesh's
+    /// rim corner and surface: one run to choke within 2e-4 of converged; also
+    /// default-closure, ...), or a mapped spacing in [0.02, 0.5] [default: default].
+    #[cfg_attr(feature = "cli", arg(long))]
+    pub mesh: Option<String>,
+    /// Far-field truncation length of the 2D boundary layer (slab depths; --aspect inf).
+    #[cfg_attr(
+        feature = "cli",
+        arg(
+            long,
+            value_name = "L",
+            allow_negative_numbers = true,
+            requires = "aspect"
+        )
+    )]
+    pub far_field: Option<f64>,
+    /// Scaled mode: slab compressibility kappa = G/K in [0, 0.1] (a design takes
+    /// --bulk-modulus or --poisson).
+    #[cfg_attr(
+        feature = "cli",
+        arg(
+            long,
+            value_name = "KAPPA",
+            allow_negative_numbers = true,
+            requires = "aspect",
+            conflicts_with = "poisson"
+        )
+    )]
+    pub compressibility: Option<f64>,
+    /// The channel fuse's side walls (with --channel-length/--channel-width): bonded or,
+    /// scaled only, frictionless (the plane-strain channel) [default: bonded].
+    #[cfg_attr(feature = "cli", arg(long, value_name = "WALLS"))]
+    pub side_walls: Option<String>,
+    #[serde(flatten)]
+    #[cfg_attr(feature = "cli", command(flatten))]
+    pub run: TimeRunOptions,
+}
+
+/// `simulate`: the time evolution from the undeformed cell at a constant supply.
+#[derive(Debug, serde::Serialize, serde::Deserialize)]
+#[cfg_attr(feature = "cli", derive(clap::Args))]
+#[cfg_attr(feature = "cli", command(after_help = units_help(
+    "Examples:\n  softfuse simulate --preset pnas-small --flux 30mL/min\n  softfuse simulate --preset pnas-small --pressure-drop 2kPa --end-time 10min\n  softfuse simulate --aspect 8.57 --flux-ratio 1.2   (scaled: t*, F)"
+)))]
+#[cfg_attr(feature = "cli", command(mut_arg("flux", |a| a.help("The run's constant flux Q (e.g. 30mL/min)"))))]
+#[cfg_attr(feature = "cli", command(mut_arg("inlet_radius", |a| a.help(
+    "Radius the --pressure-drop is applied from [default: 1.5mm, the paper's port]"
+))))]
+#[cfg_attr(feature = "cli", command(mut_arg("tol", |a| a.hide(true)), mut_arg("density", |a| a.hide(true))))]
+pub struct SimulateRequest {
+    #[serde(flatten)]
+    #[cfg_attr(feature = "cli", command(flatten))]
+    pub cell: TimeCell,
+    /// Constant flux as a multiple of the solver's cutoff, Q/Q_c (either mode). A design's
+    /// constant flux in units is --flux.
+    #[cfg_attr(feature = "cli", arg(long, allow_negative_numbers = true, conflicts_with_all = ["flux", "fsi_parameter", "pressure_drop", "scaled_pressure_drop"]))]
+    pub flux_ratio: Option<f64>,
+    /// Constant pressure drop from the inlet to the rim, with units (e.g. 2kPa); the inlet
+    /// is --inlet-radius [default: 1.5mm, the paper's port].
+    #[cfg_attr(feature = "cli", arg(long, allow_hyphen_values = true, conflicts_with_all = ["flux", "aspect"]))]
+    pub pressure_drop: Option<String>,
+    /// Stop at this time if the cell has neither choked nor settled, with units (e.g.
+    /// 10min) [default: 1e6 t*].
+    #[cfg_attr(
+        feature = "cli",
+        arg(long, allow_hyphen_values = true, conflicts_with = "aspect")
+    )]
+    pub end_time: Option<String>,
+    /// Scaled mode: constant FSI parameter F = 12 mu Q d/(2 pi G b^4) (Lambda for A = inf
+    /// and for the channel fuse, Lambda = 12 mu (Q/W) d^2/(G b^4)).
+    #[cfg_attr(
+        feature = "cli",
+        arg(
+            long,
+            allow_negative_numbers = true,
+            conflicts_with = "scaled_pressure_drop"
+        )
+    )]
+    pub fsi_parameter: Option<f64>,
+    /// Scaled mode: constant pressure drop (units of G b/d) from --scaled-inlet-radius to
+    /// the rim.
+    #[cfg_attr(
+        feature = "cli",
+        arg(long, allow_negative_numbers = true, requires = "aspect")
+    )]
+    pub scaled_pressure_drop: Option<f64>,
+    /// Scaled mode: inlet radius of the pressure drop (slab depths; snapped to a vertex).
+    #[cfg_attr(feature = "cli", arg(long, default_value_t = DEFAULT_SCALED_INLET_RADIUS, allow_negative_numbers = true))]
+    #[serde(default = "default_scaled_inlet_radius")]
+    pub scaled_inlet_radius: f64,
+    /// Scaled mode: end time in units of t* = 12 mu d^3/(G b^3).
+    #[cfg_attr(feature = "cli", arg(long, default_value_t = DEFAULT_SCALED_END_TIME, allow_negative_numbers = true))]
+    #[serde(default = "default_scaled_end_time")]
+    pub scaled_end_time: f64,
+    /// The channel fuse: the run's error bar (the next finer mesh, and it at a tenth of
+    /// the tolerance). The radial cell's is `characteristic --error-bar`.
+    #[cfg_attr(feature = "cli", arg(long))]
+    #[serde(default)]
+    pub error_bar: bool,
+    /// The channel fuse: draw the runs to this file (.svg or .png): the minimum gap and
+    /// the inlet pressure against time.
+    #[cfg_attr(feature = "cli", arg(long, value_name = "FILE"))]
+    pub plot: Option<std::path::PathBuf>,
+}
+
+/// `characteristic`: the time to choke against the overload (the time-flux curve).
+#[derive(Debug, serde::Serialize, serde::Deserialize)]
+#[cfg_attr(feature = "cli", derive(clap::Args))]
+#[cfg_attr(feature = "cli", command(after_help = units_help(
+    "Examples:\n  softfuse characteristic --preset pnas-small --flux 40mL/min\n  softfuse characteristic --aspect 15 --ratios 1.1,2   (scaled: t*)"
+)))]
+#[cfg_attr(feature = "cli", command(mut_arg("flux", |a| a.help(
+    "Operating flux Q: added to the curve when it lies above the cutoff (e.g. 40mL/min)"
+))))]
+#[cfg_attr(feature = "cli", command(
+    mut_arg("tol", |a| a.hide(true)),
+    mut_arg("density", |a| a.hide(true)),
+    mut_arg("inlet_radius", |a| a.hide(true))
+))]
+pub struct CharacteristicRequest {
+    #[serde(flatten)]
+    #[cfg_attr(feature = "cli", command(flatten))]
+    pub cell: TimeCell,
+    /// Overloads Q/Q_c (each > 1), comma-separated; a design's --flux above its cutoff
+    /// adds the operating point.
+    #[cfg_attr(feature = "cli", arg(long, value_delimiter = ',', value_parser = parse_overload, default_values_t = DEFAULT_OVERLOADS, allow_negative_numbers = true))]
+    #[serde(default = "default_overloads")]
+    pub ratios: Vec<f64>,
+    /// Each overload's time to choke with its error bar (scaled cell, incompressible
+    /// slab): three runs on the mesh at tolerances 1e-4, 1e-5, 1e-6 and one on the next
+    /// finer mesh (`softfuse_solver::transient::choke_time_with_error`); about ten times
+    /// the cost of the plain curve.
+    #[cfg_attr(feature = "cli", arg(long))]
+    #[serde(default)]
+    pub error_bar: bool,
+}
+
+/// What the time runs share: the choke threshold and the output format (`--json` is the
+/// design flags').
+#[derive(Debug, serde::Serialize, serde::Deserialize)]
+#[cfg_attr(feature = "cli", derive(clap::Args))]
+pub struct TimeRunOptions {
+    /// Minimum gap (units of b) that counts as choked, in (0, 0.5] (the channel fuse's
+    /// runs: 1e-2 unless given).
+    #[cfg_attr(feature = "cli", arg(long, default_value_t = RADIAL_CHOKE_GAP, allow_negative_numbers = true))]
+    #[serde(default = "default_choke_gap")]
+    pub choke_gap: f64,
+    /// Local error per time step, relative to the deflection and the gap, in [1e-8, 1e-2]
+    /// (3e-5: the time to choke's time-step error within 1.2e-4; `characteristic
+    /// --error-bar` sets its own)
+    #[cfg_attr(feature = "cli", arg(long, default_value_t = softfuse_solver::transient::DEFAULT_TOLERANCE, allow_negative_numbers = true))]
+    #[serde(default = "default_tolerance")]
+    pub tolerance: f64,
+    /// Print CSV (simulate: every step; characteristic: one row per overload).
+    #[cfg_attr(feature = "cli", arg(long, conflicts_with = "json"))]
+    #[serde(skip)]
+    pub csv: bool,
+}
+
+/// The units every quantity accepts (from the design crate's parser) and an example.
+pub fn units_help(example: &str) -> String {
+    use softfuse_design::units::Kind;
+    let mut s = String::from("Values take units:\n");
+    for (what, kind) in [
+        ("lengths", Kind::Length),
+        ("moduli", Kind::Pressure),
+        ("viscosities", Kind::Viscosity),
+        ("fluxes", Kind::Flux),
+        ("densities", Kind::Density),
+    ] {
+        s.push_str(&format!("  {what:<12} {}\n", kind.accepted()));
+    }
+    s.push('\n');
+    s.push_str(example);
+    s
+}
+
+/// One overload `Q/Q_c` of `--ratios`: a number (the range is the solver's to check).
+pub fn parse_overload(text: &str) -> Result<f64, String> {
+    if text.trim().is_empty() {
+        return Err(
+            "an empty entry (two commas in a row?): expected overloads Q/Q_c > 1 separated by commas, e.g. 1.05,1.5,2"
+                .into(),
+        );
+    }
+    text.trim().parse::<f64>().map_err(|_| {
+        format!(
+            "`{}` is not a number: expected overloads Q/Q_c > 1 separated by commas, e.g. 1.05,1.5,2",
+            softfuse_solver::error::sanitised(text)
+        )
+    })
+}

@@ -57,13 +57,6 @@ pub(crate) fn cancel_token() -> softfuse_app::Cancel {
     })
 }
 
-/// [`cancelled`] for worker threads: the flag is per calling thread, so a command that
-/// runs solves on the rayon pool takes this check on its own thread and hands it to them.
-pub(crate) fn canceller() -> impl Fn() -> bool + Send + Sync + Clone {
-    let flag = CANCEL.with(|c| c.borrow().clone());
-    move || flag.as_ref().is_some_and(|f| f.load(Ordering::Relaxed))
-}
-
 /// Why a call failed, as the binary's exit code says it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum CallErrorKind {

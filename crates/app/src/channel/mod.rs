@@ -16,6 +16,7 @@ pub mod design;
 pub mod fold;
 pub mod report;
 pub mod sweep;
+pub mod time;
 
 /// One mesh's result.
 #[derive(Debug, Serialize)]

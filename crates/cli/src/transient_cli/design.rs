@@ -1,112 +1,11 @@
-//! Time runs of a design in its units: `simulate` and `characteristic` without
-//! `--aspect`, through softfuse-design's `timerun`; text in the user's units, CSV and
-//! JSON in SI.
+//! Time runs of a design as text in the user's units and as CSV in SI.
 
 use super::{INCONCLUSIVE, closure_note, samples_csv, steps_line};
-use crate::args::{CharacteristicArgs, SimulateArgs};
-use crate::{Failure, progress, report};
-use std::fmt::Write as _;
-
-use serde::Serialize;
-use softfuse_design::calc::Design;
 use softfuse_design::timerun::{
-    self, ChokePoint, CurveProgress, Drive, TimeFluxCurve, TimeOutcome, TimeRun, TimeSample,
+    ChokePoint, Drive, TimeFluxCurve, TimeOutcome, TimeRun, TimeSample,
 };
 use softfuse_design::units::{self, Kind, UnitSystem};
-
-pub(super) fn simulate_design(args: &SimulateArgs) -> Result<(), Failure> {
-    let cell = &args.cell;
-    let design = cell.design()?;
-    for (given, scaled) in [
-        (args.fsi_parameter.is_some(), "fsi-parameter"),
-        (args.scaled_pressure_drop.is_some(), "scaled-pressure-drop"),
-    ] {
-        if given {
-            return Err(Failure::Input(format!(
-                "--{scaled}: scaled mode only (give --aspect); a design takes --flux, --flux-ratio or --pressure-drop in units"
-            )));
-        }
-    }
-    if cell.design.inlet_radius.is_some() && args.pressure_drop.is_none() {
-        return Err(Failure::Input(
-            "--inlet-radius: only with --pressure-drop (the radius the drop is applied from)"
-                .into(),
-        ));
-    }
-    let parse = |field, kind, text: &str| units::parse(field, kind, text);
-    let drive = match (args.flux_ratio, &cell.design.flux, &args.pressure_drop) {
-        (Some(flux_ratio), _, _) => Drive::FluxRatio { flux_ratio },
-        (None, Some(q), _) => Drive::Flux {
-            flux: parse("flux", Kind::Flux, q)?,
-        },
-        (None, None, Some(p)) => Drive::PressureDrop {
-            pressure_drop: parse("pressure-drop", Kind::Pressure, p)?,
-            inlet_radius: match &cell.design.inlet_radius {
-                Some(r) => parse("inlet-radius", Kind::Length, r)?,
-                None => softfuse_design::query::DEFAULT_INLET_RADIUS,
-            },
-        },
-        (None, None, None) => {
-            return Err(Failure::Input(
-                "simulate: give --flux (e.g. 30mL/min), --flux-ratio or --pressure-drop (e.g. 2kPa)"
-                    .into(),
-            ));
-        }
-    };
-    let limits = cell.run.limits(match &args.end_time {
-        Some(t) => Some(parse("end-time", Kind::Time, t)?),
-        None => None,
-    });
-    let progress = progress::Progress::start("simulate", cell.quiet());
-    let sys = cell.design.units.system();
-    let surrogate = softfuse_design::surrogate::Surrogates::embedded();
-    progress.say("assembling and factorising the slab");
-    let run = timerun::time_run(
-        &design,
-        surrogate,
-        cell.mesh_spec()?,
-        drive,
-        limits,
-        |p: &TimeSample| {
-            progress.say(format!(
-                "t = {}, minimum gap {}",
-                units::format_digits(Kind::Time, p.time, sys, 4),
-                units::format_digits(Kind::Length, p.min_gap, sys, 4)
-            ));
-            !crate::call::cancelled()
-        },
-    )?;
-    drop(progress);
-    if cell.run.csv {
-        print!("{}", design_csv(&run));
-    } else if cell.design.json {
-        report::print_json(&DesignRunJson {
-            units: SI_UNITS,
-            design: &design,
-            run: &run,
-        })?;
-    } else {
-        print!("{}", design_text(&run, sys));
-    }
-    Ok(())
-}
-
-/// The units of every JSON number of the design-mode time runs.
-const SI_UNITS: &str = "SI: s, m, m^3/s, m^3, Pa";
-
-#[derive(Serialize)]
-struct DesignRunJson<'a> {
-    units: &'static str,
-    design: &'a Design,
-    run: &'a TimeRun,
-}
-
-#[derive(Serialize)]
-struct DesignCurveJson<'a> {
-    units: &'static str,
-    design: &'a Design,
-    curve: &'a TimeFluxCurve,
-}
+use std::fmt::Write as _;
 
 fn design_outcome_text(o: &TimeOutcome, sys: UnitSystem) -> String {
     let t = |v| units::format_digits(Kind::Time, v, sys, 6);
@@ -124,7 +23,7 @@ fn design_outcome_text(o: &TimeOutcome, sys: UnitSystem) -> String {
     }
 }
 
-fn design_text(run: &TimeRun, sys: UnitSystem) -> String {
+pub(super) fn design_text(run: &TimeRun, sys: UnitSystem) -> String {
     let mut s = String::new();
     let q = |v| units::format(Kind::Flux, v, sys);
     let what = match run.drive {
@@ -227,7 +126,7 @@ fn design_text(run: &TimeRun, sys: UnitSystem) -> String {
 }
 
 /// Every step of a design's run, SI columns named with their units.
-fn design_csv(run: &TimeRun) -> String {
+pub(super) fn design_csv(run: &TimeRun) -> String {
     samples_csv(
         "t_s,w0_m,min_gap_m,min_gap_distance_from_rim_m,r_f_m,flux_in_m3_s,outflux_m3_s,injected_m3,outflow_m3,gap_volume_change_m3",
         run.samples.iter().map(|p| {
@@ -247,69 +146,8 @@ fn design_csv(run: &TimeRun) -> String {
     )
 }
 
-pub(super) fn characteristic_design(args: &CharacteristicArgs) -> Result<(), Failure> {
-    let cell = &args.cell;
-    if cell.design.inlet_radius.is_some() {
-        return Err(Failure::Input(
-            "--inlet-radius: not used by characteristic (simulate --pressure-drop takes it)".into(),
-        ));
-    }
-    let design = cell.design()?;
-    let sys = cell.design.units.system();
-    let operating = match &cell.design.flux {
-        Some(q) => Some(units::parse("flux", Kind::Flux, q)?),
-        None => None,
-    };
-    let progress = progress::Progress::start("characteristic", cell.quiet());
-    let surrogate = softfuse_design::surrogate::Surrogates::embedded();
-    let curve = timerun::time_flux_curve(
-        &design,
-        surrogate,
-        cell.mesh_spec()?,
-        &args.ratios,
-        operating,
-        cell.run.limits(None),
-        |p: &CurveProgress| {
-            match p {
-                CurveProgress::Fold => progress.say("the fold (the cutoff the ratios refer to)"),
-                CurveProgress::Step {
-                    index,
-                    runs,
-                    flux_ratio,
-                    sample,
-                } => progress.say(format!(
-                    "run {} of {runs} at Q/Q_c = {}: t = {}, minimum gap {}",
-                    index + 1,
-                    units::significant(*flux_ratio, 4),
-                    units::format_digits(Kind::Time, sample.time, sys, 4),
-                    units::format_digits(Kind::Length, sample.min_gap, sys, 4)
-                )),
-                CurveProgress::Point(p) => progress.row(&format!(
-                    "  Q/Q_c = {}: chokes after {}",
-                    units::significant(p.flux_ratio, 4),
-                    units::format_digits(Kind::Time, p.choke_time, sys, 6)
-                )),
-            }
-            !crate::call::cancelled()
-        },
-    )?;
-    drop(progress);
-    if cell.run.csv {
-        print!("{}", curve_csv(&curve.points));
-    } else if cell.design.json {
-        report::print_json(&DesignCurveJson {
-            units: SI_UNITS,
-            design: &design,
-            curve: &curve,
-        })?;
-    } else {
-        print!("{}", curve_text(&curve, sys));
-    }
-    Ok(())
-}
-
 /// The time-flux curve of a design, in the user's units.
-fn curve_text(c: &TimeFluxCurve, sys: UnitSystem) -> String {
+pub(super) fn curve_text(c: &TimeFluxCurve, sys: UnitSystem) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
@@ -364,7 +202,7 @@ fn curve_text(c: &TimeFluxCurve, sys: UnitSystem) -> String {
     s
 }
 
-fn curve_csv(points: &[ChokePoint]) -> String {
+pub(super) fn curve_csv(points: &[ChokePoint]) -> String {
     let mut s = String::from(
         "flux_ratio,flux_m3_s,choke_time_s,choke_time_t_star,operating,steps,seconds\n",
     );

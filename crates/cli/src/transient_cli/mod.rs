@@ -1,122 +1,67 @@
-//! `softfuse simulate` and `softfuse characteristic`: the time-dependent runs, of a
-//! design in its units (`design`, through softfuse-design's `timerun`) or of the scaled
-//! slab (`scaled`, `--aspect`), and their presentation (text, CSV, JSON). This module
-//! owns the arguments' split into the two modes and what both print alike. No physics.
+//! `softfuse simulate` and `softfuse characteristic` rendered: the runs of a design in its
+//! units (`design`), of the scaled slab (`scaled`) and of the channel fuse
+//! (`channel_time_cli`) as text or CSV, and what they print alike. softfuse-app runs
+//! them; no physics.
 
 mod design;
 mod scaled;
 
 use crate::Failure;
-use crate::args::{CharacteristicArgs, RunArgs, SimulateArgs, SlabInputs, TimeCellArgs};
-use design::{characteristic_design, simulate_design};
-use scaled::{characteristic_scaled, simulate_scaled};
-use softfuse_design::calc::Design;
+use crate::args::{CharacteristicRequest, SimulateRequest};
 use softfuse_solver::transient::{CLOSURE_STAGE_GAP, ClosureResolution};
 use std::fmt::Write as _;
 
-impl RunArgs {
-    /// The solver's settings of `--choke-gap` and `--tolerance` (the rest default).
-    fn settings(&self) -> softfuse_solver::transient::TransientSettings {
-        softfuse_solver::transient::TransientSettings {
-            choke_gap: self.choke_gap,
-            tolerance: self.tolerance,
-            ..Default::default()
-        }
-    }
-
-    /// A design run's limits: `--choke-gap`, `--tolerance` and `end_time` (s).
-    fn limits(&self, end_time: Option<f64>) -> softfuse_design::timerun::TimeLimits {
-        softfuse_design::timerun::TimeLimits {
-            end_time,
-            choke_gap: self.choke_gap,
-            tolerance: self.tolerance,
-        }
-    }
-}
-
-impl TimeCellArgs {
-    /// The scaled slab of `--aspect`, or `None` for a design.
-    fn scaled(&self) -> Result<Option<SlabInputs>, Failure> {
-        let Some(aspect) = &self.aspect else {
-            return Ok(None);
-        };
-        let poisson = match self.design.poisson.as_deref() {
-            None => None,
-            Some(text) => Some(text.trim().parse::<f64>().map_err(|_| {
-                Failure::Input(format!(
-                    "invalid poisson = `{}`: expected a number in [0.4516, 0.5]",
-                    softfuse_solver::error::sanitised(text)
-                ))
-            })?),
-        };
-        Ok(Some(SlabInputs {
-            aspect: Some(aspect.clone()),
-            mesh: self.mesh.clone(),
-            far_field: self.far_field,
-            compressibility: self.compressibility,
-            poisson,
-        }))
-    }
-
-    /// The design of the design flags; the flags a time run has no use for are refused.
-    fn design(&self) -> Result<Design, Failure> {
-        for (given, name) in [
-            (!self.design.tol.is_empty(), "tol"),
-            (self.design.density.is_some(), "density"),
-        ] {
-            if given {
-                return Err(Failure::Input(format!(
-                    "--{name}: not used by the time runs (simulate, characteristic); qc and size take it"
-                )));
-            }
-        }
-        if self.design.inlet_offset.is_some() {
-            return Err(Failure::Input(
-                "--inlet-offset: the time runs (simulate, characteristic) are of the centred cell; qc, size and verify take it".into(),
-            ));
-        }
-        let surrogate = softfuse_design::surrogate::Surrogates::embedded();
-        Ok(softfuse_design::evaluate(&self.design.query(None)?, surrogate)?.design)
-    }
-
-    fn mesh_spec(&self) -> Result<softfuse_solver::MeshSpec, Failure> {
-        Ok(softfuse_solver::MeshSpec::parse(
-            self.mesh.as_deref().unwrap_or("default").trim(),
-        )?)
-    }
-
-    fn quiet(&self) -> bool {
-        self.design.json || self.run.csv
-    }
-}
-
 /// `softfuse simulate`.
-pub fn simulate(args: SimulateArgs) -> Result<(), Failure> {
-    if crate::channel_time_cli::selected(&args) {
-        return crate::channel_time_cli::simulate(&args);
+pub fn simulate(args: SimulateRequest) -> Result<(), Failure> {
+    use softfuse_app::time::SimulateOutput;
+    let (json, csv) = (args.cell.design.json, args.cell.run.csv);
+    let out = crate::with_run("simulate", json || csv, |run| {
+        softfuse_app::time::simulate(&args, run)
+    })?;
+    if json && !csv {
+        crate::report::print_json(&out)?;
+        return Ok(());
     }
-    if args.error_bar {
-        return Err(Failure::Input(
-            "--error-bar: the channel fuse's runs take it; the radial cell's time to choke with its error bar is `characteristic --error-bar`".into(),
-        ));
-    }
-    if args.plot.is_some() {
-        return Err(Failure::Input(
-            "--plot: the channel fuse's runs take it; the radial cell's figures are `softfuse plot profile|branch|time-current`".into(),
-        ));
-    }
-    match args.cell.scaled()? {
-        Some(slab) => simulate_scaled(&args, &slab),
-        None => simulate_design(&args),
-    }
+    let sys = args.cell.design.units.system();
+    print!(
+        "{}",
+        match &out {
+            SimulateOutput::Scaled(r) if csv => scaled::csv(&r.run),
+            SimulateOutput::Scaled(r) => scaled::text(&r.run, r.critical, &r.mesh, r.inconclusive),
+            SimulateOutput::Design(r) if csv => design::design_csv(&r.run),
+            SimulateOutput::Design(r) => design::design_text(&r.run, sys),
+            SimulateOutput::Channel(c) if csv => crate::channel_time_cli::simulate_csv(c),
+            SimulateOutput::Channel(c) => crate::channel_time_cli::simulate_text(c, sys),
+        }
+    );
+    Ok(())
 }
 
 /// `softfuse characteristic`.
-pub fn characteristic(args: CharacteristicArgs) -> Result<(), Failure> {
-    match args.cell.scaled()? {
-        Some(slab) => characteristic_scaled(&args, &slab),
-        None => characteristic_design(&args),
+pub fn characteristic(args: CharacteristicRequest) -> Result<(), Failure> {
+    use softfuse_app::time::CharacteristicOutput;
+    let (json, csv) = (args.cell.design.json, args.cell.run.csv);
+    let out = crate::with_run("characteristic", json || csv, |run| {
+        softfuse_app::time::characteristic(&args, run)
+    })?;
+    if json && !csv {
+        crate::report::print_json(&out)?;
+        return Ok(());
     }
+    let sys = args.cell.design.units.system();
+    print!(
+        "{}",
+        match &out {
+            CharacteristicOutput::Scaled(c) if csv => scaled::characteristic_csv(&c.points),
+            CharacteristicOutput::Scaled(c) => {
+                scaled::characteristic_text(&c.points, &c.aspect_text, &c.mesh, c.min_gap_threshold)
+            }
+            CharacteristicOutput::ScaledWithErrors(c) => scaled::error_bars_text(c, csv),
+            CharacteristicOutput::Design(c) if csv => design::curve_csv(&c.curve.points),
+            CharacteristicOutput::Design(c) => design::curve_text(&c.curve, sys),
+        }
+    );
+    Ok(())
 }
 
 /// The ten sample columns of both time-run CSVs (scaled or SI) under `header`: ten

@@ -142,10 +142,26 @@ def _tolerances(tol: Any) -> list[str]:
 
 # Commands softfuse-app serves as typed requests (a JSON object of the request's fields);
 # the others run through the CLI's in-process call.
-_REQUESTS = ("qc", "size", "verify", "fold", "profile", "branch", "sweep", "plot", "report")
+_REQUESTS = (
+    "qc", "size", "verify", "fold", "profile", "branch", "sweep", "plot", "report", "simulate",
+    "characteristic",
+)
 
-# Commands of the scaled slab: their numbers go as numbers (a design's as the CLI's text).
+# Which options go as numbers; the others (a design's quantities, names, meshes) as the
+# CLI's text. The scaled slab's commands take numbers but for the aspect ratio ("inf");
+# the time runs take numbers for their scaled and solver settings.
 _SCALED = ("fold", "branch")
+_TIME_RUNS = ("simulate", "characteristic")
+_TIME_NUMBERS = (
+    "far_field", "compressibility", "choke_gap", "tolerance", "flux_ratio", "fsi_parameter",
+    "scaled_pressure_drop", "scaled_inlet_radius", "scaled_end_time",
+)
+
+
+def _as_number(command: str, key: str) -> bool:
+    if command in _SCALED:
+        return key != "aspect"
+    return command in _TIME_RUNS and key in _TIME_NUMBERS
 
 # Options that are the run's, not the request's.
 _RUN_OPTIONS = ("memory_budget", "time_budget")
@@ -183,7 +199,7 @@ def _request(command: Sequence[str], options: Mapping[str, Any]) -> dict:
             if not isinstance(value, (int, np.integer)):
                 raise TypeError(f"{key}: expected an integer, got {type(value).__name__}")
             request[key] = int(value)
-        elif isinstance(value, str) or name not in _SCALED or key == "aspect":
+        elif isinstance(value, str) or not _as_number(name, key):
             request[key] = _text(key, value)
         elif isinstance(value, (int, float, np.integer, np.floating)):
             request[key] = float(value)
