@@ -65,7 +65,7 @@ pub(crate) fn critical_compressibility(args: &CriticalCompressibilityArgs) -> Re
                     "{stage}: G/K = {kappa:.3e}: Lambda = {flux:.5}, bulge {bulge:.4} b"
                 ));
             }
-            !crate::call::cancelled()
+            true
         };
         match bracket_of(m, cusp_settings(), BRACKET_TOLERANCE, &mut observer)? {
             Some(b) => brackets.push(b),

@@ -8,11 +8,9 @@
 //! app's commands, softfuse-design (`profile`, `sweep`, the time runs of a design) and
 //! softfuse-solver (`branch`, `convergence`, `critical-compressibility`, the scaled
 //! `simulate` and `characteristic`) do the work, `table` runs softfuse-table, `surrogate`
-//! reports softfuse-surrogate's fits and softfuse-plot draws the figures. [`json_of`] runs
-//! the commands the app does not serve yet in process, for the Python package.
+//! reports softfuse-surrogate's fits and softfuse-plot draws the figures.
 
 mod args;
-pub mod call;
 mod channel_cli;
 mod channel_compressibility_cli;
 mod channel_design_cli;
@@ -35,7 +33,6 @@ use softfuse_solver::mesh::MeshSpec;
 use std::process::ExitCode;
 
 use args::{Cli, Command, TableArgs};
-pub use call::{CallError, CallErrorKind, json_of};
 
 /// The whole `softfuse` program on the process's arguments: parse, run, print, and the
 /// exit code (0 done, 1 a computation or output failed, 2 bad input).
@@ -142,25 +139,18 @@ impl From<serde_json::Error> for Failure {
     }
 }
 
-/// Runs `work` with a spinner labelled `what` (none when `quiet`) and the cancel token of
-/// an in-process call (none for the binary); a failure after the token was set is a
-/// cancellation.
+/// Runs `work` with a spinner labelled `what` (none when `quiet`). The binary's run has no
+/// cancel token of its own (Ctrl-C ends the process), so its token is never set.
 pub(crate) fn with_run<T>(
     what: &str,
     quiet: bool,
     work: impl FnOnce(softfuse_app::Run<'_>) -> Result<T, softfuse_app::AppError>,
 ) -> Result<T, Failure> {
     let progress = progress::Progress::start(what, quiet);
-    let cancel = call::cancel_token();
+    let cancel = softfuse_app::Cancel::default();
     let out = work(softfuse_app::Run::new(&progress, &cancel));
     drop(progress);
-    out.map_err(|e| {
-        if cancel.is_cancelled() {
-            softfuse_app::AppError::Cancelled.into()
-        } else {
-            e.into()
-        }
-    })
+    out.map_err(Failure::from)
 }
 
 /// The radial design report, or the channel's document, as the command prints it.

@@ -13,13 +13,8 @@ use softfuse_solver::steady::{BranchPoint, FoldResult, MeshSummary};
 use std::fmt::Write as _;
 use std::io::Write as _;
 
-/// Writes one JSON document and a newline to stdout (or hands it to the in-process
-/// caller of [`crate::call::json_of`]).
+/// Writes one JSON document and a newline to stdout.
 pub fn print_json<T: Serialize + ?Sized>(value: &T) -> std::io::Result<()> {
-    if crate::call::capturing() {
-        crate::call::capture(serde_json::to_string(value)?);
-        return Ok(());
-    }
     let mut out = std::io::stdout().lock();
     serde_json::to_writer_pretty(&mut out, value)?;
     writeln!(out)

@@ -30,7 +30,7 @@ pub(super) fn convergence(args: ConvergenceArgs) -> Result<(), Failure> {
                     l.fold.timing.total()
                 ));
                 progress.say(format!("mesh {} of {}", k + 1, args.levels));
-                !crate::call::cancelled()
+                true
             }
         },
     )?;

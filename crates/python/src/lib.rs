@@ -1,19 +1,17 @@
 //! `softfuse._core`: the extension module behind the Python package `softfuse`.
 //!
 //! Owns the crossing between Python and softfuse, nothing else: a command's request in
-//! and its output out as JSON (`run_command`: softfuse-app's typed requests, with the
-//! call's own budget; `run_json`: the CLI's in-process call for the commands the app does
-//! not serve yet, so a call answers what `softfuse ... --json` prints), the one-line
-//! errors as Python exceptions, the GIL released while a command runs and Ctrl-C turned
-//! into cancellation, and the two vectorised evaluations (`C(A)` and Eq. 5 over arrays),
-//! which call softfuse-design directly. The Python side (`python/softfuse`) builds the
-//! requests and the result objects.
+//! and its output out as JSON (`run_command`: softfuse-app's typed requests, each call with
+//! its own budget and pool, so a call answers what `softfuse ... --json` prints), the
+//! one-line errors as Python exceptions, the GIL released while a command runs and Ctrl-C
+//! turned into cancellation, and the two vectorised evaluations (`C(A)` and Eq. 5 over
+//! arrays), which call softfuse-design directly. The Python side (`python/softfuse`)
+//! builds the requests and the result objects.
 
 use pyo3::create_exception;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyBytes;
-use softfuse_cli::{CallError, CallErrorKind};
 use softfuse_design::calc::{self, Design};
 use softfuse_design::report::CriticalConstantReport;
 use std::sync::Arc;
@@ -35,25 +33,8 @@ create_exception!(
      the surrogate cannot evaluate (the CLI's exit code 1)."
 );
 
-fn to_py(e: CallError) -> PyErr {
-    match e.kind {
-        CallErrorKind::Input => InputError::new_err(e.message),
-        CallErrorKind::Solver => SolverError::new_err(e.message),
-        CallErrorKind::Output | CallErrorKind::Cancelled => PyRuntimeError::new_err(e.message),
-    }
-}
-
 /// How often a running command lets Python look for a pending Ctrl-C.
 const SIGNAL_POLL: Duration = Duration::from_millis(50);
-
-/// Runs `softfuse ARGS` (which must include `--json`) and returns its JSON document: the
-/// commands softfuse-app does not serve yet, through the CLI's in-process call.
-#[pyfunction]
-fn run_json(py: Python<'_>, args: Vec<String>) -> PyResult<String> {
-    cancellable(py, move |flag| {
-        softfuse_cli::json_of(args, flag).map_err(to_py)
-    })
-}
 
 /// Runs the command `command` of softfuse-app on its request (a JSON object of its
 /// inputs) with this call's own budget, and returns its output as JSON.
@@ -304,7 +285,6 @@ fn critical_constant_json(aspect: f64, compressibility: Option<f64>) -> PyResult
 
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(run_json, m)?)?;
     m.add_function(wrap_pyfunction!(run_command, m)?)?;
     m.add_function(wrap_pyfunction!(critical_constant_many, m)?)?;
     m.add_function(wrap_pyfunction!(cutoff_many, m)?)?;

@@ -140,13 +140,6 @@ def _tolerances(tol: Any) -> list[str]:
     raise TypeError(f"tol: expected a string, a list or a mapping, got {type(tol).__name__}")
 
 
-# Commands softfuse-app serves as typed requests (a JSON object of the request's fields);
-# the others run through the CLI's in-process call.
-_REQUESTS = (
-    "qc", "size", "verify", "fold", "profile", "branch", "sweep", "plot", "report", "simulate",
-    "characteristic",
-)
-
 # Which options go as numbers; the others (a design's quantities, names, meshes) as the
 # CLI's text. The scaled slab's commands take numbers but for the aspect ratio ("inf");
 # the time runs take numbers for their scaled and solver settings.
@@ -168,15 +161,9 @@ _RUN_OPTIONS = ("memory_budget", "time_budget")
 
 
 def _call(command: Sequence[str], options: Mapping[str, Any]) -> dict:
-    """Runs the command with these options in-process; its JSON document."""
-    if command[0] in _REQUESTS:
-        return _request(command, options)
-    return _argv_call(command, options)
-
-
-def _request(command: Sequence[str], options: Mapping[str, Any]) -> dict:
-    """The command's request as a JSON object (a design's quantities as the CLI's text, the
-    scaled solver's as numbers), run by softfuse-app with this call's own budget."""
+    """Runs softfuse-app's command on these options in-process; its JSON document. The
+    options become the command's request, a JSON object (a design's quantities as the
+    CLI's text, the scaled solver's as numbers), run with this call's own budget."""
     name = command[0]
     request: dict[str, Any] = {}
     if name == "size":
@@ -206,33 +193,6 @@ def _request(command: Sequence[str], options: Mapping[str, Any]) -> dict:
         else:
             raise TypeError(f"{key}: expected a number, got {type(value).__name__}")
     return json.loads(_core.run_command(name, json.dumps(request), **run))
-
-
-def _argv_call(command: Sequence[str], options: Mapping[str, Any]) -> dict:
-    """Runs ``softfuse COMMAND --flag value ... --json`` in-process; its JSON document."""
-    args = list(command)
-    for name, value in options.items():
-        if value is None or value is False:
-            continue
-        flag = "--" + name.replace("_", "-")
-        if value is True:
-            args.append(flag)
-        elif name == "tol":
-            for item in _tolerances(value):
-                args += ["--tol", item]
-        elif name == "vary":
-            for item in [value] if isinstance(value, str) else value:
-                args += ["--vary", str(item)]
-        elif name in _COUNTS:
-            if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
-                raise TypeError(f"{name}: expected an integer, got {type(value).__name__}")
-            args += [flag, str(int(value))]
-        elif isinstance(value, (list, tuple, np.ndarray)):
-            args += [flag, ",".join(_text(name, v) for v in np.ravel(value).tolist())]
-        else:
-            args += [flag, _text(name, value)]
-    args.append("--json")
-    return json.loads(_core.run_json(args))
 
 
 def _options(scope: Mapping[str, Any], *skip: str) -> dict:

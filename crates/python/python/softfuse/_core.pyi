@@ -8,9 +8,6 @@ class InputError(ValueError):
 class SolverError(RuntimeError):
     """A computation that failed: a solve that did not converge, a budget (CLI exit 1)."""
 
-def run_json(args: list[str]) -> str:
-    """Runs `softfuse ARGS` (with --json) in-process and returns its JSON document."""
-
 def run_command(
     command: str,
     request: str,
