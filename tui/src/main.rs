@@ -10,9 +10,6 @@ use std::time::Duration;
 
 fn main() -> std::process::ExitCode {
     softfuse_design::verify::return_large_blocks_to_the_system();
-    // One solve at a time: the UI stays under 100 MB while it verifies (the CLI runs an
-    // error bar's two folds at once).
-    softfuse_design::verify::set_concurrent_pairs(false);
     match start() {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {

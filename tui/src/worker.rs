@@ -33,6 +33,17 @@ pub enum TransientMessage {
     Done(Result<TimeFluxCurve, String>),
 }
 
+/// The options of every background job: the default budget, with an error bar's two
+/// folds solved in turn so that the UI stays under 100 MB while it verifies (the CLI runs
+/// them at once).
+const JOB_RUN: softfuse_app::RunOptions = softfuse_app::RunOptions {
+    budget: softfuse_app::Budget {
+        concurrent_pairs: false,
+        ..softfuse_app::Budget::DEFAULT
+    },
+    threads: 0,
+};
+
 /// A cancellable background job reporting messages `M` through a channel; dropping it
 /// cancels it.
 #[derive(Debug)]
@@ -52,7 +63,10 @@ impl<M: Send + 'static> Job<M> {
         let (tx, rx) = channel();
         let cancel = Arc::new(AtomicBool::new(false));
         let flag = Arc::clone(&cancel);
-        std::thread::spawn(move || work(tx, flag));
+        std::thread::spawn(move || {
+            // An invalid budget is the only failure, and this one is valid (tested below).
+            let _ = JOB_RUN.run_here(|| work(tx, flag));
+        });
         Self { rx, cancel }
     }
 
@@ -252,5 +266,17 @@ impl ProfileWorker {
 
     pub fn try_recv(&self) -> Option<ProfileResponse> {
         self.rx.try_recv().ok()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_job_runs_within_a_valid_budget_that_solves_an_error_bar_in_turn() {
+        let ran = JOB_RUN.run_here(|| 7);
+        assert!(matches!(ran, Ok(7)), "{ran:?}");
+        const { assert!(!JOB_RUN.budget.concurrent_pairs) };
     }
 }

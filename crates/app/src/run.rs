@@ -110,6 +110,14 @@ impl RunOptions {
     }
 }
 
+impl RunOptions {
+    /// Runs `work` on this thread with the run's budget (threads unused: the work brings
+    /// its own or none): what a front end's worker thread uses.
+    pub fn run_here<T>(self, work: impl FnOnce() -> T) -> Result<T, AppError> {
+        Ok(budget::with_budget(self.budget, work)?)
+    }
+}
+
 /// A run's cancel token: set from any thread, the run stops at its next progress report
 /// (a branch point, a time step, a finished run).
 #[derive(Debug, Clone, Default)]

@@ -18,7 +18,6 @@
 
 use crate::error::SolverError;
 use crate::mesh::Mesh;
-use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Large blocks straight from the operating system and back: glibc's `M_MMAP_THRESHOLD`
 /// fixed at 1 MiB instead of its dynamic default. A solve frees and reallocates buffers
@@ -70,6 +69,11 @@ pub struct Budget {
     pub bytes: f64,
     /// Wall time (s).
     pub seconds: f64,
+    /// Whether an error bar's two folds may run at once on two threads (see
+    /// [`fold_with_error`](crate::convergence::fold_with_error)). At once, a fold with its
+    /// error bar takes the time of the finer solve alone and holds both in memory; a run
+    /// that must stay small (the TUI's, under 100 MB) solves them in turn.
+    pub concurrent_pairs: bool,
 }
 
 impl Budget {
@@ -80,24 +84,8 @@ impl Budget {
     pub const DEFAULT: Budget = Budget {
         bytes: 4e9,
         seconds: 600.0,
+        concurrent_pairs: true,
     };
-}
-
-/// Whether an error bar's two folds may run at once (see
-/// [`fold_with_error`](crate::convergence::fold_with_error)).
-static CONCURRENT_PAIRS: AtomicBool = AtomicBool::new(true);
-
-/// Lets (the default) or forbids an error bar's two folds to run at once on two threads.
-/// At once, a fold with its error bar takes the time of the finer solve alone and holds
-/// both in memory; a process that must stay small (the TUI, under 100 MB) solves them in
-/// turn.
-pub fn set_concurrent_pairs(allowed: bool) {
-    CONCURRENT_PAIRS.store(allowed, Ordering::Relaxed);
-}
-
-/// See [`set_concurrent_pairs`].
-pub fn concurrent_pairs() -> bool {
-    CONCURRENT_PAIRS.load(Ordering::Relaxed)
 }
 
 thread_local! {
@@ -204,10 +192,12 @@ mod tests {
         let tight = Budget {
             bytes: 1e6,
             seconds: 1.0,
+            ..Budget::DEFAULT
         };
         let loose = Budget {
             bytes: 1e12,
             seconds: f64::INFINITY,
+            ..Budget::DEFAULT
         };
         let small = mesh(8.57, MeshSpec::coarse());
         // Both runs set their budget, then wait for each other, then check the same mesh:
@@ -301,6 +291,7 @@ mod tests {
         let tight = Budget {
             bytes: 4e9,
             seconds: 5.0,
+            ..Budget::DEFAULT
         };
         let e = check_within(&big, tight).unwrap_err().to_string();
         assert!(
@@ -311,6 +302,7 @@ mod tests {
         let small = Budget {
             bytes: 200e6,
             seconds: 600.0,
+            ..Budget::DEFAULT
         };
         let e = check_within(&big, small).unwrap_err().to_string();
         assert!(

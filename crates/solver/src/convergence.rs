@@ -260,8 +260,8 @@ pub enum PairProgress<'a> {
 /// which returns `false` to cancel (then the result is [`SolverError::Cancelled`]).
 ///
 /// The two solves are independent and run at once on two threads when their estimated
-/// memory together fits the budget and the process allows it
-/// ([`budget::set_concurrent_pairs`](crate::budget::set_concurrent_pairs)), else one
+/// memory together fits the run's budget and the budget allows it
+/// ([`Budget::concurrent_pairs`](crate::budget::Budget::concurrent_pairs)), else one
 /// after the other; the observer is called on the caller's thread only, with the events
 /// of both solves as they come.
 pub fn fold_with_error(
@@ -293,8 +293,9 @@ pub fn fold_with_error(
         }
         Err(e) => return Err(e),
     };
-    let together = crate::budget::concurrent_pairs()
-        && own.bytes + reference_cost.bytes <= crate::budget::budget().bytes;
+    let run_budget = crate::budget::budget();
+    let together =
+        run_budget.concurrent_pairs && own.bytes + reference_cost.bytes <= run_budget.bytes;
     let cancelled = AtomicBool::new(false);
     let (events, inbox) = mpsc::channel::<PairEvent>();
     // One solve of the pair; a failure stops the other (at its next branch point). The
@@ -349,7 +350,6 @@ pub fn fold_with_error(
         }
     };
     // The run's budget goes with its solves onto the threads below.
-    let run_budget = crate::budget::budget();
     let solve = |stage: usize,
                  spec: MeshSpec,
                  events: mpsc::Sender<PairEvent>,

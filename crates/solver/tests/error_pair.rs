@@ -4,7 +4,7 @@
 //! reference's (warm-started at the first fold) that of its mesh solved alone to 1e-10; the
 //! observer sees both solves' events on the caller's thread and can stop them.
 //!
-//! One test function: the budget is process-wide, and this binary sets it.
+//! One test function: the folds are shared by its cases.
 
 // A test or benchmark that unwraps fails on the spot, which is what it should do.
 #![allow(clippy::unwrap_used)]
@@ -87,14 +87,41 @@ fn the_pair_is_the_two_folds_solved_alone_at_once_or_in_turn() {
         Budget {
             bytes: 0.5 * (a.max(b) + a + b),
             seconds: f64::INFINITY,
+            ..Budget::DEFAULT
         },
         || run(geometry, coarse),
     )
     .unwrap();
     assert_eq!(in_turn, together, "sequential pair");
-    let first_of_two = stages.iter().position(|s| *s == 2).unwrap();
+    let in_turn_first = |stages: &[usize]| {
+        let first_of_two = stages.iter().position(|s| *s == 2).unwrap();
+        stages[first_of_two..].iter().all(|s| *s == 2)
+    };
     assert!(
-        stages[first_of_two..].iter().all(|s| *s == 2),
+        in_turn_first(&stages),
+        "in turn, every stage-1 point comes first: {stages:?}"
+    );
+
+    // A run whose budget forbids the pair at once (the TUI's) solves in turn though the
+    // memory would hold both; a run on another thread keeps the default.
+    let (stages, forbidden) = budget::with_budget(
+        Budget {
+            concurrent_pairs: false,
+            ..Budget::DEFAULT
+        },
+        || {
+            let other = std::thread::spawn(|| budget::budget().concurrent_pairs);
+            assert!(
+                other.join().unwrap(),
+                "another thread's run keeps its own budget"
+            );
+            run(geometry, coarse)
+        },
+    )
+    .unwrap();
+    assert_eq!(forbidden, together, "pair in turn by the budget's rule");
+    assert!(
+        in_turn_first(&stages),
         "in turn, every stage-1 point comes first: {stages:?}"
     );
 }
