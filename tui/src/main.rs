@@ -9,7 +9,7 @@ use softfuse_tui::app::App;
 use std::time::Duration;
 
 fn main() -> std::process::ExitCode {
-    softfuse_design::verify::return_large_blocks_to_the_system();
+    softfuse_app::return_large_blocks_to_the_system();
     match start() {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {

@@ -24,4 +24,4 @@ pub mod time;
 
 pub use error::AppError;
 pub use run::{Cancel, Progress, Run, RunOptions, Silent, fold_message, run_budget};
-pub use softfuse_solver::budget::Budget;
+pub use softfuse_solver::budget::{Budget, return_large_blocks_to_the_system};

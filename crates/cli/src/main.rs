@@ -10,6 +10,6 @@ fn main() -> ExitCode {
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
-    softfuse_solver::budget::return_large_blocks_to_the_system();
+    softfuse_app::return_large_blocks_to_the_system();
     softfuse_cli::main_with()
 }

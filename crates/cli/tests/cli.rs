@@ -244,7 +244,7 @@ fn simulate_reports_steady_state_below_and_choke_above_the_fold() {
     assert!(v["closure"].is_null(), "{}", v["closure"]);
     let samples = v["samples"].as_array().unwrap();
     assert!(samples.len() > 50);
-    for key in ["t", "w0", "min_gap", "r_f", "outflux"] {
+    for key in ["time", "central_deflection", "min_gap", "front", "outflux"] {
         assert!(samples[10].get(key).is_some(), "{key}");
     }
     let o = succeeds(&[

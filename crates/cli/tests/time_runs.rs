@@ -48,6 +48,30 @@ fn a_design_run_is_the_scaled_run_in_seconds() {
     let t_scaled = scaled["outcome"]["choke_time"].as_f64().unwrap();
     let t = run["outcome"]["choke_time"].as_f64().unwrap();
     assert!(close(t, t_scaled * T_STAR, 1e-12), "{t} vs {t_scaled} t*");
+    // One sample type: the design's steps are the scaled run's, field by field in SI
+    // (times in t*, gaps and the deflection in b = 100 um, distances in d = 2 mm).
+    let (ours, theirs) = (
+        run["samples"].as_array().unwrap(),
+        scaled["samples"].as_array().unwrap(),
+    );
+    assert_eq!(ours.len(), theirs.len());
+    for (s, p) in ours.iter().zip(theirs).step_by(37) {
+        let keys = |v: &Value| v.as_object().unwrap().keys().cloned().collect::<Vec<_>>();
+        assert_eq!(keys(s), keys(p), "the same fields");
+        for (key, scale) in [
+            ("time", T_STAR),
+            ("step_size", T_STAR),
+            ("min_gap", 1e-4),
+            ("min_gap_distance_from_rim", 2e-3),
+            ("rate", 1e-4 / T_STAR),
+        ] {
+            let (si, dimensionless) = (s[key].as_f64().unwrap(), p[key].as_f64().unwrap());
+            assert!(
+                close(si, dimensionless * scale, 1e-12),
+                "{key}: {si} vs {dimensionless}"
+            );
+        }
+    }
     // The threshold is 1e-3 b = 100 nm.
     assert!(close(
         run["outcome"]["min_gap_threshold"].as_f64().unwrap(),

@@ -8,9 +8,15 @@ use crate::calc::{Cutoff, Design, cutoff};
 use crate::error::DesignError;
 use serde::Serialize;
 use softfuse_solver::transient::{
-    ClosureResolution, MAX_FLUX_RATIO, MAX_PRESSURE_DROP, Outcome, Sample, Supply, Transient,
-    TransientSettings, choke_time_observed, steady_above_the_fold,
+    ClosureResolution, MAX_FLUX_RATIO, MAX_PRESSURE_DROP, Supply, Transient, TransientSettings,
+    choke_time_observed, steady_above_the_fold,
 };
+/// A design's run gives the solver's step and outcome in SI: times in s, the gaps, the
+/// deflection and the distances in m, fluxes in m^3/s, volumes in m^3, the rate in m/s.
+pub use softfuse_solver::transient::{Outcome, Sample};
+
+/// The SI unit of each of [`Sample::COLUMNS`], as a CSV header writes it (`t_s`, ...).
+pub const SAMPLE_SI_UNITS: [&str; 10] = ["s", "m", "m", "m", "m", "m3_s", "m3_s", "m3", "m3", "m3"];
 use softfuse_solver::{Geometry, MeshSpec, Observe, Slab, SteadyProblem};
 use softfuse_surrogate::Surrogates;
 use std::time::Instant;
@@ -51,43 +57,6 @@ impl Default for TimeLimits {
     }
 }
 
-/// One accepted step, SI.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct TimeSample {
-    /// Time since the flux was switched on (s).
-    pub time: f64,
-    /// Central deflection `w(0)` (m; positive: the slab is pushed down, the gap widens).
-    pub central_deflection: Option<f64>,
-    /// Minimum gap `b + min w` (m) and its distance from the rim (m).
-    pub min_gap: f64,
-    pub min_gap_distance_from_rim: f64,
-    /// Radius the injected fluid has reached (m; `None` once it reached the rim).
-    pub front: Option<f64>,
-    /// Flux in at the inlet and out at the rim (m^3/s).
-    pub flux_in: f64,
-    pub outflux: f64,
-    /// Volume injected, flowed out and stored in the widened gap since the start (m^3).
-    pub injected: f64,
-    pub outflow: f64,
-    pub gap_volume_change: f64,
-}
-
-/// How a run ended (times in s).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
-pub enum TimeOutcome {
-    Steady {
-        time: f64,
-    },
-    Choked {
-        choke_time: f64,
-        min_gap_threshold: f64,
-    },
-    EndTime {
-        time: f64,
-    },
-}
-
 /// A design's time run.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct TimeRun {
@@ -102,7 +71,7 @@ pub struct TimeRun {
     pub critical_flux: Option<f64>,
     /// The inlet radius the pressure drop was applied at, snapped to a mesh vertex (m).
     pub inlet_radius_used: Option<f64>,
-    pub outcome: TimeOutcome,
+    pub outcome: Outcome,
     /// A "steady" end above the fold of an incompressible slab: the run stopped moving in
     /// the slow passage past the fold, it did not settle.
     pub inconclusive: bool,
@@ -118,7 +87,8 @@ pub struct TimeRun {
     pub stagnant_steps: usize,
     /// Wall time of the run (s).
     pub seconds: f64,
-    pub samples: Vec<TimeSample>,
+    /// Every accepted step, SI.
+    pub samples: Vec<Sample>,
 }
 
 /// The solver's scales of one design.
@@ -147,34 +117,38 @@ impl Scales {
         }
     }
 
-    fn sample(&self, p: &Sample) -> TimeSample {
-        // The three volumes share one unit, F t* (the solver's balance
+    fn sample(&self, p: &Sample) -> Sample {
+        // The volumes share one unit, F t* (the solver's balance
         // injected = outflow + gap volume change holds in it).
         let volume = self.flux * self.time;
-        TimeSample {
+        Sample {
             time: p.time * self.time,
+            flux_in: p.flux_in * self.flux,
+            outflux: p.outflux * self.flux,
             central_deflection: p.central_deflection.map(|w| w * self.gap),
             min_gap: p.min_gap * self.gap,
             min_gap_distance_from_rim: p.min_gap_distance_from_rim * self.depth,
             front: p.front.map(|r| r * self.depth),
-            flux_in: p.flux_in * self.flux,
-            outflux: p.outflux * self.flux,
             injected: p.injected * volume,
             outflow: p.outflow * volume,
             gap_volume_change: p.gap_volume_change * volume,
+            inner_volume: p.inner_volume * volume,
+            inner_outflow: p.inner_outflow * volume,
+            rate: p.rate * self.gap / self.time,
+            step_size: p.step_size * self.time,
         }
     }
 
-    fn outcome(&self, o: Outcome) -> TimeOutcome {
+    fn outcome(&self, o: Outcome) -> Outcome {
         match o {
-            Outcome::Steady { time } => TimeOutcome::Steady {
+            Outcome::Steady { time } => Outcome::Steady {
                 time: time * self.time,
             },
-            Outcome::Choked { time, threshold } => TimeOutcome::Choked {
-                choke_time: time * self.time,
-                min_gap_threshold: threshold * self.gap,
+            Outcome::Choked { time, threshold } => Outcome::Choked {
+                time: time * self.time,
+                threshold: threshold * self.gap,
             },
-            Outcome::EndTime { time } => TimeOutcome::EndTime {
+            Outcome::EndTime { time } => Outcome::EndTime {
                 time: time * self.time,
             },
         }
@@ -230,7 +204,7 @@ pub fn time_run(
     mesh: MeshSpec,
     drive: Drive,
     limits: TimeLimits,
-    mut observer: impl Observe<TimeSample>,
+    mut observer: impl Observe<Sample>,
 ) -> Result<TimeRun, DesignError> {
     let start = Instant::now();
     let (problem, cut, scales) = prepare(design, s, mesh)?;
@@ -369,7 +343,7 @@ pub enum CurveProgress {
         index: usize,
         runs: usize,
         flux_ratio: f64,
-        sample: TimeSample,
+        sample: Sample,
     },
     /// A point is done.
     Point(ChokePoint),

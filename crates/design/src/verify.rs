@@ -5,8 +5,6 @@ use crate::calc::{Design, cutoff};
 use crate::error::DesignError;
 use serde::Serialize;
 pub use softfuse_solver::MeshSpec;
-/// For the TUI, which reaches the solver through this crate (see the solver's doc).
-pub use softfuse_solver::budget::return_large_blocks_to_the_system;
 use softfuse_solver::convergence::{PairProgress, fold_with_error};
 pub use softfuse_solver::offcentre::estimate::EstimateStage;
 pub use softfuse_solver::transient::Sample;

@@ -5,7 +5,7 @@ use crate::requests::{CharacteristicRequest, SimulateRequest};
 use crate::{AppError, Run};
 use serde::Serialize;
 use softfuse_design::calc::Design;
-use softfuse_design::timerun::{self, CurveProgress, Drive, TimeFluxCurve, TimeRun, TimeSample};
+use softfuse_design::timerun::{self, CurveProgress, Drive, Sample, TimeFluxCurve, TimeRun};
 use softfuse_design::units::{self, Kind};
 
 /// The units of every JSON number of the design-mode time runs.
@@ -79,7 +79,7 @@ pub fn simulate_design(args: &SimulateRequest, run: Run<'_>) -> Result<DesignRun
         cell.mesh_spec()?,
         drive,
         limits,
-        |p: &TimeSample| {
+        |p: &Sample| {
             run.say(format!(
                 "t = {}, minimum gap {}",
                 units::format_digits(Kind::Time, p.time, sys, 4),

@@ -14,35 +14,6 @@ use softfuse_solver::transient::{
     Outcome, Sample, Supply, TransientRun,
 };
 
-/// How a run ended, in the JSON of `simulate` and `verify --transient`.
-#[derive(Debug, Serialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
-pub enum OutcomeJson {
-    Steady {
-        time: f64,
-    },
-    Choked {
-        choke_time: f64,
-        min_gap_threshold: f64,
-    },
-    EndTime {
-        time: f64,
-    },
-}
-
-impl From<&Outcome> for OutcomeJson {
-    fn from(o: &Outcome) -> Self {
-        match *o {
-            Outcome::Steady { time } => Self::Steady { time },
-            Outcome::Choked { time, threshold } => Self::Choked {
-                choke_time: time,
-                min_gap_threshold: threshold,
-            },
-            Outcome::EndTime { time } => Self::EndTime { time },
-        }
-    }
-}
-
 /// How the fluid was supplied.
 #[derive(Debug, Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
@@ -57,20 +28,6 @@ pub enum SupplyJson {
     },
 }
 
-/// One accepted step.
-#[derive(Debug, Serialize)]
-pub struct SampleJson {
-    t: f64,
-    w0: Option<f64>,
-    min_gap: f64,
-    r_f: Option<f64>,
-    flux_in: f64,
-    outflux: f64,
-    injected: f64,
-    outflow: f64,
-    gap_volume_change: f64,
-}
-
 /// `softfuse simulate --json`.
 #[derive(Debug, Serialize)]
 pub struct SimulateJson<'a> {
@@ -79,7 +36,7 @@ pub struct SimulateJson<'a> {
     critical_fsi_parameter: Option<f64>,
     mesh: &'a str,
     time_unit: &'static str,
-    outcome: OutcomeJson,
+    outcome: Outcome,
     /// A "steady" outcome above the fold of an incompressible slab: the run stopped
     /// moving in the slow passage past the fold.
     inconclusive: bool,
@@ -90,14 +47,14 @@ pub struct SimulateJson<'a> {
     newton_iterations: usize,
     stagnant_steps: usize,
     seconds: f64,
-    samples: Vec<SampleJson>,
+    samples: &'a [Sample],
 }
 
 /// The unit of every time the transient commands print.
 pub const TIME_UNIT: &str = "12 mu d^3/(G b^3)";
 
 pub fn json<'a>(
-    run: &TransientRun,
+    run: &'a TransientRun,
     critical_flux: Option<f64>,
     mesh: &'a str,
     inconclusive: bool,
@@ -117,7 +74,7 @@ pub fn json<'a>(
         critical_fsi_parameter: critical_flux,
         mesh,
         time_unit: TIME_UNIT,
-        outcome: OutcomeJson::from(&run.outcome),
+        outcome: run.outcome,
         inconclusive,
         closure: ClosureResolution::of_run(run),
         steps: run.steps,
@@ -125,21 +82,7 @@ pub fn json<'a>(
         newton_iterations: run.newton_iterations,
         stagnant_steps: run.stagnant_steps,
         seconds: run.seconds,
-        samples: run
-            .samples
-            .iter()
-            .map(|p| SampleJson {
-                t: p.time,
-                w0: p.central_deflection,
-                min_gap: p.min_gap,
-                r_f: p.front,
-                flux_in: p.flux_in,
-                outflux: p.outflux,
-                injected: p.injected,
-                outflow: p.outflow,
-                gap_volume_change: p.gap_volume_change,
-            })
-            .collect(),
+        samples: &run.samples,
     }
 }
 

@@ -2,24 +2,21 @@
 
 use super::{INCONCLUSIVE, closure_note, samples_csv, steps_line};
 use softfuse_design::timerun::{
-    ChokePoint, Drive, TimeFluxCurve, TimeOutcome, TimeRun, TimeSample,
+    ChokePoint, Drive, Outcome, SAMPLE_SI_UNITS, Sample, TimeFluxCurve, TimeRun,
 };
 use softfuse_design::units::{self, Kind, UnitSystem};
 use std::fmt::Write as _;
 
-fn design_outcome_text(o: &TimeOutcome, sys: UnitSystem) -> String {
+fn design_outcome_text(o: &Outcome, sys: UnitSystem) -> String {
     let t = |v| units::format_digits(Kind::Time, v, sys, 6);
     match *o {
-        TimeOutcome::Steady { time } => format!("reached a steady state at t = {}", t(time)),
-        TimeOutcome::Choked {
-            choke_time,
-            min_gap_threshold,
-        } => format!(
+        Outcome::Steady { time } => format!("reached a steady state at t = {}", t(time)),
+        Outcome::Choked { time, threshold } => format!(
             "CHOKED: minimum gap {} at t_choke = {}",
-            units::format_digits(Kind::Length, min_gap_threshold, sys, 3),
-            t(choke_time)
+            units::format_digits(Kind::Length, threshold, sys, 3),
+            t(time)
         ),
-        TimeOutcome::EndTime { time } => format!("still evolving at the end time t = {}", t(time)),
+        Outcome::EndTime { time } => format!("still evolving at the end time t = {}", t(time)),
     }
 }
 
@@ -73,7 +70,7 @@ pub(super) fn design_text(run: &TimeRun, sys: UnitSystem) -> String {
     // One unit per column, from the run's typical magnitudes.
     let last = run.samples.last().copied();
     let first = run.samples.first().copied();
-    let typical = |f: fn(&TimeSample) -> f64, s: Option<TimeSample>| s.map_or(1.0, |p| f(&p));
+    let typical = |f: fn(&Sample) -> f64, s: Option<Sample>| s.map_or(1.0, |p| f(&p));
     let tu = units::display(Kind::Time, typical(|p| p.time, last), sys).1;
     let gu = units::display(Kind::Length, typical(|p| p.min_gap, first), sys).1;
     let fu = units::display(
@@ -127,23 +124,12 @@ pub(super) fn design_text(run: &TimeRun, sys: UnitSystem) -> String {
 
 /// Every step of a design's run, SI columns named with their units.
 pub(super) fn design_csv(run: &TimeRun) -> String {
-    samples_csv(
-        "t_s,w0_m,min_gap_m,min_gap_distance_from_rim_m,r_f_m,flux_in_m3_s,outflux_m3_s,injected_m3,outflow_m3,gap_volume_change_m3",
-        run.samples.iter().map(|p| {
-            [
-                Some(p.time),
-                p.central_deflection,
-                Some(p.min_gap),
-                Some(p.min_gap_distance_from_rim),
-                p.front,
-                Some(p.flux_in),
-                Some(p.outflux),
-                Some(p.injected),
-                Some(p.outflow),
-                Some(p.gap_volume_change),
-            ]
-        }),
-    )
+    let header: Vec<String> = Sample::COLUMNS
+        .iter()
+        .zip(SAMPLE_SI_UNITS)
+        .map(|(name, unit)| format!("{name}_{unit}"))
+        .collect();
+    samples_csv(&header.join(","), run.samples.iter().map(Sample::columns))
 }
 
 /// The time-flux curve of a design, in the user's units.

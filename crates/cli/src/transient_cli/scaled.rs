@@ -5,7 +5,7 @@ use super::{INCONCLUSIVE, closure_note, samples_csv, steps_line};
 use softfuse_app::time::scaled::ScaledCurveWithErrors;
 use softfuse_design::units;
 use softfuse_solver::transient::{
-    CHOKE_THRESHOLD, CharacteristicPoint, ClosureResolution, Outcome, Supply, TransientRun,
+    CHOKE_THRESHOLD, CharacteristicPoint, ClosureResolution, Outcome, Sample, Supply, TransientRun,
 };
 use std::fmt::Write as _;
 
@@ -30,21 +30,8 @@ fn outcome_text(o: &Outcome) -> String {
 
 pub fn csv(run: &TransientRun) -> String {
     samples_csv(
-        "t,w0,min_gap,min_gap_distance_from_rim,r_f,flux_in,outflux,injected,outflow,gap_volume_change",
-        run.samples.iter().map(|p| {
-            [
-                Some(p.time),
-                p.central_deflection,
-                Some(p.min_gap),
-                Some(p.min_gap_distance_from_rim),
-                p.front,
-                Some(p.flux_in),
-                Some(p.outflux),
-                Some(p.injected),
-                Some(p.outflow),
-                Some(p.gap_volume_change),
-            ]
-        }),
+        &Sample::COLUMNS.join(","),
+        run.samples.iter().map(Sample::columns),
     )
 }
 

@@ -198,13 +198,53 @@ pub struct Sample {
     pub step_size: f64,
 }
 
-/// How a run ended.
+impl Sample {
+    /// The names of the columns a time series is written with ([`Sample::columns`]), in
+    /// order: time, central deflection, minimum gap, its distance from the rim, front,
+    /// flux in, flux out, and the three volumes of the balance.
+    pub const COLUMNS: [&'static str; 10] = [
+        "t",
+        "w0",
+        "min_gap",
+        "min_gap_distance_from_rim",
+        "r_f",
+        "flux_in",
+        "outflux",
+        "injected",
+        "outflow",
+        "gap_volume_change",
+    ];
+
+    /// The values of [`Sample::COLUMNS`] (`None`: not defined for this sample).
+    pub fn columns(&self) -> [Option<f64>; 10] {
+        [
+            Some(self.time),
+            self.central_deflection,
+            Some(self.min_gap),
+            Some(self.min_gap_distance_from_rim),
+            self.front,
+            Some(self.flux_in),
+            Some(self.outflux),
+            Some(self.injected),
+            Some(self.outflow),
+            Some(self.gap_volume_change),
+        ]
+    }
+}
+
+/// How a run ended (in the solver's scales; a design's run gives the same in SI).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
 pub enum Outcome {
     /// The deflection stopped changing.
     Steady { time: f64 },
     /// The minimum gap crossed `threshold` at `time`.
-    Choked { time: f64, threshold: f64 },
+    Choked {
+        #[serde(rename = "choke_time")]
+        time: f64,
+        #[serde(rename = "min_gap_threshold")]
+        threshold: f64,
+    },
     /// `end_time` was reached first.
     EndTime { time: f64 },
 }
