@@ -1,56 +1,48 @@
-// Build script: validates the solver's tables in data/ and fits the embedded surrogates.
-//
-// A malformed table fails the build with the file, line and column at fault; the fitted
+// Build script: fits the embedded surrogates to softfuse-data's tables (which that
+// crate's build script has checked against their schema) and builds the compressible and
+// off-centre interpolants exactly as the library does at run time, so a table that parses
+// but cannot be interpolated fails the build here, not a user's run. The fitted
 // coefficients and their cross-validation figures are written to $OUT_DIR/fitted.rs, so
 // the library answers without fitting at run time.
 
-// The library's compressibility module, compiled into the script (its `pub` items are
-// public in the library and private here); the fit and the table parser come from
+// The library's compressibility and off-centre modules, compiled into the script (their
+// `pub` items are public in the library and private here); the fit comes from
 // softfuse-fit, a build-dependency with its `fit` feature.
 #[path = "src/compressibility.rs"]
 #[allow(dead_code, unreachable_pub)]
 mod compressibility;
+#[path = "src/offcentre.rs"]
+#[allow(dead_code, unreachable_pub)]
+mod offcentre;
 
-use softfuse_fit::{fit, table};
+use softfuse_data::{files, table};
+use softfuse_fit::fit;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
 fn main() {
-    let manifest = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").expect("cargo sets it"));
-    let data = manifest.join("../../data");
-    let critical_path = data.join("critical_constant.csv");
-    let branches_path = data.join("branches.csv");
-    for p in [&critical_path, &branches_path] {
-        println!("cargo:rerun-if-changed={}", p.display());
+    for m in ["src/compressibility.rs", "src/offcentre.rs"] {
+        println!("cargo:rerun-if-changed={m}");
     }
-    println!("cargo:rerun-if-changed=src/compressibility.rs");
-    for f in [
-        "compressibility.csv",
-        "critical_compressibility.csv",
-        "compressibility.meta.json",
-        "choke_time.csv",
-        "choke_time.meta.json",
-        "channel_constant.csv",
-        "channel_constant.meta.json",
-    ] {
-        println!("cargo:rerun-if-changed={}", data.join(f).display());
-    }
-    // The compressible-slab tables: parsed (and cross-validated) exactly as at run time.
-    let compressible = compressibility::Compressibility::from_tables(
-        compressibility::SHIFT_CSV,
-        compressibility::CRITICAL_CSV,
+    let interpolants = compressibility::Compressibility::from_tables(
+        files::COMPRESSIBILITY_CSV,
+        files::CRITICAL_COMPRESSIBILITY_CSV,
     )
-    .map_err(|e| e.to_string());
-    if let Err(e) = compressible.and_then(|_| run(&critical_path, &branches_path)) {
+    .map(drop)
+    .map_err(|e| e.to_string())
+    .and_then(|()| {
+        let rows: Vec<table::OffCentreRow> =
+            table::read("data/offcentre.csv", files::OFFCENTRE_CSV).map_err(|e| e.to_string())?;
+        offcentre::OffCentreSurrogate::from_rows(&rows)
+            .map(drop)
+            .map_err(|e| e.to_string())
+    });
+    if let Err(e) = interpolants.and_then(|()| run()) {
         eprintln!("error: {e}");
         // Cargo shows the script's stderr when it fails; this line is the reason.
         println!("cargo::error={e}");
         std::process::exit(1);
     }
-}
-
-fn read(path: &std::path::Path) -> Result<String, String> {
-    std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))
 }
 
 fn series(name: &str, f: &fit::SeriesFit) -> String {
@@ -66,10 +58,11 @@ fn series(name: &str, f: &fit::SeriesFit) -> String {
     )
 }
 
-fn run(critical_path: &std::path::Path, branches_path: &std::path::Path) -> Result<(), String> {
-    let critical = table::parse_critical("data/critical_constant.csv", &read(critical_path)?)
-        .map_err(|e| e.to_string())?;
-    let branches = table::parse_branches("data/branches.csv", &read(branches_path)?)
+fn run() -> Result<(), String> {
+    let critical =
+        table::parse_critical("data/critical_constant.csv", files::CRITICAL_CONSTANT_CSV)
+            .map_err(|e| e.to_string())?;
+    let branches = table::parse_branches("data/branches.csv", files::BRANCHES_CSV)
         .map_err(|e| e.to_string())?;
     let fit::TableFits {
         critical: c,
@@ -97,19 +90,9 @@ fn run(critical_path: &std::path::Path, branches_path: &std::path::Path) -> Resu
         op.points,
         op.branches
     );
-    // The channel table: checked here (file, line and column at fault), interpolated at
-    // run time.
-    let _channel: Vec<table::ChannelRow> = table::read(
-        "data/channel_constant.csv",
-        &read(&critical_path.with_file_name("channel_constant.csv"))?,
-    )
-    .map_err(|e| e.to_string())?;
     // The time-to-choke table and its tensor fit.
-    let choke_rows: Vec<table::ChokeRow> = table::read(
-        "data/choke_time.csv",
-        &read(&critical_path.with_file_name("choke_time.csv"))?,
-    )
-    .map_err(|e| e.to_string())?;
+    let choke_rows: Vec<table::ChokeRow> =
+        table::read("data/choke_time.csv", files::CHOKE_TIME_CSV).map_err(|e| e.to_string())?;
     let ch = fit::fit_choke(&choke_rows).map_err(|e| e.to_string())?;
     let _ = writeln!(
         s,

@@ -11,7 +11,7 @@ use softfuse_surrogate::Surrogate;
 /// coarse errors against the table: 4.4e-3 (A = 3), 2.0e-3 (A = 30).
 const COARSE_ERROR_FACTOR: f64 = 1.25;
 
-fn row(aspect: f64) -> softfuse_surrogate::table::CriticalRow {
+fn row(aspect: f64) -> softfuse_surrogate::data::table::CriticalRow {
     *Surrogate::embedded()
         .rows()
         .iter()
@@ -79,7 +79,7 @@ fn the_deep_slab_limit_matches_a_solve_below_the_table() {
 #[test]
 fn default_mesh_reproduces_the_tables_error_column() {
     // c_err = |C_default - C_fine|; the default-mesh value is in the file as c_default.
-    let text = softfuse_surrogate::CRITICAL_TABLE_CSV;
+    let text = softfuse_surrogate::data::files::CRITICAL_CONSTANT_CSV;
     let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
     let col = header.iter().position(|h| *h == "c_default").unwrap();
     let line = text
@@ -131,7 +131,7 @@ fn the_surrogate_predicts_an_untabulated_aspect_ratio() {
 /// decimals by the LU path) is reproduced to 1e-10 relative across A and in 2D.
 #[test]
 fn the_factorisation_leaves_the_default_mesh_fold_unchanged() {
-    let text = softfuse_surrogate::CRITICAL_TABLE_CSV;
+    let text = softfuse_surrogate::data::files::CRITICAL_CONSTANT_CSV;
     let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
     let col = header.iter().position(|h| *h == "c_default").unwrap();
     for (prefix, geometry) in [

@@ -42,7 +42,8 @@ pub(crate) fn markdown(
     let f = |k: Kind, v: f64| units::format(k, v, sys);
     let mut s = String::new();
     let meta: serde_json::Value =
-        serde_json::from_str(softfuse_design::surrogate::CRITICAL_TABLE_META).unwrap_or_default();
+        serde_json::from_str(softfuse_design::surrogate::data::files::CRITICAL_CONSTANT_META)
+            .unwrap_or_default();
     let commit = meta["git_commit"].as_str().unwrap_or("unknown");
     let table_date = meta["date_utc"].as_str().unwrap_or("unknown");
     let _ = writeln!(s, "# Soft fluidic fuse: design report\n");

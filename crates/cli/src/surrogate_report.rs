@@ -11,7 +11,7 @@ fn aspect_text(a: f64) -> String {
 }
 
 /// What the report quotes of `critical_constant.meta.json` (the provenance the table
-/// pipeline writes, `softfuse_fit::table::Provenance`).
+/// pipeline writes, `softfuse_data::table::Provenance`).
 #[derive(Debug, Default, Deserialize, Serialize)]
 struct TableProvenance {
     solver_version: Option<String>,
@@ -23,7 +23,8 @@ struct TableProvenance {
 fn meta() -> TableProvenance {
     // The file is embedded at build time and checked by the surrogate's tests; a bad one
     // shows as unknown fields here rather than failing the report.
-    serde_json::from_str(softfuse_surrogate::CRITICAL_TABLE_META).unwrap_or_default()
+    serde_json::from_str(softfuse_surrogate::data::files::CRITICAL_CONSTANT_META)
+        .unwrap_or_default()
 }
 
 /// One table row against the fit.
@@ -111,7 +112,7 @@ pub fn json(all: &Surrogates) -> anyhow::Result<SurrogateJson<'static>> {
         l_bl: s.layer_quality(),
         operating_point: s.branch_quality(),
         time_to_choke: all.choke.quality(),
-        offcentre: all.offcentre.clone()?.quality(),
+        offcentre: all.offcentre.quality(),
         rows,
     })
 }
@@ -184,7 +185,8 @@ pub fn text(all: &Surrogates) -> anyhow::Result<String> {
         q.residual_max,
         q.table_error_max_relative
     );
-    if let Ok(o) = &all.offcentre {
+    {
+        let o = all.offcentre;
         let (q, (a0, a1, e1)) = (o.quality(), o.range());
         let _ = writeln!(
             out,
@@ -222,7 +224,7 @@ mod tests {
     #[test]
     fn the_embedded_table_metadata_names_its_provenance() {
         let m: super::TableProvenance =
-            serde_json::from_str(softfuse_surrogate::CRITICAL_TABLE_META).unwrap();
+            serde_json::from_str(softfuse_surrogate::data::files::CRITICAL_CONSTANT_META).unwrap();
         assert!(m.solver_version.is_some() && m.mesh.is_some() && m.date_utc.is_some());
         assert!(m.git_commit.is_some_and(|c| c.len() >= 40), "no commit");
     }

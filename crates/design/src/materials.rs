@@ -87,76 +87,21 @@ pub fn preset(name: &str) -> Option<&'static Preset> {
         .find(|p| p.name.eq_ignore_ascii_case(name.trim()))
 }
 
-/// A named material: a nominal value and, where the source gives one, a range; read from
-/// `data/materials.json`, where each entry carries the source of its numbers.
-#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
-pub struct Material {
-    pub name: String,
-    /// `modulus` (shear modulus G, Pa) or `viscosity` (Pa s).
-    #[serde(rename = "kind")]
-    pub parameter: String,
-    pub nominal: f64,
-    /// The range the value is known to lie in; used as the tolerance unless one is given.
-    pub range: Option<(f64, f64)>,
-    /// Bulk modulus of a slab material (Pa), where a source gives one.
-    pub bulk_modulus: Option<f64>,
-    /// Density of a fluid (kg/m^3).
-    pub density: Option<f64>,
-    /// Where every number of the entry comes from.
-    pub source: String,
-}
+pub use softfuse_data::files::MATERIALS_JSON;
+pub use softfuse_data::materials::{Material, parse_materials};
 
-impl Material {
-    /// The kind of quantity the material gives a value of.
-    pub fn kind(&self) -> Kind {
-        if self.parameter == "viscosity" {
-            Kind::Viscosity
-        } else {
-            Kind::Pressure
-        }
+/// The kind of quantity a material gives a value of.
+pub fn kind_of(m: &Material) -> Kind {
+    if m.is_viscosity() {
+        Kind::Viscosity
+    } else {
+        Kind::Pressure
     }
-}
-
-#[derive(serde::Deserialize)]
-struct MaterialFile {
-    materials: Vec<Material>,
-}
-
-/// The material data file, embedded at compile time.
-pub const MATERIALS_JSON: &str = include_str!("../../../data/materials.json");
-
-/// Parses a material data file, checking every entry (positive finite numbers, an
-/// ordered range containing the nominal value, a known kind, a source).
-pub fn parse_materials(text: &str) -> Result<Vec<Material>, String> {
-    let file: MaterialFile =
-        serde_json::from_str(text).map_err(|e| format!("data/materials.json: {e}"))?;
-    for m in &file.materials {
-        let bad = |why: &str| Err(format!("data/materials.json, material `{}`: {why}", m.name));
-        let positive = |v: f64| v.is_finite() && v > 0.0;
-        if !matches!(m.parameter.as_str(), "modulus" | "viscosity") {
-            return bad("kind must be modulus or viscosity");
-        }
-        if !positive(m.nominal) {
-            return bad("nominal must be a positive number");
-        }
-        if let Some((lo, hi)) = m.range
-            && !(positive(lo) && positive(hi) && lo <= m.nominal && m.nominal <= hi)
-        {
-            return bad("range must be positive and contain the nominal value");
-        }
-        if m.bulk_modulus.is_some_and(|k| !positive(k)) || m.density.is_some_and(|d| !positive(d)) {
-            return bad("bulk_modulus and density must be positive where given");
-        }
-        if m.source.trim().len() < 20 {
-            return bad("every entry needs its source");
-        }
-    }
-    Ok(file.materials)
 }
 
 /// The named materials (from [`MATERIALS_JSON`], embedded at compile time; no input
-/// reaches it, and the crate's tests parse this very text, so CI fails on a bad file
-/// before it can ship; it is never silently emptied).
+/// reaches it, and softfuse-data's build script checks this very text, so a bad file
+/// fails the build; it is never silently emptied).
 pub fn materials() -> &'static [Material] {
     static M: std::sync::OnceLock<Vec<Material>> = std::sync::OnceLock::new();
     M.get_or_init(|| {
@@ -177,7 +122,7 @@ pub fn material(kind: Kind, name: &str) -> Option<&'static Material> {
     let wanted = key(name);
     materials()
         .iter()
-        .find(|m| m.kind() == kind && key(&m.name) == wanted)
+        .find(|m| kind_of(m) == kind && key(&m.name) == wanted)
 }
 
 #[cfg(test)]
@@ -201,14 +146,5 @@ mod tests {
         assert_eq!(g.range, Some((440e3, 990e3)));
         assert!(material(Kind::Viscosity, "sylgard184").is_none());
         assert!(material(Kind::Pressure, "sylgard-527").is_some());
-    }
-
-    #[test]
-    fn bad_entries_are_refused_with_the_material_named() {
-        let bad = MATERIALS_JSON.replacen("\"nominal\": 1150.0", "\"nominal\": 5000.0", 1);
-        let e = parse_materials(&bad).unwrap_err();
-        assert!(e.contains("sylgard527") && e.contains("range"), "{e}");
-        let no_source = r#"{"materials":[{"name":"x","kind":"modulus","nominal":1.0,"range":null,"bulk_modulus":null,"density":null,"source":""}]}"#;
-        assert!(parse_materials(no_source).unwrap_err().contains("source"));
     }
 }

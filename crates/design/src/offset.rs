@@ -23,7 +23,7 @@ pub(crate) fn factor(
             reason: "an off-centre inlet is tabulated for an incompressible slab only; drop --bulk-modulus/--poisson or the offset".into(),
         });
     }
-    Ok(Some(s.offcentre.clone()?.ratio(a, design.offset_ratio())?))
+    Ok(Some(s.offcentre.ratio(a, design.offset_ratio())?))
 }
 
 /// `(dln rho/dln A, dln rho/dln eps)` of the off-centre factor of `design` at `a`
@@ -36,7 +36,7 @@ pub(crate) fn log_slopes(
     if design.inlet_offset == 0.0 || design.slab != SlabMaterial::Incompressible {
         return Ok((0.0, 0.0));
     }
-    Ok(s.offcentre.clone()?.log_slopes(a, design.offset_ratio())?)
+    Ok(s.offcentre.log_slopes(a, design.offset_ratio())?)
 }
 
 /// `C = C(A) rho`: the band carries both (`rho`'s band to the table's share).

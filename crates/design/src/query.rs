@@ -113,7 +113,7 @@ pub fn parse_field(p: Param, text: &str) -> Result<Field, DesignError> {
         ) => {
             let names: Vec<&str> = materials::materials()
                 .iter()
-                .filter(|m| m.kind() == p.kind())
+                .filter(|m| materials::kind_of(m) == p.kind())
                 .map(|m| m.name.as_str())
                 .collect();
             DesignError::Input {

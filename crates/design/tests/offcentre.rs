@@ -29,7 +29,6 @@ fn an_offset_multiplies_the_cutoff_by_the_tabulated_ratio() {
     );
     let off = calc::cutoff(&cell(6e-3), s).unwrap();
     let ratio = softfuse_surrogate::offcentre::OffCentreSurrogate::embedded()
-        .unwrap()
         .ratio(15.0, 0.2)
         .unwrap();
     assert_eq!(off.offset_factor, Some(ratio));

@@ -18,7 +18,8 @@
 //! bounds the error at the table's own spacing.
 
 use crate::offcentre::{hermite, slopes};
-use crate::table::{self, ChannelRow, TableError};
+use softfuse_data::files::CHANNEL_CONSTANT_CSV;
+use softfuse_data::table::{self, ChannelRow, TableError};
 use std::sync::OnceLock;
 
 /// A fold within this distance of the side wall (slab depths) with a bulge above
@@ -38,11 +39,6 @@ pub const NEAR_WALL_BULGE: f64 = 0.7;
 fn served(r: &ChannelRow) -> bool {
     r.folds && (r.bulge_from_wall >= NEAR_WALL_FOLD || r.beta <= NEAR_WALL_BULGE)
 }
-
-/// The embedded channel table.
-pub const CHANNEL_CSV: &str = include_str!("../../../data/channel_constant.csv");
-/// Its metadata.
-pub const CHANNEL_META: &str = include_str!("../../../data/channel_constant.meta.json");
 
 /// Why the channel surrogate will not answer.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -192,7 +188,7 @@ impl ChannelSurrogate {
     /// The embedded table, parsed once.
     pub fn embedded() -> &'static Result<ChannelSurrogate, TableError> {
         static S: OnceLock<Result<ChannelSurrogate, TableError>> = OnceLock::new();
-        S.get_or_init(|| Self::from_csv("channel_constant.csv", CHANNEL_CSV))
+        S.get_or_init(|| Self::from_csv("channel_constant.csv", CHANNEL_CONSTANT_CSV))
     }
 
     pub fn quality(&self) -> ChannelQuality {
@@ -490,7 +486,8 @@ mod tests {
         let s = ChannelSurrogate::embedded()
             .as_ref()
             .expect("the committed table parses");
-        let rows: Vec<ChannelRow> = table::read("channel_constant.csv", CHANNEL_CSV).expect("rows");
+        let rows: Vec<ChannelRow> =
+            table::read("channel_constant.csv", CHANNEL_CONSTANT_CSV).expect("rows");
         let (mut served_rows, mut refused) = (0, 0);
         for r in rows.iter().filter(|r| r.bonded) {
             match s.bonded(r.channel_length, r.channel_width) {

@@ -14,12 +14,8 @@
 //! passage past the ghost of the fold computed, not extrapolated), incompressible slabs.
 
 use crate::fit::ChokeModel;
-use crate::table::{self, ChokeRow, TableError};
-
-/// The embedded time–current table.
-pub const CHOKE_CSV: &str = include_str!("../../../data/choke_time.csv");
-/// Its metadata.
-pub const CHOKE_META: &str = include_str!("../../../data/choke_time.meta.json");
+use softfuse_data::files::CHOKE_TIME_CSV;
+use softfuse_data::table::{self, ChokeRow, TableError};
 
 /// The smallest overload served: the table's smallest (where the interpolation stencil
 /// reaches small-A rows whose runs settle there, the smallest that chokes at all of them).
@@ -99,7 +95,7 @@ pub struct ChokeSurrogate {
 
 impl ChokeSurrogate {
     pub(crate) fn from_embedded(e: &EmbeddedChoke) -> Result<Self, TableError> {
-        let rows: Vec<ChokeRow> = table::read("data/choke_time.csv", CHOKE_CSV)?;
+        let rows: Vec<ChokeRow> = table::read("data/choke_time.csv", CHOKE_TIME_CSV)?;
         // The table's error over the rows the model is fitted to: finite A, from the
         // smallest overload fitted there on.
         let table_error_max_relative = e

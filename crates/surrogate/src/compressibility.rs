@@ -17,15 +17,9 @@
 //! `kappa*` keeps falling, a compressible slab is refused. The band is the table's error plus the
 //! interpolation's largest leave-one-out error (measured, see [`leave_one_out`]).
 
-use softfuse_fit::table::{self, CuspRow, ShiftRow, TableError};
+use softfuse_data::files::{COMPRESSIBILITY_CSV, CRITICAL_COMPRESSIBILITY_CSV};
+use softfuse_data::table::{self, CuspRow, ShiftRow, TableError};
 use std::sync::OnceLock;
-
-/// The embedded shift table.
-pub const SHIFT_CSV: &str = include_str!("../../../data/compressibility.csv");
-/// The embedded critical compressibility.
-pub const CRITICAL_CSV: &str = include_str!("../../../data/critical_compressibility.csv");
-/// Their metadata.
-pub const META_JSON: &str = include_str!("../../../data/compressibility.meta.json");
 
 /// Fraction of `kappa*` up to which the shift is tabulated and served.
 pub const SERVED_FRACTION: f64 = 0.97;
@@ -329,7 +323,7 @@ impl Compressibility {
         S.get_or_init(|| {
             // The build script parses these very strings with this very function and fails
             // the build (naming file and line) if they are bad, so this cannot fail here.
-            Compressibility::from_tables(SHIFT_CSV, CRITICAL_CSV)
+            Compressibility::from_tables(COMPRESSIBILITY_CSV, CRITICAL_COMPRESSIBILITY_CSV)
                 .unwrap_or_else(|e| panic!("embedded compressibility table: {e}"))
         })
     }

@@ -11,28 +11,26 @@
 //! * [`compressibility`]: the shift of `C` with the slab's compressibility and `kappa*(A)`;
 //! * [`offcentre`]: the ratio `C(A, eps)/C(A, 0)` of an off-centre inlet;
 //! * [`channel`]: the channel fuse's `C_ch(L/d, W/d)` and where it does not fold;
-//! * [`table`], [`fit`]: softfuse-fit's table schema and series models, re-exported.
+//! * [`data`], [`fit`]: the tables (softfuse-data: schema, embedded files) and the
+//!   series models (softfuse-fit), re-exported.
 //!
-//! The build script validates `critical_constant.csv`, `branches.csv`, the compressible
-//! tables and `choke_time.csv`; `offcentre.csv` is parsed when [`offcentre::embedded`] is
-//! first called (its round trip and its fit are tests).
+//! softfuse-data's build script checks every file against its schema; this crate's
+//! fits the models and builds the compressible and off-centre interpolants from the
+//! embedded texts, so none of them can fail at run time.
 
 pub mod channel;
 pub mod choke;
 pub mod compressibility;
 pub mod offcentre;
-pub use softfuse_fit::{fit, table};
+pub use softfuse_data as data;
+use softfuse_data::table;
+pub use softfuse_fit::fit;
 
 use fit::{BranchModel, SeriesModel};
 use std::sync::OnceLock;
 use table::CriticalRow;
 
-/// The embedded critical-constant table, as written by `softfuse table`.
-pub const CRITICAL_TABLE_CSV: &str = include_str!("../../../data/critical_constant.csv");
-/// Its metadata (solver version, commit, mesh, date, run time).
-pub const CRITICAL_TABLE_META: &str = include_str!("../../../data/critical_constant.meta.json");
-/// The embedded steady branches.
-pub const BRANCHES_CSV: &str = include_str!("../../../data/branches.csv");
+use softfuse_data::files::CRITICAL_CONSTANT_CSV;
 
 /// A fitted series as the build script writes it.
 pub(crate) struct EmbeddedSeries {
@@ -78,13 +76,13 @@ impl choke::ChokeSurrogate {
 /// The embedded surrogates of the radial cell, one bundle passed explicitly to what
 /// answers a design: the critical constant (and the fold's bulge, layer and operating
 /// point), the compressible slab's shift and `kappa*`, the time to choke and the
-/// off-centre factor (or why its table did not load).
+/// off-centre factor.
 #[derive(Debug, Clone)]
 pub struct Surrogates {
     pub critical: &'static Surrogate,
     pub compressibility: &'static compressibility::Compressibility,
     pub choke: &'static choke::ChokeSurrogate,
-    pub offcentre: Result<&'static offcentre::OffCentreSurrogate, offcentre::OffCentreError>,
+    pub offcentre: &'static offcentre::OffCentreSurrogate,
 }
 
 impl Surrogates {
@@ -211,7 +209,7 @@ impl Surrogate {
         CELL.get_or_init(|| {
             // The build script parses this very text with this very parser and fails the
             // build if it is bad, so this cannot fail here; it never yields an empty table.
-            let rows = table::parse_critical("data/critical_constant.csv", CRITICAL_TABLE_CSV)
+            let rows = table::parse_critical("data/critical_constant.csv", CRITICAL_CONSTANT_CSV)
                 .unwrap_or_else(|e| panic!("embedded critical-constant table: {e}"));
             let (critical, critical_quality) = series_from(&CRITICAL_CONSTANT, "c_crit");
             let (bulge, bulge_quality) = series_from(&BULGE_AT_FOLD, "beta_crit");

@@ -15,13 +15,9 @@
 //! errors over the interior rows (each at twice the table's spacing there, so upper
 //! bounds at its own).
 
-use crate::table::{self, OffCentreRow, TableError};
+use softfuse_data::files::OFFCENTRE_CSV;
+use softfuse_data::table::{self, OffCentreRow, TableError};
 use std::sync::OnceLock;
-
-/// The embedded off-centre table.
-pub const OFFCENTRE_CSV: &str = include_str!("../../../data/offcentre.csv");
-/// Its metadata.
-pub const OFFCENTRE_META: &str = include_str!("../../../data/offcentre.meta.json");
 
 /// Why the off-centre surrogate will not answer.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -34,8 +30,6 @@ pub enum OffCentreError {
         "aspect ratio A = {value} is outside the off-centre table [{min}, {max}]: run `softfuse fold --aspect A --inlet-offset EPS` for a full solve"
     )]
     Aspect { value: f64, min: f64, max: f64 },
-    #[error(transparent)]
-    Table(#[from] TableError),
 }
 
 /// The ratio at one point with its band.
@@ -420,13 +414,14 @@ impl OffCentreSurrogate {
 
 impl OffCentreSurrogate {
     /// The surrogate of the embedded table.
-    pub fn embedded() -> Result<&'static OffCentreSurrogate, OffCentreError> {
-        static CELL: OnceLock<Result<OffCentreSurrogate, TableError>> = OnceLock::new();
+    pub fn embedded() -> &'static OffCentreSurrogate {
+        static CELL: OnceLock<OffCentreSurrogate> = OnceLock::new();
         CELL.get_or_init(|| {
-            let rows: Vec<OffCentreRow> = table::read("data/offcentre.csv", OFFCENTRE_CSV)?;
-            OffCentreSurrogate::from_rows(&rows)
+            // The build script builds this very interpolant from this very text with this
+            // very code and fails the build if it cannot, so this cannot fail here.
+            table::read("data/offcentre.csv", OFFCENTRE_CSV)
+                .and_then(|rows: Vec<OffCentreRow>| OffCentreSurrogate::from_rows(&rows))
+                .unwrap_or_else(|e| panic!("embedded off-centre table: {e}"))
         })
-        .as_ref()
-        .map_err(|e| OffCentreError::Table(e.clone()))
     }
 }

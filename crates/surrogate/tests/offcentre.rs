@@ -5,8 +5,9 @@
 // A test or benchmark that unwraps fails on the spot, which is what it should do.
 #![allow(clippy::unwrap_used)]
 
-use softfuse_surrogate::offcentre::{OFFCENTRE_CSV, OffCentreError, OffCentreSurrogate};
-use softfuse_surrogate::table::{self, OffCentreRow};
+use softfuse_surrogate::data::files::OFFCENTRE_CSV;
+use softfuse_surrogate::data::table::{self, OffCentreRow};
+use softfuse_surrogate::offcentre::{OffCentreError, OffCentreSurrogate};
 
 fn rows() -> Vec<OffCentreRow> {
     table::read("offcentre.csv", OFFCENTRE_CSV).unwrap()
@@ -16,7 +17,7 @@ fn rows() -> Vec<OffCentreRow> {
 /// table's bar.
 #[test]
 fn the_tabulated_rows_are_reproduced() {
-    let s = OffCentreSurrogate::embedded().unwrap();
+    let s = OffCentreSurrogate::embedded();
     for r in rows() {
         let p = s.ratio(r.aspect, r.inlet_offset).unwrap();
         assert!((p.ratio - r.ratio).abs() < 1e-12, "{r:?}: {}", p.ratio);
@@ -28,7 +29,7 @@ fn the_tabulated_rows_are_reproduced() {
 /// ratio is even in the offset.
 #[test]
 fn the_ratio_is_one_at_the_centre_and_even() {
-    let s = OffCentreSurrogate::embedded().unwrap();
+    let s = OffCentreSurrogate::embedded();
     for a in [1.0, 3.3, 8.57, 41.0, 100.0] {
         let centre = s.ratio(a, 0.0).unwrap();
         assert_eq!((centre.ratio, centre.error), (1.0, 0.0));
@@ -44,7 +45,7 @@ fn the_ratio_is_one_at_the_centre_and_even() {
 /// within 10 %).
 #[test]
 fn the_interpolant_is_smooth_and_starts_quadratically() {
-    let s = OffCentreSurrogate::embedded().unwrap();
+    let s = OffCentreSurrogate::embedded();
     for a in [2.5, 10.0] {
         let r: Vec<f64> = (0..=100)
             .map(|i| s.ratio(a, 0.005 * i as f64).unwrap().ratio)
@@ -68,7 +69,7 @@ fn the_interpolant_is_smooth_and_starts_quadratically() {
 /// The cross-validation figures the README quotes, recomputed.
 #[test]
 fn cross_validation_is_reported() {
-    let s = OffCentreSurrogate::embedded().unwrap();
+    let s = OffCentreSurrogate::embedded();
     let q = s.quality();
     eprintln!("{q:?}");
     for (what, list) in [
@@ -87,7 +88,7 @@ fn cross_validation_is_reported() {
 
 #[test]
 fn outside_the_table_it_refuses_with_the_range() {
-    let s = OffCentreSurrogate::embedded().unwrap();
+    let s = OffCentreSurrogate::embedded();
     assert!(matches!(
         s.ratio(8.57, 0.6),
         Err(OffCentreError::Offset { .. })

@@ -4,7 +4,8 @@
 // A test or benchmark that unwraps fails on the spot, which is what it should do.
 #![allow(clippy::unwrap_used)]
 
-use softfuse_surrogate::{Surrogate, SurrogateError, table};
+use softfuse_surrogate::data::table;
+use softfuse_surrogate::{Surrogate, SurrogateError};
 
 #[test]
 fn residual_on_every_row_is_within_five_hundredths_of_a_percent() {
@@ -33,9 +34,9 @@ fn leave_one_out_error_is_within_a_tenth_of_a_percent_and_reproducible() {
     // the build script's (the fit is deterministic).
     let refit = softfuse_surrogate::Surrogate::fit(
         "critical_constant.csv",
-        softfuse_surrogate::CRITICAL_TABLE_CSV,
+        softfuse_surrogate::data::files::CRITICAL_CONSTANT_CSV,
         "branches.csv",
-        softfuse_surrogate::BRANCHES_CSV,
+        softfuse_surrogate::data::files::BRANCHES_CSV,
     )
     .expect("the embedded tables fit");
     let (a, b) = (refit.critical_quality(), s.critical_quality());
@@ -120,7 +121,11 @@ fn below_the_table_the_deep_slab_limit_holds_and_bad_aspects_are_refused() {
 #[test]
 fn operating_point_follows_the_tabulated_branches() {
     let s = Surrogate::embedded();
-    let rows = table::parse_branches("branches.csv", softfuse_surrogate::BRANCHES_CSV).unwrap();
+    let rows = table::parse_branches(
+        "branches.csv",
+        softfuse_surrogate::data::files::BRANCHES_CSV,
+    )
+    .unwrap();
     for r in rows.iter().filter(|r| r.stable) {
         let p = s.operating_point(r.aspect, r.flux_ratio).unwrap();
         // beta_c from the fine-mesh table against the branch's default mesh: within the
@@ -156,13 +161,13 @@ fn operating_point_follows_the_tabulated_branches() {
 
 #[test]
 fn bad_tables_are_refused_with_file_line_and_column() {
-    let good = softfuse_surrogate::CRITICAL_TABLE_CSV;
+    let good = softfuse_surrogate::data::files::CRITICAL_CONSTANT_CSV;
     let fit = |text: &str| {
         softfuse_surrogate::Surrogate::fit(
             "my.csv",
             text,
             "branches.csv",
-            softfuse_surrogate::BRANCHES_CSV,
+            softfuse_surrogate::data::files::BRANCHES_CSV,
         )
         .map(|_| ())
         .unwrap_err()

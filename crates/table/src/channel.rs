@@ -12,7 +12,7 @@
 
 use crate::{Progress, Reporter, TableRunError, json_text, write_file};
 use serde::Serialize;
-use softfuse_fit::table::{self, ChannelRow, ColumnDocs, Provenance, TableRow};
+use softfuse_data::table::{self, ChannelRow, ColumnDocs, Provenance, TableRow};
 use softfuse_solver::Observe;
 use softfuse_solver::channel::{
     ChannelGeometry, ChannelMesh, ChannelMeshSpec, ChannelOutcome, ChannelProblem, SideWalls,

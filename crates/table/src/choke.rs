@@ -9,7 +9,7 @@
 use crate::{Progress, Reporter, TableRunError, json_text, provenance, write_file};
 use rayon::prelude::*;
 use serde::Serialize;
-use softfuse_fit::table::{self, ChokeRow, ColumnDocs, Provenance, TableRow};
+use softfuse_data::table::{self, ChokeRow, ColumnDocs, Provenance, TableRow};
 use softfuse_solver::transient::{
     CHOKE_THRESHOLD, ChokeReference, ChokeStudy, ESTIMATE_TOLERANCE, choke_time_with_error,
 };

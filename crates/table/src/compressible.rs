@@ -17,7 +17,7 @@
 use crate::{Progress, Reporter, TableRunError, json_text, provenance, write_file};
 use rayon::prelude::*;
 use serde::Serialize;
-use softfuse_fit::table::{self, ColumnDocs, CuspRow, Provenance, ShiftRow, TableRow};
+use softfuse_data::table::{self, ColumnDocs, CuspRow, Provenance, ShiftRow, TableRow};
 use softfuse_solver::compressibility::critical_compressibility;
 use softfuse_solver::convergence::fold_with_error;
 use softfuse_solver::{FoldResult, Geometry, MeshSpec, Observe, Slab};

@@ -13,7 +13,7 @@
 use crate::{Progress, Reporter, TableRunError, json_text, provenance, write_file};
 use rayon::prelude::*;
 use serde::Serialize;
-use softfuse_fit::table::{self, BranchRow, ColumnDocs, CriticalRow, Provenance, TableRow};
+use softfuse_data::table::{self, BranchRow, ColumnDocs, CriticalRow, Provenance, TableRow};
 use softfuse_solver::AspectRatio;
 use softfuse_solver::steady::{BranchPoint, SteadySettings};
 use softfuse_solver::{Geometry, Grading, MeshSpec, Observe, SolverError, SteadyProblem};

@@ -13,7 +13,7 @@
 //! (`softfuse_solver::convergence::FoldWithError` for a fold,
 //! `softfuse_solver::transient::choke_time_with_error` for a time to choke; the
 //! off-centre table's own rule in [`offcentre`]). The rows are the schema of
-//! `softfuse_fit::table`, written with the csv crate, so the surrogate reads exactly what
+//! `softfuse_data::table`, written with the csv crate, so the surrogate reads exactly what
 //! is written here. The work runs on the caller's rayon pool (the CLI's `--threads`); the
 //! solves inside the jobs share it. Progress goes to an observer
 //! (`softfuse_solver::Observe<Progress>`); this crate prints nothing.
@@ -44,7 +44,7 @@ pub enum TableRunError {
         source: std::io::Error,
     },
     #[error(transparent)]
-    Schema(#[from] softfuse_fit::table::TableError),
+    Schema(#[from] softfuse_data::table::TableError),
     #[error("metadata: {0}")]
     Meta(#[from] serde_json::Error),
     #[error("cancelled")]
@@ -124,9 +124,9 @@ fn provenance(
     commit: Option<String>,
     start: std::time::Instant,
     mesh: softfuse_solver::MeshSpec,
-) -> softfuse_fit::table::Provenance {
+) -> softfuse_data::table::Provenance {
     let threads = rayon::current_num_threads();
-    softfuse_fit::table::Provenance {
+    softfuse_data::table::Provenance {
         command: format!(
             "softfuse table {flags}--mesh {} --threads {threads}",
             mesh.label()

@@ -18,7 +18,7 @@
 use crate::{Progress, Reporter, TableRunError, json_text, provenance, write_file};
 use rayon::prelude::*;
 use serde::Serialize;
-use softfuse_fit::table::{self, ColumnDocs, OffCentreRow, Provenance, TableRow};
+use softfuse_data::table::{self, ColumnDocs, OffCentreRow, Provenance, TableRow};
 use softfuse_solver::offcentre::{AngularResolution, Chord, OffCentreFold, OffCentreProblem};
 use softfuse_solver::{Geometry, MeshSpec, Observe, SteadyProblem};
 use std::path::{Path, PathBuf};

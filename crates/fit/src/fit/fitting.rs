@@ -314,14 +314,14 @@ pub(crate) fn fit_branches(samples: &[BranchSample], shift: f64) -> Result<Branc
 
 /// The stable part of each branch as `beta/beta_c` against `Q/Q_c`, with the origin.
 pub(crate) fn branch_samples(
-    rows: &[crate::table::BranchRow],
+    rows: &[softfuse_data::table::BranchRow],
 ) -> Result<Vec<BranchSample>, FitError> {
     let fail = |reason: String| FitError::Branches { reason };
     let mut aspects: Vec<f64> = rows.iter().map(|r| r.aspect).collect();
     aspects.dedup();
     let mut out = Vec::new();
     for a in aspects {
-        let branch: Vec<&crate::table::BranchRow> =
+        let branch: Vec<&softfuse_data::table::BranchRow> =
             rows.iter().filter(|r| r.aspect == a && r.stable).collect();
         let fold = branch
             .iter()
@@ -352,12 +352,13 @@ pub(crate) fn branch_samples(
 /// Fits `C(A)`, `beta_c(A)`, `L_BL(A)` and the operating point: the one recipe behind
 /// both the embedded models (build script) and run-time refits.
 pub fn fit_tables(
-    critical: &[crate::table::CriticalRow],
-    branches: &[crate::table::BranchRow],
+    critical: &[softfuse_data::table::CriticalRow],
+    branches: &[softfuse_data::table::BranchRow],
 ) -> Result<TableFits, FitError> {
     let aspects: Vec<f64> = critical.iter().map(|r| r.aspect).collect();
-    let column =
-        |f: fn(&crate::table::CriticalRow) -> f64| critical.iter().map(f).collect::<Vec<_>>();
+    let column = |f: fn(&softfuse_data::table::CriticalRow) -> f64| {
+        critical.iter().map(f).collect::<Vec<_>>()
+    };
     let critical_fit = fit_series("c_crit", &aspects, &column(|r| r.c_crit), SHIFTS, 24)?;
     let bulge = fit_series("beta_crit", &aspects, &column(|r| r.beta_crit), SHIFTS, 16)?;
     let layer = fit_series("l_bl", &aspects, &column(|r| r.l_bl), SHIFTS, 16)?;
@@ -390,13 +391,16 @@ pub const CHOKE_S_BRANCH_ASPECT: f64 = 2.0;
 pub const CHOKE_S_BRANCH_RATIO: f64 = 1.02;
 
 /// `y = ln(t sqrt(mu) C^(3/2))` of a row.
-fn choke_target(r: &crate::table::ChokeRow) -> f64 {
+fn choke_target(r: &softfuse_data::table::ChokeRow) -> f64 {
     (r.t_choke * (r.flux_ratio - 1.0).sqrt() * r.c_crit.powf(1.5)).ln()
 }
 
 /// Chebyshev coefficients of `y(u)`, `u = sqrt(s)`, of degree `degree` through `rows`
 /// (one A), by linfa.
-fn choke_row_fit(rows: &[&crate::table::ChokeRow], degree: usize) -> Result<Vec<f64>, FitError> {
+fn choke_row_fit(
+    rows: &[&softfuse_data::table::ChokeRow],
+    degree: usize,
+) -> Result<Vec<f64>, FitError> {
     let mut x = Array2::zeros((rows.len(), degree + 1));
     let mut cheb = vec![0.0; degree + 1];
     for (k, r) in rows.iter().enumerate() {
@@ -415,9 +419,9 @@ fn choke_row_fit(rows: &[&crate::table::ChokeRow], degree: usize) -> Result<Vec<
 /// Chebyshev series in `u = sqrt(s)`, of the degree (the same at every A) with the smallest
 /// leave-one-overload-out error over the interior overloads; cubic interpolation in
 /// `ln A` between them (no free parameter), cross-validated by leaving each A out.
-pub fn fit_choke(rows: &[crate::table::ChokeRow]) -> Result<ChokeFit, FitError> {
+pub fn fit_choke(rows: &[softfuse_data::table::ChokeRow]) -> Result<ChokeFit, FitError> {
     const QUANTITY: &str = "t_choke";
-    let rows: Vec<&crate::table::ChokeRow> = rows
+    let rows: Vec<&softfuse_data::table::ChokeRow> = rows
         .iter()
         .filter(|r| {
             r.aspect.is_finite()
@@ -441,17 +445,17 @@ pub fn fit_choke(rows: &[crate::table::ChokeRow]) -> Result<ChokeFit, FitError> 
     if aspects.len() < 4 || ratios.len() < 5 {
         return Err(too_few());
     }
-    let per_aspect: Vec<Vec<&crate::table::ChokeRow>> = aspects
+    let per_aspect: Vec<Vec<&softfuse_data::table::ChokeRow>> = aspects
         .iter()
         .map(|&a| {
-            let mut v: Vec<&crate::table::ChokeRow> =
+            let mut v: Vec<&softfuse_data::table::ChokeRow> =
                 rows.iter().copied().filter(|r| r.aspect == a).collect();
             v.sort_by(|x, y| x.flux_ratio.total_cmp(&y.flux_ratio));
             v
         })
         .collect();
     let fewest = per_aspect.iter().map(Vec::len).min().unwrap_or(0);
-    let error = |model: &ChokeModel, r: &crate::table::ChokeRow| {
+    let error = |model: &ChokeModel, r: &softfuse_data::table::ChokeRow| {
         (model.choke_time(r.aspect, r.flux_ratio) / r.t_choke - 1.0).abs()
     };
     let model_of = |degree: usize, skip_ratio: Option<f64>| -> Result<ChokeModel, FitError> {
@@ -459,7 +463,7 @@ pub fn fit_choke(rows: &[crate::table::ChokeRow]) -> Result<ChokeFit, FitError> 
         let mut log_c = Vec::with_capacity(aspects.len());
         let mut min_ratio = Vec::with_capacity(aspects.len());
         for group in &per_aspect {
-            let train: Vec<&crate::table::ChokeRow> = group
+            let train: Vec<&softfuse_data::table::ChokeRow> = group
                 .iter()
                 .copied()
                 .filter(|r| Some(r.flux_ratio) != skip_ratio)
@@ -578,7 +582,7 @@ mod tests {
         let mut rows = Vec::new();
         for &a in &aspects {
             for &r in &ratios {
-                rows.push(crate::table::ChokeRow {
+                rows.push(softfuse_data::table::ChokeRow {
                     aspect: a,
                     flux_ratio: r,
                     c_crit: if a.is_finite() { 2.0 / a } else { 1.4 },

@@ -229,32 +229,14 @@ fn the_committed_tables_are_what_the_schema_writes() {
         assert!(rows.len() >= MIN_ROWS, "{file}");
         assert_eq!(write(&rows).unwrap(), text, "{file}");
     }
-    same::<CriticalRow>(
-        "critical_constant.csv",
-        include_str!("../../../../data/critical_constant.csv"),
-    );
-    same::<BranchRow>(
-        "branches.csv",
-        include_str!("../../../../data/branches.csv"),
-    );
-    same::<ShiftRow>(
-        "compressibility.csv",
-        include_str!("../../../../data/compressibility.csv"),
-    );
+    same::<CriticalRow>("critical_constant.csv", crate::files::CRITICAL_CONSTANT_CSV);
+    same::<BranchRow>("branches.csv", crate::files::BRANCHES_CSV);
+    same::<ShiftRow>("compressibility.csv", crate::files::COMPRESSIBILITY_CSV);
     same::<CuspRow>(
         "critical_compressibility.csv",
-        include_str!("../../../../data/critical_compressibility.csv"),
+        crate::files::CRITICAL_COMPRESSIBILITY_CSV,
     );
-    same::<ChokeRow>(
-        "choke_time.csv",
-        include_str!("../../../../data/choke_time.csv"),
-    );
-    same::<OffCentreRow>(
-        "offcentre.csv",
-        include_str!("../../../../data/offcentre.csv"),
-    );
-    same::<ChannelRow>(
-        "channel_constant.csv",
-        include_str!("../../../../data/channel_constant.csv"),
-    );
+    same::<ChokeRow>("choke_time.csv", crate::files::CHOKE_TIME_CSV);
+    same::<OffCentreRow>("offcentre.csv", crate::files::OFFCENTRE_CSV);
+    same::<ChannelRow>("channel_constant.csv", crate::files::CHANNEL_CONSTANT_CSV);
 }
