@@ -8,10 +8,10 @@
 //! arrays), which call softfuse-design directly. The Python side (`python/softfuse`)
 //! builds the requests and the result objects.
 
+use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::create_exception;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::PyBytes;
 use softfuse_design::calc::{self, Design};
 use softfuse_design::report::CriticalConstantReport;
 use std::sync::Arc;
@@ -113,47 +113,31 @@ fn cancellable(
     }
 }
 
-/// Native-endian `f64`s from a buffer of them (numpy's `tobytes()` of a float64 array).
-fn floats(name: &str, bytes: &[u8]) -> PyResult<Vec<f64>> {
-    if bytes.len() % 8 != 0 {
-        return Err(PyValueError::new_err(format!(
-            "{name}: a buffer of float64 values was expected ({} bytes)",
-            bytes.len()
-        )));
-    }
-    Ok(bytes
-        .chunks_exact(8)
-        .map(|c| f64::from_ne_bytes([c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]]))
-        .collect())
-}
-
-fn to_bytes<'py>(py: Python<'py>, values: &[f64]) -> Bound<'py, PyBytes> {
-    let raw: Vec<u8> = values.iter().flat_map(|v| v.to_ne_bytes()).collect();
-    PyBytes::new(py, &raw)
+/// A one-dimensional float64 array's values (any strides).
+fn floats(values: &PyReadonlyArray1<'_, f64>) -> Vec<f64> {
+    values.as_array().iter().copied().collect()
 }
 
 type Columns<'py> = (
-    Bound<'py, PyBytes>,
-    Bound<'py, PyBytes>,
-    Bound<'py, PyBytes>,
-    Bound<'py, PyBytes>,
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<f64>>,
 );
 
-/// `C(A, kappa)` with its band over arrays (float64 buffers of equal length; no
-/// compressibility: incompressible). Returns the buffers of the value, the error and its
+/// `C(A, kappa)` with its band over one-dimensional float64 arrays of equal length (no
+/// compressibility: incompressible). Returns the arrays of the value, the error and its
 /// fit and table parts. The first element the surrogate refuses raises InputError naming
 /// its index.
 #[pyfunction]
 #[pyo3(signature = (aspect, compressibility=None))]
 fn critical_constant_many<'py>(
     py: Python<'py>,
-    aspect: &[u8],
-    compressibility: Option<&[u8]>,
+    aspect: PyReadonlyArray1<'py, f64>,
+    compressibility: Option<PyReadonlyArray1<'py, f64>>,
 ) -> PyResult<Columns<'py>> {
-    let a = floats("aspect", aspect)?;
-    let kappa = compressibility
-        .map(|k| floats("compressibility", k))
-        .transpose()?;
+    let a = floats(&aspect);
+    let kappa = compressibility.as_ref().map(floats);
     if kappa.as_ref().is_some_and(|k| k.len() != a.len()) {
         return Err(PyValueError::new_err(
             "aspect and compressibility must have the same length",
@@ -167,29 +151,30 @@ fn critical_constant_many<'py>(
     })
 }
 
-/// Eq. 5 over arrays of designs (SI float64 buffers of equal length): the buffers of the
-/// cutoff flux `Q_c` (m^3/s), its error, the aspect ratio `A` and `C(A, kappa)`. The slab's
-/// bulk response, one for all designs, is given as the CLI takes it (`bulk_modulus="2GPa"`
-/// or `poisson="0.4999"`). The first invalid design raises InputError naming its index.
+/// Eq. 5 over arrays of designs (SI, one-dimensional float64 arrays of equal length): the
+/// arrays of the cutoff flux `Q_c` (m^3/s), its error, the aspect ratio `A` and
+/// `C(A, kappa)`. The slab's bulk response, one for all designs, is given as the CLI takes
+/// it (`bulk_modulus="2GPa"` or `poisson="0.4999"`). The first invalid design raises
+/// InputError naming its index.
 #[pyfunction]
 #[pyo3(signature = (radius, depth, gap, modulus, viscosity, bulk_modulus=None, poisson=None))]
 #[allow(clippy::too_many_arguments)]
 fn cutoff_many<'py>(
     py: Python<'py>,
-    radius: &[u8],
-    depth: &[u8],
-    gap: &[u8],
-    modulus: &[u8],
-    viscosity: &[u8],
+    radius: PyReadonlyArray1<'py, f64>,
+    depth: PyReadonlyArray1<'py, f64>,
+    gap: PyReadonlyArray1<'py, f64>,
+    modulus: PyReadonlyArray1<'py, f64>,
+    viscosity: PyReadonlyArray1<'py, f64>,
     bulk_modulus: Option<&str>,
     poisson: Option<&str>,
 ) -> PyResult<Columns<'py>> {
     let inputs = [
-        floats("radius", radius)?,
-        floats("depth", depth)?,
-        floats("gap", gap)?,
-        floats("modulus", modulus)?,
-        floats("viscosity", viscosity)?,
+        floats(&radius),
+        floats(&depth),
+        floats(&gap),
+        floats(&modulus),
+        floats(&viscosity),
     ];
     let n = inputs[0].len();
     if inputs.iter().any(|x| x.len() != n) {
@@ -234,7 +219,7 @@ fn cutoff_many<'py>(
 }
 
 /// Four result columns over `n` elements from `each`, computed with the GIL released, as
-/// float64 buffers; the first element that fails raises InputError naming its index.
+/// float64 arrays; the first element that fails raises InputError naming its index.
 fn columns<'py>(
     py: Python<'py>,
     n: usize,
@@ -252,10 +237,10 @@ fn columns<'py>(
     });
     let [a, b, c, d] = out.map_err(|(i, m)| InputError::new_err(format!("element {i}: {m}")))?;
     Ok((
-        to_bytes(py, &a),
-        to_bytes(py, &b),
-        to_bytes(py, &c),
-        to_bytes(py, &d),
+        PyArray1::from_vec(py, a),
+        PyArray1::from_vec(py, b),
+        PyArray1::from_vec(py, c),
+        PyArray1::from_vec(py, d),
     ))
 }
 

@@ -265,10 +265,10 @@ def _qc_many(options: dict) -> Cutoffs:
             a = np.broadcast_to(arrays[p], shape)
         else:
             a = np.full(shape, resolved["inputs"][p]["value"], dtype=np.float64)
-        columns.append(np.ascontiguousarray(a, dtype=np.float64).tobytes())
+        columns.append(np.ravel(a).astype(np.float64, copy=False))
     slab = {k: None if options[k] is None else _text(k, options[k]) for k in ("bulk_modulus", "poisson")}
     out = _core.cutoff_many(*columns, **slab)
-    q, e, a, c = (np.frombuffer(b, dtype=np.float64).reshape(shape) for b in out)
+    q, e, a, c = (column.reshape(shape) for column in out)
     return Cutoffs(q, e, a, c)
 
 
@@ -429,10 +429,10 @@ def critical_constant(aspect, *, compressibility=None):
         else:
             kk = np.asarray(compressibility, dtype=np.float64)
             shape = np.broadcast_shapes(a.shape, kk.shape)
-            k = np.ascontiguousarray(np.broadcast_to(kk, shape)).tobytes()
+            k = np.ravel(np.broadcast_to(kk, shape))
         a = np.ascontiguousarray(np.broadcast_to(a, shape))
-        out = _core.critical_constant_many(a.tobytes(), k)
-        v, e, f, t = (np.frombuffer(b, dtype=np.float64).reshape(shape) for b in out)
+        out = _core.critical_constant_many(np.ravel(a), k)
+        v, e, f, t = (column.reshape(shape) for column in out)
         return CriticalConstants(a, v, e, f, t)
     k = None if compressibility is None else float(compressibility)
     return CriticalConstant(json.loads(_core.critical_constant_json(float(aspect), k)))

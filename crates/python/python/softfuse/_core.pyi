@@ -1,5 +1,8 @@
 """Type stubs of the extension module softfuse._core (the bridge; use the softfuse API)."""
 
+import numpy as np
+from numpy.typing import NDArray
+
 __version__: str
 
 class InputError(ValueError):
@@ -20,17 +23,17 @@ def critical_constant_json(aspect: float, compressibility: float | None = None) 
     """C(A, kappa) with its band as the JSON object qc reports."""
 
 def critical_constant_many(
-    aspect: bytes, compressibility: bytes | None = None
-) -> tuple[bytes, bytes, bytes, bytes]:
-    """C(A, kappa) over float64 buffers: value, error, fit error, table error."""
+    aspect: NDArray[np.float64], compressibility: NDArray[np.float64] | None = None
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """C(A, kappa) over one-dimensional float64 arrays: value, error, fit error, table error."""
 
 def cutoff_many(
-    radius: bytes,
-    depth: bytes,
-    gap: bytes,
-    modulus: bytes,
-    viscosity: bytes,
+    radius: NDArray[np.float64],
+    depth: NDArray[np.float64],
+    gap: NDArray[np.float64],
+    modulus: NDArray[np.float64],
+    viscosity: NDArray[np.float64],
     bulk_modulus: str | None = None,
     poisson: str | None = None,
-) -> tuple[bytes, bytes, bytes, bytes]:
-    """Eq. 5 over float64 buffers (SI): Q_c, its error, A, C."""
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """Eq. 5 over one-dimensional float64 arrays (SI): Q_c, its error, A, C."""
