@@ -1,24 +1,86 @@
-"""The type stubs say what the functions take: every public function's parameters in
-`softfuse/__init__.pyi` are the implementation's, in order, with the same defaults, and
-`softfuse/_core.pyi` names exactly the extension module's functions (with the parameters
-pyo3 records for them), exceptions and attributes."""
+"""Every signature is written once: the package's functions carry their types inline (no
+separate stub file to drift), every parameter and return annotated, each overload a
+subsequence of the implementation's parameters with its defaults; the result classes'
+declared fields are fields of the documents they wrap; and `softfuse/_core.pyi` (the
+extension module has no Python source) names exactly the module's functions (with the
+parameters pyo3 records for them), exceptions and attributes."""
 
 import ast
 import inspect
+import sys
+import typing
 from pathlib import Path
+
+import pytest
 
 import softfuse
 
-STUBS = Path(softfuse.__file__).with_name("__init__.pyi")
+CORE_STUBS = Path(softfuse.__file__).with_name("_core.pyi")
 
 
-def stub_functions() -> dict[str, list[ast.FunctionDef]]:
-    tree = ast.parse(STUBS.read_text())
-    out: dict[str, list[ast.FunctionDef]] = {}
-    for node in tree.body:
-        if isinstance(node, ast.FunctionDef):
-            out.setdefault(node.name, []).append(node)
-    return out
+def parameters(f) -> list[tuple[str, str | None]]:
+    return [
+        (p.name, None if p.default is inspect.Parameter.empty else repr(p.default))
+        for p in inspect.signature(f).parameters.values()
+    ]
+
+
+def public_functions() -> list[str]:
+    return [n for n in softfuse.__all__ if inspect.isfunction(getattr(softfuse, n))]
+
+
+def test_there_is_one_source_of_signatures():
+    package = Path(softfuse.__file__).parent
+    assert not (package / "__init__.pyi").exists(), "a stub file would shadow the typed code"
+    assert (package / "py.typed").exists()
+
+
+def test_every_public_function_is_fully_typed_and_documented():
+    for name in public_functions():
+        f = getattr(softfuse, name)
+        sig = inspect.signature(f)
+        untyped = [p.name for p in sig.parameters.values() if p.annotation is inspect.Parameter.empty]
+        assert untyped == [], (name, untyped)
+        assert sig.return_annotation is not inspect.Signature.empty, f"{name} has no return type"
+        assert f.__doc__, f"{name} has no docstring"
+
+
+@pytest.mark.skipif(sys.version_info < (3, 11), reason="typing.get_overloads is 3.11+")
+def test_each_overload_takes_the_implementations_parameters_with_its_defaults():
+    overloaded = {}
+    for name in public_functions():
+        f = getattr(softfuse, name)
+        real = parameters(f)
+        real_names = [n for n, _ in real]
+        for o in typing.get_overloads(f):
+            params = parameters(o)
+            names = [n for n, _ in params]
+            assert [n for n in real_names if n in names] == names, (name, names)
+            for n, default in params:
+                assert default == dict(real)[n], (name, n, default, dict(real)[n])
+            overloaded[name] = overloaded.get(name, 0) + 1
+    # The scalar and the vectorised forms.
+    assert overloaded == {"qc": 2, "critical_constant": 2}
+
+
+def fields(cls) -> dict:
+    """The fields a result class declares itself (annotations left as written)."""
+    return cls.__dict__.get("__annotations__", {})
+
+
+def test_declared_result_fields_are_fields_of_the_document():
+    qc = softfuse.qc(preset="pnas-small", flux="20mL/min")
+    cases = [
+        (softfuse.DesignResult, qc.to_dict()),
+        (softfuse.CriticalConstant, softfuse.critical_constant(8.57).to_dict()),
+        (softfuse.FoldResult, softfuse.fold(aspect=8.57, mesh="coarse").to_dict()),
+    ]
+    for cls, document in cases:
+        declared = set(fields(cls))
+        assert declared, cls
+        assert declared <= set(document), (cls.__name__, sorted(declared - set(document)))
+    arrays = softfuse.qc(preset="pnas-small", gap=[90e-6, 100e-6])
+    assert set(fields(softfuse.Cutoffs)) == set(arrays.to_dict())
 
 
 def stub_parameters(f: ast.FunctionDef) -> list[tuple[str, str | None]]:
@@ -31,31 +93,6 @@ def stub_parameters(f: ast.FunctionDef) -> list[tuple[str, str | None]]:
         for a, d in zip(args.kwonlyargs, args.kw_defaults)
     ]
     return params
-
-
-def test_every_public_function_has_a_stub_with_its_parameters():
-    stubs = stub_functions()
-    public = [n for n in softfuse.__all__ if inspect.isfunction(getattr(softfuse, n))]
-    assert set(public) == set(stubs), "functions without stubs or stubs without functions"
-    for name in public:
-        real = [
-            (p.name, None if p.default is inspect.Parameter.empty else repr(p.default))
-            for p in inspect.signature(getattr(softfuse, name)).parameters.values()
-        ]
-        real_names = [n for n, _ in real]
-        for overload in stubs[name]:
-            params = stub_parameters(overload)
-            names = [n for n, _ in params]
-            # Each overload takes a subsequence of the real parameters, with their defaults.
-            assert [n for n in real_names if n in names] == names, (name, names)
-            for n, default in params:
-                assert default == dict(real)[n], (name, n, default, dict(real)[n])
-        if len(stubs[name]) == 1:
-            assert [n for n, _ in stub_parameters(stubs[name][0])] == real_names, name
-        assert getattr(softfuse, name).__doc__, f"{name} has no docstring"
-
-
-CORE_STUBS = STUBS.with_name("_core.pyi")
 
 
 def core_stub_mismatches(core) -> list[str]:

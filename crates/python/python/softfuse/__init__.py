@@ -25,9 +25,10 @@ from __future__ import annotations
 
 import json
 import math
-from typing import Any, Mapping, Sequence, Union
+from typing import Any, Mapping, Sequence, Union, overload
 
 import numpy as np
+import numpy.typing as npt
 
 from . import _core
 from ._core import InputError, SolverError
@@ -81,7 +82,11 @@ __all__ = [
     "TimeFluxCurve",
 ]
 
+#: A value argument: a number in SI units or a string with units as the CLI takes it.
 Value = Union[float, int, str]
+#: Tolerances: ``"gap=5um,modulus=10%"``, a list of such items, or a mapping.
+Tolerances = Union[str, Sequence[str], Mapping[str, Value], None]
+ArrayLike = npt.ArrayLike
 
 #: The SI unit a bare number is given in, by argument (the CLI never guesses units, so
 #: a number from Python is sent with its SI unit attached). Arguments not listed take
@@ -205,6 +210,7 @@ def _is_array(v: Any) -> bool:
     return isinstance(v, (np.ndarray, list, tuple)) and np.ndim(v) > 0
 
 
+@overload
 def qc(
     *,
     preset: str | None = None,
@@ -214,7 +220,7 @@ def qc(
     modulus: Value | None = None,
     viscosity: Value | None = None,
     flux: Value | None = None,
-    tol: Any = None,
+    tol: Tolerances = None,
     inlet_radius: Value | None = None,
     inlet_offset: Value | None = None,
     density: Value | None = None,
@@ -222,7 +228,41 @@ def qc(
     poisson: Value | None = None,
     samples: int | None = None,
     seed: int | None = None,
-):
+) -> DesignResult: ...
+
+
+@overload
+def qc(
+    *,
+    preset: str | None = None,
+    radius: Value | ArrayLike | None = None,
+    depth: Value | ArrayLike | None = None,
+    gap: Value | ArrayLike | None = None,
+    modulus: Value | ArrayLike | None = None,
+    viscosity: Value | ArrayLike | None = None,
+    bulk_modulus: Value | None = None,
+    poisson: Value | None = None,
+) -> Cutoffs: ...
+
+
+def qc(
+    *,
+    preset: str | None = None,
+    radius: Value | ArrayLike | None = None,
+    depth: Value | ArrayLike | None = None,
+    gap: Value | ArrayLike | None = None,
+    modulus: Value | ArrayLike | None = None,
+    viscosity: Value | ArrayLike | None = None,
+    flux: Value | None = None,
+    tol: Tolerances = None,
+    inlet_radius: Value | None = None,
+    inlet_offset: Value | None = None,
+    density: Value | None = None,
+    bulk_modulus: Value | None = None,
+    poisson: Value | None = None,
+    samples: int | None = None,
+    seed: int | None = None,
+) -> DesignResult | Cutoffs:
     """The cutoff flux ``Q_c`` of a design (``softfuse qc``): Eq. 5 with the surrogate's
     ``C(A)``, its band, sensitivities and validity checks; ``flux=`` adds the operating
     point, ``tol=`` the worst-case band (``"gap=5um,modulus=10%"`` or a mapping;
@@ -286,7 +326,7 @@ def sweep(
     modulus: Value | None = None,
     viscosity: Value | None = None,
     flux: Value | None = None,
-    tol: Any = None,
+    tol: Tolerances = None,
     inlet_radius: Value | None = None,
     inlet_offset: Value | None = None,
     density: Value | None = None,
@@ -321,7 +361,7 @@ def plot(
     modulus: Value | None = None,
     viscosity: Value | None = None,
     flux: Value | None = None,
-    tol: Any = None,
+    tol: Tolerances = None,
     samples: int | None = None,
     seed: int | None = None,
     inlet_radius: Value | None = None,
@@ -348,7 +388,7 @@ def report(
     modulus: Value | None = None,
     viscosity: Value | None = None,
     flux: Value | None = None,
-    tol: Any = None,
+    tol: Tolerances = None,
     samples: int | None = None,
     seed: int | None = None,
     inlet_radius: Value | None = None,
@@ -374,7 +414,7 @@ def size(
     modulus: Value | None = None,
     viscosity: Value | None = None,
     flux: Value | None = None,
-    tol: Any = None,
+    tol: Tolerances = None,
     inlet_radius: Value | None = None,
     inlet_offset: Value | None = None,
     density: Value | None = None,
@@ -395,7 +435,7 @@ def verify(
     modulus: Value | None = None,
     viscosity: Value | None = None,
     flux: Value | None = None,
-    tol: Any = None,
+    tol: Tolerances = None,
     inlet_radius: Value | None = None,
     inlet_offset: Value | None = None,
     density: Value | None = None,
@@ -413,7 +453,19 @@ def verify(
     return DesignResult(_call(["verify"], _options(locals())))
 
 
-def critical_constant(aspect, *, compressibility=None):
+@overload
+def critical_constant(aspect: float | str, *, compressibility: float | None = None) -> CriticalConstant: ...
+
+
+@overload
+def critical_constant(
+    aspect: ArrayLike, *, compressibility: float | ArrayLike | None = None
+) -> CriticalConstants: ...
+
+
+def critical_constant(
+    aspect: float | str | ArrayLike, *, compressibility: float | ArrayLike | None = None
+) -> CriticalConstant | CriticalConstants:
     """``C(A, kappa)`` from the surrogate with its band (the ``critical_constant`` of
     ``softfuse qc --json`` for a design of that ``A = R_o/d``); ``aspect`` may be
     ``float('inf')`` (the 2D limit), ``compressibility`` is ``kappa = G/K`` (default:

@@ -13,6 +13,7 @@ import copy
 from typing import Any, Iterator
 
 import numpy as np
+import numpy.typing as npt
 
 
 def _is_number(v: Any) -> bool:
@@ -163,18 +164,66 @@ class Table:
 class DesignResult(Record):
     """``qc``, ``size`` and ``verify``: the design report (``softfuse qc --json``)."""
 
+    softfuse_version: str
+    units: str
+    inputs: Record
+    solved_for: Record | None
+    aspect_ratio: float
+    critical_constant: Record
+    flux_scale: Record
+    critical_flux: Record
+    critical_flux_error: Record
+    dlnc_dlna: float
+    sensitivities: Record
+    time_scale: Record
+    operating_point: Record | None
+    tolerance: Record | None
+    verification: Record | None
+    transient: Record | None
+    compressibility: Record | None
+    warnings: Table | list[Any]
+    notes: list[str]
+
 
 class CriticalConstant(Record):
     """``C(A, kappa)`` from the surrogate with its band (the ``critical_constant`` object of
     ``softfuse qc --json``) and the aspect ratio and compressibility it is for."""
 
+    aspect_ratio: float | str
+    compressibility: float
+    value: float
+    error: float
+    fit_error: float
+    table_error: float
+    valid_aspect_min: float
+    tabulated_aspect_min: float
+    valid_aspect_max: float | str
+
 
 class FoldResult(Record):
     """``fold``: the critical constant from the full solver (``softfuse fold --json``)."""
 
+    aspect: float | str
+    f_crit: float
+    c_crit: float
+    c_err: float | None
+    beta_crit: float
+    l_bl: float
+    w0: float | None
+    w0_over_f: float | None
+    min_gap: float
+    fold_slope: float
+    compressibility: float
+    mesh: Record
+    solver_version: str
+
 
 class BranchResult(Record):
     """``branch``: the steady branch up to the fold (``softfuse branch --json``)."""
+
+    aspect: float | str
+    points: Table
+    fold: Record | None
 
 
 class TimeRun(Record):
@@ -188,10 +237,19 @@ class TimeFluxCurve(Record):
 class Profile(Record):
     """``profile``: the steady deflection profile (``softfuse profile --json``)."""
 
+    profile: Record
+    radius_m: float
+    gap_m: float
+    flux_ratio: float
+
 
 class RimBulge(Record):
     """``profile`` with an inlet offset: the off-centre cell's rim bulge and rim flux by
     angle from the inlet's side (``softfuse profile --inlet-offset ... --json``)."""
+
+    rim_bulge: Record
+    gap_m: float
+    flux_ratio: float
 
 
 class _Arrays:
@@ -218,10 +276,21 @@ class Cutoffs(_Arrays):
     ``critical_flux_error`` (the band of C(A) times the flux scale), the aspect ratio
     ``aspect_ratio`` and ``critical_constant`` C(A, kappa)."""
 
+    critical_flux: npt.NDArray[np.float64]
+    critical_flux_error: npt.NDArray[np.float64]
+    aspect_ratio: npt.NDArray[np.float64]
+    critical_constant: npt.NDArray[np.float64]
+
     __slots__ = ("critical_flux", "critical_flux_error", "aspect_ratio", "critical_constant")
 
 
 class CriticalConstants(_Arrays):
     """Vectorised ``critical_constant``: C(A, kappa) and its band over an array of A."""
+
+    aspect_ratio: npt.NDArray[np.float64]
+    value: npt.NDArray[np.float64]
+    error: npt.NDArray[np.float64]
+    fit_error: npt.NDArray[np.float64]
+    table_error: npt.NDArray[np.float64]
 
     __slots__ = ("aspect_ratio", "value", "error", "fit_error", "table_error")
