@@ -3,7 +3,7 @@
 //! latest request and keeps the last factorised slab). Both report through channels.
 
 use softfuse_design::DesignError;
-use softfuse_design::calc::Design;
+use softfuse_design::calc::{Design, Slab};
 use softfuse_design::profile::{Profile, ProfileProblem, RimBulge, RimBulgeProblem};
 use softfuse_design::timerun::{ChokePoint, CurveProgress, TimeFluxCurve, time_flux_curve};
 use softfuse_design::verify::{MeshSpec, Verification, VerifyProgress, verify};
@@ -153,8 +153,8 @@ impl Job<TransientMessage> {
 pub struct ProfileRequest {
     pub generation: u64,
     pub aspect: f64,
-    /// The slab's compressibility `G/K` (0: incompressible).
-    pub compressibility: f64,
+    /// The slab's material (its compressibility `G/K`).
+    pub slab: Slab,
     /// `Q/Q_c*`.
     pub rim_flux: f64,
     /// `e/R_o` (0: the centred inlet, whose picture is the radial profile; otherwise the
@@ -193,15 +193,13 @@ impl Cached {
     ) -> Result<Self, DesignError> {
         Ok(match (cached, req.inlet_offset > 0.0) {
             (Some(Cached::Radial(p)), false)
-                if p.aspect_ratio() == req.aspect && p.compressibility() == req.compressibility =>
+                if p.aspect_ratio() == req.aspect && p.slab() == req.slab =>
             {
                 Cached::Radial(p)
             }
-            (_, false) => Cached::Radial(Box::new(ProfileProblem::new(
-                req.aspect,
-                req.compressibility,
-                mesh,
-            )?)),
+            (_, false) => {
+                Cached::Radial(Box::new(ProfileProblem::new(req.aspect, req.slab, mesh)?))
+            }
             (Some(Cached::Rim(p)), true) if p.aspect_ratio() == req.aspect => {
                 if p.inlet_offset() == req.inlet_offset {
                     Cached::Rim(p)

@@ -620,10 +620,17 @@ fn verify_solves_a_compressible_channel_design_and_refuses_a_bad_slab_in_one_lin
         ),
         (
             vec!["--gap", "60um", "--bulk-modulus", "1kPa"],
-            vec!["bulk-modulus", "at least 8800.0 Pa"],
+            vec!["bulk-modulus", "at least 10 times the shear modulus (8800.0 Pa)"],
         ),
     ] {
-        refused(&channel_design(&["verify"], "64mm", &extra), 2, &needles);
+        let channel = refused(&channel_design(&["verify"], "64mm", &extra), 2, &needles);
+        // One rule for a slab's bulk response: the radial design of the same material is
+        // refused with the same line.
+        if !extra.contains(&"--bulk-modulus") || !extra.contains(&"--poisson") {
+            let mut radial = vec!["qc", "--preset", "pnas-small"];
+            radial.extend_from_slice(&extra[2..]);
+            assert_eq!(refused(&radial, 2, &needles), channel);
+        }
     }
     // qc serves the incompressible table only and says where the compressible slab is
     // solved.

@@ -9,6 +9,8 @@
 use crate::error::DesignError;
 use crate::units::{self, Kind, UnitSystem};
 use serde::Serialize;
+/// The solver's slab material (its compressibility), what [`SlabMaterial::to_solver`] gives.
+pub use softfuse_solver::Slab;
 use softfuse_surrogate::{Estimate, Surrogates};
 use std::f64::consts::PI;
 
@@ -90,13 +92,51 @@ pub enum SlabMaterial {
 }
 
 impl SlabMaterial {
-    /// The compressibility `kappa = G/K` for shear modulus `modulus`.
+    /// The compressibility `kappa = G/K` for shear modulus `modulus` (unchecked; see
+    /// [`SlabMaterial::to_solver`]).
     pub fn compressibility(&self, modulus: f64) -> f64 {
         match *self {
             SlabMaterial::Incompressible => 0.0,
             SlabMaterial::BulkModulus(k) => modulus / k,
             SlabMaterial::Poisson(nu) => softfuse_solver::material::compressibility_of_poisson(nu),
         }
+    }
+
+    /// The solver's slab for shear modulus `modulus`: the one way a design's bulk response
+    /// reaches the solver (radial and channel alike), refused in the design's terms (the
+    /// field given, the range it must lie in) when `G/K` is outside the solver's range.
+    pub fn to_solver(&self, modulus: f64) -> Result<Slab, DesignError> {
+        let kappa = self.compressibility(modulus);
+        let max = softfuse_solver::material::MAX_COMPRESSIBILITY;
+        match *self {
+            SlabMaterial::BulkModulus(k) if !(k.is_finite() && kappa <= max) => {
+                return Err(DesignError::Input {
+                    field: "bulk-modulus",
+                    given: units::format(Kind::Pressure, k, UnitSystem::Engineering),
+                    reason: format!(
+                        "must be at least {max_inv} times the shear modulus ({}), i.e. G/K <= {max}",
+                        units::format(
+                            Kind::Pressure,
+                            modulus * (1.0 / max),
+                            UnitSystem::Engineering
+                        ),
+                        max_inv = 1.0 / max
+                    ),
+                });
+            }
+            SlabMaterial::Poisson(nu) if !(nu.is_finite() && nu <= 0.5 && kappa <= max) => {
+                return Err(DesignError::Input {
+                    field: "poisson",
+                    given: format!("{nu}"),
+                    reason: format!(
+                        "must lie in [{:.4}, 0.5] (G/K <= {max}; 0.5 = incompressible)",
+                        softfuse_solver::material::min_poisson()
+                    ),
+                });
+            }
+            _ => {}
+        }
+        Ok(Slab::compressible(kappa)?)
     }
 }
 
@@ -195,32 +235,7 @@ impl Design {
                 reason: "must be a finite distance >= 0 of the inlet from the centre".into(),
             });
         }
-        let kappa = self.compressibility();
-        let max = softfuse_solver::material::MAX_COMPRESSIBILITY;
-        match self.slab {
-            SlabMaterial::BulkModulus(k) if !(k.is_finite() && kappa <= max) => {
-                return Err(DesignError::Input {
-                    field: "bulk-modulus",
-                    given: units::format(Kind::Pressure, k, UnitSystem::Engineering),
-                    reason: format!(
-                        "must be at least {max_inv} times the shear modulus ({}), i.e. G/K <= {max}",
-                        units::format(Kind::Pressure, self.modulus * 10.0, UnitSystem::Engineering),
-                        max_inv = 1.0 / max
-                    ),
-                });
-            }
-            SlabMaterial::Poisson(nu) if !(nu.is_finite() && nu <= 0.5 && kappa <= max) => {
-                return Err(DesignError::Input {
-                    field: "poisson",
-                    given: format!("{nu}"),
-                    reason: format!(
-                        "must lie in [{:.4}, 0.5] (G/K <= {max}; 0.5 = incompressible)",
-                        softfuse_solver::material::min_poisson()
-                    ),
-                });
-            }
-            _ => {}
-        }
+        self.slab.to_solver(self.modulus)?;
         Ok(())
     }
 }

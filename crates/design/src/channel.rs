@@ -131,61 +131,10 @@ impl ChannelDesign {
         flux / self.flux_scale()
     }
 
-    /// The compressibility `kappa = G/K` of the slab given by its bulk modulus or its
-    /// Poisson ratio (at most one; neither: the incompressible slab), checked against the
-    /// solver's range.
-    pub fn compressibility(
-        &self,
-        bulk_modulus: Option<&str>,
-        poisson: Option<&str>,
-    ) -> Result<f64, DesignError> {
-        use softfuse_solver::material::MAX_COMPRESSIBILITY;
-        match (bulk_modulus, poisson) {
-            (Some(_), Some(_)) => Err(DesignError::Conflict {
-                field: "poisson",
-                reason: "give the slab's compressibility once: --bulk-modulus or --poisson".into(),
-            }),
-            (Some(text), None) => {
-                let k = units::parse("bulk-modulus", Kind::Pressure, text)?;
-                let kappa = SlabMaterial::BulkModulus(k).compressibility(self.modulus);
-                if kappa <= MAX_COMPRESSIBILITY {
-                    return Ok(kappa);
-                }
-                Err(DesignError::Input {
-                    field: "bulk-modulus",
-                    given: units::clip(text),
-                    reason: format!(
-                        "gives G/K = {kappa:.3e}, outside the solver's [0, {MAX_COMPRESSIBILITY}]: K must be at least {} for G = {}",
-                        units::format(
-                            Kind::Pressure,
-                            self.modulus / MAX_COMPRESSIBILITY,
-                            units::UnitSystem::Engineering
-                        ),
-                        units::format(Kind::Pressure, self.modulus, units::UnitSystem::Engineering)
-                    ),
-                })
-            }
-            (None, Some(text)) => {
-                let bad = |reason: String| DesignError::Input {
-                    field: "poisson",
-                    given: units::clip(text),
-                    reason,
-                };
-                let nu: f64 = text
-                    .trim()
-                    .parse()
-                    .map_err(|_| bad("expected a number".into()))?;
-                softfuse_solver::Slab::from_poisson(nu)
-                    .map(|slab| slab.compressibility)
-                    .map_err(|_| {
-                        bad(format!(
-                            "expected a Poisson ratio in [{:.4}, 0.5]",
-                            softfuse_solver::material::min_poisson()
-                        ))
-                    })
-            }
-            (None, None) => Ok(0.0),
-        }
+    /// The solver's slab of this design for the bulk response `material` (the radial
+    /// design's rule and refusals: [`SlabMaterial::to_solver`]).
+    pub fn slab(&self, material: SlabMaterial) -> Result<softfuse_solver::Slab, DesignError> {
+        material.to_solver(self.modulus)
     }
 
     /// `Q_c` from the channel surrogate, or why the channel has none.

@@ -26,7 +26,7 @@ pub struct Profile {
 /// Solves the steady state at `rim_flux = Q/Q_c*` for aspect ratio `aspect`. Above the
 /// fold the error says the cell chokes.
 pub fn steady_profile(aspect: f64, rim_flux: f64, mesh: MeshSpec) -> Result<Profile, DesignError> {
-    ProfileProblem::new(aspect, 0.0, mesh)?.profile(rim_flux)
+    ProfileProblem::new(aspect, Slab::INCOMPRESSIBLE, mesh)?.profile(rim_flux)
 }
 
 /// The deflection profile of an evaluated design at its operating flux (the query's
@@ -40,7 +40,8 @@ pub fn design_profile(ev: &crate::Evaluation, mesh: MeshSpec) -> Result<Profile,
             reason: "the deflection profile is the centred cell's (the off-centre cell's is the rim bulge by angle, `softfuse profile` prints it); clear the inlet offset".into(),
         });
     }
-    ProfileProblem::new(ev.cutoff.aspect_ratio, ev.cutoff.compressibility, mesh)?.profile(rim_flux)
+    let slab = ev.design.slab.to_solver(ev.design.modulus)?;
+    ProfileProblem::new(ev.cutoff.aspect_ratio, slab, mesh)?.profile(rim_flux)
 }
 
 /// The off-centre cell's steady state at an operating flux: the rim bulge against the
@@ -173,18 +174,17 @@ fn operating_rim_flux(ev: &crate::Evaluation) -> Result<f64, DesignError> {
 /// reuse it while only the flux changes).
 pub struct ProfileProblem {
     aspect: f64,
-    compressibility: f64,
+    slab: Slab,
     problem: SteadyProblem,
 }
 
 impl ProfileProblem {
-    /// The slab of aspect ratio `aspect` and compressibility `G/K` (0: incompressible).
-    pub fn new(aspect: f64, compressibility: f64, mesh: MeshSpec) -> Result<Self, DesignError> {
+    /// The slab of aspect ratio `aspect` and material `slab`.
+    pub fn new(aspect: f64, slab: Slab, mesh: MeshSpec) -> Result<Self, DesignError> {
         let geometry = Geometry::axisymmetric(aspect)?;
-        let slab = Slab::compressible(compressibility)?;
         Ok(Self {
             aspect,
-            compressibility,
+            slab,
             problem: SteadyProblem::compressible(geometry, slab, mesh)?,
         })
     }
@@ -193,9 +193,9 @@ impl ProfileProblem {
         self.aspect
     }
 
-    /// The slab's compressibility `G/K` the problem was built for.
-    pub fn compressibility(&self) -> f64 {
-        self.compressibility
+    /// The slab the problem was built for.
+    pub fn slab(&self) -> Slab {
+        self.slab
     }
 
     /// The profile at `rim_flux = Q/Q_c*`.

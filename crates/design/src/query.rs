@@ -81,6 +81,26 @@ pub fn parse_slab(text: &str) -> Result<crate::calc::SlabMaterial, DesignError> 
     units::parse("bulk-modulus", Kind::Pressure, t).map(SlabMaterial::BulkModulus)
 }
 
+/// The slab's bulk response from the CLI's two flags (`--bulk-modulus` with units,
+/// `--poisson` a bare number; at most one; neither: incompressible assumed).
+pub fn parse_slab_flags(
+    bulk_modulus: Option<&str>,
+    poisson: Option<&str>,
+) -> Result<crate::calc::SlabMaterial, DesignError> {
+    use crate::calc::SlabMaterial;
+    match (bulk_modulus, poisson) {
+        (Some(_), Some(_)) => Err(DesignError::Conflict {
+            field: "poisson",
+            reason: "give the slab's compressibility once: --bulk-modulus or --poisson".into(),
+        }),
+        (Some(k), None) => {
+            units::parse("bulk-modulus", Kind::Pressure, k).map(SlabMaterial::BulkModulus)
+        }
+        (None, Some(nu)) => parse_slab(&format!("nu={nu}")),
+        (None, None) => Ok(SlabMaterial::Incompressible),
+    }
+}
+
 /// Parses a field typed by the user: a quantity with units, or a material name for the
 /// modulus and the viscosity.
 pub fn parse_field(p: Param, text: &str) -> Result<Field, DesignError> {
@@ -258,15 +278,11 @@ pub fn parse_inputs(t: &InputText<'_>) -> (Query, Vec<(Input, DesignError)>) {
         Ok(())
     });
     parse(Input::Slab, t.bulk_modulus, &mut |q, x| {
-        q.slab = crate::calc::SlabMaterial::BulkModulus(units::parse(
-            "bulk-modulus",
-            Kind::Pressure,
-            x,
-        )?);
+        q.slab = parse_slab_flags(Some(x), None)?;
         Ok(())
     });
     parse(Input::Slab, t.poisson, &mut |q, x| {
-        q.slab = parse_slab(&format!("nu={x}"))?;
+        q.slab = parse_slab_flags(None, Some(x))?;
         Ok(())
     });
     parse(Input::InletRadius, t.inlet_radius, &mut |q, x| {

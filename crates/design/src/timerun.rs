@@ -17,7 +17,7 @@ pub use softfuse_solver::transient::{Outcome, Sample};
 
 /// The SI unit of each of [`Sample::COLUMNS`], as a CSV header writes it (`t_s`, ...).
 pub const SAMPLE_SI_UNITS: [&str; 10] = ["s", "m", "m", "m", "m", "m3_s", "m3_s", "m3", "m3", "m3"];
-use softfuse_solver::{Geometry, MeshSpec, Observe, Slab, SteadyProblem};
+use softfuse_solver::{Geometry, MeshSpec, Observe, SteadyProblem};
 use softfuse_surrogate::Surrogates;
 use std::time::Instant;
 
@@ -170,7 +170,7 @@ fn prepare(
     let cut = cutoff(design, s)?;
     let problem = SteadyProblem::compressible(
         Geometry::axisymmetric(cut.aspect_ratio)?,
-        Slab::compressible(cut.compressibility)?,
+        design.slab.to_solver(design.modulus)?,
         mesh,
     )?;
     let scales = Scales::of(design, &cut);

@@ -8,7 +8,7 @@ pub use softfuse_solver::MeshSpec;
 use softfuse_solver::convergence::{PairProgress, fold_with_error};
 pub use softfuse_solver::offcentre::estimate::EstimateStage;
 pub use softfuse_solver::transient::Sample;
-use softfuse_solver::{Geometry, Observe, Slab, SteadyProblem};
+use softfuse_solver::{Geometry, Observe, SteadyProblem};
 use softfuse_surrogate::Surrogates;
 use std::time::Instant;
 
@@ -64,7 +64,7 @@ pub fn verify(
         return verify_off_centre(design, &cut, mesh, observer, t);
     }
     let geometry = Geometry::axisymmetric(cut.aspect_ratio)?;
-    let slab = Slab::compressible(cut.compressibility)?;
+    let slab = design.slab.to_solver(design.modulus)?;
     // The one error-bar rule (softfuse_solver::convergence::FoldWithError).
     let pair = fold_with_error(geometry, slab, mesh, |p: &PairProgress<'_>| {
         observer.observe(&match *p {
@@ -224,7 +224,7 @@ pub fn transient_check_observed(
     }
     let geometry = Geometry::axisymmetric(cut.aspect_ratio)?;
     let problem =
-        SteadyProblem::compressible(geometry, Slab::compressible(cut.compressibility)?, mesh)?;
+        SteadyProblem::compressible(geometry, design.slab.to_solver(design.modulus)?, mesh)?;
     let fold = problem.fold()?;
     let time_scale = design.time_scale();
     let flux = flux_ratio * fold.c_crit * cut.flux_scale;

@@ -96,17 +96,20 @@ impl App {
                     _ if too_long.is_some() => {
                         self.profile = ProfileState::Unavailable(too_long.unwrap_or_default());
                     }
-                    Some(op) if !op.chokes => {
-                        self.profile_generation += 1;
-                        self.profile = ProfileState::Computing;
-                        self.profile_worker.request(ProfileRequest {
-                            generation: self.profile_generation,
-                            aspect: ev.cutoff.aspect_ratio,
-                            compressibility: ev.cutoff.compressibility,
-                            rim_flux: op.rim_flux,
-                            inlet_offset: ev.design.offset_ratio(),
-                        });
-                    }
+                    Some(op) if !op.chokes => match ev.design.slab.to_solver(ev.design.modulus) {
+                        Ok(slab) => {
+                            self.profile_generation += 1;
+                            self.profile = ProfileState::Computing;
+                            self.profile_worker.request(ProfileRequest {
+                                generation: self.profile_generation,
+                                aspect: ev.cutoff.aspect_ratio,
+                                slab,
+                                rim_flux: op.rim_flux,
+                                inlet_offset: ev.design.offset_ratio(),
+                            });
+                        }
+                        Err(e) => self.profile = ProfileState::Unavailable(e.to_string()),
+                    },
                     Some(_) => {
                         self.profile = ProfileState::Unavailable(
                             "the operating flux is above Q_c: no steady state (chokes)".into(),

@@ -16,7 +16,6 @@ use softfuse_design::channel_tolerance::{
 };
 use softfuse_design::sampling::{DEFAULT_SEED, SampleSpec};
 use softfuse_design::units::{Kind, UnitSystem};
-use softfuse_solver::Slab;
 use softfuse_solver::channel::{
     ChannelGeometry, ChannelMesh, ChannelMeshSpec, ChokeBracket, SideWalls,
 };
@@ -210,8 +209,10 @@ pub fn verify(args: &VerifyRequest, run: Run<'_>) -> Result<ChannelVerifyOutput,
             ..Takes::default()
         },
     )?;
-    let kappa = design.compressibility(a.bulk_modulus.as_deref(), a.poisson.as_deref())?;
-    let slab = Slab::compressible(kappa)?;
+    let material =
+        softfuse_design::query::parse_slab_flags(a.bulk_modulus.as_deref(), a.poisson.as_deref())?;
+    let slab = design.slab(material)?;
+    let kappa = slab.compressibility;
     let served = design.cutoff(surrogate);
     let (l, w) = design.ratios();
     let geometry = ChannelGeometry::new(l, w, SideWalls::Bonded)?;
