@@ -551,6 +551,37 @@ fn the_time_current_curve_and_the_time_to_choke_come_from_the_surrogate() {
     assert!(c.error_seconds > 0.0 && c.error_seconds < 1e-2 * c.seconds);
 }
 
+/// The charts on screen are the figures F9 exports: the time-current chart's overload
+/// axis is the figure's logarithmic one (its middle tick is the geometric middle of the
+/// overloads, labelled in Q/Q_c), and the profile's roof mark is drawn with its curve.
+#[test]
+fn the_charts_on_screen_are_the_exported_figures() {
+    use softfuse_tui::app::ChartKind;
+    let mut app = test_app();
+    wait(&mut app);
+    app.chart = ChartKind::TimeFlux;
+    let figures = app.chart_figures();
+    let (_, f) = figures.iter().find(|(n, _)| *n == "time-current").unwrap();
+    let softfuse_plot::Panel::Chart(c) = &f.panels[0] else {
+        panic!("not a chart")
+    };
+    assert!(c.x.log && c.x.label_offset == 1.0, "{:?}", c.x);
+    let xs: Vec<f64> = c.series[0].points.iter().map(|p| p.0).collect();
+    let (lo, hi) = (xs[0], xs[xs.len() - 1]);
+    let middle = 1.0 + (lo * hi).sqrt();
+    let label = units::significant(middle, 3);
+    let label = label.trim_end_matches('0').trim_end_matches('.');
+    let t = screen(&app, 100, 30).join("\n");
+    assert!(
+        t.contains(label),
+        "tick {label} (Q/Q_c between {} and {}):\n{t}",
+        1.0 + lo,
+        1.0 + hi
+    );
+    // A linear axis from 1 to 5 would put 3 in the middle.
+    assert!(!t.contains("  3  "), "{t}");
+}
+
 /// F6 draws the design's time-flux curve in seconds, and runs
 /// the operating flux too when it lies above the cutoff.
 #[test]

@@ -620,7 +620,10 @@ fn verify_solves_a_compressible_channel_design_and_refuses_a_bad_slab_in_one_lin
         ),
         (
             vec!["--gap", "60um", "--bulk-modulus", "1kPa"],
-            vec!["bulk-modulus", "at least 10 times the shear modulus (8800.0 Pa)"],
+            vec![
+                "bulk-modulus",
+                "at least 10 times the shear modulus (8800.0 Pa)",
+            ],
         ),
     ] {
         let channel = refused(&channel_design(&["verify"], "64mm", &extra), 2, &needles);

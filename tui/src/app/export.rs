@@ -144,9 +144,14 @@ impl App {
             80,
             softfuse_design::surrogate::Surrogates::embedded(),
         ) {
+            // The F6 runs of this design, the finished ones of a run in progress too.
             let runs: Vec<(f64, f64)> = match &self.transient {
                 TransientState::Done(c) if self.transient_is_current() => c
                     .points
+                    .iter()
+                    .map(|p| (p.flux_ratio, p.choke_time))
+                    .collect(),
+                TransientState::Running { points, .. } => points
                     .iter()
                     .map(|p| (p.flux_ratio, p.choke_time))
                     .collect(),

@@ -1,6 +1,6 @@
-//! The TUI's view: draws the model. Holds no state and computes no physics; the chart
-//! series come from the model (softfuse-design's `series`, computed when the design
-//! changes) and the profile worker; the view computes nothing.
+//! The TUI's view: draws the model. Holds no state and computes no physics; the charts
+//! are the model's figures (`App::chart_figures`, built by softfuse-plot from
+//! softfuse-design's `series` and the profile worker's solves), the ones F9 exports.
 
 use crate::app::{
     App, CHANNEL_SOLVE_CHOICES, ChartKind, FieldId, Geometry, Notice, ProfileState, SOLVE_CHOICES,
@@ -139,6 +139,7 @@ fn draw_message(frame: &mut Frame, app: &App, area: Rect) {
 
 mod channel;
 mod charts;
+mod figure;
 mod form;
 mod help;
 mod results;
