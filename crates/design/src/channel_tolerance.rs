@@ -8,10 +8,7 @@
 use crate::channel::{ChannelCutoff, ChannelDesign};
 use crate::channel_size::ChannelParam;
 use crate::error::DesignError;
-use crate::sampling::{
-    PERCENTILES, SampleSpec, SensitivityIndex, checked_shifts, draw_between, first_order_index,
-    halton, quantile,
-};
+use crate::sampling::{SampleSpec, Sampled, checked_shifts, draw_between, halton};
 use crate::tolerance::{Distribution, parse_tolerance};
 use crate::units;
 use serde::Serialize;
@@ -164,24 +161,6 @@ pub fn channel_tolerance_band(
     })
 }
 
-/// The channel's cutoff over designs sampled within its tolerances.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct ChannelSampled {
-    pub samples: usize,
-    pub seed: u64,
-    /// Mean and standard deviation of `Q_c` (m^3/s), its percentiles
-    /// (`(percent, Q_c)`), smallest and largest.
-    pub mean: f64,
-    pub std_dev: f64,
-    pub percentiles: Vec<(f64, f64)>,
-    pub min: f64,
-    pub max: f64,
-    /// First-order indices, one per toleranced input.
-    pub sensitivity: Vec<SensitivityIndex>,
-    /// Samples outside the worst-case band (0 unless it missed an interior extremum).
-    pub outside_band: usize,
-}
-
 /// Draws `spec.samples` designs from the tolerances' distributions (uniform over the
 /// box, or normal truncated at it) and evaluates each with the channel surrogate. A
 /// sampled design the surrogate does not serve is refused with it.
@@ -191,8 +170,8 @@ pub fn channel_samples(
     band: &ChannelToleranceBand,
     spec: SampleSpec,
     s: &ChannelSurrogate,
-) -> Result<ChannelSampled, DesignError> {
-    let SampleSpec { samples, seed } = spec;
+) -> Result<Sampled, DesignError> {
+    let samples = spec.samples;
     let shifts = checked_shifts(spec, tolerances.len())?;
     let mut inputs: Vec<Vec<f64>> = vec![Vec::with_capacity(samples); tolerances.len()];
     let mut values = Vec::with_capacity(samples);
@@ -216,34 +195,12 @@ pub fn channel_samples(
         })?;
         values.push(c.cutoff);
     }
-    let n = samples as f64;
-    let mean = values.iter().sum::<f64>() / n;
-    let std_dev = (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
-    let mut sorted = values.clone();
-    sorted.sort_by(f64::total_cmp);
-    let tol = 1e-12 * band.cutoff_max.cutoff;
-    Ok(ChannelSampled {
-        samples,
-        seed,
-        mean,
-        std_dev,
-        percentiles: PERCENTILES
-            .iter()
-            .map(|p| (*p, quantile(&sorted, p / 100.0)))
-            .collect(),
-        min: sorted[0],
-        max: sorted[samples - 1],
-        sensitivity: tolerances
-            .iter()
-            .zip(&inputs)
-            .map(|(t, x)| SensitivityIndex {
-                input: t.parameter.name(),
-                first_order: first_order_index(x, &values),
-            })
-            .collect(),
-        outside_band: values
-            .iter()
-            .filter(|v| **v < band.cutoff_min.cutoff - tol || **v > band.cutoff_max.cutoff + tol)
-            .count(),
-    })
+    let names = tolerances.iter().map(|t| t.parameter.name());
+    Ok(Sampled::of_draws(
+        spec,
+        values,
+        names.zip(inputs).collect(),
+        Some((band.cutoff_min.cutoff, band.cutoff_max.cutoff)),
+        None,
+    ))
 }

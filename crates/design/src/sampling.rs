@@ -278,7 +278,7 @@ pub fn sample(
     spec: SampleSpec,
     s: &Surrogates,
 ) -> Result<Sampled, DesignError> {
-    let SampleSpec { samples, seed } = spec;
+    let samples = spec.samples;
     let dims = tolerances.len() + usize::from(slab.is_some());
     let shifts = checked_shifts(spec, dims)?;
     let mut inputs: Vec<Vec<f64>> = vec![Vec::with_capacity(samples); dims];
@@ -307,57 +307,80 @@ pub fn sample(
         values.push(cut.critical_flux);
         rel_err.push(cut.critical_constant.relative_error());
     }
-    let n = samples as f64;
-    let mean = values.iter().sum::<f64>() / n;
-    let std_dev = (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
-    let mut sorted = values.clone();
-    sorted.sort_by(f64::total_cmp);
-    let percentiles = PERCENTILES
-        .iter()
-        .map(|p| (*p, quantile(&sorted, p / 100.0)))
-        .collect();
-    let fraction = |f: &dyn Fn(usize) -> bool| (0..samples).filter(|&k| f(k)).count() as f64 / n;
-    let choke_probability = flux.map(|q| fraction(&|k| values[k] < q));
-    let choke_probability_range = flux.map(|q| {
-        (
-            fraction(&|k| values[k] * (1.0 + rel_err[k]) < q),
-            fraction(&|k| values[k] * (1.0 - rel_err[k]) < q),
-        )
-    });
-    let names: Vec<&'static str> = tolerances
+    let names = tolerances
         .iter()
         .map(|t| t.parameter.name())
-        .chain(slab.map(|_| "slab"))
-        .collect();
-    let sensitivity = names
-        .iter()
-        .zip(&inputs)
-        .map(|(name, x)| SensitivityIndex {
-            input: name,
-            first_order: first_order_index(x, &values),
-        })
-        .collect();
-    let outside_band = band.map_or(0, |b| {
-        let tol = 1e-12 * b.critical_flux_max;
-        values
-            .iter()
-            .filter(|v| **v < b.critical_flux_min - tol || **v > b.critical_flux_max + tol)
-            .count()
-    });
-    Ok(Sampled {
-        samples,
-        seed,
-        mean,
-        std_dev,
-        percentiles,
-        min: sorted[0],
-        max: sorted[samples - 1],
-        choke_probability,
-        choke_probability_range,
-        sensitivity,
-        outside_band,
+        .chain(slab.map(|_| "slab"));
+    Ok(Sampled::of_draws(
+        spec,
         values,
-    })
+        names.zip(inputs).collect(),
+        band.map(|b| (b.critical_flux_min, b.critical_flux_max)),
+        flux.map(|q| (q, rel_err)),
+    ))
+}
+
+impl Sampled {
+    /// The statistics of `values`, the cutoffs (m^3/s) of the designs drawn by `spec`
+    /// from the sampled `inputs` (each by name with its drawn values): the one summary of
+    /// the radial and the channel fuse. `band` is the worst case (min, max) the samples
+    /// are checked against; `choke`, the operating flux with each sample's relative band
+    /// of C, gives the share of devices that choke there.
+    pub(crate) fn of_draws(
+        spec: SampleSpec,
+        values: Vec<f64>,
+        inputs: Vec<(&'static str, Vec<f64>)>,
+        band: Option<(f64, f64)>,
+        choke: Option<(f64, Vec<f64>)>,
+    ) -> Sampled {
+        let SampleSpec { samples, seed } = spec;
+        let n = samples as f64;
+        let mean = values.iter().sum::<f64>() / n;
+        let std_dev = (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+        let mut sorted = values.clone();
+        sorted.sort_by(f64::total_cmp);
+        let percentiles = PERCENTILES
+            .iter()
+            .map(|p| (*p, quantile(&sorted, p / 100.0)))
+            .collect();
+        let fraction =
+            |f: &dyn Fn(usize) -> bool| (0..samples).filter(|&k| f(k)).count() as f64 / n;
+        let choke_probability = choke.as_ref().map(|(q, _)| fraction(&|k| values[k] < *q));
+        let choke_probability_range = choke.as_ref().map(|(q, rel_err)| {
+            (
+                fraction(&|k| values[k] * (1.0 + rel_err[k]) < *q),
+                fraction(&|k| values[k] * (1.0 - rel_err[k]) < *q),
+            )
+        });
+        let sensitivity = inputs
+            .iter()
+            .map(|(name, x)| SensitivityIndex {
+                input: name,
+                first_order: first_order_index(x, &values),
+            })
+            .collect();
+        let outside_band = band.map_or(0, |(lo, hi)| {
+            let tol = 1e-12 * hi;
+            values
+                .iter()
+                .filter(|v| **v < lo - tol || **v > hi + tol)
+                .count()
+        });
+        Sampled {
+            samples,
+            seed,
+            mean,
+            std_dev,
+            percentiles,
+            min: sorted[0],
+            max: sorted[samples - 1],
+            choke_probability,
+            choke_probability_range,
+            sensitivity,
+            outside_band,
+            values,
+        }
+    }
 }
 
 /// Which parameter a sensitivity entry names, if a design input.

@@ -11,10 +11,9 @@ use serde::Serialize;
 use softfuse_design::DesignError;
 use softfuse_design::channel::ChannelCutoff;
 use softfuse_design::channel_tolerance::{
-    ChannelSampled, ChannelToleranceBand, channel_samples, channel_tolerance_band,
-    parse_channel_tolerances,
+    ChannelToleranceBand, channel_samples, channel_tolerance_band, parse_channel_tolerances,
 };
-use softfuse_design::sampling::{DEFAULT_SEED, SampleSpec};
+use softfuse_design::sampling::{DEFAULT_SEED, SampleSpec, Sampled};
 use softfuse_design::units::{Kind, UnitSystem};
 use softfuse_solver::channel::{
     ChannelGeometry, ChannelMesh, ChannelMeshSpec, ChokeBracket, SideWalls,
@@ -27,7 +26,7 @@ pub struct ChannelCutoffOutput {
     pub side_walls: &'static str,
     pub cutoff: ChannelCutoff,
     pub tolerance: Option<ChannelToleranceBand>,
-    pub sampled: Option<ChannelSampled>,
+    pub sampled: Option<Sampled>,
     pub warnings: Vec<String>,
     pub units: &'static str,
     /// The design as given (what the text report lists).
