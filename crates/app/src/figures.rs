@@ -485,7 +485,7 @@ pub fn report(args: &ReportRequest, run: Run<'_>) -> Result<ReportOutput, AppErr
             Err(e) => return Err(e),
         }
     }
-    let markdown = crate::report_md::markdown(&ev, &written, args.verify, sys);
+    let markdown = crate::report_md::markdown(&ev, &written, sys);
     std::fs::write(dir.join("report.md"), markdown).map_err(AppError::from)?;
     let json =
         serde_json::to_string_pretty(&ev.report).map_err(|e| AppError::Output(e.to_string()))?;

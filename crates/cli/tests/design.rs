@@ -52,18 +52,24 @@ fn qc_of_the_papers_water_device_is_tens_of_ml_per_min() {
 
     let o = succeeds(&args);
     let text = out(&o);
-    assert!(text.contains("A = R_o/d = 15.000"), "{text}");
-    let line = text
-        .lines()
-        .find(|l| l.starts_with("cutoff flux        Q_c"))
-        .unwrap();
+    let labelled = |label: &str| {
+        text.lines()
+            .find(|l| l.trim_start().starts_with(label))
+            .unwrap_or_else(|| panic!("no `{label}` line in {text}"))
+            .to_string()
+    };
+    assert!(
+        labelled("aspect ratio A = R_o/d").ends_with(" 15.000"),
+        "{text}"
+    );
+    let line = labelled("cutoff flux Q_c");
     assert!(line.contains("mL/min") && line.contains("±"), "{line}");
     // SI on request.
     let o = softfuse(&[&args[..], &["--units", "si"]].concat());
     assert!(
         out(&o)
             .lines()
-            .any(|l| l.starts_with("cutoff flux") && l.contains("m^3/s"))
+            .any(|l| l.trim_start().starts_with("cutoff flux") && l.contains("m^3/s"))
     );
 }
 
@@ -138,7 +144,8 @@ fn every_size_target_round_trips() {
             "pnas-small",
         ]));
         assert!(
-            text.contains("<- solved for") && text.contains("25.0000"),
+            text.contains(&format!("solved {p} for Q_c = 25.000 mL/min"))
+                && text.contains("25.0000"),
             "{text}"
         );
     }
@@ -187,7 +194,7 @@ fn verify_runs_the_solver_and_agrees_with_the_surrogate() {
     ]);
     let text = out(&o);
     assert!(
-        text.contains("solver    C(A)") && text.contains("agree within the error bars"),
+        text.contains("solver C(A)") && text.contains("agree within the error bars"),
         "{text}"
     );
 }

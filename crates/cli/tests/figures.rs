@@ -414,7 +414,7 @@ fn a_report_folder_holds_the_markdown_the_json_and_its_figures() {
         "## Cutoff",
         "## Operating point",
         "## Tolerances",
-        "Sampled: 20000 designs",
+        "## Tolerances sampled (20000 designs",
         "## Validity checks and warnings",
         "## Verification with the full solver",
         "they agree within the error bars",

@@ -25,6 +25,7 @@ mod offset;
 pub mod profile;
 pub mod query;
 pub mod report;
+pub mod report_view;
 pub mod sampling;
 pub mod series;
 pub mod sweep;
