@@ -1,7 +1,34 @@
-//! The results panel: Q_c and its band, the operating point, the tolerance band, the
-//! verification and the time run (with their stale marks), the warnings and the job gauge.
+//! The results panel: the design report's summary (softfuse-design's report view: Q_c
+//! and its band, the operating point, the tolerance band, the warnings), the verification
+//! and the time run (with their stale marks) and the job gauge.
 
 use super::*;
+use softfuse_design::report_view::{self, Part, SummaryLine, Tone};
+
+/// A summary line as styled spans: its headline value bold (the cutoff green, the solved
+/// input cyan), a warning yellow.
+fn summary_spans(line: &SummaryLine) -> Line<'static> {
+    let bold = Style::default().add_modifier(Modifier::BOLD);
+    Line::from(
+        line.pieces
+            .iter()
+            .map(|(text, tone)| match tone {
+                Tone::Key => Span::styled(
+                    text.clone(),
+                    bold.fg(if line.part == Part::Sizing {
+                        Color::Cyan
+                    } else {
+                        Color::Green
+                    }),
+                ),
+                Tone::Warning => Span::styled(text.clone(), Style::default().fg(Color::Yellow)),
+                Tone::Bad => Span::styled(text.clone(), Style::default().fg(Color::Red)),
+                Tone::Good => Span::styled(text.clone(), Style::default().fg(Color::Green)),
+                Tone::Plain => Span::raw(text.clone()),
+            })
+            .collect::<Vec<_>>(),
+    )
+}
 
 pub(super) fn draw_results(frame: &mut Frame, app: &App, area: Rect) {
     let block = Block::bordered().title(" Results ");
@@ -9,7 +36,6 @@ pub(super) fn draw_results(frame: &mut Frame, app: &App, area: Rect) {
     frame.render_widget(block, area);
     let [text_area, gauge_area] =
         Layout::vertical([Constraint::Min(0), Constraint::Length(1)]).areas(inner);
-    let bold = Style::default().add_modifier(Modifier::BOLD);
     let mut lines: Vec<Line> = Vec::new();
     match &app.evaluation {
         Err(e) => {
@@ -37,103 +63,28 @@ pub(super) fn draw_results(frame: &mut Frame, app: &App, area: Rect) {
                     ));
                 }
             }
-            if let Some(z) = &ev.sizing {
-                lines.push(Line::from(vec![
-                    Span::raw(format!(
-                        "{} {} = ",
-                        z.parameter.name(),
-                        z.parameter.symbol()
-                    )),
-                    Span::styled(fmt(z.parameter.kind(), z.value), bold.fg(Color::Cyan)),
-                    Span::raw(format!("  for Q_c = {}", fmt(Kind::Flux, z.target))),
-                ]));
-                for alt in &z.alternatives {
-                    lines.push(Line::raw(format!(
-                        "  also {} = {}",
-                        z.parameter.name(),
-                        fmt(z.parameter.kind(), *alt)
-                    )));
-                }
-            }
-            let (q, unit) = units::display(Kind::Flux, ev.cutoff.critical_flux, ENG);
-            let scale = q / ev.cutoff.critical_flux;
-            lines.push(Line::from(vec![
-                Span::raw("cutoff Q_c = "),
-                Span::styled(
-                    format!("{} {unit}", units::significant(q, 5)),
-                    bold.fg(Color::Green),
-                ),
-                Span::raw(format!(
-                    " ± {}",
-                    units::sci(ev.cutoff.critical_flux_error * scale, 1)
-                )),
-            ]));
-            let c = &ev.cutoff.critical_constant;
-            lines.push(Line::raw(format!(
-                "A = {}   C(A) = {} ± {:.1e}   Q_c* = {}",
-                units::significant(ev.cutoff.aspect_ratio, 5),
-                units::significant(c.value, 6),
-                c.error,
-                fmt(Kind::Flux, ev.cutoff.flux_scale)
-            )));
-            if let Some(o) = &ev.operating {
-                // An off-centre design's gap is the background solve's once it is in (the
-                // surrogate's is the centred cell's).
-                let solved = match &app.profile {
-                    ProfileState::RimReady(r) => Some(r),
-                    _ => None,
-                };
-                let state = match (o.min_gap, &o.choke_time) {
-                    (Some(_), _) if solved.is_some() => solved.map_or(String::new(), |r| {
-                        format!(
-                            "min gap {} at {:.0}° (off-centre solve, {} mesh)",
-                            fmt(Kind::Length, r.min_gap * ev.design.gap),
-                            r.bulge_angle_deg,
-                            r.mesh
-                        )
-                    }),
-                    (Some(g), _) if ev.design.inlet_offset > 0.0 => {
-                        format!("min gap {} (the centred cell's)", fmt(Kind::Length, g))
+            // The report's summary (softfuse-design's report view), an off-centre
+            // design's operating point from its solve once it is in (the surrogate's is
+            // the centred cell's); the warnings come after the full solvers' lines.
+            let summary = report_view::summary(r, ENG);
+            let solved = match &app.profile {
+                ProfileState::RimReady(rim) => Some(rim),
+                _ => None,
+            };
+            for line in summary.iter().filter(|l| l.part != Part::Warning) {
+                match (line.part, solved, &ev.operating) {
+                    (Part::Operating, Some(rim), Some(o)) if o.min_gap.is_some() => {
+                        lines.push(Line::raw(format!(
+                            "at Q = {}: Q/Q_c = {:.3}, min gap {} at {:.0}° (off-centre solve, {} mesh)",
+                            fmt(Kind::Flux, o.flux),
+                            o.flux_ratio,
+                            fmt(Kind::Length, rim.min_gap * ev.design.gap),
+                            rim.bulge_angle_deg,
+                            rim.mesh
+                        )));
                     }
-                    (Some(g), _) => format!("min gap {}", fmt(Kind::Length, g)),
-                    (None, Some(t)) => format!(
-                        "CHOKES in {} ± {} (surrogate)",
-                        fmt(Kind::Time, t.seconds),
-                        fmt(Kind::Time, t.error_seconds)
-                    ),
-                    (None, None) => "CHOKES".to_string(),
-                };
-                lines.push(Line::raw(format!(
-                    "at Q = {}: Q/Q_c = {:.3}, {state}",
-                    fmt(Kind::Flux, o.flux),
-                    o.flux_ratio
-                )));
-            }
-            if let Some(b) = &ev.band {
-                lines.push(Line::raw(format!(
-                    "tol: Q_c {}",
-                    units::format_range(Kind::Flux, b.critical_flux_min, b.critical_flux_max, ENG)
-                )));
-                // Every tolerance that went into the band, material ranges included.
-                for t in &ev
-                    .report
-                    .tolerance
-                    .iter()
-                    .flat_map(|r| &r.tolerances)
-                    .collect::<Vec<_>>()
-                {
-                    lines.push(Line::raw(format!(
-                        "  {} {} ({})",
-                        t.parameter.name(),
-                        units::format_range(t.parameter.kind(), t.low, t.high, ENG),
-                        t.source
-                    )));
+                    _ => lines.push(summary_spans(line)),
                 }
-                lines.push(Line::raw(format!(
-                    "  rated {}  guaranteed choke {}",
-                    fmt(Kind::Flux, b.rated_flux),
-                    fmt(Kind::Flux, b.guaranteed_choke_flux)
-                )));
             }
             match &app.verify {
                 VerifyState::Done(v) => {
@@ -206,11 +157,8 @@ pub(super) fn draw_results(frame: &mut Frame, app: &App, area: Rect) {
                 }
                 _ => {}
             }
-            for w in &r.warnings {
-                lines.push(Line::styled(
-                    format!("! {}", w.message),
-                    Style::default().fg(Color::Yellow),
-                ));
+            for line in summary.iter().filter(|l| l.part == Part::Warning) {
+                lines.push(summary_spans(line));
             }
         }
     }
