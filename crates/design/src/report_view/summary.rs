@@ -1,7 +1,9 @@
 //! The report in a few short lines for a narrow panel (the TUI's results): the same
 //! numbers as the full view, fewer words.
 
-use super::*;
+use super::Tone;
+use crate::report::DesignReport;
+use crate::units::{self, Kind, UnitSystem};
 
 /// Which part of the design a summary line is about (a front end may style a part, or
 /// put its own newer result in place of one).
