@@ -33,7 +33,10 @@ pub fn call_json(
     let cancel = cancel.clone();
     let command = command.to_string();
     let request = request.to_string();
-    options.in_own_pool(move || {
+    // The calculator's commands answer from the surrogates in microseconds: on the
+    // caller's thread with the run's budget; the solver's get a pool of their own.
+    let on_surrogates = matches!(command.as_str(), "qc" | "size" | "sweep");
+    let work = move || {
         let run = Run::new(&Silent, &cancel);
         let surrogates = Surrogates::embedded();
         let out = (|| match command.as_str() {
@@ -64,7 +67,12 @@ pub fn call_json(
                 e
             }
         })
-    })?
+    };
+    if on_surrogates {
+        options.run_here(work)?
+    } else {
+        options.in_own_pool(work)?
+    }
 }
 
 fn document<T: Serialize>(output: &T) -> Result<String, AppError> {
