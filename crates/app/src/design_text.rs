@@ -18,6 +18,36 @@ pub fn with_error(kind: Kind, v: f64, e: f64, sys: UnitSystem) -> String {
     units::format_with_error(kind, v, e, sys)
 }
 
+/// `rows` of cells as lines in columns two spaces apart, each column as wide as its
+/// widest cell; numbers read best aligned to the right (`right`), words to the left.
+pub fn columns(rows: &[Vec<String>], right: bool) -> Vec<String> {
+    let count = rows.iter().map(Vec::len).max().unwrap_or(0);
+    let widths: Vec<usize> = (0..count)
+        .map(|c| {
+            rows.iter()
+                .filter_map(|r| r.get(c))
+                .map(|t| t.chars().count())
+                .max()
+                .unwrap_or(0)
+        })
+        .collect();
+    rows.iter()
+        .map(|r| {
+            r.iter()
+                .zip(&widths)
+                .map(|(t, w)| {
+                    if right {
+                        format!("{t:>w$}")
+                    } else {
+                        format!("{t:<w$}")
+                    }
+                })
+                .collect::<Vec<_>>()
+                .join("  ")
+        })
+        .collect()
+}
+
 /// The widest label a section aligns its values to (longer labels keep one space).
 const LABEL_WIDTH: usize = 28;
 
@@ -42,23 +72,8 @@ fn section_text(s: &mut String, section: &Section) {
                 let cells = std::iter::once(header.iter().map(|h| h.to_string()).collect())
                     .chain(rows.iter().cloned())
                     .collect::<Vec<Vec<String>>>();
-                let columns = cells.iter().map(Vec::len).max().unwrap_or(0);
-                let widths: Vec<usize> = (0..columns)
-                    .map(|c| {
-                        cells
-                            .iter()
-                            .map(|r| r.get(c).map_or(0, |x| x.chars().count()))
-                            .max()
-                            .unwrap_or(0)
-                    })
-                    .collect();
-                for row in &cells {
-                    let line: Vec<String> = row
-                        .iter()
-                        .zip(&widths)
-                        .map(|(cell, w)| format!("{cell:<w$}"))
-                        .collect();
-                    let _ = writeln!(s, "  {}", line.join("  ").trim_end());
+                for line in columns(&cells, false) {
+                    let _ = writeln!(s, "  {}", line.trim_end());
                 }
             }
             Item::Sentence { text, tone } => {

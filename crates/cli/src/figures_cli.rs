@@ -210,23 +210,8 @@ fn sweep_text(s: &Sweep, solved: Option<Param>, sys: UnitSystem) -> String {
         }
         rows.push(row);
     }
-    let cols = rows.iter().map(Vec::len).max().unwrap_or(0);
-    let widths: Vec<usize> = (0..cols)
-        .map(|c| {
-            rows.iter()
-                .filter_map(|r| r.get(c))
-                .map(|t| t.chars().count())
-                .max()
-                .unwrap_or(0)
-        })
-        .collect();
-    for r in &rows {
-        let cells: Vec<String> = r
-            .iter()
-            .zip(&widths)
-            .map(|(t, w)| format!("{t:>w$}"))
-            .collect();
-        let _ = writeln!(out, "  {}", cells.join("  "));
+    for line in softfuse_app::design_text::columns(&rows, true) {
+        let _ = writeln!(out, "  {line}");
     }
     for (at, e) in errors {
         let _ = writeln!(out, "  at {at}: {e}");

@@ -4,7 +4,7 @@
 //! by `figure.rs`, under short titles that fit a terminal panel; the states without a
 //! figure (solving, unavailable) as a line of text.
 
-use super::figure::draw_figure;
+use super::figure::{draw_figure, empty_chart};
 use super::*;
 
 pub(super) fn draw_charts(frame: &mut Frame, app: &App, area: Rect) {
@@ -37,27 +37,6 @@ pub(super) fn draw_charts(frame: &mut Frame, app: &App, area: Rect) {
     for a in areas.iter() {
         draw_chart(frame, app, &figures, kind, *a);
         kind = kind.next();
-    }
-}
-
-pub(super) fn empty_chart(frame: &mut Frame, title: String, text: String, area: Rect) {
-    frame.render_widget(
-        Paragraph::new(text)
-            .wrap(Wrap { trim: true })
-            .style(Style::default().fg(Color::DarkGray))
-            .block(Block::bordered().title(title)),
-        area,
-    );
-}
-
-/// A tick label: three significant figures without trailing zeros (`0.5`, `-2`, `1.37`),
-/// so that labels stay short enough not to be cut.
-pub(super) fn tick(v: f64) -> String {
-    let s = units::significant(v, 3);
-    if s.contains('.') && !s.contains('e') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
     }
 }
 

@@ -3,9 +3,30 @@
 //! block points with three ticks per axis. A log axis is drawn in log10 of its values and
 //! labelled in the values (plus the axis's label offset, as the SVG is).
 
-use super::charts::{empty_chart, tick};
 use super::*;
 use softfuse_plot::{Mark, Panel, Style as PlotStyle};
+
+/// A chart panel with a line of text instead of data (solving, unavailable, no figure).
+pub(super) fn empty_chart(frame: &mut Frame, title: String, text: String, area: Rect) {
+    frame.render_widget(
+        Paragraph::new(text)
+            .wrap(Wrap { trim: true })
+            .style(Style::default().fg(Color::DarkGray))
+            .block(Block::bordered().title(title)),
+        area,
+    );
+}
+
+/// A tick label: three significant figures without trailing zeros (`0.5`, `-2`, `1.37`),
+/// so that labels stay short enough not to be cut.
+fn tick(v: f64) -> String {
+    let s = units::significant(v, 3);
+    if s.contains('.') && !s.contains('e') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
 
 /// A palette index of softfuse-plot (0 blue, 1 orange, 2 green, 3 red, 4 purple, 5 grey)
 /// as a terminal colour.
