@@ -54,21 +54,29 @@ impl Session {
             return None;
         }
         let name = format!("{prefix}-{}", std::process::id());
-        let status = Command::new("tmux")
-            .args([
-                "new-session",
-                "-d",
-                "-s",
-                &name,
-                "-x",
-                "100",
-                "-y",
-                "30",
-                cmd,
-            ])
-            .status()
-            .expect("tmux starts");
-        assert!(status.success());
+        // Two tests that start the first tmux server at once can race for its socket
+        // ("server exited unexpectedly"): the loser tries again.
+        let started = (0..5).any(|attempt| {
+            if attempt > 0 {
+                std::thread::sleep(Duration::from_millis(200));
+            }
+            Command::new("tmux")
+                .args([
+                    "new-session",
+                    "-d",
+                    "-s",
+                    &name,
+                    "-x",
+                    "100",
+                    "-y",
+                    "30",
+                    cmd,
+                ])
+                .status()
+                .expect("tmux runs")
+                .success()
+        });
+        assert!(started, "tmux did not start a session in five attempts");
         Some(Session(name))
     }
 
