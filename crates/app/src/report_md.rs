@@ -54,6 +54,38 @@ fn section_markdown(s: &mut String, section: &Section) {
 /// A figure written beside the report: file, caption, and why it was not drawn (if not).
 pub(crate) type Written<'a> = (&'a str, String, Option<String>);
 
+/// What the model behind the report's numbers leaves out, said from what the tool
+/// computes (the off-centre table's reach, the slab as given), so that the list never
+/// contradicts the report above it.
+fn left_out(ev: &Evaluation) -> Vec<String> {
+    let r = &ev.report;
+    let (_, _, eps_max) = softfuse_design::surrogate::Surrogates::embedded()
+        .offcentre
+        .range();
+    let slab = if r.compressibility.kappa > 0.0 {
+        format!(
+            "**Slabs softer in bulk than the given one.** The cutoff above is for G/K = {:.3e}; it rises with G/K and disappears beyond kappa*{} (see the warnings), so a slab of lower bulk modulus needs its own numbers.",
+            r.compressibility.kappa,
+            r.compressibility
+                .kappa_star
+                .map_or(String::new(), |k| format!(" = {k:.3e}"))
+        )
+    } else {
+        "**A compressible slab.** No bulk modulus or Poisson ratio was given, so the slab is taken as incompressible; the cutoff is sensitive to slight compressibility (see the warnings) and disappears beyond kappa*: give `--bulk-modulus` or `--poisson`.".to_string()
+    };
+    vec![
+        "**Pressure-driven supply.** Eq. 5 is for a constant imposed flux (a syringe pump). Fed at a constant pressure the cell reaches a steady state for every pressure drop and does not choke in theory.".to_string(),
+        format!(
+            "**Inlets further off-centre than e/R_o = {eps_max}.** The off-centre table (its C(A, eps)/C(A, 0) is in the cutoff above; this design: e/R_o = {:.3}) ends there; `softfuse fold --aspect A --inlet-offset EPS` solves up to 0.9.",
+            r.inlet_offset.offset_ratio
+        ),
+        slab,
+        "**Large strain.** Linear elasticity: the bulge (at most the gap) must be small beside the slab depth.".to_string(),
+        "**Inertia.** Lubrication flow: the gap Reynolds number must stay small (checked above).".to_string(),
+        "**Ageing, viscoelasticity, adhesion at contact, and anything after the seal.** The time to choke is from the undeformed cell to a gap of 1e-3 b.".to_string(),
+    ]
+}
+
 /// The report's Markdown.
 pub(crate) fn markdown(ev: &Evaluation, figures: &[Written<'_>], sys: UnitSystem) -> String {
     let r = &ev.report;
@@ -122,14 +154,7 @@ pub(crate) fn markdown(ev: &Evaluation, figures: &[Written<'_>], sys: UnitSystem
         s,
         "The model behind these numbers leaves out the following; a device that depends on them needs its own test.\n"
     );
-    for line in [
-        "**Pressure-driven supply.** Eq. 5 is for a constant imposed flux (a syringe pump). Fed at a constant pressure the cell reaches a steady state for every pressure drop and does not choke in theory.",
-        "**Off-centre inlets.** The cell is axisymmetric with the inlet at the centre; a punched inlet off the axis moves the cutoff, which this tool does not compute yet.",
-        "**Compressible slabs beyond the given bulk modulus.** With no bulk modulus or Poisson ratio given the slab is taken as incompressible; the cutoff is sensitive to slight compressibility (see the warnings) and disappears beyond kappa*.",
-        "**Large strain.** Linear elasticity: the bulge (at most the gap) must be small beside the slab depth.",
-        "**Inertia.** Lubrication flow: the gap Reynolds number must stay small (checked above).",
-        "**Ageing, viscoelasticity, adhesion at contact, and anything after the seal.** The time to choke is from the undeformed cell to a gap of 1e-3 b.",
-    ] {
+    for line in left_out(ev) {
         let _ = writeln!(s, "- {line}");
     }
 

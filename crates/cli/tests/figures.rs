@@ -420,7 +420,7 @@ fn a_report_folder_holds_the_markdown_the_json_and_its_figures() {
         "they agree within the error bars",
         "## Do not use for",
         "Pressure-driven supply",
-        "Off-centre inlets",
+        "Inlets further off-centre than e/R_o",
         "table from commit",
     ] {
         assert!(md.contains(section), "`{section}` missing from the report");
@@ -445,6 +445,59 @@ fn a_report_folder_holds_the_markdown_the_json_and_its_figures() {
         report["verification"]["agrees"]
             .as_bool()
             .expect("verified")
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The report says what the model leaves out from what the tool computes: an
+/// off-centre design's report (the case) does not call off-centre inlets
+/// uncomputed beside its own off-centre figure, and names the table's reach and this
+/// design's offset; a report of a given slab says the slab was given.
+#[test]
+fn the_reports_limits_agree_with_what_it_computed() {
+    let dir = temp_dir("report-offset");
+    let d = dir.to_str().expect("utf-8");
+    succeeds(&[
+        "report",
+        "--preset",
+        "pnas-small",
+        "--inlet-offset",
+        "3mm",
+        "--flux",
+        "20mL/min",
+        "--mesh",
+        "coarse",
+        "--out",
+        d,
+    ]);
+    let md = read(&dir, "report.md");
+    let limits = md
+        .split("## Do not use for")
+        .nth(1)
+        .expect("the limits section");
+    assert!(!limits.contains("does not compute"), "{limits}");
+    assert!(limits.contains("this design: e/R_o = 0.100"), "{limits}");
+    assert!(
+        md.contains("C(A, eps)/C(A, 0)"),
+        "the off-centre factor is in the report"
+    );
+    assert!(
+        limits.contains("No bulk modulus or Poisson ratio was given"),
+        "{limits}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+
+    let dir = temp_dir("report-slab");
+    let d = dir.to_str().expect("utf-8");
+    succeeds(&args(&["report", "--out", d], &["--bulk-modulus", "3MPa"]));
+    let md = read(&dir, "report.md");
+    assert!(
+        md.contains("Slabs softer in bulk than the given one"),
+        "{md}"
+    );
+    assert!(
+        !md.contains("No bulk modulus or Poisson ratio was given"),
+        "{md}"
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
