@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{exits, softfuse, stderr as err, stdout as out, succeeds};
+use common::{exits, refused, softfuse, stderr as err, stdout as out, succeeds};
 use serde_json::Value;
 
 fn json(args: &[&str]) -> Value {
@@ -754,4 +754,38 @@ fn profile_prints_the_steady_deflection_at_the_operating_flux() {
     );
     assert!(err(&o).contains("chokes"), "{}", err(&o));
     exits(&["profile", "--preset", "pnas-small"], 2);
+}
+
+/// An inlet offset of zero is the centred cell (the README's range starts at 0); a
+/// negative one is refused with the range.
+#[test]
+fn a_zero_inlet_offset_is_the_centred_cell() {
+    let centred = json(&["qc", "--preset", "pnas-small"]);
+    let zero = json(&["qc", "--preset", "pnas-small", "--inlet-offset", "0mm"]);
+    assert_eq!(zero["critical_flux"], centred["critical_flux"]);
+    assert_eq!(zero["inlet_offset"]["offset_ratio"], 0.0);
+    refused(
+        &["qc", "--preset", "pnas-small", "--inlet-offset", "-1mm"],
+        2,
+        &["inlet-offset", "must be zero or greater"],
+    );
+}
+
+/// `--samples` without a tolerance says what is wrong in plain words, naming the flag.
+#[test]
+fn samples_without_a_tolerance_say_so_in_one_line() {
+    let e = refused(
+        &[
+            "simulate",
+            "--preset",
+            "pnas-small",
+            "--flux",
+            "30mL/min",
+            "--samples",
+            "1000",
+        ],
+        2,
+        &["samples: draws designs within the tolerances: give at least one --tol"],
+    );
+    assert!(!e.contains("missing; give"), "{e}");
 }

@@ -408,6 +408,11 @@ pub fn operating_point(
 /// solver's limit, so every answer can be verified.
 pub const SEARCH_ASPECT: (f64, f64) = (0.01, softfuse_solver::mesh::ASPECT_RATIO_RANGE.1);
 
+/// How a back-solve over [`SEARCH_ASPECT`] found its root, as a report says it (its
+/// bounds written out; a test holds them to the constant).
+const BRACKETED_SEARCH: &str =
+    "bracketed root of ln Q_c(A) = ln target over A from 0.01 to 1000, bisection";
+
 /// A back-solved parameter.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Sizing {
@@ -654,7 +659,7 @@ fn size_through_aspect(
         alternatives,
         target,
         design,
-        method: "bracketed root of ln Q_c(A) = ln target over the searched A (calc::SEARCH_ASPECT), bisection",
+        method: BRACKETED_SEARCH,
     })
 }
 
@@ -662,3 +667,15 @@ pub use crate::tolerance::{
     SlabTolerance, Tolerance, ToleranceBand, ToleranceSpec, parse_slab_tolerance, parse_tolerance,
     slab_range, tolerance_band, tolerance_band_with_slab,
 };
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_search_says_its_own_bounds() {
+        let bounds = format!("from {} to {}", SEARCH_ASPECT.0, SEARCH_ASPECT.1);
+        assert!(BRACKETED_SEARCH.contains(&bounds), "{BRACKETED_SEARCH}");
+        assert!(!BRACKETED_SEARCH.contains("::"), "no internal name");
+    }
+}

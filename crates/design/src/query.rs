@@ -290,7 +290,7 @@ pub fn parse_inputs(t: &InputText<'_>) -> (Query, Vec<(Input, DesignError)>) {
         Ok(())
     });
     parse(Input::InletOffset, t.inlet_offset, &mut |q, x| {
-        q.inlet_offset = Some(units::parse("inlet-offset", Kind::Length, x)?);
+        q.inlet_offset = Some(units::parse_non_negative("inlet-offset", Kind::Length, x)?);
         Ok(())
     });
     parse(Input::Density, t.density, &mut |q, x| {
@@ -546,8 +546,9 @@ pub fn evaluate(q: &Query, s: &Surrogates) -> Result<Evaluation, DesignError> {
         }
         Some(spec) => {
             if band.is_none() {
-                return Err(DesignError::Missing {
-                    field: "tol (--samples draws designs within the tolerances; give at least one --tol)",
+                return Err(DesignError::Conflict {
+                    field: "samples",
+                    reason: "draws designs within the tolerances: give at least one --tol".into(),
                 });
             }
             Some(crate::sampling::sample(

@@ -213,6 +213,21 @@ fn split_number(s: &str) -> (&str, &str) {
 /// a missing or unknown unit, a unit of another kind, and non-positive or non-finite
 /// values, each with one line naming the field and what it accepts.
 pub fn parse(field: &'static str, kind: Kind, text: &str) -> Result<f64, DesignError> {
+    parse_from(field, kind, text, false)
+}
+
+/// [`parse`] for a quantity that may be zero (a distance from a position, as the inlet's
+/// offset from the centre): `0mm` is zero, a negative value is refused.
+pub fn parse_non_negative(field: &'static str, kind: Kind, text: &str) -> Result<f64, DesignError> {
+    parse_from(field, kind, text, true)
+}
+
+fn parse_from(
+    field: &'static str,
+    kind: Kind,
+    text: &str,
+    zero_allowed: bool,
+) -> Result<f64, DesignError> {
     let t = text.trim();
     let bad = |reason: String| DesignError::Input {
         field,
@@ -260,8 +275,15 @@ pub fn parse(field: &'static str, kind: Kind, text: &str) -> Result<f64, DesignE
     // A mantissa with a non-zero digit that parsed to zero underflowed: it is positive.
     let mantissa = number.split(['e', 'E']).next().unwrap_or("");
     let underflowed = value == 0.0 && mantissa.chars().any(|c| ('1'..='9').contains(&c));
+    if zero_allowed && value == 0.0 && !underflowed {
+        return Ok(0.0);
+    }
     if value <= 0.0 && !underflowed {
-        return Err(bad("must be greater than zero".into()));
+        return Err(bad(if zero_allowed {
+            "must be zero or greater".into()
+        } else {
+            "must be greater than zero".into()
+        }));
     }
     let (lo, hi) = kind.computable_range();
     if !(si.is_finite() && (lo..=hi).contains(&si)) {
