@@ -789,3 +789,30 @@ fn samples_without_a_tolerance_say_so_in_one_line() {
     );
     assert!(!e.contains("missing; give"), "{e}");
 }
+
+/// Near the cusp the refusal says how close the slab is to kappa* and how far the shift
+/// table reaches there (G/K = 3.220e-4 is 93.4 % of kappa* = 3.449e-4 at A = 10, not
+/// "within 3 %").
+#[test]
+fn a_slab_near_the_cusp_is_refused_with_its_true_distance_from_it() {
+    let e = refused(
+        &[
+            "qc",
+            "--preset",
+            "pnas-small",
+            "--depth",
+            "3mm",
+            "--modulus",
+            "660kPa",
+            "--bulk-modulus",
+            "2.05GPa",
+        ],
+        2,
+        &[
+            "G/K = 3.220e-4 is 93.4 % of kappa*",
+            "= 3.449e-4",
+            "the shift table reaches",
+        ],
+    );
+    assert!(!e.contains("within 3 %"), "{e}");
+}

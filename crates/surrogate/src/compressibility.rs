@@ -21,9 +21,6 @@ use softfuse_data::files::{COMPRESSIBILITY_CSV, CRITICAL_COMPRESSIBILITY_CSV};
 use softfuse_data::table::{self, CuspRow, ShiftRow, TableError};
 use std::sync::OnceLock;
 
-/// Fraction of `kappa*` up to which the shift is tabulated and served.
-pub const SERVED_FRACTION: f64 = 0.97;
-
 /// Why the compressible surrogate will not answer.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum CompressibilityError {
@@ -39,13 +36,16 @@ pub enum CompressibilityError {
         kappa_star_err: f64,
     },
     #[error(
-        "compressibility G/K = {kappa:.3e} is within {pct:.0} % of kappa*(A = {aspect:.4}) = {kappa_star:.3e}, where the cutoff disappears: the cutoff is not a robust number there"
+        "compressibility G/K = {kappa:.3e} is {share_pct:.1} % of kappa*(A = {aspect:.4}) = {kappa_star:.3e}, where the cutoff disappears; the shift table reaches {served_pct:.0} % of kappa* at this A: the cutoff is not a robust number this close"
     )]
     NearCusp {
         kappa: f64,
         aspect: f64,
         kappa_star: f64,
-        pct: f64,
+        /// `100 kappa/kappa*`.
+        share_pct: f64,
+        /// How far the table row that refused reaches, in per cent of its `kappa*`.
+        served_pct: f64,
     },
     #[error(
         "the compressible slab is tabulated for A >= {min} and its cutoff disappears at a compressibility that falls with A (kappa* = {kappa_star_min:.2e} at A = {min}); A = {aspect:.4} is below: run `softfuse fold --aspect {aspect:.4} --compressibility <G/K>`"
@@ -231,22 +231,19 @@ impl Compressibility {
         }
         let xi = kappa / kappa_star;
         let (ri, rj) = (&self.rows[i], &self.rows[j]);
-        let (di, ei) = row_shift(ri, xi * ri.kappa_star).ok_or(CompressibilityError::NearCusp {
+        let near_cusp = |row: &AspectRow| CompressibilityError::NearCusp {
             kappa,
             aspect,
             kappa_star,
-            pct: 100.0 * (1.0 - SERVED_FRACTION),
-        })?;
+            share_pct: 100.0 * xi,
+            served_pct: 100.0 * row.shifts.last().map_or(0.0, |p| p.0) / row.kappa_star,
+        };
+        let (di, ei) = row_shift(ri, xi * ri.kappa_star).ok_or_else(|| near_cusp(ri))?;
         // At a tabulated A (weight 0) the neighbour is not consulted.
         let (dj, ej) = if x == 0.0 {
             (di, ei)
         } else {
-            row_shift(rj, xi * rj.kappa_star).ok_or(CompressibilityError::NearCusp {
-                kappa,
-                aspect,
-                kappa_star,
-                pct: 100.0 * (1.0 - SERVED_FRACTION),
-            })?
+            row_shift(rj, xi * rj.kappa_star).ok_or_else(|| near_cusp(rj))?
         };
         let delta = di + x * (dj - di);
         Ok(Shift {
