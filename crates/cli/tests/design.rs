@@ -816,3 +816,39 @@ fn a_slab_near_the_cusp_is_refused_with_its_true_distance_from_it() {
     );
     assert!(!e.contains("within 3 %"), "{e}");
 }
+
+/// A second root of the radius inside the inlet port (R_o = 1.25 mm against the default
+/// 1.5 mm port) is not offered: `qc` itself refuses such a cell.
+#[test]
+fn size_offers_no_radius_inside_the_inlet_port() {
+    let a = [
+        "size",
+        "radius",
+        "--target",
+        "25mL/min",
+        "--preset",
+        "pnas-small",
+        "--gap",
+        "95um",
+    ];
+    let v = json(&a);
+    assert_eq!(
+        v["solved_for"]["alternatives"],
+        serde_json::json!([]),
+        "{v}"
+    );
+    assert!(!out(&succeeds(&a)).contains("another solution"));
+    refused(
+        &[
+            "qc",
+            "--preset",
+            "pnas-small",
+            "--gap",
+            "95um",
+            "--radius",
+            "1.2485mm",
+        ],
+        2,
+        &["inlet-radius"],
+    );
+}

@@ -468,12 +468,19 @@ pub fn evaluate(q: &Query, s: &Surrogates) -> Result<Evaluation, DesignError> {
             None => return Err(DesignError::Missing { field: p.name() }),
         }
     }
+    let inlet = q.inlet_radius.unwrap_or(DEFAULT_INLET_RADIUS);
     let sizing = match (q.solve_for, q.target) {
-        (Some(p), Some(t)) => Some(calc::size(&base, p, t, s)?),
+        (Some(p), Some(t)) => {
+            let mut z = calc::size(&base, p, t, s)?;
+            // A radius inside the inlet port is no device: not offered as a solution.
+            if p == Param::Radius {
+                z.alternatives.retain(|r| *r > inlet);
+            }
+            Some(z)
+        }
         _ => None,
     };
     let design = sizing.as_ref().map_or(base, |z| z.design);
-    let inlet = q.inlet_radius.unwrap_or(DEFAULT_INLET_RADIUS);
     crate::offset::check_port(&design, inlet)?;
     let cut = calc::cutoff(&design, s)?;
     if inlet >= design.radius {
