@@ -852,3 +852,21 @@ fn size_offers_no_radius_inside_the_inlet_port() {
         &["inlet-radius"],
     );
 }
+
+/// A message quotes its numbers rounded: the flux ratio above the time-current table is
+/// 7.0659, not the raw 7.065883688696369.
+#[test]
+fn the_time_to_choke_note_quotes_the_ratio_rounded() {
+    let text = out(&succeeds(&[
+        "qc",
+        "--preset",
+        "pnas-small",
+        "--flux",
+        "200mL/min",
+    ]));
+    assert!(
+        text.contains("flux ratio Q/Q_c = 7.0659 is not in [1.001, 5]"),
+        "{text}"
+    );
+    assert!(!text.contains("7.06588368"), "{text}");
+}

@@ -26,7 +26,7 @@ pub const MIN_FLUX_RATIO: f64 = 1.001;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ChokeError {
     #[error(
-        "flux ratio Q/Q_c = {value} is not in [{min}, {max}] (the time-current table at A = {aspect}): below the cutoff the cell does not choke; closer to it than {min} the time diverges like (Q/Q_c - 1)^(-1/2), or (at small A) the cell may settle in a nearly closed steady state instead of choking; above {max} run `softfuse characteristic` with the design (at large overloads t_choke ~ 1.05 t* (Q/Q_c*)^(-3/2))"
+        "flux ratio Q/Q_c = {value:.4} is not in [{min}, {max}] (the time-current table at A = {aspect:.4}): below the cutoff the cell does not choke; closer to it than {min} the time diverges like (Q/Q_c - 1)^(-1/2), or (at small A) the cell may settle in a nearly closed steady state instead of choking; above {max} run `softfuse characteristic` with the design (at large overloads t_choke ~ 1.05 t* (Q/Q_c*)^(-3/2))"
     )]
     FluxRatio {
         value: f64,

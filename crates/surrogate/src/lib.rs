@@ -103,7 +103,9 @@ impl Surrogates {
 pub enum SurrogateError {
     #[error("aspect ratio A = R_o/d = {value} is not a number > 0")]
     InvalidAspect { value: f64 },
-    #[error("flux ratio Q/Q_c = {value} is not in [0, 1]: no steady state exists above the fold")]
+    #[error(
+        "flux ratio Q/Q_c = {value:.4} is not in [0, 1]: no steady state exists above the fold"
+    )]
     FluxRatio { value: f64 },
     #[error(transparent)]
     Table(#[from] table::TableError),

@@ -23,7 +23,7 @@ use std::sync::OnceLock;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum OffCentreError {
     #[error(
-        "inlet offset e/R_o = {value} is not in [0, {max}] (the off-centre table): run `softfuse fold --aspect A --inlet-offset EPS` for a full solve up to 0.9"
+        "inlet offset e/R_o = {value:.4} is not in [0, {max}] (the off-centre table): run `softfuse fold --aspect A --inlet-offset EPS` for a full solve up to 0.9"
     )]
     Offset { value: f64, max: f64 },
     #[error(
