@@ -297,9 +297,9 @@ fn time_run_flags_cannot_be_confused() {
                 "--flux",
                 "30mL/min",
                 "--inlet-radius",
-                "1mm",
+                "20mm",
             ],
-            &["--inlet-radius", "only with --pressure-drop"],
+            &["inlet-radius", "half the cell's radius"],
         ),
         (
             &[
@@ -314,4 +314,77 @@ fn time_run_flags_cannot_be_confused() {
     ] {
         refused(args, 2, needles);
     }
+}
+
+/// A real silicone above its cutoff (G/K = 2e-4, 56 % of kappa*): `qc` says the cell trips
+/// to a throttled state, `characteristic` gives the time to trip and that state (exit 0,
+/// no error), and `simulate` settles in the same state with the same inlet pressure.
+#[test]
+fn a_compressible_slab_above_its_cutoff_trips_in_every_command() {
+    fn args(v: &[String]) -> Vec<&str> {
+        v.iter().map(String::as_str).collect()
+    }
+    let design = [
+        "--preset",
+        "pnas-small",
+        "--gap",
+        "95um",
+        "--viscosity",
+        "glycerol:85%@22C",
+        "--poisson",
+        "0.4999",
+        "--flux",
+        "0.3mL/min",
+    ];
+    let with = |cmd: &str, extra: &[&str]| -> Vec<String> {
+        let mut v = vec![cmd.to_string()];
+        v.extend(design.iter().map(|s| s.to_string()));
+        v.extend(extra.iter().map(|s| s.to_string()));
+        v
+    };
+    let qc = stdout(&succeeds(&args(&with("qc", &[]))));
+    assert!(qc.contains("TRIPS") && !qc.contains("CHOKES"), "{qc}");
+    let qc_json = json(&args(&with("qc", &["--json"])));
+    assert_eq!(qc_json["operating_point"]["throttles"], true);
+
+    let curve = json(&args(&with(
+        "characteristic",
+        &["--ratios", "1.5", "--json"],
+    )));
+    let points = curve["curve"]["points"].as_array().expect("points");
+    let operating = points
+        .iter()
+        .find(|p| p["operating"] == true)
+        .expect("the operating flux is a point");
+    let throttled = &operating["throttled"];
+    assert!(throttled.is_object(), "{operating}");
+    let trip_time = operating["choke_time"].as_f64().unwrap();
+    let settled = throttled["settle_time"].as_f64().unwrap();
+    assert!(
+        trip_time > 0.0 && trip_time < settled,
+        "trip {trip_time} s, steady {settled} s"
+    );
+
+    let run = json(&args(&with("simulate", &["--json"])));
+    let run = &run["run"];
+    assert_eq!(run["outcome"]["kind"], "steady");
+    let last = run["samples"].as_array().unwrap().last().unwrap().clone();
+    let gap = throttled["min_gap"].as_f64().unwrap();
+    let pressure = throttled["inlet_pressure"].as_f64().unwrap();
+    assert!(
+        close(last["min_gap"].as_f64().unwrap(), gap, 1e-6),
+        "{last} vs {throttled}"
+    );
+    assert!(close(
+        last["inlet_pressure"].as_f64().unwrap(),
+        pressure,
+        1e-6
+    ));
+    // The pressure is the throttled one: far above the rigid-gap estimate qc quotes.
+    let rigid = qc_json["operating_point"]["inlet_pressure_rigid"]["value"]
+        .as_f64()
+        .unwrap();
+    assert!(pressure > 3.0 * rigid, "{pressure} Pa vs rigid {rigid} Pa");
+    let text = stdout(&succeeds(&args(&with("simulate", &[]))));
+    assert!(text.contains("TRIPPED") && text.contains("p_in"), "{text}");
 }

@@ -323,6 +323,10 @@ pub struct Operating {
     pub flux_ratio: f64,
     /// Whether the cell chokes (`Q > Q_c`: no steady state).
     pub chokes: bool,
+    /// Above the cutoff with a compressible slab (`0 < G/K < kappa*`): the cell does not
+    /// seal but trips to a throttled steady state, a nearly closed gap that still passes
+    /// the whole flux.
+    pub throttles: bool,
     /// Bulge height (m) and minimum gap (m) on the stable branch, when it exists.
     pub bulge_height: Option<f64>,
     pub min_gap: Option<f64>,
@@ -394,6 +398,7 @@ pub fn operating_point(
         rim_flux: q / cut.flux_scale,
         flux_ratio: ratio,
         chokes,
+        throttles: chokes && design.compressibility() > 0.0,
         bulge_height: bulge,
         min_gap: gap,
         min_gap_error: err,

@@ -137,6 +137,16 @@ pub fn check(
     }
     w.extend(compressibility(design, cut, s));
     if let Some(o) = operating
+        && o.throttles
+    {
+        w.push(Warning {
+            code: "trips",
+            message: format!(
+                "the operating flux is {:.3} Q_c: no open steady state exists and the cell trips to a throttled one (a nearly closed gap, a much higher inlet pressure); `softfuse simulate` with the design and --flux gives that state, `softfuse characteristic` with --flux or F6 in the TUI the time to trip",
+                o.flux_ratio
+            ),
+        });
+    } else if let Some(o) = operating
         && o.chokes
     {
         w.push(Warning {

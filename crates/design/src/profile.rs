@@ -245,6 +245,7 @@ fn profile_on(problem: &SteadyProblem, aspect: f64, rim_flux: f64) -> Result<Pro
                         break;
                     }
                 }
+                Step::LowerTurn(_) => {}
             }
         }
     }

@@ -116,6 +116,9 @@ pub struct OperatingReport {
     pub rim_flux: f64,
     pub flux_ratio: f64,
     pub chokes: bool,
+    /// Above the cutoff, a compressible slab trips to a throttled steady state instead of
+    /// sealing.
+    pub throttles: bool,
     pub bulge_height: Option<Valued>,
     pub min_gap: Option<Valued>,
     pub min_gap_error: Option<Valued>,
@@ -372,6 +375,7 @@ pub(crate) fn build_report(
             rim_flux: o.rim_flux,
             flux_ratio: o.flux_ratio,
             chokes: o.chokes,
+            throttles: o.throttles,
             bulge_height: o.bulge_height.map(|v| si(Kind::Length, v)),
             min_gap: o.min_gap.map(|v| si(Kind::Length, v)),
             min_gap_error: o.min_gap_error.map(|v| si(Kind::Length, v)),

@@ -8,15 +8,17 @@ use crate::calc::{Cutoff, Design, cutoff};
 use crate::error::DesignError;
 use serde::Serialize;
 use softfuse_solver::transient::{
-    ClosureResolution, MAX_FLUX_RATIO, MAX_PRESSURE_DROP, Supply, Transient, TransientSettings,
-    choke_time_observed, steady_above_the_fold,
+    ClosureResolution, MAX_FLUX_RATIO, MAX_PRESSURE_DROP, Supply, TRIP_PRESSURE_FRACTION,
+    Transient, TransientSettings, choke_time_observed, steady_above_the_fold,
 };
 /// A design's run gives the solver's step and outcome in SI: times in s, the gaps, the
 /// deflection and the distances in m, fluxes in m^3/s, volumes in m^3, the rate in m/s.
 pub use softfuse_solver::transient::{Outcome, Sample};
 
 /// The SI unit of each of [`Sample::COLUMNS`], as a CSV header writes it (`t_s`, ...).
-pub const SAMPLE_SI_UNITS: [&str; 10] = ["s", "m", "m", "m", "m", "m3_s", "m3_s", "m3", "m3", "m3"];
+pub const SAMPLE_SI_UNITS: [&str; 11] = [
+    "s", "m", "m", "m", "m", "m3_s", "m3_s", "m3", "m3", "m3", "Pa",
+];
 use softfuse_solver::{Geometry, MeshSpec, Observe, SteadyProblem};
 use softfuse_surrogate::Surrogates;
 use std::time::Instant;
@@ -45,6 +47,10 @@ pub struct TimeLimits {
     pub choke_gap: f64,
     /// The local tolerance of the time steps (the solver's `TOLERANCE_RANGE`).
     pub tolerance: f64,
+    /// The inlet port's radius (m), where the inlet pressure is read; `None`: the default
+    /// port ([`crate::query::DEFAULT_INLET_RADIUS`]) where it fits within half the cell's
+    /// radius, else a twentieth of that radius.
+    pub inlet_radius: Option<f64>,
 }
 
 impl Default for TimeLimits {
@@ -53,6 +59,7 @@ impl Default for TimeLimits {
             end_time: None,
             choke_gap: TransientSettings::default().choke_gap,
             tolerance: TransientSettings::default().tolerance,
+            inlet_radius: None,
         }
     }
 }
@@ -71,6 +78,8 @@ pub struct TimeRun {
     pub critical_flux: Option<f64>,
     /// The inlet radius the pressure drop was applied at, snapped to a mesh vertex (m).
     pub inlet_radius_used: Option<f64>,
+    /// Where the samples' inlet pressure is read, snapped to a mesh vertex (m).
+    pub pressure_radius: Option<f64>,
     pub outcome: Outcome,
     /// A "steady" end above the fold of an incompressible slab: the run stopped moving in
     /// the slow passage past the fold, it did not settle.
@@ -103,6 +112,8 @@ struct Scales {
     /// m per slab depth `d` and per gap `b`.
     depth: f64,
     gap: f64,
+    /// `A = R_o/d`.
+    aspect: f64,
 }
 
 impl Scales {
@@ -114,6 +125,7 @@ impl Scales {
             pressure: design.modulus * design.gap / design.depth,
             depth: design.depth,
             gap: design.gap,
+            aspect: cut.aspect_ratio,
         }
     }
 
@@ -136,6 +148,7 @@ impl Scales {
             inner_outflow: p.inner_outflow * volume,
             rate: p.rate * self.gap / self.time,
             step_size: p.step_size * self.time,
+            inlet_pressure: p.inlet_pressure.map(|v| v * self.pressure),
         }
     }
 
@@ -193,6 +206,32 @@ fn settings(limits: TimeLimits, scales: &Scales) -> Result<TransientSettings, De
         }
         settings.end_time = end / scales.time;
     }
+    let cell_radius = scales.depth * scales.aspect;
+    let length = |v| {
+        crate::units::format(
+            crate::units::Kind::Length,
+            v,
+            crate::units::UnitSystem::Engineering,
+        )
+    };
+    let port = match limits.inlet_radius {
+        Some(r) if !(r.is_finite() && r > 0.0 && r < 0.5 * cell_radius) => {
+            return Err(DesignError::Input {
+                field: "inlet-radius",
+                given: length(r),
+                reason: format!(
+                    "expected a port radius above 0 and below half the cell's radius ({})",
+                    length(0.5 * cell_radius)
+                ),
+            });
+        }
+        Some(r) => r,
+        None if crate::query::DEFAULT_INLET_RADIUS < 0.5 * cell_radius => {
+            crate::query::DEFAULT_INLET_RADIUS
+        }
+        None => 0.05 * cell_radius,
+    };
+    settings.pressure_radius = Some(port / scales.depth);
     Ok(settings)
 }
 
@@ -268,6 +307,7 @@ pub fn time_run(
         },
         critical_flux: critical.map(|fc| fc * scales.flux),
         inlet_radius_used: run.inlet_radius.map(|r| r * scales.depth),
+        pressure_radius: run.pressure_radius.map(|r| r * scales.depth),
         outcome: scales.outcome(run.outcome),
         inconclusive,
         closure: ClosureResolution::of_run(&run),
@@ -301,14 +341,42 @@ pub struct ChokePoint {
     pub flux_ratio: f64,
     /// The run's flux (m^3/s).
     pub flux: f64,
-    /// Time to choke (s) and in units of `t*`.
+    /// Time to choke (s) and in units of `t*`; for a slab that throttles instead
+    /// ([`Self::throttled`]) the time to trip (its minimum gap within
+    /// [`TRIP_PRESSURE_FRACTION`] of the throttled state's inlet pressure).
     pub choke_time: f64,
     pub choke_time_scaled: f64,
+    /// The throttled steady state a compressible slab settled in instead of choking.
+    pub throttled: Option<ThrottledPoint>,
     /// Whether this is the operating flux the designer gave.
     pub operating: bool,
     pub steps: usize,
     /// Wall time of the run (s).
     pub seconds: f64,
+}
+
+/// The throttled steady state a run above the cutoff settled in (a compressible slab).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ThrottledPoint {
+    /// Minimum gap (m) and in units of b.
+    pub min_gap: f64,
+    pub min_gap_ratio: f64,
+    /// Inlet pressure (Pa) at the port.
+    pub inlet_pressure: f64,
+    /// When the run was steady (s).
+    pub settle_time: f64,
+}
+
+impl ChokePoint {
+    /// What the cell did at this overload, as a verb: `chokes` or `trips` (to a throttled
+    /// state).
+    pub fn verb(&self) -> &'static str {
+        if self.throttled.is_some() {
+            "trips"
+        } else {
+            "chokes"
+        }
+    }
 }
 
 /// The fuse's time-flux curve: how fast the design chokes above its cutoff.
@@ -331,6 +399,23 @@ pub struct TimeFluxCurve {
     pub operating_below_cutoff: Option<f64>,
     /// Wall time of the whole curve (s).
     pub seconds: f64,
+}
+
+impl TimeFluxCurve {
+    /// What the curve's times measure: the time to choke (the minimum gap at the
+    /// threshold) or, for a slab that throttles instead, the time to trip.
+    pub fn criterion(&self, sys: crate::units::UnitSystem) -> String {
+        let threshold =
+            crate::units::format_digits(crate::units::Kind::Length, self.min_gap_threshold, sys, 3);
+        if self.points.iter().any(|p| p.throttled.is_some()) {
+            format!(
+                "time to trip (the inlet pressure first at {:.0} % of the throttled steady state's the cell settles in; a run that chokes: the minimum gap at {threshold})",
+                100.0 * TRIP_PRESSURE_FRACTION
+            )
+        } else {
+            format!("time to choke (minimum gap {threshold})")
+        }
+    }
 }
 
 /// What the curve's observer sees.
@@ -402,6 +487,12 @@ pub fn time_flux_curve(
             flux: flux_ratio * critical_flux,
             choke_time: p.choke_time * scales.time,
             choke_time_scaled: p.choke_time,
+            throttled: p.throttled.map(|t| ThrottledPoint {
+                min_gap: t.min_gap * scales.gap,
+                min_gap_ratio: t.min_gap,
+                inlet_pressure: t.inlet_pressure * scales.pressure,
+                settle_time: t.settled_at * scales.time,
+            }),
             operating,
             steps: p.steps,
             seconds: p.seconds,

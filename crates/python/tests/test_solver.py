@@ -167,3 +167,23 @@ def test_channel_cutoff_equals_the_cli_and_refuses_a_throttling_channel():
     assert t.sampled.outside_band == 0
     with pytest.raises(softfuse.InputError, match="has no steady fold"):
         softfuse.channel_cutoff(channel_length="16mm", channel_width="4mm", **kw)
+
+
+def test_a_compressible_slab_above_its_cutoff_trips_the_same_in_every_call():
+    # A real silicone (G/K = 2e-4) at 1.25 Q_c: qc says it trips, characteristic gives the
+    # throttled state and the time to trip, simulate settles in the same state.
+    design = dict(preset="pnas-small", gap="95um", viscosity="glycerol:85%@22C",
+                  poisson="0.4999", flux="0.3mL/min")
+    q = softfuse.qc(**design)
+    assert q.operating_point.throttles is True and q.operating_point.chokes is True
+    curve = softfuse.characteristic(ratios=[1.5], **design)
+    point = [p for p in curve.curve.points if p.operating][0]
+    assert point.throttled.min_gap > 0 and point.choke_time < point.throttled.settle_time
+    run = softfuse.simulate(**design)
+    assert run.run.outcome.kind == "steady"
+    s = run.run.samples
+    assert abs(s.min_gap[-1] / point.throttled.min_gap - 1) < 1e-6
+    assert abs(s.inlet_pressure[-1] / point.throttled.inlet_pressure - 1) < 1e-6
+    # The pressure series starts at zero and ends far above the rigid-gap estimate.
+    assert s.inlet_pressure[0] == 0.0
+    assert s.inlet_pressure[-1] > 3 * q.operating_point.inlet_pressure_rigid.value

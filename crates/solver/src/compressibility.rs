@@ -78,7 +78,7 @@ pub fn trace_branch(
     let mut prev: Option<(f64, Vec<f64>)> = None;
     loop {
         match cont.step() {
-            Ok(Step::Fold(_)) => {}
+            Ok(Step::Fold(_) | Step::LowerTurn(_)) => {}
             Ok(Step::Point(p)) => {
                 prev = Some((points.last().map_or(0.0, |q| q.flux), last_w));
                 last_w = cont.deflection().to_vec();

@@ -62,6 +62,10 @@ pub enum SolverError {
     /// `time`, `message` says the mesh, the estimate, the limit and the remedy.
     #[error("{message}")]
     OverBudget { what: &'static str, message: String },
+    /// No throttled steady state above the cutoff (an incompressible slab, a branch that
+    /// turns back or closes first).
+    #[error("no throttled state: {reason}")]
+    NoThrottledState { reason: String },
     #[error("the run above the cutoff did not choke: {reason}")]
     NotChoked { reason: String },
     /// The channel's branch folds at every compressibility the solver takes.

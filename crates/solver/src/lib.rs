@@ -49,6 +49,7 @@ pub mod offcentre;
 mod quadrature;
 pub mod steady;
 pub mod transient;
+pub mod trip;
 
 pub use aspect::AspectRatio;
 pub use error::SolverError;

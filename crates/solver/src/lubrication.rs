@@ -407,3 +407,61 @@ pub(crate) fn deflection_volume(geometry: &Geometry, nodes: &[f64], w: &[f64]) -
     }
     v
 }
+
+/// The steady pressure drop per unit flux from radius `from` to the rim, `P(from)/F =
+/// int_from^S omega g^-3 ds` (units of `G b/d` per unit `F`), for the piecewise-quadratic
+/// `w` on `nodes`. `None` where the gap has closed or `from` is outside `[0, S)` (at the
+/// axis the radial integral diverges: `from > 0` there).
+pub(crate) fn pressure_drop_per_flux(
+    geometry: &Geometry,
+    nodes: &[f64],
+    w: &[f64],
+    from: f64,
+) -> Option<f64> {
+    let length = *nodes.last()?;
+    let inside = if geometry.is_axisymmetric() {
+        from > 0.0
+    } else {
+        from >= 0.0
+    };
+    if !(inside && from < length) {
+        return None;
+    }
+    gap_integral(geometry, nodes, w, from, length)
+}
+
+/// `int_a^b omega g^-3 ds` (signed: negative for `b < a`) for the piecewise-quadratic `w`
+/// on `nodes`: the load's Gauss rule on the part of each element inside the interval.
+/// `None` where the gap has closed there.
+pub(crate) fn gap_integral(
+    geometry: &Geometry,
+    nodes: &[f64],
+    w: &[f64],
+    a: f64,
+    b: f64,
+) -> Option<f64> {
+    if b < a {
+        return gap_integral(geometry, nodes, w, b, a).map(|v| -v);
+    }
+    let rule = GaussRule::new(SURFACE_POINTS);
+    let mut total = 0.0;
+    for e in 0..(nodes.len() - 1) / 2 {
+        let (s0, s1) = (nodes[2 * e], nodes[2 * e + 2]);
+        if s1 <= a || s0 >= b {
+            continue;
+        }
+        // The part of the element inside [a, b], as a reference interval [t0, t1].
+        let t0 = ((a - s0) / (s1 - s0)).max(0.0);
+        let t1 = ((b - s0) / (s1 - s0)).min(1.0);
+        for (u, wt) in rule.points.iter().zip(&rule.weights) {
+            let t = t0 + (t1 - t0) * u;
+            let g = gap_on_element(w, e, &quadratic_basis(t));
+            if g.is_nan() || g <= 0.0 {
+                return None;
+            }
+            let s = s0 + (s1 - s0) * t;
+            total += wt * (t1 - t0) * (s1 - s0) * geometry.flux_weight(s) / (g * g * g);
+        }
+    }
+    Some(total)
+}

@@ -128,8 +128,15 @@ pub(super) fn draw_results(frame: &mut Frame, app: &App, area: Rect) {
                         .find(|p| p.operating)
                         .or_else(|| c.points.first());
                     if let Some(p) = shown {
+                        let throttled = p.throttled.map_or(String::new(), |t| {
+                            format!(
+                                " to a throttled state: min gap {}, inlet pressure {}",
+                                fmt(Kind::Length, t.min_gap),
+                                fmt(Kind::Pressure, t.inlet_pressure)
+                            )
+                        });
                         lines.push(Line::raw(format!(
-                            "{}{} Q_c{} chokes after {} ({} t*){stale}",
+                            "{}{} Q_c{} {} after {} ({} t*){throttled}{stale}",
                             if p.operating {
                                 format!("at the operating flux {} (", fmt(Kind::Flux, p.flux))
                             } else {
@@ -137,6 +144,7 @@ pub(super) fn draw_results(frame: &mut Frame, app: &App, area: Rect) {
                             },
                             units::significant(p.flux_ratio, 3),
                             if p.operating { ")" } else { "" },
+                            p.verb(),
                             units::format_digits(Kind::Time, p.choke_time, ENG, 4),
                             units::significant(p.choke_time_scaled, 4),
                         )));

@@ -40,13 +40,12 @@ pub fn simulate_design(args: &SimulateRequest, run: Run<'_>) -> Result<DesignRun
             )));
         }
     }
-    if cell.design.inlet_radius.is_some() && args.pressure_drop.is_none() {
-        return Err(AppError::Input(
-            "--inlet-radius: only with --pressure-drop (the radius the drop is applied from)"
-                .into(),
-        ));
-    }
     let parse = |field, kind, text: &str| units::parse(field, kind, text);
+    // The port: where a pressure drop is applied, and where every run reads its pressure.
+    let port = match &cell.design.inlet_radius {
+        Some(r) => Some(parse("inlet-radius", Kind::Length, r)?),
+        None => None,
+    };
     let drive = match (args.flux_ratio, &cell.design.flux, &args.pressure_drop) {
         (Some(flux_ratio), _, _) => Drive::FluxRatio { flux_ratio },
         (None, Some(q), _) => Drive::Flux {
@@ -54,10 +53,7 @@ pub fn simulate_design(args: &SimulateRequest, run: Run<'_>) -> Result<DesignRun
         },
         (None, None, Some(p)) => Drive::PressureDrop {
             pressure_drop: parse("pressure-drop", Kind::Pressure, p)?,
-            inlet_radius: match &cell.design.inlet_radius {
-                Some(r) => parse("inlet-radius", Kind::Length, r)?,
-                None => softfuse_design::query::DEFAULT_INLET_RADIUS,
-            },
+            inlet_radius: port.unwrap_or(softfuse_design::query::DEFAULT_INLET_RADIUS),
         },
         (None, None, None) => {
             return Err(AppError::Input(
@@ -66,10 +62,13 @@ pub fn simulate_design(args: &SimulateRequest, run: Run<'_>) -> Result<DesignRun
             ));
         }
     };
-    let limits = cell.run.limits(match &args.end_time {
-        Some(t) => Some(parse("end-time", Kind::Time, t)?),
-        None => None,
-    });
+    let limits = cell.run.limits(
+        match &args.end_time {
+            Some(t) => Some(parse("end-time", Kind::Time, t)?),
+            None => None,
+        },
+        port,
+    );
     let sys = cell.design.units.system();
     let surrogate = softfuse_design::surrogate::Surrogates::embedded();
     run.say("assembling and factorising the slab");
@@ -118,7 +117,7 @@ pub fn characteristic_design(
         cell.mesh_spec()?,
         &args.ratios,
         operating,
-        cell.run.limits(None),
+        cell.run.limits(None, None),
         |p: &CurveProgress| {
             match p {
                 CurveProgress::Fold => run.say("the fold (the cutoff the ratios refer to)"),

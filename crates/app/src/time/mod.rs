@@ -74,12 +74,18 @@ impl TimeRunOptions {
         }
     }
 
-    /// A design run's limits: `--choke-gap`, `--tolerance` and `end_time` (s).
-    pub fn limits(&self, end_time: Option<f64>) -> softfuse_design::timerun::TimeLimits {
+    /// A design run's limits: `--choke-gap`, `--tolerance`, `end_time` (s) and the
+    /// inlet port's radius (m) the pressure is read at.
+    pub fn limits(
+        &self,
+        end_time: Option<f64>,
+        inlet_radius: Option<f64>,
+    ) -> softfuse_design::timerun::TimeLimits {
         softfuse_design::timerun::TimeLimits {
             end_time,
             choke_gap: self.choke_gap,
             tolerance: self.tolerance,
+            inlet_radius,
         }
     }
 }

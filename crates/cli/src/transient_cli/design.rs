@@ -49,6 +49,9 @@ pub(super) fn design_text(run: &TimeRun, sys: UnitSystem) -> String {
         run.mesh
     );
     let _ = writeln!(s, "{}", design_outcome_text(&run.outcome, sys));
+    if let Some(trip) = trip_text(run, sys) {
+        let _ = writeln!(s, "{trip}");
+    }
     if run.inconclusive {
         let _ = writeln!(s, "{INCONCLUSIVE}");
     }
@@ -91,15 +94,32 @@ pub(super) fn design_text(run: &TimeRun, sys: UnitSystem) -> String {
         sys,
     )
     .1;
+    let pu = units::display(
+        Kind::Pressure,
+        run.samples
+            .iter()
+            .filter_map(|p| p.inlet_pressure)
+            .fold(0.0, f64::max),
+        sys,
+    )
+    .1;
+    if let Some(r) = run.pressure_radius {
+        let _ = writeln!(
+            s,
+            "p_in: the pressure at the inlet port r_in = {} (a mesh vertex) from the run's own pressure field, the rim at zero",
+            units::format(Kind::Length, r, sys)
+        );
+    }
     let _ = writeln!(
         s,
-        "{:>13} {:>12} {:>13} {:>12} {:>12} {:>12}",
+        "{:>13} {:>12} {:>13} {:>12} {:>12} {:>12} {:>12}",
         format!("t [{tu}]"),
         format!("w(0) [{gu}]"),
         format!("min gap [{gu}]"),
         format!("r_f [{fu}]"),
         format!("in [{qu}]"),
-        format!("out [{qu}]")
+        format!("out [{qu}]"),
+        format!("p_in [{pu}]")
     );
     let col = |v: f64, unit: &str| units::significant(units::value_in(v, unit), 5);
     let n = run.samples.len();
@@ -110,16 +130,43 @@ pub(super) fn design_text(run: &TimeRun, sys: UnitSystem) -> String {
         }
         let _ = writeln!(
             s,
-            "{:>13} {:>12} {:>13} {:>12} {:>12} {:>12}",
+            "{:>13} {:>12} {:>13} {:>12} {:>12} {:>12} {:>12}",
             col(p.time, tu),
             p.central_deflection.map_or("-".into(), |w| col(w, gu)),
             col(p.min_gap, gu),
             p.front.map_or("-".into(), |r| col(r, fu)),
             col(p.flux_in, qu),
-            col(p.outflux, qu)
+            col(p.outflux, qu),
+            p.inlet_pressure.map_or("-".into(), |v| col(v, pu))
         );
     }
     s
+}
+
+/// What a compressible slab's run above the cutoff did: it tripped into the throttled
+/// steady state it settled in (`None` for any other run).
+fn trip_text(run: &TimeRun, sys: UnitSystem) -> Option<String> {
+    let Outcome::Steady { time } = run.outcome else {
+        return None;
+    };
+    if run.compressibility <= 0.0 || run.inconclusive || run.flux_ratio.is_none_or(|r| r <= 1.0) {
+        return None;
+    }
+    let last = run.samples.last()?;
+    let pressure = |v: Option<f64>| v.map_or("-".into(), |p| units::format(Kind::Pressure, p, sys));
+    let peak = run
+        .samples
+        .iter()
+        .filter_map(|p| p.inlet_pressure)
+        .fold(f64::NAN, f64::max);
+    Some(format!(
+        "TRIPPED: above the cutoff the slab (G/K = {:.3e}) does not seal; the cell settled at t = {} in a throttled steady state: minimum gap {}, inlet pressure {} (peak {}), still passing the whole flux",
+        run.compressibility,
+        units::format_digits(Kind::Time, time, sys, 4),
+        units::format_digits(Kind::Length, last.min_gap, sys, 4),
+        pressure(last.inlet_pressure),
+        pressure(Some(peak).filter(|p| p.is_finite())),
+    ))
 }
 
 /// Every step of a design's run, SI columns named with their units.
@@ -137,10 +184,10 @@ pub(super) fn curve_text(c: &TimeFluxCurve, sys: UnitSystem) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "time-flux characteristic (A = {}, mesh {}): time to choke (minimum gap {}) from the undeformed cell; solver Q_c = {}, t* = {}",
+        "time-flux characteristic (A = {}, mesh {}): {} from the undeformed cell; solver Q_c = {}, t* = {}",
         units::significant(c.aspect_ratio, 5),
         c.mesh,
-        units::format_digits(Kind::Length, c.min_gap_threshold, sys, 3),
+        c.criterion(sys),
         units::format_digits(Kind::Flux, c.critical_flux, sys, 6),
         units::format_digits(Kind::Time, c.time_scale, sys, 4)
     );
@@ -151,20 +198,34 @@ pub(super) fn curve_text(c: &TimeFluxCurve, sys: UnitSystem) -> String {
         sys,
     )
     .1;
+    let t = if c.points.iter().any(|p| p.throttled.is_some()) {
+        "t_trip"
+    } else {
+        "t_choke"
+    };
     let _ = writeln!(
         s,
         "{:>8} {:>12} {:>14} {:>13} {:>7} {:>9}",
         "Q/Q_c",
         format!("Q [{qu}]"),
-        format!("t_choke [{tu}]"),
-        "t_choke [t*]",
+        format!("{t} [{tu}]"),
+        format!("{t} [t*]"),
         "steps",
         "wall (s)"
     );
     for p in &c.points {
+        let throttled = p.throttled.map_or(String::new(), |th| {
+            format!(
+                "  throttled: minimum gap {} ({} b), inlet pressure {}, steady after {}",
+                units::format_digits(Kind::Length, th.min_gap, sys, 4),
+                units::significant(th.min_gap_ratio, 4),
+                units::format_digits(Kind::Pressure, th.inlet_pressure, sys, 4),
+                units::format_digits(Kind::Time, th.settle_time, sys, 4)
+            )
+        });
         let _ = writeln!(
             s,
-            "{:>8} {:>12} {:>14} {:>13} {:>7} {:>9.3}{}",
+            "{:>8} {:>12} {:>14} {:>13} {:>7} {:>9.3}{throttled}{}",
             units::significant(p.flux_ratio, 4),
             units::significant(units::value_in(p.flux, qu), 5),
             units::significant(units::value_in(p.choke_time, tu), 5),
@@ -190,12 +251,18 @@ pub(super) fn curve_text(c: &TimeFluxCurve, sys: UnitSystem) -> String {
 
 pub(super) fn curve_csv(points: &[ChokePoint]) -> String {
     let mut s = String::from(
-        "flux_ratio,flux_m3_s,choke_time_s,choke_time_t_star,operating,steps,seconds\n",
+        "flux_ratio,flux_m3_s,choke_time_s,choke_time_t_star,operating,steps,seconds,throttled_min_gap_m,settle_time_s\n",
     );
     for p in points {
+        let (gap, settle) = p.throttled.map_or((String::new(), String::new()), |t| {
+            (
+                format!("{:.10e}", t.min_gap),
+                format!("{:.10e}", t.settle_time),
+            )
+        });
         let _ = writeln!(
             s,
-            "{},{:.10e},{:.10e},{:.10e},{},{},{:.4}",
+            "{},{:.10e},{:.10e},{:.10e},{},{},{:.4},{gap},{settle}",
             p.flux_ratio,
             p.flux,
             p.choke_time,

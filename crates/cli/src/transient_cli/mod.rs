@@ -8,7 +8,7 @@ mod scaled;
 
 use crate::Failure;
 use crate::args::{CharacteristicRequest, SimulateRequest};
-use softfuse_solver::transient::{CLOSURE_STAGE_GAP, ClosureResolution};
+use softfuse_solver::transient::{CLOSURE_STAGE_GAP, ClosureResolution, Sample};
 use std::fmt::Write as _;
 
 /// `softfuse simulate`.
@@ -67,7 +67,10 @@ pub fn characteristic(args: CharacteristicRequest) -> Result<(), Failure> {
 /// The ten sample columns of both time-run CSVs (scaled or SI) under `header`: ten
 /// significant figures, the rim distance and the gap volume change (differences of
 /// nearly equal numbers) seven; an absent value is an empty field.
-fn samples_csv(header: &str, rows: impl Iterator<Item = [Option<f64>; 10]>) -> String {
+fn samples_csv(
+    header: &str,
+    rows: impl Iterator<Item = [Option<f64>; Sample::COLUMNS.len()]>,
+) -> String {
     let mut s = format!("{header}\n");
     for row in rows {
         let fields: Vec<String> = row

@@ -100,6 +100,13 @@ pub fn report_view(r: &DesignReport, sys: UnitSystem) -> Vec<Section> {
                     f(Kind::Length, b.value)
                 ),
             )),
+            _ if o.throttles => items.push(sentence(
+                format!(
+                    "TRIPS: above the cutoff this slab (G/K = {:.3e}) does not seal; the cell snaps to a throttled steady state, a nearly closed gap that still passes the whole flux at a much higher inlet pressure (`softfuse simulate` with the design and --flux gives that state and its pressure; `softfuse characteristic` the time to trip)",
+                    r.compressibility.kappa
+                ),
+                Tone::Bad,
+            )),
             _ => {
                 items.push(sentence(
                     "CHOKES: above the cutoff there is no steady state",

@@ -96,6 +96,7 @@ pub fn summary(r: &DesignReport, sys: UnitSystem) -> Vec<SummaryLine> {
                 format!("min gap {} (the centred cell's)", f(Kind::Length, g.value))
             }
             (Some(g), _, _) => format!("min gap {}", f(Kind::Length, g.value)),
+            _ if o.throttles => "TRIPS to a throttled state (F6: its time run)".to_string(),
             (None, Some(t), Some(e)) => format!(
                 "CHOKES in {} ± {} (surrogate)",
                 f(Kind::Time, t.value),

@@ -16,6 +16,10 @@ pub struct Continuation<'a> {
     step: f64,
     pending_fold: Option<FoldState>,
     fold_found: bool,
+    /// Whether the lower turning point after the fold (the minimum of `F`) is located too,
+    /// and reported as [`Step::LowerTurn`].
+    lower_turn: LowerTurn,
+    pending_lower_turn: Option<FoldState>,
     /// Points accepted so far.
     pub points: Vec<BranchPoint>,
 }
@@ -74,6 +78,8 @@ impl<'a> Continuation<'a> {
             step: s.max_step.min(2.0 * s.initial_step),
             pending_fold: None,
             fold_found: false,
+            lower_turn: LowerTurn::Off,
+            pending_lower_turn: None,
             points,
         }
     }
@@ -99,6 +105,13 @@ impl<'a> Continuation<'a> {
         Some(Self::from_point(problem, current))
     }
 
+    /// Also locates the lower turning point beyond the fold (where `F` has its minimum and
+    /// the branch turns up again), reported once as [`Step::LowerTurn`].
+    pub fn locating_lower_turn(mut self) -> Self {
+        self.lower_turn = LowerTurn::Watching;
+        self
+    }
+
     /// The current (last accepted) point.
     pub fn current(&self) -> BranchPoint {
         self.problem.describe(self.current.flux, &self.current.w)
@@ -120,6 +133,9 @@ impl<'a> Continuation<'a> {
     pub fn step(&mut self) -> Result<Step, SolverError> {
         if let Some(f) = self.pending_fold.take() {
             return Ok(Step::Fold(f));
+        }
+        if let Some(f) = self.pending_lower_turn.take() {
+            return Ok(Step::LowerTurn(f));
         }
         let p = self.problem;
         let s = p.settings;
@@ -149,6 +165,13 @@ impl<'a> Continuation<'a> {
                     if !self.fold_found && base.tangent_f > 0.0 && next.tangent_f <= 0.0 {
                         self.pending_fold = Some(self.locate_fold(&base, &next)?);
                         self.fold_found = true;
+                    } else if self.fold_found
+                        && self.lower_turn == LowerTurn::Watching
+                        && base.tangent_f < 0.0
+                        && next.tangent_f >= 0.0
+                    {
+                        self.pending_lower_turn = Some(self.locate_fold(&base, &next)?);
+                        self.lower_turn = LowerTurn::Found;
                     }
                     self.current = next;
                     self.step = (self.step * 1.5).min(s.max_step);
@@ -172,7 +195,8 @@ impl<'a> Continuation<'a> {
         }
     }
 
-    /// Locates the fold between `a` (rising) and `b` (falling), both solved at one node.
+    /// Locates the turning point between `a` and `b` (`dF/dtau` of opposite signs), both
+    /// solved at one node.
     fn locate_fold(&self, a: &Solved, b: &Solved) -> Result<FoldState, SolverError> {
         let p = self.problem;
         let node = a.node;
@@ -234,6 +258,14 @@ impl<'a> Continuation<'a> {
             bracket: (tb - ta).abs(),
         })
     }
+}
+
+/// Whether a continuation looks for the lower turning point beyond the fold.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum LowerTurn {
+    Off,
+    Watching,
+    Found,
 }
 
 fn argmin(v: &[f64]) -> (usize, f64) {

@@ -369,6 +369,14 @@ impl SteadyProblem {
         deflection_volume(&self.geometry, self.nodes(), w)
     }
 
+    /// The steady pressure drop per unit flux from radius `from` (slab depths) to the rim,
+    /// `P(from)/F = int_from^S omega g^-3 ds` (units of `G b/d` per unit `F`; the
+    /// pressure is `F` times this). `None` where the gap has closed or `from` is not in
+    /// `(0, S)`.
+    pub fn pressure_drop_per_flux(&self, w: &[f64], from: f64) -> Option<f64> {
+        crate::lubrication::pressure_drop_per_flux(&self.geometry, self.nodes(), w, from)
+    }
+
     /// Starts a continuation of the steady branch from `F = 0`.
     pub fn continuation(&self) -> Result<Continuation<'_>, SolverError> {
         Continuation::new(self)
@@ -433,6 +441,7 @@ impl SteadyProblem {
                         return Err(SolverError::Cancelled);
                     }
                 }
+                Step::LowerTurn(_) => {}
             }
         };
         let mut timing = self.timing;
@@ -509,6 +518,7 @@ impl SteadyProblem {
                         return Err(SolverError::Cancelled);
                     }
                 }
+                Step::LowerTurn(_) => {}
             }
         }
         let mut timing = self.timing;
@@ -576,4 +586,7 @@ pub enum Step {
     Point(BranchPoint),
     /// The fold was passed and located (the next step continues beyond it).
     Fold(FoldState),
+    /// The lower turning point beyond the fold (the minimum of `F`) was passed and located
+    /// (only when asked for: [`Continuation::locating_lower_turn`]).
+    LowerTurn(FoldState),
 }

@@ -2,13 +2,37 @@
 
 use super::*;
 
+/// A compressible slab (`0 < kappa < kappa*`) has tripped once its inlet pressure first
+/// reaches this fraction of the throttled steady state's: the pressure rises through the
+/// collapse onto the throttled branch and settles slowly, so this marks the collapse, not
+/// the slow tail. The pressure, an integral over the gap, rises monotonically in the runs
+/// tried, where the minimum gap undershoots its final value by up to 16 % as the neck
+/// crosses nodes, which made a criterion on the gap jump with the overload.
+pub const TRIP_PRESSURE_FRACTION: f64 = 0.9;
+
+/// How a run above the cutoff that did not choke ended: settled in the throttled steady
+/// state of a compressible slab.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ThrottledEnd {
+    /// Minimum gap of the throttled steady state (units of b).
+    pub min_gap: f64,
+    /// Its inlet pressure (units of `G b/d`, at the run's pressure radius).
+    pub inlet_pressure: f64,
+    /// When the run was steady (units of `t*`).
+    pub settled_at: f64,
+}
+
 /// One point of the time-flux characteristic.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CharacteristicPoint {
     /// `Q/Q_c = F/F_c`.
     pub flux_ratio: f64,
-    /// Time to choke (units of `t*`) at the stated minimum-gap threshold.
+    /// Time to choke (units of `t*`) at the stated minimum-gap threshold; for a slab that
+    /// throttles ([`Self::throttled`]) the time to trip ([`TRIP_PRESSURE_FRACTION`]).
     pub choke_time: f64,
+    /// The throttled state a compressible slab settled in instead of choking.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub throttled: Option<ThrottledEnd>,
     pub steps: usize,
     pub newton_iterations: usize,
     /// Newton Jacobians built and factorised during the run.
@@ -20,8 +44,10 @@ pub struct CharacteristicPoint {
 /// The time to choke at `Q/Q_c = ratio` (> 1) from the undeformed cell: the run at
 /// `ratio * critical_flux` until the minimum gap reaches `settings.choke_gap`. `observer`
 /// sees every accepted step and returns `false` to cancel ([`SolverError::Cancelled`]).
-/// A run that does not choke (a steady state, as a compressible slab reaches above its
-/// cutoff, or the end time) is [`SolverError::NotChoked`] with what it did.
+/// A compressible slab that settles in a throttled steady state instead has tripped: the
+/// point gives its time to trip and the state ([`CharacteristicPoint::throttled`]). A run
+/// that neither chokes nor throttles (an incompressible slab that stalls near the fold, or
+/// the end time) is [`SolverError::NotChoked`] with what it did.
 pub fn choke_time_observed(
     problem: &SteadyProblem,
     critical_flux: f64,
@@ -39,11 +65,16 @@ pub fn choke_time_observed(
     let start = Instant::now();
     let mut run = Transient::new(problem, Supply::Flux(ratio * critical_flux), settings)?;
     let (mut steps, mut min_gap) = (0, 1.0);
+    // The inlet pressure against time, for the time to trip of a slab that throttles.
+    let mut pressures: Vec<(f64, f64)> = Vec::new();
     let outcome = loop {
         match run.step()? {
             TimeStep::Accepted(sample) => {
                 steps += 1;
                 min_gap = sample.min_gap;
+                if let Some(p) = sample.inlet_pressure {
+                    pressures.push((sample.time, p));
+                }
                 if !observer.observe(&sample) {
                     return Err(SolverError::Cancelled);
                 }
@@ -51,21 +82,18 @@ pub fn choke_time_observed(
             TimeStep::Finished(o) => break o,
         }
     };
-    let throttles = if problem.slab().is_incompressible() {
-        ""
-    } else {
-        " (a compressible slab throttles above its cutoff instead of sealing)"
+    let point = |time: f64, throttled: Option<ThrottledEnd>| CharacteristicPoint {
+        flux_ratio: ratio,
+        choke_time: time,
+        throttled,
+        steps,
+        newton_iterations: run.newton_iterations,
+        jacobian_builds: run.jacobian_builds,
+        factorisations: run.factorisations,
+        seconds: start.elapsed().as_secs_f64(),
     };
     match outcome {
-        Outcome::Choked { time, .. } => Ok(CharacteristicPoint {
-            flux_ratio: ratio,
-            choke_time: time,
-            steps,
-            newton_iterations: run.newton_iterations,
-            jacobian_builds: run.jacobian_builds,
-            factorisations: run.factorisations,
-            seconds: start.elapsed().as_secs_f64(),
-        }),
+        Outcome::Choked { time, .. } => Ok(point(time, None)),
         // An incompressible slab has no steady state above its fold: a run that stopped
         // moving there is in the slow passage past the fold, not at rest.
         Outcome::Steady { time } if problem.slab().is_incompressible() => {
@@ -75,17 +103,44 @@ pub fn choke_time_observed(
                 ),
             })
         }
-        Outcome::Steady { time } => Err(SolverError::NotChoked {
-            reason: format!(
-                "at Q/Q_c = {ratio} it settled at t = {time:.4} t* in a steady state with minimum gap {min_gap:.4} b{throttles}"
-            ),
-        }),
+        // A compressible slab above its fold settles on the throttled branch: it tripped.
+        Outcome::Steady { time } => {
+            let last = pressures.last().map_or(f64::NAN, |p| p.1);
+            let trip = trip_time(&pressures, TRIP_PRESSURE_FRACTION * last).unwrap_or(time);
+            Ok(point(
+                trip,
+                Some(ThrottledEnd {
+                    min_gap,
+                    inlet_pressure: last,
+                    settled_at: time,
+                }),
+            ))
+        }
         Outcome::EndTime { time } => Err(SolverError::NotChoked {
             reason: format!(
                 "at Q/Q_c = {ratio} the end time t = {time:.4} t* came first (minimum gap {min_gap:.4} b)"
             ),
         }),
     }
+}
+
+/// The first time the pressure of `pressures` (`(t, p)` in time order, from the open
+/// cell at zero) reaches `threshold`, linear in time between the two samples around it.
+fn trip_time(pressures: &[(f64, f64)], threshold: f64) -> Option<f64> {
+    let mut before = (0.0, 0.0);
+    for &(t, p) in pressures {
+        if p >= threshold {
+            let (t0, p0) = before;
+            let frac = if p > p0 {
+                (threshold - p0) / (p - p0)
+            } else {
+                1.0
+            };
+            return Some(t0 + frac.clamp(0.0, 1.0) * (t - t0));
+        }
+        before = (t, p);
+    }
+    None
 }
 
 /// `t_choke` against `Q/Q_c` for each ratio (all above 1), on the problem's mesh; the

@@ -46,6 +46,44 @@ impl Transient<'_> {
         None
     }
 
+    /// `P(r_in) = int_{r_in}^S omega q g^-3 ds` from the local flux `q = F - dV/dt` of
+    /// the state `w` changing at `rate` (`None` for the 2D layer or a closed gap).
+    fn inlet_pressure(&self, w: &[f64], rate: &[f64], flux: f64) -> Option<f64> {
+        if self.pressure_mask.is_empty() {
+            return None;
+        }
+        let np = self.quad.position.len();
+        let (mut c, mut dc, mut q) = (vec![0.0; np], vec![0.0; np], vec![0.0; np]);
+        self.point_values(w, rate, flux, &mut c, &mut dc, &mut q)
+            .ok()?;
+        let mut pressure = 0.0;
+        for (p, (mask, q)) in self.pressure_mask.iter().zip(&q).enumerate() {
+            if *mask > 0.0 {
+                let g = gap_on_element(w, self.quad.element[p], &self.quad.basis[p]);
+                pressure += self.quad.weight[p] * q / (g * g * g);
+            }
+        }
+        // From the port to the vertex the integral starts at: `int q/(r g^3) dr` with the
+        // flux of the port (near the axis it varies slowly): `F` less the rate of change
+        // of the volume inside the port's element, pro rata.
+        let r_in = self.pressure_radius?;
+        let nodes = self.problem.nodes();
+        let geometry = self.problem.geometry();
+        let e = (0..(nodes.len() - 1) / 2)
+            .find(|e| nodes[2 * e + 2] >= r_in)
+            .unwrap_or(0);
+        let share = ((r_in - nodes[2 * e]) / (nodes[2 * e + 2] - nodes[2 * e])).clamp(0.0, 1.0);
+        let vdot = crate::lubrication::deflection_volume(
+            &geometry,
+            &nodes[..=2 * e + 2],
+            &rate[..=2 * e + 2],
+        );
+        let q_port = flux - share * vdot;
+        let stretch =
+            crate::lubrication::gap_integral(&geometry, nodes, w, r_in, self.pressure_vertex)?;
+        Some(pressure + q_port * stretch)
+    }
+
     /// The sample after a step of size `h` to `solved`, and the flux `q(S/2)` there.
     pub(super) fn sample(&self, solved: &Solved, h: f64) -> (Sample, f64) {
         let nodes = self.problem.nodes();
@@ -94,7 +132,27 @@ impl Transient<'_> {
             inner_outflow: self.last.inner_outflow + 0.5 * h * (prev_inner_q + inner_q),
             rate: solved.rate.iter().fold(0.0, |m, v| m.max(v.abs())),
             step_size: h,
+            inlet_pressure: self.inlet_pressure(&solved.w, &solved.rate, solved.flux),
         };
         (sample, inner_q)
     }
+}
+
+/// The surface vertex (`s > 0`) nearest to `radius`.
+pub(super) fn snap_to_vertex(nodes: &[f64], radius: f64) -> f64 {
+    nodes
+        .iter()
+        .step_by(2)
+        .copied()
+        .filter(|s| *s > 0.0)
+        .min_by(|a, b| (a - radius).abs().total_cmp(&(b - radius).abs()))
+        .unwrap_or(radius)
+}
+
+/// The mask of the points beyond `radius` (1 there, 0 inside).
+pub(super) fn beyond(points: &[f64], radius: f64) -> Vec<f64> {
+    points
+        .iter()
+        .map(|s| if *s > radius { 1.0 } else { 0.0 })
+        .collect()
 }

@@ -47,13 +47,14 @@ use std::time::Instant;
 mod characteristic;
 mod control;
 mod diagnostics;
+use diagnostics::{beyond, snap_to_vertex};
 mod estimate;
 mod jacobian;
 mod step;
 
 pub use characteristic::{
-    CLOSURE_STAGE_GAP, CharacteristicPoint, ClosureResolution, characteristic, choke_time_observed,
-    gap_crossing_time, zero_gap_time,
+    CLOSURE_STAGE_GAP, CharacteristicPoint, ClosureResolution, TRIP_PRESSURE_FRACTION,
+    ThrottledEnd, characteristic, choke_time_observed, gap_crossing_time, zero_gap_time,
 };
 pub use estimate::{
     CHOKE_THRESHOLD, ChokeReference, ChokeStudy, ChokeTimeWithError, ESTIMATE_TOLERANCE,
@@ -117,7 +118,16 @@ pub struct TransientSettings {
     /// the flux, and switching it on instantly makes the initial `dw/dt` singular; when
     /// this is 0 there, [`BOUNDARY_LAYER_RAMP`] is used.
     pub ramp_time: f64,
+    /// Radius (slab depths) at which a flux-driven run reads its inlet pressure
+    /// ([`Sample::inlet_pressure`]); `None`:
+    /// [`DEFAULT_PRESSURE_RADIUS`] of the cell's radius.
+    #[serde(default)]
+    pub pressure_radius: Option<f64>,
 }
+
+/// The inlet radius a flux-driven run reads its pressure at when none is given, as a
+/// fraction of the cell's radius: the paper's 1.5 mm port in its 30 mm cell.
+pub const DEFAULT_PRESSURE_RADIUS: f64 = 0.05;
 
 /// Default flux ramp of the 2D boundary layer (units of t*): slow enough that the far field
 /// does not displace the solid faster than the fluid relaxes (a much shorter ramp chokes
@@ -165,6 +175,7 @@ impl Default for TransientSettings {
             newton_tolerance: 1e-9,
             max_newton_iterations: 12,
             ramp_time: 0.0,
+            pressure_radius: None,
         }
     }
 }
@@ -196,13 +207,18 @@ pub struct Sample {
     /// `max |dw/dt|`.
     pub rate: f64,
     pub step_size: f64,
+    /// Pressure at the inlet radius, `P(r_in) = int_{r_in}^S omega q g^-3 ds` (units of
+    /// `G b/d`; the rim is at zero), from the run's own pressure field (cell only; the
+    /// radius is the pressure supply's or [`TransientSettings::pressure_radius`]).
+    #[serde(default)]
+    pub inlet_pressure: Option<f64>,
 }
 
 impl Sample {
     /// The names of the columns a time series is written with ([`Sample::columns`]), in
     /// order: time, central deflection, minimum gap, its distance from the rim, front,
-    /// flux in, flux out, and the three volumes of the balance.
-    pub const COLUMNS: [&'static str; 10] = [
+    /// flux in, flux out, the three volumes of the balance, and the inlet pressure.
+    pub const COLUMNS: [&'static str; 11] = [
         "t",
         "w0",
         "min_gap",
@@ -213,10 +229,11 @@ impl Sample {
         "injected",
         "outflow",
         "gap_volume_change",
+        "inlet_pressure",
     ];
 
     /// The values of [`Sample::COLUMNS`] (`None`: not defined for this sample).
-    pub fn columns(&self) -> [Option<f64>; 10] {
+    pub fn columns(&self) -> [Option<f64>; 11] {
         [
             Some(self.time),
             self.central_deflection,
@@ -228,6 +245,7 @@ impl Sample {
             Some(self.injected),
             Some(self.outflow),
             Some(self.gap_volume_change),
+            self.inlet_pressure,
         ]
     }
 }
@@ -256,6 +274,9 @@ pub struct TransientRun {
     pub supply: Supply,
     /// The inlet radius actually used (snapped to a vertex), for a pressure supply.
     pub inlet_radius: Option<f64>,
+    /// Where the samples' inlet pressure is read (cell only).
+    #[serde(default)]
+    pub pressure_radius: Option<f64>,
     pub outcome: Outcome,
     pub samples: Vec<Sample>,
     pub steps: usize,
@@ -290,6 +311,12 @@ pub struct Transient<'a> {
     /// Point mask for the pressure supply (1 outside the inlet, 0 inside).
     active: Vec<f64>,
     inlet_radius: Option<f64>,
+    /// Point mask of the inlet pressure's integral (1 beyond the pressure radius; empty
+    /// for the 2D layer, which has no inlet), the vertex it starts at, and the radius the
+    /// pressure is read at (the stretch between the two is added analytically).
+    pressure_mask: Vec<f64>,
+    pressure_vertex: f64,
+    pressure_radius: Option<f64>,
     far_field: Vec<f64>,
     time: f64,
     w: Vec<f64>,
@@ -430,26 +457,30 @@ impl<'a> Transient<'a> {
                         accepted: format!("a radius in (0, {}) slab depths", 0.5 * length),
                     });
                 }
-                // Snap to the nearest element vertex.
-                let r_in = nodes
-                    .iter()
-                    .step_by(2)
-                    .copied()
-                    .filter(|s| *s > 0.0)
-                    .min_by(|a, b| {
-                        (a - inlet_radius)
-                            .abs()
-                            .total_cmp(&(b - inlet_radius).abs())
-                    })
-                    .unwrap_or(inlet_radius);
-                let active = quad
-                    .position
-                    .iter()
-                    .map(|s| if *s > r_in { 1.0 } else { 0.0 })
-                    .collect();
-                (0.0, active, Some(r_in))
+                let r_in = snap_to_vertex(nodes, inlet_radius);
+                (0.0, beyond(&quad.position, r_in), Some(r_in))
             }
         };
+        let pressure_radius = if !problem.geometry().is_axisymmetric() {
+            None
+        } else if let Some(r) = inlet_radius {
+            Some(r)
+        } else {
+            let r = settings
+                .pressure_radius
+                .unwrap_or(DEFAULT_PRESSURE_RADIUS * length);
+            if !(r.is_finite() && r > 0.0 && r < 0.5 * length) {
+                return Err(SolverError::InvalidParameter {
+                    name: "pressure-radius",
+                    value: r,
+                    accepted: format!("a radius in (0, {}) slab depths", 0.5 * length),
+                });
+            }
+            Some(r)
+        };
+        let pressure_vertex = pressure_radius.map_or(0.0, |r| snap_to_vertex(nodes, r));
+        let pressure_mask =
+            pressure_radius.map_or(Vec::new(), |_| beyond(&quad.position, pressure_vertex));
         let n = nodes.len();
         let far_field = problem.far_field_response().to_vec();
         let mid = nodes
@@ -469,6 +500,9 @@ impl<'a> Transient<'a> {
             supply,
             active,
             inlet_radius,
+            pressure_mask,
+            pressure_vertex,
+            pressure_radius,
             far_field,
             time: 0.0,
             w: vec![0.0; n],
@@ -497,6 +531,7 @@ impl<'a> Transient<'a> {
                 inner_outflow: 0.0,
                 rate: 0.0,
                 step_size: 0.0,
+                inlet_pressure: problem.geometry().is_axisymmetric().then_some(0.0),
             },
             finished: None,
             mid_index: mid,
@@ -639,6 +674,7 @@ impl<'a> Transient<'a> {
             geometry: self.problem.geometry(),
             supply: self.supply,
             inlet_radius: self.inlet_radius,
+            pressure_radius: self.pressure_radius,
             outcome,
             samples,
             steps: self.steps,

@@ -1,0 +1,274 @@
+//! What a compressible slab does when it trips and when it resets: the steady branch
+//! through the fold, its lower turning point, and the throttled states above the cutoff.
+//!
+//! For `0 < kappa < kappa*` the branch folds at `F_c`, falls to a lower turning point
+//! `F_r` and then rises without bound on a nearly closed upper branch (README, compressible
+//! slab). Above `F_c` only that branch exists: the cell trips onto it and throttles.
+//! Lowering the flux it can stay there down to `F_r`, below which only the open lower
+//! branch is left: the reset, and `F_r/F_c` the reset ratio. [`trip_branch`] traces the
+//! branch with the bulge-parameter continuation (both turning points located by false
+//! position on `dF/dtau`), continues the upper branch by natural continuation in `F`
+//! where the bulge parameter stalls (the bulge sliding into the rim corner), and solves
+//! the state at each requested `F/F_c` by Newton from the interpolated bracket. Whether a
+//! state is stable is not decided here: time runs check it.
+
+use crate::error::SolverError;
+use crate::steady::{BranchPoint, SteadyProblem, Step};
+use serde::{Deserialize, Serialize};
+
+/// Inlet radii (slab depths) at which a state's pressure drop is given: the steady
+/// pressure drop per unit flux is nearly linear in `ln r_in` (exactly, with slope `-g(0)^-3`,
+/// where the gap is flat near the axis), so these nodes let a table serve any port from
+/// 0.01 to 1 depth.
+pub const INLET_RADII: [f64; 7] = [0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0];
+
+/// Largest overload `F/F_c` a trip is traced to.
+pub const MAX_TRIP_RATIO: f64 = 20.0;
+
+/// Bulge height beyond which the upper branch is not followed (the gap under a thousandth
+/// of `b`: the mesh no longer resolves the neck).
+const MAX_BULGE: f64 = 0.999;
+
+/// Most natural-continuation steps on the upper branch.
+const MAX_FLUX_STEPS: usize = 5000;
+
+/// A steady state of the branch, as a trip reports it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BranchState {
+    /// FSI parameter `F`.
+    pub flux: f64,
+    /// `F/F_c`, `F_c` the fold on the same mesh.
+    pub flux_ratio: f64,
+    /// Minimum gap `1 + min w` (units of b).
+    pub min_gap: f64,
+    /// Where the minimum gap is, `A - r` (slab depths).
+    pub distance_from_rim: f64,
+    /// Gap at the axis `1 + w(0)` (units of b).
+    pub central_gap: f64,
+    /// Pressure drop per unit flux, `P(r_in)/F`, from each of [`INLET_RADII`] (units of
+    /// `G b/d` per unit `F`; `NaN` for a radius not inside the cell).
+    pub pressure_per_flux: Vec<f64>,
+    /// Surface deflection (at the surface nodes).
+    #[serde(skip)]
+    pub deflection: Vec<f64>,
+}
+
+impl BranchState {
+    fn of(problem: &SteadyProblem, flux: f64, fold_flux: f64, w: &[f64]) -> Self {
+        let p = problem.describe(flux, w);
+        Self {
+            flux,
+            flux_ratio: flux / fold_flux,
+            min_gap: p.min_gap,
+            distance_from_rim: p.boundary_layer_width,
+            central_gap: 1.0 + w[0],
+            pressure_per_flux: INLET_RADII
+                .iter()
+                .map(|r| problem.pressure_drop_per_flux(w, *r).unwrap_or(f64::NAN))
+                .collect(),
+            deflection: w.to_vec(),
+        }
+    }
+
+    /// The pressure drop `P(r_in)` (units of `G b/d`) from the `k`-th of [`INLET_RADII`].
+    pub fn pressure(&self, k: usize) -> f64 {
+        self.flux * self.pressure_per_flux[k]
+    }
+}
+
+/// The trip and the reset of one slab on one mesh.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TripBranch {
+    /// The fold: the last open state before the trip (`F_c`).
+    pub fold: BranchState,
+    /// The lower turning point (`F_r`): the smallest flux at which the throttled branch
+    /// exists; below it the cell resets to the open branch.
+    pub reset: BranchState,
+    /// The throttled states at the requested `F/F_c`, in the order asked.
+    pub throttled: Vec<BranchState>,
+    /// The traced branch from `F = 0` to the highest throttled state: the hysteresis loop
+    /// (open branch up to the fold, back along the unstable middle branch to the reset,
+    /// up the throttled branch).
+    pub points: Vec<BranchPoint>,
+    /// Bulge height at which the bulge-parameter continuation stalled and the flux took
+    /// over as parameter (None if it never stalled).
+    pub switched_to_flux_at: Option<f64>,
+}
+
+impl TripBranch {
+    /// `F_r/F_c`: the reset flux as a fraction of the cutoff.
+    pub fn reset_ratio(&self) -> f64 {
+        self.reset.flux / self.fold.flux
+    }
+}
+
+/// The trip of the compressible slab of `problem` at each `F/F_c` of `ratios` (each in
+/// `(1, MAX_TRIP_RATIO]`), with its fold and reset. An incompressible slab has no
+/// throttled branch (its branch folds again near a bulge of 0.92 b and the gap closes:
+/// contact is outside the model), nor has a slab at or past `kappa*` a fold: both are
+/// errors that say so.
+pub fn trip_branch(problem: &SteadyProblem, ratios: &[f64]) -> Result<TripBranch, SolverError> {
+    if !problem.geometry().is_axisymmetric() {
+        return Err(SolverError::InvalidParameter {
+            name: "geometry",
+            value: f64::NAN,
+            accepted: "the axisymmetric cell (the trip of the 2D layer is not computed)".into(),
+        });
+    }
+    if let Some(&r) = ratios
+        .iter()
+        .find(|r| !(r.is_finite() && **r > 1.0 && **r <= MAX_TRIP_RATIO))
+    {
+        return Err(SolverError::InvalidParameter {
+            name: "flux-ratio",
+            value: r,
+            accepted: format!(
+                "Q/Q_c in (1, {MAX_TRIP_RATIO}] (at or below 1 the cell has not tripped)"
+            ),
+        });
+    }
+    if problem.slab().is_incompressible() {
+        return Err(SolverError::NoThrottledState {
+            reason: "an incompressible slab has no throttled branch: beyond its fold the branch turns again near a bulge of 0.92 b and the gap closes (contact is outside the model), so it chokes".into(),
+        });
+    }
+    let highest = ratios.iter().copied().fold(1.0, f64::max);
+    let mut cont = problem.continuation()?.locating_lower_turn();
+    let mut points = vec![cont.current()];
+    let mut previous = (points[0].flux, cont.deflection().to_vec());
+    let mut fold: Option<BranchState> = None;
+    let mut reset: Option<BranchState> = None;
+    let mut throttled: Vec<Option<BranchState>> = vec![None; ratios.len()];
+    let mut switched_to_flux_at = None;
+    // Solves every requested state whose flux lies in [previous.0, flux] on the rising
+    // upper branch, from the bracket's interpolated deflection.
+    let fill = |throttled: &mut Vec<Option<BranchState>>,
+                fc: f64,
+                (f0, w0): (f64, &[f64]),
+                (f1, w1): (f64, &[f64])|
+     -> Result<(), SolverError> {
+        for (slot, ratio) in throttled.iter_mut().zip(ratios) {
+            let target = ratio * fc;
+            if slot.is_none() && target <= f1 && target >= f0 && f1 > f0 {
+                let x = (target - f0) / (f1 - f0);
+                let guess: Vec<f64> = w0.iter().zip(w1).map(|(a, b)| a + x * (b - a)).collect();
+                let state = problem.solve_at_flux(target, Some(&guess))?;
+                *slot = Some(BranchState::of(problem, target, fc, &state.deflection));
+            }
+        }
+        Ok(())
+    };
+    let done = |throttled: &Vec<Option<BranchState>>| throttled.iter().all(Option::is_some);
+    // The bulge-parameter continuation through the fold and the lower turn.
+    loop {
+        match cont.step() {
+            Ok(Step::Fold(f)) => {
+                fold = Some(BranchState::of(problem, f.flux(), f.flux(), f.deflection()));
+            }
+            Ok(Step::LowerTurn(f)) => {
+                let fc = fold.as_ref().map_or(f.flux(), |s| s.flux);
+                reset = Some(BranchState::of(problem, f.flux(), fc, f.deflection()));
+            }
+            Ok(Step::Point(p)) => {
+                let w = cont.deflection().to_vec();
+                points.push(p);
+                if fold.is_none() && p.bulge_height > 0.995 {
+                    return Err(SolverError::NoFold {
+                        bulge_height: p.bulge_height,
+                        flux: p.flux,
+                    });
+                }
+                if let (Some(fc), true) = (fold.as_ref().map(|s| s.flux), reset.is_some()) {
+                    if p.flux < previous.0 {
+                        return Err(SolverError::NoThrottledState {
+                            reason: format!(
+                                "the branch turns back again at F/F_c = {:.4} (bulge {:.4} b) before reaching F/F_c = {highest}",
+                                previous.0 / fc,
+                                p.bulge_height
+                            ),
+                        });
+                    }
+                    fill(&mut throttled, fc, (previous.0, &previous.1), (p.flux, &w))?;
+                    if done(&throttled) {
+                        break;
+                    }
+                }
+                previous = (p.flux, w);
+                if p.bulge_height >= MAX_BULGE {
+                    break;
+                }
+            }
+            Err(SolverError::ContinuationStalled { .. }) => {
+                switched_to_flux_at = points.last().map(|p| p.bulge_height);
+                break;
+            }
+            Err(e) => return Err(e),
+        }
+    }
+    let found_fold = fold.is_some();
+    let (Some(fold), Some(reset)) = (fold, reset) else {
+        let last = points.last().copied().unwrap_or(points[0]);
+        if !found_fold {
+            return Err(SolverError::NoFold {
+                bulge_height: last.bulge_height,
+                flux: last.flux,
+            });
+        }
+        return Err(SolverError::NoThrottledState {
+            reason: format!(
+                "the branch was followed to a bulge of {:.4} b (F = {:.6}) without turning up again after its fold",
+                last.bulge_height, last.flux
+            ),
+        });
+    };
+    // Natural continuation in F up the throttled branch (secant predictor).
+    let fc = fold.flux;
+    let mut last_two = (previous.clone(), previous);
+    let mut df = 0.005 * last_two.1.0;
+    let mut steps = 0;
+    while !done(&throttled) {
+        steps += 1;
+        let (f, w) = (last_two.1.0, last_two.1.1.clone());
+        let top = points.last().map_or(0.0, |p| p.bulge_height);
+        if steps > MAX_FLUX_STEPS || top >= MAX_BULGE {
+            return Err(SolverError::NoThrottledState {
+                reason: format!(
+                    "the throttled branch was followed to F/F_c = {:.4} (bulge {top:.4} b) without reaching F/F_c = {highest}: the gap is too nearly closed for the mesh",
+                    f / fc
+                ),
+            });
+        }
+        let next = f + df;
+        let (f_prev, w_prev) = (&last_two.0.0, &last_two.0.1);
+        let guess: Vec<f64> = if f > *f_prev {
+            let x = df / (f - f_prev);
+            w.iter().zip(w_prev).map(|(a, b)| a + x * (a - b)).collect()
+        } else {
+            w.clone()
+        };
+        match problem.solve_at_flux(next, Some(&guess)) {
+            Ok(state) => {
+                points.push(problem.describe(next, &state.deflection));
+                fill(&mut throttled, fc, (f, &w), (next, &state.deflection))?;
+                last_two = (last_two.1, (next, state.deflection));
+                df *= 1.25;
+            }
+            Err(_) if df > 1e-7 * f => df *= 0.5,
+            Err(e) => {
+                return Err(SolverError::NoThrottledState {
+                    reason: format!(
+                        "no steady state on the throttled branch beyond F/F_c = {:.4}: {e}",
+                        f / fc
+                    ),
+                });
+            }
+        }
+    }
+    Ok(TripBranch {
+        fold,
+        reset,
+        throttled: throttled.into_iter().flatten().collect(),
+        points,
+        switched_to_flux_at,
+    })
+}

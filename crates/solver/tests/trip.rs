@@ -1,0 +1,128 @@
+//! The trip of a compressible slab: the throttled branch above the cutoff, its lower
+//! turning point (the reset), the steady pressure they are reported with, and the time
+//! run that settles on the same state.
+
+use softfuse_solver::transient::{Outcome, Supply, TransientSettings, simulate};
+use softfuse_solver::trip::{INLET_RADII, trip_branch};
+use softfuse_solver::{Geometry, MeshSpec, Slab, SolverError, SteadyProblem};
+
+fn problem(aspect: f64, kappa: f64, mesh: MeshSpec) -> SteadyProblem {
+    SteadyProblem::compressible(
+        Geometry::axisymmetric(aspect).expect("a valid aspect ratio"),
+        Slab::compressible(kappa).expect("a valid compressibility"),
+        mesh,
+    )
+    .expect("the problem assembles")
+}
+
+/// In the undeformed gap the steady pressure per unit flux is `ln(A/r)` exactly.
+#[test]
+fn the_rigid_gap_pressure_is_the_logarithm() {
+    let p = problem(8.57, 2e-4, MeshSpec::coarse());
+    let w = vec![0.0; p.nodes().len()];
+    for r in [0.01, 0.1, 0.7, 3.3] {
+        let got = p.pressure_drop_per_flux(&w, r).unwrap();
+        let exact = (8.57_f64 / r).ln();
+        assert!(
+            (got - exact).abs() < 1e-8 * exact,
+            "r = {r}: {got} vs {exact}"
+        );
+    }
+    assert!(p.pressure_drop_per_flux(&w, 0.0).is_none());
+    assert!(p.pressure_drop_per_flux(&w, 8.57).is_none());
+}
+
+/// The branch folds, turns up again a little below the fold (the reset) and rises on the
+/// throttled branch; the states are ordered as the physics says and the reset ratio is
+/// mesh-converged.
+#[test]
+fn the_branch_trips_above_the_fold_and_resets_just_below_it() {
+    let ratios = [1.05, 1.5];
+    let coarse = trip_branch(&problem(8.57, 2e-4, MeshSpec::coarse()), &ratios).unwrap();
+    let default = trip_branch(&problem(8.57, 2e-4, MeshSpec::default_mesh()), &ratios).unwrap();
+    for t in [&coarse, &default] {
+        let r = t.reset_ratio();
+        assert!(r > 0.99 && r < 1.0, "reset ratio {r}");
+        // The reset state is more closed than the fold, less than any throttled one.
+        assert!(t.reset.min_gap < t.fold.min_gap);
+        let [low, high] = [&t.throttled[0], &t.throttled[1]];
+        assert!((low.flux_ratio - 1.05).abs() < 1e-12 && (high.flux_ratio - 1.5).abs() < 1e-12);
+        assert!(low.min_gap < t.reset.min_gap && high.min_gap < low.min_gap);
+        // The pressure jumps at the trip: many times the fold's at every port.
+        for k in 0..INLET_RADII.len() {
+            assert!(low.pressure(k) > 3.0 * t.fold.pressure(k), "port {k}");
+            assert!(high.pressure(k) > low.pressure(k));
+        }
+        // The hysteresis loop: up to the fold, back down to the reset, up again.
+        let top = t.points.iter().map(|p| p.flux).fold(0.0, f64::max);
+        assert!(top >= 1.5 * t.fold.flux * (1.0 - 1e-9));
+    }
+    // Measured: 0.997064 (default) and 0.997163 (fine), 0.997170 (xfine).
+    assert!((coarse.reset_ratio() - default.reset_ratio()).abs() < 1e-3);
+    // The throttled pressure converges fast (the gap at the neck does not: it is the
+    // minimum of a sharp profile).
+    let k = 3;
+    let rel = (coarse.throttled[1].pressure(k) / default.throttled[1].pressure(k) - 1.0).abs();
+    assert!(rel < 0.01, "pressure at 1.5 F_c: coarse vs default {rel}");
+}
+
+/// The throttled state is the state a time run settles in: from the undeformed cell at
+/// 1.05 F_c the run ends steady at the state the trip gives, and its inlet pressure,
+/// read from the run's own pressure field, is the steady one.
+#[test]
+fn a_time_run_above_the_cutoff_settles_in_the_throttled_state() {
+    let p = problem(8.57, 2e-4, MeshSpec::coarse());
+    let trip = trip_branch(&p, &[1.05]).unwrap();
+    let state = &trip.throttled[0];
+    let k = INLET_RADII.iter().position(|r| *r == 0.5).unwrap();
+    let settings = TransientSettings {
+        pressure_radius: Some(INLET_RADII[k]),
+        ..Default::default()
+    };
+    let run = simulate(&p, Supply::Flux(state.flux), settings).unwrap();
+    assert!(
+        matches!(run.outcome, Outcome::Steady { .. }),
+        "{:?}",
+        run.outcome
+    );
+    let diff = run
+        .deflection
+        .iter()
+        .zip(&state.deflection)
+        .fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
+    assert!(diff < 1e-4, "time run vs trip state: {diff}");
+    let last = run.samples.last().unwrap();
+    let read = last.inlet_pressure.unwrap();
+    assert!(
+        (read / state.pressure(k) - 1.0).abs() < 1e-4,
+        "run's pressure {read} vs steady {}",
+        state.pressure(k)
+    );
+    // The pressure rose to it without overshooting (by more than 1e-5 of itself:
+    // measured 1.3e-6 on the way in).
+    let peak = run
+        .samples
+        .iter()
+        .filter_map(|s| s.inlet_pressure)
+        .fold(0.0, f64::max);
+    assert!(peak <= read * (1.0 + 1e-5), "peak {peak} vs final {read}");
+}
+
+/// No throttled branch where there is none: the incompressible slab chokes, a slab past
+/// kappa* has no fold, and the requested overloads are checked.
+#[test]
+fn the_trip_is_refused_where_the_slab_has_no_throttled_branch() {
+    let g = Geometry::axisymmetric(8.57).unwrap();
+    let incompressible = SteadyProblem::new(g, MeshSpec::coarse()).unwrap();
+    let e = trip_branch(&incompressible, &[1.05]).unwrap_err();
+    assert!(matches!(e, SolverError::NoThrottledState { .. }), "{e}");
+    assert!(e.to_string().contains("chokes"), "{e}");
+    let soft = problem(8.57, 1e-3, MeshSpec::coarse());
+    let e = trip_branch(&soft, &[1.05]).unwrap_err();
+    assert!(matches!(e, SolverError::NoFold { .. }), "{e}");
+    let p = problem(8.57, 2e-4, MeshSpec::coarse());
+    for bad in [1.0, 0.5, f64::NAN, 25.0] {
+        let e = trip_branch(&p, &[bad]).unwrap_err();
+        assert!(e.is_input() && e.to_string().contains("flux-ratio"), "{e}");
+    }
+}
