@@ -128,6 +128,11 @@ pub struct TableArgs {
     /// the error mesh (coarse, default), the table mesh one halving finer.
     #[arg(long, conflicts_with_all = ["compressible", "choke", "offcentre"])]
     pub channel: bool,
+    /// Generate the compressible slab's trip tables instead (its throttled states over A,
+    /// kappa/kappa* and Q/Q_c, its fold and reset; `trip.csv`, `trip_reset.csv`); use
+    /// `--mesh default-closure` (the table on fine-closure); about half an hour on 2 cores.
+    #[arg(long, conflicts_with_all = ["compressible", "choke", "offcentre", "channel"])]
+    pub trip: bool,
     /// With --channel: solve only shard i of n (every n-th row from the i-th), written to
     /// `channel_constant.shard-i-of-n.csv`, for spreading the run over machines.
     #[arg(long, value_name = "i/n", requires = "channel")]

@@ -320,6 +320,21 @@ fn table(args: TableArgs) -> Result<(), Failure> {
             );
         }
         tables.write(&args.out).map_err(failed)?
+    } else if args.trip {
+        let tables = softfuse_table::trip::TripRun { mesh }
+            .run(progress)
+            .map_err(failed)?;
+        if !quiet {
+            eprintln!(
+                "{} throttled states and {} resets in {:.1} s on {} threads ({} overloads not reached)",
+                tables.states.len(),
+                tables.resets.len(),
+                tables.meta.provenance.run_time_s,
+                tables.meta.provenance.threads,
+                tables.meta.unreached.len()
+            );
+        }
+        tables.write(&args.out).map_err(failed)?
     } else if args.compressible {
         let tables = softfuse_table::compressible::CompressibleRun { mesh }
             .run(progress)

@@ -2,7 +2,7 @@
 //!
 //! `cargo run --release -p softfuse-solver --example trip_study -- A KAPPA MESH[,MESH...] [RATIO...]`
 
-use softfuse_solver::trip::{INLET_RADII, trip_branch};
+use softfuse_solver::trip::{PORT_FRACTIONS, trip_branch};
 use softfuse_solver::{Geometry, MeshSpec, Slab, SteadyProblem};
 use std::time::Instant;
 
@@ -19,7 +19,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     } else {
         vec![1.05, 1.5]
     };
-    let k_in = INLET_RADII.iter().position(|r| *r == 0.1).unwrap_or(0);
+    let k_in = PORT_FRACTIONS.iter().position(|r| *r == 0.05).unwrap_or(0);
     for name in meshes.split(',') {
         let t = Instant::now();
         let problem = SteadyProblem::compressible(
@@ -28,6 +28,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             MeshSpec::parse(name)?,
         )?;
         let trip = trip_branch(&problem, &ratios)?;
+        if let Some(why) = &trip.stopped {
+            println!("  not reached: {:?}: {why}", trip.unreached);
+        }
         println!(
             "{name}: F_c = {:.8} (C = {:.8}), reset F_r/F_c = {:.8} (min gap {:.6}), {} points, switched at {:?}, {:.2} s",
             trip.fold.flux,
@@ -39,12 +42,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             t.elapsed().as_secs_f64()
         );
         println!(
-            "  fold: min gap {:.6}, P(0.1)/F {:.6}, g0 {:.6}",
+            "  fold: min gap {:.6}, P(0.05 R_o)/F {:.6}, g0 {:.6}",
             trip.fold.min_gap, trip.fold.pressure_per_flux[k_in], trip.fold.central_gap
         );
         for s in &trip.throttled {
             println!(
-                "  F/F_c {:.3}: min gap {:.6} at A-r {:.5}, g0 {:.6}, P/F {:?}, P(0.1)/P_fold {:.4}",
+                "  F/F_c {:.3}: min gap {:.6} at A-r {:.5}, g0 {:.6}, P/F {:?}, P(0.05 R_o)/P_fold {:.4}",
                 s.flux_ratio,
                 s.min_gap,
                 s.distance_from_rim,

@@ -16,11 +16,11 @@ use crate::error::SolverError;
 use crate::steady::{BranchPoint, SteadyProblem, Step};
 use serde::{Deserialize, Serialize};
 
-/// Inlet radii (slab depths) at which a state's pressure drop is given: the steady
-/// pressure drop per unit flux is nearly linear in `ln r_in` (exactly, with slope `-g(0)^-3`,
-/// where the gap is flat near the axis), so these nodes let a table serve any port from
-/// 0.01 to 1 depth.
-pub const INLET_RADII: [f64; 7] = [0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0];
+/// Inlet port radii, as fractions `r_in/R_o` of the cell's radius, at which a state's
+/// pressure is given: the steady pressure per unit flux is nearly linear in `ln r_in`
+/// (exactly, with slope `-g(0)^-3`, where the gap is flat near the axis), so these nodes
+/// let a table serve any port from 0.002 to 0.5 of the radius (the paper's is 0.05).
+pub const PORT_FRACTIONS: [f64; 8] = [0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5];
 
 /// Largest overload `F/F_c` a trip is traced to.
 pub const MAX_TRIP_RATIO: f64 = 20.0;
@@ -45,8 +45,8 @@ pub struct BranchState {
     pub distance_from_rim: f64,
     /// Gap at the axis `1 + w(0)` (units of b).
     pub central_gap: f64,
-    /// Pressure drop per unit flux, `P(r_in)/F`, from each of [`INLET_RADII`] (units of
-    /// `G b/d` per unit `F`; `NaN` for a radius not inside the cell).
+    /// Pressure per unit flux, `P(r_in)/F`, at each port of [`PORT_FRACTIONS`] (units of
+    /// `G b/d` per unit `F`, the rim at zero).
     pub pressure_per_flux: Vec<f64>,
     /// Surface deflection (at the surface nodes).
     #[serde(skip)]
@@ -62,15 +62,19 @@ impl BranchState {
             min_gap: p.min_gap,
             distance_from_rim: p.boundary_layer_width,
             central_gap: 1.0 + w[0],
-            pressure_per_flux: INLET_RADII
+            pressure_per_flux: PORT_FRACTIONS
                 .iter()
-                .map(|r| problem.pressure_drop_per_flux(w, *r).unwrap_or(f64::NAN))
+                .map(|r| {
+                    problem
+                        .pressure_drop_per_flux(w, r * problem.geometry().length())
+                        .unwrap_or(f64::NAN)
+                })
                 .collect(),
             deflection: w.to_vec(),
         }
     }
 
-    /// The pressure drop `P(r_in)` (units of `G b/d`) from the `k`-th of [`INLET_RADII`].
+    /// The pressure `P(r_in)` (units of `G b/d`) at the `k`-th port of [`PORT_FRACTIONS`].
     pub fn pressure(&self, k: usize) -> f64 {
         self.flux * self.pressure_per_flux[k]
     }
@@ -84,8 +88,13 @@ pub struct TripBranch {
     /// The lower turning point (`F_r`): the smallest flux at which the throttled branch
     /// exists; below it the cell resets to the open branch.
     pub reset: BranchState,
-    /// The throttled states at the requested `F/F_c`, in the order asked.
+    /// The throttled states at the requested `F/F_c` that the branch reached, in the
+    /// order asked.
     pub throttled: Vec<BranchState>,
+    /// The requested `F/F_c` it did not reach, and why (the gap too nearly closed for the
+    /// mesh first); empty when every one was reached.
+    pub unreached: Vec<f64>,
+    pub stopped: Option<String>,
     /// The traced branch from `F = 0` to the highest throttled state: the hysteresis loop
     /// (open branch up to the fold, back along the unstable middle branch to the reset,
     /// up the throttled branch).
@@ -103,7 +112,9 @@ impl TripBranch {
 }
 
 /// The trip of the compressible slab of `problem` at each `F/F_c` of `ratios` (each in
-/// `(1, MAX_TRIP_RATIO]`), with its fold and reset. An incompressible slab has no
+/// `(1, MAX_TRIP_RATIO]`), with its fold and reset. Overloads the branch does not reach
+/// (its gap too nearly closed for the mesh first) are listed in
+/// [`TripBranch::unreached`] with the reason. An incompressible slab has no
 /// throttled branch (its branch folds again near a bulge of 0.92 b and the gap closes:
 /// contact is outside the model), nor has a slab at or past `kappa*` a fold: both are
 /// errors that say so.
@@ -132,7 +143,6 @@ pub fn trip_branch(problem: &SteadyProblem, ratios: &[f64]) -> Result<TripBranch
             reason: "an incompressible slab has no throttled branch: beyond its fold the branch turns again near a bulge of 0.92 b and the gap closes (contact is outside the model), so it chokes".into(),
         });
     }
-    let highest = ratios.iter().copied().fold(1.0, f64::max);
     let mut cont = problem.continuation()?.locating_lower_turn();
     let mut points = vec![cont.current()];
     let mut previous = (points[0].flux, cont.deflection().to_vec());
@@ -140,6 +150,7 @@ pub fn trip_branch(problem: &SteadyProblem, ratios: &[f64]) -> Result<TripBranch
     let mut reset: Option<BranchState> = None;
     let mut throttled: Vec<Option<BranchState>> = vec![None; ratios.len()];
     let mut switched_to_flux_at = None;
+    let mut stopped: Option<String> = None;
     // Solves every requested state whose flux lies in [previous.0, flux] on the rising
     // upper branch, from the bracket's interpolated deflection.
     let fill = |throttled: &mut Vec<Option<BranchState>>,
@@ -180,13 +191,12 @@ pub fn trip_branch(problem: &SteadyProblem, ratios: &[f64]) -> Result<TripBranch
                 }
                 if let (Some(fc), true) = (fold.as_ref().map(|s| s.flux), reset.is_some()) {
                     if p.flux < previous.0 {
-                        return Err(SolverError::NoThrottledState {
-                            reason: format!(
-                                "the branch turns back again at F/F_c = {:.4} (bulge {:.4} b) before reaching F/F_c = {highest}",
-                                previous.0 / fc,
-                                p.bulge_height
-                            ),
-                        });
+                        stopped = Some(format!(
+                            "the branch turns back again at F/F_c = {:.4} (bulge {:.4} b)",
+                            previous.0 / fc,
+                            p.bulge_height
+                        ));
+                        break;
                     }
                     fill(&mut throttled, fc, (previous.0, &previous.1), (p.flux, &w))?;
                     if done(&throttled) {
@@ -195,6 +205,11 @@ pub fn trip_branch(problem: &SteadyProblem, ratios: &[f64]) -> Result<TripBranch
                 }
                 previous = (p.flux, w);
                 if p.bulge_height >= MAX_BULGE {
+                    stopped = Some(format!(
+                        "the gap closed to {:.1e} b at F = {:.6}: too nearly closed for the mesh",
+                        1.0 - p.bulge_height,
+                        p.flux
+                    ));
                     break;
                 }
             }
@@ -226,17 +241,16 @@ pub fn trip_branch(problem: &SteadyProblem, ratios: &[f64]) -> Result<TripBranch
     let mut last_two = (previous.clone(), previous);
     let mut df = 0.005 * last_two.1.0;
     let mut steps = 0;
-    while !done(&throttled) {
+    while stopped.is_none() && !done(&throttled) {
         steps += 1;
         let (f, w) = (last_two.1.0, last_two.1.1.clone());
         let top = points.last().map_or(0.0, |p| p.bulge_height);
         if steps > MAX_FLUX_STEPS || top >= MAX_BULGE {
-            return Err(SolverError::NoThrottledState {
-                reason: format!(
-                    "the throttled branch was followed to F/F_c = {:.4} (bulge {top:.4} b) without reaching F/F_c = {highest}: the gap is too nearly closed for the mesh",
-                    f / fc
-                ),
-            });
+            stopped = Some(format!(
+                "the throttled branch was followed to F/F_c = {:.4} (bulge {top:.4} b): the gap is too nearly closed for the mesh",
+                f / fc
+            ));
+            break;
         }
         let next = f + df;
         let (f_prev, w_prev) = (&last_two.0.0, &last_two.0.1);
@@ -255,19 +269,28 @@ pub fn trip_branch(problem: &SteadyProblem, ratios: &[f64]) -> Result<TripBranch
             }
             Err(_) if df > 1e-7 * f => df *= 0.5,
             Err(e) => {
-                return Err(SolverError::NoThrottledState {
-                    reason: format!(
-                        "no steady state on the throttled branch beyond F/F_c = {:.4}: {e}",
-                        f / fc
-                    ),
-                });
+                stopped = Some(format!(
+                    "no steady state on the throttled branch beyond F/F_c = {:.4}: {e}",
+                    f / fc
+                ));
             }
         }
+    }
+    let unreached: Vec<f64> = ratios
+        .iter()
+        .zip(&throttled)
+        .filter(|(_, s)| s.is_none())
+        .map(|(r, _)| *r)
+        .collect();
+    if unreached.is_empty() {
+        stopped = None;
     }
     Ok(TripBranch {
         fold,
         reset,
         throttled: throttled.into_iter().flatten().collect(),
+        unreached,
+        stopped,
         points,
         switched_to_flux_at,
     })

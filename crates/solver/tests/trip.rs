@@ -3,7 +3,7 @@
 //! run that settles on the same state.
 
 use softfuse_solver::transient::{Outcome, Supply, TransientSettings, simulate};
-use softfuse_solver::trip::{INLET_RADII, trip_branch};
+use softfuse_solver::trip::{PORT_FRACTIONS, trip_branch};
 use softfuse_solver::{Geometry, MeshSpec, Slab, SolverError, SteadyProblem};
 
 fn problem(aspect: f64, kappa: f64, mesh: MeshSpec) -> SteadyProblem {
@@ -49,7 +49,7 @@ fn the_branch_trips_above_the_fold_and_resets_just_below_it() {
         assert!((low.flux_ratio - 1.05).abs() < 1e-12 && (high.flux_ratio - 1.5).abs() < 1e-12);
         assert!(low.min_gap < t.reset.min_gap && high.min_gap < low.min_gap);
         // The pressure jumps at the trip: many times the fold's at every port.
-        for k in 0..INLET_RADII.len() {
+        for k in 0..PORT_FRACTIONS.len() {
             assert!(low.pressure(k) > 3.0 * t.fold.pressure(k), "port {k}");
             assert!(high.pressure(k) > low.pressure(k));
         }
@@ -74,9 +74,9 @@ fn a_time_run_above_the_cutoff_settles_in_the_throttled_state() {
     let p = problem(8.57, 2e-4, MeshSpec::coarse());
     let trip = trip_branch(&p, &[1.05]).unwrap();
     let state = &trip.throttled[0];
-    let k = INLET_RADII.iter().position(|r| *r == 0.5).unwrap();
+    let k = PORT_FRACTIONS.iter().position(|r| *r == 0.05).unwrap();
     let settings = TransientSettings {
-        pressure_radius: Some(INLET_RADII[k]),
+        pressure_radius: Some(PORT_FRACTIONS[k] * 8.57),
         ..Default::default()
     };
     let run = simulate(&p, Supply::Flux(state.flux), settings).unwrap();

@@ -23,6 +23,7 @@ pub mod choke;
 pub mod compressible;
 pub mod critical;
 pub mod offcentre;
+pub mod trip;
 
 use std::path::{Path, PathBuf};
 

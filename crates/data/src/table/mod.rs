@@ -16,7 +16,10 @@ mod rows;
 mod tests;
 
 use rows::FLAG;
-pub use rows::{BranchRow, ChannelRow, ChokeRow, CriticalRow, CuspRow, OffCentreRow, ShiftRow};
+pub use rows::{
+    BranchRow, ChannelRow, ChokeRow, CriticalRow, CuspRow, OffCentreRow, ResetRow, ShiftRow,
+    TRIP_PORTS, TripRow,
+};
 
 /// Why a table was rejected. Every message names the file, and where it applies the
 /// line (1-based, the header is line 1) and the column.
