@@ -14,6 +14,9 @@ mod compressibility;
 #[path = "src/offcentre.rs"]
 #[allow(dead_code, unreachable_pub)]
 mod offcentre;
+#[path = "src/trip.rs"]
+#[allow(dead_code, unreachable_pub)]
+mod trip;
 
 use softfuse_data::{files, table};
 use softfuse_fit::fit;
@@ -21,7 +24,7 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 
 fn main() {
-    for m in ["src/compressibility.rs", "src/offcentre.rs"] {
+    for m in ["src/compressibility.rs", "src/offcentre.rs", "src/trip.rs"] {
         println!("cargo:rerun-if-changed={m}");
     }
     let interpolants = compressibility::Compressibility::from_tables(
@@ -34,6 +37,11 @@ fn main() {
         let rows: Vec<table::OffCentreRow> =
             table::read("data/offcentre.csv", files::OFFCENTRE_CSV).map_err(|e| e.to_string())?;
         offcentre::OffCentreSurrogate::from_rows(&rows)
+            .map(drop)
+            .map_err(|e| e.to_string())
+    })
+    .and_then(|()| {
+        trip::TripSurrogate::from_tables(files::TRIP_CSV, files::TRIP_RESET_CSV)
             .map(drop)
             .map_err(|e| e.to_string())
     });

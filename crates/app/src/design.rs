@@ -120,6 +120,21 @@ pub fn verify_evaluation(
         run.go_on()
     })?;
     eval.report.verification = Some(v);
+    // A compressible slab above its cutoff: what qc said of the trip, with full solves.
+    if let Some(o) = eval.operating.as_ref().filter(|o| o.throttles) {
+        let (q, port) = (o.flux, o.inlet_radius);
+        eval.report.trip_check = Some(softfuse_design::trip::trip_check(
+            &eval.design,
+            surrogates,
+            q,
+            port,
+            spec,
+            |p: &softfuse_design::trip::TripProgress| {
+                run.say(format!("the trip: mesh {}/2", p.stage));
+                run.go_on()
+            },
+        )?);
+    }
     if transient {
         // At the operating flux when it chokes (the surrogate's time is then in the
         // report to compare with), else at 1.05 Q_c.

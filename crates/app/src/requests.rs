@@ -402,6 +402,37 @@ pub struct SimulateRequest {
         arg(long, allow_hyphen_values = true, conflicts_with = "aspect")
     )]
     pub end_time: Option<String>,
+    /// Start from the steady state at this flux, with units (e.g. 20mL/min), instead of
+    /// the undeformed cell: an overload event on a working device (above the cutoff a
+    /// compressible slab starts throttled).
+    #[cfg_attr(
+        feature = "cli",
+        arg(long, allow_hyphen_values = true, conflicts_with = "aspect")
+    )]
+    #[serde(default)]
+    pub from_flux: Option<String>,
+    /// What drives the cell: `flux` (an ideal flux, --flux or --flux-ratio; the default),
+    /// `syringe` (a syringe pump at --flux into the --compliance of its syringe and
+    /// tubing, stopping at --stall-pressure) or `source` (a pressure source of
+    /// --pressure-drop behind the series --resistance).
+    #[cfg_attr(feature = "cli", arg(long, conflicts_with = "aspect"))]
+    #[serde(default)]
+    pub supply: Option<String>,
+    /// With `--supply syringe`: the compliance dV/dp of the syringe and tubing (e.g.
+    /// 2uL/kPa).
+    #[cfg_attr(feature = "cli", arg(long, allow_hyphen_values = true))]
+    #[serde(default)]
+    pub compliance: Option<String>,
+    /// With `--supply syringe`: the pump stops when the inlet pressure reaches this (e.g.
+    /// 200kPa).
+    #[cfg_attr(feature = "cli", arg(long, allow_hyphen_values = true))]
+    #[serde(default)]
+    pub stall_pressure: Option<String>,
+    /// With `--supply source`: the series resistance between source and cell (e.g.
+    /// 10kPa/(mL/min)).
+    #[cfg_attr(feature = "cli", arg(long, allow_hyphen_values = true))]
+    #[serde(default)]
+    pub resistance: Option<String>,
     /// Scaled mode: constant FSI parameter F = 12 mu Q d/(2 pi G b^4) (Lambda for A = inf
     /// and for the channel fuse, Lambda = 12 mu (Q/W) d^2/(G b^4)).
     #[cfg_attr(

@@ -268,6 +268,8 @@ const OPTIONAL: &[&str] = &[
     "choke_time_error",
     "choke_time_scaled",
     "choke_time_note",
+    "trip",
+    "trip_note",
     "min_gap_error",
     "bulge_height",
     "slab_tolerance",

@@ -387,4 +387,29 @@ fn a_compressible_slab_above_its_cutoff_trips_in_every_command() {
     assert!(pressure > 3.0 * rigid, "{pressure} Pa vs rigid {rigid} Pa");
     let text = stdout(&succeeds(&args(&with("simulate", &[]))));
     assert!(text.contains("TRIPPED") && text.contains("p_in"), "{text}");
+    // qc's throttled state is the trip surrogate's; verify solves it on the closure
+    // meshes and finds the same within the bars.
+    let trip = &qc_json["operating_point"]["trip"];
+    let (sur_gap, sur_p) = (
+        trip["min_gap"]["value"].as_f64().unwrap(),
+        trip["inlet_pressure"]["value"].as_f64().unwrap(),
+    );
+    assert!(sur_gap > 0.0 && sur_p > rigid, "{trip}");
+    let verified = json(&args(&with("verify", &["--json"])));
+    let check = &verified["trip_check"];
+    assert_eq!(check["agrees"], true, "{check}");
+    assert!(
+        check["reference_mesh"]
+            .as_str()
+            .unwrap()
+            .contains("closure"),
+        "{check}"
+    );
+    // The time run on the default mesh reads the same pressure within 3 %: the pressure
+    // is the robust number (its minimum gap is not, on a mesh that does not resolve the
+    // neck).
+    assert!(
+        close(pressure, sur_p, 0.03),
+        "run {pressure} Pa vs surrogate {sur_p} Pa"
+    );
 }

@@ -24,6 +24,8 @@ pub fn check(
         "choke_time.csv" => rows::<table::ChokeRow>(&file, text),
         "offcentre.csv" => rows::<table::OffCentreRow>(&file, text),
         "channel_constant.csv" => rows::<table::ChannelRow>(&file, text),
+        "trip.csv" => rows::<table::TripRow>(&file, text),
+        "trip_reset.csv" => rows::<table::ResetRow>(&file, text),
         "materials.json" => crate::materials::parse_materials(text).map(drop),
         _ if name.ends_with(".meta.json") => meta(&file, name, text, others),
         _ => Err(format!(

@@ -29,9 +29,15 @@ pub const MATERIALS_JSON: &str = include_str!("../../../data/materials.json");
 pub const OFFCENTRE_CSV: &str = include_str!("../../../data/offcentre.csv");
 /// `data/offcentre.meta.json`: its provenance and column documentation.
 pub const OFFCENTRE_META: &str = include_str!("../../../data/offcentre.meta.json");
+/// `data/trip.csv`: the compressible slab's throttled states over (A, kappa/kappa*, Q/Q_c) (`softfuse table --trip`).
+pub const TRIP_CSV: &str = include_str!("../../../data/trip.csv");
+/// `data/trip_reset.csv`: its fold and reset over (A, kappa/kappa*).
+pub const TRIP_RESET_CSV: &str = include_str!("../../../data/trip_reset.csv");
+/// `data/trip.meta.json`: their provenance and column documentation.
+pub const TRIP_META: &str = include_str!("../../../data/trip.meta.json");
 
 /// Every file of `data/` by name, with its text.
-pub const FILES: [(&str, &str); 13] = [
+pub const FILES: [(&str, &str); 16] = [
     ("branches.csv", BRANCHES_CSV),
     ("channel_constant.csv", CHANNEL_CONSTANT_CSV),
     ("channel_constant.meta.json", CHANNEL_CONSTANT_META),
@@ -45,4 +51,7 @@ pub const FILES: [(&str, &str); 13] = [
     ("materials.json", MATERIALS_JSON),
     ("offcentre.csv", OFFCENTRE_CSV),
     ("offcentre.meta.json", OFFCENTRE_META),
+    ("trip.csv", TRIP_CSV),
+    ("trip.meta.json", TRIP_META),
+    ("trip_reset.csv", TRIP_RESET_CSV),
 ];

@@ -323,9 +323,8 @@ pub struct Operating {
     pub flux_ratio: f64,
     /// Whether the cell chokes (`Q > Q_c`: no steady state).
     pub chokes: bool,
-    /// Above the cutoff with a compressible slab (`0 < G/K < kappa*`): the cell does not
-    /// seal but trips to a throttled steady state, a nearly closed gap that still passes
-    /// the whole flux.
+    /// Above the cutoff with a compressible slab (`0 < G/K < kappa*`): the cell trips to a
+    /// throttled steady state, a nearly closed gap that still passes the whole flux.
     pub throttles: bool,
     /// Bulge height (m) and minimum gap (m) on the stable branch, when it exists.
     pub bulge_height: Option<f64>,
@@ -342,6 +341,9 @@ pub struct Operating {
     /// Above the cutoff, why there is no time to choke (outside the table, or a
     /// compressible slab, which may throttle instead of choking).
     pub choke_time_note: Option<String>,
+    /// Above the cutoff with a compressible slab: its trip (trip surrogate), or why none.
+    pub trip: Option<crate::trip::TripAt>,
+    pub trip_note: Option<String>,
 }
 
 impl Operating {
@@ -390,15 +392,26 @@ pub fn operating_point(
     } else {
         (None, None)
     };
+    let throttles = chokes && design.compressibility() > 0.0;
+    let (trip, trip_note) = if throttles {
+        match crate::trip::trip_at(design, cut, q, inlet_radius, s) {
+            Ok(t) => (Some(t), None),
+            Err(note) => (None, Some(note)),
+        }
+    } else {
+        (None, None)
+    };
     Ok(Operating {
         choke_time,
         choke_time_note,
+        trip,
+        trip_note,
         flux: q,
         fsi_parameter: design.fsi_parameter(q),
         rim_flux: q / cut.flux_scale,
         flux_ratio: ratio,
         chokes,
-        throttles: chokes && design.compressibility() > 0.0,
+        throttles,
         bulge_height: bulge,
         min_gap: gap,
         min_gap_error: err,

@@ -31,6 +31,7 @@ pub mod series;
 pub mod sweep;
 pub mod timerun;
 pub mod tolerance;
+pub mod trip;
 pub mod units;
 pub mod verify;
 

@@ -5,7 +5,6 @@
 
 use crate::error::DesignError;
 use softfuse_solver::offcentre::{AngularResolution, OffCentreProblem};
-use softfuse_solver::steady::Step;
 use softfuse_solver::{Geometry, MeshSpec, Slab, SolverError, SteadyProblem};
 
 /// The surface deflection at one flux.
@@ -221,35 +220,16 @@ fn check_rim_flux(rim_flux: f64) -> Result<(), DesignError> {
 fn profile_on(problem: &SteadyProblem, aspect: f64, rim_flux: f64) -> Result<Profile, DesignError> {
     check_rim_flux(rim_flux)?;
     let target = rim_flux * aspect;
-    let n = problem.nodes().len();
-    let mut guess = vec![0.0; n];
-    if target > 0.0 {
-        let mut cont = problem.continuation()?;
-        loop {
-            let before = cont.deflection().to_vec();
-            match cont.step()? {
-                Step::Fold(f) => {
-                    if f.flux() < target {
-                        return Err(DesignError::Conflict {
-                            field: "flux",
-                            reason: format!(
-                                "Q/Q_c* = {rim_flux:.4} is above the fold C(A) = {:.4}: no steady state, the cell chokes",
-                                f.flux() / aspect
-                            ),
-                        });
-                    }
-                }
-                Step::Point(p) => {
-                    if p.flux >= target {
-                        guess = before;
-                        break;
-                    }
-                }
-                Step::LowerTurn(_) => {}
-            }
-        }
-    }
-    let state = problem.solve_at_flux(target, Some(&guess))?;
+    let state = problem.open_state(target).map_err(|e| match e {
+        SolverError::AboveFold { fold, .. } => DesignError::Conflict {
+            field: "flux",
+            reason: format!(
+                "Q/Q_c* = {rim_flux:.4} is above the fold C(A) = {:.4}: no steady state, the cell chokes",
+                fold / aspect
+            ),
+        },
+        other => other.into(),
+    })?;
     let nodes = problem.nodes();
     let min = state
         .deflection

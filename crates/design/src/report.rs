@@ -130,6 +130,26 @@ pub struct OperatingReport {
     pub choke_time_scaled: Option<f64>,
     /// Why there is no time to choke above the cutoff.
     pub choke_time_note: Option<String>,
+    /// The throttled state a compressible slab trips to, and its reset.
+    pub trip: Option<TripReport>,
+    /// Why there is no throttled state from the surrogate.
+    pub trip_note: Option<String>,
+}
+
+/// The trip of a compressible slab at the operating flux (trip surrogate).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TripReport {
+    pub min_gap: Valued,
+    pub min_gap_error: Valued,
+    pub inlet_pressure: Valued,
+    pub inlet_pressure_error: Valued,
+    /// The inlet pressure at the cutoff (just below the trip) and the throttled one over it.
+    pub pressure_below_trip: Valued,
+    pub pressure_ratio: f64,
+    /// Below this flux the cell reopens; its band and `Q_r/Q_c`.
+    pub reset_flux: Valued,
+    pub reset_flux_error: Valued,
+    pub reset_ratio: f64,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -247,6 +267,10 @@ pub struct DesignReport {
     pub verification: Option<Verification>,
     /// A time run at an overload (`softfuse verify --transient`).
     pub transient: Option<TransientCheck>,
+    /// The trip at the operating flux with full solves (`softfuse verify` of a
+    /// compressible slab above its cutoff).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub trip_check: Option<crate::trip::TripCheck>,
     /// The time-flux curve (time to choke against `Q/Q_c`; the TUI's time run).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub time_flux_curve: Option<crate::timerun::TimeFluxCurve>,
@@ -390,6 +414,18 @@ pub(crate) fn build_report(
             }),
             choke_time_scaled: o.choke_time.map(|t| t.scaled),
             choke_time_note: o.choke_time_note.clone(),
+            trip: o.trip.map(|t| TripReport {
+                min_gap: si(Kind::Length, t.min_gap),
+                min_gap_error: si(Kind::Length, t.min_gap_error),
+                inlet_pressure: si(Kind::Pressure, t.inlet_pressure),
+                inlet_pressure_error: si(Kind::Pressure, t.inlet_pressure_error),
+                pressure_below_trip: si(Kind::Pressure, t.pressure_below_trip),
+                pressure_ratio: t.pressure_ratio,
+                reset_flux: si(Kind::Flux, t.reset_flux),
+                reset_flux_error: si(Kind::Flux, t.reset_flux_error),
+                reset_ratio: t.reset_ratio,
+            }),
+            trip_note: o.trip_note.clone(),
         }),
         tolerance: band.map(|b| ToleranceReport {
             slab: b.slab,
@@ -415,6 +451,7 @@ pub(crate) fn build_report(
         sampled: sampled.map(SampledReport::new),
         verification: None,
         transient: None,
+        trip_check: None,
         time_flux_curve: None,
         compressibility: CompressibilityReport {
             slab: design.slab,

@@ -36,6 +36,21 @@ pub enum Drive {
         pressure_drop: f64,
         inlet_radius: f64,
     },
+    /// A syringe pump at `flux` (m^3/s) into the compliance of its syringe and tubing
+    /// (m^3/Pa), which stops when the inlet pressure reaches `stall_pressure` (Pa; `None`:
+    /// never), at the port `inlet_radius` (m).
+    Syringe {
+        flux: f64,
+        compliance: f64,
+        stall_pressure: Option<f64>,
+        inlet_radius: f64,
+    },
+    /// A pressure source (Pa) behind a series resistance (Pa s/m^3), at the port.
+    Source {
+        pressure: f64,
+        resistance: f64,
+        inlet_radius: f64,
+    },
 }
 
 /// The run's limits in the designer's units.
@@ -51,6 +66,10 @@ pub struct TimeLimits {
     /// port ([`crate::query::DEFAULT_INLET_RADIUS`]) where it fits within half the cell's
     /// radius, else a twentieth of that radius.
     pub inlet_radius: Option<f64>,
+    /// Start from the steady state at this flux (m^3/s) instead of the undeformed cell:
+    /// on the open branch below the cutoff, above it (a compressible slab) the throttled
+    /// state; the run's own drive switches on at `t = 0`.
+    pub start_flux: Option<f64>,
 }
 
 impl Default for TimeLimits {
@@ -60,6 +79,7 @@ impl Default for TimeLimits {
             choke_gap: TransientSettings::default().choke_gap,
             tolerance: TransientSettings::default().tolerance,
             inlet_radius: None,
+            start_flux: None,
         }
     }
 }
@@ -78,8 +98,19 @@ pub struct TimeRun {
     pub critical_flux: Option<f64>,
     /// The inlet radius the pressure drop was applied at, snapped to a mesh vertex (m).
     pub inlet_radius_used: Option<f64>,
-    /// Where the samples' inlet pressure is read, snapped to a mesh vertex (m).
+    /// Where the samples' inlet pressure is read (m).
     pub pressure_radius: Option<f64>,
+    /// When a syringe pump stalled (s; None: it did not, or no pump).
+    pub stalled_at: Option<f64>,
+    /// The highest inlet pressure of the run (Pa).
+    pub peak_pressure: Option<f64>,
+    /// A compressible slab that settled throttled above its cutoff: the time to trip (s),
+    /// when the inlet pressure first reached 90 % of its final value.
+    pub trip_time: Option<f64>,
+    /// The flux of the steady state the run started from (m^3/s; None: the undeformed
+    /// cell) and whether that state was throttled.
+    pub start_flux: Option<f64>,
+    pub started_throttled: Option<bool>,
     pub outcome: Outcome,
     /// A "steady" end above the fold of an incompressible slab: the run stopped moving in
     /// the slow passage past the fold, it did not settle.
@@ -288,13 +319,84 @@ pub fn time_run(
             };
             (supply, None)
         }
+        Drive::Syringe {
+            flux,
+            compliance,
+            stall_pressure,
+            inlet_radius,
+        } => {
+            positive("flux", flux, "m^3/s")?;
+            positive("compliance", compliance, "m^3/Pa")?;
+            positive("inlet-radius", inlet_radius, "m")?;
+            if let Some(p) = stall_pressure {
+                positive("stall-pressure", p, "Pa")?;
+            }
+            let fold = problem.fold()?;
+            let supply = Supply::Pump {
+                flux: flux / scales.flux,
+                // dV/dp in F t* per G b/d.
+                compliance: compliance * scales.pressure / (scales.flux * scales.time),
+                stall: stall_pressure.map(|p| p / scales.pressure),
+                inlet_radius: inlet_radius / scales.depth,
+            };
+            (supply, Some(fold.f_crit))
+        }
+        Drive::Source {
+            pressure,
+            resistance,
+            inlet_radius,
+        } => {
+            positive("pressure-drop", pressure, "Pa")?;
+            positive("inlet-radius", inlet_radius, "m")?;
+            if !(resistance.is_finite() && resistance >= 0.0) {
+                return Err(DesignError::Input {
+                    field: "resistance",
+                    given: format!("{resistance} Pa.s/m^3"),
+                    reason: "must be zero or greater".into(),
+                });
+            }
+            let supply = Supply::Source {
+                pressure: pressure / scales.pressure,
+                // G b/d per unit F.
+                resistance: resistance * scales.flux / scales.pressure,
+                inlet_radius: inlet_radius / scales.depth,
+            };
+            (supply, None)
+        }
     };
-    let run = Transient::new(&problem, supply, settings)?
-        .run_observed(|p: &Sample| observer.observe(&scales.sample(p)))?;
+    let mut transient = Transient::new(&problem, supply, settings)?;
+    let mut started_throttled = None;
+    if let Some(q0) = limits.start_flux {
+        positive("from-flux", q0, "m^3/s")?;
+        let f0 = q0 / scales.flux;
+        let (state, throttled) =
+            softfuse_solver::trip::steady_start(&problem, f0).map_err(|e| match e {
+                softfuse_solver::SolverError::AboveFold { fold, .. } => DesignError::Conflict {
+                    field: "from-flux",
+                    reason: format!(
+                        "{} is above the cutoff {} of this mesh, where an incompressible slab has no steady state to start from",
+                        crate::units::format(crate::units::Kind::Flux, q0, crate::units::UnitSystem::Engineering),
+                        crate::units::format(crate::units::Kind::Flux, fold * scales.flux, crate::units::UnitSystem::Engineering)
+                    ),
+                },
+                other => other.into(),
+            })?;
+        transient = transient.starting_from(&state, f0)?;
+        started_throttled = Some(throttled);
+    }
+    let run = transient.run_observed(|p: &Sample| observer.observe(&scales.sample(p)))?;
     let inconclusive = critical.is_some_and(|fc| steady_above_the_fold(&run, fc, problem.slab()));
+    // Settled above the fold with a compressible slab (the flux into the cell at the end
+    // above the fold's): it tripped onto the throttled branch.
+    let throttled_end = !problem.slab().is_incompressible()
+        && started_throttled != Some(true)
+        && matches!(run.outcome, Outcome::Steady { .. })
+        && critical
+            .zip(run.samples.last())
+            .is_some_and(|(fc, s)| s.flux_in > fc);
     let flux = match run.supply {
         Supply::Flux(f) => Some(f * scales.flux),
-        Supply::PressureDrop { .. } => None,
+        _ => None,
     };
     Ok(TimeRun {
         aspect_ratio: cut.aspect_ratio,
@@ -308,6 +410,19 @@ pub fn time_run(
         critical_flux: critical.map(|fc| fc * scales.flux),
         inlet_radius_used: run.inlet_radius.map(|r| r * scales.depth),
         pressure_radius: run.pressure_radius.map(|r| r * scales.depth),
+        start_flux: limits.start_flux,
+        started_throttled,
+        stalled_at: run.stalled_at.map(|t| t * scales.time),
+        peak_pressure: run
+            .samples
+            .iter()
+            .filter_map(|p| p.inlet_pressure)
+            .reduce(f64::max)
+            .map(|p| p * scales.pressure),
+        trip_time: throttled_end
+            .then(|| softfuse_solver::transient::trip_time_of(&run.samples))
+            .flatten()
+            .map(|t| t * scales.time),
         outcome: scales.outcome(run.outcome),
         inconclusive,
         closure: ClosureResolution::of_run(&run),

@@ -21,6 +21,10 @@ pub enum Kind {
     Density,
     /// Seconds (times of the time runs).
     Time,
+    /// Cubic metres per pascal: the compliance `dV/dp` of a syringe and its tubing.
+    Compliance,
+    /// Pascal seconds per cubic metre: a series hydraulic resistance `dp/dQ`.
+    Resistance,
 }
 
 impl Kind {
@@ -33,6 +37,8 @@ impl Kind {
             Kind::Flux => "m^3/s",
             Kind::Density => "kg/m^3",
             Kind::Time => "s",
+            Kind::Compliance => "m^3/Pa",
+            Kind::Resistance => "Pa.s/m^3",
         }
     }
 
@@ -51,6 +57,9 @@ impl Kind {
             Kind::Density => (1e-3, 1e5),
             // A picosecond to thirty thousand years: any run a device can need.
             Kind::Time => (1e-12, 1e12),
+            // A femtolitre per kPa (a stiff glass syringe, nearly ideal) to a litre per Pa.
+            Kind::Compliance => (1e-24, 1e-3),
+            Kind::Resistance => (1e-3, 1e24),
         }
     }
 
@@ -71,6 +80,12 @@ impl Kind {
                 "a density such as 1000kg/m^3, 1.26 g/cm^3 (units kg/m^3, g/cm^3, g/mL)"
             }
             Kind::Time => "a time such as 10s, 250 ms, 5 min (units s, ms, us/µs, min, h)",
+            Kind::Compliance => {
+                "a compliance such as 2uL/kPa, 0.5 mL/bar (units m^3/Pa, uL/kPa, mL/kPa, uL/bar, mL/bar)"
+            }
+            Kind::Resistance => {
+                "a resistance such as 10kPa/(mL/min), 2e12 Pa.s/m^3 (units Pa.s/m^3, kPa/(mL/min), Pa/(uL/min), kPa/(uL/min), bar/(mL/min))"
+            }
         }
     }
 
@@ -82,6 +97,8 @@ impl Kind {
             Kind::Flux => "a flux",
             Kind::Density => "a density",
             Kind::Time => "a time",
+            Kind::Compliance => "a compliance",
+            Kind::Resistance => "a resistance",
         }
     }
 }
@@ -133,6 +150,22 @@ const UNITS: &[(&str, Kind, f64)] = &[
     ("μL/min", Kind::Flux, 1e-9 / 60.0),
     ("μL/h", Kind::Flux, 1e-9 / 3600.0),
     ("μL/s", Kind::Flux, 1e-9),
+    ("m^3/Pa", Kind::Compliance, 1.0),
+    ("m3/Pa", Kind::Compliance, 1.0),
+    ("uL/kPa", Kind::Compliance, 1e-12),
+    ("µL/kPa", Kind::Compliance, 1e-12),
+    ("mL/kPa", Kind::Compliance, 1e-9),
+    ("uL/bar", Kind::Compliance, 1e-14),
+    ("µL/bar", Kind::Compliance, 1e-14),
+    ("mL/bar", Kind::Compliance, 1e-11),
+    ("Pa.s/m^3", Kind::Resistance, 1.0),
+    ("Pa.s/m3", Kind::Resistance, 1.0),
+    ("kPa/(mL/min)", Kind::Resistance, 1e3 * 60e6),
+    ("Pa/(uL/min)", Kind::Resistance, 60e9),
+    ("Pa/(µL/min)", Kind::Resistance, 60e9),
+    ("kPa/(uL/min)", Kind::Resistance, 1e3 * 60e9),
+    ("kPa/(µL/min)", Kind::Resistance, 1e3 * 60e9),
+    ("bar/(mL/min)", Kind::Resistance, 1e5 * 60e6),
     ("kg/m^3", Kind::Density, 1.0),
     ("kg/m3", Kind::Density, 1.0),
     ("kg/m³", Kind::Density, 1.0),
@@ -365,6 +398,8 @@ pub fn display(kind: Kind, value: f64, system: UnitSystem) -> (f64, &'static str
             }
         }
         Kind::Density => (value, "kg/m^3"),
+        Kind::Compliance => (value * 1e12, "µL/kPa"),
+        Kind::Resistance => (value / (1e3 * 60e6), "kPa/(mL/min)"),
         Kind::Time => {
             if a < 1e-3 {
                 (value * 1e6, "µs")

@@ -187,3 +187,23 @@ def test_a_compressible_slab_above_its_cutoff_trips_the_same_in_every_call():
     # The pressure series starts at zero and ends far above the rigid-gap estimate.
     assert s.inlet_pressure[0] == 0.0
     assert s.inlet_pressure[-1] > 3 * q.operating_point.inlet_pressure_rigid.value
+
+
+def test_a_syringe_pump_stalls_and_a_source_settles_as_in_the_cli():
+    design = dict(preset="pnas-small", gap="95um", viscosity="glycerol:85%@22C",
+                  poisson="0.4999", mesh="coarse")
+    r = softfuse.simulate(flux="0.3mL/min", supply="syringe", compliance="2uL/kPa",
+                          stall_pressure="10kPa", end_time="10min", **design)
+    assert_same(r.to_dict(), cli("simulate", "--preset", "pnas-small", "--gap", "95um",
+                                 "--viscosity", "glycerol:85%@22C", "--poisson", "0.4999",
+                                 "--mesh", "coarse", "--flux", "0.3mL/min", "--supply",
+                                 "syringe", "--compliance", "2uL/kPa", "--stall-pressure",
+                                 "10kPa", "--end-time", "10min"))
+    assert r.run.stalled_at is not None and r.run.stalled_at > 0
+    assert np.nanmax(r.run.samples.inlet_pressure) < 1.1e4
+    s = softfuse.simulate(pressure_drop="20kPa", supply="source",
+                          resistance="5kPa/(mL/min)", **design)
+    assert s.run.outcome.kind == "steady"
+    last = s.run.samples[len(s.run.samples) - 1]
+    # The cell holds the source's pressure less the resistance's share.
+    assert abs(last.inlet_pressure - (20e3 - 5e3 / (1e-6 / 60) * last.flux_in)) < 1.0

@@ -164,7 +164,10 @@ pub fn trip_branch(problem: &SteadyProblem, ratios: &[f64]) -> Result<TripBranch
                 let x = (target - f0) / (f1 - f0);
                 let guess: Vec<f64> = w0.iter().zip(w1).map(|(a, b)| a + x * (b - a)).collect();
                 let state = problem.solve_at_flux(target, Some(&guess))?;
-                *slot = Some(BranchState::of(problem, target, fc, &state.deflection));
+                let mut at = BranchState::of(problem, target, fc, &state.deflection);
+                // The ratio as asked (`target / fc` may differ from it in the last bit).
+                at.flux_ratio = *ratio;
+                *slot = Some(at);
             }
         }
         Ok(())
@@ -294,4 +297,27 @@ pub fn trip_branch(problem: &SteadyProblem, ratios: &[f64]) -> Result<TripBranch
         points,
         switched_to_flux_at,
     })
+}
+
+/// A steady state to start a time run from, at flux `F`: on the open branch up to the
+/// fold, and above it (a compressible slab) the throttled state. Returns the deflection
+/// and whether it is throttled. Above the fold of an incompressible slab there is none.
+pub fn steady_start(problem: &SteadyProblem, flux: f64) -> Result<(Vec<f64>, bool), SolverError> {
+    match problem.open_state(flux) {
+        Ok(state) => Ok((state.deflection, false)),
+        Err(SolverError::AboveFold { fold, .. }) if !problem.slab().is_incompressible() => {
+            let trip = trip_branch(problem, &[flux / fold])?;
+            let state =
+                trip.throttled
+                    .into_iter()
+                    .next()
+                    .ok_or_else(|| SolverError::NoThrottledState {
+                        reason: trip
+                            .stopped
+                            .unwrap_or_else(|| "the branch did not reach the flux".into()),
+                    })?;
+            Ok((state.deflection, true))
+        }
+        Err(e) => Err(e),
+    }
 }

@@ -126,3 +126,59 @@ fn the_trip_is_refused_where_the_slab_has_no_throttled_branch() {
         assert!(e.is_input() && e.to_string().contains("flux-ratio"), "{e}");
     }
 }
+
+/// The hysteresis loop with time runs started on the throttled branch: lowered to a flux
+/// between the reset and the fold the cell stays throttled (the branch is stable there),
+/// lowered below the reset it reopens onto the open branch.
+#[test]
+fn the_throttled_branch_holds_down_to_the_reset_and_reopens_below_it() {
+    use softfuse_solver::transient::Transient;
+    let p = problem(8.57, 2e-4, MeshSpec::coarse());
+    let trip = trip_branch(&p, &[1.05]).unwrap();
+    let (fc, r) = (trip.fold.flux, trip.reset_ratio());
+    let start = &trip.throttled[0];
+    let run_to = |ratio: f64| {
+        Transient::new(&p, Supply::Flux(ratio * fc), TransientSettings::default())
+            .unwrap()
+            .starting_from(&start.deflection, start.flux)
+            .unwrap()
+            .run()
+            .unwrap()
+    };
+    for share in [0.2, 0.8] {
+        let ratio = r + share * (1.0 - r);
+        let run = run_to(ratio);
+        assert!(
+            matches!(run.outcome, Outcome::Steady { .. }),
+            "{:?}",
+            run.outcome
+        );
+        let gap = run.samples.last().unwrap().min_gap;
+        assert!(
+            gap < trip.reset.min_gap,
+            "at {ratio} F_c: throttled gap {gap}"
+        );
+        // The balance holds from the start's volume: injected = outflow + change.
+        let last = run.samples.last().unwrap();
+        let balance = last.injected - last.outflow - last.gap_volume_change;
+        assert!(balance.abs() < 1e-6 * last.injected, "balance {balance}");
+    }
+    let below = 0.99 * r;
+    let run = run_to(below);
+    assert!(
+        matches!(run.outcome, Outcome::Steady { .. }),
+        "{:?}",
+        run.outcome
+    );
+    let open = p.open_state(below * fc).unwrap();
+    let diff = run
+        .deflection
+        .iter()
+        .zip(&open.deflection)
+        .fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
+    assert!(diff < 1e-4, "reopened state vs the open branch: {diff}");
+    assert!(run.samples.last().unwrap().min_gap > trip.reset.min_gap);
+    // Started full: no front, and the first sample is the start.
+    assert!(run.samples.iter().all(|s| s.front.is_none()));
+    assert!((run.samples[0].min_gap - start.min_gap).abs() < 1e-12);
+}

@@ -22,6 +22,7 @@ pub mod channel;
 pub mod choke;
 pub mod compressibility;
 pub mod offcentre;
+pub mod trip;
 pub use softfuse_data as data;
 use softfuse_data::table;
 pub use softfuse_fit::fit;
@@ -83,6 +84,7 @@ pub struct Surrogates {
     pub compressibility: &'static compressibility::Compressibility,
     pub choke: &'static choke::ChokeSurrogate,
     pub offcentre: &'static offcentre::OffCentreSurrogate,
+    pub trip: &'static trip::TripSurrogate,
 }
 
 impl Surrogates {
@@ -94,6 +96,7 @@ impl Surrogates {
             compressibility: compressibility::Compressibility::embedded(),
             choke: choke::ChokeSurrogate::embedded(),
             offcentre: offcentre::OffCentreSurrogate::embedded(),
+            trip: trip::TripSurrogate::embedded(),
         })
     }
 }

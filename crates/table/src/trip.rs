@@ -25,9 +25,7 @@ use std::time::Instant;
 pub const KAPPA_FRACTIONS: &[f64] = &[0.1, 0.2, 0.3, 0.45, 0.6, 0.75, 0.9];
 
 /// Overloads `Q/Q_c` tabulated.
-pub const FLUX_RATIOS: &[f64] = &[
-    1.01, 1.02, 1.05, 1.1, 1.2, 1.35, 1.5, 1.75, 2.0, 2.5, 3.0,
-];
+pub const FLUX_RATIOS: &[f64] = &[1.01, 1.02, 1.05, 1.1, 1.2, 1.35, 1.5, 1.75, 2.0, 2.5, 3.0];
 
 /// The trip run: the requested (error) mesh; the tables hold one refinement beyond.
 #[derive(Debug, Clone, Copy)]
@@ -155,12 +153,8 @@ impl TripRun {
                 .with_pressures(pressures(&fine.fold)),
             );
             for &ratio in FLUX_RATIOS {
-                let at = |t: &TripBranch| {
-                    t.throttled
-                        .iter()
-                        .find(|s| s.flux_ratio == ratio)
-                        .cloned()
-                };
+                let at =
+                    |t: &TripBranch| t.throttled.iter().find(|s| s.flux_ratio == ratio).cloned();
                 let (Some(s), Some(e)) = (at(fine), at(coarse)) else {
                     unreached.push((*a, *f, ratio));
                     continue;

@@ -46,29 +46,104 @@ pub fn simulate_design(args: &SimulateRequest, run: Run<'_>) -> Result<DesignRun
         Some(r) => Some(parse("inlet-radius", Kind::Length, r)?),
         None => None,
     };
-    let drive = match (args.flux_ratio, &cell.design.flux, &args.pressure_drop) {
-        (Some(flux_ratio), _, _) => Drive::FluxRatio { flux_ratio },
-        (None, Some(q), _) => Drive::Flux {
+    let supply = args.supply.as_deref().map(str::trim);
+    let refuse = |flag: &str, needs: &str| -> Result<(), AppError> {
+        Err(AppError::Input(format!(
+            "--{flag}: only with --supply {needs}"
+        )))
+    };
+    if supply != Some("syringe") {
+        if args.compliance.is_some() {
+            refuse("compliance", "syringe")?;
+        }
+        if args.stall_pressure.is_some() {
+            refuse("stall-pressure", "syringe")?;
+        }
+    }
+    if supply != Some("source") && args.resistance.is_some() {
+        refuse("resistance", "source")?;
+    }
+    let port_or_default = port.unwrap_or(softfuse_design::query::DEFAULT_INLET_RADIUS);
+    let drive = match supply {
+        None | Some("flux") => None,
+        Some("syringe") => {
+            let (Some(q), None, None) = (&cell.design.flux, args.flux_ratio, &args.pressure_drop)
+            else {
+                return Err(AppError::Input(
+                    "--supply syringe: give the pump's --flux in units (e.g. 30mL/min), not --flux-ratio or --pressure-drop".into(),
+                ));
+            };
+            let Some(c) = &args.compliance else {
+                return Err(AppError::Input(
+                    "--supply syringe: give --compliance, the syringe and tubing's dV/dp (e.g. 2uL/kPa; an ideal pump is --supply flux)".into(),
+                ));
+            };
+            Some(Drive::Syringe {
+                flux: parse("flux", Kind::Flux, q)?,
+                compliance: parse("compliance", Kind::Compliance, c)?,
+                stall_pressure: match &args.stall_pressure {
+                    Some(p) => Some(parse("stall-pressure", Kind::Pressure, p)?),
+                    None => None,
+                },
+                inlet_radius: port_or_default,
+            })
+        }
+        Some("source") => {
+            let (Some(p), None, None) = (&args.pressure_drop, args.flux_ratio, &cell.design.flux)
+            else {
+                return Err(AppError::Input(
+                    "--supply source: give the source's --pressure-drop in units (e.g. 20kPa), not --flux or --flux-ratio".into(),
+                ));
+            };
+            Some(Drive::Source {
+                pressure: parse("pressure-drop", Kind::Pressure, p)?,
+                resistance: match &args.resistance {
+                    Some(r) => units::parse_non_negative("resistance", Kind::Resistance, r)?,
+                    None => 0.0,
+                },
+                inlet_radius: port_or_default,
+            })
+        }
+        Some(other) => {
+            return Err(AppError::Input(format!(
+                "invalid supply = `{}`: expected flux, syringe or source",
+                softfuse_solver::error::sanitised(other)
+            )));
+        }
+    };
+    let drive = match (
+        drive,
+        args.flux_ratio,
+        &cell.design.flux,
+        &args.pressure_drop,
+    ) {
+        (Some(d), ..) => d,
+        (None, Some(flux_ratio), _, _) => Drive::FluxRatio { flux_ratio },
+        (None, None, Some(q), _) => Drive::Flux {
             flux: parse("flux", Kind::Flux, q)?,
         },
-        (None, None, Some(p)) => Drive::PressureDrop {
+        (None, None, None, Some(p)) => Drive::PressureDrop {
             pressure_drop: parse("pressure-drop", Kind::Pressure, p)?,
             inlet_radius: port.unwrap_or(softfuse_design::query::DEFAULT_INLET_RADIUS),
         },
-        (None, None, None) => {
+        (None, None, None, None) => {
             return Err(AppError::Input(
                 "simulate: give --flux (e.g. 30mL/min), --flux-ratio or --pressure-drop (e.g. 2kPa)"
                     .into(),
             ));
         }
     };
-    let limits = cell.run.limits(
+    let mut limits = cell.run.limits(
         match &args.end_time {
             Some(t) => Some(parse("end-time", Kind::Time, t)?),
             None => None,
         },
         port,
     );
+    limits.start_flux = match &args.from_flux {
+        Some(q) => Some(parse("from-flux", Kind::Flux, q)?),
+        None => None,
+    };
     let sys = cell.design.units.system();
     let surrogate = softfuse_design::surrogate::Surrogates::embedded();
     run.say("assembling and factorising the slab");

@@ -86,6 +86,7 @@ impl TimeRunOptions {
             choke_gap: self.choke_gap,
             tolerance: self.tolerance,
             inlet_radius,
+            start_flux: None,
         }
     }
 }

@@ -26,6 +26,8 @@ pub enum SupplyJson {
         drop: f64,
         inlet_radius: Option<f64>,
     },
+    /// A source behind a resistance or a pump into a compliance, as the solver has it.
+    Circuit { supply: Supply },
 }
 
 /// `softfuse simulate --json`.
@@ -70,6 +72,7 @@ pub fn json<'a>(
                 drop,
                 inlet_radius: run.inlet_radius,
             },
+            supply => SupplyJson::Circuit { supply },
         },
         critical_fsi_parameter: critical_flux,
         mesh,
@@ -137,6 +140,12 @@ pub fn simulate_scaled(
     run: Run<'_>,
 ) -> Result<ScaledRun, AppError> {
     use softfuse_solver::transient::{Sample, Transient, TransientSettings};
+    if args.from_flux.is_some() {
+        return Err(AppError::Input(
+            "--from-flux: design runs only (a flux in units; give a design instead of --aspect)"
+                .into(),
+        ));
+    }
     let cell = &args.cell;
     let problem = slab.problem("default")?;
     let settings = TransientSettings {

@@ -34,6 +34,32 @@ pub(super) fn design_text(run: &TimeRun, sys: UnitSystem) -> String {
             run.inlet_radius_used
                 .map_or("-".into(), |r| units::format(Kind::Length, r, sys))
         ),
+        Drive::Syringe {
+            flux,
+            compliance,
+            stall_pressure,
+            inlet_radius,
+        } => format!(
+            "a syringe pump at {} into a compliance of {}{} at the port r_in = {} (solver Q_c = {})",
+            q(flux),
+            units::format(Kind::Compliance, compliance, sys),
+            stall_pressure.map_or(String::new(), |p| format!(
+                ", stalling at {}",
+                units::format(Kind::Pressure, p, sys)
+            )),
+            units::format(Kind::Length, inlet_radius, sys),
+            run.critical_flux.map_or("-".into(), q)
+        ),
+        Drive::Source {
+            pressure,
+            resistance,
+            inlet_radius,
+        } => format!(
+            "a pressure source of {} behind a resistance of {} at the port r_in = {}",
+            units::format(Kind::Pressure, pressure, sys),
+            units::format(Kind::Resistance, resistance, sys),
+            units::format(Kind::Length, inlet_radius, sys)
+        ),
         _ => format!(
             "constant flux Q = {} (Q/Q_c = {}, solver Q_c = {})",
             run.flux.map_or("-".into(), q),
@@ -42,15 +68,43 @@ pub(super) fn design_text(run: &TimeRun, sys: UnitSystem) -> String {
             run.critical_flux.map_or("-".into(), q)
         ),
     };
+    let from = match (run.start_flux, run.started_throttled) {
+        (Some(q0), Some(throttled)) => format!(
+            "the {} steady state at Q0 = {}",
+            if throttled { "throttled" } else { "open" },
+            q(q0)
+        ),
+        _ => "the undeformed cell".to_string(),
+    };
     let _ = writeln!(
         s,
-        "time evolution from the undeformed cell (A = {}), {what}, mesh {}",
+        "time evolution from {from} (A = {}), {what}, mesh {}",
         units::significant(run.aspect_ratio, 5),
         run.mesh
     );
     let _ = writeln!(s, "{}", design_outcome_text(&run.outcome, sys));
     if let Some(trip) = trip_text(run, sys) {
         let _ = writeln!(s, "{trip}");
+    }
+    if matches!(run.drive, Drive::Syringe { .. } | Drive::Source { .. })
+        && let Some(last) = run.samples.last()
+    {
+        let peak = run
+            .samples
+            .iter()
+            .filter_map(|p| p.inlet_pressure)
+            .fold(0.0, f64::max);
+        let _ = writeln!(
+            s,
+            "supply: peak inlet pressure {}, flux into the cell at the end {}, volume passed {} µL{}",
+            units::format(Kind::Pressure, peak, sys),
+            q(last.flux_in),
+            units::significant(last.outflow * 1e9, 5),
+            run.stalled_at.map_or(String::new(), |t| format!(
+                "; the pump STALLED at t = {}",
+                units::format_digits(Kind::Time, t, sys, 4)
+            ))
+        );
     }
     if run.inconclusive {
         let _ = writeln!(s, "{INCONCLUSIVE}");
@@ -160,7 +214,11 @@ fn trip_text(run: &TimeRun, sys: UnitSystem) -> Option<String> {
         .filter_map(|p| p.inlet_pressure)
         .fold(f64::NAN, f64::max);
     Some(format!(
-        "TRIPPED: above the cutoff the slab (G/K = {:.3e}) does not seal; the cell settled at t = {} in a throttled steady state: minimum gap {}, inlet pressure {} (peak {}), still passing the whole flux",
+        "TRIPPED{}: above the cutoff the slab (G/K = {:.3e}) does not seal; the cell settled at t = {} in a throttled steady state: minimum gap {}, inlet pressure {} (peak {}), still passing the whole flux",
+        run.trip_time.map_or(String::new(), |t| format!(
+            " at t = {} (inlet pressure at 90 % of its final value)",
+            units::format_digits(Kind::Time, t, sys, 4)
+        )),
         run.compressibility,
         units::format_digits(Kind::Time, time, sys, 4),
         units::format_digits(Kind::Length, last.min_gap, sys, 4),

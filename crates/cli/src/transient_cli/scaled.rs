@@ -54,6 +54,20 @@ pub fn text(
             "constant pressure drop {drop:.6} G b/d from r_in = {:.4} d to the rim",
             run.inlet_radius.unwrap_or(f64::NAN)
         ),
+        Supply::Source {
+            pressure,
+            resistance,
+            ..
+        } => format!(
+            "a source of {pressure:.6} G b/d behind a resistance {resistance:.6} (G b/d per F) at r_in = {:.4} d",
+            run.inlet_radius.unwrap_or(f64::NAN)
+        ),
+        Supply::Pump {
+            flux, compliance, ..
+        } => format!(
+            "a pump of F = {flux:.6} into a compliance {compliance:.6} (F t* per G b/d) at r_in = {:.4} d",
+            run.inlet_radius.unwrap_or(f64::NAN)
+        ),
     };
     let _ = writeln!(
         s,

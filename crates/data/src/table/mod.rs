@@ -18,8 +18,11 @@ mod tests;
 use rows::FLAG;
 pub use rows::{
     BranchRow, ChannelRow, ChokeRow, CriticalRow, CuspRow, OffCentreRow, ResetRow, ShiftRow,
-    TRIP_PORTS, TripRow,
+    TripRow,
 };
+// The build script compiles this module too, without a use for the ports.
+#[allow(unused_imports)]
+pub use rows::TRIP_PORTS;
 
 /// Why a table was rejected. Every message names the file, and where it applies the
 /// line (1-based, the header is line 1) and the column.

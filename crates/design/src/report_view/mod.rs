@@ -100,13 +100,54 @@ pub fn report_view(r: &DesignReport, sys: UnitSystem) -> Vec<Section> {
                     f(Kind::Length, b.value)
                 ),
             )),
-            _ if o.throttles => items.push(sentence(
-                format!(
-                    "TRIPS: above the cutoff this slab (G/K = {:.3e}) does not seal; the cell snaps to a throttled steady state, a nearly closed gap that still passes the whole flux at a much higher inlet pressure (`softfuse simulate` with the design and --flux gives that state and its pressure; `softfuse characteristic` the time to trip)",
-                    r.compressibility.kappa
-                ),
-                Tone::Bad,
-            )),
+            _ if o.throttles => {
+                items.push(sentence(
+                    format!(
+                        "TRIPS at Q_c: this slab (G/K = {:.3e}) does not seal; the cell snaps to a throttled steady state, a nearly closed gap that still passes the whole flux (`softfuse simulate` with the design and --flux runs it, `softfuse characteristic` gives the time to trip)",
+                        r.compressibility.kappa
+                    ),
+                    Tone::Bad,
+                ));
+                match &o.trip {
+                    Some(t) => {
+                        items.push(key(
+                            "throttled minimum gap",
+                            format!(
+                                "{} ± {} (trip surrogate)",
+                                f(Kind::Length, t.min_gap.value),
+                                f(Kind::Length, t.min_gap_error.value)
+                            ),
+                        ));
+                        items.push(key(
+                            format!(
+                                "throttled inlet pressure (r_in = {})",
+                                f(Kind::Length, r.inputs.inlet_radius.value)
+                            ),
+                            format!(
+                                "{} ± {} ({} times the {} just below the trip)",
+                                f(Kind::Pressure, t.inlet_pressure.value),
+                                f(Kind::Pressure, t.inlet_pressure_error.value),
+                                units::significant(t.pressure_ratio, 3),
+                                f(Kind::Pressure, t.pressure_below_trip.value)
+                            ),
+                        ));
+                        items.push(value(
+                            "reset flux Q_r (the cell reopens below it)",
+                            format!(
+                                "{} ± {} (Q_r/Q_c = {})",
+                                f(Kind::Flux, t.reset_flux.value),
+                                f(Kind::Flux, t.reset_flux_error.value),
+                                units::significant(t.reset_ratio, 5)
+                            ),
+                        ));
+                    }
+                    None => {
+                        if let Some(note) = &o.trip_note {
+                            items.push(sentence(note.clone(), Tone::Plain));
+                        }
+                    }
+                }
+            }
             _ => {
                 items.push(sentence(
                     "CHOKES: above the cutoff there is no steady state",
@@ -195,9 +236,14 @@ pub fn report_view(r: &DesignReport, sys: UnitSystem) -> Vec<Section> {
         let bar = t
             .choke_time_error
             .map_or(String::new(), |e| format!(" ± {}", f(Kind::Time, e)));
+        let verb = if r.compressibility.kappa > 0.0 {
+            "time to trip (or choke)"
+        } else {
+            "time to choke"
+        };
         let mut items = vec![key(
             format!(
-                "time to choke at {} Q_c = {} (minimum gap {:.0e} b)",
+                "{verb} at {} Q_c = {} (minimum gap {:.0e} b)",
                 units::significant(t.flux_ratio, 4),
                 f(Kind::Flux, t.flux),
                 t.min_gap_threshold
@@ -235,6 +281,9 @@ pub fn report_view(r: &DesignReport, sys: UnitSystem) -> Vec<Section> {
             ),
             items,
         });
+    }
+    if let Some(t) = &r.trip_check {
+        out.push(trip_section(t, &f));
     }
     out.push(Section {
         title: "validity checks and warnings".into(),
@@ -535,6 +584,71 @@ fn sampled(z: &SampledReport, sys: UnitSystem) -> Section {
         title: format!(
             "tolerances sampled ({} designs, seed {}, {})",
             z.samples, z.seed, z.sequence
+        ),
+        items,
+    }
+}
+
+/// The trip checked with full solves, against the trip surrogate.
+fn trip_section(t: &crate::trip::TripCheck, f: &dyn Fn(Kind, f64) -> String) -> Section {
+    let mut items = vec![
+        key(
+            format!(
+                "throttled minimum gap at {} Q_c",
+                units::significant(t.flux_ratio, 4)
+            ),
+            format!(
+                "{} ± {}",
+                f(Kind::Length, t.min_gap),
+                f(Kind::Length, t.min_gap_error)
+            ),
+        ),
+        key(
+            "throttled inlet pressure",
+            format!(
+                "{} ± {}",
+                f(Kind::Pressure, t.inlet_pressure),
+                f(Kind::Pressure, t.inlet_pressure_error)
+            ),
+        ),
+        value(
+            "reset Q_r/Q_c",
+            format!(
+                "{} ± {:.1e}",
+                units::significant(t.reset_ratio, 6),
+                t.reset_ratio_error
+            ),
+        ),
+    ];
+    match (&t.surrogate, t.agrees) {
+        (Some(s), Some(agrees)) => {
+            items.push(value(
+                "surrogate",
+                format!(
+                    "minimum gap {} ± {}, inlet pressure {} ± {}, Q_r/Q_c = {}",
+                    f(Kind::Length, s.min_gap),
+                    f(Kind::Length, s.min_gap_error),
+                    f(Kind::Pressure, s.inlet_pressure),
+                    f(Kind::Pressure, s.inlet_pressure_error),
+                    units::significant(s.reset_ratio, 6)
+                ),
+            ));
+            items.push(if agrees {
+                sentence("they agree within the error bars", Tone::Good)
+            } else {
+                sentence("they DISAGREE beyond the error bars", Tone::Bad)
+            });
+        }
+        _ => {
+            if let Some(note) = &t.surrogate_note {
+                items.push(sentence(note.clone(), Tone::Plain));
+            }
+        }
+    }
+    Section {
+        title: format!(
+            "the trip with full solves ({} and {} meshes, {:.1} s)",
+            t.mesh, t.reference_mesh, t.seconds
         ),
         items,
     }

@@ -96,7 +96,15 @@ pub fn summary(r: &DesignReport, sys: UnitSystem) -> Vec<SummaryLine> {
                 format!("min gap {} (the centred cell's)", f(Kind::Length, g.value))
             }
             (Some(g), _, _) => format!("min gap {}", f(Kind::Length, g.value)),
-            _ if o.throttles => "TRIPS to a throttled state (F6: its time run)".to_string(),
+            _ if o.throttles => match &o.trip {
+                Some(t) => format!(
+                    "TRIPS: throttled, min gap {}, p_in {} ({}x)",
+                    f(Kind::Length, t.min_gap.value),
+                    f(Kind::Pressure, t.inlet_pressure.value),
+                    units::significant(t.pressure_ratio, 3)
+                ),
+                None => "TRIPS to a throttled state (F6: its time run)".to_string(),
+            },
             (None, Some(t), Some(e)) => format!(
                 "CHOKES in {} ± {} (surrogate)",
                 f(Kind::Time, t.value),

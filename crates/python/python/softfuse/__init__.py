@@ -646,6 +646,11 @@ def simulate(
     flux_ratio: float | None = None,
     pressure_drop: Value | None = None,
     end_time: Value | None = None,
+    from_flux: Value | None = None,
+    supply: str | None = None,
+    compliance: Value | None = None,
+    stall_pressure: Value | None = None,
+    resistance: Value | None = None,
     aspect: Value | None = None,
     fsi_parameter: float | None = None,
     scaled_pressure_drop: float | None = None,
@@ -660,7 +665,10 @@ def simulate(
     """The time evolution from the undeformed cell (``softfuse simulate``) at a constant
     flux (``flux=``, or ``flux_ratio=`` Q/Q_c) or pressure drop (``pressure_drop=``): the
     outcome (choke time or steady state) and the time series ``run.samples`` as a
-    :class:`Table` (SI). Scaled mode: ``aspect=`` with ``fsi_parameter=`` or
+    :class:`Table` (SI, with the inlet pressure); ``from_flux=`` starts from the steady
+    state at that flux instead; ``supply="syringe"`` (with ``compliance=``,
+    ``stall_pressure=``) or ``"source"`` (with ``resistance=``) puts a real supply behind
+    the cell. Scaled mode: ``aspect=`` with ``fsi_parameter=`` or
     ``flux_ratio=`` (times in t*)."""
     return TimeRun(_call(["simulate"], _options(locals())))
 

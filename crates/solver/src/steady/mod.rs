@@ -377,6 +377,44 @@ impl SteadyProblem {
         crate::lubrication::pressure_drop_per_flux(&self.geometry, self.nodes(), w, from)
     }
 
+    /// The state on the open (lower) branch at flux `F`: the continuation from `F = 0`
+    /// up to the first point beyond `F`, then Newton at `F` from the point before it.
+    /// Above the fold there is none ([`SolverError::AboveFold`]).
+    pub fn open_state(&self, flux: f64) -> Result<SteadyState, SolverError> {
+        if !(flux.is_finite() && flux >= 0.0) {
+            return Err(SolverError::InvalidParameter {
+                name: "flux",
+                value: flux,
+                accepted: "a finite F >= 0".into(),
+            });
+        }
+        let mut guess = vec![0.0; self.nodes().len()];
+        if flux > 0.0 {
+            let mut cont = self.continuation()?;
+            loop {
+                let before = cont.deflection().to_vec();
+                match cont.step()? {
+                    Step::Fold(f) if f.flux() < flux => {
+                        return Err(SolverError::AboveFold {
+                            flux,
+                            fold: f.flux(),
+                            c_crit: match self.geometry {
+                                Geometry::Axisymmetric { aspect_ratio } => f.flux() / aspect_ratio,
+                                Geometry::BoundaryLayer { .. } => f.flux(),
+                            },
+                        });
+                    }
+                    Step::Point(p) if p.flux >= flux => {
+                        guess = before;
+                        break;
+                    }
+                    _ => {}
+                }
+            }
+        }
+        self.solve_at_flux(flux, Some(&guess))
+    }
+
     /// Starts a continuation of the steady branch from `F = 0`.
     pub fn continuation(&self) -> Result<Continuation<'_>, SolverError> {
         Continuation::new(self)

@@ -124,6 +124,17 @@ pub fn choke_time_observed(
     }
 }
 
+/// The time to trip of a run that settled throttled: when its inlet pressure first reached
+/// [`TRIP_PRESSURE_FRACTION`] of its final value (`None` without pressures).
+pub fn trip_time_of(samples: &[Sample]) -> Option<f64> {
+    let pressures: Vec<(f64, f64)> = samples
+        .iter()
+        .filter_map(|s| s.inlet_pressure.map(|p| (s.time, p)))
+        .collect();
+    let last = pressures.last()?.1;
+    trip_time(&pressures, TRIP_PRESSURE_FRACTION * last)
+}
+
 /// The first time the pressure of `pressures` (`(t, p)` in time order, from the open
 /// cell at zero) reaches `threshold`, linear in time between the two samples around it.
 fn trip_time(pressures: &[(f64, f64)], threshold: f64) -> Option<f64> {

@@ -48,7 +48,7 @@ impl Transient<'_> {
 
     /// `P(r_in) = int_{r_in}^S omega q g^-3 ds` from the local flux `q = F - dV/dt` of
     /// the state `w` changing at `rate` (`None` for the 2D layer or a closed gap).
-    fn inlet_pressure(&self, w: &[f64], rate: &[f64], flux: f64) -> Option<f64> {
+    pub(super) fn inlet_pressure(&self, w: &[f64], rate: &[f64], flux: f64) -> Option<f64> {
         if self.pressure_mask.is_empty() {
             return None;
         }
@@ -100,12 +100,12 @@ impl Transient<'_> {
         // V(S/2) and its rate, integrated up to the mid vertex.
         let mid = self.mid_index;
         let inner = |v: &[f64]| -> f64 { deflection_volume(&g, &nodes[..=mid], &v[..=mid]) };
-        let inner_volume = inner(&solved.w);
+        let inner_volume = inner(&solved.w) - self.volume_origin.1;
         let inner_rate = inner(&solved.rate);
         let t_new = self.time + h;
         let injected = self.last.injected + 0.5 * h * (self.last.flux_in + solved.flux);
         let inner_q = solved.flux - inner_rate;
-        let prev_inner_q = if self.steps == 0 {
+        let prev_inner_q = if self.steps == 0 && !self.started_full {
             inner_q
         } else {
             self.last_inner_flux
@@ -117,17 +117,21 @@ impl Transient<'_> {
             central_deflection: g.is_axisymmetric().then(|| solved.w[0]),
             min_gap: 1.0 + w_min.min(0.0),
             min_gap_distance_from_rim: g.length() - s_min,
-            front: self.front(&solved.w, injected),
+            front: if self.started_full {
+                None
+            } else {
+                self.front(&solved.w, injected)
+            },
             injected,
             outflow: self.last.outflow
                 + 0.5
                     * h
-                    * (if self.steps == 0 {
+                    * (if self.steps == 0 && !self.started_full {
                         outflux
                     } else {
                         self.last.outflux
                     } + outflux),
-            gap_volume_change: deflection_volume(&g, nodes, &solved.w),
+            gap_volume_change: deflection_volume(&g, nodes, &solved.w) - self.volume_origin.0,
             inner_volume,
             inner_outflow: self.last.inner_outflow + 0.5 * h * (prev_inner_q + inner_q),
             rate: solved.rate.iter().fold(0.0, |m, v| m.max(v.abs())),

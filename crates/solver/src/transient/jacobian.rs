@@ -30,7 +30,7 @@ impl Transient<'_> {
         let k: MatRef<f64> = kmat.as_ref();
         let phi = &self.quad.partial;
         let moment = &self.quad.moment;
-        let pressure_mode = matches!(self.supply, Supply::PressureDrop { .. });
+        let pressure_mode = self.supply.pressure_driven();
         let m = n + usize::from(pressure_mode);
         // Per element: sum c, sum c L_a, sum c L_a L_b, sum dc b_a, sum L_a dc b_b, with
         // L_a the partial moments of the element's nodes at the point and b_a its basis.
@@ -165,7 +165,14 @@ impl Transient<'_> {
                     base[(n, 2 * e + a)] += dc_b[e][a];
                 }
             }
-            base[(n, n)] = c.iter().sum();
+            // The supply's own dependence on F: a source's resistance, a pump's compliance
+            // (at this alpha; a later alpha reuses it, an inexact Newton step).
+            base[(n, n)] = c.iter().sum::<f64>()
+                + match self.supply {
+                    Supply::Source { resistance, .. } => resistance,
+                    Supply::Pump { compliance, .. } => 1.0 / (compliance * alpha),
+                    _ => 0.0,
+                };
         }
         let mut lu = lu;
         lu.factorise_sum(&base, alpha, &per_alpha);
@@ -173,6 +180,7 @@ impl Transient<'_> {
             base,
             per_alpha,
             alpha,
+            built_alpha: alpha,
             before,
             lu,
             fresh: true,
@@ -194,6 +202,8 @@ pub(super) struct StepJacobian {
     /// `J0` and `J1`.
     base: Mat<f64>,
     per_alpha: Mat<f64>,
+    /// The alpha it was built at (a pump's row in `J0` holds `1/(C alpha)`).
+    built_alpha: f64,
     /// The build's running sums `sum_{l' < l} K_il' m_l'` (column `l`), kept for the next
     /// build's storage.
     before: Mat<f64>,
@@ -210,6 +220,12 @@ pub(super) struct StepJacobian {
 impl StepJacobian {
     pub(super) fn needs_factorisation(&self, alpha: f64) -> bool {
         (alpha / self.alpha - 1.0).abs() > ALPHA_DRIFT
+    }
+
+    /// Whether it was built at `alpha` (a pump's row holds `1/(C alpha)`, which a
+    /// refactorisation at another alpha would not move).
+    pub(super) fn built_at(&self, alpha: f64) -> bool {
+        self.built_alpha == alpha
     }
 
     pub(super) fn factorise(&mut self, alpha: f64) {

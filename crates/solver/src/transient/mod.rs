@@ -50,16 +50,26 @@ mod diagnostics;
 use diagnostics::{beyond, snap_to_vertex};
 mod estimate;
 mod jacobian;
+mod settings;
+mod start;
 mod step;
+mod supply;
 
 pub use characteristic::{
     CLOSURE_STAGE_GAP, CharacteristicPoint, ClosureResolution, TRIP_PRESSURE_FRACTION,
-    ThrottledEnd, characteristic, choke_time_observed, gap_crossing_time, zero_gap_time,
+    ThrottledEnd, characteristic, choke_time_observed, gap_crossing_time, trip_time_of,
+    zero_gap_time,
 };
 pub use estimate::{
     CHOKE_THRESHOLD, ChokeReference, ChokeStudy, ChokeTimeWithError, ESTIMATE_TOLERANCE,
     choke_time_with_error,
 };
+pub use settings::{
+    BOUNDARY_LAYER_RAMP, COMPRESSIBLE_PRESSURE_RAMP, DEFAULT_ORDER, DEFAULT_PRESSURE_RADIUS,
+    DEFAULT_TOLERANCE, MAX_FLUX_RATIO, MAX_ORDER, MAX_PRESSURE_DROP, TOLERANCE_RANGE,
+    TransientSettings,
+};
+pub use supply::Supply;
 
 /// Whether `run` says "steady" where an incompressible slab has no steady state: at a
 /// constant flux above `critical_flux` (the fold on the same mesh). Such a run stopped
@@ -78,107 +88,6 @@ pub const MIN_END_TIME: f64 = 1e-6;
 /// stopped moving is called steady (the converged steady states of the runs in the
 /// tests and the README sit near 1e-9).
 pub const STEADY_RESIDUAL: f64 = 1e-5;
-
-/// How fluid is supplied.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub enum Supply {
-    /// A constant flux `F` (the rim flux `Lambda` for the boundary layer) from `t = 0`.
-    Flux(f64),
-    /// A constant pressure drop (units of `G b/d`) between the inlet radius (slab depths;
-    /// snapped to the nearest surface vertex) and the rim.
-    PressureDrop { drop: f64, inlet_radius: f64 },
-}
-
-/// Tolerances and limits of a time run.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct TransientSettings {
-    /// First step (time unit `t* = 12 mu d^3/(G b^3)`): tiny, to resolve the early
-    /// `t^(1/3)` spreading.
-    pub first_step: f64,
-    /// A step that fails below this size ends the run with an error.
-    pub min_step: f64,
-    pub max_step: f64,
-    /// Local error per step, relative to `min(max|w|, min gap)` (default
-    /// [`DEFAULT_TOLERANCE`]).
-    pub tolerance: f64,
-    /// Order of the variable-step BDF formula (1 to [`MAX_ORDER`]); the first steps use
-    /// the orders their history allows.
-    pub order: usize,
-    pub end_time: f64,
-    /// Steady when `max|dw/dt| <= steady_rate * max|w|` and the steady residual is below
-    /// [`STEADY_RESIDUAL`].
-    pub steady_rate: f64,
-    /// Choked when the minimum gap (units of b) falls below this.
-    pub choke_gap: f64,
-    pub max_steps: usize,
-    pub newton_tolerance: f64,
-    pub max_newton_iterations: usize,
-    /// The imposed flux ramps linearly from 0 over this time (0: switched on at once).
-    /// The 2D layer needs a ramp: its far-field displacement profile is proportional to
-    /// the flux, and switching it on instantly makes the initial `dw/dt` singular; when
-    /// this is 0 there, [`BOUNDARY_LAYER_RAMP`] is used.
-    pub ramp_time: f64,
-    /// Radius (slab depths) at which a flux-driven run reads its inlet pressure
-    /// ([`Sample::inlet_pressure`]); `None`:
-    /// [`DEFAULT_PRESSURE_RADIUS`] of the cell's radius.
-    #[serde(default)]
-    pub pressure_radius: Option<f64>,
-}
-
-/// The inlet radius a flux-driven run reads its pressure at when none is given, as a
-/// fraction of the cell's radius: the paper's 1.5 mm port in its 30 mm cell.
-pub const DEFAULT_PRESSURE_RADIUS: f64 = 0.05;
-
-/// Default flux ramp of the 2D boundary layer (units of t*): slow enough that the far field
-/// does not displace the solid faster than the fluid relaxes (a much shorter ramp chokes
-/// the layer below its fold), short beside the times of its steady states and chokes
-/// (`docs/measurements.md`).
-pub const BOUNDARY_LAYER_RAMP: f64 = 1.0;
-
-/// Highest BDF order offered (BDF5 and above lose too much of their stability region).
-pub const MAX_ORDER: usize = 4;
-
-/// The default local tolerance of a run: it keeps the time-step error in the time to choke
-/// near 1e-4 relative from 1.02 to 5 Q_c, which looser tolerances exceed (the study is in
-/// `docs/measurements.md` and the README, "Time evolution and choking").
-pub const DEFAULT_TOLERANCE: f64 = 3e-5;
-
-/// Local tolerances accepted: both ends were run (to choke, in 2D and to a steady state;
-/// `docs/measurements.md`); nothing outside was tried.
-pub const TOLERANCE_RANGE: (f64, f64) = (1e-8, 1e-2);
-
-/// The default BDF order (chosen by the same study as [`DEFAULT_TOLERANCE`]).
-pub const DEFAULT_ORDER: usize = 4;
-
-/// Largest overload `Q/Q_c` a run is accepted at: up to a thousandfold overload the first
-/// implicit steps resolve the collapse; far beyond, the gap closes inside the first Newton
-/// iterate.
-pub const MAX_FLUX_RATIO: f64 = 1000.0;
-
-/// Largest pressure drop (units of `G b/d`) a run is accepted at: the largest tested over
-/// the range of A (at ten times more the first steps fail at large A;
-/// `docs/measurements.md`).
-pub const MAX_PRESSURE_DROP: f64 = 1e3;
-
-impl Default for TransientSettings {
-    fn default() -> Self {
-        Self {
-            first_step: 1e-10,
-            min_step: 1e-16,
-            max_step: 1e4,
-            tolerance: DEFAULT_TOLERANCE,
-            order: DEFAULT_ORDER,
-            end_time: 1e6,
-            steady_rate: 1e-9,
-            choke_gap: 1e-3,
-            max_steps: 200_000,
-            newton_tolerance: 1e-9,
-            max_newton_iterations: 12,
-            ramp_time: 0.0,
-            pressure_radius: None,
-        }
-    }
-}
 
 /// The state after an accepted step.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -277,6 +186,9 @@ pub struct TransientRun {
     /// Where the samples' inlet pressure is read (cell only).
     #[serde(default)]
     pub pressure_radius: Option<f64>,
+    /// When a pump stalled (its stall pressure reached; `None`: it did not, or no pump).
+    #[serde(default)]
+    pub stalled_at: Option<f64>,
     pub outcome: Outcome,
     pub samples: Vec<Sample>,
     pub steps: usize,
@@ -339,12 +251,26 @@ pub struct Transient<'a> {
     front_rule: crate::quadrature::GaussRule,
     /// `q(S/2)` at the last accepted step.
     last_inner_flux: f64,
+    /// The volumes `int w m ds` over the cell and to `S/2` at the start (zero from the
+    /// undeformed cell), which the samples' volumes are counted from; and whether the
+    /// cell started full (from a steady state: no front to follow).
+    volume_origin: (f64, f64),
+    started_full: bool,
+    /// The inlet pressure `sum c q` of the current state and of the states in `past` (a
+    /// pump's compliance takes its rate), for the pressure-driven supplies.
+    pressure: f64,
+    past_pressure: std::collections::VecDeque<f64>,
+    /// A pump's flux now (zero once it stalled) and when it stalled.
+    pump_flux: f64,
+    stalled_at: Option<f64>,
 }
 
 /// One converged implicit step.
 struct Solved {
     w: Vec<f64>,
     flux: f64,
+    /// The inlet pressure `sum c q` (pressure-driven supplies; 0 otherwise).
+    pressure: f64,
     rate: Vec<f64>,
     iterations: usize,
     /// Accepted on stagnation (residual within 1000x the tolerance, no longer falling)
@@ -420,6 +346,12 @@ impl<'a> Transient<'a> {
         if !problem.geometry().is_axisymmetric() && settings.ramp_time == 0.0 {
             settings.ramp_time = BOUNDARY_LAYER_RAMP;
         }
+        if supply.pressure_driven()
+            && !problem.slab().is_incompressible()
+            && settings.ramp_time == 0.0
+        {
+            settings.ramp_time = COMPRESSIBLE_PRESSURE_RAMP;
+        }
         if !(settings.ramp_time.is_finite() && settings.ramp_time >= 0.0) {
             return Err(SolverError::InvalidParameter {
                 name: "ramp-time",
@@ -436,17 +368,55 @@ impl<'a> Transient<'a> {
                 let initial = if settings.ramp_time > 0.0 { 0.0 } else { f };
                 (initial, vec![1.0; quad.position.len()], None)
             }
-            Supply::PressureDrop { drop, inlet_radius } => {
-                check(
-                    "pressure-drop",
-                    drop,
-                    "a pressure drop > 0 (units of G b/d)",
-                )?;
+            supply => {
+                match supply {
+                    Supply::PressureDrop { drop, .. } => check(
+                        "pressure-drop",
+                        drop,
+                        "a pressure drop > 0 (units of G b/d)",
+                    )?,
+                    Supply::Source {
+                        pressure,
+                        resistance,
+                        ..
+                    } => {
+                        check(
+                            "pressure",
+                            pressure,
+                            "a source pressure > 0 (units of G b/d)",
+                        )?;
+                        if !(resistance.is_finite() && resistance >= 0.0) {
+                            return Err(SolverError::InvalidParameter {
+                                name: "resistance",
+                                value: resistance,
+                                accepted: "a series resistance >= 0 (G b/d per unit F)".into(),
+                            });
+                        }
+                    }
+                    Supply::Pump {
+                        flux,
+                        compliance,
+                        stall,
+                        ..
+                    } => {
+                        check("flux", flux, "a pump flux F > 0")?;
+                        check(
+                            "compliance",
+                            compliance,
+                            "a compliance dV/dp > 0 (F t* per G b/d; an ideal pump is a flux supply)",
+                        )?;
+                        if let Some(p) = stall {
+                            check("stall-pressure", p, "a stall pressure > 0 (units of G b/d)")?;
+                        }
+                    }
+                    Supply::Flux(_) => {}
+                }
+                let inlet_radius = supply.inlet_radius().unwrap_or(f64::NAN);
                 if !problem.geometry().is_axisymmetric() {
                     return Err(SolverError::InvalidParameter {
-                        name: "pressure-drop",
-                        value: drop,
-                        accepted: "a pressure supply for the axisymmetric cell only".into(),
+                        name: "supply",
+                        value: inlet_radius,
+                        accepted: "a pressure-driven supply for the axisymmetric cell only".into(),
                     });
                 }
                 if !(inlet_radius.is_finite() && inlet_radius > 0.0 && inlet_radius < 0.5 * length)
@@ -537,6 +507,15 @@ impl<'a> Transient<'a> {
             mid_index: mid,
             front_rule: crate::quadrature::GaussRule::new(4),
             last_inner_flux: flux,
+            volume_origin: (0.0, 0.0),
+            started_full: false,
+            pressure: 0.0,
+            past_pressure: std::collections::VecDeque::with_capacity(settings.order + 1),
+            pump_flux: match supply {
+                Supply::Pump { flux, .. } => flux,
+                _ => 0.0,
+            },
+            stalled_at: None,
         })
     }
 
@@ -564,7 +543,7 @@ impl<'a> Transient<'a> {
     /// states are those of its flux with the inlet masked; the rate criterion alone
     /// decides there.
     fn is_steady_state(&self) -> bool {
-        if !matches!(self.supply, Supply::Flux(_)) {
+        if self.supply.pressure_driven() {
             return true;
         }
         let Some(response) = self.problem.response_per_flux(&self.w) else {
@@ -610,12 +589,25 @@ impl<'a> Transient<'a> {
                     let before = std::mem::replace(&mut self.w, solved.w);
                     self.past.push_front((self.time, before));
                     self.past.truncate(self.settings.order);
+                    self.past_pressure
+                        .push_front(std::mem::replace(&mut self.pressure, solved.pressure));
+                    self.past_pressure.truncate(self.settings.order);
                     self.flux = solved.flux;
                     self.time += h;
                     self.steps += 1;
                     self.step_size = next_step;
                     self.last = sample;
                     self.last_inner_flux = inner_flux;
+                    // A pump stops once the inlet pressure reaches its stall pressure.
+                    if let Supply::Pump {
+                        stall: Some(stall), ..
+                    } = self.supply
+                        && self.stalled_at.is_none()
+                        && self.pressure >= stall
+                    {
+                        self.stalled_at = Some(self.time);
+                        self.pump_flux = 0.0;
+                    }
                     if sample.min_gap <= s.choke_gap {
                         // Linear interpolation of the gap between the two steps.
                         let frac = (previous_gap - s.choke_gap) / (previous_gap - sample.min_gap);
@@ -675,6 +667,7 @@ impl<'a> Transient<'a> {
             supply: self.supply,
             inlet_radius: self.inlet_radius,
             pressure_radius: self.pressure_radius,
+            stalled_at: self.stalled_at,
             outcome,
             samples,
             steps: self.steps,

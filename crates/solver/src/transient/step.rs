@@ -46,17 +46,7 @@ impl Transient<'_> {
     /// polynomial in log-time through the new state and the last `k` (variable-step BDF-k
     /// in `x = ln(t + t_0)`), divided by `dt/dx = t + t_0`.
     pub(super) fn bdf(&self, h: f64) -> (f64, Vec<f64>) {
-        let k = self.step_order();
-        let x = self.nodes(h, k + 1);
-        let per_time = if self.in_log_time() {
-            1.0 / (self.time + h + self.settings.first_step)
-        } else {
-            1.0
-        };
-        let weights: Vec<f64> = derivative_weights(&x)
-            .into_iter()
-            .map(|c| c * per_time)
-            .collect();
+        let weights = self.bdf_weights(h);
         let mut beta = vec![0.0; self.w.len()];
         for (j, wj) in weights.iter().enumerate().skip(1) {
             for (b, v) in beta.iter_mut().zip(self.state(j)) {
@@ -64,6 +54,22 @@ impl Transient<'_> {
             }
         }
         (weights[0], beta)
+    }
+
+    /// The weights of `d/dt` at `t_n + h` on the new state and the last `k` (in the order
+    /// of [`Self::nodes`]): the BDF formula of [`Self::bdf`].
+    pub(super) fn bdf_weights(&self, h: f64) -> Vec<f64> {
+        let k = self.step_order();
+        let x = self.nodes(h, k + 1);
+        let per_time = if self.in_log_time() {
+            1.0 / (self.time + h + self.settings.first_step)
+        } else {
+            1.0
+        };
+        derivative_weights(&x)
+            .into_iter()
+            .map(|c| c * per_time)
+            .collect()
     }
 
     /// The step that follows a step of size `h` from `t_n` (accepted, to `t_n + h`, or
@@ -116,7 +122,7 @@ impl Transient<'_> {
                 f * (t / self.settings.ramp_time).min(1.0)
             }
             Supply::Flux(f) => f,
-            Supply::PressureDrop { .. } => self.flux,
+            _ => self.flux,
         }
     }
 
@@ -142,7 +148,21 @@ impl Transient<'_> {
         let np = self.quad.position.len();
         let (alpha, beta) = self.bdf(h);
         let k: MatRef<f64> = self.problem.compliance().as_ref();
-        let pressure_mode = matches!(self.supply, Supply::PressureDrop { .. });
+        let pressure_mode = self.supply.pressure_driven();
+        // A pump's compliance: dp/dt = alpha p + beta_p by the same BDF formula as dw/dt.
+        let beta_p: f64 = self
+            .bdf_weights(h)
+            .iter()
+            .skip(1)
+            .zip(std::iter::once(&self.pressure).chain(self.past_pressure.iter()))
+            .map(|(c, p)| c * p)
+            .sum();
+        // A pressure (drop or source) ramps from zero over `ramp_time` as a flux does.
+        let ramp = if self.settings.ramp_time > 0.0 {
+            ((self.time + h) / self.settings.ramp_time).min(1.0)
+        } else {
+            1.0
+        };
         let mut w = guess.to_vec();
         let mut flux = self.imposed_flux(self.time + h);
         let mut iterations = 0;
@@ -200,9 +220,22 @@ impl Transient<'_> {
             for (i, r) in res.iter_mut().enumerate() {
                 *r = w[i] - kf[i] - flux * self.far_field[i];
             }
+            let pressure: f64 = cq.iter().sum();
+            // The pressure condition at the inlet: the cell's pressure there against what
+            // the supply holds it at (for a pump, by its compliance's balance
+            // C dp/dt = Q_pump - F).
             let drop_res = match self.supply {
-                Supply::PressureDrop { drop, .. } => cq.iter().sum::<f64>() - drop,
                 Supply::Flux(_) => 0.0,
+                Supply::PressureDrop { drop, .. } => pressure - ramp * drop,
+                Supply::Source {
+                    pressure: p0,
+                    resistance,
+                    ..
+                } => pressure - (ramp * p0 - resistance * flux),
+                Supply::Pump { compliance, .. } => {
+                    pressure + beta_p / alpha
+                        - (ramp * self.pump_flux - flux) / (compliance * alpha)
+                }
             };
             // Relative to the larger of w and K f: the residual's roundoff is that of K f.
             let scale = w
@@ -211,8 +244,16 @@ impl Transient<'_> {
                 .fold(1e-300f64, |m, (a, b)| m.max(a.abs()).max(b.abs()));
             let norm = res.iter().fold(0.0f64, |m, v| m.max(v.abs()));
             let drop_scale = match self.supply {
-                Supply::PressureDrop { drop, .. } => drop,
                 Supply::Flux(_) => 1.0,
+                Supply::PressureDrop { drop, .. } => drop,
+                Supply::Source { pressure: p0, .. } => p0,
+                // The largest term of the balance: the pressure, its history's share, and
+                // the rise the pump's flux alone would give over the step.
+                Supply::Pump { compliance, .. } => pressure
+                    .abs()
+                    .max((beta_p / alpha).abs())
+                    .max(self.pump_flux / (compliance * alpha))
+                    .max(1e-12),
             };
             // Converged: the residual below `newton_tolerance` relative to the scale of
             // `w`, or below `allowed` (a Newton error that small is negligible beside the
@@ -232,6 +273,7 @@ impl Transient<'_> {
                 return Ok(Solved {
                     w,
                     flux,
+                    pressure,
                     rate,
                     iterations,
                     stagnant: !converged,
@@ -254,9 +296,12 @@ impl Transient<'_> {
                 f64::INFINITY
             };
             let slow = update_contraction > SLOW_CONTRACTION || projected > MOST_REUSED_ITERATIONS;
+            let pump = matches!(self.supply, Supply::Pump { .. });
             let stale = match &self.jacobian {
                 None => true,
-                Some(j) => !j.usable || (!j.fresh && (fresh_only || slow)),
+                Some(j) => {
+                    !j.usable || (!j.fresh && (fresh_only || slow)) || (pump && !j.built_at(alpha))
+                }
             };
             if stale {
                 let storage = self.jacobian.take();
@@ -313,6 +358,7 @@ impl Transient<'_> {
                 return Ok(Solved {
                     w: next,
                     flux,
+                    pressure: 0.0,
                     rate,
                     iterations,
                     stagnant: false,
