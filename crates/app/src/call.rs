@@ -9,7 +9,7 @@ use serde::de::DeserializeOwned;
 use softfuse_design::surrogate::Surrogates;
 
 /// The commands [`call_json`] serves.
-pub const COMMANDS: [&str; 11] = [
+pub const COMMANDS: [&str; 12] = [
     "qc",
     "size",
     "verify",
@@ -21,6 +21,7 @@ pub const COMMANDS: [&str; 11] = [
     "report",
     "simulate",
     "characteristic",
+    "law",
 ];
 
 /// Runs `command` on the JSON object `request` and returns its output as JSON.
@@ -55,6 +56,7 @@ pub fn call_json(
             "report" => document(&crate::figures::report(&parse(&request)?, run)?),
             "simulate" => document(&crate::time::simulate(&parse(&request)?, run)?),
             "characteristic" => document(&crate::time::characteristic(&parse(&request)?, run)?),
+            "law" => document(&crate::law::law(&parse(&request)?, surrogates, run)?),
             other => Err(AppError::Input(format!(
                 "command: unknown `{other}`; expected one of {}",
                 COMMANDS.join(", ")

@@ -16,6 +16,7 @@ pub mod figure_file;
 pub mod figures;
 pub mod fold;
 pub mod inputs;
+pub mod law;
 pub mod profile;
 mod report_md;
 pub mod requests;

@@ -120,6 +120,35 @@ pub struct ProfileRequest {
     pub csv: bool,
 }
 
+/// `law`: the fuse's law of a design, its inlet pressure against the flux through the
+/// trip, from a full solve.
+#[derive(Debug, serde::Serialize, serde::Deserialize)]
+#[cfg_attr(feature = "cli", derive(clap::Args))]
+pub struct LawRequest {
+    #[serde(flatten)]
+    #[cfg_attr(feature = "cli", command(flatten))]
+    pub design: DesignInputs,
+    /// Mesh of the solve (default-closure resolves the throttled neck best).
+    #[cfg_attr(feature = "cli", arg(long, default_value = "default"))]
+    #[serde(default = "default_mesh")]
+    pub mesh: String,
+    /// Follow the throttled branch up to this overload Q/Q_c (compressible slab).
+    #[cfg_attr(feature = "cli", arg(long, default_value_t = DEFAULT_LAW_RATIO, allow_negative_numbers = true))]
+    #[serde(default = "default_law_ratio")]
+    pub max_ratio: f64,
+    /// Print CSV (part, flux, Q/Q_c, pressure, minimum gap; SI), every point.
+    #[cfg_attr(feature = "cli", arg(long, conflicts_with = "json"))]
+    #[serde(skip)]
+    pub csv: bool,
+}
+
+/// The highest overload a law follows by default.
+pub const DEFAULT_LAW_RATIO: f64 = 3.0;
+
+fn default_law_ratio() -> f64 {
+    DEFAULT_LAW_RATIO
+}
+
 /// `branch`: the steady branch of the scaled slab from rest through its fold.
 #[derive(Debug, serde::Serialize, serde::Deserialize)]
 #[cfg_attr(feature = "cli", derive(clap::Args))]

@@ -6,8 +6,8 @@ use clap::{Args, Parser, Subcommand};
 pub use softfuse_app::inputs::{ChannelInputs, SlabInputs};
 use softfuse_app::requests::units_help;
 pub use softfuse_app::requests::{
-    BranchRequest, CharacteristicRequest, FoldRequest, PlotRequest, ProfileRequest, QcRequest,
-    ReportRequest, SimulateRequest, SizeRequest, SweepRequest, VerifyRequest,
+    BranchRequest, CharacteristicRequest, FoldRequest, LawRequest, PlotRequest, ProfileRequest,
+    QcRequest, ReportRequest, SimulateRequest, SizeRequest, SweepRequest, VerifyRequest,
 };
 
 /// Design tool for soft fluidic fuses (compliant Hele-Shaw cells that choke above a
@@ -51,6 +51,13 @@ pub enum Command {
     /// The steady deflection profile of a design at its operating flux (--flux), from the
     /// full solver: w/b and the gap against r/R_o (what the TUI draws).
     Profile(ProfileRequest),
+    /// The fuse's law of a design: its inlet pressure against the flux through the trip
+    /// (open branch, unstable middle, throttled branch), from a full solve; --csv for a
+    /// circuit simulator.
+    #[command(after_help = units_help(
+        "Example: softfuse law --preset pnas-small --gap 95um --poisson 0.4999 --csv"
+    ))]
+    Law(LawRequest),
     /// Check a design with the full solver: solver C(A) against the surrogate's.
     #[command(after_help = units_help(
         "Example: softfuse verify --preset pnas-small --gap 50um --transient"

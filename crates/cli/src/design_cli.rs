@@ -2,7 +2,7 @@
 //! (`design_text`). No physics.
 
 pub use softfuse_app::design_text::{f, text, with_error};
-use softfuse_design::units::{Kind, UnitSystem};
+use softfuse_design::units::{self, Kind, UnitSystem};
 use std::fmt::Write as _;
 
 /// `softfuse profile`: the app's profile as CSV, JSON or text.
@@ -21,6 +21,81 @@ pub fn profile(args: softfuse_app::requests::ProfileRequest) -> Result<(), crate
         ProfileOutput::Radial(p) => print!("{}", radial_profile_text(p, args.csv, sys)),
         ProfileOutput::RimBulge(r) => print!("{}", rim_bulge_text(r, args.csv, sys)),
     }
+    Ok(())
+}
+
+/// `law`: the fuse's law as text (every few points) or CSV (every point).
+pub fn law(args: softfuse_app::requests::LawRequest) -> Result<(), crate::Failure> {
+    use softfuse_design::law::BranchPart;
+    let surrogates = softfuse_design::surrogate::Surrogates::embedded();
+    let out = crate::with_run("law", args.design.json || args.csv, |run| {
+        softfuse_app::law::law(&args, surrogates, run)
+    })?;
+    if args.design.json && !args.csv {
+        crate::report::print_json(&out)?;
+        return Ok(());
+    }
+    let name = |p: BranchPart| match p {
+        BranchPart::Open => "open",
+        BranchPart::Unstable => "unstable",
+        BranchPart::Throttled => "throttled",
+    };
+    let mut s = String::new();
+    if args.csv {
+        s.push_str("part,flux_m3_s,flux_ratio,pressure_Pa,min_gap_m\n");
+        for p in &out.points {
+            let _ = writeln!(
+                s,
+                "{},{:.10e},{:.10e},{:.10e},{:.10e}",
+                name(p.part),
+                p.flux,
+                p.flux_ratio,
+                p.pressure,
+                p.min_gap
+            );
+        }
+        print!("{s}");
+        return Ok(());
+    }
+    let sys = args.design.units.system();
+    let f = |k: Kind, v: f64| units::format(k, v, sys);
+    let _ = writeln!(
+        s,
+        "the fuse's law (mesh {}, {:.1} s): inlet pressure at r_in = {} against the flux; Q_c = {}{}",
+        out.mesh,
+        out.seconds,
+        f(Kind::Length, out.inlet_radius),
+        f(Kind::Flux, out.critical_flux),
+        out.reset_flux.map_or(
+            "; an incompressible slab chokes above Q_c (no throttled state)".to_string(),
+            |q| format!(", reset Q_r = {}", f(Kind::Flux, q))
+        )
+    );
+    let _ = writeln!(
+        s,
+        "{:>10} {:>14} {:>8} {:>14} {:>14}",
+        "part", "Q", "Q/Q_c", "p_in", "min gap"
+    );
+    let n = out.points.len();
+    let every = n.div_ceil(40).max(1);
+    for (k, p) in out.points.iter().enumerate() {
+        if k % every != 0 && k + 1 != n {
+            continue;
+        }
+        let _ = writeln!(
+            s,
+            "{:>10} {:>14} {:>8} {:>14} {:>14}",
+            name(p.part),
+            f(Kind::Flux, p.flux),
+            units::significant(p.flux_ratio, 4),
+            f(Kind::Pressure, p.pressure),
+            f(Kind::Length, p.min_gap)
+        );
+    }
+    if let Some(why) = &out.stopped {
+        let _ = writeln!(s, "the trace stopped: {why}");
+    }
+    print!("{s}");
     Ok(())
 }
 

@@ -250,6 +250,7 @@ pub(crate) fn dispatch(cli: Cli) -> Result<(), Failure> {
         Command::Simulate(args) => transient_cli::simulate(args)?,
         Command::Characteristic(args) => transient_cli::characteristic(args)?,
         Command::Profile(args) => design_cli::profile(args)?,
+        Command::Law(args) => design_cli::law(args)?,
         Command::Branch(args) => solver_cli::branch(args)?,
         Command::Convergence(args) => solver_cli::convergence(args)?,
         Command::CriticalCompressibility(args) => solver_cli::critical_compressibility(args)?,

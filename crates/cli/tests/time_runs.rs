@@ -413,3 +413,104 @@ fn a_compressible_slab_above_its_cutoff_trips_in_every_command() {
         "run {pressure} Pa vs surrogate {sur_p} Pa"
     );
 }
+
+/// The fuse's law: the branch through the trip as a table of pressure against flux, in
+/// order open, unstable, throttled, and for an incompressible slab open only up to where
+/// its branch turns back; it agrees with qc's reset and with a time run's final pressure.
+#[test]
+fn the_fuse_law_runs_open_unstable_throttled_and_agrees_with_the_other_commands() {
+    let base = [
+        "--preset",
+        "pnas-small",
+        "--gap",
+        "95um",
+        "--viscosity",
+        "glycerol:85%@22C",
+    ];
+    let with = |extra: &[&str]| -> Vec<String> {
+        ["law"]
+            .iter()
+            .chain(base.iter())
+            .chain(extra.iter())
+            .map(|s| s.to_string())
+            .collect()
+    };
+    fn args(v: &[String]) -> Vec<&str> {
+        v.iter().map(String::as_str).collect()
+    }
+    let law = json(&args(&with(&["--poisson", "0.4999", "--json"])));
+    let points = law["points"].as_array().expect("points");
+    let parts: Vec<&str> = points.iter().map(|p| p["part"].as_str().unwrap()).collect();
+    let first = |name: &str| parts.iter().position(|p| *p == name).expect(name);
+    let (u, t) = (first("unstable"), first("throttled"));
+    assert!(parts[..u].iter().all(|p| *p == "open"));
+    assert!(parts[u..t].iter().all(|p| *p == "unstable"));
+    assert!(parts[t..].iter().all(|p| *p == "throttled"));
+    let f = |p: &Value, k: &str| p[k].as_f64().unwrap();
+    // The pressure rises all along the branch; the flux rises on the stable parts.
+    assert!(
+        points
+            .windows(2)
+            .all(|w| f(&w[1], "pressure") > f(&w[0], "pressure"))
+    );
+    assert!(
+        points[..u]
+            .windows(2)
+            .all(|w| f(&w[1], "flux") > f(&w[0], "flux"))
+    );
+    assert!(
+        points[t..]
+            .windows(2)
+            .all(|w| f(&w[1], "flux") > f(&w[0], "flux"))
+    );
+    // The reset: qc's (the trip surrogate's) within its band.
+    let qc = json(&[
+        "qc",
+        "--preset",
+        "pnas-small",
+        "--gap",
+        "95um",
+        "--viscosity",
+        "glycerol:85%@22C",
+        "--poisson",
+        "0.4999",
+        "--flux",
+        "0.3mL/min",
+        "--json",
+    ]);
+    let trip = &qc["operating_point"]["trip"];
+    let (reset, band) = (
+        trip["reset_flux"]["value"].as_f64().unwrap(),
+        trip["reset_flux_error"]["value"].as_f64().unwrap(),
+    );
+    let law_reset = law["reset_flux"].as_f64().unwrap();
+    assert!(
+        (law_reset - reset).abs() <= band + 2e-3 * reset,
+        "{law_reset} vs {reset} ± {band}"
+    );
+    // The CSV has every point.
+    let csv = stdout(&succeeds(&args(&with(&["--poisson", "0.4999", "--csv"]))));
+    assert_eq!(csv.lines().count(), points.len() + 1);
+    assert!(csv.starts_with("part,flux_m3_s,flux_ratio,pressure_Pa,min_gap_m\n"));
+    // An incompressible slab: no reset, and the trace says why it ends.
+    let hard = json(&args(&with(&["--json"])));
+    assert!(hard["reset_flux"].is_null(), "{}", hard["reset_flux"]);
+    // (Its branch turns back again below the cutoff: by the bulge parameter, or where the
+    // flux parameter finds no state beyond the second turn.)
+    let why = hard["stopped"].as_str().unwrap();
+    assert!(
+        why.contains("turns back") || why.contains("no steady state"),
+        "{why}"
+    );
+    let top = hard["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["flux_ratio"].as_f64().unwrap())
+        .fold(0.0, f64::max);
+    assert!(
+        top < 1.0 + 1e-9,
+        "nothing above the incompressible cutoff: {top}"
+    );
+    refused(&args(&with(&["--flux", "1mL/min"])), 2, &["--flux", "law"]);
+}

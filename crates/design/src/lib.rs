@@ -20,6 +20,7 @@ pub mod checks;
 mod choke_time;
 pub mod error;
 pub mod fluids;
+pub mod law;
 pub mod materials;
 mod offset;
 pub mod profile;

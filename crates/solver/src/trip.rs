@@ -99,6 +99,9 @@ pub struct TripBranch {
     /// (open branch up to the fold, back along the unstable middle branch to the reset,
     /// up the throttled branch).
     pub points: Vec<BranchPoint>,
+    /// `P/F` at the law's port at each of `points` ([`fuse_law`]; empty otherwise).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub point_pressures: Vec<f64>,
     /// Bulge height at which the bulge-parameter continuation stalled and the flux took
     /// over as parameter (None if it never stalled).
     pub switched_to_flux_at: Option<f64>,
@@ -119,6 +122,71 @@ impl TripBranch {
 /// contact is outside the model), nor has a slab at or past `kappa*` a fold: both are
 /// errors that say so.
 pub fn trip_branch(problem: &SteadyProblem, ratios: &[f64]) -> Result<TripBranch, SolverError> {
+    trace(problem, ratios, None)
+}
+
+/// The fuse's law: the steady pressure at the port `port` (slab depths) along the whole
+/// branch, every traced point with the part of the branch it is on, up to
+/// `max_ratio F_c` on the throttled branch of a compressible slab; for an incompressible
+/// slab up to where its branch turns back again (the gap then closes: contact is outside
+/// the model). [`TripBranch::point_pressures`] holds `P/F` at each of
+/// [`TripBranch::points`].
+pub fn fuse_law(
+    problem: &SteadyProblem,
+    port: f64,
+    max_ratio: f64,
+) -> Result<TripBranch, SolverError> {
+    let length = problem.geometry().length();
+    if !(port.is_finite() && port > 0.0 && port < length) {
+        return Err(SolverError::InvalidParameter {
+            name: "inlet-radius",
+            value: port,
+            accepted: format!("a port radius in (0, {length}) slab depths"),
+        });
+    }
+    trace(problem, &[max_ratio], Some(port))
+}
+
+/// The part of the branch a point of [`TripBranch::points`] is on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BranchPart {
+    /// From `F = 0` up to the fold: the open cell below the cutoff.
+    Open,
+    /// From the fold back down to the lower turning point: never reached (unstable).
+    Unstable,
+    /// From the lower turning point up: the throttled cell (for an incompressible slab the
+    /// stretch up to its second turn, below the cutoff and not reached from the open cell).
+    Throttled,
+}
+
+impl TripBranch {
+    /// The part of the branch of each point (by the turning points' fluxes and the order
+    /// of the points).
+    pub fn parts(&self) -> Vec<BranchPart> {
+        let mut part = BranchPart::Open;
+        let mut out = Vec::with_capacity(self.points.len());
+        for pair in std::iter::once(None).chain(self.points.windows(2).map(Some)) {
+            if let Some([a, b]) = pair.map(|w| [w[0], w[1]]) {
+                if part == BranchPart::Open && b.flux < a.flux {
+                    part = BranchPart::Unstable;
+                } else if part == BranchPart::Unstable && b.flux > a.flux {
+                    part = BranchPart::Throttled;
+                }
+            }
+            out.push(part);
+        }
+        out
+    }
+}
+
+/// [`trip_branch`], with `P/F` at `port` (slab depths) recorded at every point when given
+/// (the fuse's law; an incompressible slab is then traced too, to where it turns back).
+fn trace(
+    problem: &SteadyProblem,
+    ratios: &[f64],
+    port: Option<f64>,
+) -> Result<TripBranch, SolverError> {
     if !problem.geometry().is_axisymmetric() {
         return Err(SolverError::InvalidParameter {
             name: "geometry",
@@ -138,13 +206,16 @@ pub fn trip_branch(problem: &SteadyProblem, ratios: &[f64]) -> Result<TripBranch
             ),
         });
     }
-    if problem.slab().is_incompressible() {
+    if problem.slab().is_incompressible() && port.is_none() {
         return Err(SolverError::NoThrottledState {
             reason: "an incompressible slab has no throttled branch: beyond its fold the branch turns again near a bulge of 0.92 b and the gap closes (contact is outside the model), so it chokes".into(),
         });
     }
     let mut cont = problem.continuation()?.locating_lower_turn();
     let mut points = vec![cont.current()];
+    let pressure_at =
+        |w: &[f64]| port.map(|r| problem.pressure_drop_per_flux(w, r).unwrap_or(f64::NAN));
+    let mut point_pressures: Vec<f64> = pressure_at(cont.deflection()).into_iter().collect();
     let mut previous = (points[0].flux, cont.deflection().to_vec());
     let mut fold: Option<BranchState> = None;
     let mut reset: Option<BranchState> = None;
@@ -186,6 +257,7 @@ pub fn trip_branch(problem: &SteadyProblem, ratios: &[f64]) -> Result<TripBranch
             Ok(Step::Point(p)) => {
                 let w = cont.deflection().to_vec();
                 points.push(p);
+                point_pressures.extend(pressure_at(&w));
                 if fold.is_none() && p.bulge_height > 0.995 {
                     return Err(SolverError::NoFold {
                         bulge_height: p.bulge_height,
@@ -266,6 +338,7 @@ pub fn trip_branch(problem: &SteadyProblem, ratios: &[f64]) -> Result<TripBranch
         match problem.solve_at_flux(next, Some(&guess)) {
             Ok(state) => {
                 points.push(problem.describe(next, &state.deflection));
+                point_pressures.extend(pressure_at(&state.deflection));
                 fill(&mut throttled, fc, (f, &w), (next, &state.deflection))?;
                 last_two = (last_two.1, (next, state.deflection));
                 df *= 1.25;
@@ -295,6 +368,7 @@ pub fn trip_branch(problem: &SteadyProblem, ratios: &[f64]) -> Result<TripBranch
         unreached,
         stopped,
         points,
+        point_pressures,
         switched_to_flux_at,
     })
 }
