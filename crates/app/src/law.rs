@@ -26,15 +26,18 @@ pub fn law(
         None => softfuse_design::query::DEFAULT_INLET_RADIUS,
     };
     let mesh = softfuse_solver::MeshSpec::parse(request.mesh.trim())?;
+    if let Some(path) = &request.plot {
+        crate::figure_file::check_figure_path(path)?;
+    }
     run.say(format!(
         "the branch through the trip on the {} mesh",
         mesh.label()
     ));
-    Ok(softfuse_design::law::fuse_law(
-        &eval.design,
-        surrogates,
-        mesh,
-        port,
-        request.max_ratio,
-    )?)
+    let law =
+        softfuse_design::law::fuse_law(&eval.design, surrogates, mesh, port, request.max_ratio)?;
+    if let Some(path) = &request.plot {
+        let figure = softfuse_plot::figures::law(&law, d.units.system());
+        crate::figure_file::write_figure(&figure, path)?;
+    }
+    Ok(law)
 }

@@ -140,6 +140,11 @@ pub struct LawRequest {
     #[cfg_attr(feature = "cli", arg(long, conflicts_with = "json"))]
     #[serde(skip)]
     pub csv: bool,
+    /// Also draw the law (the hysteresis loop of pressure against flux, and the minimum
+    /// gap) to this file (.svg or .png).
+    #[cfg_attr(feature = "cli", arg(long, value_name = "FILE"))]
+    #[serde(default)]
+    pub plot: Option<String>,
 }
 
 /// The highest overload a law follows by default.

@@ -513,4 +513,17 @@ fn the_fuse_law_runs_open_unstable_throttled_and_agrees_with_the_other_commands(
         "nothing above the incompressible cutoff: {top}"
     );
     refused(&args(&with(&["--flux", "1mL/min"])), 2, &["--flux", "law"]);
+    // The figure: written where asked, with the loop's close-up.
+    let dir = std::env::temp_dir().join(format!("softfuse-law-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("a temporary directory");
+    let svg = dir.join("law.svg");
+    let path = svg.to_string_lossy().to_string();
+    succeeds(&args(&with(&["--poisson", "0.4999", "--plot", &path])));
+    let text = std::fs::read_to_string(&svg).expect("the figure was written");
+    assert!(
+        text.contains("hysteresis loop") && text.contains("reset Q_r"),
+        "svg"
+    );
+    refused(&args(&with(&["--plot", "law.txt"])), 2, &["plot"]);
+    let _ = std::fs::remove_dir_all(&dir);
 }

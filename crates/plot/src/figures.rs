@@ -567,3 +567,123 @@ pub fn cutoff_sweep(
     });
     Figure::single(Panel::Chart(c))
 }
+
+/// The fuse's law: the inlet pressure against the flux along the whole branch (open,
+/// unstable middle, throttled), the cutoff and the reset marked: the hysteresis loop; and
+/// the minimum gap along the same branch.
+pub fn law(l: &softfuse_design::law::FuseLaw, system: UnitSystem) -> Figure {
+    use softfuse_design::law::BranchPart;
+    let top_q = l.points.iter().map(|p| p.flux).fold(0.0, f64::max);
+    let top_p = l.points.iter().map(|p| p.pressure).fold(0.0, f64::max);
+    let (fq, uq) = unit_for(Kind::Flux, top_q, system);
+    let (fp, up) = unit_for(Kind::Pressure, top_p, system);
+    let (fg, ug) = unit_for(
+        Kind::Length,
+        l.points.first().map_or(1.0, |p| p.min_gap),
+        system,
+    );
+    let part = |which: BranchPart, y: &dyn Fn(&softfuse_design::law::LawPoint) -> f64| {
+        // Each part with the last point of the one before, so the curve is unbroken.
+        let mut pts: Vec<(f64, f64)> = Vec::new();
+        for (k, p) in l.points.iter().enumerate() {
+            if p.part == which {
+                if pts.is_empty() && k > 0 {
+                    let q = &l.points[k - 1];
+                    pts.push((q.flux * fq, y(q)));
+                }
+                pts.push((p.flux * fq, y(p)));
+            }
+        }
+        pts
+    };
+    let marks = || {
+        let mut m = vec![Mark::Vertical {
+            x: l.critical_flux * fq,
+            label: format!(
+                "Q_c = {}",
+                units::format(Kind::Flux, l.critical_flux, system)
+            ),
+            colour: 3,
+        }];
+        if let Some(r) = l.reset_flux {
+            m.push(Mark::Vertical {
+                x: r * fq,
+                label: format!("reset Q_r = {}", units::format(Kind::Flux, r, system)),
+                colour: 2,
+            });
+        }
+        m
+    };
+    let chart = |title: String,
+                 ylabel: String,
+                 y: &dyn Fn(&softfuse_design::law::LawPoint) -> f64,
+                 window: Option<(f64, f64)>| {
+        let x = Axis::linear(format!("flux Q [{uq}]"));
+        let x = match window {
+            Some((lo, hi)) => x.with_range(lo * fq, hi * fq),
+            None => x,
+        };
+        let mut c = Chart::new(title, x, Axis::linear(ylabel));
+        c.legend = Legend::UpperLeft;
+        for (which, name, style, colour) in [
+            (BranchPart::Open, "open (below the cutoff)", Style::Line, 0),
+            (
+                BranchPart::Unstable,
+                "unstable (never reached)",
+                Style::Dashed,
+                4,
+            ),
+            (BranchPart::Throttled, "throttled (tripped)", Style::Line, 1),
+        ] {
+            let pts: Vec<(f64, f64)> = part(which, y)
+                .into_iter()
+                .filter(|p| window.is_none_or(|(lo, hi)| p.0 >= lo * fq && p.0 <= hi * fq))
+                .collect();
+            if !pts.is_empty() {
+                let mut s = Series::new(name, pts, style);
+                s.colour = colour;
+                c.series.push(s);
+            }
+        }
+        c.marks.extend(marks());
+        c
+    };
+    let pressure = chart(
+        format!(
+            "the fuse's law at r_in = {} ({} mesh)",
+            units::format(Kind::Length, l.inlet_radius, system),
+            l.mesh
+        ),
+        format!("inlet pressure [{up}]"),
+        &|p| p.pressure * fp,
+        None,
+    );
+    // The loop is narrow (the reset lies within about 1 % of the cutoff): a close-up of
+    // three times its width on either side.
+    let width = l.reset_flux.map_or(0.01 * l.critical_flux, |r| {
+        (l.critical_flux - r).max(1e-4 * l.critical_flux)
+    });
+    let window = (l.critical_flux - 3.0 * width, l.critical_flux + 3.0 * width);
+    let loop_close_up = chart(
+        "the hysteresis loop, close up".into(),
+        format!("inlet pressure [{up}]"),
+        &|p| p.pressure * fp,
+        Some(window),
+    );
+    let gap = chart(
+        "minimum gap along the branch".into(),
+        format!("minimum gap [{ug}]"),
+        &|p| p.min_gap * fg,
+        None,
+    );
+    Figure {
+        panels: vec![
+            Panel::Chart(pressure),
+            Panel::Chart(loop_close_up),
+            Panel::Chart(gap),
+        ],
+        weights: vec![3, 3, 2],
+        width: 1400,
+        height: 520,
+    }
+}
