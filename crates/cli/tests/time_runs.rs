@@ -316,32 +316,37 @@ fn time_run_flags_cannot_be_confused() {
     }
 }
 
+/// The README's silicone design without its slab (its G/K = 2e-4 comes with
+/// `--poisson 0.4999`).
+const SILICONE: [&str; 6] = [
+    "--preset",
+    "pnas-small",
+    "--gap",
+    "95um",
+    "--viscosity",
+    "glycerol:85%@22C",
+];
+
+/// `cmd` followed by each group of arguments, as owned strings.
+fn command(cmd: &str, groups: &[&[&str]]) -> Vec<String> {
+    std::iter::once(cmd)
+        .chain(groups.iter().flat_map(|g| g.iter().copied()))
+        .map(str::to_string)
+        .collect()
+}
+
+fn strs(v: &[String]) -> Vec<&str> {
+    v.iter().map(String::as_str).collect()
+}
+
 /// A real silicone above its cutoff (G/K = 2e-4, 56 % of kappa*): `qc` says the cell trips
 /// to a throttled state, `characteristic` gives the time to trip and that state (exit 0,
 /// no error), and `simulate` settles in the same state with the same inlet pressure.
 #[test]
 fn a_compressible_slab_above_its_cutoff_trips_in_every_command() {
-    fn args(v: &[String]) -> Vec<&str> {
-        v.iter().map(String::as_str).collect()
-    }
-    let design = [
-        "--preset",
-        "pnas-small",
-        "--gap",
-        "95um",
-        "--viscosity",
-        "glycerol:85%@22C",
-        "--poisson",
-        "0.4999",
-        "--flux",
-        "0.3mL/min",
-    ];
-    let with = |cmd: &str, extra: &[&str]| -> Vec<String> {
-        let mut v = vec![cmd.to_string()];
-        v.extend(design.iter().map(|s| s.to_string()));
-        v.extend(extra.iter().map(|s| s.to_string()));
-        v
-    };
+    let design = ["--poisson", "0.4999", "--flux", "0.3mL/min"];
+    let with = |cmd: &str, extra: &[&str]| command(cmd, &[&SILICONE, &design, extra]);
+    let args = strs;
     let qc = stdout(&succeeds(&args(&with("qc", &[]))));
     assert!(qc.contains("TRIPS") && !qc.contains("CHOKES"), "{qc}");
     let qc_json = json(&args(&with("qc", &["--json"])));
@@ -419,25 +424,8 @@ fn a_compressible_slab_above_its_cutoff_trips_in_every_command() {
 /// its branch turns back; it agrees with qc's reset and with a time run's final pressure.
 #[test]
 fn the_fuse_law_runs_open_unstable_throttled_and_agrees_with_the_other_commands() {
-    let base = [
-        "--preset",
-        "pnas-small",
-        "--gap",
-        "95um",
-        "--viscosity",
-        "glycerol:85%@22C",
-    ];
-    let with = |extra: &[&str]| -> Vec<String> {
-        ["law"]
-            .iter()
-            .chain(base.iter())
-            .chain(extra.iter())
-            .map(|s| s.to_string())
-            .collect()
-    };
-    fn args(v: &[String]) -> Vec<&str> {
-        v.iter().map(String::as_str).collect()
-    }
+    let with = |extra: &[&str]| command("law", &[&SILICONE, extra]);
+    let args = strs;
     let law = json(&args(&with(&["--poisson", "0.4999", "--json"])));
     let points = law["points"].as_array().expect("points");
     let parts: Vec<&str> = points.iter().map(|p| p["part"].as_str().unwrap()).collect();
@@ -464,20 +452,13 @@ fn the_fuse_law_runs_open_unstable_throttled_and_agrees_with_the_other_commands(
             .all(|w| f(&w[1], "flux") > f(&w[0], "flux"))
     );
     // The reset: qc's (the trip surrogate's) within its band.
-    let qc = json(&[
+    let qc = json(&strs(&command(
         "qc",
-        "--preset",
-        "pnas-small",
-        "--gap",
-        "95um",
-        "--viscosity",
-        "glycerol:85%@22C",
-        "--poisson",
-        "0.4999",
-        "--flux",
-        "0.3mL/min",
-        "--json",
-    ]);
+        &[
+            &SILICONE,
+            &["--poisson", "0.4999", "--flux", "0.3mL/min", "--json"],
+        ],
+    )));
     let trip = &qc["operating_point"]["trip"];
     let (reset, band) = (
         trip["reset_flux"]["value"].as_f64().unwrap(),

@@ -6,9 +6,9 @@
 use crate::calc::{Design, cutoff};
 use crate::error::DesignError;
 use serde::Serialize;
+use softfuse_solver::MeshSpec;
 pub use softfuse_solver::trip::BranchPart;
 use softfuse_solver::trip::fuse_law as solve_law;
-use softfuse_solver::{Geometry, MeshSpec, SteadyProblem};
 use softfuse_surrogate::Surrogates;
 use std::time::Instant;
 
@@ -52,11 +52,7 @@ pub fn fuse_law(
 ) -> Result<FuseLaw, DesignError> {
     let start = Instant::now();
     let cut = cutoff(design, s)?;
-    let problem = SteadyProblem::compressible(
-        Geometry::axisymmetric(cut.aspect_ratio)?,
-        design.slab.to_solver(design.modulus)?,
-        mesh,
-    )?;
+    let problem = crate::timerun::centred_problem(design, &cut, mesh)?;
     let law = solve_law(&problem, inlet_radius / design.depth, max_ratio)?;
     let fc = law.fold.flux;
     // One unit of F is Q_c*/A; one unit of pressure G b/d.

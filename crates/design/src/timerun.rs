@@ -212,13 +212,23 @@ fn prepare(
         });
     }
     let cut = cutoff(design, s)?;
-    let problem = SteadyProblem::compressible(
+    let problem = centred_problem(design, &cut, mesh)?;
+    let scales = Scales::of(design, &cut);
+    Ok((problem, cut, scales))
+}
+
+/// The solver's problem of the centred cell of `design` (its A from `cut`, its slab) on
+/// `mesh`: what the time runs, the trip and the law solve.
+pub(crate) fn centred_problem(
+    design: &Design,
+    cut: &Cutoff,
+    mesh: MeshSpec,
+) -> Result<SteadyProblem, DesignError> {
+    Ok(SteadyProblem::compressible(
         Geometry::axisymmetric(cut.aspect_ratio)?,
         design.slab.to_solver(design.modulus)?,
         mesh,
-    )?;
-    let scales = Scales::of(design, &cut);
-    Ok((problem, cut, scales))
+    )?)
 }
 
 fn settings(limits: TimeLimits, scales: &Scales) -> Result<TransientSettings, DesignError> {

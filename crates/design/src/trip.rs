@@ -106,7 +106,9 @@ pub struct TripProgress {
 /// the plain meshes do not resolve.
 pub fn closure_mesh(mesh: softfuse_solver::MeshSpec) -> softfuse_solver::MeshSpec {
     softfuse_solver::MeshSpec {
-        corner_refinement: mesh.corner_refinement.max(2),
+        corner_refinement: mesh
+            .corner_refinement
+            .max(softfuse_solver::MeshSpec::closure().corner_refinement),
         ..mesh
     }
 }
@@ -123,7 +125,6 @@ pub fn trip_check(
     mut observer: impl softfuse_solver::Observe<TripProgress>,
 ) -> Result<TripCheck, crate::error::DesignError> {
     use softfuse_solver::trip::trip_branch;
-    use softfuse_solver::{Geometry, SteadyProblem};
     let start = std::time::Instant::now();
     let cut = crate::calc::cutoff(design, s)?;
     let ratio = q / cut.critical_flux;
@@ -134,11 +135,7 @@ pub fn trip_check(
         if !observer.observe(&TripProgress { stage: stage + 1 }) {
             return Err(softfuse_solver::SolverError::Cancelled.into());
         }
-        let problem = SteadyProblem::compressible(
-            Geometry::axisymmetric(cut.aspect_ratio)?,
-            design.slab.to_solver(design.modulus)?,
-            *m,
-        )?;
+        let problem = crate::timerun::centred_problem(design, &cut, *m)?;
         let trip = trip_branch(&problem, &[ratio])?;
         let Some(state) = trip.throttled.first() else {
             return Err(softfuse_solver::SolverError::NoThrottledState {

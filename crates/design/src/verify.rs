@@ -8,7 +8,7 @@ pub use softfuse_solver::MeshSpec;
 use softfuse_solver::convergence::{PairProgress, fold_with_error};
 pub use softfuse_solver::offcentre::estimate::EstimateStage;
 pub use softfuse_solver::transient::Sample;
-use softfuse_solver::{Geometry, Observe, SteadyProblem};
+use softfuse_solver::{Geometry, Observe};
 use softfuse_surrogate::Surrogates;
 use std::time::Instant;
 
@@ -222,9 +222,7 @@ pub fn transient_check_observed(
             reason: "the time runs (verify --transient) are of the centred cell; verify without --transient checks the off-centre cutoff".into(),
         });
     }
-    let geometry = Geometry::axisymmetric(cut.aspect_ratio)?;
-    let problem =
-        SteadyProblem::compressible(geometry, design.slab.to_solver(design.modulus)?, mesh)?;
+    let problem = crate::timerun::centred_problem(design, &cut, mesh)?;
     let fold = problem.fold()?;
     let time_scale = design.time_scale();
     let flux = flux_ratio * fold.c_crit * cut.flux_scale;

@@ -166,8 +166,8 @@ impl TripBranch {
     pub fn parts(&self) -> Vec<BranchPart> {
         let mut part = BranchPart::Open;
         let mut out = Vec::with_capacity(self.points.len());
-        for pair in std::iter::once(None).chain(self.points.windows(2).map(Some)) {
-            if let Some([a, b]) = pair.map(|w| [w[0], w[1]]) {
+        for (k, b) in self.points.iter().enumerate() {
+            if let Some(a) = k.checked_sub(1).map(|j| &self.points[j]) {
                 if part == BranchPart::Open && b.flux < a.flux {
                     part = BranchPart::Unstable;
                 } else if part == BranchPart::Unstable && b.flux > a.flux {
