@@ -17,6 +17,9 @@ mod offcentre;
 #[path = "src/trip.rs"]
 #[allow(dead_code, unreachable_pub)]
 mod trip;
+#[path = "src/trip_law.rs"]
+#[allow(dead_code, unreachable_pub)]
+mod trip_law;
 
 use softfuse_data::{files, table};
 use softfuse_fit::fit;
@@ -24,7 +27,12 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 
 fn main() {
-    for m in ["src/compressibility.rs", "src/offcentre.rs", "src/trip.rs"] {
+    for m in [
+        "src/compressibility.rs",
+        "src/offcentre.rs",
+        "src/trip.rs",
+        "src/trip_law.rs",
+    ] {
         println!("cargo:rerun-if-changed={m}");
     }
     let interpolants = compressibility::Compressibility::from_tables(
@@ -42,6 +50,11 @@ fn main() {
     })
     .and_then(|()| {
         trip::TripSurrogate::from_tables(files::TRIP_CSV, files::TRIP_RESET_CSV)
+            .map(drop)
+            .map_err(|e| e.to_string())
+    })
+    .and_then(|()| {
+        trip_law::LawSurrogate::from_table(files::TRIP_LAW_CSV)
             .map(drop)
             .map_err(|e| e.to_string())
     });

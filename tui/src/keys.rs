@@ -190,7 +190,7 @@ pub const BINDINGS: &[Binding] = &[
         keys: &[key(KeyCode::F(7)), ctrl('g')],
         scope: Scope::Anywhere,
         action: Action::NextChart,
-        help: Some(("F7  or Ctrl-G", "next chart (below 160 columns)")),
+        help: Some(("F7  or Ctrl-G", "next chart (below 200 columns)")),
     },
     Binding {
         keys: &[key(KeyCode::F(4)), ctrl('e')],

@@ -6,16 +6,20 @@ use softfuse_design::DesignError;
 use softfuse_design::calc::{Design, Slab};
 use softfuse_design::profile::{Profile, ProfileProblem, RimBulge, RimBulgeProblem};
 use softfuse_design::timerun::{ChokePoint, CurveProgress, TimeFluxCurve, time_flux_curve};
+use softfuse_design::trip::{TripCheck, TripProgress, trip_check};
 use softfuse_design::verify::{MeshSpec, Verification, VerifyProgress, verify};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{Receiver, Sender, channel};
 
-/// What a verification job sends.
+/// What a verification job sends: the fold's progress, the verification, then (a
+/// compressible slab above its cutoff) the trip check's stages and its result.
 #[derive(Debug)]
 pub enum VerifyMessage {
     Progress(VerifyProgress),
     Done(Result<Verification, String>),
+    TripStage(usize),
+    Trip(Result<TripCheck, String>),
 }
 
 /// What a time-flux job sends: progress of run `index` of `runs` (time in s, minimum
@@ -86,14 +90,24 @@ impl<M> Drop for Job<M> {
 }
 
 impl Job<VerifyMessage> {
-    pub fn spawn(design: Design, mesh: MeshSpec) -> Self {
+    /// The verification of `design` on `mesh` and, with `trip = Some((flux, inlet
+    /// radius))` (SI), the trip check at that operating flux (`softfuse verify`'s).
+    pub fn spawn(design: Design, mesh: MeshSpec, trip: Option<(f64, f64)>) -> Self {
         Self::start(move |tx, flag| {
             let s = softfuse_design::surrogate::Surrogates::embedded();
             let result = verify(&design, s, mesh, |p: &VerifyProgress| {
                 // A closed receiver (the UI went away) also stops the job.
                 tx.send(VerifyMessage::Progress(*p)).is_ok() && !flag.load(Ordering::Relaxed)
             });
+            let verified = result.is_ok();
             let _ = tx.send(VerifyMessage::Done(result.map_err(|e| e.to_string())));
+            if let (true, Some((q, port))) = (verified, trip) {
+                let check = trip_check(&design, s, q, port, mesh, |p: &TripProgress| {
+                    tx.send(VerifyMessage::TripStage(p.stage)).is_ok()
+                        && !flag.load(Ordering::Relaxed)
+                });
+                let _ = tx.send(VerifyMessage::Trip(check.map_err(|e| e.to_string())));
+            }
         })
     }
 }

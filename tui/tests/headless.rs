@@ -774,19 +774,20 @@ fn f9_exports_the_charts_as_svg_beside_the_json() {
     app.export_path = dir.join("fuse.json");
     wait(&mut app);
     key(&mut app, KeyCode::F(9));
-    let names = ["profile", "branch", "sweep", "time-current"];
+    let names = ["profile", "branch", "sweep", "time-current", "law"];
     let labels = [
         "slab surface height -w/b",
         "bulge height beta/b",
         "cutoff flux Q_c (mL/min)",
         "time to choke (",
+        "law at r_in",
     ];
     for (name, label) in names.iter().zip(labels) {
         let path = dir.join(format!("fuse-{name}.svg"));
         let svg = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert!(svg.starts_with("<svg") && svg.contains(label), "{name}");
     }
-    assert!(text(&app).contains("exported 4 charts as SVG"));
+    assert!(text(&app).contains("exported 5 charts as SVG"));
     // Again with Ctrl-P: new numbered files, the first ones kept.
     ctrl(&mut app, 'p');
     assert!(dir.join("fuse-branch-2.svg").exists());

@@ -1,5 +1,6 @@
 //! `law`: the fuse's law of a design (its inlet pressure against the flux through the
-//! trip) from a full solve; softfuse-design does the work.
+//! trip) from the surrogates or, with `--full`, a full solve; softfuse-design does the
+//! work.
 
 use crate::requests::LawRequest;
 use crate::{AppError, Run};
@@ -21,6 +22,17 @@ pub fn law(
         ));
     }
     let eval = softfuse_design::evaluate(&d.query(None)?, surrogates)?;
+    if eval.design.inlet_offset > 0.0 {
+        return Err(AppError::Input(
+            "--inlet-offset: law is the centred cell's (give 0 or leave it out)".into(),
+        ));
+    }
+    if !(request.max_ratio.is_finite() && request.max_ratio > 1.0) {
+        return Err(AppError::Input(format!(
+            "--max-ratio: `{}`: give an overload Q/Q_c above 1",
+            request.max_ratio
+        )));
+    }
     let port = match &d.inlet_radius {
         Some(r) => units::parse("inlet-radius", Kind::Length, r)?,
         None => softfuse_design::query::DEFAULT_INLET_RADIUS,
@@ -29,12 +41,15 @@ pub fn law(
     if let Some(path) = &request.plot {
         crate::figure_file::check_figure_path(path)?;
     }
-    run.say(format!(
-        "the branch through the trip on the {} mesh",
-        mesh.label()
-    ));
-    let law =
-        softfuse_design::law::fuse_law(&eval.design, surrogates, mesh, port, request.max_ratio)?;
+    let law = if request.full {
+        run.say(format!(
+            "the branch through the trip on the {} mesh",
+            mesh.label()
+        ));
+        softfuse_design::law::fuse_law(&eval.design, surrogates, mesh, port, request.max_ratio)?
+    } else {
+        softfuse_design::law::law_from_surrogate(&eval.design, surrogates, port, request.max_ratio)?
+    };
     if let Some(path) = &request.plot {
         let figure = softfuse_plot::figures::law(&law, d.units.system());
         crate::figure_file::write_figure(&figure, path)?;

@@ -128,15 +128,24 @@ pub struct LawRequest {
     #[serde(flatten)]
     #[cfg_attr(feature = "cli", command(flatten))]
     pub design: DesignInputs,
-    /// Mesh of the solve (default-closure resolves the throttled neck best).
-    #[cfg_attr(feature = "cli", arg(long, default_value = "default"))]
+    /// Trace the law with a full solve (the unstable middle branch included) instead of
+    /// serving it from the tables.
+    #[cfg_attr(feature = "cli", arg(long))]
+    #[serde(default)]
+    pub full: bool,
+    /// Mesh of the full solve (default-closure resolves the throttled neck best).
+    #[cfg_attr(
+        feature = "cli",
+        arg(long, default_value = "default", requires = "full")
+    )]
     #[serde(default = "default_mesh")]
     pub mesh: String,
     /// Follow the throttled branch up to this overload Q/Q_c (compressible slab).
     #[cfg_attr(feature = "cli", arg(long, default_value_t = DEFAULT_LAW_RATIO, allow_negative_numbers = true))]
     #[serde(default = "default_law_ratio")]
     pub max_ratio: f64,
-    /// Print CSV (part, flux, Q/Q_c, pressure, minimum gap; SI), every point.
+    /// Print CSV (part, flux, Q/Q_c, pressure, minimum gap and their bands; SI), every
+    /// point.
     #[cfg_attr(feature = "cli", arg(long, conflicts_with = "json"))]
     #[serde(skip)]
     pub csv: bool,

@@ -140,6 +140,11 @@ pub struct TableArgs {
     /// `--mesh default-closure` (the table on fine-closure); about half an hour on 2 cores.
     #[arg(long, conflicts_with_all = ["compressible", "choke", "offcentre", "channel"])]
     pub trip: bool,
+    /// Generate the fuse's law table instead (the open states below the trip at fixed
+    /// Q/Q_c and the reset, over the trip grid and the incompressible slab;
+    /// `trip_law.csv`); use `--mesh default-closure`.
+    #[arg(long, conflicts_with_all = ["compressible", "choke", "offcentre", "channel", "trip"])]
+    pub trip_law: bool,
     /// With --channel: solve only shard i of n (every n-th row from the i-th), written to
     /// `channel_constant.shard-i-of-n.csv`, for spreading the run over machines.
     #[arg(long, value_name = "i/n", requires = "channel")]

@@ -42,16 +42,22 @@ pub fn law(args: softfuse_app::requests::LawRequest) -> Result<(), crate::Failur
     };
     let mut s = String::new();
     if args.csv {
-        s.push_str("part,flux_m3_s,flux_ratio,pressure_Pa,min_gap_m\n");
+        s.push_str(
+            "part,flux_m3_s,flux_ratio,pressure_Pa,min_gap_m,flux_err_m3_s,pressure_err_Pa,min_gap_err_m\n",
+        );
+        let band = |v: Option<f64>| v.map_or(String::new(), |e| format!("{e:.3e}"));
         for p in &out.points {
             let _ = writeln!(
                 s,
-                "{},{:.10e},{:.10e},{:.10e},{:.10e}",
+                "{},{:.10e},{:.10e},{:.10e},{:.10e},{},{},{}",
                 name(p.part),
                 p.flux,
                 p.flux_ratio,
                 p.pressure,
-                p.min_gap
+                p.min_gap,
+                band(p.flux_error),
+                band(p.pressure_error),
+                band(p.min_gap_error)
             );
         }
         print!("{s}");
@@ -61,7 +67,8 @@ pub fn law(args: softfuse_app::requests::LawRequest) -> Result<(), crate::Failur
     let f = |k: Kind, v: f64| units::format(k, v, sys);
     let _ = writeln!(
         s,
-        "the fuse's law (mesh {}, {:.1} s): inlet pressure at r_in = {} against the flux; Q_c = {}{}",
+        "the fuse's law ({}, mesh {}, {:.2} s): inlet pressure at r_in = {} against the flux; Q_c = {}{}",
+        out.source,
         out.mesh,
         out.seconds,
         f(Kind::Length, out.inlet_radius),
@@ -73,9 +80,13 @@ pub fn law(args: softfuse_app::requests::LawRequest) -> Result<(), crate::Failur
     );
     let _ = writeln!(
         s,
-        "{:>10} {:>14} {:>8} {:>14} {:>14}",
+        "{:>10} {:>14} {:>8} {:>24} {:>24}",
         "part", "Q", "Q/Q_c", "p_in", "min gap"
     );
+    let banded = |k: Kind, v: f64, e: Option<f64>| match e {
+        Some(e) => format!("{} ± {}", f(k, v), units::format(k, e, sys)),
+        None => f(k, v),
+    };
     let n = out.points.len();
     let every = n.div_ceil(40).max(1);
     for (k, p) in out.points.iter().enumerate() {
@@ -84,16 +95,19 @@ pub fn law(args: softfuse_app::requests::LawRequest) -> Result<(), crate::Failur
         }
         let _ = writeln!(
             s,
-            "{:>10} {:>14} {:>8} {:>14} {:>14}",
+            "{:>10} {:>14} {:>8} {:>24} {:>24}",
             name(p.part),
             f(Kind::Flux, p.flux),
             units::significant(p.flux_ratio, 4),
-            f(Kind::Pressure, p.pressure),
-            f(Kind::Length, p.min_gap)
+            banded(Kind::Pressure, p.pressure, p.pressure_error),
+            banded(Kind::Length, p.min_gap, p.min_gap_error)
         );
     }
     if let Some(why) = &out.stopped {
         let _ = writeln!(s, "the trace stopped: {why}");
+    }
+    if let Some(note) = &out.note {
+        let _ = writeln!(s, "note: {note}");
     }
     print!("{s}");
     Ok(())

@@ -321,6 +321,21 @@ fn table(args: TableArgs) -> Result<(), Failure> {
             );
         }
         tables.write(&args.out).map_err(failed)?
+    } else if args.trip_law {
+        let table = softfuse_table::trip_law::LawRun { mesh }
+            .run(progress)
+            .map_err(failed)?;
+        if !quiet {
+            eprintln!(
+                "{} law states in {:.1} s on {} threads (largest errors: gap {:.1e}, pressure {:.1e})",
+                table.rows.len(),
+                table.meta.provenance.run_time_s,
+                table.meta.provenance.threads,
+                table.meta.min_gap_err_max,
+                table.meta.pressure_err_max
+            );
+        }
+        table.write(&args.out).map_err(failed)?
     } else if args.trip {
         let tables = softfuse_table::trip::TripRun { mesh }
             .run(progress)

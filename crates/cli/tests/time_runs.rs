@@ -419,12 +419,12 @@ fn a_compressible_slab_above_its_cutoff_trips_in_every_command() {
     );
 }
 
-/// The fuse's law: the branch through the trip as a table of pressure against flux, in
-/// order open, unstable, throttled, and for an incompressible slab open only up to where
-/// its branch turns back; it agrees with qc's reset and with a time run's final pressure.
+/// The fuse's law of a full solve (`--full`): the branch through the trip as a table of
+/// pressure against flux, in order open, unstable, throttled, and for an incompressible
+/// slab open only up to where its branch turns back; it agrees with qc's reset.
 #[test]
 fn the_fuse_law_runs_open_unstable_throttled_and_agrees_with_the_other_commands() {
-    let with = |extra: &[&str]| command("law", &[&SILICONE, extra]);
+    let with = |extra: &[&str]| command("law", &[&SILICONE, &["--full"], extra]);
     let args = strs;
     let law = json(&args(&with(&["--poisson", "0.4999", "--json"])));
     let points = law["points"].as_array().expect("points");
@@ -472,7 +472,9 @@ fn the_fuse_law_runs_open_unstable_throttled_and_agrees_with_the_other_commands(
     // The CSV has every point.
     let csv = stdout(&succeeds(&args(&with(&["--poisson", "0.4999", "--csv"]))));
     assert_eq!(csv.lines().count(), points.len() + 1);
-    assert!(csv.starts_with("part,flux_m3_s,flux_ratio,pressure_Pa,min_gap_m\n"));
+    assert!(csv.starts_with(
+        "part,flux_m3_s,flux_ratio,pressure_Pa,min_gap_m,flux_err_m3_s,pressure_err_Pa,min_gap_err_m\n"
+    ));
     // An incompressible slab: no reset, and the trace says why it ends.
     let hard = json(&args(&with(&["--json"])));
     assert!(hard["reset_flux"].is_null(), "{}", hard["reset_flux"]);
@@ -507,4 +509,77 @@ fn the_fuse_law_runs_open_unstable_throttled_and_agrees_with_the_other_commands(
     );
     refused(&args(&with(&["--plot", "law.txt"])), 2, &["plot"]);
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The fuse's law served by the surrogates (the default): the open branch from 0 to the
+/// fold, the reset and the throttled branch, each point with its band; the full solve's
+/// trace (on the closure mesh) passes within the bands at every tabulated flux ratio.
+/// An incompressible slab's law ends at its cutoff and says why; an off-centre inlet is
+/// refused.
+#[test]
+fn the_surrogate_law_is_the_full_solves_within_its_bands() {
+    let law = |extra: &[&str]| json(&strs(&command("law", &[&SILICONE, extra, &["--json"]])));
+    let served = law(&["--poisson", "0.4999", "--inlet-radius", "1.5mm"]);
+    let full = law(&[
+        "--poisson",
+        "0.4999",
+        "--inlet-radius",
+        "1.5mm",
+        "--full",
+        "--mesh",
+        "default-closure",
+    ]);
+    assert_eq!(served["source"], "surrogate");
+    let f = |p: &Value, k: &str| p[k].as_f64().unwrap();
+    let pts = served["points"].as_array().expect("points");
+    let trace = full["points"].as_array().expect("points");
+    let mut checked = 0;
+    for p in pts {
+        let (part, q) = (p["part"].as_str().unwrap(), f(p, "flux_ratio"));
+        // The full trace at the same Q/Q_c on the same part, linearly between its points.
+        let along: Vec<&Value> = trace.iter().filter(|t| t["part"] == part).collect();
+        let Some(w) = along.windows(2).find(|w| {
+            let (a, b) = (f(w[0], "flux_ratio"), f(w[1], "flux_ratio"));
+            a.min(b) <= q && q <= a.max(b) && a != b
+        }) else {
+            continue;
+        };
+        let (a, b) = (f(w[0], "flux_ratio"), f(w[1], "flux_ratio"));
+        let x = (q - a) / (b - a);
+        let p_full = f(w[0], "pressure") + x * (f(w[1], "pressure") - f(w[0], "pressure"));
+        let band = f(p, "pressure_error");
+        assert!(
+            (f(p, "pressure") - p_full).abs() <= band,
+            "{part} at {q}: {} ± {band} vs full {p_full}",
+            f(p, "pressure")
+        );
+        checked += 1;
+    }
+    assert!(checked >= 15, "{checked} points compared");
+    let parts: Vec<&str> = pts.iter().map(|p| p["part"].as_str().unwrap()).collect();
+    let t = parts
+        .iter()
+        .position(|p| *p == "throttled")
+        .expect("throttled");
+    assert!(
+        parts[..t].iter().all(|p| *p == "open") && parts[t..].iter().all(|p| *p == "throttled")
+    );
+    assert!(served["note"].as_str().unwrap().contains("unstable"));
+    // The incompressible slab: open only, up to its cutoff, and why.
+    let hard = law(&[]);
+    assert!(hard["reset_flux"].is_null());
+    let hp = hard["points"].as_array().unwrap();
+    assert!(hp.iter().all(|p| p["part"] == "open"));
+    assert!((f(hp.last().unwrap(), "flux_ratio") - 1.0).abs() < 1e-12);
+    assert!(hard["note"].as_str().unwrap().contains("chokes"));
+    refused(
+        &strs(&command("law", &[&SILICONE, &["--inlet-offset", "3mm"]])),
+        2,
+        &["--inlet-offset", "centred"],
+    );
+    refused(
+        &strs(&command("law", &[&SILICONE, &["--max-ratio", "0.5"]])),
+        2,
+        &["--max-ratio"],
+    );
 }

@@ -26,6 +26,7 @@ pub fn check(
         "channel_constant.csv" => rows::<table::ChannelRow>(&file, text),
         "trip.csv" => rows::<table::TripRow>(&file, text),
         "trip_reset.csv" => rows::<table::ResetRow>(&file, text),
+        "trip_law.csv" => rows::<table::LawRow>(&file, text),
         "materials.json" => crate::materials::parse_materials(text).map(drop),
         _ if name.ends_with(".meta.json") => meta(&file, name, text, others),
         _ => Err(format!(

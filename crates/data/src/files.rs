@@ -35,9 +35,14 @@ pub const TRIP_CSV: &str = include_str!("../../../data/trip.csv");
 pub const TRIP_RESET_CSV: &str = include_str!("../../../data/trip_reset.csv");
 /// `data/trip.meta.json`: their provenance and column documentation.
 pub const TRIP_META: &str = include_str!("../../../data/trip.meta.json");
+/// `data/trip_law.csv`: the open states below the trip and the reset, the fuse's law's
+/// lower branch over (A, kappa/kappa*, Q/Q_c) (`softfuse table --trip-law`).
+pub const TRIP_LAW_CSV: &str = include_str!("../../../data/trip_law.csv");
+/// `data/trip_law.meta.json`: its provenance and column documentation.
+pub const TRIP_LAW_META: &str = include_str!("../../../data/trip_law.meta.json");
 
 /// Every file of `data/` by name, with its text.
-pub const FILES: [(&str, &str); 16] = [
+pub const FILES: [(&str, &str); 18] = [
     ("branches.csv", BRANCHES_CSV),
     ("channel_constant.csv", CHANNEL_CONSTANT_CSV),
     ("channel_constant.meta.json", CHANNEL_CONSTANT_META),
@@ -53,5 +58,7 @@ pub const FILES: [(&str, &str); 16] = [
     ("offcentre.meta.json", OFFCENTRE_META),
     ("trip.csv", TRIP_CSV),
     ("trip.meta.json", TRIP_META),
+    ("trip_law.csv", TRIP_LAW_CSV),
+    ("trip_law.meta.json", TRIP_LAW_META),
     ("trip_reset.csv", TRIP_RESET_CSV),
 ];

@@ -583,12 +583,21 @@ pub fn law(l: &softfuse_design::law::FuseLaw, system: UnitSystem) -> Figure {
         system,
     );
     let part = |which: BranchPart, y: &dyn Fn(&softfuse_design::law::LawPoint) -> f64| {
-        // Each part with the last point of the one before, so the curve is unbroken.
+        // Each part with the last point of the one before it on the branch, so a traced
+        // curve is unbroken; a served law has no unstable part, and the throttled branch
+        // is not joined to the open one.
+        let before = |part: BranchPart| match part {
+            BranchPart::Open => None,
+            BranchPart::Unstable => Some(BranchPart::Open),
+            BranchPart::Throttled => Some(BranchPart::Unstable),
+        };
         let mut pts: Vec<(f64, f64)> = Vec::new();
         for (k, p) in l.points.iter().enumerate() {
             if p.part == which {
-                if pts.is_empty() && k > 0 {
-                    let q = &l.points[k - 1];
+                if let Some(q) = k.checked_sub(1).map(|j| &l.points[j])
+                    && pts.is_empty()
+                    && Some(q.part) == before(which)
+                {
                     pts.push((q.flux * fq, y(q)));
                 }
                 pts.push((p.flux * fq, y(p)));
@@ -650,9 +659,13 @@ pub fn law(l: &softfuse_design::law::FuseLaw, system: UnitSystem) -> Figure {
     };
     let pressure = chart(
         format!(
-            "the fuse's law at r_in = {} ({} mesh)",
+            "the fuse's law at r_in = {} ({})",
             units::format(Kind::Length, l.inlet_radius, system),
-            l.mesh
+            if l.source == "surrogate" {
+                "surrogate".to_string()
+            } else {
+                format!("{} mesh", l.mesh)
+            }
         ),
         format!("inlet pressure [{up}]"),
         &|p| p.pressure * fp,

@@ -373,6 +373,97 @@ fn trace(
     })
 }
 
+/// The open branch of one slab on one mesh: its fold and its states below it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct OpenBranch {
+    /// The fold (`F_c`): the last open state, where the branch turns back.
+    pub fold: BranchState,
+    /// The open states at the requested `F/F_c`, in the order asked.
+    pub open: Vec<BranchState>,
+}
+
+/// The open branch of `problem` (any axisymmetric slab, incompressible included) at each
+/// `F/F_c` of `ratios` (each in `[0, 1]`; 0 is the undeformed cell, 1 the fold): the
+/// bulge-parameter continuation up to the fold, then Newton at each requested flux from
+/// the traced bracket's interpolated deflection. These are the states a cell below its
+/// cutoff sits in, with their pressures: the lower branch of the fuse's law.
+pub fn open_branch(problem: &SteadyProblem, ratios: &[f64]) -> Result<OpenBranch, SolverError> {
+    if !problem.geometry().is_axisymmetric() {
+        return Err(SolverError::InvalidParameter {
+            name: "geometry",
+            value: f64::NAN,
+            accepted: "the axisymmetric cell (the open branch of the 2D layer is the fold table's)"
+                .into(),
+        });
+    }
+    if let Some(&r) = ratios
+        .iter()
+        .find(|r| !(r.is_finite() && **r >= 0.0 && **r <= 1.0))
+    {
+        return Err(SolverError::InvalidParameter {
+            name: "flux-ratio",
+            value: r,
+            accepted: "Q/Q_c in [0, 1] (the open branch ends at the fold)".into(),
+        });
+    }
+    let mut cont = problem.continuation()?;
+    // The undeformed cell at F = 0, then the continuation's first point (past it).
+    let mut traced: Vec<(f64, Vec<f64>)> = vec![(0.0, vec![0.0; problem.nodes().len()])];
+    if cont.current().flux > 0.0 {
+        traced.push((cont.current().flux, cont.deflection().to_vec()));
+    }
+    let fold = loop {
+        match cont.step()? {
+            Step::Fold(f) => {
+                traced.push((f.flux(), f.deflection().to_vec()));
+                break BranchState::of(problem, f.flux(), f.flux(), f.deflection());
+            }
+            Step::Point(p) => {
+                if p.bulge_height > 0.995 {
+                    return Err(SolverError::NoFold {
+                        bulge_height: p.bulge_height,
+                        flux: p.flux,
+                    });
+                }
+                traced.push((p.flux, cont.deflection().to_vec()));
+            }
+            _ => {}
+        }
+    };
+    let fc = fold.flux;
+    let mut open = Vec::with_capacity(ratios.len());
+    for &ratio in ratios {
+        let target = ratio * fc;
+        let mut state = if ratio == 1.0 {
+            fold.clone()
+        } else if target == 0.0 {
+            BranchState::of(problem, 0.0, fc, &traced[0].1)
+        } else {
+            // The traced branch rises monotonically in F up to the fold.
+            let k = traced
+                .windows(2)
+                .position(|w| w[0].0 <= target && target <= w[1].0)
+                .ok_or(SolverError::InvalidParameter {
+                    name: "flux-ratio",
+                    value: ratio,
+                    accepted: "a flux the traced open branch brackets".into(),
+                })?;
+            let ((f0, w0), (f1, w1)) = (&traced[k], &traced[k + 1]);
+            let x = if f1 > f0 {
+                (target - f0) / (f1 - f0)
+            } else {
+                0.0
+            };
+            let guess: Vec<f64> = w0.iter().zip(w1).map(|(a, b)| a + x * (b - a)).collect();
+            let solved = problem.solve_at_flux(target, Some(&guess))?;
+            BranchState::of(problem, target, fc, &solved.deflection)
+        };
+        state.flux_ratio = ratio;
+        open.push(state);
+    }
+    Ok(OpenBranch { fold, open })
+}
+
 /// A steady state to start a time run from, at flux `F`: on the open branch up to the
 /// fold, and above it (a compressible slab) the throttled state. Returns the deflection
 /// and whether it is throttled. Above the fold of an incompressible slab there is none.

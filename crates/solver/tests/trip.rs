@@ -182,3 +182,56 @@ fn the_throttled_branch_holds_down_to_the_reset_and_reopens_below_it() {
     assert!(run.samples.iter().all(|s| s.front.is_none()));
     assert!((run.samples[0].min_gap - start.min_gap).abs() < 1e-12);
 }
+
+/// The open branch below the trip (the law's lower branch): at `F = 0` the rigid gap's
+/// `ln(R_o/r_in)`, the same fold as the trip's, a pressure that rises with the flux all
+/// the way to the fold (a pressure supply can hold every state of it), the incompressible
+/// slab served too, and mesh-converged pressures.
+#[test]
+fn the_open_branch_rises_in_pressure_up_to_the_fold() {
+    use softfuse_solver::trip::open_branch;
+    let ratios = [0.0, 0.5, 0.9, 0.99, 1.0];
+    let p = problem(8.57, 2e-4, MeshSpec::coarse());
+    let open = open_branch(&p, &ratios).unwrap();
+    let trip = trip_branch(&p, &[1.05]).unwrap();
+    assert_eq!(open.fold.flux, trip.fold.flux);
+    assert_eq!(open.open.len(), ratios.len());
+    for (k, r) in PORT_FRACTIONS.iter().enumerate() {
+        let rigid = (1.0 / r).ln();
+        let got = open.open[0].pressure_per_flux[k];
+        assert!((got - rigid).abs() < 1e-9 * rigid, "port {r}: {got}");
+        let fold = open.open[4].pressure_per_flux[k];
+        assert_eq!(fold, trip.fold.pressure_per_flux[k]);
+        for w in open.open.windows(2) {
+            assert!(w[1].pressure(k) > w[0].pressure(k), "port {r}");
+            assert!(w[1].min_gap < w[0].min_gap);
+        }
+    }
+    for (s, r) in open.open.iter().zip(ratios) {
+        assert_eq!(s.flux_ratio, r);
+        assert!((s.flux - r * open.fold.flux).abs() <= 1e-12 * open.fold.flux);
+    }
+    // Refined twice, the pressure at 0.99 F_c converges: each refinement moves it by
+    // under half the previous move (the loop table's bars are such differences).
+    let at = |mesh| {
+        open_branch(&problem(8.57, 2e-4, mesh), &[0.99])
+            .unwrap()
+            .open[0]
+            .pressure_per_flux[4]
+    };
+    let (c, d, f) = (
+        open.open[3].pressure_per_flux[4],
+        at(MeshSpec::default_mesh()),
+        at(MeshSpec::default_mesh().refined(1)),
+    );
+    assert!((f - d).abs() < 0.5 * (d - c).abs(), "{c} {d} {f}");
+    assert!((f / d - 1.0).abs() < 1e-2, "{d} vs {f}");
+    let g = Geometry::axisymmetric(8.57).unwrap();
+    let incompressible = SteadyProblem::new(g, MeshSpec::coarse()).unwrap();
+    let open = open_branch(&incompressible, &[0.5, 1.0]).unwrap();
+    assert!(open.open[1].pressure(4) > open.open[0].pressure(4));
+    for bad in [-0.1, 1.01, f64::NAN] {
+        let e = open_branch(&p, &[bad]).unwrap_err();
+        assert!(e.is_input() && e.to_string().contains("flux-ratio"), "{e}");
+    }
+}

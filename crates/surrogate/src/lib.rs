@@ -10,6 +10,8 @@
 //! * [`choke`]: the time to choke over `(A, Q/Q_c)` (the time–current curve);
 //! * [`compressibility`]: the shift of `C` with the slab's compressibility and `kappa*(A)`;
 //! * [`offcentre`]: the ratio `C(A, eps)/C(A, 0)` of an off-centre inlet;
+//! * [`trip`], [`trip_law`]: the trip of a compressible slab (throttled states, reset) and
+//!   the fuse's law below it (open states of any slab);
 //! * [`channel`]: the channel fuse's `C_ch(L/d, W/d)` and where it does not fold;
 //! * [`data`], [`fit`]: the tables (softfuse-data: schema, embedded files) and the
 //!   series models (softfuse-fit), re-exported.
@@ -23,6 +25,7 @@ pub mod choke;
 pub mod compressibility;
 pub mod offcentre;
 pub mod trip;
+pub mod trip_law;
 pub use softfuse_data as data;
 use softfuse_data::table;
 pub use softfuse_fit::fit;
@@ -85,6 +88,7 @@ pub struct Surrogates {
     pub choke: &'static choke::ChokeSurrogate,
     pub offcentre: &'static offcentre::OffCentreSurrogate,
     pub trip: &'static trip::TripSurrogate,
+    pub law: &'static trip_law::LawSurrogate,
 }
 
 impl Surrogates {
@@ -97,6 +101,7 @@ impl Surrogates {
             choke: choke::ChokeSurrogate::embedded(),
             offcentre: offcentre::OffCentreSurrogate::embedded(),
             trip: trip::TripSurrogate::embedded(),
+            law: trip_law::LawSurrogate::embedded(),
         })
     }
 }

@@ -88,7 +88,7 @@ fn nodes(v: impl Iterator<Item = f64>) -> Vec<f64> {
 }
 
 /// The bracket of `x` in `grid` (by `map`, e.g. `ln`): lower index and weight of the upper.
-fn bracket(grid: &[f64], x: f64, map: fn(f64) -> f64) -> Option<(usize, f64)> {
+pub(crate) fn bracket(grid: &[f64], x: f64, map: fn(f64) -> f64) -> Option<(usize, f64)> {
     let n = grid.len();
     let tol = 1e-12 * x.abs().max(1.0);
     if n < 2 || !(x >= grid[0] - tol && x <= grid[n - 1] + tol) {
@@ -113,9 +113,9 @@ pub const INTERPOLATION_SAFETY: [f64; 3] = [10.0, 4.0, 5.0];
 pub const CHORD_SHARE: f64 = 0.5;
 
 /// The brackets `(lower index, weight of the upper)` in A and in `kappa/kappa*`.
-type Brackets = ((usize, f64), (usize, f64));
+pub(crate) type Brackets = ((usize, f64), (usize, f64));
 
-fn id(x: f64) -> f64 {
+pub(crate) fn id(x: f64) -> f64 {
     x
 }
 
@@ -177,9 +177,60 @@ fn used_error(vals: &[Option<(f64, f64)>], k: usize, t: f64) -> Option<f64> {
     Some(vals[k]?.1.max(vals[k + 1]?.1))
 }
 
+/// The nodes of a grid: A, `kappa/kappa*` and the flux-ratio axis (already mapped to
+/// the coordinate it is interpolated in).
+pub(crate) struct Grid<'a> {
+    pub aspects: &'a [f64],
+    pub fractions: &'a [f64],
+    pub ratios: &'a [f64],
+}
+
+/// Interpolates `value(aspect index, fraction index, ratio index)` (a logarithm or a plain
+/// number) over A, the fraction and, when `ratio` is given, the flux ratio: the
+/// multilinear value and the summed per-axis interpolation errors, `None` where a needed
+/// node is missing.
+pub(crate) fn interpolate(
+    grid: &Grid<'_>,
+    ((ia, ta), (jf, tf)): Brackets,
+    ratio: Option<(usize, f64)>,
+    value: &dyn Fn(usize, usize, usize) -> Option<f64>,
+) -> Option<(f64, f64)> {
+    let ln_a: Vec<f64> = grid.aspects.iter().map(|a| a.ln()).collect();
+    // Innermost: along the flux ratio (or the cell's single value).
+    let in_cell = |i: usize, j: usize| -> Option<(f64, f64)> {
+        match ratio {
+            Some((kq, tq)) => {
+                let v: Vec<Option<f64>> = (0..grid.ratios.len()).map(|q| value(i, j, q)).collect();
+                along(&v, grid.ratios, kq, tq, INTERPOLATION_SAFETY[2])
+            }
+            None => value(i, j, 0).map(|v| (v, 0.0)),
+        }
+    };
+    // Along the fraction at each needed aspect, then along A.
+    let at_aspect = |i: usize| -> Option<(f64, f64)> {
+        let vals: Vec<Option<(f64, f64)>> =
+            (0..grid.fractions.len()).map(|j| in_cell(i, j)).collect();
+        let v: Vec<Option<f64>> = vals.iter().map(|x| x.map(|p| p.0)).collect();
+        let (lin, e_f) = along(&v, grid.fractions, jf, tf, INTERPOLATION_SAFETY[1])?;
+        Some((lin, e_f + used_error(&vals, jf, tf)?))
+    };
+    let per_aspect: Vec<Option<(f64, f64)>> = (0..grid.aspects.len())
+        .map(|i| {
+            if i + 2 >= ia && i <= ia + 2 {
+                at_aspect(i)
+            } else {
+                None
+            }
+        })
+        .collect();
+    let v: Vec<Option<f64>> = per_aspect.iter().map(|x| x.map(|p| p.0)).collect();
+    let (lin, e_a) = along(&v, &ln_a, ia, ta, INTERPOLATION_SAFETY[0])?;
+    Some((lin, e_a + used_error(&per_aspect, ia, ta)?))
+}
+
 /// The value at a port fraction from the eight tabulated ports: linear in `ln r_in`, the
 /// quadratic difference as its error.
-fn at_port(values: [f64; 8], port: f64) -> Option<(f64, f64)> {
+pub(crate) fn at_port(values: [f64; 8], port: f64) -> Option<(f64, f64)> {
     let coords: Vec<f64> = TRIP_PORTS.iter().map(|p| p.ln()).collect();
     let (k, t) = bracket(&TRIP_PORTS, port, f64::ln)?;
     let v: Vec<Option<f64>> = values.iter().map(|x| Some(*x)).collect();
@@ -230,6 +281,11 @@ impl TripSurrogate {
         })
     }
 
+    /// The tabulated overloads `Q/Q_c`.
+    pub fn flux_ratios(&self) -> &[f64] {
+        &self.ratios
+    }
+
     /// The tabulated ranges: A, `kappa/kappa*` and `Q/Q_c`.
     pub fn ranges(&self) -> [(f64, f64); 3] {
         let span = |v: &[f64]| (v[0], v[v.len() - 1]);
@@ -259,47 +315,21 @@ impl TripSurrogate {
         Ok((a, f))
     }
 
-    /// Interpolates `value(cell, ratio index)` (a logarithm or a plain number) over A,
-    /// the fraction and, when `ratio` is given, the overload: the multilinear value and
-    /// the summed per-axis interpolation errors, `None` where a needed node is missing.
+    /// Interpolates `value(cell, ratio index)` over A, the fraction and, when `ratio` is
+    /// given, the overload (see [`interpolate`]).
     fn interpolate(
         &self,
-        ((ia, ta), (jf, tf)): Brackets,
+        b: Brackets,
         ratio: Option<(usize, f64)>,
         value: &dyn Fn(&Cell, usize) -> Option<f64>,
     ) -> Option<(f64, f64)> {
-        let ln_a: Vec<f64> = self.aspects.iter().map(|a| a.ln()).collect();
         let ln_q: Vec<f64> = self.ratios.iter().map(|q| q.ln()).collect();
-        // Innermost: along the overload (or the cell's single value).
-        let in_cell = |cell: &Cell| -> Option<(f64, f64)> {
-            match ratio {
-                Some((kq, tq)) => {
-                    let v: Vec<Option<f64>> =
-                        (0..self.ratios.len()).map(|q| value(cell, q)).collect();
-                    along(&v, &ln_q, kq, tq, INTERPOLATION_SAFETY[2])
-                }
-                None => value(cell, 0).map(|v| (v, 0.0)),
-            }
+        let grid = Grid {
+            aspects: &self.aspects,
+            fractions: &self.fractions,
+            ratios: &ln_q,
         };
-        // Along the fraction at each needed aspect, then along A.
-        let at_aspect = |i: usize| -> Option<(f64, f64)> {
-            let vals: Vec<Option<(f64, f64)>> = self.cells[i].iter().map(in_cell).collect();
-            let v: Vec<Option<f64>> = vals.iter().map(|x| x.map(|p| p.0)).collect();
-            let (lin, e_f) = along(&v, &self.fractions, jf, tf, INTERPOLATION_SAFETY[1])?;
-            Some((lin, e_f + used_error(&vals, jf, tf)?))
-        };
-        let per_aspect: Vec<Option<(f64, f64)>> = (0..self.aspects.len())
-            .map(|i| {
-                if i + 2 >= ia && i <= ia + 2 {
-                    at_aspect(i)
-                } else {
-                    None
-                }
-            })
-            .collect();
-        let v: Vec<Option<f64>> = per_aspect.iter().map(|x| x.map(|p| p.0)).collect();
-        let (lin, e_a) = along(&v, &ln_a, ia, ta, INTERPOLATION_SAFETY[0])?;
-        Some((lin, e_a + used_error(&per_aspect, ia, ta)?))
+        interpolate(&grid, b, ratio, &|i, j, q| value(&self.cells[i][j], q))
     }
 
     /// The reset ratio `Q_r/Q_c` at `(A, kappa/kappa*)` with its band.

@@ -6,6 +6,8 @@
 //!   (`compressibility.csv`, `critical_compressibility.csv`);
 //! * [`choke`]: the time to choke over `(A, Q/Q_c)` with its error bars (`choke_time.csv`);
 //! * [`offcentre`]: the cutoff of an off-centre inlet over `(A, eps)` (`offcentre.csv`);
+//! * [`trip`] and [`trip_law`]: the compressible slab's trip, reset and open branch, the
+//!   fuse's law (`trip.csv`, `trip_reset.csv`, `trip_law.csv`);
 //! * [`channel`]: the channel fuse's `C_ch(L/d, W/d)` (`channel_constant.csv`), in shards;
 //! * provenance (the source commit, the UTC date) and the files' metadata.
 //!
@@ -24,6 +26,7 @@ pub mod compressible;
 pub mod critical;
 pub mod offcentre;
 pub mod trip;
+pub mod trip_law;
 
 use std::path::{Path, PathBuf};
 

@@ -15,6 +15,11 @@ impl App {
         {
             report.verification = Some((**v).clone());
         }
+        if let TripState::Done(t) = &self.trip
+            && self.trip_is_current()
+        {
+            report.trip_check = Some((**t).clone());
+        }
         if let TransientState::Done(t) = &self.transient
             && self.transient_is_current()
         {
@@ -57,6 +62,11 @@ impl App {
         {
             for p in &c.points {
                 let _ = writeln!(s, "time_to_choke,{},{},Q/Q_c,s", p.flux_ratio, p.choke_time);
+            }
+        }
+        if let Ok(law) = &self.law {
+            for p in &law.points {
+                let _ = writeln!(s, "law_{:?},{},{},m^3/s,Pa", p.part, p.flux, p.pressure);
             }
         }
         s
@@ -162,6 +172,9 @@ impl App {
                 "time-current",
                 figures::time_current(&curve, &runs, &ev.cutoff, operating, sys),
             ));
+        }
+        if let Ok(law) = &self.law {
+            out.push(("law", figures::law(law, sys)));
         }
         out
     }

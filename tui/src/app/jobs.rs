@@ -31,27 +31,81 @@ impl App {
                         *progress = frac.max(*progress);
                         *label = text;
                     }
-                    VerifyMessage::Done(r) => finished = Some(r),
+                    VerifyMessage::Done(r) => {
+                        // The trip check's messages follow on the same job: left for it.
+                        finished = Some(r);
+                        break;
+                    }
+                    VerifyMessage::TripStage(_) | VerifyMessage::Trip(_) => {}
                 }
             }
         }
         if let Some(r) = finished {
+            let done = std::mem::replace(&mut self.verify, VerifyState::Idle);
             self.verify = match r {
                 Ok(v) => {
                     self.notice = Some(Notice::Info(format!(
-                        "verified in {:.2} s: solver C(A) = {:.6} vs surrogate {:.6}",
-                        v.seconds, v.solver_c, v.surrogate_c
+                        "verified in {:.2} s: solver C(A) = {:.6} vs surrogate {:.6}{}",
+                        v.seconds,
+                        v.solver_c,
+                        v.surrogate_c,
+                        if self.trip_for.is_some() {
+                            "; solving the trip..."
+                        } else {
+                            ""
+                        }
                     )));
+                    if let (VerifyState::Running { job, .. }, Some(_)) = (done, &self.trip_for) {
+                        self.trip_job = Some(job);
+                        self.trip = TripState::Running { stage: 1 };
+                    }
                     VerifyState::Done(Box::new(v))
                 }
                 Err(e) => VerifyState::Failed(e),
             };
         }
+        self.poll_trip();
+    }
+
+    /// The trip check's messages, from the job that verified (it goes on after the
+    /// verification is done).
+    fn poll_trip(&mut self) {
+        let Some(job) = &self.trip_job else { return };
+        while let Some(m) = job.try_recv() {
+            match m {
+                VerifyMessage::TripStage(stage) => {
+                    self.trip = TripState::Running { stage };
+                }
+                VerifyMessage::Trip(r) => {
+                    self.notice = Some(match &r {
+                        Ok(t) => Notice::Info(format!(
+                            "the trip checked in {:.1} s: {}",
+                            t.seconds,
+                            match t.agrees {
+                                Some(true) => "the surrogate agrees within the error bars",
+                                Some(false) => "the surrogate DISAGREES beyond the error bars",
+                                None => "no surrogate value to compare",
+                            }
+                        )),
+                        Err(e) => Notice::Error(format!("the trip check: {e}")),
+                    });
+                    self.trip = match r {
+                        Ok(t) => TripState::Done(Box::new(t)),
+                        Err(e) => TripState::Failed(e),
+                    };
+                }
+                _ => {}
+            }
+        }
+        if !matches!(self.trip, TripState::Running { .. }) {
+            self.trip_job = None;
+        }
     }
 
     /// Whether a background job is still working (tests wait on this).
     pub fn busy(&self) -> bool {
-        matches!(self.verify, VerifyState::Running { .. })
+        matches!(self.trip, TripState::Running { .. })
+            || matches!(self.verify, VerifyState::Running { .. })
             || matches!(self.transient, TransientState::Running { .. })
             || self.profile == ProfileState::Computing
     }
@@ -183,8 +237,20 @@ impl App {
                 design.slab.compressibility(design.modulus),
                 design.offset_ratio(),
             ));
+            // A compressible slab above its cutoff: the trip at the operating flux too,
+            // as `softfuse verify` solves it (it belongs to the design and that flux).
+            let trip = self
+                .evaluation
+                .as_ref()
+                .ok()
+                .and_then(|ev| ev.operating.as_ref())
+                .filter(|o| o.throttles && design.inlet_offset == 0.0)
+                .map(|o| (o.flux, o.inlet_radius));
+            self.trip_for = trip.map(|(q, _)| (design, q));
+            self.trip = TripState::Idle;
+            self.trip_job = None;
             self.verify = VerifyState::Running {
-                job: VerifyJob::spawn(design, mesh),
+                job: VerifyJob::spawn(design, mesh, trip),
                 progress: 0.0,
                 label: "starting".into(),
             };
@@ -203,6 +269,12 @@ impl App {
             job.cancel();
             self.transient = TransientState::Failed("cancelled".into());
             cancelled.push("time run");
+        }
+        if let (Some(job), TripState::Running { .. }) = (&self.trip_job, &self.trip) {
+            job.cancel();
+            self.trip = TripState::Failed("cancelled".into());
+            self.trip_job = None;
+            cancelled.push("trip check");
         }
         self.notice = Some(Notice::Info(if cancelled.is_empty() {
             "no verification or time run is running".into()

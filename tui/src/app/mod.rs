@@ -11,9 +11,11 @@ use crate::worker::{
 use ratatui::crossterm::event::{Event, KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
 use softfuse_design::Evaluation;
 use softfuse_design::calc::{Design, Param};
+use softfuse_design::law::FuseLaw;
 use softfuse_design::profile::{Profile, RimBulge};
 use softfuse_design::query::{self, Query};
 use softfuse_design::timerun::{ChokePoint, TimeFluxCurve};
+use softfuse_design::trip::TripCheck;
 use softfuse_design::units::{self, Kind, UnitSystem};
 use softfuse_design::verify::{MeshSpec, Verification, VerifyProgress};
 use std::path::PathBuf;
@@ -65,15 +67,19 @@ pub enum ChartKind {
     Sweep,
     /// Time to choke against `Q/Q_c` (the time run, F6).
     TimeFlux,
+    /// The fuse's law: the inlet pressure against the flux through the trip (served by
+    /// the surrogate).
+    Law,
 }
 
 impl ChartKind {
     /// Every chart, in the order the chart key cycles through them.
-    pub const ALL: [ChartKind; 4] = [
+    pub const ALL: [ChartKind; 5] = [
         ChartKind::Profile,
         ChartKind::Bulge,
         ChartKind::Sweep,
         ChartKind::TimeFlux,
+        ChartKind::Law,
     ];
 
     pub fn next(self) -> Self {
@@ -92,6 +98,19 @@ pub enum VerifyState {
         label: String,
     },
     Done(Box<Verification>),
+    Failed(String),
+}
+
+/// The trip check's state (after a verification of a design whose operating flux
+/// throttles).
+#[derive(Debug)]
+pub enum TripState {
+    Idle,
+    /// Solving on mesh `stage` of 2.
+    Running {
+        stage: usize,
+    },
+    Done(Box<TripCheck>),
     Failed(String),
 }
 
@@ -175,6 +194,11 @@ pub struct App {
     /// `(A, G/K, e/R_o)` of the shown verification (the solver's C depends on nothing
     /// else).
     pub verified_for: Option<(f64, f64, f64)>,
+    /// The trip check of the last verification, the design and operating flux it is for,
+    /// and the job it comes from while it runs.
+    pub trip: TripState,
+    pub trip_for: Option<(Design, f64)>,
+    trip_job: Option<VerifyJob>,
     /// What the user typed into each field (`inputs` shows the solved value in the solved
     /// field; the typed text comes back when something else is solved for).
     typed: [Option<String>; FieldId::ALL.len()],
@@ -191,6 +215,8 @@ pub struct App {
     pub no_color: bool,
     /// The charts' curves of the current design, computed when it changes.
     pub series: Option<softfuse_design::series::DesignSeries>,
+    /// The fuse's law of the current design from the surrogate (or why there is none).
+    pub law: Result<FuseLaw, String>,
     pub profile: ProfileState,
     pub verify_mesh: MeshSpec,
     /// Mesh of the time run.
@@ -255,6 +281,9 @@ impl App {
             transient: TransientState::Idle,
             transient_design: None,
             verified_for: None,
+            trip: TripState::Idle,
+            trip_for: None,
+            trip_job: None,
             typed: Default::default(),
             saved: [empty.clone(), empty],
             saved_shared: Vec::new(),
@@ -262,6 +291,7 @@ impl App {
             last_export: None,
             no_color: std::env::var_os("NO_COLOR").is_some_and(|v| !v.is_empty()),
             series: None,
+            law: Err("not evaluated".into()),
             profile: ProfileState::None,
             verify_mesh,
             transient_mesh: if verify_mesh == MeshSpec::coarse() {
@@ -381,6 +411,13 @@ impl App {
             ev.cutoff.compressibility,
             ev.cutoff.inlet_offset_ratio,
         )))
+    }
+
+    /// Whether the shown trip check belongs to the current design and operating flux.
+    pub fn trip_is_current(&self) -> bool {
+        matches!(&self.evaluation, Ok(ev)
+            if self.trip_for.is_some()
+                && self.trip_for == ev.operating.as_ref().map(|o| (ev.design, o.flux)))
     }
 
     /// Whether the shown time run belongs to the current design.

@@ -4,6 +4,10 @@
 
 use super::*;
 
+/// How far above the cutoff the law's chart follows the throttled branch (`softfuse
+/// law`'s default).
+const LAW_MAX_RATIO: f64 = 3.0;
+
 impl App {
     /// Parses the form into a query (`query::parse_inputs`, as the CLI does), recording
     /// each field's error. A bad tolerance marks its field only: the design is evaluated
@@ -59,6 +63,7 @@ impl App {
     pub(super) fn recompute_radial(&mut self) {
         let Some(q) = self.query() else {
             self.evaluation = Err("fix the fields marked ✗".into());
+            self.profile_generation += 1;
             self.profile = ProfileState::None;
             self.series = None;
             return;
@@ -83,6 +88,21 @@ impl App {
             .as_ref()
             .ok()
             .map(|ev| softfuse_design::series::design_series(ev, s));
+        self.law = match &self.evaluation {
+            Ok(ev) if ev.design.inlet_offset > 0.0 => Err(
+                "the fuse's law is the centred cell's (an off-centre inlet has none here)".into(),
+            ),
+            Ok(ev) => softfuse_design::law::law_from_surrogate(
+                &ev.design,
+                s,
+                ev.operating
+                    .as_ref()
+                    .map_or(query::DEFAULT_INLET_RADIUS, |o| o.inlet_radius),
+                LAW_MAX_RATIO,
+            )
+            .map_err(|e| e.to_string()),
+            Err(e) => Err(e.clone()),
+        };
         match &self.evaluation {
             Ok(ev) => {
                 if let (Some(z), Some(p)) = (&ev.sizing, self.solve_for) {
@@ -92,13 +112,16 @@ impl App {
                     self.inputs[FieldId::of(p).index()] = Input::new(&text);
                 }
                 let too_long = too_long_for_the_ui(ev.cutoff.aspect_ratio);
+                // A new generation for every design: a profile still being solved for an
+                // earlier one is dropped when it arrives, whether or not this design asks
+                // for one.
+                self.profile_generation += 1;
                 match &ev.operating {
                     _ if too_long.is_some() => {
                         self.profile = ProfileState::Unavailable(too_long.unwrap_or_default());
                     }
                     Some(op) if !op.chokes => match ev.design.slab.to_solver(ev.design.modulus) {
                         Ok(slab) => {
-                            self.profile_generation += 1;
                             self.profile = ProfileState::Computing;
                             self.profile_worker.request(ProfileRequest {
                                 generation: self.profile_generation,
@@ -110,6 +133,11 @@ impl App {
                         }
                         Err(e) => self.profile = ProfileState::Unavailable(e.to_string()),
                     },
+                    Some(op) if op.throttles => {
+                        self.profile = ProfileState::Unavailable(
+                            "the operating flux is above Q_c: no open steady state; the cell trips to a throttled one (results: TRIPS; F5 solves it)".into(),
+                        )
+                    }
                     Some(_) => {
                         self.profile = ProfileState::Unavailable(
                             "the operating flux is above Q_c: no steady state (chokes)".into(),
@@ -118,7 +146,10 @@ impl App {
                     None => self.profile = ProfileState::None,
                 }
             }
-            Err(_) => self.profile = ProfileState::None,
+            Err(_) => {
+                self.profile_generation += 1;
+                self.profile = ProfileState::None;
+            }
         }
     }
 }

@@ -1,6 +1,6 @@
 //! The charts: the deflection profile with its rim close-up (for an off-centre inlet, the
 //! rim bulge and the rim flux by angle), the bulge branch, the Q_c sweep and the
-//! time-current curve: the model's figures (`App::chart_figures`, what F9 exports) drawn
+//! time-current curve, the fuse's law: the model's figures (`App::chart_figures`, what F9 exports) drawn
 //! by `figure.rs`, under short titles that fit a terminal panel; the states without a
 //! figure (solving, unavailable) as a line of text.
 
@@ -10,8 +10,10 @@ use super::*;
 pub(super) fn draw_charts(frame: &mut Frame, app: &App, area: Rect) {
     // Each chart gets at least ~40 columns (below that titles and ticks are cut): all
     // four from 160 columns, the selected and the next from 120, else the selected one.
-    let shown = if area.width >= ALL_CHARTS_WIDTH {
+    let shown = if area.width >= EVERY_CHART_WIDTH {
         ChartKind::ALL.len()
+    } else if area.width >= ALL_CHARTS_WIDTH {
+        4
     } else if area.width >= WIDE {
         2
     } else {
@@ -22,10 +24,15 @@ pub(super) fn draw_charts(frame: &mut Frame, app: &App, area: Rect) {
     } else {
         app.chart
     };
-    // The profile is two panels (the whole and the rim): it gets a double share.
+    // The profile and the law are two panels each (the whole and a close-up): they get
+    // a double share.
     let weights: Vec<u32> = (0..shown)
         .scan(kind, |k, _| {
-            let w = if *k == ChartKind::Profile { 2 } else { 1 };
+            let w = if matches!(*k, ChartKind::Profile | ChartKind::Law) {
+                2
+            } else {
+                1
+            };
             *k = k.next();
             Some(w)
         })
@@ -147,6 +154,46 @@ fn draw_chart(
             );
             draw_figure(frame, f, vec![Some(title)], area);
         }
+        ChartKind::Law => {
+            let Some(f) = figure("law") else {
+                let title = " the fuse's law ".to_string();
+                let why = app.law.as_ref().err().cloned().unwrap_or_default();
+                return empty_chart(frame, title, why, area);
+            };
+            let title = format!(
+                " law: p_in [{}] vs Q [{}] ",
+                axis_unit(f, true),
+                axis_unit(f, false)
+            );
+            // The law and the close-up of its loop (F9 writes the minimum gap too).
+            let mut shown = f.clone();
+            shown.panels.truncate(2);
+            shown.weights.truncate(2);
+            let close_up = match &app.law {
+                Ok(l) if l.reset_flux.is_some() => " the loop ",
+                _ => " near Q_c ",
+            };
+            draw_figure(
+                frame,
+                &shown,
+                vec![Some(title), Some(close_up.to_string())],
+                area,
+            );
+        }
+    }
+}
+
+/// The unit of the first panel's y (or x) axis, whose label ends in `[unit]`.
+fn axis_unit(f: &softfuse_plot::Figure, y: bool) -> String {
+    match f.panels.first() {
+        Some(softfuse_plot::Panel::Chart(c)) => {
+            let label = if y { &c.y.label } else { &c.x.label };
+            label
+                .rsplit_once('[')
+                .map(|(_, u)| u.trim_end_matches(']').to_string())
+                .unwrap_or_default()
+        }
+        _ => String::new(),
     }
 }
 

@@ -30,6 +30,39 @@ fn summary_spans(line: &SummaryLine) -> Line<'static> {
     )
 }
 
+/// The trip check as one line: the full solves' throttled state and reset, and whether
+/// the surrogate agrees.
+fn trip_line(t: &softfuse_design::trip::TripCheck, current: bool) -> Line<'static> {
+    let verdict = match t.agrees {
+        Some(true) => " ✓ the surrogate agrees",
+        Some(false) => " ✗ the surrogate DISAGREES",
+        None => "",
+    };
+    let colour = match t.agrees {
+        Some(false) => Color::Red,
+        _ => Color::Green,
+    };
+    Line::styled(
+        format!(
+            "trip solved at {} Q_c ({}, error bar from {}): min gap {} ± {}, inlet pressure {} ± {}, Q_r/Q_c = {}{verdict}{}",
+            units::significant(t.flux_ratio, 4),
+            t.reference_mesh,
+            t.mesh,
+            fmt(Kind::Length, t.min_gap),
+            fmt(Kind::Length, t.min_gap_error),
+            fmt(Kind::Pressure, t.inlet_pressure),
+            fmt(Kind::Pressure, t.inlet_pressure_error),
+            units::significant(t.reset_ratio, 6),
+            if current {
+                ""
+            } else {
+                " — STALE: for an earlier design or flux (F5 reruns)"
+            }
+        ),
+        Style::default().fg(if current { colour } else { Color::Yellow }),
+    )
+}
+
 pub(super) fn draw_results(frame: &mut Frame, app: &App, area: Rect) {
     let block = Block::bordered().title(" Results ");
     let inner = block.inner(area);
@@ -115,6 +148,14 @@ pub(super) fn draw_results(frame: &mut Frame, app: &App, area: Rect) {
                 }
                 _ => {}
             }
+            match &app.trip {
+                TripState::Done(t) => lines.push(trip_line(t, app.trip_is_current())),
+                TripState::Failed(e) => lines.push(Line::styled(
+                    format!("the trip check: {e}"),
+                    Style::default().fg(Color::Yellow),
+                )),
+                _ => {}
+            }
             match &app.transient {
                 TransientState::Done(c) => {
                     let stale = if app.transient_is_current() {
@@ -192,6 +233,18 @@ pub(super) fn draw_results(frame: &mut Frame, app: &App, area: Rect) {
                     index + 1,
                     units::significant(*flux_ratio, 3),
                     units::format_digits(Kind::Time, *time, ENG, 3)
+                )),
+            gauge_area,
+        );
+        return;
+    }
+    if let TripState::Running { stage } = &app.trip {
+        frame.render_widget(
+            Gauge::default()
+                .gauge_style(Style::default().fg(Color::Cyan).bg(Color::DarkGray))
+                .ratio((*stage as f64 - 1.0).clamp(0.0, 1.0) / 2.0)
+                .label(format!(
+                    "the trip at the operating flux: mesh {stage}/2 (F8 cancels)"
                 )),
             gauge_area,
         );

@@ -17,8 +17,8 @@ mod tests;
 
 use rows::FLAG;
 pub use rows::{
-    BranchRow, ChannelRow, ChokeRow, CriticalRow, CuspRow, OffCentreRow, ResetRow, ShiftRow,
-    TripRow,
+    BranchRow, ChannelRow, ChokeRow, CriticalRow, CuspRow, LawRow, OffCentreRow, ResetRow,
+    ShiftRow, TripRow,
 };
 // The build script compiles this module too, without a use for the ports.
 #[allow(unused_imports)]

@@ -682,4 +682,4 @@ impl TableRow for ChannelRow {
 
 #[path = "trip_rows.rs"]
 mod trip;
-pub use trip::{ResetRow, TRIP_PORTS, TripRow};
+pub use trip::{LawRow, ResetRow, TRIP_PORTS, TripRow};

@@ -22,10 +22,10 @@ fn invalid_port(values: [f64; 8]) -> Option<&'static str> {
 
 /// The eight pressure fields of a trip row and its accessors.
 macro_rules! port_fields {
-    ($(#[$meta:meta])* pub struct $name:ident { $($(#[$fmeta:meta])* pub $field:ident: f64,)* }) => {
+    ($(#[$meta:meta])* pub struct $name:ident { $($(#[$fmeta:meta])* pub $field:ident: $ty:ty,)* }) => {
         $(#[$meta])*
         pub struct $name {
-            $($(#[$fmeta])* pub $field: f64,)*
+            $($(#[$fmeta])* pub $field: $ty,)*
             #[serde(serialize_with = "digits::sci::<9, _>")]
             pub p_0002: f64,
             #[serde(serialize_with = "digits::sci::<9, _>")]
@@ -270,6 +270,107 @@ impl TableRow for ResetRow {
             ("reset_err", non_negative(self.reset_err)),
             ("fold_min_gap", unit_interval(self.fold_min_gap)),
             ("reset_min_gap", unit_interval(self.reset_min_gap)),
+            ("pressure_err", non_negative(self.pressure_err)),
+        ])
+        .or_else(|| invalid_port(self.pressures()))
+    }
+}
+
+port_fields! {
+    /// One row of `trip_law.csv`: a state of the fuse's law not in `trip.csv`, on the table
+    /// mesh: an open state below the trip (`throttled` 0, `flux_ratio` in [0, 1], 1 the
+    /// fold) or the reset, the throttled branch's lowest state (`throttled` 1,
+    /// `flux_ratio` = Q_r/Q_c). `kappa_fraction` 0 is the incompressible slab (open
+    /// states only).
+    #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+    pub struct LawRow {
+        /// `A = R_o/d`.
+        #[serde(serialize_with = "digits::aspect")]
+        pub aspect: f64,
+        /// `kappa/kappa*(A)`; 0 for the incompressible slab.
+        #[serde(serialize_with = "digits::fixed::<4, _>")]
+        pub kappa_fraction: f64,
+        /// `kappa = G/K`.
+        #[serde(serialize_with = "digits::sci::<6, _>")]
+        pub kappa: f64,
+        /// On the throttled branch (its reset) rather than the open one.
+        #[serde(
+            serialize_with = "digits::flag",
+            deserialize_with = "digits::read_flag"
+        )]
+        pub throttled: bool,
+        /// `Q/Q_c`, `Q_c` the fold on the same mesh.
+        #[serde(serialize_with = "digits::fixed::<9, _>")]
+        pub flux_ratio: f64,
+        /// Minimum gap (units of b).
+        #[serde(serialize_with = "digits::sci::<6, _>")]
+        pub min_gap: f64,
+        /// `|table mesh - error mesh|` of the minimum gap.
+        #[serde(serialize_with = "digits::sci::<3, _>")]
+        pub min_gap_err: f64,
+    }
+}
+
+const LAW_COLUMNS: [Column; 16] = {
+    let ports = port_columns!("the state");
+    [
+        ("aspect", "A = R_o/d"),
+        (
+            "kappa_fraction",
+            "kappa/kappa*(A), kappa* from critical_compressibility.csv; 0: incompressible",
+        ),
+        ("kappa", "G/K (0: incompressible)"),
+        (
+            "throttled",
+            "0: an open state below the trip; 1: the reset (the throttled branch's lowest state)",
+        ),
+        (
+            "flux_ratio",
+            "Q/Q_c, Q_c the fold on the same mesh (1: the fold; the reset: Q_r/Q_c)",
+        ),
+        (
+            "min_gap",
+            "minimum gap of the state (units of b), table mesh",
+        ),
+        ("min_gap_err", "|min_gap(table mesh) - min_gap(error mesh)|"),
+        ports[0],
+        ports[1],
+        ports[2],
+        ports[3],
+        ports[4],
+        ports[5],
+        ports[6],
+        ports[7],
+        (
+            "pressure_err",
+            "largest |P(table mesh)/P(error mesh) - 1| over the ports",
+        ),
+    ]
+};
+
+impl TableRow for LawRow {
+    const COLUMNS: &'static [Column] = &LAW_COLUMNS;
+    fn accepted(column: &str) -> &'static str {
+        match column {
+            "throttled" => FLAG,
+            "kappa_fraction" => "a number in [0, 1)",
+            "kappa" | "min_gap_err" | "pressure_err" => NON_NEGATIVE,
+            "flux_ratio" => "a number in [0, 1]",
+            "min_gap" => "a number in (0, 1]",
+            _ => POSITIVE,
+        }
+    }
+    fn invalid_column(&self) -> Option<&'static str> {
+        first_invalid(&[
+            ("aspect", positive(self.aspect)),
+            (
+                "kappa_fraction",
+                self.kappa_fraction >= 0.0 && self.kappa_fraction < 1.0,
+            ),
+            ("kappa", non_negative(self.kappa)),
+            ("flux_ratio", (0.0..=1.0).contains(&self.flux_ratio)),
+            ("min_gap", self.min_gap > 0.0 && self.min_gap <= 1.0),
+            ("min_gap_err", non_negative(self.min_gap_err)),
             ("pressure_err", non_negative(self.pressure_err)),
         ])
         .or_else(|| invalid_port(self.pressures()))

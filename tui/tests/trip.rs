@@ -1,0 +1,123 @@
+//! The trip of a compressible slab in the TUI, as a person would meet it: the designer's
+//! trial (a real silicone above its cutoff) verified with F5, which also solves the trip
+//! at the operating flux and compares it with the surrogate; and the fuse's law chart
+//! (the inlet pressure against the flux through the trip, from the surrogate).
+
+mod common;
+
+use common::{ctrl, key, screen, text, type_str};
+use ratatui::crossterm::event::KeyCode;
+use softfuse_design::verify::MeshSpec;
+use softfuse_tui::app::{App, ChartKind, TripState, VerifyState};
+use std::time::{Duration, Instant};
+
+fn wait(app: &mut App) {
+    let deadline = Instant::now() + Duration::from_secs(300);
+    while app.busy() {
+        assert!(Instant::now() < deadline, "background job did not finish");
+        std::thread::sleep(Duration::from_millis(5));
+        app.poll_workers();
+    }
+}
+
+fn set(app: &mut App, focus: usize, value: &str) {
+    app.focus = focus;
+    ctrl(app, 'u');
+    type_str(app, value);
+}
+
+/// The README's silicone at 0.3 mL/min (1.25 Q_c): gap, viscosity, operating flux and
+/// the slab's Poisson ratio typed into the form.
+fn silicone() -> App {
+    let mut app = App::with_meshes(MeshSpec::coarse(), MeshSpec::coarse());
+    set(&mut app, 3, "95um");
+    set(&mut app, 5, "glycerol:85%@22C");
+    set(&mut app, 7, "0.3mL/min");
+    set(&mut app, 9, "nu=0.4999");
+    app
+}
+
+#[test]
+fn f5_also_solves_the_trip_of_a_design_that_throttles() {
+    let mut app = silicone();
+    assert!(text(&app).contains("TRIPS"), "{}", text(&app));
+    key(&mut app, KeyCode::F(5));
+    wait(&mut app);
+    let t = screen(&app, 160, 45).join("\n");
+    assert!(matches!(app.verify, VerifyState::Done(_)), "{t}");
+    let TripState::Done(check) = &app.trip else {
+        panic!("the trip was not checked: {t}")
+    };
+    assert!(t.contains("trip solved at 1.25"), "{t}");
+    assert!((check.flux_ratio - 1.25).abs() < 1e-3, "{}", check.flux_ratio);
+    // The surrogate's throttled state beside the solves', and the verdict on screen.
+    let surrogate = check.surrogate.as_ref().expect("the surrogate answers here");
+    assert!(check.agrees.is_some());
+    let verdict = if check.agrees == Some(true) {
+        "✓ the surrogate agrees"
+    } else {
+        "✗ the surrogate DISAGREES"
+    };
+    assert!(t.contains(verdict), "{t}");
+    assert!(surrogate.min_gap > 0.0 && check.min_gap > 0.0 && check.min_gap < 95e-6);
+    // Exported with the design while it is current.
+    let v: serde_json::Value = serde_json::from_str(&app.report_json().unwrap()).unwrap();
+    assert!(
+        (v["trip_check"]["min_gap"].as_f64().unwrap() / check.min_gap - 1.0).abs() < 1e-12
+    );
+    // Another operating flux: the check is for the old one.
+    set(&mut app, 7, "0.35mL/min");
+    let t = screen(&app, 160, 45).join("\n");
+    assert!(t.contains("STALE: for an earlier design or flux"), "{t}");
+    let v: serde_json::Value = serde_json::from_str(&app.report_json().unwrap()).unwrap();
+    assert!(v["trip_check"].is_null());
+    // Below the cutoff there is no trip to check.
+    set(&mut app, 7, "0.1mL/min");
+    key(&mut app, KeyCode::F(5));
+    wait(&mut app);
+    assert!(matches!(app.trip, TripState::Idle));
+    // F8 cancels a trip check in progress.
+    set(&mut app, 7, "0.3mL/min");
+    key(&mut app, KeyCode::F(5));
+    let deadline = Instant::now() + Duration::from_secs(300);
+    while !matches!(app.trip, TripState::Running { .. }) {
+        assert!(Instant::now() < deadline, "the trip check did not start");
+        std::thread::sleep(Duration::from_millis(2));
+        app.poll_workers();
+    }
+    key(&mut app, KeyCode::F(8));
+    assert!(matches!(&app.trip, TripState::Failed(m) if m == "cancelled"));
+    assert!(text(&app).contains("trip check cancelled"), "{}", text(&app));
+}
+
+#[test]
+fn the_law_chart_draws_the_surrogates_law_through_the_trip() {
+    let mut app = silicone();
+    while app.chart != ChartKind::Law {
+        key(&mut app, KeyCode::F(7));
+    }
+    let t = text(&app);
+    assert!(t.contains("law: p_in [kPa] vs Q [mL/min]"), "{t}");
+    assert!(t.contains("the loop"), "{t}");
+    let law = app.law.as_ref().expect("the surrogate serves the law");
+    assert_eq!(law.source, "surrogate");
+    let reset = law.reset_flux.expect("a compressible slab resets");
+    assert!(reset < law.critical_flux);
+    // Every point of it in the charts' CSV, the pressure rising along each branch.
+    let csv = app.charts_csv();
+    assert_eq!(csv.matches("\nlaw_").count(), law.points.len());
+    // Five charts side by side from 200 columns.
+    let wide = screen(&app, 200, 45).join("\n");
+    for title in ["-w/b vs r/R_o", "bulge/b", "Q_c [", "t_choke", "law: p_in"] {
+        assert!(wide.contains(title), "{title}: {wide}");
+    }
+    // An incompressible slab's law ends at its cutoff.
+    set(&mut app, 9, "");
+    let law = app.law.as_ref().expect("the incompressible law");
+    assert!(law.reset_flux.is_none());
+    assert!(law.note.as_deref().unwrap_or("").contains("chokes"));
+    // An off-centre inlet has none: the chart says why.
+    set(&mut app, 10, "3mm");
+    assert!(app.law.is_err());
+    assert!(text(&app).contains("centred cell"), "{}", text(&app));
+}
