@@ -62,6 +62,9 @@ pub enum FieldId {
     ChannelLength,
     /// The channel's width `W`.
     ChannelWidth,
+    /// The supply of the time run at the operating flux (Ctrl-O): the pump or source and
+    /// the state it starts from; empty: an ideal pump from the undeformed cell.
+    Supply,
 }
 
 /// Rows of the tallest form that take the focus: the solve-for selector, then the
@@ -70,7 +73,7 @@ pub const FORM_ROWS: usize = FieldId::RADIAL.len() + 1;
 
 impl FieldId {
     /// Every field, in the order of the app's text arrays.
-    pub const ALL: [FieldId; 12] = [
+    pub const ALL: [FieldId; 13] = [
         FieldId::Radius,
         FieldId::Depth,
         FieldId::Gap,
@@ -83,10 +86,11 @@ impl FieldId {
         FieldId::InletOffset,
         FieldId::ChannelLength,
         FieldId::ChannelWidth,
+        FieldId::Supply,
     ];
 
     /// The radial cell's fields, in display order.
-    pub const RADIAL: [FieldId; 10] = [
+    pub const RADIAL: [FieldId; 11] = [
         FieldId::Radius,
         FieldId::Depth,
         FieldId::Gap,
@@ -97,6 +101,7 @@ impl FieldId {
         FieldId::Tolerances,
         FieldId::Bulk,
         FieldId::InletOffset,
+        FieldId::Supply,
     ];
 
     /// The channel fuse's fields, in display order.
@@ -125,6 +130,7 @@ impl FieldId {
             FieldId::InletOffset => "inlet offset",
             FieldId::ChannelLength => "length L",
             FieldId::ChannelWidth => "width W",
+            FieldId::Supply => "supply",
         }
     }
 

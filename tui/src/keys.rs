@@ -23,6 +23,8 @@ pub enum Action {
     ExportCharts,
     Verify,
     TimeRun,
+    /// The time run at the operating flux with the supply field's pump or source.
+    Simulate,
     Cancel,
     NextChart,
     ClearField,
@@ -178,13 +180,23 @@ pub const BINDINGS: &[Binding] = &[
         keys: &[key(KeyCode::F(6)), ctrl('t')],
         scope: Scope::Anywhere,
         action: Action::TimeRun,
-        help: Some(("F6  or Ctrl-T", "time to choke against Q/Q_c (and at Q)")),
+        help: Some((
+            "F6 Ctrl-T | F11 Ctrl-O",
+            "t_choke vs Q/Q_c | Q with the supply",
+        )),
+    },
+    Binding {
+        keys: &[key(KeyCode::F(11)), ctrl('o')],
+        scope: Scope::Anywhere,
+        action: Action::Simulate,
+        // Its help line is F6's.
+        help: None,
     },
     Binding {
         keys: &[key(KeyCode::F(8)), ctrl('x')],
         scope: Scope::Anywhere,
         action: Action::Cancel,
-        help: Some(("F8  or Ctrl-X", "cancel the verification or time run")),
+        help: Some(("F8  or Ctrl-X", "cancel the verification or time runs")),
     },
     Binding {
         keys: &[key(KeyCode::F(7)), ctrl('g')],

@@ -5,7 +5,10 @@
 use softfuse_design::DesignError;
 use softfuse_design::calc::{Design, Slab};
 use softfuse_design::profile::{Profile, ProfileProblem, RimBulge, RimBulgeProblem};
-use softfuse_design::timerun::{ChokePoint, CurveProgress, TimeFluxCurve, time_flux_curve};
+use softfuse_design::timerun::{
+    ChokePoint, CurveProgress, Drive, Sample, TimeFluxCurve, TimeLimits, TimeRun, time_flux_curve,
+    time_run,
+};
 use softfuse_design::trip::{TripCheck, TripProgress, trip_check};
 use softfuse_design::verify::{MeshSpec, Verification, VerifyProgress, verify};
 use std::sync::Arc;
@@ -37,6 +40,14 @@ pub enum TransientMessage {
     Done(Result<TimeFluxCurve, String>),
 }
 
+/// What the supply's run sends: samples as it goes (time in s, inlet pressure in Pa,
+/// minimum gap in m; at most every 20 ms), then the run.
+#[derive(Debug)]
+pub enum SimulationMessage {
+    Sample((f64, f64, f64)),
+    Done(Result<Box<TimeRun>, String>),
+}
+
 /// The options of every background job: the default budget, with an error bar's two
 /// folds solved in turn so that the UI stays under 100 MB while it verifies (the CLI runs
 /// them at once).
@@ -60,6 +71,8 @@ pub struct Job<M> {
 pub type VerifyJob = Job<VerifyMessage>;
 /// A running time-flux curve (time to choke at several overloads).
 pub type TransientJob = Job<TransientMessage>;
+/// A running supply's run at the operating flux.
+pub type SimulationJob = Job<SimulationMessage>;
 
 impl<M: Send + 'static> Job<M> {
     /// Runs `work` on its own thread with the sending end and the cancel flag.
@@ -158,6 +171,35 @@ impl Job<TransientMessage> {
                 },
             );
             let _ = tx.send(TransientMessage::Done(result.map_err(|e| e.to_string())));
+        })
+    }
+}
+
+impl Job<SimulationMessage> {
+    /// The time run of `design` under `drive` on `mesh`, from the steady state at
+    /// `start_flux` (m^3/s) or the undeformed cell.
+    pub fn spawn(design: Design, mesh: MeshSpec, drive: Drive, start_flux: Option<f64>) -> Self {
+        Self::start(move |tx, flag| {
+            let s = softfuse_design::surrogate::Surrogates::embedded();
+            let limits = TimeLimits {
+                start_flux,
+                ..TimeLimits::default()
+            };
+            let mut last_sent = std::time::Instant::now();
+            let result = time_run(&design, s, mesh, drive, limits, |p: &Sample| {
+                let sent = match p.inlet_pressure {
+                    Some(pressure) if last_sent.elapsed().as_millis() >= 20 => {
+                        last_sent = std::time::Instant::now();
+                        tx.send(SimulationMessage::Sample((p.time, pressure, p.min_gap)))
+                            .is_ok()
+                    }
+                    _ => true,
+                };
+                sent && !flag.load(Ordering::Relaxed)
+            });
+            let _ = tx.send(SimulationMessage::Done(
+                result.map(Box::new).map_err(|e| e.to_string()),
+            ));
         })
     }
 }

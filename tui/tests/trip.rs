@@ -49,9 +49,16 @@ fn f5_also_solves_the_trip_of_a_design_that_throttles() {
         panic!("the trip was not checked: {t}")
     };
     assert!(t.contains("trip solved at 1.25"), "{t}");
-    assert!((check.flux_ratio - 1.25).abs() < 1e-3, "{}", check.flux_ratio);
+    assert!(
+        (check.flux_ratio - 1.25).abs() < 1e-3,
+        "{}",
+        check.flux_ratio
+    );
     // The surrogate's throttled state beside the solves', and the verdict on screen.
-    let surrogate = check.surrogate.as_ref().expect("the surrogate answers here");
+    let surrogate = check
+        .surrogate
+        .as_ref()
+        .expect("the surrogate answers here");
     assert!(check.agrees.is_some());
     let verdict = if check.agrees == Some(true) {
         "✓ the surrogate agrees"
@@ -62,9 +69,7 @@ fn f5_also_solves_the_trip_of_a_design_that_throttles() {
     assert!(surrogate.min_gap > 0.0 && check.min_gap > 0.0 && check.min_gap < 95e-6);
     // Exported with the design while it is current.
     let v: serde_json::Value = serde_json::from_str(&app.report_json().unwrap()).unwrap();
-    assert!(
-        (v["trip_check"]["min_gap"].as_f64().unwrap() / check.min_gap - 1.0).abs() < 1e-12
-    );
+    assert!((v["trip_check"]["min_gap"].as_f64().unwrap() / check.min_gap - 1.0).abs() < 1e-12);
     // Another operating flux: the check is for the old one.
     set(&mut app, 7, "0.35mL/min");
     let t = screen(&app, 160, 45).join("\n");
@@ -87,7 +92,11 @@ fn f5_also_solves_the_trip_of_a_design_that_throttles() {
     }
     key(&mut app, KeyCode::F(8));
     assert!(matches!(&app.trip, TripState::Failed(m) if m == "cancelled"));
-    assert!(text(&app).contains("trip check cancelled"), "{}", text(&app));
+    assert!(
+        text(&app).contains("trip check cancelled"),
+        "{}",
+        text(&app)
+    );
 }
 
 #[test]
@@ -120,4 +129,53 @@ fn the_law_chart_draws_the_surrogates_law_through_the_trip() {
     set(&mut app, 10, "3mm");
     assert!(app.law.is_err());
     assert!(text(&app).contains("centred cell"), "{}", text(&app));
+}
+
+#[test]
+fn ctrl_o_runs_the_operating_flux_with_the_supply_and_draws_the_pressure() {
+    use softfuse_tui::app::{FieldId, SimulationState};
+    let mut app = silicone();
+    app.transient_mesh = MeshSpec::coarse();
+    // A bad supply is marked in its field as it is typed, and the run refused.
+    set(&mut app, 11, "syringe");
+    let t = text(&app);
+    assert!(
+        app.field_error(FieldId::Supply)
+            .is_some_and(|e| e.contains("C=")),
+        "{t}"
+    );
+    ctrl(&mut app, 'o');
+    assert!(matches!(app.simulation, SimulationState::Idle));
+    // A syringe pump into the tubing's compliance, with a stall pressure it never reaches.
+    set(&mut app, 11, "syringe C=2uL/kPa stall=200kPa");
+    assert!(app.field_error(FieldId::Supply).is_none());
+    ctrl(&mut app, 'o');
+    assert!(matches!(app.simulation, SimulationState::Running { .. }));
+    assert_eq!(app.chart, ChartKind::Pressure);
+    let _ = text(&app);
+    wait(&mut app);
+    let t = text(&app);
+    let SimulationState::Done(run) = &app.simulation else {
+        panic!("{t}")
+    };
+    assert!(run.trip_time.is_some() && run.stalled_at.is_none(), "{t}");
+    let peak = run.peak_pressure.expect("a peak pressure");
+    assert!(peak < 200e3);
+    assert!(t.contains("the supply's run tripped at"), "{t}");
+    assert!(t.contains("p_in [kPa] vs t ["), "{t}");
+    // The stall below the throttled pressure stops the pump.
+    set(&mut app, 11, "syringe C=2uL/kPa stall=5kPa");
+    assert!(text(&app).contains("STALE: for an earlier design, flux or supply"));
+    ctrl(&mut app, 'o');
+    wait(&mut app);
+    let SimulationState::Done(run) = &app.simulation else {
+        panic!("{}", text(&app))
+    };
+    assert!(run.stalled_at.is_some(), "{}", text(&app));
+    assert!(text(&app).contains("the pump stalled at"), "{}", text(&app));
+    // F8 cancels it.
+    set(&mut app, 11, "");
+    ctrl(&mut app, 'o');
+    key(&mut app, KeyCode::F(8));
+    assert!(matches!(&app.simulation, SimulationState::Failed(m) if m == "cancelled"));
 }

@@ -51,7 +51,7 @@ pub fn law(
         softfuse_design::law::law_from_surrogate(&eval.design, surrogates, port, request.max_ratio)?
     };
     if let Some(path) = &request.plot {
-        let figure = softfuse_plot::figures::law(&law, d.units.system());
+        let figure = softfuse_plot::trip::law(&law, d.units.system());
         crate::figure_file::write_figure(&figure, path)?;
     }
     Ok(law)

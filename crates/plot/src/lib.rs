@@ -13,6 +13,7 @@ mod draw;
 pub mod figures;
 mod heat_map;
 mod ticks;
+pub mod trip;
 
 pub use ticks::{format_tick, nice_ticks};
 

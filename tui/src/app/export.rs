@@ -174,7 +174,19 @@ impl App {
             ));
         }
         if let Ok(law) = &self.law {
-            out.push(("law", figures::law(law, sys)));
+            out.push(("law", softfuse_plot::trip::law(law, sys)));
+        }
+        match &self.simulation {
+            SimulationState::Done(run) if self.simulation_is_current() => {
+                out.push(("pressure", softfuse_plot::trip::time_run(run, sys)));
+            }
+            SimulationState::Running { samples, .. } if samples.len() >= 2 => {
+                out.push((
+                    "pressure",
+                    softfuse_plot::trip::time_series(samples, None, None, sys),
+                ));
+            }
+            _ => {}
         }
         out
     }

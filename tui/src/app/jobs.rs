@@ -8,6 +8,7 @@ impl App {
     /// Takes in what the background jobs have sent since the last call.
     pub fn poll_workers(&mut self) {
         self.poll_transient();
+        self.poll_simulation();
         while let Some(r) = self.profile_worker.try_recv() {
             if r.generation == self.profile_generation {
                 self.profile = match r.result {
@@ -105,6 +106,7 @@ impl App {
     /// Whether a background job is still working (tests wait on this).
     pub fn busy(&self) -> bool {
         matches!(self.trip, TripState::Running { .. })
+            || matches!(self.simulation, SimulationState::Running { .. })
             || matches!(self.verify, VerifyState::Running { .. })
             || matches!(self.transient, TransientState::Running { .. })
             || self.profile == ProfileState::Computing
@@ -198,7 +200,7 @@ impl App {
 
     /// The current design and its A if the full solver may run on it; otherwise the
     /// message line says why (`refusal` prefixes an evaluation error).
-    fn solvable(&mut self, refusal: &str) -> Option<(Design, f64)> {
+    pub(super) fn solvable(&mut self, refusal: &str) -> Option<(Design, f64)> {
         let problem = match &self.evaluation {
             Ok(ev) => match too_long_for_the_ui(ev.cutoff.aspect_ratio) {
                 None => return Some((ev.design, ev.cutoff.aspect_ratio)),
@@ -269,6 +271,11 @@ impl App {
             job.cancel();
             self.transient = TransientState::Failed("cancelled".into());
             cancelled.push("time run");
+        }
+        if let SimulationState::Running { job, .. } = &self.simulation {
+            job.cancel();
+            self.simulation = SimulationState::Failed("cancelled".into());
+            cancelled.push("supply's run");
         }
         if let (Some(job), TripState::Running { .. }) = (&self.trip_job, &self.trip) {
             job.cancel();

@@ -5,8 +5,8 @@
 //! work is in `worker`.
 
 use crate::worker::{
-    Picture, ProfileRequest, ProfileWorker, TransientJob, TransientMessage, VerifyJob,
-    VerifyMessage,
+    Picture, ProfileRequest, ProfileWorker, SimulationJob, SimulationMessage, TransientJob,
+    TransientMessage, VerifyJob, VerifyMessage,
 };
 use ratatui::crossterm::event::{Event, KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
 use softfuse_design::Evaluation;
@@ -14,7 +14,7 @@ use softfuse_design::calc::{Design, Param};
 use softfuse_design::law::FuseLaw;
 use softfuse_design::profile::{Profile, RimBulge};
 use softfuse_design::query::{self, Query};
-use softfuse_design::timerun::{ChokePoint, TimeFluxCurve};
+use softfuse_design::timerun::{ChokePoint, TimeFluxCurve, TimeRun};
 use softfuse_design::trip::TripCheck;
 use softfuse_design::units::{self, Kind, UnitSystem};
 use softfuse_design::verify::{MeshSpec, Verification, VerifyProgress};
@@ -70,16 +70,19 @@ pub enum ChartKind {
     /// The fuse's law: the inlet pressure against the flux through the trip (served by
     /// the surrogate).
     Law,
+    /// The inlet pressure and minimum gap against time of the supply's run (Ctrl-O).
+    Pressure,
 }
 
 impl ChartKind {
     /// Every chart, in the order the chart key cycles through them.
-    pub const ALL: [ChartKind; 5] = [
+    pub const ALL: [ChartKind; 6] = [
         ChartKind::Profile,
         ChartKind::Bulge,
         ChartKind::Sweep,
         ChartKind::TimeFlux,
         ChartKind::Law,
+        ChartKind::Pressure,
     ];
 
     pub fn next(self) -> Self {
@@ -98,19 +101,6 @@ pub enum VerifyState {
         label: String,
     },
     Done(Box<Verification>),
-    Failed(String),
-}
-
-/// The trip check's state (after a verification of a design whose operating flux
-/// throttles).
-#[derive(Debug)]
-pub enum TripState {
-    Idle,
-    /// Solving on mesh `stage` of 2.
-    Running {
-        stage: usize,
-    },
-    Done(Box<TripCheck>),
     Failed(String),
 }
 
@@ -199,6 +189,10 @@ pub struct App {
     pub trip: TripState,
     pub trip_for: Option<(Design, f64)>,
     trip_job: Option<VerifyJob>,
+    /// The supply's time run at the operating flux, and the design, operating flux and
+    /// supply text it is for.
+    pub simulation: SimulationState,
+    pub simulation_for: Option<(Design, Option<f64>, String)>,
     /// What the user typed into each field (`inputs` shows the solved value in the solved
     /// field; the typed text comes back when something else is solved for).
     typed: [Option<String>; FieldId::ALL.len()],
@@ -259,6 +253,7 @@ impl App {
             // The README's wide channel (L/d = 8, W/d = 32 at the shared 2 mm depth).
             Input::new(channel::DEFAULT_LENGTH),
             Input::new(channel::DEFAULT_WIDTH),
+            Input::new(""),
         ];
         let empty = FormState {
             text: Vec::new(),
@@ -284,6 +279,8 @@ impl App {
             trip: TripState::Idle,
             trip_for: None,
             trip_job: None,
+            simulation: SimulationState::Idle,
+            simulation_for: None,
             typed: Default::default(),
             saved: [empty.clone(), empty],
             saved_shared: Vec::new(),
@@ -411,13 +408,6 @@ impl App {
             ev.cutoff.compressibility,
             ev.cutoff.inlet_offset_ratio,
         )))
-    }
-
-    /// Whether the shown trip check belongs to the current design and operating flux.
-    pub fn trip_is_current(&self) -> bool {
-        matches!(&self.evaluation, Ok(ev)
-            if self.trip_for.is_some()
-                && self.trip_for == ev.operating.as_ref().map(|o| (ev.design, o.flux)))
     }
 
     /// Whether the shown time run belongs to the current design.
@@ -652,6 +642,10 @@ impl App {
                 self.refuse_channel_solve(true)
             }
             Action::TimeRun => self.start_transient(),
+            Action::Simulate if self.geometry == Geometry::Channel => {
+                self.refuse_channel_solve(true)
+            }
+            Action::Simulate => self.start_simulation(),
             Action::Cancel => self.cancel_verify(),
             Action::NextChart if self.geometry == Geometry::Channel => {
                 self.refuse_channel_charts(false)
@@ -698,3 +692,5 @@ mod channel;
 mod export;
 mod jobs;
 mod radial;
+mod trip;
+pub use trip::{SimulationState, TripState, simulation_summary};

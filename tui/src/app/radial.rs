@@ -88,6 +88,10 @@ impl App {
             .as_ref()
             .ok()
             .map(|ev| softfuse_design::series::design_series(ev, s));
+        // The supply field is checked as it is typed (it is used by Ctrl-O's run only).
+        if let Some(Err(e)) = self.supply() {
+            self.field_errors[FieldId::Supply.index()] = Some(e);
+        }
         self.law = match &self.evaluation {
             Ok(ev) if ev.design.inlet_offset > 0.0 => Err(
                 "the fuse's law is the centred cell's (an off-centre inlet has none here)".into(),

@@ -11,7 +11,7 @@ pub(super) fn draw_charts(frame: &mut Frame, app: &App, area: Rect) {
     // Each chart gets at least ~40 columns (below that titles and ticks are cut): all
     // four from 160 columns, the selected and the next from 120, else the selected one.
     let shown = if area.width >= EVERY_CHART_WIDTH {
-        ChartKind::ALL.len()
+        5
     } else if area.width >= ALL_CHARTS_WIDTH {
         4
     } else if area.width >= WIDE {
@@ -19,16 +19,26 @@ pub(super) fn draw_charts(frame: &mut Frame, app: &App, area: Rect) {
     } else {
         1
     };
-    let mut kind = if shown == ChartKind::ALL.len() {
-        ChartKind::ALL[0]
-    } else {
-        app.chart
-    };
+    // The selected chart first, except on the widest screens, which start at the profile
+    // unless the selected chart would be left out.
+    let mut kind = app.chart;
+    if shown >= 5 {
+        let k = ChartKind::ALL
+            .iter()
+            .position(|c| *c == app.chart)
+            .unwrap_or(0);
+        if k < shown {
+            kind = ChartKind::ALL[0];
+        }
+    }
     // The profile and the law are two panels each (the whole and a close-up): they get
     // a double share.
     let weights: Vec<u32> = (0..shown)
         .scan(kind, |k, _| {
-            let w = if matches!(*k, ChartKind::Profile | ChartKind::Law) {
+            let w = if matches!(
+                *k,
+                ChartKind::Profile | ChartKind::Law | ChartKind::Pressure
+            ) {
                 2
             } else {
                 1
@@ -180,6 +190,27 @@ fn draw_chart(
                 area,
             );
         }
+        ChartKind::Pressure => {
+            let Some(f) = figure("pressure") else {
+                let why = match &app.simulation {
+                    SimulationState::Failed(e) => format!("the supply's run: {e}"),
+                    SimulationState::Done(_) => {
+                        "the run is for an earlier design, flux or supply: F11 or Ctrl-O reruns".into()
+                    }
+                    _ => "F11 or Ctrl-O runs the operating flux with the supply field's pump or source".into(),
+                };
+                return empty_chart(frame, " p_in vs t ".into(), why, area);
+            };
+            let titles = vec![
+                Some(format!(
+                    " p_in [{}] vs t [{}, log] ",
+                    axis_unit(f, true),
+                    axis_unit(f, false)
+                )),
+                Some(" min gap vs t ".to_string()),
+            ];
+            draw_figure(frame, f, titles, area);
+        }
     }
 }
 
@@ -190,7 +221,8 @@ fn axis_unit(f: &softfuse_plot::Figure, y: bool) -> String {
             let label = if y { &c.y.label } else { &c.x.label };
             label
                 .rsplit_once('[')
-                .map(|(_, u)| u.trim_end_matches(']').to_string())
+                .and_then(|(_, u)| u.split_once(']'))
+                .map(|(u, _)| u.to_string())
                 .unwrap_or_default()
         }
         _ => String::new(),

@@ -88,6 +88,7 @@ pub(super) fn draw_form(frame: &mut Frame, app: &App, area: Rect) {
             FieldId::Tolerances => "e.g. gap=5um, modulus=10%".to_string(),
             FieldId::Bulk => "incompressible (or 2GPa, nu=0.4999)".to_string(),
             FieldId::InletOffset => "centred (or 1.2mm)".to_string(),
+            FieldId::Supply => "ideal pump (syringe C=2uL/kPa)".to_string(),
             FieldId::Flux if app.geometry == Geometry::Channel => {
                 "optional: Q/Q_c (e.g. 1mL/min)".to_string()
             }
@@ -111,11 +112,20 @@ pub(super) fn draw_form(frame: &mut Frame, app: &App, area: Rect) {
             });
         }
     }
-    frame.render_widget(Paragraph::new(lines), inner);
-    if let Some(p) = cursor
+    // Where the panel is shorter than the form (the radial cell at 80x24), the rows
+    // scroll so that the focused one is shown.
+    let focused_line = app.focus + usize::from(geometry_row);
+    let height = usize::from(inner.height).max(1);
+    let scroll = (focused_line + 1).saturating_sub(height);
+    frame.render_widget(
+        Paragraph::new(lines).scroll((u16::try_from(scroll).unwrap_or(0), 0)),
+        inner,
+    );
+    if let Some(mut p) = cursor
         && p.x < inner.x + inner.width
         && !app.show_help
     {
+        p.y = p.y.saturating_sub(u16::try_from(scroll).unwrap_or(0));
         frame.set_cursor_position(p);
     }
 }

@@ -4,7 +4,7 @@
 
 use crate::app::{
     App, CHANNEL_SOLVE_CHOICES, ChartKind, FieldId, Geometry, Notice, ProfileState, SOLVE_CHOICES,
-    TransientState, TripState, VerifyState,
+    SimulationState, TransientState, TripState, VerifyState,
 };
 use crate::keys::{HELP, STATUS};
 use ratatui::Frame;
@@ -21,7 +21,7 @@ use softfuse_design::units::{self, Kind, UnitSystem};
 pub const MIN_WIDTH: u16 = 80;
 pub const MIN_HEIGHT: u16 = 24;
 /// From this width two charts sit side by side, from the next four, and from the last
-/// all five.
+/// five.
 const WIDE: u16 = 120;
 const ALL_CHARTS_WIDTH: u16 = 160;
 const EVERY_CHART_WIDTH: u16 = 200;

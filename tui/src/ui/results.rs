@@ -206,6 +206,22 @@ pub(super) fn draw_results(frame: &mut Frame, app: &App, area: Rect) {
                 }
                 _ => {}
             }
+            match &app.simulation {
+                SimulationState::Done(run) => lines.push(Line::raw(format!(
+                    "{}{}",
+                    crate::app::simulation_summary(run),
+                    if app.simulation_is_current() {
+                        ""
+                    } else {
+                        " — STALE: for an earlier design, flux or supply (F11 reruns)"
+                    }
+                ))),
+                SimulationState::Failed(e) => lines.push(Line::styled(
+                    format!("the supply's run: {e}"),
+                    Style::default().fg(Color::Yellow),
+                )),
+                _ => {}
+            }
             for line in summary.iter().filter(|l| l.part == Part::Warning) {
                 lines.push(summary_spans(line));
             }
@@ -234,6 +250,24 @@ pub(super) fn draw_results(frame: &mut Frame, app: &App, area: Rect) {
                     units::significant(*flux_ratio, 3),
                     units::format_digits(Kind::Time, *time, ENG, 3)
                 )),
+            gauge_area,
+        );
+        return;
+    }
+    if let SimulationState::Running { samples, .. } = &app.simulation {
+        let (t, p, g) = samples.last().copied().unwrap_or((0.0, 0.0, f64::NAN));
+        frame.render_widget(
+            Paragraph::new(format!(
+                "the supply's run: t = {}, p_in {}, min gap {} (F8 cancels)",
+                units::format_digits(Kind::Time, t, ENG, 3),
+                fmt(Kind::Pressure, p),
+                if g.is_nan() {
+                    "-".into()
+                } else {
+                    fmt(Kind::Length, g)
+                }
+            ))
+            .style(Style::default().fg(Color::Magenta)),
             gauge_area,
         );
         return;

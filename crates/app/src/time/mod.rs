@@ -5,6 +5,7 @@
 
 pub mod design;
 pub mod scaled;
+pub mod supply;
 
 use crate::inputs::SlabInputs;
 use crate::requests::{CharacteristicRequest, SimulateRequest, TimeCell, TimeRunOptions};
