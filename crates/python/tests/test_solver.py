@@ -207,3 +207,30 @@ def test_a_syringe_pump_stalls_and_a_source_settles_as_in_the_cli():
     last = s.run.samples[len(s.run.samples) - 1]
     # The cell holds the source's pressure less the resistance's share.
     assert abs(last.inlet_pressure - (20e3 - 5e3 / (1e-6 / 60) * last.flux_in)) < 1.0
+
+
+def test_the_fuse_law_is_the_clis_and_a_full_solve_lies_within_its_bands():
+    design = dict(preset="pnas-small", gap="95um", viscosity="glycerol:85%@22C",
+                  poisson="0.4999", inlet_radius="1.5mm")
+    law = softfuse.law(**design)
+    assert_same(law.to_dict(), cli("law", "--preset", "pnas-small", "--gap", "95um",
+                                   "--viscosity", "glycerol:85%@22C", "--poisson", "0.4999",
+                                   "--inlet-radius", "1.5mm"))
+    assert law.source == "surrogate" and law.reset_flux < law.critical_flux
+    p = law.points
+    parts = list(p.part)
+    assert parts[0] == "open" and parts[-1] == "throttled" and "unstable" not in parts
+    # The full solve's open branch at the served points' fluxes, within their bands.
+    full = softfuse.law(full=True, mesh="default-closure", max_ratio=1.5, **design)
+    q = full.points
+    open_full = [k for k, part in enumerate(q.part) if part == "open"]
+    for k, part in enumerate(parts):
+        if part != "open" or p.flux_ratio[k] == 0.0:
+            continue
+        x = np.interp(p.flux_ratio[k], q.flux_ratio[open_full], q.pressure[open_full])
+        assert abs(p.pressure[k] - x) <= p.pressure_error[k], (p.flux_ratio[k], x)
+    # The trace ends at its first point past max_ratio.
+    top = sorted(q.flux_ratio)
+    assert top[-1] >= 1.5 > top[-2]
+    with pytest.raises(softfuse.InputError, match="max-ratio"):
+        softfuse.law(max_ratio=0.5, **design)

@@ -245,14 +245,29 @@ fn trace(
     };
     let done = |throttled: &Vec<Option<BranchState>>| throttled.iter().all(Option::is_some);
     // The bulge-parameter continuation through the fold and the lower turn.
+    // A turning point is reported after the first point past it: it goes into the trace
+    // before that point, so that the trace turns exactly there.
+    let insert_turn = |points: &mut Vec<BranchPoint>, pressures: &mut Vec<f64>, w: &[f64], flux| {
+        let turn = problem.describe(flux, w);
+        let at = match points.last() {
+            Some(last) if last.bulge_height > turn.bulge_height => points.len() - 1,
+            _ => points.len(),
+        };
+        points.insert(at, turn);
+        if let Some(p) = pressure_at(w) {
+            pressures.insert(at.min(pressures.len()), p);
+        }
+    };
     loop {
         match cont.step() {
             Ok(Step::Fold(f)) => {
                 fold = Some(BranchState::of(problem, f.flux(), f.flux(), f.deflection()));
+                insert_turn(&mut points, &mut point_pressures, f.deflection(), f.flux());
             }
             Ok(Step::LowerTurn(f)) => {
                 let fc = fold.as_ref().map_or(f.flux(), |s| s.flux);
                 reset = Some(BranchState::of(problem, f.flux(), fc, f.deflection()));
+                insert_turn(&mut points, &mut point_pressures, f.deflection(), f.flux());
             }
             Ok(Step::Point(p)) => {
                 let w = cont.deflection().to_vec();

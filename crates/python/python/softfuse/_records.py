@@ -230,6 +230,11 @@ class TimeRun(Record):
     """``simulate``: a time run (``softfuse simulate --json``)."""
 
 
+class FuseLaw(Record):
+    """``law``: the inlet pressure against the flux through the trip (``softfuse law
+    --json``); ``points`` a :class:`Table`."""
+
+
 class TimeFluxCurve(Record):
     """``characteristic``: time to choke against overload (``softfuse characteristic --json``)."""
 
