@@ -179,3 +179,24 @@ fn ctrl_o_runs_the_operating_flux_with_the_supply_and_draws_the_pressure() {
     key(&mut app, KeyCode::F(8));
     assert!(matches!(&app.simulation, SimulationState::Failed(m) if m == "cancelled"));
 }
+
+#[test]
+fn f6_draws_the_times_to_trip_of_a_slab_that_throttles() {
+    use softfuse_tui::app::TransientState;
+    let mut app = silicone();
+    app.transient_mesh = MeshSpec::coarse();
+    key(&mut app, KeyCode::F(6));
+    wait(&mut app);
+    let t = text(&app);
+    let TransientState::Done(c) = &app.transient else {
+        panic!("{t}")
+    };
+    assert!(c.points.iter().all(|p| p.throttled.is_some()), "{t}");
+    assert!(t.contains("t_trip ["), "{t}");
+    assert!(t.contains("it trips after"), "{t}");
+    assert!(
+        app.chart_figures()
+            .iter()
+            .any(|(n, _)| *n == "time-current")
+    );
+}

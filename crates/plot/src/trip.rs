@@ -224,3 +224,28 @@ pub fn time_series(
         height: 480,
     }
 }
+
+/// The times of a compressible slab's full-solver runs against the overload: the time to
+/// trip (or to choke, where a run choked) at each `(Q/Q_c, time s)`, on the time-current
+/// figure's axes; there is no surrogate curve for such a slab.
+pub fn trip_times(runs: &[(f64, f64)], critical_flux: f64, system: UnitSystem) -> Figure {
+    let reference = runs.iter().map(|p| p.1).fold(0.0, f64::max);
+    let (k, unit) = unit_for(Kind::Time, reference.max(1e-30), system);
+    let mut c = Chart::new(
+        format!(
+            "time to trip (Q_c = {}, full solver)",
+            units::format(Kind::Flux, critical_flux, system)
+        ),
+        Axis::log("flux ratio Q/Q_c (log scale of the overload Q/Q_c - 1)").with_label_offset(1.0),
+        Axis::log(format!("time to trip ({unit})")),
+    );
+    c.series.push(
+        Series::new(
+            "full solver",
+            runs.iter().map(|p| (p.0 - 1.0, k * p.1)).collect(),
+            Style::Points,
+        )
+        .colour(3),
+    );
+    Figure::single(Panel::Chart(c))
+}

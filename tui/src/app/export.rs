@@ -148,30 +148,38 @@ impl App {
                 ));
             }
         }
-        if let Ok(curve) = softfuse_design::calc::time_current_curve(
+        // The F6 runs of this design, the finished ones of a run in progress too.
+        let runs: Vec<(f64, f64)> = match &self.transient {
+            TransientState::Done(c) if self.transient_is_current() => c
+                .points
+                .iter()
+                .map(|p| (p.flux_ratio, p.choke_time))
+                .collect(),
+            TransientState::Running { points, .. } => points
+                .iter()
+                .map(|p| (p.flux_ratio, p.choke_time))
+                .collect(),
+            _ => Vec::new(),
+        };
+        match softfuse_design::calc::time_current_curve(
             &ev.design,
             &ev.cutoff,
             80,
             softfuse_design::surrogate::Surrogates::embedded(),
         ) {
-            // The F6 runs of this design, the finished ones of a run in progress too.
-            let runs: Vec<(f64, f64)> = match &self.transient {
-                TransientState::Done(c) if self.transient_is_current() => c
-                    .points
-                    .iter()
-                    .map(|p| (p.flux_ratio, p.choke_time))
-                    .collect(),
-                TransientState::Running { points, .. } => points
-                    .iter()
-                    .map(|p| (p.flux_ratio, p.choke_time))
-                    .collect(),
-                _ => Vec::new(),
-            };
-            let operating = ev.operating.as_ref().and_then(|o| o.choke_point());
-            out.push((
+            Ok(curve) => {
+                let operating = ev.operating.as_ref().and_then(|o| o.choke_point());
+                out.push((
+                    "time-current",
+                    figures::time_current(&curve, &runs, &ev.cutoff, operating, sys),
+                ));
+            }
+            // A compressible slab has no surrogate curve: its F6 runs alone.
+            Err(_) if !runs.is_empty() => out.push((
                 "time-current",
-                figures::time_current(&curve, &runs, &ev.cutoff, operating, sys),
-            ));
+                softfuse_plot::trip::trip_times(&runs, ev.cutoff.critical_flux, sys),
+            )),
+            Err(_) => {}
         }
         if let Ok(law) = &self.law {
             out.push(("law", softfuse_plot::trip::law(law, sys)));

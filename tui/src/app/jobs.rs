@@ -151,7 +151,8 @@ impl App {
                             .iter()
                             .find(|p| p.operating)
                             .map_or(String::new(), |p| format!(
-                                "; at the operating flux it chokes after {}",
+                                "; at the operating flux it {} after {}",
+                                p.verb(),
                                 units::format_digits(
                                     Kind::Time,
                                     p.choke_time,

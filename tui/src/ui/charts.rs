@@ -153,8 +153,12 @@ fn draw_chart(
             };
             let stale =
                 matches!(app.transient, TransientState::Done(_)) && !app.transient_is_current();
+            let trips = ev.cutoff.compressibility > 0.0
+                && matches!(&app.transient, TransientState::Done(c)
+                    if c.points.iter().any(|p| p.throttled.is_some()));
             let title = format!(
-                " t_choke [{}, log] vs Q/Q_c{} ",
+                " {} [{}, log] vs Q/Q_c{} ",
+                if trips { "t_trip" } else { "t_choke" },
                 time_unit(f),
                 if stale {
                     " (F6 runs STALE: hidden)"
