@@ -104,8 +104,9 @@ impl<M> Drop for Job<M> {
 
 impl Job<VerifyMessage> {
     /// The verification of `design` on `mesh` and, with `trip = Some((flux, inlet
-    /// radius))` (SI), the trip check at that operating flux (`softfuse verify`'s).
-    pub fn spawn(design: Design, mesh: MeshSpec, trip: Option<(f64, f64)>) -> Self {
+    /// radius, mesh))` (SI), the trip check at that operating flux on the closure version
+    /// of that mesh and one finer (`softfuse verify`'s rule).
+    pub fn spawn(design: Design, mesh: MeshSpec, trip: Option<(f64, f64, MeshSpec)>) -> Self {
         Self::start(move |tx, flag| {
             let s = softfuse_design::surrogate::Surrogates::embedded();
             let result = verify(&design, s, mesh, |p: &VerifyProgress| {
@@ -114,8 +115,8 @@ impl Job<VerifyMessage> {
             });
             let verified = result.is_ok();
             let _ = tx.send(VerifyMessage::Done(result.map_err(|e| e.to_string())));
-            if let (true, Some((q, port))) = (verified, trip) {
-                let check = trip_check(&design, s, q, port, mesh, |p: &TripProgress| {
+            if let (true, Some((q, port, trip_mesh))) = (verified, trip) {
+                let check = trip_check(&design, s, q, port, trip_mesh, |p: &TripProgress| {
                     tx.send(VerifyMessage::TripStage(p.stage)).is_ok()
                         && !flag.load(Ordering::Relaxed)
                 });

@@ -240,16 +240,23 @@ impl App {
                 design.slab.compressibility(design.modulus),
                 design.offset_ratio(),
             ));
-            // A compressible slab above its cutoff: the trip at the operating flux too,
-            // as `softfuse verify` solves it (it belongs to the design and that flux).
+            // A compressible slab above its cutoff: the trip at the operating flux too, as
+            // `softfuse verify` solves it (it belongs to the design and that flux), one
+            // mesh lower: on fine-closure, the CLI's finer mesh, the dense compliance of
+            // the graded rim took the TUI to 286 MB at A = 15 (`/usr/bin/time -v`),
+            // beyond its 100 MB; closure and default-closure peak at 72 MB.
+            let trip_mesh = MeshSpec {
+                level: self.verify_mesh.level.saturating_sub(1),
+                ..self.verify_mesh
+            };
             let trip = self
                 .evaluation
                 .as_ref()
                 .ok()
                 .and_then(|ev| ev.operating.as_ref())
                 .filter(|o| o.throttles && design.inlet_offset == 0.0)
-                .map(|o| (o.flux, o.inlet_radius));
-            self.trip_for = trip.map(|(q, _)| (design, q));
+                .map(|o| (o.flux, o.inlet_radius, trip_mesh));
+            self.trip_for = trip.map(|(q, ..)| (design, q));
             self.trip = TripState::Idle;
             self.trip_job = None;
             self.verify = VerifyState::Running {

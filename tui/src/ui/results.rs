@@ -44,7 +44,7 @@ fn trip_line(t: &softfuse_design::trip::TripCheck, current: bool) -> Line<'stati
     };
     Line::styled(
         format!(
-            "trip solved at {} Q_c ({}, error bar from {}): min gap {} ± {}, inlet pressure {} ± {}, Q_r/Q_c = {}{verdict}{}",
+            "trip solved at {} Q_c ({}, ± its difference to {}; `softfuse verify` solves a mesh finer): min gap {} ± {}, inlet pressure {} ± {}, Q_r/Q_c = {}{verdict}{}",
             units::significant(t.flux_ratio, 4),
             t.reference_mesh,
             t.mesh,
