@@ -43,7 +43,7 @@ fn f5_also_solves_the_trip_of_a_design_that_throttles() {
     assert!(text(&app).contains("TRIPS"), "{}", text(&app));
     key(&mut app, KeyCode::F(5));
     wait(&mut app);
-    let t = screen(&app, 160, 45).join("\n");
+    let t = screen(&app, 200, 60).join("\n");
     assert!(matches!(app.verify, VerifyState::Done(_)), "{t}");
     let TripState::Done(check) = &app.trip else {
         panic!("the trip was not checked: {t}")
@@ -72,7 +72,7 @@ fn f5_also_solves_the_trip_of_a_design_that_throttles() {
     assert!((v["trip_check"]["min_gap"].as_f64().unwrap() / check.min_gap - 1.0).abs() < 1e-12);
     // Another operating flux: the check is for the old one.
     set(&mut app, 7, "0.35mL/min");
-    let t = screen(&app, 160, 45).join("\n");
+    let t = screen(&app, 200, 60).join("\n");
     assert!(t.contains("STALE: for an earlier design or flux"), "{t}");
     let v: serde_json::Value = serde_json::from_str(&app.report_json().unwrap()).unwrap();
     assert!(v["trip_check"].is_null());
