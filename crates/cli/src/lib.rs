@@ -54,25 +54,31 @@ pub fn main_with() -> ExitCode {
                     ExitCode::SUCCESS
                 };
             }
-            eprintln!("{}", clap_error_line(&e));
-            return ExitCode::from(2);
+            let line = clap_error_line(&e);
+            return failed("input", line.trim_start_matches("error: "), 2);
         }
     };
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
-        Err(Failure::Input(e)) => {
-            eprintln!("error: {e}");
-            ExitCode::from(2)
-        }
-        Err(Failure::Solver(e)) => {
-            eprintln!("error: {e}");
-            ExitCode::from(1)
-        }
-        Err(Failure::Output(e)) => {
-            eprintln!("error: {e:#}");
-            ExitCode::from(1)
-        }
+        Err(Failure::Input(e)) => failed("input", &e.to_string(), 2),
+        Err(Failure::Solver(e)) => failed("solver", &e.to_string(), 1),
+        Err(Failure::Output(e)) => failed("output", &format!("{e:#}"), 1),
     }
+}
+
+/// Says why the command failed: the line on stderr and, when `--json` was asked for, a
+/// JSON document on stdout too (`{"error": {"kind", "message", "exit_code"}}`), so that a
+/// script parses the failure as it parses a result. `kind` is `input` (exit 2: the
+/// arguments), `solver` (exit 1: a computation) or `output` (exit 1: writing).
+fn failed(kind: &str, message: &str, code: u8) -> ExitCode {
+    eprintln!("error: {message}");
+    if std::env::args_os().skip(1).any(|a| a == "--json") {
+        let doc = serde_json::json!({
+            "error": { "kind": kind, "message": message, "exit_code": code }
+        });
+        println!("{doc}");
+    }
+    ExitCode::from(code)
 }
 
 /// A clap error in one line: its message up to the usage block, joined, with anything a

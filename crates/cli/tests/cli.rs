@@ -724,3 +724,42 @@ fn a_closed_pipe_ends_quietly() {
     assert_eq!(stdout(&o).lines().count(), 1);
     assert!(stderr(&o).is_empty(), "{}", stderr(&o));
 }
+
+/// A failing `--json` command still answers in JSON on stdout (the kind, the message and
+/// the exit code), beside the one line on stderr; without `--json` stdout stays empty.
+#[test]
+fn a_failing_json_command_prints_a_json_error_document() {
+    for (args, kind, code) in [
+        (
+            &["qc", "--preset", "pnas-small", "--gap", "100", "--json"][..],
+            "input",
+            2,
+        ),
+        (&["qc", "--no-such-flag", "--json"][..], "input", 2),
+        (
+            &[
+                "law",
+                "--preset",
+                "pnas-small",
+                "--plot",
+                "/proc/nope.svg",
+                "--json",
+            ][..],
+            "output",
+            1,
+        ),
+    ] {
+        let o = softfuse(args);
+        assert_eq!(o.status.code(), Some(code), "{args:?}");
+        let line = stderr(&o);
+        let doc: serde_json::Value = serde_json::from_str(&stdout(&o))
+            .unwrap_or_else(|e| panic!("{args:?}: stdout is not JSON ({e}): {}", stdout(&o)));
+        assert_eq!(doc["error"]["kind"], kind, "{args:?}");
+        assert_eq!(doc["error"]["exit_code"], code);
+        let message = doc["error"]["message"].as_str().expect("a message");
+        assert_eq!(line.trim_end(), format!("error: {message}"), "{args:?}");
+        let mut plain: Vec<&str> = args.to_vec();
+        plain.retain(|a| *a != "--json");
+        assert!(stdout(&softfuse(&plain)).is_empty(), "{plain:?}");
+    }
+}
