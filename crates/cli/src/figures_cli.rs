@@ -150,7 +150,7 @@ fn sweep_text(s: &Sweep, solved: Option<Param>, sys: UnitSystem) -> String {
         any(&|o| o.rated_flux.is_some()),
     );
     let mut header: Vec<String> = s.axes.iter().map(|a| a.input.name().to_string()).collect();
-    header.extend(["A".into(), "Q_c".into(), "± band".into()]);
+    header.extend(["A".into(), "Q_c ± band".into()]);
     if let Some(p) = solved {
         header.push(p.name().into());
     }
@@ -180,8 +180,13 @@ fn sweep_text(s: &Sweep, solved: Option<Param>, sys: UnitSystem) -> String {
                 let opt =
                     |k: Kind, v: Option<f64>| v.map_or("-".into(), |v| units::format(k, v, sys));
                 row.push(format!("{:.4}", o.aspect_ratio));
-                row.push(units::format(Kind::Flux, o.critical_flux, sys));
-                row.push(units::format(Kind::Flux, o.critical_flux_error, sys));
+                // The band in the cutoff's own unit.
+                row.push(units::format_with_error(
+                    Kind::Flux,
+                    o.critical_flux,
+                    o.critical_flux_error,
+                    sys,
+                ));
                 if let Some(par) = solved {
                     row.push(opt(par.kind(), o.solved));
                 }
@@ -215,6 +220,41 @@ fn sweep_text(s: &Sweep, solved: Option<Param>, sys: UnitSystem) -> String {
     }
     for (at, e) in errors {
         let _ = writeln!(out, "  at {at}: {e}");
+    }
+    // The validity warnings (the CSV's `warnings` column), each with where it applies.
+    let mut warned: Vec<(String, Vec<String>)> = Vec::new();
+    for p in &s.points {
+        let Some(o) = &p.outputs else { continue };
+        let at: Vec<String> = s
+            .axes
+            .iter()
+            .zip(&p.inputs)
+            .map(|(a, v)| {
+                format!(
+                    "{} = {}",
+                    a.input.name(),
+                    units::format(a.input.kind(), *v, sys)
+                )
+            })
+            .collect();
+        for w in &o.warnings {
+            match warned.iter_mut().find(|(name, _)| name == w) {
+                Some((_, points)) => points.push(at.join(", ")),
+                None => warned.push((w.to_string(), vec![at.join(", ")])),
+            }
+        }
+    }
+    let evaluated = s.points.iter().filter(|p| p.outputs.is_some()).count();
+    for (name, points) in warned {
+        let wherever = if points.len() == evaluated {
+            "at every point".to_string()
+        } else {
+            format!("at {}", points.join("; "))
+        };
+        let _ = writeln!(
+            out,
+            "  ! {name} {wherever} (`softfuse qc` at a point says why)"
+        );
     }
     out
 }

@@ -518,3 +518,39 @@ fn a_compressible_designs_branch_folds_at_its_own_cutoff() {
     assert!(svg.contains(&label), "`{label}` not in the branch figure");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The text sweep lists every validity warning its `--csv` gives, with where it applies,
+/// and writes each cutoff's band in the cutoff's own unit.
+#[test]
+fn the_text_sweep_shows_the_warnings_of_its_csv() {
+    let args = [
+        "sweep",
+        "--preset",
+        "pnas-small",
+        "--vary",
+        "gap=20um..400um",
+        "--steps",
+        "5",
+    ];
+    let text = out(&succeeds(&args));
+    let mut with_csv = args.to_vec();
+    with_csv.push("--csv");
+    let csv = out(&succeeds(&with_csv));
+    let mut names: Vec<&str> = csv
+        .lines()
+        .skip(1)
+        .flat_map(|l| l.split(',').nth(13).unwrap_or("").split(';'))
+        .filter(|w| !w.is_empty())
+        .collect();
+    names.sort_unstable();
+    names.dedup();
+    assert!(names.contains(&"lubrication"), "{csv}");
+    for n in names {
+        assert!(
+            text.contains(&format!("! {n} at")),
+            "{n} missing from\n{text}"
+        );
+    }
+    // `49.5057 ± 2.54e-3 mL/min`, not a band in µL/min beside a cutoff in mL/min.
+    assert!(text.contains("49.5057 ± 2.54e-3 mL/min"), "{text}");
+}

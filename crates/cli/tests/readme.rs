@@ -36,8 +36,8 @@ fn the_readmes_design_examples_are_what_the_binary_prints() {
     let mut checked = 0;
     for (cmd, shown) in examples() {
         let words: Vec<&str> = cmd.split_whitespace().collect();
-        let radial =
-            matches!(words.get(1), Some(&"qc") | Some(&"size")) && !cmd.contains("--channel-");
+        let radial = matches!(words.get(1), Some(&"qc") | Some(&"size") | Some(&"sweep"))
+            && !cmd.contains("--channel-");
         if words.first() != Some(&"softfuse") || !radial {
             continue;
         }
