@@ -6,7 +6,7 @@ use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 
 /// The status line (fits 80 columns; F5 and F6 are on the results panel's last line).
 pub const STATUS: &str =
-    " ↑↓ field  F2 solve-for  F10 geometry  F4 export  F7 chart  F1 help  Esc,q quit";
+    " ↑↓ field  F2 solve-for  F10 geometry  F4 export  F7 chart  F1 help  Ctrl-C quit";
 
 /// What a key does.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

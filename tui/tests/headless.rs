@@ -65,7 +65,7 @@ fn first_screen_shows_the_default_design_and_its_cutoff() {
     assert!(t.contains("A = 15.000"), "{t}");
     assert!(t.contains("min gap"), "{t}");
     assert!(t.contains("-w/b vs r/R_o"), "{t}");
-    assert!(t.contains("F1 help") && t.contains("Esc,q quit"), "{t}");
+    assert!(t.contains("F1 help") && t.contains("Ctrl-C quit"), "{t}");
     // The profile arrived: its legend names the minimum gap.
     assert!(t.contains("min gap 0.7"), "{t}");
 }
@@ -244,7 +244,7 @@ fn a_tiny_terminal_gets_a_message_not_a_broken_layout() {
     // 80x24 itself is the full layout.
     let full = screen(&app, 80, 24).join("\n");
     assert!(
-        full.contains("cutoff Q_c") && full.contains("q quit"),
+        full.contains("cutoff Q_c") && full.contains("Ctrl-C quit"),
         "{full}"
     );
 }

@@ -200,3 +200,18 @@ fn f6_draws_the_times_to_trip_of_a_slab_that_throttles() {
             .any(|(n, _)| *n == "time-current")
     );
 }
+
+/// A job that finishes after the design changed says on the message line that its
+/// result is for an earlier design.
+#[test]
+fn a_result_for_an_earlier_design_says_so_when_it_arrives() {
+    let mut app = silicone();
+    key(&mut app, KeyCode::F(5));
+    set(&mut app, 3, "96um");
+    wait(&mut app);
+    let t = text(&app);
+    let line = t.lines().rev().nth(1).unwrap_or_default();
+    assert!(line.contains("STALE"), "{t}");
+    // The cutoff's band carries its unit.
+    assert!(t.contains("mL/min ± ") && t.contains("e-4 mL/min"), "{t}");
+}

@@ -66,6 +66,23 @@ impl App {
             };
         }
         self.poll_trip();
+        self.mark_stale_notice();
+    }
+
+    /// A job that finished for an earlier design says so on the message line (its result
+    /// is marked STALE in the panel).
+    fn mark_stale_notice(&mut self) {
+        let Some(Notice::Info(m)) = &self.notice else {
+            return;
+        };
+        let stale = (m.starts_with("verified") && !self.verification_is_current())
+            || (m.starts_with("time-flux curve:") && !self.transient_is_current())
+            || (m.starts_with("the trip checked") && !self.trip_is_current())
+            || (m.starts_with("the supply's run ") && !self.simulation_is_current());
+        if stale && !m.ends_with("STALE") {
+            let m = format!("{m} — for an earlier design: STALE");
+            self.notice = Some(Notice::Info(m));
+        }
     }
 
     /// The trip check's messages, from the job that verified (it goes on after the

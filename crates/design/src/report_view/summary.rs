@@ -72,7 +72,7 @@ pub fn summary(r: &DesignReport, sys: UnitSystem) -> Vec<SummaryLine> {
             ),
             (
                 format!(
-                    " ± {}",
+                    " ± {} {unit}",
                     units::sci(r.critical_flux_error.value * shown / q, 1)
                 ),
                 Tone::Plain,
