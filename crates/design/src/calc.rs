@@ -257,6 +257,9 @@ pub struct Cutoff {
     pub log_slope: f64,
     /// `dln C/dln eps` at fixed A (0 centred); the radius's sensitivity carries minus it.
     pub offset_log_slope: f64,
+    /// `dln C/dln G` through the slab: for a slab given by its bulk modulus `K`,
+    /// `kappa = G/K` moves with `G` (0 for an incompressible slab or a Poisson ratio).
+    pub modulus_log_slope: f64,
     /// The critical FSI parameter `F_c = C A`.
     pub critical_fsi: f64,
     /// Compressibility `kappa = G/K` used (0: incompressible).
@@ -282,14 +285,19 @@ pub fn cutoff(design: &Design, s: &Surrogates) -> Result<Cutoff, DesignError> {
     );
     let q_star = design.flux_scale();
     let (offset_a, offset_eps) = crate::offset::log_slopes(design, a, s)?;
+    let (shift_a, shift_kappa) = shift_log_slopes(design, a, s);
     Ok(Cutoff {
         aspect_ratio: a,
         critical_constant: c,
         flux_scale: q_star,
         critical_flux: c.value * q_star,
         critical_flux_error: c.error * q_star,
-        log_slope: s.critical.log_slope(a)? + offset_a,
+        log_slope: s.critical.log_slope(a)? + offset_a + shift_a,
         offset_log_slope: offset_eps,
+        modulus_log_slope: match design.slab {
+            SlabMaterial::BulkModulus(_) => shift_kappa,
+            _ => 0.0,
+        },
         critical_fsi: c.value * a,
         compressibility: design.compressibility(),
         compressibility_shift: shift,
@@ -305,7 +313,7 @@ pub fn sensitivities(cut: &Cutoff) -> Vec<(Param, f64)> {
         (Param::Radius, 1.0 + s - cut.offset_log_slope),
         (Param::Depth, -2.0 - s),
         (Param::Gap, 4.0),
-        (Param::Modulus, 1.0),
+        (Param::Modulus, 1.0 + cut.modulus_log_slope),
         (Param::Viscosity, -1.0),
     ]
 }
@@ -452,6 +460,38 @@ fn flux_text(q: f64) -> String {
 
 /// The shift of `C` by the slab's compressibility at aspect ratio `a`, `C = C(A, 0)
 /// (1 + delta)`; `None` when incompressibility is assumed (nothing given).
+/// `dln(1 + delta)/dln A` at fixed `kappa` and `dln(1 + delta)/dln kappa` of the design's
+/// compressibility shift, by central differences of the surrogate (one-sided at its
+/// edges); `(0, 0)` for an incompressible slab.
+fn shift_log_slopes(design: &Design, a: f64, s: &Surrogates) -> (f64, f64) {
+    if matches!(design.slab, SlabMaterial::Incompressible) {
+        return (0.0, 0.0);
+    }
+    let kappa = design.compressibility();
+    let ln_shift = |a: f64, k: f64| {
+        s.compressibility
+            .shift(a, k)
+            .ok()
+            .map(|x| (1.0 + x.delta).ln())
+    };
+    // A step of 1e-3 in the logarithm: the interpolant is piecewise smooth on far
+    // coarser nodes.
+    let h = 1e-3_f64;
+    let slope = |f: &dyn Fn(f64) -> Option<f64>| -> f64 {
+        let (up, down, here) = (f(h.exp()), f((-h).exp()), f(1.0));
+        match (down, here, up) {
+            (Some(d), _, Some(u)) => (u - d) / (2.0 * h),
+            (None, Some(c), Some(u)) => (u - c) / h,
+            (Some(d), Some(c), None) => (c - d) / h,
+            _ => 0.0,
+        }
+    };
+    (
+        slope(&|x| ln_shift(a * x, kappa)),
+        slope(&|x| ln_shift(a, kappa * x)),
+    )
+}
+
 fn compressibility_shift(
     design: &Design,
     a: f64,

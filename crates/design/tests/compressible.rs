@@ -214,3 +214,40 @@ fn verify_solves_the_compressible_slab_and_agrees_with_the_surrogate() {
     );
     assert!(v.solver_c - c0 > 10.0 * v.difference.abs());
 }
+
+/// The sensitivities of a compressible design are the log-derivatives of its Q_c: with
+/// the slab given by its bulk modulus, `G/K` moves with `G` (the modulus's is then above
+/// 1: 1.0173 at G/K = 2.9e-4), and the shift's own change with A enters the radius's and
+/// the depth's; with a Poisson ratio `G/K` stays put and the modulus's is 1 (against
+/// central differences of the whole cutoff).
+#[test]
+fn the_sensitivities_carry_the_slabs_compressibility() {
+    let s = softfuse_design::surrogate::Surrogates::embedded();
+    for slab in [
+        SlabMaterial::BulkModulus(3e6),
+        SlabMaterial::BulkModulus(5e6),
+        SlabMaterial::Poisson(0.4999),
+    ] {
+        let design = water_cell(slab);
+        let cut = calc::cutoff(&design, s).unwrap();
+        for (p, got) in calc::sensitivities(&cut) {
+            let h = 1e-4;
+            let at = |f: f64| {
+                calc::cutoff(&design.with(p, design.get(p) * f), s)
+                    .unwrap()
+                    .critical_flux
+            };
+            let fd = (at(1.0 + h) / at(1.0 / (1.0 + h))).ln() / (2.0 * (1.0 + h).ln());
+            assert!(
+                (got - fd).abs() < 1e-4,
+                "{slab:?}, {p:?}: {got} against {fd}"
+            );
+            if p == Param::Modulus {
+                match slab {
+                    SlabMaterial::BulkModulus(_) => assert!(got > 1.005, "{got}"),
+                    _ => assert_eq!(got, 1.0),
+                }
+            }
+        }
+    }
+}
