@@ -114,7 +114,14 @@ fn run() -> Result<(), String> {
     // The time-to-choke table and its tensor fit.
     let choke_rows: Vec<table::ChokeRow> =
         table::read("data/choke_time.csv", files::CHOKE_TIME_CSV).map_err(|e| e.to_string())?;
-    let ch = fit::fit_choke(&choke_rows).map_err(|e| e.to_string())?;
+    // The fit covers the overloads up to 5 (choke::FITTED_MAX_RATIO); above it the
+    // library interpolates the table's rows.
+    let fitted: Vec<table::ChokeRow> = choke_rows
+        .iter()
+        .filter(|r| r.flux_ratio <= 5.0)
+        .copied()
+        .collect();
+    let ch = fit::fit_choke(&fitted).map_err(|e| e.to_string())?;
     let _ = writeln!(
         s,
         "pub(crate) static CHOKE_TIME: choke::EmbeddedChoke = choke::EmbeddedChoke {{ aspects: &{:?}, log_c: &{:?}, min_ratio: &{:?}, s_max: {:?}, degree: {}, coefficients: &{:?}, loo_aspect_max_interior: {:?}, loo_aspect_max_all: {:?}, loo_ratio_max_interior: {:?}, loo_ratio_max_all: {:?}, residual_max: {:?}, points: {} }};",

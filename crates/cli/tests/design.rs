@@ -854,19 +854,26 @@ fn size_offers_no_radius_inside_the_inlet_port() {
 }
 
 /// A message quotes its numbers rounded: the flux ratio above the time-current table is
-/// 7.0659, not the raw 7.065883688696369.
+/// 25.0 not the raw float; and up to 20 Q_c (the table's last overload) the time to choke
+/// is given, the warning's "under the operating point" then true.
 #[test]
 fn the_time_to_choke_note_quotes_the_ratio_rounded() {
-    let text = out(&succeeds(&[
-        "qc",
-        "--preset",
-        "pnas-small",
-        "--flux",
-        "200mL/min",
-    ]));
+    let q = |flux: &str| out(&succeeds(&["qc", "--preset", "pnas-small", "--flux", flux]));
+    let text = q("200mL/min");
+    assert!(text.contains("time to choke  3.7263 ms ± "), "{text}");
+    assert!(!text.contains("no time to choke"), "{text}");
     assert!(
-        text.contains("flux ratio Q/Q_c = 7.0659 is not in [1.001, 5]"),
+        text.contains("its time to choke is under the operating point"),
         "{text}"
     );
-    assert!(!text.contains("7.06588368"), "{text}");
+    let text = q("750mL/min");
+    assert!(
+        text.contains("flux ratio Q/Q_c = 26.4971 is not in [1.001, 20]"),
+        "{text}"
+    );
+    assert!(!text.contains("26.49706"), "{text}");
+    assert!(
+        !text.contains("its time to choke is under the operating point"),
+        "{text}"
+    );
 }

@@ -152,8 +152,13 @@ pub fn check(
         w.push(Warning {
             code: "chokes",
             message: format!(
-                "the operating flux is {:.3} Q_c: no steady state exists, the cell chokes (its time to choke is under the operating point; `softfuse verify --transient` checks it with full runs, `softfuse characteristic` with the design and --flux or F6 in the TUI run the whole curve)",
-                o.flux_ratio
+                "the operating flux is {:.3} Q_c: no steady state exists, the cell chokes ({}; `softfuse verify --transient` checks it with full runs, `softfuse characteristic` with the design and --flux or F6 in the TUI run the whole curve)",
+                o.flux_ratio,
+                if o.choke_time.is_some() {
+                    "its time to choke is under the operating point"
+                } else {
+                    "the operating point says why the surrogate gives no time to choke"
+                }
             ),
         });
     }

@@ -41,7 +41,7 @@ pub fn choke_time(
 }
 
 /// The design's time-current curve from the surrogate: `points` overloads spaced evenly
-/// in `ln(Q/Q_c - 1)` over the served range (1.001 to 5), each
+/// in `ln(Q/Q_c - 1)` over the served range (1.001 to 20), each
 /// as `(Q/Q_c, t_choke (s), band (s))`; or why there is none.
 pub fn time_current_curve(
     design: &Design,

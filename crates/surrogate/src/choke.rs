@@ -10,8 +10,14 @@
 //! curve interpolated from the other A, each overload's column predicted by the fits to
 //! the others: both at twice the table's spacing, so upper bounds at its own spacing).
 //! The 2D row of the table (a flux ramped over 1 t*) is not part of the fit: the surrogate
-//! answers for finite A and overloads in the tabulated range (1.001 to 5 Q_c, the slow
+//! answers for finite A and overloads in the tabulated range (1.001 Q_c up, the slow
 //! passage past the ghost of the fold computed, not extrapolated), incompressible slabs.
+//! The fit covers the overloads up to [`FITTED_MAX_RATIO`]; above it, up to the table's
+//! largest (20: a short circuit), the rows themselves are interpolated, linearly in
+//! `(ln Q/Q_c, ln t)` at each A and in `ln A` between them (the time there follows the
+//! large-overload law `t ~ (Q/Q_c*)^(-3/2)` within 10 %), the band the rows' errors plus
+//! the interpolation's (the quadratic-minus-linear difference through the next node, times
+//! 5 along the overload and 10 along A, never below half the chord's spread).
 
 use crate::fit::ChokeModel;
 use softfuse_data::files::CHOKE_TIME_CSV;
@@ -21,6 +27,46 @@ use softfuse_data::table::{self, ChokeRow, TableError};
 /// reaches small-A rows whose runs settle there, the smallest that chokes at all of them).
 /// Closer to the rating the time diverges like `K(A) (Q/Q_c - 1)^(-1/2)`.
 pub const MIN_FLUX_RATIO: f64 = 1.001;
+
+/// The largest overload the fitted model covers (the build script fits the rows up to
+/// it); above it the table's rows are interpolated.
+pub const FITTED_MAX_RATIO: f64 = 5.0;
+
+/// The factors on the quadratic-minus-linear estimate above [`FITTED_MAX_RATIO`], along
+/// the overload and along A.
+const LARGE_OVERLOAD_SAFETY: [f64; 2] = [5.0, 10.0];
+
+/// Linear interpolation of `ys` over the sorted `xs` at `x` (inside their range) and its
+/// error estimate: `safety` times the difference to the quadratic through the next node
+/// (either side), never below half the chord's spread.
+fn interpolate(xs: &[f64], ys: &[f64], x: f64, safety: f64) -> (f64, f64) {
+    let n = xs.len();
+    if n == 1 {
+        return (ys[0], 0.0);
+    }
+    let k = xs.partition_point(|v| *v <= x).clamp(1, n - 1) - 1;
+    let (x0, x1, y0, y1) = (xs[k], xs[k + 1], ys[k], ys[k + 1]);
+    let t = ((x - x0) / (x1 - x0)).clamp(0.0, 1.0);
+    let lin = y0 + t * (y1 - y0);
+    if t == 0.0 || t == 1.0 {
+        return (lin, 0.0);
+    }
+    let quadratic = |m: usize| {
+        let (x2, y2) = (xs[m], ys[m]);
+        y0 * (x - x1) * (x - x2) / ((x0 - x1) * (x0 - x2))
+            + y1 * (x - x0) * (x - x2) / ((x1 - x0) * (x1 - x2))
+            + y2 * (x - x0) * (x - x1) / ((x2 - x0) * (x2 - x1))
+    };
+    let mut spread: f64 = 0.0;
+    if k + 2 < n {
+        spread = spread.max((quadratic(k + 2) - lin).abs());
+    }
+    if k >= 1 {
+        spread = spread.max((quadratic(k - 1) - lin).abs());
+    }
+    let floor = 0.5 * (y1 - y0).abs() * t * (1.0 - t);
+    (lin, (safety * spread).max(floor))
+}
 
 /// Why the time-to-choke surrogate will not answer.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -225,6 +271,9 @@ impl ChokeSurrogate {
                 aspect,
             });
         }
+        if flux_ratio > FITTED_MAX_RATIO {
+            return Ok(self.large_overload(aspect, flux_ratio));
+        }
         let relative = self.table_error(aspect, flux_ratio)
             + self
                 .quality
@@ -236,5 +285,47 @@ impl ChokeSurrogate {
             choke_time: t,
             error: relative * t,
         })
+    }
+}
+
+impl ChokeSurrogate {
+    /// Above [`FITTED_MAX_RATIO`]: the table's rows interpolated (see the module's doc).
+    fn large_overload(&self, aspect: f64, flux_ratio: f64) -> ChokeTime {
+        let x = flux_ratio.ln();
+        // At each modelled A: ln t at the overload, its interpolation error and the rows'
+        // largest relative error.
+        let at_aspect = |a: f64| -> (f64, f64, f64) {
+            let mut nodes: Vec<(f64, f64, f64)> = self
+                .rows
+                .iter()
+                .filter(|r| r.aspect == a && r.flux_ratio >= FITTED_MAX_RATIO)
+                .map(|r| (r.flux_ratio.ln(), r.t_choke.ln(), r.t_err / r.t_choke))
+                .collect();
+            nodes.sort_by(|p, q| p.0.total_cmp(&q.0));
+            let xs: Vec<f64> = nodes.iter().map(|n| n.0).collect();
+            let ys: Vec<f64> = nodes.iter().map(|n| n.1).collect();
+            let (v, e) = interpolate(&xs, &ys, x, LARGE_OVERLOAD_SAFETY[0]);
+            let table = nodes.iter().map(|n| n.2).fold(0.0, f64::max);
+            (v, e, table)
+        };
+        let aspects = &self.model.aspects;
+        let per: Vec<(f64, f64, f64)> = aspects.iter().map(|&a| at_aspect(a)).collect();
+        let ln_a: Vec<f64> = aspects.iter().map(|a| a.ln()).collect();
+        let values: Vec<f64> = per.iter().map(|p| p.0).collect();
+        let (ln_t, e_a) = interpolate(&ln_a, &values, aspect.ln(), LARGE_OVERLOAD_SAFETY[1]);
+        // The errors of the two A the value comes from.
+        let k = ln_a
+            .partition_point(|v| *v <= aspect.ln())
+            .clamp(1, ln_a.len().max(2) - 1)
+            - 1;
+        let used = &per[k..(k + 2).min(per.len())];
+        let e_q = used.iter().map(|p| p.1).fold(0.0, f64::max);
+        let table = used.iter().map(|p| p.2).fold(0.0, f64::max);
+        let t = ln_t.exp();
+        ChokeTime {
+            flux_ratio,
+            choke_time: t,
+            error: t * ((e_a + e_q).exp_m1() + table),
+        }
     }
 }

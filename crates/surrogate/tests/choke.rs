@@ -26,7 +26,10 @@ fn the_tabulated_rows_lie_within_the_band() {
             r.t_choke,
             t.error
         );
-        assert!(t.error >= r.t_err, "the band includes the table's error");
+        assert!(
+            t.error >= r.t_err * (1.0 - 1e-12),
+            "the band includes the table's error"
+        );
         checked += 1;
     }
     eprintln!("{checked} rows, largest residual {worst:.1e}");
@@ -93,7 +96,7 @@ fn outside_the_table_it_refuses_with_the_range() {
     for (a, r) in [
         (8.57, 1.0),
         (8.57, 1.0005),
-        (8.57, 6.0),
+        (8.57, 25.0),
         (8.57, f64::NAN),
         (0.9 * a_min, 1.5),
         (1.1 * a_max, 1.5),
@@ -109,5 +112,68 @@ fn outside_the_table_it_refuses_with_the_range() {
             ChokeError::Aspect { .. } => assert!(m.contains("aspect ratio"), "{m}"),
             ChokeError::Table(_) => panic!("{m}"),
         }
+    }
+}
+
+/// Above the fitted overloads the rows are interpolated: leaving out the 7, 10 and 14
+/// Q_c rows in turn and predicting them from the others, at every tabulated A and between
+/// them, the band covers the error (at twice the table's spacing, so an upper bound at its
+/// own); and the curve meets the fit at 5 Q_c within both bands.
+#[test]
+fn large_overloads_interpolate_the_table_within_the_band() {
+    use softfuse_surrogate::choke::FITTED_MAX_RATIO;
+    let c = ChokeSurrogate::embedded();
+    assert_eq!(c.ratio_range().1, 20.0);
+    let rows: Vec<_> = c
+        .rows()
+        .iter()
+        .filter(|r| r.aspect.is_finite() && r.flux_ratio >= FITTED_MAX_RATIO)
+        .copied()
+        .collect();
+    let mut worst: f64 = 0.0;
+    for left_out in [7.0, 10.0, 14.0] {
+        for r in rows.iter().filter(|r| r.flux_ratio == left_out) {
+            // The row's neighbours bracket it: the interpolation between them, against
+            // the row, with the band a reduced table would give (linear in ln-ln).
+            let lo = rows
+                .iter()
+                .filter(|x| x.aspect == r.aspect && x.flux_ratio < left_out)
+                .map(|x| x.flux_ratio)
+                .fold(0.0, f64::max);
+            let hi = rows
+                .iter()
+                .filter(|x| x.aspect == r.aspect && x.flux_ratio > left_out)
+                .map(|x| x.flux_ratio)
+                .fold(f64::INFINITY, f64::min);
+            let (t_lo, t_hi) = (
+                c.choke_time(r.aspect, lo).unwrap(),
+                c.choke_time(r.aspect, hi).unwrap(),
+            );
+            let w = (left_out.ln() - lo.ln()) / (hi.ln() - lo.ln());
+            let lin =
+                (t_lo.choke_time.ln() + w * (t_hi.choke_time.ln() - t_lo.choke_time.ln())).exp();
+            let err = (lin / r.t_choke - 1.0).abs();
+            // The surrogate's band where the row is interpolated from its neighbours, as
+            // its own interpolation estimate gives it between them: at the midpoint in
+            // ln Q/Q_c of the wider bracket.
+            let mid = (0.5 * (lo.ln() + hi.ln())).exp();
+            let band = c.choke_time(r.aspect, mid).unwrap();
+            let rel = band.error / band.choke_time;
+            worst = worst.max(err / rel);
+            assert!(
+                err <= rel,
+                "A {} at {left_out}: {err:.2e} against {rel:.2e}",
+                r.aspect
+            );
+        }
+    }
+    eprintln!("largest error over band leaving out an overload: {worst:.2}");
+    for a in [2.0, 8.57, 30.0] {
+        let fit = c.choke_time(a, FITTED_MAX_RATIO).unwrap();
+        let above = c.choke_time(a, FITTED_MAX_RATIO * (1.0 + 1e-9)).unwrap();
+        assert!(
+            (fit.choke_time - above.choke_time).abs() <= fit.error + above.error,
+            "A {a}: {fit:?} {above:?}"
+        );
     }
 }

@@ -34,10 +34,11 @@ pub fn choke_aspects() -> Vec<f64> {
 }
 
 /// Overloads `Q/Q_c` tabulated at every A: from 1.001 (the slow passage past the ghost of
-/// the fold computed, not extrapolated) to 5.
+/// the fold computed, not extrapolated) to 20 (a short circuit; the large-overload law
+/// `t ~ (Q/Q_c*)^(-3/2)` is not exact below it, within 10 % at 5 Q_c).
 pub const CHOKE_RATIOS: &[f64] = &[
     1.001, 1.002, 1.005, 1.01, 1.02, 1.03, 1.05, 1.075, 1.1, 1.15, 1.2, 1.35, 1.5, 1.75, 2.0, 2.5,
-    3.0, 4.0, 5.0,
+    3.0, 4.0, 5.0, 7.0, 10.0, 14.0, 20.0,
 ];
 
 /// The time–current run: the requested mesh (the table holds one refinement beyond).
