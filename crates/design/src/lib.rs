@@ -18,6 +18,7 @@ pub mod channel_size;
 pub mod channel_tolerance;
 pub mod checks;
 mod choke_time;
+mod compressible;
 pub mod error;
 pub mod fluids;
 pub mod law;
