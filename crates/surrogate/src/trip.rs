@@ -79,8 +79,38 @@ pub struct TripSurrogate {
     cells: Vec<Vec<Cell>>,
 }
 
+/// The first and last node along each of three axes.
+pub(crate) fn spans(a: &[f64], f: &[f64], q: &[f64]) -> [(f64, f64); 3] {
+    let span = |v: &[f64]| (v[0], v[v.len() - 1]);
+    [span(a), span(f), span(q)]
+}
+
+/// The refusal of a query outside the table along one axis.
+pub(crate) fn outside(what: &'static str, value: f64, range: (f64, f64)) -> TripError {
+    TripError::Outside {
+        what,
+        value: format!("{value:.4}"),
+        min: format!("{}", range.0),
+        max: format!("{}", range.1),
+    }
+}
+
+/// The brackets of `(aspect, kappa_fraction)` in `aspects` (by `ln A`) and `fractions`.
+pub(crate) fn brackets(
+    aspects: &[f64],
+    fractions: &[f64],
+    aspect: f64,
+    kappa_fraction: f64,
+) -> Result<Brackets, TripError> {
+    let span = |v: &[f64]| (v[0], v[v.len() - 1]);
+    let a = bracket(aspects, aspect, f64::ln).ok_or_else(|| outside("A", aspect, span(aspects)))?;
+    let f = bracket(fractions, kappa_fraction, id)
+        .ok_or_else(|| outside("G/K over kappa*(A)", kappa_fraction, span(fractions)))?;
+    Ok((a, f))
+}
+
 /// Sorted distinct values of `v`.
-fn nodes(v: impl Iterator<Item = f64>) -> Vec<f64> {
+pub(crate) fn nodes(v: impl Iterator<Item = f64>) -> Vec<f64> {
     let mut out: Vec<f64> = v.collect();
     out.sort_by(f64::total_cmp);
     out.dedup();
@@ -288,31 +318,16 @@ impl TripSurrogate {
 
     /// The tabulated ranges: A, `kappa/kappa*` and `Q/Q_c`.
     pub fn ranges(&self) -> [(f64, f64); 3] {
-        let span = |v: &[f64]| (v[0], v[v.len() - 1]);
-        [
-            span(&self.aspects),
-            span(&self.fractions),
-            span(&self.ratios),
-        ]
+        spans(&self.aspects, &self.fractions, &self.ratios)
     }
 
     fn outside(what: &'static str, value: f64, range: (f64, f64)) -> TripError {
-        TripError::Outside {
-            what,
-            value: format!("{value:.4}"),
-            min: format!("{}", range.0),
-            max: format!("{}", range.1),
-        }
+        outside(what, value, range)
     }
 
     /// The brackets in A and `kappa/kappa*`.
     fn brackets(&self, aspect: f64, kappa_fraction: f64) -> Result<Brackets, TripError> {
-        let [ra, rf, _] = self.ranges();
-        let a = bracket(&self.aspects, aspect, f64::ln)
-            .ok_or_else(|| Self::outside("A", aspect, ra))?;
-        let f = bracket(&self.fractions, kappa_fraction, id)
-            .ok_or_else(|| Self::outside("G/K over kappa*(A)", kappa_fraction, rf))?;
-        Ok((a, f))
+        brackets(&self.aspects, &self.fractions, aspect, kappa_fraction)
     }
 
     /// Interpolates `value(cell, ratio index)` over A, the fraction and, when `ratio` is

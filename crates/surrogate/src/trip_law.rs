@@ -9,7 +9,10 @@
 //! smooth) and the port `ln(r_in/R_o)`, with the bands of [`crate::trip`]: the table's
 //! error at the corners plus the interpolation's own.
 
-use crate::trip::{Banded, Brackets, Grid, TripError, at_port, bracket, id, interpolate};
+use crate::trip::{
+    Banded, Brackets, Grid, TripError, at_port, bracket, brackets, interpolate, nodes, outside,
+    spans,
+};
 use softfuse_data::table::{self, LawRow, TRIP_PORTS};
 use std::sync::OnceLock;
 
@@ -40,13 +43,6 @@ pub struct LawSurrogate {
 /// The open branch's interpolation coordinate of `Q/Q_c`.
 fn open_coordinate(q: f64) -> f64 {
     -(1.0 - q).max(0.0).sqrt()
-}
-
-fn nodes(v: impl Iterator<Item = f64>) -> Vec<f64> {
-    let mut out: Vec<f64> = v.collect();
-    out.sort_by(f64::total_cmp);
-    out.dedup();
-    out
 }
 
 impl LawSurrogate {
@@ -111,30 +107,15 @@ impl LawSurrogate {
 
     /// The tabulated ranges: A, `kappa/kappa*` (0 the incompressible slab) and `Q/Q_c`.
     pub fn ranges(&self) -> [(f64, f64); 3] {
-        let span = |v: &[f64]| (v[0], v[v.len() - 1]);
-        [
-            span(&self.aspects),
-            span(&self.fractions),
-            span(&self.ratios),
-        ]
+        spans(&self.aspects, &self.fractions, &self.ratios)
     }
 
     fn outside(what: &'static str, value: f64, range: (f64, f64)) -> TripError {
-        TripError::Outside {
-            what,
-            value: format!("{value:.4}"),
-            min: format!("{}", range.0),
-            max: format!("{}", range.1),
-        }
+        outside(what, value, range)
     }
 
     fn brackets(&self, aspect: f64, kappa_fraction: f64) -> Result<Brackets, TripError> {
-        let [ra, rf, _] = self.ranges();
-        let a = bracket(&self.aspects, aspect, f64::ln)
-            .ok_or_else(|| Self::outside("A", aspect, ra))?;
-        let f = bracket(&self.fractions, kappa_fraction, id)
-            .ok_or_else(|| Self::outside("G/K over kappa*(A)", kappa_fraction, rf))?;
-        Ok((a, f))
+        brackets(&self.aspects, &self.fractions, aspect, kappa_fraction)
     }
 
     /// A state from `row(aspect, fraction, ratio index)` at `port_fraction`.

@@ -67,14 +67,15 @@ pub struct ResetMeta {
 }
 
 /// The largest relative difference of two states' pressures over the ports.
-fn pressure_err(a: &BranchState, b: &BranchState) -> f64 {
+pub(crate) fn pressure_err(a: &BranchState, b: &BranchState) -> f64 {
     a.pressure_per_flux
         .iter()
         .zip(&b.pressure_per_flux)
         .fold(0.0, |m, (x, y)| m.max((x / y - 1.0).abs()))
 }
 
-fn pressures(s: &BranchState) -> [f64; 8] {
+/// A state's pressures per unit flux at the eight ports, as the rows hold them.
+pub(crate) fn pressures(s: &BranchState) -> [f64; 8] {
     let mut out = [f64::NAN; 8];
     for (o, v) in out.iter_mut().zip(&s.pressure_per_flux) {
         *o = *v;

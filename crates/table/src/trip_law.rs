@@ -10,7 +10,7 @@
 //! the error bars are `|table - error mesh|` for the gaps and the largest relative
 //! difference over the ports for the pressures, as in [`crate::trip`].
 
-use crate::trip::{FLUX_RATIOS, KAPPA_FRACTIONS};
+use crate::trip::{FLUX_RATIOS, KAPPA_FRACTIONS, pressure_err, pressures};
 use crate::{Progress, Reporter, TableRunError, json_text, provenance, write_file};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -57,18 +57,7 @@ pub struct LawMeta {
 /// One slab's states on one mesh: its open states and its reset (compressible only).
 type States = (Vec<BranchState>, Option<BranchState>);
 
-fn pressure_err(a: &BranchState, b: &BranchState) -> f64 {
-    a.pressure_per_flux
-        .iter()
-        .zip(&b.pressure_per_flux)
-        .fold(0.0, |m, (x, y)| m.max((x / y - 1.0).abs()))
-}
-
 fn row(a: f64, f: f64, k: f64, throttled: bool, s: &BranchState, e: &BranchState) -> LawRow {
-    let mut p = [f64::NAN; 8];
-    for (o, v) in p.iter_mut().zip(&s.pressure_per_flux) {
-        *o = *v;
-    }
     LawRow {
         aspect: a,
         kappa_fraction: f,
@@ -80,7 +69,7 @@ fn row(a: f64, f: f64, k: f64, throttled: bool, s: &BranchState, e: &BranchState
         pressure_err: pressure_err(s, e),
         ..Default::default()
     }
-    .with_pressures(p)
+    .with_pressures(pressures(s))
 }
 
 impl LawRun {
