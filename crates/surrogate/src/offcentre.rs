@@ -13,7 +13,8 @@
 //! The band is absolute on the ratio: the largest table error bar among the four rows
 //! around the point, plus the larger of the leave-one-A-out and leave-one-offset-out
 //! errors over the interior rows (each at twice the table's spacing there, so upper
-//! bounds at its own).
+//! bounds at its own); below the first tabulated offset, that band at it scaled by
+//! `(eps/eps_1)^2`, so that the band grows continuously from 0 at the centre.
 
 use softfuse_data::files::OFFCENTRE_CSV;
 use softfuse_data::table::{self, OffCentreRow, TableError};
@@ -343,6 +344,24 @@ impl OffCentreSurrogate {
             return Ok(OffCentreRatio {
                 ratio: 1.0,
                 error: 0.0,
+            });
+        }
+        // Below the first tabulated offset the band shrinks with eps^2: C(A, eps) is even
+        // in eps and the off-centre solve is the centred one at eps = 0, so the error of
+        // the ratio (its discrete eps^2 coefficient's) vanishes like eps^2 too; the band
+        // there is the band at that offset scaled by (eps/eps_1)^2, continuous from 0.
+        let first = self
+            .columns
+            .iter()
+            .filter_map(|c| c.offsets.get(1).copied())
+            .fold(f64::INFINITY, f64::min);
+        if eps < first {
+            let la = aspect.ln();
+            let excess = interpolate(&self.log_aspects, self.columns.iter(), la, eps);
+            let at_first = self.ratio(aspect, first)?;
+            return Ok(OffCentreRatio {
+                ratio: 1.0 + excess,
+                error: at_first.error * (eps / first).powi(2),
             });
         }
         let la = aspect.ln();

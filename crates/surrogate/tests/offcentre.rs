@@ -173,3 +173,38 @@ fn each_aspect_may_have_its_own_offsets() {
         .to_string();
     assert!(err.contains("A = 30") && err.contains("0.5"), "{err}");
 }
+
+/// The band grows continuously from 0 at the centre: below the first tabulated offset it
+/// is the band there scaled by `(eps/eps_1)^2` (the ratio's error is even in eps and 0 at
+/// the centre), so a micrometre of offset no longer multiplies the centred band twentyfold.
+#[test]
+fn the_band_is_continuous_in_the_offset() {
+    let s = OffCentreSurrogate::embedded();
+    let first = rows()
+        .iter()
+        .map(|r| r.inlet_offset)
+        .filter(|e| *e > 0.0)
+        .fold(f64::INFINITY, f64::min);
+    for a in [1.0, 3.3, 8.57, 41.0, 100.0] {
+        let at_first = s.ratio(a, first).unwrap().error;
+        let mut last = 0.0;
+        for k in 1..=100 {
+            let eps = first * f64::from(k) / 100.0;
+            let e = s.ratio(a, eps).unwrap().error;
+            assert!(e >= last, "A {a}: the band falls at {eps}");
+            assert!(
+                e <= at_first * (1.0 + 1e-12),
+                "A {a} at {eps}: {e} > {at_first}"
+            );
+            last = e;
+        }
+        let tiny = s.ratio(a, first * 1e-3).unwrap().error;
+        assert!(tiny <= 1e-6 * at_first * (1.0 + 1e-9), "A {a}: {tiny}");
+        // Just above the first offset the usual band takes over without a jump.
+        let above = s.ratio(a, first * (1.0 + 1e-9)).unwrap().error;
+        assert!(
+            (above - at_first).abs() <= 1e-6 * at_first,
+            "A {a}: {above} vs {at_first}"
+        );
+    }
+}
