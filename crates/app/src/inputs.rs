@@ -28,9 +28,18 @@ pub struct DesignInputs {
     /// Gap b between slab and roof (e.g. 100um).
     #[cfg_attr(feature = "cli", arg(long, allow_hyphen_values = true))]
     pub gap: Option<String>,
-    /// Shear modulus G of the slab (e.g. 880Pa, or sylgard527).
+    /// Shear modulus G of the slab (e.g. 880Pa, or sylgard527, or E=1.8MPa for a Young's
+    /// modulus).
     #[cfg_attr(feature = "cli", arg(long, allow_hyphen_values = true))]
     pub modulus: Option<String>,
+    /// Young's modulus E of the slab instead of --modulus (e.g. 1.8MPa): G = E/(2(1 + nu))
+    /// with --poisson, from --bulk-modulus, or E/3 for an incompressible slab.
+    #[cfg_attr(
+        feature = "cli",
+        arg(long, allow_hyphen_values = true, conflicts_with = "modulus")
+    )]
+    #[serde(default)]
+    pub youngs_modulus: Option<String>,
     /// Fluid viscosity mu (e.g. 1mPa.s, or water, glycerol, or a mixture by composition and
     /// temperature: glycerol:85%@22C, glycerol:0.85@22C+-2C, water@25C; Cheng 2008).
     #[cfg_attr(feature = "cli", arg(long, allow_hyphen_values = true))]
@@ -191,8 +200,12 @@ impl DesignInputs {
                 reason: "the channel fuse is served by `qc`, `size`, `sweep`, `verify`, `simulate` and `report` (and the solver's `fold --channel-length L/d --channel-width W/d`) so far; this command sizes the radial cell".into(),
             });
         }
+        let youngs = self.youngs_modulus.as_ref().map(|e| format!("E={e}"));
         let text = query::InputText {
-            fields: Param::ALL.map(|p| self.text(p)),
+            fields: Param::ALL.map(|p| match (p, &youngs) {
+                (Param::Modulus, Some(e)) => Some(e.as_str()),
+                _ => self.text(p),
+            }),
             preset: self.preset.as_deref(),
             solve_for: solve.map(|(p, _)| p),
             target: solve.map(|(_, t)| t),

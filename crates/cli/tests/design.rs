@@ -877,3 +877,51 @@ fn the_time_to_choke_note_quotes_the_ratio_rounded() {
         "{text}"
     );
 }
+
+/// `--youngs-modulus E` is `--modulus E=...`: the same design, the conversion in the
+/// notes; with `--modulus` too it is refused.
+#[test]
+fn a_youngs_modulus_is_taken_with_the_slabs_poisson_ratio() {
+    let base = [
+        "qc",
+        "--preset",
+        "pnas-small",
+        "--poisson",
+        "0.4999",
+        "--json",
+    ];
+    let with = |extra: &[&str]| {
+        let mut a: Vec<&str> = base.to_vec();
+        a.extend_from_slice(extra);
+        let v: serde_json::Value = serde_json::from_str(&out(&succeeds(&a))).unwrap();
+        v
+    };
+    let flag = with(&["--youngs-modulus", "2.64kPa"]);
+    let field = with(&["--modulus", "E=2.64kPa"]);
+    assert_eq!(flag["critical_flux"], field["critical_flux"]);
+    let g = 2640.0 / (2.0 * 1.4999);
+    let q = with(&["--modulus", &format!("{g}Pa")]);
+    let (a, b) = (
+        flag["critical_flux"]["value"].as_f64().unwrap(),
+        q["critical_flux"]["value"].as_f64().unwrap(),
+    );
+    assert!((a / b - 1.0).abs() < 1e-12, "{a} vs {b}");
+    let notes = flag["notes"].to_string();
+    assert!(
+        notes.contains("Young's modulus E = 2640.0 Pa with nu = 0.4999"),
+        "{notes}"
+    );
+    refused(
+        &[
+            "qc",
+            "--preset",
+            "pnas-small",
+            "--modulus",
+            "880Pa",
+            "--youngs-modulus",
+            "2kPa",
+        ],
+        2,
+        &["youngs-modulus"],
+    );
+}

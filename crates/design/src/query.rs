@@ -32,6 +32,8 @@ pub enum Source {
     Preset,
     Material,
     Solved,
+    /// The shear modulus from a given Young's modulus and the slab's Poisson ratio.
+    YoungsModulus,
 }
 
 /// One parsed input.
@@ -104,6 +106,20 @@ pub fn parse_slab_flags(
 /// Parses a field typed by the user: a quantity with units, or a material name for the
 /// modulus and the viscosity.
 pub fn parse_field(p: Param, text: &str) -> Result<Field, DesignError> {
+    // A Young's modulus, `E=1.8MPa`: converted to G once the slab is known.
+    if p == Param::Modulus
+        && let Some(e) = text
+            .trim()
+            .strip_prefix("E=")
+            .or_else(|| text.trim().strip_prefix("e="))
+    {
+        return Ok(Field {
+            value: units::parse("modulus", Kind::Pressure, e)?,
+            source: Source::YoungsModulus,
+            material: None,
+            mixture: None,
+        });
+    }
     if let Some(m) = materials::material(p.kind(), text) {
         return Ok(Field {
             value: m.nominal,
@@ -297,7 +313,49 @@ pub fn parse_inputs(t: &InputText<'_>) -> (Query, Vec<(Input, DesignError)>) {
         q.density = Some(units::parse("density", Kind::Density, x)?);
         Ok(())
     });
+    if let Some(f) = q.field(Param::Modulus)
+        && f.source == Source::YoungsModulus
+    {
+        match shear_from_youngs(f.value, q.slab) {
+            Ok((g, nu)) => {
+                q.youngs_modulus = Some((f.value, nu));
+                q.set(Param::Modulus, Some(Field { value: g, ..f }));
+            }
+            Err(e) => {
+                q.set(Param::Modulus, None);
+                errors.push((Input::Field(Param::Modulus), e));
+            }
+        }
+    }
     (q, errors)
+}
+
+/// The shear modulus `G = E/(2(1 + nu))` of a slab with Young's modulus `e` (Pa), and the
+/// Poisson ratio used: the slab's (`nu` given, or from `K`: `G = 3 K E/(9 K - E)`), 0.5
+/// for an incompressible one (`G = E/3`).
+pub fn shear_from_youngs(
+    e: f64,
+    slab: crate::calc::SlabMaterial,
+) -> Result<(f64, f64), DesignError> {
+    use crate::calc::SlabMaterial;
+    Ok(match slab {
+        SlabMaterial::Incompressible => (e / 3.0, 0.5),
+        SlabMaterial::Poisson(nu) => (e / (2.0 * (1.0 + nu)), nu),
+        SlabMaterial::BulkModulus(k) => {
+            // nu = (3K - E)/(6K) must lie in [0, 0.5]: E at most 3K.
+            if !(e > 0.0 && e <= 3.0 * k) {
+                return Err(DesignError::Input {
+                    field: "modulus",
+                    given: format!("E={e}Pa"),
+                    reason: format!(
+                        "a Young's modulus above 3K = {} gives a negative Poisson ratio",
+                        units::format(Kind::Pressure, 3.0 * k, units::UnitSystem::Engineering)
+                    ),
+                });
+            }
+            (3.0 * k * e / (9.0 * k - e), (3.0 * k - e) / (6.0 * k))
+        }
+    })
 }
 
 /// Adds the tolerances of `text` to `q`: one or a comma- (or semicolon-) separated list of
@@ -364,6 +422,9 @@ pub struct Query {
     pub offset_tolerance: Option<f64>,
     /// Sample the tolerances (`--samples N --seed S`) besides the worst case.
     pub samples: Option<crate::sampling::SampleSpec>,
+    /// The Young's modulus `E` (Pa) the shear modulus was given as (`E=1.8MPa`), and the
+    /// Poisson ratio it was converted with.
+    pub youngs_modulus: Option<(f64, f64)>,
 }
 
 fn index(p: Param) -> usize {

@@ -470,6 +470,27 @@ pub(crate) fn build_report(
             factor_error: cut.offset_factor.map_or(0.0, |f| f.error),
         },
         warnings,
-        notes: checks::notes(),
+        notes: {
+            let mut notes = checks::notes();
+            if let Some((e, nu)) = q.youngs_modulus {
+                let f = |v: f64| {
+                    crate::units::format(Kind::Pressure, v, crate::units::UnitSystem::Engineering)
+                };
+                notes.push(format!(
+                    "the shear modulus G = E/(2(1 + nu)) = {} from the Young's modulus E = {} with nu = {}{}",
+                    f(design.modulus),
+                    f(e),
+                    crate::units::significant(nu, 6),
+                    match design.slab {
+                        crate::calc::SlabMaterial::Incompressible => {
+                            " (incompressible assumed: give --poisson or --bulk-modulus for another)"
+                        }
+                        crate::calc::SlabMaterial::BulkModulus(_) => " (from the bulk modulus K)",
+                        crate::calc::SlabMaterial::Poisson(_) => " (as given)",
+                    }
+                ));
+            }
+            notes
+        },
     }
 }

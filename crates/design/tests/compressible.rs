@@ -251,3 +251,61 @@ fn the_sensitivities_carry_the_slabs_compressibility() {
         }
     }
 }
+
+/// A Young's modulus (`E=...` in the modulus field, the CLI's `--youngs-modulus`) gives
+/// `G = E/(2(1 + nu))` with the slab's Poisson ratio: 0.5 for an incompressible slab, the
+/// given one, or the one of the bulk modulus (`G = 3KE/(9K - E)`); the note says which;
+/// a Young's modulus above 3K (a negative Poisson ratio) is refused naming the field.
+#[test]
+fn a_youngs_modulus_gives_the_shear_modulus_with_the_slabs_poisson_ratio() {
+    let parse = |slab: Option<&str>, poisson: Option<&str>| {
+        let mut fields = [None; 5];
+        fields[Param::ALL
+            .iter()
+            .position(|p| *p == Param::Modulus)
+            .unwrap()] = Some("E=1.8MPa");
+        query::parse_inputs(&query::InputText {
+            fields,
+            preset: Some("pnas-small"),
+            solve_for: None,
+            target: None,
+            flux: None,
+            tolerances: vec![],
+            slab,
+            bulk_modulus: None,
+            poisson,
+            inlet_radius: None,
+            inlet_offset: None,
+            density: None,
+        })
+    };
+    let g = |q: &Query| q.field(Param::Modulus).map(|f| f.value);
+    let (q, e) = parse(None, None);
+    assert!(e.is_empty(), "{e:?}");
+    assert!((g(&q).unwrap() - 0.6e6).abs() < 1e-9, "{:?}", g(&q));
+    assert_eq!(q.youngs_modulus, Some((1.8e6, 0.5)));
+    let (q, _) = parse(None, Some("0.45"));
+    assert!((g(&q).unwrap() - 1.8e6 / 2.9).abs() < 1e-6);
+    // A bulk modulus of 2 GPa: nu = (3K - E)/(6K), G = E/(2(1 + nu)) both ways.
+    let (q, _) = parse(Some("2GPa"), None);
+    let (k, e) = (2e9, 1.8e6);
+    let nu = (3.0 * k - e) / (6.0 * k);
+    assert!((g(&q).unwrap() / (e / (2.0 * (1.0 + nu))) - 1.0).abs() < 1e-12);
+    let ev =
+        softfuse_design::evaluate(&q, softfuse_design::surrogate::Surrogates::embedded()).unwrap();
+    assert!(
+        ev.report
+            .notes
+            .iter()
+            .any(|n| n.contains("Young's modulus E = 1800.0 kPa"))
+    );
+    let (_, errors) = parse(Some("0.5MPa"), None);
+    let msg = errors
+        .first()
+        .map(|(_, e)| e.to_string())
+        .unwrap_or_default();
+    assert!(
+        msg.starts_with("modulus:") && msg.contains("negative Poisson ratio"),
+        "{msg}"
+    );
+}

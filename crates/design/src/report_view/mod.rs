@@ -312,6 +312,7 @@ fn source(r: &DesignReport, s: Source, material: Option<&str>, fluid: Option<&st
         (Source::Preset, None) => "preset".to_string(),
         (Source::Material, _) => "named material".to_string(),
         (Source::Solved, _) => "solved for".to_string(),
+        (Source::YoungsModulus, _) => "from Young's modulus (notes)".to_string(),
     };
     match fluid.or(material) {
         Some(m) => format!("{base}: {m}"),
