@@ -74,6 +74,12 @@ impl Mixture {
         } else {
             String::new()
         };
+        if self.glycerol_mass_fraction == 0.0 {
+            return format!(
+                "water at {} C{tol} (Cheng 2008 viscosity; Volk & Kahler 2018 density)",
+                self.temperature
+            );
+        }
         format!(
             "glycerol-water, {:.1} % glycerol by mass, at {} C{tol} (Cheng 2008 viscosity; Volk & Kahler 2018 densities, ideal mixing)",
             100.0 * self.glycerol_mass_fraction,

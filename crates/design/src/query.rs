@@ -579,11 +579,20 @@ pub fn evaluate(q: &Query, s: &Surrogates) -> Result<Evaluation, DesignError> {
             continue;
         }
         if let Some((lo, hi)) = q.field(p).and_then(|f| f.range()) {
+            // A fluid's range comes from its temperature tolerance, a material's from its
+            // data sheet.
+            let from_temperature = q
+                .field(p)
+                .is_some_and(|f| f.material.is_none() && f.mixture.is_some());
             tols.push(Tolerance {
                 parameter: p,
                 low: lo,
                 high: hi,
-                source: "material range",
+                source: if from_temperature {
+                    "temperature tolerance"
+                } else {
+                    "material range"
+                },
                 distribution: Default::default(),
             });
         }

@@ -309,3 +309,40 @@ fn a_youngs_modulus_gives_the_shear_modulus_with_the_slabs_poisson_ratio() {
         "{msg}"
     );
 }
+
+/// Pure water by temperature is called water (not "glycerol-water, 0.0 % glycerol"), and
+/// the viscosity band from a temperature tolerance is labelled as that, not as a
+/// material's range.
+#[test]
+fn water_by_temperature_is_labelled_as_water_and_its_band_as_the_temperatures() {
+    let mut fields = [None; 5];
+    fields[Param::ALL
+        .iter()
+        .position(|p| *p == Param::Viscosity)
+        .unwrap()] = Some("water@25C+-2C");
+    let (q, errors) = query::parse_inputs(&query::InputText {
+        fields,
+        preset: Some("pnas-small"),
+        solve_for: None,
+        target: None,
+        flux: None,
+        tolerances: vec![],
+        slab: None,
+        bulk_modulus: None,
+        poisson: None,
+        inlet_radius: None,
+        inlet_offset: None,
+        density: None,
+    });
+    assert!(errors.is_empty(), "{errors:?}");
+    let mix = q.field(Param::Viscosity).and_then(|f| f.mixture).unwrap();
+    assert!(
+        mix.describe().starts_with("water at 25 C ± 2 K"),
+        "{}",
+        mix.describe()
+    );
+    let ev =
+        softfuse_design::evaluate(&q, softfuse_design::surrogate::Surrogates::embedded()).unwrap();
+    let text = serde_json::to_string(&ev.report).unwrap();
+    assert!(text.contains("temperature tolerance"), "{text}");
+}
