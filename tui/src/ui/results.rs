@@ -99,6 +99,31 @@ pub(super) fn draw_results(frame: &mut Frame, app: &App, area: Rect) {
             // The report's summary (softfuse-design's report view), an off-centre
             // design's operating point from its solve once it is in (the surrogate's is
             // the centred cell's); the warnings come after the full solvers' lines.
+            // A modulus or viscosity given by name, composition or Young's modulus: the
+            // value it stands for.
+            let resolved: Vec<String> = [
+                ("G", Kind::Pressure, &r.inputs.modulus),
+                ("mu", Kind::Viscosity, &r.inputs.viscosity),
+            ]
+            .into_iter()
+            .filter(|(.., i)| {
+                matches!(
+                    i.source,
+                    softfuse_design::query::Source::Material
+                        | softfuse_design::query::Source::YoungsModulus
+                )
+            })
+            .map(|(symbol, kind, i)| {
+                let what = match (i.material, i.source) {
+                    (Some(m), _) => m.to_string(),
+                    (None, softfuse_design::query::Source::YoungsModulus) => {
+                        "from Young's modulus".to_string()
+                    }
+                    _ => "by composition and temperature".to_string(),
+                };
+                format!("{symbol} = {} ({what})", fmt(kind, i.value))
+            })
+            .collect();
             let summary = report_view::summary(r, ENG);
             let solved = match &app.profile {
                 ProfileState::RimReady(rim) => Some(rim),
@@ -118,6 +143,9 @@ pub(super) fn draw_results(frame: &mut Frame, app: &App, area: Rect) {
                     }
                     _ => lines.push(summary_spans(line)),
                 }
+            }
+            if !resolved.is_empty() {
+                lines.push(Line::raw(format!("taken as {}", resolved.join(", "))));
             }
             match &app.verify {
                 VerifyState::Done(v) => {
