@@ -1,10 +1,11 @@
-//! What the form's named inputs stand for: a modulus given by a material's name, a
-//! viscosity by composition and temperature, or a Young's modulus is shown with the value
-//! it is taken as.
+//! What the form shows of its inputs: a modulus given by a material's name, a viscosity
+//! by composition and temperature, or a Young's modulus with the value it is taken as;
+//! results cut at the panel's foot marked, and a wide form's placeholders whole.
 
 mod common;
 
-use common::{ctrl, text, type_str};
+use common::{ctrl, key, screen, text, type_str};
+use ratatui::crossterm::event::KeyCode;
 use softfuse_design::verify::MeshSpec;
 use softfuse_tui::app::App;
 
@@ -30,9 +31,24 @@ fn named_inputs_show_the_values_they_are_taken_as() {
     );
     // A Young's modulus with the incompressible slab: G = E/3.
     set(&mut app, 4, "E=3kPa");
+    key(&mut app, KeyCode::End);
     let t = text(&app);
     assert!(
         t.contains("taken as G = 1000.0 Pa (from Young's modulus)"),
         "{t}"
     );
+}
+
+#[test]
+fn cut_results_are_marked_and_a_wide_form_shows_its_placeholders() {
+    let app = App::with_meshes(MeshSpec::coarse(), MeshSpec::coarse());
+    let small = screen(&app, 80, 24).join("\n");
+    assert!(small.contains("▼ more: F3"), "{small}");
+    let wide = screen(&app, 200, 50).join("\n");
+    assert!(!wide.contains("▼ more"), "{wide}");
+    assert!(
+        wide.contains("incompressible (or 2GPa, nu=0.4999)"),
+        "{wide}"
+    );
+    assert!(wide.contains("e.g. gap=5um, modulus=10%"), "{wide}");
 }

@@ -72,8 +72,11 @@ fn draw_view(frame: &mut Frame, app: &App) {
         Constraint::Min(8),
     ])
     .areas(body);
-    let [form, results] =
-        Layout::horizontal([Constraint::Length(40), Constraint::Min(0)]).areas(top);
+    let [form, results] = Layout::horizontal([
+        Constraint::Length(form_width(area.width)),
+        Constraint::Min(0),
+    ])
+    .areas(top);
     draw_form(frame, app, form);
     match app.geometry {
         Geometry::Radial => {
@@ -95,6 +98,12 @@ fn draw_view(frame: &mut Frame, app: &App) {
     } else if app.show_messages {
         draw_messages(frame, app, body);
     }
+}
+
+/// The form panel's width: 40 columns, and from [`ALL_CHARTS_WIDTH`] up 56, so that
+/// tolerances and placeholders are read whole on a wide terminal.
+fn form_width(width: u16) -> u16 {
+    if width >= ALL_CHARTS_WIDTH { 56 } else { 40 }
 }
 
 fn draw_title(frame: &mut Frame, app: &App, area: Rect) {

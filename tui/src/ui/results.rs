@@ -255,7 +255,28 @@ pub(super) fn draw_results(frame: &mut Frame, app: &App, area: Rect) {
             }
         }
     }
+    // Lines cut at the panel's foot are said to be there (F3 shows every warning whole).
+    let width = usize::from(text_area.width.max(1));
+    let rows: usize = lines.iter().map(|l| l.width().max(1).div_ceil(width)).sum();
+    let cut = rows > usize::from(text_area.height);
     frame.render_widget(Paragraph::new(lines).wrap(Wrap { trim: true }), text_area);
+    if cut && text_area.height > 0 {
+        let mark = " ▼ more: F3 ";
+        let w = u16::try_from(mark.chars().count())
+            .unwrap_or(0)
+            .min(text_area.width);
+        let at = Rect {
+            x: text_area.x + text_area.width - w,
+            y: text_area.y + text_area.height - 1,
+            width: w,
+            height: 1,
+        };
+        frame.render_widget(Clear, at);
+        frame.render_widget(
+            Paragraph::new(mark).style(Style::default().fg(Color::Black).bg(Color::Yellow)),
+            at,
+        );
+    }
     if let TransientState::Running {
         index,
         runs,
