@@ -240,8 +240,9 @@ fn branches(aspects: &[f64], design: Option<&Evaluation>) -> Result<Vec<Branch>,
 }
 
 /// The critical-constant figure's data: the table's finite rows, the surrogate on a log
-/// grid over them, and the 2D row.
-fn constant_figure() -> Figure {
+/// grid over them, and the 2D row; with a design, its A and C(A) (with its slab's shift
+/// and offset) marked.
+fn constant_figure(design: Option<&Evaluation>) -> Figure {
     let s = softfuse_design::surrogate::Surrogate::embedded();
     let rows: Vec<ConstantRow> = s
         .rows()
@@ -268,7 +269,18 @@ fn constant_figure() -> Figure {
         .iter()
         .find(|r| r.aspect.is_infinite())
         .map(|r| (r.c_crit, r.c_err));
-    figures::constant(&rows, &curve, two_d)
+    let mark = design.map(|ev| {
+        (
+            ev.cutoff.aspect_ratio,
+            ev.cutoff.critical_constant.value,
+            format!(
+                "the design: A = {}, C = {}",
+                softfuse_design::units::significant(ev.cutoff.aspect_ratio, 5),
+                softfuse_design::units::significant(ev.cutoff.critical_constant.value, 6)
+            ),
+        )
+    });
+    figures::constant(&rows, &curve, two_d, mark)
 }
 
 fn time_current_figure(ev: &Evaluation, sys: UnitSystem) -> Result<Figure, AppError> {
@@ -355,7 +367,15 @@ pub fn plot(args: &PlotRequest) -> Result<PlotOutput, AppError> {
     Format::from_path(&args.out).map_err(|e| AppError::Input(e.to_string()))?;
     let size = args.size.as_deref().map(parse_size).transpose()?;
     let mut figure = match args.kind {
-        PlotKind::Constant => constant_figure(),
+        PlotKind::Constant => {
+            // The design is marked when one is given (and must then be valid).
+            let design = if args.design.any_given() {
+                Some(evaluate(&args.design, false)?)
+            } else {
+                None
+            };
+            constant_figure(design.as_ref())
+        }
         PlotKind::Branch => branch_figure(args)?,
         PlotKind::Profile => profile_figure(&evaluate(&args.design, false)?, &args.mesh, sys)?,
         PlotKind::TimeCurrent => time_current_figure(&evaluate(&args.design, false)?, sys)?,
@@ -468,7 +488,7 @@ pub fn report(args: &ReportRequest, run: Run<'_>) -> Result<ReportOutput, AppErr
     figs.push((
         "constant.svg",
         "The critical constant C(A) behind Eq. 5".into(),
-        Ok(constant_figure()),
+        Ok(constant_figure(Some(&ev))),
     ));
     let mut written = Vec::new();
     for (file, caption, fig) in figs {

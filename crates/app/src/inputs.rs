@@ -176,6 +176,13 @@ impl Parameter {
 }
 
 impl DesignInputs {
+    /// Whether any of the design's five inputs (or a preset) is given.
+    pub fn any_given(&self) -> bool {
+        self.preset.is_some()
+            || self.youngs_modulus.is_some()
+            || Param::ALL.iter().any(|p| self.text(*p).is_some())
+    }
+
     /// Whether the channel fuse's geometry is given.
     pub fn channel(&self) -> bool {
         self.channel_length.is_some() || self.channel_width.is_some()

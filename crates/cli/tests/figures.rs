@@ -554,3 +554,41 @@ fn the_text_sweep_shows_the_warnings_of_its_csv() {
     // `49.5057 ± 2.54e-3 mL/min`, not a band in µL/min beside a cutoff in mL/min.
     assert!(text.contains("49.5057 ± 2.54e-3 mL/min"), "{text}");
 }
+
+/// `plot constant` with a design marks the design's A and C(A) (its own C, the slab's
+/// shift in it); without one it draws the table alone; a design given but invalid is
+/// refused rather than left out.
+#[test]
+fn plot_constant_marks_the_design() {
+    let dir = std::env::temp_dir().join(format!("softfuse-constant-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = |name: &str| dir.join(name).to_string_lossy().to_string();
+    let (with, without) = (path("with.svg"), path("without.svg"));
+    succeeds(&[
+        "plot",
+        "constant",
+        "--preset",
+        "pnas-small",
+        "--poisson",
+        "0.4999",
+        "--out",
+        &with,
+    ]);
+    succeeds(&["plot", "constant", "--out", &without]);
+    let svg = std::fs::read_to_string(&with).unwrap();
+    assert!(
+        svg.contains("the design: A = 15.000, C = 1.37"),
+        "the design's mark"
+    );
+    assert!(
+        !std::fs::read_to_string(&without)
+            .unwrap()
+            .contains("the design:")
+    );
+    refused(
+        &["plot", "constant", "--gap", "100", "--out", &with],
+        2,
+        &["gap"],
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

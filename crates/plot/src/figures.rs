@@ -199,7 +199,12 @@ pub type ConstantRow = (f64, f64, f64, f64);
 /// as an asymptote; beside it the table's departure from the surrogate at each row,
 /// relative, with the error bars (at the left panel's scale they are smaller than the
 /// markers).
-pub fn constant(rows: &[ConstantRow], curve: &[(f64, f64)], two_d: Option<(f64, f64)>) -> Figure {
+pub fn constant(
+    rows: &[ConstantRow],
+    curve: &[(f64, f64)],
+    two_d: Option<(f64, f64)>,
+    design: Option<(f64, f64, String)>,
+) -> Figure {
     let mut c = Chart::new(
         "critical constant C(A) = F_c/A",
         Axis::log("aspect ratio A = R_o/d"),
@@ -220,6 +225,14 @@ pub fn constant(rows: &[ConstantRow], curve: &[(f64, f64)], two_d: Option<(f64, 
             y: lambda,
             label: format!("2D limit A -> inf: Lambda_c = {lambda:.5}"),
             colour: 5,
+        });
+    }
+    if let Some((a, value, label)) = design {
+        c.marks.push(Mark::Point {
+            x: a,
+            y: value,
+            label,
+            colour: 1,
         });
     }
     let rel: Vec<(f64, f64)> = rows
