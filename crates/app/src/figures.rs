@@ -69,6 +69,14 @@ impl Serialize for RadialReport {
     }
 }
 
+/// The fluxes a cutoff sweep marks: the operating flux and the target, when given.
+fn levels(q: &softfuse_design::query::Query) -> Vec<(f64, String)> {
+    [(q.flux, "operating flux Q ="), (q.target, "target Q_c =")]
+        .into_iter()
+        .filter_map(|(v, label)| v.map(|v| (v, label.to_string())))
+        .collect()
+}
+
 /// `sweep` of the radial cell or, with the channel's inputs, of the channel fuse.
 pub fn sweep(args: &SweepRequest) -> Result<SweepOutput, AppError> {
     if args.design.channel() {
@@ -80,7 +88,7 @@ pub fn sweep(args: &SweepRequest) -> Result<SweepOutput, AppError> {
     let sys = args.design.units.system();
     if let Some(path) = &args.plot {
         write_figure(
-            &figures::sweep(&result, &name, query.solve_for, sys, None),
+            &figures::sweep(&result, &name, query.solve_for, sys, None, &levels(&query)),
             path,
         )?;
     }
@@ -382,7 +390,7 @@ pub fn plot(args: &PlotRequest) -> Result<PlotOutput, AppError> {
         PlotKind::Tolerance => tolerance_figure(&evaluate(&args.design, true)?, sys)?,
         PlotKind::Sweep => {
             let (query, s, name) = run_sweep(&args.design, &args.axes, args.output.as_deref())?;
-            figures::sweep(&s, &name, query.solve_for, sys, None)
+            figures::sweep(&s, &name, query.solve_for, sys, None, &levels(&query))
         }
     };
     if let Some((w, h)) = size {
@@ -476,6 +484,7 @@ pub fn report(args: &ReportRequest, run: Run<'_>) -> Result<ReportOutput, AppErr
                 None,
                 sys,
                 Some((g, ev.cutoff.critical_flux)),
+                &levels(&query),
             )
         })
         .map_err(AppError::from)

@@ -592,3 +592,44 @@ fn plot_constant_marks_the_design() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A sweep's figure marks the operating flux across the cutoff and where the design
+/// starts to choke (Q/Q_c = 1, interpolated between points), also on a min-gap sweep
+/// whose curve stops there.
+#[test]
+fn a_sweep_figure_marks_the_operating_flux_and_the_cutoff() {
+    let dir = std::env::temp_dir().join(format!("softfuse-sweepfig-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for output in ["critical-flux", "min-gap"] {
+        let path = dir
+            .join(format!("{output}.svg"))
+            .to_string_lossy()
+            .to_string();
+        succeeds(&[
+            "sweep",
+            "--preset",
+            "pnas-small",
+            "--vary",
+            "gap=80um..120um",
+            "--steps",
+            "41",
+            "--flux",
+            "24mL/min",
+            "--output",
+            output,
+            "--plot",
+            &path,
+        ]);
+        let svg = std::fs::read_to_string(&path).unwrap();
+        assert!(
+            svg.contains("Q = Q_c at 95.9"),
+            "{output}: the cutoff's mark"
+        );
+        assert_eq!(
+            svg.contains("operating flux Q = 24.000 mL/min"),
+            output == "critical-flux",
+            "{output}: the operating flux's level"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -353,13 +353,16 @@ fn output_label(name: &str, unit: Option<&str>) -> String {
 
 /// A sweep's output `name` against its input (one axis: a line, with the band for
 /// `critical-flux`; two axes: a heat map), with `design` `(input, output)` in SI marked
-/// on a one-input sweep when given.
+/// on a one-input sweep when given, and on it: `levels` (fluxes in SI with their labels:
+/// the operating flux, the target) across a `critical-flux` sweep, and where the
+/// operating flux crosses the cutoff (`Q/Q_c = 1`: the design chokes on one side).
 pub fn sweep(
     s: &Sweep,
     name: &str,
     solved: Option<softfuse_design::Param>,
     system: UnitSystem,
     design: Option<(f64, f64)>,
+    levels: &[(f64, String)],
 ) -> Figure {
     let values: Vec<Option<f64>> = s
         .points
@@ -425,6 +428,36 @@ pub fn sweep(
                 ),
                 colour: 1,
             });
+        }
+        if name == "critical-flux" {
+            for (k, (q, label)) in levels.iter().enumerate() {
+                c.marks.push(Mark::Horizontal {
+                    y: ky * q,
+                    label: format!("{label} {}", units::format(Kind::Flux, *q, system)),
+                    colour: 2 + k,
+                });
+            }
+        }
+        // Where Q/Q_c crosses 1 between two points (linearly in the input): the cutoff.
+        let ratios: Vec<(f64, Option<f64>)> = s
+            .points
+            .iter()
+            .map(|p| (p.inputs[0], p.outputs.as_ref().and_then(|o| o.flux_ratio)))
+            .collect();
+        for w in ratios.windows(2) {
+            if let ((x0, Some(r0)), (x1, Some(r1))) = (w[0], w[1])
+                && (r0 - 1.0) * (r1 - 1.0) < 0.0
+            {
+                let x = x0 + (1.0 - r0) / (r1 - r0) * (x1 - x0);
+                c.marks.push(Mark::Vertical {
+                    x: kx * x,
+                    label: format!(
+                        "Q = Q_c at {} (chokes on the side where Q/Q_c > 1)",
+                        units::format(s.axes[0].input.kind(), x, system)
+                    ),
+                    colour: 3,
+                });
+            }
         }
         c.legend = Legend::UpperLeft;
         return Figure::single(Panel::Chart(c));
