@@ -925,3 +925,18 @@ fn a_youngs_modulus_is_taken_with_the_slabs_poisson_ratio() {
         &["youngs-modulus"],
     );
 }
+
+/// The fluxes of one block share a unit: the rated and guaranteed-choke fluxes in the
+/// unit of the band's top, every sampled figure in the unit of the sampled maximum (not
+/// `19.212 µL/min` beside `0.33117 mL/min`).
+#[test]
+fn the_tolerance_blocks_fluxes_share_one_unit() {
+    let text = out(&succeeds(&[
+        "qc", "--radius", "10mm", "--depth", "1mm", "--gap", "20um", "--modulus", "sylgard527",
+        "--viscosity", "water@25C", "--tol", "gap=5um", "--samples", "200",
+    ]));
+    for label in ["rated flux (no device chokes below it)", "guaranteed choke above", "percentiles"] {
+        let line = text.lines().find(|l| l.contains(label)).unwrap_or_default();
+        assert!(line.contains("mL/min") && !line.contains("µL/min"), "{line}");
+    }
+}

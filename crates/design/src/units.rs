@@ -443,6 +443,19 @@ pub fn format_range(kind: Kind, low: f64, high: f64, system: UnitSystem) -> Stri
     )
 }
 
+/// `value` (SI) with five significant figures in the display unit of `reference`, so that
+/// the quantities of one block share a unit (`78.802 µL/min` beside `393.82 µL/min`, never
+/// beside `0.39382 mL/min`).
+pub fn format_like(kind: Kind, value: f64, reference: f64, system: UnitSystem) -> String {
+    let (r, unit) = display(kind, reference, system);
+    let scale = if reference != 0.0 {
+        r / reference
+    } else {
+        display(kind, value, system).0 / value
+    };
+    format!("{} {unit}", significant(value * scale, 5))
+}
+
 /// `value ± error unit` (SI in) with the error in the value's display unit.
 pub fn format_with_error(kind: Kind, value: f64, error: f64, system: UnitSystem) -> String {
     let (x, unit) = display(kind, value, system);

@@ -512,20 +512,32 @@ fn tolerance(t: &ToleranceReport, sys: UnitSystem) -> Section {
                     sys,
                 ),
             ),
+            // Both in the unit of the band's top.
             key(
                 "rated flux (no device chokes below it)",
-                f(Kind::Flux, t.rated_flux.value),
+                units::format_like(
+                    Kind::Flux,
+                    t.rated_flux.value,
+                    t.critical_flux_max.value,
+                    sys,
+                ),
             ),
             key(
                 "guaranteed choke above",
-                f(Kind::Flux, t.guaranteed_choke_flux.value),
+                units::format_like(
+                    Kind::Flux,
+                    t.guaranteed_choke_flux.value,
+                    t.critical_flux_max.value,
+                    sys,
+                ),
             ),
         ],
     }
 }
 
 fn sampled(z: &SampledReport, sys: UnitSystem) -> Section {
-    let q = |v: f64| units::format(Kind::Flux, v, sys);
+    // Every flux of the block in the unit of the sampled maximum.
+    let q = |v: f64| units::format_like(Kind::Flux, v, z.critical_flux_max.value, sys);
     let mut items = vec![
         value(
             "Q_c mean, standard deviation",
