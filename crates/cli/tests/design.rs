@@ -932,11 +932,47 @@ fn a_youngs_modulus_is_taken_with_the_slabs_poisson_ratio() {
 #[test]
 fn the_tolerance_blocks_fluxes_share_one_unit() {
     let text = out(&succeeds(&[
-        "qc", "--radius", "10mm", "--depth", "1mm", "--gap", "20um", "--modulus", "sylgard527",
-        "--viscosity", "water@25C", "--tol", "gap=5um", "--samples", "200",
+        "qc",
+        "--radius",
+        "10mm",
+        "--depth",
+        "1mm",
+        "--gap",
+        "20um",
+        "--modulus",
+        "sylgard527",
+        "--viscosity",
+        "water@25C",
+        "--tol",
+        "gap=5um",
+        "--samples",
+        "200",
     ]));
-    for label in ["rated flux (no device chokes below it)", "guaranteed choke above", "percentiles"] {
+    for label in [
+        "rated flux (no device chokes below it)",
+        "guaranteed choke above",
+        "percentiles",
+    ] {
         let line = text.lines().find(|l| l.contains(label)).unwrap_or_default();
-        assert!(line.contains("mL/min") && !line.contains("µL/min"), "{line}");
+        assert!(
+            line.contains("mL/min") && !line.contains("µL/min"),
+            "{line}"
+        );
     }
+}
+
+/// A tolerance's range is given in its nominal value's unit: a viscosity of 97 mPa.s
+/// with 5 mPa.s either side reads `92.077 .. 102.08 mPa.s`, not in Pa.s.
+#[test]
+fn a_tolerance_range_reads_in_its_nominal_values_unit() {
+    let text = out(&succeeds(&[
+        "qc",
+        "--preset",
+        "pnas-small",
+        "--viscosity",
+        "glycerol:85%@22C",
+        "--tol",
+        "viscosity=5mPa.s",
+    ]));
+    assert!(text.contains("viscosity  92.077 .. 102.08 mPa.s"), "{text}");
 }

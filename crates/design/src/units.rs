@@ -456,6 +456,27 @@ pub fn format_like(kind: Kind, value: f64, reference: f64, system: UnitSystem) -
     format!("{} {unit}", significant(value * scale, 5))
 }
 
+/// A range `low .. high unit` in the display unit of `reference` (a tolerance's range in
+/// its nominal value's unit: `92.077 .. 102.08 mPa.s` beside a nominal 97.077 mPa.s).
+pub fn format_range_like(
+    kind: Kind,
+    low: f64,
+    high: f64,
+    reference: f64,
+    system: UnitSystem,
+) -> String {
+    let (r, unit) = display(kind, reference, system);
+    if reference == 0.0 || !reference.is_finite() {
+        return format_range(kind, low, high, system);
+    }
+    let scale = r / reference;
+    format!(
+        "{} .. {} {unit}",
+        significant(low * scale, 5),
+        significant(high * scale, 5)
+    )
+}
+
 /// `value ± error unit` (SI in) with the error in the value's display unit.
 pub fn format_with_error(kind: Kind, value: f64, error: f64, system: UnitSystem) -> String {
     let (x, unit) = display(kind, value, system);

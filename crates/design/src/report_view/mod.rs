@@ -469,7 +469,8 @@ fn tolerance(t: &ToleranceReport, sys: UnitSystem) -> Section {
             let k = e.parameter.kind();
             vec![
                 e.parameter.name().to_string(),
-                units::format_range(k, e.low, e.high, sys),
+                // In the unit of the range's middle, the nominal value's.
+                units::format_range_like(k, e.low, e.high, 0.5 * (e.low + e.high), sys),
                 e.source.to_string(),
                 match e.distribution {
                     Distribution::Normal { sigma } => {
