@@ -52,3 +52,22 @@ fn cut_results_are_marked_and_a_wide_form_shows_its_placeholders() {
     );
     assert!(wide.contains("e.g. gap=5um, modulus=10%"), "{wide}");
 }
+
+/// A message longer than the terminal is wide takes two rows, so that the quit question
+/// is read whole at 100 columns.
+#[test]
+fn a_long_message_is_read_whole() {
+    let mut app = App::with_meshes(MeshSpec::coarse(), MeshSpec::coarse());
+    set(&mut app, 3, "95um");
+    ctrl(&mut app, 'c');
+    assert!(!app.quit, "asks once");
+    let rows = screen(&app, 100, 30);
+    let message: Vec<&str> = rows[rows.len() - 3..rows.len() - 1]
+        .iter()
+        .map(|r| r.trim())
+        .collect();
+    assert!(
+        message.join(" ").ends_with("quits without saving"),
+        "{message:?}"
+    );
+}

@@ -61,7 +61,7 @@ fn draw_view(frame: &mut Frame, app: &App) {
     let [title, body, message, status] = Layout::vertical([
         Constraint::Length(1),
         Constraint::Min(0),
-        Constraint::Length(1),
+        Constraint::Length(message_rows(app, area.width)),
         Constraint::Length(1),
     ])
     .areas(area);
@@ -136,16 +136,34 @@ fn draw_title(frame: &mut Frame, app: &App, area: Rect) {
     frame.render_widget(Paragraph::new(line), area);
 }
 
-fn draw_message(frame: &mut Frame, app: &App, area: Rect) {
-    // The focused field's error first: it is what the user is typing.
+/// The message line's text and style: the focused field's error first (it is what the
+/// user is typing), else the notice.
+fn message(app: &App) -> (String, Style) {
     let focused_error = app.focused_field().and_then(|f| app.field_error(f));
-    let (text, style) = match (focused_error, &app.notice) {
+    match (focused_error, &app.notice) {
         (Some(e), _) => (format!("✗ {e}"), Style::default().fg(Color::Red)),
         (None, Some(Notice::Error(e))) => (format!("✗ {e}"), Style::default().fg(Color::Red)),
         (None, Some(Notice::Info(m))) => (m.clone(), Style::default().fg(Color::Cyan)),
         (None, None) => (String::new(), Style::default()),
-    };
-    frame.render_widget(Paragraph::new(text).style(style), area);
+    }
+}
+
+/// Rows the message takes: two when it is longer than the terminal is wide (so that
+/// file lists and questions are read whole), else one.
+fn message_rows(app: &App, width: u16) -> u16 {
+    if message(app).0.chars().count() > usize::from(width) {
+        2
+    } else {
+        1
+    }
+}
+
+fn draw_message(frame: &mut Frame, app: &App, area: Rect) {
+    let (text, style) = message(app);
+    frame.render_widget(
+        Paragraph::new(text).style(style).wrap(Wrap { trim: true }),
+        area,
+    );
 }
 
 mod channel;
