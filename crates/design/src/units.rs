@@ -430,16 +430,12 @@ pub fn format(kind: Kind, value: f64, system: UnitSystem) -> String {
 /// A range `low .. high unit` in one unit (the one `high` displays in), so that both
 /// ends read alike (`90.103 .. 134.51 µL/min`, never `90.103 µL/min .. 0.13451 mL/min`).
 pub fn format_range(kind: Kind, low: f64, high: f64, system: UnitSystem) -> String {
-    let (h, unit) = display(kind, high, system);
-    let scale = if high != 0.0 {
-        h / high
-    } else {
-        display(kind, low, system).0 / low
-    };
-    format!(
-        "{} .. {} {unit}",
-        significant(low * scale, 5),
-        significant(high * scale, 5)
+    format_range_like(
+        kind,
+        low,
+        high,
+        if high != 0.0 { high } else { low },
+        system,
     )
 }
 
@@ -447,13 +443,11 @@ pub fn format_range(kind: Kind, low: f64, high: f64, system: UnitSystem) -> Stri
 /// the quantities of one block share a unit (`78.802 µL/min` beside `393.82 µL/min`, never
 /// beside `0.39382 mL/min`).
 pub fn format_like(kind: Kind, value: f64, reference: f64, system: UnitSystem) -> String {
+    if reference == 0.0 || !reference.is_finite() {
+        return format(kind, value, system);
+    }
     let (r, unit) = display(kind, reference, system);
-    let scale = if reference != 0.0 {
-        r / reference
-    } else {
-        display(kind, value, system).0 / value
-    };
-    format!("{} {unit}", significant(value * scale, 5))
+    format!("{} {unit}", significant(value * r / reference, 5))
 }
 
 /// A range `low .. high unit` in the display unit of `reference` (a tolerance's range in
@@ -466,10 +460,11 @@ pub fn format_range_like(
     system: UnitSystem,
 ) -> String {
     let (r, unit) = display(kind, reference, system);
-    if reference == 0.0 || !reference.is_finite() {
-        return format_range(kind, low, high, system);
-    }
-    let scale = r / reference;
+    let scale = if reference != 0.0 && reference.is_finite() {
+        r / reference
+    } else {
+        1.0
+    };
     format!(
         "{} .. {} {unit}",
         significant(low * scale, 5),
