@@ -30,6 +30,7 @@ pub mod report;
 pub mod report_view;
 pub mod sampling;
 pub mod series;
+mod slab_input;
 pub mod sweep;
 pub mod timerun;
 pub mod tolerance;
