@@ -252,6 +252,32 @@ fn the_sensitivities_carry_the_slabs_compressibility() {
     }
 }
 
+/// The form's inputs for the `pnas-small` preset with `text` typed into `p`'s field and
+/// the slab's bulk response as a form (`slab`) or the `--poisson` flag gives it.
+fn pnas_small_with(
+    p: Param,
+    text: &str,
+    slab: Option<&str>,
+    poisson: Option<&str>,
+) -> (Query, Vec<(query::Input, DesignError)>) {
+    let mut fields = [None; 5];
+    fields[Param::ALL.iter().position(|q| *q == p).unwrap()] = Some(text);
+    query::parse_inputs(&query::InputText {
+        fields,
+        preset: Some("pnas-small"),
+        solve_for: None,
+        target: None,
+        flux: None,
+        tolerances: vec![],
+        slab,
+        bulk_modulus: None,
+        poisson,
+        inlet_radius: None,
+        inlet_offset: None,
+        density: None,
+    })
+}
+
 /// A Young's modulus (`E=...` in the modulus field, the CLI's `--youngs-modulus`) gives
 /// `G = E/(2(1 + nu))` with the slab's Poisson ratio: 0.5 for an incompressible slab, the
 /// given one, or the one of the bulk modulus (`G = 3KE/(9K - E)`); the note says which;
@@ -259,25 +285,7 @@ fn the_sensitivities_carry_the_slabs_compressibility() {
 #[test]
 fn a_youngs_modulus_gives_the_shear_modulus_with_the_slabs_poisson_ratio() {
     let parse = |slab: Option<&str>, poisson: Option<&str>| {
-        let mut fields = [None; 5];
-        fields[Param::ALL
-            .iter()
-            .position(|p| *p == Param::Modulus)
-            .unwrap()] = Some("E=1.8MPa");
-        query::parse_inputs(&query::InputText {
-            fields,
-            preset: Some("pnas-small"),
-            solve_for: None,
-            target: None,
-            flux: None,
-            tolerances: vec![],
-            slab,
-            bulk_modulus: None,
-            poisson,
-            inlet_radius: None,
-            inlet_offset: None,
-            density: None,
-        })
+        pnas_small_with(Param::Modulus, "E=1.8MPa", slab, poisson)
     };
     let g = |q: &Query| q.field(Param::Modulus).map(|f| f.value);
     let (q, e) = parse(None, None);
@@ -315,25 +323,7 @@ fn a_youngs_modulus_gives_the_shear_modulus_with_the_slabs_poisson_ratio() {
 /// material's range.
 #[test]
 fn water_by_temperature_is_labelled_as_water_and_its_band_as_the_temperatures() {
-    let mut fields = [None; 5];
-    fields[Param::ALL
-        .iter()
-        .position(|p| *p == Param::Viscosity)
-        .unwrap()] = Some("water@25C+-2C");
-    let (q, errors) = query::parse_inputs(&query::InputText {
-        fields,
-        preset: Some("pnas-small"),
-        solve_for: None,
-        target: None,
-        flux: None,
-        tolerances: vec![],
-        slab: None,
-        bulk_modulus: None,
-        poisson: None,
-        inlet_radius: None,
-        inlet_offset: None,
-        density: None,
-    });
+    let (q, errors) = pnas_small_with(Param::Viscosity, "water@25C+-2C", None, None);
     assert!(errors.is_empty(), "{errors:?}");
     let mix = q.field(Param::Viscosity).and_then(|f| f.mixture).unwrap();
     assert!(
